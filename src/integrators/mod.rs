@@ -1,0 +1,364 @@
+//! Integrators for y' = f(t, y), and for linear matrix systems X' = A(t) X.
+//!
+//! # Shape
+//! * [`OdeSystem`]: the one trait a user implements for a general system.
+//! * [`LinearOde`]: a linear system given by A(t). The adapters [`MatrixSystem`]
+//!   (single pass: the N×m state X, one A(t) evaluation per stage for all m columns) and
+//!   [`ColumnSystem`] (one column, one A(t) evaluation per stage) turn it into an
+//!   [`OdeSystem`]. Methods that need A itself (Magnus, Hsu) override
+//!   [`Integrator::integrate_linear`].
+//! * [`Integrator`]: one method. Each method lives in its own file; [`Method`] names them
+//!   all and [`integrate`] / [`integrate_linear`] dispatch by name.
+//!
+//! Every integration ends exactly at `t1`. Work buffers are allocated once per call to
+//! `integrate`, never inside the step loop.
+
+use std::fmt;
+
+pub mod dopri5;
+pub mod rk4;
+
+use serde::Serialize;
+
+/// A system y' = f(t, y) of fixed dimension.
+pub trait OdeSystem {
+    /// Number of components of y.
+    fn dim(&self) -> usize;
+    /// Write f(t, y) into `dy` (both of length `dim()`).
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
+}
+
+/// A linear system X' = A(t) X with an N×N matrix A(t), applied to N×m states stored
+/// row-major (row i of X is `x[i*m .. (i+1)*m]`).
+pub trait LinearOde {
+    /// N, the order of A.
+    fn dim(&self) -> usize;
+    /// Evaluate A(t) into the system's own buffer (one "A evaluation").
+    fn eval_a(&mut self, t: f64);
+    /// y = A x for the most recently evaluated A; x and y are N×m row-major.
+    fn apply(&self, x: &[f64], y: &mut [f64], m: usize);
+    /// Copy the most recently evaluated A into `out` as a dense row-major N×N matrix.
+    fn dense_a(&self, out: &mut [f64]);
+    /// Number of A(t) evaluations made so far.
+    fn a_evaluations(&self) -> u64;
+}
+
+/// Single-pass adapter: the state is the whole N×m matrix X (row-major), so one A(t)
+/// evaluation serves every column. Never forms I⊗A.
+pub struct MatrixSystem<'a, L: LinearOde + ?Sized> {
+    pub sys: &'a mut L,
+    pub m: usize,
+}
+
+impl<L: LinearOde + ?Sized> OdeSystem for MatrixSystem<'_, L> {
+    fn dim(&self) -> usize {
+        self.sys.dim() * self.m
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.sys.eval_a(t);
+        self.sys.apply(y, dy, self.m);
+    }
+}
+
+/// N-pass adapter: one column x' = A(t) x; A(t) is evaluated at every right-hand side.
+pub struct ColumnSystem<'a, L: LinearOde + ?Sized> {
+    pub sys: &'a mut L,
+}
+
+impl<L: LinearOde + ?Sized> OdeSystem for ColumnSystem<'_, L> {
+    fn dim(&self) -> usize {
+        self.sys.dim()
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.sys.eval_a(t);
+        self.sys.apply(y, dy, 1);
+    }
+}
+
+/// Options shared by every method. Fields a method does not use are ignored by it
+/// (each method's docs say which it reads).
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Relative tolerance of adaptive methods.
+    pub rtol: f64,
+    /// Absolute tolerance of adaptive methods.
+    pub atol: f64,
+    /// Initial step; `None` lets the method choose as its package did.
+    pub h_init: Option<f64>,
+    /// Smallest step allowed before giving up with [`IntegrationError::StepTooSmall`].
+    pub h_min: f64,
+    /// Largest step allowed.
+    pub h_max: f64,
+    /// Accepted plus rejected steps allowed in one call.
+    pub max_steps: u64,
+    /// Right-hand side evaluations allowed in one call.
+    pub max_rhs: u64,
+    /// Step count K for fixed-step methods (h = (t1 − t0)/K).
+    pub fixed_steps: Option<u64>,
+    /// Per-component error weights, for packages that take them (DHPCG, DRKGS).
+    pub weights: Option<Vec<f64>>,
+    /// Highest order, for methods with a selectable one (extrapolation, variable order).
+    pub max_order: Option<usize>,
+    /// Wall-clock deadline as a [`crate::clock::now_seconds`] value.
+    pub deadline: Option<f64>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            rtol: 1e-6,
+            atol: 1e-9,
+            h_init: None,
+            h_min: 0.0,
+            h_max: f64::INFINITY,
+            max_steps: 1_000_000,
+            max_rhs: 50_000_000,
+            fixed_steps: None,
+            weights: None,
+            max_order: None,
+            deadline: None,
+        }
+    }
+}
+
+/// What an integration did.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected step attempts.
+    pub rejected: u64,
+    /// Right-hand side evaluations f(t, y) (for matrix methods: A·X products).
+    pub rhs_evaluations: u64,
+    /// A(t) evaluations (filled by the FTM engine from the system's counter).
+    pub a_evaluations: u64,
+    /// Step halvings (DHPCG, DRKGS, DREBS).
+    pub halvings: u64,
+    /// Step doublings (DHPCG, DRKGS).
+    pub doublings: u64,
+    /// Changes of order (variable-order methods).
+    pub order_changes: u64,
+    /// Order used on the last step.
+    pub last_order: u32,
+    /// Size of the last accepted step.
+    pub last_step: f64,
+}
+
+impl Stats {
+    /// Add another run's counts (N-pass sums over columns); last_* take the other's.
+    pub fn accumulate(&mut self, o: &Stats) {
+        self.steps += o.steps;
+        self.rejected += o.rejected;
+        self.rhs_evaluations += o.rhs_evaluations;
+        self.a_evaluations += o.a_evaluations;
+        self.halvings += o.halvings;
+        self.doublings += o.doublings;
+        self.order_changes += o.order_changes;
+        self.last_order = o.last_order;
+        self.last_step = o.last_step;
+    }
+}
+
+/// Why an integration stopped early.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum IntegrationError {
+    #[error("maximum number of steps ({max}) reached at t = {t}")]
+    MaxSteps { max: u64, t: f64 },
+    #[error("maximum number of right-hand side evaluations ({max}) reached at t = {t}")]
+    MaxEvaluations { max: u64, t: f64 },
+    #[error("step size {h:e} fell below the minimum at t = {t} (tolerance too tight or problem too stiff)")]
+    StepTooSmall { t: f64, h: f64 },
+    #[error("non-finite value (NaN or infinity) appeared at step {step}, t = {t}")]
+    NonFinite { t: f64, step: u64 },
+    #[error("wall-clock budget exhausted at t = {t} after {steps} steps")]
+    Deadline { t: f64, steps: u64 },
+    #[error("invalid integrator option: {0}")]
+    InvalidOption(String),
+}
+
+/// One integration method.
+pub trait Integrator {
+    /// Integrate y from `t0` to exactly `t1`, in place.
+    fn integrate<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        opts: &Options,
+    ) -> Result<Stats, IntegrationError>;
+
+    /// Integrate X' = A(t) X for an N×m row-major state X, in place. The default wraps
+    /// the system in [`MatrixSystem`], so A(t) is evaluated once per stage for all columns.
+    fn integrate_linear<L: LinearOde + ?Sized>(
+        &mut self,
+        sys: &mut L,
+        t0: f64,
+        t1: f64,
+        x: &mut [f64],
+        m: usize,
+        opts: &Options,
+    ) -> Result<Stats, IntegrationError> {
+        let mut ms = MatrixSystem { sys, m };
+        self.integrate(&mut ms, t0, t1, x, opts)
+    }
+}
+
+/// Shared guard for every step loop: step and evaluation limits, the deadline, and
+/// finiteness of the state. Called once per attempted step.
+#[inline]
+pub(crate) fn check_budget(
+    stats: &Stats,
+    opts: &Options,
+    t: f64,
+) -> Result<(), IntegrationError> {
+    if stats.steps + stats.rejected >= opts.max_steps {
+        return Err(IntegrationError::MaxSteps { max: opts.max_steps, t });
+    }
+    if stats.rhs_evaluations >= opts.max_rhs {
+        return Err(IntegrationError::MaxEvaluations { max: opts.max_rhs, t });
+    }
+    // Reading the clock costs ~20 ns natively and more in wasm: check every 64 steps.
+    if let Some(d) = opts.deadline {
+        if (stats.steps + stats.rejected) % 64 == 0 && crate::clock::now_seconds() > d {
+            return Err(IntegrationError::Deadline { t, steps: stats.steps });
+        }
+    }
+    Ok(())
+}
+
+/// True when every component is finite.
+#[inline]
+pub(crate) fn all_finite(y: &[f64]) -> bool {
+    y.iter().all(|v| v.is_finite())
+}
+
+/// Hairer's starting-step heuristic (HNW I, II.4, "automatic selection of initial step
+/// size"), used by the embedded Runge-Kutta pairs. Costs one extra evaluation.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn initial_step<S: OdeSystem + ?Sized>(
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64],
+    f0: &[f64],
+    dir: f64,
+    order: i32,
+    opts: &Options,
+    y1: &mut [f64],
+    f1: &mut [f64],
+    stats: &mut Stats,
+) -> f64 {
+    let n = y0.len();
+    let sc = |i: usize| opts.atol + opts.rtol * y0[i].abs();
+    let (mut d0, mut d1) = (0.0, 0.0);
+    for i in 0..n {
+        d0 += (y0[i] / sc(i)).powi(2);
+        d1 += (f0[i] / sc(i)).powi(2);
+    }
+    d0 = (d0 / n as f64).sqrt();
+    d1 = (d1 / n as f64).sqrt();
+    let mut h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+    h0 = h0.min(opts.h_max);
+    for i in 0..n {
+        y1[i] = y0[i] + dir * h0 * f0[i];
+    }
+    sys.rhs(t0 + dir * h0, y1, f1);
+    stats.rhs_evaluations += 1;
+    let mut d2 = 0.0;
+    for i in 0..n {
+        d2 += ((f1[i] - f0[i]) / sc(i)).powi(2);
+    }
+    d2 = (d2 / n as f64).sqrt() / h0;
+    let h1 = if d1.max(d2) <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / d1.max(d2)).powf(1.0 / (order as f64 + 1.0))
+    };
+    (100.0 * h0).min(h1).min(opts.h_max)
+}
+
+/// Every method reachable by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Classic fourth-order Runge-Kutta, fixed step.
+    Rk4,
+    /// Dormand-Prince 5(4) with Hairer's step control.
+    Dopri5,
+}
+
+/// Facts about a method, for listings and for choosing options.
+#[derive(Clone, Debug, Serialize)]
+pub struct MethodInfo {
+    pub name: &'static str,
+    pub family: &'static str,
+    pub order: &'static str,
+    pub adaptive: bool,
+    pub source: &'static str,
+}
+
+impl Method {
+    /// Every method, in listing order.
+    pub const ALL: &'static [Method] = &[Method::Rk4, Method::Dopri5];
+
+    pub fn info(self) -> MethodInfo {
+        match self {
+            Method::Rk4 => rk4::INFO,
+            Method::Dopri5 => dopri5::INFO,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        self.info().name
+    }
+
+    pub fn is_adaptive(self) -> bool {
+        self.info().adaptive
+    }
+
+    /// Look a method up by its name (case-insensitive).
+    pub fn from_name(s: &str) -> Option<Method> {
+        Method::ALL.iter().copied().find(|m| m.name().eq_ignore_ascii_case(s))
+    }
+
+    /// The list of names, for error messages.
+    pub fn names() -> String {
+        Method::ALL.iter().map(|m| m.name()).collect::<Vec<_>>().join(", ")
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Integrate a general system with the named method.
+pub fn integrate<S: OdeSystem + ?Sized>(
+    method: Method,
+    sys: &mut S,
+    t0: f64,
+    t1: f64,
+    y: &mut [f64],
+    opts: &Options,
+) -> Result<Stats, IntegrationError> {
+    match method {
+        Method::Rk4 => rk4::Rk4.integrate(sys, t0, t1, y, opts),
+        Method::Dopri5 => dopri5::Dopri5.integrate(sys, t0, t1, y, opts),
+    }
+}
+
+/// Integrate X' = A(t) X (N×m, row-major) with the named method.
+pub fn integrate_linear<L: LinearOde + ?Sized>(
+    method: Method,
+    sys: &mut L,
+    t0: f64,
+    t1: f64,
+    x: &mut [f64],
+    m: usize,
+    opts: &Options,
+) -> Result<Stats, IntegrationError> {
+    match method {
+        Method::Rk4 => rk4::Rk4.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Dopri5 => dopri5::Dopri5.integrate_linear(sys, t0, t1, x, m, opts),
+    }
+}

@@ -1,0 +1,23 @@
+//! # Floquet Lab
+//!
+//! Floquet transition matrices (FTMs) and stability of rotors whose rigid blades flap and
+//! lead-lag, after Gaonkar, Simha Prasad & Sastry, "On computing Floquet transition
+//! matrices of rotorcraft", 5th European Rotorcraft Forum, 1979.
+//!
+//! Data flows one way:
+//! parameters ([`model::params`]) → periodic orbit and A(ψ) ([`model`]) → integrator
+//! ([`integrators`]) → FTM ([`floquet`]) → multipliers and exponents ([`stability`]) →
+//! reports ([`api`]) → CLI or wasm facade.
+//!
+//! ```
+//! use floquet_lab::api::{FtmConfig, run_ftm};
+//! let mut cfg = FtmConfig::preset("hover").unwrap();
+//! cfg.tol = Some(1e-9);
+//! let report = run_ftm(&cfg).unwrap();
+//! assert_eq!(report.exponents.len(), 4);
+//! // every exponent of a damped rotor has a negative real part
+//! assert!(report.exponents.iter().all(|e| e.re < 0.0));
+//! ```
+
+pub mod clock;
+pub mod integrators;
