@@ -13,6 +13,7 @@ pub const INFO: MethodInfo = MethodInfo {
     name: "dopri5",
     family: "Runge-Kutta embedded pair, adaptive",
     order: "5(4)",
+    convergence_order: 5,
     adaptive: true,
     source: "Dormand & Prince, J. Comput. Appl. Math. 6 (1980) 19-26; Hairer's DOPRI5 control (HNW I, II.4)",
 };
@@ -82,8 +83,14 @@ impl Integrator for Dopri5 {
         let mut t = t0;
         sys.rhs(t, y, &mut k1);
         stats.rhs_evaluations += 1;
-        let mut h = match opts.h_init {
-            Some(h) if h > 0.0 => h.min(opts.h_max),
+        let fixed = match opts.fixed_steps {
+            Some(0) => return Err(IntegrationError::InvalidOption("steps must be at least 1".into())),
+            Some(k) => Some((k, (t1 - t0).abs() / k as f64)),
+            None => None,
+        };
+        let mut h = match (fixed, opts.h_init) {
+            (Some((_, hf)), _) => hf,
+            (None, Some(h)) if h > 0.0 => h.min(opts.h_max),
             _ => initial_step(sys, t, y, &k1, dir, 5, opts, &mut yt, &mut k2, &mut stats),
         };
         let (beta, safe, facc1, facc2) = (0.04, 0.9, 1.0 / 0.2, 1.0 / 10.0);
@@ -93,10 +100,13 @@ impl Integrator for Dopri5 {
         let mut last = false;
         loop {
             check_budget(&stats, opts, t)?;
-            if h < opts.h_min || 0.1 * h.abs() <= f64::EPSILON * t.abs().max(1.0) {
+            if fixed.is_none() && h < opts.h_min || 0.1 * h.abs() <= f64::EPSILON * t.abs().max(1.0) {
                 return Err(IntegrationError::StepTooSmall { t, h });
             }
-            if (t + 1.01 * dir * h - t1) * dir >= 0.0 {
+            if let Some((k, hf)) = fixed {
+                last = stats.steps + 1 == k;
+                h = if last { (t1 - t).abs() } else { hf };
+            } else if (t + 1.01 * dir * h - t1) * dir >= 0.0 {
                 h = (t1 - t).abs();
                 last = true;
             }
@@ -141,7 +151,7 @@ impl Integrator for Dopri5 {
                 return Err(IntegrationError::NonFinite { t, step: stats.steps + 1 });
             }
             let fac11 = err.powf(expo1);
-            if err <= 1.0 {
+            if err <= 1.0 || fixed.is_some() {
                 // Accepted: Lund stabilisation with the previous error.
                 let fac = (fac11 / facold.powf(beta) / safe).clamp(facc2, facc1);
                 facold = err.max(1e-4);
@@ -155,6 +165,9 @@ impl Integrator for Dopri5 {
                 }
                 if last {
                     return Ok(stats);
+                }
+                if fixed.is_some() {
+                    continue;
                 }
                 let mut hnew = h / fac;
                 if reject {

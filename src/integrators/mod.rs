@@ -93,7 +93,9 @@ pub struct Options {
     pub max_steps: u64,
     /// Right-hand side evaluations allowed in one call.
     pub max_rhs: u64,
-    /// Step count K for fixed-step methods (h = (t1 − t0)/K).
+    /// Step count K (h = (t1 − t0)/K). Fixed-step methods require it; adaptive methods,
+    /// when it is set, take K equal steps with their error control switched off (this is
+    /// how the convergence-order tests and `--steps` drive them).
     pub fixed_steps: Option<u64>,
     /// Per-component error weights, for packages that take them (DHPCG, DRKGS).
     pub weights: Option<Vec<f64>>,
@@ -291,7 +293,12 @@ pub enum Method {
 pub struct MethodInfo {
     pub name: &'static str,
     pub family: &'static str,
+    /// Order as the literature writes it ("5(4)", "1-12").
     pub order: &'static str,
+    /// Order of global convergence at fixed steps (the propagated solution; for
+    /// variable-order methods, at `Options::max_order` or its default).
+    pub convergence_order: u32,
+    /// True when the method controls its own step from a tolerance.
     pub adaptive: bool,
     pub source: &'static str,
 }

@@ -10,6 +10,7 @@ pub const INFO: MethodInfo = MethodInfo {
     name: "rk4",
     family: "Runge-Kutta (one-step), fixed step",
     order: "4",
+    convergence_order: 4,
     adaptive: false,
     source: "W. Kutta, Z. Math. Phys. 46 (1901) 435-453; Hairer, Norsett & Wanner, Solving ODEs I, II.1",
 };
