@@ -21,3 +21,8 @@
 
 pub mod clock;
 pub mod integrators;
+pub mod api;
+pub mod floquet;
+pub mod model;
+pub mod named;
+pub mod stability;

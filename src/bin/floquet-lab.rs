@@ -1,6 +1,263 @@
-fn main() {
-    for m in floquet_lab::integrators::Method::ALL {
-        let i = m.info();
-        println!("{:<10} {:<40} {:<6} {}", i.name, i.family, i.order, i.source);
+//! The command-line front end: parse, call the library, print. JSON goes to stdout
+//! alone; messages go to stderr. Exit status: 0 success, 1 computation failed (trim,
+//! integration), 2 bad input.
+
+use floquet_lab::api::{self, ApiError, FtmReport, FtmRequest};
+use floquet_lab::integrators::Method;
+use floquet_lab::named::Named;
+use floquet_lab::model::{params, presets};
+use lexopt::prelude::*;
+use std::process::ExitCode;
+
+const USAGE: &str = "\
+floquet-lab: Floquet transition matrices and stability of flap-lag rotors
+
+USAGE:
+  floquet-lab ftm [OPTIONS]        compute one FTM and its stability
+  floquet-lab methods [--json]     list the integration methods
+  floquet-lab presets [--json]     list the presets
+  floquet-lab params [--json]      list the model parameters with units, defaults and ranges
+  floquet-lab help                 this text
+
+FTM OPTIONS:
+  --preset P          paper-nearest (default), paper-fitted, hover, propulsive-trim,
+                      classic-flap, paper-1-blade, paper-3-blade, paper-4-blade, paper-5-blade
+  --blades n          number of blades, 1 to 32
+  --variant V         exact | small | classic-flap
+  --trim T            fixed | thrust | moment-propulsive
+  --method M          integration method (see `floquet-lab methods`); default dopri5
+  --scheme S          single-pass (default) | n-pass
+  --eval E            sparse (default) | full
+  --tol T             tolerance of adaptive methods (rtol = atol = T), 1e-14 to 0.1; default 1e-8
+  --steps K           step count of fixed-step methods (default 200), or fixed steps for adaptive ones
+  --<param> v         any model parameter by short or long name, e.g. --mu 0.3, --lock-number 6
+  --json              one JSON object on stdout instead of the table
+";
+
+struct Failure {
+    code: u8,
+    msg: String,
+}
+
+impl From<ApiError> for Failure {
+    fn from(e: ApiError) -> Failure {
+        let code = match e {
+            ApiError::Trim(_) | ApiError::Integration(_) | ApiError::Stability(_) => 1,
+            _ => 2,
+        };
+        Failure { code, msg: e.to_string() }
+    }
+}
+
+fn bad(msg: impl Into<String>) -> Failure {
+    Failure { code: 2, msg: msg.into() }
+}
+
+impl From<lexopt::Error> for Failure {
+    fn from(e: lexopt::Error) -> Failure {
+        bad(format!("{e}; see `floquet-lab help`"))
+    }
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("error: {}", f.msg);
+            ExitCode::from(f.code)
+        }
+    }
+}
+
+fn run() -> Result<(), Failure> {
+    let mut parser = lexopt::Parser::from_env();
+    let cmd = match parser.next()? {
+        Some(Value(v)) => v.string()?,
+        Some(Long("help")) | Some(Short('h')) | None => {
+            print!("{USAGE}");
+            return Ok(());
+        }
+        Some(other) => return Err(bad(format!("expected a command before {}; see `floquet-lab help`", other.unexpected()))),
+    };
+    match cmd.as_str() {
+        "ftm" => ftm(&mut parser),
+        "methods" => listing(&mut parser, List::Methods),
+        "presets" => listing(&mut parser, List::Presets),
+        "params" => listing(&mut parser, List::Params),
+        "help" => {
+            print!("{USAGE}");
+            Ok(())
+        }
+        other => Err(bad(format!("unknown command '{other}'; commands: ftm, methods, presets, params, help"))),
+    }
+}
+
+fn number<T: std::str::FromStr>(parser: &mut lexopt::Parser, flag: &str) -> Result<T, Failure> {
+    let v = parser.value().map_err(|_| bad(format!("--{flag} needs a value")))?.string()?;
+    v.trim().parse::<T>().map_err(|_| bad(format!("--{flag}: '{v}' is not a valid number")))
+}
+
+fn text(parser: &mut lexopt::Parser, flag: &str) -> Result<String, Failure> {
+    Ok(parser.value().map_err(|_| bad(format!("--{flag} needs a value")))?.string()?)
+}
+
+fn ftm(parser: &mut lexopt::Parser) -> Result<(), Failure> {
+    let mut req = FtmRequest::default();
+    let mut json = false;
+    while let Some(arg) = parser.next()? {
+        match arg {
+            Long("json") => json = true,
+            Long("preset") => req.preset = Some(text(parser, "preset")?),
+            Long("blades") => req.blades = Some(number(parser, "blades")?),
+            Long("variant") => req.variant = Some(text(parser, "variant")?),
+            Long("trim") => req.trim = Some(text(parser, "trim")?),
+            Long("method") => req.method = Some(text(parser, "method")?),
+            Long("scheme") => req.scheme = Some(text(parser, "scheme")?),
+            Long("eval") => req.eval = Some(text(parser, "eval")?),
+            Long("tol") => req.tol = Some(number(parser, "tol")?),
+            Long("steps") => req.steps = Some(number(parser, "steps")?),
+            Long("help") | Short('h') => {
+                print!("{USAGE}");
+                return Ok(());
+            }
+            Long(name) => {
+                let name = name.to_string();
+                let def = params::find(&name).ok_or_else(|| {
+                    bad(format!("unknown option --{name}; model parameters: {}; see `floquet-lab help`", params::known_names()))
+                })?;
+                let v: f64 = number(parser, &name)?;
+                req.params.insert(def.name.to_string(), v);
+            }
+            other => return Err(bad(format!("{}; see `floquet-lab help`", other.unexpected()))),
+        }
+    }
+    let report = api::run_request(&req)?;
+    if json {
+        println!("{}", serde_json::to_string(&report).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
+    } else {
+        print_table(&report);
+    }
+    Ok(())
+}
+
+enum List {
+    Methods,
+    Presets,
+    Params,
+}
+
+fn listing(parser: &mut lexopt::Parser, what: List) -> Result<(), Failure> {
+    let mut json = false;
+    while let Some(arg) = parser.next()? {
+        match arg {
+            Long("json") => json = true,
+            other => return Err(bad(format!("{}; see `floquet-lab help`", other.unexpected()))),
+        }
+    }
+    let to_json = |v: serde_json::Value| println!("{v}");
+    match what {
+        List::Methods => {
+            let infos: Vec<_> = Method::ALL.iter().map(|m| m.info()).collect();
+            if json {
+                to_json(serde_json::to_value(&infos).unwrap());
+            } else {
+                println!("{:<18} {:<44} {:<8} source", "method", "family", "order");
+                for i in infos {
+                    println!("{:<18} {:<44} {:<8} {}", i.name, i.family, i.order, i.source);
+                }
+            }
+        }
+        List::Presets => {
+            let all = presets::all();
+            if json {
+                to_json(serde_json::to_value(&all).unwrap());
+            } else {
+                for p in all {
+                    println!("{:<16} {} (blades {}, {}, trim {})", p.name, p.title, p.blades, p.variant.name(), p.trim.name());
+                }
+            }
+        }
+        List::Params => {
+            if json {
+                to_json(serde_json::to_value(params::PARAMS).unwrap());
+            } else {
+                println!("{:<9} {:<20} {:<8} {:>9} {:>8} {:>8}  meaning", "name", "long name", "unit", "default", "min", "max");
+                for d in params::PARAMS {
+                    println!(
+                        "{:<9} {:<20} {:<8} {:>9.5} {:>8} {:>8}  {}",
+                        d.name, d.long, d.unit, d.default, d.min, d.max, d.meaning
+                    );
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn print_table(r: &FtmReport) {
+    let c = &r.config;
+    println!(
+        "rotor: {} blade(s), N = {}, {} equations, trim {}{}",
+        c.blades,
+        r.n,
+        c.variant,
+        c.trim,
+        c.preset.as_ref().map(|p| format!(", preset {p}")).unwrap_or_default()
+    );
+    let setting = match (c.tol, c.steps) {
+        (Some(t), _) => format!("tol {t:e}"),
+        (None, Some(k)) => format!("{k} steps"),
+        _ => String::new(),
+    };
+    println!("method: {} ({}), {}, {}", c.method, setting, c.scheme, c.eval);
+    let t = &r.trim;
+    println!(
+        "trim: θ0 {:.6}  θc {:.6}  θs {:.6}  λ {:.6}  C_T/σ {:.6}  β0 {:.6}  β1c {:.6}  β1s {:.6}",
+        t.th0, t.thc, t.ths, t.lam, t.ct_sigma, t.beta0, t.beta1c, t.beta1s
+    );
+    println!(
+        "      {} trim iterations (residual {:.1e}), orbit by Newton shooting ({} iterations), {} harmonics (truncation error {:.1e})",
+        t.iterations, t.residual, t.shooting_iterations, t.harmonics, t.truncation_error
+    );
+    println!();
+    println!("{:>4}  {:>12} {:>12}  {:>9}  {:>5}  {:>11}  {:>24}", "mode", "damping", "frequency", "per rev", "dof", "damp. ratio", "multiplier");
+    for (i, m) in r.modes.iter().enumerate() {
+        let f = if m.pair { format!("±{:.6}", m.frequency) } else { format!("{:.6}", m.frequency) };
+        let mult = if m.pair {
+            format!("{:.6} ± {:.6}i", m.multiplier.re, m.multiplier.im)
+        } else {
+            format!("{:.6}", m.multiplier.re)
+        };
+        println!(
+            "{:>4}  {:>12.6} {:>12}  {:>9.4}  {:>5}  {:>11.5}  {:>24}",
+            i + 1,
+            m.damping,
+            f,
+            m.per_rev,
+            m.dof,
+            m.damping_ratio,
+            mult
+        );
+    }
+    println!();
+    let s = &r.stats;
+    println!(
+        "cost: {} steps ({} rejected), {} A(ψ) evaluations, {} right-hand sides, {:.3} ms",
+        s.steps,
+        s.rejected,
+        s.a_evaluations,
+        s.rhs_evaluations,
+        s.seconds * 1e3
+    );
+    println!(
+        "checks: Liouville |det Φ − e^∫trA|/e^∫trA = {:.2e} (∫trA = {:.10})",
+        r.liouville_error, r.trace_integral
+    );
+    if let Some(e) = r.repeat_error {
+        println!("        {} blades repeat the single-blade exponents to {:.2e}", c.blades, e);
+    }
+    if let Some(n) = &r.note {
+        println!();
+        println!("note: {n}");
     }
 }

@@ -1,0 +1,442 @@
+//! One request → one report: the front door that the CLI and the wasm facade share.
+//!
+//! [`FtmRequest`] is what a user sends (every field optional; a preset fills the rest),
+//! [`FtmConfig`] the validated configuration, [`run_ftm`] does trim → A(ψ) → FTM →
+//! stability, and [`FtmReport`] is the JSON the CLI prints with `--json` and the page
+//! receives.
+
+use crate::floquet::{self, Scheme};
+use crate::integrators::{IntegrationError, Method, Options, Stats};
+use crate::model::orbit::FourierOrbit;
+use crate::model::params::{self, ParamError, RotorParams};
+use crate::model::presets;
+use crate::model::trim::{self, TrimError, TrimMode};
+use crate::model::{Blade, EvalMode, Rotor, Variant};
+use crate::named::Named;
+use crate::stability::{self, Mode, StabilityError, C64};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Tightest tolerance accepted: below it double precision cannot deliver and an adaptive
+/// method would only grind.
+pub const TOL_MIN: f64 = 1e-14;
+pub const TOL_MAX: f64 = 0.1;
+pub const STEPS_MIN: u64 = 1;
+pub const STEPS_MAX: u64 = 10_000_000;
+pub const BLADES_MIN: usize = 1;
+pub const BLADES_MAX: usize = 32;
+/// Defaults: an adaptive method, single pass, sparse.
+pub const DEFAULT_METHOD: Method = Method::Dopri5;
+pub const DEFAULT_TOL: f64 = 1e-8;
+pub const DEFAULT_STEPS: u64 = 200;
+pub const DEFAULT_PRESET: &str = "paper-nearest";
+
+/// Anything wrong with a request, naming the field, the value and what is allowed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ApiError {
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    #[error("{field} = '{value}' is not allowed; choose one of: {allowed}")]
+    Choice { field: &'static str, value: String, allowed: String },
+    #[error("{field} = {value} is out of range: allowed {min} ≤ {field} ≤ {max}")]
+    Range { field: &'static str, value: String, min: String, max: String },
+    #[error("{0}")]
+    Conflict(String),
+    #[error(transparent)]
+    Trim(#[from] TrimError),
+    #[error("integration failed: {0}")]
+    Integration(#[from] IntegrationError),
+    #[error(transparent)]
+    Stability(#[from] StabilityError),
+}
+
+/// A request as a user writes it; unset fields come from the preset (default
+/// `paper-nearest`) or the defaults above.
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FtmRequest {
+    pub preset: Option<String>,
+    pub blades: Option<usize>,
+    pub variant: Option<String>,
+    pub trim: Option<String>,
+    pub method: Option<String>,
+    pub scheme: Option<String>,
+    pub eval: Option<String>,
+    pub tol: Option<f64>,
+    pub steps: Option<u64>,
+    /// Model parameters by short name (`mu`, `th0`, …).
+    pub params: BTreeMap<String, f64>,
+}
+
+/// A validated configuration.
+#[derive(Clone, Debug)]
+pub struct FtmConfig {
+    pub preset: Option<String>,
+    pub blades: usize,
+    pub variant: Variant,
+    pub trim: TrimMode,
+    pub method: Method,
+    pub scheme: Scheme,
+    pub eval: EvalMode,
+    /// Tolerance of adaptive methods (rtol = atol = tol).
+    pub tol: Option<f64>,
+    /// Step count of fixed-step methods (or of adaptive ones run at fixed steps).
+    pub steps: Option<u64>,
+    pub params: RotorParams,
+}
+
+fn choice<T: Named>(field: &'static str, s: &str) -> Result<T, ApiError> {
+    T::from_name(s).ok_or_else(|| ApiError::Choice { field, value: s.to_string(), allowed: T::names() })
+}
+
+/// Check a tolerance against [`TOL_MIN`], [`TOL_MAX`].
+pub fn check_tol(field: &'static str, t: f64) -> Result<(), ApiError> {
+    if !(t.is_finite() && (TOL_MIN..=TOL_MAX).contains(&t)) {
+        return Err(ApiError::Range {
+            field,
+            value: format!("{t:e}"),
+            min: format!("{TOL_MIN:e} (the limit of double precision)"),
+            max: format!("{TOL_MAX}"),
+        });
+    }
+    Ok(())
+}
+
+impl FtmConfig {
+    /// The configuration of a preset with the default method settings.
+    pub fn preset(name: &str) -> Result<FtmConfig, ApiError> {
+        let p = presets::find(name).ok_or_else(|| ApiError::Choice {
+            field: "preset",
+            value: name.to_string(),
+            allowed: presets::names(),
+        })?;
+        Ok(FtmConfig {
+            preset: Some(p.name.to_string()),
+            blades: p.blades,
+            variant: p.variant,
+            trim: p.trim,
+            method: DEFAULT_METHOD,
+            scheme: Scheme::SinglePass,
+            eval: EvalMode::Sparse,
+            tol: None,
+            steps: None,
+            params: p.params,
+        })
+    }
+
+    /// Validate a request into a configuration.
+    pub fn from_request(r: &FtmRequest) -> Result<FtmConfig, ApiError> {
+        let mut c = FtmConfig::preset(r.preset.as_deref().unwrap_or(DEFAULT_PRESET))?;
+        if let Some(b) = r.blades {
+            c.blades = b;
+        }
+        if let Some(v) = &r.variant {
+            c.variant = choice("variant", v)?;
+        }
+        if let Some(v) = &r.trim {
+            c.trim = choice("trim", v)?;
+        }
+        if let Some(v) = &r.method {
+            c.method = Method::from_name(v).ok_or_else(|| ApiError::Choice {
+                field: "method",
+                value: v.clone(),
+                allowed: Method::names(),
+            })?;
+        }
+        if let Some(v) = &r.scheme {
+            c.scheme = choice("scheme", v)?;
+        }
+        if let Some(v) = &r.eval {
+            c.eval = choice("eval", v)?;
+        }
+        c.tol = r.tol;
+        c.steps = r.steps;
+        for (k, v) in &r.params {
+            c.params.set(k, *v)?;
+        }
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// Check every field and their combinations.
+    pub fn validate(&self) -> Result<(), ApiError> {
+        if !(BLADES_MIN..=BLADES_MAX).contains(&self.blades) {
+            return Err(ApiError::Range {
+                field: "blades",
+                value: self.blades.to_string(),
+                min: BLADES_MIN.to_string(),
+                max: BLADES_MAX.to_string(),
+            });
+        }
+        if let Some(t) = self.tol {
+            check_tol("tol", t)?;
+        }
+        if let Some(k) = self.steps {
+            if !(STEPS_MIN..=STEPS_MAX).contains(&k) {
+                return Err(ApiError::Range {
+                    field: "steps",
+                    value: k.to_string(),
+                    min: STEPS_MIN.to_string(),
+                    max: STEPS_MAX.to_string(),
+                });
+            }
+        }
+        if !self.method.is_adaptive() && self.tol.is_some() {
+            return Err(ApiError::Conflict(format!(
+                "tol is for adaptive methods; {} takes a fixed step count: use steps (1 to {STEPS_MAX})",
+                self.method
+            )));
+        }
+        if self.tol.is_some() && self.steps.is_some() {
+            return Err(ApiError::Conflict("give either tol (adaptive step control) or steps (fixed steps), not both".into()));
+        }
+        if self.variant == Variant::ClassicFlap && self.trim != TrimMode::Fixed {
+            return Err(ApiError::Conflict("the classic-flap variant has no trim: use trim = fixed".into()));
+        }
+        self.params.validate()?;
+        Ok(())
+    }
+
+    /// Integrator options for this configuration.
+    pub fn options(&self) -> Options {
+        let mut o = Options::default();
+        if self.method.is_adaptive() {
+            let tol = self.tol.unwrap_or(DEFAULT_TOL);
+            o.rtol = tol;
+            o.atol = tol;
+            o.fixed_steps = self.steps;
+        } else {
+            o.fixed_steps = Some(self.steps.unwrap_or(DEFAULT_STEPS));
+        }
+        o
+    }
+
+    /// Echo of the configuration as it was run.
+    pub fn summary(&self) -> ConfigSummary {
+        let o = self.options();
+        ConfigSummary {
+            preset: self.preset.clone(),
+            blades: self.blades,
+            variant: self.variant.name(),
+            trim: self.trim.name(),
+            method: self.method.name(),
+            scheme: self.scheme.name(),
+            eval: self.eval.name(),
+            tol: if self.method.is_adaptive() && o.fixed_steps.is_none() { Some(o.rtol) } else { None },
+            steps: o.fixed_steps,
+            params: self.params.to_map(),
+        }
+    }
+}
+
+/// The configuration as run.
+#[derive(Clone, Debug, Serialize)]
+pub struct ConfigSummary {
+    pub preset: Option<String>,
+    pub blades: usize,
+    pub variant: &'static str,
+    pub trim: &'static str,
+    pub method: &'static str,
+    pub scheme: &'static str,
+    pub eval: &'static str,
+    pub tol: Option<f64>,
+    pub steps: Option<u64>,
+    pub params: BTreeMap<String, f64>,
+}
+
+/// Counts and time of one FTM.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunStats {
+    pub steps: u64,
+    pub rejected: u64,
+    pub a_evaluations: u64,
+    pub rhs_evaluations: u64,
+    pub seconds: f64,
+    pub halvings: u64,
+    pub doublings: u64,
+    pub order_changes: u64,
+    pub last_order: u32,
+    pub last_step: f64,
+}
+
+impl RunStats {
+    fn new(s: &Stats, seconds: f64) -> RunStats {
+        RunStats {
+            steps: s.steps,
+            rejected: s.rejected,
+            a_evaluations: s.a_evaluations,
+            rhs_evaluations: s.rhs_evaluations,
+            seconds,
+            halvings: s.halvings,
+            doublings: s.doublings,
+            order_changes: s.order_changes,
+            last_order: s.last_order,
+            last_step: s.last_step,
+        }
+    }
+}
+
+/// The trim as found.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrimReport {
+    pub mode: &'static str,
+    pub th0: f64,
+    pub thc: f64,
+    pub ths: f64,
+    pub lam: f64,
+    pub iterations: usize,
+    pub residual: f64,
+    pub ct_sigma: f64,
+    pub ch_sigma: f64,
+    pub beta0: f64,
+    pub beta1c: f64,
+    pub beta1s: f64,
+    pub zeta0: f64,
+    /// y*(0) = [β, ζ, β′, ζ′].
+    pub y0: [f64; 4],
+    pub shooting_iterations: usize,
+    pub shooting_residual: f64,
+    /// Fourier harmonics kept for y*(ψ).
+    pub harmonics: usize,
+    pub samples: usize,
+    /// Largest deviation of the Fourier series from the integrated orbit.
+    pub truncation_error: f64,
+    pub seconds: f64,
+}
+
+/// Everything one FTM run gives.
+#[derive(Clone, Debug, Serialize)]
+pub struct FtmReport {
+    pub config: ConfigSummary,
+    /// N = states per blade × blades.
+    pub n: usize,
+    /// η = ln Λ / 2π, least damped first, conjugates as (+, −).
+    pub exponents: Vec<C64>,
+    /// Λ in the same order.
+    pub multipliers: Vec<C64>,
+    pub modes: Vec<Mode>,
+    /// Φ(2π), row-major N×N.
+    pub ftm: Vec<f64>,
+    pub stats: RunStats,
+    /// |det Φ − e^{∫tr A}| / e^{∫tr A}.
+    pub liouville_error: f64,
+    pub det_ftm: f64,
+    /// ∫₀^{2π} tr A dψ and its quadrature error bound.
+    pub trace_integral: f64,
+    pub trace_integral_error: f64,
+    /// n > 1: largest distance of the N exponents from n copies of the single-blade set.
+    pub repeat_error: Option<f64>,
+    pub trim: TrimReport,
+    /// Nonzeros of A(ψ) and N².
+    pub nonzeros: usize,
+    /// What the preset is and how it relates to the paper.
+    pub note: Option<String>,
+}
+
+/// Trim the blade of a configuration and build its rotor.
+pub fn build_rotor(cfg: &FtmConfig) -> Result<(Rotor, trim::Trim, f64), ApiError> {
+    let t0 = crate::clock::now_seconds();
+    let tr = trim::trim(&cfg.params, cfg.variant, cfg.trim)?;
+    let secs = crate::clock::now_seconds() - t0;
+    let blade = Blade::new(tr.params(&cfg.params), cfg.variant);
+    let orbit: FourierOrbit = tr.orbit.clone();
+    Ok((Rotor::new(blade, orbit, cfg.blades, cfg.eval), tr, secs))
+}
+
+/// Exponents and multipliers of an FTM, sorted as in the report.
+pub fn spectrum(phi: &[f64], n: usize) -> Result<(Vec<C64>, Vec<C64>), ApiError> {
+    let mults = stability::multipliers(phi, n)?;
+    let mut pairs: Vec<(C64, C64)> = mults.iter().map(|&l| stability::exponent(l).map(|e| (e, l))).collect::<Result<_, _>>()?;
+    stability::order(&mut pairs);
+    Ok((pairs.iter().map(|p| p.0).collect(), pairs.iter().map(|p| p.1).collect()))
+}
+
+/// Run one configuration end to end.
+pub fn run_ftm(cfg: &FtmConfig) -> Result<FtmReport, ApiError> {
+    cfg.validate()?;
+    let (mut rotor, tr, trim_seconds) = build_rotor(cfg)?;
+    let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &cfg.options())?;
+    let n = ftm.n;
+    let (exponents, multipliers) = spectrum(&ftm.phi, n)?;
+    let modes = stability::modes(&ftm.phi, n, &multipliers, rotor.bs, cfg.params.p, cfg.params.wz);
+    let (ti, ti_err) = floquet::trace_integral(|psi| rotor.trace(psi));
+    let (liouville_error, det_ftm) = stability::liouville_error(&ftm.phi, n, ti);
+    let repeat_error = if cfg.blades > 1 { Some(stability::repeat_error(&ftm.phi, n, cfg.blades, &exponents)?) } else { None };
+    let note = cfg.preset.as_deref().and_then(presets::find).map(|p| p.note.to_string());
+    let ld = tr.loads;
+    Ok(FtmReport {
+        config: cfg.summary(),
+        n,
+        exponents,
+        multipliers,
+        modes,
+        stats: RunStats::new(&ftm.stats, ftm.seconds),
+        ftm: ftm.phi,
+        liouville_error,
+        det_ftm,
+        trace_integral: ti,
+        trace_integral_error: ti_err,
+        repeat_error,
+        trim: TrimReport {
+            mode: tr.mode.name(),
+            th0: tr.th0,
+            thc: tr.thc,
+            ths: tr.ths,
+            lam: tr.lam,
+            iterations: tr.iterations,
+            residual: tr.residual,
+            ct_sigma: ld.ct_sigma,
+            ch_sigma: ld.ch_sigma,
+            beta0: ld.beta0,
+            beta1c: ld.beta1c,
+            beta1s: ld.beta1s,
+            zeta0: ld.zeta0,
+            y0: tr.shooting.y0,
+            shooting_iterations: tr.shooting.iterations,
+            shooting_residual: tr.shooting.residual,
+            harmonics: tr.orbit.harmonics,
+            samples: tr.orbit.samples,
+            truncation_error: tr.orbit.truncation_error,
+            seconds: trim_seconds,
+        },
+        nonzeros: rotor.nonzeros(),
+        note,
+    })
+}
+
+/// Validate and run a request.
+pub fn run_request(req: &FtmRequest) -> Result<FtmReport, ApiError> {
+    run_ftm(&FtmConfig::from_request(req)?)
+}
+
+/// Parameter definitions, presets and methods, for forms and listings.
+#[derive(Clone, Debug, Serialize)]
+pub struct Catalogue {
+    pub params: Vec<params::ParamDef>,
+    pub presets: Vec<presets::Preset>,
+    pub methods: Vec<crate::integrators::MethodInfo>,
+    pub variants: Vec<&'static str>,
+    pub trims: Vec<&'static str>,
+    pub schemes: Vec<&'static str>,
+    pub evals: Vec<&'static str>,
+    pub tol_min: f64,
+    pub tol_max: f64,
+    pub steps_max: u64,
+    pub blades_max: usize,
+}
+
+pub fn catalogue() -> Catalogue {
+    Catalogue {
+        params: params::PARAMS.to_vec(),
+        presets: presets::all(),
+        methods: Method::ALL.iter().map(|m| m.info()).collect(),
+        variants: Variant::ALL.iter().map(|v| v.1).collect(),
+        trims: TrimMode::ALL.iter().map(|v| v.1).collect(),
+        schemes: Scheme::ALL.iter().map(|v| v.1).collect(),
+        evals: EvalMode::ALL.iter().map(|v| v.1).collect(),
+        tol_min: TOL_MIN,
+        tol_max: TOL_MAX,
+        steps_max: STEPS_MAX,
+        blades_max: BLADES_MAX,
+    }
+}

@@ -1,0 +1,242 @@
+//! One rigid blade with spring-restrained flap and lag hinges at the centre of rotation,
+//! quasi-steady strip aerodynamics and uniform inflow (model.md §2).
+//!
+//! The nonlinear equations F(ψ, y), y = [β, ζ, β′, ζ′], are written once, generic over
+//! [`Scalar`]; evaluated on dual numbers they give the exact Jacobian ∂F/∂y, which is the
+//! perturbation matrix A(ψ) along the trim orbit (§2.6).
+
+use super::dual::{Scalar, D4};
+use super::params::RotorParams;
+use serde::Serialize;
+
+/// Which equations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Variant {
+    /// Full trigonometric kinematics (model.md §2.1-2.4).
+    Exact,
+    /// Moderate-deflection ordering: cos β → 1, sin β → β in the aerodynamics (§2.8).
+    Small,
+    /// Lag frozen, trim ignored: the classic Peters-Hohenemser flap equation (§2.7),
+    /// two states [β, β′] per blade.
+    ClassicFlap,
+}
+
+impl crate::named::Named for Variant {
+    const ALL: &'static [(Variant, &'static str)] = &[(Variant::Exact, "exact"), (Variant::Small, "small"), (Variant::ClassicFlap, "classic-flap")];
+}
+
+impl Variant {
+    /// States per blade.
+    pub fn states(self) -> usize {
+        match self {
+            Variant::ClassicFlap => 2,
+            _ => 4,
+        }
+    }
+}
+
+/// Integrated loads of one revolution (model.md §2.5 item 2), averages over ψ.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Loads {
+    pub ct_sigma: f64,
+    pub ch_sigma: f64,
+    pub cy_sigma: f64,
+    pub beta0: f64,
+    pub beta1c: f64,
+    pub beta1s: f64,
+    pub zeta0: f64,
+}
+
+/// Number of load integrands returned by [`Blade::load_integrands`].
+pub const N_LOADS: usize = 7;
+
+/// The blade equations for one parameter set (controls and inflow included).
+#[derive(Clone, Debug)]
+pub struct Blade {
+    pub p: RotorParams,
+    pub variant: Variant,
+    delta: f64,
+    k: f64,
+}
+
+/// The kinematic quantities of §2.1 and the radial integrals of §2.3.
+struct Aero<S> {
+    t1: S,
+    t0: S,
+    p1: S,
+    p0: S,
+    theta: S,
+}
+
+impl Blade {
+    pub fn new(p: RotorParams, variant: Variant) -> Blade {
+        let delta = p.cd0 / p.a;
+        let k = 1.0 + p.kd * delta;
+        Blade { p, variant, delta, k }
+    }
+
+    /// U_T = x·T1 + T0, U_P = x·P1 + P0 and the root pitch θr (§2.1, §2.8).
+    #[inline]
+    fn kinematics<S: Scalar>(&self, psi: f64, y: &[S; 4]) -> Aero<S> {
+        let p = &self.p;
+        let [beta, zeta, dbeta, dzeta] = *y;
+        let (spsi, cpsi) = psi.sin_cos();
+        let theta = S::cst(p.th0 + p.thc * cpsi + p.ths * spsi) + (beta - p.bref) * p.kb + zeta * p.kz;
+        match self.variant {
+            Variant::Small => Aero {
+                t1: S::cst(1.0) - dzeta,
+                t0: (S::cst(spsi) - zeta * cpsi) * p.mu,
+                p1: dbeta,
+                p0: beta * (S::cst(cpsi) + zeta * spsi) * p.mu + p.lam,
+                theta,
+            },
+            _ => {
+                let (sb, cb) = (beta.sin(), beta.cos());
+                let arg = -zeta + psi;
+                Aero {
+                    t1: (S::cst(1.0) - dzeta) * cb,
+                    t0: arg.sin() * p.mu,
+                    p1: dbeta,
+                    p0: sb * arg.cos() * p.mu + cb * p.lam,
+                    theta,
+                }
+            }
+        }
+    }
+
+    /// Spring forces Fs = ∂V/∂q, q = (β, ζ), with the Ormiston-Hodges coupling (§2.4).
+    #[inline]
+    fn springs<S: Scalar>(&self, beta: S, zeta: S, theta: S) -> (S, S) {
+        let p = &self.p;
+        let kb = p.p * p.p - 1.0;
+        let kz = p.wz * p.wz;
+        if p.rc == 0.0 {
+            return (beta * kb, zeta * kz);
+        }
+        let r = p.rc;
+        let d = 1.0 / kz - 1.0 / kb;
+        let th2 = theta * 2.0;
+        let (c2, s2) = (th2.cos(), th2.sin());
+        let one_m_c2 = S::cst(1.0) - c2;
+        let c11 = one_m_c2 * (r * d / 2.0) + 1.0 / kb;
+        let c22 = S::cst(1.0 / kz) - one_m_c2 * (r * d / 2.0);
+        let c12 = s2 * (-r * d / 2.0);
+        let det = c11 * c22 - c12 * c12;
+        let (k11, k22, k12) = (c22 / det, c11 / det, -c12 / det);
+        // C' = R d [[s2, −c2], [−c2, −s2]], K' = −K C' K.
+        let (d11, d12, d22) = (s2 * (r * d), -c2 * (r * d), -s2 * (r * d));
+        // M = C' K
+        let m11 = d11 * k11 + d12 * k12;
+        let m12 = d11 * k12 + d12 * k22;
+        let m21 = d12 * k11 + d22 * k12;
+        let m22 = d12 * k12 + d22 * k22;
+        let kp11 = -(k11 * m11 + k12 * m21);
+        let kp12 = -(k11 * m12 + k12 * m22);
+        let kp22 = -(k12 * m12 + k22 * m22);
+        let quad = (beta * beta * kp11 + beta * zeta * kp12 * 2.0 + zeta * zeta * kp22) * 0.5;
+        (k11 * beta + k12 * zeta + quad * p.kb, k12 * beta + k22 * zeta + quad * p.kz)
+    }
+
+    /// (β″, ζ″) of the nonlinear equations (§2.4, §2.8). Not for the classic variant.
+    #[inline]
+    pub fn accelerations<S: Scalar>(&self, psi: f64, y: &[S; 4]) -> (S, S) {
+        let p = &self.p;
+        let [beta, zeta, dbeta, dzeta] = *y;
+        let Aero { t1, t0, p1, p0, theta } = self.kinematics(psi, y);
+        let s2 = t1 * t1 * 0.25 + t0 * t1 * (2.0 / 3.0) + t0 * t0 * 0.5;
+        let s2t = t1 * t1 * 0.2 + t0 * t1 * 0.5 + t0 * t0 * (1.0 / 3.0);
+        let s11 = p1 * t1 * 0.25 + (p1 * t0 + p0 * t1) * (1.0 / 3.0) + p0 * t0 * 0.5;
+        let s11t = p1 * t1 * 0.2 + (p1 * t0 + p0 * t1) * 0.25 + p0 * t0 * (1.0 / 3.0);
+        let sp2 = p1 * p1 * 0.25 + p0 * p1 * (2.0 / 3.0) + p0 * p0 * 0.5;
+        let f_beta = theta * s2 + s2t * p.thtw - s11 * self.k;
+        let f_zeta = theta * s11 + s11t * p.thtw - sp2 + s2 * self.delta;
+        let (fs_b, fs_z) = self.springs(beta, zeta, theta);
+        let half_g = 0.5 * p.gamma;
+        match self.variant {
+            Variant::Small => {
+                let ddb = f_beta * half_g - beta + beta * dzeta * 2.0 - fs_b;
+                let ddz = f_zeta * half_g - beta * dbeta * 2.0 - fs_z - dzeta * p.cs;
+                (ddb, ddz)
+            }
+            _ => {
+                let (sb, cb) = (beta.sin(), beta.cos());
+                let w = S::cst(1.0) - dzeta;
+                let ddb = f_beta * half_g - w * w * sb * cb - fs_b;
+                let num = cb * f_zeta * half_g - w * dbeta * sb * cb * 2.0 - fs_z - dzeta * p.cs;
+                (ddb, num / (cb * cb))
+            }
+        }
+    }
+
+    /// The classic flap equation β″ + C(ψ) β′ + K(ψ) β = 0 (§2.7): returns (C, K).
+    #[inline]
+    pub fn classic_flap_coefficients(&self, psi: f64) -> (f64, f64) {
+        let p = &self.p;
+        let g8 = p.gamma / 8.0;
+        let c = g8 * (1.0 + 4.0 / 3.0 * p.mu * psi.sin());
+        let k = p.p * p.p + g8 * (4.0 / 3.0 * p.mu * psi.cos() + p.mu * p.mu * (2.0 * psi).sin());
+        (c, k)
+    }
+
+    /// y′ = F(ψ, y) of the nonlinear equations.
+    pub fn rhs(&self, psi: f64, y: &[f64; 4]) -> [f64; 4] {
+        let (ddb, ddz) = self.accelerations(psi, y);
+        [y[2], y[3], ddb, ddz]
+    }
+
+    /// F(ψ, y) and the two dense rows ∂β″/∂y and ∂ζ″/∂y of A = ∂F/∂y.
+    #[inline]
+    pub fn rhs_and_jacobian(&self, psi: f64, y: &[f64; 4]) -> ([f64; 4], [[f64; 4]; 2]) {
+        let yd = [D4::var(y[0], 0), D4::var(y[1], 1), D4::var(y[2], 2), D4::var(y[3], 3)];
+        let (ddb, ddz) = self.accelerations(psi, &yd);
+        ([y[2], y[3], ddb.v, ddz.v], [ddb.d, ddz.d])
+    }
+
+    /// The integrands of [`Loads`] at one azimuth: thrust, H and Y forces (over σ),
+    /// β, β cos ψ, β sin ψ and ζ (model.md §2.5 item 2).
+    pub fn load_integrands(&self, psi: f64, y: &[f64; 4]) -> [f64; N_LOADS] {
+        let p = &self.p;
+        let Aero { t1, t0, p1, p0, theta } = self.kinematics(psi, y);
+        let (beta, zeta) = (y[0], y[1]);
+        let i_t2 = t1 * t1 / 3.0 + t0 * t1 + t0 * t0;
+        let i_pt = p1 * t1 / 3.0 + (p1 * t0 + p0 * t1) / 2.0 + p0 * t0;
+        let i_p2 = p1 * p1 / 3.0 + p0 * p1 + p0 * p0;
+        let s2 = t1 * t1 * 0.25 + t0 * t1 * (2.0 / 3.0) + t0 * t0 * 0.5;
+        let s11 = p1 * t1 * 0.25 + (p1 * t0 + p0 * t1) * (1.0 / 3.0) + p0 * t0 * 0.5;
+        let fz = 0.5 * p.a * (theta * i_t2 + p.thtw * s2 - self.k * i_pt);
+        let fd = 0.5 * p.a * (theta * i_pt + p.thtw * s11 - i_p2 + self.delta * i_t2);
+        let (sb, cb) = match self.variant {
+            Variant::Small => (beta, 1.0),
+            _ => beta.sin_cos(),
+        };
+        let (sz, cz) = zeta.sin_cos();
+        let fr = -fz * sb * cz - fd * sz;
+        let ft = fz * sb * sz - fd * cz;
+        let (spsi, cpsi) = psi.sin_cos();
+        [
+            cb * fz,
+            fr * cpsi - ft * spsi,
+            fr * spsi + ft * cpsi,
+            beta,
+            2.0 * beta * cpsi,
+            2.0 * beta * spsi,
+            zeta,
+        ]
+    }
+}
+
+impl Loads {
+    /// From the averages of [`Blade::load_integrands`].
+    pub fn from_means(m: &[f64; N_LOADS]) -> Loads {
+        Loads {
+            ct_sigma: m[0],
+            ch_sigma: m[1],
+            cy_sigma: m[2],
+            beta0: m[3],
+            beta1c: m[4],
+            beta1s: m[5],
+            zeta0: m[6],
+        }
+    }
+}

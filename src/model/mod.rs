@@ -1,0 +1,15 @@
+//! The rotor: parameters, the blade equations and their Jacobian, the trim orbit, the
+//! n-blade A(ψ) in full and sparse form, and the presets.
+
+pub mod blade;
+pub mod dual;
+pub mod orbit;
+pub mod params;
+pub mod presets;
+pub mod rotor;
+pub mod trim;
+
+pub use blade::{Blade, Variant};
+pub use params::{ParamDef, ParamError, RotorParams, PARAMS};
+pub use rotor::{EvalMode, Rotor};
+pub use trim::{Trim, TrimMode};

@@ -1,0 +1,244 @@
+//! The periodic equilibrium (trim orbit) y*(ψ) of one blade for given controls, by Newton
+//! shooting on y(2π; y0) = y0 with the variational equation (model.md §2.5), its loads,
+//! and its representation as a truncated Fourier series (§8 item 3), so that A(ψ) is an
+//! explicit periodic function for every FTM integrator.
+
+use super::blade::{Blade, Loads, N_LOADS};
+use crate::integrators::{self, IntegrationError, Method, OdeSystem, Options};
+use serde::Serialize;
+use std::f64::consts::TAU;
+
+/// Integrator and tolerances used for every orbit computation. Tight, because the FTM's
+/// accuracy can be no better than the orbit that defines A(ψ).
+pub const ORBIT_METHOD: Method = Method::Dopri5;
+const ORBIT_RTOL: f64 = 1e-13;
+const ORBIT_ATOL: f64 = 1e-14;
+/// Newton shooting stops when max |y(2π) − y0| is below this.
+const SHOOT_TOL: f64 = 1e-12;
+const SHOOT_MAX_ITER: usize = 40;
+/// Fourier truncation target: largest deviation of the series from the integrated orbit.
+const FOURIER_TARGET: f64 = 1e-12;
+
+/// A failure to find the orbit.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum OrbitError {
+    #[error("periodic orbit did not converge: residual {residual:e} after {iterations} Newton shooting iterations (limit {limit})")]
+    NotConverged { residual: f64, iterations: usize, limit: usize },
+    #[error("periodic orbit integration failed: {0}")]
+    Integration(#[from] IntegrationError),
+    #[error("periodic orbit is singular: the monodromy matrix has a multiplier at 1 (no isolated orbit)")]
+    Singular,
+    #[error("Fourier series of the orbit did not reach {target:e} (reached {reached:e} with {samples} samples)")]
+    Fourier { target: f64, reached: f64, samples: usize },
+}
+
+fn orbit_options() -> Options {
+    Options { rtol: ORBIT_RTOL, atol: ORBIT_ATOL, max_steps: 2_000_000, ..Options::default() }
+}
+
+/// [y, Φ (4×4 row-major)] with y′ = F, Φ′ = ∂F/∂y Φ.
+struct Variational<'a>(&'a Blade);
+
+impl OdeSystem for Variational<'_> {
+    fn dim(&self) -> usize {
+        20
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let ys = [y[0], y[1], y[2], y[3]];
+        let (f, j) = self.0.rhs_and_jacobian(t, &ys);
+        dy[..4].copy_from_slice(&f);
+        let phi = &y[4..20];
+        for c in 0..4 {
+            dy[4 + c] = phi[8 + c];
+            dy[8 + c] = phi[12 + c];
+            dy[12 + c] = j[0][0] * phi[c] + j[0][1] * phi[4 + c] + j[0][2] * phi[8 + c] + j[0][3] * phi[12 + c];
+            dy[16 + c] = j[1][0] * phi[c] + j[1][1] * phi[4 + c] + j[1][2] * phi[8 + c] + j[1][3] * phi[12 + c];
+        }
+    }
+}
+
+/// [y, running integrals of the load integrands].
+struct WithLoads<'a>(&'a Blade);
+
+impl OdeSystem for WithLoads<'_> {
+    fn dim(&self) -> usize {
+        4 + N_LOADS
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let ys = [y[0], y[1], y[2], y[3]];
+        dy[..4].copy_from_slice(&self.0.rhs(t, &ys));
+        dy[4..].copy_from_slice(&self.0.load_integrands(t, &ys));
+    }
+}
+
+/// Result of Newton shooting.
+#[derive(Clone, Debug, Serialize)]
+pub struct Shooting {
+    /// y*(0).
+    pub y0: [f64; 4],
+    /// Monodromy matrix of the nonlinear orbit (row-major 4×4), a by-product.
+    pub monodromy: [f64; 16],
+    pub iterations: usize,
+    pub residual: f64,
+}
+
+/// Find y*(0) by Newton shooting from `guess`.
+pub fn shoot(blade: &Blade, guess: [f64; 4]) -> Result<Shooting, OrbitError> {
+    let opts = orbit_options();
+    let mut y0 = guess;
+    let mut state = vec![0.0; 20];
+    let mut last_res = f64::INFINITY;
+    for it in 0..SHOOT_MAX_ITER {
+        state[..4].copy_from_slice(&y0);
+        state[4..].fill(0.0);
+        for i in 0..4 {
+            state[4 + 5 * i] = 1.0;
+        }
+        integrators::integrate(ORBIT_METHOD, &mut Variational(blade), 0.0, TAU, &mut state, &opts)?;
+        let r: Vec<f64> = (0..4).map(|i| state[i] - y0[i]).collect();
+        let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut mono = [0.0; 16];
+        mono.copy_from_slice(&state[4..]);
+        if res < SHOOT_TOL {
+            return Ok(Shooting { y0, monodromy: mono, iterations: it, residual: res });
+        }
+        // Newton: (M − I) δ = −r.
+        let m = nalgebra::Matrix4::from_row_slice(&mono) - nalgebra::Matrix4::identity();
+        let rhs = nalgebra::Vector4::new(-r[0], -r[1], -r[2], -r[3]);
+        let delta = m.lu().solve(&rhs).ok_or(OrbitError::Singular)?;
+        // Damp a step that would grow the residual a lot (far from the orbit).
+        let scale = if res > 4.0 * last_res { 0.5 } else { 1.0 };
+        last_res = res;
+        for i in 0..4 {
+            y0[i] += scale * delta[i];
+        }
+        if !y0.iter().all(|v| v.is_finite()) {
+            break;
+        }
+    }
+    Err(OrbitError::NotConverged { residual: last_res, iterations: SHOOT_MAX_ITER, limit: SHOOT_MAX_ITER })
+}
+
+/// Loads over one revolution starting from y*(0).
+pub fn loads(blade: &Blade, y0: &[f64; 4]) -> Result<Loads, OrbitError> {
+    let mut s = vec![0.0; 4 + N_LOADS];
+    s[..4].copy_from_slice(y0);
+    integrators::integrate(ORBIT_METHOD, &mut WithLoads(blade), 0.0, TAU, &mut s, &orbit_options())?;
+    let mut m = [0.0; N_LOADS];
+    for i in 0..N_LOADS {
+        m[i] = s[4 + i] / TAU;
+    }
+    Ok(Loads::from_means(&m))
+}
+
+/// y*(ψ) = a0 + Σ_{k=1}^{H} (a_k cos kψ + b_k sin kψ), per state component.
+#[derive(Clone, Debug, Serialize)]
+pub struct FourierOrbit {
+    /// Harmonics kept (H).
+    pub harmonics: usize,
+    /// Samples of the orbit the coefficients came from.
+    pub samples: usize,
+    /// Largest |series − integrated orbit| at azimuths between the samples.
+    pub truncation_error: f64,
+    /// cos coefficients, `a[c][k]`, k = 0..=H (a[c][0] is the mean).
+    pub a: [Vec<f64>; 4],
+    /// sin coefficients, `b[c][k]` (b[c][0] = 0).
+    pub b: [Vec<f64>; 4],
+}
+
+impl FourierOrbit {
+    /// The zero orbit (classic flap variant, no trim).
+    pub fn zero() -> FourierOrbit {
+        let z = || vec![0.0];
+        FourierOrbit { harmonics: 0, samples: 0, truncation_error: 0.0, a: [z(), z(), z(), z()], b: [z(), z(), z(), z()] }
+    }
+
+    /// Evaluate y*(ψ) with the angle-addition recurrence (no trigonometric call per
+    /// harmonic).
+    #[inline]
+    pub fn eval(&self, psi: f64) -> [f64; 4] {
+        let mut y = [self.a[0][0], self.a[1][0], self.a[2][0], self.a[3][0]];
+        let (s1, c1) = psi.sin_cos();
+        let (mut s, mut c) = (s1, c1);
+        for k in 1..=self.harmonics {
+            for (comp, yc) in y.iter_mut().enumerate() {
+                *yc += self.a[comp][k] * c + self.b[comp][k] * s;
+            }
+            let cn = c * c1 - s * s1;
+            s = s * c1 + c * s1;
+            c = cn;
+        }
+        y
+    }
+
+    /// Sample the orbit from y*(0) at 2M points, fit M of them, and check the others.
+    pub fn fit(blade: &Blade, y0: &[f64; 4]) -> Result<FourierOrbit, OrbitError> {
+        let mut reached = f64::INFINITY;
+        let mut m = 64;
+        while m <= 1024 {
+            let fo = Self::fit_with(blade, y0, m)?;
+            if fo.truncation_error <= FOURIER_TARGET {
+                return Ok(fo);
+            }
+            reached = fo.truncation_error;
+            m *= 2;
+        }
+        Err(OrbitError::Fourier { target: FOURIER_TARGET, reached, samples: m / 2 })
+    }
+
+    fn fit_with(blade: &Blade, y0: &[f64; 4], m: usize) -> Result<FourierOrbit, OrbitError> {
+        let mut opts = orbit_options();
+        let mut sys = WithLoads(blade);
+        let mut s = vec![0.0; 4 + N_LOADS];
+        s[..4].copy_from_slice(y0);
+        let mut pts = Vec::with_capacity(2 * m);
+        pts.push(*y0);
+        let dpsi = TAU / (2 * m) as f64;
+        for j in 0..2 * m - 1 {
+            let st = integrators::integrate(ORBIT_METHOD, &mut sys, j as f64 * dpsi, (j + 1) as f64 * dpsi, &mut s, &opts)?;
+            opts.h_init = Some(st.last_step);
+            pts.push([s[0], s[1], s[2], s[3]]);
+        }
+        let grid: Vec<[f64; 4]> = pts.iter().step_by(2).copied().collect();
+        let half = m / 2;
+        let mut a: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; half]);
+        let mut b: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; half]);
+        for k in 0..half {
+            for (j, g) in grid.iter().enumerate() {
+                let ang = TAU * ((k * j) % m) as f64 / m as f64;
+                let (sn, cs) = ang.sin_cos();
+                for c in 0..4 {
+                    a[c][k] += g[c] * cs;
+                    b[c][k] += g[c] * sn;
+                }
+            }
+            let w = if k == 0 { 1.0 / m as f64 } else { 2.0 / m as f64 };
+            for c in 0..4 {
+                a[c][k] *= w;
+                b[c][k] *= w;
+            }
+        }
+        // Keep the fewest harmonics whose dropped tail is negligible against the target.
+        let tail = |h: usize| -> f64 {
+            (0..4).map(|c| (h + 1..half).map(|k| a[c][k].abs() + b[c][k].abs()).sum::<f64>()).fold(0.0, f64::max)
+        };
+        let mut h = half - 1;
+        while h > 1 && tail(h - 1) < 0.1 * FOURIER_TARGET {
+            h -= 1;
+        }
+        for c in 0..4 {
+            a[c].truncate(h + 1);
+            b[c].truncate(h + 1);
+        }
+        let mut fo = FourierOrbit { harmonics: h, samples: m, truncation_error: 0.0, a, b };
+        let mut err = 0.0f64;
+        for (j, p) in pts.iter().enumerate().skip(1).step_by(2) {
+            let e = fo.eval(j as f64 * dpsi);
+            for c in 0..4 {
+                err = err.max((e[c] - p[c]).abs());
+            }
+        }
+        fo.truncation_error = err;
+        Ok(fo)
+    }
+}

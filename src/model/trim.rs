@@ -1,0 +1,203 @@
+//! Trim: the controls (θ0, θc, θs) and inflow λ for which the periodic orbit meets the
+//! chosen conditions (model.md §2.5 item 3).
+//!
+//! * `fixed`: θ0, θc, θs and λ as given.
+//! * `thrust`: θ0 adjusted so that C_T/σ meets its target; cyclic and λ as given.
+//! * `moment-propulsive`: θ0, θc, θs and λ so that C_T/σ = target, β1c = β1s = 0 (zero hub
+//!   moment for hinge-centred spring blades) and λ obeys momentum theory with the shaft
+//!   tilt of propulsive trim, λ = μ tan α + C_T/(2√(μ² + λ²)),
+//!   tan α = (½ μ² f + σ C_H/σ)/C_T.
+//!
+//! Model.md describes the inflow as an outer fixed-point loop; here all four unknowns go
+//! into one damped Newton iteration with a finite-difference Jacobian, which converges in
+//! a handful of iterations and has a single residual to report.
+
+use super::blade::{Blade, Loads, Variant};
+use super::orbit::{self, OrbitError};
+use super::params::RotorParams;
+use serde::Serialize;
+
+/// How the controls are found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrimMode {
+    Fixed,
+    Thrust,
+    MomentPropulsive,
+}
+
+impl crate::named::Named for TrimMode {
+    const ALL: &'static [(TrimMode, &'static str)] = &[(TrimMode::Fixed, "fixed"), (TrimMode::Thrust, "thrust"), (TrimMode::MomentPropulsive, "moment-propulsive")];
+}
+
+/// Trim residual target (C_T/σ, β1c, β1s in rad, λ).
+const TRIM_TOL: f64 = 1e-11;
+const TRIM_MAX_ITER: usize = 30;
+
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TrimError {
+    #[error("trim did not converge: residual {residual:e} after {iterations} iterations (limit {limit}); try another trim mode or start value")]
+    NotConverged { residual: f64, iterations: usize, limit: usize },
+    #[error("trim left the allowed range: {0}")]
+    OutOfRange(String),
+    #[error(transparent)]
+    Orbit(#[from] OrbitError),
+}
+
+/// A trimmed blade: controls, orbit and loads.
+#[derive(Clone, Debug, Serialize)]
+pub struct Trim {
+    pub mode: TrimMode,
+    pub th0: f64,
+    pub thc: f64,
+    pub ths: f64,
+    pub lam: f64,
+    /// Trim iterations (0 for fixed controls).
+    pub iterations: usize,
+    /// Largest trim residual at the end.
+    pub residual: f64,
+    pub loads: Loads,
+    pub shooting: orbit::Shooting,
+    pub orbit: orbit::FourierOrbit,
+}
+
+impl Trim {
+    /// The parameter set with the trimmed controls in place.
+    pub fn params(&self, base: &RotorParams) -> RotorParams {
+        RotorParams { th0: self.th0, thc: self.thc, ths: self.ths, lam: self.lam, ..base.clone() }
+    }
+}
+
+/// Orbit and loads for the given controls, starting Newton shooting at `guess`.
+fn evaluate(base: &RotorParams, variant: Variant, x: &[f64; 4], guess: [f64; 4]) -> Result<(orbit::Shooting, Loads), OrbitError> {
+    let p = RotorParams { th0: x[0], thc: x[1], ths: x[2], lam: x[3], ..base.clone() };
+    let blade = Blade::new(p, variant);
+    let sh = orbit::shoot(&blade, guess)?;
+    let ld = orbit::loads(&blade, &sh.y0)?;
+    Ok((sh, ld))
+}
+
+/// Residuals of the trim conditions for `mode` (unused entries are zero).
+fn residuals(mode: TrimMode, p: &RotorParams, x: &[f64; 4], ld: &Loads) -> [f64; 4] {
+    match mode {
+        TrimMode::Fixed => [0.0; 4],
+        TrimMode::Thrust => [ld.ct_sigma - p.ct_sigma, 0.0, 0.0, 0.0],
+        TrimMode::MomentPropulsive => {
+            let ct = p.sigma * ld.ct_sigma;
+            let lam = x[3];
+            let tan_a = (0.5 * p.mu * p.mu * p.f_area + p.sigma * ld.ch_sigma) / ct;
+            let lam_momentum = p.mu * tan_a + ct / (2.0 * (p.mu * p.mu + lam * lam).sqrt());
+            [ld.ct_sigma - p.ct_sigma, ld.beta1c, ld.beta1s, lam - lam_momentum]
+        }
+    }
+}
+
+/// Trim the blade. For `Fixed` this is just the orbit.
+pub fn trim(base: &RotorParams, variant: Variant, mode: TrimMode) -> Result<Trim, TrimError> {
+    if variant == Variant::ClassicFlap {
+        // The classic flap equation is linear about β = 0: no orbit, no trim.
+        return Ok(Trim {
+            mode: TrimMode::Fixed,
+            th0: base.th0,
+            thc: base.thc,
+            ths: base.ths,
+            lam: base.lam,
+            iterations: 0,
+            residual: 0.0,
+            loads: Loads::default(),
+            shooting: orbit::Shooting { y0: [0.0; 4], monodromy: [0.0; 16], iterations: 0, residual: 0.0 },
+            orbit: orbit::FourierOrbit::zero(),
+        });
+    }
+    // Momentum inflow of hover as the start value for propulsive trim.
+    let lam_start = if mode == TrimMode::MomentPropulsive {
+        (base.sigma * base.ct_sigma / 2.0).sqrt().max(base.lam)
+    } else {
+        base.lam
+    };
+    let mut x = [base.th0, base.thc, base.ths, lam_start];
+    let unknowns: &[usize] = match mode {
+        TrimMode::Fixed => &[],
+        TrimMode::Thrust => &[0],
+        TrimMode::MomentPropulsive => &[0, 1, 2, 3],
+    };
+    let mut guess = [0.0; 4];
+    let (mut sh, mut ld) = evaluate(base, variant, &x, guess)?;
+    guess = sh.y0;
+    let mut r = residuals(mode, base, &x, &ld);
+    let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut iterations = 0;
+    while norm(&r) > TRIM_TOL {
+        if iterations == TRIM_MAX_ITER {
+            return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: TRIM_MAX_ITER });
+        }
+        iterations += 1;
+        let k = unknowns.len();
+        // Finite-difference Jacobian of the residuals in the unknowns.
+        let mut jac = nalgebra::DMatrix::<f64>::zeros(k, k);
+        for (col, &u) in unknowns.iter().enumerate() {
+            let step = 1e-6;
+            let mut xp = x;
+            xp[u] += step;
+            let (_, ldp) = evaluate(base, variant, &xp, guess)?;
+            let rp = residuals(mode, base, &xp, &ldp);
+            for (row, &v) in unknowns.iter().enumerate() {
+                jac[(row, col)] = (rp[v] - r[v]) / step;
+            }
+        }
+        let rhs = nalgebra::DVector::from_iterator(k, unknowns.iter().map(|&u| -r[u]));
+        let delta = jac.lu().solve(&rhs).ok_or_else(|| TrimError::NotConverged {
+            residual: norm(&r),
+            iterations,
+            limit: TRIM_MAX_ITER,
+        })?;
+        // Damped Newton: halve the step until the residual falls.
+        let mut lambda = 1.0;
+        let mut accepted = false;
+        for _ in 0..8 {
+            let mut xn = x;
+            for (i, &u) in unknowns.iter().enumerate() {
+                xn[u] += lambda * delta[i];
+            }
+            if let Ok((shn, ldn)) = evaluate(base, variant, &xn, guess) {
+                let rn = residuals(mode, base, &xn, &ldn);
+                if norm(&rn) < norm(&r) || lambda < 0.01 {
+                    x = xn;
+                    sh = shn;
+                    ld = ldn;
+                    r = rn;
+                    guess = sh.y0;
+                    accepted = true;
+                    break;
+                }
+            }
+            lambda *= 0.5;
+        }
+        if !accepted {
+            return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: TRIM_MAX_ITER });
+        }
+    }
+    for (name, v) in [("th0", x[0]), ("thc", x[1]), ("ths", x[2]), ("lam", x[3])] {
+        let def = super::params::find(name).unwrap();
+        if v < def.min || v > def.max {
+            return Err(TrimError::OutOfRange(format!(
+                "trimmed {name} = {v:.6} lies outside {} ≤ {name} ≤ {}",
+                def.min, def.max
+            )));
+        }
+    }
+    let blade = Blade::new(RotorParams { th0: x[0], thc: x[1], ths: x[2], lam: x[3], ..base.clone() }, variant);
+    let fo = orbit::FourierOrbit::fit(&blade, &sh.y0)?;
+    Ok(Trim {
+        mode,
+        th0: x[0],
+        thc: x[1],
+        ths: x[2],
+        lam: x[3],
+        iterations,
+        residual: norm(&r),
+        loads: ld,
+        shooting: sh,
+        orbit: fo,
+    })
+}
