@@ -33,7 +33,7 @@ pub enum OrbitError {
 }
 
 fn orbit_options() -> Options {
-    Options { rtol: ORBIT_RTOL, atol: ORBIT_ATOL, max_steps: 2_000_000, ..Options::default() }
+    Options { rtol: ORBIT_RTOL, atol: ORBIT_ATOL, max_steps: 200_000, ..Options::default() }
 }
 
 /// [y, Φ (4×4 row-major)] with y′ = F, Φ′ = ∂F/∂y Φ.

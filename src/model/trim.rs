@@ -92,8 +92,24 @@ fn residuals(mode: TrimMode, p: &RotorParams, x: &[f64; 4], ld: &Loads) -> [f64;
     }
 }
 
+/// The first control of (θ0, θc, θs, λ) outside its allowed range, described.
+fn out_of_range(x: &[f64; 4]) -> Option<String> {
+    for (name, v) in [("th0", x[0]), ("thc", x[1]), ("ths", x[2]), ("lam", x[3])] {
+        let def = super::params::find(name).expect("controls are parameters");
+        if !(def.min..=def.max).contains(&v) {
+            return Some(format!("the trim needs {name} = {v:.6}, outside {} ≤ {name} ≤ {}", def.min, def.max));
+        }
+    }
+    None
+}
+
 /// Trim the blade. For `Fixed` this is just the orbit.
 pub fn trim(base: &RotorParams, variant: Variant, mode: TrimMode) -> Result<Trim, TrimError> {
+    trim_with_limit(base, variant, mode, TRIM_MAX_ITER)
+}
+
+/// [`trim`] with a given iteration limit.
+pub fn trim_with_limit(base: &RotorParams, variant: Variant, mode: TrimMode, max_iter: usize) -> Result<Trim, TrimError> {
     if variant == Variant::ClassicFlap {
         // The classic flap equation is linear about β = 0: no orbit, no trim.
         return Ok(Trim {
@@ -128,8 +144,8 @@ pub fn trim(base: &RotorParams, variant: Variant, mode: TrimMode) -> Result<Trim
     let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mut iterations = 0;
     while norm(&r) > TRIM_TOL {
-        if iterations == TRIM_MAX_ITER {
-            return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: TRIM_MAX_ITER });
+        if iterations == max_iter {
+            return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: max_iter });
         }
         iterations += 1;
         let k = unknowns.len();
@@ -149,15 +165,24 @@ pub fn trim(base: &RotorParams, variant: Variant, mode: TrimMode) -> Result<Trim
         let delta = jac.lu().solve(&rhs).ok_or_else(|| TrimError::NotConverged {
             residual: norm(&r),
             iterations,
-            limit: TRIM_MAX_ITER,
+            limit: max_iter,
         })?;
-        // Damped Newton: halve the step until the residual falls.
+        // Damped Newton: halve the step until the residual falls. A step that leaves the
+        // controls' allowed range is not tried (an orbit far outside it can be expensive
+        // or meaningless); if every damped step leaves it, the trim needs controls the
+        // model does not allow, and the error says which.
         let mut lambda = 1.0;
         let mut accepted = false;
+        let mut violation = None;
         for _ in 0..8 {
             let mut xn = x;
             for (i, &u) in unknowns.iter().enumerate() {
                 xn[u] += lambda * delta[i];
+            }
+            if let Some(v) = out_of_range(&xn) {
+                violation.get_or_insert(v);
+                lambda *= 0.5;
+                continue;
             }
             if let Ok((shn, ldn)) = evaluate(base, variant, &xn, guess) {
                 let rn = residuals(mode, base, &xn, &ldn);
@@ -174,17 +199,14 @@ pub fn trim(base: &RotorParams, variant: Variant, mode: TrimMode) -> Result<Trim
             lambda *= 0.5;
         }
         if !accepted {
-            return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: TRIM_MAX_ITER });
+            if let Some(v) = violation {
+                return Err(TrimError::OutOfRange(v));
+            }
+            return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: max_iter });
         }
     }
-    for (name, v) in [("th0", x[0]), ("thc", x[1]), ("ths", x[2]), ("lam", x[3])] {
-        let def = super::params::find(name).unwrap();
-        if v < def.min || v > def.max {
-            return Err(TrimError::OutOfRange(format!(
-                "trimmed {name} = {v:.6} lies outside {} ≤ {name} ≤ {}",
-                def.min, def.max
-            )));
-        }
+    if let Some(v) = out_of_range(&x) {
+        return Err(TrimError::OutOfRange(v));
     }
     let blade = Blade::new(RotorParams { th0: x[0], thc: x[1], ths: x[2], lam: x[3], ..base.clone() }, variant);
     let fo = orbit::FourierOrbit::fit(&blade, &sh.y0)?;
