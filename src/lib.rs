@@ -21,3 +21,5 @@
 
 pub mod clock;
 pub mod integrators;
+#[cfg(target_arch = "wasm32")]
+pub mod wasm_api;

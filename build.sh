@@ -1,0 +1,210 @@
+#!/usr/bin/env bash
+# Build, serve and test Floquet Lab: the native crate, its WebAssembly build and the page.
+#
+#   ./build.sh wasm          build wasm32-unknown-unknown (release), wasm-bindgen into www/pkg,
+#                            wasm-opt -O3 when binaryen >= 110 is installed
+#   ./build.sh serve [PORT]  build the wasm, then serve www/ on http://127.0.0.1:PORT/ (8000)
+#   ./build.sh test          native `cargo test --release`, the CLI, the wasm build, then the
+#                            browser tests in tests/e2e (headless Debian Chromium)
+#
+# Toolchain routes for wasm (FLOQUET_WASM_ROUTE=auto|rustup|offline, default auto):
+#   rustup   rustup's cargo, when `rustup target list --installed` has wasm32-unknown-unknown
+#            or `rustup target add wasm32-unknown-unknown` succeeds (the usual route).
+#   offline  Debian's rustc-web/cargo-web 1.96 (/usr/bin/cargo) building std from
+#            rust-web-src with RUSTC_BOOTSTRAP=1 -Zbuild-std=std,panic_abort, linked by wasm-ld.
+# Each route has its own target directory under target-wasm/, apart from the native target/.
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+cd "$ROOT"
+
+WASM_TARGET=wasm32-unknown-unknown
+CRATE_LIB=floquet_lab
+PKG_DIR=www/pkg
+ROUTE=${FLOQUET_WASM_ROUTE:-auto}
+DEBIAN_WASM_PACKAGES=(rustc-web cargo-web rust-web-src lld)
+
+say() { printf '==> %s\n' "$*" >&2; }
+die() { printf 'build.sh: error: %s\n' "$*" >&2; exit 1; }
+
+usage() {
+    sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2
+    exit 2
+}
+
+# Run a command as root: directly when we are root, through sudo when it asks no password.
+as_root() {
+    if [ "$(id -u)" = 0 ]; then
+        "$@"
+    elif command -v sudo >/dev/null && sudo -n true 2>/dev/null; then
+        sudo "$@"
+    else
+        return 1
+    fi
+}
+
+can_be_root() {
+    [ "$(id -u)" = 0 ] || { command -v sudo >/dev/null && sudo -n true 2>/dev/null; }
+}
+
+apt_install() {
+    if ! can_be_root; then
+        die "missing Debian packages: $* (not root and no password-less sudo: install them with 'apt-get install $*')"
+    fi
+    say "installing Debian packages: $*"
+    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "$@" >&2 \
+        || { as_root apt-get update >&2 && as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "$@" >&2; } \
+        || die "apt-get install $* failed"
+}
+
+# The wasm-bindgen version pinned in Cargo.lock; Cargo.toml must pin the same with "=".
+pinned_bindgen_version() {
+    local lock toml
+    lock=$(awk '$0 == "name = \"wasm-bindgen\"" { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
+    [ -n "$lock" ] || die "Cargo.lock has no wasm-bindgen entry (run a wasm build once to lock it)"
+    toml=$(sed -n 's/^wasm-bindgen *= *"=\([0-9.]*\)".*/\1/p' Cargo.toml)
+    [ -n "$toml" ] || die "Cargo.toml must pin wasm-bindgen exactly (wasm-bindgen = \"=$lock\")"
+    [ "$lock" = "$toml" ] || die "wasm-bindgen is $toml in Cargo.toml but $lock in Cargo.lock"
+    printf '%s\n' "$lock"
+}
+
+# rustup's proxies (cargo, rustc) sit beside rustup itself.
+rustup_bin() { printf '%s/%s\n' "$(dirname "$(command -v rustup)")" "$1"; }
+
+# Host cargo for native work and for `cargo install`: rustup's when present.
+host_cargo() {
+    if command -v rustup >/dev/null && [ -x "$(rustup_bin cargo)" ]; then
+        rustup_bin cargo
+    elif command -v cargo >/dev/null; then
+        command -v cargo
+    else
+        die "no cargo found: install rustup (https://rustup.rs) or Debian's cargo"
+    fi
+}
+
+ensure_wasm_bindgen() {
+    local want have
+    want=$(pinned_bindgen_version)
+    have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
+    if [ "$have" != "$want" ]; then
+        say "wasm-bindgen CLI is '${have:-not installed}', the crate pins $want: cargo install wasm-bindgen-cli --version $want"
+        # No --locked: one of the CLI's locked dependency versions is missing from the registry.
+        "$(host_cargo)" install wasm-bindgen-cli --version "$want" >&2 \
+            || die "cargo install wasm-bindgen-cli --version $want failed"
+        hash -r
+        have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
+    fi
+    [ "$have" = "$want" ] || die "wasm-bindgen on PATH ($(command -v wasm-bindgen || echo none)) is '${have:-none}', but the crate pins $want; put ~/.cargo/bin first on PATH"
+    say "wasm-bindgen CLI $have matches the crate"
+}
+
+rustup_route_available() {
+    command -v rustup >/dev/null || return 1
+    if rustup target list --installed 2>/dev/null | grep -qx "$WASM_TARGET"; then
+        return 0
+    fi
+    say "rustup has no $WASM_TARGET standard library: trying 'rustup target add $WASM_TARGET'"
+    timeout 300 rustup target add "$WASM_TARGET" >&2
+}
+
+ensure_offline_route() {
+    local missing=()
+    [ -x /usr/bin/cargo ] && [ -x /usr/bin/rustc ] || missing+=(rustc-web cargo-web)
+    [ -d /usr/lib/rustlib/src/rust/library ] || missing+=(rust-web-src)
+    command -v wasm-ld >/dev/null || missing+=(lld)
+    if [ ${#missing[@]} -gt 0 ]; then
+        apt_install "${DEBIAN_WASM_PACKAGES[@]}"
+    fi
+    [ -d /usr/lib/rustlib/src/rust/library ] || die "rust-web-src did not provide /usr/lib/rustlib/src/rust/library"
+}
+
+# Sets WASM_OUT to the built .wasm file.
+build_wasm_module() {
+    local route=$ROUTE
+    if [ "$route" = auto ]; then
+        if rustup_route_available; then route=rustup; else route=offline; fi
+    fi
+    local target_dir=$ROOT/target-wasm/$route
+    case $route in
+        rustup)
+            command -v rustup >/dev/null || die "FLOQUET_WASM_ROUTE=rustup but rustup is not installed"
+            rustup target list --installed | grep -qx "$WASM_TARGET" \
+                || die "rustup has no $WASM_TARGET target (rustup target add $WASM_TARGET)"
+            say "route: rustup ($("$(rustup_bin rustc)" --version))"
+            say "cargo build --release --target $WASM_TARGET (target dir ${target_dir#"$ROOT"/})"
+            env -u RUSTC -u RUSTC_BOOTSTRAP "$(rustup_bin cargo)" build --release --lib \
+                --target "$WASM_TARGET" --target-dir "$target_dir"
+            ;;
+        offline)
+            ensure_offline_route
+            say "route: offline, Debian $(/usr/bin/rustc --version) building std from source (-Zbuild-std)"
+            say "cargo build --release --target $WASM_TARGET -Zbuild-std=std,panic_abort (target dir ${target_dir#"$ROOT"/})"
+            PATH=/usr/bin:$PATH RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc RUSTC_BOOTSTRAP=1 \
+                CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER=wasm-ld \
+                /usr/bin/cargo build --release --lib --target "$WASM_TARGET" --target-dir "$target_dir" \
+                -Zbuild-std=std,panic_abort
+            ;;
+        *) die "FLOQUET_WASM_ROUTE must be auto, rustup or offline (got '$ROUTE')" ;;
+    esac
+    WASM_OUT=$target_dir/$WASM_TARGET/release/$CRATE_LIB.wasm
+    [ -f "$WASM_OUT" ] || die "the build did not produce $WASM_OUT"
+}
+
+cmd_wasm() {
+    ensure_wasm_bindgen
+    build_wasm_module
+    say "wasm-bindgen --target web --out-dir $PKG_DIR"
+    rm -rf "$PKG_DIR"
+    wasm-bindgen --target web --no-typescript --out-dir "$PKG_DIR" "$WASM_OUT"
+    local bg=$PKG_DIR/${CRATE_LIB}_bg.wasm
+    # Binaryen <= 108 (Debian 12 ships 108) mislabels wasm-bindgen's externref table when it
+    # rewrites the module, and the page then fails at load in WebAssembly.Table.set/grow;
+    # fixed in binaryen 110. So only a new enough wasm-opt is used.
+    local opt_version
+    opt_version=$(wasm-opt --version 2>/dev/null | sed -n 's/^wasm-opt version \([0-9]*\).*/\1/p' || true)
+    if [ -z "$opt_version" ]; then
+        say "wasm-opt not found (binaryen >= 110): keeping the module as rustc and wasm-bindgen made it"
+    elif [ "$opt_version" -lt 110 ]; then
+        say "wasm-opt $opt_version is older than 110 and breaks reference-types modules: skipping it"
+    else
+        say "wasm-opt -O3 (binaryen $opt_version)"
+        wasm-opt -O3 --enable-reference-types --enable-bulk-memory --enable-nontrapping-float-to-int \
+            --enable-sign-ext --enable-mutable-globals --enable-multivalue \
+            "$bg" -o "$bg.opt" || die "wasm-opt failed on $bg"
+        mv "$bg.opt" "$bg"
+    fi
+    say "wrote $PKG_DIR/ ($(du -k "$bg" | cut -f1) KiB of wasm)"
+}
+
+cmd_serve() {
+    local port=${1:-8000}
+    [[ $port =~ ^[0-9]+$ ]] || die "PORT must be a number (got '$port')"
+    cmd_wasm
+    say "serving www/ at http://127.0.0.1:$port/ (Ctrl-C stops)"
+    exec python3 -m http.server "$port" --bind 127.0.0.1 --directory www
+}
+
+cmd_test() {
+    local cargo
+    cargo=$(host_cargo)
+    say "native tests: cargo test --release"
+    "$cargo" test --release
+    say "native CLI: cargo build --release --bin floquet-lab"
+    "$cargo" build --release --bin floquet-lab
+    cmd_wasm
+    say "browser tests (tests/e2e)"
+    command -v node >/dev/null || die "node is needed for the browser tests (Debian package nodejs, or Node 20)"
+    if [ ! -d tests/e2e/node_modules/playwright-core ]; then
+        say "npm ci in tests/e2e"
+        (cd tests/e2e && npm ci --no-audit --no-fund) || die "npm ci in tests/e2e failed"
+    fi
+    FLOQUET_CLI=$ROOT/target/release/floquet-lab node tests/e2e/run.mjs
+}
+
+case ${1:-} in
+    wasm) cmd_wasm ;;
+    serve) shift; cmd_serve "$@" ;;
+    test) cmd_test ;;
+    -h | --help | help | '') usage ;;
+    *) printf 'build.sh: unknown command %s\n' "$1" >&2; usage ;;
+esac

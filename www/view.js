@@ -1,0 +1,103 @@
+// Renders a report into the page. DOM is built with createElement/textContent only.
+
+/** Numbers as a reader wants them: 10 significant figures, exponent form when tiny or huge. */
+export function fmt(x) {
+  if (x === null || x === undefined) return '—';
+  if (typeof x !== 'number') return String(x);
+  if (!Number.isFinite(x)) return String(x);
+  if (Number.isInteger(x) && Math.abs(x) < 1e15) return String(x);
+  const a = Math.abs(x);
+  return a >= 1e-3 && a < 1e6 ? x.toPrecision(10) : x.toExponential(4);
+}
+
+function cell(tag, text, className) {
+  const c = document.createElement(tag);
+  c.textContent = text;
+  if (className) c.className = className;
+  return c;
+}
+
+function fillRows(tbody, rows) {
+  tbody.replaceChildren(
+    ...rows.map((cells) => {
+      const tr = document.createElement('tr');
+      tr.append(...cells);
+      return tr;
+    }),
+  );
+}
+
+export function showReport(report, roundTripSeconds) {
+  const exps = report.exponents ?? [];
+  fillRows(
+    document.querySelector('#exponents tbody'),
+    exps.map((z, i) => [
+      cell('td', String(i + 1)),
+      cell('td', fmt(z.re), z.re > 0 ? 'unstable' : ''),
+      cell('td', fmt(z.im)),
+    ]),
+  );
+  fillRows(
+    document.querySelector('#multipliers tbody'),
+    (report.multipliers ?? []).map((z, i) => {
+      const mod = Math.hypot(z.re, z.im);
+      return [
+        cell('td', String(i + 1)),
+        cell('td', fmt(z.re)),
+        cell('td', fmt(z.im)),
+        cell('td', fmt(mod), mod > 1 ? 'unstable' : ''),
+      ];
+    }),
+  );
+
+  const s = report.stats ?? {};
+  const items = [
+    ['steps', s.steps],
+    ['rejected steps', s.rejected],
+    ['A(ψ) evaluations', s.a_evaluations],
+    ['RHS evaluations', s.rhs_evaluations],
+    ['integration time', s.seconds === undefined ? undefined : `${fmt(s.seconds * 1e3)} ms`],
+    ['round trip (page)', `${fmt(roundTripSeconds * 1e3)} ms`],
+    ['Liouville error', report.liouville_error],
+    ['repeat error', report.repeat_error],
+  ];
+  const dl = document.getElementById('stats');
+  dl.replaceChildren();
+  for (const [k, v] of items) {
+    dl.append(cell('dt', k), cell('dd', typeof v === 'string' ? v : fmt(v)));
+  }
+
+  const n = report.n ?? 0;
+  const ftm = report.ftm ?? [];
+  const rows = [];
+  for (let i = 0; i < n; i++) {
+    rows.push(ftm.slice(i * n, (i + 1) * n).map((v) => cell('td', fmt(v))));
+  }
+  fillRows(document.querySelector('#ftm tbody'), rows);
+
+  document.getElementById('raw-json').textContent = JSON.stringify(report, null, 2);
+  document.getElementById('results').hidden = false;
+}
+
+export function showError(text) {
+  const el = document.getElementById('error');
+  el.textContent = text;
+  el.hidden = text === '';
+}
+
+export function setStatus(text) {
+  document.getElementById('status').textContent = text;
+}
+
+/** Fill the method list from the wasm module's own listing. */
+export function fillMethods(select, methods) {
+  const keep = select.querySelector('option[value=""]');
+  select.replaceChildren(keep);
+  for (const m of methods) {
+    const o = document.createElement('option');
+    o.value = m.name;
+    o.textContent = `${m.name} (order ${m.order})`;
+    o.title = `${m.family}. ${m.source}`;
+    select.append(o);
+  }
+}
