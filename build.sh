@@ -6,6 +6,7 @@
 #   ./build.sh serve [PORT]  build the wasm, then serve www/ on http://127.0.0.1:PORT/ (8000)
 #   ./build.sh test          native `cargo test --release`, the CLI, the wasm build, then the
 #                            browser tests in tests/e2e (headless Debian Chromium)
+#   ./build.sh tools         only install/check the wasm-bindgen CLI of the pinned version
 #
 # Toolchain routes for wasm (FLOQUET_WASM_ROUTE=auto|rustup|offline, default auto):
 #   rustup   rustup's cargo, when `rustup target list --installed` has wasm32-unknown-unknown
@@ -28,8 +29,8 @@ say() { printf '==> %s\n' "$*" >&2; }
 die() { printf 'build.sh: error: %s\n' "$*" >&2; exit 1; }
 
 usage() {
-    sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2
-    exit 2
+    sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//' >&2
+    exit "${1:-2}"
 }
 
 # Run a command as root: directly when we are root, through sudo when it asks no password.
@@ -205,6 +206,8 @@ case ${1:-} in
     wasm) cmd_wasm ;;
     serve) shift; cmd_serve "$@" ;;
     test) cmd_test ;;
-    -h | --help | help | '') usage ;;
+    tools) ensure_wasm_bindgen ;;
+    -h | --help | help) usage 0 ;;
+    '') usage ;;
     *) printf 'build.sh: unknown command %s\n' "$1" >&2; usage ;;
 esac
