@@ -21,5 +21,10 @@
 
 pub mod clock;
 pub mod integrators;
+pub mod api;
+pub mod floquet;
+pub mod model;
+pub mod named;
+pub mod stability;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm_api;
