@@ -10,6 +10,11 @@ export function fmt(x) {
   return a >= 1e-3 && a < 1e6 ? x.toPrecision(10) : x.toExponential(4);
 }
 
+/** A duration in seconds as milliseconds to 3 figures (browser clocks are coarse). */
+function ms(seconds) {
+  return `${(seconds * 1e3).toPrecision(3)} ms`;
+}
+
 function cell(tag, text, className) {
   const c = document.createElement(tag);
   c.textContent = text;
@@ -50,14 +55,29 @@ export function showReport(report, roundTripSeconds) {
     }),
   );
 
+  fillRows(
+    document.querySelector('#modes tbody'),
+    (report.modes ?? []).map((m, i) => [
+      cell('td', String(i + 1)),
+      cell('td', m.dof, 'text'),
+      cell('td', fmt(m.damping), m.damping > 0 ? 'unstable' : ''),
+      cell('td', fmt(m.per_rev)),
+      cell('td', fmt(m.damping_ratio)),
+    ]),
+  );
+  const c = report.config ?? {};
+  document.getElementById('result-note').textContent =
+    `${c.preset ?? 'custom'}: ${c.blades} blade${c.blades === 1 ? '' : 's'}, N = ${report.n}, ${c.variant}, trim ${c.trim}, ` +
+    `${c.method}, ${c.scheme}, ${c.eval}${c.tol != null ? `, tol ${c.tol}` : ''}${c.steps != null ? `, ${c.steps} steps` : ''}.`;
+
   const s = report.stats ?? {};
   const items = [
     ['steps', s.steps],
     ['rejected steps', s.rejected],
     ['A(ψ) evaluations', s.a_evaluations],
     ['RHS evaluations', s.rhs_evaluations],
-    ['integration time', s.seconds === undefined ? undefined : `${fmt(s.seconds * 1e3)} ms`],
-    ['round trip (page)', `${fmt(roundTripSeconds * 1e3)} ms`],
+    ['integration time', s.seconds === undefined ? undefined : ms(s.seconds)],
+    ['round trip (page)', ms(roundTripSeconds)],
     ['Liouville error', report.liouville_error],
     ['repeat error', report.repeat_error],
   ];
@@ -89,15 +109,35 @@ export function setStatus(text) {
   document.getElementById('status').textContent = text;
 }
 
-/** Fill the method list from the wasm module's own listing. */
-export function fillMethods(select, methods) {
+/** Replace a select's options (keeping its "default" entry, value ""). */
+export function fillSelect(select, items) {
   const keep = select.querySelector('option[value=""]');
-  select.replaceChildren(keep);
-  for (const m of methods) {
+  select.replaceChildren(...(keep ? [keep] : []));
+  for (const { value, label, title } of items) {
     const o = document.createElement('option');
-    o.value = m.name;
-    o.textContent = `${m.name} (order ${m.order})`;
-    o.title = `${m.family}. ${m.source}`;
+    o.value = value;
+    o.textContent = label ?? value;
+    if (title) o.title = title;
     select.append(o);
   }
+}
+
+/** The parameter reference table, from the library's own definitions. */
+export function showParams(params) {
+  fillRows(
+    document.querySelector('#param-table tbody'),
+    params.map((p) => [
+      cell('td', p.name, 'text'),
+      cell('td', p.symbol, 'text'),
+      cell('td', p.unit ? `${p.meaning} [${p.unit}]` : p.meaning),
+      cell('td', fmt(p.default)),
+      cell('td', fmt(p.min)),
+      cell('td', fmt(p.max)),
+    ]),
+  );
+}
+
+export function showPresetNote(preset) {
+  document.getElementById('preset-note').textContent =
+    preset ? `${preset.title}. ${preset.blades} blade${preset.blades === 1 ? '' : 's'}, ${preset.variant}, trim ${preset.trim}. ${preset.note}` : '';
 }

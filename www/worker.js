@@ -1,18 +1,19 @@
 // Module Web Worker: loads the WebAssembly module once and runs computations off the main
 // thread, so the page stays responsive while an FTM is integrated.
 //
-// Messages in:  {id, request}            request: the FtmRequest object (see api.rs)
-// Messages out: {type: 'ready', version, methods}
+// Messages in:  {id, request}            request: an FtmRequest object (src/api.rs)
+// Messages out: {type: 'ready', version, catalogue}
 //               {type: 'init-error', error}
-//               {type: 'result', id, ok: true, report, seconds}
-//               {type: 'result', id, ok: false, error}
-import init, { compute_ftm, methods, version } from './pkg/floquet_lab.js';
+//               {type: 'result', id, ok: true, report}
+//               {type: 'result', id, ok: false, error, fatal}
+// fatal: the module trapped (a Rust panic aborts), so this worker must not be used again.
+import init, { catalogue, compute_ftm, last_panic, version } from './pkg/floquet_lab.js';
 
 const message = (e) => (e && typeof e.message === 'string' ? e.message : String(e));
 
 const ready = init().then(
   () => {
-    self.postMessage({ type: 'ready', version: version(), methods: methods() });
+    self.postMessage({ type: 'ready', version: version(), catalogue: catalogue() });
     return true;
   },
   (e) => {
@@ -24,14 +25,18 @@ const ready = init().then(
 self.addEventListener('message', async (event) => {
   const { id, request } = event.data;
   if (!(await ready)) {
-    self.postMessage({ type: 'result', id, ok: false, error: 'the WebAssembly module failed to load' });
+    self.postMessage({ type: 'result', id, ok: false, error: 'the WebAssembly module failed to load', fatal: true });
     return;
   }
-  const t0 = performance.now();
   try {
-    const report = compute_ftm(request);
-    self.postMessage({ type: 'result', id, ok: true, report, seconds: (performance.now() - t0) / 1000 });
+    self.postMessage({ type: 'result', id, ok: true, report: compute_ftm(request) });
   } catch (e) {
-    self.postMessage({ type: 'result', id, ok: false, error: message(e) });
+    if (e instanceof WebAssembly.RuntimeError) {
+      const why = last_panic() ?? message(e);
+      self.postMessage({ type: 'result', id, ok: false, fatal: true, error: `internal error in the WebAssembly module: ${why}` });
+      self.close();
+    } else {
+      self.postMessage({ type: 'result', id, ok: false, error: message(e) });
+    }
   }
 });

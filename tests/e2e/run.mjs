@@ -118,6 +118,9 @@ const tests = {
     check(/^floquet-lab \d+\.\d+\.\d+/.test(version), `version line is "${version}"`);
     const methods = await page.locator('#method option').count();
     check(methods > 1, `the method list has ${methods} entries: the wasm listing did not arrive`);
+    const presets = await page.locator('#preset option').allTextContents();
+    check(presets.includes('paper-nearest'), `the preset list is [${presets}]`);
+    check(await page.locator('#preset').inputValue() === 'paper-nearest', 'paper-nearest is not the first preset');
     check(await page.locator('#compute').isEnabled(), 'Compute stays disabled');
     await page.waitForTimeout(300); // late console errors (favicon and the like)
     check(problems.length === 0, problems.join('\n'));
@@ -136,11 +139,14 @@ const tests = {
       got.exponents.length === expected.exponents.length,
       `page has ${got.exponents.length} exponents, CLI ${expected.exponents.length}`,
     );
+    let largest = 0;
     got.exponents.forEach((z, i) => {
       const e = expected.exponents[i];
       const d = Math.max(Math.abs(z.re - e.re), Math.abs(z.im - e.im));
+      largest = Math.max(largest, d);
       check(d <= EXPONENT_TOL, `exponent ${i}: page ${z.re}${z.im >= 0 ? '+' : ''}${z.im}i, CLI ${e.re}${e.im >= 0 ? '+' : ''}${e.im}i (differ by ${d})`);
     });
+    console.log(`      ${got.exponents.length} exponents, largest |page - CLI| = ${largest.toExponential(2)}`);
     check(got.n === expected.n, `n: page ${got.n}, CLI ${expected.n}`);
     const rows = await page.locator('#exponents tbody tr').count();
     check(rows === expected.exponents.length, `the exponent table has ${rows} rows`);
@@ -160,6 +166,38 @@ const tests = {
     check(await page.locator('#results').isHidden(), 'results are shown for a rejected request');
     mkdirSync(SHOTS, { recursive: true });
     await page.screenshot({ path: path.join(SHOTS, 'error-tol.png'), fullPage: true });
+    await context.close();
+  },
+
+  async 'a long computation runs off the main thread and can be stopped'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url);
+    await page.selectOption('#preset', 'paper-5-blade');
+    await page.selectOption('#method', 'rk4');
+    await page.selectOption('#scheme', 'n-pass');
+    await page.selectOption('#eval', 'full');
+    await page.fill('#steps', '900000');
+    await page.click('#compute');
+    await page.waitForTimeout(500);
+    check((await page.locator('#status').textContent()) === 'Computing…', 'the slow request finished too soon to test');
+    // The main thread answers while the worker integrates.
+    const t0 = Date.now();
+    await page.evaluate(() => 1 + 1);
+    const lag = Date.now() - t0;
+    check(lag < 250, `the page took ${lag} ms to answer during a computation`);
+    check(await page.locator('#stop').isVisible(), 'no Stop button while computing');
+    await page.click('#stop');
+    await page.waitForFunction(() => document.getElementById('status').textContent === 'Stopped.', null, { timeout: 5_000 });
+    check(await page.locator('#compute').isEnabled(), 'Compute stays disabled after Stop');
+    // The replacement worker computes.
+    await page.selectOption('#preset', 'paper-nearest');
+    await page.selectOption('#method', '');
+    await page.selectOption('#scheme', '');
+    await page.selectOption('#eval', '');
+    await page.fill('#steps', '');
+    await compute(page, {});
+    const status = await page.locator('#status').textContent();
+    check(status.startsWith('Done'), `after Stop, a new computation ended with "${status}": ${await page.locator('#error').textContent()}`);
+    check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
 
