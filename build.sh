@@ -123,7 +123,12 @@ ensure_offline_route() {
 build_wasm_module() {
     local route=$ROUTE
     if [ "$route" = auto ]; then
-        if rustup_route_available; then route=rustup; else route=offline; fi
+        if rustup_route_available; then
+            route=rustup
+        else
+            say "no wasm32 standard library from rustup: using the offline route"
+            route=offline
+        fi
     fi
     local target_dir=$ROOT/target-wasm/$route
     case $route in

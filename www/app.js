@@ -2,7 +2,7 @@
 // compute worker and the views.
 import { ComputeClient } from './compute-client.js';
 import { FormError, readRequest } from './form.js';
-import { fillSelect, setStatus, showError, showParams, showPresetNote, showReport } from './view.js';
+import { fillSelect, hideReport, setStatus, showError, showParams, showPresetNote, showReport } from './view.js';
 
 const form = document.getElementById('ftm-form');
 const computeButton = document.getElementById('compute');
@@ -54,7 +54,9 @@ form.addEventListener('submit', async (event) => {
     request = readRequest(form);
   } catch (e) {
     if (!(e instanceof FormError)) throw e;
+    hideReport();
     showError(e.message);
+    setStatus('Not computed.');
     return;
   }
   showError('');
@@ -72,6 +74,7 @@ form.addEventListener('submit', async (event) => {
   } else if (answer.stopped) {
     setStatus('Stopped.');
   } else {
+    hideReport();
     showError(answer.error);
     setStatus('Failed.');
   }

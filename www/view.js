@@ -1,13 +1,10 @@
 // Renders a report into the page. DOM is built with createElement/textContent only.
 
-/** Numbers as a reader wants them: 10 significant figures, exponent form when tiny or huge. */
+/** Numbers to 10 significant figures without trailing zeros (exponent form when tiny or huge). */
 export function fmt(x) {
   if (x === null || x === undefined) return '—';
-  if (typeof x !== 'number') return String(x);
-  if (!Number.isFinite(x)) return String(x);
-  if (Number.isInteger(x) && Math.abs(x) < 1e15) return String(x);
-  const a = Math.abs(x);
-  return a >= 1e-3 && a < 1e6 ? x.toPrecision(10) : x.toExponential(4);
+  if (typeof x !== 'number' || !Number.isFinite(x)) return String(x);
+  return String(Number(x.toPrecision(10)));
 }
 
 /** A duration in seconds as milliseconds to 3 figures (browser clocks are coarse). */
@@ -97,6 +94,10 @@ export function showReport(report, roundTripSeconds) {
 
   document.getElementById('raw-json').textContent = JSON.stringify(report, null, 2);
   document.getElementById('results').hidden = false;
+}
+
+export function hideReport() {
+  document.getElementById('results').hidden = true;
 }
 
 export function showError(text) {

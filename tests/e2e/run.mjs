@@ -99,7 +99,7 @@ async function compute(page, fields) {
   }
   await page.click('#compute');
   await page.waitForFunction(
-    () => /^(Done|Failed)/.test(document.getElementById('status').textContent) || !document.getElementById('error').hidden,
+    () => /^(Done|Failed|Not computed)/.test(document.getElementById('status').textContent),
     null,
     { timeout: 90_000 },
   );
@@ -124,6 +124,20 @@ const tests = {
     check(await page.locator('#compute').isEnabled(), 'Compute stays disabled');
     await page.waitForTimeout(300); // late console errors (favicon and the like)
     check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'the content security policy is in force (inline script is blocked)'({ browser, url }) {
+    const { page, context } = await openPage(browser, url);
+    const result = await page.evaluate(() => new Promise((resolve) => {
+      document.addEventListener('securitypolicyviolation', (e) => resolve({ blocked: e.violatedDirective }));
+      const s = document.createElement('script');
+      s.textContent = 'window.__inlineRan = true';
+      document.head.append(s);
+      setTimeout(() => resolve({ blocked: null }), 1000);
+    }));
+    check(result.blocked === 'script-src-elem', `an injected inline script was not blocked (${JSON.stringify(result)})`);
+    check(!(await page.evaluate(() => window.__inlineRan)), 'the injected inline script ran');
     await context.close();
   },
 
@@ -206,6 +220,8 @@ const tests = {
     await compute(page, { tol: 'abc' });
     const text = await page.locator('#error').textContent();
     check(text.startsWith('tol:') && text.includes('abc'), `error is "${text}"`);
+    const status = await page.locator('#status').textContent();
+    check(status === 'Not computed.', `status is "${status}"`);
     await context.close();
   },
 };
