@@ -78,6 +78,10 @@ async function openPage(browser, url) {
   page.on('pageerror', (e) => problems.push(`uncaught exception: ${e.message}`));
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} (${r.failure()?.errorText})`));
   page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
+  // Everything comes from the page's own server: no CDN, works offline.
+  context.on('request', (r) => {
+    if (!r.url().startsWith(url) && !r.url().startsWith('data:')) problems.push(`request to another origin: ${r.url()}`);
+  });
   await page.goto(url);
   // Ready: the worker has loaded the wasm and the Compute button is enabled.
   await page.waitForFunction(
@@ -103,6 +107,14 @@ async function compute(page, fields) {
     null,
     { timeout: 90_000 },
   );
+}
+
+/** The structure of a JSON value: keys and value types, arrays by their first element. */
+function shape(v) {
+  if (v === null) return 'null';
+  if (Array.isArray(v)) return v.length ? [shape(v[0])] : [];
+  if (typeof v === 'object') return Object.fromEntries(Object.keys(v).sort().map((k) => [k, shape(v[k])]));
+  return typeof v;
 }
 
 function cliReport(args) {
@@ -162,6 +174,8 @@ const tests = {
     });
     console.log(`      ${got.exponents.length} exponents, largest |page - CLI| = ${largest.toExponential(2)}`);
     check(got.n === expected.n, `n: page ${got.n}, CLI ${expected.n}`);
+    const [gotShape, cliShape] = [JSON.stringify(shape(got)), JSON.stringify(shape(expected))];
+    check(gotShape === cliShape, `the page's report differs in shape from the CLI's:\npage ${gotShape}\nCLI  ${cliShape}`);
     const rows = await page.locator('#exponents tbody tr').count();
     check(rows === expected.exponents.length, `the exponent table has ${rows} rows`);
     mkdirSync(SHOTS, { recursive: true });
