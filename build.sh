@@ -18,6 +18,9 @@ set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 cd "$ROOT"
+# `cargo install` puts wasm-bindgen here; rustup puts its proxies here.
+CARGO_BIN_DIR=${CARGO_HOME:-$HOME/.cargo}/bin
+if [ -d "$CARGO_BIN_DIR" ]; then PATH=$CARGO_BIN_DIR:$PATH; fi
 
 WASM_TARGET=wasm32-unknown-unknown
 CRATE_LIB=floquet_lab
@@ -95,7 +98,7 @@ ensure_wasm_bindgen() {
         hash -r
         have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
     fi
-    [ "$have" = "$want" ] || die "wasm-bindgen on PATH ($(command -v wasm-bindgen || echo none)) is '${have:-none}', but the crate pins $want; put ~/.cargo/bin first on PATH"
+    [ "$have" = "$want" ] || die "wasm-bindgen on PATH ($(command -v wasm-bindgen || echo none)) is '${have:-none}', but the crate pins $want; put $CARGO_BIN_DIR first on PATH"
     say "wasm-bindgen CLI $have matches the crate"
 }
 
@@ -105,7 +108,7 @@ rustup_route_available() {
         return 0
     fi
     say "rustup has no $WASM_TARGET standard library: trying 'rustup target add $WASM_TARGET'"
-    timeout 300 rustup target add "$WASM_TARGET" >&2
+    timeout 180 rustup target add "$WASM_TARGET" >&2
 }
 
 ensure_offline_route() {

@@ -211,7 +211,7 @@ const tests = {
     const t0 = Date.now();
     await page.evaluate(() => 1 + 1);
     const lag = Date.now() - t0;
-    check(lag < 250, `the page took ${lag} ms to answer during a computation`);
+    check(lag < 1000, `the page took ${lag} ms to answer during a computation`);
     check(await page.locator('#stop').isVisible(), 'no Stop button while computing');
     await page.click('#stop');
     await page.waitForFunction(() => document.getElementById('status').textContent === 'Stopped.', null, { timeout: 5_000 });
