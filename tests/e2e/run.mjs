@@ -37,6 +37,10 @@ function startServer() {
     const proc = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1', '--directory', WWW], {
       stdio: ['ignore', 'pipe', 'pipe'],
     });
+    // Never leave the server behind, whatever ends this process (an exception, a closed
+    // stdout pipe, Ctrl-C).
+    process.on('exit', () => proc.kill());
+    for (const sig of ['SIGINT', 'SIGTERM', 'SIGHUP']) process.on(sig, () => process.exit(130));
     let out = '';
     let log = '';
     const timer = setTimeout(() => {
