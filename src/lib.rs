@@ -26,3 +26,5 @@ pub mod floquet;
 pub mod model;
 pub mod named;
 pub mod stability;
+#[cfg(target_arch = "wasm32")]
+pub mod wasm_api;
