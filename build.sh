@@ -7,6 +7,8 @@
 #   ./build.sh test          native `cargo test --release`, the CLI, the wasm build, then the
 #                            browser tests in tests/e2e (headless Debian Chromium)
 #   ./build.sh tools         only install/check the wasm-bindgen CLI of the pinned version
+#   ./build.sh vendor        npm ci in tools/vendor and copy the page's libraries (uPlot) with
+#                            their licences into www/vendor/ (committed: the page needs no npm)
 #
 # Toolchain routes for wasm (FLOQUET_WASM_ROUTE=auto|rustup|offline, default auto):
 #   rustup   rustup's cargo, when `rustup target list --installed` has wasm32-unknown-unknown
@@ -32,7 +34,7 @@ say() { printf '==> %s\n' "$*" >&2; }
 die() { printf 'build.sh: error: %s\n' "$*" >&2; exit 1; }
 
 usage() {
-    sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit "${1:-2}"
 }
 
@@ -210,8 +212,24 @@ cmd_test() {
     FLOQUET_CLI=$ROOT/target/release/floquet-lab node tests/e2e/run.mjs
 }
 
+# The page loads its libraries from www/vendor/, committed, so that it runs from any static
+# server with no npm and no internet. This refreshes them from the versions pinned in
+# tools/vendor/package-lock.json.
+cmd_vendor() {
+    command -v npm >/dev/null || die "npm is needed to refresh www/vendor (Debian package npm, or Node 20)"
+    say "npm ci in tools/vendor"
+    (cd tools/vendor && npm ci --no-audit --no-fund >&2) || die "npm ci in tools/vendor failed"
+    local src=tools/vendor/node_modules/uplot dst=www/vendor/uplot
+    mkdir -p "$dst"
+    cp "$src/dist/uPlot.esm.js" "$src/dist/uPlot.min.css" "$src/LICENSE" "$dst/"
+    printf 'uPlot %s, copied from npm by ./build.sh vendor (tools/vendor/package-lock.json)\n' \
+        "$(sed -n 's/^ *"version": "\(.*\)",/\1/p' "$src/package.json" | head -1)" >"$dst/VERSION"
+    say "wrote $dst ($(cat "$dst/VERSION"))"
+}
+
 case ${1:-} in
     wasm) cmd_wasm ;;
+    vendor) cmd_vendor ;;
     serve) shift; cmd_serve "$@" ;;
     test) cmd_test ;;
     tools) ensure_wasm_bindgen ;;
