@@ -9,7 +9,9 @@
 //! [`Serializer::json_compatible`](serde_wasm_bindgen::Serializer::json_compatible): maps
 //! become objects, `u64` numbers, `None` `null`, so `JSON.stringify` of a result has the
 //! shape of the CLI's JSON. (Non-finite floats stay `NaN`/`Infinity` here, where serde_json
-//! writes `null`.)
+//! writes `null`.) Large numeric results are typed arrays: the report's `ftm` (N×N, row-major)
+//! is a `Float64Array`, which a worker can transfer to the page without copying;
+//! `Array.from(report.ftm)` gives the CLI's list.
 
 use std::sync::Mutex;
 
@@ -51,7 +53,7 @@ pub fn version() -> String {
 
 /// Compute one FTM: `request` is an [`FtmRequest`] object (every field optional, e.g.
 /// `{preset: "paper-nearest", tol: 1e-10}`); the result is the
-/// [`FtmReport`](crate::api::FtmReport) as a plain object.
+/// [`FtmReport`](crate::api::FtmReport) as a plain object, its `ftm` a `Float64Array`.
 ///
 /// # Errors
 /// A `JsError` with the [`ApiError`](crate::api::ApiError) text for invalid input or a
@@ -61,8 +63,12 @@ pub fn version() -> String {
 pub fn compute_ftm(request: JsValue) -> Result<JsValue, JsError> {
     let req: FtmRequest = serde_wasm_bindgen::from_value(request)
         .map_err(|e| JsError::new(&format!("invalid request: {e}")))?;
-    let report = api::run_request(&req).map_err(|e| JsError::new(&e.to_string()))?;
-    to_js(&report)
+    let mut report = api::run_request(&req).map_err(|e| JsError::new(&e.to_string()))?;
+    let ftm = std::mem::take(&mut report.ftm);
+    let object = to_js(&report)?;
+    js_sys::Reflect::set(&object, &JsValue::from_str("ftm"), &js_sys::Float64Array::from(&ftm[..]))
+        .map_err(|_| JsError::new("cannot set the report's ftm"))?;
+    Ok(object)
 }
 
 /// Everything a form needs, defined once in the library: parameter definitions (names,

@@ -7,7 +7,7 @@
 // Needs: www/pkg built (./build.sh wasm), the native CLI (target/release/floquet-lab, or
 // FLOQUET_CLI), Chromium at /usr/bin/chromium (or CHROMIUM).
 import { execFileSync, spawn } from 'node:child_process';
-import { existsSync, mkdirSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
@@ -23,7 +23,7 @@ const CHROMIUM_ARGS = [
   '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync',
 ];
-const TEST_TIMEOUT_MS = 120_000;
+const TEST_TIMEOUT_MS = 180_000;
 const EXPONENT_TOL = 1e-9;
 
 class Failure extends Error {}
@@ -70,8 +70,8 @@ function startServer() {
 }
 
 /** A fresh page that records every console error, page error, failed request and HTTP error. */
-async function openPage(browser, url) {
-  const context = await browser.newContext({ viewport: { width: 1200, height: 900 } });
+async function openPage(browser, url, { hash = '', viewport = { width: 1366, height: 768 } } = {}) {
+  const context = await browser.newContext({ viewport, acceptDownloads: true });
   const page = await context.newPage();
   const problems = [];
   const onConsole = (where) => (msg) => {
@@ -84,33 +84,31 @@ async function openPage(browser, url) {
   page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
   // Everything comes from the page's own server: no CDN, works offline.
   context.on('request', (r) => {
-    if (!r.url().startsWith(url) && !r.url().startsWith('data:')) problems.push(`request to another origin: ${r.url()}`);
+    const u = r.url();
+    if (!u.startsWith(url) && !u.startsWith('data:') && !u.startsWith('blob:')) problems.push(`request to another origin: ${u}`);
   });
-  await page.goto(url);
-  // Ready: the worker has loaded the wasm and the Compute button is enabled.
-  await page.waitForFunction(
-    () => document.getElementById('status').textContent === 'Ready.' || !document.getElementById('error').hidden,
-    null,
-    { timeout: 30_000 },
-  );
-  const error = await page.locator('#error').textContent();
-  check(await page.locator('#error').isHidden(), `the page reported an error while loading: ${error}`);
+  await page.goto(url + hash);
+  // Ready: a worker has loaded the wasm and the views are mounted.
+  await page.waitForFunction(() => document.body.dataset.ready === 'true' || /Unavailable|Failed/.test(document.getElementById('app-status').textContent), null, { timeout: 30_000 });
+  const status = await page.locator('#app-status').textContent();
+  check(status === 'Ready.', `the page did not start: status "${status}", ${problems.join('; ')}`);
   return { page, context, problems };
 }
 
-/** Fill the form, press Compute and wait for the result or the error. */
-async function compute(page, fields) {
-  for (const [name, value] of Object.entries(fields)) {
-    const el = page.locator(`#${name}`);
-    if ((await el.evaluate((e) => e.tagName)) === 'SELECT') await el.selectOption(value);
-    else await el.fill(value);
-  }
-  await page.click('#compute');
-  await page.waitForFunction(
-    () => /^(Done|Failed|Not computed)/.test(document.getElementById('status').textContent),
-    null,
-    { timeout: 90_000 },
-  );
+/** Wait until the Result view has finished (done or failed) and return its status text. */
+async function resultDone(page) {
+  await page.waitForFunction(() => /^(Done|Failed|Cancelled|Not computed)/.test(document.getElementById('result-status').textContent), null, { timeout: 90_000 });
+  return page.locator('#result-status').textContent();
+}
+
+async function pageReport(page) {
+  return JSON.parse(await page.locator('#raw-json').textContent());
+}
+
+/** Set a text field in the page the way a user does (type, then leave the field). */
+async function setField(page, selector, value) {
+  await page.fill(selector, value);
+  await page.locator(selector).dispatchEvent('change');
 }
 
 /** The structure of a JSON value: keys and value types, arrays by their first element. */
@@ -127,19 +125,92 @@ function cliReport(args) {
   return JSON.parse(out);
 }
 
+function compareExponents(got, expected, tol, what) {
+  check(got.length === expected.length, `${what}: ${got.length} exponents against ${expected.length}`);
+  let largest = 0;
+  got.forEach((z, i) => {
+    const e = expected[i];
+    const d = Math.max(Math.abs(z.re - e.re), Math.abs(z.im - e.im));
+    largest = Math.max(largest, d);
+    check(d <= tol, `${what}: exponent ${i}: ${z.re}${z.im >= 0 ? '+' : ''}${z.im}i against ${e.re}${e.im >= 0 ? '+' : ''}${e.im}i (differ by ${d})`);
+  });
+  return largest;
+}
+
+/** RFC 4180 CSV (quoted fields, CRLF) into rows of strings. */
+function parseCsv(text) {
+  const rows = [];
+  let row = [];
+  let field = '';
+  let quoted = false;
+  for (let i = 0; i < text.length; i++) {
+    const c = text[i];
+    if (quoted) {
+      if (c === '"' && text[i + 1] === '"') { field += '"'; i++; } else if (c === '"') quoted = false; else field += c;
+    } else if (c === '"') quoted = true;
+    else if (c === ',') { row.push(field); field = ''; } else if (c === '\r') { /* CRLF */ } else if (c === '\n') { row.push(field); rows.push(row); row = []; field = ''; } else field += c;
+  }
+  if (field !== '' || row.length) { row.push(field); rows.push(row); }
+  return rows;
+}
+
+/** PNG signature and the IHDR width and height. */
+function pngInfo(buf) {
+  const sig = [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a];
+  check(buf.length > 33 && sig.every((b, i) => buf[i] === b), 'the download is not a PNG (bad signature)');
+  check(buf.toString('latin1', 12, 16) === 'IHDR', 'the PNG has no IHDR chunk first');
+  return { width: buf.readUInt32BE(16), height: buf.readUInt32BE(20) };
+}
+
+/** Click a button that starts a download and return the file's name and bytes. */
+async function download(page, locator) {
+  const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 15_000 }), locator.click()]);
+  const file = await dl.path();
+  return { name: dl.suggestedFilename(), bytes: readFileSync(file) };
+}
+
+async function shot(page, name) {
+  mkdirSync(SHOTS, { recursive: true });
+  await page.screenshot({ path: path.join(SHOTS, `${name}.png`) });
+}
+
 const tests = {
-  async 'page loads with no console errors'({ browser, url }) {
+  async 'page loads with no console errors, every view opens'({ browser, url }) {
     const { page, context, problems } = await openPage(browser, url);
     const version = await page.locator('#version').textContent();
     check(/^floquet-lab \d+\.\d+\.\d+/.test(version), `version line is "${version}"`);
-    const methods = await page.locator('#method option').count();
-    check(methods > 1, `the method list has ${methods} entries: the wasm listing did not arrive`);
-    const presets = await page.locator('#preset option').allTextContents();
-    check(presets.includes('paper-nearest'), `the preset list is [${presets}]`);
-    check(await page.locator('#preset').inputValue() === 'paper-nearest', 'paper-nearest is not the first preset');
-    check(await page.locator('#compute').isEnabled(), 'Compute stays disabled');
+    const cores = await page.evaluate(() => navigator.hardwareConcurrency);
+    check(version.includes(`${cores} worker`), `the pool is not sized to the ${cores} cores: "${version}"`);
+    const methods = await page.locator('#f-method option').count();
+    check(methods > 2, `the method list has ${methods} entries: the catalogue did not arrive`);
+    const presets = await page.locator('#f-preset option').evaluateAll((os) => os.map((o) => o.value));
+    check(presets.includes('paper-nearest') && presets.includes('paper-fitted'), `the preset list is [${presets}]`);
+    const params = await page.locator('.param').count();
+    check(params >= 20, `the Model view shows ${params} parameters`);
+    const mu = await page.locator('.param[data-param=mu] .help').textContent();
+    check(/advance ratio/.test(mu) && /Range 0 to 1/.test(mu), `mu's line does not give its meaning and range: "${mu}"`);
+    for (const v of ['model', 'result', 'paper', 'compare', 'sweep', 'learn']) {
+      await page.click(`#tab-${v}`);
+      check(await page.locator(`#view-${v}`).isVisible(), `the ${v} view does not show`);
+      check((await page.locator(`#tab-${v}`).getAttribute('aria-selected')) === 'true', `the ${v} tab is not selected`);
+    }
+    await page.click('#tab-result');
+    check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute');
     await page.waitForTimeout(300); // late console errors (favicon and the like)
     check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'tabs work from the keyboard (arrows, Home, End)'({ browser, url }) {
+    const { page, context } = await openPage(browser, url);
+    await page.focus('#tab-model');
+    await page.keyboard.press('ArrowRight');
+    check((await page.locator('#tab-result').getAttribute('aria-selected')) === 'true', 'ArrowRight did not select Result');
+    check(await page.evaluate(() => document.activeElement.id) === 'tab-result', 'focus did not follow to the Result tab');
+    await page.keyboard.press('End');
+    check(await page.locator('#view-learn').isVisible(), 'End did not open Learn');
+    await page.keyboard.press('ArrowRight');
+    check(await page.locator('#view-model').isVisible(), 'ArrowRight from the last tab did not wrap to Model');
     await context.close();
   },
 
@@ -160,86 +231,256 @@ const tests = {
   async 'paper-nearest (tol 1e-10) in the page equals the CLI to 1e-9'({ browser, url }) {
     const expected = cliReport(['--preset', 'paper-nearest', '--tol', '1e-10']);
     const { page, context, problems } = await openPage(browser, url);
-    await compute(page, { preset: 'paper-nearest', tol: '1e-10' });
-    const error = await page.locator('#error').textContent();
-    check(await page.locator('#error').isHidden(), `the page shows an error: ${error}`);
-    const got = JSON.parse(await page.locator('#raw-json').textContent());
-    check(Array.isArray(got.exponents) && got.exponents.length > 0, 'the page report has no exponents');
-    check(
-      got.exponents.length === expected.exponents.length,
-      `page has ${got.exponents.length} exponents, CLI ${expected.exponents.length}`,
-    );
-    let largest = 0;
-    got.exponents.forEach((z, i) => {
-      const e = expected.exponents[i];
-      const d = Math.max(Math.abs(z.re - e.re), Math.abs(z.im - e.im));
-      largest = Math.max(largest, d);
-      check(d <= EXPONENT_TOL, `exponent ${i}: page ${z.re}${z.im >= 0 ? '+' : ''}${z.im}i, CLI ${e.re}${e.im >= 0 ? '+' : ''}${e.im}i (differ by ${d})`);
-    });
+    await page.selectOption('#f-preset', 'paper-nearest');
+    await page.check('#f-acc-tol');
+    await setField(page, '#f-tol', '1e-10');
+    await page.click('#compute');
+    const status = await resultDone(page);
+    check(status.startsWith('Done'), `the Result view says "${status}": ${await page.locator('#result-error').textContent()}`);
+    const got = await pageReport(page);
+    const largest = compareExponents(got.exponents, expected.exponents, EXPONENT_TOL, 'page against CLI');
     console.log(`      ${got.exponents.length} exponents, largest |page - CLI| = ${largest.toExponential(2)}`);
-    check(got.n === expected.n, `n: page ${got.n}, CLI ${expected.n}`);
+    check(got.n === expected.n && got.ftm.length === expected.n ** 2, `n or the FTM size differ: page ${got.n}, CLI ${expected.n}`);
     const [gotShape, cliShape] = [JSON.stringify(shape(got)), JSON.stringify(shape(expected))];
     check(gotShape === cliShape, `the page's report differs in shape from the CLI's:\npage ${gotShape}\nCLI  ${cliShape}`);
-    const rows = await page.locator('#exponents tbody tr').count();
-    check(rows === expected.exponents.length, `the exponent table has ${rows} rows`);
-    mkdirSync(SHOTS, { recursive: true });
-    await page.screenshot({ path: path.join(SHOTS, 'paper-nearest.png'), fullPage: true });
+    // The modes table shows the CLI's damping to its 10 figures.
+    const cells = await page.locator('#modes tbody tr td:nth-child(3)').allTextContents();
+    check(cells.length === expected.modes.length, `the modes table has ${cells.length} rows, the CLI ${expected.modes.length} modes`);
+    cells.forEach((c, i) => {
+      const d = Math.abs(Number(c) - expected.modes[i].damping);
+      check(d <= 1e-9 * Math.max(1, Math.abs(expected.modes[i].damping)) + 1e-12, `mode ${i + 1}: the table shows ${c}, the CLI ${expected.modes[i].damping}`);
+    });
+    const circle = await page.locator('#view-result svg.plane circle').count();
+    check(circle >= 1 + expected.multipliers.length, `the complex plane has ${circle} circles (unit circle + ${expected.multipliers.length} multipliers expected)`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
 
-  async 'tol = -1 shows an error naming the field'({ browser, url }) {
+  async 'bad input: the field is named, in the form and from the library'({ browser, url }) {
     const { page, context } = await openPage(browser, url);
-    await compute(page, { tol: '-1' });
-    check(await page.locator('#error').isVisible(), 'no error is shown');
-    const text = await page.locator('#error').textContent();
-    check(/\btol\b/.test(text), `the error does not name the field tol: "${text}"`);
-    check(text.includes('-1'), `the error does not give the value -1: "${text}"`);
-    check(await page.locator('#results').isHidden(), 'results are shown for a rejected request');
-    mkdirSync(SHOTS, { recursive: true });
-    await page.screenshot({ path: path.join(SHOTS, 'error-tol.png'), fullPage: true });
+    await page.check('#f-acc-tol');
+    await setField(page, '#f-tol', '-1');
+    const msg = await page.locator('#f-tol ~ .field-error').textContent();
+    check(/\btol\b/.test(msg) && msg.includes('-1') && /range/.test(msg), `the form's message does not name tol, -1 and the range: "${msg}"`);
+    await setField(page, '#f-tol', 'abc');
+    const msg2 = await page.locator('#f-tol ~ .field-error').textContent();
+    check(msg2.includes('abc') && /not a number/.test(msg2), `"abc" is not refused as a number: "${msg2}"`);
+    await setField(page, '#f-tol', '1e-6');
+    check(await page.locator('#f-tol ~ .field-error').isHidden(), 'the message stays after a good value');
+    // A combination only the library checks: a tolerance for a fixed-step method.
+    await page.selectOption('#f-method', 'rk4');
+    await page.click('#compute');
+    const status = await resultDone(page);
+    check(status === 'Failed.', `rk4 with a tolerance ended with "${status}"`);
+    const err = await page.locator('#result-error').textContent();
+    check(/\btol\b/.test(err) && /rk4/.test(err), `the library's error does not name tol and rk4: "${err}"`);
+    check(await page.locator('#result-body').isHidden(), 'results are shown for a refused request');
+    await shot(page, 'error-tol');
     await context.close();
   },
 
-  async 'a long computation runs off the main thread and can be stopped'({ browser, url }) {
+  async 'a share link round-trips: opening it gives the same numbers'({ browser, url }) {
     const { page, context, problems } = await openPage(browser, url);
-    await page.selectOption('#preset', 'paper-5-blade');
-    await page.selectOption('#method', 'rk4');
-    await page.selectOption('#scheme', 'n-pass');
-    await page.selectOption('#eval', 'full');
-    await page.fill('#steps', '900000');
+    await page.selectOption('#f-preset', 'hover');
+    await setField(page, '#f-p\\.mu', '0.15');
+    await setField(page, '#f-p\\.th0', '0.25');
+    await page.selectOption('#f-method', 'rk4');
+    await page.selectOption('#f-scheme', 'n-pass');
+    await page.check('#f-acc-steps');
+    await setField(page, '#f-steps', '300');
     await page.click('#compute');
-    await page.waitForTimeout(500);
-    check((await page.locator('#status').textContent()) === 'Computing…', 'the slow request finished too soon to test');
-    // The main thread answers while the worker integrates.
+    check((await resultDone(page)).startsWith('Done'), 'the first computation failed');
+    const first = await pageReport(page);
+    check(first.config.method === 'rk4' && first.config.steps === 300 && first.config.params.mu === 0.15, `the run did not use the form: ${JSON.stringify(first.config)}`);
+    await page.click('#view-result button:has-text("Copy link")');
+    const link = await page.locator('#share-link').inputValue();
+    check(link.startsWith(url) && /[#&]v=1(&|$)/.test(link), `the link "${link}" is not a versioned link of this page`);
+    for (const part of ['view=result', 'preset=hover', 'p.mu=0.15', 'p.th0=0.25', 'method=rk4', 'scheme=n-pass', 'acc=steps', 'steps=300']) {
+      check(link.includes(part), `the link "${link}" lacks ${part}`);
+    }
+    const second = await openPage(browser, link.slice(0, link.indexOf('#')), { hash: link.slice(link.indexOf('#')) });
+    check((await resultDone(second.page)).startsWith('Done'), 'the link did not compute its result');
+    const again = await pageReport(second.page);
+    check(JSON.stringify(again.exponents) === JSON.stringify(first.exponents), `the link gives other exponents:\n${JSON.stringify(again.exponents)}\n${JSON.stringify(first.exponents)}`);
+    check(JSON.stringify(again.ftm) === JSON.stringify(first.ftm), 'the link gives another FTM');
+    check(await second.page.locator('#f-p\\.mu').inputValue() === '0.15', 'the form does not show the link\'s mu');
+    check((await second.page.locator('.notice').count()) === 0, `a good link shows messages: ${await second.page.locator('#notices').textContent()}`);
+    check(problems.length === 0 && second.problems.length === 0, [...problems, ...second.problems].join('\n'));
+    await second.context.close();
+    await context.close();
+  },
+
+  async 'a tampered link field falls back to its default alone, with a message'({ browser, url }) {
+    const hash = '#v=1&view=result&preset=hover&p.mu=7&p.th0=0.3&steps=12x&method=nosuch&acc=steps&evil=%3Cimg%20src%3Dx%3E';
+    const { page, context, problems } = await openPage(browser, url, { hash });
+    const text = await page.locator('#notices').textContent();
+    check(/p\.mu/.test(text) && /7 is out of range/.test(text), `no message names p.mu = 7 out of range: "${text}"`);
+    check(/steps/.test(text) && /12x/.test(text), `no message names steps = 12x: "${text}"`);
+    check(/method/.test(text) && /nosuch/.test(text), `no message names method = nosuch: "${text}"`);
+    check(/unknown field evil/.test(text), `the unknown field is not reported: "${text}"`);
+    check(await page.locator('#notices img').count() === 0, 'markup from the link was rendered');
+    check((await resultDone(page)).startsWith('Done'), 'the tampered link did not compute with its good fields');
+    const r = await pageReport(page);
+    check(r.config.preset === 'hover' && r.config.params.th0 === 0.3, `the good fields were not kept: ${JSON.stringify(r.config)}`);
+    check(r.config.params.mu === 0, `mu did not fall back to the preset's value: ${r.config.params.mu}`);
+    check(r.config.steps === 200 && r.config.method === 'dopri5', `steps/method did not fall back: ${JSON.stringify(r.config)}`);
+    await shot(page, 'tampered-link');
+    // An unknown version falls back entirely.
+    const v2 = await openPage(browser, url, { hash: '#v=2&view=sweep&preset=hover' });
+    const t2 = await v2.page.locator('#notices').textContent();
+    check(/v=2/.test(t2) && /defaults/.test(t2), `version 2 is not refused: "${t2}"`);
+    check(await v2.page.locator('#view-model').isVisible(), 'version 2 did not fall back to the default view');
+    // An over-long link is refused as a whole.
+    const v3 = await openPage(browser, url, { hash: `#v=1&preset=${'x'.repeat(5000)}` });
+    check(/longer than/.test(await v3.page.locator('#notices').textContent()), 'an over-long link is not refused');
+    check(problems.length === 0, problems.join('\n'));
+    await v3.context.close();
+    await v2.context.close();
+    await context.close();
+  },
+
+  async 'a sweep shows progress with the time left, can be cancelled, and the pool recovers'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url);
+    // Slow points: five blades, N-pass, full, fixed RK4 steps.
+    await page.selectOption('#f-preset', 'paper-5-blade');
+    await page.selectOption('#f-method', 'rk4');
+    await page.selectOption('#f-scheme', 'n-pass');
+    await page.selectOption('#f-eval', 'full');
+    await page.check('#f-acc-steps');
+    await setField(page, '#f-steps', '4000');
+    await page.click('#tab-sweep');
+    await setField(page, '#sw-s1n', '40');
+    await page.click('#sweep-run');
+    const job = page.locator('#jobs .job');
+    await job.waitFor({ state: 'visible', timeout: 5_000 });
+    await page.waitForFunction(() => /\d+ of 40 .* about .* left/.test(document.querySelector('#jobs .job')?.textContent ?? ''), null, { timeout: 30_000 });
+    const progress = await job.textContent();
+    check(await job.locator('progress').count() === 1, 'no progress bar');
     const t0 = Date.now();
     await page.evaluate(() => 1 + 1);
     const lag = Date.now() - t0;
-    check(lag < 1000, `the page took ${lag} ms to answer during a computation`);
-    check(await page.locator('#stop').isVisible(), 'no Stop button while computing');
-    await page.click('#stop');
-    await page.waitForFunction(() => document.getElementById('status').textContent === 'Stopped.', null, { timeout: 5_000 });
-    check(await page.locator('#compute').isEnabled(), 'Compute stays disabled after Stop');
-    // The replacement worker computes.
-    await page.selectOption('#preset', 'paper-nearest');
-    await page.selectOption('#method', '');
-    await page.selectOption('#scheme', '');
-    await page.selectOption('#eval', '');
-    await page.fill('#steps', '');
-    await compute(page, {});
-    const status = await page.locator('#status').textContent();
-    check(status.startsWith('Done'), `after Stop, a new computation ended with "${status}": ${await page.locator('#error').textContent()}`);
+    check(lag < 1000, `the page took ${lag} ms to answer during a sweep`);
+    await shot(page, 'sweep-progress');
+    const c0 = Date.now();
+    await job.locator('button:has-text("Cancel")').click();
+    await page.waitForFunction(() => document.getElementById('sweep-status').textContent === 'Cancelled.', null, { timeout: 3_000 });
+    await job.waitFor({ state: 'detached', timeout: 2_000 });
+    console.log(`      progress seen: "${progress.replace(/\s+/g, ' ').trim()}"; cancelled in ${Date.now() - c0} ms`);
+    // Fresh workers compute the next sweep.
+    await page.click('#tab-model');
+    await page.selectOption('#f-preset', 'hover');
+    await page.click('#tab-sweep');
+    await setField(page, '#sw-s1n', '6');
+    await page.click('#sweep-run');
+    await page.waitForFunction(() => /^6 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 30_000 });
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
 
-  async 'a tolerance that is not a number is refused in the page'({ browser, url }) {
-    const { page, context } = await openPage(browser, url);
-    await compute(page, { tol: 'abc' });
-    const text = await page.locator('#error').textContent();
-    check(text.startsWith('tol:') && text.includes('abc'), `error is "${text}"`);
-    const status = await page.locator('#status').textContent();
-    check(status === 'Not computed.', `status is "${status}"`);
+  async 'a sweep finds the lag boundary; CSV, JSON, PNG and SVG downloads parse'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=sweep&preset=hover&s1=th0&s1a=0&s1b=0.6&s1n=13' });
+    await page.waitForFunction(() => /^13 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 60_000 });
+    const boundary = await page.locator('#sweep-boundary').textContent();
+    const m = /th0 ≈ ([0-9.]+) \(stable → unstable\)/.exec(boundary);
+    check(m, `no stable → unstable boundary reported: "${boundary}"`);
+    // The boundary lies between the CLI's last stable and first unstable grid points.
+    const lagAt = (th0) => cliReport(['--preset', 'hover', '--th0', String(th0)]).modes.find((x) => x.dof === 'lag').damping;
+    const b = Number(m[1]);
+    const lo = Math.floor(b / 0.05) * 0.05;
+    check(lagAt(Number(lo.toFixed(2))) < 0 && lagAt(Number((lo + 0.05).toFixed(2))) > 0, `the CLI does not put the boundary between ${lo} and ${lo + 0.05} (page: ${b})`);
+    const csv = await download(page, page.locator('#view-sweep .table-block[data-name="sweep-th0"] button:has-text("CSV")'));
+    check(csv.name === 'sweep-th0.csv', `CSV file name ${csv.name}`);
+    const rows = parseCsv(csv.bytes.toString('utf8'));
+    check(rows.length === 14, `the CSV has ${rows.length} lines, 1 header + 13 expected`);
+    check(rows[0][0] === 'th0' && rows[0].includes('lag_damping'), `CSV header: ${rows[0]}`);
+    const col = rows[0].indexOf('lag_damping');
+    const th0s = rows.slice(1).map((r) => Number(r[0]));
+    check(th0s[0] === 0 && th0s[12] === 0.6 && Math.abs(th0s[6] - 0.3) < 1e-15, `CSV th0 column: ${th0s}`);
+    const cliLag = lagAt(0.3);
+    const csvLag = Number(rows[7][col]);
+    check(Math.abs(csvLag - cliLag) < 1e-7, `CSV lag damping at th0 = 0.3 is ${csvLag}, the CLI's ${cliLag}`);
+    const json = await download(page, page.locator('#view-sweep .table-block[data-name="sweep-th0"] button:has-text("JSON")'));
+    const data = JSON.parse(json.bytes.toString('utf8'));
+    check(Array.isArray(data) && data.length === 13 && data[6].lag_damping === csvLag && data[6].th0 === th0s[6], 'the JSON export does not match the CSV');
+    const png = await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-th0-damping"] button:has-text("PNG")'));
+    const info = pngInfo(png.bytes);
+    const canvas = await page.locator('#view-sweep figure.chart[data-name="sweep-th0-damping"] canvas').evaluate((c) => ({ w: c.width, h: c.height }));
+    check(info.width === canvas.w && info.height > canvas.h, `PNG ${info.width}×${info.height} against the chart canvas ${canvas.w}×${canvas.h}`);
+    const svgFile = await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-th0-damping"] button:has-text("SVG")'));
+    const svgText = svgFile.bytes.toString('utf8');
+    check(/<svg[^>]*xmlns="http:\/\/www.w3.org\/2000\/svg"/.test(svgText) && (svgText.match(/<polyline/g) ?? []).length === 2, 'the chart SVG lacks its two mode curves');
+    // The map and the complex plane are our own SVG: PNG from the SVG at twice its size.
+    await setField(page, '#map-mxn', '5');
+    await setField(page, '#map-myn', '4');
+    await page.click('#map-run');
+    await page.waitForFunction(() => /^20 points in/.test(document.getElementById('map-status').textContent), null, { timeout: 60_000 });
+    const mapPng = pngInfo((await download(page, page.locator('#view-sweep figure[data-name="stability-map"] button:has-text("PNG")'))).bytes);
+    check(mapPng.width === 1280 && mapPng.height === 940, `map PNG is ${mapPng.width}×${mapPng.height}, 1280×940 expected`);
+    await page.click('#tab-result');
+    await resultDone(page);
+    const modesCsv = parseCsv((await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("CSV")'))).bytes.toString('utf8'));
+    const rep = await pageReport(page);
+    check(modesCsv.length === 1 + rep.modes.length, `modes CSV has ${modesCsv.length} lines`);
+    check(Number(modesCsv[1][modesCsv[0].indexOf('damping')]) === rep.modes[0].damping, 'the modes CSV does not carry the damping at full precision');
+    const planePng = pngInfo((await download(page, page.locator('#view-result figure[data-name="multipliers"] button:has-text("PNG")'))).bytes);
+    check(planePng.width === 760 && planePng.height === 840, `complex-plane PNG is ${planePng.width}×${planePng.height}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'compare and paper views compute their tables'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=compare&cn=4' });
+    await page.waitForFunction(() => /runs in/.test(document.getElementById('compare-status').textContent), null, { timeout: 60_000 });
+    const rows = await page.locator('#compare-table tbody tr').count();
+    const methods = await page.locator('#view-compare .methods input').count();
+    check(rows >= methods * 2, `the work-precision table has ${rows} rows for ${methods} methods`);
+    const charts = await page.locator('#view-compare figure.chart').count();
+    check(charts === 2, `the Compare view draws ${charts} charts`);
+    // Errors fall as the tolerance tightens (for the adaptive reference method).
+    const errs = await page.locator('#compare-table tbody tr:has(td:text-is("dopri5")) td:nth-child(8)').allTextContents();
+    check(errs.length === 4 && Number(errs[3]) < Number(errs[0]), `dopri5's damping errors do not fall: ${errs}`);
+    await page.click('#tab-paper');
+    await page.click('#paper-run');
+    await page.waitForFunction(() => /^Computed in/.test(document.getElementById('paper-status').textContent), null, { timeout: 90_000 });
+    const known = await page.locator('#paper-known').textContent();
+    check(/No round parameter set reproduces Table 2/.test(known) && /is a fit/.test(known) && /Peters/.test(known) && /trim/.test(known), 'the note on what is known of the paper is missing');
+    const t3 = await page.locator('#table3-data tbody tr').count();
+    check(t3 === 4, `Table 3 has ${t3} rows`);
+    const t2 = await page.locator('#table2-data tbody tr td:first-child').allTextContents();
+    check(t2.filter((s) => s === 'paper').length === 7 && t2.filter((s) => s === 'ours').length >= 3, `Table 2 rows: ${t2}`);
+    check(await page.locator('#figures figure.chart').count() === 4, 'Figures 1 to 4 are not all drawn');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'a screenshot of every view at 1366×768'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url);
+    await shot(page, 'model');
+    await page.click('#tab-result');
+    await resultDone(page);
+    await shot(page, 'result');
+    await page.click('#tab-paper');
+    await page.click('#paper-run');
+    await page.waitForFunction(() => /^Computed in/.test(document.getElementById('paper-status').textContent), null, { timeout: 90_000 });
+    await shot(page, 'paper');
+    await page.locator('#table3-data').scrollIntoViewIfNeeded();
+    await shot(page, 'paper-tables');
+    await page.locator('#figures').scrollIntoViewIfNeeded();
+    await shot(page, 'paper-figures');
+    await page.click('#tab-compare');
+    await page.click('#compare-run');
+    await page.waitForFunction(() => /runs in/.test(document.getElementById('compare-status').textContent), null, { timeout: 60_000 });
+    await shot(page, 'compare');
+    await page.click('#tab-sweep');
+    await page.click('#sweep-run');
+    await page.click('#map-run');
+    await page.waitForFunction(() => /points in/.test(document.getElementById('sweep-status').textContent) && /points in/.test(document.getElementById('map-status').textContent), null, { timeout: 90_000 });
+    await shot(page, 'sweep');
+    await page.locator('#map-out figure').scrollIntoViewIfNeeded();
+    await shot(page, 'sweep-map');
+    await page.click('#tab-learn');
+    await shot(page, 'learn');
+    check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
 };

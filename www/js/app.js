@@ -1,0 +1,107 @@
+// Floquet Lab: boots the worker pool, reads the state from the link, mounts the views and
+// the tabs that switch between them.
+import { el, message } from './dom.js';
+import { WorkerPool } from './pool.js';
+import { mountProgress } from './progress.js';
+import { Store, VIEWS } from './state.js';
+import { mountModel } from './views/model.js';
+import { mountResult } from './views/result.js';
+import { mountPaper } from './views/paper.js';
+import { mountCompare } from './views/compare.js';
+import { mountSweep } from './views/sweep.js';
+import { mountLearn } from './views/learn.js';
+
+const TITLES = { model: 'Model and method', result: 'Result', paper: 'Paper', compare: 'Compare', sweep: 'Sweep', learn: 'Learn' };
+const MOUNT = { model: mountModel, result: mountResult, paper: mountPaper, compare: mountCompare, sweep: mountSweep, learn: mountLearn };
+
+const statusLine = document.getElementById('app-status');
+const notices = document.getElementById('notices');
+
+function notice(text, kind = 'warn') {
+  const close = el('button', { type: 'button', class: 'small secondary', text: 'Dismiss', 'aria-label': 'Dismiss this message' });
+  const item = el('div', { class: `notice ${kind}`, role: kind === 'warn' ? 'alert' : 'status' }, el('span', { text }), close);
+  close.addEventListener('click', () => item.remove());
+  notices.append(item);
+  return item;
+}
+
+function boot(info, pool) {
+  const cat = info.catalogue;
+  const store = new Store(cat);
+  const tablist = document.getElementById('tabs');
+  const panels = document.getElementById('views');
+  const tabs = new Map();
+  const views = new Map();
+  const ctx = {
+    store, cat, pool, capabilities: info.capabilities, notice,
+    show: (view, opts) => select(view, opts),
+    copyLink: async () => {
+      const link = store.link();
+      const field = document.getElementById('share-link');
+      field.value = link;
+      field.hidden = false;
+      try {
+        await navigator.clipboard.writeText(link);
+        statusLine.textContent = 'Link copied: opening it reproduces these numbers.';
+      } catch {
+        field.select();
+        statusLine.textContent = 'The link is shown above the tabs: copy it from there (the browser refused clipboard access).';
+      }
+    },
+  };
+  for (const v of VIEWS) {
+    const tab = el('button', { type: 'button', role: 'tab', id: `tab-${v}`, 'aria-controls': `view-${v}`, 'aria-selected': 'false', tabindex: '-1', text: TITLES[v] });
+    tab.addEventListener('click', () => select(v));
+    tablist.append(tab);
+    tabs.set(v, tab);
+    const panel = el('section', { role: 'tabpanel', id: `view-${v}`, 'aria-labelledby': `tab-${v}`, class: 'view', hidden: true, tabindex: '0' });
+    panels.append(panel);
+  }
+  // Arrow keys move between tabs (WAI-ARIA tabs pattern); Home/End go to the ends.
+  tablist.addEventListener('keydown', (e) => {
+    const i = VIEWS.indexOf(store.state.view);
+    const next = { ArrowRight: i + 1, ArrowLeft: i - 1, Home: 0, End: VIEWS.length - 1 }[e.key];
+    if (next === undefined) return;
+    e.preventDefault();
+    const v = VIEWS[(next + VIEWS.length) % VIEWS.length];
+    select(v);
+    tabs.get(v).focus();
+  });
+  for (const v of VIEWS) views.set(v, MOUNT[v](document.getElementById(`view-${v}`), ctx));
+
+  function select(view, opts = {}) {
+    if (store.state.view !== view) store.set({ view });
+    for (const [v, tab] of tabs) {
+      const on = v === view;
+      tab.setAttribute('aria-selected', String(on));
+      tab.tabIndex = on ? 0 : -1;
+      document.getElementById(`view-${v}`).hidden = !on;
+    }
+    document.title = `${TITLES[view]} · Floquet Lab`;
+    views.get(view).activate(opts);
+  }
+
+  for (const m of store.messages) notice(m);
+  document.getElementById('version').textContent =
+    `floquet-lab ${info.version} (WebAssembly), ${pool.size} worker${pool.size === 1 ? '' : 's'} (navigator.hardwareConcurrency = ${navigator.hardwareConcurrency ?? 'unknown'})`;
+  document.getElementById('copy-link').addEventListener('click', () => ctx.copyLink());
+  document.getElementById('copy-link').disabled = false;
+  statusLine.textContent = 'Ready.';
+  // A shared link shows its view with its numbers computed.
+  select(store.state.view, { fromLink: store.fromLink });
+  document.body.dataset.ready = 'true';
+}
+
+mountProgress(document.getElementById('jobs'));
+const pool = new WorkerPool(navigator.hardwareConcurrency, (info) => {
+  try {
+    boot(info, pool);
+  } catch (e) {
+    statusLine.textContent = 'Failed to start.';
+    notice(`The page failed to start: ${message(e)}`);
+    throw e;
+  }
+}, (error) => {
+  statusLine.textContent = 'Unavailable.';
+  notice(error);
+});

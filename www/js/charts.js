@@ -1,0 +1,284 @@
+// Line and scatter charts drawn by uPlot (www/vendor/uplot, MIT), with log axes, a tooltip
+// that follows the cursor, thick lines and large type for print and projectors, vertical
+// markers (a stability boundary), and exports: PNG from uPlot's own canvas, SVG redrawn
+// from the same data and scales.
+import uPlot from '../vendor/uplot/uPlot.esm.js';
+import { el, fmt, svg } from './dom.js';
+import { download, exportButtons, svgBlob } from './export.js';
+
+/** Okabe-Ito colours (distinct for colour-blind readers), with dashes for print. */
+export const COLORS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#E69F00', '#56B4E9', '#000000', '#8C6D1F'];
+const DASHES = [[], [10, 5], [3, 4], [12, 4, 3, 4], [6, 3], [2, 2], [14, 6], [8, 3, 2, 3]];
+const FONT = '14px system-ui, sans-serif';
+const AXIS_FONT = 'bold 14px system-ui, sans-serif';
+
+function tooltipPlugin(spec) {
+  let tip;
+  return {
+    hooks: {
+      init: (u) => {
+        tip = el('div', { class: 'chart-tip', hidden: true });
+        u.over.append(tip);
+        u.over.addEventListener('mouseleave', () => { tip.hidden = true; });
+      },
+      setCursor: (u) => {
+        const i = u.cursor.idx;
+        if (i === null || i === undefined) { tip.hidden = true; return; }
+        const lines = [`${spec.x.label}: ${fmt(u.data[0][i], 6)}`];
+        u.series.forEach((s, k) => {
+          if (k === 0 || !s.show) return;
+          const v = u.data[k][i];
+          if (v !== null && v !== undefined) lines.push(`${s.label}: ${fmt(v, 6)}`);
+        });
+        if (lines.length === 1) { tip.hidden = true; return; }
+        tip.replaceChildren(...lines.map((t) => el('div', { text: t })));
+        tip.hidden = false;
+        const left = u.cursor.left;
+        const top = u.cursor.top;
+        const flip = left > u.over.clientWidth * 0.6;
+        tip.style.left = flip ? '' : `${left + 12}px`;
+        tip.style.right = flip ? `${u.over.clientWidth - left + 12}px` : '';
+        tip.style.top = `${Math.max(0, top - 10)}px`;
+      },
+    },
+  };
+}
+
+function markerPlugin(spec) {
+  return {
+    hooks: {
+      draw: (u) => {
+        const ctx = u.ctx;
+        for (const m of spec.markers ?? []) {
+          const x = u.valToPos(m.x, 'x', true);
+          ctx.save();
+          ctx.strokeStyle = m.color ?? '#a4262c';
+          ctx.lineWidth = 2 * devicePixelRatio;
+          ctx.setLineDash([6 * devicePixelRatio, 4 * devicePixelRatio]);
+          ctx.beginPath();
+          ctx.moveTo(x, u.bbox.top);
+          ctx.lineTo(x, u.bbox.top + u.bbox.height);
+          ctx.stroke();
+          ctx.fillStyle = m.color ?? '#a4262c';
+          ctx.font = `${13 * devicePixelRatio}px system-ui, sans-serif`;
+          ctx.fillText(m.label, x + 4 * devicePixelRatio, u.bbox.top + 14 * devicePixelRatio);
+          ctx.restore();
+        }
+        for (const h of spec.hlines ?? []) {
+          const y = u.valToPos(h.y, 'y', true);
+          ctx.save();
+          ctx.strokeStyle = h.color ?? '#444';
+          ctx.lineWidth = 1.5 * devicePixelRatio;
+          ctx.beginPath();
+          ctx.moveTo(u.bbox.left, y);
+          ctx.lineTo(u.bbox.left + u.bbox.width, y);
+          ctx.stroke();
+          ctx.restore();
+        }
+      },
+    },
+  };
+}
+
+function axisValues(log) {
+  return (u, splits) => splits.map((v) => (v === null ? '' : log ? fmt(v, 2) : fmt(v, 4)));
+}
+
+/**
+ * A chart in `container`.
+ * spec: {name, title, x: {label, log}, y: {label, log}, series: [{label, points?, line?}],
+ *        data: [xs, ys…] (aligned, null for gaps), markers: [{x, label}], hlines: [{y}], height}
+ */
+export function lineChart(container, spec) {
+  const figure = el('figure', { class: 'chart', 'data-name': spec.name });
+  const title = el('figcaption', { text: spec.title });
+  const plot = el('div', { class: 'chart-plot' });
+  figure.append(title, plot);
+  container.append(figure);
+  const width = Math.max(320, Math.min(container.clientWidth || 640, 900));
+  const opts = {
+    width,
+    height: spec.height ?? 320,
+    pxAlign: 0,
+    scales: {
+      x: spec.x.log ? { distr: 3, log: 10 } : { time: false },
+      y: spec.y.log ? { distr: 3, log: 10 } : {},
+    },
+    axes: [
+      { label: spec.x.label, labelFont: AXIS_FONT, font: FONT, size: 44, values: axisValues(spec.x.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' } },
+      { label: spec.y.label, labelFont: AXIS_FONT, font: FONT, size: 76, values: axisValues(spec.y.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' } },
+    ],
+    series: [
+      { label: spec.x.label, value: (u, v) => fmt(v, 6) },
+      ...spec.series.map((s, i) => ({
+        label: s.label,
+        stroke: COLORS[i % COLORS.length],
+        width: 2.5,
+        dash: DASHES[i % DASHES.length],
+        spanGaps: true,
+        points: { show: s.points ?? true, size: 7, fill: COLORS[i % COLORS.length] },
+        paths: s.line === false ? () => null : undefined,
+        value: (u, v) => fmt(v, 6),
+      })),
+    ],
+    legend: { show: true },
+    cursor: { points: { size: 9 } },
+    plugins: [tooltipPlugin(spec), markerPlugin(spec)],
+  };
+  const u = new uPlot(opts, spec.data, plot);
+  const fit = () => {
+    const w = Math.max(320, Math.min(container.clientWidth || width, 900));
+    if (Math.abs(w - u.width) > 4) u.setSize({ width: w, height: u.height });
+  };
+  const ro = new ResizeObserver(fit);
+  ro.observe(container);
+  const exports = exportButtons(spec.title, [
+    ['PNG', async () => download(`${spec.name}.png`, await chartPng(u, spec))],
+    ['SVG', () => download(`${spec.name}.svg`, svgBlob(chartSvg(u, spec)))],
+  ]);
+  figure.append(exports);
+  return { u, figure, destroy: () => { ro.disconnect(); u.destroy(); figure.remove(); } };
+}
+
+function legendEntries(spec) {
+  return spec.series.map((s, i) => ({ label: s.label, color: COLORS[i % COLORS.length], dash: DASHES[i % DASHES.length] }));
+}
+
+/** uPlot's canvas (axes, grid, series) with the title above and the legend below. */
+export async function chartPng(u, spec) {
+  const src = u.ctx.canvas;
+  const r = src.width / u.width;
+  const head = Math.round(30 * r);
+  const entries = legendEntries(spec);
+  const foot = Math.round((12 + 22 * Math.ceil(entries.length / 3)) * r);
+  const canvas = el('canvas', { width: src.width, height: src.height + head + foot });
+  const ctx = canvas.getContext('2d');
+  ctx.fillStyle = '#fff';
+  ctx.fillRect(0, 0, canvas.width, canvas.height);
+  ctx.fillStyle = '#14212b';
+  ctx.font = `bold ${16 * r}px system-ui, sans-serif`;
+  ctx.fillText(spec.title, 10 * r, 21 * r);
+  ctx.drawImage(src, 0, head);
+  ctx.font = `${14 * r}px system-ui, sans-serif`;
+  const colW = canvas.width / 3;
+  entries.forEach((e, i) => {
+    const x = (i % 3) * colW + 10 * r;
+    const y = src.height + head + (18 + 22 * Math.floor(i / 3)) * r;
+    ctx.strokeStyle = e.color;
+    ctx.lineWidth = 2.5 * r;
+    ctx.setLineDash(e.dash.map((d) => d * r));
+    ctx.beginPath();
+    ctx.moveTo(x, y - 5 * r);
+    ctx.lineTo(x + 28 * r, y - 5 * r);
+    ctx.stroke();
+    ctx.setLineDash([]);
+    ctx.fillStyle = '#14212b';
+    ctx.fillText(e.label, x + 36 * r, y);
+  });
+  return new Promise((resolve) => canvas.toBlob(resolve, 'image/png'));
+}
+
+/** Ticks: powers of ten on a log scale, 1-2-5 steps on a linear one. */
+export function ticks(min, max, log) {
+  if (!(max > min)) return [min];
+  if (log) {
+    const out = [];
+    const a = Math.ceil(Math.log10(min) - 1e-9);
+    const b = Math.floor(Math.log10(max) + 1e-9);
+    const step = Math.max(1, Math.ceil((b - a + 1) / 8));
+    for (let k = a; k <= b; k += step) out.push(10 ** k);
+    return out;
+  }
+  const raw = (max - min) / 6;
+  const mag = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 5, 10].map((m) => m * mag).find((s) => s >= raw) ?? 10 * mag;
+  const out = [];
+  for (let v = Math.ceil(min / step - 1e-9) * step; v <= max + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  return out;
+}
+
+/** The chart redrawn as SVG from its data and uPlot's current scales. */
+export function chartSvg(u, spec) {
+  const W = 760;
+  const H = 440;
+  const entries = legendEntries(spec);
+  const legendH = 22 * Math.ceil(entries.length / 3) + 10;
+  const m = { l: 92, r: 20, t: 44, b: 62 + legendH };
+  const pw = W - m.l - m.r;
+  const ph = H - m.t - m.b;
+  const sx = u.scales.x;
+  const sy = u.scales.y;
+  const map = (v, s, len, flip) => {
+    const f = spec[s === sx ? 'x' : 'y'].log
+      ? (Math.log10(v) - Math.log10(s.min)) / (Math.log10(s.max) - Math.log10(s.min))
+      : (v - s.min) / (s.max - s.min);
+    return flip ? len * (1 - f) : len * f;
+  };
+  const X = (v) => m.l + map(v, sx, pw, false);
+  const Y = (v) => m.t + map(v, sy, ph, true);
+  const root = svg('svg', { width: W, height: H, viewBox: `0 0 ${W} ${H}`, 'font-family': 'system-ui, sans-serif', 'font-size': 14 });
+  root.append(svg('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }));
+  root.append(svg('text', { x: 10, y: 24, 'font-size': 16, 'font-weight': 'bold', fill: '#14212b', text: spec.title }));
+  const grid = svg('g', { stroke: '#e2e7eb' });
+  const labels = svg('g', { fill: '#14212b' });
+  for (const t of ticks(sx.min, sx.max, spec.x.log)) {
+    const x = X(t);
+    grid.append(svg('line', { x1: x, x2: x, y1: m.t, y2: m.t + ph }));
+    labels.append(svg('text', { x, y: m.t + ph + 20, 'text-anchor': 'middle', text: fmt(t, spec.x.log ? 2 : 4) }));
+  }
+  for (const t of ticks(sy.min, sy.max, spec.y.log)) {
+    const y = Y(t);
+    grid.append(svg('line', { x1: m.l, x2: m.l + pw, y1: y, y2: y }));
+    labels.append(svg('text', { x: m.l - 8, y: y + 5, 'text-anchor': 'end', text: fmt(t, spec.y.log ? 2 : 4) }));
+  }
+  root.append(grid, labels);
+  root.append(svg('rect', { x: m.l, y: m.t, width: pw, height: ph, fill: 'none', stroke: '#14212b' }));
+  root.append(svg('text', { x: m.l + pw / 2, y: m.t + ph + 44, 'text-anchor': 'middle', 'font-weight': 'bold', text: spec.x.label }));
+  root.append(svg('text', { x: 18, y: m.t + ph / 2, 'text-anchor': 'middle', 'font-weight': 'bold', transform: `rotate(-90 18 ${m.t + ph / 2})`, text: spec.y.label }));
+  const clip = svg('clipPath', { id: 'plot-area' }, svg('rect', { x: m.l, y: m.t, width: pw, height: ph }));
+  root.append(svg('defs', {}, clip));
+  const body = svg('g', { 'clip-path': 'url(#plot-area)' });
+  const xs = u.data[0];
+  spec.series.forEach((s, k) => {
+    const ys = u.data[k + 1];
+    const color = COLORS[k % COLORS.length];
+    const pts = [];
+    for (let i = 0; i < xs.length; i++) {
+      if (ys[i] === null || ys[i] === undefined || xs[i] === null) continue;
+      if ((spec.y.log && ys[i] <= 0) || (spec.x.log && xs[i] <= 0)) continue;
+      pts.push([X(xs[i]), Y(ys[i])]);
+    }
+    if (s.line !== false && pts.length > 1) {
+      body.append(svg('polyline', {
+        points: pts.map((p) => `${p[0].toFixed(2)},${p[1].toFixed(2)}`).join(' '),
+        fill: 'none', stroke: color, 'stroke-width': 2.5, 'stroke-dasharray': DASHES[k % DASHES.length].join(' ') || null,
+      }));
+    }
+    if (s.points ?? true) for (const p of pts) body.append(svg('circle', { cx: p[0].toFixed(2), cy: p[1].toFixed(2), r: 3.5, fill: color }));
+  });
+  for (const mk of spec.markers ?? []) {
+    const x = X(mk.x);
+    body.append(svg('line', { x1: x, x2: x, y1: m.t, y2: m.t + ph, stroke: '#a4262c', 'stroke-width': 2, 'stroke-dasharray': '6 4' }));
+    body.append(svg('text', { x: x + 4, y: m.t + 14, fill: '#a4262c', 'font-size': 13, text: mk.label }));
+  }
+  for (const h of spec.hlines ?? []) {
+    const y = Y(h.y);
+    body.append(svg('line', { x1: m.l, x2: m.l + pw, y1: y, y2: y, stroke: '#444', 'stroke-width': 1.5 }));
+  }
+  root.append(body);
+  entries.forEach((e, i) => {
+    const x = 10 + (i % 3) * (W / 3);
+    const y = H - legendH + 16 + 22 * Math.floor(i / 3);
+    root.append(svg('line', { x1: x, x2: x + 28, y1: y - 5, y2: y - 5, stroke: e.color, 'stroke-width': 2.5, 'stroke-dasharray': e.dash.join(' ') || null }));
+    root.append(svg('text', { x: x + 36, y, fill: '#14212b', text: e.label }));
+  });
+  return root;
+}
+
+/**
+ * Align series with different x values on one x axis (uPlot's join), for e.g. one
+ * work-precision curve per method: curves = [{xs, ys}], sorted by x inside each.
+ */
+export function align(curves) {
+  return uPlot.join(curves.map((c) => [c.xs, c.ys]));
+}

@@ -1,0 +1,64 @@
+// DOM helpers. Every text that comes from data, the URL or the user goes in through
+// textContent or setAttribute, never innerHTML.
+
+const SVG_NS = 'http://www.w3.org/2000/svg';
+
+function apply(node, attrs) {
+  for (const [k, v] of Object.entries(attrs ?? {})) {
+    if (v === undefined || v === null || v === false) continue;
+    if (k === 'text') node.textContent = String(v);
+    else if (k === 'class') node.setAttribute('class', v);
+    else if (k.startsWith('on') && typeof v === 'function') node.addEventListener(k.slice(2), v);
+    else if (k in node && !(node instanceof SVGElement) && typeof v !== 'string') node[k] = v;
+    else node.setAttribute(k, v === true ? '' : String(v));
+  }
+  return node;
+}
+
+function append(node, children) {
+  for (const c of children.flat()) {
+    if (c === null || c === undefined || c === false) continue;
+    node.append(c instanceof Node ? c : document.createTextNode(String(c)));
+  }
+  return node;
+}
+
+/** el('td', {class: 'x', text: '1'}) or el('p', {}, 'text', child, …). */
+export function el(tag, attrs, ...children) {
+  return append(apply(document.createElement(tag), attrs), children);
+}
+
+/** The same for SVG elements (attributes only, no properties). */
+export function svg(tag, attrs, ...children) {
+  const node = document.createElementNS(SVG_NS, tag);
+  for (const [k, v] of Object.entries(attrs ?? {})) {
+    if (v === undefined || v === null) continue;
+    if (k === 'text') node.textContent = String(v);
+    else node.setAttribute(k, String(v));
+  }
+  return append(node, children);
+}
+
+/** Numbers to `digits` significant figures without trailing zeros. */
+export function fmt(x, digits = 10) {
+  if (x === null || x === undefined) return '—';
+  if (typeof x !== 'number') return String(x);
+  if (!Number.isFinite(x)) return String(x);
+  if (x === 0) return '0';
+  const a = Math.abs(x);
+  if (a < 1e-4 || a >= 1e9) return x.toExponential(Math.max(0, digits - 1)).replace(/\.?0+e/, 'e');
+  return String(Number(x.toPrecision(digits)));
+}
+
+/** Seconds as a readable duration: "0.42 ms", "3.1 s", "2 min 5 s". */
+export function duration(seconds) {
+  if (!Number.isFinite(seconds)) return '—';
+  if (seconds < 1e-3) return `${(seconds * 1e6).toPrecision(3)} µs`;
+  if (seconds < 1) return `${(seconds * 1e3).toPrecision(3)} ms`;
+  if (seconds < 60) return `${seconds.toPrecision(2)} s`;
+  return `${Math.floor(seconds / 60)} min ${Math.round(seconds % 60)} s`;
+}
+
+export function message(e) {
+  return e && typeof e.message === 'string' ? e.message : String(e);
+}

@@ -1,0 +1,97 @@
+// Exports: tables as CSV and JSON, charts as PNG and SVG, all as downloads made in the page.
+import { el, fmt } from './dom.js';
+
+export function download(filename, blob) {
+  const url = URL.createObjectURL(blob);
+  const a = el('a', { href: url, download: filename, hidden: true });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+}
+
+function csvCell(v) {
+  if (v === null || v === undefined) return '';
+  const s = typeof v === 'number' ? String(v) : String(v);
+  return /[",\n\r]/.test(s) ? `"${s.replaceAll('"', '""')}"` : s;
+}
+
+/** RFC 4180 CSV: a header of the column keys, then one line per row, full precision. */
+export function toCsv(columns, rows) {
+  const lines = [columns.map((c) => csvCell(c.key)).join(',')];
+  for (const r of rows) lines.push(columns.map((c) => csvCell(r[c.key])).join(','));
+  return `${lines.join('\r\n')}\r\n`;
+}
+
+export function toJson(columns, rows, meta) {
+  const data = rows.map((r) => Object.fromEntries(columns.map((c) => [c.key, r[c.key] ?? null])));
+  return JSON.stringify(meta ? { ...meta, rows: data } : data, null, 2);
+}
+
+/** A row of export buttons. items: [[label, () => void], …] */
+export function exportButtons(what, items) {
+  return el('div', { class: 'exports', role: 'group', 'aria-label': `Export ${what}` },
+    items.map(([label, fn]) => el('button', { type: 'button', class: 'small', text: label, title: `Download ${what} as ${label}`, onclick: fn })));
+}
+
+/**
+ * A table with CSV and JSON export. columns: [{key, label, title?, format?(v, row), cls?(v, row)}];
+ * rows: objects with the raw values (exports carry them unformatted).
+ */
+export function dataTable({ name, caption, columns, rows, meta, id }) {
+  const table = el('table', { id, class: 'data' },
+    caption ? el('caption', { text: caption }) : null,
+    el('thead', {}, el('tr', {}, columns.map((c) => el('th', { scope: 'col', text: c.label ?? c.key, title: c.title })))),
+    el('tbody', {}, rows.map((r) => el('tr', {}, columns.map((c) => {
+      const v = r[c.key];
+      const text = c.format ? c.format(v, r) : typeof v === 'number' ? fmt(v) : v ?? '—';
+      return el('td', { class: [typeof v === 'number' ? '' : 'text', c.cls ? c.cls(v, r) : ''].join(' ').trim() || null, text });
+    })))),
+  );
+  const buttons = exportButtons(caption ?? name, [
+    ['CSV', () => download(`${name}.csv`, new Blob([toCsv(columns, rows)], { type: 'text/csv' }))],
+    ['JSON', () => download(`${name}.json`, new Blob([toJson(columns, rows, meta)], { type: 'application/json' }))],
+  ]);
+  return el('div', { class: 'table-block', 'data-name': name }, el('div', { class: 'table-scroll' }, table), buttons);
+}
+
+/** An SVG element as a standalone SVG file. */
+export function svgBlob(svgNode) {
+  const copy = svgNode.cloneNode(true);
+  copy.setAttribute('xmlns', 'http://www.w3.org/2000/svg');
+  const text = `<?xml version="1.0" encoding="UTF-8"?>\n${new XMLSerializer().serializeToString(copy)}`;
+  return new Blob([text], { type: 'image/svg+xml' });
+}
+
+/** Rasterise an SVG element to a PNG blob at `scale` times its size (white background). */
+export async function svgToPng(svgNode, scale = 2) {
+  const w = Number(svgNode.getAttribute('width')) || svgNode.viewBox.baseVal.width;
+  const h = Number(svgNode.getAttribute('height')) || svgNode.viewBox.baseVal.height;
+  const url = URL.createObjectURL(svgBlob(svgNode));
+  try {
+    const img = new Image();
+    img.width = w;
+    img.height = h;
+    await new Promise((resolve, reject) => {
+      img.onload = resolve;
+      img.onerror = () => reject(new Error('the SVG could not be rasterised'));
+      img.src = url;
+    });
+    const canvas = el('canvas', { width: Math.round(w * scale), height: Math.round(h * scale) });
+    const ctx = canvas.getContext('2d');
+    ctx.fillStyle = '#fff';
+    ctx.fillRect(0, 0, canvas.width, canvas.height);
+    ctx.drawImage(img, 0, 0, canvas.width, canvas.height);
+    return await new Promise((resolve) => canvas.toBlob(resolve, 'image/png'));
+  } finally {
+    URL.revokeObjectURL(url);
+  }
+}
+
+/** PNG and SVG buttons for a figure that can make its SVG. */
+export function figureExports(name, what, makeSvg) {
+  return exportButtons(what, [
+    ['PNG', async () => download(`${name}.png`, await svgToPng(makeSvg()))],
+    ['SVG', () => download(`${name}.svg`, svgBlob(makeSvg()))],
+  ]);
+}

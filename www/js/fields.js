@@ -1,0 +1,36 @@
+// Form inputs bound to state fields: the text is checked by the URL codec's own rules
+// (state.parseField), so the form and the link accept exactly the same values; a refused
+// value is named with its field and range and leaves the state alone.
+import { el } from './dom.js';
+import { FieldError, parseField } from './state.js';
+
+/**
+ * A text input for state field `key`. `error` is the element that shows its message;
+ * `empty` (when given) is the value an empty input stands for.
+ */
+export function stateInput(store, key, label, { id, error, empty, attrs = {} } = {}) {
+  const input = el('input', { id: id ?? `f-${key}`, type: 'text', autocomplete: 'off', spellcheck: 'false', ...attrs });
+  input.addEventListener('change', () => {
+    const text = input.value.trim();
+    try {
+      const value = text === '' && empty !== undefined ? empty : parseField(store.byKey.get(key), text, store.state);
+      showError(input, error, '');
+      store.set({ [key]: value });
+    } catch (e) {
+      if (!(e instanceof FieldError)) throw e;
+      showError(input, error, `${label}: ${e.message}`);
+    }
+  });
+  return input;
+}
+
+export function showError(input, error, text) {
+  error.textContent = text;
+  error.hidden = text === '';
+  input.setAttribute('aria-invalid', text === '' ? 'false' : 'true');
+}
+
+/** Show a state value in an input, unless the input holds a refused value being corrected. */
+export function syncInput(input, value) {
+  if (input.getAttribute('aria-invalid') !== 'true') input.value = value === null || value === undefined ? '' : String(value);
+}

@@ -1,0 +1,167 @@
+// A pool of module workers (worker.js), one per core (navigator.hardwareConcurrency).
+//
+// pool.submit(tasks, label) returns a Job: its tasks are queued and handed to idle workers;
+// job.promise resolves, when all have answered or the job was cancelled, to
+// {cancelled, results}, results[i] = {ok: true, value} | {ok: false, error} in task order.
+// job.cancel() drops the job's queued tasks and terminates the workers running its tasks
+// at once (a wasm call cannot be interrupted any other way), replacing them by fresh ones.
+
+const WORKER_URL = new URL('./worker.js', import.meta.url);
+
+export class Job {
+  constructor(pool, tasks, label) {
+    this.pool = pool;
+    this.label = label;
+    this.total = tasks.length;
+    this.done = 0;
+    this.failed = 0;
+    this.results = new Array(tasks.length);
+    this.started = performance.now();
+    this.finished = false;
+    this.cancelled = false;
+    this.listeners = [];
+    this.promise = new Promise((resolve) => { this.resolve = resolve; });
+    if (tasks.length === 0) this.finish();
+  }
+
+  /** fn(job) after each answered task. */
+  onProgress(fn) { this.listeners.push(fn); }
+
+  settle(index, result) {
+    if (this.finished) return;
+    this.results[index] = result;
+    this.done += 1;
+    if (!result.ok) this.failed += 1;
+    for (const fn of this.listeners) fn(this);
+    if (this.done === this.total) this.finish();
+  }
+
+  finish() {
+    this.finished = true;
+    this.elapsed = (performance.now() - this.started) / 1e3;
+    this.resolve({ cancelled: this.cancelled, results: this.results });
+    this.pool.forget(this);
+  }
+
+  /** Seconds left, estimated from the pace so far; null before the first answer. */
+  remaining() {
+    if (this.done === 0) return null;
+    const elapsed = (performance.now() - this.started) / 1e3;
+    return (elapsed / this.done) * (this.total - this.done);
+  }
+
+  cancel() {
+    if (this.finished) return;
+    this.cancelled = true;
+    this.pool.cancel(this);
+  }
+}
+
+export class WorkerPool {
+  /**
+   * @param {number} size  workers (defaults to the machine's cores)
+   * @param {(info) => void} onReady  once, with {version, catalogue, capabilities} of the first worker
+   * @param {(error: string) => void} onFatal  the wasm module or the worker script cannot load
+   */
+  constructor(size, onReady, onFatal) {
+    this.size = Math.max(1, Math.min(size || navigator.hardwareConcurrency || 2, 64));
+    this.onReady = onReady;
+    this.onFatal = onFatal;
+    this.readyOnce = false;
+    this.broken = false;
+    this.queue = [];
+    this.jobs = new Set();
+    this.nextId = 1;
+    this.slots = [];
+    for (let i = 0; i < this.size; i++) this.slots.push(this.spawn());
+  }
+
+  /** Start a worker in `slot` (a new slot when none is given). */
+  spawn(slot = { worker: null, task: null, ready: false }) {
+    const worker = new Worker(WORKER_URL, { type: 'module' });
+    worker.addEventListener('message', (event) => this.receive(slot, event.data));
+    worker.addEventListener('error', (event) => {
+      event.preventDefault();
+      this.fail(`the compute worker failed: ${event.message || 'could not load worker.js'}`);
+    });
+    slot.worker = worker;
+    slot.task = null;
+    slot.ready = false;
+    return slot;
+  }
+
+  receive(slot, msg) {
+    if (msg.type === 'ready') {
+      slot.ready = true;
+      if (!this.readyOnce) {
+        this.readyOnce = true;
+        this.info = msg;
+        this.onReady(msg);
+      }
+      this.pump();
+    } else if (msg.type === 'init-error') {
+      this.fail(msg.error);
+    } else if (msg.type === 'result') {
+      const task = slot.task;
+      slot.task = null;
+      if (msg.fatal) this.replace(slot);
+      if (task && task.id === msg.id) {
+        task.job.settle(task.index, msg.ok ? { ok: true, value: msg.value } : { ok: false, error: msg.error });
+      }
+      this.pump();
+    }
+  }
+
+  fail(error) {
+    if (this.broken) return;
+    this.broken = true;
+    for (const job of [...this.jobs]) {
+      for (let i = 0; i < job.total; i++) if (!job.results[i]) job.settle(i, { ok: false, error });
+    }
+    this.queue = [];
+    this.onFatal(error);
+  }
+
+  /** Terminate the worker of `slot` and start a fresh one in its place. */
+  replace(slot) {
+    slot.worker.terminate();
+    this.spawn(slot);
+  }
+
+  /** Queue tasks [{kind, payload}] as one job. */
+  submit(tasks, label) {
+    const job = new Job(this, tasks, label);
+    if (this.broken) {
+      tasks.forEach((_, i) => job.settle(i, { ok: false, error: 'the compute workers are not available' }));
+      return job;
+    }
+    if (tasks.length > 0) this.jobs.add(job);
+    tasks.forEach((t, index) => this.queue.push({ id: this.nextId++, job, index, kind: t.kind, payload: t.payload }));
+    this.pump();
+    return job;
+  }
+
+  pump() {
+    for (const slot of this.slots) {
+      if (this.queue.length === 0) return;
+      if (!slot.ready || slot.task) continue;
+      const task = this.queue.shift();
+      slot.task = task;
+      slot.worker.postMessage({ id: task.id, kind: task.kind, payload: task.payload });
+    }
+  }
+
+  cancel(job) {
+    this.queue = this.queue.filter((t) => t.job !== job);
+    for (const slot of this.slots) {
+      if (slot.task && slot.task.job === job) this.replace(slot);
+    }
+    job.finish();
+    this.pump();
+  }
+
+  forget(job) { this.jobs.delete(job); }
+
+  /** Workers busy now. */
+  busy() { return this.slots.filter((s) => s.task).length; }
+}

@@ -1,0 +1,45 @@
+// Progress of running jobs: a bar with the count and an estimate of the time left, and a
+// Cancel button, for every job still running after SHOW_AFTER seconds. Jobs shorter than
+// that never flash a bar.
+import { duration, el } from './dom.js';
+
+const SHOW_AFTER_MS = 200;
+let area;
+
+export function mountProgress(container) {
+  area = container;
+}
+
+/** Show job's progress in the shared area; resolves like job.promise. */
+export function track(job) {
+  let row = null;
+  let bar;
+  let text;
+  const update = () => {
+    if (!row) return;
+    bar.max = job.total;
+    bar.value = job.done;
+    const left = job.remaining();
+    const elapsed = (performance.now() - job.started) / 1e3;
+    const failed = job.failed ? ` · ${job.failed} failed` : '';
+    text.textContent = `${job.done} of ${job.total}${failed} · ${duration(elapsed)} so far · ` +
+      (left === null ? 'estimating the time left…' : `about ${duration(left)} left`);
+  };
+  const show = () => {
+    if (job.finished) return;
+    bar = el('progress', { max: job.total, value: job.done, 'aria-label': `${job.label}: progress` });
+    text = el('span', { class: 'progress-text' });
+    const cancel = el('button', { type: 'button', class: 'secondary cancel', text: 'Cancel', onclick: () => job.cancel() });
+    row = el('div', { class: 'job', role: 'status', 'data-job': job.label }, el('strong', { text: job.label }), bar, text, cancel);
+    area.append(row);
+    update();
+  };
+  const timer = setTimeout(show, SHOW_AFTER_MS);
+  const ticker = setInterval(update, 250);
+  job.onProgress(update);
+  return job.promise.finally(() => {
+    clearTimeout(timer);
+    clearInterval(ticker);
+    if (row) row.remove();
+  });
+}

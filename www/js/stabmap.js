@@ -1,0 +1,104 @@
+// The stability map of a two-parameter sweep (own SVG): each grid cell coloured by the
+// damping of the least damped mode (blue stable, red unstable), the boundary Re η = 0
+// drawn by marching squares on the grid values.
+import { fmt, svg } from './dom.js';
+import { ticks } from './charts.js';
+
+/** Diverging colour for damping d, saturating at ±scale. */
+function color(d, scale) {
+  if (!Number.isFinite(d)) return '#bbb';
+  const t = Math.max(-1, Math.min(1, d / scale));
+  const mix = (a, b, f) => Math.round(a + (b - a) * f);
+  if (t <= 0) { const f = -t; return `rgb(${mix(247, 33, f)},${mix(247, 102, f)},${mix(247, 172, f)})`; }
+  return `rgb(${mix(247, 178, t)},${mix(247, 24, t)},${mix(247, 43, t)})`;
+}
+
+/** Points of the zero contour between grid nodes (linear interpolation on each cell edge). */
+export function zeroContour(xs, ys, z) {
+  const segs = [];
+  const at = (i, j) => z[j][i];
+  const cross = (x0, y0, v0, x1, y1, v1) => { const f = v0 / (v0 - v1); return [x0 + f * (x1 - x0), y0 + f * (y1 - y0)]; };
+  for (let j = 0; j + 1 < ys.length; j++) {
+    for (let i = 0; i + 1 < xs.length; i++) {
+      const c = [[xs[i], ys[j], at(i, j)], [xs[i + 1], ys[j], at(i + 1, j)], [xs[i + 1], ys[j + 1], at(i + 1, j + 1)], [xs[i], ys[j + 1], at(i, j + 1)]];
+      if (c.some((p) => !Number.isFinite(p[2]))) continue;
+      const pts = [];
+      for (let k = 0; k < 4; k++) {
+        const a = c[k];
+        const b = c[(k + 1) % 4];
+        if ((a[2] > 0) !== (b[2] > 0)) pts.push(cross(a[0], a[1], a[2], b[0], b[1], b[2]));
+      }
+      if (pts.length === 2) segs.push(pts);
+      else if (pts.length === 4) segs.push([pts[0], pts[1]], [pts[2], pts[3]]);
+    }
+  }
+  return segs;
+}
+
+/** xs, ys: grid values; z[j][i]: damping at (xs[i], ys[j]) (NaN where the run failed). */
+export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }) {
+  const W = 640;
+  const H = 470;
+  const m = { l: 86, r: 120, t: 40, b: 60 };
+  const pw = W - m.l - m.r;
+  const ph = H - m.t - m.b;
+  const x0 = xs[0];
+  const x1 = xs[xs.length - 1];
+  const y0 = ys[0];
+  const y1 = ys[ys.length - 1];
+  const X = (v) => m.l + ((v - x0) / (x1 - x0)) * pw;
+  const Y = (v) => m.t + ph - ((v - y0) / (y1 - y0)) * ph;
+  const finite = z.flat().filter(Number.isFinite);
+  const scale = Math.max(1e-6, ...finite.map(Math.abs));
+  const root = svg('svg', { width: W, height: H, viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': title,
+    'font-family': 'system-ui, sans-serif', 'font-size': 13, class: 'stabmap' });
+  root.append(svg('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }));
+  root.append(svg('text', { x: 8, y: 22, 'font-weight': 'bold', 'font-size': 15, fill: '#14212b', text: title }));
+  // Cells centred on grid nodes.
+  const edges = (v) => v.map((_, i) => [i === 0 ? v[0] : (v[i - 1] + v[i]) / 2, i === v.length - 1 ? v[i] : (v[i] + v[i + 1]) / 2]);
+  const ex = edges(xs);
+  const ey = edges(ys);
+  const cells = svg('g', {});
+  ys.forEach((yv, j) => xs.forEach((xv, i) => {
+    const r = svg('rect', {
+      x: X(ex[i][0]).toFixed(2), y: Y(ey[j][1]).toFixed(2),
+      width: (X(ex[i][1]) - X(ex[i][0]) + 0.5).toFixed(2), height: (Y(ey[j][0]) - Y(ey[j][1]) + 0.5).toFixed(2),
+      fill: color(z[j][i], scale),
+    });
+    r.append(svg('title', { text: `${xLabel} = ${fmt(xv, 6)}, ${yLabel} = ${fmt(yv, 6)}: damping ${fmt(z[j][i], 6)}` }));
+    cells.append(r);
+  }));
+  root.append(cells);
+  const line = svg('g', { stroke: '#14212b', 'stroke-width': 2.5, fill: 'none' });
+  for (const [a, b] of zeroContour(xs, ys, z)) {
+    line.append(svg('line', { x1: X(a[0]).toFixed(2), y1: Y(a[1]).toFixed(2), x2: X(b[0]).toFixed(2), y2: Y(b[1]).toFixed(2) }));
+  }
+  root.append(line);
+  root.append(svg('rect', { x: m.l, y: m.t, width: pw, height: ph, fill: 'none', stroke: '#14212b' }));
+  for (const t of ticks(x0, x1, false)) {
+    root.append(svg('line', { x1: X(t), x2: X(t), y1: m.t + ph, y2: m.t + ph + 5, stroke: '#14212b' }));
+    root.append(svg('text', { x: X(t), y: m.t + ph + 20, 'text-anchor': 'middle', fill: '#14212b', text: fmt(t, 4) }));
+  }
+  for (const t of ticks(y0, y1, false)) {
+    root.append(svg('line', { x1: m.l - 5, x2: m.l, y1: Y(t), y2: Y(t), stroke: '#14212b' }));
+    root.append(svg('text', { x: m.l - 8, y: Y(t) + 4, 'text-anchor': 'end', fill: '#14212b', text: fmt(t, 4) }));
+  }
+  root.append(svg('text', { x: m.l + pw / 2, y: H - 16, 'text-anchor': 'middle', 'font-weight': 'bold', fill: '#14212b', text: xLabel }));
+  root.append(svg('text', { x: 18, y: m.t + ph / 2, 'text-anchor': 'middle', 'font-weight': 'bold', fill: '#14212b', transform: `rotate(-90 18 ${m.t + ph / 2})`, text: yLabel }));
+  // Colour bar.
+  const bx = W - m.r + 30;
+  const steps = 40;
+  for (let k = 0; k < steps; k++) {
+    const d = scale * (1 - (2 * (k + 0.5)) / steps);
+    root.append(svg('rect', { x: bx, y: m.t + (k * ph) / steps, width: 18, height: ph / steps + 0.5, fill: color(d, scale) }));
+  }
+  root.append(svg('rect', { x: bx, y: m.t, width: 18, height: ph, fill: 'none', stroke: '#14212b' }));
+  for (const [d, label] of [[scale, `+${fmt(scale, 3)}`], [0, '0'], [-scale, `−${fmt(scale, 3)}`]]) {
+    const y = m.t + ((scale - d) / (2 * scale)) * ph;
+    root.append(svg('text', { x: bx + 24, y: y + 4, fill: '#14212b', text: label }));
+  }
+  root.append(svg('text', { x: bx - 6, y: m.t - 8, fill: '#14212b', text: 'max Re η' }));
+  root.append(svg('text', { x: bx + 24, y: m.t + 16, fill: '#a4262c', 'font-size': 11, text: 'unstable' }));
+  root.append(svg('text', { x: bx + 24, y: m.t + ph - 6, fill: '#2166ac', 'font-size': 11, text: 'stable' }));
+  return root;
+}

@@ -1,0 +1,298 @@
+// The page's whole state and its URL codec.
+//
+// The state lives in the URL fragment as `#v=1&view=sweep&preset=hover&p.mu=0.3…`; only
+// values that differ from their default are written. Decoding is strict: the fragment and
+// every field have length limits, numbers must be plain decimal literals, whole numbers
+// whole, ranges and choices come from the library's catalogue (the one source of truth
+// for parameter definitions). A field that fails is named in a message and falls back to
+// its default alone; the other fields keep their values. An unknown version falls back
+// entirely.
+
+export const VERSION = 1;
+export const VIEWS = ['model', 'result', 'paper', 'compare', 'sweep', 'learn'];
+/** How the accuracy of a run is set: library default, tolerance, fixed steps, r digits. */
+export const ACCURACY = ['default', 'tol', 'steps', 'digits'];
+export const MAX_FRAGMENT = 4000;
+const MAX_VALUE = 400;
+const MAX_LIST = 32;
+const NUMBER = /^[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d{1,3})?$/;
+const KEY = /^[A-Za-z][A-Za-z0-9_.]{0,39}$/;
+
+/** Sweep grid limits: a 1-D sweep of up to 201 points, a map of up to 61×61. */
+export const SWEEP_POINTS = { min: 2, max: 201 };
+export const MAP_POINTS = { min: 2, max: 61 };
+export const COMPARE_POINTS = { min: 2, max: 12 };
+
+export class FieldError extends Error {}
+
+/**
+ * The fields of the state for a catalogue. Each field: key (in the URL), kind
+ * (enum | int | num | list), its allowed values or range, and its default; `fallback(state)`
+ * gives a default that depends on fields decoded before it (a sweep's range depends on the
+ * parameter swept).
+ */
+export function schema(cat) {
+  const params = new Map(cat.params.map((p) => [p.name, p]));
+  const methods = cat.methods.map((m) => m.name);
+  const presetNames = cat.presets.map((p) => p.name);
+  const paramNames = cat.params.map((p) => p.name);
+  const range = (key, axis, end) => ({
+    key, kind: 'num', label: `${key} (${end === 0 ? 'start' : 'end'} of the range of the parameter in ${axis})`,
+    bounds: (s) => params.get(s[axis]),
+    fallback: (s) => { const p = params.get(s[axis]); return sweepRange(p)[end]; },
+  });
+  const fields = [
+    { key: 'view', kind: 'enum', values: VIEWS, fallback: () => 'model' },
+    { key: 'preset', kind: 'enum', values: presetNames, fallback: () => presetNames[0] },
+    { key: 'blades', kind: 'int', min: 1, max: cat.blades_max, fallback: () => null },
+    { key: 'variant', kind: 'enum', values: cat.variants, fallback: () => null },
+    { key: 'trim', kind: 'enum', values: cat.trims, fallback: () => null },
+    { key: 'method', kind: 'enum', values: methods, fallback: () => null },
+    { key: 'scheme', kind: 'enum', values: cat.schemes, fallback: () => null },
+    { key: 'eval', kind: 'enum', values: cat.evals, fallback: () => null },
+    { key: 'acc', kind: 'enum', values: ACCURACY, fallback: () => 'default' },
+    { key: 'tol', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-8 },
+    { key: 'steps', kind: 'int', min: 1, max: cat.steps_max, fallback: () => 200 },
+    { key: 'digits', kind: 'int', min: 1, max: 12, fallback: () => 3 },
+    ...cat.params.map((p) => ({ key: `p.${p.name}`, kind: 'num', min: p.min, max: p.max, fallback: () => null })),
+    // One-parameter sweep.
+    { key: 's1', kind: 'enum', values: paramNames, fallback: () => (params.has('mu') ? 'mu' : paramNames[0]) },
+    range('s1a', 's1', 0),
+    range('s1b', 's1', 1),
+    { key: 's1n', kind: 'int', ...SWEEP_POINTS, fallback: () => 26 },
+    // Which sweep was run last (a shared link to the Sweep view runs it again).
+    { key: 'sv', kind: 'enum', values: ['line', 'map'], fallback: () => 'line' },
+    // Two-parameter stability map.
+    { key: 'mx', kind: 'enum', values: paramNames, fallback: () => (params.has('mu') ? 'mu' : paramNames[0]) },
+    range('mxa', 'mx', 0),
+    range('mxb', 'mx', 1),
+    { key: 'mxn', kind: 'int', ...MAP_POINTS, fallback: () => 16 },
+    { key: 'my', kind: 'enum', values: paramNames, fallback: () => (params.has('th0') ? 'th0' : paramNames[1]) },
+    range('mya', 'my', 0),
+    range('myb', 'my', 1),
+    { key: 'myn', kind: 'int', ...MAP_POINTS, fallback: () => 12 },
+    // Work-precision comparison.
+    { key: 'cm', kind: 'list', values: methods, fallback: () => methods.slice() },
+    { key: 'ctola', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-3 },
+    { key: 'ctolb', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-11 },
+    { key: 'csa', kind: 'int', min: 1, max: cat.steps_max, fallback: () => 20 },
+    { key: 'csb', kind: 'int', min: 1, max: cat.steps_max, fallback: () => 2000 },
+    { key: 'cn', kind: 'int', ...COMPARE_POINTS, fallback: () => 7 },
+    // Paper view: the method of Tables 3 to 5 (the paper used Hamming's), and the accuracy
+    // of its runs (tolerance for adaptive methods, steps for fixed-step ones).
+    { key: 'pm', kind: 'enum', values: methods, fallback: () => (methods.includes('hamming') ? 'hamming' : null) },
+    { key: 'ptol', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-6 },
+    { key: 'psteps', kind: 'int', min: 1, max: cat.steps_max, fallback: () => 200 },
+  ];
+  return fields;
+}
+
+/** The default range of a parameter in a sweep: its allowed range, or a usual one. */
+export function sweepRange(p) {
+  const usual = { mu: [0, 0.5], th0: [0, 0.4], wz: [0.5, 2], gamma: [1, 12], p: [1, 1.5], lam: [0, 0.1] };
+  const r = usual[p.name] ?? [p.min, p.max];
+  return [Math.max(p.min, r[0]), Math.min(p.max, r[1])];
+}
+
+function parseNumber(text) {
+  if (!NUMBER.test(text)) throw new FieldError(`"${text}" is not a number`);
+  const v = Number(text);
+  if (!Number.isFinite(v)) throw new FieldError(`"${text}" is not a finite number`);
+  return v;
+}
+
+/** Check one raw text against its field; returns the value or throws a FieldError. */
+export function parseField(field, text, state) {
+  if (text.length > MAX_VALUE) throw new FieldError(`its value is longer than ${MAX_VALUE} characters`);
+  switch (field.kind) {
+    case 'enum':
+      if (!field.values.includes(text)) throw new FieldError(`"${text}" is not one of: ${field.values.join(', ')}`);
+      return text;
+    case 'list': {
+      const items = text === '' ? [] : text.split(',');
+      if (items.length > MAX_LIST) throw new FieldError(`more than ${MAX_LIST} items`);
+      for (const it of items) {
+        if (!field.values.includes(it)) throw new FieldError(`"${it}" is not one of: ${field.values.join(', ')}`);
+      }
+      if (new Set(items).size !== items.length) throw new FieldError('an item is given twice');
+      return items;
+    }
+    case 'int':
+    case 'num': {
+      const v = parseNumber(text);
+      if (field.kind === 'int' && !Number.isSafeInteger(v)) throw new FieldError(`"${text}" is not a whole number`);
+      const b = field.bounds ? field.bounds(state) : field;
+      if (!(v >= b.min && v <= b.max)) throw new FieldError(`${text} is out of range: allowed ${b.min} to ${b.max}`);
+      return v;
+    }
+    default:
+      throw new Error(`unknown field kind ${field.kind}`);
+  }
+}
+
+/** The state with every field at its default. */
+export function defaults(fields) {
+  const s = {};
+  for (const f of fields) s[f.key] = f.fallback(s);
+  return s;
+}
+
+/**
+ * Decode a fragment ("#v=1&…" or "v=1&…") into {state, messages}. Messages name each field
+ * that was refused and say that its default is used.
+ */
+export function decode(fields, fragment) {
+  const messages = [];
+  let text = fragment.startsWith('#') ? fragment.slice(1) : fragment;
+  if (text.length > MAX_FRAGMENT) {
+    messages.push(`The link is longer than ${MAX_FRAGMENT} characters: it was ignored and the defaults are used.`);
+    text = '';
+  }
+  const raw = new Map();
+  if (text !== '') {
+    for (const part of text.split('&')) {
+      if (part === '') continue;
+      const eq = part.indexOf('=');
+      let key;
+      let value;
+      try {
+        key = decodeURIComponent(eq < 0 ? part : part.slice(0, eq));
+        value = eq < 0 ? '' : decodeURIComponent(part.slice(eq + 1).replaceAll('+', ' '));
+      } catch {
+        messages.push(`Link: "${part.slice(0, 40)}" is not properly encoded: ignored.`);
+        continue;
+      }
+      if (!KEY.test(key)) {
+        messages.push(`Link: "${key.slice(0, 40)}" is not a field name: ignored.`);
+        continue;
+      }
+      if (raw.has(key)) {
+        messages.push(`Link: ${key} is given twice: its default is used.`);
+        raw.set(key, null);
+        continue;
+      }
+      raw.set(key, value);
+    }
+  }
+  const known = new Set(['v', ...fields.map((f) => f.key)]);
+  for (const key of raw.keys()) {
+    if (!known.has(key)) messages.push(`Link: unknown field ${key}: ignored.`);
+  }
+  if (raw.size > 0) {
+    const v = raw.get('v');
+    if (v !== String(VERSION)) {
+      messages.push(
+        v === undefined || v === null
+          ? 'Link: no version (v=1): it was ignored and the defaults are used.'
+          : `Link: version v=${String(v).slice(0, 20)} is not known (this page reads v=${VERSION}): the defaults are used.`,
+      );
+      return { state: defaults(fields), messages };
+    }
+  }
+  const state = {};
+  for (const f of fields) {
+    const def = f.fallback(state);
+    const t = raw.get(f.key);
+    if (t === undefined || t === null) {
+      state[f.key] = def;
+      continue;
+    }
+    try {
+      state[f.key] = parseField(f, t, state);
+    } catch (e) {
+      if (!(e instanceof FieldError)) throw e;
+      messages.push(`Link: ${f.key}: ${e.message}; its default (${show(def)}) is used.`);
+      state[f.key] = def;
+    }
+  }
+  return { state, messages };
+}
+
+function show(v) {
+  if (v === null) return 'the preset’s or the library’s';
+  if (Array.isArray(v)) return v.join(',') || 'none';
+  return String(v);
+}
+
+function same(a, b) {
+  return Array.isArray(a) ? Array.isArray(b) && a.join(',') === b.join(',') : a === b;
+}
+
+/** Encode a state as a fragment, writing only the fields that differ from their defaults. */
+export function encode(fields, state) {
+  const parts = [`v=${VERSION}`];
+  const seen = {};
+  for (const f of fields) {
+    const def = f.fallback(seen);
+    const v = state[f.key];
+    seen[f.key] = v;
+    if (v === null || v === undefined || same(v, def)) continue;
+    const text = Array.isArray(v) ? v.join(',') : String(v);
+    parts.push(`${encodeURIComponent(f.key)}=${encodeURIComponent(text)}`);
+  }
+  return `#${parts.join('&')}`;
+}
+
+/**
+ * The FtmRequest (src/api.rs) of a state: the preset, the fields set away from it, and the
+ * accuracy setting. `digits` (calibration) is not part of a request: the caller calibrates.
+ */
+export function request(state, cat) {
+  const req = { preset: state.preset };
+  for (const k of ['blades', 'variant', 'trim', 'method', 'scheme', 'eval']) {
+    if (state[k] !== null && state[k] !== undefined) req[k] = state[k];
+  }
+  if (state.acc === 'tol') req.tol = state.tol;
+  if (state.acc === 'steps') req.steps = state.steps;
+  const params = {};
+  for (const p of cat.params) {
+    const v = state[`p.${p.name}`];
+    if (v !== null && v !== undefined) params[p.name] = v;
+  }
+  if (Object.keys(params).length > 0) req.params = params;
+  return req;
+}
+
+/** The preset entry of a state. */
+export function presetOf(state, cat) {
+  return cat.presets.find((p) => p.name === state.preset) ?? cat.presets[0];
+}
+
+/**
+ * A small store: get/set the state, subscribers told of every change, the URL kept in step
+ * (history.replaceState, so the back button is not flooded).
+ */
+export class Store {
+  constructor(cat) {
+    this.cat = cat;
+    this.fields = schema(cat);
+    this.byKey = new Map(this.fields.map((f) => [f.key, f]));
+    this.listeners = [];
+    const { state, messages } = decode(this.fields, location.hash);
+    this.state = state;
+    this.messages = messages;
+    this.fromLink = location.hash.length > 1;
+  }
+
+  get(key) { return this.state[key]; }
+
+  /** Set fields from an object; each value is checked as the URL codec would. */
+  set(changes) {
+    for (const [k, v] of Object.entries(changes)) {
+      const f = this.byKey.get(k);
+      if (!f) throw new Error(`unknown state field ${k}`);
+      if (v !== null && f.kind !== 'list') {
+        parseField(f, String(v), { ...this.state, ...changes });
+      }
+      this.state[k] = v;
+    }
+    history.replaceState(null, '', encode(this.fields, this.state));
+    for (const fn of this.listeners) fn(this.state, changes);
+  }
+
+  subscribe(fn) { this.listeners.push(fn); }
+
+  link() {
+    return `${location.origin}${location.pathname}${encode(this.fields, this.state)}`;
+  }
+}

@@ -1,0 +1,36 @@
+// Learn: short explanations with equations (static MathML in index.html's template) and
+// guided examples that set a preset (and a sweep) and compute it.
+import { el } from '../dom.js';
+
+/** Each example: the state it sets (the rest at defaults of the preset) and the view. */
+const EXAMPLES = [
+  { id: 'hover', title: 'A stable rotor in hover', text: 'The hover preset: lag and flap modes, both damped; the multipliers inside the unit circle.',
+    state: { preset: 'hover' }, view: 'result' },
+  { id: 'table2', title: 'Table 2’s case (a fit)', text: 'paper-fitted: four parameters fitted to the paper’s reference exponents. Compare Re η with −0.003531 and −0.308186.',
+    state: { preset: 'paper-fitted' }, view: 'result' },
+  { id: 'lag-boundary', title: 'Where the lag mode loses stability', text: 'Hover, stiff in-plane lag: sweep the collective θ0 from 0 to 0.6 rad and find where the lag damping crosses zero.',
+    state: { preset: 'hover', s1: 'th0', s1a: 0, s1b: 0.6, s1n: 25 }, view: 'sweep', run: true },
+  { id: 'blades', title: 'Five blades, sparse', text: 'paper-5-blade: N = 20, the single-blade exponents repeated five times (see the repeat check), A(ψ) 50 nonzeros of 400.',
+    state: { preset: 'paper-5-blade', eval: 'sparse' }, view: 'result' },
+  { id: 'passes', title: 'N-pass against single-pass', text: 'The Paper view times both schemes, full and sparse, for 1 to 5 blades, beside the paper’s Tables 3 and 4.',
+    state: { preset: 'paper-fitted' }, view: 'paper', run: true },
+];
+
+export function mountLearn(section, ctx) {
+  const { store, cat } = ctx;
+  const content = document.getElementById('learn-content').content.cloneNode(true);
+  section.append(el('div', { class: 'view-head' }, el('h2', { text: 'Learn' })), content);
+  const box = section.querySelector('#examples');
+  const presets = new Set(cat.presets.map((p) => p.name));
+  for (const ex of EXAMPLES) {
+    if (!presets.has(ex.state.preset)) continue;
+    const button = el('button', { type: 'button', class: 'example', id: `example-${ex.id}`, onclick: () => {
+      const reset = { blades: null, variant: null, trim: null, method: null, scheme: null, eval: null, acc: 'default' };
+      for (const p of cat.params) reset[`p.${p.name}`] = null;
+      store.set({ ...reset, ...ex.state });
+      ctx.show(ex.view, { force: true, run: ex.run === true });
+    } }, el('strong', { text: ex.title }), el('span', { text: ex.text }));
+    box.append(button);
+  }
+  return { activate() {} };
+}

@@ -1,0 +1,168 @@
+// Result: exponents, modes, multipliers on the complex plane, the FTM, statistics, the
+// Liouville and repeat checks and the time, for the configuration of the Model view.
+import { duration, el, fmt } from '../dom.js';
+import { dataTable, figureExports } from '../export.js';
+import { complexPlane } from '../plane.js';
+import { request } from '../state.js';
+import { ftmTasks } from '../compute.js';
+import { track } from '../progress.js';
+
+/** The report as the CLI prints it with --json (typed arrays as plain lists). */
+export function plainReport(report) {
+  return { ...report, ftm: Array.from(report.ftm) };
+}
+
+export function mountResult(section, ctx) {
+  const { store, cat, pool } = ctx;
+  const status = el('p', { class: 'status', id: 'result-status', role: 'status', 'aria-live': 'polite', text: 'Not computed yet.' });
+  const error = el('p', { class: 'error', id: 'result-error', role: 'alert', hidden: true });
+  const body = el('div', { id: 'result-body', hidden: true });
+  const recompute = el('button', { type: 'button', text: 'Recompute', onclick: () => compute(true) });
+  section.append(
+    el('div', { class: 'view-head' }, el('h2', { text: 'Result' }),
+      el('div', { class: 'actions' }, recompute, el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() }))),
+    status, error, body);
+  let lastKey = null;
+  let running = null;
+
+  async function compute(force) {
+    if (store.state.acc === 'digits') {
+      body.hidden = true;
+      error.hidden = false;
+      error.textContent = ctx.capabilities.includes('calibrate')
+        ? 'Calibration is available in the library, but this page does not call it yet.'
+        : 'Accuracy “calibrate to r digits” waits for the library’s study module (floquet_lab::study::calibrate), which is not in this build. Choose a tolerance or fixed steps in Model and method.';
+      status.textContent = 'Not computed.';
+      return;
+    }
+    const req = request(store.state, cat);
+    const key = JSON.stringify(req);
+    if (!force && key === lastKey) return;
+    if (running) running.job.cancel();
+    lastKey = key;
+    status.textContent = 'Computing…';
+    error.hidden = true;
+    const t0 = performance.now();
+    const job = pool.submit(ftmTasks([req]), 'FTM');
+    running = { job };
+    const out = await track(job);
+    if (running?.job !== job) return;
+    running = null;
+    const wall = (performance.now() - t0) / 1e3;
+    if (out.cancelled) {
+      status.textContent = 'Cancelled.';
+      lastKey = null;
+      return;
+    }
+    const r = out.results[0];
+    if (!r.ok) {
+      body.hidden = true;
+      error.hidden = false;
+      error.textContent = r.error;
+      status.textContent = 'Failed.';
+      return;
+    }
+    show(r.value, wall);
+    status.textContent = `Done in ${duration(wall)} (page round trip).`;
+  }
+
+  function show(report, wall) {
+    const c = report.config;
+    const N = report.n;
+    const modes = report.modes.map((m, i) => ({
+      mode: i + 1, dof: m.dof, damping: m.damping, frequency: m.frequency, per_rev: m.per_rev,
+      damping_ratio: m.damping_ratio, flap_share: m.flap_share, stable: m.damping < 0 ? 'yes' : 'no',
+    }));
+    const unstable = (v) => (v > 0 ? 'unstable' : '');
+    const modesTable = dataTable({
+      name: 'modes', caption: 'Modes (least damped first)', id: 'modes',
+      columns: [
+        { key: 'mode', label: '#' }, { key: 'dof', label: 'dof' },
+        { key: 'damping', label: 'damping Re η', title: 'per radian of azimuth; negative is stable', cls: unstable },
+        { key: 'frequency', label: 'Im η', title: 'frequency modulo 1/rev, in [0, ½]' },
+        { key: 'per_rev', label: 'frequency /rev' }, { key: 'damping_ratio', label: 'damping ratio' },
+        { key: 'flap_share', label: 'flap share' }, { key: 'stable', label: 'stable' },
+      ],
+      rows: modes,
+    });
+    const exps = report.exponents.map((z, i) => ({ k: i + 1, re: z.re, im: z.im, mult_re: report.multipliers[i].re, mult_im: report.multipliers[i].im, modulus: Math.hypot(report.multipliers[i].re, report.multipliers[i].im) }));
+    const expTable = dataTable({
+      name: 'exponents', caption: 'Exponents η = ln Λ / 2π and multipliers Λ', id: 'exponents',
+      columns: [
+        { key: 'k', label: '#' }, { key: 're', label: 'Re η', cls: unstable }, { key: 'im', label: 'Im η' },
+        { key: 'mult_re', label: 'Re Λ' }, { key: 'mult_im', label: 'Im Λ' }, { key: 'modulus', label: '|Λ|', cls: (v) => (v > 1 ? 'unstable' : '') },
+      ],
+      rows: exps,
+    });
+    // Each multiplier's dof: the mode with the same multiplier (or its conjugate).
+    const dofOf = (z) => {
+      let best = null;
+      let bd = Infinity;
+      for (const m of report.modes) {
+        const d = Math.min(Math.hypot(m.multiplier.re - z.re, m.multiplier.im - z.im), Math.hypot(m.multiplier.re - z.re, m.multiplier.im + z.im));
+        if (d < bd) { bd = d; best = m.dof; }
+      }
+      return best;
+    };
+    const makePlane = () => complexPlane(report.multipliers, report.multipliers.map(dofOf));
+    const plane = el('figure', { class: 'svg-figure', 'data-name': 'multipliers' }, makePlane(), figureExports('multipliers', 'the complex plane', makePlane));
+
+    const s = report.stats;
+    const t = report.trim;
+    const kv = (rows, name, caption) => dataTable({ name, caption, columns: [{ key: 'quantity' }, { key: 'value', format: (v) => (typeof v === 'number' ? fmt(v) : v ?? '—') }], rows });
+    const checks = kv([
+      { quantity: 'Liouville error |det Φ − e^∫tr A| / e^∫tr A', value: report.liouville_error },
+      { quantity: 'det Φ', value: report.det_ftm },
+      { quantity: '∫₀^2π tr A dψ', value: report.trace_integral },
+      { quantity: 'quadrature error bound of ∫ tr A', value: report.trace_integral_error },
+      { quantity: 'Σ Re η (equals ∫tr A dψ / 2π by Liouville)', value: report.exponents.reduce((a, z) => a + z.re, 0) },
+      { quantity: `repeat error (n blades: exponents against n copies of one blade's)`, value: report.repeat_error ?? 'single blade: no repeat' },
+    ], 'checks', 'Checks');
+    const stats = kv([
+      { quantity: 'N (states)', value: N },
+      { quantity: 'nonzeros of A(ψ)', value: `${report.nonzeros} of ${N * N}` },
+      { quantity: 'steps', value: s.steps }, { quantity: 'rejected steps', value: s.rejected },
+      { quantity: 'A(ψ) evaluations', value: s.a_evaluations }, { quantity: 'RHS evaluations', value: s.rhs_evaluations },
+      { quantity: 'last step h', value: s.last_step }, { quantity: 'last order', value: s.last_order },
+      { quantity: 'FTM integration time', value: duration(s.seconds) },
+      { quantity: 'trim time', value: duration(t.seconds) },
+      { quantity: 'page round trip', value: duration(wall) },
+    ], 'statistics', 'Statistics and time');
+    const trim = kv([
+      { quantity: 'trim', value: t.mode }, { quantity: 'θ0 (rad)', value: t.th0 }, { quantity: 'θc (rad)', value: t.thc },
+      { quantity: 'θs (rad)', value: t.ths }, { quantity: 'λ', value: t.lam }, { quantity: 'C_T/σ', value: t.ct_sigma },
+      { quantity: 'C_H/σ', value: t.ch_sigma }, { quantity: 'β0', value: t.beta0 }, { quantity: 'β1c', value: t.beta1c },
+      { quantity: 'β1s', value: t.beta1s }, { quantity: 'ζ0', value: t.zeta0 }, { quantity: 'trim iterations', value: t.iterations },
+      { quantity: 'trim residual', value: t.residual }, { quantity: 'shooting residual', value: t.shooting_residual },
+      { quantity: 'Fourier harmonics of y*(ψ)', value: t.harmonics }, { quantity: 'Fourier truncation error', value: t.truncation_error },
+    ], 'trim', 'Trim and periodic orbit');
+    const ftmRows = [];
+    for (let i = 0; i < N; i++) {
+      const row = { row: i + 1 };
+      for (let j = 0; j < N; j++) row[`c${j + 1}`] = report.ftm[i * N + j];
+      ftmRows.push(row);
+    }
+    const ftm = dataTable({
+      name: 'ftm', caption: `Floquet transition matrix Φ(2π), ${N}×${N}`, id: 'ftm',
+      columns: [{ key: 'row', label: '' }, ...Array.from({ length: N }, (_, j) => ({ key: `c${j + 1}`, label: String(j + 1), format: (v) => fmt(v, 6) }))],
+      rows: ftmRows,
+    });
+    const summary = `${c.preset ?? 'custom'}: ${c.blades} blade${c.blades === 1 ? '' : 's'}, N = ${N}, ${c.variant}, trim ${c.trim}; ` +
+      `${c.method}, ${c.scheme}, ${c.eval}${c.tol != null ? `, tol ${c.tol}` : ''}${c.steps != null ? `, ${c.steps} steps` : ''}.`;
+    const raw = el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
+      el('pre', { id: 'raw-json', text: JSON.stringify(plainReport(report), null, 2) }));
+    body.replaceChildren(
+      el('p', { class: 'note', id: 'result-config', text: summary }),
+      report.note ? el('p', { class: 'note', text: report.note }) : null,
+      el('div', { class: 'result-grid' },
+        el('div', { class: 'col' }, modesTable, expTable, checks),
+        el('div', { class: 'col' }, plane, stats)),
+      el('div', { class: 'result-grid' }, el('div', { class: 'col' }, trim), el('div', { class: 'col wide' }, ftm)),
+      raw);
+    body.hidden = false;
+  }
+
+  return {
+    activate(opts = {}) { compute(opts.force === true); },
+  };
+}

@@ -1,0 +1,87 @@
+// Module Web Worker: loads the WebAssembly module once and runs tasks off the main thread.
+// One task at a time; the pool (pool.js) gives each worker its next task when it answers.
+//
+// In:  {id, kind, payload}
+//   kind 'ftm'    payload: an FtmRequest (src/api.rs)            → an FtmReport
+//   kind 'timed'  payload: {request, minSeconds}                   → {report, timing}
+//        repeats the run until minSeconds of wall time have passed (browser clocks are
+//        coarse, about 0.1 ms) and reports the mean per run.
+// Out: {type: 'ready', version, catalogue, capabilities}
+//      {type: 'init-error', error}
+//      {type: 'result', id, ok: true, value} | {type: 'result', id, ok: false, error, fatal}
+// fatal: the module trapped (a Rust panic aborts), so this worker closes itself.
+import * as wasm from '../pkg/floquet_lab.js';
+
+const message = (e) => (e && typeof e.message === 'string' ? e.message : String(e));
+
+// Functions of the wasm API this page can use when the library offers them.
+const OPTIONAL = ['track_modes', 'calibrate', 'paper_tables', 'reference', 'significant_figures', 'work_precision'];
+
+const ready = wasm.default().then(
+  () => {
+    const capabilities = OPTIONAL.filter((name) => typeof wasm[name] === 'function');
+    self.postMessage({ type: 'ready', version: wasm.version(), catalogue: wasm.catalogue(), capabilities });
+    return true;
+  },
+  (e) => {
+    self.postMessage({ type: 'init-error', error: `could not load the WebAssembly module: ${message(e)}` });
+    return false;
+  },
+);
+
+function timed({ request, minSeconds }) {
+  const budget = Math.min(Math.max(minSeconds ?? 0.05, 0), 2);
+  const t0 = performance.now();
+  let report;
+  let runs = 0;
+  let ftmSeconds = 0;
+  do {
+    report = wasm.compute_ftm(request);
+    ftmSeconds += report.stats.seconds;
+    runs += 1;
+  } while ((performance.now() - t0) / 1e3 < budget && runs < 100000);
+  const wall = (performance.now() - t0) / 1e3;
+  return { report, timing: { runs, ftm_seconds: ftmSeconds / runs, wall_seconds: wall / runs } };
+}
+
+const TASKS = {
+  ftm: (payload) => wasm.compute_ftm(payload),
+  timed,
+  study: ({ fn, args }) => {
+    if (!OPTIONAL.includes(fn) || typeof wasm[fn] !== 'function') throw new Error(`the library has no ${fn} in this build`);
+    return wasm[fn](...args);
+  },
+};
+
+function transferables(value) {
+  const out = [];
+  const visit = (v, depth) => {
+    if (depth > 3 || v === null || typeof v !== 'object') return;
+    if (ArrayBuffer.isView(v)) { out.push(v.buffer); return; }
+    for (const x of Object.values(v)) visit(x, depth + 1);
+  };
+  visit(value, 0);
+  return out;
+}
+
+self.addEventListener('message', async (event) => {
+  const { id, kind, payload } = event.data;
+  if (!(await ready)) {
+    self.postMessage({ type: 'result', id, ok: false, error: 'the WebAssembly module failed to load', fatal: true });
+    return;
+  }
+  try {
+    const run = TASKS[kind];
+    if (!run) throw new Error(`unknown task kind ${kind}`);
+    const value = run(payload);
+    self.postMessage({ type: 'result', id, ok: true, value }, transferables(value));
+  } catch (e) {
+    if (e instanceof WebAssembly.RuntimeError) {
+      const why = wasm.last_panic() ?? message(e);
+      self.postMessage({ type: 'result', id, ok: false, fatal: true, error: `internal error in the WebAssembly module: ${why}` });
+      self.close();
+    } else {
+      self.postMessage({ type: 'result', id, ok: false, error: message(e) });
+    }
+  }
+});
