@@ -94,7 +94,7 @@ pub fn check_tol(field: &'static str, t: f64) -> Result<(), ApiError> {
     if !(t.is_finite() && (TOL_MIN..=TOL_MAX).contains(&t)) {
         return Err(ApiError::Range {
             field,
-            value: format!("{t:e}"),
+            value: format!("{t}"),
             min: format!("{TOL_MIN:e} (the limit of double precision)"),
             max: format!("{TOL_MAX}"),
         });

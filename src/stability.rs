@@ -52,7 +52,7 @@ pub fn multipliers(phi: &[f64], n: usize) -> Result<Vec<C64>, StabilityError> {
 /// η = ln Λ / 2π on the principal branch: Re η = ln|Λ|/2π, Im η = arg Λ / 2π ∈ (−½, ½].
 pub fn exponent(l: C64) -> Result<C64, StabilityError> {
     let r = l.re.hypot(l.im);
-    if !(r > 0.0) || !r.is_finite() {
+    if r.is_nan() || r <= 0.0 || r.is_infinite() {
         return Err(StabilityError::Singular);
     }
     let mut arg = l.im.atan2(l.re);

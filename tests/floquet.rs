@@ -1,4 +1,4 @@
-//! FTM engine: exponents against model.md §5, the schemes and evaluation modes against
+//! FTM engine: exponents against docs/model.md §6, the schemes and evaluation modes against
 //! each other, hover against expm(2πA), the blade repetition and Liouville's identity.
 
 use floquet_lab::api::{self, FtmConfig, FtmReport};
@@ -69,7 +69,7 @@ fn other_reference_cases_to_six_figures() {
     let p = pairs(&t0);
     assert_exponent(p[0], -0.00167947, 0.39957388, "trimmed hover lag");
     assert_exponent(p[1], -0.31549034, 0.10839566, "trimmed hover flap");
-    // The fitted case is quoted to six decimals (model.md §6).
+    // The fitted case is quoted to six decimals (docs/model.md §7).
     let f = run("paper-fitted", |_| {});
     let p = pairs(&f);
     for (got, want) in [(p[0], (-0.003531, 0.389071)), (p[1], (-0.308187, 0.107021))] {
@@ -199,7 +199,7 @@ fn liouville_certificate_at_tight_tolerance_and_loose() {
 
 #[test]
 fn fourier_orbit_ftm_matches_the_shooting_monodromy() {
-    // model.md §8 item 4: the linear FTM with A from the Fourier orbit against the
+    // Cross-check: the linear FTM with A from the Fourier orbit against the
     // variational equation integrated together with the nonlinear orbit.
     let cfg = FtmConfig { tol: Some(1e-12), ..FtmConfig::preset("paper-nearest").unwrap() };
     let (mut rotor, tr, _) = api::build_rotor(&cfg).unwrap();

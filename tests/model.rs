@@ -1,5 +1,5 @@
-//! The rotor model against model.md §5 (an independent implementation, DOP853 at rtol
-//! 1e-12) and against finite differences of its own nonlinear right-hand side.
+//! The rotor model against the reference values of docs/model.md §6 (an independent
+//! implementation, DOP853 at rtol 1e-12) and against finite differences of its own nonlinear right-hand side.
 
 use floquet_lab::model::blade::{Blade, Variant};
 use floquet_lab::model::params::RotorParams;
@@ -89,7 +89,7 @@ fn jacobian_matches_finite_differences_at_random_states() {
 
 #[test]
 fn elastic_coupling_at_r1_rotates_the_springs_with_pitch() {
-    // model.md §2.4: at R = 1 (no pitch coupling) the stiffness is the spring pair rotated
+    // docs/model.md §2: at R = 1 (no pitch coupling) the stiffness is the spring pair rotated
     // by the pitch angle, K_βζ = −(k_ζ − k_β) sin θ cos θ.
     let p = RotorParams { rc: 1.0, p: 1.15, wz: 1.4, th0: 0.3, mu: 0.0, kb: 0.0, kz: 0.0, ..RotorParams::default() };
     let (kb, kz) = (p.p * p.p - 1.0, p.wz * p.wz);

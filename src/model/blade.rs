@@ -1,5 +1,5 @@
 //! One rigid blade with spring-restrained flap and lag hinges at the centre of rotation,
-//! quasi-steady strip aerodynamics and uniform inflow (model.md §2).
+//! quasi-steady strip aerodynamics and uniform inflow (docs/model.md §2).
 //!
 //! The nonlinear equations F(ψ, y), y = [β, ζ, β′, ζ′], are written once, generic over
 //! [`Scalar`]; evaluated on dual numbers they give the exact Jacobian ∂F/∂y, which is the
@@ -13,7 +13,7 @@ use serde::Serialize;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Variant {
-    /// Full trigonometric kinematics (model.md §2.1-2.4).
+    /// Full trigonometric kinematics (docs/model.md §2).
     Exact,
     /// Moderate-deflection ordering: cos β → 1, sin β → β in the aerodynamics (§2.8).
     Small,
@@ -36,7 +36,7 @@ impl Variant {
     }
 }
 
-/// Integrated loads of one revolution (model.md §2.5 item 2), averages over ψ.
+/// Integrated loads of one revolution (docs/model.md §3), averages over ψ.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Loads {
     pub ct_sigma: f64,
@@ -194,7 +194,7 @@ impl Blade {
     }
 
     /// The integrands of [`Loads`] at one azimuth: thrust, H and Y forces (over σ),
-    /// β, β cos ψ, β sin ψ and ζ (model.md §2.5 item 2).
+    /// β, β cos ψ, β sin ψ and ζ (docs/model.md §3).
     pub fn load_integrands(&self, psi: f64, y: &[f64; 4]) -> [f64; N_LOADS] {
         let p = &self.p;
         let Aero { t1, t0, p1, p0, theta } = self.kinematics(psi, y);

@@ -1,6 +1,6 @@
 //! Forward-mode dual numbers with four derivative slots, so that one generic
 //! implementation of the blade equations F(ψ, y) gives both F and its exact Jacobian
-//! ∂F/∂y (the four state components). The hand-derived partials of model.md §2.6 and
+//! ∂F/∂y (the four state components). The hand-derived partials of docs/model.md §4 and
 //! finite differences are the test oracles (tests/model.rs).
 
 use std::ops::{Add, Div, Mul, Neg, Sub};

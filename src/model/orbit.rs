@@ -1,5 +1,5 @@
 //! The periodic equilibrium (trim orbit) y*(ψ) of one blade for given controls, by Newton
-//! shooting on y(2π; y0) = y0 with the variational equation (model.md §2.5), its loads,
+//! shooting on y(2π; y0) = y0 with the variational equation (docs/model.md §3), its loads,
 //! and its representation as a truncated Fourier series (§8 item 3), so that A(ψ) is an
 //! explicit periodic function for every FTM integrator.
 

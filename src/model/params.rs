@@ -1,7 +1,7 @@
 //! The rotor parameters: one definition of each (name, unit, meaning, default, range),
 //! used by the CLI, the wasm API, the URL codec and the form.
 //!
-//! Values and meanings follow the project's model notes (model.md §1). Ranges are those
+//! Values and meanings follow docs/model.md §1. Ranges are those
 //! over which the model is meaningful (no reversed flow, small inflow angles) and the
 //! integrations stay well posed.
 
@@ -25,7 +25,7 @@ pub struct ParamDef {
 
 macro_rules! params {
     ($( $field:ident, $name:literal, $long:literal, $sym:literal, $unit:literal, $def:expr, $min:expr, $max:expr, $meaning:literal; )*) => {
-        /// Every rotor parameter, non-dimensional as in model.md §1.
+        /// Every rotor parameter, non-dimensional as in docs/model.md §1.
         #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
         pub struct RotorParams { $( #[serde(rename = $name)] pub $field: f64, )* }
 

@@ -22,7 +22,7 @@ fn nearest() -> RotorParams {
     RotorParams { mu: 0.4, th0: 0.2, lam: 0.05, wz: 1.4, ..RotorParams::default() }
 }
 
-/// model.md §6: a four-parameter fit of (θ0, λ, μ, ωζ) to the four numbers of the
+/// docs/model.md §7: a four-parameter fit of (θ0, λ, μ, ωζ) to the four numbers of the
 /// paper's Bulirsch-Stoer row of Table 2.
 fn fitted() -> RotorParams {
     RotorParams { th0: 0.21728, lam: 0.04989, mu: 0.37703, wz: 1.38457, ..RotorParams::default() }
@@ -36,7 +36,7 @@ pub fn all() -> Vec<Preset> {
         Preset {
             name: "paper-nearest",
             title: "Nearest round case to the paper's Table 2",
-            note: "Untrimmed, μ = 0.4, θ0 = 0.2, λ = 0.05, ωζ = 1.4, γ = 5, p = 1.15, exact equations. The nearest round parameter set to Table 2 (model.md §6); its exponents differ from the paper's in the third digit of the lag frequency.",
+            note: "Untrimmed, μ = 0.4, θ0 = 0.2, λ = 0.05, ωζ = 1.4, γ = 5, p = 1.15, exact equations. The nearest round parameter set to Table 2 (docs/model.md §7); its exponents differ from the paper's in the third digit of the lag frequency.",
             blades: 1,
             variant: Variant::Exact,
             trim: TrimMode::Fixed,

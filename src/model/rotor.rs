@@ -1,4 +1,4 @@
-//! The n-blade rotor's perturbation matrix A(ψ) (model.md §4): blades without coupling,
+//! The n-blade rotor's perturbation matrix A(ψ) (docs/model.md §4): blades without coupling,
 //! blade k read at ψ + 2πk/n, A = blockdiag(A_0 … A_{n−1}) with the per-blade state order
 //! [β_k, ζ_k, β_k′, ζ_k′] (or [β_k, β_k′] for the classic flap variant).
 //!

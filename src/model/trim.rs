@@ -1,5 +1,5 @@
 //! Trim: the controls (θ0, θc, θs) and inflow λ for which the periodic orbit meets the
-//! chosen conditions (model.md §2.5 item 3).
+//! chosen conditions (docs/model.md §3).
 //!
 //! * `fixed`: θ0, θc, θs and λ as given.
 //! * `thrust`: θ0 adjusted so that C_T/σ meets its target; cyclic and λ as given.
