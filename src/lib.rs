@@ -26,5 +26,6 @@ pub mod floquet;
 pub mod model;
 pub mod named;
 pub mod stability;
+pub mod study;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm_api;

@@ -51,6 +51,18 @@ impl Rotor {
         Rotor { blade, orbit, blades, mode, bs, rows: vec![[[0.0; 4]; 2]; blades], dense, count: 0 }
     }
 
+    /// Switch between full and sparse evaluation (the trim and orbit stay).
+    pub fn set_mode(&mut self, mode: EvalMode) {
+        self.mode = mode;
+        let n = self.bs * self.blades;
+        self.dense = if mode == EvalMode::Full { vec![0.0; n * n] } else { Vec::new() };
+    }
+
+    /// The same rotor with another number of blades.
+    pub fn with_blades(&self, blades: usize) -> Rotor {
+        Rotor::new(self.blade.clone(), self.orbit.clone(), blades, self.mode)
+    }
+
     /// Nonzeros of A: 10 per 4-state block, 3 per 2-state block.
     pub fn nonzeros(&self) -> usize {
         self.blades * (self.bs / 2 + (self.bs / 2) * self.bs)

@@ -9,6 +9,8 @@ use floquet_lab::model::{params, presets};
 use lexopt::prelude::*;
 use std::process::ExitCode;
 
+mod study;
+
 const USAGE: &str = "\
 floquet-lab: Floquet transition matrices and stability of flap-lag rotors
 
@@ -17,6 +19,8 @@ USAGE:
   floquet-lab methods [--json]     list the integration methods
   floquet-lab presets [--json]     list the presets
   floquet-lab params [--json]      list the model parameters with units, defaults and ranges
+  floquet-lab study CMD [OPTIONS]  the paper's study: tables 2-5, figures, calibration,
+                                   work-precision, sweeps (`floquet-lab study help`)
   floquet-lab help                 this text
 
 FTM OPTIONS:
@@ -34,9 +38,9 @@ FTM OPTIONS:
   --json              one JSON object on stdout instead of the table
 ";
 
-struct Failure {
-    code: u8,
-    msg: String,
+pub(crate) struct Failure {
+    pub(crate) code: u8,
+    pub(crate) msg: String,
 }
 
 impl From<ApiError> for Failure {
@@ -49,7 +53,7 @@ impl From<ApiError> for Failure {
     }
 }
 
-fn bad(msg: impl Into<String>) -> Failure {
+pub(crate) fn bad(msg: impl Into<String>) -> Failure {
     Failure { code: 2, msg: msg.into() }
 }
 
@@ -84,6 +88,7 @@ fn run() -> Result<(), Failure> {
         "methods" => listing(&mut parser, List::Methods),
         "presets" => listing(&mut parser, List::Presets),
         "params" => listing(&mut parser, List::Params),
+        "study" => study::main(&mut parser),
         "help" => {
             print!("{USAGE}");
             Ok(())
@@ -92,43 +97,79 @@ fn run() -> Result<(), Failure> {
     }
 }
 
-fn number<T: std::str::FromStr>(parser: &mut lexopt::Parser, flag: &str) -> Result<T, Failure> {
+pub(crate) fn number<T: std::str::FromStr>(parser: &mut lexopt::Parser, flag: &str) -> Result<T, Failure> {
     let v = parser.value().map_err(|_| bad(format!("--{flag} needs a value")))?.string()?;
     v.trim().parse::<T>().map_err(|_| bad(format!("--{flag}: '{v}' is not a valid number")))
 }
 
-fn text(parser: &mut lexopt::Parser, flag: &str) -> Result<String, Failure> {
+pub(crate) fn text(parser: &mut lexopt::Parser, flag: &str) -> Result<String, Failure> {
     Ok(parser.value().map_err(|_| bad(format!("--{flag} needs a value")))?.string()?)
+}
+
+/// A command-line token that no longer borrows the parser.
+pub(crate) enum Tok {
+    Long(String),
+    Short(char),
+    Value(std::ffi::OsString),
+}
+
+pub(crate) fn next_tok(parser: &mut lexopt::Parser) -> Result<Option<Tok>, Failure> {
+    Ok(match parser.next()? {
+        None => None,
+        Some(Long(n)) => Some(Tok::Long(n.to_string())),
+        Some(Short(c)) => Some(Tok::Short(c)),
+        Some(Value(v)) => Some(Tok::Value(v)),
+    })
+}
+
+/// Take one of the FTM options into `req`; false if `arg` is not one of them.
+pub(crate) fn ftm_option(arg: &Tok, parser: &mut lexopt::Parser, req: &mut FtmRequest) -> Result<bool, Failure> {
+    let Tok::Long(name) = arg else { return Ok(false) };
+    match name.as_str() {
+        "preset" => req.preset = Some(text(parser, "preset")?),
+        "blades" => req.blades = Some(number(parser, "blades")?),
+        "variant" => req.variant = Some(text(parser, "variant")?),
+        "trim" => req.trim = Some(text(parser, "trim")?),
+        "method" => req.method = Some(text(parser, "method")?),
+        "scheme" => req.scheme = Some(text(parser, "scheme")?),
+        "eval" => req.eval = Some(text(parser, "eval")?),
+        "tol" => req.tol = Some(number(parser, "tol")?),
+        "steps" => req.steps = Some(number(parser, "steps")?),
+        other => {
+            let Some(def) = params::find(other) else { return Ok(false) };
+            let v: f64 = number(parser, other)?;
+            req.params.insert(def.name.to_string(), v);
+        }
+    }
+    Ok(true)
+}
+
+pub(crate) fn unknown(arg: Tok) -> Failure {
+    match arg {
+        Tok::Long(name) => bad(format!("unknown option --{name}; model parameters: {}; see `floquet-lab help`", params::known_names())),
+        Tok::Short(c) => bad(format!("unknown option -{c}; see `floquet-lab help`")),
+        Tok::Value(v) => bad(format!("unexpected argument '{}'; see `floquet-lab help`", v.to_string_lossy())),
+    }
 }
 
 fn ftm(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     let mut req = FtmRequest::default();
     let mut json = false;
-    while let Some(arg) = parser.next()? {
+    while let Some(arg) = next_tok(parser)? {
+        if ftm_option(&arg, parser, &mut req)? {
+            continue;
+        }
         match arg {
-            Long("json") => json = true,
-            Long("preset") => req.preset = Some(text(parser, "preset")?),
-            Long("blades") => req.blades = Some(number(parser, "blades")?),
-            Long("variant") => req.variant = Some(text(parser, "variant")?),
-            Long("trim") => req.trim = Some(text(parser, "trim")?),
-            Long("method") => req.method = Some(text(parser, "method")?),
-            Long("scheme") => req.scheme = Some(text(parser, "scheme")?),
-            Long("eval") => req.eval = Some(text(parser, "eval")?),
-            Long("tol") => req.tol = Some(number(parser, "tol")?),
-            Long("steps") => req.steps = Some(number(parser, "steps")?),
-            Long("help") | Short('h') => {
+            Tok::Long(n) if n == "json" => json = true,
+            Tok::Long(n) if n == "help" => {
                 print!("{USAGE}");
                 return Ok(());
             }
-            Long(name) => {
-                let name = name.to_string();
-                let def = params::find(&name).ok_or_else(|| {
-                    bad(format!("unknown option --{name}; model parameters: {}; see `floquet-lab help`", params::known_names()))
-                })?;
-                let v: f64 = number(parser, &name)?;
-                req.params.insert(def.name.to_string(), v);
+            Tok::Short('h') => {
+                print!("{USAGE}");
+                return Ok(());
             }
-            other => return Err(bad(format!("{}; see `floquet-lab help`", other.unexpected()))),
+            other => return Err(unknown(other)),
         }
     }
     let report = api::run_request(&req)?;

@@ -1,0 +1,482 @@
+//! `floquet-lab study …`: the paper's study from the command line.
+
+use super::{bad, ftm_option, next_tok, number, text, unknown, Failure, Tok};
+use floquet_lab::api::{ApiError, FtmConfig, FtmRequest};
+use floquet_lab::integrators::Method;
+use floquet_lab::named::Named;
+use floquet_lab::study::sweep::{self, Axis, Point};
+use floquet_lab::study::{self, tables};
+use lexopt::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::io::{BufRead, Write};
+
+pub const STUDY_USAGE: &str = "\
+floquet-lab study: the paper's study, automated (every command takes the FTM options too;
+the preset defaults to paper-fitted, whose exponents are the paper's)
+
+  study reference       reference exponents (high-order method, tight tolerance, cross-checked)
+  study calibrate       largest tolerance (or fewest steps) giving --figures r (default 3)
+                        significant figures on every damping value, for --method/--scheme/--eval
+  study table2          every method (or --methods a,b,…) calibrated in both schemes, one blade
+  study table3          Hamming over 1, 3, 4, 5 blades: N-pass and single pass, full and sparse
+  study table4          time of one function evaluation, the same cells
+  study table5          the paper's time model, eqs. (12) and (13), the same cells
+  study figures         Figures 1-4 as data: time and single/N-pass ratio against blades
+                        (--blades-list 1,2,3,4,5,6,8 by default)
+  study work-precision  damping error, A(ψ) evaluations and time over a series of tolerances
+                        (or step counts) for every method (or --methods a,b,…)
+  study sweep           --param P --from a --to b --points n [--param2 Q --from2 c --to2 d
+                        --points2 m] [--shard i/n]: exponents of every mode over a range, modes
+                        followed continuously; two parameters give a stability map. With
+                        --shard i/n, only every n-th point, as JSON lines, for a job array
+  study merge FILE…     merge the JSON-lines output of the shards into the finished sweep
+
+  --figures r           target significant figures (1 to 12, default 3)
+  --method-set M        for table3-5 and figures: the method (default hamming)
+  --json                JSON on stdout instead of tables
+";
+
+struct Opts {
+    req: FtmRequest,
+    json: bool,
+    figures: u32,
+    methods: Option<Vec<Method>>,
+    method_set: Option<Method>,
+    blades_list: Option<Vec<usize>>,
+    axes: [(Option<String>, Option<f64>, Option<f64>, Option<usize>); 2],
+    shard: Option<(usize, usize)>,
+    files: Vec<String>,
+}
+
+fn method(name: &str) -> Result<Method, Failure> {
+    Method::from_name(name).ok_or_else(|| bad(format!("method = '{name}' is not allowed; choose one of: {}", Method::names())))
+}
+
+fn parse(parser: &mut lexopt::Parser) -> Result<Opts, Failure> {
+    let mut o = Opts {
+        req: FtmRequest::default(),
+        json: false,
+        figures: 3,
+        methods: None,
+        method_set: None,
+        blades_list: None,
+        axes: Default::default(),
+        shard: None,
+        files: Vec::new(),
+    };
+    while let Some(arg) = next_tok(parser)? {
+        if ftm_option(&arg, parser, &mut o.req)? {
+            continue;
+        }
+        let name = match arg {
+            Tok::Long(n) => n,
+            Tok::Value(v) => {
+                o.files.push(v.to_string_lossy().into_owned());
+                continue;
+            }
+            other => return Err(unknown(other)),
+        };
+        match name.as_str() {
+            "json" => o.json = true,
+            "figures" => {
+                let r: u32 = number(parser, "figures")?;
+                if !(1..=12).contains(&r) {
+                    return Err(bad(format!("figures = {r} is out of range: allowed 1 ≤ figures ≤ 12")));
+                }
+                o.figures = r;
+            }
+            "methods" => {
+                let v = text(parser, "methods")?;
+                o.methods = Some(v.split(',').map(|s| method(s.trim())).collect::<Result<_, _>>()?);
+            }
+            "method-set" => o.method_set = Some(method(&text(parser, "method-set")?)?),
+            "blades-list" => {
+                let v = text(parser, "blades-list")?;
+                let list: Vec<usize> = v
+                    .split(',')
+                    .map(|s| s.trim().parse::<usize>().ok().filter(|n| (1..=32).contains(n)))
+                    .collect::<Option<_>>()
+                    .ok_or_else(|| bad(format!("--blades-list: '{v}' must be comma-separated blade counts from 1 to 32")))?;
+                o.blades_list = Some(list);
+            }
+            "param" => o.axes[0].0 = Some(text(parser, "param")?),
+            "from" => o.axes[0].1 = Some(number(parser, "from")?),
+            "to" => o.axes[0].2 = Some(number(parser, "to")?),
+            "points" => o.axes[0].3 = Some(number(parser, "points")?),
+            "param2" => o.axes[1].0 = Some(text(parser, "param2")?),
+            "from2" => o.axes[1].1 = Some(number(parser, "from2")?),
+            "to2" => o.axes[1].2 = Some(number(parser, "to2")?),
+            "points2" => o.axes[1].3 = Some(number(parser, "points2")?),
+            "shard" => {
+                let v = text(parser, "shard")?;
+                let parsed = v.split_once('/').and_then(|(a, b)| Some((a.trim().parse::<usize>().ok()?, b.trim().parse::<usize>().ok()?)));
+                match parsed {
+                    Some((i, n)) if n >= 1 && i < n => o.shard = Some((i, n)),
+                    _ => return Err(bad(format!("--shard: '{v}' must be i/n with 0 ≤ i < n, e.g. 0/4"))),
+                }
+            }
+            _ => return Err(unknown(Tok::Long(name))),
+        }
+    }
+    if o.req.preset.is_none() {
+        o.req.preset = Some("paper-fitted".into());
+    }
+    Ok(o)
+}
+
+fn emit<T: Serialize>(v: &T) -> Result<(), Failure> {
+    println!("{}", serde_json::to_string(v).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
+    Ok(())
+}
+
+fn cfg(o: &Opts) -> Result<FtmConfig, Failure> {
+    // The study chooses its own tolerances; only the model and the scheme matter here.
+    let mut r = o.req.clone();
+    r.tol = None;
+    r.steps = None;
+    r.method = None;
+    Ok(FtmConfig::from_request(&r)?)
+}
+
+fn hamming(o: &Opts) -> Result<Method, Failure> {
+    match o.method_set {
+        Some(m) => Ok(m),
+        None => method("hamming"),
+    }
+}
+
+pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
+    let sub = match parser.next()? {
+        Some(Value(v)) => v.string()?,
+        Some(Long("help")) | Some(Short('h')) | None => {
+            print!("{STUDY_USAGE}");
+            return Ok(());
+        }
+        Some(other) => return Err(bad(format!("expected a study command before {}", other.unexpected()))),
+    };
+    let o = parse(parser)?;
+    match sub.as_str() {
+        "reference" => {
+            let c = cfg(&o)?;
+            let mut rotor = tables::rotor_of(&c)?;
+            let r = study::reference(&mut rotor)?;
+            if o.json {
+                return emit(&r);
+            }
+            println!("reference: {} at tol {:e}; check: {} ({})", r.method, r.tol, r.check_method, r.check_setting);
+            for e in &r.exponents {
+                println!("  {:>14.9} {:>+14.9}i", e.re, e.im);
+            }
+            println!("agreement: {:.2e} (largest |Δη|), {:.2e} (largest relative damping difference)", r.agreement, r.damping_agreement);
+        }
+        "calibrate" => {
+            let full = FtmConfig::from_request(&o.req)?;
+            let mut rotor = tables::rotor_of(&full)?;
+            let r = study::reference(&mut rotor)?;
+            let c = study::calibrate(&mut rotor, full.method, full.scheme, &r, o.figures)?;
+            if o.json {
+                return emit(&c);
+            }
+            println!(
+                "{} ({}, {}): {} gives {} figures (target {}) with {} steps, {} rejected, {} A(ψ) evaluations; {:.1} µs per FTM (median of {} runs)",
+                c.method,
+                c.scheme,
+                full.eval.name(),
+                c.setting.describe(),
+                c.figures,
+                c.target_figures,
+                c.run.stats.steps,
+                c.run.stats.rejected,
+                c.run.stats.a_evaluations,
+                c.timing.median_seconds * 1e6,
+                c.timing.runs
+            );
+            println!("{} settings tried", c.tries.len());
+        }
+        "table2" => {
+            let c = cfg(&o)?;
+            let methods = o.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
+            let t = tables::table2(&c, &methods, o.figures)?;
+            if o.json {
+                return emit(&t);
+            }
+            print_table2(&t);
+        }
+        "table3" | "table4" | "table5" | "figures" => {
+            let c = cfg(&o)?;
+            let default: &[usize] = if sub == "figures" { &[1, 2, 3, 4, 5, 6, 8] } else { &[1, 3, 4, 5] };
+            let blades = o.blades_list.clone().unwrap_or_else(|| default.to_vec());
+            let s = tables::blade_study(&c, hamming(&o)?, &blades, o.figures)?;
+            if o.json {
+                return emit(&s);
+            }
+            print_blades(&sub, &s);
+        }
+        "work-precision" => {
+            let c = cfg(&o)?;
+            let methods = o.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
+            let (r, wp) = tables::work_precision(&c, &methods, c.scheme)?;
+            if o.json {
+                #[derive(Serialize)]
+                struct Out<'a> {
+                    reference: &'a study::Reference,
+                    series: &'a [tables::WorkPrecision],
+                }
+                return emit(&Out { reference: &r, series: &wp });
+            }
+            for s in &wp {
+                println!("{} ({}):", s.method, s.scheme);
+                println!("  {:>16} {:>12} {:>6} {:>12} {:>12}", "setting", "damp. error", "figs", "A evals", "µs");
+                for p in &s.points {
+                    match &p.error {
+                        Some(e) => println!("  {:>16} failed: {e}", p.setting.describe()),
+                        None => println!(
+                            "  {:>16} {:>12.3e} {:>6} {:>12} {:>12.1}",
+                            p.setting.describe(),
+                            p.max_damping_rel_error,
+                            p.figures,
+                            p.a_evaluations,
+                            p.seconds * 1e6
+                        ),
+                    }
+                }
+            }
+        }
+        "sweep" => sweep_cmd(&o)?,
+        "merge" => merge_cmd(&o)?,
+        other => {
+            return Err(bad(format!(
+                "unknown study command '{other}'; commands: reference, calibrate, table2, table3, table4, table5, figures, work-precision, sweep, merge"
+            )))
+        }
+    }
+    Ok(())
+}
+
+fn axes(o: &Opts) -> Result<Vec<Axis>, Failure> {
+    let mut v = Vec::new();
+    for (k, (p, f, t, n)) in o.axes.iter().enumerate() {
+        let sfx = if k == 0 { "" } else { "2" };
+        match (p, f, t, n) {
+            (None, None, None, None) if k == 1 => continue,
+            (Some(p), Some(f), Some(t), n) => {
+                let a = Axis { param: p.clone(), from: *f, to: *t, points: n.unwrap_or(51) };
+                a.validate()?;
+                v.push(a);
+            }
+            _ => return Err(bad(format!("a sweep needs --param{sfx}, --from{sfx} and --to{sfx} (and optionally --points{sfx})"))),
+        }
+    }
+    Ok(v)
+}
+
+/// The first JSON line of a shard: what sweep the points belong to.
+#[derive(Serialize, Deserialize)]
+struct ShardHeader {
+    axes: Vec<Axis>,
+    base: FtmRequest,
+    total: usize,
+    shard: (usize, usize),
+}
+
+fn sweep_cmd(o: &Opts) -> Result<(), Failure> {
+    let ax = axes(o)?;
+    if let Some((i, n)) = o.shard {
+        FtmConfig::from_request(&o.req)?;
+        let total = sweep::grid_size(&ax);
+        if total > sweep::MAX_POINTS {
+            return Err(ApiError::Range { field: "points", value: total.to_string(), min: "2".into(), max: sweep::MAX_POINTS.to_string() }.into());
+        }
+        let out = std::io::stdout();
+        let mut w = out.lock();
+        let header = ShardHeader { axes: ax.clone(), base: o.req.clone(), total, shard: (i, n) };
+        writeln!(w, "{}", serde_json::to_string(&header).unwrap()).ok();
+        for idx in sweep::shard_indices(total, i, n) {
+            let p = sweep::point(&o.req, &ax, idx);
+            writeln!(w, "{}", serde_json::to_string(&p).unwrap()).ok();
+        }
+        return Ok(());
+    }
+    let s = sweep::sweep(&o.req, ax)?;
+    print_sweep(&s, o.json)
+}
+
+fn merge_cmd(o: &Opts) -> Result<(), Failure> {
+    if o.files.is_empty() {
+        return Err(bad("study merge needs the shard files (JSON lines from study sweep --shard i/n)"));
+    }
+    let mut header: Option<ShardHeader> = None;
+    let mut points: Vec<Point> = Vec::new();
+    for f in &o.files {
+        let file = std::fs::File::open(f).map_err(|e| bad(format!("{f}: {e}")))?;
+        let mut lines = std::io::BufReader::new(file).lines();
+        let first = lines.next().ok_or_else(|| bad(format!("{f}: empty shard file")))?.map_err(|e| bad(format!("{f}: {e}")))?;
+        let h: ShardHeader = serde_json::from_str(&first).map_err(|e| bad(format!("{f}: first line is not a shard header: {e}")))?;
+        if let Some(h0) = &header {
+            if h0.axes.len() != h.axes.len()
+                || h0.total != h.total
+                || serde_json::to_string(&h0.axes).unwrap() != serde_json::to_string(&h.axes).unwrap()
+                || serde_json::to_string(&h0.base).unwrap() != serde_json::to_string(&h.base).unwrap()
+            {
+                return Err(bad(format!("{f}: belongs to another sweep than {}", o.files[0])));
+            }
+        }
+        for (ln, l) in lines.enumerate() {
+            let l = l.map_err(|e| bad(format!("{f}: {e}")))?;
+            if l.trim().is_empty() {
+                continue;
+            }
+            let p: Point = serde_json::from_str(&l).map_err(|e| bad(format!("{f}:{}: not a sweep point: {e}", ln + 2)))?;
+            points.push(p);
+        }
+        header.get_or_insert(h);
+    }
+    let h = header.unwrap();
+    let s = sweep::assemble(h.axes, points)?;
+    print_sweep(&s, o.json)
+}
+
+fn print_sweep(s: &sweep::Sweep, json: bool) -> Result<(), Failure> {
+    if json {
+        return emit(s);
+    }
+    if let Some(t) = &s.tracked {
+        let a = &s.axes[0];
+        print!("{:>10} {:>10}", a.param, "margin");
+        for m in 0..t.modes.len() {
+            print!(" {:>22}", format!("mode {}", m + 1));
+        }
+        println!();
+        for (i, v) in t.values.iter().enumerate() {
+            print!("{:>10.4} {:>10}", v, t.margin[i].map(|m| format!("{m:.6}")).unwrap_or("failed".into()));
+            for m in &t.modes {
+                match m[i] {
+                    Some(e) => print!(" {:>10.6} {:>+10.6}i", e.re, e.im),
+                    None => print!(" {:>22}", "—"),
+                }
+            }
+            println!();
+        }
+        if t.boundaries.is_empty() {
+            println!("no stability boundary in the range");
+        } else {
+            println!("stability boundary at {} = {:?}", a.param, t.boundaries);
+        }
+    }
+    if let Some(m) = &s.map {
+        let (a0, a1) = (&s.axes[0], &s.axes[1]);
+        println!("stability map: rows {} from {} to {}, columns {} from {} to {}; '.' stable, '#' unstable, '?' failed", a0.param, a0.from, a0.to, a1.param, a1.from, a1.to);
+        for row in m {
+            let line: String = row.iter().map(|v| match v { Some(x) if *x < 0.0 => '.', Some(_) => '#', None => '?' }).collect();
+            println!("{line}");
+        }
+    }
+    if s.failed > 0 {
+        println!("{} point(s) failed; their errors are in the JSON output", s.failed);
+    }
+    Ok(())
+}
+
+fn us(x: f64) -> String {
+    format!("{:.1}", x * 1e6)
+}
+
+fn print_table2(t: &tables::Table2) {
+    let r = &t.reference;
+    println!("Table 2: one blade, every method calibrated to {} significant figures on every damping value", t.target_figures);
+    println!("reference: {} at tol {:e}, checked by {} ({}): agreement {:.1e}", r.method, r.tol, r.check_method, r.check_setting, r.agreement);
+    for e in r.exponents.iter().filter(|e| e.im >= 0.0) {
+        println!("  {:.6} ± {:.6}i", e.re, e.im);
+    }
+    println!();
+    println!("{:<16} {:<6} {:>16} {:>5} {:>10} {:>10} {:>8} {:>10} {:>10}", "method", "scheme", "setting", "figs", "err lag", "err flap", "A evals", "µs", "model µs");
+    for row in &t.rows {
+        for (name, c) in [("N-pass", &row.npass), ("single", &row.single)] {
+            if let Some(c) = c {
+                let e = &c.damping_rel_error;
+                println!(
+                    "{:<16} {:<6} {:>16} {:>5} {:>10.2e} {:>10.2e} {:>8} {:>10} {:>10}",
+                    row.method,
+                    name,
+                    c.setting.describe(),
+                    c.figures,
+                    e.first().copied().unwrap_or(f64::NAN),
+                    e.get(2).copied().unwrap_or(f64::NAN),
+                    c.a_evaluations,
+                    us(c.seconds),
+                    us(c.predicted_seconds)
+                );
+            }
+        }
+        for e in &row.errors {
+            println!("{:<16} {e}", row.method);
+        }
+    }
+    println!();
+    println!("The paper (IBM 360/44, seconds): method, exponents, N-pass, single pass");
+    for p in t.paper {
+        println!(
+            "  {:<34} {:.6} ± {:.6}i, {:.6} ± {:.6}i  {:>6} {:>6}",
+            p.method,
+            p.exponents[0].0,
+            p.exponents[0].1,
+            p.exponents[1].0,
+            p.exponents[1].1,
+            p.npass_seconds.map(|x| x.to_string()).unwrap_or("—".into()),
+            p.single_seconds.map(|x| x.to_string()).unwrap_or("—".into())
+        );
+    }
+    println!();
+    for f in &t.findings {
+        println!("* {f}");
+    }
+}
+
+fn print_blades(which: &str, s: &tables::BladeStudy) {
+    println!("{} over blades, calibrated to {} figures; a = {:.3} ns, μ = {:.3} ns", s.method, s.target_figures, s.ops.add * 1e9, s.ops.mul * 1e9);
+    let label = ["N-pass full", "N-pass sparse", "single full", "single sparse"];
+    let (vals, unit, paper): (Box<dyn Fn(&tables::BladeRow) -> [f64; 4]>, &str, Vec<String>) = match which {
+        "table4" => (
+            Box::new(|r| r.tau),
+            "µs per function evaluation",
+            s.paper_table4.iter().map(|p| format!("{} blades: {} {} {} {}", p.0, p.1, p.2, p.3, p.4)).collect(),
+        ),
+        "table5" => (
+            Box::new(|r| r.predicted),
+            "µs per FTM, from eqs. (12) and (13)",
+            s.paper_table5.iter().map(|p| format!("{} blades: {} {:?} {} {:?}, ratios {} {:?}", p.0, p.1, p.2, p.3, p.4, p.5, p.6)).collect(),
+        ),
+        _ => (
+            Box::new(|r| r.measured),
+            "µs per FTM, measured",
+            s.paper_table3.iter().map(|p| format!("{} blades: {} {:?} {} {:?}, ratios {} {:?}", p.0, p.1, p.2, p.3, p.4, p.5, p.6)).collect(),
+        ),
+    };
+    println!("{unit}");
+    println!("{:>6} {:>4} {:>14} {:>14} {:>14} {:>14} {:>11} {:>11}", "blades", "N", label[0], label[1], label[2], label[3], "ratio full", "ratio sp.");
+    for r in &s.rows {
+        let v = vals(r);
+        let ratio = if which == "table5" { r.ratio_predicted } else { [v[2] / v[0], v[3] / v[1]] };
+        println!(
+            "{:>6} {:>4} {:>14} {:>14} {:>14} {:>14} {:>11.3} {:>11.3}",
+            r.blades,
+            r.n,
+            us(v[0]),
+            us(v[1]),
+            us(v[2]),
+            us(v[3]),
+            ratio[0],
+            ratio[1]
+        );
+    }
+    println!("settings: {}", s.rows.iter().map(|r| format!("{} blades N-pass {} / single {}", r.blades, r.setting_npass.describe(), r.setting_single.describe())).collect::<Vec<_>>().join("; "));
+    println!("the paper (IBM 360/44, seconds): N-pass full, sparse, single full, sparse");
+    for p in paper {
+        println!("  {p}");
+    }
+    println!();
+    for f in &s.findings {
+        println!("* {f}");
+    }
+}
+

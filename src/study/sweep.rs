@@ -1,0 +1,240 @@
+//! Parameter sweeps: the exponents of every mode over a range of one parameter, followed
+//! continuously, and stability maps over two parameters. Points are independent, so a
+//! sweep can be split into shards (`--shard i/n`: every n-th point) and merged.
+
+use crate::api::{self, ApiError, FtmRequest};
+use crate::model::params;
+use crate::stability::C64;
+use serde::{Deserialize, Serialize};
+
+/// One axis of a sweep.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Axis {
+    pub param: String,
+    pub from: f64,
+    pub to: f64,
+    pub points: usize,
+}
+
+pub const MAX_POINTS: usize = 100_000;
+
+impl Axis {
+    /// Check the parameter name, the range and the point count.
+    pub fn validate(&self) -> Result<(), ApiError> {
+        let def = params::find(&self.param).ok_or_else(|| ApiError::Choice {
+            field: "sweep parameter",
+            value: self.param.clone(),
+            allowed: params::known_names(),
+        })?;
+        for v in [self.from, self.to] {
+            params::check(def, v)?;
+        }
+        if !(2..=MAX_POINTS).contains(&self.points) {
+            return Err(ApiError::Range {
+                field: "points",
+                value: self.points.to_string(),
+                min: "2".into(),
+                max: MAX_POINTS.to_string(),
+            });
+        }
+        Ok(())
+    }
+    pub fn value(&self, i: usize) -> f64 {
+        self.from + (self.to - self.from) * i as f64 / (self.points - 1) as f64
+    }
+}
+
+/// One evaluated point (a JSON line of a shard).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Point {
+    /// Index in the whole grid (row-major over the axes).
+    pub index: usize,
+    pub values: Vec<f64>,
+    pub exponents: Option<Vec<C64>>,
+    /// max Re η: negative means stable.
+    pub margin: Option<f64>,
+    pub error: Option<String>,
+}
+
+/// The grid size of a sweep.
+pub fn grid_size(axes: &[Axis]) -> usize {
+    axes.iter().map(|a| a.points).product()
+}
+
+/// Parameter values of grid index `idx` (row-major: the last axis varies fastest).
+pub fn grid_values(axes: &[Axis], mut idx: usize) -> Vec<f64> {
+    let mut v = vec![0.0; axes.len()];
+    for (k, a) in axes.iter().enumerate().rev() {
+        v[k] = a.value(idx % a.points);
+        idx /= a.points;
+    }
+    v
+}
+
+/// Evaluate one grid point; a failure is recorded in the point, not raised.
+pub fn point(base: &FtmRequest, axes: &[Axis], index: usize) -> Point {
+    let values = grid_values(axes, index);
+    let mut req = base.clone();
+    for (a, v) in axes.iter().zip(&values) {
+        let name = params::find(&a.param).map(|d| d.name).unwrap_or(&a.param);
+        req.params.insert(name.to_string(), *v);
+    }
+    match api::run_request(&req) {
+        Ok(r) => {
+            let margin = r.exponents.iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max);
+            Point { index, values, exponents: Some(r.exponents), margin: Some(margin), error: None }
+        }
+        Err(e) => Point { index, values, exponents: None, margin: None, error: Some(e.to_string()) },
+    }
+}
+
+/// Indices of shard `i` of `n` (every n-th point, starting at i).
+pub fn shard_indices(total: usize, i: usize, n: usize) -> impl Iterator<Item = usize> {
+    (i..total).step_by(n.max(1))
+}
+
+/// Modes followed across a one-parameter sweep.
+#[derive(Clone, Debug, Serialize)]
+pub struct Tracked {
+    pub values: Vec<f64>,
+    /// `modes[m][i]`: exponent of mode m at point i, with Im η unwrapped (continuous,
+    /// no jump at ±½) — so it may leave (−½, ½]. None where the point failed.
+    pub modes: Vec<Vec<Option<C64>>>,
+    pub margin: Vec<Option<f64>>,
+    /// Parameter values where the margin crosses zero (linear interpolation).
+    pub boundaries: Vec<f64>,
+    pub failed: Vec<usize>,
+}
+
+/// Follow modes through points sorted along one axis: each point's exponents are paired
+/// with the previous point's (predicted linearly from the two before), nearest first, with
+/// Im η compared modulo 1, so neither re-ordering by the eigen-solver nor the principal
+/// branch makes a mode jump.
+pub fn track(points: &[Point]) -> Tracked {
+    let values: Vec<f64> = points.iter().map(|p| p.values[0]).collect();
+    let nmodes = points.iter().filter_map(|p| p.exponents.as_ref().map(|e| e.len())).max().unwrap_or(0);
+    let mut modes: Vec<Vec<Option<C64>>> = vec![Vec::with_capacity(points.len()); nmodes];
+    let mut last: Vec<Option<C64>> = vec![None; nmodes];
+    let mut prev: Vec<Option<C64>> = vec![None; nmodes];
+    let mut failed = Vec::new();
+    for p in points {
+        let Some(ex) = p.exponents.as_ref().filter(|e| e.len() == nmodes) else {
+            failed.push(p.index);
+            for m in modes.iter_mut() {
+                m.push(None);
+            }
+            continue;
+        };
+        if last.iter().all(|l| l.is_none()) {
+            for (m, e) in ex.iter().enumerate() {
+                modes[m].push(Some(*e));
+                last[m] = Some(*e);
+            }
+            continue;
+        }
+        let predicted: Vec<C64> = (0..nmodes)
+            .map(|m| match (last[m], prev[m]) {
+                (Some(l), Some(q)) => C64 { re: 2.0 * l.re - q.re, im: 2.0 * l.im - q.im },
+                (Some(l), None) => l,
+                _ => C64 { re: 0.0, im: 0.0 },
+            })
+            .collect();
+        let mut cand = Vec::with_capacity(nmodes * nmodes);
+        for (m, pr) in predicted.iter().enumerate() {
+            for (k, e) in ex.iter().enumerate() {
+                let dim = (e.im - pr.im) - (e.im - pr.im).round();
+                cand.push(((e.re - pr.re).hypot(dim), m, k));
+            }
+        }
+        cand.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut taken_m = vec![false; nmodes];
+        let mut taken_k = vec![false; nmodes];
+        let mut assign = vec![0usize; nmodes];
+        for (_, m, k) in cand {
+            if !taken_m[m] && !taken_k[k] {
+                taken_m[m] = true;
+                taken_k[k] = true;
+                assign[m] = k;
+            }
+        }
+        for m in 0..nmodes {
+            let e = ex[assign[m]];
+            // Unwrap Im η next to the previous value of this mode.
+            let im = match last[m] {
+                Some(l) => e.im + (l.im - e.im).round(),
+                None => e.im,
+            };
+            let u = C64 { re: e.re, im };
+            modes[m].push(Some(u));
+            prev[m] = last[m];
+            last[m] = Some(u);
+        }
+    }
+    let margin: Vec<Option<f64>> = points.iter().map(|p| p.margin).collect();
+    let mut boundaries = Vec::new();
+    for i in 1..points.len() {
+        if let (Some(a), Some(b)) = (margin[i - 1], margin[i]) {
+            if (a < 0.0) != (b < 0.0) {
+                let (x0, x1) = (values[i - 1], values[i]);
+                boundaries.push(x0 + (x1 - x0) * a / (a - b));
+            }
+        }
+    }
+    Tracked { values, modes, margin, boundaries, failed }
+}
+
+/// A finished sweep.
+#[derive(Clone, Debug, Serialize)]
+pub struct Sweep {
+    pub axes: Vec<Axis>,
+    pub points: Vec<Point>,
+    /// One-parameter sweeps: the modes followed along the axis.
+    pub tracked: Option<Tracked>,
+    /// Two-parameter sweeps: margin[i][j] at (axis 0 value i, axis 1 value j).
+    pub map: Option<Vec<Vec<Option<f64>>>>,
+    pub failed: usize,
+}
+
+/// Assemble points (from one run or merged shards) into a sweep.
+pub fn assemble(axes: Vec<Axis>, mut points: Vec<Point>) -> Result<Sweep, ApiError> {
+    points.sort_by_key(|p| p.index);
+    points.dedup_by_key(|p| p.index);
+    let total = grid_size(&axes);
+    if points.len() != total {
+        return Err(ApiError::Conflict(format!(
+            "the sweep has {total} points but {} were given: a shard is missing or belongs to another sweep",
+            points.len()
+        )));
+    }
+    let failed = points.iter().filter(|p| p.error.is_some()).count();
+    let (tracked, map) = if axes.len() == 1 {
+        (Some(track(&points)), None)
+    } else {
+        let (n0, n1) = (axes[0].points, axes[1].points);
+        let map = (0..n0).map(|i| (0..n1).map(|j| points[i * n1 + j].margin).collect()).collect();
+        (None, Some(map))
+    };
+    Ok(Sweep { axes, points, tracked, map, failed })
+}
+
+/// Run a whole sweep in this process.
+pub fn sweep(base: &FtmRequest, axes: Vec<Axis>) -> Result<Sweep, ApiError> {
+    if axes.is_empty() || axes.len() > 2 {
+        return Err(ApiError::Conflict("a sweep has one or two parameters".into()));
+    }
+    for a in &axes {
+        a.validate()?;
+    }
+    if grid_size(&axes) > MAX_POINTS {
+        return Err(ApiError::Range {
+            field: "points",
+            value: grid_size(&axes).to_string(),
+            min: "2".into(),
+            max: MAX_POINTS.to_string(),
+        });
+    }
+    // Validate the base once, so a bad base is one error rather than a failed sweep.
+    crate::api::FtmConfig::from_request(base)?;
+    let points = (0..grid_size(&axes)).map(|i| point(base, &axes, i)).collect();
+    assemble(axes, points)
+}

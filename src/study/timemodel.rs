@@ -1,0 +1,140 @@
+//! The paper's analytical time model (its §3, equations 9-13) and its generalisation.
+//!
+//! Hamming, per step: 2τ + N(18a + 6μ), with τ the time of one function evaluation and a,
+//! μ the times of one floating add and multiply. For n blades (N = 4n):
+//! * N-pass (eq. 12): σ[8nτ_N + 96n²(3a + μ)], σ steps per column;
+//! * single pass (eq. 13): σ[2τ_s + 96n²(3a + μ)].
+//!
+//! Generalised to any method: T ≈ E·τ + S·D·κ, with E the right-hand side evaluations, S
+//! the attempted steps, D the dimension integrated (N, or N² in single pass) and κ the
+//! method's own vector work per step and component, measured by running the method on a
+//! system whose right-hand side costs almost nothing.
+
+use super::run::time_repeated;
+use crate::integrators::{self, ColumnSystem, LinearOde, MatrixSystem, Method, OdeSystem, Options, Stats};
+use crate::model::Rotor;
+use serde::Serialize;
+use std::hint::black_box;
+
+/// Times of elementary operations, seconds.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct OpTimes {
+    /// One floating-point addition (a), in a vectorisable loop over 1024 doubles.
+    pub add: f64,
+    /// One floating-point multiplication (μ), likewise.
+    pub mul: f64,
+}
+
+/// Measure a and μ: each element of x takes one add (or multiply) per pass.
+pub fn op_times() -> OpTimes {
+    const L: usize = 1024;
+    let mut x = vec![1.0f64; L];
+    let y = vec![1e-9f64; L];
+    let z = vec![1.0 + 1e-12f64; L];
+    let mut per = |mul: bool| {
+        let t = time_repeated::<()>(|| {
+            for _ in 0..64 {
+                let xs = black_box(&mut x[..]);
+                if mul {
+                    for (a, b) in xs.iter_mut().zip(&z) {
+                        *a *= *b;
+                    }
+                } else {
+                    for (a, b) in xs.iter_mut().zip(&y) {
+                        *a += *b;
+                    }
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+        t.median_seconds / (64 * L) as f64
+    };
+    let add = per(false);
+    let mul = per(true);
+    OpTimes { add, mul }
+}
+
+/// τ for the rotor: one right-hand side of N-pass (A(ψ) and A·x) and of single pass
+/// (A(ψ) and A·Φ), seconds.
+pub fn function_times(rotor: &mut Rotor) -> (f64, f64) {
+    let n = rotor.dim();
+    let x = vec![0.5; n * n];
+    let mut y = vec![0.0; n * n];
+    let mut psi = 0.0;
+    let tau_n = {
+        let mut sys = ColumnSystem { sys: &mut *rotor };
+        time_repeated::<()>(|| {
+            psi += 0.001;
+            sys.rhs(psi, &x[..n], &mut y[..n]);
+            black_box(&y);
+            Ok(())
+        })
+        .unwrap()
+        .median_seconds
+    };
+    let tau_s = {
+        let mut sys = MatrixSystem { sys: &mut *rotor, m: n };
+        time_repeated::<()>(|| {
+            psi += 0.001;
+            sys.rhs(psi, &x, &mut y);
+            black_box(&y);
+            Ok(())
+        })
+        .unwrap()
+        .median_seconds
+    };
+    (tau_n, tau_s)
+}
+
+/// y' = −y: almost free, to expose an integrator's own work per step.
+struct Cheap(usize);
+impl OdeSystem for Cheap {
+    fn dim(&self) -> usize {
+        self.0
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        for (d, v) in dy.iter_mut().zip(y) {
+            *d = -*v;
+        }
+    }
+}
+
+/// κ: the method's own work per attempted step and component, seconds, at dimension d
+/// (the cheap right-hand side's share, one multiply per component per evaluation, is
+/// taken off).
+pub fn vector_work(method: Method, d: usize, ops: &OpTimes) -> f64 {
+    let steps = 64u64;
+    let opts = Options { fixed_steps: Some(steps), ..Options::default() };
+    let mut y = vec![1.0; d];
+    let mut stats = Stats::default();
+    let t = time_repeated::<()>(|| {
+        y.fill(1.0);
+        stats = integrators::integrate(method, &mut Cheap(d), 0.0, 1.0, &mut y, &opts).map_err(|_| ())?;
+        Ok(())
+    });
+    match t {
+        Ok(t) => {
+            let attempted = (stats.steps + stats.rejected).max(1) as f64;
+            let rhs_cost = stats.rhs_evaluations as f64 * d as f64 * ops.mul;
+            ((t.median_seconds - rhs_cost) / (attempted * d as f64)).max(0.0)
+        }
+        // Methods that cannot run a general system (Magnus, Hsu) have no such figure.
+        Err(()) => f64::NAN,
+    }
+}
+
+/// The paper's eq. (12): N-pass Hamming time for `column_steps` summed over the columns.
+pub fn hamming_npass(column_steps: f64, n_states: usize, tau_n: f64, ops: &OpTimes) -> f64 {
+    column_steps * (2.0 * tau_n + n_states as f64 * (18.0 * ops.add + 6.0 * ops.mul))
+}
+
+/// The paper's eq. (13): single-pass Hamming time for `steps`.
+pub fn hamming_single(steps: f64, n_states: usize, tau_s: f64, ops: &OpTimes) -> f64 {
+    steps * (2.0 * tau_s + (n_states * n_states) as f64 * (18.0 * ops.add + 6.0 * ops.mul))
+}
+
+/// The generalised model T ≈ E·τ + S·D·κ.
+pub fn general(evaluations: u64, attempted_steps: u64, dim: usize, tau: f64, kappa: f64) -> f64 {
+    evaluations as f64 * tau + attempted_steps as f64 * dim as f64 * kappa
+}

@@ -1,0 +1,139 @@
+//! The study: significant figures, references, calibration, the time model, sweeps.
+
+use floquet_lab::api::{FtmConfig, FtmRequest};
+use floquet_lab::floquet::Scheme;
+use floquet_lab::integrators::Method;
+use floquet_lab::study::run::{run, Setting};
+use floquet_lab::study::sweep::{self, Axis};
+use floquet_lab::study::{self, significant_figures, tables};
+
+#[test]
+fn significant_figures_follow_equation_14() {
+    // |x − x*|/|x| ≤ ½·10^(1−r)
+    assert_eq!(significant_figures(0.0034), 3); // Table 2: 0.0034 → 3 figures
+    assert_eq!(significant_figures(0.00052), 3); // 0.00052 ≤ 0.0005? no: 3 figures
+    assert_eq!(significant_figures(0.0005), 4);
+    assert_eq!(significant_figures(0.005), 3);
+    assert_eq!(significant_figures(0.0050001), 2);
+    assert_eq!(significant_figures(0.05), 2);
+    assert_eq!(significant_figures(4.9e-9), 9);
+    assert_eq!(significant_figures(0.0), 17);
+    assert_eq!(significant_figures(f64::NAN), 0);
+}
+
+fn fitted() -> FtmConfig {
+    FtmConfig::preset("paper-fitted").unwrap()
+}
+
+#[test]
+fn reference_is_cross_checked_and_matches_the_paper_fit() {
+    let mut rotor = tables::rotor_of(&fitted()).unwrap();
+    let r = study::reference(&mut rotor).unwrap();
+    assert_ne!(r.method, r.check_method);
+    assert!(r.agreement < 1e-9, "agreement {}", r.agreement);
+    let lag = r.exponents[0];
+    assert!((lag.re + 0.003531).abs() < 5e-7 && (lag.im - 0.389071).abs() < 5e-7, "{lag:?}");
+}
+
+#[test]
+fn calibration_reaches_the_target_and_a_looser_setting_does_not() {
+    let mut rotor = tables::rotor_of(&fitted()).unwrap();
+    let r = study::reference(&mut rotor).unwrap();
+    for (m, scheme) in [(Method::Dopri5, Scheme::SinglePass), (Method::Rk4, Scheme::NPass)] {
+        for target in [3u32, 5] {
+            let c = study::calibrate(&mut rotor, m, scheme, &r, target).unwrap();
+            assert!(c.figures >= target, "{m}: {} figures at {:?}", c.figures, c.setting);
+            // Independently: rerun at the setting and measure again.
+            let again = run(&mut rotor, m, scheme, c.setting).unwrap();
+            let acc = study::accuracy(&again.exponents, &again.multipliers, &again.phi, &r);
+            assert!(acc.min_figures >= target);
+            // A setting twice as loose (or with 30% fewer steps) misses the target: the
+            // calibration found the edge, not just any passing setting.
+            let looser = match c.setting {
+                Setting::Tol(t) => Setting::Tol(t * 3.0),
+                Setting::Steps(k) => Setting::Steps((k as f64 * 0.7) as u64),
+            };
+            let l = run(&mut rotor, m, scheme, looser).unwrap();
+            let la = study::accuracy(&l.exponents, &l.multipliers, &l.phi, &r);
+            assert!(la.min_figures < target, "{m} {target}: looser {looser:?} still gives {} figures", la.min_figures);
+        }
+    }
+}
+
+#[test]
+fn time_model_predicts_within_a_factor_of_three() {
+    // Generalised model E·τ + S·D·κ against the measured median, for RK4 single pass.
+    let t = tables::table2(&fitted(), &[Method::Rk4], 3).unwrap();
+    let c = t.rows[0].single.as_ref().unwrap();
+    let ratio = c.predicted_seconds / c.seconds;
+    assert!((1.0 / 3.0..3.0).contains(&ratio), "predicted/measured = {ratio}");
+    assert!(t.ops.add > 0.0 && t.ops.mul > 0.0 && t.tau_single > t.tau_npass);
+    assert!(t.rows[0].single_over_npass.unwrap() < 1.0);
+}
+
+#[test]
+fn sharded_sweep_merges_to_the_whole_sweep() {
+    let base = FtmRequest { preset: Some("paper-nearest".into()), ..FtmRequest::default() };
+    let axes = vec![Axis { param: "mu".into(), from: 0.0, to: 0.5, points: 7 }];
+    let whole = sweep::sweep(&base, axes.clone()).unwrap();
+    let mut pts = Vec::new();
+    for i in 0..3 {
+        for idx in sweep::shard_indices(7, i, 3) {
+            pts.push(sweep::point(&base, &axes, idx));
+        }
+    }
+    let merged = sweep::assemble(axes.clone(), pts.clone()).unwrap();
+    for (a, b) in whole.points.iter().zip(&merged.points) {
+        assert_eq!(a.exponents.as_ref().unwrap(), b.exponents.as_ref().unwrap());
+    }
+    pts.pop();
+    assert!(sweep::assemble(axes, pts).is_err(), "a missing shard point must be an error");
+}
+
+#[test]
+fn modes_are_followed_through_the_branch_cut() {
+    // The lag frequency passes 0.5/rev (ωζ from 1.3 to 1.7): Im η wraps from +0.5 to −0.5 on
+    // the principal branch, but a followed mode stays continuous.
+    let base = FtmRequest { preset: Some("paper-nearest".into()), ..FtmRequest::default() };
+    let axes = vec![Axis { param: "wz".into(), from: 1.3, to: 1.7, points: 21 }];
+    let s = sweep::sweep(&base, axes).unwrap();
+    let t = s.tracked.unwrap();
+    assert_eq!(s.failed, 0);
+    let mut wrapped = false;
+    for m in &t.modes {
+        for w in m.windows(2) {
+            let (a, b) = (w[0].unwrap(), w[1].unwrap());
+            assert!((a.im - b.im).abs() < 0.05 && (a.re - b.re).abs() < 0.01, "jump {a:?} → {b:?}");
+            if a.im.abs() > 0.5 || b.im.abs() > 0.5 {
+                wrapped = true;
+            }
+        }
+    }
+    assert!(wrapped, "the sweep should carry a mode past ±½");
+}
+
+#[test]
+fn a_failed_sweep_point_is_marked_and_the_rest_complete() {
+    // ωζ = 1 at μ = 0.4 puts the lag mode in 1/rev resonance: no periodic orbit.
+    let base = FtmRequest { preset: Some("paper-nearest".into()), ..FtmRequest::default() };
+    let axes = vec![Axis { param: "wz".into(), from: 0.9, to: 1.1, points: 3 }];
+    let s = sweep::sweep(&base, axes).unwrap();
+    assert_eq!(s.failed, 1);
+    assert!(s.points[1].error.as_ref().unwrap().contains("orbit"));
+    assert!(s.points[0].margin.is_some() && s.points[2].margin.is_some());
+}
+
+#[test]
+fn two_parameter_map_finds_the_flap_lag_instability() {
+    // In hover the flap-lag coupling destabilises the lag mode when ωζ nears p = 1.15.
+    let base = FtmRequest { preset: Some("hover".into()), ..FtmRequest::default() };
+    let axes = vec![
+        Axis { param: "mu".into(), from: 0.0, to: 0.1, points: 2 },
+        Axis { param: "wz".into(), from: 0.9, to: 1.5, points: 13 },
+    ];
+    let s = sweep::sweep(&base, axes).unwrap();
+    let map = s.map.unwrap();
+    let row = &map[0];
+    assert!(row.iter().any(|m| m.unwrap() > 0.0), "no unstable point: {row:?}");
+    assert!(row.first().unwrap().unwrap() < 0.0 && row.last().unwrap().unwrap() < 0.0);
+}
