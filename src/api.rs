@@ -30,6 +30,15 @@ pub const DEFAULT_METHOD: Method = Method::Dopri5;
 pub const DEFAULT_TOL: f64 = 1e-8;
 pub const DEFAULT_STEPS: u64 = 200;
 pub const DEFAULT_PRESET: &str = "paper-nearest";
+/// Bounded work per job: integrator steps (per integration), right-hand side evaluations
+/// (per integration) and wall-clock seconds (trim and FTM together).
+pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
+pub const MAX_STEPS_LIMIT: u64 = 100_000_000;
+pub const DEFAULT_MAX_EVALUATIONS: u64 = 50_000_000;
+pub const MAX_EVALUATIONS_LIMIT: u64 = 10_000_000_000;
+pub const DEFAULT_BUDGET_SECONDS: f64 = 120.0;
+pub const BUDGET_SECONDS_MIN: f64 = 0.001;
+pub const BUDGET_SECONDS_MAX: f64 = 86_400.0;
 
 /// Anything wrong with a request, naming the field, the value and what is allowed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -42,6 +51,8 @@ pub enum ApiError {
     Range { field: &'static str, value: String, min: String, max: String },
     #[error("{0}")]
     Conflict(String),
+    #[error("{0}")]
+    Budget(String),
     #[error(transparent)]
     Trim(#[from] TrimError),
     #[error("integration failed: {0}")]
@@ -64,6 +75,12 @@ pub struct FtmRequest {
     pub eval: Option<String>,
     pub tol: Option<f64>,
     pub steps: Option<u64>,
+    /// Most steps per integration (default [`DEFAULT_MAX_STEPS`]).
+    pub max_steps: Option<u64>,
+    /// Most right-hand side evaluations per integration (default [`DEFAULT_MAX_EVALUATIONS`]).
+    pub max_evaluations: Option<u64>,
+    /// Wall-clock budget of the whole job, seconds (default [`DEFAULT_BUDGET_SECONDS`]).
+    pub budget_seconds: Option<f64>,
     /// Model parameters by short name (`mu`, `th0`, …).
     pub params: BTreeMap<String, f64>,
 }
@@ -82,6 +99,9 @@ pub struct FtmConfig {
     pub tol: Option<f64>,
     /// Step count of fixed-step methods (or of adaptive ones run at fixed steps).
     pub steps: Option<u64>,
+    pub max_steps: u64,
+    pub max_evaluations: u64,
+    pub budget_seconds: f64,
     pub params: RotorParams,
 }
 
@@ -120,6 +140,9 @@ impl FtmConfig {
             eval: EvalMode::Sparse,
             tol: None,
             steps: None,
+            max_steps: DEFAULT_MAX_STEPS,
+            max_evaluations: DEFAULT_MAX_EVALUATIONS,
+            budget_seconds: DEFAULT_BUDGET_SECONDS,
             params: p.params,
         })
     }
@@ -151,6 +174,15 @@ impl FtmConfig {
         }
         c.tol = r.tol;
         c.steps = r.steps;
+        if let Some(v) = r.max_steps {
+            c.max_steps = v;
+        }
+        if let Some(v) = r.max_evaluations {
+            c.max_evaluations = v;
+        }
+        if let Some(v) = r.budget_seconds {
+            c.budget_seconds = v;
+        }
         for (k, v) in &r.params {
             c.params.set(k, *v)?;
         }
@@ -181,6 +213,30 @@ impl FtmConfig {
                 });
             }
         }
+        if !(1..=MAX_STEPS_LIMIT).contains(&self.max_steps) {
+            return Err(ApiError::Range {
+                field: "max_steps",
+                value: self.max_steps.to_string(),
+                min: "1".into(),
+                max: MAX_STEPS_LIMIT.to_string(),
+            });
+        }
+        if !(1..=MAX_EVALUATIONS_LIMIT).contains(&self.max_evaluations) {
+            return Err(ApiError::Range {
+                field: "max_evaluations",
+                value: self.max_evaluations.to_string(),
+                min: "1".into(),
+                max: MAX_EVALUATIONS_LIMIT.to_string(),
+            });
+        }
+        if !(self.budget_seconds.is_finite() && (BUDGET_SECONDS_MIN..=BUDGET_SECONDS_MAX).contains(&self.budget_seconds)) {
+            return Err(ApiError::Range {
+                field: "budget_seconds",
+                value: self.budget_seconds.to_string(),
+                min: BUDGET_SECONDS_MIN.to_string(),
+                max: BUDGET_SECONDS_MAX.to_string(),
+            });
+        }
         if !self.method.is_adaptive() && self.tol.is_some() {
             return Err(ApiError::Conflict(format!(
                 "tol is for adaptive methods; {} takes a fixed step count: use steps (1 to {STEPS_MAX})",
@@ -197,9 +253,10 @@ impl FtmConfig {
         Ok(())
     }
 
-    /// Integrator options for this configuration.
+    /// Integrator options for this configuration (without a deadline; see
+    /// [`FtmConfig::options_until`]).
     pub fn options(&self) -> Options {
-        let mut o = Options::default();
+        let mut o = Options { max_steps: self.max_steps, max_rhs: self.max_evaluations, ..Options::default() };
         if self.method.is_adaptive() {
             let tol = self.tol.unwrap_or(DEFAULT_TOL);
             o.rtol = tol;
@@ -209,6 +266,11 @@ impl FtmConfig {
             o.fixed_steps = Some(self.steps.unwrap_or(DEFAULT_STEPS));
         }
         o
+    }
+
+    /// Integrator options with the wall-clock deadline of a job that started at `start`.
+    pub fn options_until(&self, start: f64) -> Options {
+        Options { deadline: Some(start + self.budget_seconds), ..self.options() }
     }
 
     /// Echo of the configuration as it was run.
@@ -335,8 +397,13 @@ pub struct FtmReport {
 
 /// Trim the blade of a configuration and build its rotor.
 pub fn build_rotor(cfg: &FtmConfig) -> Result<(Rotor, trim::Trim, f64), ApiError> {
+    build_rotor_until(cfg, None)
+}
+
+/// [`build_rotor`] giving up at a wall-clock deadline.
+pub fn build_rotor_until(cfg: &FtmConfig, deadline: Option<f64>) -> Result<(Rotor, trim::Trim, f64), ApiError> {
     let t0 = crate::clock::now_seconds();
-    let tr = trim::trim(&cfg.params, cfg.variant, cfg.trim)?;
+    let tr = trim::trim_with_limit(&cfg.params, cfg.variant, cfg.trim, trim::TRIM_MAX_ITER, deadline)?;
     let secs = crate::clock::now_seconds() - t0;
     let blade = Blade::new(tr.params(&cfg.params), cfg.variant);
     let orbit: FourierOrbit = tr.orbit.clone();
@@ -354,8 +421,10 @@ pub fn spectrum(phi: &[f64], n: usize) -> Result<(Vec<C64>, Vec<C64>), ApiError>
 /// Run one configuration end to end.
 pub fn run_ftm(cfg: &FtmConfig) -> Result<FtmReport, ApiError> {
     cfg.validate()?;
-    let (mut rotor, tr, trim_seconds) = build_rotor(cfg)?;
-    let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &cfg.options())?;
+    let start = crate::clock::now_seconds();
+    let opts = cfg.options_until(start);
+    let (mut rotor, tr, trim_seconds) = build_rotor_until(cfg, opts.deadline)?;
+    let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
     let n = ftm.n;
     let (exponents, multipliers) = spectrum(&ftm.phi, n)?;
     let modes = stability::modes(&ftm.phi, n, &multipliers, rotor.bs, cfg.params.p, cfg.params.wz);
@@ -402,6 +471,21 @@ pub fn run_ftm(cfg: &FtmConfig) -> Result<FtmReport, ApiError> {
         nonzeros: rotor.nonzeros(),
         note,
     })
+}
+
+/// Say which limit was reached and how to raise it.
+fn budget_hint(e: IntegrationError, cfg: &FtmConfig) -> ApiError {
+    let hint = match &e {
+        IntegrationError::MaxSteps { .. } => format!(" (max_steps = {}; raise it or loosen the tolerance)", cfg.max_steps),
+        IntegrationError::MaxEvaluations { .. } => format!(" (max_evaluations = {}; raise it or loosen the tolerance)", cfg.max_evaluations),
+        IntegrationError::Deadline { .. } => format!(" (budget_seconds = {}; raise it or loosen the tolerance)", cfg.budget_seconds),
+        _ => String::new(),
+    };
+    if hint.is_empty() {
+        ApiError::Integration(e)
+    } else {
+        ApiError::Budget(format!("integration stopped: {e}{hint}"))
+    }
 }
 
 /// Validate and run a request.

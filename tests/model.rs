@@ -181,7 +181,7 @@ fn thrust_trim_meets_its_target_with_cyclic_unchanged() {
 #[test]
 fn a_trim_that_does_not_converge_reports_residual_and_iterations() {
     let base = RotorParams { mu: 0.2, ..RotorParams::default() };
-    match trim::trim_with_limit(&base, Variant::Exact, TrimMode::MomentPropulsive, 1) {
+    match trim::trim_with_limit(&base, Variant::Exact, TrimMode::MomentPropulsive, 1, None) {
         Err(e @ TrimError::NotConverged { residual, iterations, limit }) => {
             assert_eq!((iterations, limit), (1, 1));
             assert!(residual > 1e-11 && residual.is_finite());

@@ -32,8 +32,8 @@ pub enum OrbitError {
     Fourier { target: f64, reached: f64, samples: usize },
 }
 
-fn orbit_options() -> Options {
-    Options { rtol: ORBIT_RTOL, atol: ORBIT_ATOL, max_steps: 200_000, ..Options::default() }
+fn orbit_options(deadline: Option<f64>) -> Options {
+    Options { rtol: ORBIT_RTOL, atol: ORBIT_ATOL, max_steps: 200_000, deadline, ..Options::default() }
 }
 
 /// [y, Φ (4×4 row-major)] with y′ = F, Φ′ = ∂F/∂y Φ.
@@ -82,9 +82,10 @@ pub struct Shooting {
     pub residual: f64,
 }
 
-/// Find y*(0) by Newton shooting from `guess`.
-pub fn shoot(blade: &Blade, guess: [f64; 4]) -> Result<Shooting, OrbitError> {
-    let opts = orbit_options();
+/// Find y*(0) by Newton shooting from `guess`, giving up at the wall-clock `deadline`
+/// ([`crate::clock::now_seconds`] value) if one is set.
+pub fn shoot(blade: &Blade, guess: [f64; 4], deadline: Option<f64>) -> Result<Shooting, OrbitError> {
+    let opts = orbit_options(deadline);
     let mut y0 = guess;
     let mut state = vec![0.0; 20];
     let mut last_res = f64::INFINITY;
@@ -120,10 +121,10 @@ pub fn shoot(blade: &Blade, guess: [f64; 4]) -> Result<Shooting, OrbitError> {
 }
 
 /// Loads over one revolution starting from y*(0).
-pub fn loads(blade: &Blade, y0: &[f64; 4]) -> Result<Loads, OrbitError> {
+pub fn loads(blade: &Blade, y0: &[f64; 4], deadline: Option<f64>) -> Result<Loads, OrbitError> {
     let mut s = vec![0.0; 4 + N_LOADS];
     s[..4].copy_from_slice(y0);
-    integrators::integrate(ORBIT_METHOD, &mut WithLoads(blade), 0.0, TAU, &mut s, &orbit_options())?;
+    integrators::integrate(ORBIT_METHOD, &mut WithLoads(blade), 0.0, TAU, &mut s, &orbit_options(deadline))?;
     let mut m = [0.0; N_LOADS];
     for i in 0..N_LOADS {
         m[i] = s[4 + i] / TAU;
@@ -172,11 +173,11 @@ impl FourierOrbit {
     }
 
     /// Sample the orbit from y*(0) at 2M points, fit M of them, and check the others.
-    pub fn fit(blade: &Blade, y0: &[f64; 4]) -> Result<FourierOrbit, OrbitError> {
+    pub fn fit(blade: &Blade, y0: &[f64; 4], deadline: Option<f64>) -> Result<FourierOrbit, OrbitError> {
         let mut reached = f64::INFINITY;
         let mut m = 64;
         while m <= 1024 {
-            let fo = Self::fit_with(blade, y0, m)?;
+            let fo = Self::fit_with(blade, y0, m, deadline)?;
             if fo.truncation_error <= FOURIER_TARGET {
                 return Ok(fo);
             }
@@ -186,8 +187,8 @@ impl FourierOrbit {
         Err(OrbitError::Fourier { target: FOURIER_TARGET, reached, samples: m / 2 })
     }
 
-    fn fit_with(blade: &Blade, y0: &[f64; 4], m: usize) -> Result<FourierOrbit, OrbitError> {
-        let mut opts = orbit_options();
+    fn fit_with(blade: &Blade, y0: &[f64; 4], m: usize, deadline: Option<f64>) -> Result<FourierOrbit, OrbitError> {
+        let mut opts = orbit_options(deadline);
         let mut sys = WithLoads(blade);
         let mut s = vec![0.0; 4 + N_LOADS];
         s[..4].copy_from_slice(y0);

@@ -32,7 +32,7 @@ impl crate::named::Named for TrimMode {
 
 /// Trim residual target (C_T/σ, β1c, β1s in rad, λ).
 const TRIM_TOL: f64 = 1e-11;
-const TRIM_MAX_ITER: usize = 30;
+pub const TRIM_MAX_ITER: usize = 30;
 
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum TrimError {
@@ -69,11 +69,17 @@ impl Trim {
 }
 
 /// Orbit and loads for the given controls, starting Newton shooting at `guess`.
-fn evaluate(base: &RotorParams, variant: Variant, x: &[f64; 4], guess: [f64; 4]) -> Result<(orbit::Shooting, Loads), OrbitError> {
+fn evaluate(
+    base: &RotorParams,
+    variant: Variant,
+    x: &[f64; 4],
+    guess: [f64; 4],
+    deadline: Option<f64>,
+) -> Result<(orbit::Shooting, Loads), OrbitError> {
     let p = RotorParams { th0: x[0], thc: x[1], ths: x[2], lam: x[3], ..base.clone() };
     let blade = Blade::new(p, variant);
-    let sh = orbit::shoot(&blade, guess)?;
-    let ld = orbit::loads(&blade, &sh.y0)?;
+    let sh = orbit::shoot(&blade, guess, deadline)?;
+    let ld = orbit::loads(&blade, &sh.y0, deadline)?;
     Ok((sh, ld))
 }
 
@@ -105,11 +111,17 @@ fn out_of_range(x: &[f64; 4]) -> Option<String> {
 
 /// Trim the blade. For `Fixed` this is just the orbit.
 pub fn trim(base: &RotorParams, variant: Variant, mode: TrimMode) -> Result<Trim, TrimError> {
-    trim_with_limit(base, variant, mode, TRIM_MAX_ITER)
+    trim_with_limit(base, variant, mode, TRIM_MAX_ITER, None)
 }
 
-/// [`trim`] with a given iteration limit.
-pub fn trim_with_limit(base: &RotorParams, variant: Variant, mode: TrimMode, max_iter: usize) -> Result<Trim, TrimError> {
+/// [`trim`] with a given iteration limit and an optional wall-clock deadline.
+pub fn trim_with_limit(
+    base: &RotorParams,
+    variant: Variant,
+    mode: TrimMode,
+    max_iter: usize,
+    deadline: Option<f64>,
+) -> Result<Trim, TrimError> {
     if variant == Variant::ClassicFlap {
         // The classic flap equation is linear about β = 0: no orbit, no trim.
         return Ok(Trim {
@@ -138,7 +150,7 @@ pub fn trim_with_limit(base: &RotorParams, variant: Variant, mode: TrimMode, max
         TrimMode::MomentPropulsive => &[0, 1, 2, 3],
     };
     let mut guess = [0.0; 4];
-    let (mut sh, mut ld) = evaluate(base, variant, &x, guess)?;
+    let (mut sh, mut ld) = evaluate(base, variant, &x, guess, deadline)?;
     guess = sh.y0;
     let mut r = residuals(mode, base, &x, &ld);
     let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -155,7 +167,7 @@ pub fn trim_with_limit(base: &RotorParams, variant: Variant, mode: TrimMode, max
             let step = 1e-6;
             let mut xp = x;
             xp[u] += step;
-            let (_, ldp) = evaluate(base, variant, &xp, guess)?;
+            let (_, ldp) = evaluate(base, variant, &xp, guess, deadline)?;
             let rp = residuals(mode, base, &xp, &ldp);
             for (row, &v) in unknowns.iter().enumerate() {
                 jac[(row, col)] = (rp[v] - r[v]) / step;
@@ -184,7 +196,7 @@ pub fn trim_with_limit(base: &RotorParams, variant: Variant, mode: TrimMode, max
                 lambda *= 0.5;
                 continue;
             }
-            if let Ok((shn, ldn)) = evaluate(base, variant, &xn, guess) {
+            if let Ok((shn, ldn)) = evaluate(base, variant, &xn, guess, deadline) {
                 let rn = residuals(mode, base, &xn, &ldn);
                 if norm(&rn) < norm(&r) || lambda < 0.01 {
                     x = xn;
@@ -209,7 +221,7 @@ pub fn trim_with_limit(base: &RotorParams, variant: Variant, mode: TrimMode, max
         return Err(TrimError::OutOfRange(v));
     }
     let blade = Blade::new(RotorParams { th0: x[0], thc: x[1], ths: x[2], lam: x[3], ..base.clone() }, variant);
-    let fo = orbit::FourierOrbit::fit(&blade, &sh.y0)?;
+    let fo = orbit::FourierOrbit::fit(&blade, &sh.y0, deadline)?;
     Ok(Trim {
         mode,
         th0: x[0],

@@ -34,6 +34,9 @@ FTM OPTIONS:
   --eval E            sparse (default) | full
   --tol T             tolerance of adaptive methods (rtol = atol = T), 1e-14 to 0.1; default 1e-8
   --steps K           step count of fixed-step methods (default 200), or fixed steps for adaptive ones
+  --max-steps K       most steps per integration (default 1000000)
+  --max-evaluations E most right-hand side evaluations per integration (default 50000000)
+  --budget-seconds S  wall-clock budget of the job (default 120)
   --<param> v         any model parameter by short or long name, e.g. --mu 0.3, --lock-number 6
   --json              one JSON object on stdout instead of the table
 ";
@@ -46,7 +49,7 @@ pub(crate) struct Failure {
 impl From<ApiError> for Failure {
     fn from(e: ApiError) -> Failure {
         let code = match e {
-            ApiError::Trim(_) | ApiError::Integration(_) | ApiError::Stability(_) => 1,
+            ApiError::Trim(_) | ApiError::Integration(_) | ApiError::Stability(_) | ApiError::Budget(_) => 1,
             _ => 2,
         };
         Failure { code, msg: e.to_string() }
@@ -135,6 +138,9 @@ pub(crate) fn ftm_option(arg: &Tok, parser: &mut lexopt::Parser, req: &mut FtmRe
         "eval" => req.eval = Some(text(parser, "eval")?),
         "tol" => req.tol = Some(number(parser, "tol")?),
         "steps" => req.steps = Some(number(parser, "steps")?),
+        "max-steps" => req.max_steps = Some(number(parser, "max-steps")?),
+        "max-evaluations" => req.max_evaluations = Some(number(parser, "max-evaluations")?),
+        "budget-seconds" => req.budget_seconds = Some(number(parser, "budget-seconds")?),
         other => {
             let Some(def) = params::find(other) else { return Ok(false) };
             let v: f64 = number(parser, other)?;
