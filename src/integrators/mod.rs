@@ -15,8 +15,16 @@
 
 use std::fmt;
 
+pub mod abm4;
+pub(crate) mod dense;
 pub mod dopri5;
+pub mod gauss6;
+pub mod gear;
+pub mod hamming;
+pub mod hsu;
+pub mod magnus;
 pub mod rk4;
+pub mod shampine_gordon;
 
 use serde::Serialize;
 
@@ -286,6 +294,24 @@ pub enum Method {
     Rk4,
     /// Dormand-Prince 5(4) with Hairer's step control.
     Dopri5,
+    /// Hamming's modified predictor-corrector as IBM SSP DHPCG.
+    Hamming,
+    /// Adams-Bashforth-Moulton 4 (PECE), RK4 start.
+    Abm4,
+    /// Gear's DIFSUB, Adams orders 1-7 with functional iteration.
+    Gear,
+    /// Gear's DIFSUB, BDF orders 1-6 with Newton iteration.
+    GearBdf,
+    /// Shampine-Gordon DE/STEP, variable-order Adams PECE 1-12.
+    ShampineGordon,
+    /// Hsu's method (piecewise-constant A, product of exponentials). Linear only.
+    Hsu,
+    /// Magnus, order 4 (2 Gauss points). Linear only.
+    Magnus4,
+    /// Magnus, order 6 (3 Gauss points). Linear only.
+    Magnus6,
+    /// Gauss-Legendre collocation, order 6, one linear solve per step. Linear only.
+    Gauss6,
 }
 
 /// Facts about a method, for listings and for choosing options.
@@ -300,17 +326,42 @@ pub struct MethodInfo {
     pub convergence_order: u32,
     /// True when the method controls its own step from a tolerance.
     pub adaptive: bool,
+    /// True when the method needs A(t) itself (Magnus, Hsu, Gauss collocation): it can
+    /// only integrate a [`LinearOde`], and its `integrate` returns
+    /// [`IntegrationError::InvalidOption`].
+    pub linear_only: bool,
     pub source: &'static str,
 }
 
 impl Method {
     /// Every method, in listing order.
-    pub const ALL: &'static [Method] = &[Method::Rk4, Method::Dopri5];
+    pub const ALL: &'static [Method] = &[
+        Method::Rk4,
+        Method::Dopri5,
+        Method::Hamming,
+        Method::Abm4,
+        Method::Gear,
+        Method::GearBdf,
+        Method::ShampineGordon,
+        Method::Hsu,
+        Method::Magnus4,
+        Method::Magnus6,
+        Method::Gauss6,
+    ];
 
     pub fn info(self) -> MethodInfo {
         match self {
             Method::Rk4 => rk4::INFO,
             Method::Dopri5 => dopri5::INFO,
+            Method::Hamming => hamming::INFO,
+            Method::Abm4 => abm4::INFO,
+            Method::Gear => gear::INFO_ADAMS,
+            Method::GearBdf => gear::INFO_BDF,
+            Method::ShampineGordon => shampine_gordon::INFO,
+            Method::Hsu => hsu::INFO,
+            Method::Magnus4 => magnus::INFO4,
+            Method::Magnus6 => magnus::INFO6,
+            Method::Gauss6 => gauss6::INFO,
         }
     }
 
@@ -351,6 +402,15 @@ pub fn integrate<S: OdeSystem + ?Sized>(
     match method {
         Method::Rk4 => rk4::Rk4.integrate(sys, t0, t1, y, opts),
         Method::Dopri5 => dopri5::Dopri5.integrate(sys, t0, t1, y, opts),
+        Method::Hamming => hamming::Hamming::default().integrate(sys, t0, t1, y, opts),
+        Method::Abm4 => abm4::Abm4.integrate(sys, t0, t1, y, opts),
+        Method::Gear => gear::Gear::adams().integrate(sys, t0, t1, y, opts),
+        Method::GearBdf => gear::Gear::bdf().integrate(sys, t0, t1, y, opts),
+        Method::ShampineGordon => shampine_gordon::ShampineGordon.integrate(sys, t0, t1, y, opts),
+        Method::Hsu => hsu::Hsu.integrate(sys, t0, t1, y, opts),
+        Method::Magnus4 => magnus::Magnus4.integrate(sys, t0, t1, y, opts),
+        Method::Magnus6 => magnus::Magnus6.integrate(sys, t0, t1, y, opts),
+        Method::Gauss6 => gauss6::Gauss6.integrate(sys, t0, t1, y, opts),
     }
 }
 
@@ -367,5 +427,14 @@ pub fn integrate_linear<L: LinearOde + ?Sized>(
     match method {
         Method::Rk4 => rk4::Rk4.integrate_linear(sys, t0, t1, x, m, opts),
         Method::Dopri5 => dopri5::Dopri5.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Hamming => hamming::Hamming::default().integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Abm4 => abm4::Abm4.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Gear => gear::Gear::adams().integrate_linear(sys, t0, t1, x, m, opts),
+        Method::GearBdf => gear::Gear::bdf().integrate_linear(sys, t0, t1, x, m, opts),
+        Method::ShampineGordon => shampine_gordon::ShampineGordon.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Hsu => hsu::Hsu.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Magnus4 => magnus::Magnus4.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Magnus6 => magnus::Magnus6.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Gauss6 => gauss6::Gauss6.integrate_linear(sys, t0, t1, x, m, opts),
     }
 }

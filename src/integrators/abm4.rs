@@ -1,0 +1,229 @@
+//! Adams-Bashforth-Moulton of order 4 in PECE form, started by classic RK4.
+//!
+//! F. R. Moulton, *New Methods in Exterior Ballistics* (1926); Lambert, *Computational
+//! Methods in Ordinary Differential Equations* (1973) §3.11; Hairer, Nørsett & Wanner,
+//! *Solving ODEs I*, III.1. The paper's "ABM" (Gaonkar et al. 1979) is this scheme:
+//!
+//! * P: y* = y_n + h/24 (55 f_n − 59 f_{n−1} + 37 f_{n−2} − 9 f_{n−3})  (AB4)
+//! * E: f* = f(x_{n+1}, y*)
+//! * C: y_{n+1} = y_n + h/24 (9 f* + 19 f_n − 5 f_{n−1} + f_{n−2})  (AM4, 3-step)
+//! * E: f_{n+1} = f(x_{n+1}, y_{n+1})
+//!
+//! Two evaluations per step; the first three steps are classic RK4 (4 evaluations each,
+//! plus f₀).
+//!
+//! # Step control (ours, simple; the 1970s ABM runs used fixed steps)
+//! With `fixed_steps = Some(K)` (K ≥ 4; fewer steps are all RK4): K equal steps, no control.
+//! Otherwise the local error of the corrector is estimated by Milne's device,
+//! est = (19/270)·‖y_{n+1} − y*‖, in the RMS norm with scale atol + rtol·max(|y_n|, |y_{n+1}|).
+//! est > 1 → the step is rejected, h ← h·max(0.2, 0.9 est^(−1/5)) and the method restarts
+//! (three RK4 steps) from y_n; after at least 4 PECE steps with 0.9 est^(−1/5) ≥ 2 the step
+//! grows by that factor (at most 4) and the method restarts. The starting step is Hairer's
+//! heuristic (or `h_init`). When at most 4 steps of the current h remain, the rest is
+//! covered by equal RK4 steps no longer than h, so the end is exactly t1.
+//! Reads rtol, atol, h_init, h_min, h_max, fixed_steps, max_steps, max_rhs, deadline.
+
+use super::{all_finite, check_budget, initial_step, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
+
+pub const INFO: MethodInfo = MethodInfo {
+    name: "abm4",
+    family: "Adams-Bashforth-Moulton predictor-corrector (PECE), RK4 start",
+    order: "4",
+    convergence_order: 4,
+    adaptive: true,
+    linear_only: false,
+    source: "Moulton (1926); Lambert (1973) 3.11; Hairer, Norsett & Wanner, Solving ODEs I, III.1",
+};
+
+/// ABM4 PECE.
+pub struct Abm4;
+
+/// Work space of the classic RK4 step.
+pub(crate) struct Rk4Work {
+    k2: Vec<f64>,
+    k3: Vec<f64>,
+    k4: Vec<f64>,
+    yt: Vec<f64>,
+}
+
+impl Rk4Work {
+    pub(crate) fn new(n: usize) -> Self {
+        Rk4Work { k2: vec![0.0; n], k3: vec![0.0; n], k4: vec![0.0; n], yt: vec![0.0; n] }
+    }
+
+    /// One classic RK4 step from (t, y) with f = f(t, y) given; y is advanced in place.
+    /// Three evaluations.
+    pub(crate) fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, y: &mut [f64], f: &[f64], stats: &mut Stats) {
+        let n = y.len();
+        for i in 0..n {
+            self.yt[i] = y[i] + 0.5 * h * f[i];
+        }
+        sys.rhs(t + 0.5 * h, &self.yt, &mut self.k2);
+        for i in 0..n {
+            self.yt[i] = y[i] + 0.5 * h * self.k2[i];
+        }
+        sys.rhs(t + 0.5 * h, &self.yt, &mut self.k3);
+        for i in 0..n {
+            self.yt[i] = y[i] + h * self.k3[i];
+        }
+        sys.rhs(t + h, &self.yt, &mut self.k4);
+        for i in 0..n {
+            y[i] += h / 6.0 * (f[i] + 2.0 * (self.k2[i] + self.k3[i]) + self.k4[i]);
+        }
+        stats.rhs_evaluations += 3;
+    }
+}
+
+impl Integrator for Abm4 {
+    fn integrate<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        opts: &Options,
+    ) -> Result<Stats, IntegrationError> {
+        let n = y.len();
+        let mut stats = Stats { last_order: 4, ..Stats::default() };
+        if t1 == t0 {
+            return Ok(stats);
+        }
+        let dir = (t1 - t0).signum();
+        let fixed = match opts.fixed_steps {
+            Some(0) => return Err(IntegrationError::InvalidOption("steps must be at least 1".into())),
+            other => other,
+        };
+        if fixed.is_none() && !(opts.rtol > 0.0 || opts.atol > 0.0) {
+            return Err(IntegrationError::InvalidOption("rtol or atol must be positive".into()));
+        }
+        let mut rk = Rk4Work::new(n);
+        // f history: fh[j] = f_{n-j} (rotated by index)
+        let mut fh = vec![0.0; 4 * n];
+        let mut head = 0usize; // slot of f_n
+        let slot = |head: usize, back: usize| ((head + 4 - back) % 4) * n;
+        let (mut yp, mut fp, mut yc) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut t = t0;
+        sys.rhs(t, y, &mut fh[0..n]);
+        stats.rhs_evaluations += 1;
+        let mut h = match (fixed, opts.h_init) {
+            (Some(k), _) => (t1 - t0).abs() / k as f64,
+            (None, Some(h)) if h > 0.0 => h.min(opts.h_max),
+            _ => {
+                let f0 = fh[0..n].to_vec();
+                initial_step(sys, t, y, &f0, dir, 4, opts, &mut yp, &mut fp, &mut stats)
+            }
+        };
+        let total = fixed.unwrap_or(u64::MAX);
+        let mut valid = 1usize; // equally spaced f values in the history
+        let mut since_change = 0u64;
+        loop {
+            check_budget(&stats, opts, t)?;
+            let remaining = (t1 - t) * dir;
+            if remaining <= 0.0 {
+                return Ok(stats);
+            }
+            if fixed.is_none() && h < opts.h_min {
+                return Err(IntegrationError::StepTooSmall { t, h });
+            }
+            // finish with RK4 when ≤ 4 steps remain (adaptive), or K < 4 (fixed)
+            let rk_finish = match fixed {
+                Some(k) => k < 4,
+                None => remaining <= 4.0 * h * (1.0 + 1e-12),
+            };
+            if rk_finish {
+                let m = match fixed {
+                    Some(k) => k,
+                    None => (remaining / h * (1.0 - 1e-12)).ceil().max(1.0) as u64,
+                };
+                let hs = (t1 - t) / m as f64;
+                let ts = t;
+                for j in 0..m {
+                    check_budget(&stats, opts, t)?;
+                    let s0 = slot(head, 0);
+                    rk.step(sys, t, hs, y, &fh[s0..s0 + n], &mut stats);
+                    t = if j + 1 == m { t1 } else { ts + (j + 1) as f64 * hs };
+                    stats.steps += 1;
+                    stats.last_step = hs.abs();
+                    if !all_finite(y) {
+                        return Err(IntegrationError::NonFinite { t, step: stats.steps });
+                    }
+                    if j + 1 < m {
+                        let s0 = slot(head, 0);
+                        sys.rhs(t, y, &mut fh[s0..s0 + n]);
+                        stats.rhs_evaluations += 1;
+                    }
+                }
+                return Ok(stats);
+            }
+            let hs = dir * h;
+            let tn = match fixed {
+                Some(_) if stats.steps + 1 == total => t1,
+                Some(_) => t0 + (stats.steps + 1) as f64 * hs,
+                None => t + hs,
+            };
+            if valid < 4 {
+                // RK4 starting step
+                let s0 = slot(head, 0);
+                rk.step(sys, t, hs, y, &fh[s0..s0 + n], &mut stats);
+                head = (head + 1) % 4;
+                let s0 = slot(head, 0);
+                sys.rhs(tn, y, &mut fh[s0..s0 + n]);
+                stats.rhs_evaluations += 1;
+                stats.last_step = h.abs();
+                valid += 1;
+            } else {
+                // PECE
+                let (f0, f1, f2, f3) = (slot(head, 0), slot(head, 1), slot(head, 2), slot(head, 3));
+                for i in 0..n {
+                    yp[i] = y[i]
+                        + hs / 24.0 * (55.0 * fh[f0 + i] - 59.0 * fh[f1 + i] + 37.0 * fh[f2 + i] - 9.0 * fh[f3 + i]);
+                }
+                sys.rhs(tn, &yp, &mut fp);
+                for i in 0..n {
+                    yc[i] = y[i] + hs / 24.0 * (9.0 * fp[i] + 19.0 * fh[f0 + i] - 5.0 * fh[f1 + i] + fh[f2 + i]);
+                }
+                stats.rhs_evaluations += 1;
+                if !all_finite(&yc) {
+                    return Err(IntegrationError::NonFinite { t: tn, step: stats.steps + 1 });
+                }
+                let mut est = 0.0;
+                if fixed.is_none() {
+                    for i in 0..n {
+                        let sc = opts.atol + opts.rtol * y[i].abs().max(yc[i].abs());
+                        let e = 19.0 / 270.0 * (yc[i] - yp[i]) / sc;
+                        est += e * e;
+                    }
+                    est = (est / n as f64).sqrt();
+                    if est > 1.0 {
+                        stats.rejected += 1;
+                        h *= (0.9 * est.powf(-0.2)).max(0.2);
+                        h = h.min(opts.h_max);
+                        valid = 1;
+                        since_change = 0;
+                        continue;
+                    }
+                }
+                y.copy_from_slice(&yc);
+                head = (head + 1) % 4;
+                let s0 = slot(head, 0);
+                sys.rhs(tn, y, &mut fh[s0..s0 + n]);
+                stats.rhs_evaluations += 1;
+                since_change += 1;
+                stats.last_step = h.abs();
+                if fixed.is_none() && since_change >= 4 {
+                    let grow = 0.9 * est.max(1e-300).powf(-0.2);
+                    if grow >= 2.0 && h < opts.h_max {
+                        h = (h * grow.min(4.0)).min(opts.h_max);
+                        valid = 1;
+                        since_change = 0;
+                    }
+                }
+            }
+            t = tn;
+            stats.steps += 1;
+            if !all_finite(y) {
+                return Err(IntegrationError::NonFinite { t, step: stats.steps });
+            }
+        }
+    }
+}

@@ -1,0 +1,670 @@
+//! Gear's DIFSUB: variable-order, variable-step multistep methods in Nordsieck form.
+//!
+//! C. W. Gear, "Algorithm 407 — DIFSUB for solution of ordinary differential equations",
+//! Comm. ACM 14 (1971) 185-190, and *Numerical Initial Value Problems in Ordinary
+//! Differential Equations* (1971), ch. 9-11; constants as in Hindmarsh's GEAR (1974) /
+//! IMSL DGEAR, which keeps DIFSUB's structure (docs/numerics.md §7).
+//!
+//! * Nordsieck array z = [y, h y', h² y''/2!, …, h^q y^(q)/q!]; prediction by the Pascal
+//!   matrix (additions only); correction z ← z_pred + l·e with the method's vector l and
+//!   the accumulated correction e (in units of h y'); a change of h by r scales column j by
+//!   r^j.
+//! * `gear` (MF = 0): Adams-Moulton orders 1-7, functional iteration.
+//!   l: dΛ/dx = (x+1)…(x+q−1)/(q−1)!, Λ(−1) = 0.
+//! * `gear-bdf` (MF = 1/2): BDF orders 1-6, Newton iteration with P = I − h l₀ J.
+//!   l: Λ(x) = (x+1)…(x+q)/(q!·(1 + ½ + … + 1/q)).
+//!   J for a general [`OdeSystem`]: forward differences (n extra evaluations,
+//!   δ_j = √u·max(|y_j|, 1)), refreshed as GEAR does (first step, h l₀ changed by more than
+//!   30 %, 20 steps old, or after a convergence failure). For a [`LinearOde`]
+//!   ([`Integrator::integrate_linear`]) J is A(t) itself, taken from the A evaluation of the
+//!   prediction step (no extra evaluations), and P is refactored every step, so the Newton
+//!   iteration solves the linear corrector exactly in one iteration.
+//! * Corrector: at most 3 iterations; converged when Σ(Δe_i/ymax_i)² ≤ (TQ2·ε/(2(q+2)))²
+//!   (GEAR's TQ4 bound, DIFSUB's plain sum); no convergence → h ← h/4 and retry.
+//! * Error test: d = Σ (e_i/ymax_i)² ≤ E = (TQ2·ε)², ymax_i = max(1, max |y_i| so far)
+//!   (relative to the running peak). **ε = `Options::rtol`**; `atol` is not read.
+//! * Order and step selection (after q+1 steps at the current h and q, counted down by
+//!   IDOUB, and after every failure): pr1 = 1.3 (d_{q−1}/E_dn)^{1/(2q)} from the last column,
+//!   pr2 = 1.2 (d/E)^{1/(2(q+1))}, pr3 = 1.4 (d_{q+1}/E_up)^{1/(2(q+2))} from the change of e
+//!   since the step before; the smallest wins, r = 1/pr; when the order would stay and
+//!   r < 1.1 nothing changes for 10 steps. Growth at most ×10 (×10⁴ at the first selection,
+//!   ×1 right after a failure, where pr3 is not considered). Three failures in a row: order
+//!   1, h/10, y' re-evaluated.
+//!
+//! # End point
+//! The step that would pass t1 is shortened to end on it, by the same Nordsieck rescaling
+//! DIFSUB uses for any change of h; the final time is set to t1 itself.
+//!
+//! # Fixed steps
+//! `fixed_steps = Some(K)`: K equal steps at the fixed order q = `max_order` (default 4),
+//! no error test, no order or step change, exactly 3 corrector iterations per step. The
+//! Nordsieck array at x_q is built from q classic RK4 steps of the same h (the interpolating
+//! polynomial through y_q and f_q, …, f_1). Global order q. K ≤ q: all RK4.
+//!
+//! Constants TQ1-TQ3 (PERTST): Adams q = 1..7 and BDF q = 1..5 from DGEAR's table; the BDF
+//! order-6 entries (TQ1 = 0.008267, TQ2 = 17.15, and TQ3(5) = 15.98) are DIFSUB's as we
+//! remember them **(unverified)**.
+//!
+//! Reads rtol, h_init, h_min, h_max, max_order, fixed_steps, max_steps, max_rhs, deadline.
+
+use super::abm4::Rk4Work;
+use super::dense::{lu_factor, lu_solve};
+use super::{
+    all_finite, check_budget, initial_step, IntegrationError, Integrator, LinearOde, MethodInfo, OdeSystem, Options, Stats,
+};
+
+pub const INFO_ADAMS: MethodInfo = MethodInfo {
+    name: "gear",
+    family: "variable-order Adams-Moulton, Nordsieck, functional iteration (DIFSUB MF=0)",
+    order: "1-7",
+    convergence_order: 4,
+    adaptive: true,
+    linear_only: false,
+    source: "C. W. Gear, Comm. ACM 14 (1971) 185-190 (Algorithm 407 DIFSUB); Hindmarsh GEAR (1974) / IMSL DGEAR",
+};
+
+pub const INFO_BDF: MethodInfo = MethodInfo {
+    name: "gear-bdf",
+    family: "variable-order BDF, Nordsieck, Newton iteration (DIFSUB MF=1/2)",
+    order: "1-6",
+    convergence_order: 4,
+    adaptive: true,
+    linear_only: false,
+    source: "C. W. Gear, Comm. ACM 14 (1971) 185-190 (Algorithm 407 DIFSUB); Hindmarsh GEAR (1974) / IMSL DGEAR",
+};
+
+const ADAMS_TQ: [[f64; 7]; 3] = [
+    [1.0, 1.0, 2.0, 1.0, 0.3158, 0.07407, 0.01391],
+    [2.0, 12.0, 24.0, 37.89, 53.33, 70.08, 87.97],
+    [12.0, 24.0, 37.89, 53.33, 70.08, 87.97, 1.0],
+];
+const BDF_TQ: [[f64; 7]; 3] = [
+    [1.0, 1.0, 0.5, 0.1667, 0.04167, 0.008267, 0.0],
+    [2.0, 4.5, 7.333, 10.42, 13.7, 17.15, 0.0],
+    [3.0, 6.0, 9.167, 12.5, 15.98, 1.0, 0.0],
+];
+
+/// Gear's DIFSUB with either method family.
+pub struct Gear {
+    /// BDF with Newton iteration (true) or Adams with functional iteration (false).
+    pub bdf: bool,
+}
+
+impl Gear {
+    pub fn adams() -> Self {
+        Gear { bdf: false }
+    }
+    pub fn bdf() -> Self {
+        Gear { bdf: true }
+    }
+    fn qmax(&self) -> usize {
+        if self.bdf {
+            6
+        } else {
+            7
+        }
+    }
+}
+
+/// Multiply a polynomial (coefficients, low first) by (x + a).
+fn mul_linear(p: &mut Vec<f64>, a: f64) {
+    p.push(0.0);
+    for j in (1..p.len()).rev() {
+        p[j] = p[j - 1] + a * p[j];
+    }
+    p[0] *= a;
+}
+
+/// The l vector (l_0..l_q) of order q.
+pub fn l_vector(bdf: bool, q: usize) -> Vec<f64> {
+    let mut p = vec![1.0];
+    if bdf {
+        let mut fact = 1.0;
+        let mut harm = 0.0;
+        for i in 1..=q {
+            mul_linear(&mut p, i as f64);
+            fact *= i as f64;
+            harm += 1.0 / i as f64;
+        }
+        p.iter().map(|c| c / (fact * harm)).collect()
+    } else {
+        let mut fact = 1.0;
+        for i in 1..q {
+            mul_linear(&mut p, i as f64);
+            fact *= i as f64;
+        }
+        // integrate: Λ(x) = Σ c_j x^{j+1}/(j+1) + C, with Λ(−1) = 0
+        let mut l = vec![0.0; q + 1];
+        for (j, c) in p.iter().enumerate() {
+            l[j + 1] = c / fact / (j + 1) as f64;
+        }
+        let at_m1: f64 = (1..=q).map(|j| l[j] * (-1f64).powi(j as i32)).sum();
+        l[0] = -at_m1;
+        l
+    }
+}
+
+/// What the engine needs from the problem: the right-hand side and, for BDF, the Newton
+/// matrix P = I − c J.
+trait GearProblem {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
+    /// Form and factor P = I − c J at (t, y), where `fy` = f(t, y) was just evaluated by
+    /// [`GearProblem::rhs`]. Returns the number of extra evaluations, or None if singular.
+    fn factor(&mut self, t: f64, y: &[f64], fy: &[f64], c: f64) -> Option<u64>;
+    /// r ← P⁻¹ r.
+    fn solve(&self, r: &mut [f64]);
+    /// True when P must be refactored every step (J is free).
+    fn refactor_every_step(&self) -> bool;
+}
+
+struct General<'a, S: OdeSystem + ?Sized> {
+    sys: &'a mut S,
+    n: usize,
+    p: Vec<f64>,
+    piv: Vec<usize>,
+    yt: Vec<f64>,
+    ft: Vec<f64>,
+}
+
+impl<S: OdeSystem + ?Sized> GearProblem for General<'_, S> {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.sys.rhs(t, y, dy);
+    }
+    fn factor(&mut self, t: f64, y: &[f64], fy: &[f64], c: f64) -> Option<u64> {
+        let n = self.n;
+        self.yt.copy_from_slice(y);
+        for j in 0..n {
+            let del = f64::EPSILON.sqrt() * y[j].abs().max(1.0);
+            self.yt[j] = y[j] + del;
+            self.sys.rhs(t, &self.yt, &mut self.ft);
+            self.yt[j] = y[j];
+            for i in 0..n {
+                self.p[i * n + j] = -c * (self.ft[i] - fy[i]) / del;
+            }
+            self.p[j * n + j] += 1.0;
+        }
+        if lu_factor(&mut self.p, n, &mut self.piv) {
+            Some(n as u64)
+        } else {
+            None
+        }
+    }
+    fn solve(&self, r: &mut [f64]) {
+        lu_solve(&self.p, self.n, &self.piv, r, 1);
+    }
+    fn refactor_every_step(&self) -> bool {
+        false
+    }
+}
+
+struct Linear<'a, L: LinearOde + ?Sized> {
+    sys: &'a mut L,
+    n: usize,
+    m: usize,
+    p: Vec<f64>,
+    piv: Vec<usize>,
+}
+
+impl<L: LinearOde + ?Sized> GearProblem for Linear<'_, L> {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.sys.eval_a(t);
+        self.sys.apply(y, dy, self.m);
+    }
+    fn factor(&mut self, _t: f64, _y: &[f64], _fy: &[f64], c: f64) -> Option<u64> {
+        // A was evaluated at t by the rhs call that produced fy.
+        let n = self.n;
+        self.sys.dense_a(&mut self.p);
+        for v in self.p.iter_mut() {
+            *v *= -c;
+        }
+        for i in 0..n {
+            self.p[i * n + i] += 1.0;
+        }
+        if lu_factor(&mut self.p, n, &mut self.piv) {
+            Some(0)
+        } else {
+            None
+        }
+    }
+    fn solve(&self, r: &mut [f64]) {
+        lu_solve(&self.p, self.n, &self.piv, r, self.m);
+    }
+    fn refactor_every_step(&self) -> bool {
+        true
+    }
+}
+
+/// Scale Nordsieck columns 1..=q by r^j.
+fn rescale(z: &mut [f64], n: usize, q: usize, r: f64) {
+    let mut rj = 1.0;
+    for j in 1..=q {
+        rj *= r;
+        for v in &mut z[j * n..(j + 1) * n] {
+            *v *= rj;
+        }
+    }
+}
+
+fn wsum(a: &[f64], ymax: &[f64]) -> f64 {
+    a.iter().zip(ymax).map(|(v, m)| (v / m) * (v / m)).sum()
+}
+
+impl Gear {
+    #[allow(clippy::too_many_arguments)]
+    fn run<P: GearProblem>(
+        &self,
+        prob: &mut P,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        opts: &Options,
+    ) -> Result<Stats, IntegrationError> {
+        let n = y.len();
+        let mut stats = Stats { last_order: 1, ..Stats::default() };
+        if t1 == t0 {
+            return Ok(stats);
+        }
+        let dir = (t1 - t0).signum();
+        let qmax_m = self.qmax();
+        let fixed = match opts.fixed_steps {
+            Some(0) => return Err(IntegrationError::InvalidOption("steps must be at least 1".into())),
+            other => other,
+        };
+        let qlim = opts.max_order.unwrap_or(if fixed.is_some() { 4 } else { qmax_m });
+        if !(1..=qmax_m).contains(&qlim) {
+            return Err(IntegrationError::InvalidOption(format!("max_order {qlim} outside 1..={qmax_m}")));
+        }
+        let eps = opts.rtol;
+        if fixed.is_none() && !(eps > 0.0) {
+            return Err(IntegrationError::InvalidOption("gear reads its tolerance from rtol, which must be positive".into()));
+        }
+        let ls: Vec<Vec<f64>> = (0..=qmax_m).map(|q| if q == 0 { vec![1.0] } else { l_vector(self.bdf, q) }).collect();
+        let tq = if self.bdf { &BDF_TQ } else { &ADAMS_TQ };
+        let cols = qmax_m + 2;
+        let mut z = vec![0.0; cols * n];
+        let mut zsave = vec![0.0; cols * n];
+        let (mut e, mut esave, mut fy, mut ycur, mut del) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut ymax: Vec<f64> = y.iter().map(|v| v.abs().max(1.0)).collect();
+        let mut t = t0;
+        prob.rhs(t, y, &mut fy);
+        stats.rhs_evaluations += 1;
+        let mut q;
+        let mut h;
+        if let Some(k) = fixed {
+            h = (t1 - t0) / k as f64;
+            q = qlim;
+            if k <= q as u64 {
+                // all RK4
+                return rk4_only(prob, t0, t1, y, k, &mut fy, opts, stats);
+            }
+            // q RK4 steps, keep f_1..f_q
+            let mut fb = vec![0.0; (q + 1) * n];
+            fb[..n].copy_from_slice(&fy);
+            let mut rk = Rk4Work::new(n);
+            let mut adapter = ProblemSystem { prob: &mut *prob, n };
+            for j in 0..q {
+                let tj = t0 + j as f64 * h;
+                let (prev, rest) = fb.split_at_mut((j + 1) * n);
+                rk.step(&mut adapter, tj, h, y, &prev[j * n..], &mut stats);
+                adapter.rhs(tj + h, y, &mut rest[..n]);
+                stats.rhs_evaluations += 1;
+                stats.steps += 1;
+                if !all_finite(y) {
+                    return Err(IntegrationError::NonFinite { t: tj + h, step: stats.steps });
+                }
+            }
+            t = t0 + q as f64 * h;
+            nordsieck_from_history(&mut z, y, &fb, n, q, h);
+        } else {
+            q = 1;
+            h = match opts.h_init {
+                Some(hi) if hi > 0.0 => hi.min(opts.h_max),
+                _ => {
+                    let mut sys = ProblemSystem { prob: &mut *prob, n };
+                    initial_step(&mut sys, t, y, &fy.clone(), dir, 1, opts, &mut ycur, &mut del, &mut stats)
+                }
+            } * dir;
+            z[..n].copy_from_slice(y);
+            for i in 0..n {
+                z[n + i] = h * fy[i];
+            }
+        }
+        let mut idoub = q + 1;
+        let mut rmax = 1e4;
+        let mut failures = 0u32;
+        let mut hl0_factored = f64::NAN;
+        let mut jac_age = 0u32;
+        let mut jac_stale = true;
+        let mut fixed_left = fixed.map(|k| k - q as u64);
+        loop {
+            check_budget(&stats, opts, t)?;
+            if fixed_left == Some(0) {
+                y.copy_from_slice(&z[..n]);
+                return Ok(stats);
+            }
+            // shorten the last step (adaptive)
+            let mut last = false;
+            if fixed.is_none() {
+                let rem = t1 - t;
+                if (t + h - t1) * dir >= -4.0 * f64::EPSILON * t1.abs() {
+                    let r = rem / h;
+                    rescale(&mut z, n, q, r);
+                    h = rem;
+                    last = true;
+                }
+                if h.abs() < opts.h_min || h.abs() <= 4.0 * f64::EPSILON * t.abs() {
+                    return Err(IntegrationError::StepTooSmall { t, h: h.abs() });
+                }
+            } else if fixed_left == Some(1) {
+                last = true;
+            }
+            let tn = if last { t1 } else if let Some(k) = fixed { t0 + (k - fixed_left.unwrap() + 1) as f64 * h } else { t + h };
+            zsave[..(q + 1) * n].copy_from_slice(&z[..(q + 1) * n]);
+            // predict
+            for j1 in 0..q {
+                for j2 in (j1..q).rev() {
+                    for i in 0..n {
+                        z[j2 * n + i] += z[(j2 + 1) * n + i];
+                    }
+                }
+            }
+            let l = &ls[q];
+            let l0 = l[0];
+            e.iter_mut().for_each(|v| *v = 0.0);
+            ycur.copy_from_slice(&z[..n]);
+            let bnd = (tq[1][q - 1] * eps / (2.0 * (q + 2) as f64)).powi(2);
+            let mut converged = false;
+            let iters = 3;
+            for it in 0..iters {
+                prob.rhs(tn, &ycur, &mut fy);
+                stats.rhs_evaluations += 1;
+                if !all_finite(&fy) {
+                    return Err(IntegrationError::NonFinite { t: tn, step: stats.steps + 1 });
+                }
+                for i in 0..n {
+                    del[i] = h * fy[i] - z[n + i] - e[i];
+                }
+                if self.bdf {
+                    let c = h * l0;
+                    if it == 0 {
+                        let need = prob.refactor_every_step()
+                            || jac_stale
+                            || jac_age >= 20
+                            || ((c / hl0_factored) - 1.0).abs() > 0.3;
+                        if need {
+                            match prob.factor(tn, &ycur, &fy, c) {
+                                Some(extra) => stats.rhs_evaluations += extra,
+                                None => return Err(IntegrationError::NonFinite { t: tn, step: stats.steps + 1 }),
+                            }
+                            hl0_factored = c;
+                            jac_age = 0;
+                            jac_stale = false;
+                        }
+                    }
+                    prob.solve(&mut del);
+                }
+                for i in 0..n {
+                    e[i] += del[i];
+                    ycur[i] = z[i] + l0 * e[i];
+                }
+                if fixed.is_none() && wsum(&del, &ymax) <= bnd {
+                    converged = true;
+                    break;
+                }
+            }
+            if fixed.is_some() {
+                converged = true;
+            }
+            if !converged {
+                // restore, h/4
+                stats.rejected += 1;
+                z[..(q + 1) * n].copy_from_slice(&zsave[..(q + 1) * n]);
+                rescale(&mut z, n, q, 0.25);
+                h *= 0.25;
+                jac_stale = true;
+                idoub = q + 1;
+                continue;
+            }
+            let d = wsum(&e, &ymax);
+            let big_e = (tq[1][q - 1] * eps).powi(2);
+            if fixed.is_none() && d > big_e {
+                // error test failure
+                stats.rejected += 1;
+                failures += 1;
+                z[..(q + 1) * n].copy_from_slice(&zsave[..(q + 1) * n]);
+                if failures >= 3 {
+                    // order 1, h/10, fresh y'
+                    if q != 1 {
+                        stats.order_changes += 1;
+                    }
+                    q = 1;
+                    h *= 0.1;
+                    ycur.copy_from_slice(&z[..n]);
+                    prob.rhs(t, &ycur, &mut fy);
+                    stats.rhs_evaluations += 1;
+                    for i in 0..n {
+                        z[n + i] = h * fy[i];
+                    }
+                    idoub = q + 1;
+                    jac_stale = true;
+                    continue;
+                }
+                let pr2 = 1.2 * (d / big_e).powf(0.5 / (q + 1) as f64);
+                let pr1 = if q > 1 {
+                    let dn = wsum(&z[q * n..(q + 1) * n], &ymax);
+                    1.3 * (dn / (tq[0][q - 1] * eps).powi(2)).powf(0.5 / q as f64)
+                } else {
+                    f64::INFINITY
+                };
+                let (newq, pr) = if pr1 < pr2 { (q - 1, pr1) } else { (q, pr2) };
+                let r = (1.0 / pr.max(1e-4)).min(1.0);
+                if newq != q {
+                    stats.order_changes += 1;
+                    q = newq;
+                }
+                rescale(&mut z, n, q, r);
+                h *= r;
+                idoub = q + 1;
+                rmax = 1.0;
+                jac_stale = jac_stale || r != 1.0;
+                continue;
+            }
+            // accept: correct the Nordsieck array
+            for j in 0..=q {
+                let lj = l[j];
+                for i in 0..n {
+                    z[j * n + i] += lj * e[i];
+                }
+            }
+            failures = 0;
+            t = tn;
+            jac_age += 1;
+            stats.steps += 1;
+            stats.last_step = h.abs();
+            stats.last_order = q as u32;
+            if !all_finite(&z[..(q + 1) * n]) {
+                return Err(IntegrationError::NonFinite { t, step: stats.steps });
+            }
+            for i in 0..n {
+                ymax[i] = ymax[i].max(z[i].abs());
+            }
+            if let Some(left) = fixed_left.as_mut() {
+                *left -= 1;
+                continue;
+            }
+            if last {
+                y.copy_from_slice(&z[..n]);
+                return Ok(stats);
+            }
+            // order / step selection
+            idoub = idoub.saturating_sub(1);
+            if idoub == 1 && q < qlim {
+                esave.copy_from_slice(&e);
+            }
+            if idoub > 0 {
+                continue;
+            }
+            let pr2 = 1.2 * (d / big_e).powf(0.5 / (q + 1) as f64);
+            let pr3 = if q < qlim {
+                let mut s = 0.0;
+                for i in 0..n {
+                    let v = (e[i] - esave[i]) / ymax[i];
+                    s += v * v;
+                }
+                1.4 * (s / (tq[2][q - 1] * eps).powi(2)).powf(0.5 / (q + 2) as f64)
+            } else {
+                f64::INFINITY
+            };
+            let pr1 = if q > 1 {
+                let dn = wsum(&z[q * n..(q + 1) * n], &ymax);
+                1.3 * (dn / (tq[0][q - 1] * eps).powi(2)).powf(0.5 / q as f64)
+            } else {
+                f64::INFINITY
+            };
+            let (newq, pr) = if pr2 <= pr1 && pr2 <= pr3 {
+                (q, pr2)
+            } else if pr1 < pr3 {
+                (q - 1, pr1)
+            } else {
+                (q + 1, pr3)
+            };
+            let mut r = 1.0 / pr.max(1e-4);
+            if newq == q && r < 1.1 {
+                idoub = 10;
+                continue;
+            }
+            if newq == q + 1 {
+                // new column from the last correction: z_{q+1} = e·l_q/(q+1)
+                let c = l[q] / (q + 1) as f64;
+                for i in 0..n {
+                    z[(q + 1) * n + i] = c * e[i];
+                }
+            }
+            if newq != q {
+                stats.order_changes += 1;
+                q = newq;
+            }
+            r = r.min(rmax);
+            if (h * r).abs() > opts.h_max {
+                r = opts.h_max / h.abs();
+            }
+            rescale(&mut z, n, q, r);
+            h *= r;
+            rmax = 10.0;
+            idoub = q + 1;
+        }
+    }
+}
+
+/// An [`OdeSystem`] view of a [`GearProblem`] for the RK4 starter.
+struct ProblemSystem<'a, P: GearProblem> {
+    prob: &'a mut P,
+    n: usize,
+}
+
+impl<P: GearProblem> OdeSystem for ProblemSystem<'_, P> {
+    fn dim(&self) -> usize {
+        self.n
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.prob.rhs(t, y, dy);
+    }
+}
+
+/// K ≤ q fixed steps: classic RK4 throughout.
+#[allow(clippy::too_many_arguments)]
+fn rk4_only<P: GearProblem>(
+    prob: &mut P,
+    t0: f64,
+    t1: f64,
+    y: &mut [f64],
+    k: u64,
+    f: &mut [f64],
+    opts: &Options,
+    mut stats: Stats,
+) -> Result<Stats, IntegrationError> {
+    let n = y.len();
+    let mut rk = Rk4Work::new(n);
+    let mut sys = ProblemSystem { prob, n };
+    let h = (t1 - t0) / k as f64;
+    for j in 0..k {
+        let t = t0 + j as f64 * h;
+        check_budget(&stats, opts, t)?;
+        rk.step(&mut sys, t, h, y, f, &mut stats);
+        stats.steps += 1;
+        if !all_finite(y) {
+            return Err(IntegrationError::NonFinite { t: t + h, step: stats.steps });
+        }
+        if j + 1 < k {
+            sys.rhs(t + h, y, f);
+            stats.rhs_evaluations += 1;
+        }
+    }
+    Ok(stats)
+}
+
+/// Nordsieck array of order q at x_q from y_q and f_0..f_q on a grid of step h: z_0 = y_q,
+/// z_{j+1} = h c_j/(j+1) with c_j the monomial coefficients (in s = (x − x_q)/h) of the
+/// polynomial through f_q, …, f_1 (backward-difference form).
+fn nordsieck_from_history(z: &mut [f64], y: &[f64], fb: &[f64], n: usize, q: usize, h: f64) {
+    z[..n].copy_from_slice(y);
+    for v in &mut z[n..(q + 1) * n] {
+        *v = 0.0;
+    }
+    // basis polynomial b_k(s) = s(s+1)…(s+k−1)/k!, for k = 0..q−1
+    let mut basis = vec![1.0];
+    let mut nabla = vec![0.0; n];
+    for kk in 0..q {
+        if kk > 0 {
+            mul_linear(&mut basis, (kk - 1) as f64);
+            for c in basis.iter_mut() {
+                *c /= kk as f64;
+            }
+        }
+        // ∇^kk f_q = Σ_j (−1)^j C(kk, j) f_{q−j}
+        nabla.iter_mut().for_each(|v| *v = 0.0);
+        let mut c = 1.0;
+        for j in 0..=kk {
+            let sgn = if j % 2 == 0 { 1.0 } else { -1.0 };
+            for i in 0..n {
+                nabla[i] += sgn * c * fb[(q - j) * n + i];
+            }
+            c = c * (kk - j) as f64 / (j + 1) as f64;
+        }
+        for (jj, bc) in basis.iter().enumerate() {
+            let col = jj + 1;
+            for i in 0..n {
+                z[col * n + i] += h * bc * nabla[i] / col as f64;
+            }
+        }
+    }
+}
+
+impl Integrator for Gear {
+    fn integrate<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        opts: &Options,
+    ) -> Result<Stats, IntegrationError> {
+        let n = y.len();
+        let mut prob = General { sys, n, p: vec![0.0; n * n], piv: vec![0; n], yt: vec![0.0; n], ft: vec![0.0; n] };
+        self.run(&mut prob, t0, t1, y, opts)
+    }
+
+    fn integrate_linear<L: LinearOde + ?Sized>(
+        &mut self,
+        sys: &mut L,
+        t0: f64,
+        t1: f64,
+        x: &mut [f64],
+        m: usize,
+        opts: &Options,
+    ) -> Result<Stats, IntegrationError> {
+        let n = sys.dim();
+        let mut prob = Linear { sys, n, m, p: vec![0.0; n * n], piv: vec![0; n] };
+        self.run(&mut prob, t0, t1, x, opts)
+    }
+}

@@ -1,0 +1,462 @@
+//! Hamming's modified predictor-corrector method as implemented in IBM SSP HPCG / DHPCG.
+//!
+//! R. W. Hamming, "Stable predictor-corrector methods for ordinary differential equations",
+//! J. ACM 6 (1959) 37-47; IBM System/360 Scientific Subroutine Package, Programmer's Manual
+//! H20-0205, subroutine HPCG (double precision DHPCG); starting values by A. Ralston's
+//! fourth-order Runge-Kutta method with minimum error bound, Math. Comp. 16 (1962) 431-437.
+//! The control logic follows the SSP code as restated in `docs/numerics.md` §2 (checked
+//! against a public transcription of DHPCG). The paper (Gaonkar et al. 1979) misprints the
+//! modifier and corrector; the coefficients used here are the code's:
+//!
+//! * predictor (Milne) P = y_{n−3} + (4h/3)(2f_n − f_{n−1} + 2f_{n−2});
+//! * modifier M = P − (112/121)·D, D = (P − C) of the previous step (0 on the first step);
+//! * M' = f(x_{n+1}, M) (first evaluation);
+//! * corrector C = ⅛[9y_n − y_{n−2} + 3h(M' + 2f_n − f_{n−1})];
+//! * D = P − C, y_{n+1} = C + (9/121)·D, test δ = Σ a_i |D_i| (no 9/121);
+//! * accept if δ < ε, then f_{n+1} = f(x_{n+1}, y_{n+1}) (second evaluation).
+//!
+//! # Order
+//! Predictor and corrector are fourth order, but the final value C + (9/121)(P − C) removes
+//! the principal h⁵ error term of the corrector (it is Milne's device used for local
+//! extrapolation), so the local error is O(h⁶) and the global error O(h⁵): measured on the
+//! tests' periodic 2×2 problem, the error ratio per halving of h is 31.4 (order 4.97) from
+//! K = 128 on; at coarser grids (K = 16..64) the ratio is 38-64, pre-asymptotic.
+//! `MethodInfo::convergence_order` is therefore 5. The Ralston start contributes O(h⁵).
+//!
+//! # Step control (exactly DHPCG's)
+//! * Start: f₀; one Ralston step of h₀ → ŷ; then repeatedly halve h (IHLF += 1), take two
+//!   Ralston steps of h from x₀ and accept h when δ = (1/15)Σ a_i|y(x₀+2h) − ŷ_i| ≤ ε, else
+//!   the first half step becomes ŷ; 10 failed bisections → [`IntegrationError::StepTooSmall`].
+//!   So the PC phase always starts with h ≤ h₀/2. A third Ralston step gives y₃; then y₁, y₂,
+//!   y₃ are refined by Adams-Moulton-4, Simpson and Simpson-3/8 quadratures, each followed by
+//!   a fresh f. Start cost: 12 + 7·b evaluations for b bisections (b ≥ 1, so ≥ 19).
+//! * Halving on δ ≥ ε: IHLF += 1 (> 10 → `StepTooSmall`), h ← h/2, the two new back values
+//!   y_{n−½}, y_{n−3/2} are interpolated from y_n..y_{n−3}, f_n..f_{n−2} (2 evaluations for
+//!   their f), D is re-initialised from the Simpson-3/8 residual, and the step is redone.
+//! * Doubling after an accepted step iff δ ≤ ε/50, IHLF > 0 (h < h₀), at least 7 equally
+//!   spaced values, and ISTEP ≥ 4 and even (ISTEP counts steps since the last change of h,
+//!   the current one included; it is 3 after the start). The history becomes every other
+//!   value, D is re-initialised; no evaluations.
+//! * h is never larger than h₀.
+//!
+//! Evaluations: start + 2 per accepted PC step + 3 per PC halving (the M' of the rejected
+//! attempt and the two interpolated points). `Stats::halvings` counts every bisection
+//! (start and PC), `Stats::rejected` the PC rejections, so
+//! rhs_evaluations = 12 + 7·(halvings − rejected) + 2·(steps − 3) + 3·rejected.
+//!
+//! # Options read
+//! * `h_init` = h₀ (PRMT(3)); default (t1 − t0)/16, capped by `h_max`.
+//! * ε (PRMT(4)) = `atol`: the SSP test is an **absolute** weighted 1-norm; relative control
+//!   is the user's job through the weights. `rtol` is not read.
+//! * `weights` = the a_i (DERY on entry; SSP documents "sum must be 1"); default 1/dim, i.e.
+//!   the mean absolute value of P − C. For a single-pass matrix state dim = N·m.
+//! * `fixed_steps = Some(K)`: h = (t1 − t0)/K, the start takes three Ralston steps of h
+//!   (no bisection test) plus the refinement (16 evaluations), then K − 3 PC steps with no
+//!   error test; K ≥ 3.
+//!
+//! # End point (an addition: DHPCG has none)
+//! DHPCG stops on the first point at or past xend (or within 0.1|h| before it), so it can
+//! overshoot by up to h. Here the integration continues until a point x_{n+1} ≥ t1 is
+//! accepted; if x_{n+1} ≠ t1 (beyond a relative rounding allowance of 1e-9·h) the value at
+//! t1 is the cubic Hermite interpolant from y_n, f_n, y_{n+1}, f_{n+1}. Why Hermite and not a
+//! shortened last step: the method changes h only by factors of 2 and a shortened step
+//! would need a restart or an interpolation of the back values, i.e. a different method on
+//! the last step; the cubic Hermite interpolant has local error h⁴/384·|y⁽⁴⁾|, the order of
+//! the method's global error, and uses only values that are already computed (no extra
+//! evaluation). With `fixed_steps` or whenever the grid hits t1 no interpolation happens.
+
+use super::{all_finite, check_budget, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
+
+pub const INFO: MethodInfo = MethodInfo {
+    name: "hamming",
+    family: "predictor-modifier-corrector multistep, step halving/doubling (IBM SSP DHPCG)",
+    order: "4 (5 with the final modifier)",
+    convergence_order: 5,
+    adaptive: true,
+    linear_only: false,
+    source: "R. W. Hamming, J. ACM 6 (1959) 37-47; IBM SSP HPCG/DHPCG (H20-0205); Ralston, Math. Comp. 16 (1962) 431-437",
+};
+
+/// Ralston's fourth-order Runge-Kutta with minimum error bound (the DHPCG starter).
+const RC2: f64 = 0.4;
+const RC3: f64 = 0.455_737_254_218_789_43;
+const RA21: f64 = 0.4;
+const RA31: f64 = 0.296_977_609_247_753_60;
+const RA32: f64 = 0.158_759_644_971_035_83;
+const RA41: f64 = 0.218_100_388_225_920_47;
+const RA42: f64 = -3.050_965_148_692_930_8;
+const RA43: f64 = 3.832_864_760_467_010_3;
+const RB1: f64 = 0.174_760_282_262_690_37;
+const RB2: f64 = -0.551_480_662_878_732_94;
+const RB3: f64 = 1.205_535_599_396_523_5;
+const RB4: f64 = 0.171_184_781_219_519_03;
+
+/// One control event, recorded only when [`Hamming::trace`] is `Some`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HammingEvent {
+    /// A start bisection: the two-half-step test with this h failed (`accepted = false`)
+    /// or passed.
+    StartTest { h: f64, delta: f64, accepted: bool },
+    /// A start-grid point (after refinement): x and y.
+    StartPoint { x: f64, y: Vec<f64> },
+    /// An accepted PC step ending at x with step h and test value δ.
+    Accept { x: f64, h: f64, delta: f64, y: Vec<f64> },
+    /// A rejected PC step from x (δ ≥ ε); h_new = h/2.
+    Halve { x: f64, h_new: f64, delta: f64 },
+    /// A doubling at x; h_new = 2h.
+    Double { x: f64, h_new: f64 },
+}
+
+/// Hamming's method (DHPCG). `trace` is for tests and studies: when `Some`, every control
+/// event is appended (this allocates; the ordinary path does not).
+#[derive(Default)]
+pub struct Hamming {
+    pub trace: Option<Vec<HammingEvent>>,
+}
+
+/// History of up to 7 equally spaced y and f values; slot(0) is the newest.
+struct History {
+    n: usize,
+    head: usize,
+    y: Vec<f64>,
+    f: Vec<f64>,
+}
+
+impl History {
+    fn idx(&self, back: usize) -> usize {
+        ((self.head + 7 - back) % 7) * self.n
+    }
+    fn y(&self, back: usize) -> &[f64] {
+        let i = self.idx(back);
+        &self.y[i..i + self.n]
+    }
+    fn f(&self, back: usize) -> &[f64] {
+        let i = self.idx(back);
+        &self.f[i..i + self.n]
+    }
+    fn set(&mut self, back: usize, y: &[f64], f: &[f64]) {
+        let i = self.idx(back);
+        self.y[i..i + self.n].copy_from_slice(y);
+        self.f[i..i + self.n].copy_from_slice(f);
+    }
+    fn copy(&mut self, from_back: usize, to_back: usize) {
+        let (s, d) = (self.idx(from_back), self.idx(to_back));
+        self.y.copy_within(s..s + self.n, d);
+        self.f.copy_within(s..s + self.n, d);
+    }
+    /// Make room for a new newest value (the oldest of 7 is dropped).
+    fn advance(&mut self) {
+        self.head = (self.head + 1) % 7;
+    }
+}
+
+/// One Ralston RK4 step: y_out = y(x + h) from y, f = f(x, y). Three evaluations.
+#[allow(clippy::too_many_arguments)]
+fn ralston<S: OdeSystem + ?Sized>(
+    sys: &mut S,
+    x: f64,
+    y: &[f64],
+    f: &[f64],
+    h: f64,
+    y_out: &mut [f64],
+    k2: &mut [f64],
+    k3: &mut [f64],
+    k4: &mut [f64],
+    stats: &mut Stats,
+) {
+    let n = y.len();
+    for i in 0..n {
+        y_out[i] = y[i] + RA21 * h * f[i];
+    }
+    sys.rhs(x + RC2 * h, y_out, k2);
+    for i in 0..n {
+        y_out[i] = y[i] + h * (RA31 * f[i] + RA32 * k2[i]);
+    }
+    sys.rhs(x + RC3 * h, y_out, k3);
+    for i in 0..n {
+        y_out[i] = y[i] + h * (RA41 * f[i] + RA42 * k2[i] + RA43 * k3[i]);
+    }
+    sys.rhs(x + h, y_out, k4);
+    for i in 0..n {
+        y_out[i] = y[i] + h * (RB1 * f[i] + RB2 * k2[i] + RB3 * k3[i] + RB4 * k4[i]);
+    }
+    stats.rhs_evaluations += 3;
+}
+
+/// Cubic Hermite interpolation at t in [xa, xb].
+fn hermite(xa: f64, ya: &[f64], fa: &[f64], xb: f64, yb: &[f64], fb: &[f64], t: f64, out: &mut [f64]) {
+    let h = xb - xa;
+    let s = (t - xa) / h;
+    let (s2, s3) = (s * s, s * s * s);
+    let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+    let h10 = s3 - 2.0 * s2 + s;
+    let h01 = -2.0 * s3 + 3.0 * s2;
+    let h11 = s3 - s2;
+    for i in 0..out.len() {
+        out[i] = h00 * ya[i] + h10 * h * fa[i] + h01 * yb[i] + h11 * h * fb[i];
+    }
+}
+
+impl Hamming {
+    fn log(&mut self, e: impl FnOnce() -> HammingEvent) {
+        if let Some(t) = self.trace.as_mut() {
+            t.push(e());
+        }
+    }
+}
+
+impl Integrator for Hamming {
+    fn integrate<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        opts: &Options,
+    ) -> Result<Stats, IntegrationError> {
+        let n = y.len();
+        let mut stats = Stats { last_order: 4, ..Stats::default() };
+        if t1 == t0 {
+            return Ok(stats);
+        }
+        let dir = (t1 - t0).signum();
+        let fixed = match opts.fixed_steps {
+            Some(k) if k < 3 => {
+                return Err(IntegrationError::InvalidOption("hamming needs at least 3 steps (its start uses 3)".into()))
+            }
+            other => other,
+        };
+        let eps = opts.atol;
+        if fixed.is_none() && !(eps > 0.0) {
+            return Err(IntegrationError::InvalidOption("hamming reads its error bound from atol, which must be positive".into()));
+        }
+        let weights: Vec<f64> = match &opts.weights {
+            Some(w) if w.len() == n => w.clone(),
+            Some(w) => {
+                return Err(IntegrationError::InvalidOption(format!("{} weights given for {} components", w.len(), n)))
+            }
+            None => vec![1.0 / n as f64; n],
+        };
+        let h0 = match opts.h_init {
+            Some(h) if h > 0.0 => h.min(opts.h_max),
+            Some(h) => return Err(IntegrationError::InvalidOption(format!("initial step {h} must be positive"))),
+            None => ((t1 - t0).abs() / 16.0).min(opts.h_max),
+        } * dir;
+
+        let mut hist = History { n, head: 0, y: vec![0.0; 7 * n], f: vec![0.0; 7 * n] };
+        let z = || vec![0.0; n];
+        let (mut f0, mut k2, mut k3, mut k4) = (z(), z(), z(), z());
+        let (mut yhat, mut y1, mut f1, mut y2) = (z(), z(), z(), z());
+        let (mut p, mut fm, mut d, mut ynew) = (z(), z(), z(), z());
+        let (mut ta, mut tb, mut fa, mut fb) = (z(), z(), z(), z());
+
+        // ---- start -------------------------------------------------------------------
+        let x0 = t0;
+        sys.rhs(x0, y, &mut f0);
+        stats.rhs_evaluations += 1;
+        let mut ihlf: u32 = 0;
+        let mut h;
+        match fixed {
+            Some(k) => {
+                h = (t1 - t0) / k as f64;
+                ralston(sys, x0, y, &f0, h, &mut y1, &mut k2, &mut k3, &mut k4, &mut stats);
+                sys.rhs(x0 + h, &y1, &mut f1);
+                stats.rhs_evaluations += 1;
+                ralston(sys, x0 + h, &y1, &f1, h, &mut y2, &mut k2, &mut k3, &mut k4, &mut stats);
+            }
+            None => {
+                h = h0;
+                ralston(sys, x0, y, &f0, h, &mut yhat, &mut k2, &mut k3, &mut k4, &mut stats);
+                loop {
+                    check_budget(&stats, opts, x0)?;
+                    ihlf += 1;
+                    stats.halvings += 1;
+                    h *= 0.5;
+                    ralston(sys, x0, y, &f0, h, &mut y1, &mut k2, &mut k3, &mut k4, &mut stats);
+                    sys.rhs(x0 + h, &y1, &mut f1);
+                    stats.rhs_evaluations += 1;
+                    ralston(sys, x0 + h, &y1, &f1, h, &mut y2, &mut k2, &mut k3, &mut k4, &mut stats);
+                    let delta: f64 = (0..n).map(|i| weights[i] * (y2[i] - yhat[i]).abs()).sum::<f64>() / 15.0;
+                    if !delta.is_finite() {
+                        return Err(IntegrationError::NonFinite { t: x0 + 2.0 * h, step: 0 });
+                    }
+                    let ok = delta <= eps;
+                    self.log(|| HammingEvent::StartTest { h, delta, accepted: ok });
+                    if ok {
+                        break;
+                    }
+                    if ihlf >= 10 {
+                        return Err(IntegrationError::StepTooSmall { t: x0, h });
+                    }
+                    yhat.copy_from_slice(&y1);
+                }
+            }
+        }
+        // y1 (f1) at x0+h, y2 at x0+2h: f2, then y3 by a third Ralston step, f3.
+        let (x1, x2, x3) = (x0 + h, x0 + 2.0 * h, x0 + 3.0 * h);
+        // slots: back 3 = x0, 2 = x1, 1 = x2, 0 = x3
+        hist.head = 3;
+        hist.set(3, y, &f0);
+        hist.set(2, &y1, &f1);
+        sys.rhs(x2, &y2, &mut fa);
+        stats.rhs_evaluations += 1;
+        hist.set(1, &y2, &fa);
+        ralston(sys, x2, &y2, &fa, h, &mut ta, &mut k2, &mut k3, &mut k4, &mut stats);
+        sys.rhs(x3, &ta, &mut fb);
+        stats.rhs_evaluations += 1;
+        hist.set(0, &ta, &fb);
+        // refinement (each followed by a fresh f)
+        for i in 0..n {
+            let (f0i, f1i, f2i, f3i) = (hist.f(3)[i], hist.f(2)[i], hist.f(1)[i], hist.f(0)[i]);
+            y1[i] = hist.y(3)[i] + h / 24.0 * (9.0 * f0i + 19.0 * f1i - 5.0 * f2i + f3i);
+        }
+        sys.rhs(x1, &y1, &mut f1);
+        hist.set(2, &y1, &f1);
+        for i in 0..n {
+            y2[i] = hist.y(3)[i] + h / 3.0 * (hist.f(3)[i] + 4.0 * hist.f(2)[i] + hist.f(1)[i]);
+        }
+        sys.rhs(x2, &y2, &mut fa);
+        hist.set(1, &y2, &fa);
+        for i in 0..n {
+            ta[i] = hist.y(3)[i]
+                + 0.375 * h * (hist.f(3)[i] + 3.0 * (hist.f(2)[i] + hist.f(1)[i]) + hist.f(0)[i]);
+        }
+        sys.rhs(x3, &ta, &mut fb);
+        hist.set(0, &ta, &fb);
+        stats.rhs_evaluations += 3;
+        stats.steps = 3;
+        stats.last_step = h.abs();
+        for (j, xj) in [x1, x2, x3].into_iter().enumerate() {
+            if !all_finite(hist.y(2 - j)) {
+                return Err(IntegrationError::NonFinite { t: xj, step: j as u64 + 1 });
+            }
+            self.log(|| HammingEvent::StartPoint { x: xj, y: hist.y(2 - j).to_vec() });
+        }
+        let close = |x: f64, h: f64| ((x - t1) * dir).abs() <= 1e-9 * h.abs();
+        // t1 inside the start grid?
+        let xs = [x0, x1, x2, x3];
+        for j in 1..4 {
+            if close(xs[j], h) || (xs[j] - t1) * dir > 0.0 {
+                if close(xs[j], h) {
+                    y.copy_from_slice(hist.y(3 - j));
+                } else {
+                    let (ya, fa_, yb, fb_) = (hist.y(4 - j), hist.f(4 - j), hist.y(3 - j), hist.f(3 - j));
+                    hermite(xs[j - 1], ya, fa_, xs[j], yb, fb_, t1, &mut ynew);
+                    y.copy_from_slice(&ynew);
+                }
+                return Ok(stats);
+            }
+        }
+
+        // ---- predictor-modifier-corrector phase ----------------------------------------
+        let mut x = x3;
+        let mut istep: u32 = 3;
+        let mut nvals: u32 = 4;
+        d.iter_mut().for_each(|v| *v = 0.0);
+        let mut pc_steps: u64 = 0;
+        loop {
+            check_budget(&stats, opts, x)?;
+            istep += 1;
+            let xn1 = match fixed {
+                Some(k) => {
+                    let j = 3 + pc_steps + 1;
+                    if j == k { t1 } else { t0 + j as f64 * h }
+                }
+                None => x + h,
+            };
+            let hh = h;
+            let mut delta = 0.0;
+            for i in 0..n {
+                p[i] = hist.y(3)[i]
+                    + 4.0 * hh / 3.0 * (2.0 * hist.f(0)[i] - hist.f(1)[i] + 2.0 * hist.f(2)[i]);
+                ynew[i] = p[i] - 112.0 / 121.0 * d[i];
+            }
+            sys.rhs(xn1, &ynew, &mut fm);
+            stats.rhs_evaluations += 1;
+            for i in 0..n {
+                let c = 0.125
+                    * (9.0 * hist.y(0)[i] - hist.y(2)[i] + 3.0 * hh * (fm[i] + 2.0 * hist.f(0)[i] - hist.f(1)[i]));
+                let di = p[i] - c;
+                ynew[i] = c + 9.0 / 121.0 * di;
+                p[i] = di; // p now holds the new D
+                delta += weights[i] * di.abs();
+            }
+            if !delta.is_finite() || !all_finite(&ynew) {
+                return Err(IntegrationError::NonFinite { t: xn1, step: stats.steps + 1 });
+            }
+            if fixed.is_none() && delta >= eps {
+                // ---- halve: interpolate two new back values, redo the step -------------
+                stats.rejected += 1;
+                ihlf += 1;
+                if ihlf > 10 {
+                    return Err(IntegrationError::StepTooSmall { t: x, h: h.abs() });
+                }
+                stats.halvings += 1;
+                h *= 0.5;
+                self.log(|| HammingEvent::Halve { x, h_new: h.abs(), delta });
+                for i in 0..n {
+                    let (y0i, y1i, y2i, y3i) = (hist.y(0)[i], hist.y(1)[i], hist.y(2)[i], hist.y(3)[i]);
+                    let (f0i, f1i, f2i) = (hist.f(0)[i], hist.f(1)[i], hist.f(2)[i]);
+                    ta[i] = (80.0 * y0i + 135.0 * y1i + 40.0 * y2i + y3i) / 256.0
+                        - 15.0 / 128.0 * h * (f0i - 6.0 * f1i - f2i);
+                    tb[i] = (12.0 * y0i + 135.0 * y1i + 108.0 * y2i + y3i) / 256.0
+                        - 3.0 / 128.0 * h * (f0i + 18.0 * f1i - 9.0 * f2i);
+                }
+                sys.rhs(x - h, &ta, &mut fa);
+                sys.rhs(x - 3.0 * h, &tb, &mut fb);
+                stats.rhs_evaluations += 2;
+                hist.copy(1, 2);
+                hist.set(1, &ta, &fa);
+                hist.set(3, &tb, &fb);
+                for i in 0..n {
+                    d[i] = 242.0 / 27.0 * (hist.y(0)[i] - hist.y(3)[i])
+                        - 121.0 / 36.0 * h * (hist.f(0)[i] + 3.0 * (hist.f(1)[i] + hist.f(2)[i]) + hist.f(3)[i]);
+                }
+                istep = 0;
+                nvals = 4;
+                continue;
+            }
+            // ---- accept ------------------------------------------------------------------
+            std::mem::swap(&mut d, &mut p);
+            sys.rhs(xn1, &ynew, &mut fm);
+            stats.rhs_evaluations += 1;
+            if !all_finite(&fm) {
+                return Err(IntegrationError::NonFinite { t: xn1, step: stats.steps + 1 });
+            }
+            hist.advance();
+            hist.set(0, &ynew, &fm);
+            nvals = (nvals + 1).min(7);
+            pc_steps += 1;
+            stats.steps += 1;
+            stats.last_step = h.abs();
+            self.log(|| HammingEvent::Accept { x: xn1, h: h.abs(), delta, y: ynew.clone() });
+            let xold = x;
+            x = xn1;
+            if close(x, h) || (x - t1) * dir > 0.0 {
+                if close(x, h) {
+                    y.copy_from_slice(hist.y(0));
+                } else {
+                    hermite(xold, hist.y(1), hist.f(1), x, hist.y(0), hist.f(0), t1, &mut ynew);
+                    y.copy_from_slice(&ynew);
+                }
+                return Ok(stats);
+            }
+            if fixed.is_none() && delta <= 0.02 * eps && ihlf > 0 && nvals >= 7 && istep >= 4 && istep % 2 == 0 {
+                // ---- double: every other value, no evaluations ----------------------------
+                h *= 2.0;
+                ihlf -= 1;
+                stats.doublings += 1;
+                istep = 0;
+                hist.copy(2, 1);
+                hist.copy(4, 2);
+                hist.copy(6, 3);
+                for i in 0..n {
+                    d[i] = 242.0 / 27.0 * (hist.y(0)[i] - hist.y(3)[i])
+                        - 121.0 / 36.0 * h * (hist.f(0)[i] + 3.0 * (hist.f(1)[i] + hist.f(2)[i]) + hist.f(3)[i]);
+                }
+                nvals = 4;
+                self.log(|| HammingEvent::Double { x, h_new: h.abs() });
+            }
+        }
+    }
+}
