@@ -187,29 +187,503 @@ fn variable_order_methods_at_other_fixed_orders() {
     assert!((p - 3.0).abs() <= 0.3, "Gear BDF q=3: {p}");
 }
 
+/// A(t) = A0 + A1 cos t + A2 sin t, N×N, deterministic pseudo-random entries.
+struct Fourier {
+    n: usize,
+    a: [Vec<f64>; 3],
+    cur: Vec<f64>,
+    evals: u64,
+}
+impl Fourier {
+    fn new(n: usize) -> Self {
+        let mut seed: u64 = 12345;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let scale = 3.0 / (n as f64).sqrt();
+        let mut mk = |shift: f64| (0..n * n).map(|k| next() * scale + if k % (n + 1) == 0 { shift } else { 0.0 }).collect::<Vec<_>>();
+        let a = [mk(-0.3), mk(0.0), mk(0.0)];
+        Fourier { n, a, cur: vec![0.0; n * n], evals: 0 }
+    }
+}
+impl LinearOde for Fourier {
+    fn dim(&self) -> usize {
+        self.n
+    }
+    fn eval_a(&mut self, t: f64) {
+        self.evals += 1;
+        let (c, s) = (t.cos(), t.sin());
+        for k in 0..self.n * self.n {
+            self.cur[k] = self.a[0][k] + c * self.a[1][k] + s * self.a[2][k];
+        }
+    }
+    fn apply(&self, x: &[f64], y: &mut [f64], m: usize) {
+        let n = self.n;
+        for i in 0..n {
+            for j in 0..m {
+                y[i * m + j] = (0..n).map(|k| self.cur[i * n + k] * x[k * m + j]).sum();
+            }
+        }
+    }
+    fn dense_a(&self, out: &mut [f64]) {
+        out.copy_from_slice(&self.cur);
+    }
+    fn a_evaluations(&self) -> u64 {
+        self.evals
+    }
+}
+
+/// The figures quoted in `gauss6`'s docs: error of Φ(2π) at K fixed steps and A(t)
+/// evaluations on Periodic2, and on a 20×20 Fourier-type A(t) also the time per FTM.
+/// Prints; asserts only the ranking that the docs claim.
 #[test]
 fn measure_linear_methods() {
     let exact = Periodic2::new().exact(2.0 * PI);
+    let mut e32 = std::collections::HashMap::new();
     for m in [Method::Gauss6, Method::Magnus6, Method::Magnus4, Method::Hsu, Method::Rk4] {
         let mut line = format!("{:<8}", m.name());
         for k in [16u64, 32, 64] {
             let (x, ev, _) = ftm_fixed(m, k, 2.0 * PI, None);
-            line += &format!(" K={k}: {:.1e} ({ev} A)", err_max(&x, &exact));
+            let e = err_max(&x, &exact);
+            if k == 32 {
+                e32.insert(m.name(), e);
+            }
+            line += &format!(" K={k}: {e:.1e} ({ev} A)");
         }
         println!("{line}");
+    }
+    assert!(e32["gauss6"] < e32["magnus6"] && e32["magnus6"] < e32["magnus4"] / 10.0 && e32["magnus4"] < e32["rk4"]);
+
+    for n in [4usize, 20] {
+        let ident = |n: usize| (0..n * n).map(|k| if k % (n + 1) == 0 { 1.0 } else { 0.0 }).collect::<Vec<f64>>();
+        let mut reference = ident(n);
+        let opts = Options { fixed_steps: Some(1024), ..Options::default() };
+        integrate_linear(Method::Magnus6, &mut Fourier::new(n), 0.0, 2.0 * PI, &mut reference, n, &opts).unwrap();
+        let scale = reference.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for m in [Method::Gauss6, Method::Magnus6, Method::Magnus4, Method::Rk4] {
+            let mut line = format!("N={n} {:<8}", m.name());
+            for k in [32u64, 64, 128] {
+                let opts = Options { fixed_steps: Some(k), ..Options::default() };
+                let reps = 20;
+                let t = std::time::Instant::now();
+                let mut x = ident(n);
+                for _ in 0..reps {
+                    x = ident(n);
+                    integrate_linear(m, &mut Fourier::new(n), 0.0, 2.0 * PI, &mut x, n, &opts).unwrap();
+                }
+                let us = t.elapsed().as_secs_f64() / reps as f64 * 1e6;
+                let e = x.iter().zip(&reference).fold(0.0f64, |a, (p, q)| a.max((p - q).abs())) / scale;
+                line += &format!(" K={k}: {e:.1e} {us:.0} us");
+            }
+            println!("{line}");
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Hamming (DHPCG): a worked example of the control, checked step by step
+// ---------------------------------------------------------------------------------------
+
+/// Ralston's RK4 for y' = −y, typed again from the tableau (numerics.md §2.2).
+fn ralston_decay(y: f64, h: f64) -> f64 {
+    let k1 = -y;
+    let k2 = -(y + 0.4 * h * k1);
+    let k3 = -(y + h * (0.29697760924775360 * k1 + 0.15875964497103583 * k2));
+    let k4 = -(y + h * (0.21810038822592047 * k1 - 3.0509651486929308 * k2 + 3.8328647604670103 * k3));
+    y + h * (0.17476028226269037 * k1 - 0.55148066287873294 * k2 + 1.2055355993965235 * k3 + 0.17118478121951903 * k4)
+}
+
+fn run_hamming_decay(t1: f64) -> (Result<floquet_lab::integrators::Stats, IntegrationError>, f64, u64, Vec<HammingEvent>) {
+    let mut sys = Decay { lambda: -1.0, evals: 0 };
+    let mut y = [1.0];
+    let mut hm = Hamming { trace: Some(Vec::new()) };
+    let opts = Options { h_init: Some(0.5), atol: 1e-6, ..Options::default() };
+    let r = floquet_lab::integrators::Integrator::integrate(&mut hm, &mut sys, 0.0, t1, &mut y, &opts);
+    (r, y[0], sys.evals, hm.trace.unwrap())
+}
+
+/// Run-length summary of the trace: ("start", h) / ("halve", h_new) / ("double", h_new) /
+/// ("steps", h) with the count of accepted steps.
+fn summarize(tr: &[HammingEvent]) -> Vec<(&'static str, f64, usize)> {
+    let mut out: Vec<(&'static str, f64, usize)> = Vec::new();
+    for e in tr {
+        match e {
+            HammingEvent::StartTest { h, accepted, .. } => out.push((if *accepted { "start-ok" } else { "start-fail" }, *h, 1)),
+            HammingEvent::StartPoint { .. } => {}
+            HammingEvent::Halve { h_new, .. } => out.push(("halve", *h_new, 1)),
+            HammingEvent::Double { h_new, .. } => out.push(("double", *h_new, 1)),
+            HammingEvent::Accept { h, .. } => match out.last_mut() {
+                Some(("steps", hh, c)) if *hh == *h => *c += 1,
+                _ => out.push(("steps", *h, 1)),
+            },
+        }
+    }
+    out
+}
+
+#[test]
+fn hamming_dhpcg_control_worked_example() {
+    // y' = −y, y(0) = 1 on [0, 6], h0 = 0.5, ε = 1e-6, one component (weight 1).
+    let (r, y, evals, tr) = run_hamming_decay(6.0);
+    let st = r.unwrap();
+    // The sequence of control decisions and step sizes.
+    let want: Vec<(&str, f64, usize)> = vec![
+        ("start-fail", 0.25, 1),  // δ = 1.52e-5 > ε
+        ("start-ok", 0.125, 1),   // δ = 4.9e-7 ≤ ε; start grid 0.125, 0.25, 0.375
+        ("halve", 0.0625, 1),     // first PC step from 0.375: δ = 9.6e-6 ≥ ε
+        ("steps", 0.0625, 1),     // to 0.4375
+        ("halve", 0.03125, 1),    // δ = 1.14e-6 ≥ ε
+        ("steps", 0.03125, 6),    // to 0.625: ISTEP = 6, δ ≤ ε/50
+        ("double", 0.0625, 1),
+        ("steps", 0.0625, 38),    // to 3.0
+        ("double", 0.125, 1),
+        ("steps", 0.125, 24),     // to 6.0 (h never above h0/4 here: IHLF = 2 at the end)
+    ];
+    assert_eq!(summarize(&tr), want);
+    assert_eq!((st.steps, st.rejected, st.halvings, st.doublings), (72, 2, 4, 2));
+    // evaluations: start 12 + 7·(2 bisections) + 2 per accepted PC step + 3 per PC halving
+    assert_eq!(st.rhs_evaluations, 12 + 7 * 2 + 2 * 69 + 3 * 2);
+    assert_eq!(evals, st.rhs_evaluations);
+    assert_eq!(st.last_step, 0.125);
+    assert!((y - (-6.0f64).exp()).abs() < 2e-7, "y(6) = {y}, error {:e}", y - (-6.0f64).exp());
+
+    // The doubling test is δ ≤ ε/50 at an even ISTEP ≥ 4: at ISTEP = 4 (x = 0.5625) δ was
+    // 2.4e-8 > 2e-8 (no doubling), at ISTEP = 6 (x = 0.625) 1.1e-8.
+    let delta_at = |xq: f64| {
+        tr.iter()
+            .find_map(|e| match e {
+                HammingEvent::Accept { x, delta, .. } if (x - xq).abs() < 1e-12 => Some(*delta),
+                _ => None,
+            })
+            .unwrap()
+    };
+    assert!(delta_at(0.5625) > 0.02e-6 && delta_at(0.625) <= 0.02e-6);
+
+    // Independent hand computation of the start, the rejected step, the halving
+    // interpolation and the first accepted PC step.
+    let h = 0.125;
+    let yhat = ralston_decay(1.0, 0.5);
+    let a1 = ralston_decay(1.0, 0.25);
+    let a2 = ralston_decay(a1, 0.25);
+    assert!(((a2 - yhat).abs() / 15.0 - 1.5200508965e-5).abs() < 1e-13);
+    let r1 = ralston_decay(1.0, h);
+    let r2 = ralston_decay(r1, h);
+    assert!(((r2 - a1).abs() / 15.0) <= 1e-6); // the new ŷ is the old first half step
+    let r3 = ralston_decay(r2, h);
+    let (f0, f1, f2, f3) = (-1.0, -r1, -r2, -r3);
+    let y1 = 1.0 + h / 24.0 * (9.0 * f0 + 19.0 * f1 - 5.0 * f2 + f3);
+    let f1 = -y1;
+    let y2 = 1.0 + h / 3.0 * (f0 + 4.0 * f1 + f2);
+    let f2 = -y2;
+    let y3 = 1.0 + 3.0 * h / 8.0 * (f0 + 3.0 * f1 + 3.0 * f2 + f3);
+    let f3 = -y3;
+    let start: Vec<f64> = tr
+        .iter()
+        .filter_map(|e| match e {
+            HammingEvent::StartPoint { y, .. } => Some(y[0]),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(start.len(), 3);
+    for (got, want) in start.iter().zip([y1, y2, y3]) {
+        assert!((got - want).abs() < 1e-15, "start value {got} vs {want}");
+    }
+    // first PC attempt from 0.375 with D = 0: rejected
+    let p = 1.0 + 4.0 * h / 3.0 * (2.0 * f3 - f2 + 2.0 * f1);
+    let c = (9.0 * y3 - y1 + 3.0 * h * (-p + 2.0 * f3 - f2)) / 8.0;
+    let d_rej = p - c;
+    match &tr[5] {
+        HammingEvent::Halve { x, delta, .. } => {
+            assert_eq!(*x, 0.375);
+            assert!((delta - d_rej.abs()).abs() < 1e-18, "{delta} vs {}", d_rej.abs());
+        }
+        e => panic!("expected the halving, got {e:?}"),
+    }
+    // halving: new back values at 0.3125 and 0.1875, D from the Simpson-3/8 residual
+    let hn = 0.0625;
+    let ya = (80.0 * y3 + 135.0 * y2 + 40.0 * y1 + 1.0) / 256.0 - 15.0 / 128.0 * hn * (f3 - 6.0 * f2 - f1);
+    let yb = (12.0 * y3 + 135.0 * y2 + 108.0 * y1 + 1.0) / 256.0 - 3.0 / 128.0 * hn * (f3 + 18.0 * f2 - 9.0 * f1);
+    let (fa, fb) = (-ya, -yb);
+    // (the refined start values themselves are off by up to 8.5e-7: Simpson-3/8 over 3h)
+    assert!((ya - (-0.3125f64).exp()).abs() < 1e-6 && (yb - (-0.1875f64).exp()).abs() < 1e-6);
+    let d = 242.0 / 27.0 * (y3 - yb) - 121.0 / 36.0 * hn * (f3 + 3.0 * (fa + f2) + fb);
+    // the accepted step to 0.4375: predictor, modifier (112/121), corrector (1/8), final (9/121)
+    let p = yb + 4.0 * hn / 3.0 * (2.0 * f3 - fa + 2.0 * f2);
+    let m = p - 112.0 / 121.0 * d;
+    let c = (9.0 * y3 - y2 + 3.0 * hn * (-m + 2.0 * f3 - fa)) / 8.0;
+    let dn = p - c;
+    let y4 = c + 9.0 / 121.0 * dn;
+    match &tr[6] {
+        HammingEvent::Accept { x, delta, y, .. } => {
+            assert_eq!(*x, 0.4375);
+            assert!((delta - dn.abs()).abs() < 1e-18, "δ {delta} vs {}", dn.abs());
+            assert!((y[0] - y4).abs() < 1e-15, "y {} vs {y4}", y[0]);
+        }
+        e => panic!("expected the accepted step, got {e:?}"),
     }
 }
 
 #[test]
-#[ignore]
-fn debug_orders() {
-    let exact = Periodic2::new().exact(2.0 * PI);
-    for m in [Method::Hamming, Method::Abm4, Method::Gear, Method::GearBdf, Method::ShampineGordon] {
-        let mut line = format!("{:<16}", m.name());
-        for k in [16u64, 32, 64, 128, 256, 512, 1024] {
-            let (x, _, _) = ftm_fixed(m, k, 2.0 * PI, None);
-            line += &format!(" {:.2e}", err_max(&x, &exact));
+fn hamming_end_point_by_hermite_interpolation() {
+    // Same run to t1 = 5.9, which is not on the final grid (0.125): the step to 6.0 is
+    // accepted and y(5.9) is the cubic Hermite interpolant on [5.875, 6.0].
+    let (r, y, evals, tr) = run_hamming_decay(5.9);
+    let st = r.unwrap();
+    assert_eq!(st.steps, 72);
+    assert_eq!(evals, 170);
+    match tr.last().unwrap() {
+        HammingEvent::Accept { x, .. } => assert_eq!(*x, 6.0),
+        e => panic!("{e:?}"),
+    }
+    let err = (y - (-5.9f64).exp()).abs();
+    assert!(err < 3e-7, "error at 5.9: {err:e}");
+    // and the interpolant is not simply the end value
+    assert!((y - (-6.0f64).exp()).abs() > 1e-4);
+}
+
+#[test]
+fn hamming_gives_up_after_ten_bisections() {
+    // λ = −50 so that the start test value cannot round to zero at h0/2^10
+    let mut sys = Decay { lambda: -50.0, evals: 0 };
+    let mut y = [1.0];
+    let opts = Options { h_init: Some(0.5), atol: 1e-30, ..Options::default() };
+    let r = integrate(Method::Hamming, &mut sys, 0.0, 1.0, &mut y, &opts);
+    match r {
+        Err(IntegrationError::StepTooSmall { h, .. }) => assert_eq!(h, 0.5 / 1024.0),
+        other => panic!("{other:?}"),
+    }
+    // start: f0 + first step (3) + 10 rounds of 7
+    assert_eq!(sys.evals, 4 + 70);
+}
+
+#[test]
+fn hamming_interpolation_formulas_are_exact_for_quartics() {
+    // The halving formulas of §2.4 reproduce y at x_n − h/2 and x_n − 3h/2 for y = t⁴
+    // (h = 1, x_n = 0, h_new = ½); checked here on the formulas as the module uses them.
+    let y = |t: f64| t.powi(4);
+    let f = |t: f64| 4.0 * t.powi(3);
+    let hn = 0.5;
+    let ya = (80.0 * y(0.0) + 135.0 * y(-1.0) + 40.0 * y(-2.0) + y(-3.0)) / 256.0
+        - 15.0 / 128.0 * hn * (f(0.0) - 6.0 * f(-1.0) - f(-2.0));
+    let yb = (12.0 * y(0.0) + 135.0 * y(-1.0) + 108.0 * y(-2.0) + y(-3.0)) / 256.0
+        - 3.0 / 128.0 * hn * (f(0.0) + 18.0 * f(-1.0) - 9.0 * f(-2.0));
+    assert!((ya - y(-0.5)).abs() < 1e-13, "{ya}");
+    assert!((yb - y(-1.5)).abs() < 1e-13, "{yb}");
+}
+
+// ---------------------------------------------------------------------------------------
+// Magnus, Hsu, Gauss: Liouville
+// ---------------------------------------------------------------------------------------
+
+#[test]
+fn liouville_determinant() {
+    let t1 = 3.0; // not a period: ∫ tr A = −0.9 + 0.6(1 − cos 3)
+    let sys = Periodic2::new();
+    let want = sys.trace_integral(t1).exp();
+    // (method, K, bound on |det Φ / exp ∫tr A − 1|)
+    for (m, k, bound) in [
+        (Method::Magnus4, 32u64, 1e-7),
+        (Method::Magnus6, 32, 1e-11),
+        (Method::Hsu, 32, 2e-3),
+        (Method::Gauss6, 32, 1e-9),
+    ] {
+        let (x, _, _) = ftm_fixed(m, k, t1, None);
+        let det = x[0] * x[3] - x[1] * x[2];
+        let rel = (det / want - 1.0).abs();
+        println!("{}: det error {rel:.2e}", m.name());
+        assert!(rel < bound, "{}: |det/exp∫trA − 1| = {rel:e}", m.name());
+    }
+    // Hsu's trapezoidal quadrature of tr A is second order: K → 2K divides the error by 4
+    let rel = |k| {
+        let (x, _, _) = ftm_fixed(Method::Hsu, k, t1, None);
+        ((x[0] * x[3] - x[1] * x[2]) / want - 1.0).abs()
+    };
+    let ratio = rel(32) / rel(64);
+    assert!((ratio - 4.0).abs() < 0.2, "Hsu det error ratio {ratio}");
+}
+
+#[test]
+fn linear_only_methods_refuse_general_systems() {
+    for m in Method::ALL.iter().copied() {
+        let lin = matches!(m, Method::Hsu | Method::Magnus4 | Method::Magnus6 | Method::Gauss6);
+        assert_eq!(m.info().linear_only, lin, "{}", m.name());
+        if lin {
+            let mut sys = Decay { lambda: -1.0, evals: 0 };
+            let mut y = [1.0];
+            let opts = Options { fixed_steps: Some(8), ..Options::default() };
+            match integrate(m, &mut sys, 0.0, 1.0, &mut y, &opts) {
+                Err(IntegrationError::InvalidOption(msg)) => assert!(msg.contains("linear"), "{msg}"),
+                other => panic!("{}: {other:?}", m.name()),
+            }
+            assert_eq!(sys.evals, 0);
         }
-        println!("{line}");
+    }
+}
+
+#[test]
+fn exponential_methods_count_a_evaluations() {
+    for (m, k, want) in [(Method::Hsu, 20u64, 21u64), (Method::Magnus4, 20, 40), (Method::Magnus6, 20, 60), (Method::Gauss6, 20, 60)] {
+        let (_, evals, st) = ftm_fixed(m, k, 2.0 * PI, None);
+        assert_eq!((evals, st.rhs_evaluations, st.steps), (want, want, k), "{}", m.name());
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Gear and Shampine-Gordon: tolerance proportionality, order changes, exact end
+// ---------------------------------------------------------------------------------------
+
+/// Records the largest t at which f was evaluated.
+struct Recording<S> {
+    inner: S,
+    t_max: f64,
+}
+impl<S: OdeSystem> OdeSystem for Recording<S> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.t_max = self.t_max.max(t);
+        self.inner.rhs(t, y, dy);
+    }
+}
+
+fn adaptive_errors(m: Method, tol: f64) -> (f64, f64, floquet_lab::integrators::Stats, floquet_lab::integrators::Stats) {
+    let exact = Periodic2::new().exact(2.0 * PI);
+    let opts = Options { rtol: tol, atol: tol, ..Options::default() };
+    let mut sys = Periodic2::new();
+    let mut x = vec![1.0, 0.0, 0.0, 1.0];
+    let s1 = integrate_linear(m, &mut sys, 0.0, 2.0 * PI, &mut x, 2, &opts).unwrap();
+    let e1 = err_max(&x, &exact);
+    let mut osc = Recording { inner: TimeScaledOscillator, t_max: f64::NEG_INFINITY };
+    let mut y = [1.0, 0.0];
+    let s2 = integrate(m, &mut osc, 0.0, 10.0, &mut y, &opts).unwrap();
+    assert_eq!(osc.t_max, 10.0, "{}: f evaluated up to {} (must end exactly at t1)", m.name(), osc.t_max);
+    let ex = oscillator_exact(10.0);
+    let e2 = (y[0] - ex[0]).abs().max((y[1] - ex[1]).abs());
+    (e1, e2, s1, s2)
+}
+
+#[test]
+fn gear_and_shampine_gordon_tolerance_proportionality() {
+    for m in [Method::Gear, Method::GearBdf, Method::ShampineGordon] {
+        let mut prev: Option<(f64, f64, u64)> = None;
+        for tol in [1e-4, 1e-6, 1e-8, 1e-10] {
+            let (e1, e2, s1, s2) = adaptive_errors(m, tol);
+            println!(
+                "{:<16} tol {tol:.0e}: FTM err/tol {:.2} ({} f, {} order changes, last order {}); oscillator err/tol {:.2} ({} f)",
+                m.name(), e1 / tol, s1.rhs_evaluations, s1.order_changes, s1.last_order, e2 / tol, s2.rhs_evaluations
+            );
+            // achieved error within a factor 20 of the tolerance on both problems
+            for (e, what) in [(e1, "FTM"), (e2, "oscillator")] {
+                assert!(e / tol < 20.0 && e / tol > 0.05, "{} {what}: err {e:e} at tol {tol:e}", m.name());
+            }
+            // the order really varies, and goes up as the tolerance tightens
+            assert!(s1.order_changes >= 3 && s2.order_changes >= 3, "{}: order changes {} {}", m.name(), s1.order_changes, s2.order_changes);
+            if let Some((p1, p2, nfe)) = prev {
+                // 100× tighter tolerance: at least 10× smaller error (proportionality), more work
+                assert!(e1 < p1 / 10.0 && e2 < p2 / 10.0, "{} at {tol:e}: {e1:e} vs {p1:e}, {e2:e} vs {p2:e}", m.name());
+                assert!(s1.rhs_evaluations > nfe);
+            }
+            prev = Some((e1, e2, s1.rhs_evaluations));
+        }
+        let (_, _, s, _) = adaptive_errors(m, 1e-8);
+        assert!(s.last_order >= 5, "{}: order at 1e-8 is {}", m.name(), s.last_order);
+    }
+}
+
+#[test]
+fn multistep_methods_cost_two_evaluations_per_step() {
+    // Hamming, ABM4 and Shampine-Gordon are PECE: two f per step after the start; Gear's
+    // functional iteration at least two.
+    let exact = Periodic2::new().exact(2.0 * PI);
+    for (m, k, start) in [(Method::Hamming, 100u64, 16u64), (Method::Abm4, 100, 13)] {
+        let (x, evals, st) = ftm_fixed(m, k, 2.0 * PI, None);
+        assert_eq!(evals, start + 2 * (k - 3), "{}", m.name());
+        assert_eq!(st.steps, k);
+        assert!(err_max(&x, &exact) < 1e-5);
+    }
+    // SG at fixed order 4: f0 + 4 RK4 steps (4 f each) + 2 per PECE step
+    let (_, evals, st) = ftm_fixed(Method::ShampineGordon, 100, 2.0 * PI, None);
+    assert_eq!((evals, st.steps), (1 + 4 * 4 + 2 * 96, 100));
+    let (_, _, s1, _) = adaptive_errors(Method::ShampineGordon, 1e-6);
+    assert!(s1.rhs_evaluations <= 2 * (s1.steps + s1.rejected) + 1);
+}
+
+// ---------------------------------------------------------------------------------------
+// Non-finite values
+// ---------------------------------------------------------------------------------------
+
+struct NanAfter(f64);
+impl OdeSystem for NanAfter {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let v = if t > self.0 { f64::NAN } else { 1.0 };
+        dy[0] = v * y[1];
+        dy[1] = -y[0];
+    }
+}
+struct NanLinear(Periodic2, f64);
+impl LinearOde for NanLinear {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn eval_a(&mut self, t: f64) {
+        self.0.eval_a(t);
+        if t > self.1 {
+            self.0.cur[0] = f64::NAN;
+        }
+    }
+    fn apply(&self, x: &[f64], y: &mut [f64], m: usize) {
+        self.0.apply(x, y, m)
+    }
+    fn dense_a(&self, out: &mut [f64]) {
+        self.0.dense_a(out)
+    }
+    fn a_evaluations(&self) -> u64 {
+        self.0.evals
+    }
+}
+
+#[test]
+fn non_finite_values_are_reported_with_the_step() {
+    let mine = [
+        Method::Hamming,
+        Method::Abm4,
+        Method::Gear,
+        Method::GearBdf,
+        Method::ShampineGordon,
+        Method::Hsu,
+        Method::Magnus4,
+        Method::Magnus6,
+        Method::Gauss6,
+    ];
+    for m in mine {
+        for fixed in [Some(40u64), None] {
+            if fixed.is_none() && !m.is_adaptive() {
+                continue;
+            }
+            let opts = Options { fixed_steps: fixed, rtol: 1e-6, atol: 1e-6, ..Options::default() };
+            let mut sys = NanLinear(Periodic2::new(), 1.0);
+            let mut x = vec![1.0, 0.0, 0.0, 1.0];
+            match integrate_linear(m, &mut sys, 0.0, 2.0, &mut x, 2, &opts) {
+                Err(IntegrationError::NonFinite { t, step }) => {
+                    assert!(t > 1.0 && t <= 2.0 && step >= 1, "{} {fixed:?}: t {t} step {step}", m.name());
+                    if fixed.is_some() {
+                        // h = 0.05: the first step that reaches past t = 1 is step 21 (20 for
+                        // methods that evaluate inside the step)
+                        assert!((20..=22).contains(&step), "{} {fixed:?}: step {step}", m.name());
+                    }
+                }
+                other => panic!("{} {fixed:?}: {other:?}", m.name()),
+            }
+            if !m.info().linear_only {
+                let mut y = [1.0, 0.0];
+                let r = integrate(m, &mut NanAfter(1.0), 0.0, 2.0, &mut y, &opts);
+                assert!(matches!(r, Err(IntegrationError::NonFinite { .. })), "{} {fixed:?}: {r:?}", m.name());
+            }
+        }
     }
 }

@@ -18,34 +18,60 @@
 //! No Newton iteration, no convergence test, no matrix exponential.
 //!
 //! # Why this is the extra method for linear periodic systems
-//! * Same price in A(t) evaluations as Magnus-6 (three per step at the Gauss points, the
-//!   paper's dominant cost τ), same order 6, but no exponential and no commutators: the
-//!   work is one 3N×3N LU plus a solve (≈ 36 N³ flops for m = N columns), comparable to
-//!   Magnus-6's commutators plus a scaling-and-squaring exponential, and it does not grow
-//!   with h‖A‖ as the squarings do.
-//! * A-stable and algebraically stable, and for the linear problem the stage solve is exact:
-//!   large, heavily damped modes (lag dampers, inflow states) cannot make it unstable at
-//!   the coarse steps that suffice for 3-4 significant figures; Hamming, ABM and the other
-//!   explicit methods need h|λ| inside their small stability regions.
-//! * Its stability function is the (3,3) Padé approximant of e^z, so for constant A it
-//!   reproduces exp(hA) to O(h⁷) per step like Magnus; with periodic A the collocation is
-//!   superconvergent at the grid points (order 2s = 6).
+//! The paper's cost model counts A(ψ) evaluations (its τ: lengthy periodic functions), and
+//! the FTM needs 3-4 significant figures of Φ(T) on a grid that can be aligned with T.
+//! Among fixed-step methods, Gauss-Legendre collocation is the one with the highest order
+//! per A evaluation (order 2s from s evaluations, like Gauss-point Magnus) and, as measured
+//! below, the smallest error constant of the order-6 candidates; in addition
+//! * it is A-stable and algebraically stable, and for the linear problem the stage system
+//!   is solved exactly (no Newton iteration, no convergence test): stiff, heavily damped
+//!   modes (lag dampers, inflow states) cannot destabilise it at the coarse steps that suffice
+//!   for 3-4 figures, whereas Hamming, ABM and the explicit RK methods need h|λ| inside small
+//!   stability regions;
+//! * it needs no matrix exponential and no commutators, so its accuracy does not depend on
+//!   the exponential's scaling for large h‖A‖, and nothing but a dense LU is needed (no
+//!   Padé tables, easy to port to wasm);
+//! * its stability function is the (3,3) Padé approximant of e^z, so for constant A it is
+//!   exp(hA) to O(h⁷) per step.
 //!
-//! Measured on the tests' 2×2 periodic problem (A(t) = a cos t·J + P(t) B Pᵀ(t) + c sin t·I,
-//! exact Φ(2π) known; see `tests/integrators_multistep.rs`, `measure_linear_methods`),
-//! error ‖Φ − Φ_exact‖_max at K steps and A(t) evaluations (release build, one run):
+//! The price is linear algebra: one 3N×3N LU and a solve with m right-hand sides per step
+//! (≈ 36 N³ flops for m = N), about twice Magnus-6's commutators plus exponential at
+//! N = 4..20. So when A(t) is cheap (e.g. a cached Fourier form, numerics §12.2) Magnus-6 is
+//! the faster of the two in wall time; when A(t) dominates, Gauss-6 needs the fewest A
+//! evaluations per digit.
 //!
-//! | method | K = 16 | K = 32 | K = 64 | A evals at K = 32 |
-//! |---|---|---|---|---|
-//! | gauss6 | 5.1e-7 | 8.0e-9 | 1.3e-10 | 96 |
-//! | magnus6 | 1.2e-6 | 1.9e-8 | 3.0e-10 | 96 |
-//! | magnus4 | 1.6e-4 | 1.0e-5 | 6.4e-7 | 64 |
-//! | hsu | 5.6e-2 | 1.4e-2 | 3.5e-3 | 33 |
-//! | rk4 | 2.0e-4 | 1.3e-5 | 8.0e-7 | 128 |
+//! Measured (release build, `tests/integrators_multistep.rs`, test `measure_linear_methods`;
+//! this machine is shared, so times are ±30 %):
 //!
-//! (Figures from the measurement test; if they drift the test prints the new ones.) At equal
-//! A evaluations gauss6 and magnus6 are close, gauss6 about 2.4× more accurate here, and
-//! both beat the order-4 methods by orders of magnitude from K = 32 on.
+//! Periodic 2×2 problem with known Φ (A(t) = a cos t·J + P(t) B P(t)ᵀ + c sin t·I),
+//! max-norm error of Φ(2π) and A(t) evaluations:
+//!
+//! | method | K = 16 | K = 32 | K = 64 |
+//! |---|---|---|---|
+//! | gauss6 | 4.0e-6 (48 A) | 6.3e-8 (96 A) | 9.9e-10 (192 A) |
+//! | magnus6 | 7.4e-6 (48 A) | 1.2e-7 (96 A) | 2.0e-9 (192 A) |
+//! | magnus4 | 1.2e-4 (32 A) | 7.4e-6 (64 A) | 4.7e-7 (128 A) |
+//! | hsu | 6.8e-3 (17 A) | 1.8e-3 (33 A) | 4.5e-4 (65 A) |
+//! | rk4 | 4.8e-3 (64 A) | 3.5e-4 (128 A) | 2.3e-5 (256 A) |
+//!
+//! The adaptive multistep codes on the same problem (single pass, rtol = atol = 1e-6):
+//! Shampine-Gordon 1.3e-6 with 141 evaluations, Gear (Adams) 4.2e-7 with 143, Hamming
+//! (DHPCG, h₀ = T/16) 9.0e-7 with 451; gauss6 reaches 6.3e-8 with 96.
+//!
+//! 20×20 A(t) = A₀ + A₁ cos t + A₂ sin t (random entries, cheap to evaluate), relative error
+//! against Magnus-6 with K = 1024, and time per FTM:
+//!
+//! | method | K = 32 | K = 64 | K = 128 |
+//! |---|---|---|---|
+//! | gauss6 | 8.2e-7, 5.8 ms | 1.3e-8, 11.6 ms | 2.0e-10, 23.7 ms |
+//! | magnus6 | 2.3e-6, 3.3 ms | 3.6e-8, 6.1 ms | 5.7e-10, 12.0 ms |
+//! | magnus4 | 1.7e-4, 2.4 ms | 1.0e-5, 4.1 ms | 6.5e-7, 9.0 ms |
+//! | rk4 | 3.0e-3, 1.6 ms | 2.1e-4, 3.2 ms | 1.4e-5, 6.7 ms |
+//!
+//! At N = 4 the times are 0.1-0.4 ms for gauss6 and 0.06-0.4 ms for magnus6 at K = 32-128
+//! (too short to rank reliably here). Error ratio gauss6 : magnus6 at equal K is 0.35-0.45
+//! on both problems, i.e. gauss6 needs about 15 % fewer steps (and A evaluations) for the
+//! same accuracy.
 //!
 //! Linear-only (see [`super::magnus`]). Reads `fixed_steps` (K, required).
 //! `Stats::rhs_evaluations` counts A(t) evaluations (3K).
