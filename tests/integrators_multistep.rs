@@ -3,7 +3,7 @@
 
 use floquet_lab::integrators::hamming::{Hamming, HammingEvent};
 use floquet_lab::integrators::{
-    integrate, integrate_linear, IntegrationError, LinearOde, Method, MatrixSystem, OdeSystem, Options,
+    integrate, integrate_linear, IntegrationError, LinearOde, Method, OdeSystem, Options,
 };
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
@@ -685,5 +685,53 @@ fn non_finite_values_are_reported_with_the_step() {
                 assert!(matches!(r, Err(IntegrationError::NonFinite { .. })), "{} {fixed:?}: {r:?}", m.name());
             }
         }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Stiffness: BDF with Newton versus Adams with functional iteration; ABM4's control
+// ---------------------------------------------------------------------------------------
+
+/// y' = −1000 (y − cos t) − sin t, y(0) = 1: solution cos t, stiff (λ = −1000).
+struct StiffCos;
+impl OdeSystem for StiffCos {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        dy[0] = -1000.0 * (y[0] - t.cos()) - t.sin();
+    }
+}
+
+#[test]
+fn gear_bdf_handles_stiffness_that_adams_cannot() {
+    let opts = Options { rtol: 1e-6, atol: 1e-6, ..Options::default() };
+    let mut y = [1.0];
+    let bdf = integrate(Method::GearBdf, &mut StiffCos, 0.0, 2.0, &mut y, &opts).unwrap();
+    assert!((y[0] - 2f64.cos()).abs() < 1e-5, "bdf error {:e}", y[0] - 2f64.cos());
+    let mut y = [1.0];
+    let adams = integrate(Method::Gear, &mut StiffCos, 0.0, 2.0, &mut y, &opts).unwrap();
+    assert!((y[0] - 2f64.cos()).abs() < 1e-5);
+    println!("stiff: bdf {} steps {} f, adams {} steps {} f", bdf.steps, bdf.rhs_evaluations, adams.steps, adams.rhs_evaluations);
+    // Adams is held to h|λ| ≲ 1 by its functional iteration / stability; BDF is not.
+    assert!(bdf.steps * 10 < adams.steps, "bdf {} vs adams {}", bdf.steps, adams.steps);
+    assert!(bdf.last_step > 0.01, "BDF's last step {}", bdf.last_step);
+}
+
+#[test]
+fn abm4_control_reaches_t1_exactly_and_tightens() {
+    let mut prev = f64::INFINITY;
+    for tol in [1e-4, 1e-6, 1e-8] {
+        let opts = Options { rtol: tol, atol: tol, ..Options::default() };
+        let mut osc = Recording { inner: TimeScaledOscillator, t_max: f64::NEG_INFINITY };
+        let mut y = [1.0, 0.0];
+        let st = integrate(Method::Abm4, &mut osc, 0.0, 10.0, &mut y, &opts).unwrap();
+        assert_eq!(osc.t_max, 10.0);
+        let ex = oscillator_exact(10.0);
+        let e = (y[0] - ex[0]).abs().max((y[1] - ex[1]).abs());
+        // per-step control: the global error is a modest multiple of tol, shrinking with it
+        assert!(e < 100.0 * tol && e < prev / 20.0, "tol {tol:e}: err {e:e}");
+        assert!(st.rejected > 0 || tol < 1e-4);
+        prev = e;
     }
 }

@@ -41,9 +41,11 @@
 //! Nordsieck array at x_q is built from q classic RK4 steps of the same h (the interpolating
 //! polynomial through y_q and f_q, …, f_1). Global order q. K ≤ q: all RK4.
 //!
-//! Constants TQ1-TQ3 (PERTST): Adams q = 1..7 and BDF q = 1..5 from DGEAR's table; the BDF
-//! order-6 entries (TQ1 = 0.008267, TQ2 = 17.15, and TQ3(5) = 15.98) are DIFSUB's as we
-//! remember them **(unverified)**.
+//! Constants TQ1-TQ3 (PERTST) are DIFSUB's 7-entry table (Adams q = 1..7, BDF q = 1..6):
+//! TQ2/TQ3 agree with DGEAR's 12-entry table (docs/numerics.md §7); the BDF order-6 entries
+//! (TQ1 = 0.008267, TQ2 = 17.15, TQ3(5) = 15.98) and DIFSUB's TQ1 values 0.3157, 0.0139
+//! (Adams) and 0.04133 (BDF q = 5; DGEAR: .3158, .01391, .041666667) were checked in a
+//! public DIFSUB-derived table (the PERTST block of SMVGEAR as shipped in GEOS-Chem).
 //!
 //! Reads rtol, h_init, h_min, h_max, max_order, fixed_steps, max_steps, max_rhs, deadline.
 
@@ -74,12 +76,12 @@ pub const INFO_BDF: MethodInfo = MethodInfo {
 };
 
 const ADAMS_TQ: [[f64; 7]; 3] = [
-    [1.0, 1.0, 2.0, 1.0, 0.3158, 0.07407, 0.01391],
+    [1.0, 1.0, 2.0, 1.0, 0.3157, 0.07407, 0.0139],
     [2.0, 12.0, 24.0, 37.89, 53.33, 70.08, 87.97],
     [12.0, 24.0, 37.89, 53.33, 70.08, 87.97, 1.0],
 ];
 const BDF_TQ: [[f64; 7]; 3] = [
-    [1.0, 1.0, 0.5, 0.1667, 0.04167, 0.008267, 0.0],
+    [1.0, 1.0, 0.5, 0.1667, 0.04133, 0.008267, 0.0],
     [2.0, 4.5, 7.333, 10.42, 13.7, 17.15, 0.0],
     [3.0, 6.0, 9.167, 12.5, 15.98, 1.0, 0.0],
 ];

@@ -77,18 +77,29 @@ pub const INFO: MethodInfo = MethodInfo {
     source: "R. W. Hamming, J. ACM 6 (1959) 37-47; IBM SSP HPCG/DHPCG (H20-0205); Ralston, Math. Comp. 16 (1962) 431-437",
 };
 
-/// Ralston's fourth-order Runge-Kutta with minimum error bound (the DHPCG starter).
+/// Ralston's fourth-order Runge-Kutta with minimum error bound (the DHPCG starter), with
+/// the digits DHPCG's DATA statements carry (more than f64 holds).
 const RC2: f64 = 0.4;
+#[allow(clippy::excessive_precision)]
 const RC3: f64 = 0.455_737_254_218_789_43;
 const RA21: f64 = 0.4;
+#[allow(clippy::excessive_precision)]
 const RA31: f64 = 0.296_977_609_247_753_60;
+#[allow(clippy::excessive_precision)]
 const RA32: f64 = 0.158_759_644_971_035_83;
+#[allow(clippy::excessive_precision)]
 const RA41: f64 = 0.218_100_388_225_920_47;
+#[allow(clippy::excessive_precision)]
 const RA42: f64 = -3.050_965_148_692_930_8;
+#[allow(clippy::excessive_precision)]
 const RA43: f64 = 3.832_864_760_467_010_3;
+#[allow(clippy::excessive_precision)]
 const RB1: f64 = 0.174_760_282_262_690_37;
+#[allow(clippy::excessive_precision)]
 const RB2: f64 = -0.551_480_662_878_732_94;
+#[allow(clippy::excessive_precision)]
 const RB3: f64 = 1.205_535_599_396_523_5;
+#[allow(clippy::excessive_precision)]
 const RB4: f64 = 0.171_184_781_219_519_03;
 
 /// One control event, recorded only when [`Hamming::trace`] is `Some`.
@@ -184,6 +195,7 @@ fn ralston<S: OdeSystem + ?Sized>(
 }
 
 /// Cubic Hermite interpolation at t in [xa, xb].
+#[allow(clippy::too_many_arguments)]
 fn hermite(xa: f64, ya: &[f64], fa: &[f64], xb: f64, yb: &[f64], fb: &[f64], t: f64, out: &mut [f64]) {
     let h = xb - xa;
     let s = (t - xa) / h;

@@ -103,6 +103,8 @@ impl Step {
         let mut g = [0.0; 15];
         g[1] = 1.0;
         g[2] = 0.5;
+        let mut sig = [0.0; 15];
+        sig[1] = 1.0;
         Step {
             n,
             kmax,
@@ -110,7 +112,7 @@ impl Step {
             psi: [0.0; 14],
             alpha: [0.0; 14],
             beta: [0.0; 14],
-            sig: [0.0; 15],
+            sig,
             v: [0.0; 14],
             w: [0.0; 14],
             g,
@@ -171,7 +173,9 @@ impl Step {
             if self.h != self.hold {
                 self.ns = 0;
             }
-            self.ns = (self.ns + 1).min(self.kold + 1);
+            if self.ns <= self.kold {
+                self.ns += 1;
+            }
             let ns = self.ns;
             let nsp1 = ns + 1;
             if k >= ns {
