@@ -735,3 +735,40 @@ fn abm4_control_reaches_t1_exactly_and_tightens() {
         prev = e;
     }
 }
+
+/// y1' = −y1, y2' = −y2 with y2(0) = 1000: the second component's absolute errors are
+/// 1000× larger.
+struct TwoDecays;
+impl OdeSystem for TwoDecays {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        dy[0] = -y[0];
+        dy[1] = -y[1];
+    }
+}
+
+#[test]
+fn hamming_error_weights_are_the_ssp_a_i() {
+    let run = |weights: Option<Vec<f64>>| {
+        let mut hm = Hamming { trace: Some(Vec::new()) };
+        let mut y = [1.0, 1000.0];
+        let opts = Options { h_init: Some(0.5), atol: 1e-6, weights, ..Options::default() };
+        let st = floquet_lab::integrators::Integrator::integrate(&mut hm, &mut TwoDecays, 0.0, 6.0, &mut y, &opts).unwrap();
+        (st, summarize(&hm.trace.unwrap()))
+    };
+    // weights (1, 0): the control sees only y1, exactly the one-component worked example
+    let (st, tr) = run(Some(vec![1.0, 0.0]));
+    let (_, _, _, tr1) = run_hamming_decay(6.0);
+    assert_eq!(tr, summarize(&tr1));
+    assert_eq!((st.steps, st.halvings, st.doublings), (72, 4, 2));
+    // default weights 1/N = ½: y2 dominates Σ a_i|D_i| (500× the worked example's), so the
+    // start needs more bisections and the run more steps
+    let (st2, _) = run(None);
+    assert!(st2.halvings > st.halvings && st2.steps > 2 * st.steps, "{st2:?}");
+    // wrong length is refused
+    let mut y = [1.0, 1000.0];
+    let opts = Options { weights: Some(vec![1.0]), ..Options::default() };
+    assert!(matches!(integrate(Method::Hamming, &mut TwoDecays, 0.0, 1.0, &mut y, &opts), Err(IntegrationError::InvalidOption(_))));
+}

@@ -32,8 +32,9 @@
 //!   1, h/10, y' re-evaluated.
 //!
 //! # End point
-//! The step that would pass t1 is shortened to end on it, by the same Nordsieck rescaling
-//! DIFSUB uses for any change of h; the final time is set to t1 itself.
+//! The step that would pass t1 is shortened to end on it (and one that would fall short by
+//! less than 1 % is stretched), by the same Nordsieck rescaling DIFSUB uses for any change
+//! of h; the final time is set to t1 itself.
 //!
 //! # Fixed steps
 //! `fixed_steps = Some(K)`: K equal steps at the fixed order q = `max_order` (default 4),
@@ -348,7 +349,7 @@ impl Gear {
             let mut last = false;
             if fixed.is_none() {
                 let rem = t1 - t;
-                if (t + h - t1) * dir >= -4.0 * f64::EPSILON * t1.abs() {
+                if (t + 1.01 * h - t1) * dir >= 0.0 {
                     let r = rem / h;
                     rescale(&mut z, n, q, r);
                     h = rem;

@@ -28,8 +28,9 @@
 //! DE integrates past tout and interpolates with INTRP. For an FTM the value at exactly t1
 //! is wanted from the integration itself, so the step about to pass t1 is shortened to end
 //! on it (STEP supports any change of h: ns restarts and the coefficients are recomputed;
-//! the error test applies to the shortened step as to any other). The final point is set to
-//! t1 itself, so it carries no rounding from the accumulated x.
+//! the error test applies to the shortened step as to any other); a step that falls short of
+//! t1 by less than 1 % is stretched to it. The final point is set to t1 itself, so it
+//! carries no rounding from the accumulated x.
 //!
 //! # Fixed steps
 //! `fixed_steps = Some(K)`: K equal steps at the fixed order k = `max_order` (default 4),
@@ -497,7 +498,9 @@ impl Integrator for ShampineGordon {
         loop {
             // shorten the step that would pass t1 (see the module docs)
             let rem = t1 - st.x;
-            let final_x = if (st.h - rem) * dir >= 0.0 || (rem * dir) <= 4.0 * f64::EPSILON * t1.abs() {
+            // (as DOPRI5 does, a step within 1 % of the remaining distance is stretched to
+            // it, so no sliver of a step is left at the end)
+            let final_x = if (1.01 * st.h - rem) * dir >= 0.0 {
                 st.h = rem;
                 Some(t1)
             } else {
