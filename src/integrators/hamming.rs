@@ -44,6 +44,15 @@
 //! (start and PC), `Stats::rejected` the PC rejections, so
 //! rhs_evaluations = 12 + 7·(halvings − rejected) + 2·(steps − 3) + 3·rejected.
 //!
+//! # Limits that come with the package (seen in our runs, not bugs)
+//! * h stays in [h₀/2¹⁰, h₀]: a problem that needs a step outside that range fails with
+//!   `StepTooSmall` (e.g. the Arenstorf orbit with the default h₀ = T/16 at ε ≤ 1e-3; the Van
+//!   der Pol oscillator with μ = 10 at ε = 1e-7, where the weak stability of the Milne
+//!   predictor forces repeated halvings). Choose `h_init` for the problem, as the paper did.
+//! * The refined start values carry the quadrature error of Simpson-3/8 over 3h
+//!   (≈ (3/80)h⁵|y⁽⁵⁾|), and halving keeps y_n, y_{n−1}: when ε is below that level the first
+//!   PC steps fail however small h becomes (seen at ε = 1e-10 on y'' = −(1 + ½ sin t)² y).
+//!
 //! # Options read
 //! * `h_init` = h₀ (PRMT(3)); default (t1 − t0)/16, capped by `h_max`.
 //! * ε (PRMT(4)) = `atol`: the SSP test is an **absolute** weighted 1-norm; relative control
