@@ -51,7 +51,8 @@
 //!   predictor forces repeated halvings). Choose `h_init` for the problem, as the paper did.
 //! * The refined start values carry the quadrature error of Simpson-3/8 over 3h
 //!   (≈ (3/80)h⁵|y⁽⁵⁾|), and halving keeps y_n, y_{n−1}: when ε is below that level the first
-//!   PC steps fail however small h becomes (seen at ε = 1e-10 on y'' = −(1 + ½ sin t)² y).
+//!   PC steps fail however small h becomes (seen at ε = 1e-10 on the tests' time-scaled
+//!   oscillator y' = (1 + ½ sin t)(y₂, −y₁)).
 //!
 //! # Options read
 //! * `h_init` = h₀ (PRMT(3)); default (t1 − t0)/16, capped by `h_max`.
