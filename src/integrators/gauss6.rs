@@ -55,7 +55,7 @@
 //! | rk4 | 4.8e-3 (64 A) | 3.5e-4 (128 A) | 2.3e-5 (256 A) |
 //!
 //! The adaptive multistep codes on the same problem (single pass, rtol = atol = 1e-6):
-//! Shampine-Gordon 1.3e-6 with 141 evaluations, Gear (Adams) 4.2e-7 with 143, Hamming
+//! Shampine-Gordon 3.5e-7 with 141 evaluations, Gear (Adams) 4.2e-7 with 143, Hamming
 //! (DHPCG, h₀ = T/16) 9.0e-7 with 451; gauss6 reaches 6.3e-8 with 96.
 //!
 //! 20×20 A(t) = A₀ + A₁ cos t + A₂ sin t (random entries, cheap to evaluate), relative error
