@@ -15,6 +15,7 @@ pub const INFO: MethodInfo = MethodInfo {
     order: "5(4)",
     convergence_order: 5,
     adaptive: true,
+    linear_only: false,
     source: "Dormand & Prince, J. Comput. Appl. Math. 6 (1980) 19-26; Hairer's DOPRI5 control (HNW I, II.4)",
 };
 

@@ -15,8 +15,13 @@
 
 use std::fmt;
 
+pub mod dop853;
 pub mod dopri5;
+pub mod drebs;
+pub mod dverk;
 pub mod rk4;
+pub mod rkf45;
+pub mod rkgill;
 
 use serde::Serialize;
 
@@ -229,6 +234,38 @@ pub(crate) fn check_budget(
     Ok(())
 }
 
+/// Drive K equal steps of (t1 − t0)/K with error control off (`Options::fixed_steps`), the
+/// last one ending at t1 exactly. `step(t, h, y)` advances y from t by h (h signed) and
+/// returns the right-hand side evaluations it made. Budget and finiteness are checked as
+/// in the adaptive loops.
+pub(crate) fn run_fixed_steps(
+    k: u64,
+    t0: f64,
+    t1: f64,
+    y: &mut [f64],
+    opts: &Options,
+    stats: &mut Stats,
+    mut step: impl FnMut(f64, f64, &mut [f64]) -> u64,
+) -> Result<(), IntegrationError> {
+    if k == 0 {
+        return Err(IntegrationError::InvalidOption("steps must be at least 1".into()));
+    }
+    let h = (t1 - t0) / k as f64;
+    let mut t = t0;
+    for j in 0..k {
+        check_budget(stats, opts, t)?;
+        let tn = if j + 1 == k { t1 } else { t0 + (j + 1) as f64 * h };
+        stats.rhs_evaluations += step(t, tn - t, y);
+        stats.steps += 1;
+        stats.last_step = (tn - t).abs();
+        t = tn;
+        if !all_finite(y) {
+            return Err(IntegrationError::NonFinite { t, step: stats.steps });
+        }
+    }
+    Ok(())
+}
+
 /// True when every component is finite.
 #[inline]
 pub(crate) fn all_finite(y: &[f64]) -> bool {
@@ -286,6 +323,18 @@ pub enum Method {
     Rk4,
     /// Dormand-Prince 5(4) with Hairer's step control.
     Dopri5,
+    /// Runge-Kutta-Gill with step doubling, as IBM SSP DRKGS.
+    RungeKuttaGill,
+    /// Runge-Kutta-Fehlberg 4(5), as Watts & Shampine's RKF45.
+    Rkf45,
+    /// Verner 6(5), as Hull-Enright-Jackson DVERK.
+    Dverk,
+    /// Dormand-Prince 8(5,3) with Hairer's DOP853 step control.
+    Dop853,
+    /// Bulirsch-Stoer extrapolation as IMSL DREBS, the paper's "O(h^4)" setting (JM = 1).
+    Drebs4,
+    /// Bulirsch-Stoer extrapolation as IMSL DREBS, the paper's "O(h^8)" setting (JM = 3).
+    Drebs8,
 }
 
 /// Facts about a method, for listings and for choosing options.
@@ -300,17 +349,35 @@ pub struct MethodInfo {
     pub convergence_order: u32,
     /// True when the method controls its own step from a tolerance.
     pub adaptive: bool,
+    /// True when the method only integrates linear systems X' = A(t) X (it needs A itself,
+    /// e.g. Magnus or Hsu); such methods are driven through [`integrate_linear`] only.
+    pub linear_only: bool,
     pub source: &'static str,
 }
 
 impl Method {
     /// Every method, in listing order.
-    pub const ALL: &'static [Method] = &[Method::Rk4, Method::Dopri5];
+    pub const ALL: &'static [Method] = &[
+        Method::Rk4,
+        Method::Dopri5,
+        Method::RungeKuttaGill,
+        Method::Rkf45,
+        Method::Dverk,
+        Method::Dop853,
+        Method::Drebs4,
+        Method::Drebs8,
+    ];
 
     pub fn info(self) -> MethodInfo {
         match self {
             Method::Rk4 => rk4::INFO,
             Method::Dopri5 => dopri5::INFO,
+            Method::RungeKuttaGill => rkgill::INFO,
+            Method::Rkf45 => rkf45::INFO,
+            Method::Dverk => dverk::INFO,
+            Method::Dop853 => dop853::INFO,
+            Method::Drebs4 => drebs::INFO_4,
+            Method::Drebs8 => drebs::INFO_8,
         }
     }
 
@@ -351,6 +418,12 @@ pub fn integrate<S: OdeSystem + ?Sized>(
     match method {
         Method::Rk4 => rk4::Rk4.integrate(sys, t0, t1, y, opts),
         Method::Dopri5 => dopri5::Dopri5.integrate(sys, t0, t1, y, opts),
+        Method::RungeKuttaGill => rkgill::RungeKuttaGill.integrate(sys, t0, t1, y, opts),
+        Method::Rkf45 => rkf45::Rkf45.integrate(sys, t0, t1, y, opts),
+        Method::Dverk => dverk::Dverk.integrate(sys, t0, t1, y, opts),
+        Method::Dop853 => dop853::Dop853.integrate(sys, t0, t1, y, opts),
+        Method::Drebs4 => drebs::BulirschStoer::order4().integrate(sys, t0, t1, y, opts),
+        Method::Drebs8 => drebs::BulirschStoer::order8().integrate(sys, t0, t1, y, opts),
     }
 }
 
@@ -367,5 +440,11 @@ pub fn integrate_linear<L: LinearOde + ?Sized>(
     match method {
         Method::Rk4 => rk4::Rk4.integrate_linear(sys, t0, t1, x, m, opts),
         Method::Dopri5 => dopri5::Dopri5.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::RungeKuttaGill => rkgill::RungeKuttaGill.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Rkf45 => rkf45::Rkf45.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Dverk => dverk::Dverk.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Dop853 => dop853::Dop853.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Drebs4 => drebs::BulirschStoer::order4().integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Drebs8 => drebs::BulirschStoer::order8().integrate_linear(sys, t0, t1, x, m, opts),
     }
 }

@@ -12,6 +12,7 @@ pub const INFO: MethodInfo = MethodInfo {
     order: "4",
     convergence_order: 4,
     adaptive: false,
+    linear_only: false,
     source: "W. Kutta, Z. Math. Phys. 46 (1901) 435-453; Hairer, Norsett & Wanner, Solving ODEs I, II.1",
 };
 

@@ -1,0 +1,265 @@
+//! Verner's 6(5) pair as Hull, Enright & Jackson's DVERK (1976; IMSL DVERK).
+//!
+//! J. H. Verner, "Explicit Runge-Kutta methods with estimates of the local truncation
+//! error", SIAM J. Numer. Anal. 15 (1978) 772-790; T. E. Hull, W. H. Enright &
+//! K. R. Jackson, "User's guide for DVERK — a subroutine for solving non-stiff ODEs",
+//! TR 100, Dept. of Computer Science, Univ. of Toronto (1976); netlib/ode/dverk.f.
+//! Restated in `docs/numerics.md` §5.
+//!
+//! # The formula
+//! Eight stages, c = (0, 1/6, 4/15, 2/3, 5/6, 1, 1/15, 1):
+//! ```text
+//!  a21 = 1/6
+//!  a3  = 4/75, 16/75
+//!  a4  = 5/6, −8/3, 5/2
+//!  a5  = −165/64, 55/6, −425/64, 85/96
+//!  a6  = 12/5, −8, 4015/612, −11/36, 88/255
+//!  a7  = −8263/15000, 124/75, −643/680, −81/250, 2484/10625, 0
+//!  a8  = 3501/1720, −300/43, 297275/52632, −319/2322, 24068/84065, 0, 3850/26703
+//!  b (6th, propagated) = 3/40, 0, 875/2244, 23/72, 264/1955, 0, 125/11592, 43/616
+//!  b̂ (5th)             = 13/160, 0, 2375/5984, 5/16, 12/85, 3/44, 0, 0
+//! ```
+//! written, as in the Fortran, as integers over the common divisor 1 398 169 080 000.
+//!
+//! # The control (DVERK defaults, options C(1..9) = 0)
+//! * tol = `Options::rtol`; `atol` is not read. The norm is the max norm with DVERK's
+//!   default weights 1/max(1, |y_k|) (absolute below 1, relative above).
+//! * est = |h| · scale · ‖(b̂ − b)·K‖: the 5th-order formula's error per unit step, times h
+//!   as the estimate for the propagated 6th-order value, scale = 1. **Error per unit
+//!   step**: the global error is meant to be proportional to tol. Accept if est ≤ tol.
+//! * Next step: after a success or a single failure h ← max(h/2, min(2h, 0.9 (tol/est)^(1/6) h));
+//!   after two or more consecutive failures h ← h/2. hmax = `Options::h_max` if finite, else
+//!   DVERK's 2/scale = 2; hstart = `Options::h_init` or hmax·tol^(1/6);
+//!   hmin = 10·max(dwarf, rreb·max(‖y‖/tol, |x|)) with rreb = 2^-53 (IEEE double; the VAX
+//!   code had 2^-56) and ‖y‖ = min(1, max |y_k|). A failure at hmin →
+//!   [`IntegrationError::StepTooSmall`]; hmin > hmax → [`IntegrationError::InvalidOption`].
+//! * Never steps more than half way to t1 unless it can reach it; hits t1 exactly.
+//! * 8 evaluations per accepted step; after a rejection the initial slope is re-used
+//!   (7 per rejected step).
+//!
+//! With `Options::fixed_steps = Some(K)`: K steps of (t1 − t0)/K of the sixth-order
+//! formula, control off.
+
+use super::{all_finite, check_budget, run_fixed_steps, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
+
+pub const INFO: MethodInfo = MethodInfo {
+    name: "dverk",
+    family: "Runge-Kutta embedded pair, adaptive",
+    order: "6(5)",
+    convergence_order: 6,
+    adaptive: true,
+    linear_only: false,
+    source: "Verner, SIAM J. Numer. Anal. 15 (1978) 772-790; Hull, Enright & Jackson, DVERK, Toronto TR 100 (1976)",
+};
+
+/// Common divisor of DVERK's coefficients.
+const DEN: f64 = 1398169080000.0;
+const C: [f64; 8] = [0.0, 1.0 / 6.0, 4.0 / 15.0, 2.0 / 3.0, 5.0 / 6.0, 1.0, 1.0 / 15.0, 1.0];
+/// Rows 2..8 of the stage matrix, numerators over `DEN` (row i has i−1 entries).
+const A: [[f64; 7]; 7] = [
+    [233028180000.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [74569017600.0, 298276070400.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [1165140900000.0, -3728450880000.0, 3495422700000.0, 0.0, 0.0, 0.0, 0.0],
+    [-3604654659375.0, 12816549900000.0, -9284716546875.0, 1237962206250.0, 0.0, 0.0, 0.0],
+    [3355605792000.0, -11185352640000.0, 9172628850000.0, -427218330000.0, 482505408000.0, 0.0, 0.0],
+    [-770204740536.0, 2311639545600.0, -1322092233000.0, -453006781920.0, 326875481856.0, 0.0, 0.0],
+    [2845924389000.0, -9754668000000.0, 7897110375000.0, -192082660000.0, 400298976000.0, 0.0, 201586000000.0],
+];
+/// Sixth-order weights, numerators over `DEN`.
+const B: [f64; 8] = [
+    104862681000.0,
+    0.0,
+    545186250000.0,
+    446637345000.0,
+    188806464000.0,
+    0.0,
+    15076875000.0,
+    97599465000.0,
+];
+/// b̂ − b (fifth minus sixth), numerators over `DEN`.
+const E: [f64; 8] = [
+    8738556750.0,
+    0.0,
+    9735468750.0,
+    -9709507500.0,
+    8582112000.0,
+    95329710000.0,
+    -15076875000.0,
+    -97599465000.0,
+];
+
+/// Verner 6(5), DVERK control.
+pub struct Dverk;
+
+/// Seven new stages from (t, y) with k[0] = f(t, y); the sixth-order value into `ynew`.
+fn verner_step<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, h: f64, y: &[f64], k: &mut [Vec<f64>], yt: &mut [f64], ynew: &mut [f64]) {
+    let n = y.len();
+    let temp = h / DEN;
+    for s in 1..8 {
+        let row = &A[s - 1];
+        for i in 0..n {
+            let mut acc = 0.0;
+            for j in 0..s {
+                acc += k[j][i] * row[j];
+            }
+            yt[i] = y[i] + temp * acc;
+        }
+        sys.rhs(t + C[s] * h, yt, &mut k[s]);
+    }
+    for i in 0..n {
+        let mut acc = 0.0;
+        for j in 0..8 {
+            acc += k[j][i] * B[j];
+        }
+        ynew[i] = y[i] + temp * acc;
+    }
+}
+
+impl Integrator for Dverk {
+    fn integrate<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        opts: &Options,
+    ) -> Result<Stats, IntegrationError> {
+        let n = y.len();
+        let mut stats = Stats { last_order: 6, ..Stats::default() };
+        if t1 == t0 {
+            return Ok(stats);
+        }
+        let mut k: Vec<Vec<f64>> = (0..8).map(|_| vec![0.0; n]).collect();
+        let mut yt = vec![0.0; n];
+        let mut ynew = vec![0.0; n];
+        let mut x = t0;
+
+        if let Some(kk) = opts.fixed_steps {
+            run_fixed_steps(kk, t0, t1, y, opts, &mut stats, |t, h, y| {
+                sys.rhs(t, y, &mut k[0]);
+                verner_step(sys, t, h, y, &mut k, &mut yt, &mut ynew);
+                y.copy_from_slice(&ynew);
+                8
+            })?;
+            return Ok(stats);
+        }
+
+        let tol = opts.rtol;
+        if !(tol > 0.0) {
+            return Err(IntegrationError::InvalidOption(format!("dverk needs rtol > 0 (got {tol})")));
+        }
+        let rreb = 2f64.powi(-53);
+        let dwarf = f64::MIN_POSITIVE;
+        let scale = 1.0;
+        let hmax = if opts.h_max.is_finite() { opts.h_max } else { 2.0 / scale };
+        let dir = (t1 - t0).signum();
+        let mut hmag = 0.0;
+        let mut est = 0.0;
+        let mut failures = 0u32;
+        let mut first = true;
+        loop {
+            check_budget(&stats, opts, x)?;
+            // Stage 1: slope (re-used after a failure), hmin, preliminary hmag.
+            if failures == 0 {
+                sys.rhs(x, y, &mut k[0]);
+                stats.rhs_evaluations += 1;
+            }
+            let ynorm = y.iter().fold(0.0f64, |m, v| m.max(v.abs())).min(1.0);
+            let hmin = (10.0 * dwarf.max(rreb * (ynorm / tol).max(x.abs()))).max(opts.h_min);
+            if hmin > hmax {
+                return Err(IntegrationError::InvalidOption(format!(
+                    "dverk: hmin {hmin:e} exceeds hmax {hmax:e} (tolerance {tol:e} too small)"
+                )));
+            }
+            if first {
+                hmag = match opts.h_init {
+                    Some(h) if h > 0.0 => h,
+                    _ => hmax * tol.powf(1.0 / 6.0),
+                };
+                first = false;
+            } else if failures <= 1 {
+                let mut temp = 2.0 * hmag;
+                if tol < (2.0f64 / 0.9).powi(6) * est {
+                    temp = 0.9 * (tol / est).powf(1.0 / 6.0) * hmag;
+                }
+                hmag = temp.max(0.5 * hmag);
+            } else {
+                hmag *= 0.5;
+            }
+            hmag = hmag.min(hmax).max(hmin);
+            let rem = (t1 - x).abs();
+            let xtrial = if hmag >= rem {
+                hmag = rem;
+                t1
+            } else {
+                hmag = hmag.min(0.5 * rem);
+                x + dir * hmag
+            };
+            let htrial = xtrial - x;
+            // Stage 2: ytrial.
+            verner_step(sys, x, htrial, y, &mut k, &mut yt, &mut ynew);
+            stats.rhs_evaluations += 7;
+            // Stage 3: error per unit step of the fifth-order value, weighted max norm.
+            let mut temp: f64 = 0.0;
+            for i in 0..n {
+                let mut e = 0.0;
+                for j in 0..8 {
+                    e += k[j][i] * E[j];
+                }
+                temp = temp.max((e / DEN).abs() / y[i].abs().max(1.0));
+            }
+            est = temp * hmag * scale;
+            if !est.is_finite() {
+                return Err(IntegrationError::NonFinite { t: x, step: stats.steps + 1 });
+            }
+            // Stage 4: decide.
+            if est <= tol {
+                x = xtrial;
+                y.copy_from_slice(&ynew);
+                stats.steps += 1;
+                stats.last_step = hmag;
+                failures = 0;
+                if !all_finite(y) {
+                    return Err(IntegrationError::NonFinite { t: x, step: stats.steps });
+                }
+                if x == t1 {
+                    return Ok(stats);
+                }
+            } else {
+                stats.rejected += 1;
+                failures += 1;
+                if hmag <= hmin {
+                    return Err(IntegrationError::StepTooSmall { t: x, h: hmag });
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The integer forms equal the rational tableau of `docs/numerics.md` §5, the rows sum
+    /// to c, and the weights satisfy the quadrature conditions of their orders.
+    #[test]
+    fn tableau_conditions() {
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-14 * b.abs().max(1.0);
+        assert!(close(A[6][6] / DEN, 3850.0 / 26703.0));
+        assert!(close(A[4][2] / DEN, 4015.0 / 612.0));
+        assert!(close(B[2] / DEN, 875.0 / 2244.0));
+        assert!(close(B[6] / DEN, 125.0 / 11592.0));
+        for s in 1..8 {
+            let sum: f64 = A[s - 1].iter().sum::<f64>() / DEN;
+            assert!(close(sum, C[s]), "row {s}: {sum} vs {}", C[s]);
+        }
+        for p in 0..6 {
+            let q: f64 = (0..8).map(|i| B[i] / DEN * C[i].powi(p)).sum();
+            assert!(close(q, 1.0 / (p as f64 + 1.0)), "b, power {p}: {q}");
+            let bh: f64 = (0..8).map(|i| (B[i] + E[i]) / DEN * C[i].powi(p)).sum();
+            if p < 5 {
+                assert!(close(bh, 1.0 / (p as f64 + 1.0)), "b̂, power {p}: {bh}");
+            }
+        }
+    }
+}

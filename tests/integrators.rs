@@ -1,0 +1,414 @@
+//! One generic harness over every method in `Method::ALL` and a zoo of problems with
+//! exact solutions (tests/zoo). Methods added to the enum later are covered automatically;
+//! an adaptive method without a stated tolerance factor fails `tolerance_proportionality`
+//! until one is written down in [`tolerance_factor`].
+//!
+//! Run `cargo test --release --test integrators -- --nocapture` to see the measured
+//! figures (observed orders, error/tolerance ratios).
+
+mod zoo;
+
+use floquet_lab::integrators::{integrate, integrate_linear, LinearOde, Method, Options, Stats};
+use zoo::{mixed_error, LinearProblem, Problem};
+
+/// Identity N×N, row-major.
+fn identity(n: usize) -> Vec<f64> {
+    let mut x = vec![0.0; n * n];
+    for i in 0..n {
+        x[i * n + i] = 1.0;
+    }
+    x
+}
+
+/// Integrate a zoo problem; returns (mixed end-point error, stats).
+fn run(method: Method, p: &Problem, opts: &Options) -> (f64, Stats) {
+    let mut y = p.y0();
+    let mut sys = p.system();
+    let st = integrate(method, &mut sys, p.t0, p.t1, &mut y, opts)
+        .unwrap_or_else(|e| panic!("{method} on {}: {e}", p.name));
+    assert_eq!(sys.evaluations, st.rhs_evaluations, "{method} on {}: evaluation count", p.name);
+    (mixed_error(&y, &p.exact(p.t1)), st)
+}
+
+/// Integrate Φ of a linear problem in single pass; returns (mixed error of Φ(t1), stats).
+fn run_linear(method: Method, lp: &mut LinearProblem, opts: &Options) -> (f64, Stats, Vec<f64>) {
+    let n = lp.n;
+    let mut x = identity(n);
+    lp.reset_count();
+    let st = integrate_linear(method, lp, 0.0, lp.t1, &mut x, n, opts)
+        .unwrap_or_else(|e| panic!("{method} on {}: {e}", lp.name));
+    (mixed_error(&x, &lp.phi(lp.t1)), st, x)
+}
+
+#[test]
+fn zoo_self_check() {
+    // Every exact solution satisfies its ODE (five-point differences, h = 1e-4: truncation
+    // ~3e-18·|y⁽⁵⁾| (≲1e-9 at the e = 0.9 pericentre), rounding ~1e-12).
+    for p in zoo::problems() {
+        let mut sys = p.system();
+        let n = p.y0().len();
+        let mut f = vec![0.0; n];
+        for k in 0..=20 {
+            let t = p.t0 + (p.t1 - p.t0) * k as f64 / 20.0;
+            let h = 1e-4;
+            let (y2, y1, ym1, ym2) = (p.exact(t + 2.0 * h), p.exact(t + h), p.exact(t - h), p.exact(t - 2.0 * h));
+            floquet_lab::integrators::OdeSystem::rhs(&mut sys, t, &p.exact(t), &mut f);
+            for i in 0..n {
+                let d = (8.0 * (y1[i] - ym1[i]) - (y2[i] - ym2[i])) / (12.0 * h);
+                assert!((d - f[i]).abs() < 1e-7 * (1.0 + f[i].abs()), "{} at t = {t}, component {i}: {d} vs {}", p.name, f[i]);
+            }
+        }
+    }
+    for mut lp in [zoo::markus_yamabe(), zoo::block4(), zoo::metzler()] {
+        let n = lp.n;
+        for k in 0..=10 {
+            let t = lp.t1 * k as f64 / 10.0;
+            let h = 1e-4;
+            let (pp, pm, p0) = (lp.phi(t + h), lp.phi(t - h), lp.phi(t));
+            lp.eval_a(t);
+            let mut ap = vec![0.0; n * n];
+            lp.apply(&p0, &mut ap, n);
+            for i in 0..n * n {
+                let d = (pp[i] - pm[i]) / (2.0 * h);
+                assert!((d - ap[i]).abs() < 1e-6 * (1.0 + d.abs()), "{} at t = {t}, entry {i}", lp.name);
+            }
+        }
+        // Liouville: det Φ = exp ∫ tr A (tr A = −1/2 for Markus-Yamabe, −0.2 for the rotation).
+        let p = lp.phi(lp.t1);
+        if lp.name == "markus-yamabe" {
+            let det = p[0] * p[3] - p[1] * p[2];
+            assert!((det - (-0.5 * lp.t1).exp()).abs() < 1e-14);
+        }
+    }
+}
+
+/// Observed order at fixed steps: errors at K = 4, 8, …, 4096; a pair (K, 2K) counts when
+/// err(K) ≤ 1e-3 (asymptotic) and err(2K) ≥ 1e-12 (rounding, ~1e-14, below 1 %); the
+/// sweep stops at the first error below 1e-12 (rational extrapolation turns noisy there).
+/// Returns the orders of the counted pairs with their K.
+fn observed_orders(mut err_at: impl FnMut(u64) -> f64) -> Vec<(u64, f64)> {
+    let mut out = vec![];
+    let mut prev: Option<(u64, f64)> = None;
+    for p in 2..=12 {
+        let k = 1u64 << p;
+        let e = err_at(k);
+        if let Some((k0, e0)) = prev {
+            if e0 <= 1e-3 && e >= 1e-12 {
+                out.push((k0, (e0 / e).log2()));
+            }
+        }
+        if e < 1e-12 {
+            break;
+        }
+        prev = Some((k, e));
+    }
+    out
+}
+
+/// A problem on which an order is measured.
+enum OrderCase {
+    /// Φ of a linear system in single pass ([`integrate_linear`], so linear-only methods too).
+    Linear(fn() -> LinearProblem),
+    /// A general zoo problem on [t0, t1].
+    General(&'static str, f64),
+}
+
+/// Where each method's order is measured: problems whose leading error term dominates over
+/// a range of K above rounding (measured; see the printout). Defaults: the Metzler system's
+/// Φ (linear, periodic, positive entries) and Kepler e = 0.5 on [0, 7]. Exceptions, and why:
+/// * DOP853, DVERK and RKF45 are super-convergent on the eccentric orbits over the
+///   reachable range (apparent orders 9-11) but clean on the circular one.
+/// * DOPRI5's error on the circular orbit changes sign near K = 64 (apparent orders
+///   4.4-7.8): measured on the logistic equation.
+/// * DREBS with JM = 3 (rational extrapolation over 4 rows) has irregular fixed-step errors
+///   on problems whose components pass near zero or whose tableau is near-degenerate (the
+///   Metzler Φ gives pair orders 6.1, 7.8, 6.5, 5.9); it is measured on the Markus-Yamabe
+///   column and two nonlinear problems. Its single-pass path is the same code on the
+///   `MatrixSystem` adapter, checked by `single_pass_equals_n_pass`.
+fn order_cases(m: Method) -> Vec<OrderCase> {
+    use OrderCase::*;
+    match m.name() {
+        "dop853" | "dverk" | "rkf45" => vec![Linear(zoo::metzler), General("kepler-e0", 7.0)],
+        "dopri5" => vec![Linear(zoo::metzler), General("logistic", 8.0)],
+        "drebs8" => vec![General("markus-yamabe", 5.5), General("kepler-e0.5", 7.0), General("cubic-rotation", 6.28)],
+        _ if m.info().linear_only => vec![Linear(zoo::metzler), Linear(zoo::block4)],
+        _ => vec![Linear(zoo::metzler), General("kepler-e0.5", 7.0)],
+    }
+}
+
+/// Every method, at fixed steps, converges with its stated order: the slope over the
+/// finest three counted step counts (the mean of the last two pair orders) is within ±0.3
+/// of `MethodInfo::convergence_order`, on every case of [`order_cases`].
+#[test]
+fn convergence_order_at_fixed_steps() {
+    let mut failures = vec![];
+    for &m in Method::ALL {
+        let info = m.info();
+        let expected = info.convergence_order as f64;
+        for case in order_cases(m) {
+            let fixed = |k| Options { fixed_steps: Some(k), ..Options::default() };
+            let (name, orders) = match case {
+                OrderCase::Linear(make) => {
+                    let mut lp = make();
+                    (format!("{} Φ (single pass)", lp.name), observed_orders(|k| run_linear(m, &mut lp, &fixed(k)).0))
+                }
+                OrderCase::General(pname, t1) => {
+                    if info.linear_only {
+                        continue;
+                    }
+                    let mut p = zoo::problem(pname);
+                    p.t1 = t1;
+                    (format!("{pname} on [0, {t1}]"), observed_orders(|k| run(m, &p, &fixed(k)).0))
+                }
+            };
+            println!(
+                "order {:<8} {:<28} expected {expected}: {}",
+                info.name,
+                name,
+                orders.iter().map(|(k, q)| format!("K={k}: {q:.2}  ")).collect::<String>()
+            );
+            if orders.len() < 2 {
+                failures.push(format!("{} on {name}: fewer than two usable step-count pairs", info.name));
+                continue;
+            }
+            let q = (orders[orders.len() - 1].1 + orders[orders.len() - 2].1) / 2.0;
+            if (q - expected).abs() > 0.3 {
+                failures.push(format!("{} on {name}: order {q:.2} over the finest pairs, expected {expected}", info.name));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// DREBS's rational extrapolation loses accuracy on a step whose end value is (nearly)
+/// zero: its first column divides by the value itself. Φ of Markus-Yamabe has entries
+/// e^(t/2) sin t and e^(−t) sin t that vanish at t = π and 2π, grid points for every even
+/// K on [0, 2π]: there the JM = 1 setting converges with order 3, not 4, while on [0, 5.5]
+/// (no grid zeros) it shows 4. A property of the package, kept; worth knowing for FTMs,
+/// whose off-diagonal entries start at zero.
+#[test]
+fn drebs_rational_extrapolation_at_grid_zeros() {
+    let mut lp = zoo::markus_yamabe();
+    let aligned = observed_orders(|k| run_linear(Method::Drebs4, &mut lp, &Options { fixed_steps: Some(k), ..Options::default() }).0);
+    println!("drebs4 on [0, 2π]: {aligned:?}");
+    let (_, q) = *aligned.last().expect("usable pairs");
+    assert!((q - 3.0).abs() < 0.1, "order at grid zeros {q}");
+    lp.t1 = 5.5;
+    let off = observed_orders(|k| run_linear(Method::Drebs4, &mut lp, &Options { fixed_steps: Some(k), ..Options::default() }).0);
+    let (_, q) = *off.last().expect("usable pairs");
+    assert!((q - 4.0).abs() < 0.1, "order off grid zeros {q}");
+}
+
+/// Tolerances of the proportionality test.
+const TOLS: [f64; 8] = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10];
+
+/// The factor F with end-point error ≤ F·tol (rtol = atol = tol, mixed error measure) for
+/// every tol in [`TOLS`], per method and problem: (F on the zoo except Kepler e = 0.9,
+/// F on Kepler e = 0.9). Set at about twice the worst ratio measured (printed by the test).
+fn tolerance_factor(m: Method) -> Option<(f64, f64)> {
+    Some(match m.name() {
+        // Hairer-style local control per step (RMS of e/(atol + rtol|y|)): the global error
+        // sums ~K local errors and the orbit problems amplify them (phase drift grows
+        // linearly in time): worst 286× (circular orbit at 1e-3), 165× on e = 0.9.
+        "dopri5" => (600.0, 350.0),
+        // Per step, relative to the mean |y| over the step, max norm: worst 312× (e = 0.9,
+        // 1e-3) and 245× (circular orbit).
+        "rkf45" => (500.0, 650.0),
+        // DOP853's combined estimate is conservative: worst 23× (Markus-Yamabe) and 32×.
+        "dop853" => (50.0, 70.0),
+        // Error per unit step, weights 1/max(1, |y|): global ∝ tol·(t1 − t0) in theory, but
+        // on the eccentric orbits err/tol grows as tol shrinks (×1.3 per decade: the
+        // propagated 6th-order error is not yet in its asymptotic ratio to the 5th-order
+        // estimate): worst 336× (e = 0.5) and 2860× (e = 0.9, 1e-10).
+        "dverk" => (700.0, 6000.0),
+        // Absolute weighted 1-norm with weights 1/N (an average over components), h only
+        // halves or doubles and never exceeds h0 = T/16: worst 385× (harmonic, 1e-10) and
+        // 1010× (e = 0.9).
+        "rkgill" => (800.0, 2100.0),
+        // Convergence of successive extrapolates relative to max |y| so far; the accepted
+        // value is the newest extrapolate, usually far better than the difference tested:
+        // worst 0.5× / 0.7×, and 14× / 17× on e = 0.9 (tol 1e-4 … 1e-6).
+        "drebs4" => (2.0, 40.0),
+        "drebs8" => (2.0, 40.0),
+        _ => return None,
+    })
+}
+
+/// Adaptive methods deliver end-point errors within a stated factor of the tolerance over
+/// the zoo for tol = 1e-3 … 1e-10.
+#[test]
+fn tolerance_proportionality() {
+    let mut failures = vec![];
+    for &m in Method::ALL.iter().filter(|m| m.is_adaptive() && !m.info().linear_only) {
+        let Some((f_zoo, f_e09)) = tolerance_factor(m) else {
+            failures.push(format!("{m}: adaptive method without a stated tolerance factor"));
+            continue;
+        };
+        let (mut worst, mut worst09): (f64, f64) = (0.0, 0.0);
+        for p in zoo::problems() {
+            let f = if p.name == "kepler-e0.9" { f_e09 } else { f_zoo };
+            let mut row = vec![];
+            for &tol in &TOLS {
+                let opts = Options { rtol: tol, atol: tol, max_steps: 10_000_000, max_rhs: 200_000_000, ..Options::default() };
+                let (err, _) = run(m, &p, &opts);
+                let ratio = err / tol;
+                if p.name == "kepler-e0.9" {
+                    worst09 = worst09.max(ratio);
+                } else {
+                    worst = worst.max(ratio);
+                }
+                row.push(ratio);
+                if !(ratio <= f) {
+                    failures.push(format!("{m} on {}: error {err:.2e} at tol {tol:e} = {ratio:.1}× (allowed {f}×)", p.name));
+                }
+            }
+            println!("tol {:<8} {:<16} err/tol: {}", m.name(), p.name, row.iter().map(|r| format!("{r:9.3}")).collect::<String>());
+        }
+        println!("tol {:<8} worst err/tol = {worst:.1} (allowed {f_zoo}), Kepler e = 0.9: {worst09:.1} (allowed {f_e09})", m.name());
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Single pass (one integration of the N×N state through `MatrixSystem`) equals N-pass
+/// (N integrations of one column each) for the block-diagonal N = 4 system:
+/// * at fixed steps, to rounding (the same arithmetic per column);
+/// * adaptively, both are within the method's tolerance factor of the exact Φ, their
+///   difference within twice that (one step sequence for all columns versus one per
+///   column), and single pass makes fewer A(t) evaluations than N-pass.
+#[test]
+fn single_pass_equals_n_pass() {
+    let mut failures = vec![];
+    for &m in Method::ALL {
+        let mut lp = zoo::block4();
+        let n = lp.n;
+        let t1 = lp.t1;
+        let exact = lp.phi(t1);
+        let mut settings: Vec<(String, Options, Option<f64>)> =
+            vec![("fixed K = 40".into(), Options { fixed_steps: Some(40), ..Options::default() }, None)];
+        if m.is_adaptive() {
+            let (f, _) = tolerance_factor(m).unwrap_or((1e3, 1e3));
+            for tol in [1e-6, 1e-9] {
+                settings.push((format!("tol {tol:e}"), Options { rtol: tol, atol: tol, ..Options::default() }, Some(f * tol)));
+            }
+        }
+        for (label, opts, bound) in settings {
+            let (err_single, st_single, single) = run_linear(m, &mut lp, &opts);
+            let a_single = lp.a_evaluations();
+            // N-pass: column j integrated alone from e_j (m = 1 through the same entry point).
+            let mut npass = vec![0.0; n * n];
+            let mut a_npass = 0;
+            for j in 0..n {
+                let mut col = vec![0.0; n];
+                col[j] = 1.0;
+                lp.reset_count();
+                integrate_linear(m, &mut lp, 0.0, t1, &mut col, 1, &opts).unwrap();
+                a_npass += lp.a_evaluations();
+                for i in 0..n {
+                    npass[i * n + j] = col[i];
+                }
+            }
+            let err_npass = mixed_error(&npass, &exact);
+            let diff = mixed_error(&single, &npass);
+            println!(
+                "pass {:<8} {:<12} err single {err_single:.2e} n-pass {err_npass:.2e} |single − n-pass| {diff:.2e}  A evals {a_single} vs {a_npass}",
+                m.name(),
+                label
+            );
+            assert_eq!(a_single, st_single.rhs_evaluations, "{m}: one A(t) per right-hand side in single pass");
+            match bound {
+                None => {
+                    if diff > 1e-14 {
+                        failures.push(format!("{m} {label}: single and N-pass differ by {diff:e} at fixed steps"));
+                    }
+                    if a_single * n as u64 != a_npass {
+                        failures.push(format!("{m} {label}: A evaluations {a_single}·{n} ≠ {a_npass}"));
+                    }
+                }
+                Some(b) => {
+                    if !(err_single <= b && err_npass <= b && diff <= 2.0 * b) {
+                        failures.push(format!(
+                            "{m} {label}: errors {err_single:.2e} / {err_npass:.2e}, difference {diff:.2e}, bound {b:.2e}"
+                        ));
+                    }
+                    if a_single >= a_npass {
+                        failures.push(format!("{m} {label}: single pass used {a_single} A evaluations, N-pass {a_npass}"));
+                    }
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Cost snapshot: steps, rejections and evaluations of every method on a few zoo problems
+/// (adaptive: at two tolerances; fixed-step: K = 64), compared with the checked-in
+/// tests/snapshots/integrator_stats.txt. Regenerate after an intended change with
+/// `UPDATE_SNAPSHOTS=1 cargo test --release --test integrators statistics_snapshot`.
+#[test]
+fn statistics_snapshot() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/integrator_stats.txt");
+    let mut out = String::from(
+        "# method problem setting: steps rejected rhs_evaluations halvings doublings\n\
+         # Generated by tests/integrators.rs::statistics_snapshot; regenerate with\n\
+         # UPDATE_SNAPSHOTS=1 cargo test --release --test integrators statistics_snapshot\n",
+    );
+    let problems = ["kepler-e0.5", "markus-yamabe", "logistic"];
+    for &m in Method::ALL {
+        let settings: Vec<(String, Options)> = if m.is_adaptive() {
+            [1e-4, 1e-8]
+                .iter()
+                .map(|&tol| (format!("tol={tol:e}"), Options { rtol: tol, atol: tol, ..Options::default() }))
+                .collect()
+        } else {
+            vec![("steps=64".into(), Options { fixed_steps: Some(64), ..Options::default() })]
+        };
+        for name in problems {
+            let p = zoo::problem(name);
+            if m.info().linear_only && p.nonlinear {
+                continue;
+            }
+            for (label, opts) in &settings {
+                let st = if m.info().linear_only {
+                    // Linear-only methods see the Markus-Yamabe column through integrate_linear.
+                    let mut lp = zoo::markus_yamabe();
+                    let mut x = vec![1.0, 0.0];
+                    integrate_linear(m, &mut lp, 0.0, p.t1, &mut x, 1, opts).unwrap()
+                } else {
+                    run(m, &p, opts).1
+                };
+                out += &format!(
+                    "{} {} {}: {} {} {} {} {}\n",
+                    m.name(),
+                    name,
+                    label,
+                    st.steps,
+                    st.rejected,
+                    st.rhs_evaluations,
+                    st.halvings,
+                    st.doublings
+                );
+            }
+        }
+    }
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, &out).unwrap();
+        return;
+    }
+    let old = std::fs::read_to_string(&path).unwrap_or_default();
+    if old != out {
+        let old_lines: std::collections::HashSet<&str> = old.lines().collect();
+        let new_lines: std::collections::HashSet<&str> = out.lines().collect();
+        let mut msg = String::new();
+        for l in old.lines().filter(|l| !new_lines.contains(l)) {
+            msg += &format!("- {l}\n");
+        }
+        for l in out.lines().filter(|l| !old_lines.contains(l)) {
+            msg += &format!("+ {l}\n");
+        }
+        panic!(
+            "integrator statistics changed ({}):\n{msg}If intended, regenerate with\n  UPDATE_SNAPSHOTS=1 cargo test --release --test integrators statistics_snapshot",
+            path.display()
+        );
+    }
+}
