@@ -412,3 +412,146 @@ fn statistics_snapshot() {
         );
     }
 }
+
+/// y' = 1 from y(t0) = t0: y(t) = t, so the end value shows where an integration stopped
+/// (DHPCG-style overshoot by a fraction of a step would be visible as an error ~h).
+/// Forward and backward, adaptive and fixed.
+#[test]
+fn every_method_ends_exactly_at_t1() {
+    struct Clock;
+    impl floquet_lab::integrators::OdeSystem for Clock {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, _y: &[f64], dy: &mut [f64]) {
+            dy[0] = 1.0;
+        }
+    }
+    for &m in Method::ALL.iter().filter(|m| !m.info().linear_only) {
+        for (t0, t1) in [(0.0, 2.0 * std::f64::consts::PI), (1.0, 1.0 + 1.0 / 3.0), (5.0, -2.5)] {
+            let mut settings = vec![Options { fixed_steps: Some(7), ..Options::default() }];
+            if m.is_adaptive() {
+                settings.push(Options { rtol: 1e-6, atol: 1e-6, ..Options::default() });
+                settings.push(Options { rtol: 1e-3, atol: 1e-3, h_init: Some(0.7), ..Options::default() });
+            }
+            for opts in settings {
+                let mut y = [t0];
+                integrate(m, &mut Clock, t0, t1, &mut y, &opts).unwrap();
+                assert!((y[0] - t1).abs() <= 1e-13 * t1.abs().max(1.0), "{m} from {t0} to {t1}: ended at {}", y[0]);
+            }
+        }
+    }
+}
+
+/// Backward integration (t1 < t0) works for every method: the growing problem run from 3
+/// back to 0 reaches e^0 = 1.
+#[test]
+fn backward_integration() {
+    let p = zoo::problem("growth");
+    for &m in Method::ALL.iter().filter(|m| !m.info().linear_only) {
+        let opts = if m.is_adaptive() {
+            Options { rtol: 1e-8, atol: 1e-8, ..Options::default() }
+        } else {
+            Options { fixed_steps: Some(200), ..Options::default() }
+        };
+        let mut y = p.exact(p.t1);
+        integrate(m, &mut p.system(), p.t1, p.t0, &mut y, &opts).unwrap();
+        assert!((y[0] - 1.0).abs() < 1e-6, "{m}: {}", y[0]);
+    }
+}
+
+/// Budgets and blow-ups end in typed errors, never in a hang or a wrong "success".
+#[test]
+fn errors_are_typed() {
+    use floquet_lab::integrators::IntegrationError as E;
+    // A right-hand side that turns NaN beyond t = 0.9 (as a model with a singular
+    // parameter would).
+    struct Blowup;
+    impl floquet_lab::integrators::OdeSystem for Blowup {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+            dy[0] = if t > 0.9 { f64::NAN } else { y[0] };
+        }
+    }
+    let kepler = zoo::problem("kepler-e0.5");
+    for &m in Method::ALL.iter().filter(|m| !m.info().linear_only) {
+        // Fixed and adaptive, straight into the NaN region: caught and reported.
+        let mut y = [1.0];
+        let r = integrate(m, &mut Blowup, 0.0, 2.0, &mut y, &Options { fixed_steps: Some(4), ..Options::default() });
+        assert!(matches!(r, Err(E::NonFinite { .. })), "{m}: {r:?}");
+        if m.is_adaptive() {
+            let mut y = [1.0];
+            let r = integrate(m, &mut Blowup, 0.0, 2.0, &mut y, &Options::default());
+            assert!(matches!(r, Err(E::NonFinite { .. })), "{m}: {r:?}");
+        }
+        let base = if m.is_adaptive() {
+            Options { rtol: 1e-8, atol: 1e-8, ..Options::default() }
+        } else {
+            Options { fixed_steps: Some(1000), ..Options::default() }
+        };
+        let mut y = kepler.y0();
+        let r = integrate(m, &mut kepler.system(), 0.0, 7.0, &mut y, &Options { max_steps: 5, ..base.clone() });
+        assert!(matches!(r, Err(E::MaxSteps { max: 5, .. })), "{m}: {r:?}");
+        let mut y = kepler.y0();
+        let r = integrate(m, &mut kepler.system(), 0.0, 7.0, &mut y, &Options { max_rhs: 50, ..base.clone() });
+        assert!(matches!(r, Err(E::MaxEvaluations { max: 50, .. })), "{m}: {r:?}");
+        let mut y = kepler.y0();
+        let r = integrate(m, &mut kepler.system(), 0.0, 7.0, &mut y, &Options { deadline: Some(0.0), ..base.clone() });
+        assert!(matches!(r, Err(E::Deadline { .. })), "{m}: {r:?}");
+        let mut y = kepler.y0();
+        let r = integrate(m, &mut kepler.system(), 0.0, 7.0, &mut y, &Options { fixed_steps: Some(0), ..base.clone() });
+        assert!(matches!(r, Err(E::InvalidOption(_))), "{m}: {r:?}");
+    }
+}
+
+/// DRKGS gives up after 10 bisections of h0 (IHLF = 11) with StepTooSmall at the sub-step
+/// h0/2^10; its weights are validated; doubling restores h0 once the solution smooths out.
+#[test]
+fn rkgill_package_rules() {
+    use floquet_lab::integrators::IntegrationError as E;
+    let p = zoo::problem("kepler-e0.9");
+    let mut y = p.y0();
+    let h0 = 0.5;
+    let r = integrate(Method::RungeKuttaGill, &mut p.system(), 0.0, 7.0, &mut y, &Options { rtol: 1e-300, h_init: Some(h0), ..Options::default() });
+    match r {
+        Err(E::StepTooSmall { h, .. }) => assert_eq!(h, h0 / 1024.0),
+        other => panic!("{other:?}"),
+    }
+    let mut y = p.y0();
+    let r = integrate(Method::RungeKuttaGill, &mut p.system(), 0.0, 7.0, &mut y, &Options { weights: Some(vec![1.0; 3]), ..Options::default() });
+    assert!(matches!(r, Err(E::InvalidOption(_))), "{r:?}");
+    // Pericentre at t = 2π forces halvings, the slow arc after it doublings; the last step
+    // is never above h0.
+    let mut y = p.y0();
+    let st = integrate(Method::RungeKuttaGill, &mut p.system(), 0.0, 7.0, &mut y, &Options { rtol: 1e-6, h_init: Some(h0), ..Options::default() }).unwrap();
+    assert!(st.halvings >= 5 && st.doublings >= 3, "{st:?}");
+    assert_eq!(st.halvings, st.rejected);
+    assert!(st.last_step <= h0);
+    assert_eq!(st.rhs_evaluations, 1 + 11 * (st.steps / 2) + 7 * st.rejected, "{st:?}");
+}
+
+/// DREBS: `max_order` p selects JM = p/2 − 1 (so drebs4 with p = 8 is drebs8), invalid
+/// orders are refused, and the O(h^4) setting costs far more than O(h^8) at a tight
+/// tolerance (the paper's 442 s against its reference).
+#[test]
+fn drebs_order_selection() {
+    use floquet_lab::integrators::IntegrationError as E;
+    let p = zoo::problem("kepler-e0.5");
+    let opts = Options { rtol: 1e-8, atol: 1e-8, ..Options::default() };
+    let (_, s8) = run(Method::Drebs8, &p, &opts);
+    let (_, s4as8) = run(Method::Drebs4, &p, &Options { max_order: Some(8), ..opts.clone() });
+    assert_eq!(s8, s4as8);
+    let (_, s4) = run(Method::Drebs4, &p, &opts);
+    assert!(s4.rhs_evaluations > 20 * s8.rhs_evaluations, "{} vs {}", s4.rhs_evaluations, s8.rhs_evaluations);
+    for bad in [2, 5, 16] {
+        let mut y = p.y0();
+        let r = integrate(Method::Drebs8, &mut p.system(), 0.0, 7.0, &mut y, &Options { max_order: Some(bad), ..opts.clone() });
+        assert!(matches!(r, Err(E::InvalidOption(_))), "{bad}: {r:?}");
+    }
+    // JM = 6 (IMSL's recommendation, O(h^14)) runs and is cheaper still at tight tolerance.
+    let (err, s14) = run(Method::Drebs8, &p, &Options { max_order: Some(14), rtol: 1e-10, atol: 1e-10, ..Options::default() });
+    let (_, s8t) = run(Method::Drebs8, &p, &Options { rtol: 1e-10, atol: 1e-10, ..Options::default() });
+    assert!(err < 1e-8 && s14.steps < s8t.steps, "{err:e} {s14:?} {s8t:?}");
+}

@@ -23,7 +23,8 @@
 //! 20520, 7618050, 752400), so the arithmetic follows the package's.
 //!
 //! # The control (RKF45 / RKFS)
-//! * relerr = `Options::rtol`, floored at 2u + 1e-12 (u = unit round-off); abserr =
+//! * relerr = `Options::rtol`, floored at 2u + 1e-12 (u = 2^-53, the unit round-off RKF45
+//!   finds by halving); abserr =
 //!   `Options::atol`.
 //! * Error test: max_i |e_i| / (relerr·(|y_i| + |y_new,i|)/2 + abserr) ≤ 1 with
 //!   e = h(k1/360 − 128 k3/4275 − 2197 k4/75240 + k5/50 + 2 k6/55): relative to the
@@ -159,7 +160,8 @@ impl Integrator for Rkf45 {
         sys.rhs(t, y, &mut k1);
         stats.rhs_evaluations += 1;
 
-        let u = f64::EPSILON;
+        // RKF45 computes eps by halving until 1 + eps = 1: the unit round-off 2^-53.
+        let u = 0.5 * f64::EPSILON;
         let u26 = 26.0 * u;
         let rer = 2.0 * u + 1e-12;
         let relerr = opts.rtol.max(rer);
