@@ -130,7 +130,7 @@ fn order_cases(m: Method) -> Vec<OrderCase> {
     match m.name() {
         "dop853" | "dverk" | "rkf45" => vec![Linear(zoo::metzler), General("kepler-e0", 7.0)],
         "dopri5" => vec![Linear(zoo::metzler), General("logistic", 8.0)],
-        "drebs8" => vec![General("markus-yamabe", 5.5), General("kepler-e0.5", 7.0), General("cubic-rotation", 6.28)],
+        "drebs8" => vec![General("markus-yamabe", 5.5), General("kepler-e0.5", 7.0), General("cubic-rotation", 6.25)],
         _ if m.info().linear_only => vec![Linear(zoo::metzler), Linear(zoo::block4)],
         _ => vec![Linear(zoo::metzler), General("kepler-e0.5", 7.0)],
     }
@@ -258,7 +258,7 @@ fn tolerance_proportionality() {
                     worst = worst.max(ratio);
                 }
                 row.push(ratio);
-                if !(ratio <= f) {
+                if ratio.is_nan() || ratio > f {
                     failures.push(format!("{m} on {}: error {err:.2e} at tol {tol:e} = {ratio:.1}× (allowed {f}×)", p.name));
                 }
             }

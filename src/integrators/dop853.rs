@@ -33,6 +33,9 @@
 //! With `Options::fixed_steps = Some(K)`: K steps of (t1 − t0)/K of the eighth-order
 //! formula, control off.
 
+// Hairer's 30-digit coefficients are kept as published.
+#![allow(clippy::excessive_precision)]
+
 use super::{all_finite, check_budget, initial_step, run_fixed_steps, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
 
 pub const INFO: MethodInfo = MethodInfo {

@@ -120,9 +120,9 @@ impl Work {
             self.zp.copy_from_slice(&self.saved[base..base + n]);
             self.zc.copy_from_slice(&self.saved[base + n..base + 2 * n]);
         } else {
-            for i in 0..n {
-                self.zp[i] = y0[i];
-                self.zc[i] = y0[i] + g * self.f0[i];
+            self.zp.copy_from_slice(y0);
+            for ((zc, &y), &f) in self.zc.iter_mut().zip(y0).zip(&self.f0) {
+                *zc = y + g * f;
             }
             let half = m / 2;
             let save_slot = if half >= 2 { SEQUENCE.iter().position(|&s| s == half) } else { None };
@@ -232,11 +232,11 @@ impl Integrator for BulirschStoer {
                 sys.rhs(x, y, &mut w.f0);
                 ystart.copy_from_slice(y);
                 let mut evals = 1;
-                for j in 0..=jm {
-                    evals += w.midpoint(sys, x, h, &ystart, SEQUENCE[j], None);
-                    for i in 0..n {
+                for (j, &nj) in SEQUENCE.iter().enumerate().take(jm + 1) {
+                    evals += w.midpoint(sys, x, h, &ystart, nj, None);
+                    for (i, yi) in y.iter_mut().enumerate() {
                         // No jump test: control is off.
-                        y[i] = w.extrapolate(i, j, j + 1, false).unwrap_or(f64::NAN);
+                        *yi = w.extrapolate(i, j, j + 1, false).unwrap_or(f64::NAN);
                     }
                 }
                 evals
@@ -245,12 +245,12 @@ impl Integrator for BulirschStoer {
         }
 
         let tol = opts.rtol;
-        if !(tol > 0.0) {
+        if tol.is_nan() || tol <= 0.0 {
             return Err(IntegrationError::InvalidOption(format!("drebs needs rtol > 0 (got {tol})")));
         }
         let hmin = opts.h_min.abs();
         let mut hbig = opts.h_init.unwrap_or((t1 - t0).abs() / 100.0).abs().min(opts.h_max);
-        if !(hbig > 0.0) {
+        if hbig.is_nan() || hbig <= 0.0 {
             return Err(IntegrationError::InvalidOption(format!("drebs needs h_init > 0 (got {hbig})")));
         }
         // S (IND = 1): the largest |y_i| so far; Y: DREBS's running estimate.
@@ -276,7 +276,7 @@ impl Integrator for BulirschStoer {
             let (fc, order) = 'attempt: loop {
                 let mut fc = 1.0;
                 let mut jumped = false;
-                for j in 0..jmax {
+                for (j, &nj) in SEQUENCE.iter().enumerate().take(jmax) {
                     let jj = j + 1; // DREBS's 1-based row J
                     let l = jj.min(jm + 1);
                     if jj <= jm + 1 {
@@ -285,7 +285,7 @@ impl Integrator for BulirschStoer {
                         fc *= std::f64::consts::FRAC_1_SQRT_2;
                     }
                     let reuse = if bh && jj < jmax - 1 { Some(j) } else { None };
-                    stats.rhs_evaluations += w.midpoint(sys, x, dir * h, &ystart, SEQUENCE[j], reuse);
+                    stats.rhs_evaluations += w.midpoint(sys, x, dir * h, &ystart, nj, reuse);
                     let mut konv = jj > jm / 2;
                     let jump_test = h != hmin && jj > jm / 2 + 1;
                     for i in 0..n {
@@ -299,7 +299,7 @@ impl Integrator for BulirschStoer {
                         if s[i] < tol {
                             s[i] = tol;
                         }
-                        if !(r <= tol * s[i]) {
+                        if r.is_nan() || r > tol * s[i] {
                             konv = false;
                         }
                     }
@@ -321,7 +321,7 @@ impl Integrator for BulirschStoer {
                 } else {
                     bh = !bh;
                 }
-                if h <= hmin || 0.1 * h <= f64::EPSILON * x.abs().max(1e-300) {
+                if h <= hmin || 0.1 * h <= f64::EPSILON * x.abs().max((t1 - t0).abs()) {
                     return Err(IntegrationError::StepTooSmall { t: x, h });
                 }
                 stats.rejected += 1;

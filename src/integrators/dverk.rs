@@ -145,7 +145,7 @@ impl Integrator for Dverk {
         }
 
         let tol = opts.rtol;
-        if !(tol > 0.0) {
+        if tol.is_nan() || tol <= 0.0 {
             return Err(IntegrationError::InvalidOption(format!("dverk needs rtol > 0 (got {tol})")));
         }
         let rreb = 2f64.powi(-53);
@@ -261,5 +261,29 @@ mod tests {
                 assert!(close(bh, 1.0 / (p as f64 + 1.0)), "b̂, power {p}: {bh}");
             }
         }
+    }
+
+    struct Still;
+    impl OdeSystem for Still {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, _y: &[f64], dy: &mut [f64]) {
+            dy[0] = 0.0;
+        }
+    }
+
+    /// With a zero error estimate the step sequence follows DVERK's rules alone:
+    /// hstart = hmax·tol^(1/6) = 0.2, doubling, hmax = 2, never more than half way to xend
+    /// unless it can be reached: 0.2, 0.4, 0.8, 1.6, 2, 2, 1.5, 1.5 over [0, 10].
+    #[test]
+    fn step_rules_on_a_zero_estimate() {
+        let mut y = [1.0];
+        let opts = Options { rtol: 1e-6, ..Options::default() };
+        let st = Dverk.integrate(&mut Still, 0.0, 10.0, &mut y, &opts).unwrap();
+        assert_eq!(st.steps, 8);
+        assert_eq!(st.rejected, 0);
+        assert_eq!(st.rhs_evaluations, 64);
+        assert!((st.last_step - 1.5).abs() < 1e-15, "{}", st.last_step);
     }
 }

@@ -166,7 +166,7 @@ impl Integrator for Rkf45 {
         let rer = 2.0 * u + 1e-12;
         let relerr = opts.rtol.max(rer);
         let abserr = opts.atol;
-        if !(abserr >= 0.0) {
+        if abserr.is_nan() || abserr < 0.0 {
             return Err(IntegrationError::InvalidOption(format!("rkf45 needs atol >= 0 (got {abserr})")));
         }
         let scale = 2.0 / relerr;
@@ -219,7 +219,7 @@ impl Integrator for Rkf45 {
                 let mut eeoet: f64 = 0.0;
                 for i in 0..n {
                     let et = y[i].abs() + ynew[i].abs() + ae;
-                    if !(et > 0.0) {
+                    if et.is_nan() || et <= 0.0 {
                         if et.is_nan() {
                             return Err(IntegrationError::NonFinite { t, step: stats.steps + 1 });
                         }
@@ -298,5 +298,33 @@ mod tests {
         }
         let s: f64 = (0..6).map(|i| d[i] * c[i].powi(4)).sum();
         assert!(close(s, 1.0 / 2080.0), "fourth power: {s}");
+    }
+
+    use super::*;
+
+    struct Still;
+    impl OdeSystem for Still {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, _y: &[f64], dy: &mut [f64]) {
+            dy[0] = 0.0;
+        }
+    }
+
+    /// Output-point rule: from h = 6 with 10 to go (less than 2h, more than h) RKF45 takes
+    /// half the distance, then, growth being limited to 5×, the rest in one step.
+    #[test]
+    fn output_point_rule() {
+        let mut y = [1.0];
+        let opts = Options { h_init: Some(6.0), ..Options::default() };
+        let st = Rkf45.integrate(&mut Still, 0.0, 10.0, &mut y, &opts).unwrap();
+        assert_eq!(st.steps, 2);
+        assert_eq!(st.last_step, 5.0);
+        assert_eq!(st.rhs_evaluations, 1 + 2 * 6);
+        // The default start on a still system is the whole interval (no component limits
+        // it): one step.
+        let st = Rkf45.integrate(&mut Still, 0.0, 10.0, &mut y, &Options::default()).unwrap();
+        assert_eq!((st.steps, st.last_step), (1, 10.0));
     }
 }

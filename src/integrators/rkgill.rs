@@ -129,7 +129,7 @@ impl Integrator for RungeKuttaGill {
         }
 
         let eps = opts.rtol;
-        if !(eps > 0.0) {
+        if eps.is_nan() || eps <= 0.0 {
             return Err(IntegrationError::InvalidOption(format!("rkgill needs rtol > 0 (got {eps})")));
         }
         // Weights a_i / 15 (DRKGS folds the 1/15 into the stored weights, AUX(8,·)).
@@ -147,7 +147,7 @@ impl Integrator for RungeKuttaGill {
             }
         }
         let h0 = opts.h_init.unwrap_or((t1 - t0).abs() / 16.0).abs().min(opts.h_max);
-        if !(h0 > 0.0) {
+        if h0.is_nan() || h0 <= 0.0 {
             return Err(IntegrationError::InvalidOption(format!("rkgill needs h_init > 0 (got {h0})")));
         }
 
