@@ -263,15 +263,7 @@ mod tests {
         }
     }
 
-    struct Still;
-    impl OdeSystem for Still {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn rhs(&mut self, _t: f64, _y: &[f64], dy: &mut [f64]) {
-            dy[0] = 0.0;
-        }
-    }
+    use crate::integrators::test_systems::Still;
 
     /// With a zero error estimate the step sequence follows DVERK's rules alone:
     /// hstart = hmax·tol^(1/6) = 0.2, doubling, hmax = 2, never more than half way to xend

@@ -266,6 +266,23 @@ pub(crate) fn run_fixed_steps(
     Ok(())
 }
 
+/// Systems shared by the methods' unit tests.
+#[cfg(test)]
+pub(crate) mod test_systems {
+    use super::OdeSystem;
+
+    /// y' = 0: every error estimate vanishes, so a step sequence shows the control rules.
+    pub struct Still;
+    impl OdeSystem for Still {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, _y: &[f64], dy: &mut [f64]) {
+            dy[0] = 0.0;
+        }
+    }
+}
+
 /// True when every component is finite.
 #[inline]
 pub(crate) fn all_finite(y: &[f64]) -> bool {

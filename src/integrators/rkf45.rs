@@ -302,15 +302,7 @@ mod tests {
 
     use super::*;
 
-    struct Still;
-    impl OdeSystem for Still {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn rhs(&mut self, _t: f64, _y: &[f64], dy: &mut [f64]) {
-            dy[0] = 0.0;
-        }
-    }
+    use crate::integrators::test_systems::Still;
 
     /// Output-point rule: from h = 6 with 10 to go (less than 2h, more than h) RKF45 takes
     /// half the distance, then, growth being limited to 5×, the rest in one step.
