@@ -24,8 +24,10 @@
 //! # Step control (DOP853 defaults)
 //! fac = err^(1/8)/safe clipped to [1/6, 1/0.333], safe = 0.9, β = 0 (no PI term),
 //! h_new = h/fac; after a rejection h_new = h / min(1/0.333, err^(1/8)/0.9) and no growth
-//! on the next accepted step; accept if err ≤ 1. Starting step by Hairer's HINIT with
-//! IORD = 8 (shared [`super::initial_step`] with exponent 1/8). The last step is stretched
+//! on the next accepted step; accept if err ≤ 1. Starting step (unless `Options::h_init`)
+//! by the shared [`super::initial_step`] with HINIT's exponent 1/IORD = 1/8; that helper
+//! uses RMS norms and a 1e-5 threshold where Hairer's HINIT uses plain 2-norms and 1e-10, so
+//! the first step can differ from DOP853's by about a factor n^(1/16). The last step is stretched
 //! or shortened to end at t1 when t + 1.01h passes it. hmax = `Options::h_max` (DOP853:
 //! t1 − t0). Not ported: the stiffness detection (NSTIFF) and dense output. Unlike DOP853's
 //! NREJCT, rejections of the very first step are counted too.
