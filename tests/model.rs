@@ -1,5 +1,5 @@
-//! The rotor model against model.md §5 (an independent implementation, DOP853 at rtol
-//! 1e-12) and against finite differences of its own nonlinear right-hand side.
+//! The rotor model against the reference values of docs/model.md §6 (an independent
+//! implementation, DOP853 at rtol 1e-12) and against finite differences of its own nonlinear right-hand side.
 
 use floquet_lab::model::blade::{Blade, Variant};
 use floquet_lab::model::params::RotorParams;
@@ -89,7 +89,7 @@ fn jacobian_matches_finite_differences_at_random_states() {
 
 #[test]
 fn elastic_coupling_at_r1_rotates_the_springs_with_pitch() {
-    // model.md §2.4: at R = 1 (no pitch coupling) the stiffness is the spring pair rotated
+    // docs/model.md §2: at R = 1 (no pitch coupling) the stiffness is the spring pair rotated
     // by the pitch angle, K_βζ = −(k_ζ − k_β) sin θ cos θ.
     let p = RotorParams { rc: 1.0, p: 1.15, wz: 1.4, th0: 0.3, mu: 0.0, kb: 0.0, kz: 0.0, ..RotorParams::default() };
     let (kb, kz) = (p.p * p.p - 1.0, p.wz * p.wz);
@@ -181,7 +181,7 @@ fn thrust_trim_meets_its_target_with_cyclic_unchanged() {
 #[test]
 fn a_trim_that_does_not_converge_reports_residual_and_iterations() {
     let base = RotorParams { mu: 0.2, ..RotorParams::default() };
-    match trim::trim_with_limit(&base, Variant::Exact, TrimMode::MomentPropulsive, 1) {
+    match trim::trim_with_limit(&base, Variant::Exact, TrimMode::MomentPropulsive, 1, None) {
         Err(e @ TrimError::NotConverged { residual, iterations, limit }) => {
             assert_eq!((iterations, limit), (1, 1));
             assert!(residual > 1e-11 && residual.is_finite());

@@ -15,8 +15,21 @@
 
 use std::fmt;
 
+pub mod abm4;
+pub(crate) mod dense;
+pub mod dop853;
 pub mod dopri5;
+pub mod drebs;
+pub mod dverk;
+pub mod gauss6;
+pub mod gear;
+pub mod hamming;
+pub mod hsu;
+pub mod magnus;
 pub mod rk4;
+pub mod rkf45;
+pub mod rkgill;
+pub mod shampine_gordon;
 
 use serde::Serialize;
 
@@ -229,6 +242,55 @@ pub(crate) fn check_budget(
     Ok(())
 }
 
+/// Drive K equal steps of (t1 − t0)/K with error control off (`Options::fixed_steps`), the
+/// last one ending at t1 exactly. `step(t, h, y)` advances y from t by h (h signed) and
+/// returns the right-hand side evaluations it made. Budget and finiteness are checked as
+/// in the adaptive loops.
+pub(crate) fn run_fixed_steps(
+    k: u64,
+    t0: f64,
+    t1: f64,
+    y: &mut [f64],
+    opts: &Options,
+    stats: &mut Stats,
+    mut step: impl FnMut(f64, f64, &mut [f64]) -> u64,
+) -> Result<(), IntegrationError> {
+    if k == 0 {
+        return Err(IntegrationError::InvalidOption("steps must be at least 1".into()));
+    }
+    let h = (t1 - t0) / k as f64;
+    let mut t = t0;
+    for j in 0..k {
+        check_budget(stats, opts, t)?;
+        let tn = if j + 1 == k { t1 } else { t0 + (j + 1) as f64 * h };
+        stats.rhs_evaluations += step(t, tn - t, y);
+        stats.steps += 1;
+        stats.last_step = (tn - t).abs();
+        t = tn;
+        if !all_finite(y) {
+            return Err(IntegrationError::NonFinite { t, step: stats.steps });
+        }
+    }
+    Ok(())
+}
+
+/// Systems shared by the methods' unit tests.
+#[cfg(test)]
+pub(crate) mod test_systems {
+    use super::OdeSystem;
+
+    /// y' = 0: every error estimate vanishes, so a step sequence shows the control rules.
+    pub struct Still;
+    impl OdeSystem for Still {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, _y: &[f64], dy: &mut [f64]) {
+            dy[0] = 0.0;
+        }
+    }
+}
+
 /// True when every component is finite.
 #[inline]
 pub(crate) fn all_finite(y: &[f64]) -> bool {
@@ -286,6 +348,36 @@ pub enum Method {
     Rk4,
     /// Dormand-Prince 5(4) with Hairer's step control.
     Dopri5,
+    /// Hamming's modified predictor-corrector as IBM SSP DHPCG.
+    Hamming,
+    /// Adams-Bashforth-Moulton 4 (PECE), RK4 start.
+    Abm4,
+    /// Gear's DIFSUB, Adams orders 1-7 with functional iteration.
+    Gear,
+    /// Gear's DIFSUB, BDF orders 1-6 with Newton iteration.
+    GearBdf,
+    /// Shampine-Gordon DE/STEP, variable-order Adams PECE 1-12.
+    ShampineGordon,
+    /// Hsu's method (piecewise-constant A, product of exponentials). Linear only.
+    Hsu,
+    /// Magnus, order 4 (2 Gauss points). Linear only.
+    Magnus4,
+    /// Magnus, order 6 (3 Gauss points). Linear only.
+    Magnus6,
+    /// Gauss-Legendre collocation, order 6, one linear solve per step. Linear only.
+    Gauss6,
+    /// Runge-Kutta-Gill with step doubling, as IBM SSP DRKGS.
+    RungeKuttaGill,
+    /// Runge-Kutta-Fehlberg 4(5), as Watts & Shampine's RKF45.
+    Rkf45,
+    /// Verner 6(5), as Hull-Enright-Jackson DVERK.
+    Dverk,
+    /// Dormand-Prince 8(5,3) with Hairer's DOP853 step control.
+    Dop853,
+    /// Bulirsch-Stoer extrapolation as IMSL DREBS, the paper's "O(h^4)" setting (JM = 1).
+    Drebs4,
+    /// Bulirsch-Stoer extrapolation as IMSL DREBS, the paper's "O(h^8)" setting (JM = 3).
+    Drebs8,
 }
 
 /// Facts about a method, for listings and for choosing options.
@@ -300,17 +392,54 @@ pub struct MethodInfo {
     pub convergence_order: u32,
     /// True when the method controls its own step from a tolerance.
     pub adaptive: bool,
+    /// True when the method needs A(t) itself (Magnus, Hsu, Gauss collocation): it can
+    /// only integrate a [`LinearOde`], and its `integrate` returns
+    /// [`IntegrationError::InvalidOption`].
+    pub linear_only: bool,
     pub source: &'static str,
 }
 
 impl Method {
     /// Every method, in listing order.
-    pub const ALL: &'static [Method] = &[Method::Rk4, Method::Dopri5];
+    pub const ALL: &'static [Method] = &[
+        Method::Rk4,
+        Method::RungeKuttaGill,
+        Method::Rkf45,
+        Method::Dverk,
+        Method::Hamming,
+        Method::Abm4,
+        Method::Drebs4,
+        Method::Drebs8,
+        Method::Gear,
+        Method::GearBdf,
+        Method::ShampineGordon,
+        Method::Hsu,
+        Method::Dopri5,
+        Method::Dop853,
+        Method::Magnus4,
+        Method::Magnus6,
+        Method::Gauss6,
+    ];
 
     pub fn info(self) -> MethodInfo {
         match self {
             Method::Rk4 => rk4::INFO,
             Method::Dopri5 => dopri5::INFO,
+            Method::Hamming => hamming::INFO,
+            Method::Abm4 => abm4::INFO,
+            Method::Gear => gear::INFO_ADAMS,
+            Method::GearBdf => gear::INFO_BDF,
+            Method::ShampineGordon => shampine_gordon::INFO,
+            Method::Hsu => hsu::INFO,
+            Method::Magnus4 => magnus::INFO4,
+            Method::Magnus6 => magnus::INFO6,
+            Method::Gauss6 => gauss6::INFO,
+            Method::RungeKuttaGill => rkgill::INFO,
+            Method::Rkf45 => rkf45::INFO,
+            Method::Dverk => dverk::INFO,
+            Method::Dop853 => dop853::INFO,
+            Method::Drebs4 => drebs::INFO_4,
+            Method::Drebs8 => drebs::INFO_8,
         }
     }
 
@@ -351,6 +480,21 @@ pub fn integrate<S: OdeSystem + ?Sized>(
     match method {
         Method::Rk4 => rk4::Rk4.integrate(sys, t0, t1, y, opts),
         Method::Dopri5 => dopri5::Dopri5.integrate(sys, t0, t1, y, opts),
+        Method::Hamming => hamming::Hamming::default().integrate(sys, t0, t1, y, opts),
+        Method::Abm4 => abm4::Abm4.integrate(sys, t0, t1, y, opts),
+        Method::Gear => gear::Gear::adams().integrate(sys, t0, t1, y, opts),
+        Method::GearBdf => gear::Gear::bdf().integrate(sys, t0, t1, y, opts),
+        Method::ShampineGordon => shampine_gordon::ShampineGordon.integrate(sys, t0, t1, y, opts),
+        Method::Hsu => hsu::Hsu.integrate(sys, t0, t1, y, opts),
+        Method::Magnus4 => magnus::Magnus4.integrate(sys, t0, t1, y, opts),
+        Method::Magnus6 => magnus::Magnus6.integrate(sys, t0, t1, y, opts),
+        Method::Gauss6 => gauss6::Gauss6.integrate(sys, t0, t1, y, opts),
+        Method::RungeKuttaGill => rkgill::RungeKuttaGill.integrate(sys, t0, t1, y, opts),
+        Method::Rkf45 => rkf45::Rkf45.integrate(sys, t0, t1, y, opts),
+        Method::Dverk => dverk::Dverk.integrate(sys, t0, t1, y, opts),
+        Method::Dop853 => dop853::Dop853.integrate(sys, t0, t1, y, opts),
+        Method::Drebs4 => drebs::BulirschStoer::order4().integrate(sys, t0, t1, y, opts),
+        Method::Drebs8 => drebs::BulirschStoer::order8().integrate(sys, t0, t1, y, opts),
     }
 }
 
@@ -367,5 +511,20 @@ pub fn integrate_linear<L: LinearOde + ?Sized>(
     match method {
         Method::Rk4 => rk4::Rk4.integrate_linear(sys, t0, t1, x, m, opts),
         Method::Dopri5 => dopri5::Dopri5.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Hamming => hamming::Hamming::default().integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Abm4 => abm4::Abm4.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Gear => gear::Gear::adams().integrate_linear(sys, t0, t1, x, m, opts),
+        Method::GearBdf => gear::Gear::bdf().integrate_linear(sys, t0, t1, x, m, opts),
+        Method::ShampineGordon => shampine_gordon::ShampineGordon.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Hsu => hsu::Hsu.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Magnus4 => magnus::Magnus4.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Magnus6 => magnus::Magnus6.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Gauss6 => gauss6::Gauss6.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::RungeKuttaGill => rkgill::RungeKuttaGill.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Rkf45 => rkf45::Rkf45.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Dverk => dverk::Dverk.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Dop853 => dop853::Dop853.integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Drebs4 => drebs::BulirschStoer::order4().integrate_linear(sys, t0, t1, x, m, opts),
+        Method::Drebs8 => drebs::BulirschStoer::order8().integrate_linear(sys, t0, t1, x, m, opts),
     }
 }

@@ -1,4 +1,4 @@
-//! The n-blade rotor's perturbation matrix A(ψ) (model.md §4): blades without coupling,
+//! The n-blade rotor's perturbation matrix A(ψ) (docs/model.md §4): blades without coupling,
 //! blade k read at ψ + 2πk/n, A = blockdiag(A_0 … A_{n−1}) with the per-blade state order
 //! [β_k, ζ_k, β_k′, ζ_k′] (or [β_k, β_k′] for the classic flap variant).
 //!
@@ -49,6 +49,18 @@ impl Rotor {
         let n = bs * blades;
         let dense = if mode == EvalMode::Full { vec![0.0; n * n] } else { Vec::new() };
         Rotor { blade, orbit, blades, mode, bs, rows: vec![[[0.0; 4]; 2]; blades], dense, count: 0 }
+    }
+
+    /// Switch between full and sparse evaluation (the trim and orbit stay).
+    pub fn set_mode(&mut self, mode: EvalMode) {
+        self.mode = mode;
+        let n = self.bs * self.blades;
+        self.dense = if mode == EvalMode::Full { vec![0.0; n * n] } else { Vec::new() };
+    }
+
+    /// The same rotor with another number of blades.
+    pub fn with_blades(&self, blades: usize) -> Rotor {
+        Rotor::new(self.blade.clone(), self.orbit.clone(), blades, self.mode)
     }
 
     /// Nonzeros of A: 10 per 4-state block, 3 per 2-state block.
