@@ -10,7 +10,7 @@ use std::f64::consts::TAU;
 
 /// Integrator and tolerances used for every orbit computation. Tight, because the FTM's
 /// accuracy can be no better than the orbit that defines A(ψ).
-pub const ORBIT_METHOD: Method = Method::Dopri5;
+pub const ORBIT_METHOD: Method = Method::Dop853;
 const ORBIT_RTOL: f64 = 1e-13;
 const ORBIT_ATOL: f64 = 1e-14;
 /// Newton shooting stops when max |y(2π) − y0| is below this.
