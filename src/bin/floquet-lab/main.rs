@@ -208,9 +208,11 @@ fn listing(parser: &mut lexopt::Parser, what: List) -> Result<(), Failure> {
             if json {
                 to_json(serde_json::to_value(&infos).unwrap());
             } else {
-                println!("{:<18} {:<44} {:<8} source", "method", "family", "order");
+                println!("{:<16} {:<7} {:<9} family / source", "method", "order", "control");
                 for i in infos {
-                    println!("{:<18} {:<44} {:<8} {}", i.name, i.family, i.order, i.source);
+                    let control = if i.adaptive { "adaptive" } else { "fixed" };
+                    println!("{:<16} {:<7} {:<9} {}", i.name, i.order, control, i.family);
+                    println!("{:<34} {}", "", i.source);
                 }
             }
         }
