@@ -131,7 +131,12 @@ fn order_cases(m: Method) -> Vec<OrderCase> {
         "dop853" | "dverk" | "rkf45" => vec![Linear(zoo::metzler), General("kepler-e0", 7.0)],
         "dopri5" => vec![Linear(zoo::metzler), General("logistic", 8.0)],
         "drebs8" => vec![General("markus-yamabe", 5.5), General("kepler-e0.5", 7.0), General("cubic-rotation", 6.25)],
-        _ if m.info().linear_only => vec![Linear(zoo::metzler), Linear(zoo::block4)],
+        // Hamming's final modifier removes the leading error term (order 5, not 4); on the
+        // Metzler Φ the next term still competes up to K = 512 (pair orders 3.9-4.7).
+        "hamming" => vec![Linear(zoo::block4), General("kepler-e0.5", 7.0)],
+        // The Metzler A(t) commutes with itself at all times, so Magnus and Hsu are exact up
+        // to quadrature there and show no order: measured on non-commuting systems.
+        _ if m.info().linear_only => vec![Linear(zoo::markus_yamabe), Linear(zoo::block4)],
         _ => vec![Linear(zoo::metzler), General("kepler-e0.5", 7.0)],
     }
 }
@@ -230,6 +235,19 @@ fn tolerance_factor(m: Method) -> Option<(f64, f64)> {
         // worst 0.5× / 0.7×, and 14× / 17× on e = 0.9 (tol 1e-4 … 1e-6).
         "drebs4" => (2.0, 40.0),
         "drebs8" => (2.0, 40.0),
+        // Absolute weighted 1-norm, h halves and doubles below h0 only: worst 2.9× over the
+        // zoo with h0 = (t1 − t0)/256 (the eccentric orbits are outside its step range, see
+        // the loop below); 25× on the block4 Φ with the default h0 = (t1 − t0)/16.
+        "hamming" => (30.0, 30.0),
+        // A simple step-doubling control on the PECE difference, not tolerance-proportional:
+        // err/tol grows as tol shrinks, worst 1249× and 27963× (e = 0.9, 1e-10).
+        "abm4" => (2500.0, 56000.0),
+        // Sum of squares relative to the running max |y|, per step: worst 156× and 821×.
+        "gear" => (320.0, 1700.0),
+        // BDF on non-stiff problems: worst 385× and 531×.
+        "gear-bdf" => (800.0, 1100.0),
+        // L2 norm of weighted local errors per step: worst 66× and 95×.
+        "shampine-gordon" => (140.0, 200.0),
         _ => return None,
     })
 }
@@ -246,10 +264,18 @@ fn tolerance_proportionality() {
         };
         let (mut worst, mut worst09): (f64, f64) = (0.0, 0.0);
         for p in zoo::problems() {
+            // DHPCG's step lies in [h0/1024, h0]; the eccentric orbits need a wider range at
+            // tight tolerances, where it stops with StepTooSmall as the package did.
+            if m.name() == "hamming" && (p.name == "kepler-e0.5" || p.name == "kepler-e0.9") {
+                continue;
+            }
             let f = if p.name == "kepler-e0.9" { f_e09 } else { f_zoo };
             let mut row = vec![];
             for &tol in &TOLS {
-                let opts = Options { rtol: tol, atol: tol, max_steps: 10_000_000, max_rhs: 200_000_000, ..Options::default() };
+                // DHPCG never steps above h0 and halves at most 10 times: start it small enough
+                // that h0/1024 resolves every problem of the zoo (its documented limitation).
+                let h_init = if m.name() == "hamming" { Some((p.t1 - p.t0) / 256.0) } else { None };
+                let opts = Options { rtol: tol, atol: tol, h_init, max_steps: 10_000_000, max_rhs: 200_000_000, ..Options::default() };
                 let (err, _) = run(m, &p, &opts);
                 let ratio = err / tol;
                 if p.name == "kepler-e0.9" {
