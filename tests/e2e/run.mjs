@@ -402,13 +402,13 @@ const tests = {
     const json = await download(page, page.locator('#view-sweep .table-block[data-name="sweep-th0"] button:has-text("JSON")'));
     const data = JSON.parse(json.bytes.toString('utf8'));
     check(Array.isArray(data) && data.length === 13 && data[6].lag_damping === csvLag && data[6].th0 === th0s[6], 'the JSON export does not match the CSV');
-    const png = await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-th0-damping"] button:has-text("PNG")'));
+    const png = await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"] button:has-text("PNG")'));
     const info = pngInfo(png.bytes);
-    const canvas = await page.locator('#view-sweep figure.chart[data-name="sweep-th0-damping"] canvas').evaluate((c) => ({ w: c.width, h: c.height }));
+    const canvas = await page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"] canvas').evaluate((c) => ({ w: c.width, h: c.height }));
     check(info.width === canvas.w && info.height > canvas.h, `PNG ${info.width}×${info.height} against the chart canvas ${canvas.w}×${canvas.h}`);
-    const svgFile = await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-th0-damping"] button:has-text("SVG")'));
+    const svgFile = await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"] button:has-text("SVG")'));
     const svgText = svgFile.bytes.toString('utf8');
-    check(/<svg[^>]*xmlns="http:\/\/www.w3.org\/2000\/svg"/.test(svgText) && (svgText.match(/<polyline/g) ?? []).length === 2, 'the chart SVG lacks its two mode curves');
+    check(/<svg[^>]*xmlns="http:\/\/www.w3.org\/2000\/svg"/.test(svgText) && (svgText.match(/<polyline/g) ?? []).length === 1 && /lag mode/.test(svgText), "the chart SVG lacks the lag curve");
     // The map and the complex plane are our own SVG: PNG from the SVG at twice its size.
     await setField(page, '#map-mxn', '5');
     await setField(page, '#map-myn', '4');
@@ -432,7 +432,7 @@ const tests = {
     const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=compare&cn=4' });
     await page.waitForFunction(() => /runs in/.test(document.getElementById('compare-status').textContent), null, { timeout: 60_000 });
     const rows = await page.locator('#compare-table tbody tr').count();
-    const methods = await page.locator('#view-compare .methods input').count();
+    const methods = await page.locator('#view-compare .methods input:checked').count();
     check(rows >= methods * 2, `the work-precision table has ${rows} rows for ${methods} methods`);
     const charts = await page.locator('#view-compare figure.chart').count();
     check(charts === 2, `the Compare view draws ${charts} charts`);

@@ -10,6 +10,8 @@ import { download, exportButtons, svgBlob } from './export.js';
 export const COLORS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#E69F00', '#56B4E9', '#000000', '#8C6D1F'];
 const DASHES = [[], [10, 5], [3, 4], [12, 4, 3, 4], [6, 3], [2, 2], [14, 6], [8, 3, 2, 3]];
 const FONT = '14px system-ui, sans-serif';
+/** A series' colour and dash: its own (spec.series[i].style = k picks the k-th), else by position. */
+const styleOf = (spec, i) => { const k = spec.series[i].style ?? i; return { color: COLORS[k % COLORS.length], dash: DASHES[k % DASHES.length] }; };
 const AXIS_FONT = 'bold 14px system-ui, sans-serif';
 
 function tooltipPlugin(spec) {
@@ -95,7 +97,9 @@ export function lineChart(container, spec) {
   const plot = el('div', { class: 'chart-plot' });
   figure.append(title, plot);
   container.append(figure);
-  const width = Math.max(320, Math.min(container.clientWidth || 640, 900));
+  // The figure's own width (it may sit in a grid cell narrower than the container).
+  const avail = () => Math.max(300, Math.min((figure.clientWidth || container.clientWidth || 640) - 18, 900));
+  const width = avail();
   const opts = {
     width,
     height: spec.height ?? 320,
@@ -105,18 +109,19 @@ export function lineChart(container, spec) {
       y: spec.y.log ? { distr: 3, log: 10 } : {},
     },
     axes: [
-      { label: spec.x.label, labelFont: AXIS_FONT, font: FONT, size: 44, values: axisValues(spec.x.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' } },
+      { label: spec.x.label, labelFont: AXIS_FONT, font: FONT, size: 44, values: axisValues(spec.x.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' },
+        ...(spec.x.ticks ? { splits: () => spec.x.ticks } : {}) },
       { label: spec.y.label, labelFont: AXIS_FONT, font: FONT, size: 76, values: axisValues(spec.y.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' } },
     ],
     series: [
       { label: spec.x.label, value: (u, v) => fmt(v, 6) },
       ...spec.series.map((s, i) => ({
         label: s.label,
-        stroke: COLORS[i % COLORS.length],
+        stroke: styleOf(spec, i).color,
         width: 2.5,
-        dash: DASHES[i % DASHES.length],
+        dash: styleOf(spec, i).dash,
         spanGaps: true,
-        points: { show: s.points ?? true, size: 7, fill: COLORS[i % COLORS.length] },
+        points: { show: s.points ?? true, size: 7, fill: styleOf(spec, i).color },
         paths: s.line === false ? () => null : undefined,
         value: (u, v) => fmt(v, 6),
       })),
@@ -127,11 +132,12 @@ export function lineChart(container, spec) {
   };
   const u = new uPlot(opts, spec.data, plot);
   const fit = () => {
-    const w = Math.max(320, Math.min(container.clientWidth || width, 900));
+    if (!figure.isConnected || figure.clientWidth === 0) return;
+    const w = avail();
     if (Math.abs(w - u.width) > 4) u.setSize({ width: w, height: u.height });
   };
   const ro = new ResizeObserver(fit);
-  ro.observe(container);
+  ro.observe(figure);
   const exports = exportButtons(spec.title, [
     ['PNG', async () => download(`${spec.name}.png`, await chartPng(u, spec))],
     ['SVG', () => download(`${spec.name}.svg`, svgBlob(chartSvg(u, spec)))],
@@ -141,7 +147,7 @@ export function lineChart(container, spec) {
 }
 
 function legendEntries(spec) {
-  return spec.series.map((s, i) => ({ label: s.label, color: COLORS[i % COLORS.length], dash: DASHES[i % DASHES.length] }));
+  return spec.series.map((s, i) => ({ label: s.label, ...styleOf(spec, i) }));
 }
 
 /** uPlot's canvas (axes, grid, series) with the title above and the legend below. */
@@ -221,7 +227,7 @@ export function chartSvg(u, spec) {
   root.append(svg('text', { x: 10, y: 24, 'font-size': 16, 'font-weight': 'bold', fill: '#14212b', text: spec.title }));
   const grid = svg('g', { stroke: '#e2e7eb' });
   const labels = svg('g', { fill: '#14212b' });
-  for (const t of ticks(sx.min, sx.max, spec.x.log)) {
+  for (const t of spec.x.ticks ?? ticks(sx.min, sx.max, spec.x.log)) {
     const x = X(t);
     grid.append(svg('line', { x1: x, x2: x, y1: m.t, y2: m.t + ph }));
     labels.append(svg('text', { x, y: m.t + ph + 20, 'text-anchor': 'middle', text: fmt(t, spec.x.log ? 2 : 4) }));
@@ -241,7 +247,7 @@ export function chartSvg(u, spec) {
   const xs = u.data[0];
   spec.series.forEach((s, k) => {
     const ys = u.data[k + 1];
-    const color = COLORS[k % COLORS.length];
+    const { color, dash } = styleOf(spec, k);
     const pts = [];
     for (let i = 0; i < xs.length; i++) {
       if (ys[i] === null || ys[i] === undefined || xs[i] === null) continue;
@@ -251,7 +257,7 @@ export function chartSvg(u, spec) {
     if (s.line !== false && pts.length > 1) {
       body.append(svg('polyline', {
         points: pts.map((p) => `${p[0].toFixed(2)},${p[1].toFixed(2)}`).join(' '),
-        fill: 'none', stroke: color, 'stroke-width': 2.5, 'stroke-dasharray': DASHES[k % DASHES.length].join(' ') || null,
+        fill: 'none', stroke: color, 'stroke-width': 2.5, 'stroke-dasharray': dash.join(' ') || null,
       }));
     }
     if (s.points ?? true) for (const p of pts) body.append(svg('circle', { cx: p[0].toFixed(2), cy: p[1].toFixed(2), r: 3.5, fill: color }));

@@ -4,10 +4,14 @@
 import { fmt, svg } from './dom.js';
 import { ticks } from './charts.js';
 
-/** Diverging colour for damping d, saturating at ±scale. */
-function color(d, scale) {
+/**
+ * Diverging colour for damping d: blue for stable, saturating at −neg, red for unstable,
+ * saturating at +pos. The two sides have their own scales, so that a weak instability
+ * beside strong damping is still seen.
+ */
+function color(d, neg, pos) {
   if (!Number.isFinite(d)) return '#bbb';
-  const t = Math.max(-1, Math.min(1, d / scale));
+  const t = d < 0 ? Math.max(-1, d / neg) : Math.min(1, d / pos);
   const mix = (a, b, f) => Math.round(a + (b - a) * f);
   if (t <= 0) { const f = -t; return `rgb(${mix(247, 33, f)},${mix(247, 102, f)},${mix(247, 172, f)})`; }
   return `rgb(${mix(247, 178, t)},${mix(247, 24, t)},${mix(247, 43, t)})`;
@@ -49,7 +53,8 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }) {
   const X = (v) => m.l + ((v - x0) / (x1 - x0)) * pw;
   const Y = (v) => m.t + ph - ((v - y0) / (y1 - y0)) * ph;
   const finite = z.flat().filter(Number.isFinite);
-  const scale = Math.max(1e-6, ...finite.map(Math.abs));
+  const neg = Math.max(1e-9, ...finite.map((d) => -d));
+  const pos = Math.max(1e-9, ...finite);
   const root = svg('svg', { width: W, height: H, viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': title,
     'font-family': 'system-ui, sans-serif', 'font-size': 13, class: 'stabmap' });
   root.append(svg('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }));
@@ -63,7 +68,7 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }) {
     const r = svg('rect', {
       x: X(ex[i][0]).toFixed(2), y: Y(ey[j][1]).toFixed(2),
       width: (X(ex[i][1]) - X(ex[i][0]) + 0.5).toFixed(2), height: (Y(ey[j][0]) - Y(ey[j][1]) + 0.5).toFixed(2),
-      fill: color(z[j][i], scale),
+      fill: color(z[j][i], neg, pos),
     });
     r.append(svg('title', { text: `${xLabel} = ${fmt(xv, 6)}, ${yLabel} = ${fmt(yv, 6)}: damping ${fmt(z[j][i], 6)}` }));
     cells.append(r);
@@ -85,16 +90,17 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }) {
   }
   root.append(svg('text', { x: m.l + pw / 2, y: H - 16, 'text-anchor': 'middle', 'font-weight': 'bold', fill: '#14212b', text: xLabel }));
   root.append(svg('text', { x: 18, y: m.t + ph / 2, 'text-anchor': 'middle', 'font-weight': 'bold', fill: '#14212b', transform: `rotate(-90 18 ${m.t + ph / 2})`, text: yLabel }));
-  // Colour bar.
+  // Colour bar: the upper half for unstable values (0 to +pos), the lower for stable (−neg to 0).
   const bx = W - m.r + 30;
   const steps = 40;
   for (let k = 0; k < steps; k++) {
-    const d = scale * (1 - (2 * (k + 0.5)) / steps);
-    root.append(svg('rect', { x: bx, y: m.t + (k * ph) / steps, width: 18, height: ph / steps + 0.5, fill: color(d, scale) }));
+    const f = 1 - (2 * (k + 0.5)) / steps;
+    const d = f > 0 ? f * pos : f * neg;
+    root.append(svg('rect', { x: bx, y: m.t + (k * ph) / steps, width: 18, height: ph / steps + 0.5, fill: color(d, neg, pos) }));
   }
   root.append(svg('rect', { x: bx, y: m.t, width: 18, height: ph, fill: 'none', stroke: '#14212b' }));
-  for (const [d, label] of [[scale, `+${fmt(scale, 3)}`], [0, '0'], [-scale, `−${fmt(scale, 3)}`]]) {
-    const y = m.t + ((scale - d) / (2 * scale)) * ph;
+  const anyUnstable = finite.some((d) => d > 0);
+  for (const [y, label] of [[m.t, anyUnstable ? `+${fmt(pos, 3)}` : '+'], [m.t + ph / 2, '0'], [m.t + ph, `−${fmt(neg, 3)}`]]) {
     root.append(svg('text', { x: bx + 24, y: y + 4, fill: '#14212b', text: label }));
   }
   root.append(svg('text', { x: bx - 6, y: m.t - 8, fill: '#14212b', text: 'max Re η' }));

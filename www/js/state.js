@@ -72,7 +72,12 @@ export function schema(cat) {
     range('myb', 'my', 1),
     { key: 'myn', kind: 'int', ...MAP_POINTS, fallback: () => 12 },
     // Work-precision comparison.
-    { key: 'cm', kind: 'list', values: methods, fallback: () => methods.slice() },
+    // The paper's six methods and two modern pairs, as far as the catalogue has them.
+    { key: 'cm', kind: 'list', values: methods, fallback: () => {
+      const usual = ['rkgill', 'rkf45', 'hamming', 'drebs8', 'gear', 'shampine-gordon', 'dopri5', 'dop853'];
+      const chosen = methods.filter((m) => usual.includes(m));
+      return chosen.length > 0 ? chosen : methods.slice();
+    } },
     { key: 'ctola', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-3 },
     { key: 'ctolb', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-11 },
     { key: 'csa', kind: 'int', min: 1, max: cat.steps_max, fallback: () => 20 },

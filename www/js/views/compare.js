@@ -9,9 +9,13 @@ import { request } from '../state.js';
 import { stateInput, syncInput } from '../fields.js';
 import { ftmTasks, logspace, modesByDof, runTasks, significantFigures, timedTasks } from '../compute.js';
 
-/** The reference method: adaptive, highest convergence order. */
+/**
+ * The reference method: adaptive, of the highest convergence order; among equals DOP853,
+ * with which docs/model.md's reference numbers were computed.
+ */
 export function referenceMethod(cat) {
-  return cat.methods.filter((m) => m.adaptive).sort((a, b) => b.convergence_order - a.convergence_order)[0];
+  const rank = (m) => m.convergence_order + (m.name === 'dop853' ? 0.5 : 0);
+  return cat.methods.filter((m) => m.adaptive).sort((a, b) => rank(b) - rank(a))[0];
 }
 
 /** Largest damping error and fewest significant figures of `report` against `ref`, by dof. */

@@ -226,7 +226,7 @@ export function mountPaper(section, ctx) {
       const f = sparse ? 'Sparse' : 'Full';
       return lineChart(figs, {
         name: `figure${n}`, title: `Fig. ${n}: CPU time for the FTM (sparseness ${sparse ? '' : 'not '}exploited)`,
-        x: { label: 'blades' }, y: { label: 'time (s)', log: true }, height: 300,
+        x: { label: 'blades', ticks: BLADES }, y: { label: 'time (s)', log: true }, height: 300,
         series: [{ label: 'paper N-pass (computer)' }, { label: 'paper single-pass (computer)' }, { label: 'paper N-pass (analysis)' }, { label: 'paper single-pass (analysis)' }, { label: 'ours N-pass' }, { label: 'ours single-pass' }],
         data: [xs, col(TABLE3, `np${f}`), col(TABLE3, `sp${f}`), col(TABLE5, `np${f}`), col(TABLE5, `sp${f}`), col(t3, `np${f}`), col(t3, `sp${f}`)],
       });
@@ -235,7 +235,7 @@ export function mountPaper(section, ctx) {
       const f = sparse ? 'Sparse' : 'Full';
       return lineChart(figs, {
         name: `figure${n}`, title: `Fig. ${n}: ratio of times single-pass / N-pass (sparseness ${sparse ? '' : 'not '}exploited)`,
-        x: { label: 'blades' }, y: { label: 'single-pass / N-pass' }, height: 260,
+        x: { label: 'blades', ticks: BLADES }, y: { label: 'single-pass / N-pass' }, height: 260,
         series: [{ label: 'paper (computer)' }, { label: 'paper (analysis)' }, { label: 'ours' }],
         data: [xs, col(TABLE3, `r${f}`), col(TABLE5, `r${f}`), col(t3, `r${f}`)],
       });

@@ -102,11 +102,13 @@ export function mountSweep(section, ctx) {
     out1.replaceChildren();
     const markers = bounds.map((b) => ({ x: b.x, label: `${fmt(b.x, 4)}` }));
     const xl = label(s.s1);
+    // One damping chart per mode, each on its own scale (the lag damping is a hundredth of
+    // the flap's), then the frequencies together.
     charts = [
-      lineChart(out1, { name: `sweep-${s.s1}-damping`, title: `Damping Re η against ${s.s1}`, x: { label: xl }, y: { label: 'damping Re η (per rad)' },
-        series: dofs.map((d) => ({ label: `${d} mode` })), data: [xs, ...damp], markers, hlines: [{ y: 0 }], height: 280 }),
+      ...dofs.map((d, k) => lineChart(out1, { name: `sweep-${s.s1}-${d}-damping`, title: `${d} mode: damping Re η against ${s.s1}`,
+        x: { label: xl }, y: { label: 'Re η (per rad)' }, series: [{ label: `${d} mode`, style: k }], data: [xs, damp[k]], markers, hlines: [{ y: 0 }], height: 220 })),
       lineChart(out1, { name: `sweep-${s.s1}-frequency`, title: `Frequency against ${s.s1}`, x: { label: xl }, y: { label: 'frequency (/rev)' },
-        series: dofs.map((d) => ({ label: `${d} mode` })), data: [xs, ...freq], markers, height: 240 }),
+        series: dofs.map((d, k) => ({ label: `${d} mode`, style: k })), data: [xs, ...freq], markers, height: 220 }),
     ];
     const text = bounds.length === 0
       ? `No stability boundary between ${fmt(xs[0])} and ${fmt(xs[xs.length - 1])}: every point is ${maxD.every((d) => !(d > 0)) ? 'stable' : maxD.every((d) => d > 0) ? 'unstable' : 'as computed'}.`
