@@ -137,7 +137,7 @@ pub fn reference(rotor: &mut Rotor) -> Result<Reference, ApiError> {
     }
     let check_setting = match o2.fixed_steps {
         Some(k) => format!("{k} steps"),
-        None => format!("tol {}", o2.rtol),
+        None => format!("tol {:e}", o2.rtol),
     };
     Ok(Reference {
         method: m1.name(),

@@ -98,10 +98,10 @@ pub fn table2(cfg: &FtmConfig, methods: &[Method], target: u32) -> Result<Table2
             single_over_npass: None,
         };
         for scheme in [Scheme::NPass, Scheme::SinglePass] {
-            let (tau, dim) = if scheme == Scheme::NPass { (tau_n, n) } else { (tau_s, n * n) };
+            let (tau, dim, m_cols) = if scheme == Scheme::NPass { (tau_n, n, 1) } else { (tau_s, n * n, n) };
             match calibrate(&mut rotor, m, scheme, &reference, target) {
                 Ok(c) => {
-                    let kappa = timemodel::vector_work(m, dim, &ops);
+                    let kappa = timemodel::vector_work(m, n, m_cols, &ops);
                     let kappa = if kappa.is_finite() { kappa } else { 0.0 };
                     let cl = cell(&c, tau, kappa, dim);
                     if scheme == Scheme::NPass {
@@ -132,8 +132,30 @@ pub fn table2(cfg: &FtmConfig, methods: &[Method], target: u32) -> Result<Table2
     Ok(t)
 }
 
+/// The methods the paper ran (Table 2 and its text), as this program names them.
+pub const PAPER_METHODS: &[&str] = &["rkgill", "rkf45", "dverk", "hamming", "abm4", "drebs4", "drebs8", "gear", "shampine-gordon", "hsu"];
+
 fn table2_findings(t: &Table2) -> Vec<String> {
     let mut f = Vec::new();
+    // Among the paper's own methods first: its claim was about them.
+    let paper_rows: Vec<&Table2Row> = t.rows.iter().filter(|r| PAPER_METHODS.contains(&r.method)).collect();
+    let mut by_time: Vec<(&str, f64, u64)> =
+        paper_rows.iter().filter_map(|r| r.single.as_ref().map(|c| (r.method, c.seconds, c.a_evaluations))).collect();
+    by_time.sort_by(|a, b| a.1.total_cmp(&b.1));
+    if !by_time.is_empty() {
+        let list: Vec<String> = by_time.iter().map(|(m, s, e)| format!("{m} {:.1} µs ({e} A evaluations)", s * 1e6)).collect();
+        let verdict = if by_time[0].0 == "hamming" {
+            "Hamming is cheapest, as the paper found".to_string()
+        } else {
+            let h = by_time.iter().position(|x| x.0 == "hamming").map(|i| i + 1);
+            format!(
+                "the paper found Hamming cheapest (7 s single-pass); here {} is, and Hamming ranks {}",
+                by_time[0].0,
+                h.map(|i| i.to_string()).unwrap_or("—".into())
+            )
+        };
+        f.push(format!("Among the paper's methods at {} figures, single pass, by time: {}; {verdict}.", t.target_figures, list.join(", ")));
+    }
     let cheapest = |pick: &dyn Fn(&Table2Row) -> Option<&Table2Cell>, key: &dyn Fn(&Table2Cell) -> f64| {
         t.rows
             .iter()
@@ -142,7 +164,7 @@ fn table2_findings(t: &Table2) -> Vec<String> {
     };
     if let Some((m, s)) = cheapest(&|r| r.single.as_ref(), &|c| c.seconds) {
         let paper = if m == "hamming" { "as the paper found" } else { "the paper found Hamming cheapest (7 s single-pass)" };
-        f.push(format!("Cheapest at {} figures in single pass by time: {m}, {:.1} µs per FTM; {paper}.", t.target_figures, s * 1e6));
+        f.push(format!("Cheapest of all methods at {} figures in single pass by time: {m}, {:.1} µs per FTM; {paper}.", t.target_figures, s * 1e6));
     }
     if let Some((m, e)) = cheapest(&|r| r.single.as_ref(), &|c| c.a_evaluations as f64) {
         f.push(format!("Fewest A(ψ) evaluations at {} figures in single pass: {m}, {e} evaluations.", t.target_figures));

@@ -87,30 +87,53 @@ pub fn function_times(rotor: &mut Rotor) -> (f64, f64) {
     (tau_n, tau_s)
 }
 
-/// y' = −y: almost free, to expose an integrator's own work per step.
-struct Cheap(usize);
-impl OdeSystem for Cheap {
+/// A linear system with a constant A = −I (one multiply per entry per product), for the
+/// methods that need A itself (Magnus, Hsu, Gauss collocation).
+struct CheapLinear {
+    n: usize,
+    evals: u64,
+}
+impl LinearOde for CheapLinear {
     fn dim(&self) -> usize {
-        self.0
+        self.n
     }
-    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
-        for (d, v) in dy.iter_mut().zip(y) {
+    fn eval_a(&mut self, _t: f64) {
+        self.evals += 1;
+    }
+    fn apply(&self, x: &[f64], y: &mut [f64], _m: usize) {
+        for (d, v) in y.iter_mut().zip(x) {
             *d = -*v;
         }
     }
+    fn dense_a(&self, out: &mut [f64]) {
+        out[..self.n * self.n].fill(0.0);
+        for i in 0..self.n {
+            out[i * self.n + i] = -1.0;
+        }
+    }
+    fn a_evaluations(&self) -> u64 {
+        self.evals
+    }
 }
 
-/// κ: the method's own work per attempted step and component, seconds, at dimension d
-/// (the cheap right-hand side's share, one multiply per component per evaluation, is
-/// taken off).
-pub fn vector_work(method: Method, d: usize, ops: &OpTimes) -> f64 {
+/// κ: the method's own work per attempted step and state component, seconds, for an
+/// N×m state (m = N in single pass, 1 per N-pass column), measured through the same entry
+/// point the FTM uses ([`integrators::integrate_linear`]) on a system whose A costs
+/// almost nothing; the cheap products (one multiply per entry) are taken off. Per-step
+/// matrix functions (Magnus exponentials, Gauss and BDF solves) are included.
+pub fn vector_work(method: Method, n: usize, m: usize, ops: &OpTimes) -> f64 {
+    let d = n * m;
     let steps = 64u64;
     let opts = Options { fixed_steps: Some(steps), ..Options::default() };
-    let mut y = vec![1.0; d];
+    let mut x = vec![0.0; d];
     let mut stats = Stats::default();
-    let t = time_repeated::<()>(|| {
-        y.fill(1.0);
-        stats = integrators::integrate(method, &mut Cheap(d), 0.0, 1.0, &mut y, &opts).map_err(|_| ())?;
+    let mut sys = CheapLinear { n, evals: 0 };
+    let t = time_repeated(|| {
+        x.fill(0.0);
+        for i in 0..m.min(n) {
+            x[i * m + i] = 1.0;
+        }
+        stats = integrators::integrate_linear(method, &mut sys, 0.0, 1.0, &mut x, m, &opts).map_err(|_| ())?;
         Ok(())
     });
     match t {
@@ -119,7 +142,6 @@ pub fn vector_work(method: Method, d: usize, ops: &OpTimes) -> f64 {
             let rhs_cost = stats.rhs_evaluations as f64 * d as f64 * ops.mul;
             ((t.median_seconds - rhs_cost) / (attempted * d as f64)).max(0.0)
         }
-        // Methods that cannot run a general system (Magnus, Hsu) have no such figure.
         Err(()) => f64::NAN,
     }
 }
