@@ -92,3 +92,57 @@ fn the_table_reads() {
     assert!(out.contains("Liouville") && out.contains("repeat the single-blade exponents"), "{out}");
     assert!(out.contains("fit"), "the fitted preset must say it is a fit: {out}");
 }
+
+#[test]
+fn study_table2_lists_every_method_with_three_figures_in_both_schemes() {
+    let (code, out, err) = cli(&["study", "table2", "--preset", "paper-fitted", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (_, methods, _) = cli(&["methods", "--json"]);
+    let methods: serde_json::Value = serde_json::from_str(&methods).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), methods.as_array().unwrap().len());
+    for r in rows {
+        for scheme in ["npass", "single"] {
+            let c = &r[scheme];
+            assert!(c.is_object(), "{} {scheme}: {:?}", r["method"], r["errors"]);
+            assert!(c["figures"].as_u64().unwrap() >= 3, "{} {scheme}: {}", r["method"], c["figures"]);
+            let errs = c["damping_rel_error"].as_array().unwrap();
+            assert!(errs.iter().all(|e| e.as_f64().unwrap() <= 5e-3));
+        }
+    }
+    assert!(!v["findings"].as_array().unwrap().is_empty());
+    assert_eq!(v["paper"].as_array().unwrap().len(), 7);
+}
+
+#[test]
+fn study_sweep_shards_merge_from_files() {
+    let dir = std::env::temp_dir().join(format!("floquet-shards-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let args = ["study", "sweep", "--preset", "paper-nearest", "--param", "mu", "--from", "0", "--to", "0.4", "--points", "5"];
+    let mut files = Vec::new();
+    for i in 0..2 {
+        let shard = format!("{i}/2");
+        let mut a: Vec<&str> = args.to_vec();
+        a.extend(["--shard", &shard]);
+        let (code, out, err) = cli(&a);
+        assert_eq!(code, 0, "{err}");
+        let f = dir.join(format!("s{i}.jsonl"));
+        std::fs::write(&f, out).unwrap();
+        files.push(f.to_string_lossy().into_owned());
+    }
+    let mut m = vec!["study", "merge", "--json"];
+    m.extend(files.iter().map(|s| s.as_str()));
+    let (code, merged, err) = cli(&m);
+    assert_eq!(code, 0, "{err}");
+    let mut w = args.to_vec();
+    w.push("--json");
+    let (_, whole, _) = cli(&w);
+    let (a, b): (serde_json::Value, serde_json::Value) = (serde_json::from_str(&merged).unwrap(), serde_json::from_str(&whole).unwrap());
+    assert_eq!(a["tracked"], b["tracked"]);
+    assert_eq!(a["points"].as_array().unwrap().len(), 5);
+    // A missing shard is an error, not a short sweep.
+    let (code, _, err) = cli(&["study", "merge", &files[0]]);
+    assert_eq!(code, 2, "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
