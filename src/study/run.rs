@@ -85,11 +85,23 @@ pub const MIN_TIMING_SECONDS: f64 = 0.05;
 /// that coarse browser clocks still give a per-run figure; the median is over batches.
 pub fn time_repeated<E>(mut f: impl FnMut() -> Result<(), E>) -> Result<Timing, E> {
     let start = now_seconds();
-    f()?;
-    let first = (now_seconds() - start).max(1e-9);
-    let batch = ((1e-3 / first).ceil() as usize).clamp(1, 1_000_000);
+    // The batch size is found by doubling until a batch takes 1 ms. (Deriving it from one
+    // first run fails under a coarse clock: a run shorter than the clock's tick measures 0
+    // and gave the largest batch, 10^6 runs, which took minutes in a browser worker.)
+    let mut batch = 1usize;
+    let mut runs = 0;
+    loop {
+        let t0 = now_seconds();
+        for _ in 0..batch {
+            f()?;
+        }
+        runs += batch;
+        if now_seconds() - t0 >= 1e-3 || batch >= 1_000_000 {
+            break;
+        }
+        batch *= 2;
+    }
     let mut samples = Vec::new();
-    let mut runs = 1;
     while now_seconds() - start < MIN_TIMING_SECONDS || samples.len() < 3 {
         let t0 = now_seconds();
         for _ in 0..batch {
