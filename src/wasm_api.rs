@@ -18,7 +18,9 @@ use std::sync::Mutex;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use crate::api::{self, FtmRequest};
+use crate::api::{self, ApiError, FtmConfig, FtmRequest};
+use crate::integrators::Method;
+use crate::study::{self, sweep, tables};
 
 fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsError> {
     value
@@ -89,4 +91,134 @@ pub fn presets() -> Result<JsValue, JsError> {
 #[wasm_bindgen]
 pub fn methods() -> Result<JsValue, JsError> {
     to_js(&api::catalogue().methods)
+}
+
+// ---------------------------------------------------------------------------------------
+// The study module (`crate::study`): reference values, calibration, the paper's tables,
+// work-precision data and mode tracking. Each call is one unit of work that a worker of the
+// page's pool runs; the page splits a table into such calls (a method, a blade count) so
+// that it can show progress and cancel.
+
+fn js_err(e: ApiError) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn request_of(value: JsValue) -> Result<FtmRequest, JsError> {
+    serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&format!("invalid request: {e}")))
+}
+
+/// The configuration of a study: the study chooses its own tolerances and methods, so only
+/// the model, the blades, the scheme and the evaluation mode of the request matter (as in
+/// `floquet-lab study`).
+fn study_config(value: JsValue) -> Result<FtmConfig, JsError> {
+    let mut r = request_of(value)?;
+    r.tol = None;
+    r.steps = None;
+    r.method = None;
+    FtmConfig::from_request(&r).map_err(js_err)
+}
+
+fn methods_of(value: JsValue) -> Result<Vec<Method>, JsError> {
+    let names: Vec<String> =
+        serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&format!("methods: expected a list of method names: {e}")))?;
+    names.iter().map(|n| method_named("methods", n)).collect()
+}
+
+fn method_named(field: &'static str, name: &str) -> Result<Method, JsError> {
+    Method::from_name(name).ok_or_else(|| js_err(ApiError::Choice { field, value: name.to_string(), allowed: Method::names() }))
+}
+
+fn check_figures(figures: u32) -> Result<(), JsError> {
+    if !(1..=12).contains(&figures) {
+        return Err(js_err(ApiError::Range { field: "figures", value: figures.to_string(), min: "1".into(), max: "12".into() }));
+    }
+    Ok(())
+}
+
+/// Reference exponents of the request's rotor (`study::reference`: a high-order method at
+/// a tight tolerance, cross-checked by a second method).
+#[wasm_bindgen]
+pub fn reference(request: JsValue) -> Result<JsValue, JsError> {
+    let cfg = study_config(request)?;
+    let mut rotor = tables::rotor_of(&cfg).map_err(js_err)?;
+    to_js(&study::reference(&mut rotor).map_err(js_err)?)
+}
+
+/// The largest tolerance (or fewest fixed steps) of the request's method, scheme and
+/// evaluation mode that gives `figures` significant figures on every damping value
+/// (`study::calibrate`), with the run, its timing and every setting tried.
+#[wasm_bindgen]
+pub fn calibrate(request: JsValue, figures: u32) -> Result<JsValue, JsError> {
+    check_figures(figures)?;
+    let mut r = request_of(request)?;
+    r.tol = None;
+    r.steps = None;
+    let cfg = FtmConfig::from_request(&r).map_err(js_err)?;
+    let mut rotor = tables::rotor_of(&cfg).map_err(js_err)?;
+    let reference = study::reference(&mut rotor).map_err(js_err)?;
+    to_js(&study::calibrate(&mut rotor, cfg.method, cfg.scheme, &reference, figures).map_err(js_err)?)
+}
+
+/// Table 2 for `methods` (names), each calibrated to `figures` in both schemes.
+#[wasm_bindgen]
+pub fn table2(request: JsValue, methods: JsValue, figures: u32) -> Result<JsValue, JsError> {
+    check_figures(figures)?;
+    let cfg = study_config(request)?;
+    to_js(&tables::table2(&cfg, &methods_of(methods)?, figures).map_err(js_err)?)
+}
+
+/// Tables 3 to 5 and Figures 1 to 4 for `method` over the blade counts `blades`.
+#[wasm_bindgen]
+pub fn blade_study(request: JsValue, method: String, blades: Vec<u32>, figures: u32) -> Result<JsValue, JsError> {
+    check_figures(figures)?;
+    let cfg = study_config(request)?;
+    let m = method_named("method", &method)?;
+    let blades: Vec<usize> = blades.into_iter().map(|b| b as usize).collect();
+    for &b in &blades {
+        if !(api::BLADES_MIN..=api::BLADES_MAX).contains(&b) {
+            return Err(js_err(ApiError::Range {
+                field: "blades",
+                value: b.to_string(),
+                min: api::BLADES_MIN.to_string(),
+                max: api::BLADES_MAX.to_string(),
+            }));
+        }
+    }
+    to_js(&tables::blade_study(&cfg, m, &blades, figures).map_err(js_err)?)
+}
+
+/// Work-precision series of `methods` in the request's scheme: `{reference, series}`.
+#[wasm_bindgen]
+pub fn work_precision(request: JsValue, methods: JsValue) -> Result<JsValue, JsError> {
+    let cfg = study_config(request)?;
+    let (reference, series) = tables::work_precision(&cfg, &methods_of(methods)?, cfg.scheme).map_err(js_err)?;
+    #[derive(Serialize)]
+    struct Out<'a> {
+        reference: &'a study::Reference,
+        series: &'a [tables::WorkPrecision],
+    }
+    to_js(&Out { reference: &reference, series: &series })
+}
+
+/// Follow the modes of a one-parameter sweep continuously (`study::sweep::track`): `points`
+/// are `{index, values: [x], exponents, margin, error}` sorted along the axis.
+#[wasm_bindgen]
+pub fn track_modes(points: JsValue) -> Result<JsValue, JsError> {
+    let points: Vec<sweep::Point> =
+        serde_wasm_bindgen::from_value(points).map_err(|e| JsError::new(&format!("points: {e}")))?;
+    to_js(&sweep::track(&points))
+}
+
+/// The paper's printed Tables 2 to 5 (`study::paper`), for showing beside ours.
+#[wasm_bindgen]
+pub fn paper_data() -> Result<JsValue, JsError> {
+    use crate::study::paper;
+    #[derive(Serialize)]
+    struct Out {
+        table2: &'static [paper::Table2Row],
+        table3: &'static [paper::TimeRow],
+        table4: &'static [(usize, f64, f64, f64, f64)],
+        table5: &'static [paper::TimeRow],
+    }
+    to_js(&Out { table2: paper::TABLE2, table3: paper::TABLE3, table4: paper::TABLE4, table5: paper::TABLE5 })
 }

@@ -23,7 +23,7 @@ const CHROMIUM_ARGS = [
   '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync',
 ];
-const TEST_TIMEOUT_MS = 180_000;
+const TEST_TIMEOUT_MS = 240_000;
 const EXPONENT_TOL = 1e-9;
 
 class Failure extends Error {}
@@ -401,7 +401,8 @@ const tests = {
     check(Math.abs(csvLag - cliLag) < 1e-7, `CSV lag damping at th0 = 0.3 is ${csvLag}, the CLI's ${cliLag}`);
     const json = await download(page, page.locator('#view-sweep .table-block[data-name="sweep-th0"] button:has-text("JSON")'));
     const data = JSON.parse(json.bytes.toString('utf8'));
-    check(Array.isArray(data) && data.length === 13 && data[6].lag_damping === csvLag && data[6].th0 === th0s[6], 'the JSON export does not match the CSV');
+    check(Array.isArray(data.rows) && data.rows.length === 13 && data.rows[6].lag_damping === csvLag && data.rows[6].th0 === th0s[6], 'the JSON export does not match the CSV');
+    check(data.boundaries.length === 1 && Math.abs(data.boundaries[0] - b) < 1e-4, `the JSON export's boundaries ${data.boundaries} differ from the page's ${b}`);
     const png = await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"] button:has-text("PNG")'));
     const info = pngInfo(png.bytes);
     const canvas = await page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"] canvas').evaluate((c) => ({ w: c.width, h: c.height }));
@@ -428,27 +429,61 @@ const tests = {
     await context.close();
   },
 
-  async 'compare and paper views compute their tables'({ browser, url }) {
-    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=compare&cn=4' });
-    await page.waitForFunction(() => /runs in/.test(document.getElementById('compare-status').textContent), null, { timeout: 60_000 });
-    const rows = await page.locator('#compare-table tbody tr').count();
-    const methods = await page.locator('#view-compare .methods input:checked').count();
-    check(rows >= methods * 2, `the work-precision table has ${rows} rows for ${methods} methods`);
-    const charts = await page.locator('#view-compare figure.chart').count();
-    check(charts === 2, `the Compare view draws ${charts} charts`);
-    // Errors fall as the tolerance tightens (for the adaptive reference method).
-    const errs = await page.locator('#compare-table tbody tr:has(td:text-is("dopri5")) td:nth-child(8)').allTextContents();
-    check(errs.length === 4 && Number(errs[3]) < Number(errs[0]), `dopri5's damping errors do not fall: ${errs}`);
-    await page.click('#tab-paper');
-    await page.click('#paper-run');
-    await page.waitForFunction(() => /^Computed in/.test(document.getElementById('paper-status').textContent), null, { timeout: 90_000 });
+  async 'Compare: work-precision and calibrated runs from the study module'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=compare&cm=dopri5,hamming,rk4&digits=4' });
+    await page.waitForFunction(() => /calibrations in/.test(document.getElementById('compare-status').textContent), null, { timeout: 120_000 });
+    const status = await page.locator('#compare-status').textContent();
+    check(/Reference dop853/.test(status) && !/failed/.test(status), `Compare status: "${status}"`);
+    check(await page.locator('#view-compare figure.chart').count() === 2, 'the Compare view does not draw its two charts');
+    // The relative damping error of dopri5 falls by orders of magnitude from tol 1e-2 to 1e-12.
+    const cells = await page.locator('#compare-table tbody tr:has(td:text-is("dopri5")) td:nth-child(7)').allTextContents();
+    const errs = cells.map(Number).filter((x) => x > 0);
+    check(errs.length >= 8 && errs[errs.length - 1] < errs[0] * 1e-5, `dopri5's errors do not fall: ${cells}`);
+    // Every calibrated run reaches the 4 figures asked for.
+    const cal = await page.locator('#calibrated-table tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+    check(cal.length === 3, `the calibrated table has ${cal.length} rows`);
+    for (const row of cal) check(Number(row[3]) >= 4, `a calibrated run has ${row[3]} figures: ${row}`);
+    // The calibration equals the CLI's.
+    const cli = JSON.parse(execFileSync(CLI, ['study', 'calibrate', '--preset', 'paper-nearest', '--method', 'hamming', '--figures', '4', '--json'], { encoding: 'utf8', timeout: 120_000 }));
+    const ham = cal.find((r) => r[0] === 'hamming');
+    const cliSetting = cli.setting.tol !== undefined ? `tol ${cli.setting.tol.toExponential(2)}` : `${cli.setting.steps} steps`;
+    check(ham && ham[2] === cliSetting, `hamming calibrated to "${ham?.[2]}" in the page, "${cliSetting}" by the CLI`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'Paper: Tables 2 to 5 and Figures 1 to 4 computed, the paper beside, the fit labelled'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=paper' });
+    await page.waitForFunction(() => /^Computed in/.test(document.getElementById('paper-status').textContent), null, { timeout: 150_000 });
+    const status = await page.locator('#paper-status').textContent();
+    check(!/failed/.test(status), `Paper status: "${status}"`);
     const known = await page.locator('#paper-known').textContent();
     check(/No round parameter set reproduces Table 2/.test(known) && /is a fit/.test(known) && /Peters/.test(known) && /trim/.test(known), 'the note on what is known of the paper is missing');
-    const t3 = await page.locator('#table3-data tbody tr').count();
-    check(t3 === 4, `Table 3 has ${t3} rows`);
-    const t2 = await page.locator('#table2-data tbody tr td:first-child').allTextContents();
-    check(t2.filter((s) => s === 'paper').length === 7 && t2.filter((s) => s === 'ours').length >= 3, `Table 2 rows: ${t2}`);
+    const rows = await page.locator('#table2-data tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+    const methods = await page.locator('#f-method option').count() - 1;
+    check(rows.filter((r) => r[0] === 'paper').length === 7, 'Table 2 lacks the paper\'s seven rows');
+    check(rows.filter((r) => r[0] === 'ours').length === methods + 1, `Table 2 has ${rows.filter((r) => r[0] === 'ours').length} rows of ours for ${methods} methods and the reference`);
+    for (const r of rows.filter((x) => x[0] === 'ours' && !/reference/.test(x[1]))) check(Number(r[7]) >= 3, `${r[1]} reaches ${r[7]} figures, not 3`);
+    for (const id of ['table3-data', 'table4-data', 'table5-data']) {
+      check(await page.locator(`#${id} tbody tr`).count() === 4, `${id} does not have the 4 blade counts`);
+    }
     check(await page.locator('#figures figure.chart').count() === 4, 'Figures 1 to 4 are not all drawn');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'Result: calibrate to r digits, then compute at that setting'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url);
+    await page.check('#f-acc-digits');
+    await setField(page, '#f-digits', '5');
+    await page.click('#compute');
+    check((await resultDone(page)).startsWith('Done'), `calibration ended with "${await page.locator('#result-status').textContent()}": ${await page.locator('#result-error').textContent()}`);
+    const note = await page.locator('#result-calibration').textContent();
+    const m = /^Calibrated: tol ([0-9.e+-]+) /.exec(note);
+    check(m && /gives 5 significant figures/.test(note), `no calibration note: "${note}"`);
+    const rep = await pageReport(page);
+    check(rep.config.tol === Number(m[1]) || Math.abs(rep.config.tol / Number(m[1]) - 1) < 0.01, `the run used tol ${rep.config.tol}, the calibration ${m[1]}`);
+    check(page.url().includes('acc=digits') && page.url().includes('digits=5'), `the link does not carry the calibration: ${page.url()}`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
@@ -461,7 +496,7 @@ const tests = {
     await shot(page, 'result');
     await page.click('#tab-paper');
     await page.click('#paper-run');
-    await page.waitForFunction(() => /^Computed in/.test(document.getElementById('paper-status').textContent), null, { timeout: 90_000 });
+    await page.waitForFunction(() => /^Computed in/.test(document.getElementById('paper-status').textContent), null, { timeout: 150_000 });
     await shot(page, 'paper');
     await page.locator('#table3-data').scrollIntoViewIfNeeded();
     await shot(page, 'paper-tables');
@@ -469,8 +504,10 @@ const tests = {
     await shot(page, 'paper-figures');
     await page.click('#tab-compare');
     await page.click('#compare-run');
-    await page.waitForFunction(() => /runs in/.test(document.getElementById('compare-status').textContent), null, { timeout: 60_000 });
+    await page.waitForFunction(() => /calibrations in/.test(document.getElementById('compare-status').textContent), null, { timeout: 120_000 });
     await shot(page, 'compare');
+    await page.locator('#calibrated').scrollIntoViewIfNeeded();
+    await shot(page, 'compare-calibrated');
     await page.click('#tab-sweep');
     await page.click('#sweep-run');
     await page.click('#map-run');

@@ -33,7 +33,7 @@ function boot(info, pool) {
   const tabs = new Map();
   const views = new Map();
   const ctx = {
-    store, cat, pool, capabilities: info.capabilities, notice,
+    store, cat, pool, capabilities: info.capabilities, paper: info.paper, notice,
     show: (view, opts) => select(view, opts),
     copyLink: async () => {
       const link = store.link();

@@ -28,6 +28,12 @@ export function el(tag, attrs, ...children) {
   return append(apply(document.createElement(tag), attrs), children);
 }
 
+/** Replace a node's children (null, undefined and false are skipped, as in el()). */
+export function fill(node, ...children) {
+  node.replaceChildren();
+  return append(node, children);
+}
+
 /** The same for SVG elements (attributes only, no properties). */
 export function svg(tag, attrs, ...children) {
   const node = document.createElementNS(SVG_NS, tag);

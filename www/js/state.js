@@ -21,7 +21,6 @@ const KEY = /^[A-Za-z][A-Za-z0-9_.]{0,39}$/;
 /** Sweep grid limits: a 1-D sweep of up to 201 points, a map of up to 61×61. */
 export const SWEEP_POINTS = { min: 2, max: 201 };
 export const MAP_POINTS = { min: 2, max: 61 };
-export const COMPARE_POINTS = { min: 2, max: 12 };
 
 export class FieldError extends Error {}
 
@@ -78,16 +77,10 @@ export function schema(cat) {
       const chosen = methods.filter((m) => usual.includes(m));
       return chosen.length > 0 ? chosen : methods.slice();
     } },
-    { key: 'ctola', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-3 },
-    { key: 'ctolb', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-11 },
-    { key: 'csa', kind: 'int', min: 1, max: cat.steps_max, fallback: () => 20 },
-    { key: 'csb', kind: 'int', min: 1, max: cat.steps_max, fallback: () => 2000 },
-    { key: 'cn', kind: 'int', ...COMPARE_POINTS, fallback: () => 7 },
-    // Paper view: the method of Tables 3 to 5 (the paper used Hamming's), and the accuracy
-    // of its runs (tolerance for adaptive methods, steps for fixed-step ones).
+    // Paper view: the method of Tables 3 to 5 (the paper used Hamming's), and the figures
+    // every method is calibrated to (the paper: three).
     { key: 'pm', kind: 'enum', values: methods, fallback: () => (methods.includes('hamming') ? 'hamming' : null) },
-    { key: 'ptol', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-6 },
-    { key: 'psteps', kind: 'int', min: 1, max: cat.steps_max, fallback: () => 200 },
+    { key: 'pr', kind: 'int', min: 1, max: 12, fallback: () => 3 },
   ];
   return fields;
 }

@@ -3,10 +3,8 @@
 //
 // In:  {id, kind, payload}
 //   kind 'ftm'    payload: an FtmRequest (src/api.rs)            → an FtmReport
-//   kind 'timed'  payload: {request, minSeconds}                   → {report, timing}
-//        repeats the run until minSeconds of wall time have passed (browser clocks are
-//        coarse, about 0.1 ms) and reports the mean per run.
-// Out: {type: 'ready', version, catalogue, capabilities}
+//   kind 'study'  payload: {fn, args}: one call of the study module (calibrate, table2, …)
+// Out: {type: 'ready', version, catalogue, capabilities, paper}
 //      {type: 'init-error', error}
 //      {type: 'result', id, ok: true, value} | {type: 'result', id, ok: false, error, fatal}
 // fatal: the module trapped (a Rust panic aborts), so this worker closes itself.
@@ -14,13 +12,14 @@ import * as wasm from '../pkg/floquet_lab.js';
 
 const message = (e) => (e && typeof e.message === 'string' ? e.message : String(e));
 
-// Functions of the wasm API this page can use when the library offers them.
-const OPTIONAL = ['track_modes', 'calibrate', 'paper_tables', 'reference', 'significant_figures', 'work_precision'];
+// Functions of the study module (src/wasm_api.rs) this page uses when the build has them.
+const OPTIONAL = ['reference', 'calibrate', 'table2', 'blade_study', 'work_precision', 'track_modes'];
 
 const ready = wasm.default().then(
   () => {
     const capabilities = OPTIONAL.filter((name) => typeof wasm[name] === 'function');
-    self.postMessage({ type: 'ready', version: wasm.version(), catalogue: wasm.catalogue(), capabilities });
+    const paper = typeof wasm.paper_data === 'function' ? wasm.paper_data() : null;
+    self.postMessage({ type: 'ready', version: wasm.version(), catalogue: wasm.catalogue(), capabilities, paper });
     return true;
   },
   (e) => {
@@ -29,24 +28,8 @@ const ready = wasm.default().then(
   },
 );
 
-function timed({ request, minSeconds }) {
-  const budget = Math.min(Math.max(minSeconds ?? 0.05, 0), 2);
-  const t0 = performance.now();
-  let report;
-  let runs = 0;
-  let ftmSeconds = 0;
-  do {
-    report = wasm.compute_ftm(request);
-    ftmSeconds += report.stats.seconds;
-    runs += 1;
-  } while ((performance.now() - t0) / 1e3 < budget && runs < 100000);
-  const wall = (performance.now() - t0) / 1e3;
-  return { report, timing: { runs, ftm_seconds: ftmSeconds / runs, wall_seconds: wall / runs } };
-}
-
 const TASKS = {
   ftm: (payload) => wasm.compute_ftm(payload),
-  timed,
   study: ({ fn, args }) => {
     if (!OPTIONAL.includes(fn) || typeof wasm[fn] !== 'function') throw new Error(`the library has no ${fn} in this build`);
     return wasm[fn](...args);

@@ -1,14 +1,15 @@
-// Paper: Tables 2 to 5 and Figures 1 to 4 of the paper, computed live, with the paper's
-// numbers beside ours, and what is known of the paper's case (docs/model.md §6).
-import { duration, el, fmt } from '../dom.js';
+// Paper: Tables 2 to 5 and Figures 1 to 4 of the paper computed live by the library's study
+// module (floquet_lab::study), the paper's printed numbers beside ours, and what is known of
+// the paper's case (docs/model.md §6). Table 2 is one study call per method, Tables 3 to 5
+// one per blade count, so that the pool runs them in parallel with progress and cancel.
+import { duration, el, fill, fmt } from '../dom.js';
 import { dataTable } from '../export.js';
 import { lineChart } from '../charts.js';
 import { stateInput, syncInput } from '../fields.js';
-import { ftmTasks, modesByDof, runTasks, significantFigures, timedTasks } from '../compute.js';
-import { referenceMethod } from './compare.js';
-import { BLADES, TABLE2, TABLE3, TABLE4, TABLE5 } from '../paper-data.js';
+import { runTasks, settingText, studyTasks } from '../compute.js';
 
 const FIT_PRESET = 'paper-fitted';
+const BLADES = [1, 3, 4, 5];
 
 function knownNote(cat) {
   const fitted = cat.presets.find((p) => p.name === FIT_PRESET);
@@ -24,18 +25,20 @@ function knownNote(cat) {
   return el('aside', { class: 'known', id: 'paper-known', 'aria-labelledby': 'known-h' }, el('h3', { id: 'known-h', text: 'What is known of the paper’s case' }), list);
 }
 
+/** The upper member of each conjugate pair (and real exponents), in the given order. */
+const upper = (exps) => exps.map((e, i) => [e, i]).filter(([e]) => e.im >= 0);
+const eta = (e) => `${fmt(e.re, 6)} ± ${fmt(Math.abs(e.im), 6)}i`;
+const num = (d) => (v) => (v === null || v === undefined ? '—' : Number.isFinite(v) ? fmt(v, d) : String(v));
+const opt = (v) => (v === null || v === undefined ? '*' : String(v));
+
 export function mountPaper(section, ctx) {
   const { store, cat, pool } = ctx;
-  const refMethod = referenceMethod(cat);
-  const refTol = Math.max(cat.tol_min, 1e-13);
-  const methodSel = el('select', { id: 'p-method' }, el('option', { value: '', text: 'library default' }),
-    cat.methods.map((m) => el('option', { value: m.name, text: `${m.name} (order ${m.order})` })));
-  methodSel.addEventListener('change', () => store.set({ pm: methodSel.value === '' ? null : methodSel.value }));
+  const can = ctx.capabilities.includes('table2') && ctx.capabilities.includes('blade_study');
+  const methodSel = el('select', { id: 'p-method' }, cat.methods.map((m) => el('option', { value: m.name, text: `${m.name} (order ${m.order})` })));
+  methodSel.addEventListener('change', () => store.set({ pm: methodSel.value }));
   const perr = el('small', { class: 'field-error', role: 'alert', hidden: true });
-  const numInput = (key, text) => stateInput(store, key, text, { id: `p-${key}`, error: perr, attrs: { inputmode: 'decimal', size: 8 } });
-  const tolIn = numInput('ptol', 'tolerance');
-  const stepsIn = numInput('psteps', 'steps');
-  const run = el('button', { type: 'button', id: 'paper-run', text: 'Compute the tables', onclick: () => compute() });
+  const figIn = stateInput(store, 'pr', 'significant figures', { id: 'p-pr', error: perr, attrs: { inputmode: 'numeric', size: 4 } });
+  const run = el('button', { type: 'button', id: 'paper-run', text: 'Compute the tables', disabled: !can, onclick: () => compute() });
   const status = el('p', { class: 'status', id: 'paper-status', role: 'status' });
   const t2 = el('div', { id: 'table2' });
   const t345 = el('div', { id: 'tables345' });
@@ -45,204 +48,172 @@ export function mountPaper(section, ctx) {
       el('div', { class: 'actions' }, el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() }))),
     knownNote(cat),
     el('div', { class: 'sweep-controls' },
-      el('div', { class: 'field' }, el('label', { for: 'p-method', text: 'Method of Tables 3–5 (the paper: Hamming)' }), methodSel),
-      el('div', { class: 'field' }, el('label', { for: 'p-ptol', text: 'tolerance (adaptive)' }), tolIn),
-      el('div', { class: 'field' }, el('label', { for: 'p-psteps', text: 'steps (fixed-step)' }), stepsIn), perr,
+      el('div', { class: 'field' }, el('label', { for: 'p-pr', text: 'Calibrate to r significant figures' }), figIn),
+      el('div', { class: 'field' }, el('label', { for: 'p-method', text: 'Method of Tables 3–5 (the paper: Hamming)' }), methodSel), perr,
       el('div', { class: 'actions' }, run)),
-    el('p', { class: 'waiting', id: 'paper-calibration', text: ctx.capabilities.includes('calibrate')
-      ? ''
-      : 'The paper chose each tolerance for three significant figures of the damping. That calibration comes with the library’s study module (floquet_lab::study), not in this build: our rows use the tolerance or step count above, and say so.' }),
+    el('p', { class: 'note', text: `Every method of the library is calibrated, as the paper did by trial and error, to the largest tolerance (or fewest steps) that gives r significant figures (eq. 14) on every damping value of ${FIT_PRESET}, against the library's reference; times are medians of runs repeated for at least 50 ms.` }),
+    ...(can ? [] : [el('p', { class: 'waiting', text: 'This build of the wasm module has no study functions (table2, blade_study): the tables cannot be computed.' })]),
     status, t2, t345, figs);
-  const render = () => {
-    methodSel.value = store.state.pm ?? '';
-    syncInput(tolIn, store.state.ptol);
-    syncInput(stepsIn, store.state.psteps);
-  };
+  const render = () => { methodSel.value = store.state.pm ?? 'hamming'; syncInput(figIn, store.state.pr); };
   store.subscribe(render);
   render();
   let charts = [];
 
-  const accuracy = (m) => (m.adaptive ? { tol: store.state.ptol } : { steps: store.state.psteps });
-  const accText = (m) => (m.adaptive ? `tol ${store.state.ptol}` : `${store.state.psteps} steps`);
-
   async function compute() {
-    if (!refMethod) { status.textContent = 'The catalogue has no adaptive method for the reference.'; return; }
     const s = store.state;
-    const method = cat.methods.find((m) => m.name === s.pm) ?? cat.methods.find((m) => m.name === 'dopri5') ?? cat.methods[0];
-    // Table 2: every method, N-pass and single-pass, on the fitted single-blade case.
-    const t2runs = [];
-    for (const m of cat.methods) {
-      for (const scheme of ['n-pass', 'single-pass']) {
-        t2runs.push({ m, scheme, req: { preset: FIT_PRESET, method: m.name, scheme, eval: 'sparse', ...accuracy(m) } });
-      }
-    }
-    // Tables 3 and 4: blades × scheme × evaluation, with the chosen method.
-    const t3runs = [];
-    for (const blades of BLADES) {
-      for (const scheme of ['n-pass', 'single-pass']) {
-        for (const ev of ['full', 'sparse']) {
-          t3runs.push({ blades, scheme, ev, req: { preset: FIT_PRESET, blades, method: method.name, scheme, eval: ev, ...accuracy(method) } });
-        }
-      }
-    }
-    const refReq = { preset: FIT_PRESET, method: refMethod.name, tol: refTol };
+    const method = s.pm ?? (cat.methods.some((m) => m.name === 'hamming') ? 'hamming' : cat.methods[0].name);
+    const req = { preset: FIT_PRESET };
+    const calls = [
+      ...cat.methods.map((m) => ['table2', req, [m.name], s.pr]),
+      ...BLADES.map((b) => ['blade_study', req, method, [b], s.pr]),
+    ];
     run.disabled = true;
     status.textContent = 'Computing…';
-    const tasks = [...ftmTasks([refReq]), ...timedTasks(t2runs.map((r) => r.req), 0.05), ...timedTasks(t3runs.map((r) => r.req), 0.05)];
-    const { cancelled, results, elapsed } = await runTasks(pool, 'Paper tables', tasks);
+    const { cancelled, results, elapsed } = await runTasks(pool, 'Paper tables', studyTasks(calls));
     run.disabled = false;
     if (cancelled) { status.textContent = 'Cancelled.'; return; }
-    if (!results[0].ok) { status.textContent = `The reference run failed: ${results[0].error}`; return; }
-    const ref = results[0].value;
-    const r2 = results.slice(1, 1 + t2runs.length);
-    const r3 = results.slice(1 + t2runs.length);
-    showTable2(ref, t2runs, r2);
-    showTables345(method, t3runs, r3);
-    status.textContent = `Computed in ${fmt(elapsed, 3)} s on ${pool.size} workers (times: mean of runs repeated for at least 50 ms).`;
+    const r2 = results.slice(0, cat.methods.length);
+    const rb = results.slice(cat.methods.length);
+    showTable2(r2, s.pr);
+    showBlades(rb, method, s.pr);
+    const failed = results.filter((r) => !r.ok);
+    status.textContent = `Computed in ${fmt(elapsed, 3)} s on ${pool.size} workers${failed.length ? `; ${failed.length} calls failed (first: ${failed[0].error})` : ''}.`;
   }
 
-  function showTable2(ref, runs, results) {
-    const rm = modesByDof(ref);
-    const refLag = rm.get('lag');
-    const refFlap = rm.get('flap');
-    const eta = (m) => (m ? `${fmt(m.damping, 6)} ± ${fmt(m.frequency, 6)}i` : '—');
-    const paperRows = TABLE2.map((p) => ({
-      source: 'paper', method: p.method, lag: `${p.lag[0]} ± ${p.lag[1]}i`, flap: `${p.flap[0]} ± ${p.flap[1]}i`,
-      lag_damping: p.lag[0], flap_damping: p.flap[0], rel_lag: p.rel[0], rel_flap: p.rel[1],
-      digits_lag: p.digits[0], digits_flap: p.digits[1], modulus_lag: p.modulus[0], modulus_flap: p.modulus[1],
-      npass: p.npass, single: p.single, setting: p.rel[0] === null ? 'reference, start step 2π/100' : 'three significant figures',
-      in_library: cat.methods.some((m) => p.match.includes(m.name)) ? 'yes' : 'not yet',
+  function showTable2(results, figures) {
+    const ok = results.filter((r) => r.ok).map((r) => r.value);
+    if (ok.length === 0) { t2.replaceChildren(el('p', { class: 'error', text: results[0]?.error ?? 'no result' })); return; }
+    const ref = ok[0].reference;
+    const paper = ctx.paper?.table2 ?? ok[0].paper;
+    const paperRows = paper.map((p) => ({
+      source: 'paper', method: p.method, ours: p.ours, scheme: '', setting: p.rel_error ? 'three significant figures' : 'reference, start step 2π/100',
+      lag: `${p.exponents[0][0]} ± ${p.exponents[0][1]}i`, flap: `${p.exponents[1][0]} ± ${p.exponents[1][1]}i`,
+      rel_1: p.rel_error?.[0] ?? null, rel_2: p.rel_error?.[1] ?? null, figures: p.figures ? Math.min(...p.figures) : null,
+      mod_1: p.modulus_error?.[0] ?? null, mod_2: p.modulus_error?.[1] ?? null,
+      npass: p.npass_seconds, single: p.single_seconds, ratio: p.npass_seconds ? p.single_seconds / p.npass_seconds : null,
     }));
-    const byMethod = new Map();
-    runs.forEach((r, i) => {
-      const e = byMethod.get(r.m.name) ?? { m: r.m };
-      e[r.scheme] = results[i];
-      byMethod.set(r.m.name, e);
-    });
-    const modErr = (m, mr) => Math.abs(Math.hypot(m.multiplier.re, m.multiplier.im) - Math.hypot(mr.multiplier.re, mr.multiplier.im)) / Math.hypot(mr.multiplier.re, mr.multiplier.im);
-    const ours = [{
-      source: 'ours', method: `${refMethod.name} (reference)`, setting: `tol ${refTol}`, lag: eta(refLag), flap: eta(refFlap),
-      lag_damping: refLag?.damping, flap_damping: refFlap?.damping, npass: null, single: null,
-    }];
-    for (const { m, 'n-pass': np, 'single-pass': sp } of byMethod.values()) {
-      const rep = sp.ok ? sp.value.report : np.ok ? np.value.report : null;
-      if (!rep) { ours.push({ source: 'ours', method: m.name, setting: accText(m), lag: sp.error ?? np.error }); continue; }
-      const md = modesByDof(rep);
-      const lag = md.get('lag');
-      const flap = md.get('flap');
-      const rel = (x, xr) => (x && xr ? Math.abs(x.damping - xr.damping) / Math.abs(xr.damping) : null);
-      ours.push({
-        source: 'ours', method: m.name, setting: accText(m), lag: eta(lag), flap: eta(flap),
-        lag_damping: lag?.damping, flap_damping: flap?.damping,
-        rel_lag: rel(lag, refLag), rel_flap: rel(flap, refFlap),
-        digits_lag: lag ? significantFigures(refLag.damping, lag.damping) : null,
-        digits_flap: flap ? significantFigures(refFlap.damping, flap.damping) : null,
-        modulus_lag: lag ? modErr(lag, refLag) : null, modulus_flap: flap ? modErr(flap, refFlap) : null,
-        npass: np.ok ? np.value.timing.ftm_seconds : null, single: sp.ok ? sp.value.timing.ftm_seconds : null,
-      });
+    const refUp = upper(ref.exponents);
+    const ours = [{ source: 'ours', method: `${ref.method} (reference)`, ours: ref.method, setting: `tol ${ref.tol}; check ${ref.check_method} ${ref.check_setting}, agreement ${fmt(ref.agreement, 2)}`,
+      lag: refUp[0] ? eta(refUp[0][0]) : '—', flap: refUp[1] ? eta(refUp[1][0]) : '—' }];
+    for (const t of ok) {
+      for (const row of t.rows) {
+        const cellRow = (c, scheme) => {
+          const up = upper(c.exponents);
+          return {
+            source: 'ours', method: row.method, ours: row.method, scheme, setting: settingText(c.setting),
+            lag: up[0] ? eta(up[0][0]) : '—', flap: up[1] ? eta(up[1][0]) : '—',
+            rel_1: c.damping_rel_error[refUp[0]?.[1]] ?? null, rel_2: c.damping_rel_error[refUp[1]?.[1]] ?? null,
+            figures: c.figures, mod_1: c.modulus_rel_error[refUp[0]?.[1]] ?? null, mod_2: c.modulus_rel_error[refUp[1]?.[1]] ?? null,
+            steps: c.steps, a_evaluations: c.a_evaluations, seconds: c.seconds, predicted: c.predicted_seconds,
+          };
+        };
+        const np = row.npass ? cellRow(row.npass, 'n-pass') : null;
+        const sp = row.single ? cellRow(row.single, 'single-pass') : null;
+        const base = sp ?? np ?? { source: 'ours', method: row.method, setting: row.errors.join('; ') };
+        ours.push({ ...base, scheme: sp && np ? 'both (exponents: single-pass)' : base.scheme,
+          npass: np?.seconds ?? null, single: sp?.seconds ?? null, ratio: row.single_over_npass,
+          setting: [np ? `N-pass ${np.setting}` : null, sp ? `single ${sp.setting}` : null, ...row.errors].filter(Boolean).join('; ') });
+      }
     }
-    const num = (d) => (v) => (v === null || v === undefined ? '—' : Number.isFinite(v) ? fmt(v, d) : '∞');
+    for (const r of results) if (!r.ok) ours.push({ source: 'ours', method: '—', setting: r.error });
     const time = (v, r) => (v === null || v === undefined ? '—' : r.source === 'paper' ? `${v} s` : duration(v));
     const cols = [
-      { key: 'source' }, { key: 'method' }, { key: 'setting' }, { key: 'lag', label: 'lag η' }, { key: 'flap', label: 'flap η' },
-      { key: 'rel_lag', label: '|x−x*|/|x| lag', format: num(2) }, { key: 'rel_flap', label: '|x−x*|/|x| flap', format: num(2) },
-      { key: 'digits_lag', label: 'sig. fig. lag', format: num(3) }, { key: 'digits_flap', label: 'sig. fig. flap', format: num(3) },
-      { key: 'modulus_lag', label: 'modulus err. lag', format: num(2) }, { key: 'modulus_flap', label: 'modulus err. flap', format: num(2) },
-      { key: 'npass', label: 'time N-pass', format: time }, { key: 'single', label: 'time single-pass', format: time },
-      { key: 'in_library', label: 'in our library' },
+      { key: 'source' }, { key: 'method' }, { key: 'setting', label: 'setting (calibrated)' }, { key: 'lag', label: 'lag η' }, { key: 'flap', label: 'flap η' },
+      { key: 'rel_1', label: '|x−x*|/|x| lag', format: num(2) }, { key: 'rel_2', label: '|x−x*|/|x| flap', format: num(2) },
+      { key: 'figures', label: 'sig. fig.' }, { key: 'mod_1', label: 'modulus err. lag', format: num(2) }, { key: 'mod_2', label: 'modulus err. flap', format: num(2) },
+      { key: 'npass', label: 'time N-pass', format: time }, { key: 'single', label: 'time single', format: time }, { key: 'ratio', label: 'single/N', format: num(3) },
     ];
-    const dRef = refLag && refFlap
-      ? `Our reference against the paper's Bulirsch-Stoer row: lag damping ${fmt(refLag.damping, 7)} vs −0.003531, frequency ${fmt(refLag.frequency, 7)} vs 0.389068; flap ${fmt(refFlap.damping, 7)} vs −0.308186, ${fmt(refFlap.frequency, 7)} vs 0.107021 (the fit was made to these).`
+    const d = (a, b) => `${fmt(a, 7)} vs ${b}`;
+    const p0 = paper[0];
+    const note = refUp.length >= 2 && p0
+      ? `Our reference (${ref.method}, tol ${ref.tol}) against the paper's Bulirsch-Stoer row: lag ${d(refUp[0][0].re, p0.exponents[0][0])}, ${d(refUp[0][0].im, p0.exponents[0][1])}; flap ${d(refUp[1][0].re, p0.exponents[1][0])}, ${d(refUp[1][0].im, p0.exponents[1][1])} — the fit was made to these.`
       : '';
     t2.replaceChildren(
-      el('h3', { text: `Table 2: methods on the single-blade model (our case: ${FIT_PRESET}, a fit — see above)` }),
-      el('p', { class: 'note', text: `${dRef} Relative errors and significant figures (eq. 14) are of the damping, against our reference ${refMethod.name} at tol ${refTol}. Modulus error: here | |Λ*| − |Λ| | / |Λ| (the paper does not define its own). Our methods come from the library's catalogue; the paper's methods that it does not have yet are marked.` }),
-      dataTable({ name: 'table2', caption: 'Table 2 (paper rows, then ours)', id: 'table2-data', columns: cols, rows: [...paperRows, ...ours] }));
+      el('h3', { text: `Table 2: every method calibrated to ${figures} significant figures, one blade (${FIT_PRESET}, a fit: see above)` }),
+      el('p', { class: 'note', text: `${note} Errors are of the damping (Re η) and of |Λ|, against our reference. The paper's rows are as printed; “ours” names the method of this library that stands for each.` }),
+      dataTable({ name: 'table2', caption: 'Table 2 (the paper’s rows, then ours)', id: 'table2-data', columns: cols, rows: [...paperRows, ...ours],
+        meta: { figures, preset: FIT_PRESET, reference: ref } }));
   }
 
-  function showTables345(method, runs, results) {
-    const get = (blades, scheme, ev) => {
-      const i = runs.findIndex((r) => r.blades === blades && r.scheme === scheme && r.ev === ev);
-      return results[i];
-    };
-    const t3 = [];
-    const t4 = [];
-    for (const blades of BLADES) {
-      const v = (scheme, ev) => { const r = get(blades, scheme, ev); return r.ok ? r.value : null; };
-      const sec = (x) => x?.timing.ftm_seconds ?? null;
-      const tau = (x) => (x ? x.timing.ftm_seconds / x.report.stats.rhs_evaluations : null);
-      const npf = v('n-pass', 'full');
-      const nps = v('n-pass', 'sparse');
-      const spf = v('single-pass', 'full');
-      const sps = v('single-pass', 'sparse');
-      const paper3 = TABLE3.find((r) => r.blades === blades);
-      const paper4 = TABLE4.find((r) => r.blades === blades);
-      t3.push({ blades, N: 4 * blades, npFull: sec(npf), npSparse: sec(nps), spFull: sec(spf), spSparse: sec(sps),
-        rFull: sec(spf) / sec(npf), rSparse: sec(sps) / sec(nps), steps: spf?.report.stats.steps ?? null,
-        paper_npFull: paper3.npFull, paper_npSparse: paper3.npSparse, paper_spFull: paper3.spFull, paper_spSparse: paper3.spSparse, paper_rFull: paper3.rFull, paper_rSparse: paper3.rSparse });
-      t4.push({ blades, npFull: tau(npf), npSparse: tau(nps), spFull: tau(spf), spSparse: tau(sps),
-        paper_npFull: paper4.npFull, paper_npSparse: paper4.npSparse, paper_spFull: paper4.spFull, paper_spSparse: paper4.spSparse });
-    }
+  function showBlades(results, method, figures) {
+    const rows = results.filter((r) => r.ok).flatMap((r) => r.value.rows).sort((a, b) => a.blades - b.blades);
+    const errors = results.filter((r) => !r.ok).map((r) => r.error);
+    const paper = ctx.paper ?? results.find((r) => r.ok)?.value;
+    const p3 = paper?.table3 ?? paper?.paper_table3 ?? [];
+    const p4 = paper?.table4 ?? paper?.paper_table4 ?? [];
+    const p5 = paper?.table5 ?? paper?.paper_table5 ?? [];
+    const timeRows = (key, ratioKey) => rows.map((r) => {
+      const p = (key === 'measured' ? p3 : p5).find((x) => x[0] === r.blades);
+      return {
+        blades: r.blades, N: r.n, np_full: r[key][0], np_sparse: r[key][1], sp_full: r[key][2], sp_sparse: r[key][3],
+        r_full: r[ratioKey][0], r_sparse: r[ratioKey][1],
+        paper_np_full: p?.[1] ?? null, paper_np_sparse: p?.[2] ?? null, paper_sp_full: p?.[3] ?? null, paper_sp_sparse: p?.[4] ?? null,
+        paper_r_full: p?.[5] ?? null, paper_r_sparse: p?.[6] ?? null,
+        setting: `N-pass ${settingText(r.setting_npass)} (${r.figures_npass} fig.), single ${settingText(r.setting_single)} (${r.figures_single} fig.)`,
+        steps_npass: r.steps_npass, steps_single: r.steps_single,
+      };
+    });
     const d = (v) => (v === null || v === undefined ? '—' : duration(v));
-    const p = (v) => (v === null || v === undefined ? '*' : String(v));
-    const r = (v) => (Number.isFinite(v) ? fmt(v, 3) : '—');
-    const c3 = [
+    const r3 = (v) => (Number.isFinite(v) ? fmt(v, 3) : '—');
+    const timeCols = [
       { key: 'blades' }, { key: 'N' },
-      { key: 'npFull', label: 'N-pass full', format: d }, { key: 'npSparse', label: 'N-pass sparse', format: d },
-      { key: 'spFull', label: 'single full', format: d }, { key: 'spSparse', label: 'single sparse', format: d },
-      { key: 'rFull', label: 'single/N full', format: r }, { key: 'rSparse', label: 'single/N sparse', format: r },
-      { key: 'paper_npFull', label: 'paper N full (s)', format: p }, { key: 'paper_npSparse', label: 'paper N sparse', format: p },
-      { key: 'paper_spFull', label: 'paper single full', format: p }, { key: 'paper_spSparse', label: 'paper single sparse', format: p },
-      { key: 'paper_rFull', label: 'paper ratio full', format: p }, { key: 'paper_rSparse', label: 'paper ratio sparse', format: p },
+      { key: 'np_full', label: 'N-pass full', format: d }, { key: 'np_sparse', label: 'N-pass sparse', format: d },
+      { key: 'sp_full', label: 'single full', format: d }, { key: 'sp_sparse', label: 'single sparse', format: d },
+      { key: 'r_full', label: 'single/N full', format: r3 }, { key: 'r_sparse', label: 'single/N sparse', format: r3 },
+      { key: 'paper_np_full', label: 'paper N full (s)', format: opt }, { key: 'paper_np_sparse', label: 'paper N sparse', format: opt },
+      { key: 'paper_sp_full', label: 'paper single full', format: opt }, { key: 'paper_sp_sparse', label: 'paper single sparse', format: opt },
+      { key: 'paper_r_full', label: 'paper ratio full', format: opt }, { key: 'paper_r_sparse', label: 'paper ratio sparse', format: opt },
     ];
-    const c4 = [
-      { key: 'blades' },
-      { key: 'npFull', label: 'N-pass full', format: d }, { key: 'npSparse', label: 'N-pass sparse', format: d },
-      { key: 'spFull', label: 'single full', format: d }, { key: 'spSparse', label: 'single sparse', format: d },
-      { key: 'paper_npFull', label: 'paper N full (s)', format: p }, { key: 'paper_npSparse', label: 'paper N sparse', format: p },
-      { key: 'paper_spFull', label: 'paper single full', format: p }, { key: 'paper_spSparse', label: 'paper single sparse', format: p },
-    ];
-    const c5 = [
-      { key: 'blades' }, { key: 'npFull', label: 'paper N-pass full (s)', format: p }, { key: 'npSparse', label: 'N-pass sparse', format: p },
-      { key: 'spFull', label: 'single full', format: p }, { key: 'spSparse', label: 'single sparse', format: p },
-      { key: 'rFull', label: 'ratio full', format: p }, { key: 'rSparse', label: 'ratio sparse', format: p },
-    ];
-    const how = `${method.name}, ${accText(method)}, on ${FIT_PRESET} with 1, 3, 4, 5 blades`;
-    t345.replaceChildren(
-      el('h3', { text: `Table 3: FTM time, N-pass against single-pass, full against sparse (ours: ${how}; the paper: Hamming)` }),
-      dataTable({ name: 'table3', caption: 'Table 3', id: 'table3-data', columns: c3, rows: t3 }),
-      el('h3', { text: 'Table 4: time of one function evaluation' }),
-      el('p', { class: 'note', text: 'Ours: FTM integration time ÷ RHS evaluations, so it includes the integrator’s own work per evaluation. The paper’s 0.128 for one blade, N-pass full, is as printed (ten times its sparse value; probably 0.0128).' }),
-      dataTable({ name: 'table4', caption: 'Table 4', id: 'table4-data', columns: c4, rows: t4 }),
+    const t3 = timeRows('measured', 'ratio_measured');
+    const t5 = timeRows('predicted', 'ratio_predicted');
+    const t4 = rows.map((r) => {
+      const p = p4.find((x) => x[0] === r.blades);
+      return { blades: r.blades, np_full: r.tau[0], np_sparse: r.tau[1], sp_full: r.tau[2], sp_sparse: r.tau[3],
+        paper_np_full: p?.[1] ?? null, paper_np_sparse: p?.[2] ?? null, paper_sp_full: p?.[3] ?? null, paper_sp_sparse: p?.[4] ?? null };
+    });
+    const t4Cols = timeCols.filter((c) => !['N', 'r_full', 'r_sparse', 'paper_r_full', 'paper_r_sparse'].includes(c.key));
+    const settings = rows.map((r) => ({ blades: r.blades, setting: t3.find((x) => x.blades === r.blades).setting, steps_npass: r.steps_npass, steps_single: r.steps_single }));
+    const ops = results.find((r) => r.ok)?.value.ops;
+    fill(t345,
+      el('h3', { text: `Table 3: FTM time by ${method}, N-pass against single-pass, full against sparse (measured)` }),
+      errors.length ? el('p', { class: 'error', text: errors.join('\n') }) : null,
+      dataTable({ name: 'table3', caption: 'Table 3', id: 'table3-data', columns: timeCols, rows: t3 }),
+      dataTable({ name: 'table3-settings', caption: `Calibrated settings (${figures} figures, sparse evaluation; full takes the same steps)`, id: 'table3-settings',
+        columns: [{ key: 'blades' }, { key: 'setting' }, { key: 'steps_npass', label: 'steps N-pass (all columns)' }, { key: 'steps_single', label: 'steps single' }], rows: settings }),
+      el('h3', { text: 'Table 4: time of one function evaluation τ' }),
+      el('p', { class: 'note', text: 'The paper’s 0.128 for one blade, N-pass full, is as printed: ten times its sparse neighbour, most likely a misprint of 0.0128.' }),
+      dataTable({ name: 'table4', caption: 'Table 4', id: 'table4-data', columns: t4Cols, rows: t4 }),
       el('h3', { text: 'Table 5: time from the analysis, eqs. (12) and (13)' }),
-      el('p', { class: 'waiting', id: 'table5-waiting', text: 'Our Table 5 needs the timing model of eqs. (12)–(13) (σ steps, τ per evaluation, the times a and μ of one addition and one multiplication), which comes with the library’s study module (floquet_lab::study), not in this build. The paper’s values:' }),
-      dataTable({ name: 'table5-paper', caption: 'Table 5 (the paper’s)', id: 'table5-data', columns: c5, rows: TABLE5 }),
+      el('p', { class: 'note', text: `Our τ (Table 4), the calibrated step counts σ, and the measured times of one addition a = ${ops ? duration(ops.add) : '—'} and one multiplication μ = ${ops ? duration(ops.mul) : '—'}, in the paper's formulas (written for Hamming's method).` }),
+      dataTable({ name: 'table5', caption: 'Table 5', id: 'table5-data', columns: timeCols, rows: t5 }),
     );
     for (const c of charts) c.destroy();
-    figs.replaceChildren(el('h3', { text: 'Figures 1 to 4 (ours computed; the analysis curves of ours wait for the timing model)' }));
-    const xs = BLADES;
-    const col = (rows, k) => rows.map((x) => (Number.isFinite(x[k]) && x[k] > 0 ? x[k] : null));
+    figs.replaceChildren(el('h3', { text: 'Figures 1 to 4' }));
+    const xs = rows.map((r) => r.blades);
+    const col = (list, k) => xs.map((b) => { const v = list.find((x) => x.blades === b)?.[k]; return Number.isFinite(v) && v > 0 ? v : null; });
     const fig = (n, sparse) => {
-      const f = sparse ? 'Sparse' : 'Full';
+      const f = sparse ? 'sparse' : 'full';
       return lineChart(figs, {
-        name: `figure${n}`, title: `Fig. ${n}: CPU time for the FTM (sparseness ${sparse ? '' : 'not '}exploited)`,
-        x: { label: 'blades', ticks: BLADES }, y: { label: 'time (s)', log: true }, height: 300,
-        series: [{ label: 'paper N-pass (computer)' }, { label: 'paper single-pass (computer)' }, { label: 'paper N-pass (analysis)' }, { label: 'paper single-pass (analysis)' }, { label: 'ours N-pass' }, { label: 'ours single-pass' }],
-        data: [xs, col(TABLE3, `np${f}`), col(TABLE3, `sp${f}`), col(TABLE5, `np${f}`), col(TABLE5, `sp${f}`), col(t3, `np${f}`), col(t3, `sp${f}`)],
+        name: `figure${n}`, title: `Fig. ${n}: time for the FTM (sparseness ${sparse ? '' : 'not '}exploited)`,
+        x: { label: 'blades', ticks: xs }, y: { label: 'time (s)', log: true }, height: 300,
+        series: [{ label: 'paper N-pass (computer)' }, { label: 'paper single (computer)' }, { label: 'paper N-pass (analysis)' }, { label: 'paper single (analysis)' },
+          { label: 'ours N-pass (measured)' }, { label: 'ours single (measured)' }, { label: 'ours N-pass (analysis)' }, { label: 'ours single (analysis)' }],
+        data: [xs, col(t3, `paper_np_${f}`), col(t3, `paper_sp_${f}`), col(t5, `paper_np_${f}`), col(t5, `paper_sp_${f}`),
+          col(t3, `np_${f}`), col(t3, `sp_${f}`), col(t5, `np_${f}`), col(t5, `sp_${f}`)],
       });
     };
     const ratio = (n, sparse) => {
-      const f = sparse ? 'Sparse' : 'Full';
+      const f = sparse ? 'sparse' : 'full';
       return lineChart(figs, {
-        name: `figure${n}`, title: `Fig. ${n}: ratio of times single-pass / N-pass (sparseness ${sparse ? '' : 'not '}exploited)`,
-        x: { label: 'blades', ticks: BLADES }, y: { label: 'single-pass / N-pass' }, height: 260,
-        series: [{ label: 'paper (computer)' }, { label: 'paper (analysis)' }, { label: 'ours' }],
-        data: [xs, col(TABLE3, `r${f}`), col(TABLE5, `r${f}`), col(t3, `r${f}`)],
+        name: `figure${n}`, title: `Fig. ${n}: ratio single-pass / N-pass (sparseness ${sparse ? '' : 'not '}exploited)`,
+        x: { label: 'blades', ticks: xs }, y: { label: 'single-pass / N-pass' }, height: 300,
+        series: [{ label: 'paper (computer)' }, { label: 'paper (analysis)' }, { label: 'ours (measured)' }, { label: 'ours (analysis)' }],
+        data: [xs, col(t3, `paper_r_${f}`), col(t5, `paper_r_${f}`), col(t3, `r_${f}`), col(t5, `r_${f}`)],
       });
     };
-    charts = [fig(1, false), ratio(2, false), fig(3, true), ratio(4, true)];
+    charts = xs.length > 0 ? [fig(1, false), ratio(2, false), fig(3, true), ratio(4, true)] : [];
   }
 
   let autoRan = false;
-  return { activate(opts = {}) { if (opts.run || (opts.fromLink && !autoRan)) { autoRan = true; compute(); } } };
+  return { activate(opts = {}) { if (can && (opts.run || (opts.fromLink && !autoRan))) { autoRan = true; compute(); } } };
 }

@@ -1,10 +1,10 @@
 // Result: exponents, modes, multipliers on the complex plane, the FTM, statistics, the
 // Liouville and repeat checks and the time, for the configuration of the Model view.
-import { duration, el, fmt } from '../dom.js';
+import { duration, el, fill, fmt } from '../dom.js';
 import { dataTable, figureExports } from '../export.js';
 import { complexPlane } from '../plane.js';
 import { request } from '../state.js';
-import { ftmTasks } from '../compute.js';
+import { ftmTasks, settingText, studyTasks } from '../compute.js';
 import { track } from '../progress.js';
 
 /** The report as the CLI prints it with --json (typed arrays as plain lists). */
@@ -25,24 +25,46 @@ export function mountResult(section, ctx) {
   let lastKey = null;
   let running = null;
 
+  /** Calibrate the request to r digits (study::calibrate), then run it at that setting. */
+  async function calibrated(req, digits) {
+    const job = pool.submit(studyTasks([['calibrate', req, digits]]), `Calibration to ${digits} figures`);
+    running = { job };
+    const out = await track(job);
+    if (running?.job !== job || out.cancelled) return { cancelled: true };
+    const r = out.results[0];
+    if (!r.ok) return { error: r.error };
+    const c = r.value;
+    const note = `Calibrated: ${settingText(c.setting)} is the largest setting that gives ${c.target_figures} significant figures on every damping value ` +
+      `(reached ${c.figures}; ${c.tries.length} settings tried; against the library’s reference).`;
+    return { req: { ...req, ...c.setting }, note };
+  }
+
   async function compute(force) {
-    if (store.state.acc === 'digits') {
+    let req = request(store.state, cat);
+    const digits = store.state.acc === 'digits' ? store.state.digits : null;
+    if (digits !== null && !ctx.capabilities.includes('calibrate')) {
       body.hidden = true;
       error.hidden = false;
-      error.textContent = ctx.capabilities.includes('calibrate')
-        ? 'Calibration is available in the library, but this page does not call it yet.'
-        : 'Accuracy “calibrate to r digits” waits for the library’s study module (floquet_lab::study::calibrate), which is not in this build. Choose a tolerance or fixed steps in Model and method.';
+      error.textContent = 'Accuracy “calibrate to r digits” needs the study module (calibrate), which this build of the wasm module does not have. Choose a tolerance or fixed steps in Model and method.';
       status.textContent = 'Not computed.';
       return;
     }
-    const req = request(store.state, cat);
-    const key = JSON.stringify(req);
+    const key = JSON.stringify([req, digits]);
     if (!force && key === lastKey) return;
     if (running) running.job.cancel();
     lastKey = key;
-    status.textContent = 'Computing…';
     error.hidden = true;
     const t0 = performance.now();
+    let note = null;
+    if (digits !== null) {
+      status.textContent = `Calibrating to ${digits} figures…`;
+      const c = await calibrated(req, digits);
+      if (c.cancelled) { if (lastKey === key) { status.textContent = 'Cancelled.'; lastKey = null; } return; }
+      if (c.error) { fail(c.error); return; }
+      req = c.req;
+      note = c.note;
+    }
+    status.textContent = 'Computing…';
     const job = pool.submit(ftmTasks([req]), 'FTM');
     running = { job };
     const out = await track(job);
@@ -55,18 +77,19 @@ export function mountResult(section, ctx) {
       return;
     }
     const r = out.results[0];
-    if (!r.ok) {
-      body.hidden = true;
-      error.hidden = false;
-      error.textContent = r.error;
-      status.textContent = 'Failed.';
-      return;
-    }
-    show(r.value, wall);
+    if (!r.ok) { fail(r.error); return; }
+    show(r.value, wall, note);
     status.textContent = `Done in ${duration(wall)} (page round trip).`;
   }
 
-  function show(report, wall) {
+  function fail(text) {
+    body.hidden = true;
+    error.hidden = false;
+    error.textContent = text;
+    status.textContent = 'Failed.';
+  }
+
+  function show(report, wall, calibration) {
     const c = report.config;
     const N = report.n;
     const modes = report.modes.map((m, i) => ({
@@ -151,8 +174,9 @@ export function mountResult(section, ctx) {
       `${c.method}, ${c.scheme}, ${c.eval}${c.tol != null ? `, tol ${c.tol}` : ''}${c.steps != null ? `, ${c.steps} steps` : ''}.`;
     const raw = el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
       el('pre', { id: 'raw-json', text: JSON.stringify(plainReport(report), null, 2) }));
-    body.replaceChildren(
+    fill(body,
       el('p', { class: 'note', id: 'result-config', text: summary }),
+      calibration ? el('p', { class: 'boundary', id: 'result-calibration', text: calibration }) : null,
       report.note ? el('p', { class: 'note', text: report.note }) : null,
       el('div', { class: 'result-grid' },
         el('div', { class: 'col' }, modesTable, expTable, checks),

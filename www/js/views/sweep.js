@@ -6,20 +6,35 @@ import { dataTable, figureExports } from '../export.js';
 import { lineChart } from '../charts.js';
 import { request } from '../state.js';
 import { stateInput, syncInput } from '../fields.js';
-import { ftmTasks, leastDamped, linspace, modesByDof, runTasks } from '../compute.js';
+import { ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '../compute.js';
 import { stabilityMap } from '../stabmap.js';
 
-/** Where the largest damping changes sign between grid points (linear interpolation). */
-export function boundaries(xs, d) {
-  const out = [];
-  for (let i = 0; i + 1 < xs.length; i++) {
-    if (!Number.isFinite(d[i]) || !Number.isFinite(d[i + 1])) continue;
-    if ((d[i] > 0) !== (d[i + 1] > 0)) {
-      const x = xs[i] + (d[i] / (d[i] - d[i + 1])) * (xs[i + 1] - xs[i]);
-      out.push({ x, from: d[i] > 0 ? 'unstable' : 'stable', to: d[i + 1] > 0 ? 'unstable' : 'stable', between: [xs[i], xs[i + 1]] });
-    }
+/**
+ * The modes of a tracked sweep worth drawing: one of each conjugate pair (Im η ≥ 0 where the
+ * mode starts) and one of each set that n blades repeat, named by the degree of freedom of
+ * the report's mode it starts as, with its frequency per rev continued from there.
+ */
+export function distinctModes(tracked, reports) {
+  const first = reports.findIndex(Boolean);
+  if (first < 0) return [];
+  const kept = [];
+  for (const series of tracked.modes) {
+    const e0 = series[first];
+    if (!e0 || e0.im < -1e-12) continue;
+    if (kept.some((k) => Math.abs(k.e0.re - e0.re) < 1e-8 && Math.abs(k.e0.im - e0.im) < 1e-8)) continue;
+    // The report's mode it starts as: same damping, same frequency modulo 1.
+    const dist = (m) => Math.abs(m.damping - e0.re) + Math.abs(((m.frequency - Math.abs(e0.im)) % 1 + 1.5) % 1 - 0.5);
+    const mode = reports[first].modes.reduce((a, m) => (dist(m) < dist(a) ? m : a), reports[first].modes[0]);
+    // per rev = k + Im η or k − Im η at the start; continue it with the unwrapped Im η.
+    const sign = Math.abs((mode.per_rev - Math.round(mode.per_rev)) - mode.frequency) < 1e-9 ? 1 : -1;
+    const perRev = series.map((e) => (e ? mode.per_rev + sign * (e.im - e0.im) : null));
+    kept.push({ e0, dof: mode.dof, damping: series.map((e) => (e ? e.re : null)), perRev });
   }
-  return out;
+  for (const k of kept) {
+    const same = kept.filter((x) => x.dof === k.dof);
+    k.name = same.length > 1 ? `${k.dof}${same.indexOf(k) + 1}` : k.dof;
+  }
+  return kept;
 }
 
 export function mountSweep(section, ctx) {
@@ -82,22 +97,31 @@ export function mountSweep(section, ctx) {
 
   async function sweep1() {
     const s = store.state;
-    if (s.acc === 'digits') { st1.textContent = 'Calibration to r digits is not available in this build: choose a tolerance or steps in Model and method.'; return; }
+    if (s.acc === 'digits') { st1.textContent = 'A sweep runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
     const xs = linspace(s.s1a, s.s1b, s.s1n);
     const req = base();
     run1.disabled = true;
     st1.textContent = `Computing ${xs.length} points…`;
     const { cancelled, results, elapsed } = await runTasks(pool, `Sweep of ${s.s1}`, ftmTasks(xs.map((x) => withParams(req, { [s.s1]: x }))));
-    run1.disabled = false;
-    if (cancelled) { st1.textContent = 'Cancelled.'; return; }
+    if (cancelled) { run1.disabled = false; st1.textContent = 'Cancelled.'; return; }
     const reports = results.map((r) => (r.ok ? r.value : null));
     const failures = results.map((r, i) => (r.ok ? null : `${s.s1} = ${fmt(xs[i])}: ${r.error}`)).filter(Boolean);
-    const dofs = [...new Set(reports.filter(Boolean).flatMap((r) => [...modesByDof(r).keys()]))];
-    const byDof = reports.map((r) => (r ? modesByDof(r) : null));
-    const damp = dofs.map((d) => byDof.map((m) => m?.get(d)?.damping ?? null));
-    const freq = dofs.map((d) => byDof.map((m) => m?.get(d)?.per_rev ?? null));
-    const maxD = reports.map((r) => (r ? leastDamped(r).damping : NaN));
-    const bounds = boundaries(xs, maxD);
+    // The library follows the modes continuously across the sweep (study::sweep::track).
+    const points = xs.map((x, i) => ({
+      index: i, values: [x], exponents: reports[i]?.exponents ?? null,
+      margin: reports[i] ? leastDamped(reports[i]).damping : null, error: results[i].ok ? null : results[i].error,
+    }));
+    const tr = await runTasks(pool, 'Following the modes', studyTasks([['track_modes', points]]));
+    run1.disabled = false;
+    if (tr.cancelled) { st1.textContent = 'Cancelled.'; return; }
+    if (!tr.results[0].ok) { st1.textContent = `Following the modes failed: ${tr.results[0].error}`; return; }
+    const tracked = tr.results[0].value;
+    const modes = distinctModes(tracked, reports);
+    const margin = tracked.margin.map((m) => (m === null ? NaN : m));
+    const bounds = tracked.boundaries.map((b) => {
+      const i = xs.findIndex((x, k) => k > 0 && (xs[k - 1] - b) * (x - b) <= 0);
+      return { x: b, dir: i > 0 && margin[i - 1] < 0 ? 'stable → unstable' : 'unstable → stable' };
+    });
     for (const c of charts) c.destroy();
     out1.replaceChildren();
     const markers = bounds.map((b) => ({ x: b.x, label: `${fmt(b.x, 4)}` }));
@@ -105,25 +129,25 @@ export function mountSweep(section, ctx) {
     // One damping chart per mode, each on its own scale (the lag damping is a hundredth of
     // the flap's), then the frequencies together.
     charts = [
-      ...dofs.map((d, k) => lineChart(out1, { name: `sweep-${s.s1}-${d}-damping`, title: `${d} mode: damping Re η against ${s.s1}`,
-        x: { label: xl }, y: { label: 'Re η (per rad)' }, series: [{ label: `${d} mode`, style: k }], data: [xs, damp[k]], markers, hlines: [{ y: 0 }], height: 220 })),
+      ...modes.map((m, k) => lineChart(out1, { name: `sweep-${s.s1}-${m.name}-damping`, title: `${m.name} mode: damping Re η against ${s.s1}`,
+        x: { label: xl }, y: { label: 'Re η (per rad)' }, series: [{ label: `${m.name} mode`, style: k }], data: [xs, m.damping], markers, hlines: [{ y: 0 }], height: 220 })),
       lineChart(out1, { name: `sweep-${s.s1}-frequency`, title: `Frequency against ${s.s1}`, x: { label: xl }, y: { label: 'frequency (/rev)' },
-        series: dofs.map((d, k) => ({ label: `${d} mode`, style: k })), data: [xs, ...freq], markers, height: 220 }),
+        series: modes.map((m, k) => ({ label: `${m.name} mode`, style: k })), data: [xs, ...modes.map((m) => m.perRev)], markers, height: 220 }),
     ];
     const text = bounds.length === 0
-      ? `No stability boundary between ${fmt(xs[0])} and ${fmt(xs[xs.length - 1])}: every point is ${maxD.every((d) => !(d > 0)) ? 'stable' : maxD.every((d) => d > 0) ? 'unstable' : 'as computed'}.`
-      : `Stability boundary (max Re η = 0, linear between grid points): ${bounds.map((b) => `${s.s1} ≈ ${fmt(b.x, 5)} (${b.from} → ${b.to})`).join('; ')}.`;
+      ? `No stability boundary between ${fmt(xs[0])} and ${fmt(xs[xs.length - 1])}: every point is ${margin.every((d) => !(d > 0)) ? 'stable' : margin.every((d) => d > 0) ? 'unstable' : 'as computed'}.`
+      : `Stability boundary (max Re η = 0, linear between grid points): ${bounds.map((b) => `${s.s1} ≈ ${fmt(b.x, 5)} (${b.dir})`).join('; ')}.`;
     out1.prepend(el('p', { class: 'boundary', id: 'sweep-boundary', text }));
     const rows = xs.map((x, i) => {
       const row = { [s.s1]: x };
-      dofs.forEach((d, k) => { row[`${d}_damping`] = damp[k][i]; row[`${d}_per_rev`] = freq[k][i]; });
-      row.max_damping = Number.isFinite(maxD[i]) ? maxD[i] : null;
+      for (const m of modes) { row[`${m.name}_damping`] = m.damping[i]; row[`${m.name}_per_rev`] = m.perRev[i]; }
+      row.max_damping = Number.isFinite(margin[i]) ? margin[i] : null;
       row.error = results[i].ok ? '' : results[i].error;
       return row;
     });
     out1.append(dataTable({
-      name: `sweep-${s.s1}`, caption: `Sweep of ${s.s1}`, id: 'sweep-table',
-      columns: [{ key: s.s1, label: xl }, ...dofs.flatMap((d) => [{ key: `${d}_damping`, label: `${d} Re η`, cls: (v) => (v > 0 ? 'unstable' : '') }, { key: `${d}_per_rev`, label: `${d} /rev` }]),
+      name: `sweep-${s.s1}`, caption: `Sweep of ${s.s1}`, id: 'sweep-table', meta: { boundaries: tracked.boundaries },
+      columns: [{ key: s.s1, label: xl }, ...modes.flatMap((m) => [{ key: `${m.name}_damping`, label: `${m.name} Re η`, cls: (v) => (v > 0 ? 'unstable' : '') }, { key: `${m.name}_per_rev`, label: `${m.name} /rev` }]),
         { key: 'max_damping', label: 'max Re η' }, { key: 'error', label: 'error' }],
       rows,
     }));
@@ -132,7 +156,7 @@ export function mountSweep(section, ctx) {
 
   async function sweep2() {
     const s = store.state;
-    if (s.acc === 'digits') { st2.textContent = 'Calibration to r digits is not available in this build: choose a tolerance or steps in Model and method.'; return; }
+    if (s.acc === 'digits') { st2.textContent = 'A map runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
     if (s.mx === s.my) { st2.textContent = 'Choose two different parameters.'; return; }
     const xs = linspace(s.mxa, s.mxb, s.mxn);
     const ys = linspace(s.mya, s.myb, s.myn);
