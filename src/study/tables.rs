@@ -21,6 +21,9 @@ pub struct Table2Cell {
     pub exponents: Vec<C64>,
     pub damping_rel_error: Vec<f64>,
     pub modulus_rel_error: Vec<f64>,
+    pub frequency_rel_error: Vec<f64>,
+    /// max |Φ − Φ*| / max |Φ*|.
+    pub ftm_rel_error: f64,
     pub steps: u64,
     pub rejected: u64,
     pub a_evaluations: u64,
@@ -40,8 +43,9 @@ pub struct Table2Row {
     pub single: Option<Table2Cell>,
     /// Why a cell is missing.
     pub errors: Vec<String>,
-    /// single-pass time / N-pass time.
+    /// single-pass time / N-pass time, measured and as the time model predicts.
     pub single_over_npass: Option<f64>,
+    pub single_over_npass_predicted: Option<f64>,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -69,6 +73,8 @@ fn cell(c: &Calibration, tau: f64, kappa: f64, dim: usize) -> Table2Cell {
         exponents: c.run.exponents.clone(),
         damping_rel_error: c.accuracy.damping_rel_error.clone(),
         modulus_rel_error: c.accuracy.modulus_rel_error.clone(),
+        frequency_rel_error: c.accuracy.frequency_rel_error.clone(),
+        ftm_rel_error: c.accuracy.ftm_rel_error,
         steps: s.steps,
         rejected: s.rejected,
         a_evaluations: s.a_evaluations,
@@ -96,6 +102,7 @@ pub fn table2(cfg: &FtmConfig, methods: &[Method], target: u32) -> Result<Table2
             single: None,
             errors: Vec::new(),
             single_over_npass: None,
+            single_over_npass_predicted: None,
         };
         for scheme in [Scheme::NPass, Scheme::SinglePass] {
             let (tau, dim, m_cols) = if scheme == Scheme::NPass { (tau_n, n, 1) } else { (tau_s, n * n, n) };
@@ -115,6 +122,7 @@ pub fn table2(cfg: &FtmConfig, methods: &[Method], target: u32) -> Result<Table2
         }
         if let (Some(a), Some(b)) = (&row.npass, &row.single) {
             row.single_over_npass = Some(b.seconds / a.seconds);
+            row.single_over_npass_predicted = Some(b.predicted_seconds / a.predicted_seconds);
         }
         rows.push(row);
     }

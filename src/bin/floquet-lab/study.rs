@@ -516,22 +516,27 @@ fn print_report(t: &tables::Table2, b: &tables::BladeStudy) {
     }
     println!("\n## Table 2: every method calibrated to {} figures, one blade\n", t.target_figures);
     println!("The setting is the largest tolerance (or fewest steps) that gives the target on every damping value, robust over the two decades tighter (see `study calibrate`). Errors are relative errors of the damping (lag, flap). \"model\" is the generalised time model E·τ + S·D·κ.\n");
-    println!("| method | scheme | setting | figures | error lag | error flap | A(ψ) evaluations | µs per FTM | model µs | single/N-pass |");
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("| method | scheme | setting | figures | error lag | error flap | modulus error lag, flap | FTM error | A(ψ) evaluations | µs per FTM | model µs | single/N-pass measured, model |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in &t.rows {
         for (name, c) in [("N-pass", &r.npass), ("single", &r.single)] {
             if let Some(c) = c {
                 let e = &c.damping_rel_error;
+                let me = &c.modulus_rel_error;
                 println!(
-                    "| {} | {} | {} | {} | {:.2e} | {:.2e} | {} | {:.1} | {:.1} | {} |",
-                    r.method, name, c.setting.describe(), c.figures, e[0], e.get(2).copied().unwrap_or(f64::NAN), c.a_evaluations,
+                    "| {} | {} | {} | {} | {:.2e} | {:.2e} | {:.1e}, {:.1e} | {:.1e} | {} | {:.1} | {:.1} | {} |",
+                    r.method, name, c.setting.describe(), c.figures, e[0], e.get(2).copied().unwrap_or(f64::NAN),
+                    me[0], me.get(2).copied().unwrap_or(f64::NAN), c.ftm_rel_error, c.a_evaluations,
                     c.seconds * 1e6, c.predicted_seconds * 1e6,
-                    if name == "single" { r.single_over_npass.map(|x| format!("{x:.3}")).unwrap_or_default() } else { String::new() }
+                    match (name, r.single_over_npass, r.single_over_npass_predicted) {
+                        ("single", Some(a), Some(b)) => format!("{a:.3}, {b:.3}"),
+                        _ => String::new(),
+                    }
                 );
             }
         }
         for e in &r.errors {
-            println!("| {} | — | {e} | | | | | | | |", r.method);
+            println!("| {} | — | {e} | | | | | | | | | |", r.method);
         }
     }
     println!("\nThe paper's Table 2 (IBM 360/44):\n");
