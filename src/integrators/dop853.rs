@@ -3,7 +3,7 @@
 //! P. J. Prince & J. R. Dormand, "High order embedded Runge-Kutta formulae", J. Comput.
 //! Appl. Math. 7 (1981) 67-75; E. Hairer, S. P. Nørsett & G. Wanner, *Solving Ordinary
 //! Differential Equations I*, 2nd ed. (1993) §II.5 and §II.10, and Hairer's code DOP853
-//! (http://www.unige.ch/~hairer/software.html), whose coefficients (to 30 digits) are used.
+//! (<http://www.unige.ch/~hairer/software.html>), whose coefficients (to 30 digits) are used.
 //!
 //! # The formula
 //! Twelve stages (c = 0, c2..c11, 1) and an eighth-order solution with weights on stages
@@ -25,7 +25,7 @@
 //! fac = err^(1/8)/safe clipped to [1/6, 1/0.333], safe = 0.9, β = 0 (no PI term),
 //! h_new = h/fac; after a rejection h_new = h / min(1/0.333, err^(1/8)/0.9) and no growth
 //! on the next accepted step; accept if err ≤ 1. Starting step (unless `Options::h_init`)
-//! by the shared [`super::initial_step`] with HINIT's exponent 1/IORD = 1/8; that helper
+//! by the shared `initial_step` helper with HINIT's exponent 1/IORD = 1/8; that helper
 //! uses RMS norms and a 1e-5 threshold where Hairer's HINIT uses plain 2-norms and 1e-10, so
 //! the first step can differ from DOP853's by about a factor n^(1/16). The last step is stretched
 //! or shortened to end at t1 when t + 1.01h passes it. hmax = `Options::h_max` (DOP853:

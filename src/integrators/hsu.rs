@@ -10,7 +10,7 @@
 //!
 //! Differences from the 1970s codes: they summed a truncated Taylor series with a fixed
 //! number of terms N_j for each exponential; here the exponential is the scaling-and-squaring
-//! Padé [9/9] of [`super::dense::Expm`], accurate to rounding for any h‖C‖, so the only
+//! Padé [9/9] of `dense::Expm`, accurate to rounding for any h‖C‖, so the only
 //! error left is the O(h²) of the constant-parameter approximation.
 //!
 //! Linear-only (see [`super::magnus`]). Reads `fixed_steps` (K, required). K + 1 A(t)

@@ -13,7 +13,7 @@
 //!   Ω = α₁ + α₃/12 + (1/240)[−20α₁ − α₃ + C₁, α₂ + C₂].
 //!
 //! The exponential is the allocation-free scaling-and-squaring Padé [9/9] of
-//! [`super::dense::Expm`]. Since the commutators are traceless, tr Ω is the Gauss quadrature
+//! `dense::Expm`. Since the commutators are traceless, tr Ω is the Gauss quadrature
 //! of ∫ tr A, so det Φ = exp ∫ tr A (Liouville) holds to quadrature and rounding error.
 //!
 //! These methods need A itself: they are linear-only. [`Integrator::integrate`] on a general
@@ -21,7 +21,7 @@
 //! required), `max_steps`, `max_rhs`, `deadline`. `Stats::rhs_evaluations` counts A(t)
 //! evaluations (one per Gauss point: 2K for order 4, 3K for order 6).
 //!
-//! The step driver [`exponential_steps`] is shared with Hsu's method ([`super::hsu`]).
+//! The step driver `exponential_steps` is shared with Hsu's method ([`super::hsu`]).
 
 use super::dense::{commutator, propagate, Expm};
 use super::{all_finite, check_budget, IntegrationError, Integrator, LinearOde, MethodInfo, OdeSystem, Options, Stats};

@@ -141,9 +141,9 @@ pub struct FourierOrbit {
     pub samples: usize,
     /// Largest |series − integrated orbit| at azimuths between the samples.
     pub truncation_error: f64,
-    /// cos coefficients, `a[c][k]`, k = 0..=H (a[c][0] is the mean).
+    /// cos coefficients, `a[c][k]`, k = 0..=H (`a[c][0]` is the mean).
     pub a: [Vec<f64>; 4],
-    /// sin coefficients, `b[c][k]` (b[c][0] = 0).
+    /// sin coefficients, `b[c][k]` (`b[c][0]` = 0).
     pub b: [Vec<f64>; 4],
 }
 

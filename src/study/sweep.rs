@@ -190,7 +190,7 @@ pub struct Sweep {
     pub points: Vec<Point>,
     /// One-parameter sweeps: the modes followed along the axis.
     pub tracked: Option<Tracked>,
-    /// Two-parameter sweeps: margin[i][j] at (axis 0 value i, axis 1 value j).
+    /// Two-parameter sweeps: `margin[i][j]` at (axis 0 value i, axis 1 value j).
     pub map: Option<Vec<Vec<Option<f64>>>>,
     pub failed: usize,
 }
