@@ -110,19 +110,6 @@ fn oscillator_exact(t: f64) -> [f64; 2] {
     [phi.cos() * 1.0 + phi.sin() * 0.0, -phi.sin()]
 }
 
-/// A nonlinear problem: the Kepler-free logistic y' = y(1 − y) + cos t·0.1, reference from
-/// a very tight DOPRI5 run.
-struct Logistic;
-impl OdeSystem for Logistic {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
-        dy[0] = y[0] * (1.0 - y[0]) + 0.1 * t.cos();
-        dy[1] = -y[1] + y[0] * y[0];
-    }
-}
-
 fn err_max(a: &[f64], b: &DMatrix<f64>) -> f64 {
     let mut e = 0.0f64;
     for i in 0..2 {
