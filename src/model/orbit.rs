@@ -16,6 +16,9 @@ const ORBIT_ATOL: f64 = 1e-14;
 /// Newton shooting stops when max |y(2π) − y0| is below this.
 const SHOOT_TOL: f64 = 1e-12;
 const SHOOT_MAX_ITER: usize = 40;
+/// Largest |β|, |ζ|, |β′|, |ζ′| an orbit start may have: far beyond any trimmed rotor, and
+/// a fast exit when shooting runs away near a resonance.
+const SHOOT_AMPLITUDE_LIMIT: f64 = 1.5;
 /// Fourier truncation target: largest deviation of the series from the integrated orbit.
 const FOURIER_TARGET: f64 = 1e-12;
 
@@ -28,6 +31,8 @@ pub enum OrbitError {
     Integration(#[from] IntegrationError),
     #[error("periodic orbit is singular: the monodromy matrix has a multiplier at 1 (no isolated orbit)")]
     Singular,
+    #[error("periodic orbit diverged: Newton shooting reached |y(0)| = {amplitude:.3} (> {limit} rad, rad/rev) after {iterations} iterations; a 1/rev resonance (ωζ or p near 1) or an unstable trim")]
+    Diverged { amplitude: f64, limit: f64, iterations: usize },
     #[error("Fourier series of the orbit did not reach {target:e} (reached {reached:e} with {samples} samples)")]
     Fourier { target: f64, reached: f64, samples: usize },
 }
@@ -113,8 +118,9 @@ pub fn shoot(blade: &Blade, guess: [f64; 4], deadline: Option<f64>) -> Result<Sh
         for i in 0..4 {
             y0[i] += scale * delta[i];
         }
-        if !y0.iter().all(|v| v.is_finite()) {
-            break;
+        let amplitude = y0.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if !(amplitude <= SHOOT_AMPLITUDE_LIMIT) {
+            return Err(OrbitError::Diverged { amplitude, limit: SHOOT_AMPLITUDE_LIMIT, iterations: it + 1 });
         }
     }
     Err(OrbitError::NotConverged { residual: last_res, iterations: SHOOT_MAX_ITER, limit: SHOOT_MAX_ITER })
