@@ -82,6 +82,20 @@ function markerPlugin(spec) {
   };
 }
 
+/**
+ * Log axes: ticks and grid lines at whole decades only (uPlot's minor ones, 2…9 per decade,
+ * crowd into grey bands), every k-th decade when they would be closer than 28 px.
+ */
+const decades = (u, axisIdx, min, max) => {
+  const a = Math.ceil(Math.log10(min) - 1e-9);
+  const b = Math.floor(Math.log10(max) + 1e-9);
+  const px = (axisIdx === 0 ? u.bbox.width : u.bbox.height) / devicePixelRatio;
+  const step = Math.max(1, Math.ceil(((b - a + 1) * 28) / Math.max(px, 1)));
+  const out = [];
+  for (let k = a; k <= b; k += step) out.push(10 ** k);
+  return out;
+};
+
 function axisValues(log) {
   return (u, splits) => splits.map((v) => (v === null ? '' : log ? fmt(v, 2) : fmt(v, 4)));
 }
@@ -110,8 +124,9 @@ export function lineChart(container, spec) {
     },
     axes: [
       { label: spec.x.label, labelFont: AXIS_FONT, font: FONT, size: 44, values: axisValues(spec.x.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' },
-        ...(spec.x.ticks ? { splits: () => spec.x.ticks } : {}) },
-      { label: spec.y.label, labelFont: AXIS_FONT, font: FONT, size: 76, values: axisValues(spec.y.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' } },
+        ...(spec.x.ticks ? { splits: () => spec.x.ticks } : {}), ...(spec.x.log ? { splits: decades } : {}) },
+      { label: spec.y.label, labelFont: AXIS_FONT, font: FONT, size: 76, values: axisValues(spec.y.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' },
+        ...(spec.y.log ? { splits: decades } : {}) },
     ],
     series: [
       { label: spec.x.label, value: (u, v) => fmt(v, 6) },

@@ -82,7 +82,7 @@ export function mountSweep(section, ctx) {
   section.append(
     el('div', { class: 'view-head' }, el('h2', { text: 'Sweep' }),
       el('div', { class: 'actions' }, el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() }))),
-    el('p', { class: 'note', text: 'Every point is one FTM of the configuration in Model and method with the swept parameter(s) changed, computed on all cores. Modes are followed by their degree of freedom (lag, flap); with n blades each shows its least damped copy.' }),
+    el('p', { class: 'note', text: 'Every point is one FTM of the configuration in Model and method with the swept parameter(s) changed, computed on all cores. The library follows each mode continuously along a one-parameter sweep (study::sweep::track); a mode is named by the degree of freedom it starts as, and n blades’ repeated copies are shown once. The map colours each point by its least damped mode.' }),
     el('div', { class: 'sweep-panels' },
       el('section', { class: 'panel', 'aria-labelledby': 'sweep1-h' }, el('h3', { id: 'sweep1-h', text: 'One parameter' }), c1.wrap, el('div', { class: 'actions' }, run1), st1, out1),
       el('section', { class: 'panel', 'aria-labelledby': 'sweep2-h' }, el('h3', { id: 'sweep2-h', text: 'Two parameters: stability map' }), c2.wrap, el('div', { class: 'actions' }, run2), st2, out2)),
