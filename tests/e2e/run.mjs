@@ -488,6 +488,28 @@ const tests = {
     await context.close();
   },
 
+  async 'Learn: equations render and guided examples set a case and compute it'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=learn' });
+    const maths = await page.locator('#view-learn math').count();
+    check(maths >= 6, `the Learn view has ${maths} equations`);
+    const h = await page.locator('#view-learn math').first().evaluate((m) => m.getBoundingClientRect().height);
+    check(h > 10, `MathML is not laid out (height ${h})`);
+    await page.click('#example-hover');
+    check((await resultDone(page)).startsWith('Done'), 'the hover example did not compute');
+    check((await pageReport(page)).config.preset === 'hover', 'the hover example did not set the preset');
+    await page.click('#tab-learn');
+    await page.click('#example-calibrate');
+    check((await resultDone(page)).startsWith('Done'), 'the calibration example did not compute');
+    check(/gives 3 significant figures/.test(await page.locator('#result-calibration').textContent()), 'the calibration example shows no calibration');
+    check((await pageReport(page)).config.method === 'hamming', 'the calibration example did not run Hamming');
+    await page.click('#tab-learn');
+    await page.click('#example-lag-boundary');
+    await page.waitForFunction(() => /^25 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 60_000 });
+    check(/th0 ≈ 0\.3\d+ \(stable → unstable\)/.test(await page.locator('#sweep-boundary').textContent()), `the lag-boundary example: "${await page.locator('#sweep-boundary').textContent()}"`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
   async 'a screenshot of every view at 1366×768'({ browser, url }) {
     const { page, context, problems } = await openPage(browser, url);
     await shot(page, 'model');

@@ -12,6 +12,8 @@ const EXAMPLES = [
     state: { preset: 'hover', s1: 'th0', s1a: 0, s1b: 0.6, s1n: 25 }, view: 'sweep', run: true },
   { id: 'blades', title: 'Five blades, sparse', text: 'paper-5-blade: N = 20, the single-blade exponents repeated five times (see the repeat check), A(ψ) 50 nonzeros of 400.',
     state: { preset: 'paper-5-blade', eval: 'sparse' }, view: 'result' },
+  { id: 'calibrate', title: 'Three significant figures, as the paper asked', text: 'Hamming’s method on paper-fitted, its tolerance calibrated to the largest that gives 3 figures on every damping value; compare the exponents with Table 2.',
+    state: { preset: 'paper-fitted', method: 'hamming', acc: 'digits', digits: 3 }, view: 'result', needs: 'calibrate' },
   { id: 'passes', title: 'N-pass against single-pass', text: 'The Paper view times both schemes, full and sparse, for 1 to 5 blades, beside the paper’s Tables 3 and 4.',
     state: { preset: 'paper-fitted' }, view: 'paper', run: true },
 ];
@@ -24,6 +26,8 @@ export function mountLearn(section, ctx) {
   const presets = new Set(cat.presets.map((p) => p.name));
   for (const ex of EXAMPLES) {
     if (!presets.has(ex.state.preset)) continue;
+    if (ex.state.method && !cat.methods.some((m) => m.name === ex.state.method)) continue;
+    if (ex.needs && !ctx.capabilities.includes(ex.needs)) continue;
     const button = el('button', { type: 'button', class: 'example', id: `example-${ex.id}`, onclick: () => {
       const reset = { blades: null, variant: null, trim: null, method: null, scheme: null, eval: null, acc: 'default' };
       for (const p of cat.params) reset[`p.${p.name}`] = null;

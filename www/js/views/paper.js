@@ -104,7 +104,7 @@ export function mountPaper(section, ctx) {
             lag: up[0] ? eta(up[0][0]) : '—', flap: up[1] ? eta(up[1][0]) : '—',
             rel_1: c.damping_rel_error[refUp[0]?.[1]] ?? null, rel_2: c.damping_rel_error[refUp[1]?.[1]] ?? null,
             figures: c.figures, mod_1: c.modulus_rel_error[refUp[0]?.[1]] ?? null, mod_2: c.modulus_rel_error[refUp[1]?.[1]] ?? null,
-            steps: c.steps, a_evaluations: c.a_evaluations, seconds: c.seconds, predicted: c.predicted_seconds,
+            steps: c.steps, a_evaluations: c.a_evaluations, seconds: c.seconds, predicted: c.predicted_seconds, ftm_error: c.ftm_rel_error ?? null,
           };
         };
         const np = row.npass ? cellRow(row.npass, 'n-pass') : null;
@@ -112,6 +112,8 @@ export function mountPaper(section, ctx) {
         const base = sp ?? np ?? { source: 'ours', method: row.method, setting: row.errors.join('; ') };
         ours.push({ ...base, scheme: sp && np ? 'both (exponents: single-pass)' : base.scheme,
           npass: np?.seconds ?? null, single: sp?.seconds ?? null, ratio: row.single_over_npass,
+          ratio_predicted: row.single_over_npass_predicted ?? null, a_np: np?.a_evaluations ?? null, a_sp: sp?.a_evaluations ?? null,
+          ftm_error: sp?.ftm_error ?? np?.ftm_error ?? null,
           setting: [np ? `N-pass ${np.setting}` : null, sp ? `single ${sp.setting}` : null, ...row.errors].filter(Boolean).join('; ') });
       }
     }
@@ -122,6 +124,8 @@ export function mountPaper(section, ctx) {
       { key: 'rel_1', label: '|x−x*|/|x| lag', format: num(2) }, { key: 'rel_2', label: '|x−x*|/|x| flap', format: num(2) },
       { key: 'figures', label: 'sig. fig.' }, { key: 'mod_1', label: 'modulus err. lag', format: num(2) }, { key: 'mod_2', label: 'modulus err. flap', format: num(2) },
       { key: 'npass', label: 'time N-pass', format: time }, { key: 'single', label: 'time single', format: time }, { key: 'ratio', label: 'single/N', format: num(3) },
+      { key: 'ratio_predicted', label: 'single/N (time model)', format: num(3) },
+      { key: 'a_np', label: 'A evals N-pass' }, { key: 'a_sp', label: 'A evals single' }, { key: 'ftm_error', label: 'FTM rel. error', format: num(2) },
     ];
     const d = (a, b) => `${fmt(a, 7)} vs ${b}`;
     const p0 = paper[0];
