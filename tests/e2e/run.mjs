@@ -9,7 +9,7 @@
 import { execFileSync, spawn } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { fileURLToPath, pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
@@ -508,6 +508,56 @@ const tests = {
     check(/th0 ≈ 0\.3\d+ \(stable → unstable\)/.test(await page.locator('#sweep-boundary').textContent()), `the lag-boundary example: "${await page.locator('#sweep-boundary').textContent()}"`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
+  },
+
+  async 'URL codec: random valid states round-trip, random garbage decodes to valid values'({ browser, url }) {
+    const { page, context } = await openPage(browser, url);
+    // The catalogue as the page has it, then the codec itself (www/js/state.js) in Node.
+    const cat = await page.evaluate(async () => {
+      const w = new Worker('js/worker.js', { type: 'module' });
+      return new Promise((resolve) => { w.onmessage = (e) => { if (e.data.type === 'ready') { w.terminate(); resolve(e.data.catalogue); } }; });
+    });
+    await context.close();
+    const codec = await import(pathToFileURL(path.join(WWW, 'js', 'state.js')).href);
+    const fields = codec.schema(cat);
+    let seed = 12345;
+    const rand = () => { seed = (seed * 1103515245 + 12345) % 2147483648; return seed / 2147483648; };
+    const pick = (a) => a[Math.floor(rand() * a.length)];
+    const valid = (f, state) => {
+      if (f.kind === 'enum') return pick(f.values);
+      if (f.kind === 'list') return f.values.filter(() => rand() < 0.5);
+      const b = f.bounds ? f.bounds(state) : f;
+      const v = b.min + rand() * (b.max - b.min);
+      return f.kind === 'int' ? Math.round(v) : v;
+    };
+    for (let n = 0; n < 2000; n++) {
+      const state = {};
+      for (const f of fields) state[f.key] = rand() < 0.3 ? f.fallback(state) : valid(f, state);
+      const { state: back, messages } = codec.decode(fields, codec.encode(fields, state));
+      check(messages.length === 0, `a valid state gives messages: ${messages.join('; ')}`);
+      for (const f of fields) {
+        check(JSON.stringify(back[f.key]) === JSON.stringify(state[f.key]), `${f.key}: ${JSON.stringify(state[f.key])} came back as ${JSON.stringify(back[f.key])}`);
+      }
+    }
+    const junk = ['', 'v=1', '=', '&&&', 'v=1&p.mu=1e999', 'v=1&p.mu=0x10', 'v=1&p.mu=%ZZ', 'v=1&blades=2.5', 'v=1&blades=-0', 'v=1&cm=rk4,rk4', 'v=1&view=__proto__', 'v=1&__proto__=1', 'v=1&constructor=x', 'v=1&p.mu=NaN', 'v=1&p.mu=Infinity', 'v=1&p.mu= 0.1', 'v=1&tol=1e-300'];
+    for (let n = 0; n < 3000; n++) {
+      const keys = [...fields.map((f) => f.key), 'v', 'x', '__proto__'];
+      const chars = 'v=1&.,-+e0123456789abcxyz%_';
+      const parts = Array.from({ length: Math.floor(rand() * 6) }, () => `${pick(keys)}=${Array.from({ length: Math.floor(rand() * 8) }, () => pick([...chars])).join('')}`);
+      junk.push(`v=1&${parts.join('&')}`);
+    }
+    for (const text of junk) {
+      const { state } = codec.decode(fields, `#${text}`);
+      for (const f of fields) {
+        const v = state[f.key];
+        if (v === null) continue;
+        let ok = true;
+        try { codec.parseField(f, Array.isArray(v) ? v.join(',') : String(v), state); } catch { ok = false; }
+        check(ok, `"${text}" decoded ${f.key} to the invalid ${JSON.stringify(v)}`);
+      }
+      check(!Object.prototype.hasOwnProperty.call(Object.prototype, 'polluted'), 'the prototype was polluted');
+    }
+    console.log(`      2000 random states round-tripped; ${junk.length} malformed links decoded to valid values`);
   },
 
   async 'a screenshot of every view at 1366×768'({ browser, url }) {
