@@ -19,6 +19,7 @@ USAGE:
   floquet-lab methods [--json]     list the integration methods
   floquet-lab presets [--json]     list the presets
   floquet-lab params [--json]      list the model parameters with units, defaults and ranges
+  floquet-lab catalogue            every parameter, preset, method and limit as one JSON object
   floquet-lab study CMD [OPTIONS]  the paper's study: tables 2-5, figures, calibration,
                                    work-precision, sweeps (`floquet-lab study help`)
   floquet-lab help                 this text
@@ -92,11 +93,15 @@ fn run() -> Result<(), Failure> {
         "presets" => listing(&mut parser, List::Presets),
         "params" => listing(&mut parser, List::Params),
         "study" => study::main(&mut parser),
+        "catalogue" => {
+            println!("{}", serde_json::to_string(&api::catalogue()).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
+            Ok(())
+        }
         "help" => {
             print!("{USAGE}");
             Ok(())
         }
-        other => Err(bad(format!("unknown command '{other}'; commands: ftm, methods, presets, params, help"))),
+        other => Err(bad(format!("unknown command '{other}'; commands: ftm, methods, presets, params, catalogue, study, help"))),
     }
 }
 
