@@ -209,6 +209,8 @@ cmd_test() {
         say "npm ci in tests/e2e"
         (cd tests/e2e && npm ci --no-audit --no-fund) || die "npm ci in tests/e2e failed"
     fi
+    say "URL codec fuzz test (10^5 links)"
+    node tests/e2e/fuzz-url.mjs 100000
     FLOQUET_CLI=$ROOT/target/release/floquet-lab node tests/e2e/run.mjs
 }
 
