@@ -211,6 +211,8 @@ cmd_test() {
     fi
     say "URL codec fuzz test (10^5 links)"
     node tests/e2e/fuzz-url.mjs 100000
+    say "WebAssembly against native: same steps, FTMs within 1e-12"
+    FLOQUET_CLI=$ROOT/target/release/floquet-lab node tests/e2e/determinism.mjs
     FLOQUET_CLI=$ROOT/target/release/floquet-lab node tests/e2e/run.mjs
 }
 
