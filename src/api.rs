@@ -507,7 +507,32 @@ pub struct Catalogue {
     pub tol_max: f64,
     pub steps_max: u64,
     pub blades_max: usize,
+    /// What an unset field of a request becomes.
+    pub defaults: Defaults,
+    /// Significant figures a calibration may target.
+    pub figures_min: u32,
+    pub figures_max: u32,
+    /// Bounded-work limits: (min, max, default) of max_steps, max_evaluations, budget_seconds.
+    pub max_steps: (u64, u64, u64),
+    pub max_evaluations: (u64, u64, u64),
+    pub budget_seconds: (f64, f64, f64),
+    /// The controls each trim mode finds (the others are taken as given).
+    pub trim_unknowns: Vec<(&'static str, Vec<&'static str>)>,
 }
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Defaults {
+    pub preset: &'static str,
+    pub method: &'static str,
+    pub scheme: &'static str,
+    pub eval: &'static str,
+    pub tol: f64,
+    pub steps: u64,
+}
+
+/// Target figures of calibrations: 1 to 12.
+pub const FIGURES_MIN: u32 = 1;
+pub const FIGURES_MAX: u32 = 12;
 
 pub fn catalogue() -> Catalogue {
     Catalogue {
@@ -522,5 +547,19 @@ pub fn catalogue() -> Catalogue {
         tol_max: TOL_MAX,
         steps_max: STEPS_MAX,
         blades_max: BLADES_MAX,
+        defaults: Defaults {
+            preset: DEFAULT_PRESET,
+            method: DEFAULT_METHOD.name(),
+            scheme: Scheme::SinglePass.name(),
+            eval: EvalMode::Sparse.name(),
+            tol: DEFAULT_TOL,
+            steps: DEFAULT_STEPS,
+        },
+        figures_min: FIGURES_MIN,
+        figures_max: FIGURES_MAX,
+        max_steps: (1, MAX_STEPS_LIMIT, DEFAULT_MAX_STEPS),
+        max_evaluations: (1, MAX_EVALUATIONS_LIMIT, DEFAULT_MAX_EVALUATIONS),
+        budget_seconds: (BUDGET_SECONDS_MIN, BUDGET_SECONDS_MAX, DEFAULT_BUDGET_SECONDS),
+        trim_unknowns: TrimMode::ALL.iter().map(|(m, n)| (*n, m.unknowns().to_vec())).collect(),
     }
 }

@@ -30,6 +30,17 @@ impl crate::named::Named for TrimMode {
     const ALL: &'static [(TrimMode, &'static str)] = &[(TrimMode::Fixed, "fixed"), (TrimMode::Thrust, "thrust"), (TrimMode::MomentPropulsive, "moment-propulsive")];
 }
 
+impl TrimMode {
+    /// The controls this mode solves for.
+    pub fn unknowns(self) -> &'static [&'static str] {
+        match self {
+            TrimMode::Fixed => &[],
+            TrimMode::Thrust => &["th0"],
+            TrimMode::MomentPropulsive => &["th0", "thc", "ths", "lam"],
+        }
+    }
+}
+
 /// Trim residual target (C_T/σ, β1c, β1s in rad, λ).
 const TRIM_TOL: f64 = 1e-11;
 pub const TRIM_MAX_ITER: usize = 30;

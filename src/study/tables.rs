@@ -143,7 +143,8 @@ pub fn table2(cfg: &FtmConfig, methods: &[Method], target: u32) -> Result<Table2
 /// The methods the paper ran (Table 2 and its text), as this program names them.
 pub const PAPER_METHODS: &[&str] = &["rkgill", "rkf45", "dverk", "hamming", "abm4", "drebs4", "drebs8", "gear", "shampine-gordon", "hsu"];
 
-fn table2_findings(t: &Table2) -> Vec<String> {
+/// The findings of a Table 2 (also for a table assembled from rows computed apart).
+pub fn table2_findings(t: &Table2) -> Vec<String> {
     let mut f = Vec::new();
     // Among the paper's own methods first: its claim was about them.
     let paper_rows: Vec<&Table2Row> = t.rows.iter().filter(|r| PAPER_METHODS.contains(&r.method)).collect();
@@ -297,7 +298,8 @@ pub fn blade_study(cfg: &FtmConfig, method: Method, blades: &[usize], target: u3
     Ok(s)
 }
 
-fn blade_findings(s: &BladeStudy) -> Vec<String> {
+/// The findings of a blade study (also for one assembled from rows computed apart).
+pub fn blade_findings(s: &BladeStudy) -> Vec<String> {
     let mut f = Vec::new();
     let fmt_ratios = |k: usize| {
         s.rows.iter().map(|r| format!("{} blades {:.3}", r.blades, r.ratio_measured[k])).collect::<Vec<_>>().join(", ")
