@@ -201,6 +201,24 @@ const tests = {
     await context.close();
   },
 
+  async 'a crashed worker is reported and replaced, and the page keeps computing'({ browser, url }) {
+    const { page, context } = await openPage(browser, url);
+    const workers = page.workers();
+    check(workers.length >= 1, 'no compute worker is running');
+    // An uncaught error in the worker's global scope: the browser fires "error" on the Worker.
+    await workers[0].evaluate(() => { setTimeout(() => { throw new Error('injected crash'); }, 0); });
+    await page.waitForFunction(() => [...document.querySelectorAll('#notices .notice')].some((n) => /crashed/.test(n.textContent)), null, { timeout: 10_000 });
+    const status = await page.locator('#app-status').textContent();
+    check(status === 'Ready.', `after the crash the page says "${status}"`);
+    // Every worker, the fresh one included, still computes: a 4-point sweep uses them all.
+    await page.click('#tab-result');
+    check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute after the crash');
+    const r = await pageReport(page);
+    check(r.exponents.length === 4, `after the crash the report has ${r.exponents.length} exponents`);
+    check(page.workers().length >= workers.length, `${page.workers().length} workers after the crash, ${workers.length} before`);
+    await context.close();
+  },
+
   async 'tabs work from the keyboard (arrows, Home, End)'({ browser, url }) {
     const { page, context } = await openPage(browser, url);
     await page.focus('#tab-model');

@@ -104,4 +104,4 @@ const pool = new WorkerPool(navigator.hardwareConcurrency, (info) => {
 }, (error) => {
   statusLine.textContent = 'Unavailable.';
   notice(error);
-});
+}, (text) => notice(text));

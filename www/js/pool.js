@@ -62,11 +62,13 @@ export class WorkerPool {
    * @param {number} size  workers (defaults to the machine's cores)
    * @param {(info) => void} onReady  once, with {version, catalogue, capabilities} of the first worker
    * @param {(error: string) => void} onFatal  the wasm module or the worker script cannot load
+   * @param {(text: string) => void} [onNotice]  a worker crashed and was replaced
    */
-  constructor(size, onReady, onFatal) {
+  constructor(size, onReady, onFatal, onNotice = () => {}) {
     this.size = Math.max(1, Math.min(size || navigator.hardwareConcurrency || 2, 64));
     this.onReady = onReady;
     this.onFatal = onFatal;
+    this.onNotice = onNotice;
     this.readyOnce = false;
     this.broken = false;
     this.queue = [];
@@ -82,7 +84,18 @@ export class WorkerPool {
     worker.addEventListener('message', (event) => this.receive(slot, event.data));
     worker.addEventListener('error', (event) => {
       event.preventDefault();
-      this.fail(`the compute worker failed: ${event.message || 'could not load worker.js'}`);
+      // Before it was ready: the script or the module cannot load, and no worker will.
+      if (!slot.ready) {
+        this.fail(`the compute worker failed: ${event.message || 'could not load worker.js'}`);
+        return;
+      }
+      // A worker that ran and then crashed: its task fails, a fresh worker takes its place.
+      const why = `a compute worker crashed (${event.message || 'unknown error'}); a fresh worker was started`;
+      const task = slot.task;
+      this.replace(slot);
+      this.onNotice(why);
+      if (task) task.job.settle(task.index, { ok: false, error: why });
+      this.pump();
     });
     slot.worker = worker;
     slot.task = null;
