@@ -219,6 +219,18 @@ const tests = {
     await context.close();
   },
 
+  async 'a sweep with a failing point marks it and completes the rest'({ browser, url }) {
+    // ωζ = 1 at μ = 0.4 is a 1/rev lag resonance: no periodic orbit, the library refuses it.
+    const { page, context } = await openPage(browser, url, { hash: '#v=1&view=sweep&preset=paper-nearest&s1=wz&s1a=0.9&s1b=1.1&s1n=3' });
+    await page.click('#sweep-run');
+    await page.waitForFunction(() => /points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 60_000 });
+    const status = await page.locator('#sweep-status').textContent();
+    check(/3 points in .*1 failed .*wz = 1.*orbit/.test(status), `the sweep status does not mark the failed point: "${status}"`);
+    const rows = await page.locator('#sweep-table tbody tr').count();
+    check(rows === 3, `the sweep table has ${rows} rows, not 3`);
+    await context.close();
+  },
+
   async 'tabs work from the keyboard (arrows, Home, End)'({ browser, url }) {
     const { page, context } = await openPage(browser, url);
     await page.focus('#tab-model');
