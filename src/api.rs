@@ -431,7 +431,7 @@ pub fn run_ftm(cfg: &FtmConfig) -> Result<FtmReport, ApiError> {
     let (ti, ti_err) = floquet::trace_integral(|psi| rotor.trace(psi));
     let (liouville_error, det_ftm) = stability::liouville_error(&ftm.phi, n, ti);
     let repeat_error = if cfg.blades > 1 { Some(stability::repeat_error(&ftm.phi, n, cfg.blades, &exponents)?) } else { None };
-    let note = cfg.preset.as_deref().and_then(presets::find).map(|p| p.note.to_string());
+    let note = run_note(cfg);
     let ld = tr.loads;
     Ok(FtmReport {
         config: cfg.summary(),
@@ -485,6 +485,33 @@ fn budget_hint(e: IntegrationError, cfg: &FtmConfig) -> ApiError {
         ApiError::Integration(e)
     } else {
         ApiError::Budget(format!("integration stopped: {e}{hint}"))
+    }
+}
+
+/// The preset's note, prefixed by what this run changed from the preset, so that a note
+/// never describes a configuration other than the one computed.
+fn run_note(cfg: &FtmConfig) -> Option<String> {
+    let p = presets::find(cfg.preset.as_deref()?)?;
+    let mut changed = Vec::new();
+    if cfg.blades != p.blades {
+        changed.push(format!("blades = {}", cfg.blades));
+    }
+    if cfg.variant != p.variant {
+        changed.push(format!("variant = {}", cfg.variant.name()));
+    }
+    if cfg.trim != p.trim {
+        changed.push(format!("trim = {}", cfg.trim.name()));
+    }
+    for d in params::PARAMS {
+        let (a, b) = (cfg.params.get(d.name).unwrap(), p.params.get(d.name).unwrap());
+        if a != b {
+            changed.push(format!("{} = {a}", d.name));
+        }
+    }
+    if changed.is_empty() {
+        Some(p.note.to_string())
+    } else {
+        Some(format!("Preset {} with {} changed. The preset itself: {}", p.name, changed.join(", "), p.note))
     }
 }
 

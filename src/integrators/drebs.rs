@@ -50,6 +50,9 @@
 
 use super::{all_finite, check_budget, run_fixed_steps, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
 
+/// With JM = 1 DREBS's growth factor 1 + (JM + 1 − J)/6 is at most 1: the step never grows
+/// after a halving, so below tol ≈ 1e-6 this setting needs 10⁴-10⁵ steps per revolution
+/// (the package's rule, kept; it is why the paper's "O(h^4)" extrapolation was slowest).
 pub const INFO_4: MethodInfo = MethodInfo {
     name: "drebs4",
     family: "Extrapolation (Gragg-Bulirsch-Stoer), rational, JM = 1",

@@ -181,7 +181,7 @@ pub enum IntegrationError {
     MaxSteps { max: u64, t: f64 },
     #[error("maximum number of right-hand side evaluations ({max}) reached at t = {t}")]
     MaxEvaluations { max: u64, t: f64 },
-    #[error("step size {h:e} fell below the minimum at t = {t} (tolerance too tight or problem too stiff)")]
+    #[error("step size {h:e} fell below the minimum at t = {t} (the tolerance is too tight for this method or the problem too stiff; DHPCG and DRKGS may only halve their initial step ten times)")]
     StepTooSmall { t: f64, h: f64 },
     #[error("non-finite value (NaN or infinity) appeared at step {step}, t = {t}")]
     NonFinite { t: f64, step: u64 },

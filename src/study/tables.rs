@@ -173,13 +173,14 @@ pub fn table2_findings(t: &Table2) -> Vec<String> {
     };
     if let Some((m, s)) = cheapest(&|r| r.single.as_ref(), &|c| c.seconds) {
         let paper = if m == "hamming" { "as the paper found" } else { "the paper found Hamming cheapest (7 s single-pass)" };
-        f.push(format!("Cheapest of all methods at {} figures in single pass by time: {m}, {:.1} µs per FTM; {paper}.", t.target_figures, s * 1e6));
+        let which = if t.rows.len() == crate::integrators::Method::ALL.len() { "all methods" } else { "the methods run" };
+        f.push(format!("Cheapest of {which} at {} figures in single pass by time: {m}, {:.1} µs per FTM; {paper}.", t.target_figures, s * 1e6));
     }
     if let Some((m, e)) = cheapest(&|r| r.single.as_ref(), &|c| c.a_evaluations as f64) {
-        f.push(format!("Fewest A(ψ) evaluations at {} figures in single pass: {m}, {e} evaluations.", t.target_figures));
+        f.push(format!("Fewest A(ψ) evaluations at {} figures in single pass (of the methods run): {m}, {e} evaluations.", t.target_figures));
     }
     if let Some((m, s)) = cheapest(&|r| r.npass.as_ref(), &|c| c.seconds) {
-        f.push(format!("Cheapest in N-pass: {m}, {:.1} µs per FTM.", s * 1e6));
+        f.push(format!("Cheapest in N-pass (of the methods run): {m}, {:.1} µs per FTM.", s * 1e6));
     }
     if let Some(h) = t.rows.iter().find(|r| r.method == "hamming") {
         if let Some(x) = h.single_over_npass {
@@ -302,7 +303,7 @@ pub fn blade_study(cfg: &FtmConfig, method: Method, blades: &[usize], target: u3
 pub fn blade_findings(s: &BladeStudy) -> Vec<String> {
     let mut f = Vec::new();
     let fmt_ratios = |k: usize| {
-        s.rows.iter().map(|r| format!("{} blades {:.3}", r.blades, r.ratio_measured[k])).collect::<Vec<_>>().join(", ")
+        s.rows.iter().map(|r| format!("{} blade(s) {:.3}", r.blades, r.ratio_measured[k])).collect::<Vec<_>>().join(", ")
     };
     f.push(format!(
         "Single/N-pass time ratio, full: {}; the paper: 0.412, 0.322, 0.310, 0.291 for 1, 3, 4, 5 blades.",
@@ -312,7 +313,7 @@ pub fn blade_findings(s: &BladeStudy) -> Vec<String> {
     let sp: Vec<String> = s
         .rows
         .iter()
-        .map(|r| format!("{} blades {:.3}", r.blades, r.measured[3] / r.measured[2]))
+        .map(|r| format!("{} blade(s) {:.3}", r.blades, r.measured[3] / r.measured[2]))
         .collect();
     f.push(format!(
         "Effect of sparseness, single-pass sparse/full time: {}; the paper: 0.741, 0.673, 0.619 for 3, 4, 5 blades (40/54, 66/98, 99/160).",
@@ -321,7 +322,7 @@ pub fn blade_findings(s: &BladeStudy) -> Vec<String> {
     let pr: Vec<String> = s
         .rows
         .iter()
-        .map(|r| format!("{} blades {:.2}/{:.2}", r.blades, r.predicted[2] / r.measured[2], r.predicted[3] / r.measured[3]))
+        .map(|r| format!("{} blade(s) {:.2}/{:.2}", r.blades, r.predicted[2] / r.measured[2], r.predicted[3] / r.measured[3]))
         .collect();
     f.push(format!(
         "Time model (eq. 13) against measurement, single pass full/sparse, predicted/measured: {}; in the paper Table 5 over Table 3 gives 0.46-0.60 for single pass.",

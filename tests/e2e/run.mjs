@@ -231,6 +231,24 @@ const tests = {
     await context.close();
   },
 
+  async 'Compute refuses while an entry is out of range, naming it'({ browser, url }) {
+    const { page, context } = await openPage(browser, url);
+    const mu = page.locator('.param[data-param=mu] input');
+    await mu.fill('5');
+    await mu.dispatchEvent('change');
+    await page.click('#compute');
+    await page.waitForFunction(() => [...document.querySelectorAll('#notices .notice')].some((n) => /Not computed/.test(n.textContent)), null, { timeout: 5_000 });
+    const text = await page.locator('#notices .notice').last().textContent();
+    check(/μ|mu/.test(text), `the notice does not name the advance ratio: "${text}"`);
+    check(await page.locator('#view-model').isVisible(), 'Compute left the Model view although an entry was refused');
+    await mu.fill('0.3');
+    await mu.dispatchEvent('change');
+    await page.click('#compute');
+    check((await resultDone(page)).startsWith('Done'), 'after correcting the entry Compute did not run');
+    check(Math.abs((await pageReport(page)).config.params.mu - 0.3) < 1e-12, 'the corrected μ was not used');
+    await context.close();
+  },
+
   async 'tabs work from the keyboard (arrows, Home, End)'({ browser, url }) {
     const { page, context } = await openPage(browser, url);
     await page.focus('#tab-model');

@@ -155,6 +155,10 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
         }
         Some(other) => return Err(bad(format!("expected a study command before {}", other.unexpected()))),
     };
+    if sub == "help" {
+        print!("{STUDY_USAGE}");
+        return Ok(());
+    }
     let o = parse(parser)?;
     match sub.as_str() {
         "reference" => {
@@ -263,7 +267,7 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
         "merge" => merge_cmd(&o)?,
         other => {
             return Err(bad(format!(
-                "unknown study command '{other}'; commands: reference, calibrate, table2, table3, table4, table5, figures, work-precision, sweep, merge"
+                "unknown study command '{other}'; commands: reference, calibrate, table2, table3, table4, table5, figures, work-precision, sweep, merge, report, help"
             )))
         }
     }
@@ -324,6 +328,7 @@ fn merge_cmd(o: &Opts) -> Result<(), Failure> {
     }
     let mut header: Option<ShardHeader> = None;
     let mut points: Vec<Point> = Vec::new();
+    let mut seen_shards = std::collections::BTreeSet::new();
     for f in &o.files {
         let file = std::fs::File::open(f).map_err(|e| bad(format!("{f}: {e}")))?;
         let mut lines = std::io::BufReader::new(file).lines();
@@ -337,6 +342,9 @@ fn merge_cmd(o: &Opts) -> Result<(), Failure> {
             {
                 return Err(bad(format!("{f}: belongs to another sweep than {}", o.files[0])));
             }
+        }
+        if !seen_shards.insert(h.shard) {
+            return Err(bad(format!("{f}: shard {}/{} is given twice", h.shard.0, h.shard.1)));
         }
         for (ln, l) in lines.enumerate() {
             let l = l.map_err(|e| bad(format!("{f}: {e}")))?;
@@ -394,6 +402,11 @@ fn print_sweep(s: &sweep::Sweep, json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
+fn paper_row(p: &floquet_lab::study::paper::TimeRow) -> String {
+    let o = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_else(|| "*".into());
+    format!("{} blade(s): {} {} {} {}, ratios {} {}", p.0, p.1, o(p.2), p.3, o(p.4), p.5, o(p.6))
+}
+
 fn us(x: f64) -> String {
     if x < 1e-5 { format!("{:.3}", x * 1e6) } else { format!("{:.1}", x * 1e6) }
 }
@@ -449,24 +462,60 @@ fn print_table2(t: &tables::Table2) {
     }
 }
 
+/// Figures 1-4 as data series against the number of blades.
+fn print_figures(s: &tables::BladeStudy) {
+    let series = |title: &str, k: [usize; 2]| {
+        println!("\n{title}");
+        println!("{:>6} {:>16} {:>16} {:>16} {:>16}", "blades", "N-pass measured", "N-pass model", "single measured", "single model");
+        for r in &s.rows {
+            println!("{:>6} {:>16} {:>16} {:>16} {:>16}", r.blades, us(r.measured[k[0]]), us(r.predicted[k[0]]), us(r.measured[k[1]]), us(r.predicted[k[1]]));
+        }
+    };
+    let ratios = |title: &str, k: usize| {
+        println!("\n{title}");
+        println!("{:>6} {:>10} {:>10}", "blades", "measured", "model");
+        for r in &s.rows {
+            println!("{:>6} {:>10.3} {:>10.3}", r.blades, r.ratio_measured[k], r.ratio_predicted[k]);
+        }
+    };
+    series("Figure 1: µs per FTM against blades, sparseness not exploited (full)", [0, 2]);
+    ratios("Figure 2: single-pass / N-pass time, full (paper: 0.412, 0.322, 0.310, 0.291 at 1, 3, 4, 5 blades)", 0);
+    series("Figure 3: µs per FTM against blades, sparseness exploited", [1, 3]);
+    ratios("Figure 4: single-pass / N-pass time, sparse (paper: 0.263, 0.235, 0.205 at 3, 4, 5 blades)", 1);
+    println!();
+    for f in &s.findings {
+        println!("* {f}");
+    }
+}
+
 fn print_blades(which: &str, s: &tables::BladeStudy) {
-    println!("{} over blades, calibrated to {} figures; a = {:.3} ns, μ = {:.3} ns", s.method, s.target_figures, s.ops.add * 1e9, s.ops.mul * 1e9);
+    println!(
+        "{} over blades, calibrated to {} figures; a = {:.3} ns, μ = {:.3} ns (one add, one multiply in an L1-resident vector loop: current processors pipeline both at the same rate)",
+        s.method,
+        s.target_figures,
+        s.ops.add * 1e9,
+        s.ops.mul * 1e9
+    );
+    if which == "figures" {
+        print_figures(s);
+        return;
+    }
     let label = ["N-pass full", "N-pass sparse", "single full", "single sparse"];
     let (vals, unit, paper): (Box<dyn Fn(&tables::BladeRow) -> [f64; 4]>, &str, Vec<String>) = match which {
         "table4" => (
             Box::new(|r| r.tau),
             "µs per function evaluation (3 decimals: ns)",
-            s.paper_table4.iter().map(|p| format!("{} blades: {} {} {} {}", p.0, p.1, p.2, p.3, p.4)).collect(),
+            s.paper_table4.iter().map(|p| format!("{} blade(s): {} {} {} {}", p.0, p.1, p.2, p.3, p.4)).collect(),
         ),
         "table5" => (
             Box::new(|r| r.predicted),
             "µs per FTM, from eqs. (12) and (13)",
-            s.paper_table5.iter().map(|p| format!("{} blades: {} {:?} {} {:?}, ratios {} {:?}", p.0, p.1, p.2, p.3, p.4, p.5, p.6)).collect(),
+            s.paper_table5.iter().map(paper_row).collect(),
         ),
         _ => (
             Box::new(|r| r.measured),
             "µs per FTM, measured",
-            s.paper_table3.iter().map(|p| format!("{} blades: {} {:?} {} {:?}, ratios {} {:?}", p.0, p.1, p.2, p.3, p.4, p.5, p.6)).collect(),
+            s.paper_table3.iter().map(paper_row).collect(),
         ),
     };
     println!("{unit}");
@@ -487,7 +536,7 @@ fn print_blades(which: &str, s: &tables::BladeStudy) {
         );
     }
     println!("settings: {}", s.rows.iter().map(|r| format!("{} blades N-pass {} / single {}", r.blades, r.setting_npass.describe(), r.setting_single.describe())).collect::<Vec<_>>().join("; "));
-    println!("the paper (IBM 360/44, seconds): N-pass full, sparse, single full, sparse");
+    println!("the paper (IBM 360/44, seconds): N-pass full, sparse, single full, sparse (* no appreciable sparseness)");
     for p in paper {
         println!("  {p}");
     }

@@ -116,7 +116,18 @@ export function mountModel(section, ctx) {
     textInput('digits', 'Digits r', 'significant figures of the damping (eq. 14)', { inputmode: 'numeric' }),
     calibrateNote);
 
-  const compute = el('button', { type: 'button', id: 'compute', text: 'Compute', onclick: () => ctx.show('result', { force: true }) });
+  // A refused entry keeps the last valid value in the state: computing then would show
+  // numbers for values the user did not type, so Compute names the fields to fix instead.
+  const refused = () => [...section.querySelectorAll('[aria-invalid="true"]')]
+    .map((i) => i.closest('.field, .param')?.querySelector('.label, label')?.textContent?.trim() || i.id);
+  const compute = el('button', { type: 'button', id: 'compute', text: 'Compute', onclick: () => {
+    const bad = refused();
+    if (bad.length) {
+      ctx.notice(`Not computed: ${bad.join(', ')} ${bad.length === 1 ? 'has a value' : 'have values'} outside the allowed range; correct ${bad.length === 1 ? 'it' : 'them'} first.`);
+      return;
+    }
+    ctx.show('result', { force: true });
+  } });
   const copy = el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() });
   section.append(
     el('div', { class: 'view-head' }, el('h2', { text: 'Model and method' }),
