@@ -7,6 +7,8 @@
 #   ./build.sh test          native `cargo test --release`, the CLI, the wasm build, then the
 #                            browser tests in tests/e2e (headless Debian Chromium)
 #   ./build.sh tools         only install/check the wasm-bindgen CLI of the pinned version
+#   ./build.sh bench         benchmarks: `floquet-lab bench` natively, then the same code as
+#                            wasm in headless Chromium (tests/e2e/bench.mjs); writes BENCHMARKS.md
 #
 # Toolchain routes for wasm (FLOQUET_WASM_ROUTE=auto|rustup|offline, default auto):
 #   rustup   rustup's cargo, when `rustup target list --installed` has wasm32-unknown-unknown
@@ -32,7 +34,7 @@ say() { printf '==> %s\n' "$*" >&2; }
 die() { printf 'build.sh: error: %s\n' "$*" >&2; exit 1; }
 
 usage() {
-    sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit "${1:-2}"
 }
 
@@ -210,8 +212,27 @@ cmd_test() {
     FLOQUET_CLI=$ROOT/target/release/floquet-lab node tests/e2e/run.mjs
 }
 
+cmd_bench() {
+    local cargo
+    cargo=$(host_cargo)
+    say "native CLI: cargo build --release --bin floquet-lab"
+    "$cargo" build --release --bin floquet-lab
+    cmd_wasm
+    command -v node >/dev/null || die "node is needed for the browser benchmarks (Debian package nodejs, or Node 20)"
+    if [ ! -d tests/e2e/node_modules/playwright-core ]; then
+        say "npm ci in tests/e2e"
+        (cd tests/e2e && npm ci --no-audit --no-fund) || die "npm ci in tests/e2e failed"
+    fi
+    mkdir -p target/bench
+    say "native benchmarks: floquet-lab bench $* (calibration first; several minutes)"
+    target/release/floquet-lab bench "$@" > target/bench/native.json
+    say "browser benchmarks (tests/e2e/bench.mjs), then BENCHMARKS.md"
+    node tests/e2e/bench.mjs --native target/bench/native.json --out BENCHMARKS.md
+}
+
 case ${1:-} in
     wasm) cmd_wasm ;;
+    bench) shift; cmd_bench "$@" ;;
     serve) shift; cmd_serve "$@" ;;
     test) cmd_test ;;
     tools) ensure_wasm_bindgen ;;

@@ -402,8 +402,17 @@ pub fn build_rotor(cfg: &FtmConfig) -> Result<(Rotor, trim::Trim, f64), ApiError
 
 /// [`build_rotor`] giving up at a wall-clock deadline.
 pub fn build_rotor_until(cfg: &FtmConfig, deadline: Option<f64>) -> Result<(Rotor, trim::Trim, f64), ApiError> {
+    build_rotor_from(cfg, deadline, None)
+}
+
+/// [`build_rotor_until`] with the trim started from `start` (a neighbouring solution).
+pub fn build_rotor_from(
+    cfg: &FtmConfig,
+    deadline: Option<f64>,
+    start: Option<trim::TrimStart>,
+) -> Result<(Rotor, trim::Trim, f64), ApiError> {
     let t0 = crate::clock::now_seconds();
-    let tr = trim::trim_with_limit(&cfg.params, cfg.variant, cfg.trim, trim::TRIM_MAX_ITER, deadline)?;
+    let tr = trim::trim_from(&cfg.params, cfg.variant, cfg.trim, trim::TRIM_MAX_ITER, deadline, start)?;
     let secs = crate::clock::now_seconds() - t0;
     let blade = Blade::new(tr.params(&cfg.params), cfg.variant);
     let orbit: FourierOrbit = tr.orbit.clone();
@@ -420,10 +429,16 @@ pub fn spectrum(phi: &[f64], n: usize) -> Result<(Vec<C64>, Vec<C64>), ApiError>
 
 /// Run one configuration end to end.
 pub fn run_ftm(cfg: &FtmConfig) -> Result<FtmReport, ApiError> {
+    run_ftm_from(cfg, None)
+}
+
+/// [`run_ftm`] with the trim started from `warm` (sweeps start each point from its
+/// neighbour; the result is the same to the trim's and the orbit's tolerances).
+pub fn run_ftm_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<FtmReport, ApiError> {
     cfg.validate()?;
     let start = crate::clock::now_seconds();
     let opts = cfg.options_until(start);
-    let (mut rotor, tr, trim_seconds) = build_rotor_until(cfg, opts.deadline)?;
+    let (mut rotor, tr, trim_seconds) = build_rotor_from(cfg, opts.deadline, warm)?;
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
     let n = ftm.n;
     let (exponents, multipliers) = spectrum(&ftm.phi, n)?;

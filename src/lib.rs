@@ -22,6 +22,7 @@
 pub mod clock;
 pub mod integrators;
 pub mod api;
+pub mod bench;
 pub mod floquet;
 pub mod model;
 pub mod named;

@@ -6,20 +6,23 @@ mod zoo;
 
 use floquet_lab::integrators::{integrate, integrate_linear, Method, Options};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 struct Counting;
-static ALLOCS: AtomicU64 = AtomicU64::new(0);
 
 thread_local! {
-    // Only the measuring thread counts: the test harness's own threads allocate too.
+    // Only the measuring thread counts, into its own counter: the test harness's threads
+    // allocate too, and the tests run in parallel.
     static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    static ALLOCS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
 
 fn note() {
-    if COUNTING.with(|c| c.get()) {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-    }
+    // try_with: the allocator may run while a thread's locals are being torn down.
+    let _ = COUNTING.try_with(|c| {
+        if c.get() {
+            let _ = ALLOCS.try_with(|a| a.set(a.get() + 1));
+        }
+    });
 }
 
 unsafe impl GlobalAlloc for Counting {
@@ -41,11 +44,11 @@ static GLOBAL: Counting = Counting;
 
 /// Allocations made by `f` on this thread.
 fn count(f: impl FnOnce()) -> u64 {
-    let before = ALLOCS.load(Ordering::Relaxed);
+    let before = ALLOCS.with(|a| a.get());
     COUNTING.with(|c| c.set(true));
     f();
     COUNTING.with(|c| c.set(false));
-    ALLOCS.load(Ordering::Relaxed) - before
+    ALLOCS.with(|a| a.get()) - before
 }
 
 #[test]
@@ -90,5 +93,65 @@ fn allocations_do_not_grow_with_steps() {
             assert_eq!(pair[0].1, pair[1].1, "{m}: allocations depend on the step count: {counts:?}");
         }
         assert!(counts.iter().all(|(_, n)| *n <= 64), "{m}: too many allocations for one integration: {counts:?}");
+    }
+}
+
+/// The FTM engine on the rotor: one FTM allocates its result and the integrator's work
+/// buffers, a fixed number of them; A(ψ) evaluation (dual numbers or its Fourier series)
+/// and the products A·X allocate nothing, so the count does not grow with the step count.
+#[test]
+fn ftm_allocations_do_not_grow_with_steps() {
+    use floquet_lab::api::{build_rotor, FtmConfig};
+    use floquet_lab::floquet::{ftm, Scheme};
+    use floquet_lab::integrators::LinearOde;
+    use floquet_lab::model::{AEval, EvalMode};
+
+    let mut cfg = FtmConfig::preset("paper-fitted").unwrap();
+    cfg.blades = 3;
+    let (base, _, _) = build_rotor(&cfg).unwrap();
+    for mode in [EvalMode::Sparse, EvalMode::Full] {
+        for a_eval in [AEval::Fourier, AEval::Dual] {
+            let mut rotor = base.clone();
+            rotor.set_mode(mode);
+            assert!(rotor.set_a_eval(a_eval));
+            // A(ψ) evaluations and products alone: no allocation at all.
+            let n = rotor.dim();
+            let x = vec![0.5; n * n];
+            let mut y = vec![0.0; n * n];
+            let k = count(|| {
+                for j in 0..1000 {
+                    rotor.eval_a(j as f64 * 0.01);
+                    rotor.apply(&x, &mut y, n);
+                    rotor.apply(&x[..n], &mut y[..n], 1);
+                }
+            });
+            assert_eq!(k, 0, "{mode:?}/{a_eval:?}: A(ψ) evaluation or A·X allocated {k} times");
+            for &m in &[Method::Rk4, Method::Hamming, Method::Dopri5, Method::Magnus4, Method::ShampineGordon] {
+                for scheme in [Scheme::SinglePass, Scheme::NPass] {
+                    let runs: Vec<Options> = if m.is_adaptive() {
+                        vec![
+                            Options { rtol: 1e-3, atol: 1e-3, ..Options::default() },
+                            Options { rtol: 1e-9, atol: 1e-9, ..Options::default() },
+                        ]
+                    } else {
+                        vec![
+                            Options { fixed_steps: Some(20), ..Options::default() },
+                            Options { fixed_steps: Some(2000), ..Options::default() },
+                        ]
+                    };
+                    let mut counts = vec![];
+                    for opts in &runs {
+                        let mut steps = 0;
+                        let a = count(|| {
+                            steps = ftm(&mut rotor, m, scheme, opts).unwrap().stats.steps;
+                        });
+                        counts.push((steps, a));
+                    }
+                    println!("{m} {scheme:?} {mode:?} {a_eval:?}: (steps, allocations) {counts:?}");
+                    assert!(counts[1].0 >= 3 * counts[0].0, "{m}: the runs should differ in length: {counts:?}");
+                    assert_eq!(counts[0].1, counts[1].1, "{m} {scheme:?} {mode:?} {a_eval:?}: allocations grow with the steps: {counts:?}");
+                }
+            }
+        }
     }
 }

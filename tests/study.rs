@@ -83,8 +83,14 @@ fn sharded_sweep_merges_to_the_whole_sweep() {
         }
     }
     let merged = sweep::assemble(axes.clone(), pts.clone()).unwrap();
+    // The whole sweep warm-starts each trim from its neighbours, the shards' points start
+    // cold: the same orbits to the shooting tolerance, so the same exponents to rounding.
     for (a, b) in whole.points.iter().zip(&merged.points) {
-        assert_eq!(a.exponents.as_ref().unwrap(), b.exponents.as_ref().unwrap());
+        let (ea, eb) = (a.exponents.as_ref().unwrap(), b.exponents.as_ref().unwrap());
+        assert_eq!(ea.len(), eb.len());
+        for (x, y) in ea.iter().zip(eb) {
+            assert!((x.re - y.re).abs() < 1e-11 && (x.im - y.im).abs() < 1e-11, "{ea:?} vs {eb:?}");
+        }
     }
     pts.pop();
     assert!(sweep::assemble(axes, pts).is_err(), "a missing shard point must be an error");

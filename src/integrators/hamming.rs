@@ -144,22 +144,27 @@ struct History {
 }
 
 impl History {
+    #[inline]
     fn idx(&self, back: usize) -> usize {
         ((self.head + 7 - back) % 7) * self.n
     }
+    #[inline]
     fn y(&self, back: usize) -> &[f64] {
         let i = self.idx(back);
         &self.y[i..i + self.n]
     }
+    #[inline]
     fn f(&self, back: usize) -> &[f64] {
         let i = self.idx(back);
         &self.f[i..i + self.n]
     }
+    #[inline]
     fn set(&mut self, back: usize, y: &[f64], f: &[f64]) {
         let i = self.idx(back);
         self.y[i..i + self.n].copy_from_slice(y);
         self.f[i..i + self.n].copy_from_slice(f);
     }
+    #[inline]
     fn copy(&mut self, from_back: usize, to_back: usize) {
         let (s, d) = (self.idx(from_back), self.idx(to_back));
         self.y.copy_within(s..s + self.n, d);
@@ -168,6 +173,15 @@ impl History {
     /// Make room for a new newest value (the oldest of 7 is dropped).
     fn advance(&mut self) {
         self.head = (self.head + 1) % 7;
+    }
+}
+
+/// D re-initialised from the Simpson-3/8 residual over the last three steps.
+fn reinit_d(hist: &History, h: f64, d: &mut [f64]) {
+    let (y0, y3) = (hist.y(0), hist.y(3));
+    let (f0, f1, f2, f3) = (hist.f(0), hist.f(1), hist.f(2), hist.f(3));
+    for i in 0..d.len() {
+        d[i] = 242.0 / 27.0 * (y0[i] - y3[i]) - 121.0 / 36.0 * h * (f0[i] + 3.0 * (f1[i] + f2[i]) + f3[i]);
     }
 }
 
@@ -328,20 +342,28 @@ impl Integrator for Hamming {
         stats.rhs_evaluations += 1;
         hist.set(0, &ta, &fb);
         // refinement (each followed by a fresh f)
-        for i in 0..n {
-            let (f0i, f1i, f2i, f3i) = (hist.f(3)[i], hist.f(2)[i], hist.f(1)[i], hist.f(0)[i]);
-            y1[i] = hist.y(3)[i] + h / 24.0 * (9.0 * f0i + 19.0 * f1i - 5.0 * f2i + f3i);
+        {
+            let (hy3, hf3, hf2, hf1, hf0) = (hist.y(3), hist.f(3), hist.f(2), hist.f(1), hist.f(0));
+            for i in 0..n {
+                let (f0i, f1i, f2i, f3i) = (hf3[i], hf2[i], hf1[i], hf0[i]);
+                y1[i] = hy3[i] + h / 24.0 * (9.0 * f0i + 19.0 * f1i - 5.0 * f2i + f3i);
+            }
         }
         sys.rhs(x1, &y1, &mut f1);
         hist.set(2, &y1, &f1);
-        for i in 0..n {
-            y2[i] = hist.y(3)[i] + h / 3.0 * (hist.f(3)[i] + 4.0 * hist.f(2)[i] + hist.f(1)[i]);
+        {
+            let (hy3, hf3, hf2, hf1) = (hist.y(3), hist.f(3), hist.f(2), hist.f(1));
+            for i in 0..n {
+                y2[i] = hy3[i] + h / 3.0 * (hf3[i] + 4.0 * hf2[i] + hf1[i]);
+            }
         }
         sys.rhs(x2, &y2, &mut fa);
         hist.set(1, &y2, &fa);
-        for i in 0..n {
-            ta[i] = hist.y(3)[i]
-                + 0.375 * h * (hist.f(3)[i] + 3.0 * (hist.f(2)[i] + hist.f(1)[i]) + hist.f(0)[i]);
+        {
+            let (hy3, hf3, hf2, hf1, hf0) = (hist.y(3), hist.f(3), hist.f(2), hist.f(1), hist.f(0));
+            for i in 0..n {
+                ta[i] = hy3[i] + 0.375 * h * (hf3[i] + 3.0 * (hf2[i] + hf1[i]) + hf0[i]);
+            }
         }
         sys.rhs(x3, &ta, &mut fb);
         hist.set(0, &ta, &fb);
@@ -388,16 +410,17 @@ impl Integrator for Hamming {
             };
             let hh = h;
             let mut delta = 0.0;
+            // The history slices are taken once per step (not per component).
+            let (y3, f0, f1, f2) = (hist.y(3), hist.f(0), hist.f(1), hist.f(2));
             for i in 0..n {
-                p[i] = hist.y(3)[i]
-                    + 4.0 * hh / 3.0 * (2.0 * hist.f(0)[i] - hist.f(1)[i] + 2.0 * hist.f(2)[i]);
+                p[i] = y3[i] + 4.0 * hh / 3.0 * (2.0 * f0[i] - f1[i] + 2.0 * f2[i]);
                 ynew[i] = p[i] - 112.0 / 121.0 * d[i];
             }
             sys.rhs(xn1, &ynew, &mut fm);
             stats.rhs_evaluations += 1;
+            let (y0, y2, f0, f1) = (hist.y(0), hist.y(2), hist.f(0), hist.f(1));
             for i in 0..n {
-                let c = 0.125
-                    * (9.0 * hist.y(0)[i] - hist.y(2)[i] + 3.0 * hh * (fm[i] + 2.0 * hist.f(0)[i] - hist.f(1)[i]));
+                let c = 0.125 * (9.0 * y0[i] - y2[i] + 3.0 * hh * (fm[i] + 2.0 * f0[i] - f1[i]));
                 let di = p[i] - c;
                 ynew[i] = c + 9.0 / 121.0 * di;
                 p[i] = di; // p now holds the new D
@@ -416,9 +439,11 @@ impl Integrator for Hamming {
                 stats.halvings += 1;
                 h *= 0.5;
                 self.log(|| HammingEvent::Halve { x, h_new: h.abs(), delta });
+                let (hy0, hy1, hy2, hy3) = (hist.y(0), hist.y(1), hist.y(2), hist.y(3));
+                let (hf0, hf1, hf2) = (hist.f(0), hist.f(1), hist.f(2));
                 for i in 0..n {
-                    let (y0i, y1i, y2i, y3i) = (hist.y(0)[i], hist.y(1)[i], hist.y(2)[i], hist.y(3)[i]);
-                    let (f0i, f1i, f2i) = (hist.f(0)[i], hist.f(1)[i], hist.f(2)[i]);
+                    let (y0i, y1i, y2i, y3i) = (hy0[i], hy1[i], hy2[i], hy3[i]);
+                    let (f0i, f1i, f2i) = (hf0[i], hf1[i], hf2[i]);
                     ta[i] = (80.0 * y0i + 135.0 * y1i + 40.0 * y2i + y3i) / 256.0
                         - 15.0 / 128.0 * h * (f0i - 6.0 * f1i - f2i);
                     tb[i] = (12.0 * y0i + 135.0 * y1i + 108.0 * y2i + y3i) / 256.0
@@ -430,10 +455,7 @@ impl Integrator for Hamming {
                 hist.copy(1, 2);
                 hist.set(1, &ta, &fa);
                 hist.set(3, &tb, &fb);
-                for i in 0..n {
-                    d[i] = 242.0 / 27.0 * (hist.y(0)[i] - hist.y(3)[i])
-                        - 121.0 / 36.0 * h * (hist.f(0)[i] + 3.0 * (hist.f(1)[i] + hist.f(2)[i]) + hist.f(3)[i]);
-                }
+                reinit_d(&hist, h, &mut d);
                 istep = 0;
                 nvals = 4;
                 continue;
@@ -472,10 +494,7 @@ impl Integrator for Hamming {
                 hist.copy(2, 1);
                 hist.copy(4, 2);
                 hist.copy(6, 3);
-                for i in 0..n {
-                    d[i] = 242.0 / 27.0 * (hist.y(0)[i] - hist.y(3)[i])
-                        - 121.0 / 36.0 * h * (hist.f(0)[i] + 3.0 * (hist.f(1)[i] + hist.f(2)[i]) + hist.f(3)[i]);
-                }
+                reinit_d(&hist, h, &mut d);
                 nvals = 4;
                 self.log(|| HammingEvent::Double { x, h_new: h.abs() });
             }

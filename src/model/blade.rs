@@ -67,6 +67,10 @@ struct Aero<S> {
     p1: S,
     p0: S,
     theta: S,
+    /// sin β and cos β of the exact variant (one `sin_cos`, shared with the inertia terms);
+    /// β and 1 in the small variant, which does not use them.
+    sb: S,
+    cb: S,
 }
 
 impl Blade {
@@ -90,16 +94,20 @@ impl Blade {
                 p1: dbeta,
                 p0: beta * (S::cst(cpsi) + zeta * spsi) * p.mu + p.lam,
                 theta,
+                sb: beta,
+                cb: S::cst(1.0),
             },
             _ => {
-                let (sb, cb) = (beta.sin(), beta.cos());
-                let arg = -zeta + psi;
+                let (sb, cb) = beta.sin_cos();
+                let (sa, ca) = (-zeta + psi).sin_cos();
                 Aero {
                     t1: (S::cst(1.0) - dzeta) * cb,
-                    t0: arg.sin() * p.mu,
+                    t0: sa * p.mu,
                     p1: dbeta,
-                    p0: sb * arg.cos() * p.mu + cb * p.lam,
+                    p0: sb * ca * p.mu + cb * p.lam,
                     theta,
+                    sb,
+                    cb,
                 }
             }
         }
@@ -117,7 +125,7 @@ impl Blade {
         let r = p.rc;
         let d = 1.0 / kz - 1.0 / kb;
         let th2 = theta * 2.0;
-        let (c2, s2) = (th2.cos(), th2.sin());
+        let (s2, c2) = th2.sin_cos();
         let one_m_c2 = S::cst(1.0) - c2;
         let c11 = one_m_c2 * (r * d / 2.0) + 1.0 / kb;
         let c22 = S::cst(1.0 / kz) - one_m_c2 * (r * d / 2.0);
@@ -143,7 +151,7 @@ impl Blade {
     pub fn accelerations<S: Scalar>(&self, psi: f64, y: &[S; 4]) -> (S, S) {
         let p = &self.p;
         let [beta, zeta, dbeta, dzeta] = *y;
-        let Aero { t1, t0, p1, p0, theta } = self.kinematics(psi, y);
+        let Aero { t1, t0, p1, p0, theta, sb, cb } = self.kinematics(psi, y);
         let s2 = t1 * t1 * 0.25 + t0 * t1 * (2.0 / 3.0) + t0 * t0 * 0.5;
         let s2t = t1 * t1 * 0.2 + t0 * t1 * 0.5 + t0 * t0 * (1.0 / 3.0);
         let s11 = p1 * t1 * 0.25 + (p1 * t0 + p0 * t1) * (1.0 / 3.0) + p0 * t0 * 0.5;
@@ -160,7 +168,6 @@ impl Blade {
                 (ddb, ddz)
             }
             _ => {
-                let (sb, cb) = (beta.sin(), beta.cos());
                 let w = S::cst(1.0) - dzeta;
                 let ddb = f_beta * half_g - w * w * sb * cb - fs_b;
                 let num = cb * f_zeta * half_g - w * dbeta * sb * cb * 2.0 - fs_z - dzeta * p.cs;
@@ -197,7 +204,7 @@ impl Blade {
     /// β, β cos ψ, β sin ψ and ζ (docs/model.md §3).
     pub fn load_integrands(&self, psi: f64, y: &[f64; 4]) -> [f64; N_LOADS] {
         let p = &self.p;
-        let Aero { t1, t0, p1, p0, theta } = self.kinematics(psi, y);
+        let Aero { t1, t0, p1, p0, theta, .. } = self.kinematics(psi, y);
         let (beta, zeta) = (y[0], y[1]);
         let i_t2 = t1 * t1 / 3.0 + t0 * t1 + t0 * t0;
         let i_pt = p1 * t1 / 3.0 + (p1 * t0 + p0 * t1) / 2.0 + p0 * t0;

@@ -21,6 +21,8 @@ pub trait Scalar:
     fn cst(v: f64) -> Self;
     fn sin(self) -> Self;
     fn cos(self) -> Self;
+    /// (sin, cos) from one elementary call.
+    fn sin_cos(self) -> (Self, Self);
     fn value(self) -> f64;
 }
 
@@ -36,6 +38,10 @@ impl Scalar for f64 {
     #[inline]
     fn cos(self) -> Self {
         f64::cos(self)
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        f64::sin_cos(self)
     }
     #[inline]
     fn value(self) -> f64 {
@@ -160,6 +166,11 @@ impl Scalar for D4 {
     fn cos(self) -> Self {
         let (s, c) = self.v.sin_cos();
         self.map(c, -s)
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = self.v.sin_cos();
+        (self.map(s, c), self.map(c, -s))
     }
     #[inline]
     fn value(self) -> f64 {

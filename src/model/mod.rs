@@ -11,5 +11,5 @@ pub mod trim;
 
 pub use blade::{Blade, Variant};
 pub use params::{ParamDef, ParamError, RotorParams, PARAMS};
-pub use rotor::{EvalMode, Rotor};
+pub use rotor::{AEval, ASeries, EvalMode, Rotor};
 pub use trim::{Trim, TrimMode};

@@ -36,12 +36,16 @@ fn orbit_options(deadline: Option<f64>) -> Options {
     Options { rtol: ORBIT_RTOL, atol: ORBIT_ATOL, max_steps: 200_000, deadline, ..Options::default() }
 }
 
-/// [y, Φ (4×4 row-major)] with y′ = F, Φ′ = ∂F/∂y Φ.
+/// [y, Φ (4×4 row-major), running integrals of the load integrands] with y′ = F,
+/// Φ′ = ∂F/∂y Φ; the loads ride along so that the last shooting integration (from the
+/// converged y*(0)) gives them without another revolution.
 struct Variational<'a>(&'a Blade);
+
+const VAR_DIM: usize = 20 + N_LOADS;
 
 impl OdeSystem for Variational<'_> {
     fn dim(&self) -> usize {
-        20
+        VAR_DIM
     }
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         let ys = [y[0], y[1], y[2], y[3]];
@@ -54,6 +58,20 @@ impl OdeSystem for Variational<'_> {
             dy[12 + c] = j[0][0] * phi[c] + j[0][1] * phi[4 + c] + j[0][2] * phi[8 + c] + j[0][3] * phi[12 + c];
             dy[16 + c] = j[1][0] * phi[c] + j[1][1] * phi[4 + c] + j[1][2] * phi[8 + c] + j[1][3] * phi[12 + c];
         }
+        dy[20..].copy_from_slice(&self.0.load_integrands(t, &ys));
+    }
+}
+
+/// y′ = F(ψ, y) alone (sampling the orbit for its Fourier series).
+struct Plain<'a>(&'a Blade);
+
+impl OdeSystem for Plain<'_> {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let ys = [y[0], y[1], y[2], y[3]];
+        dy.copy_from_slice(&self.0.rhs(t, &ys));
     }
 }
 
@@ -85,23 +103,57 @@ pub struct Shooting {
 /// Find y*(0) by Newton shooting from `guess`, giving up at the wall-clock `deadline`
 /// ([`crate::clock::now_seconds`] value) if one is set.
 pub fn shoot(blade: &Blade, guess: [f64; 4], deadline: Option<f64>) -> Result<Shooting, OrbitError> {
-    let opts = orbit_options(deadline);
+    Ok(shoot_with_loads(blade, guess, deadline)?.0)
+}
+
+/// Residual above which a shooting iteration integrates at [`LOOSE_RTOL`]: far from the
+/// orbit, a Newton step needs neither the tight residual nor the tight monodromy matrix.
+const LOOSE_ABOVE: f64 = 1e-4;
+const LOOSE_RTOL: f64 = 1e-9;
+
+/// [`shoot`], and the loads of the converged orbit from the last shooting integration.
+///
+/// Iterations whose previous residual exceeded [`LOOSE_ABOVE`] integrate at rtol
+/// [`LOOSE_RTOL`]; once the residual is below it every integration is at the orbit
+/// tolerance, so convergence (residual < 1e-12), the monodromy matrix and the loads are
+/// always those of a tight integration.
+pub fn shoot_with_loads(blade: &Blade, guess: [f64; 4], deadline: Option<f64>) -> Result<(Shooting, Loads), OrbitError> {
+    let tight = orbit_options(deadline);
+    let loose = Options { rtol: LOOSE_RTOL, atol: LOOSE_RTOL * 0.1, ..orbit_options(deadline) };
     let mut y0 = guess;
-    let mut state = vec![0.0; 20];
+    let mut state = [0.0; VAR_DIM];
     let mut last_res = f64::INFINITY;
+    // The residual of the last integration and whether it was tight.
+    let mut prev: Option<(f64, bool)> = None;
     for it in 0..SHOOT_MAX_ITER {
+        state.fill(0.0);
         state[..4].copy_from_slice(&y0);
-        state[4..].fill(0.0);
         for i in 0..4 {
             state[4 + 5 * i] = 1.0;
         }
-        integrators::integrate(ORBIT_METHOD, &mut Variational(blade), 0.0, TAU, &mut state, &opts)?;
-        let r: Vec<f64> = (0..4).map(|i| state[i] - y0[i]).collect();
+        let is_tight = !matches!(prev, Some((r, _)) if r > LOOSE_ABOVE) || it + 1 >= SHOOT_MAX_ITER;
+        // The first iteration from a cold guess is loose too when the guess is zero.
+        let is_tight = is_tight && !(prev.is_none() && guess == [0.0; 4]);
+        let opts = if is_tight { &tight } else { &loose };
+        integrators::integrate(ORBIT_METHOD, &mut Variational(blade), 0.0, TAU, &mut state, opts)?;
+        let mut r = [0.0; 4];
+        for i in 0..4 {
+            r[i] = state[i] - y0[i];
+        }
         let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut mono = [0.0; 16];
-        mono.copy_from_slice(&state[4..]);
+        mono.copy_from_slice(&state[4..20]);
+        if res < SHOOT_TOL && is_tight {
+            let mut m = [0.0; N_LOADS];
+            for i in 0..N_LOADS {
+                m[i] = state[20 + i] / TAU;
+            }
+            return Ok((Shooting { y0, monodromy: mono, iterations: it, residual: res }, Loads::from_means(&m)));
+        }
+        prev = Some((res, is_tight));
         if res < SHOOT_TOL {
-            return Ok(Shooting { y0, monodromy: mono, iterations: it, residual: res });
+            // Converged on a loose integration: confirm with a tight one from the same y0.
+            continue;
         }
         // Newton: (M − I) δ = −r.
         let m = nalgebra::Matrix4::from_row_slice(&mono) - nalgebra::Matrix4::identity();
@@ -189,9 +241,9 @@ impl FourierOrbit {
 
     fn fit_with(blade: &Blade, y0: &[f64; 4], m: usize, deadline: Option<f64>) -> Result<FourierOrbit, OrbitError> {
         let mut opts = orbit_options(deadline);
-        let mut sys = WithLoads(blade);
-        let mut s = vec![0.0; 4 + N_LOADS];
-        s[..4].copy_from_slice(y0);
+        let mut sys = Plain(blade);
+        let mut s = [0.0; 4];
+        s.copy_from_slice(y0);
         let mut pts = Vec::with_capacity(2 * m);
         pts.push(*y0);
         let dpsi = TAU / (2 * m) as f64;

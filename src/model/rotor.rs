@@ -7,6 +7,16 @@
 //!   all N² entries (N³ per matrix product in single pass).
 //! * [`EvalMode::Sparse`]: only the nonzeros are touched: per 4-state block two identity
 //!   rows (copies) and two dense rows of 4, i.e. 10 nonzeros (3 for the 2-state block).
+//!
+//! Two ways to compute the dense rows ([`AEval`]):
+//! * [`AEval::Dual`]: the orbit's Fourier series at ψ, then the blade equations on
+//!   dual numbers (the exact Jacobian).
+//! * [`AEval::Fourier`] (the default): the dense rows are smooth periodic functions of ψ,
+//!   so they are themselves stored as a Fourier series, fitted once per rotor from the
+//!   dual-number rows and checked between the samples as the orbit's series is
+//!   ([`ASeries`]); one evaluation is then 8 series per blade sharing one table of
+//!   cos jψ, sin jψ. Blade k's series is blade 0's shifted by 2πk/n, with the shift folded
+//!   into its coefficients.
 
 use super::blade::{Blade, Variant};
 use super::orbit::FourierOrbit;
@@ -26,6 +36,147 @@ impl crate::named::Named for EvalMode {
     const ALL: &'static [(EvalMode, &'static str)] = &[(EvalMode::Full, "full"), (EvalMode::Sparse, "sparse")];
 }
 
+/// How the dense rows of A(ψ) are computed (module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AEval {
+    Dual,
+    Fourier,
+}
+
+impl crate::named::Named for AEval {
+    const ALL: &'static [(AEval, &'static str)] = &[(AEval::Dual, "dual"), (AEval::Fourier, "fourier")];
+}
+
+/// Largest deviation allowed between the Fourier series of A's dense rows and the
+/// dual-number rows, relative to the largest entry.
+pub const A_SERIES_TARGET: f64 = 1e-12;
+
+/// The dense rows of one blade's block as Fourier series in ψ:
+/// r(ψ) = Σ_{j=0}^{H} (c_j cos jψ + s_j sin jψ), the 8 entries (row ∂β″/∂y then ∂ζ″/∂y)
+/// side by side.
+#[derive(Clone, Debug, Serialize)]
+pub struct ASeries {
+    /// Harmonics kept (H).
+    pub harmonics: usize,
+    /// Samples the coefficients came from.
+    pub samples: usize,
+    /// Largest |series − dual-number rows| at the azimuths between the samples.
+    pub truncation_error: f64,
+    /// Largest |entry| of the dense rows over the samples.
+    pub scale: f64,
+    #[serde(skip)]
+    cos: Vec<[f64; 8]>,
+    #[serde(skip)]
+    sin: Vec<[f64; 8]>,
+}
+
+impl ASeries {
+    /// Fit the series of `rows` (blade 0's dense rows at ψ): M samples, doubled from 64
+    /// to 1024 until the series matches `rows` to [`A_SERIES_TARGET`] (relative to the
+    /// largest entry) at the M points between the samples. None if it never does.
+    pub fn fit(rows: impl Fn(f64) -> [[f64; 4]; 2]) -> Option<ASeries> {
+        let flat = |psi: f64| -> [f64; 8] {
+            let r = rows(psi);
+            [r[0][0], r[0][1], r[0][2], r[0][3], r[1][0], r[1][1], r[1][2], r[1][3]]
+        };
+        let mut m = 64;
+        while m <= 1024 {
+            let dpsi = TAU / (2 * m) as f64;
+            let pts: Vec<[f64; 8]> = (0..2 * m).map(|j| flat(j as f64 * dpsi)).collect();
+            let scale = pts.iter().flat_map(|p| p.iter()).fold(0.0f64, |a, v| a.max(v.abs())).max(f64::MIN_POSITIVE);
+            let trig: Vec<(f64, f64)> = (0..m).map(|i| (TAU * i as f64 / m as f64).sin_cos()).collect();
+            let half = m / 2;
+            let mut cos = vec![[0.0; 8]; half];
+            let mut sin = vec![[0.0; 8]; half];
+            for k in 0..half {
+                for (j, p) in pts.iter().step_by(2).enumerate() {
+                    let (sn, cs) = trig[(k * j) % m];
+                    for e in 0..8 {
+                        cos[k][e] += p[e] * cs;
+                        sin[k][e] += p[e] * sn;
+                    }
+                }
+                let w = if k == 0 { 1.0 / m as f64 } else { 2.0 / m as f64 };
+                for e in 0..8 {
+                    cos[k][e] *= w;
+                    sin[k][e] *= w;
+                }
+            }
+            // The fewest harmonics whose dropped tail is negligible against the target.
+            let tail = |h: usize| -> f64 {
+                (0..8).map(|e| (h + 1..half).map(|k| cos[k][e].abs() + sin[k][e].abs()).sum::<f64>()).fold(0.0, f64::max)
+            };
+            let mut h = half - 1;
+            while h > 1 && tail(h - 1) < 0.1 * A_SERIES_TARGET * scale {
+                h -= 1;
+            }
+            cos.truncate(h + 1);
+            sin.truncate(h + 1);
+            let mut s = ASeries { harmonics: h, samples: m, truncation_error: 0.0, scale, cos, sin };
+            let mut err = 0.0f64;
+            let mut tab = vec![(0.0, 0.0); h + 1];
+            for (j, p) in pts.iter().enumerate().skip(1).step_by(2) {
+                let mut v = [0.0; 8];
+                harmonics_table(j as f64 * dpsi, &mut tab);
+                sum_series(&s.cos, &s.sin, &tab, &mut v);
+                for e in 0..8 {
+                    err = err.max((v[e] - p[e]).abs());
+                }
+            }
+            s.truncation_error = err;
+            if err <= A_SERIES_TARGET * scale {
+                return Some(s);
+            }
+            m *= 2;
+        }
+        None
+    }
+
+    /// The coefficients of r(ψ + φ): c′_j = c_j cos jφ + s_j sin jφ, s′_j = s_j cos jφ − c_j sin jφ.
+    fn shifted(&self, phi: f64) -> Coefficients {
+        let mut tab = vec![(0.0, 0.0); self.harmonics + 1];
+        harmonics_table(phi, &mut tab);
+        let mut c = self.cos.clone();
+        let mut s = self.sin.clone();
+        for (j, &(cj, sj)) in tab.iter().enumerate() {
+            for e in 0..8 {
+                c[j][e] = self.cos[j][e] * cj + self.sin[j][e] * sj;
+                s[j][e] = self.sin[j][e] * cj - self.cos[j][e] * sj;
+            }
+        }
+        (c, s)
+    }
+}
+
+/// (cos jψ, sin jψ) for j = 0..tab.len() by the angle-addition recurrence.
+#[inline]
+fn harmonics_table(psi: f64, tab: &mut [(f64, f64)]) {
+    let (s1, c1) = psi.sin_cos();
+    let (mut c, mut s) = (1.0, 0.0);
+    for t in tab.iter_mut() {
+        *t = (c, s);
+        let cn = c * c1 - s * s1;
+        s = s * c1 + c * s1;
+        c = cn;
+    }
+}
+
+/// v = Σ_j cos[j]·tab[j].0 + sin[j]·tab[j].1.
+#[inline]
+fn sum_series(cos: &[[f64; 8]], sin: &[[f64; 8]], tab: &[(f64, f64)], v: &mut [f64; 8]) {
+    let mut acc = [0.0; 8];
+    for ((cj, sj), &(c, s)) in cos.iter().zip(sin).zip(tab) {
+        for e in 0..8 {
+            acc[e] += cj[e] * c + sj[e] * s;
+        }
+    }
+    *v = acc;
+}
+
+/// The cos and sin coefficients of one blade's series, 8 entries per harmonic.
+type Coefficients = (Vec<[f64; 8]>, Vec<[f64; 8]>);
+
 /// x′ = A(ψ) x for the whole rotor.
 #[derive(Clone, Debug)]
 pub struct Rotor {
@@ -41,14 +192,87 @@ pub struct Rotor {
     /// The dense N×N matrix (full mode only).
     dense: Vec<f64>,
     count: u64,
+    /// How the dense rows are computed.
+    a_eval: AEval,
+    /// The series of blade 0's dense rows (None for the classic flap variant, or when the
+    /// fit did not reach its target: then A is always evaluated by dual numbers).
+    series: Option<ASeries>,
+    /// Per blade, the series shifted to that blade's azimuth: cos then sin coefficients.
+    shifted: Vec<Coefficients>,
+    /// Work table of (cos jψ, sin jψ).
+    trig: Vec<(f64, f64)>,
 }
 
 impl Rotor {
+    /// The rotor with A(ψ) from its Fourier series ([`AEval::Fourier`]) when the series
+    /// reaches its target, by dual numbers otherwise.
     pub fn new(blade: Blade, orbit: FourierOrbit, blades: usize, mode: EvalMode) -> Rotor {
+        let mut r = Rotor::new_dual(blade, orbit, blades, mode);
+        if r.blade.variant != Variant::ClassicFlap {
+            let series = ASeries::fit(|psi| r.block_rows(psi));
+            r.install_series(series);
+        }
+        r
+    }
+
+    /// The rotor with A(ψ) by dual numbers only (no series is fitted).
+    pub fn new_dual(blade: Blade, orbit: FourierOrbit, blades: usize, mode: EvalMode) -> Rotor {
         let bs = blade.variant.states();
         let n = bs * blades;
         let dense = if mode == EvalMode::Full { vec![0.0; n * n] } else { Vec::new() };
-        Rotor { blade, orbit, blades, mode, bs, rows: vec![[[0.0; 4]; 2]; blades], dense, count: 0 }
+        Rotor {
+            blade,
+            orbit,
+            blades,
+            mode,
+            bs,
+            rows: vec![[[0.0; 4]; 2]; blades],
+            dense,
+            count: 0,
+            a_eval: AEval::Dual,
+            series: None,
+            shifted: Vec::new(),
+            trig: Vec::new(),
+        }
+    }
+
+    fn install_series(&mut self, series: Option<ASeries>) {
+        self.shifted.clear();
+        self.trig.clear();
+        self.a_eval = AEval::Dual;
+        if let Some(s) = &series {
+            self.shifted = (0..self.blades).map(|k| s.shifted(TAU * k as f64 / self.blades as f64)).collect();
+            self.trig = vec![(0.0, 0.0); s.harmonics + 1];
+            self.a_eval = AEval::Fourier;
+        }
+        self.series = series;
+    }
+
+    /// The series of A's dense rows, if the rotor has one.
+    pub fn a_series(&self) -> Option<&ASeries> {
+        self.series.as_ref()
+    }
+
+    /// How the dense rows are computed now.
+    pub fn a_eval(&self) -> AEval {
+        self.a_eval
+    }
+
+    /// Choose how the dense rows are computed. Returns false (and stays with dual
+    /// numbers) when `Fourier` is asked for and the rotor has no series.
+    pub fn set_a_eval(&mut self, e: AEval) -> bool {
+        match e {
+            AEval::Dual => {
+                self.a_eval = AEval::Dual;
+                true
+            }
+            AEval::Fourier => {
+                if self.series.is_some() {
+                    self.a_eval = AEval::Fourier;
+                }
+                self.a_eval == AEval::Fourier
+            }
+        }
     }
 
     /// Switch between full and sparse evaluation (the trim and orbit stay).
@@ -60,7 +284,10 @@ impl Rotor {
 
     /// The same rotor with another number of blades.
     pub fn with_blades(&self, blades: usize) -> Rotor {
-        Rotor::new(self.blade.clone(), self.orbit.clone(), blades, self.mode)
+        let mut r = Rotor::new_dual(self.blade.clone(), self.orbit.clone(), blades, self.mode);
+        r.install_series(self.series.clone());
+        r.a_eval = if r.series.is_some() { self.a_eval } else { AEval::Dual };
+        r
     }
 
     /// Nonzeros of A: 10 per 4-state block, 3 per 2-state block.
@@ -101,8 +328,17 @@ impl LinearOde for Rotor {
 
     fn eval_a(&mut self, t: f64) {
         self.count += 1;
-        for k in 0..self.blades {
-            self.rows[k] = self.block_rows(t + TAU * k as f64 / self.blades as f64);
+        if self.a_eval == AEval::Fourier {
+            harmonics_table(t, &mut self.trig);
+            for (row, (c, s)) in self.rows.iter_mut().zip(&self.shifted) {
+                let mut v = [0.0; 8];
+                sum_series(c, s, &self.trig, &mut v);
+                *row = [[v[0], v[1], v[2], v[3]], [v[4], v[5], v[6], v[7]]];
+            }
+        } else {
+            for k in 0..self.blades {
+                self.rows[k] = self.block_rows(t + TAU * k as f64 / self.blades as f64);
+            }
         }
         if self.mode == EvalMode::Full {
             let n = self.dim();

@@ -78,9 +78,7 @@ fn evaluate(
 ) -> Result<(orbit::Shooting, Loads), OrbitError> {
     let p = RotorParams { th0: x[0], thc: x[1], ths: x[2], lam: x[3], ..base.clone() };
     let blade = Blade::new(p, variant);
-    let sh = orbit::shoot(&blade, guess, deadline)?;
-    let ld = orbit::loads(&blade, &sh.y0, deadline)?;
-    Ok((sh, ld))
+    orbit::shoot_with_loads(&blade, guess, deadline)
 }
 
 /// Residuals of the trim conditions for `mode` (unused entries are zero).
@@ -114,6 +112,26 @@ pub fn trim(base: &RotorParams, variant: Variant, mode: TrimMode) -> Result<Trim
     trim_with_limit(base, variant, mode, TRIM_MAX_ITER, None)
 }
 
+/// Where a trim starts: y*(0) and the controls (θ0, θc, θs, λ) of a neighbouring
+/// solution (warm start in sweeps). Only the start changes, not the convergence tests.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TrimStart {
+    pub y0: [f64; 4],
+    pub controls: [f64; 4],
+}
+
+impl TrimStart {
+    /// The start of a trim result.
+    pub fn of(t: &Trim) -> TrimStart {
+        TrimStart { y0: t.shooting.y0, controls: [t.th0, t.thc, t.ths, t.lam] }
+    }
+    /// Linear extrapolation 2·self − older (the next point of an evenly spaced sweep).
+    pub fn extrapolate(&self, older: &TrimStart) -> TrimStart {
+        let ex = |a: [f64; 4], b: [f64; 4]| std::array::from_fn(|i| 2.0 * a[i] - b[i]);
+        TrimStart { y0: ex(self.y0, older.y0), controls: ex(self.controls, older.controls) }
+    }
+}
+
 /// [`trim`] with a given iteration limit and an optional wall-clock deadline.
 pub fn trim_with_limit(
     base: &RotorParams,
@@ -121,6 +139,19 @@ pub fn trim_with_limit(
     mode: TrimMode,
     max_iter: usize,
     deadline: Option<f64>,
+) -> Result<Trim, TrimError> {
+    trim_from(base, variant, mode, max_iter, deadline, None)
+}
+
+/// [`trim_with_limit`] starting from `start` (shooting from its y*(0); the unknown controls
+/// from its controls) instead of from rest and the given controls.
+pub fn trim_from(
+    base: &RotorParams,
+    variant: Variant,
+    mode: TrimMode,
+    max_iter: usize,
+    deadline: Option<f64>,
+    start: Option<TrimStart>,
 ) -> Result<Trim, TrimError> {
     if variant == Variant::ClassicFlap {
         // The classic flap equation is linear about β = 0: no orbit, no trim.
@@ -150,6 +181,16 @@ pub fn trim_with_limit(
         TrimMode::MomentPropulsive => &[0, 1, 2, 3],
     };
     let mut guess = [0.0; 4];
+    if let Some(s) = start {
+        guess = s.y0;
+        for &u in unknowns {
+            x[u] = s.controls[u];
+        }
+        // A start outside the controls' range is no start.
+        if out_of_range(&x).is_some() {
+            x = [base.th0, base.thc, base.ths, lam_start];
+        }
+    }
     let (mut sh, mut ld) = evaluate(base, variant, &x, guess, deadline)?;
     guess = sh.y0;
     let mut r = residuals(mode, base, &x, &ld);

@@ -7,10 +7,10 @@ use crate::floquet::{self, Scheme};
 use crate::integrators::{Method, Options, Stats};
 use crate::model::Rotor;
 use crate::stability::C64;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A tolerance (adaptive methods) or a step count (fixed-step methods).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Setting {
     Tol(f64),
@@ -80,16 +80,33 @@ pub struct Timing {
 /// Minimum total time of a timing, seconds.
 pub const MIN_TIMING_SECONDS: f64 = 0.05;
 
+/// Shortest batch of a timing, seconds: browser clocks step by 0.1 ms (Chromium without
+/// cross-origin isolation), so a batch of 4 ms is read to ±2.5 %.
+pub const BATCH_SECONDS: f64 = 4e-3;
+
 /// Time `f` by repetition until at least [`MIN_TIMING_SECONDS`] have passed (and at
-/// least 3 runs). Runs shorter than 1 ms are grouped into batches of at least 1 ms, so
-/// that coarse browser clocks still give a per-run figure; the median is over batches.
+/// least 3 batches). Runs are grouped into batches of at least [`BATCH_SECONDS`], the batch
+/// size found by doubling (so a coarse clock that reads 0 for one run cannot make it
+/// huge); the median is over batches.
 pub fn time_repeated<E>(mut f: impl FnMut() -> Result<(), E>) -> Result<Timing, E> {
     let start = now_seconds();
     f()?;
-    let first = (now_seconds() - start).max(1e-9);
-    let batch = ((1e-3 / first).ceil() as usize).clamp(1, 1_000_000);
-    let mut samples = Vec::new();
     let mut runs = 1;
+    let mut samples = Vec::new();
+    let mut batch = 1usize;
+    loop {
+        let t0 = now_seconds();
+        for _ in 0..batch {
+            f()?;
+        }
+        runs += batch;
+        let dt = now_seconds() - t0;
+        if dt >= BATCH_SECONDS || batch >= 1 << 24 {
+            samples.push(dt / batch as f64);
+            break;
+        }
+        batch *= 2;
+    }
     while now_seconds() - start < MIN_TIMING_SECONDS || samples.len() < 3 {
         let t0 = now_seconds();
         for _ in 0..batch {

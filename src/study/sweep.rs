@@ -3,6 +3,7 @@
 //! sweep can be split into shards (`--shard i/n`: every n-th point) and merged.
 
 use crate::api::{self, ApiError, FtmRequest};
+use crate::model::trim::TrimStart;
 use crate::model::params;
 use crate::stability::C64;
 use serde::{Deserialize, Serialize};
@@ -73,19 +74,51 @@ pub fn grid_values(axes: &[Axis], mut idx: usize) -> Vec<f64> {
 
 /// Evaluate one grid point; a failure is recorded in the point, not raised.
 pub fn point(base: &FtmRequest, axes: &[Axis], index: usize) -> Point {
+    point_from(base, axes, index, None).0
+}
+
+/// [`point`] with the trim started from `warm`; also returns the point's trim as the next
+/// start. A warm-started point that fails is computed again from a cold start, so a warm
+/// start never turns a point into a failure.
+pub fn point_from(base: &FtmRequest, axes: &[Axis], index: usize, warm: Option<TrimStart>) -> (Point, Option<TrimStart>) {
     let values = grid_values(axes, index);
     let mut req = base.clone();
     for (a, v) in axes.iter().zip(&values) {
         let name = params::find(&a.param).map(|d| d.name).unwrap_or(&a.param);
         req.params.insert(name.to_string(), *v);
     }
-    match api::run_request(&req) {
+    let run = |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_ftm_from(&c, w));
+    let result = match (warm, run(warm)) {
+        (Some(_), Err(_)) => run(None),
+        (_, r) => r,
+    };
+    match result {
         Ok(r) => {
             let margin = r.exponents.iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max);
-            Point { index, values, exponents: Some(r.exponents), margin: Some(margin), error: None }
+            let next = TrimStart { y0: r.trim.y0, controls: [r.trim.th0, r.trim.thc, r.trim.ths, r.trim.lam] };
+            (Point { index, values, exponents: Some(r.exponents), margin: Some(margin), error: None }, Some(next))
         }
-        Err(e) => Point { index, values, exponents: None, margin: None, error: Some(e.to_string()) },
+        Err(e) => (Point { index, values, exponents: None, margin: None, error: Some(e.to_string()) }, None),
     }
+}
+
+/// Points of `indices` in order, each trim started from the previous points' (extrapolated
+/// linearly from the last two when both succeeded): the neighbours of an evenly spaced
+/// sweep are close, so Newton shooting needs fewer iterations.
+pub fn points_warm(base: &FtmRequest, axes: &[Axis], indices: impl IntoIterator<Item = usize>) -> Vec<Point> {
+    let mut out = Vec::new();
+    let (mut last, mut older): (Option<TrimStart>, Option<TrimStart>) = (None, None);
+    for i in indices {
+        let warm = match (last, older) {
+            (Some(a), Some(b)) => Some(a.extrapolate(&b)),
+            (a, _) => a,
+        };
+        let (p, next) = point_from(base, axes, i, warm);
+        older = if next.is_some() { last } else { None };
+        last = next;
+        out.push(p);
+    }
+    out
 }
 
 /// Indices of shard `i` of `n` (every n-th point, starting at i).
@@ -235,6 +268,6 @@ pub fn sweep(base: &FtmRequest, axes: Vec<Axis>) -> Result<Sweep, ApiError> {
     }
     // Validate the base once, so a bad base is one error rather than a failed sweep.
     crate::api::FtmConfig::from_request(base)?;
-    let points = (0..grid_size(&axes)).map(|i| point(base, &axes, i)).collect();
+    let points = points_warm(base, &axes, 0..grid_size(&axes));
     assemble(axes, points)
 }

@@ -9,6 +9,7 @@ use floquet_lab::model::{params, presets};
 use lexopt::prelude::*;
 use std::process::ExitCode;
 
+mod bench;
 mod study;
 
 const USAGE: &str = "\
@@ -21,6 +22,8 @@ USAGE:
   floquet-lab params [--json]      list the model parameters with units, defaults and ranges
   floquet-lab study CMD [OPTIONS]  the paper's study: tables 2-5, figures, calibration,
                                    work-precision, sweeps (`floquet-lab study help`)
+  floquet-lab bench [OPTIONS]      benchmarks as JSON (`floquet-lab bench --help`; ./build.sh bench
+                                   runs them natively and in Chromium and writes BENCHMARKS.md)
   floquet-lab help                 this text
 
 FTM OPTIONS:
@@ -92,11 +95,12 @@ fn run() -> Result<(), Failure> {
         "presets" => listing(&mut parser, List::Presets),
         "params" => listing(&mut parser, List::Params),
         "study" => study::main(&mut parser),
+        "bench" => bench::main(&mut parser),
         "help" => {
             print!("{USAGE}");
             Ok(())
         }
-        other => Err(bad(format!("unknown command '{other}'; commands: ftm, methods, presets, params, help"))),
+        other => Err(bad(format!("unknown command '{other}'; commands: ftm, methods, presets, params, study, bench, help"))),
     }
 }
 

@@ -1,0 +1,481 @@
+//! Benchmarks: one code for the native CLI (`floquet-lab bench`) and the page
+//! (`www/bench.html`, driven headless by `tests/e2e/bench.mjs`), so that wasm and native
+//! time the same work. `./build.sh bench` runs both and writes BENCHMARKS.md.
+//!
+//! * [`calibrate_plan`]: per method × scheme × blades, the setting (tolerance or step
+//!   count) calibrated for r significant figures with [`crate::study::calibrate`] against
+//!   [`crate::study::reference`] (sparse evaluation; full takes the same setting).
+//! * [`time_case`]: the median time of one FTM for a case in an evaluation mode
+//!   (timing by repetition, [`crate::study::run::time_repeated`]).
+//! * [`time_a_eval`]: the time of one A(ψ) evaluation; [`op_counts`]: its operation count.
+//! * [`sweep_chunk`]: a stretch of a parameter sweep, the way `study sweep` computes it.
+//!
+//! Nothing here asserts a time: the figures are reported, the targets are read off them.
+
+use crate::api::{self, ApiError, FtmConfig, FtmRequest};
+use crate::clock::now_seconds;
+use crate::floquet::{self, Scheme};
+use crate::integrators::{LinearOde, Method};
+use crate::model::dual::{Scalar, D4};
+use crate::model::{AEval, EvalMode, Rotor};
+use crate::named::Named;
+use crate::study::run::{time_repeated, Setting};
+use crate::study::sweep::{self, Axis};
+use crate::study::{calibrate, reference};
+use serde::{Deserialize, Serialize};
+use std::hint::black_box;
+
+/// The rotor of every benchmark: the paper's rotor (`paper-fitted`, whose exponents are
+/// the paper's Table 2), with n blades.
+pub const BENCH_PRESET: &str = "paper-fitted";
+/// Blade counts benchmarked.
+pub const BLADES: &[usize] = &[1, 3, 4, 5, 8];
+/// Significant figures the settings are calibrated for.
+pub const FIGURES: u32 = 3;
+
+/// One benchmark case: a method in a scheme on n blades, at its calibrated setting.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Case {
+    pub method: String,
+    pub scheme: String,
+    pub blades: usize,
+    pub setting: Setting,
+    /// Figures reached at the setting in the calibration.
+    pub figures: u32,
+}
+
+/// A method × scheme × blades that could not be calibrated.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CalibrationFailure {
+    pub method: String,
+    pub scheme: String,
+    pub blades: usize,
+    pub error: String,
+}
+
+/// Calibrated cases.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Plan {
+    pub preset: String,
+    pub figures: u32,
+    pub cases: Vec<Case>,
+    pub failures: Vec<CalibrationFailure>,
+    /// Wall time of the calibration, seconds.
+    pub seconds: f64,
+}
+
+/// The bench rotor with `blades` blades (trimmed once per call).
+pub fn bench_rotor(blades: usize, eval: EvalMode) -> Result<Rotor, ApiError> {
+    let mut cfg = FtmConfig::preset(BENCH_PRESET)?;
+    cfg.blades = blades;
+    cfg.eval = eval;
+    Ok(api::build_rotor(&cfg)?.0)
+}
+
+/// Rotors by blade count, trimmed once.
+pub struct Rotors {
+    one: Rotor,
+    cache: Vec<Rotor>,
+}
+
+impl Rotors {
+    pub fn new() -> Result<Rotors, ApiError> {
+        Ok(Rotors { one: bench_rotor(1, EvalMode::Sparse)?, cache: Vec::new() })
+    }
+    /// The rotor with `blades` blades in this evaluation and A(ψ) mode.
+    pub fn get(&mut self, blades: usize, eval: EvalMode, a_eval: AEval) -> &mut Rotor {
+        let i = match self.cache.iter().position(|r| r.blades == blades) {
+            Some(i) => i,
+            None => {
+                self.cache.push(self.one.with_blades(blades));
+                self.cache.len() - 1
+            }
+        };
+        let r = &mut self.cache[i];
+        if r.mode != eval {
+            r.set_mode(eval);
+        }
+        r.set_a_eval(a_eval);
+        r
+    }
+}
+
+fn method(name: &str) -> Result<Method, ApiError> {
+    Method::from_name(name).ok_or_else(|| ApiError::Choice { field: "method", value: name.into(), allowed: Method::names() })
+}
+
+fn scheme(name: &str) -> Result<Scheme, ApiError> {
+    Scheme::from_name(name).ok_or_else(|| ApiError::Choice { field: "scheme", value: name.into(), allowed: Scheme::names() })
+}
+
+fn eval_mode(name: &str) -> Result<EvalMode, ApiError> {
+    EvalMode::from_name(name).ok_or_else(|| ApiError::Choice { field: "eval", value: name.into(), allowed: EvalMode::names() })
+}
+
+fn a_eval_mode(name: &str) -> Result<AEval, ApiError> {
+    AEval::from_name(name).ok_or_else(|| ApiError::Choice { field: "a_eval", value: name.into(), allowed: AEval::names() })
+}
+
+/// Calibrate every method in both schemes on each blade count (sparse evaluation).
+pub fn calibrate_plan(blades: &[usize], methods: &[Method], figures: u32) -> Result<Plan, ApiError> {
+    let t0 = now_seconds();
+    let mut rotors = Rotors::new()?;
+    let mut cases = Vec::new();
+    let mut failures = Vec::new();
+    for &nb in blades {
+        let rotor = rotors.get(nb, EvalMode::Sparse, AEval::Fourier);
+        let r = reference(rotor)?;
+        for &m in methods {
+            for s in [Scheme::SinglePass, Scheme::NPass] {
+                match calibrate(rotor, m, s, &r, figures) {
+                    Ok(c) => cases.push(Case {
+                        method: m.name().into(),
+                        scheme: s.name().into(),
+                        blades: nb,
+                        setting: c.setting,
+                        figures: c.figures,
+                    }),
+                    Err(e) => failures.push(CalibrationFailure {
+                        method: m.name().into(),
+                        scheme: s.name().into(),
+                        blades: nb,
+                        error: e.to_string(),
+                    }),
+                }
+            }
+        }
+    }
+    Ok(Plan { preset: BENCH_PRESET.into(), figures, cases, failures, seconds: now_seconds() - t0 })
+}
+
+/// The time of one case in one evaluation mode.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CaseTime {
+    pub method: String,
+    pub scheme: String,
+    pub blades: usize,
+    pub eval: String,
+    pub a_eval: String,
+    pub setting: Setting,
+    /// Median time of one FTM, seconds.
+    pub seconds: f64,
+    pub runs: usize,
+    pub steps: u64,
+    pub rejected: u64,
+    pub a_evaluations: u64,
+    pub rhs_evaluations: u64,
+}
+
+/// Time one FTM of `case` with evaluation `eval` (`full`/`sparse`) and A(ψ) by `a_eval`
+/// (`fourier`/`dual`).
+pub fn time_case(rotors: &mut Rotors, case: &Case, eval: &str, a_eval: &str) -> Result<CaseTime, ApiError> {
+    let (m, s, e, ae) = (method(&case.method)?, scheme(&case.scheme)?, eval_mode(eval)?, a_eval_mode(a_eval)?);
+    let rotor = rotors.get(case.blades, e, ae);
+    let mut opts = case.setting.options();
+    opts.max_steps = 2_000_000;
+    let f = floquet::ftm(rotor, m, s, &opts)?;
+    let t = time_repeated(|| floquet::ftm(rotor, m, s, &opts).map(|_| ()).map_err(ApiError::from))?;
+    Ok(CaseTime {
+        method: case.method.clone(),
+        scheme: case.scheme.clone(),
+        blades: case.blades,
+        eval: eval.into(),
+        a_eval: rotor.a_eval().name().into(),
+        setting: case.setting,
+        seconds: t.median_seconds,
+        runs: t.runs,
+        steps: f.stats.steps,
+        rejected: f.stats.rejected,
+        a_evaluations: f.stats.a_evaluations,
+        rhs_evaluations: f.stats.rhs_evaluations,
+    })
+}
+
+/// The time of one A(ψ) evaluation.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct AEvalTime {
+    pub blades: usize,
+    pub a_eval: String,
+    /// One `eval_a` (all blades' dense rows), seconds.
+    pub seconds: f64,
+    /// Per blade block, seconds.
+    pub seconds_per_block: f64,
+}
+
+/// Time `eval_a` of the sparse rotor with `blades` blades.
+pub fn time_a_eval(rotors: &mut Rotors, blades: usize, a_eval: &str) -> Result<AEvalTime, ApiError> {
+    let ae = a_eval_mode(a_eval)?;
+    let rotor = rotors.get(blades, EvalMode::Sparse, ae);
+    let mut psi = 0.0;
+    // 64 evaluations per timed call, at azimuths spread over the revolution.
+    let t = time_repeated::<()>(|| {
+        for _ in 0..64 {
+            psi += 0.0981;
+            rotor.eval_a(black_box(psi));
+        }
+        black_box(&*rotor);
+        Ok(())
+    })
+    .unwrap_or_else(|_| unreachable!());
+    let s = t.median_seconds / 64.0;
+    Ok(AEvalTime { blades, a_eval: rotor.a_eval().name().into(), seconds: s, seconds_per_block: s / blades as f64 })
+}
+
+/// Median time of one `f64::sin_cos` (the elementary function A(ψ) calls), seconds.
+pub fn time_sin_cos() -> f64 {
+    let mut x = 0.1f64;
+    let mut acc = 0.0;
+    let t = time_repeated::<()>(|| {
+        for _ in 0..256 {
+            x += 0.0137;
+            let (s, c) = black_box(x).sin_cos();
+            acc += s + c;
+        }
+        black_box(acc);
+        Ok(())
+    })
+    .unwrap_or_else(|_| unreachable!());
+    t.median_seconds / 256.0
+}
+
+// ---- operation counts ------------------------------------------------------------------
+
+thread_local! {
+    static TALLY: std::cell::RefCell<OpTally> = std::cell::RefCell::new(OpTally::default());
+}
+
+/// Counts of the scalar operations of one evaluation of the blade equations.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct OpTally {
+    /// Scalar ± scalar.
+    pub add: u64,
+    /// Scalar × scalar.
+    pub mul: u64,
+    /// Scalar ÷ scalar.
+    pub div: u64,
+    /// Scalar ± f64 constant.
+    pub add_c: u64,
+    /// Scalar × f64 constant.
+    pub mul_c: u64,
+    /// Scalar ÷ f64 constant.
+    pub div_c: u64,
+    /// Negations.
+    pub neg: u64,
+    /// sin or cos of a scalar (each one `sin_cos` call in [`D4`]).
+    pub trig: u64,
+    /// sin_cos of a scalar (one call for both).
+    pub sin_cos: u64,
+}
+
+/// A scalar that counts what the blade equations do with it.
+#[derive(Clone, Copy, Debug)]
+struct Counted(f64);
+
+fn tally(f: impl FnOnce(&mut OpTally)) {
+    TALLY.with(|t| f(&mut t.borrow_mut()));
+}
+
+macro_rules! counted_op {
+    ($tr:ident, $f:ident, $rhs:ty, $field:ident, $op:tt, $get:expr) => {
+        #[allow(clippy::suspicious_arithmetic_impl)]
+        impl std::ops::$tr<$rhs> for Counted {
+            type Output = Counted;
+            #[inline]
+            fn $f(self, o: $rhs) -> Counted {
+                tally(|t| t.$field += 1);
+                #[allow(clippy::redundant_closure_call)]
+                Counted(self.0 $op ($get)(o))
+            }
+        }
+    };
+}
+counted_op!(Add, add, Counted, add, +, |o: Counted| o.0);
+counted_op!(Sub, sub, Counted, add, -, |o: Counted| o.0);
+counted_op!(Mul, mul, Counted, mul, *, |o: Counted| o.0);
+counted_op!(Div, div, Counted, div, /, |o: Counted| o.0);
+counted_op!(Add, add, f64, add_c, +, |o: f64| o);
+counted_op!(Sub, sub, f64, add_c, -, |o: f64| o);
+counted_op!(Mul, mul, f64, mul_c, *, |o: f64| o);
+counted_op!(Div, div, f64, div_c, /, |o: f64| o);
+
+impl std::ops::Neg for Counted {
+    type Output = Counted;
+    fn neg(self) -> Counted {
+        tally(|t| t.neg += 1);
+        Counted(-self.0)
+    }
+}
+
+impl Scalar for Counted {
+    fn cst(v: f64) -> Self {
+        Counted(v)
+    }
+    // Through sin_cos, as D4 computes them, so that the values agree bit for bit.
+    fn sin(self) -> Self {
+        tally(|t| t.trig += 1);
+        Counted(self.0.sin_cos().0)
+    }
+    fn cos(self) -> Self {
+        tally(|t| t.trig += 1);
+        Counted(self.0.sin_cos().1)
+    }
+    fn sin_cos(self) -> (Self, Self) {
+        tally(|t| t.sin_cos += 1);
+        let (s, c) = self.0.sin_cos();
+        (Counted(s), Counted(c))
+    }
+    fn value(self) -> f64 {
+        self.0
+    }
+}
+
+/// The operation count of one A(ψ) block and its cost in floating-point operations.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct OpCounts {
+    /// Scalar operations of the blade equations (one call of `accelerations`).
+    pub scalar_ops: OpTally,
+    /// The same on 4-slot dual numbers, in flops: a D4 add is 5, a multiply 13 (1 + 4·3),
+    /// a divide 14 (of which one a division), ± f64 1, × f64 5, ÷ f64 6, negation 5,
+    /// sin/cos 4 multiplies and sin_cos 8, plus one sin_cos call.
+    pub dual_flops: u64,
+    /// sin_cos calls of one dual block: the equations' sin/cos plus the f64 `sin_cos` of ψ.
+    pub dual_sin_cos: u64,
+    /// Orbit harmonics H and the flops of y*(ψ) from its series: the recurrence
+    /// (6 per harmonic) and 4 components × 4 flops per harmonic; 1 sin_cos call.
+    pub orbit_harmonics: usize,
+    pub orbit_flops: u64,
+    /// A-series harmonics H_A; flops of one A(ψ) from it for n blades: the cos/sin table
+    /// (6 per harmonic, once) + n × 8 entries × 4 flops × (H_A + 1); 1 sin_cos call.
+    pub a_series_harmonics: usize,
+    pub a_series_flops_per_blade: u64,
+    pub a_series_table_flops: u64,
+    pub a_series_truncation_error: f64,
+}
+
+/// Count the operations of one A(ψ) block of the bench rotor.
+pub fn op_counts() -> Result<OpCounts, ApiError> {
+    let rotor = bench_rotor(1, EvalMode::Sparse)?;
+    let y = rotor.orbit.eval(0.7);
+    TALLY.with(|t| *t.borrow_mut() = OpTally::default());
+    let yc = [Counted(y[0]), Counted(y[1]), Counted(y[2]), Counted(y[3])];
+    let _ = black_box(rotor.blade.accelerations(0.7, &yc));
+    let t = TALLY.with(|t| *t.borrow());
+    let dual_flops = t.add * 5 + t.mul * 13 + t.div * 14 + t.add_c + t.mul_c * 5 + t.div_c * 6 + t.neg * 5 + t.trig * 4 + t.sin_cos * 8;
+    let h = rotor.orbit.harmonics as u64;
+    let (ha, err) = rotor.a_series().map(|s| (s.harmonics, s.truncation_error)).unwrap_or((0, f64::NAN));
+    Ok(OpCounts {
+        scalar_ops: t,
+        dual_flops,
+        dual_sin_cos: t.trig + t.sin_cos + 1,
+        orbit_harmonics: rotor.orbit.harmonics,
+        orbit_flops: h * 6 + h * 4 * 4,
+        a_series_harmonics: ha,
+        a_series_flops_per_blade: 8 * 4 * (ha as u64 + 1),
+        a_series_table_flops: 6 * (ha as u64 + 1),
+        a_series_truncation_error: err,
+    })
+}
+
+/// Check that [`Counted`] and [`D4`] run the same equations (a guard for the tally): the
+/// values agree to rounding (D4 divides by multiplying with the reciprocal).
+pub fn tally_matches_dual() -> bool {
+    let Ok(rotor) = bench_rotor(1, EvalMode::Sparse) else { return false };
+    let y = rotor.orbit.eval(0.3);
+    let yc = [Counted(y[0]), Counted(y[1]), Counted(y[2]), Counted(y[3])];
+    let yd = [D4::var(y[0], 0), D4::var(y[1], 1), D4::var(y[2], 2), D4::var(y[3], 3)];
+    let (a, b) = rotor.blade.accelerations(0.3, &yc);
+    let (c, d) = rotor.blade.accelerations(0.3, &yd);
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-13 * (1.0 + y.abs());
+    close(a.0, c.v) && close(b.0, d.v)
+}
+
+// ---- sweeps ------------------------------------------------------------------------------
+
+/// A sweep to benchmark: `base` (an FTM request) over `axis`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SweepSpec {
+    pub base: FtmRequest,
+    pub axis: Axis,
+}
+
+/// What a stretch of a sweep cost.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct SweepChunk {
+    pub start: usize,
+    pub end: usize,
+    pub failed: usize,
+    /// Wall time of the stretch, seconds.
+    pub seconds: f64,
+    /// Σ of the points' largest Re η (a checksum that the points were computed).
+    pub margin_sum: f64,
+}
+
+/// The benchmark sweep: the 5-blade rotor, `points` values of μ from 0.2 to 0.4, with
+/// the calibrated setting of Hamming single pass sparse (or `setting`).
+pub fn default_sweep(points: usize, setting: Setting) -> SweepSpec {
+    let mut base = FtmRequest {
+        preset: Some(BENCH_PRESET.into()),
+        blades: Some(5),
+        method: Some("hamming".into()),
+        scheme: Some("single-pass".into()),
+        eval: Some("sparse".into()),
+        ..FtmRequest::default()
+    };
+    match setting {
+        Setting::Tol(t) => base.tol = Some(t),
+        Setting::Steps(k) => base.steps = Some(k),
+    }
+    SweepSpec { base, axis: Axis { param: "mu".into(), from: 0.2, to: 0.4, points } }
+}
+
+/// Points `start..end` of a sweep, computed as `study sweep` computes them (each trim
+/// warm-started from its neighbours, [`sweep::points_warm`]).
+pub fn sweep_chunk(spec: &SweepSpec, start: usize, end: usize) -> SweepChunk {
+    let t0 = now_seconds();
+    let axes = std::slice::from_ref(&spec.axis);
+    let mut c = SweepChunk { start, end, ..SweepChunk::default() };
+    for p in sweep::points_warm(&spec.base, axes, start..end.min(spec.axis.points)) {
+        match p.margin {
+            Some(m) => c.margin_sum += m,
+            None => c.failed += 1,
+        }
+    }
+    c.seconds = now_seconds() - t0;
+    c
+}
+
+/// Where the time of one sweep point goes: trim (shooting, loads, Fourier fit) and FTM.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PointBreakdown {
+    pub total_seconds: f64,
+    /// Trim, orbit and its Fourier series, and the A(ψ) series ([`api::build_rotor`]).
+    pub trim_seconds: f64,
+    pub ftm_seconds: f64,
+    /// The rest: spectrum, modes, Liouville and repetition checks, the report.
+    pub other_seconds: f64,
+    pub shooting_iterations: usize,
+    pub orbit_harmonics: usize,
+    pub orbit_samples: usize,
+}
+
+/// Time one point of the sweep and its parts (each the median of repetitions).
+pub fn point_breakdown(spec: &SweepSpec) -> Result<PointBreakdown, ApiError> {
+    let mut req = spec.base.clone();
+    req.params.insert(spec.axis.param.clone(), spec.axis.value(spec.axis.points / 2));
+    let cfg = FtmConfig::from_request(&req)?;
+    let total = time_repeated(|| api::run_ftm(&cfg).map(|_| ()))?.median_seconds;
+    let trim = time_repeated(|| api::build_rotor(&cfg).map(|_| ()))?.median_seconds;
+    let (mut rotor, tr, _) = api::build_rotor(&cfg)?;
+    let opts = cfg.options();
+    let ftm = time_repeated(|| floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map(|_| ()).map_err(ApiError::from))?
+        .median_seconds;
+    Ok(PointBreakdown {
+        total_seconds: total,
+        trim_seconds: trim,
+        ftm_seconds: ftm,
+        other_seconds: (total - trim - ftm).max(0.0),
+        shooting_iterations: tr.shooting.iterations,
+        orbit_harmonics: tr.orbit.harmonics,
+        orbit_samples: tr.orbit.samples,
+    })
+}

@@ -1,0 +1,151 @@
+//! `floquet-lab bench`: the native half of the benchmarks (the page runs the same library
+//! code compiled to wasm; `./build.sh bench` runs both and writes BENCHMARKS.md).
+
+use super::{bad, next_tok, number, text, unknown, Failure, Tok};
+use floquet_lab::bench::{self, Case, CaseTime, Plan, Rotors, SweepChunk};
+use floquet_lab::integrators::Method;
+use floquet_lab::study::run::Setting;
+use serde::Serialize;
+
+pub const BENCH_USAGE: &str = "\
+floquet-lab bench: FTM timings for every method × scheme × evaluation × blades at the
+setting calibrated for --figures (default 3) significant figures, A(ψ) evaluation times and
+operation counts, and sweep throughput; one JSON object on stdout
+
+  --plan FILE          take the calibrated cases from FILE (the `plan` of an earlier run)
+                       instead of calibrating
+  --blades-list L      blade counts (default 1,3,4,5,8)
+  --methods a,b,…      methods (default all)
+  --figures r          significant figures to calibrate for (default 3)
+  --sweep-points K     points of the sweep (default 1000; 0 skips it)
+  --threads T          sweep threads (default: one per core)
+";
+
+#[derive(Serialize)]
+struct Output {
+    plan: Plan,
+    cases: Vec<CaseTime>,
+    a_eval: Vec<bench::AEvalTime>,
+    sin_cos_seconds: f64,
+    op_counts: bench::OpCounts,
+    tally_matches_dual: bool,
+    sweep: Option<SweepOut>,
+    point: Option<bench::PointBreakdown>,
+}
+
+#[derive(Serialize)]
+struct SweepOut {
+    spec: bench::SweepSpec,
+    points: usize,
+    threads: usize,
+    seconds: f64,
+    ftms_per_second: f64,
+    failed: usize,
+    chunks: Vec<SweepChunk>,
+}
+
+fn fail(e: floquet_lab::api::ApiError) -> Failure {
+    Failure::from(e)
+}
+
+pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
+    let mut plan_file = None;
+    let mut blades = bench::BLADES.to_vec();
+    let mut methods = Method::ALL.to_vec();
+    let mut figures = bench::FIGURES;
+    let mut sweep_points = 1000usize;
+    let mut threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    while let Some(arg) = next_tok(parser)? {
+        let Tok::Long(name) = arg else { return Err(unknown(arg)) };
+        match name.as_str() {
+            "help" => {
+                print!("{BENCH_USAGE}");
+                return Ok(());
+            }
+            "plan" => plan_file = Some(text(parser, "plan")?),
+            "blades-list" => {
+                let v = text(parser, "blades-list")?;
+                blades = v
+                    .split(',')
+                    .map(|s| s.trim().parse::<usize>().ok().filter(|n| (1..=32).contains(n)))
+                    .collect::<Option<_>>()
+                    .ok_or_else(|| bad(format!("--blades-list: '{v}' must be comma-separated blade counts from 1 to 32")))?;
+            }
+            "methods" => {
+                let v = text(parser, "methods")?;
+                methods = v
+                    .split(',')
+                    .map(|s| Method::from_name(s.trim()).ok_or_else(|| bad(format!("--methods: unknown method '{s}'; choose from {}", Method::names()))))
+                    .collect::<Result<_, _>>()?;
+            }
+            "figures" => figures = number(parser, "figures")?,
+            "sweep-points" => sweep_points = number(parser, "sweep-points")?,
+            "threads" => threads = number::<usize>(parser, "threads")?.max(1),
+            _ => return Err(unknown(Tok::Long(name))),
+        }
+    }
+    let plan: Plan = match plan_file {
+        Some(f) => {
+            let s = std::fs::read_to_string(&f).map_err(|e| bad(format!("--plan {f}: {e}")))?;
+            serde_json::from_str(&s).map_err(|e| bad(format!("--plan {f}: {e}")))?
+        }
+        None => {
+            eprintln!("bench: calibrating {} methods × 2 schemes × blades {blades:?} for {figures} figures", methods.len());
+            bench::calibrate_plan(&blades, &methods, figures).map_err(fail)?
+        }
+    };
+    eprintln!("bench: {} cases ({} could not be calibrated)", plan.cases.len(), plan.failures.len());
+    let mut rotors = Rotors::new().map_err(fail)?;
+    let mut cases = Vec::new();
+    for (i, c) in plan.cases.iter().enumerate() {
+        for (eval, a_eval) in [("sparse", "fourier"), ("full", "fourier"), ("sparse", "dual")] {
+            match bench::time_case(&mut rotors, c, eval, a_eval) {
+                Ok(t) => cases.push(t),
+                Err(e) => eprintln!("bench: {} {} {} blades {eval}/{a_eval}: {e}", c.method, c.scheme, c.blades),
+            }
+        }
+        if (i + 1) % 20 == 0 {
+            eprintln!("bench: timed {}/{} cases", i + 1, plan.cases.len());
+        }
+    }
+    let mut a_eval = Vec::new();
+    for &nb in &blades {
+        for ae in ["dual", "fourier"] {
+            a_eval.push(bench::time_a_eval(&mut rotors, nb, ae).map_err(fail)?);
+        }
+    }
+    let sin_cos_seconds = bench::time_sin_cos();
+    let op_counts = bench::op_counts().map_err(fail)?;
+    let (sweep, point) = if sweep_points >= 2 {
+        let spec = bench::default_sweep(sweep_points, sweep_setting(&plan));
+        let point = bench::point_breakdown(&spec).map_err(fail)?;
+        let t0 = floquet_lab::clock::now_seconds();
+        let per = sweep_points.div_ceil(threads);
+        let chunks: Vec<SweepChunk> = std::thread::scope(|s| {
+            let hs: Vec<_> = (0..threads)
+                .map(|k| {
+                    let spec = &spec;
+                    s.spawn(move || bench::sweep_chunk(spec, k * per, ((k + 1) * per).min(sweep_points)))
+                })
+                .collect();
+            hs.into_iter().map(|h| h.join().expect("sweep thread")).collect()
+        });
+        let seconds = floquet_lab::clock::now_seconds() - t0;
+        let failed = chunks.iter().map(|c| c.failed).sum();
+        (Some(SweepOut { spec: spec.clone(), points: sweep_points, threads, seconds, ftms_per_second: sweep_points as f64 / seconds, failed, chunks }), Some(point))
+    } else {
+        (None, None)
+    };
+    let out = Output { plan, cases, a_eval, sin_cos_seconds, op_counts, tally_matches_dual: bench::tally_matches_dual(), sweep, point };
+    println!("{}", serde_json::to_string(&out).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
+    Ok(())
+}
+
+/// The sweep runs Hamming single pass at its 5-blade setting (or tol 1e-4 without one).
+pub fn sweep_setting(plan: &Plan) -> Setting {
+    plan.cases
+        .iter()
+        .find(|c: &&Case| c.method == "hamming" && c.scheme == "single-pass" && c.blades == 5)
+        .map(|c| c.setting)
+        .unwrap_or(Setting::Tol(1e-4))
+}

@@ -1,0 +1,48 @@
+// Benchmarks in the browser: the same library code as `floquet-lab bench` (src/bench.rs),
+// compiled to WebAssembly. tests/e2e/bench.mjs drives this page headless through
+// window.floquetBench; nothing here runs on its own except loading the module.
+import init, { bench_a_eval, bench_case, bench_point, bench_sin_cos, version } from './pkg/floquet_lab.js';
+
+const status = document.getElementById('status');
+
+/** Run a sweep spec {base, axis} over a pool of `workers` module workers (default: one per
+ *  core), each computing one contiguous stretch; resolves to {seconds, chunks, workers}. */
+async function sweep(spec, workers = navigator.hardwareConcurrency || 1) {
+  const n = spec.axis.points;
+  const per = Math.ceil(n / workers);
+  const pool = Array.from({ length: workers }, () => new Worker('bench-worker.js', { type: 'module' }));
+  try {
+    // Load the module in every worker before the clock starts.
+    await Promise.all(pool.map((w) => call(w, { op: 'ready' })));
+    const t0 = performance.now();
+    const chunks = await Promise.all(pool.map((w, k) =>
+      call(w, { op: 'sweep', spec, start: k * per, end: Math.min(n, (k + 1) * per) })));
+    return { seconds: (performance.now() - t0) / 1000, chunks, workers };
+  } finally {
+    pool.forEach((w) => w.terminate());
+  }
+}
+
+function call(worker, msg) {
+  return new Promise((resolve, reject) => {
+    worker.onmessage = (e) => (e.data.ok ? resolve(e.data.result) : reject(new Error(e.data.error)));
+    worker.onerror = (e) => reject(new Error(e.message || 'worker error'));
+    worker.postMessage(msg);
+  });
+}
+
+init().then(() => {
+  window.floquetBench = {
+    version: version(),
+    cores: navigator.hardwareConcurrency || 1,
+    userAgent: navigator.userAgent,
+    case: (c, evalMode, aEval) => bench_case(c, evalMode, aEval),
+    aEval: (blades, aEval) => bench_a_eval(blades, aEval),
+    sinCos: () => bench_sin_cos(),
+    point: (spec) => bench_point(spec),
+    sweep,
+  };
+  status.textContent = `ready (floquet-lab ${version()})`;
+}, (e) => {
+  status.textContent = `could not load the WebAssembly module: ${e}`;
+});
