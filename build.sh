@@ -16,6 +16,8 @@
 #   offline  Debian's rustc-web/cargo-web 1.96 (/usr/bin/cargo) building std from
 #            rust-web-src with RUSTC_BOOTSTRAP=1 -Zbuild-std=std,panic_abort, linked by wasm-ld.
 # Each route has its own target directory under target-wasm/, apart from the native target/.
+# The module is built with wasm SIMD (-C target-feature=+simd128; every current browser has
+# it); FLOQUET_WASM_SIMD=0 builds without (target directory suffix -nosimd).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -28,6 +30,16 @@ WASM_TARGET=wasm32-unknown-unknown
 CRATE_LIB=floquet_lab
 PKG_DIR=www/pkg
 ROUTE=${FLOQUET_WASM_ROUTE:-auto}
+SIMD=${FLOQUET_WASM_SIMD:-1}
+if [ "$SIMD" = 1 ]; then
+    WASM_RUSTFLAGS="-C target-feature=+simd128"
+    WASM_OPT_SIMD=--enable-simd
+    WASM_DIR_SUFFIX=
+else
+    WASM_RUSTFLAGS=
+    WASM_OPT_SIMD=
+    WASM_DIR_SUFFIX=-nosimd
+fi
 DEBIAN_WASM_PACKAGES=(rustc-web cargo-web rust-web-src lld)
 
 say() { printf '==> %s\n' "$*" >&2; }
@@ -135,7 +147,7 @@ build_wasm_module() {
             route=offline
         fi
     fi
-    local target_dir=$ROOT/target-wasm/$route
+    local target_dir=$ROOT/target-wasm/$route$WASM_DIR_SUFFIX
     case $route in
         rustup)
             command -v rustup >/dev/null || die "FLOQUET_WASM_ROUTE=rustup but rustup is not installed"
@@ -143,7 +155,8 @@ build_wasm_module() {
                 || die "rustup has no $WASM_TARGET target (rustup target add $WASM_TARGET)"
             say "route: rustup ($("$(rustup_bin rustc)" --version))"
             say "cargo build --release --target $WASM_TARGET (target dir ${target_dir#"$ROOT"/})"
-            env -u RUSTC -u RUSTC_BOOTSTRAP "$(rustup_bin cargo)" build --release --lib \
+            env -u RUSTC -u RUSTC_BOOTSTRAP CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="$WASM_RUSTFLAGS" \
+                "$(rustup_bin cargo)" build --release --lib \
                 --target "$WASM_TARGET" --target-dir "$target_dir"
             ;;
         offline)
@@ -152,6 +165,7 @@ build_wasm_module() {
             say "cargo build --release --target $WASM_TARGET -Zbuild-std=std,panic_abort (target dir ${target_dir#"$ROOT"/})"
             PATH=/usr/bin:$PATH RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc RUSTC_BOOTSTRAP=1 \
                 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER=wasm-ld \
+                CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="$WASM_RUSTFLAGS" \
                 /usr/bin/cargo build --release --lib --target "$WASM_TARGET" --target-dir "$target_dir" \
                 -Zbuild-std=std,panic_abort
             ;;
@@ -159,6 +173,24 @@ build_wasm_module() {
     esac
     WASM_OUT=$target_dir/$WASM_TARGET/release/$CRATE_LIB.wasm
     [ -f "$WASM_OUT" ] || die "the build did not produce $WASM_OUT"
+}
+
+# A wasm-opt of binaryen >= 110: the one on PATH, else npm's (tools/binaryen), else none.
+find_wasm_opt() {
+    local v
+    v=$(wasm-opt --version 2>/dev/null | sed -n 's/^wasm-opt version \([0-9]*\).*/\1/p' || true)
+    if [ -n "$v" ] && [ "$v" -ge 110 ]; then
+        command -v wasm-opt
+        return
+    fi
+    local npm_opt=$ROOT/tools/binaryen/node_modules/.bin/wasm-opt
+    if [ ! -x "$npm_opt" ] && command -v npm >/dev/null; then
+        say "wasm-opt ${v:-not installed} is older than 110: npm ci in tools/binaryen (binaryen's own wasm-opt)" 
+        (cd "$ROOT/tools/binaryen" && npm ci --no-audit --no-fund >&2) || say "npm ci in tools/binaryen failed"
+    fi
+    if [ -x "$npm_opt" ]; then
+        printf '%s\n' "$npm_opt"
+    fi
 }
 
 cmd_wasm() {
@@ -170,17 +202,16 @@ cmd_wasm() {
     local bg=$PKG_DIR/${CRATE_LIB}_bg.wasm
     # Binaryen <= 108 (Debian 12 ships 108) mislabels wasm-bindgen's externref table when it
     # rewrites the module, and the page then fails at load in WebAssembly.Table.set/grow;
-    # fixed in binaryen 110. So only a new enough wasm-opt is used.
-    local opt_version
-    opt_version=$(wasm-opt --version 2>/dev/null | sed -n 's/^wasm-opt version \([0-9]*\).*/\1/p' || true)
-    if [ -z "$opt_version" ]; then
-        say "wasm-opt not found (binaryen >= 110): keeping the module as rustc and wasm-bindgen made it"
-    elif [ "$opt_version" -lt 110 ]; then
-        say "wasm-opt $opt_version is older than 110 and breaks reference-types modules: skipping it"
+    # fixed in binaryen 110. So only a new enough wasm-opt is used: the installed one if it
+    # is >= 110, else npm's binaryen (tools/binaryen, installed offline-capable by npm ci).
+    local opt
+    opt=$(find_wasm_opt)
+    if [ -z "$opt" ]; then
+        say "no wasm-opt >= 110 (installed or from npm): keeping the module as rustc and wasm-bindgen made it"
     else
-        say "wasm-opt -O3 (binaryen $opt_version)"
-        wasm-opt -O3 --enable-reference-types --enable-bulk-memory --enable-nontrapping-float-to-int \
-            --enable-sign-ext --enable-mutable-globals --enable-multivalue \
+        say "wasm-opt -O3 ($opt, $("$opt" --version 2>/dev/null))"
+        "$opt" -O3 --enable-reference-types --enable-bulk-memory --enable-nontrapping-float-to-int \
+            --enable-sign-ext --enable-mutable-globals --enable-multivalue $WASM_OPT_SIMD \
             "$bg" -o "$bg.opt" || die "wasm-opt failed on $bg"
         mv "$bg.opt" "$bg"
     fi

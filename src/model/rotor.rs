@@ -310,8 +310,28 @@ impl Rotor {
         }
     }
 
-    /// Trace of A at ψ (only the dense rows have diagonal entries).
+    /// Trace of A at ψ (only the dense rows have diagonal entries), from the A(ψ) series
+    /// when A is evaluated from it, so that Liouville's identity checks the A that was
+    /// integrated.
     pub fn trace(&self, psi: f64) -> f64 {
+        if self.a_eval == AEval::Fourier {
+            let (s1, c1) = psi.sin_cos();
+            return self
+                .shifted
+                .iter()
+                .map(|(c, s)| {
+                    // Entries 2 (∂β″/∂β′) and 7 (∂ζ″/∂ζ′) of the 8.
+                    let (mut cj, mut sj, mut t) = (1.0, 0.0, 0.0);
+                    for (a, b) in c.iter().zip(s) {
+                        t += (a[2] + a[7]) * cj + (b[2] + b[7]) * sj;
+                        let cn = cj * c1 - sj * s1;
+                        sj = sj * c1 + cj * s1;
+                        cj = cn;
+                    }
+                    t
+                })
+                .sum();
+        }
         (0..self.blades)
             .map(|k| {
                 let r = self.block_rows(psi + TAU * k as f64 / self.blades as f64);

@@ -86,6 +86,10 @@ async function main() {
     for (const [i, c] of native.plan.cases.entries()) {
       for (const [ev, ae] of [['sparse', 'fourier'], ['full', 'fourier'], ['sparse', 'dual']]) {
         try {
+          // Twice, keeping the second: V8 runs a function first in its baseline compiler
+          // (Liftoff) and tiers it up in the background; the second timing is the
+          // optimised code, as a page that has been computing for a moment runs it.
+          await page.evaluate(([cc, e, a]) => floquetBench.case(cc, e, a), [c, ev, ae]);
           wasm.cases.push(await page.evaluate(([cc, e, a]) => floquetBench.case(cc, e, a), [c, ev, ae]));
         } catch (e) {
           wasm.errors.push(`${c.method} ${c.scheme} ${c.blades} ${ev}/${ae}: ${e.message}`);
@@ -95,11 +99,19 @@ async function main() {
     }
     const blades = [...new Set(native.a_eval.map((a) => a.blades))];
     for (const b of blades) {
-      for (const ae of ['dual', 'fourier']) wasm.a_eval.push(await page.evaluate(([bb, a]) => floquetBench.aEval(bb, a), [b, ae]));
+      for (const ae of ['dual', 'fourier']) {
+        await page.evaluate(([bb, a]) => floquetBench.aEval(bb, a), [b, ae]);
+        wasm.a_eval.push(await page.evaluate(([bb, a]) => floquetBench.aEval(bb, a), [b, ae]));
+      }
     }
+    await page.evaluate(() => floquetBench.sinCos());
     wasm.sin_cos_seconds = await page.evaluate(() => floquetBench.sinCos());
     if (native.sweep) {
+      await page.evaluate((s) => floquetBench.point(s), native.sweep.spec);
       wasm.point = await page.evaluate((s) => floquetBench.point(s), native.sweep.spec);
+      // A fresh pool of workers each time: the first sweep includes every worker's module
+      // compilation and tier-up, the second what the browser has cached by then.
+      wasm.sweep_first = await page.evaluate((s) => floquetBench.sweep(s), native.sweep.spec);
       wasm.sweep = await page.evaluate((s) => floquetBench.sweep(s), native.sweep.spec);
     }
     if (problems.length) wasm.errors.push(...problems);
@@ -135,7 +147,8 @@ function render(native, wasm, { load0, load1 }) {
   L.push(`* machine: ${cpu[0]?.model ?? '?'}, ${cpu.length} cores (${os.platform()} ${os.release()}); load average ${load0.map((x) => x.toFixed(2)).join(' ')} at the start of the browser half, ${load1.map((x) => x.toFixed(2)).join(' ')} at its end`);
   L.push(`* toolchains: ${rustc}; Chromium ${chromiumVersion} (${wasm.info?.cores ?? '?'} hardware threads seen by the page)`);
   L.push(`* rotor: preset \`${native.plan.preset}\` (the paper's Table 2 rotor) with n blades; every setting calibrated for ${native.plan.figures} significant figures on every damping value (\`study::calibrate\` against \`study::reference\`) per method, scheme and blade count, on sparse evaluation; full evaluation takes the same setting`);
-  L.push('* times: median of repetitions (at least 50 ms in all, batches of at least 1 ms), one thread; FTM time only (the trim is done once per rotor)', '');
+  L.push('* times: median of repetitions (at least 50 ms in all, batches of at least 4 ms), one thread; FTM time only (the trim is done once per rotor); in Chromium each cell is timed twice and the second kept (V8 tiers wasm up from its baseline compiler in the background)', '');
+  L.push('* wasm: built with `-C target-feature=+simd128` and optimised by `wasm-opt -O3` (npm binaryen, tools/binaryen) unless build.sh said otherwise', '');
   L.push('Absolute times vary between machines; the ratios below are measured in one run on one machine.', '');
 
   // ---- headline ----
@@ -150,7 +163,7 @@ function render(native, wasm, { load0, load1 }) {
   if (h5dn && h5dw) L.push(`| the 5-blade FTM with A(ψ) by dual numbers (before the A(ψ) series) | ${us(h5dn.seconds)} | ${us(h5dw.seconds)} | ${r2(h5dw.seconds / h5dn.seconds)} | |`);
   if (native.sweep && wasm.sweep) {
     const p = native.sweep.points;
-    L.push(`| ${p}-point sweep of the 5-blade rotor (μ ${native.sweep.spec.axis.from} to ${native.sweep.spec.axis.to}, trim + Hamming FTM + report per point) | ${native.sweep.seconds.toFixed(2)} s on ${native.sweep.threads} threads (${native.sweep.ftms_per_second.toFixed(0)} FTM/s) | ${wasm.sweep.seconds.toFixed(2)} s on ${wasm.sweep.workers} workers (${(p / wasm.sweep.seconds).toFixed(0)} FTM/s) | ${r2(wasm.sweep.seconds / native.sweep.seconds)} | ≤ 2 s in the page on 2 cores |`);
+    L.push(`| ${p}-point sweep of the 5-blade rotor (μ ${native.sweep.spec.axis.from} to ${native.sweep.spec.axis.to}, trim + Hamming FTM + report per point, trims warm-started from the neighbours) | ${native.sweep.seconds.toFixed(2)} s on ${native.sweep.threads} threads (${native.sweep.ftms_per_second.toFixed(0)} FTM/s) | ${wasm.sweep.seconds.toFixed(2)} s on ${wasm.sweep.workers} module workers (${(p / wasm.sweep.seconds).toFixed(0)} FTM/s); the first pool of the page: ${wasm.sweep_first.seconds.toFixed(2)} s | ${r2(wasm.sweep.seconds / native.sweep.seconds)} | ≤ 2 s in the page on 2 cores |`);
   }
   const allRatios = native.cases.map((c) => { const w = wa.get(key(c)); return w ? w.seconds / c.seconds : NaN; });
   L.push(`| median wasm/native over all ${allRatios.filter(Number.isFinite).length} timed cells | | | ${r2(median(allRatios))} | |`);

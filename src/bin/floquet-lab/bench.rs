@@ -18,6 +18,7 @@ operation counts, and sweep throughput; one JSON object on stdout
   --methods a,b,…      methods (default all)
   --figures r          significant figures to calibrate for (default 3)
   --sweep-points K     points of the sweep (default 1000; 0 skips it)
+  --plan-only          print only the calibrated plan (the input of --plan)
   --threads T          sweep threads (default: one per core)
 ";
 
@@ -50,6 +51,7 @@ fn fail(e: floquet_lab::api::ApiError) -> Failure {
 
 pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     let mut plan_file = None;
+    let mut plan_only = false;
     let mut blades = bench::BLADES.to_vec();
     let mut methods = Method::ALL.to_vec();
     let mut figures = bench::FIGURES;
@@ -63,6 +65,7 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
                 return Ok(());
             }
             "plan" => plan_file = Some(text(parser, "plan")?),
+            "plan-only" => plan_only = true,
             "blades-list" => {
                 let v = text(parser, "blades-list")?;
                 blades = v
@@ -95,6 +98,10 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
         }
     };
     eprintln!("bench: {} cases ({} could not be calibrated)", plan.cases.len(), plan.failures.len());
+    if plan_only {
+        println!("{}", serde_json::to_string(&plan).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
+        return Ok(());
+    }
     let mut rotors = Rotors::new().map_err(fail)?;
     let mut cases = Vec::new();
     for (i, c) in plan.cases.iter().enumerate() {
