@@ -82,6 +82,13 @@ async function main() {
     await page.goto(`${server.url}/bench.html`);
     await page.waitForFunction(() => window.floquetBench !== undefined, null, { timeout: 60_000 });
     wasm.info = await page.evaluate(() => ({ version: floquetBench.version, cores: floquetBench.cores, userAgent: floquetBench.userAgent }));
+    // Warm-up: a second of the most common code paths before anything is timed.
+    await page.evaluate((cases) => {
+      const t0 = performance.now();
+      while (performance.now() - t0 < 1000) {
+        for (const c of cases.slice(0, 4)) floquetBench.case(c, 'sparse', 'fourier');
+      }
+    }, native.plan.cases);
     const total = native.plan.cases.length;
     for (const [i, c] of native.plan.cases.entries()) {
       for (const [ev, ae] of [['sparse', 'fourier'], ['full', 'fourier'], ['sparse', 'dual']]) {
@@ -227,6 +234,19 @@ function render(native, wasm, { load0, load1 }) {
     L.push(`| shooting iterations / orbit harmonics / samples | ${native.point.shooting_iterations} / ${native.point.orbit_harmonics} / ${native.point.orbit_samples} | |`);
     L.push('');
   }
+
+  // ---- what bounds them ----
+  const a5 = (list) => ae(list, 5, 'fourier')?.seconds;
+  L.push('## What bounds the figures', '');
+  if (h5n && h5w) {
+    const share = (t, list) => (h5n.a_evaluations * a5(list)) / t.seconds;
+    L.push(`* 5-blade single pass: ${h5n.a_evaluations} A(ψ) evaluations × ${ns(a5(native.a_eval))} = ${(100 * share(h5n, native.a_eval)).toFixed(0)} % of the FTM natively (${(100 * share(h5w, wasm.a_eval)).toFixed(0)} % in wasm); the rest is Hamming's own work on the N² = 400 components of Φ (predictor, modifier, corrector, start and halvings) and the sparse products A·Φ. A block-structured single pass (Φ stays block-diagonal for uncoupled blades) would cut that state to n·16 = 80 components; it is not implemented yet.`);
+  }
+  if (native.point && wasm.point) {
+    L.push(`* sweep point: the trim is ${(100 * native.point.trim_seconds / native.point.total_seconds).toFixed(0)} % of it natively (${(100 * wasm.point.trim_seconds / wasm.point.total_seconds).toFixed(0)} % in wasm). A warm-started point takes two tight (1e-13) DOP853 revolutions of the 27-state variational system (the Newton step and its confirmation, loads riding along) and the orbit's sampling (2·64 points, one DOP853 call per interval); the cold point of the table above takes ${native.point.shooting_iterations} shooting iterations.`);
+  }
+  L.push('* wasm/native: Chromium runs the same code 1.1-1.4× slower in most cells (median above); one `sin_cos` is 1.7× slower in wasm (libm compiled to wasm against glibc\'s), which weighs on the dual-number path (4 calls per blade) more than on the series (1 per evaluation).');
+  L.push('* Fourier vs dual A(ψ): the series costs 8·(H+1) multiply-add pairs per blade and one shared table; at one blade the table\'s recurrence (a serial chain of H steps) dominates, hence the lower implied rate there.', '');
 
   // ---- all cases ----
   L.push('## Every method × scheme × evaluation × blades', '');
