@@ -116,7 +116,7 @@ fn a_eval_mode(name: &str) -> Result<AEval, ApiError> {
     AEval::from_name(name).ok_or_else(|| ApiError::Choice { field: "a_eval", value: name.into(), allowed: AEval::names() })
 }
 
-/// Calibrate every method in both schemes on each blade count (sparse evaluation).
+/// Calibrate every method in the three schemes on each blade count (sparse evaluation).
 pub fn calibrate_plan(blades: &[usize], methods: &[Method], figures: u32) -> Result<Plan, ApiError> {
     let t0 = now_seconds();
     let mut rotors = Rotors::new()?;
@@ -126,7 +126,7 @@ pub fn calibrate_plan(blades: &[usize], methods: &[Method], figures: u32) -> Res
         let rotor = rotors.get(nb, EvalMode::Sparse, AEval::Fourier);
         let r = reference(rotor)?;
         for &m in methods {
-            for s in [Scheme::SinglePass, Scheme::NPass] {
+            for s in [Scheme::SinglePass, Scheme::NPass, Scheme::Block] {
                 match calibrate(rotor, m, s, &r, figures) {
                     Ok(c) => cases.push(Case {
                         method: m.name().into(),

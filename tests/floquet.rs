@@ -242,3 +242,33 @@ fn counts_are_consistent() {
     assert_eq!(k.stats.rhs_evaluations, 1600);
     assert_eq!(k.stats.a_evaluations, 1600);
 }
+
+#[test]
+fn block_scheme_gives_the_single_pass_ftm() {
+    // Uncoupled blades: Φ is block-diagonal, and integrating only the diagonal blocks
+    // (N·4 components) gives the single-pass FTM, for a general method and for one that
+    // uses A itself (Magnus), in both evaluation modes.
+    for (method, tol, steps) in [(Method::Dopri5, Some(1e-12), None), (Method::Magnus6, None, Some(400))] {
+        let mut base = FtmConfig::preset("paper-nearest").unwrap();
+        base.blades = 3;
+        base.method = method;
+        base.tol = tol;
+        base.steps = steps;
+        let single = api::run_ftm(&base).unwrap();
+        for eval in [EvalMode::Sparse, EvalMode::Full] {
+            let block = api::run_ftm(&FtmConfig { scheme: Scheme::Block, eval, ..base.clone() }).unwrap();
+            let d = max_diff(&single.ftm, &block.ftm);
+            assert!(d < 1e-10, "{method} {eval:?}: block vs single pass differ by {d:.2e}");
+            // The off-diagonal blocks are exact zeros.
+            let n = block.n;
+            for i in 0..n {
+                for j in 0..n {
+                    if i / 4 != j / 4 {
+                        assert_eq!(block.ftm[i * n + j], 0.0);
+                    }
+                }
+            }
+            assert!(block.liouville_error < 1e-9, "{method}: Liouville {}", block.liouville_error);
+        }
+    }
+}

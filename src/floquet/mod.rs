@@ -6,6 +6,12 @@
 //! * **Single pass**: one integration of the N² "modified state", here the N×N matrix Φ
 //!   with Φ′ = AΦ (row-major), so each stage evaluates A(ψ) once for all columns. The
 //!   N²×N² matrix I⊗A is never formed.
+//! * **Block** (an addition, not in the paper): when A(ψ) is block-diagonal with b×b
+//!   blocks ([`LinearOde::block_size`], e.g. uncoupled blades), Φ stays block-diagonal, and
+//!   its diagonal blocks stacked as the N×b matrix X = [Φ₁₁; Φ₂₂; …] obey X′ = A X, because
+//!   (A X)_k = A_kk Φ_kk. So one single-pass integration of N·b components (instead of N²)
+//!   from the stacked identities gives every block; the off-diagonal zeros are never
+//!   integrated. Every method runs it unchanged, those needing A itself included.
 //!
 //! Counts for each run: accepted and rejected steps, A(ψ) evaluations, right-hand side
 //! evaluations (N-pass: summed over the columns) and wall time.
@@ -21,10 +27,13 @@ use std::f64::consts::TAU;
 pub enum Scheme {
     NPass,
     SinglePass,
+    /// Single pass over the diagonal blocks only (block-diagonal A).
+    Block,
 }
 
 impl crate::named::Named for Scheme {
-    const ALL: &'static [(Scheme, &'static str)] = &[(Scheme::NPass, "n-pass"), (Scheme::SinglePass, "single-pass")];
+    const ALL: &'static [(Scheme, &'static str)] =
+        &[(Scheme::NPass, "n-pass"), (Scheme::SinglePass, "single-pass"), (Scheme::Block, "block")];
 }
 
 /// An FTM with what it cost.
@@ -61,6 +70,20 @@ pub fn ftm<L: LinearOde + ?Sized>(
                 phi[i * n + i] = 1.0;
             }
             stats = integrators::integrate_linear(method, sys, 0.0, TAU, &mut phi, n, opts)?;
+        }
+        Scheme::Block => {
+            let b = sys.block_size().filter(|&b| b > 0 && n % b == 0).ok_or_else(|| {
+                IntegrationError::InvalidOption("the block scheme needs a block-diagonal A(ψ) (uncoupled blades)".into())
+            })?;
+            let mut x = vec![0.0; n * b];
+            for i in 0..n {
+                x[i * b + i % b] = 1.0;
+            }
+            stats = integrators::integrate_linear(method, sys, 0.0, TAU, &mut x, b, opts)?;
+            for i in 0..n {
+                let o = (i / b) * b;
+                phi[i * n + o..i * n + o + b].copy_from_slice(&x[i * b..(i + 1) * b]);
+            }
         }
         Scheme::NPass => {
             let mut x = vec![0.0; n];

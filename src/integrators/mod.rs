@@ -54,6 +54,11 @@ pub trait LinearOde {
     fn dense_a(&self, out: &mut [f64]);
     /// Number of A(t) evaluations made so far.
     fn a_evaluations(&self) -> u64;
+    /// `Some(b)` when A(t) is block-diagonal with b×b blocks at every t (uncoupled
+    /// subsystems, e.g. the blades of a rotor); the FTM engine's block scheme needs it.
+    fn block_size(&self) -> Option<usize> {
+        None
+    }
 }
 
 /// Single-pass adapter: the state is the whole N×m matrix X (row-major), so one A(t)

@@ -438,4 +438,9 @@ impl LinearOde for Rotor {
     fn a_evaluations(&self) -> u64 {
         self.count
     }
+
+    /// The blades are uncoupled: A is block-diagonal with one block per blade.
+    fn block_size(&self) -> Option<usize> {
+        Some(self.bs)
+    }
 }

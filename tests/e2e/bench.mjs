@@ -167,6 +167,8 @@ function render(native, wasm, { load0, load1 }) {
   L.push('|---|---|---|---|---|');
   if (h5n && h5w) L.push(`| 5-blade Hamming single-pass sparse FTM, 3 figures (${setting(h5n.setting)}, ${h5n.steps} steps) | ${us(h5n.seconds)} | ${us(h5w.seconds)} | ${r2(h5w.seconds / h5n.seconds)} | ≤ 0.5 ms in Chromium (paper: 99 s); wasm/native ≤ 1.6 |`);
   if (h1n && h1w) L.push(`| 1-blade Hamming single-pass sparse FTM, 3 figures (${setting(h1n.setting)}) | ${us(h1n.seconds)} | ${us(h1w.seconds)} | ${r2(h1w.seconds / h1n.seconds)} | ≤ 50 µs in Chromium |`);
+  const b5n = get(nat, 'hamming', 'block', 5), b5w = get(wa, 'hamming', 'block', 5);
+  if (b5n && b5w) L.push(`| 5-blade Hamming **block** single pass (diagonal blocks only, not in the paper), sparse, 3 figures (${setting(b5n.setting)}, ${b5n.steps} steps) | ${us(b5n.seconds)} | ${us(b5w.seconds)} | ${r2(b5w.seconds / b5n.seconds)} | |`);
   if (h5dn && h5dw) L.push(`| the 5-blade FTM with A(ψ) by dual numbers (before the A(ψ) series) | ${us(h5dn.seconds)} | ${us(h5dw.seconds)} | ${r2(h5dw.seconds / h5dn.seconds)} | |`);
   if (native.sweep && wasm.sweep) {
     const p = native.sweep.points;
@@ -178,13 +180,13 @@ function render(native, wasm, { load0, load1 }) {
 
   // ---- ratios ----
   L.push('## Ratios (Hamming, the paper\'s method)', '');
-  L.push('| blades | N | single-pass/N-pass native | wasm | sparse/full single-pass native | wasm | sparse/full N-pass native | wasm | Fourier/dual A(ψ), single-pass sparse native | wasm |');
-  L.push('|---|---|---|---|---|---|---|---|---|---|');
+  L.push('| blades | N | single-pass/N-pass native | wasm | sparse/full single-pass native | wasm | sparse/full N-pass native | wasm | Fourier/dual A(ψ), single-pass sparse native | wasm | block/single-pass (sparse) native | wasm |');
+  L.push('|---|---|---|---|---|---|---|---|---|---|---|---|');
   const bl = [...new Set(native.plan.cases.map((c) => c.blades))].sort((a, b) => a - b);
   for (const b of bl) {
     const q = (m, s, e = 'sparse', a = 'fourier') => get(m, 'hamming', s, b, e, a)?.seconds;
     const ratio = (x, y) => (x && y ? x / y : NaN);
-    L.push(`| ${b} | ${4 * b} | ${r2(ratio(q(nat, 'single-pass'), q(nat, 'n-pass')))} | ${r2(ratio(q(wa, 'single-pass'), q(wa, 'n-pass')))} | ${r2(ratio(q(nat, 'single-pass'), q(nat, 'single-pass', 'full')))} | ${r2(ratio(q(wa, 'single-pass'), q(wa, 'single-pass', 'full')))} | ${r2(ratio(q(nat, 'n-pass'), q(nat, 'n-pass', 'full')))} | ${r2(ratio(q(wa, 'n-pass'), q(wa, 'n-pass', 'full')))} | ${r2(ratio(q(nat, 'single-pass'), q(nat, 'single-pass', 'sparse', 'dual')))} | ${r2(ratio(q(wa, 'single-pass'), q(wa, 'single-pass', 'sparse', 'dual')))} |`);
+    L.push(`| ${b} | ${4 * b} | ${r2(ratio(q(nat, 'single-pass'), q(nat, 'n-pass')))} | ${r2(ratio(q(wa, 'single-pass'), q(wa, 'n-pass')))} | ${r2(ratio(q(nat, 'single-pass'), q(nat, 'single-pass', 'full')))} | ${r2(ratio(q(wa, 'single-pass'), q(wa, 'single-pass', 'full')))} | ${r2(ratio(q(nat, 'n-pass'), q(nat, 'n-pass', 'full')))} | ${r2(ratio(q(wa, 'n-pass'), q(wa, 'n-pass', 'full')))} | ${r2(ratio(q(nat, 'single-pass'), q(nat, 'single-pass', 'sparse', 'dual')))} | ${r2(ratio(q(wa, 'single-pass'), q(wa, 'single-pass', 'sparse', 'dual')))} | ${r2(ratio(q(nat, 'block'), q(nat, 'single-pass')))} | ${r2(ratio(q(wa, 'block'), q(wa, 'single-pass')))} |`);
   }
   L.push('');
 
@@ -240,7 +242,7 @@ function render(native, wasm, { load0, load1 }) {
   L.push('## What bounds the figures', '');
   if (h5n && h5w) {
     const share = (t, list) => (h5n.a_evaluations * a5(list)) / t.seconds;
-    L.push(`* 5-blade single pass: ${h5n.a_evaluations} A(ψ) evaluations × ${ns(a5(native.a_eval))} = ${(100 * share(h5n, native.a_eval)).toFixed(0)} % of the FTM natively (${(100 * share(h5w, wasm.a_eval)).toFixed(0)} % in wasm); the rest is Hamming's own work on the N² = 400 components of Φ (predictor, modifier, corrector, start and halvings) and the sparse products A·Φ. A block-structured single pass (Φ stays block-diagonal for uncoupled blades) would cut that state to n·16 = 80 components; it is not implemented yet.`);
+    L.push(`* 5-blade single pass: ${h5n.a_evaluations} A(ψ) evaluations × ${ns(a5(native.a_eval))} = ${(100 * share(h5n, native.a_eval)).toFixed(0)} % of the FTM natively (${(100 * share(h5w, wasm.a_eval)).toFixed(0)} % in wasm); the rest is Hamming's own work on the N² = 400 components of Φ (predictor, modifier, corrector, start and halvings) and the sparse products A·Φ. The block scheme (Φ stays block-diagonal for uncoupled blades) cuts that state to n·16 = 80 components: see its row in the headline and the block/single-pass column.`);
   }
   if (native.point && wasm.point) {
     L.push(`* sweep point: the trim is ${(100 * native.point.trim_seconds / native.point.total_seconds).toFixed(0)} % of it natively (${(100 * wasm.point.trim_seconds / wasm.point.total_seconds).toFixed(0)} % in wasm). A warm-started point takes two tight (1e-13) DOP853 revolutions of the 27-state variational system (the Newton step and its confirmation, loads riding along) and the orbit's sampling (2·64 points, one DOP853 call per interval); the cold point of the table above takes ${native.point.shooting_iterations} shooting iterations.`);

@@ -33,7 +33,8 @@ FTM OPTIONS:
   --variant V         exact | small | classic-flap
   --trim T            fixed | thrust | moment-propulsive
   --method M          integration method (see `floquet-lab methods`); default dopri5
-  --scheme S          single-pass (default) | n-pass
+  --scheme S          single-pass (default) | n-pass | block (single pass over the diagonal
+                      blocks only: the blades are uncoupled)
   --eval E            sparse (default) | full
   --tol T             tolerance of adaptive methods (rtol = atol = T), 1e-14 to 0.1; default 1e-8
   --steps K           step count of fixed-step methods (default 200), or fixed steps for adaptive ones
