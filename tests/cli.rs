@@ -139,7 +139,18 @@ fn study_sweep_shards_merge_from_files() {
     w.push("--json");
     let (_, whole, _) = cli(&w);
     let (a, b): (serde_json::Value, serde_json::Value) = (serde_json::from_str(&merged).unwrap(), serde_json::from_str(&whole).unwrap());
-    assert_eq!(a["tracked"], b["tracked"]);
+    // The whole sweep warm-starts each trim from its neighbours, the shards start cold: the
+    // orbits agree to the shooting tolerance, the exponents to ~1e-12.
+    let (ma, mb) = (a["tracked"]["modes"].as_array().unwrap(), b["tracked"]["modes"].as_array().unwrap());
+    assert_eq!(ma.len(), mb.len());
+    for (x, y) in ma.iter().zip(mb) {
+        for (p, q) in x.as_array().unwrap().iter().zip(y.as_array().unwrap()) {
+            for k in ["re", "im"] {
+                let d = (p[k].as_f64().unwrap() - q[k].as_f64().unwrap()).abs();
+                assert!(d < 1e-10, "merged and whole sweeps differ by {d:e}");
+            }
+        }
+    }
     assert_eq!(a["points"].as_array().unwrap().len(), 5);
     // A missing shard is an error, not a short sweep.
     let (code, _, err) = cli(&["study", "merge", &files[0]]);

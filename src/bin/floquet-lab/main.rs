@@ -9,6 +9,7 @@ use floquet_lab::model::{params, presets};
 use lexopt::prelude::*;
 use std::process::ExitCode;
 
+mod bench;
 mod study;
 
 const USAGE: &str = "\
@@ -22,6 +23,8 @@ USAGE:
   floquet-lab catalogue            every parameter, preset, method and limit as one JSON object
   floquet-lab study CMD [OPTIONS]  the paper's study: tables 2-5, figures, calibration,
                                    work-precision, sweeps (`floquet-lab study help`)
+  floquet-lab bench [OPTIONS]      benchmarks as JSON (`floquet-lab bench --help`; ./build.sh bench
+                                   runs them natively and in Chromium and writes BENCHMARKS.md)
   floquet-lab help                 this text
 
 FTM OPTIONS:
@@ -31,7 +34,8 @@ FTM OPTIONS:
   --variant V         exact | small | classic-flap
   --trim T            fixed | thrust | moment-propulsive
   --method M          integration method (see `floquet-lab methods`); default dopri5
-  --scheme S          single-pass (default) | n-pass
+  --scheme S          single-pass (default) | n-pass | block (single pass over the diagonal
+                      blocks only: the blades are uncoupled)
   --eval E            sparse (default) | full
   --tol T             tolerance of adaptive methods (rtol = atol = T), 1e-14 to 0.1; default 1e-8
   --steps K           step count of fixed-step methods (default 200), or fixed steps for adaptive ones
@@ -103,11 +107,12 @@ fn run() -> Result<(), Failure> {
             println!("{}", serde_json::to_string(&api::catalogue()).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
             Ok(())
         }
+        "bench" => bench::main(&mut parser),
         "help" => {
             print!("{USAGE}");
             Ok(())
         }
-        other => Err(bad(format!("unknown command '{other}'; commands: ftm, methods, presets, params, catalogue, study, help"))),
+        other => Err(bad(format!("unknown command '{other}'; commands: ftm, methods, presets, params, catalogue, study, bench, help"))),
     }
 }
 
