@@ -221,6 +221,8 @@ pub fn paper_data() -> Result<JsValue, JsError> {
         table5: &'static [paper::TimeRow],
     }
     to_js(&Out { table2: paper::TABLE2, table3: paper::TABLE3, table4: paper::TABLE4, table5: paper::TABLE5 })
+}
+
 // ---- benchmarks (www/bench.html; the same code as `floquet-lab bench`) -------------------
 
 thread_local! {
