@@ -75,6 +75,9 @@ pub struct FtmRequest {
     pub eval: Option<String>,
     pub tol: Option<f64>,
     pub steps: Option<u64>,
+    /// Initial step of adaptive methods (DHPCG and DRKGS never step above it), in radians
+    /// of azimuth; default: each method's own choice.
+    pub h_init: Option<f64>,
     /// Most steps per integration (default [`DEFAULT_MAX_STEPS`]).
     pub max_steps: Option<u64>,
     /// Most right-hand side evaluations per integration (default [`DEFAULT_MAX_EVALUATIONS`]).
@@ -99,6 +102,7 @@ pub struct FtmConfig {
     pub tol: Option<f64>,
     /// Step count of fixed-step methods (or of adaptive ones run at fixed steps).
     pub steps: Option<u64>,
+    pub h_init: Option<f64>,
     pub max_steps: u64,
     pub max_evaluations: u64,
     pub budget_seconds: f64,
@@ -140,6 +144,7 @@ impl FtmConfig {
             eval: EvalMode::Sparse,
             tol: None,
             steps: None,
+            h_init: None,
             max_steps: DEFAULT_MAX_STEPS,
             max_evaluations: DEFAULT_MAX_EVALUATIONS,
             budget_seconds: DEFAULT_BUDGET_SECONDS,
@@ -174,6 +179,7 @@ impl FtmConfig {
         }
         c.tol = r.tol;
         c.steps = r.steps;
+        c.h_init = r.h_init;
         if let Some(v) = r.max_steps {
             c.max_steps = v;
         }
@@ -211,6 +217,11 @@ impl FtmConfig {
                     min: STEPS_MIN.to_string(),
                     max: STEPS_MAX.to_string(),
                 });
+            }
+        }
+        if let Some(h) = self.h_init {
+            if !(h.is_finite() && h >= 1e-8 && h <= std::f64::consts::TAU) {
+                return Err(ApiError::Range { field: "h_init", value: h.to_string(), min: "1e-8".into(), max: "2π (6.283…)".into() });
             }
         }
         if !(1..=MAX_STEPS_LIMIT).contains(&self.max_steps) {
@@ -256,7 +267,7 @@ impl FtmConfig {
     /// Integrator options for this configuration (without a deadline; see
     /// [`FtmConfig::options_until`]).
     pub fn options(&self) -> Options {
-        let mut o = Options { max_steps: self.max_steps, max_rhs: self.max_evaluations, ..Options::default() };
+        let mut o = Options { max_steps: self.max_steps, max_rhs: self.max_evaluations, h_init: self.h_init, ..Options::default() };
         if self.method.is_adaptive() {
             let tol = self.tol.unwrap_or(DEFAULT_TOL);
             o.rtol = tol;

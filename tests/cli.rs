@@ -157,3 +157,23 @@ fn study_sweep_shards_merge_from_files() {
     assert_eq!(code, 2, "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_smaller_initial_step_lets_dhpcg_reach_a_tight_tolerance() {
+    // DHPCG halves h0 = 2π/16 at most ten times: at 1e-12 that is not enough here.
+    let base = ["ftm", "--preset", "paper-fitted", "--method", "hamming", "--tol", "1e-12"];
+    let (code, _, err) = cli(&base);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("halve their initial step ten times"), "{err}");
+    let mut a = base.to_vec();
+    a.extend(["--h-init", "0.05", "--json"]);
+    let (code, out, err) = cli(&a);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let lag = v["exponents"][0]["re"].as_f64().unwrap();
+    assert!((lag + 0.003531061).abs() < 1e-8, "{lag}");
+    assert!(v["liouville_error"].as_f64().unwrap() < 1e-10);
+    let (code, _, err) = cli(&["ftm", "--h-init", "7"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("h_init") && err.contains("1e-8"), "{err}");
+}

@@ -70,6 +70,7 @@ fn request() -> impl Strategy<Value = FtmRequest> {
             eval,
             tol,
             steps,
+            h_init: None,
             max_steps: ms,
             max_evaluations: me,
             budget_seconds: bs,

@@ -39,6 +39,8 @@ FTM OPTIONS:
   --eval E            sparse (default) | full
   --tol T             tolerance of adaptive methods (rtol = atol = T), 1e-14 to 0.1; default 1e-8
   --steps K           step count of fixed-step methods (default 200), or fixed steps for adaptive ones
+  --h-init H          initial step of adaptive methods, 1e-8 to 2π (DHPCG and DRKGS never
+                      step above it and halve it at most ten times)
   --max-steps K       most steps per integration (default 1000000)
   --max-evaluations E most right-hand side evaluations per integration (default 50000000)
   --budget-seconds S  wall-clock budget of the job (default 120)
@@ -154,6 +156,7 @@ pub(crate) fn ftm_option(arg: &Tok, parser: &mut lexopt::Parser, req: &mut FtmRe
         "eval" => req.eval = Some(text(parser, "eval")?),
         "tol" => req.tol = Some(number(parser, "tol")?),
         "steps" => req.steps = Some(number(parser, "steps")?),
+        "h-init" => req.h_init = Some(number(parser, "h-init")?),
         "max-steps" => req.max_steps = Some(number(parser, "max-steps")?),
         "max-evaluations" => req.max_evaluations = Some(number(parser, "max-evaluations")?),
         "budget-seconds" => req.budget_seconds = Some(number(parser, "budget-seconds")?),
