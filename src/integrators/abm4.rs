@@ -89,10 +89,7 @@ impl Integrator for Abm4 {
             return Ok(stats);
         }
         let dir = (t1 - t0).signum();
-        let fixed = match opts.fixed_steps {
-            Some(0) => return Err(IntegrationError::InvalidOption("steps must be at least 1".into())),
-            other => other,
-        };
+        let fixed = super::optional_steps(opts)?;
         if fixed.is_none() && !(opts.rtol > 0.0 || opts.atol > 0.0) {
             return Err(IntegrationError::InvalidOption("rtol or atol must be positive".into()));
         }

@@ -84,11 +84,7 @@ impl Integrator for Dopri5 {
         let mut t = t0;
         sys.rhs(t, y, &mut k1);
         stats.rhs_evaluations += 1;
-        let fixed = match opts.fixed_steps {
-            Some(0) => return Err(IntegrationError::InvalidOption("steps must be at least 1".into())),
-            Some(k) => Some((k, (t1 - t0).abs() / k as f64)),
-            None => None,
-        };
+        let fixed = super::optional_steps(opts)?.map(|k| (k, (t1 - t0).abs() / k as f64));
         let mut h = match (fixed, opts.h_init) {
             (Some((_, hf)), _) => hf,
             (None, Some(h)) if h > 0.0 => h.min(opts.h_max),

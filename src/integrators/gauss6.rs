@@ -77,7 +77,8 @@
 //! `Stats::rhs_evaluations` counts A(t) evaluations (3K).
 
 use super::dense::{lu_factor, lu_solve, matmul};
-use super::magnus::{linear_only_integrate, required_steps};
+use super::magnus::linear_only_integrate;
+use super::required_steps;
 use super::{all_finite, check_budget, IntegrationError, Integrator, LinearOde, MethodInfo, OdeSystem, Options, Stats};
 
 pub const INFO: MethodInfo = MethodInfo {

@@ -269,10 +269,7 @@ impl Gear {
         }
         let dir = (t1 - t0).signum();
         let qmax_m = self.qmax();
-        let fixed = match opts.fixed_steps {
-            Some(0) => return Err(IntegrationError::InvalidOption("steps must be at least 1".into())),
-            other => other,
-        };
+        let fixed = super::optional_steps(opts)?;
         let qlim = opts.max_order.unwrap_or(if fixed.is_some() { 4 } else { qmax_m });
         if !(1..=qmax_m).contains(&qlim) {
             return Err(IntegrationError::InvalidOption(format!("max_order {qlim} outside 1..={qmax_m}")));

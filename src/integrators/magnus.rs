@@ -24,7 +24,7 @@
 //! The step driver `exponential_steps` is shared with Hsu's method ([`super::hsu`]).
 
 use super::dense::{commutator, propagate, Expm};
-use super::{all_finite, check_budget, IntegrationError, Integrator, LinearOde, MethodInfo, OdeSystem, Options, Stats};
+use super::{all_finite, check_budget, required_steps, IntegrationError, Integrator, LinearOde, MethodInfo, OdeSystem, Options, Stats};
 
 pub const INFO4: MethodInfo = MethodInfo {
     name: "magnus4",
@@ -70,15 +70,6 @@ macro_rules! linear_only_integrate {
     };
 }
 pub(crate) use linear_only_integrate;
-
-/// The step count K of a fixed-step method.
-pub(crate) fn required_steps(opts: &Options, name: &str) -> Result<u64, IntegrationError> {
-    match opts.fixed_steps {
-        None => Err(IntegrationError::InvalidOption(format!("{name} needs a step count (steps)"))),
-        Some(0) => Err(IntegrationError::InvalidOption("steps must be at least 1".into())),
-        Some(k) => Ok(k),
-    }
-}
 
 /// Shared loop of the exponential integrators: K equal steps, the last one ending at `t1`
 /// itself. `omega(sys, t, h, out)` writes the N×N exponent of step [t, t+h] and returns the

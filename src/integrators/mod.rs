@@ -296,6 +296,19 @@ pub(crate) mod test_systems {
     }
 }
 
+/// `Options::fixed_steps`, refusing zero: the K of adaptive methods run at fixed steps.
+pub(crate) fn optional_steps(opts: &Options) -> Result<Option<u64>, IntegrationError> {
+    match opts.fixed_steps {
+        Some(0) => Err(IntegrationError::InvalidOption("steps must be at least 1".into())),
+        other => Ok(other),
+    }
+}
+
+/// The step count K of a fixed-step method (`name` for the message when it is missing).
+pub(crate) fn required_steps(opts: &Options, name: &str) -> Result<u64, IntegrationError> {
+    optional_steps(opts)?.ok_or_else(|| IntegrationError::InvalidOption(format!("{name} needs a step count (steps)")))
+}
+
 /// True when every component is finite.
 #[inline]
 pub(crate) fn all_finite(y: &[f64]) -> bool {

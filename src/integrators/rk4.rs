@@ -28,12 +28,7 @@ impl Integrator for Rk4 {
         y: &mut [f64],
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
-        let k = opts
-            .fixed_steps
-            .ok_or_else(|| IntegrationError::InvalidOption("rk4 needs a step count (steps)".into()))?;
-        if k == 0 {
-            return Err(IntegrationError::InvalidOption("steps must be at least 1".into()));
-        }
+        let k = super::required_steps(opts, "rk4")?;
         let n = y.len();
         let mut k1 = vec![0.0; n];
         let mut k2 = vec![0.0; n];

@@ -443,10 +443,7 @@ impl Integrator for ShampineGordon {
             return Ok(stats);
         }
         let dir = (t1 - t0).signum();
-        let fixed = match opts.fixed_steps {
-            Some(0) => return Err(IntegrationError::InvalidOption("steps must be at least 1".into())),
-            other => other,
-        };
+        let fixed = super::optional_steps(opts)?;
         let kmax = opts.max_order.unwrap_or(if fixed.is_some() { 4 } else { 12 });
         if !(1..=12).contains(&kmax) {
             return Err(IntegrationError::InvalidOption(format!("max_order {kmax} outside 1..=12")));
