@@ -40,7 +40,7 @@
 // Hairer's 30-digit coefficients are kept as published.
 #![allow(clippy::excessive_precision)]
 
-use super::erk::{self, ErrorEstimate, HairerControl, Tableau};
+use super::erk::{self, Comb, ErrorEstimate, Hairer, HairerControl, Stage, Tableau};
 use super::{IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
@@ -171,29 +171,25 @@ pub(crate) const BHH: [f64; 3] = [
     0.220588235294117647058823529412e-01,
 ];
 
-/// The stage matrix flattened row-major, as [`Tableau::a`] takes it.
-const A_FLAT: [f64; S * S] = {
-    let mut f = [0.0; S * S];
-    let mut r = 0;
-    while r < S {
-        let mut j = 0;
-        while j < S {
-            f[r * S + j] = A[r][j];
-            j += 1;
-        }
-        r += 1;
-    }
-    f
-};
-
 /// The Dormand-Prince 8(5,3) pair: twelve stages, the eighth-order weights propagated,
 /// DOP853's combined 5th/3rd-order error estimate.
 pub const TABLEAU: Tableau = Tableau {
     stages: S,
-    c: &C,
-    a: &A_FLAT,
-    b: &B,
-    error: ErrorEstimate::Dop853 { er: &ER, bhh: BHH },
+    rows: &[
+        Stage::real(C[1], A[1].split_at(1).0),
+        Stage::real(C[2], A[2].split_at(2).0),
+        Stage::real(C[3], A[3].split_at(3).0),
+        Stage::real(C[4], A[4].split_at(4).0),
+        Stage::real(C[5], A[5].split_at(5).0),
+        Stage::real(C[6], A[6].split_at(6).0),
+        Stage::real(C[7], A[7].split_at(7).0),
+        Stage::real(C[8], A[8].split_at(8).0),
+        Stage::real(C[9], A[9].split_at(9).0),
+        Stage::real(C[10], A[10].split_at(10).0),
+        Stage::real(C[11], A[11].split_at(11).0),
+    ],
+    b: Comb::real(&B),
+    error: ErrorEstimate::Dop853 { er: &ER, b: &B, bhh: BHH },
     order: 8,
     end_stages_at_t1: false,
     hinit_order: 8,
@@ -214,7 +210,7 @@ impl Integrator for Dop853 {
         y: &mut [f64],
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
-        erk::integrate(&TABLEAU, CONTROL, RULE_TOO_SMALL, sys, t0, t1, y, opts)
+        erk::integrate(&TABLEAU, &mut Hairer::new(CONTROL, RULE_TOO_SMALL), sys, t0, t1, y, opts)
     }
 }
 

@@ -12,7 +12,7 @@
 //! of the fifth-order formula through the shared fixed-step mode, 6 evaluations each (no
 //! slope carried over between steps).
 
-use super::erk::{self, ErrorEstimate, HairerControl, Tableau};
+use super::erk::{self, Comb, ErrorEstimate, Hairer, HairerControl, Stage, Sum, Tableau};
 use super::{IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
@@ -65,18 +65,15 @@ const E7: f64 = -1.0 / 40.0;
 /// error weights E on the six stages and that slope.
 pub const TABLEAU: Tableau = Tableau {
     stages: 6,
-    c: &[0.0, C2, C3, C4, C5, 1.0],
-    #[rustfmt::skip]
-    a: &[
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        A21, 0.0, 0.0, 0.0, 0.0, 0.0,
-        A31, A32, 0.0, 0.0, 0.0, 0.0,
-        A41, A42, A43, 0.0, 0.0, 0.0,
-        A51, A52, A53, A54, 0.0, 0.0,
-        A61, A62, A63, A64, A65, 0.0,
+    rows: &[
+        Stage::real(C2, &[A21]),
+        Stage::real(C3, &[A31, A32]),
+        Stage::real(C4, &[A41, A42, A43]),
+        Stage::real(C5, &[A51, A52, A53, A54]),
+        Stage::real(1.0, &[A61, A62, A63, A64, A65]),
     ],
-    b: &[A71, 0.0, A73, A74, A75, A76],
-    error: ErrorEstimate::Embedded { e: &[E1, 0.0, E3, E4, E5, E6, E7] },
+    b: Comb::real(&[A71, 0.0, A73, A74, A75, A76]),
+    error: ErrorEstimate::Embedded { e: Sum::Seq(&[E1, 0.0, E3, E4, E5, E6, E7]), q: 1.0, new_slope: true },
     order: 5,
     end_stages_at_t1: true,
     hinit_order: 5,
@@ -97,6 +94,6 @@ impl Integrator for Dopri5 {
         y: &mut [f64],
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
-        erk::integrate(&TABLEAU, CONTROL, RULE_TOO_SMALL, sys, t0, t1, y, opts)
+        erk::integrate(&TABLEAU, &mut Hairer::new(CONTROL, RULE_TOO_SMALL), sys, t0, t1, y, opts)
     }
 }

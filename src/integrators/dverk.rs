@@ -40,7 +40,8 @@
 //! With `Options::fixed_steps = Some(K)`: K steps of (t1 − t0)/K of the sixth-order
 //! formula, control off.
 
-use super::{all_finite, check_budget, run_fixed_steps, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
+use super::erk::{self, Attempt, Comb, Control, ErrorEstimate, Frac, Stage, Sum, Tableau, Work};
+use super::{IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
 const RULE_TOO_SMALL: &str = "DVERK stops when a step fails at its hmin = 10·max(dwarf, u·max(‖y‖/tol, |x|)) (or h_min)";
@@ -92,32 +93,143 @@ const E: [f64; 8] = [
     -97599465000.0,
 ];
 
-/// Verner 6(5), DVERK control.
-pub struct Dverk;
+/// Stage s (1-based s = 2..8): time x + c_s·h, argument y + (h/DEN)·Σ_j A_sj k_j in stage
+/// order, as DVERK's loops compute them.
+const fn verner_row(s: usize) -> Stage {
+    Stage { c: Frac::real(C[s]), arg: Comb { h: Frac { p: 1.0, q: DEN }, sum: Sum::Seq(A[s - 1].split_at(s).0) } }
+}
 
-/// Seven new stages from (t, y) with k[0] = f(t, y); the sixth-order value into `ynew`.
-fn verner_step<S: OdeSystem + ?Sized>(sys: &mut S, t: f64, h: f64, y: &[f64], k: &mut [Vec<f64>], yt: &mut [f64], ynew: &mut [f64]) {
-    let n = y.len();
-    let temp = h / DEN;
-    for s in 1..8 {
-        let row = &A[s - 1];
-        for i in 0..n {
-            let mut acc = 0.0;
-            for j in 0..s {
-                acc += k[j][i] * row[j];
-            }
-            yt[i] = y[i] + temp * acc;
+/// Verner's 6(5) pair in DVERK's integer form.
+pub const TABLEAU: Tableau = Tableau {
+    stages: 8,
+    rows: &[
+        verner_row(1),
+        verner_row(2),
+        verner_row(3),
+        verner_row(4),
+        verner_row(5),
+        verner_row(6),
+        verner_row(7),
+    ],
+    b: Comb { h: Frac { p: 1.0, q: DEN }, sum: Sum::Seq(&B) },
+    error: ErrorEstimate::Embedded { e: Sum::Seq(&E), q: DEN, new_slope: false },
+    order: 6,
+    end_stages_at_t1: false,
+    hinit_order: 6,
+};
+
+/// DVERK's step control (this module's documentation).
+struct Verk {
+    tol: f64,
+    hmax: f64,
+    h_init: Option<f64>,
+    dir: f64,
+    t1: f64,
+    hmag: f64,
+    hmin: f64,
+    est: f64,
+    failures: u32,
+    first: bool,
+}
+
+impl Control for Verk {
+    const SLOPE_AFTER_LAST: bool = false;
+
+    fn start<S: OdeSystem + ?Sized>(
+        &mut self,
+        _tab: &Tableau,
+        _sys: &mut S,
+        t0: f64,
+        t1: f64,
+        _y: &[f64],
+        _w: &mut Work,
+        opts: &Options,
+        _stats: &mut Stats,
+    ) -> Result<(), IntegrationError> {
+        self.tol = opts.rtol;
+        if self.tol.is_nan() || self.tol <= 0.0 {
+            return Err(IntegrationError::InvalidOption(format!("dverk needs rtol > 0 (got {})", self.tol)));
         }
-        sys.rhs(t + C[s] * h, yt, &mut k[s]);
+        // DVERK's hmax = 2/scale with scale = 1 unless h_max is set.
+        self.hmax = if opts.h_max.is_finite() { opts.h_max } else { 2.0 };
+        self.h_init = opts.h_init;
+        self.dir = (t1 - t0).signum();
+        self.t1 = t1;
+        self.first = true;
+        Ok(())
     }
-    for i in 0..n {
-        let mut acc = 0.0;
-        for j in 0..8 {
-            acc += k[j][i] * B[j];
+
+    /// Stage 1 of DVERK: hmin, then the step (start, growth after a success or a single
+    /// failure, halving after two or more), at most half way to t1 unless it reaches it.
+    fn attempt(&mut self, x: f64, y: &[f64], _retry: bool, opts: &Options) -> Result<Attempt, IntegrationError> {
+        let (tol, hmax) = (self.tol, self.hmax);
+        let rreb = 2f64.powi(-53);
+        let ynorm = y.iter().fold(0.0f64, |m, v| m.max(v.abs())).min(1.0);
+        self.hmin = (10.0 * f64::MIN_POSITIVE.max(rreb * (ynorm / tol).max(x.abs()))).max(opts.h_min);
+        if self.hmin > hmax {
+            return Err(IntegrationError::InvalidOption(format!(
+                "dverk: hmin {:e} exceeds hmax {hmax:e} (tolerance {tol:e} too small)",
+                self.hmin
+            )));
         }
-        ynew[i] = y[i] + temp * acc;
+        if self.first {
+            self.hmag = match self.h_init {
+                Some(h) if h > 0.0 => h,
+                _ => hmax * tol.powf(1.0 / 6.0),
+            };
+            self.first = false;
+        } else if self.failures <= 1 {
+            let mut temp = 2.0 * self.hmag;
+            if tol < (2.0f64 / 0.9).powi(6) * self.est {
+                temp = 0.9 * (tol / self.est).powf(1.0 / 6.0) * self.hmag;
+            }
+            self.hmag = temp.max(0.5 * self.hmag);
+        } else {
+            self.hmag *= 0.5;
+        }
+        self.hmag = self.hmag.min(hmax).max(self.hmin);
+        let rem = (self.t1 - x).abs();
+        let xtrial = if self.hmag >= rem {
+            self.hmag = rem;
+            self.t1
+        } else {
+            self.hmag = self.hmag.min(0.5 * rem);
+            x + self.dir * self.hmag
+        };
+        Ok(Attempt { hs: xtrial - x, tnew: xtrial, last: xtrial == self.t1 })
+    }
+
+    /// Stage 3: the fifth-order value's error per unit step in the weighted max norm,
+    /// times |h| (scale = 1).
+    fn error(&mut self, _tab: &Tableau, w: &Work, y: &[f64], _at: &Attempt, _t: f64, _stats: &Stats) -> Result<f64, IntegrationError> {
+        let mut temp: f64 = 0.0;
+        for i in 0..y.len() {
+            temp = temp.max((w.d[i] / DEN).abs() / y[i].abs().max(1.0));
+        }
+        self.est = temp * self.hmag;
+        Ok(self.est)
+    }
+
+    fn passes(&self, est: f64) -> bool {
+        est <= self.tol
+    }
+
+    fn accepted(&mut self, _est: f64) -> f64 {
+        self.failures = 0;
+        self.hmag
+    }
+
+    fn rejected(&mut self, _est: f64, x: f64, _opts: &Options) -> Result<(), IntegrationError> {
+        self.failures += 1;
+        if self.hmag <= self.hmin {
+            return Err(IntegrationError::StepTooSmall { t: x, h: self.hmag, rule: RULE_TOO_SMALL });
+        }
+        Ok(())
     }
 }
+
+/// Verner 6(5), DVERK control.
+pub struct Dverk;
 
 impl Integrator for Dverk {
     fn integrate<S: OdeSystem + ?Sized>(
@@ -128,115 +240,9 @@ impl Integrator for Dverk {
         y: &mut [f64],
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
-        let n = y.len();
-        let mut stats = Stats { last_order: 6, ..Stats::default() };
-        if t1 == t0 {
-            return Ok(stats);
-        }
-        let mut k: Vec<Vec<f64>> = (0..8).map(|_| vec![0.0; n]).collect();
-        let mut yt = vec![0.0; n];
-        let mut ynew = vec![0.0; n];
-        let mut x = t0;
-
-        if let Some(kk) = opts.fixed_steps {
-            run_fixed_steps(kk, t0, t1, y, opts, &mut stats, |t, h, y| {
-                sys.rhs(t, y, &mut k[0]);
-                verner_step(sys, t, h, y, &mut k, &mut yt, &mut ynew);
-                y.copy_from_slice(&ynew);
-                8
-            })?;
-            return Ok(stats);
-        }
-
-        let tol = opts.rtol;
-        if tol.is_nan() || tol <= 0.0 {
-            return Err(IntegrationError::InvalidOption(format!("dverk needs rtol > 0 (got {tol})")));
-        }
-        let rreb = 2f64.powi(-53);
-        let dwarf = f64::MIN_POSITIVE;
-        let scale = 1.0;
-        let hmax = if opts.h_max.is_finite() { opts.h_max } else { 2.0 / scale };
-        let dir = (t1 - t0).signum();
-        let mut hmag = 0.0;
-        let mut est = 0.0;
-        let mut failures = 0u32;
-        let mut first = true;
-        loop {
-            check_budget(&stats, opts, x)?;
-            // Stage 1: slope (re-used after a failure), hmin, preliminary hmag.
-            if failures == 0 {
-                sys.rhs(x, y, &mut k[0]);
-                stats.rhs_evaluations += 1;
-            }
-            let ynorm = y.iter().fold(0.0f64, |m, v| m.max(v.abs())).min(1.0);
-            let hmin = (10.0 * dwarf.max(rreb * (ynorm / tol).max(x.abs()))).max(opts.h_min);
-            if hmin > hmax {
-                return Err(IntegrationError::InvalidOption(format!(
-                    "dverk: hmin {hmin:e} exceeds hmax {hmax:e} (tolerance {tol:e} too small)"
-                )));
-            }
-            if first {
-                hmag = match opts.h_init {
-                    Some(h) if h > 0.0 => h,
-                    _ => hmax * tol.powf(1.0 / 6.0),
-                };
-                first = false;
-            } else if failures <= 1 {
-                let mut temp = 2.0 * hmag;
-                if tol < (2.0f64 / 0.9).powi(6) * est {
-                    temp = 0.9 * (tol / est).powf(1.0 / 6.0) * hmag;
-                }
-                hmag = temp.max(0.5 * hmag);
-            } else {
-                hmag *= 0.5;
-            }
-            hmag = hmag.min(hmax).max(hmin);
-            let rem = (t1 - x).abs();
-            let xtrial = if hmag >= rem {
-                hmag = rem;
-                t1
-            } else {
-                hmag = hmag.min(0.5 * rem);
-                x + dir * hmag
-            };
-            let htrial = xtrial - x;
-            // Stage 2: ytrial.
-            verner_step(sys, x, htrial, y, &mut k, &mut yt, &mut ynew);
-            stats.rhs_evaluations += 7;
-            // Stage 3: error per unit step of the fifth-order value, weighted max norm.
-            let mut temp: f64 = 0.0;
-            for i in 0..n {
-                let mut e = 0.0;
-                for j in 0..8 {
-                    e += k[j][i] * E[j];
-                }
-                temp = temp.max((e / DEN).abs() / y[i].abs().max(1.0));
-            }
-            est = temp * hmag * scale;
-            if !est.is_finite() {
-                return Err(IntegrationError::NonFinite { t: x, step: stats.steps + 1 });
-            }
-            // Stage 4: decide.
-            if est <= tol {
-                x = xtrial;
-                y.copy_from_slice(&ynew);
-                stats.steps += 1;
-                stats.last_step = hmag;
-                failures = 0;
-                if !all_finite(y) {
-                    return Err(IntegrationError::NonFinite { t: x, step: stats.steps });
-                }
-                if x == t1 {
-                    return Ok(stats);
-                }
-            } else {
-                stats.rejected += 1;
-                failures += 1;
-                if hmag <= hmin {
-                    return Err(IntegrationError::StepTooSmall { t: x, h: hmag, rule: RULE_TOO_SMALL });
-                }
-            }
-        }
+        let mut ctl =
+            Verk { tol: 0.0, hmax: 0.0, h_init: None, dir: 1.0, t1, hmag: 0.0, hmin: 0.0, est: 0.0, failures: 0, first: true };
+        erk::integrate(&TABLEAU, &mut ctl, sys, t0, t1, y, opts)
     }
 }
 

@@ -1,63 +1,253 @@
-//! Explicit Runge-Kutta pairs as data: a [`Tableau`] (c, a, b, the error estimate, order),
-//! a step controller ([`HairerControl`]) and one driver ([`integrate`]) that owns the stage
-//! kernel, accept/reject, landing on t1, the work bounds, NaN detection and statistics.
-//! DOPRI5 and DOP853 are two tableaux and two controller settings of it; a new pair is a
+//! Explicit Runge-Kutta pairs as data: a [`Tableau`] (stage rows, weights, the error
+//! estimate, order), a step controller (a [`Control`]: [`Hairer`] for DOPRI5 and DOP853,
+//! RKF45's and DVERK's in their files) and one driver ([`integrate`]) that owns the stage
+//! kernel, accept/reject, the work bounds, NaN detection and statistics. A new pair is a
 //! tableau and a controller choice, not a new loop.
 //!
-//! The driver follows Hairer's codes DOPRI5 and DOP853 (HNW I, II.4 and II.10):
-//! * the step that would pass t1 (t + 1.01h beyond it) is shortened to end on it;
-//! * accept if err ≤ 1; the controller gives the next h; no growth right after a rejection;
-//!   h ≤ hmax = min(h_max, |t1 − t0|);
-//! * stop ([`IntegrationError::StepTooSmall`]) when h < h_min or 0.1|h| ≤ u|t| (IDID = −3);
-//! * the slope at the new point is the next step's first stage (FSAL): evaluated before the
-//!   error estimate when the estimate uses it (DOPRI5), after acceptance otherwise (DOP853).
+//! Each row keeps its package's arithmetic, so a port stays bit-identical to its package's
+//! rounding: a stage argument is y + (h·p/q)·Σ with the factor p/q and the sum as the
+//! package writes them: real coefficients in stage order (Hairer's codes), integer
+//! numerators over a common divisor in stage order (DVERK), or the package's own grouping
+//! of integer terms (RKF45's FEHL, the classic RK4). Stage times are t + h·p/q likewise.
 //!
 //! `Options::fixed_steps = Some(K)`: K steps of (t1 − t0)/K of the propagated formula with
 //! the control off, through the fixed-step mode the packages share (`run_fixed_steps`).
 
 use super::{check_budget, initial_step, run_fixed_steps, IntegrationError, OdeSystem, Options, StartNorm, Stats};
 
-/// How a pair estimates its local error, given the stages, h and the scale
-/// sk_i = atol + rtol·max(|y_i|, |y_new,i|).
-#[derive(Clone, Copy, Debug)]
-pub enum ErrorEstimate {
-    /// err = RMS_i (h·Σ_j e_j k_j,i / sk_i) with k_j the stages followed by the slope at the
-    /// new point (the embedded pair's weight differences, FSAL included).
-    Embedded { e: &'static [f64] },
-    /// DOP853's combination of a 5th-order difference (weights `er` on the stages) and a
-    /// 3rd-order one (b against `bhh` on stages 1, 9 and 12):
-    /// err = |h|·err5/√(N·(err5 + 0.01·err3)).
-    Dop853 { er: &'static [f64], bhh: [f64; 3] },
+/// A factor p/q, applied to h as (h·p)/q: the rounding of `3.0*h/32.0` or `h/2197.0` in
+/// the Fortran, and of `c*h` when q = 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frac {
+    pub p: f64,
+    pub q: f64,
 }
 
-impl ErrorEstimate {
-    /// True when the estimate uses the slope at the new point.
-    fn needs_new_slope(self) -> bool {
-        matches!(self, ErrorEstimate::Embedded { e } if e.len() > 0 && e[e.len() - 1] != 0.0)
+impl Frac {
+    pub const ONE: Frac = Frac { p: 1.0, q: 1.0 };
+    /// p/1.
+    pub const fn real(p: f64) -> Frac {
+        Frac { p, q: 1.0 }
+    }
+    #[inline]
+    fn of(self, h: f64) -> f64 {
+        h * self.p / self.q
     }
 }
 
-/// An explicit Runge-Kutta pair: `stages` stages with abscissae `c`, the strictly lower
-/// triangular `a` (row-major, stages × stages), the propagated weights `b`, the error
-/// estimate, and the order of the propagated solution.
+/// How a row sums the stages k_1, k_2, …
+#[derive(Clone, Copy, Debug)]
+pub enum Sum {
+    /// One stage itself (no multiplication): y + (h·p/q)·k_j.
+    Stage(usize),
+    /// Σ_j w_j k_j in stage order from 0.0, zero weights skipped.
+    Seq(&'static [f64]),
+    /// The package's grouping of the same terms: `eval(k, out)` writes out_i; `w` are the
+    /// weights it sums, in stage order (the data its tests check the grouping against).
+    Grouped { w: &'static [f64], eval: fn(&[Vec<f64>], &mut [f64]) },
+}
+
+impl Sum {
+    /// The weights in stage order (a one for [`Sum::Stage`]).
+    pub fn weights(&self) -> Vec<f64> {
+        match *self {
+            Sum::Stage(j) => {
+                let mut w = vec![0.0; j + 1];
+                w[j] = 1.0;
+                w
+            }
+            Sum::Seq(w) | Sum::Grouped { w, .. } => w.to_vec(),
+        }
+    }
+
+    /// out = y + f·Σ over the stages `k` (`acc` is scratch for a grouped sum).
+    #[inline]
+    fn combine(&self, k: &[Vec<f64>], y: &[f64], f: f64, acc: &mut [f64], out: &mut [f64]) {
+        match *self {
+            Sum::Stage(j) => {
+                for i in 0..out.len() {
+                    out[i] = y[i] + f * k[j][i];
+                }
+            }
+            Sum::Seq(w) => {
+                for i in 0..out.len() {
+                    out[i] = y[i] + f * seq(w, k, i);
+                }
+            }
+            Sum::Grouped { eval, .. } => {
+                eval(k, acc);
+                for i in 0..out.len() {
+                    out[i] = y[i] + f * acc[i];
+                }
+            }
+        }
+    }
+
+    /// out = Σ itself (an error estimate's difference).
+    fn total(&self, k: &[Vec<f64>], out: &mut [f64]) {
+        match *self {
+            Sum::Stage(j) => out.copy_from_slice(&k[j]),
+            Sum::Seq(w) => {
+                for i in 0..out.len() {
+                    out[i] = seq(w, k, i);
+                }
+            }
+            Sum::Grouped { eval, .. } => eval(k, out),
+        }
+    }
+}
+
+/// Σ_j w_j k_j,i in stage order from 0.0, zero weights skipped.
+#[inline]
+fn seq(w: &[f64], k: &[Vec<f64>], i: usize) -> f64 {
+    let mut s = 0.0;
+    for (j, &a) in w.iter().enumerate() {
+        if a != 0.0 {
+            s += a * k[j][i];
+        }
+    }
+    s
+}
+
+/// y + (h·p/q)·Σ: a stage argument or the propagated value.
+#[derive(Clone, Copy, Debug)]
+pub struct Comb {
+    pub h: Frac,
+    pub sum: Sum,
+}
+
+impl Comb {
+    /// h·Σ_j a_j k_j with real coefficients (Hairer's rows).
+    pub const fn real(a: &'static [f64]) -> Comb {
+        Comb { h: Frac::ONE, sum: Sum::Seq(a) }
+    }
+}
+
+/// One stage after the first: its time t + h·c (c = 1: the step's end) and its argument.
+#[derive(Clone, Copy, Debug)]
+pub struct Stage {
+    pub c: Frac,
+    pub arg: Comb,
+}
+
+impl Stage {
+    /// A Hairer row: time t + c·h, argument y + h·Σ a_j k_j; a single coefficient is
+    /// y + (h·a)·k₁, the rounding of the second stage in DOPRI5's and DOP853's codes.
+    pub const fn real(c: f64, a: &'static [f64]) -> Stage {
+        let arg = if a.len() == 1 { Comb { h: Frac::real(a[0]), sum: Sum::Stage(0) } } else { Comb::real(a) };
+        Stage { c: Frac::real(c), arg }
+    }
+}
+
+/// How a pair estimates its local error.
+#[derive(Clone, Copy, Debug)]
+pub enum ErrorEstimate {
+    /// The difference of the embedded pair: d_i = Σ_j e_j k_j,i (the last stage being the
+    /// slope at the new point when `new_slope`), the weights' common divisor `q`; the
+    /// controller's norm turns d into the error it tests.
+    Embedded { e: Sum, q: f64, new_slope: bool },
+    /// DOP853's combination of a 5th-order difference (weights `er` on the stages) and a
+    /// 3rd-order one (b against `bhh` on stages 1, 9 and 12):
+    /// err = |h|·err5/√(N·(err5 + 0.01·err3)).
+    Dop853 { er: &'static [f64], b: &'static [f64], bhh: [f64; 3] },
+    /// None: fixed steps only.
+    None,
+}
+
+/// An explicit Runge-Kutta pair: `stages` stages (the first is f(t, y); `rows` are the
+/// other s − 1), the propagated value `b`, the error estimate, and the order of the
+/// propagated solution.
 #[derive(Clone, Copy, Debug)]
 pub struct Tableau {
     pub stages: usize,
-    pub c: &'static [f64],
-    pub a: &'static [f64],
-    pub b: &'static [f64],
+    pub rows: &'static [Stage],
+    pub b: Comb,
     pub error: ErrorEstimate,
     pub order: u32,
     /// On the last step, evaluate the stages at c = 1 at t1 itself (DOPRI5's port) rather
-    /// than at t + h (DOP853's).
+    /// than at t + h.
     pub end_stages_at_t1: bool,
     /// Hairer's HINIT order for the starting step.
     pub hinit_order: i32,
 }
 
-/// Hairer's step-size controller: fac = err^expo / facold^β / safe clipped to
-/// [1/fac_max, 1/fac_min], h_new = h/fac; after a rejection h_new = h / min(1/fac_min,
-/// err^expo/safe). β = 0 is the plain controller, β > 0 Gustafsson's PI (Lund) form.
+impl Tableau {
+    /// Row r (0-based, r = 0 the first stage) of the stage matrix as real numbers, and b,
+    /// c: the coefficients its tests check against the order conditions.
+    pub fn real_a(&self, r: usize) -> Vec<f64> {
+        if r == 0 {
+            return vec![];
+        }
+        let row = &self.rows[r - 1].arg;
+        row.sum.weights().iter().map(|w| row.h.p * w / row.h.q).collect()
+    }
+    pub fn real_b(&self) -> Vec<f64> {
+        self.b.sum.weights().iter().map(|w| self.b.h.p * w / self.b.h.q).collect()
+    }
+    pub fn real_c(&self) -> Vec<f64> {
+        std::iter::once(0.0).chain(self.rows.iter().map(|r| r.c.p / r.c.q)).collect()
+    }
+}
+
+/// One attempted step, as the controller sets it: the signed step of the stages, the time
+/// it ends at, and whether it is the last.
+#[derive(Clone, Copy, Debug)]
+pub struct Attempt {
+    pub hs: f64,
+    pub tnew: f64,
+    pub last: bool,
+}
+
+/// A package's step-size control: its start, how it lands on t1, its error norm, its
+/// accept test and its rules after an accepted or a rejected step. The driver
+/// ([`integrate`]) calls `start` once, then per attempt `attempt`, `error`, `passes` and
+/// `accepted` or `rejected`.
+pub trait Control {
+    /// True when the slope at the end of the last step is evaluated (Hairer's codes and
+    /// RKF45 evaluate it after every accepted step; DVERK at the start of the next one).
+    const SLOPE_AFTER_LAST: bool = true;
+
+    /// Check the options and choose the first step; `w.k[0]` holds f(t0, y).
+    #[allow(clippy::too_many_arguments)]
+    fn start<S: OdeSystem + ?Sized>(
+        &mut self,
+        tab: &Tableau,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &[f64],
+        w: &mut Work,
+        opts: &Options,
+        stats: &mut Stats,
+    ) -> Result<(), IntegrationError>;
+
+    /// The next attempt from (t, y); `retry` after a rejection.
+    fn attempt(&mut self, t: f64, y: &[f64], retry: bool, opts: &Options) -> Result<Attempt, IntegrationError>;
+
+    /// The error of the attempt just computed (`w.ynew`, and the difference in `w.d` when
+    /// the tableau has an embedded pair).
+    fn error(&mut self, tab: &Tableau, w: &Work, y: &[f64], at: &Attempt, t: f64, stats: &Stats) -> Result<f64, IntegrationError>;
+
+    /// The package's accept test.
+    fn passes(&self, err: f64) -> bool {
+        err <= 1.0
+    }
+
+    /// After an accepted step: the step size booked in the statistics; sets the next step.
+    fn accepted(&mut self, err: f64) -> f64;
+
+    /// After a rejected step from t: the retry's step, or the package's stop.
+    fn rejected(&mut self, err: f64, t: f64, opts: &Options) -> Result<(), IntegrationError>;
+}
+
+/// Hairer's step-size control (DOPRI5, DOP853; HNW I, II.4 and II.10): err in the RMS norm
+/// of d_i/sk_i with sk_i = atol + rtol·max(|y_i|, |y_new,i|) (or DOP853's estimate);
+/// fac = err^expo / facold^β / safe clipped to [1/fac_max, 1/fac_min], h_new = h/fac, no
+/// growth right after a rejection, after a rejection h_new = h / min(1/fac_min,
+/// err^expo/safe); h ≤ hmax = min(h_max, |t1 − t0|); the step that would pass t1
+/// (t + 1.01h beyond it) is shortened to end on it; stop when h < h_min or
+/// 0.1|h| ≤ u|t| (IDID = −3). β = 0 is the plain controller, β > 0 Gustafsson's PI (Lund)
+/// form. Starting step: `h_init`, else HINIT.
 #[derive(Clone, Copy, Debug)]
 pub struct HairerControl {
     pub safe: f64,
@@ -69,113 +259,105 @@ pub struct HairerControl {
     pub expo: f64,
 }
 
-struct Controller {
+/// A [`HairerControl`] in a run.
+pub struct Hairer {
     c: HairerControl,
+    rule: &'static str,
     facold: f64,
     rejected_last: bool,
+    h: f64,
+    hmax: f64,
+    dir: f64,
+    t1: f64,
+    last: bool,
+    tol: (f64, f64),
 }
 
-impl Controller {
-    /// The next step after an accepted step of h with error err.
-    fn accept(&mut self, h: f64, err: f64, hmax: f64) -> f64 {
-        let (facc1, facc2) = (1.0 / self.c.fac_min, 1.0 / self.c.fac_max);
-        let fac11 = err.powf(self.c.expo);
-        let fac = (fac11 / self.facold.powf(self.c.beta) / self.c.safe).clamp(facc2, facc1);
-        self.facold = err.max(1e-4);
-        let mut hnew = (h / fac).min(hmax);
-        if self.rejected_last {
-            hnew = hnew.min(h);
+impl Hairer {
+    /// `rule` is the method's "step too small" rule for the message.
+    pub fn new(c: HairerControl, rule: &'static str) -> Self {
+        Hairer {
+            c,
+            rule,
+            facold: 1e-4,
+            rejected_last: false,
+            h: 0.0,
+            hmax: 0.0,
+            dir: 1.0,
+            t1: 0.0,
+            last: false,
+            tol: (0.0, 0.0),
         }
-        self.rejected_last = false;
-        hnew
-    }
-
-    /// The retry after a rejected step of h with error err.
-    fn reject(&mut self, h: f64, err: f64) -> f64 {
-        self.rejected_last = true;
-        h / (1.0 / self.c.fac_min).min(err.powf(self.c.expo) / self.c.safe)
     }
 }
 
-/// Work space of the stage kernel, allocated once per call: the stages, the slope at the
-/// new point, a stage argument and the new value.
-struct Work {
-    k: Vec<Vec<f64>>,
-    yt: Vec<f64>,
-    ynew: Vec<f64>,
-}
-
-impl Work {
-    fn new(tab: &Tableau, n: usize) -> Self {
-        Work { k: (0..=tab.stages).map(|_| vec![0.0; n]).collect(), yt: vec![0.0; n], ynew: vec![0.0; n] }
-    }
-
-    /// Stages 2..s from (t, y) with k[0] = f(t, y), then y_new = y + h Σ b_j k_j; `tend`
-    /// is the time of the stages at c = 1. s − 1 evaluations.
-    fn stages<S: OdeSystem + ?Sized>(&mut self, tab: &Tableau, sys: &mut S, t: f64, h: f64, tend: f64, y: &[f64]) {
-        let (s, n) = (tab.stages, y.len());
-        for r in 1..s {
-            let row = &tab.a[r * s..r * s + r];
-            if r == 1 {
-                // One coefficient: y + (h·a₂₁)·k₁, the rounding of DOPRI5's code.
-                let a = row[0];
-                for i in 0..n {
-                    self.yt[i] = y[i] + h * a * self.k[0][i];
-                }
-            } else {
-                for i in 0..n {
-                    let mut acc = 0.0;
-                    for (j, &a) in row.iter().enumerate() {
-                        if a != 0.0 {
-                            acc += a * self.k[j][i];
-                        }
-                    }
-                    self.yt[i] = y[i] + h * acc;
-                }
+impl Control for Hairer {
+    fn start<S: OdeSystem + ?Sized>(
+        &mut self,
+        tab: &Tableau,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &[f64],
+        w: &mut Work,
+        opts: &Options,
+        stats: &mut Stats,
+    ) -> Result<(), IntegrationError> {
+        if !(opts.rtol > 0.0 || opts.atol > 0.0) {
+            return Err(IntegrationError::InvalidOption("rtol or atol must be positive".into()));
+        }
+        self.dir = (t1 - t0).signum();
+        self.t1 = t1;
+        self.tol = (opts.atol, opts.rtol);
+        self.hmax = opts.h_max.min((t1 - t0).abs());
+        self.h = match opts.h_init {
+            Some(h) if h > 0.0 => h.min(self.hmax),
+            _ => {
+                let (k0, rest) = w.k.split_at_mut(1);
+                let how = StartNorm::Hairer { iord: tab.hinit_order };
+                initial_step(sys, t0, y, &k0[0], self.dir, how, opts, &mut w.yt, &mut rest[0], stats).min(self.hmax)
             }
-            let tr = if tab.c[r] == 1.0 { tend } else { t + tab.c[r] * h };
-            sys.rhs(tr, &self.yt, &mut self.k[r]);
-        }
-        for i in 0..n {
-            let mut acc = 0.0;
-            for (j, &b) in tab.b.iter().enumerate() {
-                if b != 0.0 {
-                    acc += b * self.k[j][i];
-                }
-            }
-            self.ynew[i] = y[i] + h * acc;
-        }
+        };
+        Ok(())
     }
 
-    /// The scaled local error of the step just computed (see [`ErrorEstimate`]).
-    fn error(&self, tab: &Tableau, h: f64, y: &[f64], opts: &Options) -> f64 {
+    fn attempt(&mut self, t: f64, _y: &[f64], _retry: bool, opts: &Options) -> Result<Attempt, IntegrationError> {
+        let (h, dir, t1) = (self.h, self.dir, self.t1);
+        if h < opts.h_min || 0.1 * h.abs() <= f64::EPSILON * t.abs() {
+            return Err(IntegrationError::StepTooSmall { t, h, rule: self.rule });
+        }
+        if (t + 1.01 * dir * h - t1) * dir > 0.0 {
+            self.h = (t1 - t).abs();
+            self.last = true;
+        }
+        let hs = if self.last { t1 - t } else { dir * self.h };
+        Ok(Attempt { hs, tnew: if self.last { t1 } else { t + hs }, last: self.last })
+    }
+
+    fn error(&mut self, tab: &Tableau, w: &Work, y: &[f64], at: &Attempt, _t: f64, _stats: &Stats) -> Result<f64, IntegrationError> {
         let n = y.len();
-        let sk = |i: usize| opts.atol + opts.rtol * y[i].abs().max(self.ynew[i].abs());
-        match tab.error {
-            ErrorEstimate::Embedded { e } => {
+        let (atol, rtol) = self.tol;
+        let sk = |i: usize| atol + rtol * y[i].abs().max(w.ynew[i].abs());
+        let h = at.hs;
+        Ok(match tab.error {
+            ErrorEstimate::Embedded { .. } => {
                 let mut err = 0.0;
                 for i in 0..n {
-                    let mut acc = 0.0;
-                    for (j, &w) in e.iter().enumerate() {
-                        if w != 0.0 {
-                            acc += w * self.k[j][i];
-                        }
-                    }
-                    let v = h * acc / sk(i);
+                    let v = h * w.d[i] / sk(i);
                     err += v * v;
                 }
                 (err / n as f64).sqrt()
             }
-            ErrorEstimate::Dop853 { er, bhh } => {
+            ErrorEstimate::Dop853 { er, b, bhh } => {
                 let s = tab.stages;
                 let (mut err5, mut err3) = (0.0, 0.0);
                 for i in 0..n {
                     let (mut e5, mut inc) = (0.0, 0.0);
                     for j in 0..s {
-                        e5 += er[j] * self.k[j][i];
-                        inc += tab.b[j] * self.k[j][i];
+                        e5 += er[j] * w.k[j][i];
+                        inc += b[j] * w.k[j][i];
                     }
-                    let e3 = inc - bhh[0] * self.k[0][i] - bhh[1] * self.k[8][i] - bhh[2] * self.k[s - 1][i];
+                    let e3 = inc - bhh[0] * w.k[0][i] - bhh[1] * w.k[8][i] - bhh[2] * w.k[s - 1][i];
                     let sc = sk(i);
                     err5 += (e5 / sc) * (e5 / sc);
                     err3 += (e3 / sc) * (e3 / sc);
@@ -186,98 +368,239 @@ impl Work {
                 }
                 h.abs() * err5 * (1.0 / (n as f64 * deno)).sqrt()
             }
+            ErrorEstimate::None => 0.0,
+        })
+    }
+
+    fn accepted(&mut self, err: f64) -> f64 {
+        let h = self.h;
+        let (facc1, facc2) = (1.0 / self.c.fac_min, 1.0 / self.c.fac_max);
+        let fac11 = err.powf(self.c.expo);
+        let fac = (fac11 / self.facold.powf(self.c.beta) / self.c.safe).clamp(facc2, facc1);
+        self.facold = err.max(1e-4);
+        let mut hnew = (h / fac).min(self.hmax);
+        if self.rejected_last {
+            hnew = hnew.min(h);
         }
+        self.rejected_last = false;
+        self.h = hnew;
+        h
+    }
+
+    fn rejected(&mut self, err: f64, _t: f64, _opts: &Options) -> Result<(), IntegrationError> {
+        self.rejected_last = true;
+        self.last = false;
+        self.h /= (1.0 / self.c.fac_min).min(err.powf(self.c.expo) / self.c.safe);
+        Ok(())
     }
 }
 
-/// Integrate y' = f(t, y) from t0 to t1 with the pair `tab` and the controller `control`.
-/// `rule` is the method's "step too small" rule for the message.
-#[allow(clippy::too_many_arguments)]
-pub fn integrate<S: OdeSystem + ?Sized>(
+/// Work space of the stage kernel, allocated once per call: the stages (and the slope at
+/// the new point), a stage argument, the new value, the error difference and a scratch row.
+pub struct Work {
+    pub(crate) k: Vec<Vec<f64>>,
+    pub(crate) yt: Vec<f64>,
+    pub(crate) ynew: Vec<f64>,
+    pub(crate) d: Vec<f64>,
+    acc: Vec<f64>,
+}
+
+impl Work {
+    pub fn new(tab: &Tableau, n: usize) -> Self {
+        Work {
+            k: (0..=tab.stages).map(|_| vec![0.0; n]).collect(),
+            yt: vec![0.0; n],
+            ynew: vec![0.0; n],
+            d: vec![0.0; n],
+            acc: vec![0.0; n],
+        }
+    }
+
+    /// Stages 2..s from (t, y) with k[0] = f(t, y), then y_new = y + (h·p/q)·Σ b; `tend`
+    /// is the time of the stages at c = 1. s − 1 evaluations.
+    pub fn stages<S: OdeSystem + ?Sized>(&mut self, tab: &Tableau, sys: &mut S, t: f64, h: f64, tend: f64, y: &[f64]) {
+        for (r, row) in tab.rows.iter().enumerate() {
+            row.arg.sum.combine(&self.k, y, row.arg.h.of(h), &mut self.acc, &mut self.yt);
+            let tr = if row.c == Frac::ONE { tend } else { t + row.c.of(h) };
+            sys.rhs(tr, &self.yt, &mut self.k[r + 1]);
+        }
+        tab.b.sum.combine(&self.k, y, tab.b.h.of(h), &mut self.acc, &mut self.ynew);
+    }
+
+    /// The stages' value y_new after [`Work::stages`].
+    pub fn ynew(&self) -> &[f64] {
+        &self.ynew
+    }
+
+    /// The first stage's slot, f(t, y), to be set before [`Work::stages`].
+    pub fn k0_mut(&mut self) -> &mut [f64] {
+        &mut self.k[0]
+    }
+}
+
+/// K fixed steps of `tab`'s propagated formula from t0 to t1 (the control off).
+pub fn fixed<S: OdeSystem + ?Sized>(
     tab: &Tableau,
-    control: HairerControl,
-    rule: &'static str,
+    sys: &mut S,
+    k: u64,
+    t0: f64,
+    t1: f64,
+    y: &mut [f64],
+    opts: &Options,
+) -> Result<Stats, IntegrationError> {
+    let mut stats = Stats { last_order: tab.order, ..Stats::default() };
+    let mut w = Work::new(tab, y.len());
+    run_fixed_steps(k, t0, t1, y, opts, &mut stats, |t, h, y| {
+        sys.rhs(t, y, &mut w.k[0]);
+        w.stages(tab, sys, t, h, t + h, y);
+        y.copy_from_slice(&w.ynew);
+        tab.stages as u64
+    })?;
+    Ok(stats)
+}
+
+/// Integrate y' = f(t, y) from t0 to t1 with the pair `tab` under the control `ctl`
+/// (fixed steps when `Options::fixed_steps` is set).
+pub fn integrate<S: OdeSystem + ?Sized, C: Control>(
+    tab: &Tableau,
+    ctl: &mut C,
     sys: &mut S,
     t0: f64,
     t1: f64,
     y: &mut [f64],
     opts: &Options,
 ) -> Result<Stats, IntegrationError> {
-    let n = y.len();
-    let mut stats = Stats { last_order: tab.order, ..Stats::default() };
     if t1 == t0 {
-        return Ok(stats);
+        return Ok(Stats { last_order: tab.order, ..Stats::default() });
     }
-    let s = tab.stages;
-    let mut w = Work::new(tab, n);
     if let Some(k) = super::optional_steps(opts)? {
-        run_fixed_steps(k, t0, t1, y, opts, &mut stats, |t, h, y| {
-            sys.rhs(t, y, &mut w.k[0]);
-            w.stages(tab, sys, t, h, t + h, y);
-            y.copy_from_slice(&w.ynew);
-            s as u64
-        })?;
-        return Ok(stats);
+        return fixed(tab, sys, k, t0, t1, y, opts);
     }
-    if !(opts.rtol > 0.0 || opts.atol > 0.0) {
-        return Err(IntegrationError::InvalidOption("rtol or atol must be positive".into()));
-    }
-    let dir = (t1 - t0).signum();
-    let hmax = opts.h_max.min((t1 - t0).abs());
+    let n = y.len();
+    let s = tab.stages;
+    let mut stats = Stats { last_order: tab.order, ..Stats::default() };
+    let mut w = Work::new(tab, n);
     let mut t = t0;
     sys.rhs(t, y, &mut w.k[0]);
     stats.rhs_evaluations += 1;
-    let mut h = match opts.h_init {
-        Some(h) if h > 0.0 => h.min(hmax),
-        _ => {
-            let (k0, rest) = w.k.split_at_mut(1);
-            initial_step(sys, t, y, &k0[0], dir, StartNorm::Hairer { iord: tab.hinit_order }, opts, &mut w.yt, &mut rest[0], &mut stats)
-                .min(hmax)
-        }
+    ctl.start(tab, sys, t0, t1, y, &mut w, opts, &mut stats)?;
+    let (new_slope_in_error, diff) = match tab.error {
+        ErrorEstimate::Embedded { e, new_slope, .. } => (new_slope, Some(e)),
+        _ => (false, None),
     };
-    let new_slope_in_error = tab.error.needs_new_slope();
-    let mut ctl = Controller { c: control, facold: 1e-4, rejected_last: false };
-    let mut last = false;
+    let mut retry = false;
     loop {
         check_budget(&stats, opts, t)?;
-        if h < opts.h_min || 0.1 * h.abs() <= f64::EPSILON * t.abs() {
-            return Err(IntegrationError::StepTooSmall { t, h, rule });
-        }
-        if (t + 1.01 * dir * h - t1) * dir > 0.0 {
-            h = (t1 - t).abs();
-            last = true;
-        }
-        let hs = if last { t1 - t } else { dir * h };
-        let tnew = if last { t1 } else { t + hs };
-        let tend = if last && tab.end_stages_at_t1 { t1 } else { t + hs };
-        w.stages(tab, sys, t, hs, tend, y);
+        let at = ctl.attempt(t, y, retry, opts)?;
+        let tend = if at.last && tab.end_stages_at_t1 { t1 } else { t + at.hs };
+        w.stages(tab, sys, t, at.hs, tend, y);
         stats.rhs_evaluations += (s - 1) as u64;
         if new_slope_in_error {
-            sys.rhs(tnew, &w.ynew, &mut w.k[s]);
+            sys.rhs(at.tnew, &w.ynew, &mut w.k[s]);
             stats.rhs_evaluations += 1;
         }
-        let err = w.error(tab, hs, y, opts);
+        if let Some(e) = diff {
+            e.total(&w.k, &mut w.d);
+        }
+        let err = ctl.error(tab, &w, y, &at, t, &stats)?;
         if !err.is_finite() {
             return Err(IntegrationError::NonFinite { t, step: stats.steps + 1 });
         }
-        if err <= 1.0 {
-            let hnew = ctl.accept(h, err, hmax);
-            t = tnew;
+        if ctl.passes(err) {
+            let h = ctl.accepted(err);
+            t = at.tnew;
             y.copy_from_slice(&w.ynew);
-            if !new_slope_in_error {
+            if !new_slope_in_error && (C::SLOPE_AFTER_LAST || !at.last) {
                 sys.rhs(t, y, &mut w.k[s]);
                 stats.rhs_evaluations += 1;
             }
             w.k.swap(0, s);
             stats.accepted(t, h, y)?;
-            if last {
+            if at.last {
                 return Ok(stats);
             }
-            h = hnew;
+            retry = false;
         } else {
-            h = ctl.reject(h, err);
-            last = false;
             stats.rejected += 1;
+            ctl.rejected(err, t, opts)?;
+            retry = true;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every tableau on the kernel, with the order its propagated weights have.
+    fn tableaux() -> Vec<(&'static str, Tableau)> {
+        vec![
+            ("dopri5", super::super::dopri5::TABLEAU),
+            ("dop853", super::super::dop853::TABLEAU),
+            ("rkf45", super::super::rkf45::TABLEAU),
+            ("dverk", super::super::dverk::TABLEAU),
+            ("rk4", super::super::rk4::TABLEAU),
+            ("ralston", super::super::hamming::RALSTON),
+        ]
+    }
+
+    /// A grouped sum (a package's own rounding) adds the terms its weights state: on
+    /// random stages it agrees with the plain sum of the weights to rounding.
+    #[test]
+    fn grouped_sums_add_their_weights() {
+        let mut seed = 0x9e3779b97f4a7c15u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut checked = 0;
+        for (name, tab) in tableaux() {
+            let n = 7;
+            let k: Vec<Vec<f64>> = (0..=tab.stages).map(|_| (0..n).map(|_| rnd()).collect()).collect();
+            let sums = tab.rows.iter().map(|r| r.arg.sum).chain([tab.b.sum]).chain(match tab.error {
+                ErrorEstimate::Embedded { e, .. } => Some(e),
+                _ => None,
+            });
+            for sum in sums {
+                let Sum::Grouped { w, eval } = sum else { continue };
+                let mut out = vec![0.0; n];
+                eval(&k, &mut out);
+                for i in 0..n {
+                    let plain: f64 = w.iter().enumerate().map(|(j, a)| a * k[j][i]).sum();
+                    let size: f64 = w.iter().enumerate().map(|(j, a)| (a * k[j][i]).abs()).sum();
+                    assert!((out[i] - plain).abs() <= 1e-14 * size, "{name}: {} vs {plain}", out[i]);
+                }
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 7, "RKF45: rows 3-6, the fifth-order value and the difference; RK4: the weights");
+    }
+
+    /// Rows sum to c, and the propagated weights integrate t^(q−1) exactly up to the
+    /// tableau's order (the quadrature conditions): the data each package's rows carry.
+    #[test]
+    fn rows_sum_to_c_and_weights_have_their_order() {
+        for (name, tab) in tableaux() {
+            let c = tab.real_c();
+            assert_eq!(c.len(), tab.stages, "{name}");
+            for r in 1..tab.stages {
+                let sum: f64 = tab.real_a(r).iter().sum();
+                assert!((sum - c[r]).abs() < 1e-14, "{name} row {r}: {sum} vs {}", c[r]);
+            }
+            let b = tab.real_b();
+            for q in 1..=tab.order as i32 {
+                let v: f64 = b.iter().enumerate().map(|(j, w)| w * c[j].powi(q - 1)).sum();
+                assert!((v - 1.0 / q as f64).abs() < 1e-13, "{name}: b, q = {q}: {v}");
+            }
+            let q = tab.order as i32 + 1;
+            let v: f64 = b.iter().enumerate().map(|(j, w)| w * c[j].powi(q - 1)).sum();
+            if name != "dverk" && name != "dopri5" && name != "dop853" {
+                // One order more fails for these (RKF45's fifth-order value integrates t⁵
+                // inexactly; so do RK4's and Ralston's weights t⁴).
+                assert!((v - 1.0 / q as f64).abs() > 1e-6, "{name}: b exact one order beyond {}", tab.order);
+            }
         }
     }
 }

@@ -78,6 +78,7 @@
 //! at t1; the quintic gives 4e-16 (`tests/integrators_multistep.rs`). With `fixed_steps` or
 //! whenever the grid hits t1 no interpolation happens.
 
+use super::erk::{Comb, ErrorEstimate, Stage, Tableau, Work};
 use super::{all_finite, check_budget, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
@@ -193,36 +194,33 @@ fn reinit_d(hist: &History, h: f64, d: &mut [f64]) {
     }
 }
 
+/// Ralston's RK4 as a tableau of the explicit Runge-Kutta kernel ([`super::erk`]): the
+/// stage arguments y + (h·a21)·f and y + h·Σ a_j k_j in stage order, as DHPCG's loops.
+pub(crate) const RALSTON: Tableau = Tableau {
+    stages: 4,
+    rows: &[Stage::real(RC2, &[RA21]), Stage::real(RC3, &[RA31, RA32]), Stage::real(1.0, &[RA41, RA42, RA43])],
+    b: Comb::real(&[RB1, RB2, RB3, RB4]),
+    error: ErrorEstimate::None,
+    order: 4,
+    end_stages_at_t1: false,
+    hinit_order: 4,
+};
+
 /// One Ralston RK4 step: y_out = y(x + h) from y, f = f(x, y). Three evaluations.
 #[allow(clippy::too_many_arguments)]
 fn ralston<S: OdeSystem + ?Sized>(
+    rk: &mut Work,
     sys: &mut S,
     x: f64,
     y: &[f64],
     f: &[f64],
     h: f64,
     y_out: &mut [f64],
-    k2: &mut [f64],
-    k3: &mut [f64],
-    k4: &mut [f64],
     stats: &mut Stats,
 ) {
-    let n = y.len();
-    for i in 0..n {
-        y_out[i] = y[i] + RA21 * h * f[i];
-    }
-    sys.rhs(x + RC2 * h, y_out, k2);
-    for i in 0..n {
-        y_out[i] = y[i] + h * (RA31 * f[i] + RA32 * k2[i]);
-    }
-    sys.rhs(x + RC3 * h, y_out, k3);
-    for i in 0..n {
-        y_out[i] = y[i] + h * (RA41 * f[i] + RA42 * k2[i] + RA43 * k3[i]);
-    }
-    sys.rhs(x + h, y_out, k4);
-    for i in 0..n {
-        y_out[i] = y[i] + h * (RB1 * f[i] + RB2 * k2[i] + RB3 * k3[i] + RB4 * k4[i]);
-    }
+    rk.k0_mut().copy_from_slice(f);
+    rk.stages(&RALSTON, sys, x, h, x + h, y);
+    y_out.copy_from_slice(rk.ynew());
     stats.rhs_evaluations += 3;
 }
 
@@ -272,7 +270,8 @@ impl<'o> Hamming<'o> {
     ) -> Result<(f64, u32), IntegrationError> {
         let n = y.len();
         let z = || vec![0.0; n];
-        let (mut f0, mut k2, mut k3, mut k4) = (z(), z(), z(), z());
+        let mut f0 = z();
+        let mut rk = Work::new(&RALSTON, n);
         let (mut yhat, mut y1, mut f1, mut y2) = (z(), z(), z(), z());
         let (mut ta, mut fa, mut fb) = (z(), z(), z());
         sys.rhs(x0, y, &mut f0);
@@ -282,23 +281,23 @@ impl<'o> Hamming<'o> {
         match fixed_h {
             Some(hf) => {
                 h = hf;
-                ralston(sys, x0, y, &f0, h, &mut y1, &mut k2, &mut k3, &mut k4, stats);
+                ralston(&mut rk, sys, x0, y, &f0, h, &mut y1, stats);
                 sys.rhs(x0 + h, &y1, &mut f1);
                 stats.rhs_evaluations += 1;
-                ralston(sys, x0 + h, &y1, &f1, h, &mut y2, &mut k2, &mut k3, &mut k4, stats);
+                ralston(&mut rk, sys, x0 + h, &y1, &f1, h, &mut y2, stats);
             }
             None => {
                 h = h0;
-                ralston(sys, x0, y, &f0, h, &mut yhat, &mut k2, &mut k3, &mut k4, stats);
+                ralston(&mut rk, sys, x0, y, &f0, h, &mut yhat, stats);
                 loop {
                     check_budget(stats, opts, x0)?;
                     ihlf += 1;
                     stats.halvings += 1;
                     h *= 0.5;
-                    ralston(sys, x0, y, &f0, h, &mut y1, &mut k2, &mut k3, &mut k4, stats);
+                    ralston(&mut rk, sys, x0, y, &f0, h, &mut y1, stats);
                     sys.rhs(x0 + h, &y1, &mut f1);
                     stats.rhs_evaluations += 1;
-                    ralston(sys, x0 + h, &y1, &f1, h, &mut y2, &mut k2, &mut k3, &mut k4, stats);
+                    ralston(&mut rk, sys, x0 + h, &y1, &f1, h, &mut y2, stats);
                     let delta: f64 = (0..n).map(|i| weights[i] * (y2[i] - yhat[i]).abs()).sum::<f64>() / 15.0;
                     if !delta.is_finite() {
                         return Err(IntegrationError::NonFinite { t: x0 + 2.0 * h, step: 0 });
@@ -324,7 +323,7 @@ impl<'o> Hamming<'o> {
         sys.rhs(x2, &y2, &mut fa);
         stats.rhs_evaluations += 1;
         hist.set(1, &y2, &fa);
-        ralston(sys, x2, &y2, &fa, h, &mut ta, &mut k2, &mut k3, &mut k4, stats);
+        ralston(&mut rk, sys, x2, &y2, &fa, h, &mut ta, stats);
         sys.rhs(x3, &ta, &mut fb);
         stats.rhs_evaluations += 1;
         hist.set(0, &ta, &fb);

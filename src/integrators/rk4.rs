@@ -1,10 +1,12 @@
 //! Classic fourth-order Runge-Kutta with fixed steps h = (t1 − t0)/K.
 //!
 //! Kutta (1901); tableau c = (0, ½, ½, 1), b = (1/6, 1/3, 1/3, 1/6). Reads
-//! `Options::fixed_steps` (K, required); four evaluations per step. The last step is
-//! taken to `t1` itself, so the end point carries no accumulated rounding of t.
+//! `Options::fixed_steps` (K, required); four evaluations per step, through the shared fixed-step
+//! mode of [`super::erk`]. The last step is taken to `t1` itself, so the end point carries no
+//! accumulated rounding of t.
 
-use super::{check_budget, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
+use super::erk::{self, Comb, ErrorEstimate, Frac, Stage, Sum, Tableau};
+use super::{IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
 
 pub const INFO: MethodInfo = MethodInfo {
     name: "rk4",
@@ -16,6 +18,28 @@ pub const INFO: MethodInfo = MethodInfo {
     source: "W. Kutta, Z. Math. Phys. 46 (1901) 435-453; Hairer, Norsett & Wanner, Solving ODEs I, II.1",
     reads: &[super::Opt::FixedSteps],
 };
+
+/// The classic tableau, each stage argument y + (h/2)·k_j or y + h·k3 and the new value
+/// y + (h/6)·((k1 + 2(k2 + k3)) + k4), the textbook's rounding.
+pub const TABLEAU: Tableau = Tableau {
+    stages: 4,
+    rows: &[
+        Stage { c: Frac::real(0.5), arg: Comb { h: Frac::real(0.5), sum: Sum::Stage(0) } },
+        Stage { c: Frac::real(0.5), arg: Comb { h: Frac::real(0.5), sum: Sum::Stage(1) } },
+        Stage { c: Frac::ONE, arg: Comb { h: Frac::ONE, sum: Sum::Stage(2) } },
+    ],
+    b: Comb { h: Frac { p: 1.0, q: 6.0 }, sum: Sum::Grouped { w: &[1.0, 2.0, 2.0, 1.0], eval: weights } },
+    error: ErrorEstimate::None,
+    order: 4,
+    end_stages_at_t1: false,
+    hinit_order: 4,
+};
+
+fn weights(k: &[Vec<f64>], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = k[0][i] + 2.0 * (k[1][i] + k[2][i]) + k[3][i];
+    }
+}
 
 /// Classic RK4 (fixed step).
 pub struct Rk4;
@@ -30,38 +54,6 @@ impl Integrator for Rk4 {
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
         let k = super::required_steps(opts, "rk4")?;
-        let n = y.len();
-        let mut k1 = vec![0.0; n];
-        let mut k2 = vec![0.0; n];
-        let mut k3 = vec![0.0; n];
-        let mut k4 = vec![0.0; n];
-        let mut yt = vec![0.0; n];
-        let mut stats = Stats { last_order: 4, ..Stats::default() };
-        let h = (t1 - t0) / k as f64;
-        for j in 0..k {
-            check_budget(&stats, opts, t0 + j as f64 * h)?;
-            let t = t0 + j as f64 * h;
-            let tn = if j + 1 == k { t1 } else { t0 + (j + 1) as f64 * h };
-            let hh = tn - t;
-            sys.rhs(t, y, &mut k1);
-            for i in 0..n {
-                yt[i] = y[i] + 0.5 * hh * k1[i];
-            }
-            sys.rhs(t + 0.5 * hh, &yt, &mut k2);
-            for i in 0..n {
-                yt[i] = y[i] + 0.5 * hh * k2[i];
-            }
-            sys.rhs(t + 0.5 * hh, &yt, &mut k3);
-            for i in 0..n {
-                yt[i] = y[i] + hh * k3[i];
-            }
-            sys.rhs(tn, &yt, &mut k4);
-            for i in 0..n {
-                y[i] += hh / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-            }
-            stats.rhs_evaluations += 4;
-            stats.accepted(tn, hh, y)?;
-        }
-        Ok(stats)
+        erk::fixed(&TABLEAU, sys, k, t0, t1, y, opts)
     }
 }

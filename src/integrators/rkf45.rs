@@ -45,7 +45,8 @@
 //! With `Options::fixed_steps = Some(K)`: K steps of (t1 − t0)/K of the fifth-order
 //! formula, control off.
 
-use super::{check_budget, run_fixed_steps, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
+use super::erk::{self, Attempt, Comb, Control, ErrorEstimate, Frac, Stage, Sum, Tableau, Work};
+use super::{IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
 const RULE_TOO_SMALL: &str = "RKF45 stops when a failed step would go below 26u·|t| (or h_min)";
@@ -61,131 +62,132 @@ pub const INFO: MethodInfo = MethodInfo {
     reads: &[super::Opt::Rtol, super::Opt::Atol, super::Opt::HInit, super::Opt::HMin, super::Opt::HMax, super::Opt::FixedSteps],
 };
 
-/// Runge-Kutta-Fehlberg 4(5), RKF45 control.
-pub struct Rkf45;
+/// The rows of subroutine FEHL: integer numerators over each row's divisor, summed as the
+/// Fortran groups them (stages k1..k6 are k[0..6]).
+pub const TABLEAU: Tableau = Tableau {
+    stages: 6,
+    rows: &[
+        Stage { c: Frac { p: 1.0, q: 4.0 }, arg: Comb { h: Frac { p: 1.0, q: 4.0 }, sum: Sum::Stage(0) } },
+        Stage {
+            c: Frac { p: 3.0, q: 8.0 },
+            arg: Comb { h: Frac { p: 3.0, q: 32.0 }, sum: Sum::Grouped { w: &[1.0, 3.0], eval: row3 } },
+        },
+        Stage {
+            c: Frac { p: 12.0, q: 13.0 },
+            arg: Comb { h: Frac { p: 1.0, q: 2197.0 }, sum: Sum::Grouped { w: &[1932.0, -7200.0, 7296.0], eval: row4 } },
+        },
+        Stage {
+            c: Frac::ONE,
+            arg: Comb {
+                h: Frac { p: 1.0, q: 4104.0 },
+                sum: Sum::Grouped { w: &[8341.0, -32832.0, 29440.0, -845.0], eval: row5 },
+            },
+        },
+        Stage {
+            c: Frac::real(0.5),
+            arg: Comb {
+                h: Frac { p: 1.0, q: 20520.0 },
+                sum: Sum::Grouped { w: &[-6080.0, 41040.0, -28352.0, 9295.0, -5643.0], eval: row6 },
+            },
+        },
+    ],
+    b: Comb {
+        h: Frac { p: 1.0, q: 7618050.0 },
+        sum: Sum::Grouped { w: &[902880.0, 0.0, 3953664.0, 3855735.0, -1371249.0, 277020.0], eval: fifth },
+    },
+    error: ErrorEstimate::Embedded {
+        e: Sum::Grouped { w: &[-2090.0, 0.0, 22528.0, 21970.0, -15048.0, -27360.0], eval: difference },
+        q: 752400.0,
+        new_slope: false,
+    },
+    order: 5,
+    end_stages_at_t1: false,
+    hinit_order: 5,
+};
 
-/// Work space for one Fehlberg step (allocated once per call).
-struct Stages {
-    k2: Vec<f64>,
-    k3: Vec<f64>,
-    k4: Vec<f64>,
-    k5: Vec<f64>,
-    k6: Vec<f64>,
-    yt: Vec<f64>,
-}
-
-impl Stages {
-    fn new(n: usize) -> Self {
-        Stages {
-            k2: vec![0.0; n],
-            k3: vec![0.0; n],
-            k4: vec![0.0; n],
-            k5: vec![0.0; n],
-            k6: vec![0.0; n],
-            yt: vec![0.0; n],
-        }
-    }
-
-    /// Subroutine FEHL: five evaluations; writes the fifth-order value into `ynew`. `k1` is
-    /// f(t, y).
-    fn fehl<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, y: &[f64], k1: &[f64], ynew: &mut [f64]) {
-        let n = y.len();
-        let ch = h / 4.0;
-        for i in 0..n {
-            self.yt[i] = y[i] + ch * k1[i];
-        }
-        sys.rhs(t + ch, &self.yt, &mut self.k2);
-        let ch = 3.0 * h / 32.0;
-        for i in 0..n {
-            self.yt[i] = y[i] + ch * (k1[i] + 3.0 * self.k2[i]);
-        }
-        sys.rhs(t + 3.0 * h / 8.0, &self.yt, &mut self.k3);
-        let ch = h / 2197.0;
-        for i in 0..n {
-            self.yt[i] = y[i] + ch * (1932.0 * k1[i] + (7296.0 * self.k3[i] - 7200.0 * self.k2[i]));
-        }
-        sys.rhs(t + 12.0 * h / 13.0, &self.yt, &mut self.k4);
-        let ch = h / 4104.0;
-        for i in 0..n {
-            self.yt[i] = y[i]
-                + ch * ((8341.0 * k1[i] - 845.0 * self.k4[i]) + (29440.0 * self.k3[i] - 32832.0 * self.k2[i]));
-        }
-        sys.rhs(t + h, &self.yt, &mut self.k5);
-        let ch = h / 20520.0;
-        for i in 0..n {
-            self.yt[i] = y[i]
-                + ch * ((-6080.0 * k1[i] + (9295.0 * self.k4[i] - 5643.0 * self.k5[i]))
-                    + (41040.0 * self.k2[i] - 28352.0 * self.k3[i]));
-        }
-        sys.rhs(t + 0.5 * h, &self.yt, &mut self.k6);
-        let ch = h / 7618050.0;
-        for i in 0..n {
-            ynew[i] = y[i]
-                + ch * ((902880.0 * k1[i] + (3855735.0 * self.k4[i] - 1371249.0 * self.k5[i]))
-                    + (3953664.0 * self.k3[i] + 277020.0 * self.k6[i]));
-        }
-    }
-
-    /// 752400/h times the local error estimate of component i (RKFS's EE).
-    #[inline]
-    fn err(&self, k1: &[f64], i: usize) -> f64 {
-        (-2090.0 * k1[i] + (21970.0 * self.k4[i] - 15048.0 * self.k5[i]))
-            + (22528.0 * self.k3[i] - 27360.0 * self.k6[i])
+fn row3(k: &[Vec<f64>], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = k[0][i] + 3.0 * k[1][i];
     }
 }
 
-impl Integrator for Rkf45 {
-    fn integrate<S: OdeSystem + ?Sized>(
+fn row4(k: &[Vec<f64>], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = 1932.0 * k[0][i] + (7296.0 * k[2][i] - 7200.0 * k[1][i]);
+    }
+}
+
+fn row5(k: &[Vec<f64>], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = (8341.0 * k[0][i] - 845.0 * k[3][i]) + (29440.0 * k[2][i] - 32832.0 * k[1][i]);
+    }
+}
+
+fn row6(k: &[Vec<f64>], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = (-6080.0 * k[0][i] + (9295.0 * k[3][i] - 5643.0 * k[4][i])) + (41040.0 * k[1][i] - 28352.0 * k[2][i]);
+    }
+}
+
+fn fifth(k: &[Vec<f64>], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = (902880.0 * k[0][i] + (3855735.0 * k[3][i] - 1371249.0 * k[4][i])) + (3953664.0 * k[2][i] + 277020.0 * k[5][i]);
+    }
+}
+
+/// 752400/h times the local error estimate (RKFS's EE).
+fn difference(k: &[Vec<f64>], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = (-2090.0 * k[0][i] + (21970.0 * k[3][i] - 15048.0 * k[4][i])) + (22528.0 * k[2][i] - 27360.0 * k[5][i]);
+    }
+}
+
+/// RKFS's step control (this module's documentation).
+struct Rkfs {
+    h: f64,
+    dir: f64,
+    t1: f64,
+    relerr: f64,
+    abserr: f64,
+    hmin: f64,
+    hmax: f64,
+    hfaild: bool,
+    output: bool,
+}
+
+/// RKF45 computes eps by halving until 1 + eps = 1: the unit round-off 2^-53.
+const U26: f64 = 26.0 * 0.5 * f64::EPSILON;
+
+impl Control for Rkfs {
+    fn start<S: OdeSystem + ?Sized>(
         &mut self,
-        sys: &mut S,
+        _tab: &Tableau,
+        _sys: &mut S,
         t0: f64,
         t1: f64,
-        y: &mut [f64],
+        y: &[f64],
+        w: &mut Work,
         opts: &Options,
-    ) -> Result<Stats, IntegrationError> {
-        let n = y.len();
-        let mut stats = Stats { last_order: 5, ..Stats::default() };
-        if t1 == t0 {
-            return Ok(stats);
+        _stats: &mut Stats,
+    ) -> Result<(), IntegrationError> {
+        let rer = 2.0 * (0.5 * f64::EPSILON) + 1e-12;
+        self.relerr = opts.rtol.max(rer);
+        self.abserr = opts.atol;
+        if self.abserr.is_nan() || self.abserr < 0.0 {
+            return Err(IntegrationError::InvalidOption(format!("rkf45 needs atol >= 0 (got {})", self.abserr)));
         }
-        let mut st = Stages::new(n);
-        let mut k1 = vec![0.0; n];
-        let mut ynew = vec![0.0; n];
-        if let Some(k) = opts.fixed_steps {
-            run_fixed_steps(k, t0, t1, y, opts, &mut stats, |t, h, y| {
-                sys.rhs(t, y, &mut k1);
-                st.fehl(sys, t, h, y, &k1, &mut ynew);
-                y.copy_from_slice(&ynew);
-                6
-            })?;
-            return Ok(stats);
-        }
-        let mut t = t0;
-        sys.rhs(t, y, &mut k1);
-        stats.rhs_evaluations += 1;
-
-        // RKF45 computes eps by halving until 1 + eps = 1: the unit round-off 2^-53.
-        let u = 0.5 * f64::EPSILON;
-        let u26 = 26.0 * u;
-        let rer = 2.0 * u + 1e-12;
-        let relerr = opts.rtol.max(rer);
-        let abserr = opts.atol;
-        if abserr.is_nan() || abserr < 0.0 {
-            return Err(IntegrationError::InvalidOption(format!("rkf45 needs atol >= 0 (got {abserr})")));
-        }
-        let scale = 2.0 / relerr;
-        let ae = scale * abserr;
-        let dir = (t1 - t0).signum();
-
-        // Starting step.
-        let mut h = match opts.h_init {
+        self.dir = (t1 - t0).signum();
+        self.t1 = t1;
+        self.hmax = opts.h_max;
+        self.h = match opts.h_init {
             Some(h) if h > 0.0 => h.min(opts.h_max),
             _ => {
-                let dt = (t1 - t).abs();
+                let k1 = &w.k0_mut()[..];
+                let dt = (t1 - t0).abs();
                 let mut h = dt;
                 let mut toln = 0.0;
-                for i in 0..n {
-                    let tol = relerr * y[i].abs() + abserr;
+                for i in 0..y.len() {
+                    let tol = self.relerr * y[i].abs() + self.abserr;
                     if tol > 0.0 {
                         toln = tol;
                         let ypk = k1[i].abs();
@@ -197,74 +199,91 @@ impl Integrator for Rkf45 {
                 if toln <= 0.0 {
                     h = 0.0;
                 }
-                h.max(u26 * t.abs().max(dt)).min(opts.h_max)
+                h.max(U26 * t0.abs().max(dt)).min(opts.h_max)
             }
         };
+        Ok(())
+    }
 
-        loop {
-            let mut hfaild = false;
-            let hmin = u26 * t.abs();
+    fn attempt(&mut self, t: f64, _y: &[f64], retry: bool, _opts: &Options) -> Result<Attempt, IntegrationError> {
+        if !retry {
+            self.hfaild = false;
+            self.hmin = U26 * t.abs();
             // Hit t1: take half the remaining distance if it is below 2h, all of it if below h.
-            let dt = (t1 - t).abs();
-            let mut output = false;
-            if dt < 2.0 * h {
-                if dt > h {
-                    h = 0.5 * dt;
+            let dt = (self.t1 - t).abs();
+            self.output = false;
+            if dt < 2.0 * self.h {
+                if dt > self.h {
+                    self.h = 0.5 * dt;
                 } else {
-                    output = true;
-                    h = dt;
+                    self.output = true;
+                    self.h = dt;
                 }
             }
-            let esttol = loop {
-                check_budget(&stats, opts, t)?;
-                let hs = dir * h;
-                st.fehl(sys, t, hs, y, &k1, &mut ynew);
-                stats.rhs_evaluations += 5;
-                let mut eeoet: f64 = 0.0;
-                for i in 0..n {
-                    let et = y[i].abs() + ynew[i].abs() + ae;
-                    if et.is_nan() || et <= 0.0 {
-                        if et.is_nan() {
-                            return Err(IntegrationError::NonFinite { t, step: stats.steps + 1 });
-                        }
-                        return Err(IntegrationError::InvalidOption(
-                            "rkf45: pure relative error test impossible (a component vanished with atol = 0)".into(),
-                        ));
-                    }
-                    eeoet = eeoet.max(st.err(&k1, i).abs() / et);
-                }
-                let esttol = h * eeoet * scale / 752400.0;
-                if !esttol.is_finite() {
-                    return Err(IntegrationError::NonFinite { t, step: stats.steps + 1 });
-                }
-                if esttol <= 1.0 {
-                    break esttol;
-                }
-                // Failed step: reduce, never by more than a factor 10.
-                stats.rejected += 1;
-                hfaild = true;
-                output = false;
-                let s = if esttol < 59049.0 { 0.9 / esttol.powf(0.2) } else { 0.1 };
-                h *= s;
-                if h <= hmin || h < opts.h_min {
-                    return Err(IntegrationError::StepTooSmall { t, h, rule: RULE_TOO_SMALL });
-                }
-            };
-            t = if output { t1 } else { t + dir * h };
-            y.copy_from_slice(&ynew);
-            sys.rhs(t, y, &mut k1);
-            stats.rhs_evaluations += 1;
-            stats.accepted(t, h, y)?;
-            if output {
-                return Ok(stats);
-            }
-            // Next step: at most 5 times larger, and no larger right after a failure.
-            let mut s = if esttol > 1.889568e-4 { 0.9 / esttol.powf(0.2) } else { 5.0 };
-            if hfaild {
-                s = s.min(1.0);
-            }
-            h = (s * h).max(hmin).min(opts.h_max);
         }
+        let hs = self.dir * self.h;
+        Ok(Attempt { hs, tnew: if self.output { self.t1 } else { t + hs }, last: self.output })
+    }
+
+    /// max_i |EE_i| / (|y_i| + |y_new,i| + 2·abserr/relerr), times h·(2/relerr)/752400.
+    fn error(&mut self, tab: &Tableau, w: &Work, y: &[f64], _at: &Attempt, t: f64, stats: &Stats) -> Result<f64, IntegrationError> {
+        let ErrorEstimate::Embedded { q, .. } = tab.error else { unreachable!("RKF45's tableau has an embedded pair") };
+        let scale = 2.0 / self.relerr;
+        let ae = scale * self.abserr;
+        let mut eeoet: f64 = 0.0;
+        for i in 0..y.len() {
+            let et = y[i].abs() + w.ynew()[i].abs() + ae;
+            if et.is_nan() {
+                return Err(IntegrationError::NonFinite { t, step: stats.steps + 1 });
+            }
+            if et <= 0.0 {
+                return Err(IntegrationError::InvalidOption(
+                    "rkf45: pure relative error test impossible (a component vanished with atol = 0)".into(),
+                ));
+            }
+            eeoet = eeoet.max(w.d[i].abs() / et);
+        }
+        Ok(self.h * eeoet * scale / q)
+    }
+
+    /// Next step: at most 5 times larger, and no larger right after a failure.
+    fn accepted(&mut self, esttol: f64) -> f64 {
+        let h = self.h;
+        let mut s = if esttol > 1.889568e-4 { 0.9 / esttol.powf(0.2) } else { 5.0 };
+        if self.hfaild {
+            s = s.min(1.0);
+        }
+        self.h = (s * h).max(self.hmin).min(self.hmax);
+        h
+    }
+
+    /// Failed step: reduce, never by more than a factor 10.
+    fn rejected(&mut self, esttol: f64, t: f64, opts: &Options) -> Result<(), IntegrationError> {
+        self.hfaild = true;
+        self.output = false;
+        let s = if esttol < 59049.0 { 0.9 / esttol.powf(0.2) } else { 0.1 };
+        self.h *= s;
+        if self.h <= self.hmin || self.h < opts.h_min {
+            return Err(IntegrationError::StepTooSmall { t, h: self.h, rule: RULE_TOO_SMALL });
+        }
+        Ok(())
+    }
+}
+
+/// Runge-Kutta-Fehlberg 4(5), RKF45 control.
+pub struct Rkf45;
+
+impl Integrator for Rkf45 {
+    fn integrate<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        opts: &Options,
+    ) -> Result<Stats, IntegrationError> {
+        let mut ctl = Rkfs { h: 0.0, dir: 1.0, t1, relerr: 0.0, abserr: 0.0, hmin: 0.0, hmax: 0.0, hfaild: false, output: false };
+        erk::integrate(&TABLEAU, &mut ctl, sys, t0, t1, y, opts)
     }
 }
 
