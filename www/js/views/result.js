@@ -12,184 +12,218 @@ export function plainReport(report) {
   return { ...report, ftm: Array.from(report.ftm) };
 }
 
-export function mountResult(section, ctx) {
+const unstable = (v) => (v > 0 ? 'unstable' : '');
+
+/** A table of quantities and their values. */
+const kv = (rows, name, caption) => dataTable({ name, caption, columns: [{ key: 'quantity' }, { key: 'value', format: (v) => (typeof v === 'number' ? fmt(v) : v ?? '—') }], rows });
+
+function modesTable(report) {
+  const modes = report.modes.map((m, i) => ({
+    mode: i + 1, dof: m.dof, damping: m.damping, frequency: m.frequency, per_rev: m.per_rev,
+    damping_ratio: m.damping_ratio, flap_share: m.flap_share, stable: m.damping < 0 ? 'yes' : 'no',
+  }));
+  return dataTable({
+    name: 'modes', caption: 'Modes (least damped first)', id: 'modes',
+    columns: [
+      { key: 'mode', label: '#' }, { key: 'dof', label: 'dof' },
+      { key: 'damping', label: 'damping Re η', title: 'per radian of azimuth; negative is stable', cls: unstable },
+      { key: 'frequency', label: 'Im η', title: 'frequency modulo 1/rev, in [0, ½]' },
+      { key: 'per_rev', label: 'frequency /rev' }, { key: 'damping_ratio', label: 'damping ratio' },
+      { key: 'flap_share', label: 'flap share' }, { key: 'stable', label: 'stable' },
+    ],
+    rows: modes,
+  });
+}
+
+function exponentsTable(report) {
+  const exps = report.exponents.map((z, i) => ({ k: i + 1, re: z.re, im: z.im, mult_re: report.multipliers[i].re, mult_im: report.multipliers[i].im, modulus: Math.hypot(report.multipliers[i].re, report.multipliers[i].im) }));
+  return dataTable({
+    name: 'exponents', caption: 'Exponents η = ln Λ / 2π and multipliers Λ', id: 'exponents',
+    columns: [
+      { key: 'k', label: '#' }, { key: 're', label: 'Re η', cls: unstable }, { key: 'im', label: 'Im η' },
+      { key: 'mult_re', label: 'Re Λ' }, { key: 'mult_im', label: 'Im Λ' }, { key: 'modulus', label: '|Λ|', cls: (v) => (v > 1 ? 'unstable' : '') },
+    ],
+    rows: exps,
+  });
+}
+
+function multiplierPlane(report) {
+  // Each multiplier's dof: the mode with the same multiplier (or its conjugate).
+  const dofOf = (z) => {
+    let best = null;
+    let bd = Infinity;
+    for (const m of report.modes) {
+      const d = Math.min(Math.hypot(m.multiplier.re - z.re, m.multiplier.im - z.im), Math.hypot(m.multiplier.re - z.re, m.multiplier.im + z.im));
+      if (d < bd) { bd = d; best = m.dof; }
+    }
+    return best;
+  };
+  const makePlane = () => complexPlane(report.multipliers, report.multipliers.map(dofOf));
+  return el('figure', { class: 'svg-figure', 'data-name': 'multipliers' }, makePlane(), figureExports('multipliers', 'the complex plane', makePlane));
+}
+
+function checksTable(report) {
+  return kv([
+    { quantity: 'Liouville error |det Φ − e^∫tr A| / e^∫tr A', value: report.liouville_error },
+    { quantity: 'det Φ', value: report.det_ftm },
+    { quantity: '∫₀^2π tr A dψ', value: report.trace_integral },
+    { quantity: 'quadrature error bound of ∫ tr A', value: report.trace_integral_error },
+    { quantity: 'Σ Re η (equals ∫tr A dψ / 2π by Liouville)', value: report.exponents.reduce((a, z) => a + z.re, 0) },
+    { quantity: `repeat error (n blades: exponents against n copies of one blade's)`, value: report.repeat_error ?? 'single blade: no repeat' },
+  ], 'checks', 'Checks');
+}
+
+function statsTable(report, wall) {
+  const N = report.n;
+  const s = report.stats;
+  return kv([
+    { quantity: 'N (states)', value: N },
+    { quantity: 'nonzeros of A(ψ)', value: `${report.nonzeros} of ${N * N}` },
+    { quantity: 'steps', value: s.steps }, { quantity: 'rejected steps', value: s.rejected },
+    { quantity: 'A(ψ) evaluations', value: s.a_evaluations }, { quantity: 'RHS evaluations', value: s.rhs_evaluations },
+    { quantity: 'last step h', value: s.last_step }, { quantity: 'last order', value: s.last_order },
+    { quantity: 'FTM integration time', value: duration(s.seconds) },
+    { quantity: 'trim time', value: duration(report.trim.seconds) },
+    { quantity: 'page round trip', value: duration(wall) },
+  ], 'statistics', 'Statistics and time');
+}
+
+function trimTable(t) {
+  return kv([
+    { quantity: 'trim', value: t.mode }, { quantity: 'θ0 (rad)', value: t.th0 }, { quantity: 'θc (rad)', value: t.thc },
+    { quantity: 'θs (rad)', value: t.ths }, { quantity: 'λ', value: t.lam }, { quantity: 'C_T/σ', value: t.ct_sigma },
+    { quantity: 'C_H/σ', value: t.ch_sigma }, { quantity: 'β0', value: t.beta0 }, { quantity: 'β1c', value: t.beta1c },
+    { quantity: 'β1s', value: t.beta1s }, { quantity: 'ζ0', value: t.zeta0 }, { quantity: 'trim iterations', value: t.iterations },
+    { quantity: 'trim residual', value: t.residual }, { quantity: 'shooting residual', value: t.shooting_residual },
+    { quantity: 'Fourier harmonics of y*(ψ)', value: t.harmonics }, { quantity: 'Fourier truncation error', value: t.truncation_error },
+  ], 'trim', 'Trim and periodic orbit');
+}
+
+function ftmTable(report) {
+  const N = report.n;
+  const ftmRows = [];
+  for (let i = 0; i < N; i++) {
+    const row = { row: i + 1 };
+    for (let j = 0; j < N; j++) row[`c${j + 1}`] = report.ftm[i * N + j];
+    ftmRows.push(row);
+  }
+  return dataTable({
+    name: 'ftm', caption: `Floquet transition matrix Φ(2π), ${N}×${N}`, id: 'ftm',
+    columns: [{ key: 'row', label: '' }, ...Array.from({ length: N }, (_, j) => ({ key: `c${j + 1}`, label: String(j + 1), format: (v) => fmt(v, 6) }))],
+    rows: ftmRows,
+  });
+}
+
+/** One line naming what was computed: preset, blades, N, model, method and setting. */
+function configSummary(report) {
+  const c = report.config;
+  return `${c.preset ?? 'custom'}: ${c.blades} blade${c.blades === 1 ? '' : 's'}, N = ${report.n}, ${c.variant}, trim ${c.trim}; ` +
+    `${c.method}, ${c.scheme}, ${c.eval}${c.tol != null ? `, tol ${c.tol}` : ''}${c.steps != null ? `, ${c.steps} steps` : ''}.`;
+}
+
+function renderReport(ui, report, wall, calibration) {
+  const raw = el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
+    el('pre', { id: 'raw-json', text: JSON.stringify(plainReport(report), null, 2) }));
+  fill(ui.body,
+    el('p', { class: 'note', id: 'result-config', text: configSummary(report) }),
+    calibration ? el('p', { class: 'boundary', id: 'result-calibration', text: calibration }) : null,
+    report.note ? el('p', { class: 'note', text: report.note }) : null,
+    el('div', { class: 'result-grid' },
+      el('div', { class: 'col' }, modesTable(report), exponentsTable(report), checksTable(report)),
+      el('div', { class: 'col' }, multiplierPlane(report), statsTable(report, wall))),
+    el('div', { class: 'result-grid' }, el('div', { class: 'col' }, trimTable(report.trim)), el('div', { class: 'col wide' }, ftmTable(report))),
+    raw);
+  ui.body.hidden = false;
+}
+
+/** An error in place of the report; `status` is the status line's text. */
+function renderError(ui, text, status = 'Failed.') {
+  ui.body.hidden = true;
+  ui.error.hidden = false;
+  ui.error.textContent = text;
+  ui.status.textContent = status;
+}
+
+function calibrationNote(c) {
+  return c.at_bound
+    ? `Calibrated to the bound of the search: ${settingText(c.setting)}, the loosest setting searched, already gives ${c.target_figures} significant figures ` +
+      `on every damping value (reached ${c.figures}; ${c.tries.length} settings tried), so the cheapest setting lies beyond the search and this is not it.`
+    : `Calibrated: ${settingText(c.setting)} is the largest setting that gives ${c.target_figures} significant figures on every damping value ` +
+      `(reached ${c.figures}; ${c.tries.length} settings tried; against the library’s reference).`;
+}
+
+/**
+ * Calibrate the request to r digits (study::calibrate), then run it at that setting.
+ * `run.job` is the job in flight: one started later supersedes this one.
+ */
+async function calibrated(pool, run, req, digits) {
+  const job = pool.submit(studyTasks([['calibrate', req, digits]]), `Calibration to ${digits} figures`);
+  run.job = job;
+  const out = await track(job);
+  if (run.job !== job || out.cancelled) return { cancelled: true };
+  const r = out.results[0];
+  if (!r.ok) return { error: r.error };
+  return { req: { ...req, ...r.value.setting }, note: calibrationNote(r.value) };
+}
+
+/**
+ * Compute the state's request (calibrated first when asked) unless the same one is shown
+ * already; `run` remembers what is shown (`key`) and what is running (`job`).
+ */
+async function compute(ctx, ui, run, force) {
   const { store, cat, pool } = ctx;
-  const status = el('p', { class: 'status', id: 'result-status', role: 'status', 'aria-live': 'polite', text: 'Not computed yet.' });
-  const error = el('p', { class: 'error', id: 'result-error', role: 'alert', hidden: true });
-  const body = el('div', { id: 'result-body', hidden: true });
-  const recompute = el('button', { type: 'button', text: 'Recompute', onclick: () => compute(true) });
+  let req = request(store.state, cat);
+  const digits = store.state.acc === 'digits' ? store.state.digits : null;
+  if (digits !== null && !ctx.capabilities.includes('calibrate')) {
+    renderError(ui, 'Accuracy “calibrate to r digits” needs the study module (calibrate), which this build of the wasm module does not have. Choose a tolerance or fixed steps in Model and method.', 'Not computed.');
+    return;
+  }
+  const key = JSON.stringify([req, digits]);
+  if (!force && key === run.key) return;
+  if (run.job) run.job.cancel();
+  run.key = key;
+  ui.error.hidden = true;
+  const t0 = performance.now();
+  let note = null;
+  if (digits !== null) {
+    ui.status.textContent = `Calibrating to ${digits} figures…`;
+    const c = await calibrated(pool, run, req, digits);
+    if (c.cancelled) { if (run.key === key) { ui.status.textContent = 'Cancelled.'; run.key = null; } return; }
+    if (c.error) { renderError(ui, c.error); return; }
+    req = c.req;
+    note = c.note;
+  }
+  ui.status.textContent = 'Computing…';
+  const job = pool.submit(ftmTasks([req]), 'FTM');
+  run.job = job;
+  const out = await track(job);
+  if (run.job !== job) return;
+  run.job = null;
+  const wall = (performance.now() - t0) / 1e3;
+  if (out.cancelled) {
+    ui.status.textContent = 'Cancelled.';
+    run.key = null;
+    return;
+  }
+  const r = out.results[0];
+  if (!r.ok) { renderError(ui, r.error); return; }
+  renderReport(ui, r.value, wall, note);
+  ui.status.textContent = `Done in ${duration(wall)} (page round trip).`;
+}
+
+export function mountResult(section, ctx) {
+  const ui = {
+    status: el('p', { class: 'status', id: 'result-status', role: 'status', 'aria-live': 'polite', text: 'Not computed yet.' }),
+    error: el('p', { class: 'error', id: 'result-error', role: 'alert', hidden: true }),
+    body: el('div', { id: 'result-body', hidden: true }),
+  };
+  const run = { key: null, job: null };
+  const recompute = el('button', { type: 'button', text: 'Recompute', onclick: () => compute(ctx, ui, run, true) });
   section.append(
     el('div', { class: 'view-head' }, el('h2', { text: 'Result' }),
       el('div', { class: 'actions' }, recompute, el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() }))),
-    status, error, body);
-  let lastKey = null;
-  let running = null;
-
-  /** Calibrate the request to r digits (study::calibrate), then run it at that setting. */
-  async function calibrated(req, digits) {
-    const job = pool.submit(studyTasks([['calibrate', req, digits]]), `Calibration to ${digits} figures`);
-    running = { job };
-    const out = await track(job);
-    if (running?.job !== job || out.cancelled) return { cancelled: true };
-    const r = out.results[0];
-    if (!r.ok) return { error: r.error };
-    const c = r.value;
-    const note = c.at_bound
-      ? `Calibrated to the bound of the search: ${settingText(c.setting)}, the loosest setting searched, already gives ${c.target_figures} significant figures ` +
-        `on every damping value (reached ${c.figures}; ${c.tries.length} settings tried), so the cheapest setting lies beyond the search and this is not it.`
-      : `Calibrated: ${settingText(c.setting)} is the largest setting that gives ${c.target_figures} significant figures on every damping value ` +
-        `(reached ${c.figures}; ${c.tries.length} settings tried; against the library’s reference).`;
-    return { req: { ...req, ...c.setting }, note };
-  }
-
-  async function compute(force) {
-    let req = request(store.state, cat);
-    const digits = store.state.acc === 'digits' ? store.state.digits : null;
-    if (digits !== null && !ctx.capabilities.includes('calibrate')) {
-      body.hidden = true;
-      error.hidden = false;
-      error.textContent = 'Accuracy “calibrate to r digits” needs the study module (calibrate), which this build of the wasm module does not have. Choose a tolerance or fixed steps in Model and method.';
-      status.textContent = 'Not computed.';
-      return;
-    }
-    const key = JSON.stringify([req, digits]);
-    if (!force && key === lastKey) return;
-    if (running) running.job.cancel();
-    lastKey = key;
-    error.hidden = true;
-    const t0 = performance.now();
-    let note = null;
-    if (digits !== null) {
-      status.textContent = `Calibrating to ${digits} figures…`;
-      const c = await calibrated(req, digits);
-      if (c.cancelled) { if (lastKey === key) { status.textContent = 'Cancelled.'; lastKey = null; } return; }
-      if (c.error) { fail(c.error); return; }
-      req = c.req;
-      note = c.note;
-    }
-    status.textContent = 'Computing…';
-    const job = pool.submit(ftmTasks([req]), 'FTM');
-    running = { job };
-    const out = await track(job);
-    if (running?.job !== job) return;
-    running = null;
-    const wall = (performance.now() - t0) / 1e3;
-    if (out.cancelled) {
-      status.textContent = 'Cancelled.';
-      lastKey = null;
-      return;
-    }
-    const r = out.results[0];
-    if (!r.ok) { fail(r.error); return; }
-    show(r.value, wall, note);
-    status.textContent = `Done in ${duration(wall)} (page round trip).`;
-  }
-
-  function fail(text) {
-    body.hidden = true;
-    error.hidden = false;
-    error.textContent = text;
-    status.textContent = 'Failed.';
-  }
-
-  function show(report, wall, calibration) {
-    const c = report.config;
-    const N = report.n;
-    const modes = report.modes.map((m, i) => ({
-      mode: i + 1, dof: m.dof, damping: m.damping, frequency: m.frequency, per_rev: m.per_rev,
-      damping_ratio: m.damping_ratio, flap_share: m.flap_share, stable: m.damping < 0 ? 'yes' : 'no',
-    }));
-    const unstable = (v) => (v > 0 ? 'unstable' : '');
-    const modesTable = dataTable({
-      name: 'modes', caption: 'Modes (least damped first)', id: 'modes',
-      columns: [
-        { key: 'mode', label: '#' }, { key: 'dof', label: 'dof' },
-        { key: 'damping', label: 'damping Re η', title: 'per radian of azimuth; negative is stable', cls: unstable },
-        { key: 'frequency', label: 'Im η', title: 'frequency modulo 1/rev, in [0, ½]' },
-        { key: 'per_rev', label: 'frequency /rev' }, { key: 'damping_ratio', label: 'damping ratio' },
-        { key: 'flap_share', label: 'flap share' }, { key: 'stable', label: 'stable' },
-      ],
-      rows: modes,
-    });
-    const exps = report.exponents.map((z, i) => ({ k: i + 1, re: z.re, im: z.im, mult_re: report.multipliers[i].re, mult_im: report.multipliers[i].im, modulus: Math.hypot(report.multipliers[i].re, report.multipliers[i].im) }));
-    const expTable = dataTable({
-      name: 'exponents', caption: 'Exponents η = ln Λ / 2π and multipliers Λ', id: 'exponents',
-      columns: [
-        { key: 'k', label: '#' }, { key: 're', label: 'Re η', cls: unstable }, { key: 'im', label: 'Im η' },
-        { key: 'mult_re', label: 'Re Λ' }, { key: 'mult_im', label: 'Im Λ' }, { key: 'modulus', label: '|Λ|', cls: (v) => (v > 1 ? 'unstable' : '') },
-      ],
-      rows: exps,
-    });
-    // Each multiplier's dof: the mode with the same multiplier (or its conjugate).
-    const dofOf = (z) => {
-      let best = null;
-      let bd = Infinity;
-      for (const m of report.modes) {
-        const d = Math.min(Math.hypot(m.multiplier.re - z.re, m.multiplier.im - z.im), Math.hypot(m.multiplier.re - z.re, m.multiplier.im + z.im));
-        if (d < bd) { bd = d; best = m.dof; }
-      }
-      return best;
-    };
-    const makePlane = () => complexPlane(report.multipliers, report.multipliers.map(dofOf));
-    const plane = el('figure', { class: 'svg-figure', 'data-name': 'multipliers' }, makePlane(), figureExports('multipliers', 'the complex plane', makePlane));
-
-    const s = report.stats;
-    const t = report.trim;
-    const kv = (rows, name, caption) => dataTable({ name, caption, columns: [{ key: 'quantity' }, { key: 'value', format: (v) => (typeof v === 'number' ? fmt(v) : v ?? '—') }], rows });
-    const checks = kv([
-      { quantity: 'Liouville error |det Φ − e^∫tr A| / e^∫tr A', value: report.liouville_error },
-      { quantity: 'det Φ', value: report.det_ftm },
-      { quantity: '∫₀^2π tr A dψ', value: report.trace_integral },
-      { quantity: 'quadrature error bound of ∫ tr A', value: report.trace_integral_error },
-      { quantity: 'Σ Re η (equals ∫tr A dψ / 2π by Liouville)', value: report.exponents.reduce((a, z) => a + z.re, 0) },
-      { quantity: `repeat error (n blades: exponents against n copies of one blade's)`, value: report.repeat_error ?? 'single blade: no repeat' },
-    ], 'checks', 'Checks');
-    const stats = kv([
-      { quantity: 'N (states)', value: N },
-      { quantity: 'nonzeros of A(ψ)', value: `${report.nonzeros} of ${N * N}` },
-      { quantity: 'steps', value: s.steps }, { quantity: 'rejected steps', value: s.rejected },
-      { quantity: 'A(ψ) evaluations', value: s.a_evaluations }, { quantity: 'RHS evaluations', value: s.rhs_evaluations },
-      { quantity: 'last step h', value: s.last_step }, { quantity: 'last order', value: s.last_order },
-      { quantity: 'FTM integration time', value: duration(s.seconds) },
-      { quantity: 'trim time', value: duration(t.seconds) },
-      { quantity: 'page round trip', value: duration(wall) },
-    ], 'statistics', 'Statistics and time');
-    const trim = kv([
-      { quantity: 'trim', value: t.mode }, { quantity: 'θ0 (rad)', value: t.th0 }, { quantity: 'θc (rad)', value: t.thc },
-      { quantity: 'θs (rad)', value: t.ths }, { quantity: 'λ', value: t.lam }, { quantity: 'C_T/σ', value: t.ct_sigma },
-      { quantity: 'C_H/σ', value: t.ch_sigma }, { quantity: 'β0', value: t.beta0 }, { quantity: 'β1c', value: t.beta1c },
-      { quantity: 'β1s', value: t.beta1s }, { quantity: 'ζ0', value: t.zeta0 }, { quantity: 'trim iterations', value: t.iterations },
-      { quantity: 'trim residual', value: t.residual }, { quantity: 'shooting residual', value: t.shooting_residual },
-      { quantity: 'Fourier harmonics of y*(ψ)', value: t.harmonics }, { quantity: 'Fourier truncation error', value: t.truncation_error },
-    ], 'trim', 'Trim and periodic orbit');
-    const ftmRows = [];
-    for (let i = 0; i < N; i++) {
-      const row = { row: i + 1 };
-      for (let j = 0; j < N; j++) row[`c${j + 1}`] = report.ftm[i * N + j];
-      ftmRows.push(row);
-    }
-    const ftm = dataTable({
-      name: 'ftm', caption: `Floquet transition matrix Φ(2π), ${N}×${N}`, id: 'ftm',
-      columns: [{ key: 'row', label: '' }, ...Array.from({ length: N }, (_, j) => ({ key: `c${j + 1}`, label: String(j + 1), format: (v) => fmt(v, 6) }))],
-      rows: ftmRows,
-    });
-    const summary = `${c.preset ?? 'custom'}: ${c.blades} blade${c.blades === 1 ? '' : 's'}, N = ${N}, ${c.variant}, trim ${c.trim}; ` +
-      `${c.method}, ${c.scheme}, ${c.eval}${c.tol != null ? `, tol ${c.tol}` : ''}${c.steps != null ? `, ${c.steps} steps` : ''}.`;
-    const raw = el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
-      el('pre', { id: 'raw-json', text: JSON.stringify(plainReport(report), null, 2) }));
-    fill(body,
-      el('p', { class: 'note', id: 'result-config', text: summary }),
-      calibration ? el('p', { class: 'boundary', id: 'result-calibration', text: calibration }) : null,
-      report.note ? el('p', { class: 'note', text: report.note }) : null,
-      el('div', { class: 'result-grid' },
-        el('div', { class: 'col' }, modesTable, expTable, checks),
-        el('div', { class: 'col' }, plane, stats)),
-      el('div', { class: 'result-grid' }, el('div', { class: 'col' }, trim), el('div', { class: 'col wide' }, ftm)),
-      raw);
-    body.hidden = false;
-  }
-
+    ui.status, ui.error, ui.body);
   return {
-    activate(opts = {}) { compute(opts.force === true); },
+    activate(opts = {}) { compute(ctx, ui, run, opts.force === true); },
   };
 }
