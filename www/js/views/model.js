@@ -7,115 +7,122 @@ import { showError, stateInput, syncInput } from '../fields.js';
 // Which parameters each trim finds itself (src/model/trim.rs): their values here are then
 // not used as given.
 const TRIM_SETS = { thrust: ['th0'], 'moment-propulsive': ['th0', 'thc', 'ths', 'lam'] };
+const ACCURACY = ['default', 'tol', 'steps', 'digits'];
+const ACCURACY_TEXT = { default: 'library default', tol: 'tolerance', steps: 'fixed steps', digits: 'calibrate to r digits' };
 
-export function mountModel(section, ctx) {
-  const { store, cat } = ctx;
-  const byKey = store.byKey;
-  const inputs = new Map();
+// The form's parts share `form`: {store, cat, inputs (state key → its input or select)}.
 
-  const fieldError = (input, text) => showError(input, input.closest('.field').querySelector('.field-error'), text);
+const fieldError = (input, text) => showError(input, input.closest('.field').querySelector('.field-error'), text);
 
-  /** Set a parameter from its input's text; the message names the field and its range. */
-  const commit = (key, input, text) => {
-    try {
-      const v = parseField(byKey.get(key), text.trim(), store.state);
-      fieldError(input, '');
-      store.set({ [key]: v });
-    } catch (e) {
-      if (!(e instanceof FieldError)) throw e;
-      fieldError(input, `${key}: ${e.message}`);
-    }
-  };
+/** Set a parameter from its input's text; the message names the field and its range. */
+function commit(store, key, input, text) {
+  try {
+    const v = parseField(store.byKey.get(key), text.trim(), store.state);
+    fieldError(input, '');
+    store.set({ [key]: v });
+  } catch (e) {
+    if (!(e instanceof FieldError)) throw e;
+    fieldError(input, `${key}: ${e.message}`);
+  }
+}
 
-  const select = (key, label, options, help) => {
-    const s = el('select', { id: `f-${key}`, name: key });
-    for (const o of options) s.append(el('option', { value: o.value, text: o.label ?? o.value, title: o.title }));
-    s.addEventListener('change', () => store.set({ [key]: s.value === '' ? null : s.value }));
-    inputs.set(key, s);
-    return el('div', { class: 'field' }, el('label', { for: s.id, text: label }), s,
-      help ? el('small', { class: 'help', text: help }) : null, el('small', { class: 'field-error', hidden: true }));
-  };
+/** A select bound to state field `key`; its empty option stands for null. */
+function selectField(form, key, label, options, help) {
+  const s = el('select', { id: `f-${key}`, name: key });
+  for (const o of options) s.append(el('option', { value: o.value, text: o.label ?? o.value, title: o.title }));
+  s.addEventListener('change', () => form.store.set({ [key]: s.value === '' ? null : s.value }));
+  form.inputs.set(key, s);
+  return el('div', { class: 'field' }, el('label', { for: s.id, text: label }), s,
+    help ? el('small', { class: 'help', text: help }) : null, el('small', { class: 'field-error', hidden: true }));
+}
 
-  const textInput = (key, label, help, attrs = {}) => {
-    const error = el('small', { class: 'field-error', role: 'alert', hidden: true });
-    const i = stateInput(store, key, key, { error, empty: key === 'blades' ? null : undefined, attrs });
-    inputs.set(key, i);
-    return el('div', { class: 'field' }, el('label', { for: i.id, text: label }), i,
-      help ? el('small', { class: 'help', text: help }) : null, error);
-  };
+function textField(form, key, label, help, attrs = {}) {
+  const error = el('small', { class: 'field-error', role: 'alert', hidden: true });
+  const i = stateInput(form.store, key, key, { error, empty: key === 'blades' ? null : undefined, attrs });
+  form.inputs.set(key, i);
+  return el('div', { class: 'field' }, el('label', { for: i.id, text: label }), i,
+    help ? el('small', { class: 'help', text: help }) : null, error);
+}
 
-  // Rotor.
+/** Every parameter's override in the state, cleared. */
+function noOverrides(cat) {
+  const clear = {};
+  for (const p of cat.params) clear[`p.${p.name}`] = null;
+  return clear;
+}
+
+function rotorFieldset(form) {
+  const { store, cat } = form;
   const presetSel = el('select', { id: 'f-preset', name: 'preset' });
   for (const p of cat.presets) presetSel.append(el('option', { value: p.name, text: `${p.name}: ${p.title}` }));
-  presetSel.addEventListener('change', () => {
-    // A preset is a whole configuration: drop the overrides of the previous one.
-    const clear = { preset: presetSel.value, blades: null, variant: null, trim: null };
-    for (const p of cat.params) clear[`p.${p.name}`] = null;
-    store.set(clear);
-  });
-  inputs.set('preset', presetSel);
-  const presetNote = el('p', { class: 'note', id: 'preset-note' });
+  // A preset is a whole configuration: drop the overrides of the previous one.
+  presetSel.addEventListener('change', () => store.set({ preset: presetSel.value, blades: null, variant: null, trim: null, ...noOverrides(cat) }));
+  form.inputs.set('preset', presetSel);
   const fromPreset = (list) => [{ value: '', label: 'as the preset' }, ...list.map((v) => ({ value: v }))];
-  const rotor = el('fieldset', { class: 'rotor' }, el('legend', { text: 'Rotor' }),
+  return el('fieldset', { class: 'rotor' }, el('legend', { text: 'Rotor' }),
     el('div', { class: 'field wide' }, el('label', { for: 'f-preset', text: 'Preset' }), presetSel),
-    textInput('blades', 'Blades', `1 to ${cat.blades_max}; empty: as the preset`, { inputmode: 'numeric' }),
-    select('variant', 'Model variant', fromPreset(cat.variants), 'exact, small (moderate deflection) or classic flap'),
-    select('trim', 'Trim', fromPreset(cat.trims), 'how the controls and inflow are found'),
-    presetNote);
+    textField(form, 'blades', 'Blades', `1 to ${cat.blades_max}; empty: as the preset`, { inputmode: 'numeric' }),
+    selectField(form, 'variant', 'Model variant', fromPreset(cat.variants), 'exact, small (moderate deflection) or classic flap'),
+    selectField(form, 'trim', 'Trim', fromPreset(cat.trims), 'how the controls and inflow are found'),
+    el('p', { class: 'note', id: 'preset-note' }));
+}
 
-  // Parameters, from the catalogue.
-  const grid = el('div', { class: 'param-grid' });
-  for (const p of cat.params) {
-    const key = `p.${p.name}`;
-    const i = el('input', { id: `f-${key}`, name: key, type: 'text', inputmode: 'decimal', autocomplete: 'off', spellcheck: 'false',
-      'aria-describedby': `m-${p.name}` });
-    i.addEventListener('change', () => {
-      const pv = presetOf(store.state, cat).params[p.name];
-      const text = i.value.trim();
-      // Empty, or equal to the preset's value: not an override.
-      if (text === '' || Number(text) === pv) { fieldError(i, ''); store.set({ [key]: null }); return; }
-      commit(key, i, text);
-    });
-    inputs.set(key, i);
-    grid.append(el('div', { class: 'field param', 'data-param': p.name },
-      el('label', { for: i.id }, el('span', { class: 'sym', text: p.symbol }), ' ', el('code', { text: p.name })),
-      i,
-      el('span', { class: 'unit', text: p.unit === '-' ? '' : p.unit }),
-      el('small', { class: 'help', id: `m-${p.name}`, text: `${p.meaning}. Range ${fmt(p.min)} to ${fmt(p.max)}${p.unit && p.unit !== '-' ? ` ${p.unit}` : ''}; default ${fmt(p.default, 6)}.` }),
-      el('small', { class: 'trim-set', hidden: true }),
-      el('small', { class: 'field-error', role: 'alert', hidden: true })));
-  }
+/** One parameter of the catalogue: its input, unit, meaning, range and default. */
+function paramField(form, p) {
+  const { store, cat } = form;
+  const key = `p.${p.name}`;
+  const i = el('input', { id: `f-${key}`, name: key, type: 'text', inputmode: 'decimal', autocomplete: 'off', spellcheck: 'false',
+    'aria-describedby': `m-${p.name}` });
+  i.addEventListener('change', () => {
+    const pv = presetOf(store.state, cat).params[p.name];
+    const text = i.value.trim();
+    // Empty, or equal to the preset's value: not an override.
+    if (text === '' || Number(text) === pv) { fieldError(i, ''); store.set({ [key]: null }); return; }
+    commit(store, key, i, text);
+  });
+  form.inputs.set(key, i);
+  return el('div', { class: 'field param', 'data-param': p.name },
+    el('label', { for: i.id }, el('span', { class: 'sym', text: p.symbol }), ' ', el('code', { text: p.name })),
+    i,
+    el('span', { class: 'unit', text: p.unit === '-' ? '' : p.unit }),
+    el('small', { class: 'help', id: `m-${p.name}`, text: `${p.meaning}. Range ${fmt(p.min)} to ${fmt(p.max)}${p.unit && p.unit !== '-' ? ` ${p.unit}` : ''}; default ${fmt(p.default, 6)}.` }),
+    el('small', { class: 'trim-set', hidden: true }),
+    el('small', { class: 'field-error', role: 'alert', hidden: true }));
+}
+
+function paramsFieldset(form) {
+  const grid = el('div', { class: 'param-grid' }, form.cat.params.map((p) => paramField(form, p)));
   const reset = el('button', { type: 'button', class: 'secondary small', text: 'Reset to the preset', onclick: () => {
-    const clear = {};
-    for (const p of cat.params) clear[`p.${p.name}`] = null;
     for (const i of grid.querySelectorAll('input')) fieldError(i, '');
-    store.set(clear);
+    form.store.set(noOverrides(form.cat));
   } });
-  const paramsSet = el('fieldset', { class: 'params' }, el('legend', { text: 'Parameters' }),
+  return el('fieldset', { class: 'params' }, el('legend', { text: 'Parameters' }),
     el('p', { class: 'note', text: 'Every value is non-dimensional unless a unit is shown: lengths per rotor radius R, time per 1/Ω (ψ = Ωt), frequencies per rev. Changed values are marked and kept in the link.' }),
     grid, reset);
+}
 
-  // Method.
+function methodFieldset(form) {
+  const { store, cat } = form;
   const methodOpts = [{ value: '', label: 'library default' },
     ...cat.methods.map((m) => ({ value: m.name, label: `${m.name}, order ${m.order}${m.adaptive ? ', adaptive' : ', fixed step'}`, title: `${m.family}. ${m.source}` }))];
   const accRadios = el('div', { class: 'radios', role: 'radiogroup', 'aria-label': 'Accuracy' });
-  const accText = { default: 'library default', tol: 'tolerance', steps: 'fixed steps', digits: 'calibrate to r digits' };
-  for (const a of ['default', 'tol', 'steps', 'digits']) {
+  for (const a of ACCURACY) {
     const r = el('input', { type: 'radio', name: 'acc', id: `f-acc-${a}`, value: a });
     r.addEventListener('change', () => { if (r.checked) store.set({ acc: a }); });
-    accRadios.append(el('label', { class: 'radio', for: r.id }, r, ` ${accText[a]}`));
+    accRadios.append(el('label', { class: 'radio', for: r.id }, r, ` ${ACCURACY_TEXT[a]}`));
   }
-  const calibrateNote = el('p', { class: 'note', id: 'calibrate-note' });
-  const method = el('fieldset', { class: 'method' }, el('legend', { text: 'Method' }),
-    select('method', 'Integration method', methodOpts, 'the list comes from the library'),
-    select('scheme', 'Scheme', [{ value: '', label: 'library default' }, ...cat.schemes.map((v) => ({ value: v }))], 'n-pass: N integrations; single-pass: one of Φ′ = AΦ'),
-    select('eval', 'A(ψ) evaluation', [{ value: '', label: 'library default' }, ...cat.evals.map((v) => ({ value: v }))], 'sparse: only the nonzeros of A(ψ)'),
+  return el('fieldset', { class: 'method' }, el('legend', { text: 'Method' }),
+    selectField(form, 'method', 'Integration method', methodOpts, 'the list comes from the library'),
+    selectField(form, 'scheme', 'Scheme', [{ value: '', label: 'library default' }, ...cat.schemes.map((v) => ({ value: v }))], 'n-pass: N integrations; single-pass: one of Φ′ = AΦ'),
+    selectField(form, 'eval', 'A(ψ) evaluation', [{ value: '', label: 'library default' }, ...cat.evals.map((v) => ({ value: v }))], 'sparse: only the nonzeros of A(ψ)'),
     el('div', { class: 'field' }, el('span', { class: 'label', text: 'Accuracy' }), accRadios),
-    textInput('tol', 'Tolerance (rtol = atol)', `${cat.tol_min} to ${cat.tol_max}; adaptive methods`, { inputmode: 'decimal' }),
-    textInput('steps', 'Steps', `1 to ${cat.steps_max}; fixed-step runs`, { inputmode: 'numeric' }),
-    textInput('digits', 'Digits r', 'significant figures of the damping (eq. 14)', { inputmode: 'numeric' }),
-    calibrateNote);
+    textField(form, 'tol', 'Tolerance (rtol = atol)', `${cat.tol_min} to ${cat.tol_max}; adaptive methods`, { inputmode: 'decimal' }),
+    textField(form, 'steps', 'Steps', `1 to ${cat.steps_max}; fixed-step runs`, { inputmode: 'numeric' }),
+    textField(form, 'digits', 'Digits r', 'significant figures of the damping (eq. 14)', { inputmode: 'numeric' }),
+    el('p', { class: 'note', id: 'calibrate-note' }));
+}
 
+function viewHead(section, ctx) {
   // A refused entry keeps the last valid value in the state: computing then would show
   // numbers for values the user did not type, so Compute names the fields to fix instead.
   const refused = () => [...section.querySelectorAll('[aria-invalid="true"]')]
@@ -129,43 +136,61 @@ export function mountModel(section, ctx) {
     ctx.show('result', { force: true });
   } });
   const copy = el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() });
-  section.append(
-    el('div', { class: 'view-head' }, el('h2', { text: 'Model and method' }),
-      el('div', { class: 'actions' }, compute, copy)),
-    el('div', { class: 'model-layout' }, el('div', {}, rotor, method), paramsSet),
-  );
+  return el('div', { class: 'view-head' }, el('h2', { text: 'Model and method' }), el('div', { class: 'actions' }, compute, copy));
+}
 
-  function render() {
+function renderRotor(section, inputs, s, preset) {
+  inputs.get('preset').value = preset.name;
+  section.querySelector('#preset-note').textContent = `${preset.title}: ${preset.blades} blade${preset.blades === 1 ? '' : 's'}, ${preset.variant}, trim ${preset.trim}. ${preset.note}`;
+  for (const k of ['variant', 'trim']) inputs.get(k).value = s[k] ?? '';
+  syncInput(inputs.get('blades'), s.blades);
+  inputs.get('blades').placeholder = String(preset.blades);
+}
+
+/** The method's selects, the accuracy radios and the one input the chosen accuracy reads. */
+function renderMethod(section, inputs, s, canCalibrate) {
+  for (const k of ['method', 'scheme', 'eval']) inputs.get(k).value = s[k] ?? '';
+  for (const k of ['tol', 'steps', 'digits']) syncInput(inputs.get(k), s[k]);
+  for (const a of ACCURACY) section.querySelector(`#f-acc-${a}`).checked = s.acc === a;
+  inputs.get('tol').disabled = s.acc !== 'tol';
+  inputs.get('steps').disabled = s.acc !== 'steps';
+  inputs.get('digits').disabled = s.acc !== 'digits';
+  section.querySelector('#f-acc-digits').disabled = !canCalibrate;
+  section.querySelector('#calibrate-note').textContent = canCalibrate
+    ? ''
+    : '“Calibrate to r digits” waits for the library’s study module (floquet_lab::study::calibrate), not yet in this build.';
+}
+
+/** Each parameter: the state's value or the preset's, marked when changed or found by the trim. */
+function renderParams(cat, inputs, s, preset) {
+  const trim = s.trim ?? preset.trim;
+  for (const p of cat.params) {
+    const key = `p.${p.name}`;
+    const i = inputs.get(key);
+    const v = s[key];
+    syncInput(i, v ?? preset.params[p.name]);
+    i.closest('.field').classList.toggle('changed', v !== null);
+    const note = i.closest('.field').querySelector('.trim-set');
+    const set = (TRIM_SETS[trim] ?? []).includes(p.name);
+    note.hidden = !set;
+    note.textContent = set ? `found by the ${trim} trim (Result shows the value used)` : '';
+  }
+}
+
+export function mountModel(section, ctx) {
+  const { store, cat } = ctx;
+  const form = { store, cat, inputs: new Map() };
+  section.append(
+    viewHead(section, ctx),
+    el('div', { class: 'model-layout' }, el('div', {}, rotorFieldset(form), methodFieldset(form)), paramsFieldset(form)),
+  );
+  const render = () => {
     const s = store.state;
     const preset = presetOf(s, cat);
-    presetSel.value = preset.name;
-    presetNote.textContent = `${preset.title}: ${preset.blades} blade${preset.blades === 1 ? '' : 's'}, ${preset.variant}, trim ${preset.trim}. ${preset.note}`;
-    for (const k of ['variant', 'trim', 'method', 'scheme', 'eval']) inputs.get(k).value = s[k] ?? '';
-    syncInput(inputs.get('blades'), s.blades);
-    inputs.get('blades').placeholder = String(preset.blades);
-    for (const k of ['tol', 'steps', 'digits']) syncInput(inputs.get(k), s[k]);
-    for (const a of ['default', 'tol', 'steps', 'digits']) section.querySelector(`#f-acc-${a}`).checked = s.acc === a;
-    inputs.get('tol').disabled = s.acc !== 'tol';
-    inputs.get('steps').disabled = s.acc !== 'steps';
-    inputs.get('digits').disabled = s.acc !== 'digits';
-    const trim = s.trim ?? preset.trim;
-    for (const p of cat.params) {
-      const key = `p.${p.name}`;
-      const i = inputs.get(key);
-      const v = s[key];
-      syncInput(i, v ?? preset.params[p.name]);
-      i.closest('.field').classList.toggle('changed', v !== null);
-      const note = i.closest('.field').querySelector('.trim-set');
-      const set = (TRIM_SETS[trim] ?? []).includes(p.name);
-      note.hidden = !set;
-      note.textContent = set ? `found by the ${trim} trim (Result shows the value used)` : '';
-    }
-    const canCalibrate = ctx.capabilities.includes('calibrate');
-    section.querySelector('#f-acc-digits').disabled = !canCalibrate;
-    calibrateNote.textContent = canCalibrate
-      ? ''
-      : '“Calibrate to r digits” waits for the library’s study module (floquet_lab::study::calibrate), not yet in this build.';
-  }
+    renderRotor(section, form.inputs, s, preset);
+    renderMethod(section, form.inputs, s, ctx.capabilities.includes('calibrate'));
+    renderParams(cat, form.inputs, s, preset);
+  };
   store.subscribe(render);
   render();
   return { activate() {} };
