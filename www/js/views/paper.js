@@ -30,31 +30,198 @@ const upper = (exps) => exps.map((e, i) => [e, i]).filter(([e]) => e.im >= 0);
 const eta = (e) => `${fmt(e.re, 6)} ± ${fmt(Math.abs(e.im), 6)}i`;
 const num = (d) => (v) => (v === null || v === undefined ? '—' : Number.isFinite(v) ? fmt(v, d) : String(v));
 const opt = (v) => (v === null || v === undefined ? '*' : String(v));
+const time = (v, r) => (v === null || v === undefined ? '—' : r.source === 'paper' ? `${v} s` : duration(v));
+const seconds = (v) => (v === null || v === undefined ? '—' : duration(v));
+const ratio3 = (v) => (Number.isFinite(v) ? fmt(v, 3) : '—');
 
-export function mountPaper(section, ctx) {
-  const { store, cat, pool } = ctx;
-  const can = ctx.capabilities.includes('table2') && ctx.capabilities.includes('blade_study');
-  const methodSel = el('select', { id: 'p-method' }, cat.methods.map((m) => el('option', { value: m.name, text: `${m.name} (order ${m.order})` })));
-  methodSel.addEventListener('change', () => store.set({ pm: methodSel.value }));
+const TABLE2_COLUMNS = [
+  { key: 'source' }, { key: 'method' }, { key: 'setting', label: 'setting (calibrated)' }, { key: 'lag', label: 'lag η' }, { key: 'flap', label: 'flap η' },
+  { key: 'rel_1', label: '|x−x*|/|x| lag', format: num(2) }, { key: 'rel_2', label: '|x−x*|/|x| flap', format: num(2) },
+  { key: 'figures', label: 'sig. fig.' }, { key: 'mod_1', label: 'modulus err. lag', format: num(2) }, { key: 'mod_2', label: 'modulus err. flap', format: num(2) },
+  { key: 'npass', label: 'time N-pass', format: time }, { key: 'single', label: 'time single', format: time }, { key: 'ratio', label: 'single/N', format: num(3) },
+  { key: 'ratio_predicted', label: 'single/N (time model)', format: num(3) },
+  { key: 'a_np', label: 'A evals N-pass' }, { key: 'a_sp', label: 'A evals single' }, { key: 'ftm_error', label: 'FTM rel. error', format: num(2) },
+];
+
+const TIME_COLUMNS = [
+  { key: 'blades' }, { key: 'N' },
+  { key: 'np_full', label: 'N-pass full', format: seconds }, { key: 'np_sparse', label: 'N-pass sparse', format: seconds },
+  { key: 'sp_full', label: 'single full', format: seconds }, { key: 'sp_sparse', label: 'single sparse', format: seconds },
+  { key: 'r_full', label: 'single/N full', format: ratio3 }, { key: 'r_sparse', label: 'single/N sparse', format: ratio3 },
+  { key: 'paper_np_full', label: 'paper N full (s)', format: opt }, { key: 'paper_np_sparse', label: 'paper N sparse', format: opt },
+  { key: 'paper_sp_full', label: 'paper single full', format: opt }, { key: 'paper_sp_sparse', label: 'paper single sparse', format: opt },
+  { key: 'paper_r_full', label: 'paper ratio full', format: opt }, { key: 'paper_r_sparse', label: 'paper ratio sparse', format: opt },
+];
+const TABLE4_COLUMNS = TIME_COLUMNS.filter((c) => !['N', 'r_full', 'r_sparse', 'paper_r_full', 'paper_r_sparse'].includes(c.key));
+
+/** Table 2's rows as the paper prints them. */
+function paperTable2Rows(paper) {
+  return paper.map((p) => ({
+    source: 'paper', method: p.method, ours: p.ours, scheme: '', setting: p.rel_error ? 'three significant figures' : 'reference, start step 2π/100',
+    lag: `${p.exponents[0][0]} ± ${p.exponents[0][1]}i`, flap: `${p.exponents[1][0]} ± ${p.exponents[1][1]}i`,
+    rel_1: p.rel_error?.[0] ?? null, rel_2: p.rel_error?.[1] ?? null, figures: p.figures ? Math.min(...p.figures) : null,
+    mod_1: p.modulus_error?.[0] ?? null, mod_2: p.modulus_error?.[1] ?? null,
+    npass: p.npass_seconds, single: p.single_seconds, ratio: p.npass_seconds ? p.single_seconds / p.npass_seconds : null,
+  }));
+}
+
+/** One calibrated run (N-pass or single-pass) of a method; `refUp` picks the lag and flap exponents. */
+function cellRow(row, c, scheme, refUp) {
+  const up = upper(c.exponents);
+  return {
+    source: 'ours', method: row.method, ours: row.method, scheme, setting: settingText(c.setting) + (c.at_bound ? ' (at bound: not the cheapest)' : ''),
+    lag: up[0] ? eta(up[0][0]) : '—', flap: up[1] ? eta(up[1][0]) : '—',
+    rel_1: c.damping_rel_error[refUp[0]?.[1]] ?? null, rel_2: c.damping_rel_error[refUp[1]?.[1]] ?? null,
+    figures: c.figures, mod_1: c.modulus_rel_error[refUp[0]?.[1]] ?? null, mod_2: c.modulus_rel_error[refUp[1]?.[1]] ?? null,
+    steps: c.steps, a_evaluations: c.a_evaluations, seconds: c.seconds, predicted: c.predicted_seconds, ftm_error: c.ftm_rel_error ?? null,
+  };
+}
+
+/** A method's row of Table 2: its single-pass exponents (else N-pass's) and both times. */
+function methodRow(row, refUp) {
+  const np = row.npass ? cellRow(row, row.npass, 'n-pass', refUp) : null;
+  const sp = row.single ? cellRow(row, row.single, 'single-pass', refUp) : null;
+  const base = sp ?? np ?? { source: 'ours', method: row.method, setting: row.errors.join('; ') };
+  return { ...base, scheme: sp && np ? 'both (exponents: single-pass)' : base.scheme,
+    npass: np?.seconds ?? null, single: sp?.seconds ?? null, ratio: row.single_over_npass,
+    ratio_predicted: row.single_over_npass_predicted ?? null, a_np: np?.a_evaluations ?? null, a_sp: sp?.a_evaluations ?? null,
+    ftm_error: sp?.ftm_error ?? np?.ftm_error ?? null,
+    setting: [np ? `N-pass ${np.setting}` : null, sp ? `single ${sp.setting}` : null, ...row.errors].filter(Boolean).join('; ') };
+}
+
+/** Our reference against the paper's Bulirsch-Stoer row, to which the fit was made. */
+function referenceNote(ref, refUp, p0) {
+  const d = (a, b) => `${fmt(a, 7)} vs ${b}`;
+  return refUp.length >= 2 && p0
+    ? `Our reference (${ref.method}, tol ${ref.tol}) against the paper's Bulirsch-Stoer row: lag ${d(refUp[0][0].re, p0.exponents[0][0])}, ${d(refUp[0][0].im, p0.exponents[0][1])}; flap ${d(refUp[1][0].re, p0.exponents[1][0])}, ${d(refUp[1][0].im, p0.exponents[1][1])} — the fit was made to these.`
+    : '';
+}
+
+function renderTable2(t2, results, figures, printed) {
+  const ok = results.filter((r) => r.ok).map((r) => r.value);
+  if (ok.length === 0) { t2.replaceChildren(el('p', { class: 'error', text: results[0]?.error ?? 'no result' })); return; }
+  const ref = ok[0].reference;
+  const paper = printed?.table2 ?? ok[0].paper;
+  const refUp = upper(ref.exponents);
+  const ours = [{ source: 'ours', method: `${ref.method} (reference)`, ours: ref.method, setting: `tol ${ref.tol}; check ${ref.check_method} ${ref.check_setting}, agreement ${fmt(ref.agreement, 2)}`,
+    lag: refUp[0] ? eta(refUp[0][0]) : '—', flap: refUp[1] ? eta(refUp[1][0]) : '—' }];
+  for (const t of ok) for (const row of t.rows) ours.push(methodRow(row, refUp));
+  for (const r of results) if (!r.ok) ours.push({ source: 'ours', method: '—', setting: r.error });
+  t2.replaceChildren(
+    el('h3', { text: `Table 2: every method calibrated to ${figures} significant figures, one blade (${FIT_PRESET}, a fit: see above)` }),
+    el('p', { class: 'note', text: `${referenceNote(ref, refUp, paper[0])} Errors are of the damping (Re η) and of |Λ|, against our reference. The paper's rows are as printed; “ours” names the method of this library that stands for each.` }),
+    dataTable({ name: 'table2', caption: 'Table 2 (the paper’s rows, then ours)', id: 'table2-data', columns: TABLE2_COLUMNS, rows: [...paperTable2Rows(paper), ...ours],
+      meta: { figures, preset: FIT_PRESET, reference: ref } }));
+}
+
+/** Rows of Table 3 (key 'measured') or 5 ('predicted'), each beside the paper's row `printed`. */
+function timeRows(rows, key, ratioKey, printed) {
+  return rows.map((r) => {
+    const p = printed.find((x) => x[0] === r.blades);
+    return {
+      blades: r.blades, N: r.n, np_full: r[key][0], np_sparse: r[key][1], sp_full: r[key][2], sp_sparse: r[key][3],
+      r_full: r[ratioKey][0], r_sparse: r[ratioKey][1],
+      paper_np_full: p?.[1] ?? null, paper_np_sparse: p?.[2] ?? null, paper_sp_full: p?.[3] ?? null, paper_sp_sparse: p?.[4] ?? null,
+      paper_r_full: p?.[5] ?? null, paper_r_sparse: p?.[6] ?? null,
+      setting: `N-pass ${settingText(r.setting_npass)}${r.at_bound_npass ? ' (at bound)' : ''} (${r.figures_npass} fig.), ` +
+        `single ${settingText(r.setting_single)}${r.at_bound_single ? ' (at bound)' : ''} (${r.figures_single} fig.)`,
+      steps_npass: r.steps_npass, steps_single: r.steps_single,
+    };
+  });
+}
+
+/** Tables 3 to 5 from the blade studies' rows, each beside the paper's. */
+function bladeTables(results, printed) {
+  const rows = results.filter((r) => r.ok).flatMap((r) => r.value.rows).sort((a, b) => a.blades - b.blades);
+  const paper = printed ?? results.find((r) => r.ok)?.value;
+  const p4 = paper?.table4 ?? paper?.paper_table4 ?? [];
+  const t3 = timeRows(rows, 'measured', 'ratio_measured', paper?.table3 ?? paper?.paper_table3 ?? []);
+  const t5 = timeRows(rows, 'predicted', 'ratio_predicted', paper?.table5 ?? paper?.paper_table5 ?? []);
+  const t4 = rows.map((r) => {
+    const p = p4.find((x) => x[0] === r.blades);
+    return { blades: r.blades, np_full: r.tau[0], np_sparse: r.tau[1], sp_full: r.tau[2], sp_sparse: r.tau[3],
+      paper_np_full: p?.[1] ?? null, paper_np_sparse: p?.[2] ?? null, paper_sp_full: p?.[3] ?? null, paper_sp_sparse: p?.[4] ?? null };
+  });
+  const settings = rows.map((r) => ({ blades: r.blades, setting: t3.find((x) => x.blades === r.blades).setting, steps_npass: r.steps_npass, steps_single: r.steps_single }));
+  return { xs: rows.map((r) => r.blades), t3, t4, t5, settings };
+}
+
+function renderTables345(t345, tables, { method, figures, errors, ops }) {
+  fill(t345,
+    el('h3', { text: `Table 3: FTM time by ${method}, N-pass against single-pass, full against sparse (measured)` }),
+    errors.length ? el('p', { class: 'error', text: errors.join('\n') }) : null,
+    dataTable({ name: 'table3', caption: 'Table 3', id: 'table3-data', columns: TIME_COLUMNS, rows: tables.t3 }),
+    dataTable({ name: 'table3-settings', caption: `Calibrated settings (${figures} figures, sparse evaluation; full takes the same steps)`, id: 'table3-settings',
+      columns: [{ key: 'blades' }, { key: 'setting' }, { key: 'steps_npass', label: 'steps N-pass (all columns)' }, { key: 'steps_single', label: 'steps single' }], rows: tables.settings }),
+    el('h3', { text: 'Table 4: time of one function evaluation τ' }),
+    el('p', { class: 'note', text: 'The paper’s 0.128 for one blade, N-pass full, is as printed: ten times its sparse neighbour, most likely a misprint of 0.0128.' }),
+    dataTable({ name: 'table4', caption: 'Table 4', id: 'table4-data', columns: TABLE4_COLUMNS, rows: tables.t4 }),
+    el('h3', { text: 'Table 5: time from the analysis, eqs. (12) and (13)' }),
+    el('p', { class: 'note', text: `Our τ (Table 4), the calibrated step counts σ, and the measured times of one addition a = ${ops ? duration(ops.add) : '—'} and one multiplication μ = ${ops ? duration(ops.mul) : '—'}, in the paper's formulas (written for Hamming's method).` }),
+    dataTable({ name: 'table5', caption: 'Table 5', id: 'table5-data', columns: TIME_COLUMNS, rows: tables.t5 }),
+  );
+}
+
+/** Figures 1 to 4 (times, then ratios, full then sparse); returns the charts drawn. */
+function renderFigures(figs, { xs, t3, t5 }) {
+  figs.replaceChildren(el('h3', { text: 'Figures 1 to 4' }));
+  const col = (list, k) => xs.map((b) => { const v = list.find((x) => x.blades === b)?.[k]; return Number.isFinite(v) && v > 0 ? v : null; });
+  const fig = (n, sparse) => {
+    const f = sparse ? 'sparse' : 'full';
+    return lineChart(figs, {
+      name: `figure${n}`, title: `Fig. ${n}: time for the FTM (sparseness ${sparse ? '' : 'not '}exploited)`,
+      x: { label: 'blades', ticks: xs }, y: { label: 'time (s)', log: true }, height: 300,
+      series: [{ label: 'paper N-pass (computer)' }, { label: 'paper single (computer)' }, { label: 'paper N-pass (analysis)' }, { label: 'paper single (analysis)' },
+        { label: 'ours N-pass (measured)' }, { label: 'ours single (measured)' }, { label: 'ours N-pass (analysis)' }, { label: 'ours single (analysis)' }],
+      data: [xs, col(t3, `paper_np_${f}`), col(t3, `paper_sp_${f}`), col(t5, `paper_np_${f}`), col(t5, `paper_sp_${f}`),
+        col(t3, `np_${f}`), col(t3, `sp_${f}`), col(t5, `np_${f}`), col(t5, `sp_${f}`)],
+    });
+  };
+  const ratio = (n, sparse) => {
+    const f = sparse ? 'sparse' : 'full';
+    return lineChart(figs, {
+      name: `figure${n}`, title: `Fig. ${n}: ratio single-pass / N-pass (sparseness ${sparse ? '' : 'not '}exploited)`,
+      x: { label: 'blades', ticks: xs }, y: { label: 'single-pass / N-pass' }, height: 300,
+      series: [{ label: 'paper (computer)' }, { label: 'paper (analysis)' }, { label: 'ours (measured)' }, { label: 'ours (analysis)' }],
+      data: [xs, col(t3, `paper_r_${f}`), col(t5, `paper_r_${f}`), col(t3, `r_${f}`), col(t5, `r_${f}`)],
+    });
+  };
+  return xs.length > 0 ? [fig(1, false), ratio(2, false), fig(3, true), ratio(4, true)] : [];
+}
+
+/** The view's skeleton: the note on the paper's case, the controls and the empty outputs. */
+function template(section, ctx, can, onRun) {
+  const { store, cat } = ctx;
+  const ui = {
+    methodSel: el('select', { id: 'p-method' }, cat.methods.map((m) => el('option', { value: m.name, text: `${m.name} (order ${m.order})` }))),
+    run: el('button', { type: 'button', id: 'paper-run', text: 'Compute the tables', disabled: !can, onclick: onRun }),
+    status: el('p', { class: 'status', id: 'paper-status', role: 'status' }),
+    t2: el('div', { id: 'table2' }),
+    t345: el('div', { id: 'tables345' }),
+    figs: el('div', { id: 'figures', class: 'figures' }),
+  };
+  ui.methodSel.addEventListener('change', () => store.set({ pm: ui.methodSel.value }));
   const perr = el('small', { class: 'field-error', role: 'alert', hidden: true });
-  const figIn = stateInput(store, 'pr', 'significant figures', { id: 'p-pr', error: perr, attrs: { inputmode: 'numeric', size: 4 } });
-  const run = el('button', { type: 'button', id: 'paper-run', text: 'Compute the tables', disabled: !can, onclick: () => compute() });
-  const status = el('p', { class: 'status', id: 'paper-status', role: 'status' });
-  const t2 = el('div', { id: 'table2' });
-  const t345 = el('div', { id: 'tables345' });
-  const figs = el('div', { id: 'figures', class: 'figures' });
+  ui.figIn = stateInput(store, 'pr', 'significant figures', { id: 'p-pr', error: perr, attrs: { inputmode: 'numeric', size: 4 } });
   section.append(
     el('div', { class: 'view-head' }, el('h2', { text: 'The paper: Tables 2 to 5, Figures 1 to 4' }),
       el('div', { class: 'actions' }, el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() }))),
     knownNote(cat),
     el('div', { class: 'sweep-controls' },
-      el('div', { class: 'field' }, el('label', { for: 'p-pr', text: 'Calibrate to r significant figures' }), figIn),
-      el('div', { class: 'field' }, el('label', { for: 'p-method', text: 'Method of Tables 3–5 (the paper: Hamming)' }), methodSel), perr,
-      el('div', { class: 'actions' }, run)),
+      el('div', { class: 'field' }, el('label', { for: 'p-pr', text: 'Calibrate to r significant figures' }), ui.figIn),
+      el('div', { class: 'field' }, el('label', { for: 'p-method', text: 'Method of Tables 3–5 (the paper: Hamming)' }), ui.methodSel), perr,
+      el('div', { class: 'actions' }, ui.run)),
     el('p', { class: 'note', text: `Every method of the library is calibrated, as the paper did by trial and error, to the largest tolerance (or fewest steps) that gives r significant figures (eq. 14) on every damping value of ${FIT_PRESET}, against the library's reference; times are medians of runs repeated for at least 50 ms.` }),
     ...(can ? [] : [el('p', { class: 'waiting', text: 'This build of the wasm module has no study functions (table2, blade_study): the tables cannot be computed.' })]),
-    status, t2, t345, figs);
-  const render = () => { methodSel.value = store.state.pm ?? 'hamming'; syncInput(figIn, store.state.pr); };
+    ui.status, ui.t2, ui.t345, ui.figs);
+  return ui;
+}
+
+export function mountPaper(section, ctx) {
+  const { store, cat, pool } = ctx;
+  const can = ctx.capabilities.includes('table2') && ctx.capabilities.includes('blade_study');
+  const ui = template(section, ctx, can, () => compute());
+  const render = () => { ui.methodSel.value = store.state.pm ?? 'hamming'; syncInput(ui.figIn, store.state.pr); };
   store.subscribe(render);
   render();
   let charts = [];
@@ -67,156 +234,20 @@ export function mountPaper(section, ctx) {
       ...cat.methods.map((m) => ['table2', req, [m.name], s.pr]),
       ...BLADES.map((b) => ['blade_study', req, method, [b], s.pr]),
     ];
-    run.disabled = true;
-    status.textContent = 'Computing…';
+    ui.run.disabled = true;
+    ui.status.textContent = 'Computing…';
     const { cancelled, results, elapsed } = await runTasks(pool, 'Paper tables', studyTasks(calls));
-    run.disabled = false;
-    if (cancelled) { status.textContent = 'Cancelled.'; return; }
+    ui.run.disabled = false;
+    if (cancelled) { ui.status.textContent = 'Cancelled.'; return; }
     const r2 = results.slice(0, cat.methods.length);
     const rb = results.slice(cat.methods.length);
-    showTable2(r2, s.pr);
-    showBlades(rb, method, s.pr);
-    const failed = results.filter((r) => !r.ok);
-    status.textContent = `Computed in ${fmt(elapsed, 3)} s on ${pool.size} workers${failed.length ? `; ${failed.length} calls failed (first: ${failed[0].error})` : ''}.`;
-  }
-
-  function showTable2(results, figures) {
-    const ok = results.filter((r) => r.ok).map((r) => r.value);
-    if (ok.length === 0) { t2.replaceChildren(el('p', { class: 'error', text: results[0]?.error ?? 'no result' })); return; }
-    const ref = ok[0].reference;
-    const paper = ctx.paper?.table2 ?? ok[0].paper;
-    const paperRows = paper.map((p) => ({
-      source: 'paper', method: p.method, ours: p.ours, scheme: '', setting: p.rel_error ? 'three significant figures' : 'reference, start step 2π/100',
-      lag: `${p.exponents[0][0]} ± ${p.exponents[0][1]}i`, flap: `${p.exponents[1][0]} ± ${p.exponents[1][1]}i`,
-      rel_1: p.rel_error?.[0] ?? null, rel_2: p.rel_error?.[1] ?? null, figures: p.figures ? Math.min(...p.figures) : null,
-      mod_1: p.modulus_error?.[0] ?? null, mod_2: p.modulus_error?.[1] ?? null,
-      npass: p.npass_seconds, single: p.single_seconds, ratio: p.npass_seconds ? p.single_seconds / p.npass_seconds : null,
-    }));
-    const refUp = upper(ref.exponents);
-    const ours = [{ source: 'ours', method: `${ref.method} (reference)`, ours: ref.method, setting: `tol ${ref.tol}; check ${ref.check_method} ${ref.check_setting}, agreement ${fmt(ref.agreement, 2)}`,
-      lag: refUp[0] ? eta(refUp[0][0]) : '—', flap: refUp[1] ? eta(refUp[1][0]) : '—' }];
-    for (const t of ok) {
-      for (const row of t.rows) {
-        const cellRow = (c, scheme) => {
-          const up = upper(c.exponents);
-          return {
-            source: 'ours', method: row.method, ours: row.method, scheme, setting: settingText(c.setting) + (c.at_bound ? ' (at bound: not the cheapest)' : ''),
-            lag: up[0] ? eta(up[0][0]) : '—', flap: up[1] ? eta(up[1][0]) : '—',
-            rel_1: c.damping_rel_error[refUp[0]?.[1]] ?? null, rel_2: c.damping_rel_error[refUp[1]?.[1]] ?? null,
-            figures: c.figures, mod_1: c.modulus_rel_error[refUp[0]?.[1]] ?? null, mod_2: c.modulus_rel_error[refUp[1]?.[1]] ?? null,
-            steps: c.steps, a_evaluations: c.a_evaluations, seconds: c.seconds, predicted: c.predicted_seconds, ftm_error: c.ftm_rel_error ?? null,
-          };
-        };
-        const np = row.npass ? cellRow(row.npass, 'n-pass') : null;
-        const sp = row.single ? cellRow(row.single, 'single-pass') : null;
-        const base = sp ?? np ?? { source: 'ours', method: row.method, setting: row.errors.join('; ') };
-        ours.push({ ...base, scheme: sp && np ? 'both (exponents: single-pass)' : base.scheme,
-          npass: np?.seconds ?? null, single: sp?.seconds ?? null, ratio: row.single_over_npass,
-          ratio_predicted: row.single_over_npass_predicted ?? null, a_np: np?.a_evaluations ?? null, a_sp: sp?.a_evaluations ?? null,
-          ftm_error: sp?.ftm_error ?? np?.ftm_error ?? null,
-          setting: [np ? `N-pass ${np.setting}` : null, sp ? `single ${sp.setting}` : null, ...row.errors].filter(Boolean).join('; ') });
-      }
-    }
-    for (const r of results) if (!r.ok) ours.push({ source: 'ours', method: '—', setting: r.error });
-    const time = (v, r) => (v === null || v === undefined ? '—' : r.source === 'paper' ? `${v} s` : duration(v));
-    const cols = [
-      { key: 'source' }, { key: 'method' }, { key: 'setting', label: 'setting (calibrated)' }, { key: 'lag', label: 'lag η' }, { key: 'flap', label: 'flap η' },
-      { key: 'rel_1', label: '|x−x*|/|x| lag', format: num(2) }, { key: 'rel_2', label: '|x−x*|/|x| flap', format: num(2) },
-      { key: 'figures', label: 'sig. fig.' }, { key: 'mod_1', label: 'modulus err. lag', format: num(2) }, { key: 'mod_2', label: 'modulus err. flap', format: num(2) },
-      { key: 'npass', label: 'time N-pass', format: time }, { key: 'single', label: 'time single', format: time }, { key: 'ratio', label: 'single/N', format: num(3) },
-      { key: 'ratio_predicted', label: 'single/N (time model)', format: num(3) },
-      { key: 'a_np', label: 'A evals N-pass' }, { key: 'a_sp', label: 'A evals single' }, { key: 'ftm_error', label: 'FTM rel. error', format: num(2) },
-    ];
-    const d = (a, b) => `${fmt(a, 7)} vs ${b}`;
-    const p0 = paper[0];
-    const note = refUp.length >= 2 && p0
-      ? `Our reference (${ref.method}, tol ${ref.tol}) against the paper's Bulirsch-Stoer row: lag ${d(refUp[0][0].re, p0.exponents[0][0])}, ${d(refUp[0][0].im, p0.exponents[0][1])}; flap ${d(refUp[1][0].re, p0.exponents[1][0])}, ${d(refUp[1][0].im, p0.exponents[1][1])} — the fit was made to these.`
-      : '';
-    t2.replaceChildren(
-      el('h3', { text: `Table 2: every method calibrated to ${figures} significant figures, one blade (${FIT_PRESET}, a fit: see above)` }),
-      el('p', { class: 'note', text: `${note} Errors are of the damping (Re η) and of |Λ|, against our reference. The paper's rows are as printed; “ours” names the method of this library that stands for each.` }),
-      dataTable({ name: 'table2', caption: 'Table 2 (the paper’s rows, then ours)', id: 'table2-data', columns: cols, rows: [...paperRows, ...ours],
-        meta: { figures, preset: FIT_PRESET, reference: ref } }));
-  }
-
-  function showBlades(results, method, figures) {
-    const rows = results.filter((r) => r.ok).flatMap((r) => r.value.rows).sort((a, b) => a.blades - b.blades);
-    const errors = results.filter((r) => !r.ok).map((r) => r.error);
-    const paper = ctx.paper ?? results.find((r) => r.ok)?.value;
-    const p3 = paper?.table3 ?? paper?.paper_table3 ?? [];
-    const p4 = paper?.table4 ?? paper?.paper_table4 ?? [];
-    const p5 = paper?.table5 ?? paper?.paper_table5 ?? [];
-    const timeRows = (key, ratioKey) => rows.map((r) => {
-      const p = (key === 'measured' ? p3 : p5).find((x) => x[0] === r.blades);
-      return {
-        blades: r.blades, N: r.n, np_full: r[key][0], np_sparse: r[key][1], sp_full: r[key][2], sp_sparse: r[key][3],
-        r_full: r[ratioKey][0], r_sparse: r[ratioKey][1],
-        paper_np_full: p?.[1] ?? null, paper_np_sparse: p?.[2] ?? null, paper_sp_full: p?.[3] ?? null, paper_sp_sparse: p?.[4] ?? null,
-        paper_r_full: p?.[5] ?? null, paper_r_sparse: p?.[6] ?? null,
-        setting: `N-pass ${settingText(r.setting_npass)}${r.at_bound_npass ? ' (at bound)' : ''} (${r.figures_npass} fig.), ` +
-          `single ${settingText(r.setting_single)}${r.at_bound_single ? ' (at bound)' : ''} (${r.figures_single} fig.)`,
-        steps_npass: r.steps_npass, steps_single: r.steps_single,
-      };
-    });
-    const d = (v) => (v === null || v === undefined ? '—' : duration(v));
-    const r3 = (v) => (Number.isFinite(v) ? fmt(v, 3) : '—');
-    const timeCols = [
-      { key: 'blades' }, { key: 'N' },
-      { key: 'np_full', label: 'N-pass full', format: d }, { key: 'np_sparse', label: 'N-pass sparse', format: d },
-      { key: 'sp_full', label: 'single full', format: d }, { key: 'sp_sparse', label: 'single sparse', format: d },
-      { key: 'r_full', label: 'single/N full', format: r3 }, { key: 'r_sparse', label: 'single/N sparse', format: r3 },
-      { key: 'paper_np_full', label: 'paper N full (s)', format: opt }, { key: 'paper_np_sparse', label: 'paper N sparse', format: opt },
-      { key: 'paper_sp_full', label: 'paper single full', format: opt }, { key: 'paper_sp_sparse', label: 'paper single sparse', format: opt },
-      { key: 'paper_r_full', label: 'paper ratio full', format: opt }, { key: 'paper_r_sparse', label: 'paper ratio sparse', format: opt },
-    ];
-    const t3 = timeRows('measured', 'ratio_measured');
-    const t5 = timeRows('predicted', 'ratio_predicted');
-    const t4 = rows.map((r) => {
-      const p = p4.find((x) => x[0] === r.blades);
-      return { blades: r.blades, np_full: r.tau[0], np_sparse: r.tau[1], sp_full: r.tau[2], sp_sparse: r.tau[3],
-        paper_np_full: p?.[1] ?? null, paper_np_sparse: p?.[2] ?? null, paper_sp_full: p?.[3] ?? null, paper_sp_sparse: p?.[4] ?? null };
-    });
-    const t4Cols = timeCols.filter((c) => !['N', 'r_full', 'r_sparse', 'paper_r_full', 'paper_r_sparse'].includes(c.key));
-    const settings = rows.map((r) => ({ blades: r.blades, setting: t3.find((x) => x.blades === r.blades).setting, steps_npass: r.steps_npass, steps_single: r.steps_single }));
-    const ops = results.find((r) => r.ok)?.value.ops;
-    fill(t345,
-      el('h3', { text: `Table 3: FTM time by ${method}, N-pass against single-pass, full against sparse (measured)` }),
-      errors.length ? el('p', { class: 'error', text: errors.join('\n') }) : null,
-      dataTable({ name: 'table3', caption: 'Table 3', id: 'table3-data', columns: timeCols, rows: t3 }),
-      dataTable({ name: 'table3-settings', caption: `Calibrated settings (${figures} figures, sparse evaluation; full takes the same steps)`, id: 'table3-settings',
-        columns: [{ key: 'blades' }, { key: 'setting' }, { key: 'steps_npass', label: 'steps N-pass (all columns)' }, { key: 'steps_single', label: 'steps single' }], rows: settings }),
-      el('h3', { text: 'Table 4: time of one function evaluation τ' }),
-      el('p', { class: 'note', text: 'The paper’s 0.128 for one blade, N-pass full, is as printed: ten times its sparse neighbour, most likely a misprint of 0.0128.' }),
-      dataTable({ name: 'table4', caption: 'Table 4', id: 'table4-data', columns: t4Cols, rows: t4 }),
-      el('h3', { text: 'Table 5: time from the analysis, eqs. (12) and (13)' }),
-      el('p', { class: 'note', text: `Our τ (Table 4), the calibrated step counts σ, and the measured times of one addition a = ${ops ? duration(ops.add) : '—'} and one multiplication μ = ${ops ? duration(ops.mul) : '—'}, in the paper's formulas (written for Hamming's method).` }),
-      dataTable({ name: 'table5', caption: 'Table 5', id: 'table5-data', columns: timeCols, rows: t5 }),
-    );
+    renderTable2(ui.t2, r2, s.pr, ctx.paper);
+    const tables = bladeTables(rb, ctx.paper);
+    renderTables345(ui.t345, tables, { method, figures: s.pr, errors: rb.filter((r) => !r.ok).map((r) => r.error), ops: rb.find((r) => r.ok)?.value.ops });
     for (const c of charts) c.destroy();
-    figs.replaceChildren(el('h3', { text: 'Figures 1 to 4' }));
-    const xs = rows.map((r) => r.blades);
-    const col = (list, k) => xs.map((b) => { const v = list.find((x) => x.blades === b)?.[k]; return Number.isFinite(v) && v > 0 ? v : null; });
-    const fig = (n, sparse) => {
-      const f = sparse ? 'sparse' : 'full';
-      return lineChart(figs, {
-        name: `figure${n}`, title: `Fig. ${n}: time for the FTM (sparseness ${sparse ? '' : 'not '}exploited)`,
-        x: { label: 'blades', ticks: xs }, y: { label: 'time (s)', log: true }, height: 300,
-        series: [{ label: 'paper N-pass (computer)' }, { label: 'paper single (computer)' }, { label: 'paper N-pass (analysis)' }, { label: 'paper single (analysis)' },
-          { label: 'ours N-pass (measured)' }, { label: 'ours single (measured)' }, { label: 'ours N-pass (analysis)' }, { label: 'ours single (analysis)' }],
-        data: [xs, col(t3, `paper_np_${f}`), col(t3, `paper_sp_${f}`), col(t5, `paper_np_${f}`), col(t5, `paper_sp_${f}`),
-          col(t3, `np_${f}`), col(t3, `sp_${f}`), col(t5, `np_${f}`), col(t5, `sp_${f}`)],
-      });
-    };
-    const ratio = (n, sparse) => {
-      const f = sparse ? 'sparse' : 'full';
-      return lineChart(figs, {
-        name: `figure${n}`, title: `Fig. ${n}: ratio single-pass / N-pass (sparseness ${sparse ? '' : 'not '}exploited)`,
-        x: { label: 'blades', ticks: xs }, y: { label: 'single-pass / N-pass' }, height: 300,
-        series: [{ label: 'paper (computer)' }, { label: 'paper (analysis)' }, { label: 'ours (measured)' }, { label: 'ours (analysis)' }],
-        data: [xs, col(t3, `paper_r_${f}`), col(t5, `paper_r_${f}`), col(t3, `r_${f}`), col(t5, `r_${f}`)],
-      });
-    };
-    charts = xs.length > 0 ? [fig(1, false), ratio(2, false), fig(3, true), ratio(4, true)] : [];
+    charts = renderFigures(ui.figs, tables);
+    const failed = results.filter((r) => !r.ok);
+    ui.status.textContent = `Computed in ${fmt(elapsed, 3)} s on ${pool.size} workers${failed.length ? `; ${failed.length} calls failed (first: ${failed[0].error})` : ''}.`;
   }
 
   let autoRan = false;
