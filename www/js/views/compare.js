@@ -9,9 +9,78 @@ import { request } from '../state.js';
 import { stateInput, syncInput } from '../fields.js';
 import { runTasks, settingText, studyTasks } from '../compute.js';
 
-export function mountCompare(section, ctx) {
-  const { store, cat, pool } = ctx;
-  const can = ctx.capabilities.includes('work_precision') && ctx.capabilities.includes('calibrate');
+const WORK_PRECISION_COLUMNS = [
+  { key: 'method' }, { key: 'scheme' }, { key: 'setting' }, { key: 'steps' }, { key: 'a_evaluations', label: 'A evaluations' },
+  { key: 'seconds', label: 'time per FTM', format: (v) => duration(v) }, { key: 'error', label: 'max rel. damping error' },
+  { key: 'figures', label: 'significant figures' }, { key: 'note' },
+];
+const CALIBRATED_COLUMNS = [
+  { key: 'method' }, { key: 'scheme' }, { key: 'setting', label: 'calibrated setting' }, { key: 'figures', label: 'figures reached' },
+  { key: 'max_error', label: 'max rel. damping error' }, { key: 'steps' }, { key: 'rejected' }, { key: 'a_evaluations', label: 'A evaluations' },
+  { key: 'seconds', label: 'time per FTM', format: (v) => duration(v) }, { key: 'tries', label: 'settings tried' }, { key: 'note' },
+];
+
+/** One row per run of the work-precision series; a failed method is one row with its error. */
+function workPrecisionRows(wp, chosen) {
+  const rows = [];
+  wp.forEach((r, i) => {
+    if (!r.ok) { rows.push({ method: chosen[i].name, note: r.error }); return; }
+    for (const series of r.value.series) {
+      for (const p of series.points) {
+        rows.push({ method: series.method, scheme: series.scheme, setting: settingText(p.setting), steps: p.steps ?? null, a_evaluations: p.a_evaluations ?? null,
+          seconds: p.seconds, error: p.error ? null : p.max_damping_rel_error, figures: p.error ? null : p.figures, note: p.error ?? '' });
+      }
+    }
+  });
+  return rows;
+}
+
+function calibratedRows(cal, chosen) {
+  return cal.map((r, i) => {
+    if (!r.ok) return { method: chosen[i].name, note: r.error };
+    const c = r.value;
+    return { method: c.method, scheme: c.scheme, target: c.target_figures, setting: settingText(c.setting) + (c.at_bound ? ' (at bound)' : ''), figures: c.figures,
+      max_error: c.accuracy.max_damping_rel_error, steps: c.run.stats.steps, rejected: c.run.stats.rejected,
+      a_evaluations: c.run.stats.a_evaluations, seconds: c.timing.median_seconds, tries: c.tries.length, at_bound: c.at_bound,
+      note: c.at_bound ? 'at the bound of the search: the loosest setting already gives the target, so the cheapest setting is not known; listed last' : '' };
+  // Fastest first, but a setting at the bound of the search is never shown as the cheapest.
+  }).sort((a, b) => (a.at_bound === true) - (b.at_bound === true) || (a.seconds ?? Infinity) - (b.seconds ?? Infinity));
+}
+
+/** The two work-precision charts and the table of their runs; returns the charts drawn. */
+function renderWorkPrecision(out, rows, chosen, ref) {
+  out.replaceChildren();
+  const curves = (xKey) => chosen.map((m) => {
+    const pts = rows.filter((r) => r.method === m.name && r.error > 0 && r[xKey] > 0).sort((a, b) => a[xKey] - b[xKey]);
+    // uPlot joins curves on x: equal x within a curve would be lost, keep the first.
+    const uniq = pts.filter((p, k) => k === 0 || p[xKey] !== pts[k - 1][xKey]);
+    return { name: m.name, xs: uniq.map((p) => p[xKey]), ys: uniq.map((p) => p.error) };
+  }).filter((c) => c.xs.length > 0);
+  const chart = (xKey, xLabel, name, title) => {
+    const cs = curves(xKey);
+    if (cs.length === 0) return null;
+    return lineChart(out, { name, title, x: { label: xLabel, log: true }, y: { label: 'max |ΔRe η| / |Re η|', log: true },
+      series: cs.map((c) => ({ label: c.name, style: chosen.findIndex((m) => m.name === c.name) })), data: align(cs), height: 320 });
+  };
+  const charts = [
+    chart('a_evaluations', 'A(ψ) evaluations', 'work-precision-evaluations', 'Work-precision: damping error against A(ψ) evaluations'),
+    chart('seconds', 'time per FTM (s)', 'work-precision-time', 'Work-precision: damping error against time'),
+  ].filter(Boolean);
+  out.append(dataTable({ name: 'work-precision', caption: 'Runs of the work-precision diagram', id: 'compare-table', meta: { reference: ref ?? null },
+    columns: WORK_PRECISION_COLUMNS, rows }));
+  return charts;
+}
+
+function renderCalibrated(calibrated, rows, digits, ref) {
+  calibrated.replaceChildren(
+    el('h3', { text: `Calibrated runs: the largest tolerance (or fewest steps) giving ${digits} significant figures, fastest first` }),
+    dataTable({ name: 'calibrated', caption: 'Calibrated runs', id: 'calibrated-table', meta: { reference: ref ?? null },
+      columns: CALIBRATED_COLUMNS, rows }));
+}
+
+/** The view's skeleton: the method boxes, r, Run and the empty outputs. */
+function template(section, ctx, can, onRun) {
+  const { store, cat } = ctx;
   const boxes = el('fieldset', { class: 'methods' }, el('legend', { text: 'Methods' }));
   for (const m of cat.methods) {
     const b = el('input', { type: 'checkbox', id: `cm-${m.name}`, value: m.name });
@@ -22,23 +91,32 @@ export function mountCompare(section, ctx) {
     boxes.append(el('label', { class: 'check', for: b.id, title: `${m.family}. ${m.source}` }, b, ` ${m.name} (order ${m.order}${m.adaptive ? ', adaptive' : ''})`));
   }
   const ferr = el('small', { class: 'field-error', role: 'alert', hidden: true });
-  const digits = stateInput(store, 'digits', 'r', { id: 'c-digits', error: ferr, attrs: { inputmode: 'numeric', size: 4 } });
-  const run = el('button', { type: 'button', id: 'compare-run', text: 'Run comparison', disabled: !can, onclick: () => compare() });
-  const status = el('p', { class: 'status', id: 'compare-status', role: 'status' });
-  const out = el('div', { id: 'compare-out' });
-  const calibrated = el('div', { id: 'calibrated' });
+  const ui = {
+    digits: stateInput(store, 'digits', 'r', { id: 'c-digits', error: ferr, attrs: { inputmode: 'numeric', size: 4 } }),
+    run: el('button', { type: 'button', id: 'compare-run', text: 'Run comparison', disabled: !can, onclick: onRun }),
+    status: el('p', { class: 'status', id: 'compare-status', role: 'status' }),
+    out: el('div', { id: 'compare-out' }),
+    calibrated: el('div', { id: 'calibrated' }),
+  };
   section.append(
     el('div', { class: 'view-head' }, el('h2', { text: 'Compare methods' }),
       el('div', { class: 'actions' }, el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() }))),
     el('p', { class: 'note', text: 'The configuration of Model and method (model, blades, scheme, evaluation), run by each chosen method at tolerances 1e-2 to 1e-12 (adaptive methods) or 8 to 8192 steps (fixed-step ones). Error: the largest relative error of a damping value against the library’s reference. Times: medians of runs repeated for at least 50 ms.' }),
     el('div', { class: 'compare-controls' }, boxes,
-      el('div', { class: 'field' }, el('label', { for: 'c-digits', text: 'calibrate to r figures' }), digits), ferr,
-      el('div', { class: 'actions' }, run)),
+      el('div', { class: 'field' }, el('label', { for: 'c-digits', text: 'calibrate to r figures' }), ui.digits), ferr,
+      el('div', { class: 'actions' }, ui.run)),
     ...(can ? [] : [el('p', { class: 'waiting', text: 'This build of the wasm module has no study functions (work_precision, calibrate): the comparison cannot be computed.' })]),
-    status, out, calibrated);
+    ui.status, ui.out, ui.calibrated);
+  return ui;
+}
+
+export function mountCompare(section, ctx) {
+  const { store, cat, pool } = ctx;
+  const can = ctx.capabilities.includes('work_precision') && ctx.capabilities.includes('calibrate');
+  const ui = template(section, ctx, can, () => compare());
   const render = () => {
     for (const m of cat.methods) section.querySelector(`#cm-${m.name}`).checked = store.state.cm.includes(m.name);
-    syncInput(digits, store.state.digits);
+    syncInput(ui.digits, store.state.digits);
   };
   store.subscribe(render);
   render();
@@ -47,7 +125,7 @@ export function mountCompare(section, ctx) {
   async function compare() {
     const s = store.state;
     const chosen = cat.methods.filter((m) => s.cm.includes(m.name));
-    if (chosen.length === 0) { status.textContent = 'Choose at least one method.'; return; }
+    if (chosen.length === 0) { ui.status.textContent = 'Choose at least one method.'; return; }
     const base = request(s, cat);
     delete base.tol;
     delete base.steps;
@@ -55,71 +133,20 @@ export function mountCompare(section, ctx) {
       ...chosen.map((m) => ['work_precision', base, [m.name]]),
       ...chosen.map((m) => ['calibrate', { ...base, method: m.name }, s.digits]),
     ];
-    run.disabled = true;
-    status.textContent = `Computing ${chosen.length} work-precision series and ${chosen.length} calibrations…`;
+    ui.run.disabled = true;
+    ui.status.textContent = `Computing ${chosen.length} work-precision series and ${chosen.length} calibrations…`;
     const { cancelled, results, elapsed } = await runTasks(pool, 'Work-precision', studyTasks(calls));
-    run.disabled = false;
-    if (cancelled) { status.textContent = 'Cancelled.'; return; }
+    ui.run.disabled = false;
+    if (cancelled) { ui.status.textContent = 'Cancelled.'; return; }
     const wp = results.slice(0, chosen.length);
     const cal = results.slice(chosen.length);
     const ref = wp.find((r) => r.ok)?.value.reference;
-    const rows = [];
-    wp.forEach((r, i) => {
-      if (!r.ok) { rows.push({ method: chosen[i].name, note: r.error }); return; }
-      for (const series of r.value.series) {
-        for (const p of series.points) {
-          rows.push({ method: series.method, scheme: series.scheme, setting: settingText(p.setting), steps: p.steps ?? null, a_evaluations: p.a_evaluations ?? null,
-            seconds: p.seconds, error: p.error ? null : p.max_damping_rel_error, figures: p.error ? null : p.figures, note: p.error ?? '' });
-        }
-      }
-    });
+    const rows = workPrecisionRows(wp, chosen);
     for (const c of charts) c.destroy();
-    out.replaceChildren();
-    const curves = (xKey) => chosen.map((m) => {
-      const pts = rows.filter((r) => r.method === m.name && r.error > 0 && r[xKey] > 0).sort((a, b) => a[xKey] - b[xKey]);
-      // uPlot joins curves on x: equal x within a curve would be lost, keep the first.
-      const uniq = pts.filter((p, k) => k === 0 || p[xKey] !== pts[k - 1][xKey]);
-      return { name: m.name, xs: uniq.map((p) => p[xKey]), ys: uniq.map((p) => p.error) };
-    }).filter((c) => c.xs.length > 0);
-    const chart = (xKey, xLabel, name, title) => {
-      const cs = curves(xKey);
-      if (cs.length === 0) return null;
-      return lineChart(out, { name, title, x: { label: xLabel, log: true }, y: { label: 'max |ΔRe η| / |Re η|', log: true },
-        series: cs.map((c) => ({ label: c.name, style: chosen.findIndex((m) => m.name === c.name) })), data: align(cs), height: 320 });
-    };
-    charts = [
-      chart('a_evaluations', 'A(ψ) evaluations', 'work-precision-evaluations', 'Work-precision: damping error against A(ψ) evaluations'),
-      chart('seconds', 'time per FTM (s)', 'work-precision-time', 'Work-precision: damping error against time'),
-    ].filter(Boolean);
-    out.append(dataTable({
-      name: 'work-precision', caption: 'Runs of the work-precision diagram', id: 'compare-table', meta: { reference: ref ?? null },
-      columns: [
-        { key: 'method' }, { key: 'scheme' }, { key: 'setting' }, { key: 'steps' }, { key: 'a_evaluations', label: 'A evaluations' },
-        { key: 'seconds', label: 'time per FTM', format: (v) => duration(v) }, { key: 'error', label: 'max rel. damping error' },
-        { key: 'figures', label: 'significant figures' }, { key: 'note' },
-      ],
-      rows,
-    }));
-    const calRows = cal.map((r, i) => {
-      if (!r.ok) return { method: chosen[i].name, note: r.error };
-      const c = r.value;
-      return { method: c.method, scheme: c.scheme, target: c.target_figures, setting: settingText(c.setting) + (c.at_bound ? ' (at bound)' : ''), figures: c.figures,
-        max_error: c.accuracy.max_damping_rel_error, steps: c.run.stats.steps, rejected: c.run.stats.rejected,
-        a_evaluations: c.run.stats.a_evaluations, seconds: c.timing.median_seconds, tries: c.tries.length, at_bound: c.at_bound,
-        note: c.at_bound ? 'at the bound of the search: the loosest setting already gives the target, so the cheapest setting is not known; listed last' : '' };
-    // Fastest first, but a setting at the bound of the search is never shown as the cheapest.
-    }).sort((a, b) => (a.at_bound === true) - (b.at_bound === true) || (a.seconds ?? Infinity) - (b.seconds ?? Infinity));
-    calibrated.replaceChildren(
-      el('h3', { text: `Calibrated runs: the largest tolerance (or fewest steps) giving ${s.digits} significant figures, fastest first` }),
-      dataTable({ name: 'calibrated', caption: 'Calibrated runs', id: 'calibrated-table', meta: { reference: ref ?? null },
-        columns: [
-          { key: 'method' }, { key: 'scheme' }, { key: 'setting', label: 'calibrated setting' }, { key: 'figures', label: 'figures reached' },
-          { key: 'max_error', label: 'max rel. damping error' }, { key: 'steps' }, { key: 'rejected' }, { key: 'a_evaluations', label: 'A evaluations' },
-          { key: 'seconds', label: 'time per FTM', format: (v) => duration(v) }, { key: 'tries', label: 'settings tried' }, { key: 'note' },
-        ],
-        rows: calRows }));
+    charts = renderWorkPrecision(ui.out, rows, chosen, ref);
+    renderCalibrated(ui.calibrated, calibratedRows(cal, chosen), s.digits, ref);
     const failed = results.filter((r) => !r.ok).length;
-    status.textContent = `${ref ? `Reference ${ref.method} tol ${ref.tol} (checked by ${ref.check_method}, agreement ${fmt(ref.agreement, 2)}). ` : ''}` +
+    ui.status.textContent = `${ref ? `Reference ${ref.method} tol ${ref.tol} (checked by ${ref.check_method}, agreement ${fmt(ref.agreement, 2)}). ` : ''}` +
       `${rows.length} runs and ${cal.length} calibrations in ${fmt(elapsed, 3)} s${failed ? `; ${failed} calls failed` : ''}.`;
   }
 
