@@ -376,21 +376,17 @@ impl<'o> Hamming<'o> {
     }
 }
 
-impl Integrator for Hamming<'_> {
-    fn integrate<S: OdeSystem + ?Sized>(
-        &mut self,
-        sys: &mut S,
-        t0: f64,
-        t1: f64,
-        y: &mut [f64],
-        opts: &Options,
-    ) -> Result<Stats, IntegrationError> {
-        let n = y.len();
-        let mut stats = Stats { last_order: 4, ..Stats::default() };
-        if t1 == t0 {
-            return Ok(stats);
-        }
-        let dir = (t1 - t0).signum();
+/// What DHPCG reads from the options: the step count (at least 3, for the start), the
+/// error bound ε = atol, the weights (1/N each by default) and the first step.
+struct Settings {
+    fixed: Option<u64>,
+    eps: f64,
+    weights: Vec<f64>,
+    h0: f64,
+}
+
+impl Settings {
+    fn of(opts: &Options, n: usize, t0: f64, t1: f64) -> Result<Settings, IntegrationError> {
         let fixed = match opts.fixed_steps {
             Some(k) if k < 3 => {
                 return Err(IntegrationError::InvalidOption("hamming needs at least 3 steps (its start uses 3)".into()))
@@ -412,8 +408,73 @@ impl Integrator for Hamming<'_> {
             Some(h) if h > 0.0 => h.min(opts.h_max),
             Some(h) => return Err(IntegrationError::InvalidOption(format!("initial step {h} must be positive"))),
             None => ((t1 - t0).abs() / 16.0).min(opts.h_max),
-        } * dir;
+        } * (t1 - t0).signum();
+        Ok(Settings { fixed, eps, weights, h0 })
+    }
+}
 
+/// t1 inside the start grid x0..x3 (slot 3 − k holds x_k): y(t1) from the grid point on it
+/// or the quintic Hermite through three consecutive points around it; false when t1 lies
+/// beyond x3.
+#[allow(clippy::too_many_arguments)]
+fn land_in_start(hist: &History, xs: [f64; 4], t1: f64, dir: f64, h: f64, y: &mut [f64], scratch: &mut [f64]) -> bool {
+    let close = |x: f64| ((x - t1) * dir).abs() <= 1e-9 * h.abs();
+    for j in 1..4 {
+        if close(xs[j]) || (xs[j] - t1) * dir > 0.0 {
+            if close(xs[j]) {
+                y.copy_from_slice(hist.y(3 - j));
+            } else {
+                let k0 = if j >= 2 { j - 2 } else { 0 };
+                let sl = [3 - k0, 2 - k0, 1 - k0];
+                let (ys, fs) = ([hist.y(sl[0]), hist.y(sl[1]), hist.y(sl[2])], [hist.f(sl[0]), hist.f(sl[1]), hist.f(sl[2])]);
+                hermite5([xs[k0], xs[k0 + 1], xs[k0 + 2]], ys, fs, t1, scratch);
+                y.copy_from_slice(scratch);
+            }
+            return true;
+        }
+    }
+    false
+}
+
+impl History {
+    /// DHPCG's halving at x with the new step h: two back values at x − h and x − 3h by
+    /// its interpolation formulas, with their slopes (two evaluations); the history then
+    /// holds x, x − h, x − 2h, x − 3h. `t` is scratch: ta, tb, fa, fb.
+    fn halve<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, x: f64, h: f64, t: [&mut Vec<f64>; 4], stats: &mut Stats) {
+        let [ta, tb, fa, fb] = t;
+        let (hy0, hy1, hy2, hy3) = (self.y(0), self.y(1), self.y(2), self.y(3));
+        let (hf0, hf1, hf2) = (self.f(0), self.f(1), self.f(2));
+        for i in 0..self.n {
+            let (y0i, y1i, y2i, y3i) = (hy0[i], hy1[i], hy2[i], hy3[i]);
+            let (f0i, f1i, f2i) = (hf0[i], hf1[i], hf2[i]);
+            ta[i] = (80.0 * y0i + 135.0 * y1i + 40.0 * y2i + y3i) / 256.0 - 15.0 / 128.0 * h * (f0i - 6.0 * f1i - f2i);
+            tb[i] = (12.0 * y0i + 135.0 * y1i + 108.0 * y2i + y3i) / 256.0 - 3.0 / 128.0 * h * (f0i + 18.0 * f1i - 9.0 * f2i);
+        }
+        sys.rhs(x - h, ta, fa);
+        sys.rhs(x - 3.0 * h, tb, fb);
+        stats.rhs_evaluations += 2;
+        self.copy(1, 2);
+        self.set(1, ta, fa);
+        self.set(3, tb, fb);
+    }
+}
+
+impl Integrator for Hamming<'_> {
+    fn integrate<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        opts: &Options,
+    ) -> Result<Stats, IntegrationError> {
+        let n = y.len();
+        let mut stats = Stats { last_order: 4, ..Stats::default() };
+        if t1 == t0 {
+            return Ok(stats);
+        }
+        let dir = (t1 - t0).signum();
+        let Settings { fixed, eps, weights, h0 } = Settings::of(opts, n, t0, t1)?;
         let mut hist = History { n, head: 0, y: vec![0.0; 7 * n], f: vec![0.0; 7 * n] };
         let z = || vec![0.0; n];
         let (mut p, mut fm, mut d, mut ynew) = (z(), z(), z(), z());
@@ -425,22 +486,8 @@ impl Integrator for Hamming<'_> {
         let (mut h, mut ihlf) = self.start(sys, x0, y, h0, fixed_h, eps, &weights, &mut hist, &mut stats, opts)?;
         let (x1, x2, x3) = (x0 + h, x0 + 2.0 * h, x0 + 3.0 * h);
         let close = |x: f64, h: f64| ((x - t1) * dir).abs() <= 1e-9 * h.abs();
-        // t1 inside the start grid?
-        let xs = [x0, x1, x2, x3];
-        for j in 1..4 {
-            if close(xs[j], h) || (xs[j] - t1) * dir > 0.0 {
-                if close(xs[j], h) {
-                    y.copy_from_slice(hist.y(3 - j));
-                } else {
-                    // Three consecutive start points around t1 (slot 3 − k holds x_k).
-                    let k0 = if j >= 2 { j - 2 } else { 0 };
-                    let sl = [3 - k0, 2 - k0, 1 - k0];
-                    let (ys, fs) = ([hist.y(sl[0]), hist.y(sl[1]), hist.y(sl[2])], [hist.f(sl[0]), hist.f(sl[1]), hist.f(sl[2])]);
-                    hermite5([xs[k0], xs[k0 + 1], xs[k0 + 2]], ys, fs, t1, &mut ynew);
-                    y.copy_from_slice(&ynew);
-                }
-                return Ok(stats);
-            }
+        if land_in_start(&hist, [x0, x1, x2, x3], t1, dir, h, y, &mut ynew) {
+            return Ok(stats);
         }
 
         // ---- predictor-modifier-corrector phase ----------------------------------------
@@ -490,22 +537,7 @@ impl Integrator for Hamming<'_> {
                 stats.halvings += 1;
                 h *= 0.5;
                 self.log(|| HammingEvent::Halve { x, h_new: h.abs(), delta });
-                let (hy0, hy1, hy2, hy3) = (hist.y(0), hist.y(1), hist.y(2), hist.y(3));
-                let (hf0, hf1, hf2) = (hist.f(0), hist.f(1), hist.f(2));
-                for i in 0..n {
-                    let (y0i, y1i, y2i, y3i) = (hy0[i], hy1[i], hy2[i], hy3[i]);
-                    let (f0i, f1i, f2i) = (hf0[i], hf1[i], hf2[i]);
-                    ta[i] = (80.0 * y0i + 135.0 * y1i + 40.0 * y2i + y3i) / 256.0
-                        - 15.0 / 128.0 * h * (f0i - 6.0 * f1i - f2i);
-                    tb[i] = (12.0 * y0i + 135.0 * y1i + 108.0 * y2i + y3i) / 256.0
-                        - 3.0 / 128.0 * h * (f0i + 18.0 * f1i - 9.0 * f2i);
-                }
-                sys.rhs(x - h, &ta, &mut fa);
-                sys.rhs(x - 3.0 * h, &tb, &mut fb);
-                stats.rhs_evaluations += 2;
-                hist.copy(1, 2);
-                hist.set(1, &ta, &fa);
-                hist.set(3, &tb, &fb);
+                hist.halve(sys, x, h, [&mut ta, &mut tb, &mut fa, &mut fb], &mut stats);
                 reinit_d(&hist, h, &mut d);
                 istep = 0;
                 nvals = 4;
