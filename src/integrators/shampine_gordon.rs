@@ -103,6 +103,14 @@ enum Outcome {
     Crash,
 }
 
+/// STEP's error estimates for one attempt (block 2), read by blocks 3 and 4.
+struct Estimates {
+    erkm1: f64,
+    erk: f64,
+    err: f64,
+    knew: usize,
+}
+
 impl Step {
     fn new(n: usize, kmax: usize) -> Self {
         let mut g = [0.0; 15];
@@ -139,6 +147,28 @@ impl Step {
         self.phi[i * self.n + l]
     }
 
+    /// STEP's start (block 0 with start = true): φ₁ = f₀, order 1, h from tout and ¼√(eps/‖f₀‖).
+    fn start(&mut self, eps: f64, t0: f64, t1: f64, opts: &Options) {
+        let n = self.n;
+        let dir = (t1 - t0).signum();
+        let mut sum = 0.0;
+        for l in 0..n {
+            self.phi[n + l] = self.yp[l];
+            self.phi[2 * n + l] = 0.0;
+            sum += (self.yp[l] / self.wt[l]).powi(2);
+        }
+        let sum = sum.sqrt();
+        let mut absh = opts.h_init.unwrap_or((t1 - t0).abs()).abs().min(opts.h_max);
+        if eps < 16.0 * sum * absh * absh {
+            absh = 0.25 * (eps / sum).sqrt();
+        }
+        self.h = absh.max(4.0 * f64::EPSILON * t0.abs()) * dir;
+        self.hold = 0.0;
+        self.k = 1;
+        self.kold = 0;
+        self.phase1 = true;
+    }
+
     /// One call of STEP: take one successful step (retrying on failures). `eps` may be
     /// changed on a crash. `fixed`: no error test, no order/step change. `final_x`: when
     /// Some, the step as given ends exactly there.
@@ -172,263 +202,320 @@ impl Step {
         let mut final_x = final_x;
         loop {
             check_budget(stats, opts, self.x)?;
-            // block 1: coefficients
-            let k = self.k;
-            let (kp1, kp2) = (k + 1, k + 2);
-            if self.h != self.hold {
-                self.ns = 0;
-            }
-            if self.ns <= self.kold {
-                self.ns += 1;
-            }
-            let ns = self.ns;
-            let nsp1 = ns + 1;
-            if k >= ns {
-                self.beta[ns] = 1.0;
-                self.alpha[ns] = 1.0 / ns as f64;
-                let mut temp1 = self.h * ns as f64;
-                self.sig[nsp1] = 1.0;
-                if k >= nsp1 {
-                    for i in nsp1..=k {
-                        let im1 = i - 1;
-                        let temp2 = self.psi[im1];
-                        self.psi[im1] = temp1;
-                        self.beta[i] = self.beta[im1] * self.psi[im1] / temp2;
-                        temp1 = temp2 + self.h;
-                        self.alpha[i] = self.h / temp1;
-                        self.sig[i + 1] = i as f64 * self.alpha[i] * self.sig[i];
-                    }
-                }
-                self.psi[k] = temp1;
-                if ns <= 1 {
-                    for iq in 1..=k {
-                        self.v[iq] = 1.0 / (iq * (iq + 1)) as f64;
-                        self.w[iq] = self.v[iq];
-                    }
-                } else {
-                    if k > self.kold {
-                        self.v[k] = 1.0 / (k * kp1) as f64;
-                        if ns >= 3 {
-                            for j in 1..=ns - 2 {
-                                let i = k - j;
-                                self.v[i] -= self.alpha[j + 1] * self.v[i + 1];
-                            }
-                        }
-                    }
-                    let limit1 = kp1 - ns;
-                    let temp5 = self.alpha[ns];
-                    for iq in 1..=limit1 {
-                        self.v[iq] -= temp5 * self.v[iq + 1];
-                        self.w[iq] = self.v[iq];
-                    }
-                    self.g[nsp1] = self.w[1];
-                }
-                let nsp2 = ns + 2;
-                if kp1 >= nsp2 {
-                    for i in nsp2..=kp1 {
-                        let limit2 = kp2 - i;
-                        let temp6 = self.alpha[i - 1];
-                        for iq in 1..=limit2 {
-                            self.w[iq] -= temp6 * self.w[iq + 1];
-                        }
-                        self.g[i] = self.w[1];
-                    }
-                }
-            }
-            // block 2: predict, estimate errors at orders k, k−1, k−2
-            if k >= nsp1 {
-                for i in nsp1..=k {
-                    let b = self.beta[i];
-                    for l in 0..n {
-                        self.phi[i * n + l] *= b;
-                    }
-                }
-            }
-            for l in 0..n {
-                self.phi[kp2 * n + l] = self.ph(kp1, l);
-                self.phi[kp1 * n + l] = 0.0;
-                self.p[l] = 0.0;
-            }
-            for j in 1..=k {
-                let i = kp1 - j;
-                let gi = self.g[i];
-                for l in 0..n {
-                    self.p[l] += gi * self.ph(i, l);
-                    self.phi[i * n + l] += self.ph(i + 1, l);
-                }
-            }
-            for l in 0..n {
-                self.p[l] = y[l] + self.h * self.p[l];
-            }
-            let xold = self.x;
-            self.x = match final_x {
-                Some(xf) => xf,
-                None => xold + self.h,
-            };
-            let absh = self.h.abs();
-            sys.rhs(self.x, &self.p, &mut self.yp);
-            stats.rhs_evaluations += 1;
-            if !all_finite(&self.yp) || !all_finite(&self.p) {
-                return Err(IntegrationError::NonFinite { t: self.x, step: stats.steps + 1 });
-            }
-            let (mut erkm2, mut erkm1, mut erk) = (0.0f64, 0.0f64, 0.0f64);
-            for l in 0..n {
-                let temp3 = 1.0 / self.wt[l];
-                let temp4 = self.yp[l] - self.ph(1, l);
-                if k >= 3 {
-                    erkm2 += ((self.ph(k - 1, l) + temp4) * temp3).powi(2);
-                }
-                if k >= 2 {
-                    erkm1 += ((self.ph(k, l) + temp4) * temp3).powi(2);
-                }
-                erk += (temp4 * temp3).powi(2);
-            }
-            if k >= 3 {
-                erkm2 = absh * self.sig[k - 1] * GSTR[k - 3] * erkm2.sqrt();
-            }
-            if k >= 2 {
-                erkm1 = absh * self.sig[k] * GSTR[k - 2] * erkm1.sqrt();
-            }
-            let temp5 = absh * erk.sqrt();
-            let err = temp5 * (self.g[k] - self.g[kp1]);
-            erk = temp5 * self.sig[kp1] * GSTR[k - 1];
-            let mut knew = k;
-            if k >= 3 {
-                if erkm1.max(erkm2) <= erk {
-                    knew = k - 1;
-                }
-            } else if k == 2 && erkm1 <= 0.5 * erk {
-                knew = 1;
-            }
+            self.coefficients();
+            let xold = self.predict(sys, y, final_x, stats)?;
+            let mut est = self.estimate();
             if fixed {
-                knew = k;
+                est.knew = self.k;
             }
-            if !fixed && err > *eps {
-                // block 3: unsuccessful step
-                stats.rejected += 1;
-                self.phase1 = false;
-                self.x = xold;
+            if !fixed && est.err > *eps {
+                // the retry, with a smaller h, no longer ends on final_x
                 final_x = None;
-                for i in 1..=k {
-                    let temp1 = 1.0 / self.beta[i];
-                    for l in 0..n {
-                        self.phi[i * n + l] = temp1 * (self.ph(i, l) - self.ph(i + 1, l));
-                    }
-                }
-                if k >= 2 {
-                    for i in 2..=k {
-                        self.psi[i - 1] = self.psi[i] - self.h;
-                    }
-                }
-                ifail += 1;
-                let mut temp2 = 0.5;
-                if ifail >= 3 {
-                    if ifail > 3 && p5eps < 0.25 * erk {
-                        temp2 = (p5eps / erk).sqrt();
-                    }
-                    knew = 1;
-                }
-                self.h *= temp2;
-                self.k = knew;
-                if self.h.abs() < fouru * self.x.abs() || self.h.abs() < opts.h_min {
+                if self.reject(xold, &est, p5eps, &mut ifail, stats, opts) {
                     return Ok(Outcome::Crash);
                 }
                 continue;
             }
-            // block 4: successful step
-            self.kold = k;
-            self.hold = self.h;
-            let temp1 = self.h * self.g[kp1];
-            for l in 0..n {
-                y[l] = self.p[l] + temp1 * (self.yp[l] - self.ph(1, l));
-            }
-            sys.rhs(self.x, y, &mut self.yp);
-            stats.rhs_evaluations += 1;
-            if !all_finite(y) || !all_finite(&self.yp) {
-                return Err(IntegrationError::NonFinite { t: self.x, step: stats.steps + 1 });
-            }
-            for l in 0..n {
-                let d = self.yp[l] - self.ph(1, l);
-                self.phi[kp1 * n + l] = d;
-                self.phi[kp2 * n + l] = d - self.ph(kp2, l);
-            }
-            for i in 1..=k {
-                for l in 0..n {
-                    self.phi[i * n + l] += self.ph(kp1, l);
-                }
-            }
-            stats.steps += 1;
-            stats.last_step = absh;
-            stats.last_order = k as u32;
+            self.correct(sys, y, stats)?;
             if fixed {
                 return Ok(Outcome::Done);
             }
-            let mut erkp1 = 0.0f64;
-            if knew + 1 == k || k == self.kmax {
-                self.phase1 = false;
-            }
-            // decide the order: raise (450), lower (455) or keep (460)
-            #[derive(PartialEq)]
-            enum Ord3 {
-                Raise,
-                Lower,
-                Keep,
-            }
-            let decision = if self.phase1 {
-                Ord3::Raise
-            } else if knew + 1 == k {
-                Ord3::Lower
-            } else if kp1 > ns {
-                Ord3::Keep
-            } else {
-                for l in 0..n {
-                    erkp1 += (self.ph(kp2, l) / self.wt[l]).powi(2);
-                }
-                erkp1 = absh * GSTR[kp1 - 1] * erkp1.sqrt();
-                if k > 1 {
-                    if erkm1 <= erk.min(erkp1) {
-                        Ord3::Lower
-                    } else if erkp1 >= erk || k == self.kmax {
-                        Ord3::Keep
-                    } else {
-                        Ord3::Raise
-                    }
-                } else if erkp1 >= 0.5 * erk {
-                    Ord3::Keep
-                } else {
-                    Ord3::Raise
-                }
-            };
-            match decision {
-                Ord3::Raise => {
-                    self.k = kp1;
-                    erk = erkp1;
-                }
-                Ord3::Lower => {
-                    self.k = k - 1;
-                    erk = erkm1;
-                }
-                Ord3::Keep => {}
-            }
-            // step size for the next step
-            let mut hnew = self.h + self.h;
-            if !(self.phase1 || p5eps >= erk * 2f64.powi(self.k as i32 + 1)) {
-                hnew = self.h;
-                if p5eps < erk {
-                    let r = (p5eps / erk).powf(1.0 / (self.k + 1) as f64);
-                    hnew = absh * 0.5f64.max(0.9f64.min(r));
-                    hnew = hnew.max(fouru * self.x.abs()) * self.h.signum();
-                }
-            }
-            if hnew.abs() > opts.h_max {
-                hnew = opts.h_max * hnew.signum();
-            }
-            self.h = hnew;
+            self.next_order_and_step(&est, p5eps, opts);
             if self.k != k_at_entry {
                 stats.order_changes += 1;
             }
             return Ok(Outcome::Done);
         }
+    }
+
+    /// Block 1 of STEP: ψ, α, β, σ and the g by the v/w recurrences, while ns ≤ k.
+    fn coefficients(&mut self) {
+        let k = self.k;
+        let (kp1, kp2) = (k + 1, k + 2);
+        if self.h != self.hold {
+            self.ns = 0;
+        }
+        if self.ns <= self.kold {
+            self.ns += 1;
+        }
+        let ns = self.ns;
+        let nsp1 = ns + 1;
+        if k >= ns {
+            self.beta[ns] = 1.0;
+            self.alpha[ns] = 1.0 / ns as f64;
+            let mut temp1 = self.h * ns as f64;
+            self.sig[nsp1] = 1.0;
+            if k >= nsp1 {
+                for i in nsp1..=k {
+                    let im1 = i - 1;
+                    let temp2 = self.psi[im1];
+                    self.psi[im1] = temp1;
+                    self.beta[i] = self.beta[im1] * self.psi[im1] / temp2;
+                    temp1 = temp2 + self.h;
+                    self.alpha[i] = self.h / temp1;
+                    self.sig[i + 1] = i as f64 * self.alpha[i] * self.sig[i];
+                }
+            }
+            self.psi[k] = temp1;
+            if ns <= 1 {
+                for iq in 1..=k {
+                    self.v[iq] = 1.0 / (iq * (iq + 1)) as f64;
+                    self.w[iq] = self.v[iq];
+                }
+            } else {
+                if k > self.kold {
+                    self.v[k] = 1.0 / (k * kp1) as f64;
+                    if ns >= 3 {
+                        for j in 1..=ns - 2 {
+                            let i = k - j;
+                            self.v[i] -= self.alpha[j + 1] * self.v[i + 1];
+                        }
+                    }
+                }
+                let limit1 = kp1 - ns;
+                let temp5 = self.alpha[ns];
+                for iq in 1..=limit1 {
+                    self.v[iq] -= temp5 * self.v[iq + 1];
+                    self.w[iq] = self.v[iq];
+                }
+                self.g[nsp1] = self.w[1];
+            }
+            let nsp2 = ns + 2;
+            if kp1 >= nsp2 {
+                for i in nsp2..=kp1 {
+                    let limit2 = kp2 - i;
+                    let temp6 = self.alpha[i - 1];
+                    for iq in 1..=limit2 {
+                        self.w[iq] -= temp6 * self.w[iq + 1];
+                    }
+                    self.g[i] = self.w[1];
+                }
+            }
+        }
+    }
+
+    /// Block 2 of STEP, the prediction p = y + h Σ g_i φ*_i (φ*_i = β_i φ_i) and f^p; returns the old x.
+    fn predict<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        y: &[f64],
+        final_x: Option<f64>,
+        stats: &mut Stats,
+    ) -> Result<f64, IntegrationError> {
+        let n = self.n;
+        let k = self.k;
+        let (kp1, kp2) = (k + 1, k + 2);
+        let nsp1 = self.ns + 1;
+        if k >= nsp1 {
+            for i in nsp1..=k {
+                let b = self.beta[i];
+                for l in 0..n {
+                    self.phi[i * n + l] *= b;
+                }
+            }
+        }
+        for l in 0..n {
+            self.phi[kp2 * n + l] = self.ph(kp1, l);
+            self.phi[kp1 * n + l] = 0.0;
+            self.p[l] = 0.0;
+        }
+        for j in 1..=k {
+            let i = kp1 - j;
+            let gi = self.g[i];
+            for l in 0..n {
+                self.p[l] += gi * self.ph(i, l);
+                self.phi[i * n + l] += self.ph(i + 1, l);
+            }
+        }
+        for l in 0..n {
+            self.p[l] = y[l] + self.h * self.p[l];
+        }
+        let xold = self.x;
+        self.x = match final_x {
+            Some(xf) => xf,
+            None => xold + self.h,
+        };
+        sys.rhs(self.x, &self.p, &mut self.yp);
+        stats.rhs_evaluations += 1;
+        if !all_finite(&self.yp) || !all_finite(&self.p) {
+            return Err(IntegrationError::NonFinite { t: self.x, step: stats.steps + 1 });
+        }
+        Ok(xold)
+    }
+
+    /// Block 2 of STEP, the estimates: errors at orders k−2, k−1, k, the step error, a lower order.
+    fn estimate(&self) -> Estimates {
+        let n = self.n;
+        let k = self.k;
+        let kp1 = k + 1;
+        let absh = self.h.abs();
+        let (mut erkm2, mut erkm1, mut erk) = (0.0f64, 0.0f64, 0.0f64);
+        for l in 0..n {
+            let temp3 = 1.0 / self.wt[l];
+            let temp4 = self.yp[l] - self.ph(1, l);
+            if k >= 3 {
+                erkm2 += ((self.ph(k - 1, l) + temp4) * temp3).powi(2);
+            }
+            if k >= 2 {
+                erkm1 += ((self.ph(k, l) + temp4) * temp3).powi(2);
+            }
+            erk += (temp4 * temp3).powi(2);
+        }
+        if k >= 3 {
+            erkm2 = absh * self.sig[k - 1] * GSTR[k - 3] * erkm2.sqrt();
+        }
+        if k >= 2 {
+            erkm1 = absh * self.sig[k] * GSTR[k - 2] * erkm1.sqrt();
+        }
+        let temp5 = absh * erk.sqrt();
+        let err = temp5 * (self.g[k] - self.g[kp1]);
+        erk = temp5 * self.sig[kp1] * GSTR[k - 1];
+        let mut knew = k;
+        if k >= 3 {
+            if erkm1.max(erkm2) <= erk {
+                knew = k - 1;
+            }
+        } else if k == 2 && erkm1 <= 0.5 * erk {
+            knew = 1;
+        }
+        Estimates { erkm1, erk, err, knew }
+    }
+
+    /// Block 3 of STEP, an unsuccessful step: x, φ, ψ restored, h lowered (k = 1 from the third); true on a crash.
+    fn reject(&mut self, xold: f64, est: &Estimates, p5eps: f64, ifail: &mut u32, stats: &mut Stats, opts: &Options) -> bool {
+        let n = self.n;
+        let k = self.k;
+        let fouru = 4.0 * f64::EPSILON;
+        let mut knew = est.knew;
+        stats.rejected += 1;
+        self.phase1 = false;
+        self.x = xold;
+        for i in 1..=k {
+            let temp1 = 1.0 / self.beta[i];
+            for l in 0..n {
+                self.phi[i * n + l] = temp1 * (self.ph(i, l) - self.ph(i + 1, l));
+            }
+        }
+        if k >= 2 {
+            for i in 2..=k {
+                self.psi[i - 1] = self.psi[i] - self.h;
+            }
+        }
+        *ifail += 1;
+        let mut temp2 = 0.5;
+        if *ifail >= 3 {
+            if *ifail > 3 && p5eps < 0.25 * est.erk {
+                temp2 = (p5eps / est.erk).sqrt();
+            }
+            knew = 1;
+        }
+        self.h *= temp2;
+        self.k = knew;
+        self.h.abs() < fouru * self.x.abs() || self.h.abs() < opts.h_min
+    }
+
+    /// Block 4 of STEP: correct at order k+1 (local extrapolation), evaluate, update the differences.
+    fn correct<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, y: &mut [f64], stats: &mut Stats) -> Result<(), IntegrationError> {
+        let n = self.n;
+        let k = self.k;
+        let (kp1, kp2) = (k + 1, k + 2);
+        self.kold = k;
+        self.hold = self.h;
+        let temp1 = self.h * self.g[kp1];
+        for l in 0..n {
+            y[l] = self.p[l] + temp1 * (self.yp[l] - self.ph(1, l));
+        }
+        sys.rhs(self.x, y, &mut self.yp);
+        stats.rhs_evaluations += 1;
+        if !all_finite(y) || !all_finite(&self.yp) {
+            return Err(IntegrationError::NonFinite { t: self.x, step: stats.steps + 1 });
+        }
+        for l in 0..n {
+            let d = self.yp[l] - self.ph(1, l);
+            self.phi[kp1 * n + l] = d;
+            self.phi[kp2 * n + l] = d - self.ph(kp2, l);
+        }
+        for i in 1..=k {
+            for l in 0..n {
+                self.phi[i * n + l] += self.ph(kp1, l);
+            }
+        }
+        stats.steps += 1;
+        stats.last_step = self.h.abs();
+        stats.last_order = k as u32;
+        Ok(())
+    }
+
+    /// Block 4 of STEP after the step: the order for the next step (raise, lower or keep) and its h.
+    fn next_order_and_step(&mut self, est: &Estimates, p5eps: f64, opts: &Options) {
+        let n = self.n;
+        let k = self.k;
+        let (kp1, kp2) = (k + 1, k + 2);
+        let ns = self.ns;
+        let absh = self.h.abs();
+        let fouru = 4.0 * f64::EPSILON;
+        let (knew, erkm1, mut erk) = (est.knew, est.erkm1, est.erk);
+        let mut erkp1 = 0.0f64;
+        if knew + 1 == k || k == self.kmax {
+            self.phase1 = false;
+        }
+        // decide the order: raise (450), lower (455) or keep (460)
+        #[derive(PartialEq)]
+        enum Ord3 {
+            Raise,
+            Lower,
+            Keep,
+        }
+        let decision = if self.phase1 {
+            Ord3::Raise
+        } else if knew + 1 == k {
+            Ord3::Lower
+        } else if kp1 > ns {
+            Ord3::Keep
+        } else {
+            for l in 0..n {
+                erkp1 += (self.ph(kp2, l) / self.wt[l]).powi(2);
+            }
+            erkp1 = absh * GSTR[kp1 - 1] * erkp1.sqrt();
+            if k > 1 {
+                if erkm1 <= erk.min(erkp1) {
+                    Ord3::Lower
+                } else if erkp1 >= erk || k == self.kmax {
+                    Ord3::Keep
+                } else {
+                    Ord3::Raise
+                }
+            } else if erkp1 >= 0.5 * erk {
+                Ord3::Keep
+            } else {
+                Ord3::Raise
+            }
+        };
+        match decision {
+            Ord3::Raise => {
+                self.k = kp1;
+                erk = erkp1;
+            }
+            Ord3::Lower => {
+                self.k = k - 1;
+                erk = erkm1;
+            }
+            Ord3::Keep => {}
+        }
+        // step size for the next step
+        let mut hnew = self.h + self.h;
+        if !(self.phase1 || p5eps >= erk * 2f64.powi(self.k as i32 + 1)) {
+            hnew = self.h;
+            if p5eps < erk {
+                let r = (p5eps / erk).powf(1.0 / (self.k + 1) as f64);
+                hnew = absh * 0.5f64.max(0.9f64.min(r));
+                hnew = hnew.max(fouru * self.x.abs()) * self.h.signum();
+            }
+        }
+        if hnew.abs() > opts.h_max {
+            hnew = opts.h_max * hnew.signum();
+        }
+        self.h = hnew;
     }
 }
 
@@ -478,24 +565,7 @@ impl Integrator for ShampineGordon {
         if !update_wt(&mut st, y) {
             return Err(IntegrationError::InvalidOption("a component is zero with atol = 0 (pure relative test)".into()));
         }
-        // STEP's start (block 0 with start = true): h from the distance to tout, limited by
-        // ¼√(eps/‖f₀‖) in the weighted L2 norm.
-        let mut sum = 0.0;
-        for l in 0..n {
-            st.phi[n + l] = st.yp[l];
-            st.phi[2 * n + l] = 0.0;
-            sum += (st.yp[l] / st.wt[l]).powi(2);
-        }
-        let sum = sum.sqrt();
-        let mut absh = opts.h_init.unwrap_or((t1 - t0).abs()).abs().min(opts.h_max);
-        if eps < 16.0 * sum * absh * absh {
-            absh = 0.25 * (eps / sum).sqrt();
-        }
-        st.h = absh.max(4.0 * f64::EPSILON * t0.abs()) * dir;
-        st.hold = 0.0;
-        st.k = 1;
-        st.kold = 0;
-        st.phase1 = true;
+        st.start(eps, t0, t1, opts);
         loop {
             // shorten the step that would pass t1 (see the module docs)
             let rem = t1 - st.x;
