@@ -275,7 +275,39 @@ fn wsum(a: &[f64], ymax: &[f64]) -> f64 {
     a.iter().zip(ymax).map(|(v, m)| (v / m) * (v / m)).sum()
 }
 
+/// DIFSUB's state: the Nordsieck array and its saved copy, work vectors, YMAX, order and step control.
+struct Difsub {
+    bdf: bool,
+    n: usize,
+    eps: f64,
+    hmin: f64,
+    hmax: f64,
+    qlim: usize,
+    tq: &'static [[f64; 7]; 3],
+    /// The l vectors of orders 0..=qmax.
+    ls: Vec<Vec<f64>>,
+    z: Vec<f64>,
+    zsave: Vec<f64>,
+    e: Vec<f64>,
+    esave: Vec<f64>,
+    fy: Vec<f64>,
+    ycur: Vec<f64>,
+    del: Vec<f64>,
+    ymax: Vec<f64>,
+    t: f64,
+    h: f64,
+    q: usize,
+    /// IDOUB: steps left at this h and q before the next order and step selection.
+    idoub: usize,
+    /// DIFSUB's KFLAG counts error-test failures of the current step (−1, −3, −5 …).
+    failures: u32,
+    /// IWEVAL: the Newton matrix must be formed before the next corrector iteration
+    /// (at the start, after an order change and after a corrector failure).
+    jac_stale: bool,
+}
+
 impl Gear {
+    /// DIFSUB's driver: the checks, the start (an RK4 history at fixed steps), the steps to t1.
     #[allow(clippy::too_many_arguments)]
     fn run<P: GearProblem>(
         &self,
@@ -301,207 +333,242 @@ impl Gear {
         if fixed.is_none() && !(eps > 0.0) {
             return Err(IntegrationError::InvalidOption("gear reads its tolerance from rtol, which must be positive".into()));
         }
-        let ls: Vec<Vec<f64>> = (0..=qmax_m).map(|q| if q == 0 { vec![1.0] } else { l_vector(self.bdf, q) }).collect();
-        let tq = if self.bdf { &BDF_TQ } else { &ADAMS_TQ };
         let cols = qmax_m + 2;
-        let mut z = vec![0.0; cols * n];
-        let mut zsave = vec![0.0; cols * n];
-        let (mut e, mut esave, mut fy, mut ycur, mut del) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let mut ymax: Vec<f64> = y.iter().map(|v| v.abs().max(1.0)).collect();
-        let mut t = t0;
-        prob.rhs(t, y, &mut fy);
+        let mut st = Difsub {
+            bdf: self.bdf,
+            n,
+            eps,
+            hmin: opts.h_min.abs(),
+            hmax: opts.h_max,
+            qlim,
+            tq: if self.bdf { &BDF_TQ } else { &ADAMS_TQ },
+            ls: (0..=qmax_m).map(|q| if q == 0 { vec![1.0] } else { l_vector(self.bdf, q) }).collect(),
+            z: vec![0.0; cols * n],
+            zsave: vec![0.0; cols * n],
+            e: vec![0.0; n],
+            esave: vec![0.0; n],
+            fy: vec![0.0; n],
+            ycur: vec![0.0; n],
+            del: vec![0.0; n],
+            ymax: y.iter().map(|v| v.abs().max(1.0)).collect(),
+            t: t0,
+            h: 0.0,
+            q: 1,
+            idoub: 0,
+            failures: 0,
+            jac_stale: true,
+        };
+        prob.rhs(st.t, y, &mut st.fy);
         stats.rhs_evaluations += 1;
-        let mut q;
-        let mut h;
         if let Some(k) = fixed {
-            h = (t1 - t0) / k as f64;
-            q = qlim;
-            if k <= q as u64 {
+            st.h = (t1 - t0) / k as f64;
+            st.q = qlim;
+            if k <= st.q as u64 {
                 // all RK4
-                return rk4_only(prob, t0, t1, y, k, &mut fy, opts, stats);
+                return rk4_only(prob, t0, t1, y, k, &mut st.fy, opts, stats);
             }
-            t = fixed_start(prob, t0, h, q, y, &fy, &mut z, &mut stats)?;
+            st.t = fixed_start(prob, t0, st.h, st.q, y, &st.fy, &mut st.z, &mut stats)?;
         } else {
-            q = 1;
-            h = match opts.h_init {
+            st.h = match opts.h_init {
                 Some(hi) if hi > 0.0 => hi.min(opts.h_max),
                 _ => {
                     let mut sys = ProblemSystem { prob: &mut *prob, n };
-                    initial_step(&mut sys, t, y, &fy.clone(), dir, StartNorm::Rms { order: 1 }, opts, &mut ycur, &mut del, &mut stats)
+                    initial_step(&mut sys, st.t, y, &st.fy.clone(), dir, StartNorm::Rms { order: 1 }, opts, &mut st.ycur, &mut st.del, &mut stats)
                 }
             } * dir;
-            z[..n].copy_from_slice(y);
+            st.z[..n].copy_from_slice(y);
             for i in 0..n {
-                z[n + i] = h * fy[i];
+                st.z[n + i] = st.h * st.fy[i];
             }
         }
-        let mut idoub = q + 1;
-        // DIFSUB's KFLAG counts error-test failures of the current step (−1, −3, −5 …).
-        let mut failures = 0u32;
-        // IWEVAL: the Newton matrix must be formed before the next corrector iteration
-        // (at the start, after an order change and after a corrector failure).
-        let mut jac_stale = true;
-        let hmin = opts.h_min.abs();
-        // DIFSUB's corrector bound BND = ε·ENQ3/N, ENQ3 = 1/(2(q+2)), N the equations.
-        let neq = n as f64;
-        let mut fixed_left = fixed.map(|k| k - q as u64);
+        st.idoub = st.q + 1;
+        let mut fixed_left = fixed.map(|k| k - st.q as u64);
         loop {
-            check_budget(&stats, opts, t)?;
+            check_budget(&stats, opts, st.t)?;
             if fixed_left == Some(0) {
-                y.copy_from_slice(&z[..n]);
+                y.copy_from_slice(&st.z[..n]);
                 return Ok(stats);
             }
-            // shorten the last step (adaptive)
-            let mut last = false;
-            if fixed.is_none() {
-                let rem = t1 - t;
-                if (t + 1.01 * h - t1) * dir >= 0.0 {
-                    let r = rem / h;
-                    rescale(&mut z, n, q, r);
-                    h = rem;
-                    last = true;
-                }
-                if h.abs() < opts.h_min || h.abs() <= 4.0 * f64::EPSILON * t.abs() {
-                    return Err(IntegrationError::StepTooSmall { t, h: h.abs(), rule: RULE_TOO_SMALL });
-                }
-            } else if fixed_left == Some(1) {
-                last = true;
-            }
-            let tn = if last { t1 } else if let Some(k) = fixed { t0 + (k - fixed_left.unwrap() + 1) as f64 * h } else { t + h };
-            zsave[..(q + 1) * n].copy_from_slice(&z[..(q + 1) * n]);
-            predict(&mut z, n, q);
-            let l = &ls[q];
-            let l0 = l[0];
-            e.iter_mut().for_each(|v| *v = 0.0);
-            ycur.copy_from_slice(&z[..n]);
-            let bnd = eps * 0.5 / (q + 2) as f64 / neq;
-            let (converged, jac_fresh) = {
-                let mut it = Corrector { z: &z, e: &mut e, ycur: &mut ycur, fy: &mut fy, del: &mut del, ymax: &ymax };
-                it.run(prob, self.bdf, tn, h, l0, bnd, fixed.is_none(), &mut jac_stale, &mut stats)?
-            };
+            let last = if fixed.is_none() { st.end_point(t1, dir, opts.h_min)? } else { fixed_left == Some(1) };
+            let tn = if last { t1 } else if let Some(k) = fixed { t0 + (k - fixed_left.unwrap() + 1) as f64 * st.h } else { st.t + st.h };
+            let (converged, jac_fresh) = st.attempt(prob, tn, fixed.is_none(), &mut stats)?;
             if !converged {
-                // DIFSUB: at HMIN with a fresh matrix, give up (KFLAG = −3); a stale Newton
-                // matrix is first re-formed at the same h; Adams, or a fresh matrix, h/4.
-                stats.rejected += 1;
-                z[..(q + 1) * n].copy_from_slice(&zsave[..(q + 1) * n]);
-                if h.abs() <= hmin * 1.00001 && (!self.bdf || jac_fresh) {
-                    return Err(IntegrationError::StepTooSmall { t, h: h.abs(), rule: RULE_CORRECTOR });
-                }
-                if !self.bdf || jac_fresh {
-                    let r = 0.25f64.max(hmin / h.abs());
-                    rescale(&mut z, n, q, r);
-                    h *= r;
-                }
-                jac_stale = true;
-                idoub = q + 1;
+                st.corrector_failed(jac_fresh, &mut stats)?;
                 continue;
             }
-            let d = wsum(&e, &ymax);
-            let big_e = (tq[1][q - 1] * eps).powi(2);
+            let d = wsum(&st.e, &st.ymax);
+            let big_e = (st.tq[1][st.q - 1] * eps).powi(2);
             if fixed.is_none() && d > big_e {
-                // Error-test failure (DIFSUB KFLAG −1, −3, −5).
-                stats.rejected += 1;
-                failures += 1;
-                z[..(q + 1) * n].copy_from_slice(&zsave[..(q + 1) * n]);
-                if h.abs() <= hmin * 1.00001 {
-                    return Err(IntegrationError::StepTooSmall { t, h: h.abs(), rule: RULE_TOO_SMALL });
-                }
-                if failures >= 3 {
-                    // Third failure: order 1 with y' re-evaluated at the saved y, h kept
-                    // (KFLAG ≤ −5); already at order 1 the error is unattainable (KFLAG = −4).
-                    if q == 1 {
-                        return Err(IntegrationError::StepTooSmall { t, h: h.abs(), rule: RULE_UNATTAINABLE });
-                    }
-                    stats.order_changes += 1;
-                    q = 1;
-                    ycur.copy_from_slice(&z[..n]);
-                    prob.rhs(t, &ycur, &mut fy);
-                    stats.rhs_evaluations += 1;
-                    for i in 0..n {
-                        z[n + i] = h * fy[i];
-                    }
-                    failures = 0;
-                    idoub = q + 1;
-                    jac_stale = true;
-                    continue;
-                }
-                // First and second failure: PR1 and PR2 only (no order increase), no fixed
-                // factor: r = 1/max(PR, 10⁻⁴), within HMIN and HMAX.
-                let pr2 = 1.2 * (d / big_e).powf(0.5 / (q + 1) as f64);
-                let pr1 = pr_down(&z, n, q, &ymax, tq, eps);
-                let (newq, pr) = if pr2 > pr1 { (q - 1, pr1) } else { (q, pr2) };
-                let r = clamp_ratio(1.0 / pr.max(1e-4), h, hmin, opts.h_max);
-                if newq != q {
-                    stats.order_changes += 1;
-                    q = newq;
-                    jac_stale = true;
-                }
-                rescale(&mut z, n, q, r);
-                h *= r;
-                idoub = q + 1;
+                st.error_test_failed(prob, d, big_e, &mut stats)?;
                 continue;
             }
-            // accept: correct the Nordsieck array
-            for j in 0..=q {
-                let lj = l[j];
-                for i in 0..n {
-                    z[j * n + i] += lj * e[i];
-                }
-            }
-            failures = 0;
-            t = tn;
-            stats.steps += 1;
-            stats.last_step = h.abs();
-            stats.last_order = q as u32;
-            if !all_finite(&z[..(q + 1) * n]) {
-                return Err(IntegrationError::NonFinite { t, step: stats.steps });
-            }
-            for i in 0..n {
-                ymax[i] = ymax[i].max(z[i].abs());
-            }
+            st.accept(tn, &mut stats)?;
             if let Some(left) = fixed_left.as_mut() {
                 *left -= 1;
                 continue;
             }
             if last {
-                y.copy_from_slice(&z[..n]);
+                y.copy_from_slice(&st.z[..n]);
                 return Ok(stats);
             }
-            // order / step selection
-            idoub = idoub.saturating_sub(1);
-            if idoub == 1 && q < qlim {
-                esave.copy_from_slice(&e);
-            }
-            if idoub > 0 {
-                continue;
-            }
-            let pr2 = 1.2 * (d / big_e).powf(0.5 / (q + 1) as f64);
-            let pr3 = if q < qlim { pr_up(&e, &esave, &ymax, q, tq, eps) } else { f64::INFINITY };
-            let pr1 = pr_down(&z, n, q, &ymax, tq, eps);
-            let (newq, pr) = choose_order(q, pr1, pr2, pr3);
-            let r = 1.0 / pr.max(1e-4);
-            // Less than 10 % gain: change nothing (order included) for 10 steps.
-            idoub = 10;
-            if r < 1.1 {
-                continue;
-            }
-            let r = clamp_ratio(r, h, hmin, opts.h_max);
-            if newq == q + 1 {
-                // new column from the last correction: z_{q+1} = e·l_q/(q+1)
-                let c = l[q] / (q + 1) as f64;
-                for i in 0..n {
-                    z[(q + 1) * n + i] = c * e[i];
-                }
-            }
-            if newq != q {
-                stats.order_changes += 1;
-                q = newq;
-                jac_stale = true;
-            }
-            rescale(&mut z, n, q, r);
-            h *= r;
-            idoub = q + 1;
+            st.select_order_and_step(d, big_e, &mut stats);
         }
+    }
+}
+
+impl Difsub {
+    /// The end point (adaptive): a step passing t1, or short of it by < 1 %, rescaled onto it; too small an h stops.
+    fn end_point(&mut self, t1: f64, dir: f64, h_min: f64) -> Result<bool, IntegrationError> {
+        let mut last = false;
+        let rem = t1 - self.t;
+        if (self.t + 1.01 * self.h - t1) * dir >= 0.0 {
+            let r = rem / self.h;
+            rescale(&mut self.z, self.n, self.q, r);
+            self.h = rem;
+            last = true;
+        }
+        if self.h.abs() < h_min || self.h.abs() <= 4.0 * f64::EPSILON * self.t.abs() {
+            return Err(IntegrationError::StepTooSmall { t: self.t, h: self.h.abs(), rule: RULE_TOO_SMALL });
+        }
+        Ok(last)
+    }
+
+    /// DIFSUB's step attempt: save z, predict, iterate the corrector at tn; (converged, matrix formed).
+    fn attempt<P: GearProblem>(&mut self, prob: &mut P, tn: f64, test: bool, stats: &mut Stats) -> Result<(bool, bool), IntegrationError> {
+        let (n, q) = (self.n, self.q);
+        self.zsave[..(q + 1) * n].copy_from_slice(&self.z[..(q + 1) * n]);
+        predict(&mut self.z, n, q);
+        let l0 = self.ls[q][0];
+        self.e.iter_mut().for_each(|v| *v = 0.0);
+        self.ycur.copy_from_slice(&self.z[..n]);
+        // DIFSUB's corrector bound BND = ε·ENQ3/N, ENQ3 = 1/(2(q+2)), N the equations.
+        let neq = n as f64;
+        let bnd = self.eps * 0.5 / (q + 2) as f64 / neq;
+        let mut it = Corrector { z: &self.z, e: &mut self.e, ycur: &mut self.ycur, fy: &mut self.fy, del: &mut self.del, ymax: &self.ymax };
+        it.run(prob, self.bdf, tn, self.h, l0, bnd, test, &mut self.jac_stale, stats)
+    }
+
+    /// DIFSUB's corrector failure: the step is retried from the saved array.
+    fn corrector_failed(&mut self, jac_fresh: bool, stats: &mut Stats) -> Result<(), IntegrationError> {
+        let (n, q) = (self.n, self.q);
+        // DIFSUB: at HMIN with a fresh matrix, give up (KFLAG = −3); a stale Newton
+        // matrix is first re-formed at the same h; Adams, or a fresh matrix, h/4.
+        stats.rejected += 1;
+        self.z[..(q + 1) * n].copy_from_slice(&self.zsave[..(q + 1) * n]);
+        if self.h.abs() <= self.hmin * 1.00001 && (!self.bdf || jac_fresh) {
+            return Err(IntegrationError::StepTooSmall { t: self.t, h: self.h.abs(), rule: RULE_CORRECTOR });
+        }
+        if !self.bdf || jac_fresh {
+            let r = 0.25f64.max(self.hmin / self.h.abs());
+            rescale(&mut self.z, n, q, r);
+            self.h *= r;
+        }
+        self.jac_stale = true;
+        self.idoub = q + 1;
+        Ok(())
+    }
+
+    /// DIFSUB's error-test failure (KFLAG −1, −3, −5): stop at HMIN, order 1 at the third, else PR1/PR2.
+    fn error_test_failed<P: GearProblem>(&mut self, prob: &mut P, d: f64, big_e: f64, stats: &mut Stats) -> Result<(), IntegrationError> {
+        let (n, q) = (self.n, self.q);
+        stats.rejected += 1;
+        self.failures += 1;
+        self.z[..(q + 1) * n].copy_from_slice(&self.zsave[..(q + 1) * n]);
+        if self.h.abs() <= self.hmin * 1.00001 {
+            return Err(IntegrationError::StepTooSmall { t: self.t, h: self.h.abs(), rule: RULE_TOO_SMALL });
+        }
+        if self.failures >= 3 {
+            // Third failure: order 1 with y' re-evaluated at the saved y, h kept
+            // (KFLAG ≤ −5); already at order 1 the error is unattainable (KFLAG = −4).
+            if q == 1 {
+                return Err(IntegrationError::StepTooSmall { t: self.t, h: self.h.abs(), rule: RULE_UNATTAINABLE });
+            }
+            stats.order_changes += 1;
+            self.q = 1;
+            self.ycur.copy_from_slice(&self.z[..n]);
+            prob.rhs(self.t, &self.ycur, &mut self.fy);
+            stats.rhs_evaluations += 1;
+            for i in 0..n {
+                self.z[n + i] = self.h * self.fy[i];
+            }
+            self.failures = 0;
+            self.idoub = self.q + 1;
+            self.jac_stale = true;
+            return Ok(());
+        }
+        // First and second failure: PR1 and PR2 only (no order increase), no fixed
+        // factor: r = 1/max(PR, 10⁻⁴), within HMIN and HMAX.
+        let pr2 = 1.2 * (d / big_e).powf(0.5 / (q + 1) as f64);
+        let pr1 = pr_down(&self.z, n, q, &self.ymax, self.tq, self.eps);
+        let (newq, pr) = if pr2 > pr1 { (q - 1, pr1) } else { (q, pr2) };
+        let r = clamp_ratio(1.0 / pr.max(1e-4), self.h, self.hmin, self.hmax);
+        self.change(newq, r, stats);
+        Ok(())
+    }
+
+    /// DIFSUB's accepted step: z ← z_pred + l·e at tn, YMAX updated.
+    fn accept(&mut self, tn: f64, stats: &mut Stats) -> Result<(), IntegrationError> {
+        let (n, q) = (self.n, self.q);
+        for (j, &lj) in self.ls[q][..=q].iter().enumerate() {
+            for i in 0..n {
+                self.z[j * n + i] += lj * self.e[i];
+            }
+        }
+        self.failures = 0;
+        self.t = tn;
+        stats.steps += 1;
+        stats.last_step = self.h.abs();
+        stats.last_order = q as u32;
+        if !all_finite(&self.z[..(q + 1) * n]) {
+            return Err(IntegrationError::NonFinite { t: self.t, step: stats.steps });
+        }
+        for i in 0..n {
+            self.ymax[i] = self.ymax[i].max(self.z[i].abs());
+        }
+        Ok(())
+    }
+
+    /// DIFSUB's order and step selection once IDOUB has counted down: PR1, PR2, PR3, the 1.1 rule.
+    fn select_order_and_step(&mut self, d: f64, big_e: f64, stats: &mut Stats) {
+        let (n, q) = (self.n, self.q);
+        self.idoub = self.idoub.saturating_sub(1);
+        if self.idoub == 1 && q < self.qlim {
+            self.esave.copy_from_slice(&self.e);
+        }
+        if self.idoub > 0 {
+            return;
+        }
+        let pr2 = 1.2 * (d / big_e).powf(0.5 / (q + 1) as f64);
+        let pr3 = if q < self.qlim { pr_up(&self.e, &self.esave, &self.ymax, q, self.tq, self.eps) } else { f64::INFINITY };
+        let pr1 = pr_down(&self.z, n, q, &self.ymax, self.tq, self.eps);
+        let (newq, pr) = choose_order(q, pr1, pr2, pr3);
+        let r = 1.0 / pr.max(1e-4);
+        // Less than 10 % gain: change nothing (order included) for 10 steps.
+        self.idoub = 10;
+        if r < 1.1 {
+            return;
+        }
+        let r = clamp_ratio(r, self.h, self.hmin, self.hmax);
+        if newq == q + 1 {
+            // new column from the last correction: z_{q+1} = e·l_q/(q+1)
+            let c = self.ls[q][q] / (q + 1) as f64;
+            for i in 0..n {
+                self.z[(q + 1) * n + i] = c * self.e[i];
+            }
+        }
+        self.change(newq, r, stats);
+    }
+
+    /// DIFSUB's order and step change: new q (Newton matrix stale), z rescaled for h ← r·h, IDOUB = q + 1.
+    fn change(&mut self, newq: usize, r: f64, stats: &mut Stats) {
+        if newq != self.q {
+            stats.order_changes += 1;
+            self.q = newq;
+            self.jac_stale = true;
+        }
+        rescale(&mut self.z, self.n, self.q, r);
+        self.h *= r;
+        self.idoub = self.q + 1;
     }
 }
 
