@@ -35,7 +35,7 @@
 //!
 //! Reads rtol, atol, h_init, h_min, h_max, fixed_steps, max_steps, max_rhs, deadline.
 
-use super::{all_finite, check_budget, initial_step, StartNorm, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
+use super::{all_finite, check_budget, initial_step, StartNorm, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Run, Stats};
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
 const RULE_TOO_SMALL: &str = "ABM4 stops when its step falls below h_min or to 4 ulps of t";
@@ -133,12 +133,11 @@ impl Integrator for Abm4 {
         y: &mut [f64],
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
-        let n = y.len();
-        let mut stats = Stats { last_order: 4, ..Stats::default() };
-        if t1 == t0 {
-            return Ok(stats);
+        let mut run = Run::new(t0, t1, opts, 4);
+        if run.is_empty() {
+            return Ok(run.stats);
         }
-        let dir = (t1 - t0).signum();
+        let (n, dir) = (y.len(), run.dir);
         let fixed = super::optional_steps(opts)?;
         if fixed.is_none() && !(opts.rtol > 0.0 || opts.atol > 0.0) {
             return Err(IntegrationError::InvalidOption("rtol or atol must be positive".into()));
@@ -151,25 +150,25 @@ impl Integrator for Abm4 {
         let (mut yp, mut fp, mut yc) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut t = t0;
         sys.rhs(t, y, &mut fh[0..n]);
-        stats.rhs_evaluations += 1;
+        run.stats.rhs_evaluations += 1;
         let mut h = match (fixed, opts.h_init) {
             (Some(k), _) => (t1 - t0).abs() / k as f64,
             (None, Some(h)) if h > 0.0 => h.min(opts.h_max),
             _ => {
                 let f0 = fh[0..n].to_vec();
-                initial_step(sys, t, y, &f0, dir, StartNorm::Rms { order: 4 }, opts, &mut yp, &mut fp, &mut stats)
+                initial_step(sys, t, y, &f0, dir, StartNorm::Rms { order: 4 }, opts, &mut yp, &mut fp, &mut run.stats)
             }
         };
         if let Some(k) = fixed {
-            return fixed_run(sys, t0, t1, y, k, &mut rk, &mut fh, &mut yp, &mut fp, &mut yc, opts, stats);
+            return fixed_run(sys, t0, t1, y, k, &mut rk, &mut fh, &mut yp, &mut fp, &mut yc, opts, run.stats);
         }
         let mut valid = 1usize; // equally spaced f values in the history
         let mut since_change = 0u64;
         loop {
-            check_budget(&stats, opts, t)?;
+            run.budget(t)?;
             let remaining = (t1 - t) * dir;
             if remaining <= 0.0 {
-                return Ok(stats);
+                return Ok(run.stats);
             }
             if h < opts.h_min || h <= 4.0 * f64::EPSILON * t.abs() {
                 return Err(IntegrationError::StepTooSmall { t, h, rule: RULE_TOO_SMALL });
@@ -184,28 +183,28 @@ impl Integrator for Abm4 {
                     (h, false)
                 };
                 let s0 = slot(head, 0);
-                let est = rk.doubled(sys, t, dir * hs, y, &fh[s0..s0 + n], &mut yc, &mut fp, &mut yp, opts, &mut stats);
+                let est = rk.doubled(sys, t, dir * hs, y, &fh[s0..s0 + n], &mut yc, &mut fp, &mut yp, opts, &mut run.stats);
                 if est.is_nan() || !all_finite(y) {
-                    return Err(IntegrationError::NonFinite { t: t + dir * hs, step: stats.steps + 1 });
+                    return Err(IntegrationError::NonFinite { t: t + dir * hs, step: run.stats.steps + 1 });
                 }
                 if est > 1.0 {
                     // Rejected: back to y_n, smaller step, restart.
                     y.copy_from_slice(&yp);
-                    stats.rejected += 1;
+                    run.stats.rejected += 1;
                     h = hs * (0.9 * est.powf(-0.2)).max(0.2);
                     valid = 1;
                     since_change = 0;
                     continue;
                 }
                 t = if last { t1 } else { t + dir * hs };
-                stats.accepted(t, hs, y)?;
+                run.stats.accepted(t, hs, y)?;
                 if last {
-                    return Ok(stats);
+                    return Ok(run.stats);
                 }
                 head = (head + 1) % 4;
                 let s0 = slot(head, 0);
                 sys.rhs(t, y, &mut fh[s0..s0 + n]);
-                stats.rhs_evaluations += 1;
+                run.stats.rhs_evaluations += 1;
                 if finishing {
                     // The finishing steps have length hs ≤ h; the history no longer matters.
                     h = hs;
@@ -221,9 +220,9 @@ impl Integrator for Abm4 {
             pece_predict(&fh, head, n, hs, y, &mut yp);
             sys.rhs(tn, &yp, &mut fp);
             pece_correct(&fh, head, n, hs, y, &fp, &mut yc);
-            stats.rhs_evaluations += 1;
+            run.stats.rhs_evaluations += 1;
             if !all_finite(&yc) {
-                return Err(IntegrationError::NonFinite { t: tn, step: stats.steps + 1 });
+                return Err(IntegrationError::NonFinite { t: tn, step: run.stats.steps + 1 });
             }
             let mut est = 0.0;
             for i in 0..n {
@@ -233,7 +232,7 @@ impl Integrator for Abm4 {
             }
             est = (est / n as f64).sqrt();
             if est > 1.0 {
-                stats.rejected += 1;
+                run.stats.rejected += 1;
                 h *= (0.9 * est.powf(-0.2)).max(0.2);
                 h = h.min(opts.h_max);
                 valid = 1;
@@ -244,9 +243,9 @@ impl Integrator for Abm4 {
             head = (head + 1) % 4;
             let s0 = slot(head, 0);
             sys.rhs(tn, y, &mut fh[s0..s0 + n]);
-            stats.rhs_evaluations += 1;
+            run.stats.rhs_evaluations += 1;
             since_change += 1;
-            stats.last_step = h.abs();
+            run.stats.last_step = h.abs();
             if since_change >= 4 {
                 let grow = 0.9 * est.max(1e-300).powf(-0.2);
                 if grow >= 2.0 && h < opts.h_max {
@@ -256,7 +255,7 @@ impl Integrator for Abm4 {
                 }
             }
             t = tn;
-            stats.steps += 1;
+            run.stats.steps += 1;
         }
     }
 }

@@ -64,7 +64,7 @@
 //! With `Options::fixed_steps = Some(K)`: K macro steps of (t1 − t0)/K, each with exactly
 //! JM + 1 rows and no convergence test, so the global error is O(H^(2JM+2)) = O(H^p).
 
-use super::{all_finite, check_budget, run_fixed_steps, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
+use super::{all_finite, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Run, Stats};
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
 const RULE_TOO_SMALL: &str = "DREBS stops when a step at HMIN (h_min) fails to converge (IER = 129) or h reaches 10 ulps of the interval";
@@ -303,11 +303,11 @@ impl Integrator for BulirschStoer {
         if !(1..=6).contains(&jm) {
             return Err(IntegrationError::InvalidOption(format!("drebs: JM must be 1..=6, got {jm}")));
         }
-        let n = y.len();
-        let mut stats = Stats { last_order: 2 * (jm as u32 + 1), ..Stats::default() };
-        if t1 == t0 {
-            return Ok(stats);
+        let run = Run::new(t0, t1, opts, 2 * (jm as u32 + 1));
+        if run.is_empty() {
+            return Ok(run.stats);
         }
+        let n = y.len();
         let mut w = Work {
             n,
             zp: vec![0.0; n],
@@ -318,11 +318,8 @@ impl Integrator for BulirschStoer {
             saved: vec![0.0; SLOTS * 2 * n],
         };
         let mut ystart = vec![0.0; n];
-        let mut x = t0;
-        let dir = (t1 - t0).signum();
-
         if let Some(k) = opts.fixed_steps {
-            run_fixed_steps(k, t0, t1, y, opts, &mut stats, |x, h, y| {
+            return run.fixed_steps(k, y, |x, h, y| {
                 sys.rhs(x, y, &mut w.f0);
                 ystart.copy_from_slice(y);
                 let mut evals = 1;
@@ -334,85 +331,99 @@ impl Integrator for BulirschStoer {
                     }
                 }
                 evals
-            })?;
-            return Ok(stats);
+            });
         }
+        drebs(run, &mut w, jm, &mut ystart, sys, y)
+    }
+}
 
-        let tol = opts.rtol;
-        if tol.is_nan() || tol <= 0.0 {
-            return Err(IntegrationError::InvalidOption(format!("drebs needs rtol > 0 (got {tol})")));
+/// DREBS's adaptive run: macro steps of rows with extrapolation, halving until a row
+/// converges (this module's documentation).
+fn drebs<S: OdeSystem + ?Sized>(
+    mut run: Run,
+    w: &mut Work,
+    jm: usize,
+    ystart: &mut [f64],
+    sys: &mut S,
+    y: &mut [f64],
+) -> Result<Stats, IntegrationError> {
+    let n = y.len();
+    let (t0, t1, dir, opts) = (run.t0, run.t1, run.dir, run.opts);
+    let mut x = t0;
+    let tol = opts.rtol;
+    if tol.is_nan() || tol <= 0.0 {
+        return Err(IntegrationError::InvalidOption(format!("drebs needs rtol > 0 (got {tol})")));
+    }
+    let hmin = opts.h_min.abs();
+    let mut hbig = opts.h_init.unwrap_or((t1 - t0).abs() / 100.0).abs().min(opts.h_max);
+    if hbig.is_nan() || hbig <= 0.0 {
+        return Err(IntegrationError::InvalidOption(format!("drebs needs h_init > 0 (got {hbig})")));
+    }
+    // S (IND = 1): the largest |y_i| so far; Y: DREBS's running estimate.
+    let mut s: Vec<f64> = y.iter().map(|v| v.abs()).collect();
+    let mut s_start = vec![0.0; n];
+    let mut est = vec![0.0; n];
+    let mut prev_order = 0u32;
+    loop {
+        run.budget(x)?;
+        sys.rhs(x, y, &mut w.f0);
+        run.stats.rhs_evaluations += 1;
+        ystart.copy_from_slice(y);
+        s_start.copy_from_slice(&s);
+        est.copy_from_slice(y);
+        let mut last = false;
+        let mut h = hbig;
+        if run.reaches(x, 1.01 * h) {
+            h = (t1 - x).abs();
+            last = true;
         }
-        let hmin = opts.h_min.abs();
-        let mut hbig = opts.h_init.unwrap_or((t1 - t0).abs() / 100.0).abs().min(opts.h_max);
-        if hbig.is_nan() || hbig <= 0.0 {
-            return Err(IntegrationError::InvalidOption(format!("drebs needs h_init > 0 (got {hbig})")));
-        }
-        // S (IND = 1): the largest |y_i| so far; Y: DREBS's running estimate.
-        let mut s: Vec<f64> = y.iter().map(|v| v.abs()).collect();
-        let mut s_start = vec![0.0; n];
-        let mut est = vec![0.0; n];
-        let mut prev_order = 0u32;
-        loop {
-            check_budget(&stats, opts, x)?;
-            sys.rhs(x, y, &mut w.f0);
-            stats.rhs_evaluations += 1;
-            ystart.copy_from_slice(y);
-            s_start.copy_from_slice(&s);
-            est.copy_from_slice(y);
-            let mut last = false;
-            let mut h = hbig;
-            if (x + 1.01 * dir * h - t1) * dir >= 0.0 {
-                h = (t1 - x).abs();
-                last = true;
-            }
-            let mut bh = false;
-            // Attempts at this step (halving until a row converges).
-            let (fc, order) = loop {
-                let jumped = match w.rows(sys, x, dir * h, &ystart, jm, bh, h != hmin, tol, &mut s, &s_start, &mut est, &mut stats) {
-                    Rows::Converged { fc, order } => break (fc, order),
-                    Rows::Jumped => true,
-                    Rows::NotConverged => false,
-                };
-                // No convergence (or a jump): halve and redo.
-                if !est.iter().all(|v| v.is_finite()) && !jumped {
-                    return Err(IntegrationError::NonFinite { t: x, step: stats.steps + 1 });
-                }
-                if jumped {
-                    s.copy_from_slice(&s_start);
-                    bh = false;
-                } else {
-                    bh = !bh;
-                }
-                if h <= hmin || 0.1 * h <= f64::EPSILON * x.abs().max((t1 - t0).abs()) {
-                    return Err(IntegrationError::StepTooSmall { t: x, h, rule: RULE_TOO_SMALL });
-                }
-                stats.rejected += 1;
-                stats.halvings += 1;
-                check_budget(&stats, opts, x)?;
-                h *= 0.5;
-                last = false;
-                if h < hmin {
-                    h = hmin;
-                    bh = false;
-                }
+        let mut bh = false;
+        // Attempts at this step (halving until a row converges).
+        let (fc, order) = loop {
+            let jumped = match w.rows(sys, x, dir * h, &ystart, jm, bh, h != hmin, tol, &mut s, &s_start, &mut est, &mut run.stats) {
+                Rows::Converged { fc, order } => break (fc, order),
+                Rows::Jumped => true,
+                Rows::NotConverged => false,
             };
-            x = if last { t1 } else { x + dir * h };
-            y.copy_from_slice(&est);
-            stats.steps += 1;
-            stats.last_step = h;
-            if prev_order != 0 && order != prev_order {
-                stats.order_changes += 1;
+            // No convergence (or a jump): halve and redo.
+            if !est.iter().all(|v| v.is_finite()) && !jumped {
+                return Err(IntegrationError::NonFinite { t: x, step: run.stats.steps + 1 });
             }
-            prev_order = order;
-            stats.last_order = order;
-            if !all_finite(y) {
-                return Err(IntegrationError::NonFinite { t: x, step: stats.steps });
+            if jumped {
+                s.copy_from_slice(&s_start);
+                bh = false;
+            } else {
+                bh = !bh;
             }
-            if last {
-                return Ok(stats);
+            if h <= hmin || 0.1 * h <= f64::EPSILON * x.abs().max((t1 - t0).abs()) {
+                return Err(IntegrationError::StepTooSmall { t: x, h, rule: RULE_TOO_SMALL });
             }
-            hbig = (fc * h).min(opts.h_max);
+            run.stats.rejected += 1;
+            run.stats.halvings += 1;
+            run.budget(x)?;
+            h *= 0.5;
+            last = false;
+            if h < hmin {
+                h = hmin;
+                bh = false;
+            }
+        };
+        x = if last { t1 } else { x + dir * h };
+        y.copy_from_slice(&est);
+        run.stats.steps += 1;
+        run.stats.last_step = h;
+        if prev_order != 0 && order != prev_order {
+            run.stats.order_changes += 1;
         }
+        prev_order = order;
+        run.stats.last_order = order;
+        if !all_finite(y) {
+            return Err(IntegrationError::NonFinite { t: x, step: run.stats.steps });
+        }
+        if last {
+            return Ok(run.stats);
+        }
+        hbig = (fc * h).min(opts.h_max);
     }
 }
 

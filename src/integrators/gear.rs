@@ -67,7 +67,7 @@
 use super::abm4::Rk4Work;
 use super::dense::{lu_factor, lu_solve};
 use super::{
-    all_finite, check_budget, initial_step, StartNorm, IntegrationError, Integrator, LinearOde, MethodInfo, OdeSystem, Options, Stats,
+    all_finite, check_budget, initial_step, StartNorm, IntegrationError, Integrator, LinearOde, MethodInfo, OdeSystem, Options, Run, Stats,
 };
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
@@ -317,12 +317,11 @@ impl Gear {
         y: &mut [f64],
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
-        let n = y.len();
-        let mut stats = Stats { last_order: 1, ..Stats::default() };
-        if t1 == t0 {
-            return Ok(stats);
+        let mut run = Run::new(t0, t1, opts, 1);
+        if run.is_empty() {
+            return Ok(run.stats);
         }
-        let dir = (t1 - t0).signum();
+        let (n, dir) = (y.len(), run.dir);
         let qmax_m = self.qmax();
         let fixed = super::optional_steps(opts)?;
         let qlim = opts.max_order.unwrap_or(if fixed.is_some() { 4 } else { qmax_m });
@@ -359,21 +358,21 @@ impl Gear {
             jac_stale: true,
         };
         prob.rhs(st.t, y, &mut st.fy);
-        stats.rhs_evaluations += 1;
+        run.stats.rhs_evaluations += 1;
         if let Some(k) = fixed {
             st.h = (t1 - t0) / k as f64;
             st.q = qlim;
             if k <= st.q as u64 {
                 // all RK4
-                return rk4_only(prob, t0, t1, y, k, &mut st.fy, opts, stats);
+                return rk4_only(prob, t0, t1, y, k, &mut st.fy, opts, run.stats);
             }
-            st.t = fixed_start(prob, t0, st.h, st.q, y, &st.fy, &mut st.z, &mut stats)?;
+            st.t = fixed_start(prob, t0, st.h, st.q, y, &st.fy, &mut st.z, &mut run.stats)?;
         } else {
             st.h = match opts.h_init {
                 Some(hi) if hi > 0.0 => hi.min(opts.h_max),
                 _ => {
                     let mut sys = ProblemSystem { prob: &mut *prob, n };
-                    initial_step(&mut sys, st.t, y, &st.fy.clone(), dir, StartNorm::Rms { order: 1 }, opts, &mut st.ycur, &mut st.del, &mut stats)
+                    initial_step(&mut sys, st.t, y, &st.fy.clone(), dir, StartNorm::Rms { order: 1 }, opts, &mut st.ycur, &mut st.del, &mut run.stats)
                 }
             } * dir;
             st.z[..n].copy_from_slice(y);
@@ -384,34 +383,34 @@ impl Gear {
         st.idoub = st.q + 1;
         let mut fixed_left = fixed.map(|k| k - st.q as u64);
         loop {
-            check_budget(&stats, opts, st.t)?;
+            run.budget(st.t)?;
             if fixed_left == Some(0) {
                 y.copy_from_slice(&st.z[..n]);
-                return Ok(stats);
+                return Ok(run.stats);
             }
             let last = if fixed.is_none() { st.end_point(t1, dir, opts.h_min)? } else { fixed_left == Some(1) };
             let tn = if last { t1 } else if let Some(k) = fixed { t0 + (k - fixed_left.unwrap() + 1) as f64 * st.h } else { st.t + st.h };
-            let (converged, jac_fresh) = st.attempt(prob, tn, fixed.is_none(), &mut stats)?;
+            let (converged, jac_fresh) = st.attempt(prob, tn, fixed.is_none(), &mut run.stats)?;
             if !converged {
-                st.corrector_failed(jac_fresh, &mut stats)?;
+                st.corrector_failed(jac_fresh, &mut run.stats)?;
                 continue;
             }
             let d = wsum(&st.e, &st.ymax);
             let big_e = (st.tq[1][st.q - 1] * eps).powi(2);
             if fixed.is_none() && d > big_e {
-                st.error_test_failed(prob, d, big_e, &mut stats)?;
+                st.error_test_failed(prob, d, big_e, &mut run.stats)?;
                 continue;
             }
-            st.accept(tn, &mut stats)?;
+            st.accept(tn, &mut run.stats)?;
             if let Some(left) = fixed_left.as_mut() {
                 *left -= 1;
                 continue;
             }
             if last {
                 y.copy_from_slice(&st.z[..n]);
-                return Ok(stats);
+                return Ok(run.stats);
             }
-            st.select_order_and_step(d, big_e, &mut stats);
+            st.select_order_and_step(d, big_e, &mut run.stats);
         }
     }
 }

@@ -79,7 +79,7 @@
 //! whenever the grid hits t1 no interpolation happens.
 
 use super::erk::{Comb, ErrorEstimate, Stage, Tableau, Work};
-use super::{all_finite, check_budget, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
+use super::{all_finite, check_budget, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Run, Stats};
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
 const RULE_TOO_SMALL: &str = "DHPCG may halve its initial step h0 only ten times (IHLF = 11); a smaller h_init helps";
@@ -468,12 +468,11 @@ impl Integrator for Hamming<'_> {
         y: &mut [f64],
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
-        let n = y.len();
-        let mut stats = Stats { last_order: 4, ..Stats::default() };
-        if t1 == t0 {
-            return Ok(stats);
+        let mut run = Run::new(t0, t1, opts, 4);
+        if run.is_empty() {
+            return Ok(run.stats);
         }
-        let dir = (t1 - t0).signum();
+        let (n, dir) = (y.len(), run.dir);
         let Settings { fixed, eps, weights, h0 } = Settings::of(opts, n, t0, t1)?;
         let mut hist = History { n, head: 0, y: vec![0.0; 7 * n], f: vec![0.0; 7 * n] };
         let z = || vec![0.0; n];
@@ -483,11 +482,11 @@ impl Integrator for Hamming<'_> {
         // ---- start -------------------------------------------------------------------
         let x0 = t0;
         let fixed_h = fixed.map(|k| (t1 - t0) / k as f64);
-        let (mut h, mut ihlf) = self.start(sys, x0, y, h0, fixed_h, eps, &weights, &mut hist, &mut stats, opts)?;
+        let (mut h, mut ihlf) = self.start(sys, x0, y, h0, fixed_h, eps, &weights, &mut hist, &mut run.stats, opts)?;
         let (x1, x2, x3) = (x0 + h, x0 + 2.0 * h, x0 + 3.0 * h);
         let close = |x: f64, h: f64| ((x - t1) * dir).abs() <= 1e-9 * h.abs();
         if land_in_start(&hist, [x0, x1, x2, x3], t1, dir, h, y, &mut ynew) {
-            return Ok(stats);
+            return Ok(run.stats);
         }
 
         // ---- predictor-modifier-corrector phase ----------------------------------------
@@ -497,7 +496,7 @@ impl Integrator for Hamming<'_> {
         d.iter_mut().for_each(|v| *v = 0.0);
         let mut pc_steps: u64 = 0;
         loop {
-            check_budget(&stats, opts, x)?;
+            run.budget(x)?;
             istep += 1;
             let xn1 = match fixed {
                 Some(k) => {
@@ -515,7 +514,7 @@ impl Integrator for Hamming<'_> {
                 ynew[i] = p[i] - 112.0 / 121.0 * d[i];
             }
             sys.rhs(xn1, &ynew, &mut fm);
-            stats.rhs_evaluations += 1;
+            run.stats.rhs_evaluations += 1;
             let (y0, y2, f0, f1) = (hist.y(0), hist.y(2), hist.f(0), hist.f(1));
             for i in 0..n {
                 let c = 0.125 * (9.0 * y0[i] - y2[i] + 3.0 * hh * (fm[i] + 2.0 * f0[i] - f1[i]));
@@ -525,19 +524,19 @@ impl Integrator for Hamming<'_> {
                 delta += weights[i] * di.abs();
             }
             if !delta.is_finite() || !all_finite(&ynew) {
-                return Err(IntegrationError::NonFinite { t: xn1, step: stats.steps + 1 });
+                return Err(IntegrationError::NonFinite { t: xn1, step: run.stats.steps + 1 });
             }
             if fixed.is_none() && delta >= eps {
                 // ---- halve: interpolate two new back values, redo the step -------------
-                stats.rejected += 1;
+                run.stats.rejected += 1;
                 ihlf += 1;
                 if ihlf > 10 {
                     return Err(IntegrationError::StepTooSmall { t: x, h: h.abs(), rule: RULE_TOO_SMALL });
                 }
-                stats.halvings += 1;
+                run.stats.halvings += 1;
                 h *= 0.5;
                 self.log(|| HammingEvent::Halve { x, h_new: h.abs(), delta });
-                hist.halve(sys, x, h, [&mut ta, &mut tb, &mut fa, &mut fb], &mut stats);
+                hist.halve(sys, x, h, [&mut ta, &mut tb, &mut fa, &mut fb], &mut run.stats);
                 reinit_d(&hist, h, &mut d);
                 istep = 0;
                 nvals = 4;
@@ -546,16 +545,16 @@ impl Integrator for Hamming<'_> {
             // ---- accept ------------------------------------------------------------------
             std::mem::swap(&mut d, &mut p);
             sys.rhs(xn1, &ynew, &mut fm);
-            stats.rhs_evaluations += 1;
+            run.stats.rhs_evaluations += 1;
             if !all_finite(&fm) {
-                return Err(IntegrationError::NonFinite { t: xn1, step: stats.steps + 1 });
+                return Err(IntegrationError::NonFinite { t: xn1, step: run.stats.steps + 1 });
             }
             hist.advance();
             hist.set(0, &ynew, &fm);
             nvals = (nvals + 1).min(7);
             pc_steps += 1;
-            stats.steps += 1;
-            stats.last_step = h.abs();
+            run.stats.steps += 1;
+            run.stats.last_step = h.abs();
             self.log(|| HammingEvent::Accept { x: xn1, h: h.abs(), delta, y: ynew.clone() });
             let xold = x;
             x = xn1;
@@ -568,13 +567,13 @@ impl Integrator for Hamming<'_> {
                     hermite5([xold - h, xold, x], ys, fs, t1, &mut ynew);
                     y.copy_from_slice(&ynew);
                 }
-                return Ok(stats);
+                return Ok(run.stats);
             }
             if fixed.is_none() && delta <= 0.02 * eps && ihlf > 0 && nvals >= 7 && istep >= 4 && istep % 2 == 0 {
                 // ---- double: every other value, no evaluations ----------------------------
                 h *= 2.0;
                 ihlf -= 1;
-                stats.doublings += 1;
+                run.stats.doublings += 1;
                 istep = 0;
                 hist.copy(2, 1);
                 hist.copy(4, 2);

@@ -263,6 +263,45 @@ pub(crate) fn check_budget(
     Ok(())
 }
 
+/// One integration from t0 to t1 as the multistep and extrapolation packages (DHPCG, DRKGS,
+/// DREBS, DIFSUB, DE/STEP) run it inside their own loops: the interval and its direction,
+/// the options, the statistics, the work bounds and the shared fixed-step mode.
+pub(crate) struct Run<'o> {
+    pub t0: f64,
+    pub t1: f64,
+    pub dir: f64,
+    pub opts: &'o Options,
+    pub stats: Stats,
+}
+
+impl<'o> Run<'o> {
+    /// A run of a method whose propagated order is `order`.
+    pub fn new(t0: f64, t1: f64, opts: &'o Options, order: u32) -> Self {
+        Run { t0, t1, dir: (t1 - t0).signum(), opts, stats: Stats { last_order: order, ..Stats::default() } }
+    }
+
+    /// Nothing to integrate: t1 = t0.
+    pub fn is_empty(&self) -> bool {
+        self.t1 == self.t0
+    }
+
+    /// The work bounds at t ([`check_budget`]).
+    pub fn budget(&self, t: f64) -> Result<(), IntegrationError> {
+        check_budget(&self.stats, self.opts, t)
+    }
+
+    /// True when a span s (≥ 0) from t reaches or passes t1.
+    pub fn reaches(&self, t: f64, span: f64) -> bool {
+        (t + self.dir * span - self.t1) * self.dir >= 0.0
+    }
+
+    /// K fixed steps through [`run_fixed_steps`]; the statistics of the run.
+    pub fn fixed_steps(mut self, k: u64, y: &mut [f64], step: impl FnMut(f64, f64, &mut [f64]) -> u64) -> Result<Stats, IntegrationError> {
+        run_fixed_steps(k, self.t0, self.t1, y, self.opts, &mut self.stats, step)?;
+        Ok(self.stats)
+    }
+}
+
 /// Drive K equal steps of (t1 − t0)/K with error control off (`Options::fixed_steps`), the
 /// last one ending at t1 exactly. `step(t, h, y)` advances y from t by h (h signed) and
 /// returns the right-hand side evaluations it made. Budget and finiteness are checked as

@@ -46,7 +46,7 @@
 //! With `Options::fixed_steps = Some(K)`: K Gill steps of (t1 − t0)/K, control off,
 //! 4 evaluations per step.
 
-use super::{all_finite, check_budget, run_fixed_steps, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
+use super::{all_finite, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Run, Stats};
 use std::f64::consts::FRAC_1_SQRT_2;
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
@@ -114,135 +114,140 @@ impl Integrator for RungeKuttaGill {
         y: &mut [f64],
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
-        let n = y.len();
-        let mut stats = Stats { last_order: 4, ..Stats::default() };
-        if t1 == t0 {
-            return Ok(stats);
+        let run = Run::new(t0, t1, opts, 4);
+        if run.is_empty() {
+            return Ok(run.stats);
         }
-        let dir = (t1 - t0).signum();
-        let mut f = vec![0.0; n];
-        let mut q = vec![0.0; n];
+        let n = y.len();
         if let Some(k) = opts.fixed_steps {
-            run_fixed_steps(k, t0, t1, y, opts, &mut stats, |t, h, y| {
+            let (mut f, mut q) = (vec![0.0; n], vec![0.0; n]);
+            return run.fixed_steps(k, y, |t, h, y| {
                 sys.rhs(t, y, &mut f);
                 let mut st = Stats::default();
                 gill_step(sys, t, h, y, &mut q, &mut f, &mut st);
                 1 + st.rhs_evaluations
-            })?;
-            return Ok(stats);
+            });
         }
+        drkgs(run, sys, y)
+    }
+}
 
-        let eps = opts.rtol;
-        if eps.is_nan() || eps <= 0.0 {
-            return Err(IntegrationError::InvalidOption(format!("rkgill needs rtol > 0 (got {eps})")));
+/// DRKGS's adaptive run: pairs of Gill steps against one of twice the size, halving and
+/// doubling (this module's documentation).
+fn drkgs<S: OdeSystem + ?Sized>(mut run: Run, sys: &mut S, y: &mut [f64]) -> Result<Stats, IntegrationError> {
+    let n = y.len();
+    let (t0, t1, dir, opts) = (run.t0, run.t1, run.dir, run.opts);
+    let (mut f, mut q) = (vec![0.0; n], vec![0.0; n]);
+    let eps = opts.rtol;
+    if eps.is_nan() || eps <= 0.0 {
+        return Err(IntegrationError::InvalidOption(format!("rkgill needs rtol > 0 (got {eps})")));
+    }
+    // Weights a_i / 15 (DRKGS folds the 1/15 into the stored weights, AUX(8,·)).
+    let mut wt = vec![1.0 / (15.0 * n as f64); n];
+    if let Some(w) = &opts.weights {
+        if w.len() != n {
+            return Err(IntegrationError::InvalidOption(format!(
+                "rkgill: {} weights given for {} components",
+                w.len(),
+                n
+            )));
         }
-        // Weights a_i / 15 (DRKGS folds the 1/15 into the stored weights, AUX(8,·)).
-        let mut wt = vec![1.0 / (15.0 * n as f64); n];
-        if let Some(w) = &opts.weights {
-            if w.len() != n {
-                return Err(IntegrationError::InvalidOption(format!(
-                    "rkgill: {} weights given for {} components",
-                    w.len(),
-                    n
-                )));
-            }
-            for i in 0..n {
-                wt[i] = w[i] / 15.0;
-            }
+        for i in 0..n {
+            wt[i] = w[i] / 15.0;
         }
-        let h0 = opts.h_init.unwrap_or((t1 - t0).abs() / 16.0).abs().min(opts.h_max);
-        if h0.is_nan() || h0 <= 0.0 {
-            return Err(IntegrationError::InvalidOption(format!("rkgill needs h_init > 0 (got {h0})")));
-        }
+    }
+    let h0 = opts.h_init.unwrap_or((t1 - t0).abs() / 16.0).abs().min(opts.h_max);
+    if h0.is_nan() || h0 <= 0.0 {
+        return Err(IntegrationError::InvalidOption(format!("rkgill needs h_init > 0 (got {h0})")));
+    }
 
-        // State at the start of the current pair: y, f(t, y), q (AUX(1..3,·)).
-        let mut ys = y.to_vec();
-        let mut fs = vec![0.0; n];
-        let mut qs = vec![0.0; n];
-        let mut yhat = vec![0.0; n];
-        let mut ymid = vec![0.0; n];
-        let mut t = t0;
-        sys.rhs(t, &ys, &mut fs);
-        stats.rhs_evaluations += 1;
+    // State at the start of the current pair: y, f(t, y), q (AUX(1..3,·)).
+    let mut ys = y.to_vec();
+    let mut fs = vec![0.0; n];
+    let mut qs = vec![0.0; n];
+    let mut yhat = vec![0.0; n];
+    let mut ymid = vec![0.0; n];
+    let mut t = t0;
+    sys.rhs(t, &ys, &mut fs);
+    run.stats.rhs_evaluations += 1;
 
-        // Sub-step h (the accepted step) and IHLF = bisections of h0 it has undergone.
-        let mut h = h0;
-        let mut ihlf: i32 = 0;
-        // Sub-steps of the current size from t0 to t (DRKGS's ISTEP, in sub-step units).
-        let mut pos: u64 = 0;
-        loop {
-            // IEND: shorten the big step to end at t1 (DRKGS sets its H to xend − x, so the
-            // sub-step itself shrinks and stays so if the pair is then redone).
-            let mut iend = false;
-            if (t + 2.0 * dir * h - t1) * dir >= 0.0 {
-                h = 0.5 * (t1 - t).abs();
-                iend = true;
-            }
-            check_budget(&stats, opts, t)?;
-            // One Gill step over the big step gives ŷ.
-            yhat.copy_from_slice(&ys);
+    // Sub-step h (the accepted step) and IHLF = bisections of h0 it has undergone.
+    let mut h = h0;
+    let mut ihlf: i32 = 0;
+    // Sub-steps of the current size from t0 to t (DRKGS's ISTEP, in sub-step units).
+    let mut pos: u64 = 0;
+    loop {
+        // IEND: shorten the big step to end at t1 (DRKGS sets its H to xend − x, so the
+        // sub-step itself shrinks and stays so if the pair is then redone).
+        let mut iend = false;
+        if run.reaches(t, 2.0 * h) {
+            h = 0.5 * (t1 - t).abs();
+            iend = true;
+        }
+        run.budget(t)?;
+        // One Gill step over the big step gives ŷ.
+        yhat.copy_from_slice(&ys);
+        f.copy_from_slice(&fs);
+        q.copy_from_slice(&qs);
+        gill_step(sys, t, 2.0 * dir * h, &mut yhat, &mut q, &mut f, &mut run.stats);
+        let delta = loop {
+            // Two half steps from the start, f evaluated at the midpoint in between.
+            y.copy_from_slice(&ys);
             f.copy_from_slice(&fs);
             q.copy_from_slice(&qs);
-            gill_step(sys, t, 2.0 * dir * h, &mut yhat, &mut q, &mut f, &mut stats);
-            let delta = loop {
-                // Two half steps from the start, f evaluated at the midpoint in between.
-                y.copy_from_slice(&ys);
-                f.copy_from_slice(&fs);
-                q.copy_from_slice(&qs);
-                gill_step(sys, t, dir * h, y, &mut q, &mut f, &mut stats);
-                let tm = t + dir * h;
-                sys.rhs(tm, y, &mut f);
-                stats.rhs_evaluations += 1;
-                ymid.copy_from_slice(y);
-                let te = if iend { t1 } else { tm + dir * h };
-                gill_step(sys, tm, te - tm, y, &mut q, &mut f, &mut stats);
-                let mut delta = 0.0;
-                for i in 0..n {
-                    delta += wt[i] * (yhat[i] - y[i]).abs();
-                }
-                if !delta.is_finite() {
-                    return Err(IntegrationError::NonFinite { t, step: stats.steps + 1 });
-                }
-                if delta <= eps {
-                    break delta;
-                }
-                // Reject: the first half step is the one-step value over the halved pair.
-                if ihlf >= MAX_BISECTIONS {
-                    return Err(IntegrationError::StepTooSmall { t, h, rule: RULE_TOO_SMALL });
-                }
-                stats.rejected += 1;
-                stats.halvings += 1;
-                check_budget(&stats, opts, t)?;
-                std::mem::swap(&mut yhat, &mut ymid);
-                ihlf += 1;
-                pos *= 2;
-                h *= 0.5;
-                iend = false;
-            };
-            // Accept the pair (DRKGS hands the midpoint and the end to OUTP); f at the new
-            // point starts the next pair.
-            t = if iend { t1 } else { t + 2.0 * dir * h };
-            sys.rhs(t, y, &mut f);
-            stats.rhs_evaluations += 1;
-            if !all_finite(y) || !all_finite(&f) {
-                return Err(IntegrationError::NonFinite { t, step: stats.steps + 2 });
+            gill_step(sys, t, dir * h, y, &mut q, &mut f, &mut run.stats);
+            let tm = t + dir * h;
+            sys.rhs(tm, y, &mut f);
+            run.stats.rhs_evaluations += 1;
+            ymid.copy_from_slice(y);
+            let te = if iend { t1 } else { tm + dir * h };
+            gill_step(sys, tm, te - tm, y, &mut q, &mut f, &mut run.stats);
+            let mut delta = 0.0;
+            for i in 0..n {
+                delta += wt[i] * (yhat[i] - y[i]).abs();
             }
-            ys.copy_from_slice(y);
-            fs.copy_from_slice(&f);
-            qs.copy_from_slice(&q);
-            stats.steps += 2;
-            stats.last_step = h;
-            if iend {
-                return Ok(stats);
+            if !delta.is_finite() {
+                return Err(IntegrationError::NonFinite { t, step: run.stats.steps + 1 });
             }
-            pos += 2;
-            // Double when below h0, well inside the tolerance and on the coarser grid.
-            if ihlf > 0 && delta <= 0.02 * eps && pos % 4 == 0 {
-                ihlf -= 1;
-                pos /= 2;
-                h *= 2.0;
-                stats.doublings += 1;
+            if delta <= eps {
+                break delta;
             }
+            // Reject: the first half step is the one-step value over the halved pair.
+            if ihlf >= MAX_BISECTIONS {
+                return Err(IntegrationError::StepTooSmall { t, h, rule: RULE_TOO_SMALL });
+            }
+            run.stats.rejected += 1;
+            run.stats.halvings += 1;
+            run.budget(t)?;
+            std::mem::swap(&mut yhat, &mut ymid);
+            ihlf += 1;
+            pos *= 2;
+            h *= 0.5;
+            iend = false;
+        };
+        // Accept the pair (DRKGS hands the midpoint and the end to OUTP); f at the new
+        // point starts the next pair.
+        t = if iend { t1 } else { t + 2.0 * dir * h };
+        sys.rhs(t, y, &mut f);
+        run.stats.rhs_evaluations += 1;
+        if !all_finite(y) || !all_finite(&f) {
+            return Err(IntegrationError::NonFinite { t, step: run.stats.steps + 2 });
+        }
+        ys.copy_from_slice(y);
+        fs.copy_from_slice(&f);
+        qs.copy_from_slice(&q);
+        run.stats.steps += 2;
+        run.stats.last_step = h;
+        if iend {
+            return Ok(run.stats);
+        }
+        pos += 2;
+        // Double when below h0, well inside the tolerance and on the coarser grid.
+        if ihlf > 0 && delta <= 0.02 * eps && pos % 4 == 0 {
+            ihlf -= 1;
+            pos /= 2;
+            h *= 2.0;
+            run.stats.doublings += 1;
         }
     }
 }

@@ -49,7 +49,7 @@
 //! deadline. `Stats::order_changes` counts changes of k between steps.
 
 use super::abm4::Rk4Work;
-use super::{all_finite, check_budget, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
+use super::{all_finite, check_budget, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Run, Stats};
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
 const RULE_TOO_SMALL: &str = "DE/STEP stops (CRASH) when h falls below 4u·|x| or h_min, or the tolerance below its round-off level 2u·‖y/w‖";
@@ -528,12 +528,11 @@ impl Integrator for ShampineGordon {
         y: &mut [f64],
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
-        let n = y.len();
-        let mut stats = Stats { last_order: 1, ..Stats::default() };
-        if t1 == t0 {
-            return Ok(stats);
+        let mut run = Run::new(t0, t1, opts, 1);
+        if run.is_empty() {
+            return Ok(run.stats);
         }
-        let dir = (t1 - t0).signum();
+        let (n, dir) = (y.len(), run.dir);
         let fixed = super::optional_steps(opts)?;
         let kmax = opts.max_order.unwrap_or(if fixed.is_some() { 4 } else { 12 });
         if !(1..=12).contains(&kmax) {
@@ -542,10 +541,10 @@ impl Integrator for ShampineGordon {
         let mut st = Step::new(n, kmax);
         st.x = t0;
         sys.rhs(t0, y, &mut st.yp);
-        stats.rhs_evaluations += 1;
+        run.stats.rhs_evaluations += 1;
 
         if let Some(kf) = fixed {
-            return fixed_run(&mut st, sys, t0, t1, y, kf, opts, stats);
+            return fixed_run(&mut st, sys, t0, t1, y, kf, opts, run.stats);
         }
 
         if !(opts.rtol >= 0.0 && opts.atol >= 0.0 && opts.rtol.max(opts.atol) > 0.0) {
@@ -577,12 +576,12 @@ impl Integrator for ShampineGordon {
             } else {
                 None
             };
-            match st.step(sys, y, &mut eps, false, final_x, &mut stats, opts)? {
+            match st.step(sys, y, &mut eps, false, final_x, &mut run.stats, opts)? {
                 Outcome::Crash => return Err(IntegrationError::StepTooSmall { t: st.x, h: st.h.abs(), rule: RULE_TOO_SMALL }),
                 Outcome::Done => {}
             }
             if st.x == t1 {
-                return Ok(stats);
+                return Ok(run.stats);
             }
             if !update_wt(&mut st, y) {
                 return Err(IntegrationError::InvalidOption("a component became zero with atol = 0".into()));
