@@ -60,26 +60,23 @@ impl Sum {
         }
     }
 
-    /// out = y + f·Σ over the stages `k` (`acc` is scratch for a grouped sum).
+    /// out = y + f·Σ over the stages `k` (`acc` is scratch for a sum). The loops run over
+    /// zipped slices, so they vectorise.
     #[inline]
     fn combine(&self, k: &[Vec<f64>], y: &[f64], f: f64, acc: &mut [f64], out: &mut [f64]) {
-        match *self {
-            Sum::Stage(j) => {
-                for i in 0..out.len() {
-                    out[i] = y[i] + f * k[j][i];
-                }
-            }
+        let sum: &[f64] = match *self {
+            Sum::Stage(j) => &k[j],
             Sum::Seq(w) => {
-                for i in 0..out.len() {
-                    out[i] = y[i] + f * seq(w, k, i);
-                }
+                seq(w, k, acc);
+                acc
             }
             Sum::Grouped { eval, .. } => {
                 eval(k, acc);
-                for i in 0..out.len() {
-                    out[i] = y[i] + f * acc[i];
-                }
+                acc
             }
+        };
+        for ((o, &yi), &si) in out.iter_mut().zip(y).zip(sum) {
+            *o = yi + f * si;
         }
     }
 
@@ -87,26 +84,66 @@ impl Sum {
     fn total(&self, k: &[Vec<f64>], out: &mut [f64]) {
         match *self {
             Sum::Stage(j) => out.copy_from_slice(&k[j]),
-            Sum::Seq(w) => {
-                for i in 0..out.len() {
-                    out[i] = seq(w, k, i);
-                }
-            }
+            Sum::Seq(w) => seq(w, k, out),
             Sum::Grouped { eval, .. } => eval(k, out),
         }
     }
 }
 
-/// Σ_j w_j k_j,i in stage order from 0.0, zero weights skipped.
+/// out_i = Σ_j w_j k_j,i in stage order from 0.0, zero weights skipped: the nonzero terms
+/// gathered, then one fused pass over the components for their count (so each component
+/// sees the same operations as a plain sum over j, and the pass vectorises).
 #[inline]
-fn seq(w: &[f64], k: &[Vec<f64>], i: usize) -> f64 {
-    let mut s = 0.0;
-    for (j, &a) in w.iter().enumerate() {
-        if a != 0.0 {
-            s += a * k[j][i];
+fn seq(w: &[f64], k: &[Vec<f64>], out: &mut [f64]) {
+    const MAX: usize = 16;
+    let n = out.len();
+    let mut a = [0.0; MAX];
+    let mut ks: [&[f64]; MAX] = [&[]; MAX];
+    let mut m = 0;
+    for (j, &wj) in w.iter().enumerate() {
+        if wj != 0.0 {
+            a[m] = wj;
+            ks[m] = &k[j][..n];
+            m += 1;
         }
     }
-    s
+    match m {
+        0 => out.fill(0.0),
+        1 => fused::<1>(&a, &ks, out),
+        2 => fused::<2>(&a, &ks, out),
+        3 => fused::<3>(&a, &ks, out),
+        4 => fused::<4>(&a, &ks, out),
+        5 => fused::<5>(&a, &ks, out),
+        6 => fused::<6>(&a, &ks, out),
+        7 => fused::<7>(&a, &ks, out),
+        8 => fused::<8>(&a, &ks, out),
+        9 => fused::<9>(&a, &ks, out),
+        10 => fused::<10>(&a, &ks, out),
+        11 => fused::<11>(&a, &ks, out),
+        12 => fused::<12>(&a, &ks, out),
+        _ => {
+            out.fill(0.0);
+            for t in 0..m {
+                for (o, &kj) in out.iter_mut().zip(ks[t]) {
+                    *o += a[t] * kj;
+                }
+            }
+        }
+    }
+}
+
+/// out_i = 0.0 + a_0·k_0,i + … + a_(M−1)·k_(M−1),i, M known at compile time.
+#[inline]
+fn fused<const M: usize>(a: &[f64], ks: &[&[f64]], out: &mut [f64]) {
+    let a: [f64; M] = std::array::from_fn(|t| a[t]);
+    let ks: [&[f64]; M] = std::array::from_fn(|t| &ks[t][..out.len()]);
+    for (i, o) in out.iter_mut().enumerate() {
+        let mut s = 0.0;
+        for t in 0..M {
+            s += a[t] * ks[t][i];
+        }
+        *o = s;
+    }
 }
 
 /// y + (h·p/q)·Σ: a stage argument or the propagated value.
@@ -348,15 +385,11 @@ impl Control for Hairer {
                 }
                 (err / n as f64).sqrt()
             }
-            ErrorEstimate::Dop853 { er, b, bhh } => {
+            ErrorEstimate::Dop853 { bhh, .. } => {
                 let s = tab.stages;
                 let (mut err5, mut err3) = (0.0, 0.0);
                 for i in 0..n {
-                    let (mut e5, mut inc) = (0.0, 0.0);
-                    for j in 0..s {
-                        e5 += er[j] * w.k[j][i];
-                        inc += b[j] * w.k[j][i];
-                    }
+                    let (e5, inc) = (w.d[i], w.d3[i]);
                     let e3 = inc - bhh[0] * w.k[0][i] - bhh[1] * w.k[8][i] - bhh[2] * w.k[s - 1][i];
                     let sc = sk(i);
                     err5 += (e5 / sc) * (e5 / sc);
@@ -402,6 +435,7 @@ pub struct Work {
     pub(crate) yt: Vec<f64>,
     pub(crate) ynew: Vec<f64>,
     pub(crate) d: Vec<f64>,
+    pub(crate) d3: Vec<f64>,
     acc: Vec<f64>,
 }
 
@@ -412,6 +446,7 @@ impl Work {
             yt: vec![0.0; n],
             ynew: vec![0.0; n],
             d: vec![0.0; n],
+            d3: vec![0.0; n],
             acc: vec![0.0; n],
         }
     }
@@ -425,6 +460,26 @@ impl Work {
             sys.rhs(tr, &self.yt, &mut self.k[r + 1]);
         }
         tab.b.sum.combine(&self.k, y, tab.b.h.of(h), &mut self.acc, &mut self.ynew);
+    }
+
+    /// The error estimate's sums of the stages: the embedded difference into `d`, or DOP853's
+    /// fifth-order difference into `d` and the propagated increment Σ b_j k_j into `d3`
+    /// (every stage, zero weights included, in stage order).
+    fn differences(&mut self, tab: &Tableau) {
+        match tab.error {
+            ErrorEstimate::Embedded { e, .. } => e.total(&self.k, &mut self.d),
+            ErrorEstimate::Dop853 { er, b, .. } => {
+                for (w, out) in [(er, &mut self.d), (b, &mut self.d3)] {
+                    out.fill(0.0);
+                    for (j, &a) in w.iter().enumerate() {
+                        for (o, &kj) in out.iter_mut().zip(&self.k[j]) {
+                            *o += a * kj;
+                        }
+                    }
+                }
+            }
+            ErrorEstimate::None => {}
+        }
     }
 
     /// The stages' value y_new after [`Work::stages`].
@@ -484,10 +539,7 @@ pub fn integrate<S: OdeSystem + ?Sized, C: Control>(
     sys.rhs(t, y, &mut w.k[0]);
     stats.rhs_evaluations += 1;
     ctl.start(tab, sys, t0, t1, y, &mut w, opts, &mut stats)?;
-    let (new_slope_in_error, diff) = match tab.error {
-        ErrorEstimate::Embedded { e, new_slope, .. } => (new_slope, Some(e)),
-        _ => (false, None),
-    };
+    let new_slope_in_error = matches!(tab.error, ErrorEstimate::Embedded { new_slope: true, .. });
     let mut retry = false;
     loop {
         check_budget(&stats, opts, t)?;
@@ -499,9 +551,7 @@ pub fn integrate<S: OdeSystem + ?Sized, C: Control>(
             sys.rhs(at.tnew, &w.ynew, &mut w.k[s]);
             stats.rhs_evaluations += 1;
         }
-        if let Some(e) = diff {
-            e.total(&w.k, &mut w.d);
-        }
+        w.differences(tab);
         let err = ctl.error(tab, &w, y, &at, t, &stats)?;
         if !err.is_finite() {
             return Err(IntegrationError::NonFinite { t, step: stats.steps + 1 });

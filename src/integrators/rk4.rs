@@ -36,8 +36,10 @@ pub const TABLEAU: Tableau = Tableau {
 };
 
 fn weights(k: &[Vec<f64>], out: &mut [f64]) {
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = k[0][i] + 2.0 * (k[1][i] + k[2][i]) + k[3][i];
+    let n = out.len();
+    let (k0, k1, k2, k3) = (&k[0][..n], &k[1][..n], &k[2][..n], &k[3][..n]);
+    for i in 0..n {
+        out[i] = k0[i] + 2.0 * (k1[i] + k2[i]) + k3[i];
     }
 }
 

@@ -106,39 +106,51 @@ pub const TABLEAU: Tableau = Tableau {
 };
 
 fn row3(k: &[Vec<f64>], out: &mut [f64]) {
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = k[0][i] + 3.0 * k[1][i];
+    let n = out.len();
+    let (k0, k1) = (&k[0][..n], &k[1][..n]);
+    for i in 0..n {
+        out[i] = k0[i] + 3.0 * k1[i];
     }
 }
 
 fn row4(k: &[Vec<f64>], out: &mut [f64]) {
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = 1932.0 * k[0][i] + (7296.0 * k[2][i] - 7200.0 * k[1][i]);
+    let n = out.len();
+    let (k0, k1, k2) = (&k[0][..n], &k[1][..n], &k[2][..n]);
+    for i in 0..n {
+        out[i] = 1932.0 * k0[i] + (7296.0 * k2[i] - 7200.0 * k1[i]);
     }
 }
 
 fn row5(k: &[Vec<f64>], out: &mut [f64]) {
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = (8341.0 * k[0][i] - 845.0 * k[3][i]) + (29440.0 * k[2][i] - 32832.0 * k[1][i]);
+    let n = out.len();
+    let (k0, k1, k2, k3) = (&k[0][..n], &k[1][..n], &k[2][..n], &k[3][..n]);
+    for i in 0..n {
+        out[i] = (8341.0 * k0[i] - 845.0 * k3[i]) + (29440.0 * k2[i] - 32832.0 * k1[i]);
     }
 }
 
 fn row6(k: &[Vec<f64>], out: &mut [f64]) {
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = (-6080.0 * k[0][i] + (9295.0 * k[3][i] - 5643.0 * k[4][i])) + (41040.0 * k[1][i] - 28352.0 * k[2][i]);
+    let n = out.len();
+    let (k0, k1, k2, k3, k4) = (&k[0][..n], &k[1][..n], &k[2][..n], &k[3][..n], &k[4][..n]);
+    for i in 0..n {
+        out[i] = (-6080.0 * k0[i] + (9295.0 * k3[i] - 5643.0 * k4[i])) + (41040.0 * k1[i] - 28352.0 * k2[i]);
     }
 }
 
 fn fifth(k: &[Vec<f64>], out: &mut [f64]) {
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = (902880.0 * k[0][i] + (3855735.0 * k[3][i] - 1371249.0 * k[4][i])) + (3953664.0 * k[2][i] + 277020.0 * k[5][i]);
+    let n = out.len();
+    let (k0, k2, k3, k4, k5) = (&k[0][..n], &k[2][..n], &k[3][..n], &k[4][..n], &k[5][..n]);
+    for i in 0..n {
+        out[i] = (902880.0 * k0[i] + (3855735.0 * k3[i] - 1371249.0 * k4[i])) + (3953664.0 * k2[i] + 277020.0 * k5[i]);
     }
 }
 
 /// 752400/h times the local error estimate (RKFS's EE).
 fn difference(k: &[Vec<f64>], out: &mut [f64]) {
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = (-2090.0 * k[0][i] + (21970.0 * k[3][i] - 15048.0 * k[4][i])) + (22528.0 * k[2][i] - 27360.0 * k[5][i]);
+    let n = out.len();
+    let (k0, k2, k3, k4, k5) = (&k[0][..n], &k[2][..n], &k[3][..n], &k[4][..n], &k[5][..n]);
+    for i in 0..n {
+        out[i] = (-2090.0 * k0[i] + (21970.0 * k3[i] - 15048.0 * k4[i])) + (22528.0 * k2[i] - 27360.0 * k5[i]);
     }
 }
 
