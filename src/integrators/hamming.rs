@@ -376,6 +376,39 @@ impl<'o> Hamming<'o> {
     }
 }
 
+/// Hamming's predictor p = y₋₃ + (4h/3)(2f₀ − f₋₁ + 2f₋₂) and the modified value
+/// p − (112/121)·D. Its own function over slices of one length: inside the long driver the
+/// loop's pointers and bounds spill to the stack.
+#[inline(never)]
+fn predict(hist: &History, h: f64, d: &[f64], p: &mut [f64], ynew: &mut [f64]) {
+    let n = hist.n;
+    let (y3, f0, f1, f2) = (hist.y(3), hist.f(0), hist.f(1), hist.f(2));
+    let (d, p, ynew) = (&d[..n], &mut p[..n], &mut ynew[..n]);
+    for i in 0..n {
+        p[i] = y3[i] + 4.0 * h / 3.0 * (2.0 * f0[i] - f1[i] + 2.0 * f2[i]);
+        ynew[i] = p[i] - 112.0 / 121.0 * d[i];
+    }
+}
+
+/// Hamming's corrector c = (9y₀ − y₋₂ + 3h(f_m + 2f₀ − f₋₁))/8 with f_m the slope at the
+/// modified value, the new D = p − c (into `p`), the final value c + (9/121)·D (into
+/// `ynew`), and the test value δ = Σ w_i|D_i| it returns.
+#[inline(never)]
+fn correct(hist: &History, h: f64, fm: &[f64], weights: &[f64], p: &mut [f64], ynew: &mut [f64]) -> f64 {
+    let n = hist.n;
+    let (y0, y2, f0, f1) = (hist.y(0), hist.y(2), hist.f(0), hist.f(1));
+    let (fm, weights, p, ynew) = (&fm[..n], &weights[..n], &mut p[..n], &mut ynew[..n]);
+    let mut delta = 0.0;
+    for i in 0..n {
+        let c = 0.125 * (9.0 * y0[i] - y2[i] + 3.0 * h * (fm[i] + 2.0 * f0[i] - f1[i]));
+        let di = p[i] - c;
+        ynew[i] = c + 9.0 / 121.0 * di;
+        p[i] = di;
+        delta += weights[i] * di.abs();
+    }
+    delta
+}
+
 /// What DHPCG reads from the options: the step count (at least 3, for the start), the
 /// error bound ε = atol, the weights (1/N each by default) and the first step.
 struct Settings {
@@ -506,23 +539,10 @@ impl Integrator for Hamming<'_> {
                 None => x + h,
             };
             let hh = h;
-            let mut delta = 0.0;
-            // The history slices are taken once per step (not per component).
-            let (y3, f0, f1, f2) = (hist.y(3), hist.f(0), hist.f(1), hist.f(2));
-            for i in 0..n {
-                p[i] = y3[i] + 4.0 * hh / 3.0 * (2.0 * f0[i] - f1[i] + 2.0 * f2[i]);
-                ynew[i] = p[i] - 112.0 / 121.0 * d[i];
-            }
+            predict(&hist, hh, &d, &mut p, &mut ynew);
             sys.rhs(xn1, &ynew, &mut fm);
             run.stats.rhs_evaluations += 1;
-            let (y0, y2, f0, f1) = (hist.y(0), hist.y(2), hist.f(0), hist.f(1));
-            for i in 0..n {
-                let c = 0.125 * (9.0 * y0[i] - y2[i] + 3.0 * hh * (fm[i] + 2.0 * f0[i] - f1[i]));
-                let di = p[i] - c;
-                ynew[i] = c + 9.0 / 121.0 * di;
-                p[i] = di; // p now holds the new D
-                delta += weights[i] * di.abs();
-            }
+            let delta = correct(&hist, hh, &fm, &weights, &mut p, &mut ynew);
             if !delta.is_finite() || !all_finite(&ynew) {
                 return Err(IntegrationError::NonFinite { t: xn1, step: run.stats.steps + 1 });
             }
