@@ -40,7 +40,7 @@ impl Frac {
 pub enum Sum {
     /// One stage itself (no multiplication): y + (h·p/q)·k_j.
     Stage(usize),
-    /// Σ_j w_j k_j in stage order from 0.0, zero weights skipped.
+    /// Σ_j w_j k_j in stage order from 0.0, zero weights skipped (at most 12 nonzero).
     Seq(&'static [f64]),
     /// The package's grouping of the same terms: `eval(k, out)` writes out_i; `w` are the
     /// weights it sums, in stage order (the data its tests check the grouping against).
@@ -66,10 +66,7 @@ impl Sum {
     fn combine(&self, k: &[Vec<f64>], y: &[f64], f: f64, acc: &mut [f64], out: &mut [f64]) {
         let sum: &[f64] = match *self {
             Sum::Stage(j) => &k[j],
-            Sum::Seq(w) => {
-                seq(w, k, acc);
-                acc
-            }
+            Sum::Seq(w) => return seq(w, k, Some((y, f)), out),
             Sum::Grouped { eval, .. } => {
                 eval(k, acc);
                 acc
@@ -84,7 +81,7 @@ impl Sum {
     fn total(&self, k: &[Vec<f64>], out: &mut [f64]) {
         match *self {
             Sum::Stage(j) => out.copy_from_slice(&k[j]),
-            Sum::Seq(w) => seq(w, k, out),
+            Sum::Seq(w) => seq(w, k, None, out),
             Sum::Grouped { eval, .. } => eval(k, out),
         }
     }
@@ -94,8 +91,8 @@ impl Sum {
 /// gathered, then one fused pass over the components for their count (so each component
 /// sees the same operations as a plain sum over j, and the pass vectorises).
 #[inline]
-fn seq(w: &[f64], k: &[Vec<f64>], out: &mut [f64]) {
-    const MAX: usize = 16;
+fn seq(w: &[f64], k: &[Vec<f64>], base: Option<(&[f64], f64)>, out: &mut [f64]) {
+    const MAX: usize = 12;
     let n = out.len();
     let mut a = [0.0; MAX];
     let mut ks: [&[f64]; MAX] = [&[]; MAX];
@@ -108,41 +105,49 @@ fn seq(w: &[f64], k: &[Vec<f64>], out: &mut [f64]) {
         }
     }
     match m {
-        0 => out.fill(0.0),
-        1 => fused::<1>(&a, &ks, out),
-        2 => fused::<2>(&a, &ks, out),
-        3 => fused::<3>(&a, &ks, out),
-        4 => fused::<4>(&a, &ks, out),
-        5 => fused::<5>(&a, &ks, out),
-        6 => fused::<6>(&a, &ks, out),
-        7 => fused::<7>(&a, &ks, out),
-        8 => fused::<8>(&a, &ks, out),
-        9 => fused::<9>(&a, &ks, out),
-        10 => fused::<10>(&a, &ks, out),
-        11 => fused::<11>(&a, &ks, out),
-        12 => fused::<12>(&a, &ks, out),
-        _ => {
-            out.fill(0.0);
-            for t in 0..m {
-                for (o, &kj) in out.iter_mut().zip(ks[t]) {
-                    *o += a[t] * kj;
-                }
-            }
-        }
+        0 => fused::<0>(&a, &ks, base, out),
+        1 => fused::<1>(&a, &ks, base, out),
+        2 => fused::<2>(&a, &ks, base, out),
+        3 => fused::<3>(&a, &ks, base, out),
+        4 => fused::<4>(&a, &ks, base, out),
+        5 => fused::<5>(&a, &ks, base, out),
+        6 => fused::<6>(&a, &ks, base, out),
+        7 => fused::<7>(&a, &ks, base, out),
+        8 => fused::<8>(&a, &ks, base, out),
+        9 => fused::<9>(&a, &ks, base, out),
+        10 => fused::<10>(&a, &ks, base, out),
+        11 => fused::<11>(&a, &ks, base, out),
+        12 => fused::<12>(&a, &ks, base, out),
+        _ => unreachable!("a row of more than 12 nonzero weights"),
     }
 }
 
-/// out_i = 0.0 + a_0·k_0,i + … + a_(M−1)·k_(M−1),i, M known at compile time.
+/// out_i = y_i + f·(0.0 + a_0·k_0,i + … + a_(M−1)·k_(M−1),i) with `base` = (y, f), or
+/// the sum itself without; M known at compile time.
 #[inline]
-fn fused<const M: usize>(a: &[f64], ks: &[&[f64]], out: &mut [f64]) {
+fn fused<const M: usize>(a: &[f64], ks: &[&[f64]], base: Option<(&[f64], f64)>, out: &mut [f64]) {
+    let n = out.len();
     let a: [f64; M] = std::array::from_fn(|t| a[t]);
-    let ks: [&[f64]; M] = std::array::from_fn(|t| &ks[t][..out.len()]);
-    for (i, o) in out.iter_mut().enumerate() {
+    let ks: [&[f64]; M] = std::array::from_fn(|t| &ks[t][..n]);
+    let sum = |i: usize| {
         let mut s = 0.0;
         for t in 0..M {
             s += a[t] * ks[t][i];
         }
-        *o = s;
+        s
+    };
+    match base {
+        Some((y, f)) => {
+            let y = &y[..n];
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = y[i] + f * sum(i);
+            }
+        }
+        None => {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = sum(i);
+            }
+        }
     }
 }
 
@@ -633,6 +638,11 @@ mod tests {
     #[test]
     fn rows_sum_to_c_and_weights_have_their_order() {
         for (name, tab) in tableaux() {
+            for sum in tab.rows.iter().map(|r| r.arg.sum).chain([tab.b.sum]) {
+                if let Sum::Seq(w) = sum {
+                    assert!(w.iter().filter(|&&a| a != 0.0).count() <= 12, "{name}: a row the kernel cannot fuse");
+                }
+            }
             let c = tab.real_c();
             assert_eq!(c.len(), tab.stages, "{name}");
             for r in 1..tab.stages {
