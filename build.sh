@@ -263,7 +263,7 @@ cmd_test() {
         (cd tests/e2e && npm ci --no-audit --no-fund) || die "npm ci in tests/e2e failed"
     fi
     say "view function lengths (at most 60 lines each)"
-    node tests/e2e/view-lengths.mjs >/dev/null || { node tests/e2e/view-lengths.mjs | tail -5; die "a view function is longer than 60 lines"; }
+    node tests/e2e/view-lengths.mjs >/dev/null || { node tests/e2e/view-lengths.mjs | grep -i over; die "a view function is longer than 60 lines"; }
     say "URL codec fuzz test (10^5 links)"
     node tests/e2e/fuzz-url.mjs 100000
     say "WebAssembly against native: same steps, FTMs within 1e-12"

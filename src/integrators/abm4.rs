@@ -35,6 +35,7 @@
 //!
 //! Reads rtol, atol, h_init, h_min, h_max, fixed_steps, max_steps, max_rhs, deadline.
 
+use super::{erk, rk4};
 use super::{all_finite, check_budget, initial_step, StartNorm, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Run, Stats};
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
@@ -54,17 +55,15 @@ pub const INFO: MethodInfo = MethodInfo {
 /// ABM4 PECE.
 pub struct Abm4;
 
-/// Work space of the classic RK4 step.
+/// The classic RK4 step (the tableau of `rk4.rs` on the shared kernel) for the starts and
+/// finishing steps of ABM4, DIFSUB and DE/STEP, with its work space.
 pub(crate) struct Rk4Work {
-    k2: Vec<f64>,
-    k3: Vec<f64>,
-    k4: Vec<f64>,
-    yt: Vec<f64>,
+    rk: erk::Work,
 }
 
 impl Rk4Work {
     pub(crate) fn new(n: usize) -> Self {
-        Rk4Work { k2: vec![0.0; n], k3: vec![0.0; n], k4: vec![0.0; n], yt: vec![0.0; n] }
+        Rk4Work { rk: erk::Work::new(&rk4::TABLEAU, n) }
     }
 
     /// Step doubling: RK4 over h into `big`, two RK4 steps of h/2 over y in place (f(t, y)
@@ -104,22 +103,9 @@ impl Rk4Work {
     /// One classic RK4 step from (t, y) with f = f(t, y) given; y is advanced in place.
     /// Three evaluations.
     pub(crate) fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, y: &mut [f64], f: &[f64], stats: &mut Stats) {
-        let n = y.len();
-        for i in 0..n {
-            self.yt[i] = y[i] + 0.5 * h * f[i];
-        }
-        sys.rhs(t + 0.5 * h, &self.yt, &mut self.k2);
-        for i in 0..n {
-            self.yt[i] = y[i] + 0.5 * h * self.k2[i];
-        }
-        sys.rhs(t + 0.5 * h, &self.yt, &mut self.k3);
-        for i in 0..n {
-            self.yt[i] = y[i] + h * self.k3[i];
-        }
-        sys.rhs(t + h, &self.yt, &mut self.k4);
-        for i in 0..n {
-            y[i] += h / 6.0 * (f[i] + 2.0 * (self.k2[i] + self.k3[i]) + self.k4[i]);
-        }
+        self.rk.k0_mut().copy_from_slice(f);
+        self.rk.stages(&rk4::TABLEAU, sys, t, h, t + h, y);
+        y.copy_from_slice(self.rk.ynew());
         stats.rhs_evaluations += 3;
     }
 }

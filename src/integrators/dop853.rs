@@ -189,9 +189,10 @@ pub const TABLEAU: Tableau = Tableau {
         Stage::real(C[11], A[11].split_at(11).0),
     ],
     b: Comb::real(&B),
-    error: ErrorEstimate::Dop853 { er: &ER, b: &B, bhh: BHH },
+    error: ErrorEstimate::Dop853 { er: &ER, bhh: BHH },
     order: 8,
     end_stages_at_t1: false,
+    fixed_end_at_tn: false,
     hinit_order: 8,
 };
 

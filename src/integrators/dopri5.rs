@@ -76,6 +76,7 @@ pub const TABLEAU: Tableau = Tableau {
     error: ErrorEstimate::Embedded { e: Sum::Seq(&[E1, 0.0, E3, E4, E5, E6, E7]), q: 1.0, new_slope: true },
     order: 5,
     end_stages_at_t1: true,
+    fixed_end_at_tn: false,
     hinit_order: 5,
 };
 

@@ -319,7 +319,7 @@ impl Integrator for BulirschStoer {
         };
         let mut ystart = vec![0.0; n];
         if let Some(k) = opts.fixed_steps {
-            return run.fixed_steps(k, y, |x, h, y| {
+            return run.fixed_steps(k, y, |x, h, _tn, y| {
                 sys.rhs(x, y, &mut w.f0);
                 ystart.copy_from_slice(y);
                 let mut evals = 1;

@@ -93,10 +93,10 @@ const E: [f64; 8] = [
     -97599465000.0,
 ];
 
-/// Stage s (1-based s = 2..8): time x + c_s·h, argument y + (h/DEN)·Σ_j A_sj k_j in stage
-/// order, as DVERK's loops compute them.
+/// Stage s + 1 (s = 1..7): time x + C[s]·h, argument y + (h/DEN)·Σ_j A[s−1][j]·k_j from zero
+/// in stage order over every term, as DVERK's loops compute them.
 const fn verner_row(s: usize) -> Stage {
-    Stage { c: Frac::real(C[s]), arg: Comb { h: Frac { p: 1.0, q: DEN }, sum: Sum::Seq(A[s - 1].split_at(s).0) } }
+    Stage { c: Frac::real(C[s]), arg: Comb { h: Frac { p: 1.0, q: DEN }, sum: Sum::All(A[s - 1].split_at(s).0) } }
 }
 
 /// Verner's 6(5) pair in DVERK's integer form.
@@ -111,10 +111,11 @@ pub const TABLEAU: Tableau = Tableau {
         verner_row(6),
         verner_row(7),
     ],
-    b: Comb { h: Frac { p: 1.0, q: DEN }, sum: Sum::Seq(&B) },
-    error: ErrorEstimate::Embedded { e: Sum::Seq(&E), q: DEN, new_slope: false },
+    b: Comb { h: Frac { p: 1.0, q: DEN }, sum: Sum::All(&B) },
+    error: ErrorEstimate::Embedded { e: Sum::All(&E), q: DEN, new_slope: false },
     order: 6,
     end_stages_at_t1: false,
+    fixed_end_at_tn: false,
     hinit_order: 6,
 };
 
@@ -133,7 +134,14 @@ struct Verk {
 }
 
 impl Control for Verk {
-    const SLOPE_AFTER_LAST: bool = false;
+    const SLOPE_ON_ACCEPT: bool = false;
+
+    fn check(&self, opts: &Options) -> Result<(), IntegrationError> {
+        if opts.rtol.is_nan() || opts.rtol <= 0.0 {
+            return Err(IntegrationError::InvalidOption(format!("dverk needs rtol > 0 (got {})", opts.rtol)));
+        }
+        Ok(())
+    }
 
     fn start<S: OdeSystem + ?Sized>(
         &mut self,
@@ -147,9 +155,6 @@ impl Control for Verk {
         _stats: &mut Stats,
     ) -> Result<(), IntegrationError> {
         self.tol = opts.rtol;
-        if self.tol.is_nan() || self.tol <= 0.0 {
-            return Err(IntegrationError::InvalidOption(format!("dverk needs rtol > 0 (got {})", self.tol)));
-        }
         // DVERK's hmax = 2/scale with scale = 1 unless h_max is set.
         self.hmax = if opts.h_max.is_finite() { opts.h_max } else { 2.0 };
         self.h_init = opts.h_init;
@@ -201,10 +206,11 @@ impl Control for Verk {
 
     /// Stage 3: the fifth-order value's error per unit step in the weighted max norm,
     /// times |h| (scale = 1).
-    fn error(&mut self, _tab: &Tableau, w: &Work, y: &[f64], _at: &Attempt, _t: f64, _stats: &Stats) -> Result<f64, IntegrationError> {
+    fn error(&mut self, tab: &Tableau, w: &Work, y: &[f64], _at: &Attempt, _t: f64, _stats: &Stats) -> Result<f64, IntegrationError> {
+        let ErrorEstimate::Embedded { q, .. } = tab.error else { unreachable!("DVERK's tableau has an embedded pair") };
         let mut temp: f64 = 0.0;
         for i in 0..y.len() {
-            temp = temp.max((w.d[i] / DEN).abs() / y[i].abs().max(1.0));
+            temp = temp.max((w.d[i] / q).abs() / y[i].abs().max(1.0));
         }
         self.est = temp * self.hmag;
         Ok(self.est)
@@ -274,6 +280,20 @@ mod tests {
     }
 
     use crate::integrators::test_systems::Still;
+
+    /// DVERK checks the work bound before a step's first evaluation: on y' = 0 over [0, 10]
+    /// its 8 steps of 8 evaluations fit in max_rhs = 57 (56 made before the last step's
+    /// check), not in 56.
+    #[test]
+    fn work_bound_is_checked_before_the_first_stage() {
+        let mut y = [1.0];
+        let opts = Options { rtol: 1e-6, max_rhs: 57, ..Options::default() };
+        let st = Dverk.integrate(&mut Still, 0.0, 10.0, &mut y, &opts).unwrap();
+        assert_eq!((st.steps, st.rhs_evaluations), (8, 64));
+        let opts = Options { max_rhs: 56, ..opts };
+        let err = Dverk.integrate(&mut Still, 0.0, 10.0, &mut y, &opts).unwrap_err();
+        assert!(matches!(err, IntegrationError::MaxEvaluations { max: 56, .. }), "{err:?}");
+    }
 
     /// With a zero error estimate the step sequence follows DVERK's rules alone:
     /// hstart = hmax·tol^(1/6) = 0.2, doubling, hmax = 2, never more than half way to xend

@@ -40,8 +40,14 @@ impl Frac {
 pub enum Sum {
     /// One stage itself (no multiplication): y + (h·p/q)·k_j.
     Stage(usize),
-    /// Σ_j w_j k_j in stage order from 0.0, zero weights skipped (at most 12 nonzero).
+    /// Σ_j w_j k_j in stage order from 0.0, zero weights skipped (Hairer's loops; at most
+    /// 12 nonzero).
     Seq(&'static [f64]),
+    /// Σ_j w_j k_j in stage order from 0.0 over every weight, zeros included (DVERK's
+    /// loops: a non-finite stage reaches the sum even where its weight is zero).
+    All(&'static [f64]),
+    /// w_1 k_1 + w_2 k_2 + … written out as one expression, every weight (DHPCG's lines).
+    Terms(&'static [f64]),
     /// The package's grouping of the same terms: `eval(k, out)` writes out_i; `w` are the
     /// weights it sums, in stage order (the data its tests check the grouping against).
     Grouped { w: &'static [f64], eval: fn(&[Vec<f64>], &mut [f64]) },
@@ -56,7 +62,16 @@ impl Sum {
                 w[j] = 1.0;
                 w
             }
-            Sum::Seq(w) | Sum::Grouped { w, .. } => w.to_vec(),
+            Sum::Seq(w) | Sum::All(w) | Sum::Terms(w) | Sum::Grouped { w, .. } => w.to_vec(),
+        }
+    }
+
+    /// How a sum of weights adds its terms: (skip zero weights, start from 0.0).
+    fn order(&self) -> (bool, bool) {
+        match self {
+            Sum::Seq(_) => (true, true),
+            Sum::All(_) => (false, true),
+            _ => (false, false),
         }
     }
 
@@ -66,7 +81,7 @@ impl Sum {
     fn combine(&self, k: &[Vec<f64>], y: &[f64], f: f64, acc: &mut [f64], out: &mut [f64]) {
         let sum: &[f64] = match *self {
             Sum::Stage(j) => &k[j],
-            Sum::Seq(w) => return seq(w, k, Some((y, f)), out),
+            Sum::Seq(w) | Sum::All(w) | Sum::Terms(w) => return seq(w, self.order(), k, Some((y, f)), out),
             Sum::Grouped { eval, .. } => {
                 eval(k, acc);
                 acc
@@ -81,57 +96,57 @@ impl Sum {
     fn total(&self, k: &[Vec<f64>], out: &mut [f64]) {
         match *self {
             Sum::Stage(j) => out.copy_from_slice(&k[j]),
-            Sum::Seq(w) => seq(w, k, None, out),
+            Sum::Seq(w) | Sum::All(w) | Sum::Terms(w) => seq(w, self.order(), k, None, out),
             Sum::Grouped { eval, .. } => eval(k, out),
         }
     }
 }
 
-/// out_i = Σ_j w_j k_j,i in stage order from 0.0, zero weights skipped: the nonzero terms
-/// gathered, then one fused pass over the components for their count (so each component
-/// sees the same operations as a plain sum over j, and the pass vectorises).
+/// out_i = (y_i + f·) Σ_j w_j k_j,i in stage order (`order` = (skip zero weights, start
+/// from 0.0), see [`Sum`]): the terms gathered, then one fused pass over the components for
+/// their count, so each component sees the same operations as the package's loop or
+/// expression and the pass vectorises.
 #[inline]
-fn seq(w: &[f64], k: &[Vec<f64>], base: Option<(&[f64], f64)>, out: &mut [f64]) {
+fn seq(w: &[f64], order: (bool, bool), k: &[Vec<f64>], base: Option<(&[f64], f64)>, out: &mut [f64]) {
     const MAX: usize = 12;
     let n = out.len();
+    let (skip, zero) = order;
     let mut a = [0.0; MAX];
     let mut ks: [&[f64]; MAX] = [&[]; MAX];
     let mut m = 0;
     for (j, &wj) in w.iter().enumerate() {
-        if wj != 0.0 {
+        if !(skip && wj == 0.0) {
             a[m] = wj;
             ks[m] = &k[j][..n];
             m += 1;
         }
     }
-    match m {
-        0 => fused::<0>(&a, &ks, base, out),
-        1 => fused::<1>(&a, &ks, base, out),
-        2 => fused::<2>(&a, &ks, base, out),
-        3 => fused::<3>(&a, &ks, base, out),
-        4 => fused::<4>(&a, &ks, base, out),
-        5 => fused::<5>(&a, &ks, base, out),
-        6 => fused::<6>(&a, &ks, base, out),
-        7 => fused::<7>(&a, &ks, base, out),
-        8 => fused::<8>(&a, &ks, base, out),
-        9 => fused::<9>(&a, &ks, base, out),
-        10 => fused::<10>(&a, &ks, base, out),
-        11 => fused::<11>(&a, &ks, base, out),
-        12 => fused::<12>(&a, &ks, base, out),
-        _ => unreachable!("a row of more than 12 nonzero weights"),
+    macro_rules! fuse {
+        ($($m:literal)*) => {
+            match (m, zero) {
+                (0, _) => fused::<0, true>(&a, &ks, base, out),
+                $(($m, true) => fused::<$m, true>(&a, &ks, base, out),
+                ($m, false) => fused::<$m, false>(&a, &ks, base, out),)*
+                _ => unreachable!("a row of more than 12 terms"),
+            }
+        };
     }
+    fuse!(1 2 3 4 5 6 7 8 9 10 11 12)
 }
 
-/// out_i = y_i + f·(0.0 + a_0·k_0,i + … + a_(M−1)·k_(M−1),i) with `base` = (y, f), or
-/// the sum itself without; M known at compile time.
+/// out_i = y_i + f·S_i with `base` = (y, f), or S_i itself, where S_i = 0.0 + a_0·k_0,i
+/// + … + a_(M−1)·k_(M−1),i (Z) or a_0·k_0,i + … (not Z); M known at compile time.
 #[inline]
-fn fused<const M: usize>(a: &[f64], ks: &[&[f64]], base: Option<(&[f64], f64)>, out: &mut [f64]) {
+fn fused<const M: usize, const Z: bool>(a: &[f64], ks: &[&[f64]], base: Option<(&[f64], f64)>, out: &mut [f64]) {
     let n = out.len();
     let a: [f64; M] = std::array::from_fn(|t| a[t]);
     let ks: [&[f64]; M] = std::array::from_fn(|t| &ks[t][..n]);
     let sum = |i: usize| {
-        let mut s = 0.0;
-        for t in 0..M {
+        if M == 0 {
+            return 0.0;
+        }
+        let (mut s, first) = if Z { (0.0, 0) } else { (a[0] * ks[0][i], 1) };
+        for t in first..M {
             s += a[t] * ks[t][i];
         }
         s
@@ -191,7 +206,7 @@ pub enum ErrorEstimate {
     /// DOP853's combination of a 5th-order difference (weights `er` on the stages) and a
     /// 3rd-order one (b against `bhh` on stages 1, 9 and 12):
     /// err = |h|·err5/√(N·(err5 + 0.01·err3)).
-    Dop853 { er: &'static [f64], b: &'static [f64], bhh: [f64; 3] },
+    Dop853 { er: &'static [f64], bhh: [f64; 3] },
     /// None: fixed steps only.
     None,
 }
@@ -211,6 +226,9 @@ pub struct Tableau {
     pub end_stages_at_t1: bool,
     /// Hairer's HINIT order for the starting step.
     pub hinit_order: i32,
+    /// At fixed steps, evaluate the stages at c = 1 at the grid point the step ends on
+    /// (t1 on the last step: RK4's port) rather than at t + h.
+    pub fixed_end_at_tn: bool,
 }
 
 impl Tableau {
@@ -245,11 +263,17 @@ pub struct Attempt {
 /// ([`integrate`]) calls `start` once, then per attempt `attempt`, `error`, `passes` and
 /// `accepted` or `rejected`.
 pub trait Control {
-    /// True when the slope at the end of the last step is evaluated (Hairer's codes and
-    /// RKF45 evaluate it after every accepted step; DVERK at the start of the next one).
-    const SLOPE_AFTER_LAST: bool = true;
+    /// True when the slope at a step's end is evaluated as soon as the step is accepted,
+    /// the last one included (Hairer's codes, RKF45); false when it is evaluated at the start
+    /// of the next step, after the work-bound check, and never after the last (DVERK).
+    const SLOPE_ON_ACCEPT: bool = true;
 
-    /// Check the options and choose the first step; `w.k[0]` holds f(t0, y).
+    /// The options' checks made before any evaluation.
+    fn check(&self, _opts: &Options) -> Result<(), IntegrationError> {
+        Ok(())
+    }
+
+    /// Choose the first step; `w.k[0]` holds f(t0, y) when `SLOPE_ON_ACCEPT`.
     #[allow(clippy::too_many_arguments)]
     fn start<S: OdeSystem + ?Sized>(
         &mut self,
@@ -283,7 +307,7 @@ pub trait Control {
 }
 
 /// Hairer's step-size control (DOPRI5, DOP853; HNW I, II.4 and II.10): err in the RMS norm
-/// of d_i/sk_i with sk_i = atol + rtol·max(|y_i|, |y_new,i|) (or DOP853's estimate);
+/// of h·d_i/sk_i with sk_i = atol + rtol·max(|y_i|, |y_new,i|) (or DOP853's estimate);
 /// fac = err^expo / facold^β / safe clipped to [1/fac_max, 1/fac_min], h_new = h/fac, no
 /// growth right after a rejection, after a rejection h_new = h / min(1/fac_min,
 /// err^expo/safe); h ≤ hmax = min(h_max, |t1 − t0|); the step that would pass t1
@@ -334,6 +358,13 @@ impl Hairer {
 }
 
 impl Control for Hairer {
+    fn check(&self, opts: &Options) -> Result<(), IntegrationError> {
+        if !(opts.rtol > 0.0 || opts.atol > 0.0) {
+            return Err(IntegrationError::InvalidOption("rtol or atol must be positive".into()));
+        }
+        Ok(())
+    }
+
     fn start<S: OdeSystem + ?Sized>(
         &mut self,
         tab: &Tableau,
@@ -345,9 +376,6 @@ impl Control for Hairer {
         opts: &Options,
         stats: &mut Stats,
     ) -> Result<(), IntegrationError> {
-        if !(opts.rtol > 0.0 || opts.atol > 0.0) {
-            return Err(IntegrationError::InvalidOption("rtol or atol must be positive".into()));
-        }
         self.dir = (t1 - t0).signum();
         self.t1 = t1;
         self.tol = (opts.atol, opts.rtol);
@@ -382,10 +410,10 @@ impl Control for Hairer {
         let sk = |i: usize| atol + rtol * y[i].abs().max(w.ynew[i].abs());
         let h = at.hs;
         Ok(match tab.error {
-            ErrorEstimate::Embedded { .. } => {
+            ErrorEstimate::Embedded { q, .. } => {
                 let mut err = 0.0;
                 for i in 0..n {
-                    let v = h * w.d[i] / sk(i);
+                    let v = h * (w.d[i] / q) / sk(i);
                     err += v * v;
                 }
                 (err / n as f64).sqrt()
@@ -434,7 +462,8 @@ impl Control for Hairer {
 }
 
 /// Work space of the stage kernel, allocated once per call: the stages (and the slope at
-/// the new point), a stage argument, the new value, the error difference and a scratch row.
+/// the new point), a stage argument, the new value, the error estimate's sums (`d`, and
+/// DOP853's propagated increment `d3`) and a scratch row.
 pub struct Work {
     pub(crate) k: Vec<Vec<f64>>,
     pub(crate) yt: Vec<f64>,
@@ -473,7 +502,8 @@ impl Work {
     fn differences(&mut self, tab: &Tableau) {
         match tab.error {
             ErrorEstimate::Embedded { e, .. } => e.total(&self.k, &mut self.d),
-            ErrorEstimate::Dop853 { er, b, .. } => {
+            ErrorEstimate::Dop853 { er, .. } => {
+                let Sum::Seq(b) = tab.b.sum else { unreachable!("DOP853's weights are real coefficients") };
                 for (w, out) in [(er, &mut self.d), (b, &mut self.d3)] {
                     out.fill(0.0);
                     for (j, &a) in w.iter().enumerate() {
@@ -510,9 +540,9 @@ pub fn fixed<S: OdeSystem + ?Sized>(
 ) -> Result<Stats, IntegrationError> {
     let mut stats = Stats { last_order: tab.order, ..Stats::default() };
     let mut w = Work::new(tab, y.len());
-    run_fixed_steps(k, t0, t1, y, opts, &mut stats, |t, h, y| {
+    run_fixed_steps(k, t0, t1, y, opts, &mut stats, |t, h, tn, y| {
         sys.rhs(t, y, &mut w.k[0]);
-        w.stages(tab, sys, t, h, t + h, y);
+        w.stages(tab, sys, t, h, if tab.fixed_end_at_tn { tn } else { t + h }, y);
         y.copy_from_slice(&w.ynew);
         tab.stages as u64
     })?;
@@ -539,15 +569,26 @@ pub fn integrate<S: OdeSystem + ?Sized, C: Control>(
     let n = y.len();
     let s = tab.stages;
     let mut stats = Stats { last_order: tab.order, ..Stats::default() };
+    ctl.check(opts)?;
     let mut w = Work::new(tab, n);
     let mut t = t0;
-    sys.rhs(t, y, &mut w.k[0]);
-    stats.rhs_evaluations += 1;
+    // The slope at a step's start: evaluated now and on acceptance, or (DVERK) after the
+    // work-bound check of the step it starts.
+    let deferred = !C::SLOPE_ON_ACCEPT;
+    if !deferred {
+        sys.rhs(t, y, &mut w.k[0]);
+        stats.rhs_evaluations += 1;
+    }
     ctl.start(tab, sys, t0, t1, y, &mut w, opts, &mut stats)?;
     let new_slope_in_error = matches!(tab.error, ErrorEstimate::Embedded { new_slope: true, .. });
-    let mut retry = false;
+    let (mut retry, mut pending) = (false, deferred);
     loop {
         check_budget(&stats, opts, t)?;
+        if pending {
+            sys.rhs(t, y, &mut w.k[0]);
+            stats.rhs_evaluations += 1;
+            pending = false;
+        }
         let at = ctl.attempt(t, y, retry, opts)?;
         let tend = if at.last && tab.end_stages_at_t1 { t1 } else { t + at.hs };
         w.stages(tab, sys, t, at.hs, tend, y);
@@ -565,11 +606,15 @@ pub fn integrate<S: OdeSystem + ?Sized, C: Control>(
             let h = ctl.accepted(err);
             t = at.tnew;
             y.copy_from_slice(&w.ynew);
-            if !new_slope_in_error && (C::SLOPE_AFTER_LAST || !at.last) {
+            if new_slope_in_error {
+                w.k.swap(0, s);
+            } else if deferred {
+                pending = true;
+            } else {
                 sys.rhs(t, y, &mut w.k[s]);
                 stats.rhs_evaluations += 1;
+                w.k.swap(0, s);
             }
-            w.k.swap(0, s);
             stats.accepted(t, h, y)?;
             if at.last {
                 return Ok(stats);
@@ -633,8 +678,9 @@ mod tests {
         assert_eq!(checked, 7, "RKF45: rows 3-6, the fifth-order value and the difference; RK4: the weights");
     }
 
-    /// Rows sum to c, and the propagated weights integrate t^(q−1) exactly up to the
-    /// tableau's order (the quadrature conditions): the data each package's rows carry.
+    /// Rows sum to c, the propagated weights integrate t^(q−1) exactly up to the tableau's
+    /// order (the quadrature conditions) and no further, and an embedded difference
+    /// vanishes on polynomials below the propagated order: the data each package's rows carry.
     #[test]
     fn rows_sum_to_c_and_weights_have_their_order() {
         for (name, tab) in tableaux() {
@@ -656,10 +702,24 @@ mod tests {
             }
             let q = tab.order as i32 + 1;
             let v: f64 = b.iter().enumerate().map(|(j, w)| w * c[j].powi(q - 1)).sum();
-            if name != "dverk" && name != "dopri5" && name != "dop853" {
-                // One order more fails for these (RKF45's fifth-order value integrates t⁵
-                // inexactly; so do RK4's and Ralston's weights t⁴).
-                assert!((v - 1.0 / q as f64).abs() > 1e-6, "{name}: b exact one order beyond {}", tab.order);
+            // One degree more is not integrated exactly: the stated order is the weights' own.
+            assert!((v - 1.0 / q as f64).abs() > 1e-6, "{name}: b exact one order beyond {}", tab.order);
+            // An embedded difference integrates t^(p−1) to zero up to the lower order
+            // (its last weight on the slope at the new point, c = 1, when it uses it).
+            if let ErrorEstimate::Embedded { e, q, new_slope } = tab.error {
+                let mut ce = c.clone();
+                if new_slope {
+                    ce.push(1.0);
+                }
+                let e = e.weights();
+                assert_eq!(e.len(), ce.len(), "{name}");
+                for p in 1..tab.order as i32 {
+                    let v: f64 = e.iter().zip(&ce).map(|(w, cj)| w / q * cj.powi(p - 1)).sum();
+                    assert!(v.abs() < 1e-14, "{name}: error weights, p = {p}: {v}");
+                }
+                let p = tab.order as i32;
+                let v: f64 = e.iter().zip(&ce).map(|(w, cj)| w / q * cj.powi(p - 1)).sum();
+                assert!(v.abs() > 1e-6, "{name}: the error weights vanish at the higher order too");
             }
         }
     }

@@ -78,7 +78,7 @@
 //! at t1; the quintic gives 4e-16 (`tests/integrators_multistep.rs`). With `fixed_steps` or
 //! whenever the grid hits t1 no interpolation happens.
 
-use super::erk::{Comb, ErrorEstimate, Stage, Tableau, Work};
+use super::erk::{Comb, ErrorEstimate, Frac, Stage, Sum, Tableau, Work};
 use super::{all_finite, check_budget, IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Run, Stats};
 
 /// The rule behind [`IntegrationError::StepTooSmall`], stated in its message.
@@ -195,14 +195,20 @@ fn reinit_d(hist: &History, h: f64, d: &mut [f64]) {
 }
 
 /// Ralston's RK4 as a tableau of the explicit Runge-Kutta kernel ([`super::erk`]): the
-/// stage arguments y + (h·a21)·f and y + h·Σ a_j k_j in stage order, as DHPCG's loops.
+/// stage arguments y + (h·a21)·f and y + h·(a_1 k_1 + a_2 k_2 + …) written out, as DHPCG's
+/// lines.
 pub(crate) const RALSTON: Tableau = Tableau {
     stages: 4,
-    rows: &[Stage::real(RC2, &[RA21]), Stage::real(RC3, &[RA31, RA32]), Stage::real(1.0, &[RA41, RA42, RA43])],
-    b: Comb::real(&[RB1, RB2, RB3, RB4]),
+    rows: &[
+        Stage::real(RC2, &[RA21]),
+        Stage { c: Frac::real(RC3), arg: Comb { h: Frac::ONE, sum: Sum::Terms(&[RA31, RA32]) } },
+        Stage { c: Frac::ONE, arg: Comb { h: Frac::ONE, sum: Sum::Terms(&[RA41, RA42, RA43]) } },
+    ],
+    b: Comb { h: Frac::ONE, sum: Sum::Terms(&[RB1, RB2, RB3, RB4]) },
     error: ErrorEstimate::None,
     order: 4,
     end_stages_at_t1: false,
+    fixed_end_at_tn: false,
     hinit_order: 4,
 };
 

@@ -264,8 +264,9 @@ pub(crate) fn check_budget(
 }
 
 /// One integration from t0 to t1 as the multistep and extrapolation packages (DHPCG, DRKGS,
-/// DREBS, DIFSUB, DE/STEP) run it inside their own loops: the interval and its direction,
-/// the options, the statistics, the work bounds and the shared fixed-step mode.
+/// DREBS, DIFSUB, DE/STEP) and ABM4 run it inside their own loops: the interval and its
+/// direction, the options, the statistics and the work bounds; DRKGS and DREBS also take
+/// the reach-t1 test and the shared fixed-step mode from it.
 pub(crate) struct Run<'o> {
     pub t0: f64,
     pub t1: f64,
@@ -296,14 +297,20 @@ impl<'o> Run<'o> {
     }
 
     /// K fixed steps through [`run_fixed_steps`]; the statistics of the run.
-    pub fn fixed_steps(mut self, k: u64, y: &mut [f64], step: impl FnMut(f64, f64, &mut [f64]) -> u64) -> Result<Stats, IntegrationError> {
+    pub fn fixed_steps(
+        mut self,
+        k: u64,
+        y: &mut [f64],
+        step: impl FnMut(f64, f64, f64, &mut [f64]) -> u64,
+    ) -> Result<Stats, IntegrationError> {
         run_fixed_steps(k, self.t0, self.t1, y, self.opts, &mut self.stats, step)?;
         Ok(self.stats)
     }
 }
 
 /// Drive K equal steps of (t1 − t0)/K with error control off (`Options::fixed_steps`), the
-/// last one ending at t1 exactly. `step(t, h, y)` advances y from t by h (h signed) and
+/// last one ending at t1 exactly. `step(t, h, tn, y)` advances y from t by h (h signed) to
+/// the grid point tn and
 /// returns the right-hand side evaluations it made. Budget and finiteness are checked as
 /// in the adaptive loops.
 pub(crate) fn run_fixed_steps(
@@ -313,7 +320,7 @@ pub(crate) fn run_fixed_steps(
     y: &mut [f64],
     opts: &Options,
     stats: &mut Stats,
-    mut step: impl FnMut(f64, f64, &mut [f64]) -> u64,
+    mut step: impl FnMut(f64, f64, f64, &mut [f64]) -> u64,
 ) -> Result<(), IntegrationError> {
     if k == 0 {
         return Err(IntegrationError::InvalidOption("steps must be at least 1".into()));
@@ -323,7 +330,7 @@ pub(crate) fn run_fixed_steps(
     for j in 0..k {
         check_budget(stats, opts, t)?;
         let tn = if j + 1 == k { t1 } else { t0 + (j + 1) as f64 * h };
-        stats.rhs_evaluations += step(t, tn - t, y);
+        stats.rhs_evaluations += step(t, tn - t, tn, y);
         stats.accepted(tn, (tn - t).abs(), y)?;
         t = tn;
     }

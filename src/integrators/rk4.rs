@@ -2,8 +2,9 @@
 //!
 //! Kutta (1901); tableau c = (0, ½, ½, 1), b = (1/6, 1/3, 1/3, 1/6). Reads
 //! `Options::fixed_steps` (K, required); four evaluations per step, through the shared fixed-step
-//! mode of [`super::erk`]. The last step is taken to `t1` itself, so the end point carries no
-//! accumulated rounding of t.
+//! mode of [`super::erk`], the fourth stage at the grid point the step ends on. The last step
+//! is taken to `t1` itself, so the end point carries no accumulated rounding of t. The
+//! statistics' last step is its size |h|, as for every method.
 
 use super::erk::{self, Comb, ErrorEstimate, Frac, Stage, Sum, Tableau};
 use super::{IntegrationError, Integrator, MethodInfo, OdeSystem, Options, Stats};
@@ -32,6 +33,7 @@ pub const TABLEAU: Tableau = Tableau {
     error: ErrorEstimate::None,
     order: 4,
     end_stages_at_t1: false,
+    fixed_end_at_tn: true,
     hinit_order: 4,
 };
 
@@ -57,5 +59,36 @@ impl Integrator for Rk4 {
     ) -> Result<Stats, IntegrationError> {
         let k = super::required_steps(opts, "rk4")?;
         erk::fixed(&TABLEAU, sys, k, t0, t1, y, opts)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Records the times f is evaluated at.
+    struct Times(Vec<f64>);
+    impl OdeSystem for Times {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, t: f64, _y: &[f64], dy: &mut [f64]) {
+            self.0.push(t);
+            dy[0] = 1.0;
+        }
+    }
+
+    /// The fourth stage is evaluated at the grid point itself (t1 on the last step), not
+    /// at t + (t1 − t), which rounds differently here.
+    #[test]
+    fn last_stage_at_the_grid_point() {
+        let (t0, t1) = (-6.73, 2.18);
+        assert_ne!(t0 + (t1 - t0), t1, "the case must tell the two apart");
+        let mut sys = Times(vec![]);
+        let mut y = [0.0];
+        let st = Rk4.integrate(&mut sys, t0, t1, &mut y, &Options { fixed_steps: Some(1), ..Options::default() }).unwrap();
+        assert_eq!(st.rhs_evaluations, 4);
+        assert_eq!(sys.0, vec![t0, t0 + 0.5 * (t1 - t0), t0 + 0.5 * (t1 - t0), t1]);
+        assert_eq!(y[0], t1 - t0);
     }
 }

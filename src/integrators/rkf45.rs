@@ -102,6 +102,7 @@ pub const TABLEAU: Tableau = Tableau {
     },
     order: 5,
     end_stages_at_t1: false,
+    fixed_end_at_tn: false,
     hinit_order: 5,
 };
 

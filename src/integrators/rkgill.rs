@@ -121,7 +121,7 @@ impl Integrator for RungeKuttaGill {
         let n = y.len();
         if let Some(k) = opts.fixed_steps {
             let (mut f, mut q) = (vec![0.0; n], vec![0.0; n]);
-            return run.fixed_steps(k, y, |t, h, y| {
+            return run.fixed_steps(k, y, |t, h, _tn, y| {
                 sys.rhs(t, y, &mut f);
                 let mut st = Stats::default();
                 gill_step(sys, t, h, y, &mut q, &mut f, &mut st);
