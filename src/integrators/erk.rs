@@ -474,14 +474,18 @@ pub struct Work {
 }
 
 impl Work {
+    /// Buffers for `tab` on n components; the error sums and the scratch row only when the
+    /// tableau uses them.
     pub fn new(tab: &Tableau, n: usize) -> Self {
+        let grouped = tab.rows.iter().map(|r| r.arg.sum).chain([tab.b.sum]).any(|s| matches!(s, Sum::Grouped { .. }));
+        let sized = |used: bool| if used { vec![0.0; n] } else { Vec::new() };
         Work {
             k: (0..=tab.stages).map(|_| vec![0.0; n]).collect(),
             yt: vec![0.0; n],
             ynew: vec![0.0; n],
-            d: vec![0.0; n],
-            d3: vec![0.0; n],
-            acc: vec![0.0; n],
+            d: sized(!matches!(tab.error, ErrorEstimate::None)),
+            d3: sized(matches!(tab.error, ErrorEstimate::Dop853 { .. })),
+            acc: sized(grouped),
         }
     }
 

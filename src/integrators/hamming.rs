@@ -261,6 +261,7 @@ impl<'o> Hamming<'o> {
     /// step; the Adams-Moulton, Simpson and Simpson-3/8 refinements, each followed by a
     /// fresh f. Leaves y₀..y₃ and f₀..f₃ in `hist` (slots 3..0); returns (h, IHLF).
     #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
     fn start<S: OdeSystem + ?Sized>(
         &mut self,
         sys: &mut S,
