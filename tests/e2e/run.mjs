@@ -360,6 +360,52 @@ const tests = {
     await context.close();
   },
 
+  async 'the address bar is the state: a pasted link, Back and Forward show their view and numbers'({ browser, url }) {
+    const first = '#v=1&view=result&preset=hover';
+    const second = '#v=1&view=result&preset=paper-nearest&p.mu=0.15';
+    // The numbers each link gives in a page opened with it.
+    const numbers = async (hash) => {
+      const fresh = await openPage(browser, url, { hash });
+      check((await resultDone(fresh.page)).startsWith('Done'), `${hash} did not compute`);
+      const ex = JSON.stringify((await pageReport(fresh.page)).exponents);
+      await fresh.context.close();
+      return ex;
+    };
+    const [exFirst, exSecond] = [await numbers(first), await numbers(second)];
+    check(exFirst !== exSecond, 'the two links must give different numbers');
+    const { page, context, problems } = await openPage(browser, url, { hash: first });
+    const shows = async (view, ex, what) => {
+      await page.waitForFunction(([v, w]) => {
+        if (document.getElementById(`view-${v}`).hidden) return false;
+        try {
+          return /^Done/.test(document.getElementById('result-status').textContent)
+            && JSON.stringify(JSON.parse(document.getElementById('raw-json').textContent).exponents) === w;
+        } catch { return false; }
+      }, [view, ex], { timeout: 180_000 }).catch(() => { throw new Failure(`${what}: the ${view} view with the link's numbers did not come (${page.url()})`); });
+    };
+    await shows('result', exFirst, 'the opened link');
+    // A second link pasted into the same tab.
+    await page.evaluate((h) => { location.hash = h; }, second);
+    await shows('result', exSecond, 'the pasted link');
+    check(await page.locator('#f-p\\.mu').inputValue() === '0.15' && await page.locator('#f-preset').inputValue() === 'paper-nearest', 'the form does not show the pasted link');
+    // A view change is a history entry: Back returns to it, then to the first link.
+    await page.click('#tab-model');
+    check(!page.url().includes('view=result') && !(await page.locator('#view-model').isHidden()), `the tab did not switch: ${page.url()}`);
+    await page.evaluate(() => history.back());
+    await shows('result', exSecond, 'Back from the tab');
+    await page.evaluate(() => history.back());
+    await shows('result', exFirst, 'Back to the first link');
+    check(await page.locator('#f-preset').inputValue() === 'hover', 'Back does not restore the form');
+    await page.evaluate(() => history.forward());
+    await shows('result', exSecond, 'Forward to the pasted link');
+    await page.evaluate(() => history.forward());
+    await page.waitForFunction(() => !document.getElementById('view-model').hidden, null, { timeout: 60_000 });
+    check(await page.locator('#f-p\\.mu').inputValue() === '0.15', 'Forward to the Model view lost the state');
+    check((await page.locator('.notice').count()) === 0, `good links show messages: ${await page.locator('#notices').textContent()}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
   async 'a tampered link field falls back to its default alone, with a message'({ browser, url }) {
     const hash = '#v=1&view=result&preset=hover&p.mu=7&p.th0=0.3&steps=12x&method=nosuch&acc=steps&evil=%3Cimg%20src%3Dx%3E';
     const { page, context, problems } = await openPage(browser, url, { hash });

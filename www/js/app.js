@@ -70,7 +70,8 @@ function boot(info, pool) {
   for (const v of VIEWS) views.set(v, MOUNT[v](document.getElementById(`view-${v}`), ctx));
 
   function select(view, opts = {}) {
-    if (store.state.view !== view) store.set({ view });
+    if (store.state.view !== view) store.set({ view }, { push: true });
+    store.seal();
     for (const [v, tab] of tabs) {
       const on = v === view;
       tab.setAttribute('aria-selected', String(on));
@@ -89,6 +90,17 @@ function boot(info, pool) {
   statusLine.textContent = 'Ready.';
   // A shared link shows its view with its numbers computed.
   select(store.state.view, { fromLink: store.fromLink });
+  // The address bar is the state: a pasted link, Back and Forward apply their fragment as if
+  // the page had been opened with it (a view rerun when more than the view changed).
+  const follow = () => {
+    if (store.inStep()) return;
+    const { changes, messages } = store.load(location.hash);
+    for (const m of messages) notice(m);
+    const rerun = Object.keys(changes).some((k) => k !== 'view');
+    select(store.state.view, { fromLink: true, reload: rerun });
+  };
+  window.addEventListener('popstate', follow);
+  window.addEventListener('hashchange', follow);
   document.body.dataset.ready = 'true';
 }
 

@@ -257,8 +257,10 @@ export function presetOf(state, cat) {
 }
 
 /**
- * A small store: get/set the state, subscribers told of every change, the URL kept in step
- * (history.replaceState, so the back button is not flooded).
+ * A small store: get/set the state, subscribers told of every change, the URL kept in step.
+ * History: a view change pushes an entry; a computation keeps (seals) the current one; the
+ * first change after either starts a new entry, which later changes replace, so Back steps
+ * through views and computed states without one entry per keystroke.
  */
 export class Store {
   constructor(cat) {
@@ -270,12 +272,15 @@ export class Store {
     this.state = state;
     this.messages = messages;
     this.fromLink = location.hash.length > 1;
+    // The opened link's entry is kept: the first change makes a new one.
+    this.sealed = true;
   }
 
   get(key) { return this.state[key]; }
 
-  /** Set fields from an object; each value is checked as the URL codec would. */
-  set(changes) {
+  /** Set fields from an object; each value is checked as the URL codec would. `push`: a new
+   * history entry (a view change). */
+  set(changes, { push = false } = {}) {
     for (const [k, v] of Object.entries(changes)) {
       const f = this.byKey.get(k);
       if (!f) throw new Error(`unknown state field ${k}`);
@@ -284,8 +289,32 @@ export class Store {
       }
       this.state[k] = v;
     }
-    history.replaceState(null, '', encode(this.fields, this.state));
+    const hash = encode(this.fields, this.state);
+    if ((push || this.sealed) && hash !== location.hash) history.pushState(null, '', hash);
+    else history.replaceState(null, '', hash);
+    this.sealed = false;
     for (const fn of this.listeners) fn(this.state, changes);
+  }
+
+  /** Keep the current history entry as it is (after a view change or a computation). */
+  seal() { this.sealed = true; }
+
+  /** True when the address bar already holds this state. */
+  inStep() { return encode(this.fields, this.state) === location.hash; }
+
+  /**
+   * Replace the whole state by a link's fragment (a pasted link, Back, Forward) as if the
+   * page had been opened with it; subscribers are told of the fields that changed. Returns
+   * the changed fields and the link's messages.
+   */
+  load(hash) {
+    const { state, messages } = decode(this.fields, hash);
+    const changes = {};
+    for (const f of this.fields) if (!same(state[f.key], this.state[f.key])) changes[f.key] = state[f.key];
+    this.state = state;
+    this.sealed = true;
+    if (Object.keys(changes).length > 0) for (const fn of this.listeners) fn(this.state, changes);
+    return { changes, messages };
   }
 
   subscribe(fn) { this.listeners.push(fn); }

@@ -123,6 +123,7 @@ export function mountCompare(section, ctx) {
   let charts = [];
 
   async function compare() {
+    store.seal(); // a computation keeps its history entry
     const s = store.state;
     const chosen = cat.methods.filter((m) => s.cm.includes(m.name));
     if (chosen.length === 0) { ui.status.textContent = 'Choose at least one method.'; return; }
@@ -152,6 +153,6 @@ export function mountCompare(section, ctx) {
 
   let autoRan = false;
   return {
-    activate(opts = {}) { if (can && (opts.run || (opts.fromLink && !autoRan))) { autoRan = true; compare(); } },
+    activate(opts = {}) { if (can && (opts.run || (opts.fromLink && (!autoRan || opts.reload)))) { autoRan = true; compare(); } },
   };
 }

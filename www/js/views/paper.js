@@ -227,6 +227,7 @@ export function mountPaper(section, ctx) {
   let charts = [];
 
   async function compute() {
+    store.seal(); // a computation keeps its history entry
     const s = store.state;
     const method = s.pm ?? (cat.methods.some((m) => m.name === 'hamming') ? 'hamming' : cat.methods[0].name);
     const req = { preset: FIT_PRESET };
@@ -251,5 +252,5 @@ export function mountPaper(section, ctx) {
   }
 
   let autoRan = false;
-  return { activate(opts = {}) { if (can && (opts.run || (opts.fromLink && !autoRan))) { autoRan = true; compute(); } } };
+  return { activate(opts = {}) { if (can && (opts.run || (opts.fromLink && (!autoRan || opts.reload)))) { autoRan = true; compute(); } } };
 }

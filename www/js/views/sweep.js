@@ -125,6 +125,7 @@ function renderLine(out, sweep) {
 async function runLine(ctx, view) {
   const { store, cat, pool } = ctx;
   const { run1, st1 } = view;
+  store.seal(); // a computation keeps its history entry
   const s = store.state;
   if (s.acc === 'digits') { st1.textContent = 'A sweep runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
   const xs = linspace(s.s1a, s.s1b, s.s1n);
@@ -170,6 +171,7 @@ function renderMap(out, { s, xs, ys, z, dof, results, label }) {
 async function runMap(ctx, view) {
   const { store, cat, pool } = ctx;
   const { run2, st2 } = view;
+  store.seal();
   const s = store.state;
   if (s.acc === 'digits') { st2.textContent = 'A map runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
   if (s.mx === s.my) { st2.textContent = 'Choose two different parameters.'; return; }
@@ -232,7 +234,7 @@ export function mountSweep(section, ctx) {
   return {
     activate(opts = {}) {
       // A shared link to this view shows its numbers: run the one-parameter sweep once.
-      if (opts.run || (opts.fromLink && !autoRan)) { autoRan = true; if (store.state.sv === 'map') runMap(ctx, view); else runLine(ctx, view); }
+      if (opts.run || (opts.fromLink && (!autoRan || opts.reload))) { autoRan = true; if (store.state.sv === 'map') runMap(ctx, view); else runLine(ctx, view); }
     },
   };
 }
