@@ -306,12 +306,52 @@ const tests = {
     await context.close();
   },
 
+  async 'every Run button refuses refused entries, naming each by its label; a decimal comma is read'({ browser, url }) {
+    // Opened on Model (a link to Sweep would run it), then to Sweep.
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&preset=hover' });
+    await page.click('#tab-sweep');
+    const notices = () => page.locator('#notices .notice').count();
+    // Two bad entries of the one-parameter sweep: both marked, both named, nothing run.
+    await setField(page, '#sw-s1n', '500');
+    await setField(page, '#sw-s1b', 'abc');
+    const msgOf = (sel) => page.locator(`${sel} ~ .field-error`).textContent();
+    check(/^points: .*out of range/.test(await msgOf('#sw-s1n')), `points: "${await msgOf('#sw-s1n')}"`);
+    check(/^to: "abc" is not a number/.test(await msgOf('#sw-s1b')), `to: "${await msgOf('#sw-s1b')}"`);
+    const before = await notices();
+    await page.click('#sweep-run');
+    await page.waitForFunction((n) => document.querySelectorAll('#notices .notice').length > n, before, { timeout: 60_000 });
+    const text = await page.locator('#notices .notice').last().textContent();
+    check(/^Sweep not run: 2 fields/.test(text) && text.includes('points: ') && text.includes('to: "abc" is not a number'), `the sweep's refusal does not name both fields: "${text}"`);
+    check((await page.locator('#sweep-out').textContent()) === '' && (await page.locator('#sweep-status').textContent()) === '', 'the sweep ran with refused entries');
+    // The map likewise.
+    await setField(page, '#map-mxn', '200');
+    const before2 = await notices();
+    await page.click('#map-run');
+    await page.waitForFunction((n) => document.querySelectorAll('#notices .notice').length > n, before2, { timeout: 60_000 });
+    const text2 = await page.locator('#notices .notice').last().textContent();
+    check(/^Map not run: a field/.test(text2) && text2.includes('x points: '), `the map's refusal does not name x points: "${text2}"`);
+    check((await page.locator('#map-out').textContent()) === '', 'the map ran with a refused entry');
+    // Model: a parameter's message uses its symbol and name; a decimal comma is a point.
+    await page.click('#tab-model');
+    const mu = page.locator('#f-p\\.mu');
+    await setField(page, '#f-p\\.mu', '7');
+    const muMsg = await page.locator('.param[data-param=mu] .field-error').textContent();
+    check(/^μ \(mu\): 7 is out of range/.test(muMsg), `the parameter's message: "${muMsg}"`);
+    await setField(page, '#f-p\\.mu', '0,3');
+    check(await page.locator('.param[data-param=mu] .field-error').isHidden() && await mu.inputValue() === '0.3', `"0,3" is not read as 0.3: "${await mu.inputValue()}"`);
+    await page.click('#compute');
+    check((await resultDone(page)).startsWith('Done'), 'Compute did not run after the corrections');
+    check((await pageReport(page)).config.params.mu === 0.3, 'the decimal comma did not give μ = 0.3');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
   async 'bad input: the field is named, in the form and from the library'({ browser, url }) {
     const { page, context } = await openPage(browser, url);
     await page.check('#f-acc-tol');
     await setField(page, '#f-tol', '-1');
     const msg = await page.locator('#f-tol ~ .field-error').textContent();
-    check(/\btol\b/.test(msg) && msg.includes('-1') && /range/.test(msg), `the form's message does not name tol, -1 and the range: "${msg}"`);
+    check(/^Tolerance/.test(msg) && msg.includes('-1') && /range/.test(msg), `the form's message does not name the tolerance by its label, -1 and the range: "${msg}"`);
     await setField(page, '#f-tol', 'abc');
     const msg2 = await page.locator('#f-tol ~ .field-error').textContent();
     check(msg2.includes('abc') && /not a number/.test(msg2), `"abc" is not refused as a number: "${msg2}"`);

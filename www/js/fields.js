@@ -11,7 +11,7 @@ import { FieldError, parseField } from './state.js';
 export function stateInput(store, key, label, { id, error, empty, attrs = {} } = {}) {
   const input = el('input', { id: id ?? `f-${key}`, type: 'text', autocomplete: 'off', spellcheck: 'false', ...attrs });
   input.addEventListener('change', () => {
-    const text = input.value.trim();
+    const text = decimalPoint(input.value.trim());
     try {
       const value = text === '' && empty !== undefined ? empty : parseField(store.byKey.get(key), text, store.state);
       showError(input, error, '');
@@ -28,6 +28,24 @@ export function showError(input, error, text) {
   error.textContent = text;
   error.hidden = text === '';
   input.setAttribute('aria-invalid', text === '' ? 'false' : 'true');
+  input.dataset.refusal = text;
+}
+
+/** A decimal comma ("0,3") read as the decimal point it stands for; other text unchanged. */
+export function decimalPoint(text) {
+  return /^[+-]?\d*,\d+([eE][+-]?\d+)?$/.test(text) ? text.replace(',', '.') : text;
+}
+
+/**
+ * Refuse a run while fields in `container` hold refused entries (the state keeps their last
+ * valid values, so running would show numbers for values nobody typed): one notice names
+ * every such field with its reason. True when refused.
+ */
+export function refuseRun(notice, container, what) {
+  const bad = [...container.querySelectorAll('[aria-invalid="true"]')].map((i) => i.dataset.refusal || i.id);
+  if (bad.length === 0) return false;
+  notice(`${what}: ${bad.length === 1 ? 'a field holds a refused value' : `${bad.length} fields hold refused values`}: ${bad.join('; ')}. Correct ${bad.length === 1 ? 'it' : 'them'} first.`);
+  return true;
 }
 
 /** Show a state value in an input, unless the input holds a refused value being corrected. */

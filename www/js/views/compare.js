@@ -6,7 +6,7 @@ import { duration, el, fmt } from '../dom.js';
 import { dataTable } from '../export.js';
 import { align, lineChart } from '../charts.js';
 import { request } from '../state.js';
-import { stateInput, syncInput } from '../fields.js';
+import { refuseRun, stateInput, syncInput } from '../fields.js';
 import { runTasks, settingText, studyTasks } from '../compute.js';
 
 const WORK_PRECISION_COLUMNS = [
@@ -92,8 +92,9 @@ function template(section, ctx, can, onRun) {
   }
   const ferr = el('small', { class: 'field-error', role: 'alert', hidden: true });
   const ui = {
-    digits: stateInput(store, 'digits', 'r', { id: 'c-digits', error: ferr, attrs: { inputmode: 'numeric', size: 4 } }),
-    run: el('button', { type: 'button', id: 'compare-run', text: 'Run comparison', disabled: !can, onclick: onRun }),
+    digits: stateInput(store, 'digits', 'digits r', { id: 'c-digits', error: ferr, attrs: { inputmode: 'numeric', size: 4 } }),
+    run: el('button', { type: 'button', id: 'compare-run', text: 'Run comparison', disabled: !can,
+      onclick: () => { if (!refuseRun(ctx.notice, section, 'Comparison not run')) onRun(); } }),
     status: el('p', { class: 'status', id: 'compare-status', role: 'status' }),
     out: el('div', { id: 'compare-out' }),
     calibrated: el('div', { id: 'calibrated' }),

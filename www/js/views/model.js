@@ -2,7 +2,7 @@
 // catalogue), presets, trim, blades, method, scheme, evaluation mode and accuracy.
 import { el, fmt } from '../dom.js';
 import { FieldError, parseField, presetOf } from '../state.js';
-import { showError, stateInput, syncInput } from '../fields.js';
+import { decimalPoint, refuseRun, showError, stateInput, syncInput } from '../fields.js';
 
 // Which parameters each trim finds itself (src/model/trim.rs): their values here are then
 // not used as given.
@@ -15,14 +15,14 @@ const ACCURACY_TEXT = { default: 'library default', tol: 'tolerance', steps: 'fi
 const fieldError = (input, text) => showError(input, input.closest('.field').querySelector('.field-error'), text);
 
 /** Set a parameter from its input's text; the message names the field and its range. */
-function commit(store, key, input, text) {
+function commit(store, key, label, input, text) {
   try {
-    const v = parseField(store.byKey.get(key), text.trim(), store.state);
+    const v = parseField(store.byKey.get(key), text, store.state);
     fieldError(input, '');
     store.set({ [key]: v });
   } catch (e) {
     if (!(e instanceof FieldError)) throw e;
-    fieldError(input, `${key}: ${e.message}`);
+    fieldError(input, `${label}: ${e.message}`);
   }
 }
 
@@ -38,7 +38,7 @@ function selectField(form, key, label, options, help) {
 
 function textField(form, key, label, help, attrs = {}) {
   const error = el('small', { class: 'field-error', role: 'alert', hidden: true });
-  const i = stateInput(form.store, key, key, { error, empty: key === 'blades' ? null : undefined, attrs });
+  const i = stateInput(form.store, key, label, { error, empty: key === 'blades' ? null : undefined, attrs });
   form.inputs.set(key, i);
   return el('div', { class: 'field' }, el('label', { for: i.id, text: label }), i,
     help ? el('small', { class: 'help', text: help }) : null, error);
@@ -75,10 +75,10 @@ function paramField(form, p) {
     'aria-describedby': `m-${p.name}` });
   i.addEventListener('change', () => {
     const pv = presetOf(store.state, cat).params[p.name];
-    const text = i.value.trim();
+    const text = decimalPoint(i.value.trim());
     // Empty, or equal to the preset's value: not an override.
     if (text === '' || Number(text) === pv) { fieldError(i, ''); store.set({ [key]: null }); return; }
-    commit(store, key, i, text);
+    commit(store, key, `${p.symbol} (${p.name})`, i, text);
   });
   form.inputs.set(key, i);
   return el('div', { class: 'field param', 'data-param': p.name },
@@ -123,17 +123,8 @@ function methodFieldset(form) {
 }
 
 function viewHead(section, ctx) {
-  // A refused entry keeps the last valid value in the state: computing then would show
-  // numbers for values the user did not type, so Compute names the fields to fix instead.
-  const refused = () => [...section.querySelectorAll('[aria-invalid="true"]')]
-    .map((i) => i.closest('.field, .param')?.querySelector('.label, label')?.textContent?.trim() || i.id);
   const compute = el('button', { type: 'button', id: 'compute', text: 'Compute', onclick: () => {
-    const bad = refused();
-    if (bad.length) {
-      ctx.notice(`Not computed: ${bad.join(', ')} ${bad.length === 1 ? 'has a value' : 'have values'} outside the allowed range; correct ${bad.length === 1 ? 'it' : 'them'} first.`);
-      return;
-    }
-    ctx.show('result', { force: true });
+    if (!refuseRun(ctx.notice, section, 'Not computed')) ctx.show('result', { force: true });
   } });
   const copy = el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() });
   return el('div', { class: 'view-head' }, el('h2', { text: 'Model and method' }), el('div', { class: 'actions' }, compute, copy));

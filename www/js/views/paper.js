@@ -5,7 +5,7 @@
 import { duration, el, fill, fmt } from '../dom.js';
 import { dataTable } from '../export.js';
 import { lineChart } from '../charts.js';
-import { stateInput, syncInput } from '../fields.js';
+import { refuseRun, stateInput, syncInput } from '../fields.js';
 import { runTasks, settingText, studyTasks } from '../compute.js';
 
 const FIT_PRESET = 'paper-fitted';
@@ -194,7 +194,8 @@ function template(section, ctx, can, onRun) {
   const { store, cat } = ctx;
   const ui = {
     methodSel: el('select', { id: 'p-method' }, cat.methods.map((m) => el('option', { value: m.name, text: `${m.name} (order ${m.order})` }))),
-    run: el('button', { type: 'button', id: 'paper-run', text: 'Compute the tables', disabled: !can, onclick: onRun }),
+    run: el('button', { type: 'button', id: 'paper-run', text: 'Compute the tables', disabled: !can,
+      onclick: () => { if (!refuseRun(ctx.notice, section, 'Tables not computed')) onRun(); } }),
     status: el('p', { class: 'status', id: 'paper-status', role: 'status' }),
     t2: el('div', { id: 'table2' }),
     t345: el('div', { id: 'tables345' }),

@@ -5,7 +5,7 @@ import { el, fmt } from '../dom.js';
 import { dataTable, figureExports } from '../export.js';
 import { lineChart } from '../charts.js';
 import { request } from '../state.js';
-import { stateInput, syncInput } from '../fields.js';
+import { refuseRun, stateInput, syncInput } from '../fields.js';
 import { ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '../compute.js';
 import { stabilityMap } from '../stabmap.js';
 
@@ -45,7 +45,6 @@ const unstable = (v) => (v > 0 ? 'unstable' : '');
 /** A small form bound to state keys: a parameter select and range/count inputs. */
 function controls(store, cat, keys, idPrefix) {
   const wrap = el('div', { class: 'sweep-controls' });
-  const msg = el('small', { class: 'field-error', role: 'alert', hidden: true });
   const inputs = {};
   for (const [key, text, kind] of keys) {
     const id = `${idPrefix}-${key}`;
@@ -59,13 +58,13 @@ function controls(store, cat, keys, idPrefix) {
         const next = { ...store.state, [key]: input.value };
         store.set({ [key]: input.value, [a]: store.byKey.get(a).fallback(next), [b]: store.byKey.get(b).fallback(next) });
       });
-    } else {
-      input = stateInput(store, key, text, { id, error: msg, attrs: { inputmode: 'decimal', size: 8 } });
     }
+    // Each entry has its own message, so two refused fields are both named.
+    const msg = el('small', { class: 'field-error', role: 'alert', hidden: true });
+    if (kind !== 'param') input = stateInput(store, key, text, { id, error: msg, attrs: { inputmode: 'decimal', size: 8 } });
     inputs[key] = input;
-    wrap.append(el('div', { class: 'field' }, el('label', { for: id, text }), input));
+    wrap.append(el('div', { class: 'field' }, el('label', { for: id, text }), input, msg));
   }
-  wrap.append(msg);
   const render = () => { for (const [key] of keys) syncInput(inputs[key], store.state[key]); };
   return { wrap, render };
 }
@@ -220,8 +219,8 @@ export function mountSweep(section, ctx) {
     ['my', 'y parameter', 'param'], ['mya', 'y from'], ['myb', 'y to'], ['myn', 'y points']], 'map');
   const view = {
     ...template(section, ctx, c1, c2, {
-      line: () => { store.set({ sv: 'line' }); runLine(ctx, view); },
-      map: () => { store.set({ sv: 'map' }); runMap(ctx, view); },
+      line: () => { if (!refuseRun(ctx.notice, c1.wrap, 'Sweep not run')) { store.set({ sv: 'line' }); runLine(ctx, view); } },
+      map: () => { if (!refuseRun(ctx.notice, c2.wrap, 'Map not run')) { store.set({ sv: 'map' }); runMap(ctx, view); } },
     }),
     label: (name) => paramLabel(params.get(name)),
     charts: [],
