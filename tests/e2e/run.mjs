@@ -155,6 +155,13 @@ function parseCsv(text) {
   return rows;
 }
 
+/** An export's CSV: its leading `# ` provenance lines and its RFC 4180 rows. */
+function csvParts(text) {
+  const lines = text.split('\r\n');
+  const n = lines.findIndex((l) => !l.startsWith('# '));
+  return { comments: lines.slice(0, n), rows: parseCsv(lines.slice(n).join('\r\n')) };
+}
+
 /** PNG signature and the IHDR width and height. */
 function pngInfo(buf) {
   const sig = [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a];
@@ -531,8 +538,16 @@ const tests = {
     check(lagAt(Number(lo.toFixed(2))) < 0 && lagAt(Number((lo + 0.05).toFixed(2))) > 0, `the CLI does not put the boundary between ${lo} and ${lo + 0.05} (page: ${b})`);
     const csv = await download(page, page.locator('#view-sweep .table-block[data-name="sweep-th0"] button:has-text("CSV")'));
     check(csv.name === 'sweep-th0.csv', `CSV file name ${csv.name}`);
-    const rows = parseCsv(csv.bytes.toString('utf8'));
+    const { comments, rows } = csvParts(csv.bytes.toString('utf8'));
     check(rows.length === 14, `the CSV has ${rows.length} lines, 1 header + 13 expected`);
+    // The CSV says where its numbers come from: version, link, preset, method, columns.
+    const says = (re, what) => check(comments.some((l) => re.test(l)), `the CSV's comments lack ${what}:\n${comments.join('\n')}`);
+    says(/^# floquet-lab \d+\.\d+\.\d+; table drawn \d{4}-/, 'the version');
+    says(/^# link: http.*#v=1&.*preset=hover/, 'the share link');
+    says(/^# preset: hover; blades: as the preset/, 'the preset');
+    says(/^# parameters changed from the preset: none$/, 'the parameters');
+    says(/^# method: library default; scheme: library default; evaluation: library default; accuracy: library default$/, 'the method');
+    says(/^# column lag_damping: lag Re η \[per rad of ψ\]$/, 'the lag damping column and its unit');
     check(rows[0][0] === 'th0' && rows[0].includes('lag_damping'), `CSV header: ${rows[0]}`);
     const col = rows[0].indexOf('lag_damping');
     const th0s = rows.slice(1).map((r) => Number(r[0]));
@@ -544,6 +559,8 @@ const tests = {
     const data = JSON.parse(json.bytes.toString('utf8'));
     check(Array.isArray(data.rows) && data.rows.length === 13 && data.rows[6].lag_damping === csvLag && data.rows[6].th0 === th0s[6], 'the JSON export does not match the CSV');
     check(data.boundaries.length === 1 && Math.abs(data.boundaries[0] - b) < 1e-4, `the JSON export's boundaries ${data.boundaries} differ from the page's ${b}`);
+    check(data.meta.preset === 'hover' && /preset=hover/.test(data.meta.link) && data.meta.method === 'library default'
+      && data.meta.columns.find((c) => c.key === 'lag_damping')?.unit === 'per rad of ψ', `the JSON export's meta: ${JSON.stringify(data.meta)}`);
     const png = await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"] button:has-text("PNG")'));
     const info = pngInfo(png.bytes);
     const canvas = await page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"] canvas').evaluate((c) => ({ w: c.width, h: c.height }));
@@ -560,12 +577,26 @@ const tests = {
     check(mapPng.width === 1280 && mapPng.height === 940, `map PNG is ${mapPng.width}×${mapPng.height}, 1280×940 expected`);
     await page.click('#tab-result');
     await resultDone(page);
-    const modesCsv = parseCsv((await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("CSV")'))).bytes.toString('utf8'));
+    const modesCsv = csvParts((await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("CSV")'))).bytes.toString('utf8')).rows;
     const rep = await pageReport(page);
     check(modesCsv.length === 1 + rep.modes.length, `modes CSV has ${modesCsv.length} lines`);
     check(Number(modesCsv[1][modesCsv[0].indexOf('damping')]) === rep.modes[0].damping, 'the modes CSV does not carry the damping at full precision');
     const planePng = pngInfo((await download(page, page.locator('#view-result figure[data-name="multipliers"] button:has-text("PNG")'))).bytes);
     check(planePng.width === 760 && planePng.height === 840, `complex-plane PNG is ${planePng.width}×${planePng.height}`);
+    // A parameter changed from the preset, and the method, are in the Result's exports.
+    await page.click('#tab-model');
+    await setField(page, '#f-p\\.mu', '0.2');
+    await page.selectOption('#f-method', 'rk4');
+    await page.check('#f-acc-steps');
+    await setField(page, '#f-steps', '300');
+    await page.click('#compute');
+    check((await resultDone(page)).startsWith('Done'), 'the changed rotor did not compute');
+    const changed = csvParts((await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("CSV")'))).bytes.toString('utf8')).comments;
+    check(changed.includes('# parameters changed from the preset: mu = 0.2 (preset 0)') && changed.includes('# method: rk4; scheme: library default; evaluation: library default; accuracy: steps = 300'),
+      `the modes CSV does not state the change and the method:\n${changed.join('\n')}`);
+    const changedJson = JSON.parse((await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("JSON")'))).bytes.toString('utf8'));
+    check(changedJson.meta.parameters_changed.mu?.value === 0.2 && changedJson.meta.accuracy === 'steps = 300' && /p\.mu=0\.2/.test(changedJson.meta.link),
+      `the modes JSON's meta: ${JSON.stringify(changedJson.meta)}`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

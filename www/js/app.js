@@ -3,7 +3,8 @@
 import { el, message } from './dom.js';
 import { WorkerPool } from './pool.js';
 import { mountProgress } from './progress.js';
-import { Store, VIEWS } from './state.js';
+import { Store, VIEWS, provenance } from './state.js';
+import { describeExports } from './export.js';
 import { mountModel } from './views/model.js';
 import { mountResult } from './views/result.js';
 import { mountPaper } from './views/paper.js';
@@ -28,6 +29,7 @@ function notice(text, kind = 'warn') {
 function boot(info, pool) {
   const cat = info.catalogue;
   const store = new Store(cat);
+  describeExports(() => provenance(store, info.version));
   const tablist = document.getElementById('tabs');
   const panels = document.getElementById('views');
   const tabs = new Map();

@@ -10,22 +10,47 @@ export function download(filename, blob) {
   setTimeout(() => URL.revokeObjectURL(url), 10_000);
 }
 
+// Where exported numbers come from (the app's version, the share link, the preset and what
+// differs from it, the method's settings): set by the page once it has started. A table takes
+// it when it is drawn, so it describes the state its numbers were computed for.
+let provenanceNow = () => null;
+export function describeExports(fn) { provenanceNow = fn; }
+
 function csvCell(v) {
   if (v === null || v === undefined) return '';
   const s = typeof v === 'number' ? String(v) : String(v);
   return /[",\n\r]/.test(s) ? `"${s.replaceAll('"', '""')}"` : s;
 }
 
-/** RFC 4180 CSV: a header of the column keys, then one line per row, full precision. */
-export function toCsv(columns, rows) {
-  const lines = [columns.map((c) => csvCell(c.key)).join(',')];
+/** The provenance as `# ` comment lines: one per fact, then one per column (key: label). */
+function csvComments(meta, columns) {
+  if (!meta) return [];
+  const changed = Object.entries(meta.parameters_changed);
+  return [
+    `# ${meta.app}; table drawn ${meta.drawn}`,
+    `# link: ${meta.link}`,
+    `# preset: ${meta.preset}; blades: ${meta.blades}; variant: ${meta.variant}; trim: ${meta.trim}`,
+    `# parameters changed from the preset: ${changed.length ? changed.map(([k, p]) => `${k} = ${p.value}${p.unit ? ` ${p.unit}` : ''} (preset ${p.preset})`).join(', ') : 'none'}`,
+    `# method: ${meta.method}; scheme: ${meta.scheme}; evaluation: ${meta.eval}; accuracy: ${meta.accuracy}`,
+    ...columns.map((c) => `# column ${c.key}: ${c.label ?? c.key}${c.unit ? ` [${c.unit}]` : ''}`),
+  ];
+}
+
+/**
+ * RFC 4180 CSV after `# ` comment lines giving its provenance and columns: a header of the
+ * column keys, then one line per row, full precision.
+ */
+export function toCsv(columns, rows, provenance = null) {
+  const lines = [...csvComments(provenance, columns), columns.map((c) => csvCell(c.key)).join(',')];
   for (const r of rows) lines.push(columns.map((c) => csvCell(r[c.key])).join(','));
   return `${lines.join('\r\n')}\r\n`;
 }
 
-export function toJson(columns, rows, meta) {
+/** JSON: {meta: the provenance and the columns, the table's own facts, rows}. */
+export function toJson(columns, rows, meta, provenance = null) {
   const data = rows.map((r) => Object.fromEntries(columns.map((c) => [c.key, r[c.key] ?? null])));
-  return JSON.stringify(meta ? { ...meta, rows: data } : data, null, 2);
+  const about = { ...(provenance ?? {}), columns: columns.map((c) => ({ key: c.key, label: c.label ?? c.key, unit: c.unit ?? null })) };
+  return JSON.stringify({ meta: about, ...(meta ?? {}), rows: data }, null, 2);
 }
 
 /** A row of export buttons. items: [[label, () => void], …] */
@@ -48,9 +73,10 @@ export function dataTable({ name, caption, columns, rows, meta, id }) {
       return el('td', { class: [typeof v === 'number' ? '' : 'text', c.cls ? c.cls(v, r) : ''].join(' ').trim() || null, text });
     })))),
   );
+  const provenance = provenanceNow();
   const buttons = exportButtons(caption ?? name, [
-    ['CSV', () => download(`${name}.csv`, new Blob([toCsv(columns, rows)], { type: 'text/csv' }))],
-    ['JSON', () => download(`${name}.json`, new Blob([toJson(columns, rows, meta)], { type: 'application/json' }))],
+    ['CSV', () => download(`${name}.csv`, new Blob([toCsv(columns, rows, provenance)], { type: 'text/csv' }))],
+    ['JSON', () => download(`${name}.json`, new Blob([toJson(columns, rows, meta, provenance)], { type: 'application/json' }))],
   ]);
   return el('div', { class: 'table-block', 'data-name': name }, el('div', { class: 'table-scroll' }, table), buttons);
 }

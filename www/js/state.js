@@ -251,6 +251,31 @@ export function request(state, cat) {
   return req;
 }
 
+/**
+ * Where a state's numbers come from, for exports: the app, the share link, the preset and
+ * every parameter set away from it (with the preset's value and the unit), the rotor's and
+ * the method's settings as the request has them ("as the preset" or "library default" when
+ * not set).
+ */
+export function provenance(store, version) {
+  const s = store.state;
+  const cat = store.cat;
+  const preset = presetOf(s, cat);
+  const changed = {};
+  for (const p of cat.params) {
+    const v = s[`p.${p.name}`];
+    if (v !== null && v !== undefined) changed[p.name] = { value: v, preset: preset.params[p.name], unit: p.unit === '-' ? '' : p.unit };
+  }
+  const or = (v, d) => (v === null || v === undefined ? d : v);
+  const accuracy = { tol: `tol = ${s.tol}`, steps: `steps = ${s.steps}`, digits: `calibrated to ${s.digits} digits` }[s.acc] ?? 'library default';
+  return {
+    app: `floquet-lab ${version}`, drawn: new Date().toISOString(), link: store.link(), preset: s.preset,
+    blades: or(s.blades, 'as the preset'), variant: or(s.variant, 'as the preset'), trim: or(s.trim, 'as the preset'),
+    parameters_changed: changed,
+    method: or(s.method, 'library default'), scheme: or(s.scheme, 'library default'), eval: or(s.eval, 'library default'), accuracy,
+  };
+}
+
 /** The preset entry of a state. */
 export function presetOf(state, cat) {
   return cat.presets.find((p) => p.name === state.preset) ?? cat.presets[0];

@@ -26,10 +26,10 @@ function modesTable(report) {
     name: 'modes', caption: 'Modes (least damped first)', id: 'modes',
     columns: [
       { key: 'mode', label: '#' }, { key: 'dof', label: 'dof' },
-      { key: 'damping', label: 'damping Re η', title: 'per radian of azimuth; negative is stable', cls: unstable },
-      { key: 'frequency', label: 'Im η', title: 'frequency modulo 1/rev, in [0, ½]' },
-      { key: 'per_rev', label: 'frequency /rev' }, { key: 'damping_ratio', label: 'damping ratio' },
-      { key: 'flap_share', label: 'flap share' }, { key: 'stable', label: 'stable' },
+      { key: 'damping', label: 'damping Re η', unit: 'per rad of ψ', title: 'per radian of azimuth; negative is stable', cls: unstable },
+      { key: 'frequency', label: 'Im η', unit: '/rev', title: 'frequency modulo 1/rev, in [0, ½]' },
+      { key: 'per_rev', label: 'frequency /rev', unit: '/rev' }, { key: 'damping_ratio', label: 'damping ratio', unit: '1' },
+      { key: 'flap_share', label: 'flap share', unit: '1' }, { key: 'stable', label: 'stable' },
     ],
     rows: modes,
   });
@@ -40,8 +40,8 @@ function exponentsTable(report) {
   return dataTable({
     name: 'exponents', caption: 'Exponents η = ln Λ / 2π and multipliers Λ', id: 'exponents',
     columns: [
-      { key: 'k', label: '#' }, { key: 're', label: 'Re η', cls: unstable }, { key: 'im', label: 'Im η' },
-      { key: 'mult_re', label: 'Re Λ' }, { key: 'mult_im', label: 'Im Λ' }, { key: 'modulus', label: '|Λ|', cls: (v) => (v > 1 ? 'unstable' : '') },
+      { key: 'k', label: '#' }, { key: 're', label: 'Re η', unit: 'per rad of ψ', cls: unstable }, { key: 'im', label: 'Im η', unit: '/rev' },
+      { key: 'mult_re', label: 'Re Λ', unit: '1' }, { key: 'mult_im', label: 'Im Λ', unit: '1' }, { key: 'modulus', label: '|Λ|', unit: '1', cls: (v) => (v > 1 ? 'unstable' : '') },
     ],
     rows: exps,
   });

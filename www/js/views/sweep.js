@@ -105,8 +105,8 @@ function lineTable({ key, xl, xs, modes, margin, results, tracked }) {
   });
   return dataTable({
     name: `sweep-${key}`, caption: `Sweep of ${key}`, id: 'sweep-table', meta: { boundaries: tracked.boundaries },
-    columns: [{ key, label: xl }, ...modes.flatMap((m) => [{ key: `${m.name}_damping`, label: `${m.name} Re η`, cls: unstable }, { key: `${m.name}_per_rev`, label: `${m.name} /rev` }]),
-      { key: 'max_damping', label: 'max Re η' }, { key: 'error', label: 'error' }],
+    columns: [{ key, label: xl }, ...modes.flatMap((m) => [{ key: `${m.name}_damping`, label: `${m.name} Re η`, unit: 'per rad of ψ', cls: unstable }, { key: `${m.name}_per_rev`, label: `${m.name} /rev`, unit: '/rev' }]),
+      { key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ' }, { key: 'error', label: 'error' }],
     rows,
   });
 }
