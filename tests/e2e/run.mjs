@@ -346,6 +346,12 @@ const tests = {
     check(/^μ \(mu\): 7 is out of range/.test(muMsg), `the parameter's message: "${muMsg}"`);
     await setField(page, '#f-p\\.mu', '0,3');
     check(await page.locator('.param[data-param=mu] .field-error').isHidden() && await mu.inputValue() === '0.3', `"0,3" is not read as 0.3: "${await mu.inputValue()}"`);
+    const note = await page.locator('#preset-note').textContent();
+    check(note.includes('Changed here from the preset: mu = 0.3 (preset 0)'), `the preset note does not say what differs: "${note}"`);
+    // A shown share link follows later changes.
+    await page.click('#view-model button:has-text("Copy link")');
+    await setField(page, '#f-p\\.th0', '0.25');
+    check((await page.locator('#share-link').inputValue()).includes('p.th0=0.25'), 'the shown share link is stale');
     await page.click('#compute');
     check((await resultDone(page)).startsWith('Done'), 'Compute did not run after the corrections');
     check((await pageReport(page)).config.params.mu === 0.3, 'the decimal comma did not give μ = 0.3');

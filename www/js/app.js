@@ -102,6 +102,11 @@ function boot(info, pool) {
     select(store.state.view, { fromLink: true, reload: rerun });
   };
   window.addEventListener('popstate', follow);
+  // A shown share link follows the state, so it never offers an older one.
+  store.subscribe(() => {
+    const field = document.getElementById('share-link');
+    if (!field.hidden) field.value = store.link();
+  });
   window.addEventListener('hashchange', follow);
   document.body.dataset.ready = 'true';
 }

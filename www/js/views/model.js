@@ -132,7 +132,13 @@ function viewHead(section, ctx) {
 
 function renderRotor(section, inputs, s, preset) {
   inputs.get('preset').value = preset.name;
-  section.querySelector('#preset-note').textContent = `${preset.title}: ${preset.blades} blade${preset.blades === 1 ? '' : 's'}, ${preset.variant}, trim ${preset.trim}. ${preset.note}`;
+  // The preset's note describes the preset: once its rotor is changed, say what differs.
+  const changed = Object.keys(preset.params).filter((k) => s[`p.${k}`] !== null && s[`p.${k}`] !== undefined)
+    .map((k) => `${k} = ${s[`p.${k}`]} (preset ${preset.params[k]})`);
+  const rotor = ['blades', 'variant', 'trim'].filter((k) => s[k] !== null && s[k] !== undefined).map((k) => `${k} ${s[k]}`);
+  const differs = [...rotor, ...changed];
+  section.querySelector('#preset-note').textContent = `${preset.title}: ${preset.blades} blade${preset.blades === 1 ? '' : 's'}, ${preset.variant}, trim ${preset.trim}. ${preset.note}`
+    + (differs.length ? ` Changed here from the preset: ${differs.join(', ')}; the note above describes the preset, not this rotor.` : '');
   for (const k of ['variant', 'trim']) inputs.get(k).value = s[k] ?? '';
   syncInput(inputs.get('blades'), s.blades);
   inputs.get('blades').placeholder = String(preset.blades);
