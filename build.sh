@@ -258,7 +258,7 @@ cmd_test() {
     "$cargo" build --release --bin floquet-lab
     cmd_wasm
     say "browser tests (tests/e2e)"
-    if [ ! -d tests/e2e/node_modules/playwright-core ]; then
+    if [ ! -d tests/e2e/node_modules/playwright-core ] || [ ! -d tests/e2e/node_modules/axe-core ]; then
         say "npm ci in tests/e2e"
         (cd tests/e2e && npm ci --no-audit --no-fund) || die "npm ci in tests/e2e failed"
     fi
@@ -293,7 +293,7 @@ cmd_bench() {
     "$cargo" build --release --bin floquet-lab
     cmd_wasm
     command -v node >/dev/null || die "node is needed for the browser benchmarks (Debian package nodejs, or Node 20)"
-    if [ ! -d tests/e2e/node_modules/playwright-core ]; then
+    if [ ! -d tests/e2e/node_modules/playwright-core ] || [ ! -d tests/e2e/node_modules/axe-core ]; then
         say "npm ci in tests/e2e"
         (cd tests/e2e && npm ci --no-audit --no-fund) || die "npm ci in tests/e2e failed"
     fi
