@@ -78,7 +78,10 @@ export function dataTable({ name, caption, columns, rows, meta, id }) {
     ['CSV', () => download(`${name}.csv`, new Blob([toCsv(columns, rows, provenance)], { type: 'text/csv' }))],
     ['JSON', () => download(`${name}.json`, new Blob([toJson(columns, rows, meta, provenance)], { type: 'application/json' }))],
   ]);
-  return el('div', { class: 'table-block', 'data-name': name }, el('div', { class: 'table-scroll' }, table), buttons);
+  // A wide table scrolls inside its block: the block is a named region in the tab order, so
+  // that keyboard users can scroll it too.
+  const scroll = el('div', { class: 'table-scroll', role: 'region', 'aria-label': caption ?? name, tabindex: '0' }, table);
+  return el('div', { class: 'table-block', 'data-name': name }, scroll, buttons);
 }
 
 /** An SVG element as a standalone SVG file. */

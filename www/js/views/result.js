@@ -123,7 +123,7 @@ function configSummary(report) {
 
 function renderReport(ui, report, wall, calibration) {
   const raw = el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
-    el('pre', { id: 'raw-json', text: JSON.stringify(plainReport(report), null, 2) }));
+    el('pre', { id: 'raw-json', tabindex: '0', 'aria-label': 'The report as JSON', text: JSON.stringify(plainReport(report), null, 2) }));
   fill(ui.body,
     el('p', { class: 'note', id: 'result-config', text: configSummary(report) }),
     calibration ? el('p', { class: 'boundary', id: 'result-calibration', text: calibration }) : null,
