@@ -109,7 +109,7 @@ function ftmTable(report) {
   }
   return dataTable({
     name: 'ftm', caption: `Floquet transition matrix Φ(2π), ${N}×${N}`, id: 'ftm',
-    columns: [{ key: 'row', label: '' }, ...Array.from({ length: N }, (_, j) => ({ key: `c${j + 1}`, label: String(j + 1), format: (v) => fmt(v, 6) }))],
+    columns: [{ key: 'row', label: 'row' }, ...Array.from({ length: N }, (_, j) => ({ key: `c${j + 1}`, label: String(j + 1), format: (v) => fmt(v, 6) }))],
     rows: ftmRows,
   });
 }
