@@ -70,6 +70,9 @@ function boot(info, pool) {
     tabs.get(v).focus();
   });
   for (const v of VIEWS) views.set(v, MOUNT[v](document.getElementById(`view-${v}`), ctx));
+  // A button that opens another view (Compute, an example) hides itself: focus goes to the
+  // new view's heading instead of falling back to <body>.
+  for (const h of panels.querySelectorAll('.view-head h2')) h.tabIndex = -1;
 
   function select(view, opts = {}) {
     if (store.state.view !== view) store.set({ view }, { push: true });
@@ -81,6 +84,7 @@ function boot(info, pool) {
       document.getElementById(`view-${v}`).hidden = !on;
     }
     document.title = `${TITLES[view]} · Floquet Lab`;
+    if (opts.focus) document.querySelector(`#view-${view} .view-head h2`)?.focus();
     views.get(view).activate(opts);
   }
 

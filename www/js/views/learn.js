@@ -32,7 +32,7 @@ export function mountLearn(section, ctx) {
       const reset = { blades: null, variant: null, trim: null, method: null, scheme: null, eval: null, acc: 'default' };
       for (const p of cat.params) reset[`p.${p.name}`] = null;
       store.set({ ...reset, ...ex.state });
-      ctx.show(ex.view, { force: true, run: ex.run === true });
+      ctx.show(ex.view, { force: true, run: ex.run === true, focus: true });
     } }, el('strong', { text: ex.title }), el('span', { text: ex.text }));
     box.append(button);
   }

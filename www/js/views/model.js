@@ -124,7 +124,7 @@ function methodFieldset(form) {
 
 function viewHead(section, ctx) {
   const compute = el('button', { type: 'button', id: 'compute', text: 'Compute', onclick: () => {
-    if (!refuseRun(ctx.notice, section, 'Not computed')) ctx.show('result', { force: true });
+    if (!refuseRun(ctx.notice, section, 'Not computed')) ctx.show('result', { force: true, focus: true });
   } });
   const copy = el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() });
   return el('div', { class: 'view-head' }, el('h2', { text: 'Model and method' }), el('div', { class: 'actions' }, compute, copy));
