@@ -4,7 +4,7 @@
 // from the same data and scales.
 import uPlot from '../vendor/uplot/uPlot.esm.js';
 import { el, fmt, svg } from './dom.js';
-import { download, exportButtons, svgBlob } from './export.js';
+import { describeFigure, download, exportButtons, svgBlob } from './export.js';
 
 /** Okabe-Ito colours (distinct for colour-blind readers), with dashes for print. */
 export const COLORS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#E69F00', '#56B4E9', '#000000', '#8C6D1F'];
@@ -158,7 +158,33 @@ export function lineChart(container, spec) {
     ['SVG', () => download(`${spec.name}.svg`, svgBlob(chartSvg(u, spec)))],
   ]);
   figure.append(exports);
+  describeFigure(figure, chartSummary(spec), { name: spec.name, caption: `The numbers of “${spec.title}”`, ...chartRows(spec) });
   return { u, figure, destroy: () => { ro.disconnect(); u.destroy(); figure.remove(); } };
+}
+
+const range = (vs) => {
+  const f = vs.filter((v) => v !== null && v !== undefined && Number.isFinite(v));
+  return f.length ? `${fmt(Math.min(...f), 4)} to ${fmt(Math.max(...f), 4)}` : 'no values';
+};
+
+/** The chart in one sentence: what is plotted against what, over which ranges, and the marks. */
+export function chartSummary(spec) {
+  const [xs, ...ys] = spec.data;
+  const log = [spec.x.log ? 'x' : null, spec.y.log ? 'y' : null].filter(Boolean);
+  const curves = spec.series.map((s, i) => `${s.label}: ${range(ys[i])}`).join('; ');
+  const marks = (spec.markers ?? []).map((m) => `a vertical line marks ${spec.x.label} = ${m.label}`);
+  return `${spec.series.length === 1 ? 'One curve' : `${spec.series.length} curves`} of ${spec.y.label} against ${spec.x.label} ` +
+    `(${range(xs)}, ${xs.length} points${log.length === 2 ? '; logarithmic axes' : log.length ? `; logarithmic ${log[0]} axis` : ''}). ${curves}.` +
+    `${marks.length ? ` ${marks.join('; ')}.` : ''}`;
+}
+
+/** The chart's data as table columns and rows: x, then one column per series. */
+function chartRows(spec) {
+  const keys = [spec.x.label];
+  for (const s of spec.series) keys.push(keys.includes(s.label) ? `${s.label} (${keys.length})` : s.label);
+  const columns = keys.map((key) => ({ key, format: (v) => fmt(v, 6) }));
+  const rows = spec.data[0].map((_, i) => Object.fromEntries(keys.map((k, j) => [k, spec.data[j][i] ?? null])));
+  return { columns, rows };
 }
 
 function legendEntries(spec) {

@@ -84,6 +84,25 @@ export function dataTable({ name, caption, columns, rows, meta, id }) {
   return el('div', { class: 'table-block', 'data-name': name }, scroll, buttons);
 }
 
+let described = 0;
+
+/**
+ * A figure's text alternative: `summary`, a sentence shown below it and referenced as its
+ * description, and the numbers it plots, as a table in a closed <details>, or, when
+ * `tableId` names a table the page shows already, referenced by aria-details.
+ */
+export function describeFigure(figure, summary, { name, caption, columns, rows, tableId } = {}) {
+  const id = `figure-summary-${++described}`;
+  figure.setAttribute('aria-describedby', id);
+  figure.append(el('p', { class: 'chart-summary', id, text: summary }));
+  if (tableId) {
+    figure.setAttribute('aria-details', tableId);
+    return;
+  }
+  figure.append(el('details', { class: 'chart-data' }, el('summary', { text: 'The numbers of this figure as a table' }),
+    dataTable({ name: `${name}-data`, caption, columns, rows })));
+}
+
 /** An SVG element as a standalone SVG file. */
 export function svgBlob(svgNode) {
   const copy = svgNode.cloneNode(true);

@@ -1,7 +1,7 @@
 // Result: exponents, modes, multipliers on the complex plane, the FTM, statistics, the
 // Liouville and repeat checks and the time, for the configuration of the Model view.
 import { duration, el, fill, fmt } from '../dom.js';
-import { dataTable, figureExports } from '../export.js';
+import { dataTable, describeFigure, figureExports } from '../export.js';
 import { complexPlane } from '../plane.js';
 import { request } from '../state.js';
 import { ftmTasks, settingText, studyTasks } from '../compute.js';
@@ -58,8 +58,18 @@ function multiplierPlane(report) {
     }
     return best;
   };
-  const makePlane = () => complexPlane(report.multipliers, report.multipliers.map(dofOf));
-  return el('figure', { class: 'svg-figure', 'data-name': 'multipliers' }, makePlane(), figureExports('multipliers', 'the complex plane', makePlane));
+  const dofs = report.multipliers.map(dofOf);
+  const makePlane = () => complexPlane(report.multipliers, dofs);
+  const figure = el('figure', { class: 'svg-figure', 'data-name': 'multipliers' }, makePlane(), figureExports('multipliers', 'the complex plane', makePlane));
+  const rows = report.multipliers.map((z, i) => ({ k: i + 1, re: z.re, im: z.im, modulus: Math.hypot(z.re, z.im), dof: dofs[i] ?? '—' }));
+  const outside = rows.filter((r) => r.modulus > 1).length;
+  describeFigure(figure, `${rows.length} Floquet multipliers on the complex plane with the unit circle; largest |Λ| = ${fmt(Math.max(...rows.map((r) => r.modulus)), 6)}: ` +
+    `${outside ? `${outside} outside the circle (unstable)` : 'all inside the circle (stable)'}.`, {
+    name: 'multipliers', caption: 'The multipliers plotted',
+    columns: [{ key: 'k', label: '#' }, { key: 're', label: 'Re Λ' }, { key: 'im', label: 'Im Λ' }, { key: 'modulus', label: '|Λ|', cls: (v) => (v > 1 ? 'unstable' : '') }, { key: 'dof', label: 'dof' }],
+    rows,
+  });
+  return figure;
 }
 
 function checksTable(report) {

@@ -2,7 +2,7 @@
 // boundary marked) and two parameters (a stability map). Each grid point is one FTM
 // request with the parameter overridden, run on the worker pool.
 import { el, fmt } from '../dom.js';
-import { dataTable, figureExports } from '../export.js';
+import { dataTable, describeFigure, figureExports } from '../export.js';
 import { lineChart } from '../charts.js';
 import { request } from '../state.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
@@ -159,9 +159,13 @@ function renderMap(out, { s, xs, ys, z, dof, results, label }) {
   const unstableCount = z.flat().filter((d) => d > 0).length;
   const rows = [];
   ys.forEach((y, j) => xs.forEach((x, i) => rows.push({ [s.mx]: x, [s.my]: y, max_damping: Number.isFinite(z[j][i]) ? z[j][i] : null, dof: dof[j][i], error: results[j * xs.length + i].ok ? '' : results[j * xs.length + i].error })));
+  const figure = el('figure', { class: 'svg-figure', 'data-name': 'stability-map' }, make(), figureExports(`map-${s.mx}-${s.my}`, 'the stability map', make));
+  // The map's numbers are the points table below it.
+  describeFigure(figure, `Stability map of ${xs.length} × ${ys.length} points over ${spec.xLabel} (${fmt(xs[0])} to ${fmt(xs[xs.length - 1])}) and ${spec.yLabel} ` +
+    `(${fmt(ys[0])} to ${fmt(ys[ys.length - 1])}), each cell coloured by max Re η, blue stable, red unstable (${unstableCount} unstable); the points are listed in the table below.`, { tableId: 'map-table' });
   out.replaceChildren(
     el('p', { class: 'boundary', id: 'map-summary', text: `${unstableCount} of ${results.length} points unstable; the black line is the boundary max Re η = 0 (linear between grid points)${failed ? `; ${failed} failed (grey)` : ''}.` }),
-    el('figure', { class: 'svg-figure', 'data-name': 'stability-map' }, make(), figureExports(`map-${s.mx}-${s.my}`, 'the stability map', make)),
+    figure,
     dataTable({ name: `map-${s.mx}-${s.my}`, caption: 'Stability map points', id: 'map-table',
       columns: [{ key: s.mx, label: label(s.mx) }, { key: s.my, label: label(s.my) }, { key: 'max_damping', label: 'max Re η', cls: unstable }, { key: 'dof', label: 'least damped' }, { key: 'error' }], rows }),
   );
