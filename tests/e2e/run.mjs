@@ -8,6 +8,7 @@
 // FLOQUET_CLI), Chromium at /usr/bin/chromium (or CHROMIUM).
 import { execFileSync, spawn } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
@@ -769,6 +770,81 @@ const tests = {
     await shot(page, 'learn');
     check(problems.length === 0, problems.join('\n'));
     await context.close();
+  },
+
+  async 'accessibility: axe finds no serious or critical violation in any view, with results shown'({ browser, url }) {
+    const axePath = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
+    const waitStatus = (id, re, timeout) => (page) => page.waitForFunction(([i, r]) => new RegExp(r).test(document.getElementById(i).textContent), [id, re], { timeout });
+    const sweepAndMap = async (page) => {
+      await waitStatus('sweep-status', '^5 points in', 120_000)(page);
+      await setField(page, '#map-mxn', '4');
+      await setField(page, '#map-myn', '3');
+      await page.click('#map-run');
+      await waitStatus('map-status', '^12 points in', 120_000)(page);
+    };
+    // Each view as a share link opens it, with its numbers computed where it computes.
+    const views = [
+      ['model', '#v=1&view=model', async () => {}],
+      ['result', '#v=1&view=result&preset=hover', resultDone],
+      ['paper', '#v=1&view=paper', waitStatus('paper-status', '^Computed in', 300_000)],
+      ['compare', '#v=1&view=compare&cm=dopri5,hamming,rk4&digits=3', waitStatus('compare-status', 'calibrations in', 240_000)],
+      ['sweep', '#v=1&view=sweep&preset=hover&s1=th0&s1a=0&s1b=0.6&s1n=5', sweepAndMap],
+      ['learn', '#v=1&view=learn', async () => {}],
+    ];
+    const found = [];
+    for (const [v, hash, ready] of views) {
+      const { page, context, problems } = await openPage(browser, url, { hash });
+      await ready(page);
+      // The page's CSP refuses inline script (addScriptTag's `path`), so axe is served as a
+      // same-origin file: the audit runs under the policy the page ships with.
+      await page.route(`${url}axe.min.js`, (route) => route.fulfill({ path: axePath, contentType: 'text/javascript' }));
+      await page.addScriptTag({ url: `${url}axe.min.js` });
+      // The whole document, so that the header and the tab bar are checked too (axe skips
+      // the hidden panels).
+      const violations = await page.evaluate(async () => {
+        const r = await window.axe.run(document, { resultTypes: ['violations'] });
+        return r.violations.map((x) => ({ id: x.id, impact: x.impact, help: x.help, count: x.nodes.length, targets: x.nodes.slice(0, 3).map((n) => n.target.join(' ')) }));
+      });
+      for (const x of violations) {
+        const line = `${v}: ${x.id} (${x.impact}, ${x.count}×): ${x.help}; e.g. ${x.targets.join(' | ')}`;
+        if (x.impact === 'serious' || x.impact === 'critical') found.push(line);
+        else console.log(`      axe, not failing: ${line}`);
+      }
+      // What axe does not check: a scrolling table container must be reachable from the
+      // keyboard and named, and every chart needs its words and its numbers as text.
+      const gaps = await page.evaluate((id) => {
+        const view = document.getElementById(id);
+        const out = [];
+        const scrollers = new Set([...view.querySelectorAll('table')].map((t) => {
+          for (let n = t.parentElement; n && n !== view; n = n.parentElement) if (/auto|scroll/.test(getComputedStyle(n).overflowX + getComputedStyle(n).overflowY)) return n;
+          return null;
+        }).filter(Boolean));
+        for (const s of scrollers) {
+          const name = s.getAttribute('aria-label') || (s.getAttribute('aria-labelledby') ?? '').split(' ').map((i) => document.getElementById(i)?.textContent ?? '').join('').trim();
+          if (s.tabIndex !== 0 || !name) out.push(`a scrolling table container (${s.querySelector('table').id || 'table'}) has tabindex ${s.getAttribute('tabindex')} and name "${name}"`);
+        }
+        for (const f of view.querySelectorAll('figure')) {
+          const described = (f.getAttribute('aria-describedby') ?? '').split(' ').some((i) => document.getElementById(i)?.textContent.trim());
+          if (!described) out.push(`figure ${f.dataset.name} has no summary (aria-describedby)`);
+          const details = f.getAttribute('aria-details') && document.getElementById(f.getAttribute('aria-details'));
+          if (!f.querySelector('details table tbody tr') && !details?.querySelector('tbody tr')) out.push(`figure ${f.dataset.name} has no table of its data`);
+        }
+        return out;
+      }, `view-${v}`);
+      for (const g of gaps) found.push(`${v}: ${g}`);
+      if (v === 'model') {
+        // Enter on Compute: focus goes to the Result view, not back to <body>.
+        await page.focus('#compute');
+        await page.keyboard.press('Enter');
+        check((await resultDone(page)).startsWith('Done'), 'Enter on Compute did not compute');
+        const focus = await page.evaluate(() => ({ tag: document.activeElement.tagName, inResult: Boolean(document.activeElement.closest('#view-result')), id: document.activeElement.id }));
+        if (focus.tag === 'BODY' || !focus.inResult) found.push(`model: after Enter on Compute focus is on ${focus.tag}#${focus.id}, not in the Result view`);
+      }
+      await shot(page, `a11y-${v}`);
+      check(problems.length === 0, `${v}: ${problems.join('\n')}`);
+      await context.close();
+    }
+    check(found.length === 0, `${found.length} accessibility problems:\n${found.join('\n')}`);
   },
 };
 
