@@ -582,6 +582,7 @@ const tests = {
     await page.waitForFunction(() => /^20 points in/.test(document.getElementById('map-status').textContent), null, { timeout: 120_000 });
     const mapPng = pngInfo((await download(page, page.locator('#view-sweep figure[data-name="stability-map"] button:has-text("PNG")'))).bytes);
     check(mapPng.width === 1280 && mapPng.height === 940, `map PNG is ${mapPng.width}×${mapPng.height}, 1280×940 expected`);
+    check(await page.locator('#view-sweep details.map-points').evaluate((d) => !d.open && d.querySelector('#map-table tbody').rows.length === 20), 'the map\'s points table is not collapsed with its 20 rows');
     await page.click('#tab-result');
     await resultDone(page);
     const modesCsv = csvParts((await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("CSV")'))).bytes.toString('utf8')).rows;

@@ -166,8 +166,10 @@ function renderMap(out, { s, xs, ys, z, dof, results, label }) {
   out.replaceChildren(
     el('p', { class: 'boundary', id: 'map-summary', text: `${unstableCount} of ${results.length} points unstable; the black line is the boundary max Re η = 0 (linear between grid points)${failed ? `; ${failed} failed (grey)` : ''}.` }),
     figure,
-    dataTable({ name: `map-${s.mx}-${s.my}`, caption: 'Stability map points', id: 'map-table',
-      columns: [{ key: s.mx, label: label(s.mx) }, { key: s.my, label: label(s.my) }, { key: 'max_damping', label: 'max Re η', cls: unstable }, { key: 'dof', label: 'least damped' }, { key: 'error' }], rows }),
+    // Hundreds of rows: collapsed until asked for (their exports work either way).
+    el('details', { class: 'map-points' }, el('summary', { text: `The ${rows.length} points as a table` }),
+      dataTable({ name: `map-${s.mx}-${s.my}`, caption: 'Stability map points', id: 'map-table',
+        columns: [{ key: s.mx, label: label(s.mx) }, { key: s.my, label: label(s.my) }, { key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ', cls: unstable }, { key: 'dof', label: 'least damped' }, { key: 'error' }], rows })),
   );
 }
 
