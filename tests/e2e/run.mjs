@@ -360,6 +360,26 @@ const tests = {
     await context.close();
   },
 
+  async 'a single Compute runs ahead of a running map, not behind its queued points'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&preset=hover&method=rk4&acc=steps&steps=4000' });
+    await page.click('#tab-sweep');
+    await setField(page, '#map-mxn', '40');
+    await setField(page, '#map-myn', '40');
+    await page.click('#map-run');
+    await page.waitForFunction(() => /\d+ of 1600/.test(document.querySelector('#jobs .job')?.textContent ?? ''), null, { timeout: 60_000 });
+    await page.click('#tab-model');
+    await page.click('#compute');
+    check((await resultDone(page)).startsWith('Done'), 'the Compute during the map failed');
+    // Ordering, not time: the map's 1600 points are still being computed when the FTM is done.
+    const mapStatus = await page.locator('#map-status').textContent();
+    const left = await page.locator('#jobs .job').count();
+    check(!/^1600 points in/.test(mapStatus) && left === 1, `the Compute waited for the map (map: "${mapStatus}", ${left} job rows)`);
+    await page.locator('#jobs .job button:has-text("Cancel")').click();
+    await page.waitForFunction(() => document.getElementById('map-status').textContent === 'Cancelled.', null, { timeout: 120_000 });
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
   async 'bad input: the field is named, in the form and from the library'({ browser, url }) {
     const { page, context } = await openPage(browser, url);
     await page.check('#f-acc-tol');

@@ -1,6 +1,8 @@
 // A pool of module workers (worker.js), one per core (navigator.hardwareConcurrency).
 //
-// pool.submit(tasks, label) returns a Job: its tasks are queued and handed to idle workers;
+// pool.submit(tasks, label, {priority}) returns a Job: its tasks are queued and handed to idle
+// workers, a priority job's (a single Compute) before every other queued task, so it never
+// waits behind a running sweep or map;
 // job.promise resolves, when all have answered or the job was cancelled, to
 // {cancelled, results}, results[i] = {ok: true, value} | {ok: false, error} in task order.
 // job.cancel() drops the job's queued tasks and terminates the workers running its tasks
@@ -72,6 +74,7 @@ export class WorkerPool {
     this.readyOnce = false;
     this.broken = false;
     this.queue = [];
+    this.urgent = [];
     this.jobs = new Set();
     this.nextId = 1;
     this.slots = [];
@@ -132,6 +135,7 @@ export class WorkerPool {
       for (let i = 0; i < job.total; i++) if (!job.results[i]) job.settle(i, { ok: false, error });
     }
     this.queue = [];
+    this.urgent = [];
     this.onFatal(error);
   }
 
@@ -141,24 +145,25 @@ export class WorkerPool {
     this.spawn(slot);
   }
 
-  /** Queue tasks [{kind, payload}] as one job. */
-  submit(tasks, label) {
+  /** Queue tasks [{kind, payload}] as one job; `priority`: ahead of every other queued task. */
+  submit(tasks, label, { priority = false } = {}) {
     const job = new Job(this, tasks, label);
     if (this.broken) {
       tasks.forEach((_, i) => job.settle(i, { ok: false, error: 'the compute workers are not available' }));
       return job;
     }
     if (tasks.length > 0) this.jobs.add(job);
-    tasks.forEach((t, index) => this.queue.push({ id: this.nextId++, job, index, kind: t.kind, payload: t.payload }));
+    const lane = priority ? this.urgent : this.queue;
+    tasks.forEach((t, index) => lane.push({ id: this.nextId++, job, index, kind: t.kind, payload: t.payload }));
     this.pump();
     return job;
   }
 
   pump() {
     for (const slot of this.slots) {
-      if (this.queue.length === 0) return;
+      if (this.urgent.length === 0 && this.queue.length === 0) return;
       if (!slot.ready || slot.task) continue;
-      const task = this.queue.shift();
+      const task = this.urgent.length > 0 ? this.urgent.shift() : this.queue.shift();
       slot.task = task;
       slot.worker.postMessage({ id: task.id, kind: task.kind, payload: task.payload });
     }
@@ -166,6 +171,7 @@ export class WorkerPool {
 
   cancel(job) {
     this.queue = this.queue.filter((t) => t.job !== job);
+    this.urgent = this.urgent.filter((t) => t.job !== job);
     for (const slot of this.slots) {
       if (slot.task && slot.task.job === job) this.replace(slot);
     }

@@ -204,7 +204,8 @@ async function compute(ctx, ui, run, force) {
     note = c.note;
   }
   ui.status.textContent = 'Computing…';
-  const job = pool.submit(ftmTasks([req]), 'FTM');
+  // One FTM: ahead of a running sweep's or map's queued points.
+  const job = pool.submit(ftmTasks([req]), 'FTM', { priority: true });
   run.job = job;
   const out = await track(job);
   if (run.job !== job) return;
