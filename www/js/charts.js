@@ -9,10 +9,16 @@ import { describeFigure, download, exportButtons, svgBlob } from './export.js';
 /** Okabe-Ito colours (distinct for colour-blind readers), with dashes for print. */
 export const COLORS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#E69F00', '#56B4E9', '#000000', '#8C6D1F'];
 const DASHES = [[], [10, 5], [3, 4], [12, 4, 3, 4], [6, 3], [2, 2], [14, 6], [8, 3, 2, 3]];
-const FONT = '14px system-ui, sans-serif';
+const TEXT_PX = 14;
+const FONT = `${TEXT_PX}px system-ui, sans-serif`;
 /** A series' colour and dash: its own (spec.series[i].style = k picks the k-th), else by position. */
 const styleOf = (spec, i) => { const k = spec.series[i].style ?? i; return { color: COLORS[k % COLORS.length], dash: DASHES[k % DASHES.length] }; };
-const AXIS_FONT = 'bold 14px system-ui, sans-serif';
+const AXIS_FONT = `bold ${TEXT_PX}px system-ui, sans-serif`;
+const MARKER_PX = 13;
+/** The smallest canvas text (px), told to tests on the figure: the canvas is never scaled. */
+const MIN_FONT_PX = Math.min(TEXT_PX, MARKER_PX);
+/** The narrowest plot whose axes and labels still fit; a narrower box scrolls sideways. */
+const MIN_WIDTH = 300;
 
 function tooltipPlugin(spec) {
   let tip;
@@ -62,7 +68,7 @@ function markerPlugin(spec) {
           ctx.lineTo(x, u.bbox.top + u.bbox.height);
           ctx.stroke();
           ctx.fillStyle = m.color ?? '#a4262c';
-          ctx.font = `${13 * devicePixelRatio}px system-ui, sans-serif`;
+          ctx.font = `${MARKER_PX * devicePixelRatio}px system-ui, sans-serif`;
           ctx.fillText(m.label, x + 4 * devicePixelRatio, u.bbox.top + 14 * devicePixelRatio);
           ctx.restore();
         }
@@ -106,13 +112,13 @@ function axisValues(log) {
  *        data: [xs, ys…] (aligned, null for gaps), markers: [{x, label}], hlines: [{y}], height}
  */
 export function lineChart(container, spec) {
-  const figure = el('figure', { class: 'chart', 'data-name': spec.name });
+  const figure = el('figure', { class: 'chart', 'data-name': spec.name, 'data-min-font': MIN_FONT_PX });
   const title = el('figcaption', { text: spec.title });
   const plot = el('div', { class: 'chart-plot' });
   figure.append(title, plot);
   container.append(figure);
   // The figure's own width (it may sit in a grid cell narrower than the container).
-  const avail = () => Math.max(300, Math.min((figure.clientWidth || container.clientWidth || 640) - 18, 900));
+  const avail = () => Math.max(MIN_WIDTH, Math.min((figure.clientWidth || container.clientWidth || 640) - 18, 900));
   const width = avail();
   const opts = {
     width,
@@ -150,6 +156,8 @@ export function lineChart(container, spec) {
     if (!figure.isConnected || figure.clientWidth === 0) return;
     const w = avail();
     if (Math.abs(w - u.width) > 4) u.setSize({ width: w, height: u.height });
+    // The figure width the plot is for: a test waits until it is the figure's own.
+    figure.dataset.fitFor = figure.clientWidth;
   };
   const ro = new ResizeObserver(fit);
   ro.observe(figure);

@@ -3,6 +3,10 @@
 import { fmt, svg } from './dom.js';
 
 const DOF_COLORS = { lag: '#D55E00', flap: '#0072B2' };
+/** The smallest text drawn, in px of the figure's own size. */
+export const PLANE_MIN_FONT = 13;
+/** The narrowest plane whose legend still fits. */
+export const PLANE_MIN_SIZE = 330;
 
 /**
  * multipliers: [{re, im}]; dofs: the degree of freedom of each ('lag' | 'flap'), or null.
@@ -16,7 +20,7 @@ export function complexPlane(multipliers, dofs, { title = 'Floquet multipliers Î
   const Y = (im) => pad / 2 + 20 + (extent - im) * scale;
   const H = S + 40;
   const root = svg('svg', { width: S, height: H, viewBox: `0 0 ${S} ${H}`, role: 'img', 'aria-label': title,
-    'font-family': 'system-ui, sans-serif', 'font-size': 13, class: 'plane' });
+    'font-family': 'system-ui, sans-serif', 'font-size': PLANE_MIN_FONT, class: 'plane', 'data-min-font': PLANE_MIN_FONT });
   root.append(svg('rect', { x: 0, y: 0, width: S, height: H, fill: '#fff' }));
   root.append(svg('text', { x: 8, y: 18, 'font-weight': 'bold', 'font-size': 15, fill: '#14212b', text: title }));
   const cx = X(0);

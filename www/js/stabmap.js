@@ -39,13 +39,36 @@ export function zeroContour(xs, ys, z) {
   return segs;
 }
 
-/** xs, ys: grid values; z[j][i]: damping at (xs[i], ys[j]) (NaN where the run failed). */
-export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }) {
-  const W = 640;
-  const H = 470;
-  const m = { l: 86, r: 120, t: 40, b: 60 };
+/** The smallest text the map draws, in px of its own size (it is never drawn scaled down). */
+export const MAP_MIN_FONT = 12;
+/** The narrowest map whose labels still fit. */
+export const MAP_MIN_WIDTH = 320;
+
+/** Words of `text` in lines of at most `chars` characters. */
+function wrap(text, chars) {
+  const lines = [''];
+  for (const w of text.split(' ')) {
+    const last = lines[lines.length - 1];
+    if (last && last.length + 1 + w.length > chars) lines.push(w); else lines[lines.length - 1] = last ? `${last} ${w}` : w;
+  }
+  return lines;
+}
+
+/** Ticks no closer than `gap` px on an axis `len` px long. */
+const spaced = (ts, len, gap) => ts.filter((_, i) => i % Math.max(1, Math.ceil((ts.length * gap) / len)) === 0);
+
+/**
+ * xs, ys: grid values; z[j][i]: damping at (xs[i], ys[j]) (NaN where the run failed).
+ * W: the width to draw at (640 is the natural size; the plot keeps its aspect).
+ */
+export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }, W = 640) {
+  // About 9.5 px a character of the bold 15 px title.
+  const titleLines = wrap(title, Math.floor((W - 16) / 9.5));
+  const m = { l: 86, r: 120, t: 22 + 18 * titleLines.length, b: 60 };
   const pw = W - m.l - m.r;
-  const ph = H - m.t - m.b;
+  // Tall enough for the rotated y label when the map is narrow.
+  const ph = Math.max(180, Math.round((pw * 370) / 434));
+  const H = ph + m.t + m.b;
   const x0 = xs[0];
   const x1 = xs[xs.length - 1];
   const y0 = ys[0];
@@ -56,9 +79,9 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }) {
   const neg = Math.max(1e-9, ...finite.map((d) => -d));
   const pos = Math.max(1e-9, ...finite);
   const root = svg('svg', { width: W, height: H, viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': title,
-    'font-family': 'system-ui, sans-serif', 'font-size': 13, class: 'stabmap' });
+    'font-family': 'system-ui, sans-serif', 'font-size': 13, class: 'stabmap', 'data-min-font': MAP_MIN_FONT });
   root.append(svg('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }));
-  root.append(svg('text', { x: 8, y: 22, 'font-weight': 'bold', 'font-size': 15, fill: '#14212b', text: title }));
+  titleLines.forEach((t, k) => root.append(svg('text', { x: 8, y: 22 + 18 * k, 'font-weight': 'bold', 'font-size': 15, fill: '#14212b', text: t })));
   // Cells centred on grid nodes.
   const edges = (v) => v.map((_, i) => [i === 0 ? v[0] : (v[i - 1] + v[i]) / 2, i === v.length - 1 ? v[i] : (v[i] + v[i + 1]) / 2]);
   const ex = edges(xs);
@@ -80,11 +103,11 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }) {
   }
   root.append(line);
   root.append(svg('rect', { x: m.l, y: m.t, width: pw, height: ph, fill: 'none', stroke: '#14212b' }));
-  for (const t of ticks(x0, x1, false)) {
+  for (const t of spaced(ticks(x0, x1, false), pw, 44)) {
     root.append(svg('line', { x1: X(t), x2: X(t), y1: m.t + ph, y2: m.t + ph + 5, stroke: '#14212b' }));
     root.append(svg('text', { x: X(t), y: m.t + ph + 20, 'text-anchor': 'middle', fill: '#14212b', text: fmt(t, 4) }));
   }
-  for (const t of ticks(y0, y1, false)) {
+  for (const t of spaced(ticks(y0, y1, false), ph, 24)) {
     root.append(svg('line', { x1: m.l - 5, x2: m.l, y1: Y(t), y2: Y(t), stroke: '#14212b' }));
     root.append(svg('text', { x: m.l - 8, y: Y(t) + 4, 'text-anchor': 'end', fill: '#14212b', text: fmt(t, 4) }));
   }
@@ -104,7 +127,7 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }) {
     root.append(svg('text', { x: bx + 24, y: y + 4, fill: '#14212b', text: label }));
   }
   root.append(svg('text', { x: bx - 6, y: m.t - 8, fill: '#14212b', text: 'max Re η' }));
-  root.append(svg('text', { x: bx + 24, y: m.t + 16, fill: '#a4262c', 'font-size': 11, text: 'unstable' }));
-  root.append(svg('text', { x: bx + 24, y: m.t + ph - 6, fill: '#2166ac', 'font-size': 11, text: 'stable' }));
+  root.append(svg('text', { x: bx + 24, y: m.t + 16, fill: '#a4262c', 'font-size': MAP_MIN_FONT, text: 'unstable' }));
+  root.append(svg('text', { x: bx + 24, y: m.t + ph - 6, fill: '#2166ac', 'font-size': MAP_MIN_FONT, text: 'stable' }));
   return root;
 }

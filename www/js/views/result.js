@@ -2,7 +2,8 @@
 // Liouville and repeat checks and the time, for the configuration of the Model view.
 import { duration, el, fill, fmt } from '../dom.js';
 import { dataTable, describeFigure, figureExports } from '../export.js';
-import { complexPlane } from '../plane.js';
+import { complexPlane, PLANE_MIN_SIZE } from '../plane.js';
+import { fittedSvg } from '../fit.js';
 import { request } from '../state.js';
 import { ftmTasks, settingText, studyTasks } from '../compute.js';
 import { track } from '../progress.js';
@@ -59,8 +60,10 @@ function multiplierPlane(report) {
     return best;
   };
   const dofs = report.multipliers.map(dofOf);
-  const makePlane = () => complexPlane(report.multipliers, dofs);
-  const figure = el('figure', { class: 'svg-figure', 'data-name': 'multipliers' }, makePlane(), figureExports('multipliers', 'the complex plane', makePlane));
+  // On screen at the box's width; the downloads at the natural size.
+  const makePlane = (size) => complexPlane(report.multipliers, dofs, { size });
+  const figure = el('figure', { class: 'svg-figure', 'data-name': 'multipliers' },
+    fittedSvg(makePlane, { min: PLANE_MIN_SIZE, max: 380 }), figureExports('multipliers', 'the complex plane', () => makePlane(380)));
   const rows = report.multipliers.map((z, i) => ({ k: i + 1, re: z.re, im: z.im, modulus: Math.hypot(z.re, z.im), dof: dofs[i] ?? '—' }));
   const outside = rows.filter((r) => r.modulus > 1).length;
   describeFigure(figure, `${rows.length} Floquet multipliers on the complex plane with the unit circle; largest |Λ| = ${fmt(Math.max(...rows.map((r) => r.modulus)), 6)}: ` +

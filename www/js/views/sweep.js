@@ -7,7 +7,8 @@ import { lineChart } from '../charts.js';
 import { request } from '../state.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
 import { ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '../compute.js';
-import { stabilityMap } from '../stabmap.js';
+import { MAP_MIN_WIDTH, stabilityMap } from '../stabmap.js';
+import { fittedSvg } from '../fit.js';
 
 /**
  * The modes of a tracked sweep worth drawing: one of each conjugate pair (Im η ≥ 0 where the
@@ -154,12 +155,14 @@ async function runLine(ctx, view) {
 /** The map's summary, figure and table; z and dof are the least damped mode's, row by row of y. */
 function renderMap(out, { s, xs, ys, z, dof, results, label }) {
   const spec = { xs, ys, z, xLabel: label(s.mx), yLabel: label(s.my), title: `Stability map: least damped mode over ${s.mx} and ${s.my}` };
-  const make = () => stabilityMap(spec);
+  // On screen at the box's width; the downloads at the natural size.
+  const make = (w = 640) => stabilityMap(spec, w);
   const failed = results.filter((r) => !r.ok).length;
   const unstableCount = z.flat().filter((d) => d > 0).length;
   const rows = [];
   ys.forEach((y, j) => xs.forEach((x, i) => rows.push({ [s.mx]: x, [s.my]: y, max_damping: Number.isFinite(z[j][i]) ? z[j][i] : null, dof: dof[j][i], error: results[j * xs.length + i].ok ? '' : results[j * xs.length + i].error })));
-  const figure = el('figure', { class: 'svg-figure', 'data-name': 'stability-map' }, make(), figureExports(`map-${s.mx}-${s.my}`, 'the stability map', make));
+  const figure = el('figure', { class: 'svg-figure', 'data-name': 'stability-map' },
+    fittedSvg(make, { min: MAP_MIN_WIDTH, max: 640 }), figureExports(`map-${s.mx}-${s.my}`, 'the stability map', () => make()));
   // The map's numbers are the points table below it.
   describeFigure(figure, `Stability map of ${xs.length} × ${ys.length} points over ${spec.xLabel} (${fmt(xs[0])} to ${fmt(xs[xs.length - 1])}) and ${spec.yLabel} ` +
     `(${fmt(ys[0])} to ${fmt(ys[ys.length - 1])}), each cell coloured by max Re η, blue stable, red unstable (${unstableCount} unstable); the points are listed in the table below.`, { tableId: 'map-table' });

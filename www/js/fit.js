@@ -1,0 +1,35 @@
+// Figures drawn for the width of their box. An SVG scaled to fit would shrink its text with
+// it, so it is redrawn at the box's width instead (debounced on resize), between the widths
+// its labels need and its natural size; below that minimum the box scrolls sideways.
+import { el } from './dom.js';
+
+const SETTLE_MS = 120;
+
+/** A scrolling box holding make(width), redrawn when the box's width changes. */
+export function fittedSvg(make, { min, max }) {
+  const box = el('div', { class: 'figure-scroll' });
+  let drawn = max;
+  box.append(make(max));
+  let timer = null;
+  const redraw = () => {
+    timer = null;
+    // A hidden view has no width: it keeps its drawing until shown.
+    if (!box.isConnected || box.clientWidth === 0) return;
+    const w = Math.round(Math.max(min, Math.min(max, box.clientWidth)));
+    // The box width the drawing is for: a test waits until it is the box's own.
+    box.dataset.fitFor = box.clientWidth;
+    if (Math.abs(w - drawn) < 4) return;
+    drawn = w;
+    box.replaceChildren(make(w));
+  };
+  let first = true;
+  const ro = new ResizeObserver(() => {
+    if (!box.isConnected) { ro.disconnect(); return; }
+    // The first fit is at once, so that a figure is never seen at the wrong size.
+    if (first) { first = false; redraw(); return; }
+    clearTimeout(timer);
+    timer = setTimeout(redraw, SETTLE_MS);
+  });
+  ro.observe(box);
+  return box;
+}
