@@ -867,6 +867,89 @@ const tests = {
     }
     check(found.length === 0, `${found.length} accessibility problems:\n${found.join('\n')}`);
   },
+
+  async 'phones and tablets: no sideways page scroll at 390, 768 and 1366 px, chart labels at least 11 px'({ browser, url }) {
+    const sizes = [[390, 844], [768, 1024], [1366, 768]];
+    const statusIs = (id, re) => page => page.waitForFunction(([i, r]) => new RegExp(r).test(document.getElementById(i).textContent), [id, re.source], { timeout: 300_000 });
+    // Each view opened by its link, with its results shown where it computes.
+    const views = {
+      model: ['#v=1&view=model'],
+      result: ['#v=1&view=result&preset=hover', async (page) => check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute')],
+      paper: ['#v=1&view=paper', statusIs('paper-status', /^Computed in/)],
+      compare: ['#v=1&view=compare&cm=dopri5,hamming,rk4&digits=4', statusIs('compare-status', /calibrations in/)],
+      sweep: ['#v=1&view=sweep&preset=hover&s1=th0&s1a=0&s1b=0.6&s1n=5&mxn=5&myn=4', async (page) => {
+        await statusIs('sweep-status', /^5 points in/)(page);
+        await page.click('#map-run');
+        await statusIs('map-status', /^20 points in/)(page);
+      }],
+      learn: ['#v=1&view=learn'],
+    };
+    const report = [];
+    for (const [view, [hash, computed]] of Object.entries(views)) {
+      // Opened on a phone, then the window widened: the figures must follow it.
+      const { page, context, problems } = await openPage(browser, url, { hash, viewport: { width: sizes[0][0], height: sizes[0][1] } });
+      await computed?.(page);
+      const drawn = [];
+      for (const [w, h] of sizes) {
+        await page.setViewportSize({ width: w, height: h });
+        // Until every shown figure has been redrawn for its box's current width.
+        await page.waitForFunction(() => [...document.querySelectorAll('.figure-scroll, figure.chart')]
+          .every((b) => b.clientWidth === 0 || Number(b.dataset.fitFor) === b.clientWidth), null, { timeout: 60_000 });
+        const m = await page.evaluate(() => {
+          const iw = window.innerWidth;
+          const clipped = (e) => { for (let a = e.parentElement; a; a = a.parentElement) if (a !== document.body && a !== document.documentElement && getComputedStyle(a).overflowX !== 'visible') return true; return false; };
+          const name = (e) => `${e.tagName.toLowerCase()}${e.id ? `#${e.id}` : ''}${e.classList.length ? `.${[...e.classList].join('.')}` : ''}`;
+          let widest = null;
+          for (const e of document.querySelectorAll('body *')) {
+            const r = e.getBoundingClientRect();
+            if (r.right > iw + 0.5 && !clipped(e) && (!widest || r.right > widest.right)) widest = { what: name(e), right: Math.round(r.right) };
+          }
+          // Text sizes as drawn on screen: the size a figure draws with times its scale.
+          const fonts = [];
+          for (const f of document.querySelectorAll('figure.chart')) {
+            if (f.clientWidth === 0) continue;
+            const c = f.querySelector('canvas');
+            const scale = c.getBoundingClientRect().width / (c.width / devicePixelRatio);
+            fonts.push({ what: `chart ${f.dataset.name}`, px: Number(f.dataset.minFont) * scale });
+            fonts.push({ what: `legend of ${f.dataset.name}`, px: parseFloat(getComputedStyle(f.querySelector('.u-legend')).fontSize) });
+          }
+          for (const s of document.querySelectorAll('svg[data-min-font]')) {
+            if (s.clientWidth === 0) continue;
+            fonts.push({ what: `figure ${s.getAttribute('class')}`, px: Number(s.dataset.minFont) * (s.getBoundingClientRect().width / s.viewBox.baseVal.width) });
+          }
+          const first = document.querySelector('.view:not([hidden]) :is(.figure-scroll svg, figure.chart canvas)');
+          return { sw: document.documentElement.scrollWidth, iw, widest, fonts, figure: first ? Math.round(first.getBoundingClientRect().width) : null };
+        });
+        check(m.sw <= m.iw, `${view} at ${w}×${h}: the page is ${m.sw} px wide for ${m.iw}; widest overflow: ${m.widest ? `${m.widest.what} to ${m.widest.right} px` : 'none found outside scroll boxes'}`);
+        const small = m.fonts.filter((f) => !(f.px >= 11));
+        check(small.length === 0, `${view} at ${w}×${h}: text under 11 px: ${small.map((f) => `${f.what} ${f.px.toFixed(1)} px`).join(', ')}`);
+        drawn.push(m.figure);
+        report.push(`${view} ${w}: ${m.sw}${m.fonts.length ? `, smallest label ${Math.min(...m.fonts.map((f) => f.px)).toFixed(1)} px` : ''}`);
+        const fig = page.locator(`#view-${view} :is(figure, .table-block)`).first();
+        if (await fig.count()) await fig.scrollIntoViewIfNeeded(); else await page.evaluate(() => window.scrollTo(0, 0));
+        await shot(page, `phone-${view}-${w}`);
+      }
+      if (drawn[0] !== null) check(drawn[2] > drawn[0], `${view}: the first figure is ${drawn[0]} px wide at 390 and ${drawn[2]} px at 1366: it did not follow the window`);
+      check(problems.length === 0, problems.join('\n'));
+      await context.close();
+    }
+    console.log(`      scrollWidth per view and size: ${report.join('; ')}`);
+    // A running job's row at 390: it wraps and its Cancel button stays on screen.
+    const { page, context } = await openPage(browser, url, {
+      hash: '#v=1&view=sweep&preset=paper-5-blade&method=rk4&scheme=n-pass&eval=full&acc=steps&steps=4000&s1n=40',
+      viewport: { width: 390, height: 844 },
+    });
+    const cancel = page.locator('#jobs .job button:has-text("Cancel")');
+    await cancel.waitFor({ state: 'visible', timeout: 60_000 });
+    const box = await cancel.boundingBox();
+    const sw = await page.evaluate(() => document.documentElement.scrollWidth);
+    check(box.x >= 0 && box.x + box.width <= 390 && sw <= 390, `the progress row at 390 px: Cancel spans ${box.x}–${box.x + box.width} px, the page is ${sw} px wide`);
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await shot(page, 'phone-progress-390');
+    await cancel.click();
+    await page.waitForFunction(() => document.getElementById('sweep-status').textContent === 'Cancelled.', null, { timeout: 120_000 });
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {
