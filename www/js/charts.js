@@ -114,7 +114,8 @@ function axisValues(log) {
 export function lineChart(container, spec) {
   const figure = el('figure', { class: 'chart', 'data-name': spec.name, 'data-min-font': MIN_FONT_PX });
   const title = el('figcaption', { text: spec.title });
-  const plot = el('div', { class: 'chart-plot' });
+  // It scrolls on a narrow screen: reachable from the keyboard and named.
+  const plot = el('div', { class: 'chart-plot', tabindex: '0', role: 'region', 'aria-label': `Chart: ${spec.title}` });
   figure.append(title, plot);
   container.append(figure);
   // The figure's own width (it may sit in a grid cell narrower than the container).

@@ -6,8 +6,9 @@ import { el } from './dom.js';
 const SETTLE_MS = 120;
 
 /** A scrolling box holding make(width), redrawn when the box's width changes. */
-export function fittedSvg(make, { min, max }) {
-  const box = el('div', { class: 'figure-scroll' });
+export function fittedSvg(make, { min, max, label = 'Figure' }) {
+  // It scrolls on a narrow screen: reachable from the keyboard and named.
+  const box = el('div', { class: 'figure-scroll', tabindex: '0', role: 'region', 'aria-label': label });
   let drawn = max;
   box.append(make(max));
   let timer = null;

@@ -63,7 +63,7 @@ function multiplierPlane(report) {
   // On screen at the box's width; the downloads at the natural size.
   const makePlane = (size) => complexPlane(report.multipliers, dofs, { size });
   const figure = el('figure', { class: 'svg-figure', 'data-name': 'multipliers' },
-    fittedSvg(makePlane, { min: PLANE_MIN_SIZE, max: 380 }), figureExports('multipliers', 'the complex plane', () => makePlane(380)));
+    fittedSvg(makePlane, { min: PLANE_MIN_SIZE, max: 380, label: 'Figure: the multipliers on the complex plane' }), figureExports('multipliers', 'the complex plane', () => makePlane(380)));
   const rows = report.multipliers.map((z, i) => ({ k: i + 1, re: z.re, im: z.im, modulus: Math.hypot(z.re, z.im), dof: dofs[i] ?? '—' }));
   const outside = rows.filter((r) => r.modulus > 1).length;
   describeFigure(figure, `${rows.length} Floquet multipliers on the complex plane with the unit circle; largest |Λ| = ${fmt(Math.max(...rows.map((r) => r.modulus)), 6)}: ` +

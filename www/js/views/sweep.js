@@ -162,7 +162,7 @@ function renderMap(out, { s, xs, ys, z, dof, results, label }) {
   const rows = [];
   ys.forEach((y, j) => xs.forEach((x, i) => rows.push({ [s.mx]: x, [s.my]: y, max_damping: Number.isFinite(z[j][i]) ? z[j][i] : null, dof: dof[j][i], error: results[j * xs.length + i].ok ? '' : results[j * xs.length + i].error })));
   const figure = el('figure', { class: 'svg-figure', 'data-name': 'stability-map' },
-    fittedSvg(make, { min: MAP_MIN_WIDTH, max: 640 }), figureExports(`map-${s.mx}-${s.my}`, 'the stability map', () => make()));
+    fittedSvg(make, { min: MAP_MIN_WIDTH, max: 640, label: `Figure: ${spec.title}` }), figureExports(`map-${s.mx}-${s.my}`, 'the stability map', () => make()));
   // The map's numbers are the points table below it.
   describeFigure(figure, `Stability map of ${xs.length} × ${ys.length} points over ${spec.xLabel} (${fmt(xs[0])} to ${fmt(xs[xs.length - 1])}) and ${spec.yLabel} ` +
     `(${fmt(ys[0])} to ${fmt(ys[ys.length - 1])}), each cell coloured by max Re η, blue stable, red unstable (${unstableCount} unstable); the points are listed in the table below.`, { tableId: 'map-table' });
