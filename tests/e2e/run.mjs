@@ -595,13 +595,25 @@ const tests = {
     const svgFile = await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"] button:has-text("SVG")'));
     const svgText = svgFile.bytes.toString('utf8');
     check(/<svg[^>]*xmlns="http:\/\/www.w3.org\/2000\/svg"/.test(svgText) && (svgText.match(/<polyline/g) ?? []).length === 1 && /lag mode/.test(svgText), "the chart SVG lacks the lag curve");
+    check(/class="parameter-line"[^>]*>preset hover · method library default · scheme library default · library default · floquet-lab \d/.test(svgText) && svgText.includes('lag mode: damping Re η against th0'), 'the chart SVG lacks its title or its parameter line');
     // The map and the complex plane are our own SVG: PNG from the SVG at twice its size.
     await setField(page, '#map-mxn', '5');
     await setField(page, '#map-myn', '4');
     await page.click('#map-run');
     await page.waitForFunction(() => /^20 points in/.test(document.getElementById('map-status').textContent), null, { timeout: 120_000 });
     const mapPng = pngInfo((await download(page, page.locator('#view-sweep figure[data-name="stability-map"] button:has-text("PNG")'))).bytes);
-    check(mapPng.width === 1280 && mapPng.height === 940, `map PNG is ${mapPng.width}×${mapPng.height}, 1280×940 expected`);
+    check(mapPng.width === 1280 && mapPng.height === 1016, `map PNG is ${mapPng.width}×${mapPng.height}, 1280×1016 expected (the map and its parameter line at twice their size)`);
+    // No two of the map's labels overlap (the colour bar's words and values included).
+    const overlaps = await page.locator('#view-sweep figure[data-name="stability-map"] svg').first().evaluate((root) => {
+      // Boxes on screen, rotations included.
+      const boxes = [...root.querySelectorAll('text')].map((t) => ({ t: t.textContent, b: t.getBoundingClientRect() })).filter((x) => x.b.width > 0);
+      const out = [];
+      boxes.forEach((p, i) => boxes.slice(i + 1).forEach((q) => {
+        if (p.b.x < q.b.x + q.b.width && q.b.x < p.b.x + p.b.width && p.b.y < q.b.y + q.b.height && q.b.y < p.b.y + p.b.height) out.push(`"${p.t}" and "${q.t}"`);
+      }));
+      return out;
+    });
+    check(overlaps.length === 0, `the map's labels overlap: ${overlaps.join('; ')}`);
     check(await page.locator('#view-sweep details.map-points').evaluate((d) => !d.open && d.querySelector('#map-table tbody').rows.length === 20), 'the map\'s points table is not collapsed with its 20 rows');
     await page.click('#tab-result');
     await resultDone(page);
@@ -610,7 +622,7 @@ const tests = {
     check(modesCsv.length === 1 + rep.modes.length, `modes CSV has ${modesCsv.length} lines`);
     check(Number(modesCsv[1][modesCsv[0].indexOf('damping')]) === rep.modes[0].damping, 'the modes CSV does not carry the damping at full precision');
     const planePng = pngInfo((await download(page, page.locator('#view-result figure[data-name="multipliers"] button:has-text("PNG")'))).bytes);
-    check(planePng.width === 760 && planePng.height === 840, `complex-plane PNG is ${planePng.width}×${planePng.height}`);
+    check(planePng.width === 760 && planePng.height === 888, `complex-plane PNG is ${planePng.width}×${planePng.height} (760×888: the plane and its parameter line at twice their size)`);
     // A parameter changed from the preset, and the method, are in the Result's exports.
     await page.click('#tab-model');
     await setField(page, '#f-p\\.mu', '0.2');

@@ -4,7 +4,7 @@
 // from the same data and scales.
 import uPlot from '../vendor/uplot/uPlot.esm.js';
 import { el, fmt, svg } from './dom.js';
-import { describeFigure, download, exportButtons, svgBlob } from './export.js';
+import { describeFigure, download, exportButtons, parameterLine, svgBlob, withParameterLine } from './export.js';
 
 /** Okabe-Ito colours (distinct for colour-blind readers), with dashes for print. */
 export const COLORS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#E69F00', '#56B4E9', '#000000', '#8C6D1F'];
@@ -162,9 +162,10 @@ export function lineChart(container, spec) {
   };
   const ro = new ResizeObserver(fit);
   ro.observe(figure);
+  const line = parameterLine();
   const exports = exportButtons(spec.title, [
-    ['PNG', async () => download(`${spec.name}.png`, await chartPng(u, spec))],
-    ['SVG', () => download(`${spec.name}.svg`, svgBlob(chartSvg(u, spec)))],
+    ['PNG', async () => download(`${spec.name}.png`, await chartPng(u, spec, line))],
+    ['SVG', () => download(`${spec.name}.svg`, svgBlob(withParameterLine(chartSvg(u, spec), line)))],
   ]);
   figure.append(exports);
   describeFigure(figure, chartSummary(spec), { name: spec.name, caption: `The numbers of “${spec.title}”`, ...chartRows(spec) });
@@ -200,13 +201,15 @@ function legendEntries(spec) {
   return spec.series.map((s, i) => ({ label: s.label, ...styleOf(spec, i) }));
 }
 
-/** uPlot's canvas (axes, grid, series) with the title above and the legend below. */
-export async function chartPng(u, spec) {
+/** uPlot's canvas (axes, grid, series) with the title above, the legend and the parameter
+ * line below. */
+export async function chartPng(u, spec, line = '') {
   const src = u.ctx.canvas;
   const r = src.width / u.width;
   const head = Math.round(30 * r);
   const entries = legendEntries(spec);
-  const foot = Math.round((12 + 22 * Math.ceil(entries.length / 3)) * r);
+  const lineH = line ? 24 : 0;
+  const foot = Math.round((12 + 22 * Math.ceil(entries.length / 3) + lineH) * r);
   const canvas = el('canvas', { width: src.width, height: src.height + head + foot });
   const ctx = canvas.getContext('2d');
   ctx.fillStyle = '#fff';
@@ -231,6 +234,11 @@ export async function chartPng(u, spec) {
     ctx.fillStyle = '#14212b';
     ctx.fillText(e.label, x + 36 * r, y);
   });
+  if (line) {
+    ctx.fillStyle = '#44515c';
+    ctx.font = `${12 * r}px system-ui, sans-serif`;
+    ctx.fillText(line, 10 * r, canvas.height - 8 * r);
+  }
   return new Promise((resolve) => canvas.toBlob(resolve, 'image/png'));
 }
 

@@ -16,6 +16,32 @@ export function download(filename, blob) {
 let provenanceNow = () => null;
 export function describeExports(fn) { provenanceNow = fn; }
 
+/** The state's provenance as one line for a figure: preset, changes, method, app. */
+export function parameterLine() {
+  const p = provenanceNow();
+  if (!p) return '';
+  const changed = Object.entries(p.parameters_changed).map(([k, v]) => `${k} = ${v.value}`);
+  const rotor = ['blades', 'variant', 'trim'].filter((k) => p[k] !== 'as the preset').map((k) => `${k} ${p[k]}`);
+  return [`preset ${p.preset}`, ...rotor, ...changed, `method ${p.method}`, `scheme ${p.scheme}`, p.accuracy, p.app].join(' · ');
+}
+
+/** An SVG figure with a parameter line added below it (exports say what they show). */
+export function withParameterLine(node, line) {
+  if (!line) return node;
+  const NS = 'http://www.w3.org/2000/svg';
+  const w = Number(node.getAttribute('width')) || node.viewBox.baseVal.width;
+  const h = Number(node.getAttribute('height')) || node.viewBox.baseVal.height;
+  const outer = document.createElementNS(NS, 'svg');
+  for (const [k, v] of Object.entries({ width: w, height: h + 24, viewBox: `0 0 ${w} ${h + 24}`, 'font-family': 'system-ui, sans-serif' })) outer.setAttribute(k, v);
+  const rect = document.createElementNS(NS, 'rect');
+  for (const [k, v] of Object.entries({ x: 0, y: 0, width: w, height: h + 24, fill: '#fff' })) rect.setAttribute(k, v);
+  const text = document.createElementNS(NS, 'text');
+  for (const [k, v] of Object.entries({ x: 8, y: h + 16, 'font-size': 12, fill: '#44515c', class: 'parameter-line' })) text.setAttribute(k, v);
+  text.textContent = line;
+  outer.append(rect, node, text);
+  return outer;
+}
+
 function csvCell(v) {
   if (v === null || v === undefined) return '';
   const s = typeof v === 'number' ? String(v) : String(v);
@@ -136,10 +162,12 @@ export async function svgToPng(svgNode, scale = 2) {
   }
 }
 
-/** PNG and SVG buttons for a figure that can make its SVG. */
+/** PNG and SVG buttons for a figure that can make its SVG; both carry the parameter line. */
 export function figureExports(name, what, makeSvg) {
+  const line = parameterLine();
+  const make = () => withParameterLine(makeSvg(), line);
   return exportButtons(what, [
-    ['PNG', async () => download(`${name}.png`, await svgToPng(makeSvg()))],
-    ['SVG', () => download(`${name}.svg`, svgBlob(makeSvg()))],
+    ['PNG', async () => download(`${name}.png`, await svgToPng(make()))],
+    ['SVG', () => download(`${name}.svg`, svgBlob(make()))],
   ]);
 }

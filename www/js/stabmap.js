@@ -64,7 +64,8 @@ const spaced = (ts, len, gap) => ts.filter((_, i) => i % Math.max(1, Math.ceil((
 export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }, W = 640) {
   // About 9.5 px a character of the bold 15 px title.
   const titleLines = wrap(title, Math.floor((W - 16) / 9.5));
-  const m = { l: 86, r: 120, t: 22 + 18 * titleLines.length, b: 60 };
+  // Room under the title for the colour bar's heading, above its top value.
+  const m = { l: 86, r: 120, t: 36 + 18 * titleLines.length, b: 60 };
   const pw = W - m.l - m.r;
   // Tall enough for the rotated y label when the map is narrow.
   const ph = Math.max(180, Math.round((pw * 370) / 434));
@@ -126,8 +127,9 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }, W = 640) {
   for (const [y, label] of [[m.t, anyUnstable ? `+${fmt(pos, 3)}` : '+'], [m.t + ph / 2, '0'], [m.t + ph, `−${fmt(neg, 3)}`]]) {
     root.append(svg('text', { x: bx + 24, y: y + 4, fill: '#14212b', text: label }));
   }
-  root.append(svg('text', { x: bx - 6, y: m.t - 8, fill: '#14212b', text: 'max Re η' }));
-  root.append(svg('text', { x: bx + 24, y: m.t + 16, fill: '#a4262c', 'font-size': MAP_MIN_FONT, text: 'unstable' }));
-  root.append(svg('text', { x: bx + 24, y: m.t + ph - 6, fill: '#2166ac', 'font-size': MAP_MIN_FONT, text: 'stable' }));
+  root.append(svg('text', { x: bx - 6, y: m.t - 14, fill: '#14212b', text: 'max Re η' }));
+  // The words sit mid-way in each half, clear of the tick values at the ends and at 0.
+  root.append(svg('text', { x: bx + 24, y: m.t + ph / 4 + 4, fill: '#a4262c', 'font-size': MAP_MIN_FONT, text: 'unstable' }));
+  root.append(svg('text', { x: bx + 24, y: m.t + (3 * ph) / 4 + 4, fill: '#2166ac', 'font-size': MAP_MIN_FONT, text: 'stable' }));
   return root;
 }
