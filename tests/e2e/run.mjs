@@ -604,7 +604,7 @@ const tests = {
     const mapPng = pngInfo((await download(page, page.locator('#view-sweep figure[data-name="stability-map"] button:has-text("PNG")'))).bytes);
     check(mapPng.width === 1280 && mapPng.height === 1016, `map PNG is ${mapPng.width}×${mapPng.height}, 1280×1016 expected (the map and its parameter line at twice their size)`);
     // No two of the map's labels overlap (the colour bar's words and values included).
-    const overlaps = await page.locator('#view-sweep figure[data-name="stability-map"] svg').first().evaluate((root) => {
+    const overlapsIn = (locator) => locator.evaluate((root) => {
       // Boxes on screen, rotations included.
       const boxes = [...root.querySelectorAll('text')].map((t) => ({ t: t.textContent, b: t.getBoundingClientRect() })).filter((x) => x.b.width > 0);
       const out = [];
@@ -613,6 +613,7 @@ const tests = {
       }));
       return out;
     });
+    const overlaps = await overlapsIn(page.locator('#view-sweep figure[data-name="stability-map"] svg').first());
     check(overlaps.length === 0, `the map's labels overlap: ${overlaps.join('; ')}`);
     check(await page.locator('#view-sweep details.map-points').evaluate((d) => !d.open && d.querySelector('#map-table tbody').rows.length === 20), 'the map\'s points table is not collapsed with its 20 rows');
     await page.click('#tab-result');
@@ -621,6 +622,8 @@ const tests = {
     const rep = await pageReport(page);
     check(modesCsv.length === 1 + rep.modes.length, `modes CSV has ${modesCsv.length} lines`);
     check(Number(modesCsv[1][modesCsv[0].indexOf('damping')]) === rep.modes[0].damping, 'the modes CSV does not carry the damping at full precision');
+    const planeOverlaps = await overlapsIn(page.locator('#view-result figure[data-name="multipliers"] svg').first());
+    check(planeOverlaps.length === 0, `the complex plane's labels overlap: ${planeOverlaps.join('; ')}`);
     const planePng = pngInfo((await download(page, page.locator('#view-result figure[data-name="multipliers"] button:has-text("PNG")'))).bytes);
     check(planePng.width === 760 && planePng.height === 888, `complex-plane PNG is ${planePng.width}×${planePng.height} (760×888: the plane and its parameter line at twice their size)`);
     // A parameter changed from the preset, and the method, are in the Result's exports.
