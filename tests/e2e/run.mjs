@@ -835,39 +835,48 @@ const tests = {
       // same-origin file: the audit runs under the policy the page ships with.
       await page.route(`${url}axe.min.js`, (route) => route.fulfill({ path: axePath, contentType: 'text/javascript' }));
       await page.addScriptTag({ url: `${url}axe.min.js` });
-      // The whole document, so that the header and the tab bar are checked too (axe skips
-      // the hidden panels).
-      const violations = await page.evaluate(async () => {
-        const r = await window.axe.run(document, { resultTypes: ['violations'] });
-        return r.violations.map((x) => ({ id: x.id, impact: x.impact, help: x.help, count: x.nodes.length, targets: x.nodes.slice(0, 3).map((n) => n.target.join(' ')) }));
-      });
-      for (const x of violations) {
-        const line = `${v}: ${x.id} (${x.impact}, ${x.count}×): ${x.help}; e.g. ${x.targets.join(' | ')}`;
-        if (x.impact === 'serious' || x.impact === 'critical') found.push(line);
-        else console.log(`      axe, not failing: ${line}`);
+      // At the desktop size, then as a tablet and a phone see it (tables and figures scroll
+      // in their own boxes there).
+      for (const width of [null, 768, 390]) {
+        if (width) {
+          await page.setViewportSize({ width, height: 900 });
+          await page.waitForFunction((w) => window.innerWidth === w, width, { timeout: 60_000 });
+        }
+        const tag = width ? `${v} at ${width} px` : v;
+        // The whole document, so that the header and the tab bar are checked too (axe skips
+        // the hidden panels).
+        const violations = await page.evaluate(async () => {
+          const r = await window.axe.run(document, { resultTypes: ['violations'] });
+          return r.violations.map((x) => ({ id: x.id, impact: x.impact, help: x.help, count: x.nodes.length, targets: x.nodes.slice(0, 3).map((n) => n.target.join(' ')) }));
+        });
+        for (const x of violations) {
+          const line = `${tag}: ${x.id} (${x.impact}, ${x.count}×): ${x.help}; e.g. ${x.targets.join(' | ')}`;
+          if (x.impact === 'serious' || x.impact === 'critical') found.push(line);
+          else console.log(`      axe, not failing: ${line}`);
+        }
+        // What axe does not check: a scrolling table container must be reachable from the
+        // keyboard and named, and every chart needs its words and its numbers as text.
+        const gaps = await page.evaluate((id) => {
+          const view = document.getElementById(id);
+          const out = [];
+          const scrollers = new Set([...view.querySelectorAll('table')].map((t) => {
+            for (let n = t.parentElement; n && n !== view; n = n.parentElement) if (/auto|scroll/.test(getComputedStyle(n).overflowX + getComputedStyle(n).overflowY)) return n;
+            return null;
+          }).filter(Boolean));
+          for (const s of scrollers) {
+            const name = s.getAttribute('aria-label') || (s.getAttribute('aria-labelledby') ?? '').split(' ').map((i) => document.getElementById(i)?.textContent ?? '').join('').trim();
+            if (s.tabIndex !== 0 || !name) out.push(`a scrolling table container (${s.querySelector('table').id || 'table'}) has tabindex ${s.getAttribute('tabindex')} and name "${name}"`);
+          }
+          for (const f of view.querySelectorAll('figure')) {
+            const described = (f.getAttribute('aria-describedby') ?? '').split(' ').some((i) => document.getElementById(i)?.textContent.trim());
+            if (!described) out.push(`figure ${f.dataset.name} has no summary (aria-describedby)`);
+            const details = f.getAttribute('aria-details') && document.getElementById(f.getAttribute('aria-details'));
+            if (!f.querySelector('details table tbody tr') && !details?.querySelector('tbody tr')) out.push(`figure ${f.dataset.name} has no table of its data`);
+          }
+          return out;
+        }, `view-${v}`);
+        for (const g of gaps) found.push(`${tag}: ${g}`);
       }
-      // What axe does not check: a scrolling table container must be reachable from the
-      // keyboard and named, and every chart needs its words and its numbers as text.
-      const gaps = await page.evaluate((id) => {
-        const view = document.getElementById(id);
-        const out = [];
-        const scrollers = new Set([...view.querySelectorAll('table')].map((t) => {
-          for (let n = t.parentElement; n && n !== view; n = n.parentElement) if (/auto|scroll/.test(getComputedStyle(n).overflowX + getComputedStyle(n).overflowY)) return n;
-          return null;
-        }).filter(Boolean));
-        for (const s of scrollers) {
-          const name = s.getAttribute('aria-label') || (s.getAttribute('aria-labelledby') ?? '').split(' ').map((i) => document.getElementById(i)?.textContent ?? '').join('').trim();
-          if (s.tabIndex !== 0 || !name) out.push(`a scrolling table container (${s.querySelector('table').id || 'table'}) has tabindex ${s.getAttribute('tabindex')} and name "${name}"`);
-        }
-        for (const f of view.querySelectorAll('figure')) {
-          const described = (f.getAttribute('aria-describedby') ?? '').split(' ').some((i) => document.getElementById(i)?.textContent.trim());
-          if (!described) out.push(`figure ${f.dataset.name} has no summary (aria-describedby)`);
-          const details = f.getAttribute('aria-details') && document.getElementById(f.getAttribute('aria-details'));
-          if (!f.querySelector('details table tbody tr') && !details?.querySelector('tbody tr')) out.push(`figure ${f.dataset.name} has no table of its data`);
-        }
-        return out;
-      }, `view-${v}`);
-      for (const g of gaps) found.push(`${v}: ${g}`);
       if (v === 'model') {
         // Enter on Compute: focus goes to the Result view, not back to <body>.
         await page.focus('#compute');

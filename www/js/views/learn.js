@@ -22,6 +22,8 @@ export function mountLearn(section, ctx) {
   const { store, cat } = ctx;
   const content = document.getElementById('learn-content').content.cloneNode(true);
   section.append(el('div', { class: 'view-head' }, el('h2', { text: 'Learn' })), content);
+  // Display equations scroll sideways on a phone: reachable from the keyboard.
+  for (const m of section.querySelectorAll('math[display=block]')) m.setAttribute('tabindex', '0');
   const box = section.querySelector('#examples');
   const presets = new Set(cat.presets.map((p) => p.name));
   for (const ex of EXAMPLES) {
