@@ -595,6 +595,11 @@ const tests = {
     const svgFile = await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"] button:has-text("SVG")'));
     const svgText = svgFile.bytes.toString('utf8');
     check(/<svg[^>]*xmlns="http:\/\/www.w3.org\/2000\/svg"/.test(svgText) && (svgText.match(/<polyline/g) ?? []).length === 1 && /lag mode/.test(svgText), "the chart SVG lacks the lag curve");
+    // The boundary's label beside its dashed line, not over it.
+    const marker = /<line x1="([\d.]+)"[^>]*stroke-dasharray="6 4"[^>]*>/.exec(svgText);
+    const mlabel = /<text x="([\d.]+)" y="[\d.]+" fill="#a4262c" font-size="13">([^<]+)<\/text>/.exec(svgText);
+    check(marker && mlabel && (Number(mlabel[1]) >= Number(marker[1]) + 3 || Number(mlabel[1]) + 7.5 * mlabel[2].length <= Number(marker[1]) - 3),
+      `the boundary label is not beside its line: ${marker?.[0]} ${mlabel?.[0]}`);
     check(/class="parameter-line"[^>]*>preset hover · method library default · scheme library default · library default · floquet-lab \d/.test(svgText) && svgText.includes('lag mode: damping Re η against th0'), 'the chart SVG lacks its title or its parameter line');
     // The map and the complex plane are our own SVG: PNG from the SVG at twice its size.
     await setField(page, '#map-mxn', '5');

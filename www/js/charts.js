@@ -67,9 +67,17 @@ function markerPlugin(spec) {
           ctx.moveTo(x, u.bbox.top);
           ctx.lineTo(x, u.bbox.top + u.bbox.height);
           ctx.stroke();
-          ctx.fillStyle = m.color ?? '#a4262c';
+          ctx.setLineDash([]);
           ctx.font = `${MARKER_PX * devicePixelRatio}px system-ui, sans-serif`;
-          ctx.fillText(m.label, x + 4 * devicePixelRatio, u.bbox.top + 14 * devicePixelRatio);
+          // Beside its line, on the side with room, on white so that no curve runs through it.
+          const r = devicePixelRatio;
+          const w = ctx.measureText(m.label).width;
+          const lx = x + 4 * r + w <= u.bbox.left + u.bbox.width ? x + 4 * r : x - 4 * r - w;
+          const ly = u.bbox.top + 14 * r;
+          ctx.fillStyle = 'rgba(255, 255, 255, 0.9)';
+          ctx.fillRect(lx - 2 * r, ly - MARKER_PX * r, w + 4 * r, (MARKER_PX + 4) * r);
+          ctx.fillStyle = m.color ?? '#a4262c';
+          ctx.fillText(m.label, lx, ly);
           ctx.restore();
         }
         for (const h of spec.hlines ?? []) {
@@ -323,7 +331,11 @@ export function chartSvg(u, spec) {
   for (const mk of spec.markers ?? []) {
     const x = X(mk.x);
     body.append(svg('line', { x1: x, x2: x, y1: m.t, y2: m.t + ph, stroke: '#a4262c', 'stroke-width': 2, 'stroke-dasharray': '6 4' }));
-    body.append(svg('text', { x: x + 4, y: m.t + 14, fill: '#a4262c', 'font-size': 13, text: mk.label }));
+    // Beside its line on the side with room (about 7.5 px a character), on white.
+    const w = 7.5 * String(mk.label).length;
+    const lx = x + 4 + w <= m.l + pw ? x + 4 : x - 4 - w;
+    body.append(svg('rect', { x: lx - 2, y: m.t + 2, width: w + 4, height: 16, fill: '#fff', 'fill-opacity': 0.9 }));
+    body.append(svg('text', { x: lx, y: m.t + 14, fill: '#a4262c', 'font-size': 13, text: mk.label }));
   }
   for (const h of spec.hlines ?? []) {
     const y = Y(h.y);
