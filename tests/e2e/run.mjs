@@ -684,6 +684,11 @@ const tests = {
     check(rows.filter((r) => r[0] === 'paper').length === 7, 'Table 2 lacks the paper\'s seven rows');
     check(rows.filter((r) => r[0] === 'ours').length === methods + 1, `Table 2 has ${rows.filter((r) => r[0] === 'ours').length} rows of ours for ${methods} methods and the reference`);
     for (const r of rows.filter((x) => x[0] === 'ours' && !/reference/.test(x[1]))) check(Number(r[7]) >= 3, `${r[1]} reaches ${r[7]} figures, not 3`);
+    // Each of the paper's rows is followed by ours for the same method (column "ours").
+    const oursCol = (await page.locator('#table2-data thead th').allTextContents()).findIndex((t) => /^our method/.test(t));
+    rows.forEach((r, i) => {
+      if (r[0] === 'paper' && r[oursCol] && r[oursCol] !== '—') check(rows[i + 1]?.[0] === 'ours' && rows[i + 1][oursCol] === r[oursCol], `the paper's ${r[1]} is not followed by our ${r[oursCol]}`);
+    });
     for (const id of ['table3-data', 'table4-data', 'table5-data']) {
       check(await page.locator(`#${id} tbody tr`).count() === 4, `${id} does not have the 4 blade counts`);
     }

@@ -41,6 +41,7 @@ const TABLE2_COLUMNS = [
   { key: 'npass', label: 'time N-pass', format: time }, { key: 'single', label: 'time single', format: time }, { key: 'ratio', label: 'single/N', format: num(3) },
   { key: 'ratio_predicted', label: 'single/N (time model)', format: num(3) },
   { key: 'a_np', label: 'A evals N-pass' }, { key: 'a_sp', label: 'A evals single' }, { key: 'ftm_error', label: 'FTM rel. error', format: num(2) },
+  { key: 'ours', label: 'our method', title: 'the method of this library that stands for the row' },
 ];
 
 const TIME_COLUMNS = [
@@ -63,6 +64,17 @@ function paperTable2Rows(paper) {
     mod_1: p.modulus_error?.[0] ?? null, mod_2: p.modulus_error?.[1] ?? null,
     npass: p.npass_seconds, single: p.single_seconds, ratio: p.npass_seconds ? p.single_seconds / p.npass_seconds : null,
   }));
+}
+
+/** The paper's rows, each followed by ours for the same method; the rest of ours after. */
+function pairedRows(paperRows, ours) {
+  const used = new Set();
+  const out = [];
+  for (const p of paperRows) {
+    out.push(p);
+    for (const o of ours) if (!used.has(o) && o.ours && o.ours === p.ours) { out.push(o); used.add(o); }
+  }
+  return [...out, ...ours.filter((o) => !used.has(o))];
 }
 
 /** One calibrated run (N-pass or single-pass) of a method; `refUp` picks the lag and flap exponents. */
@@ -110,7 +122,7 @@ function renderTable2(t2, results, figures, printed) {
   t2.replaceChildren(
     el('h3', { text: `Table 2: every method calibrated to ${figures} significant figures, one blade (${FIT_PRESET}, a fit: see above)` }),
     el('p', { class: 'note', text: `${referenceNote(ref, refUp, paper[0])} Errors are of the damping (Re η) and of |Λ|, against our reference. The paper's rows are as printed; “ours” names the method of this library that stands for each.` }),
-    dataTable({ name: 'table2', caption: 'Table 2 (the paper’s rows, then ours)', id: 'table2-data', columns: TABLE2_COLUMNS, rows: [...paperTable2Rows(paper), ...ours],
+    dataTable({ name: 'table2', caption: 'Table 2 (each of the paper’s rows followed by ours for the same method, then the rest of ours)', id: 'table2-data', columns: TABLE2_COLUMNS, rows: pairedRows(paperTable2Rows(paper), ours),
       meta: { figures, preset: FIT_PRESET, reference: ref } }));
 }
 
