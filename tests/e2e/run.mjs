@@ -607,7 +607,8 @@ const tests = {
     await page.click('#map-run');
     await page.waitForFunction(() => /^20 points in/.test(document.getElementById('map-status').textContent), null, { timeout: 120_000 });
     const mapPng = pngInfo((await download(page, page.locator('#view-sweep figure[data-name="stability-map"] button:has-text("PNG")'))).bytes);
-    check(mapPng.width === 1280 && mapPng.height === 1016, `map PNG is ${mapPng.width}×${mapPng.height}, 1280×1016 expected (the map and its parameter line at twice their size)`);
+    // Twice the 640×484 map, with its parameter line (one or more 16 px lines) below.
+    check(mapPng.width === 1280 && mapPng.height >= 2 * (484 + 24), `map PNG is ${mapPng.width}×${mapPng.height}, 1280 wide and at least ${2 * (484 + 24)} high expected`);
     // No two of the map's labels overlap (the colour bar's words and values included).
     const overlapsIn = (locator) => locator.evaluate((root) => {
       // Boxes on screen, rotations included.
@@ -630,7 +631,8 @@ const tests = {
     const planeOverlaps = await overlapsIn(page.locator('#view-result figure[data-name="multipliers"] svg').first());
     check(planeOverlaps.length === 0, `the complex plane's labels overlap: ${planeOverlaps.join('; ')}`);
     const planePng = pngInfo((await download(page, page.locator('#view-result figure[data-name="multipliers"] button:has-text("PNG")'))).bytes);
-    check(planePng.width === 760 && planePng.height === 888, `complex-plane PNG is ${planePng.width}×${planePng.height} (760×888: the plane and its parameter line at twice their size)`);
+    // Twice the 380×420 plane, with its parameter line below.
+    check(planePng.width === 760 && planePng.height >= 2 * (420 + 24), `complex-plane PNG is ${planePng.width}×${planePng.height}, 760 wide and at least ${2 * (420 + 24)} high expected`);
     // A parameter changed from the preset, and the method, are in the Result's exports.
     await page.click('#tab-model');
     await setField(page, '#f-p\\.mu', '0.2');

@@ -5,6 +5,7 @@ import { WorkerPool } from './pool.js';
 import { mountProgress } from './progress.js';
 import { Store, VIEWS, provenance } from './state.js';
 import { describeExports } from './export.js';
+import { clearRefusals } from './fields.js';
 import { mountModel } from './views/model.js';
 import { mountResult } from './views/result.js';
 import { mountPaper } from './views/paper.js';
@@ -100,6 +101,7 @@ function boot(info, pool) {
   // the page had been opened with it (a view rerun when more than the view changed).
   const follow = () => {
     if (store.inStep()) return;
+    clearRefusals(document.getElementById('views'));
     const { changes, messages } = store.load(location.hash);
     for (const m of messages) notice(m);
     const rerun = Object.keys(changes).some((k) => k !== 'view');

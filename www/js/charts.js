@@ -4,7 +4,7 @@
 // from the same data and scales.
 import uPlot from '../vendor/uplot/uPlot.esm.js';
 import { el, fmt, svg } from './dom.js';
-import { describeFigure, download, exportButtons, parameterLine, svgBlob, withParameterLine } from './export.js';
+import { describeFigure, download, exportButtons, parameterLine, svgBlob, withParameterLine, wrapText } from './export.js';
 
 /** Okabe-Ito colours (distinct for colour-blind readers), with dashes for print. */
 export const COLORS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#E69F00', '#56B4E9', '#000000', '#8C6D1F'];
@@ -216,7 +216,9 @@ export async function chartPng(u, spec, line = '') {
   const r = src.width / u.width;
   const head = Math.round(30 * r);
   const entries = legendEntries(spec);
-  const lineH = line ? 24 : 0;
+  // The parameter line wrapped to the image's width (about 6.6 px a character at 12 px).
+  const lines = line ? wrapText(line, Math.max(20, Math.floor((u.width - 20) / 6.6))) : [];
+  const lineH = lines.length ? 8 + 16 * lines.length : 0;
   const foot = Math.round((12 + 22 * Math.ceil(entries.length / 3) + lineH) * r);
   const canvas = el('canvas', { width: src.width, height: src.height + head + foot });
   const ctx = canvas.getContext('2d');
@@ -242,11 +244,9 @@ export async function chartPng(u, spec, line = '') {
     ctx.fillStyle = '#14212b';
     ctx.fillText(e.label, x + 36 * r, y);
   });
-  if (line) {
-    ctx.fillStyle = '#44515c';
-    ctx.font = `${12 * r}px system-ui, sans-serif`;
-    ctx.fillText(line, 10 * r, canvas.height - 8 * r);
-  }
+  ctx.fillStyle = '#44515c';
+  ctx.font = `${12 * r}px system-ui, sans-serif`;
+  lines.forEach((l, k) => ctx.fillText(l, 10 * r, canvas.height - (8 + 16 * (lines.length - 1 - k)) * r));
   return new Promise((resolve) => canvas.toBlob(resolve, 'image/png'));
 }
 

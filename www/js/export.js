@@ -11,10 +11,22 @@ export function download(filename, blob) {
 }
 
 // Where exported numbers come from (the app's version, the share link, the preset and what
-// differs from it, the method's settings): set by the page once it has started. A table takes
-// it when it is drawn, so it describes the state its numbers were computed for.
-let provenanceNow = () => null;
-export function describeExports(fn) { provenanceNow = fn; }
+// differs from it, the method's settings): set by the page once it has started. A view draws
+// its results with the provenance taken when their computation started (withProvenance).
+let provenanceOfState = () => null;
+let fixed = null;
+const provenanceNow = () => fixed ?? provenanceOfState();
+export function describeExports(fn) { provenanceOfState = fn; }
+
+/** The provenance of the state now: a computation takes it when it starts. */
+export function currentProvenance() { return provenanceOfState(); }
+
+/** Draw with `prov` (the state a computation started from, or a view's own settings) as the
+ * provenance of every table and figure `draw` makes. */
+export function withProvenance(prov, draw) {
+  fixed = prov;
+  try { return draw(); } finally { fixed = null; }
+}
 
 /** The state's provenance as one line for a figure: preset, changes, method, app. */
 export function parameterLine() {
@@ -26,19 +38,36 @@ export function parameterLine() {
 }
 
 /** An SVG figure with a parameter line added below it (exports say what they show). */
+/** Words of `text` in lines of at most `chars` characters. */
+export function wrapText(text, chars) {
+  const lines = [];
+  let cur = '';
+  for (const w of text.split(' ')) {
+    if (cur && cur.length + 1 + w.length > chars) { lines.push(cur); cur = w; } else cur = cur ? `${cur} ${w}` : w;
+  }
+  if (cur) lines.push(cur);
+  return lines;
+}
+
 export function withParameterLine(node, line) {
   if (!line) return node;
   const NS = 'http://www.w3.org/2000/svg';
   const w = Number(node.getAttribute('width')) || node.viewBox.baseVal.width;
   const h = Number(node.getAttribute('height')) || node.viewBox.baseVal.height;
+  // About 6.6 px a character at 12 px: wrapped to the figure's width.
+  const lines = wrapText(line, Math.max(20, Math.floor((w - 16) / 6.6)));
+  const extra = 8 + 16 * lines.length;
   const outer = document.createElementNS(NS, 'svg');
-  for (const [k, v] of Object.entries({ width: w, height: h + 24, viewBox: `0 0 ${w} ${h + 24}`, 'font-family': 'system-ui, sans-serif' })) outer.setAttribute(k, v);
+  for (const [k, v] of Object.entries({ width: w, height: h + extra, viewBox: `0 0 ${w} ${h + extra}`, 'font-family': 'system-ui, sans-serif' })) outer.setAttribute(k, v);
   const rect = document.createElementNS(NS, 'rect');
-  for (const [k, v] of Object.entries({ x: 0, y: 0, width: w, height: h + 24, fill: '#fff' })) rect.setAttribute(k, v);
-  const text = document.createElementNS(NS, 'text');
-  for (const [k, v] of Object.entries({ x: 8, y: h + 16, 'font-size': 12, fill: '#44515c', class: 'parameter-line' })) text.setAttribute(k, v);
-  text.textContent = line;
-  outer.append(rect, node, text);
+  for (const [k, v] of Object.entries({ x: 0, y: 0, width: w, height: h + extra, fill: '#fff' })) rect.setAttribute(k, v);
+  outer.append(rect, node);
+  lines.forEach((l, k) => {
+    const text = document.createElementNS(NS, 'text');
+    for (const [a, v] of Object.entries({ x: 8, y: h + 16 + 16 * k, 'font-size': 12, fill: '#44515c', class: 'parameter-line' })) text.setAttribute(a, v);
+    text.textContent = l;
+    outer.append(text);
+  });
   return outer;
 }
 

@@ -11,7 +11,7 @@ import { FieldError, parseField } from './state.js';
 export function stateInput(store, key, label, { id, error, empty, attrs = {} } = {}) {
   const input = el('input', { id: id ?? `f-${key}`, type: 'text', autocomplete: 'off', spellcheck: 'false', ...attrs });
   input.addEventListener('change', () => {
-    const text = decimalPoint(input.value.trim());
+    const text = decimalPoint(input.value.trim(), store.byKey.get(key).kind);
     try {
       const value = text === '' && empty !== undefined ? empty : parseField(store.byKey.get(key), text, store.state);
       showError(input, error, '');
@@ -31,18 +31,32 @@ export function showError(input, error, text) {
   input.dataset.refusal = text;
 }
 
-/** A decimal comma ("0,3") read as the decimal point it stands for; other text unchanged. */
-export function decimalPoint(text) {
+/**
+ * A decimal comma ("0,3") read as the decimal point it stands for, in a real-valued field;
+ * whole-number fields and thousands groups ("1,000") are left to be refused as not numbers.
+ */
+export function decimalPoint(text, kind = 'num') {
+  if (kind !== 'num' || /^[+-]?\d{1,3}(,\d{3})+$/.test(text)) return text;
   return /^[+-]?\d*,\d+([eE][+-]?\d+)?$/.test(text) ? text.replace(',', '.') : text;
 }
 
+/** Forget every refused entry below `root` (a link applied replaces what was typed). */
+export function clearRefusals(root) {
+  for (const i of root.querySelectorAll('[aria-invalid="true"]')) {
+    const error = i.closest('.field')?.querySelector('.field-error');
+    if (error) showError(i, error, '');
+    else { i.setAttribute('aria-invalid', 'false'); i.dataset.refusal = ''; }
+  }
+}
+
 /**
- * Refuse a run while fields in `container` hold refused entries (the state keeps their last
+ * Refuse a run while fields in `containers` hold refused entries (the state keeps their last
  * valid values, so running would show numbers for values nobody typed): one notice names
  * every such field with its reason. True when refused.
  */
-export function refuseRun(notice, container, what) {
-  const bad = [...container.querySelectorAll('[aria-invalid="true"]')].map((i) => i.dataset.refusal || i.id);
+export function refuseRun(notice, containers, what) {
+  // A disabled field is not used by the run (a tolerance while fixed steps are chosen).
+  const bad = [containers].flat().flatMap((c) => [...c.querySelectorAll('[aria-invalid="true"]:not(:disabled)')]).map((i) => i.dataset.refusal || i.id);
   if (bad.length === 0) return false;
   notice(`${what}: ${bad.length === 1 ? 'a field holds a refused value' : `${bad.length} fields hold refused values`}: ${bad.join('; ')}. Correct ${bad.length === 1 ? 'it' : 'them'} first.`);
   return true;

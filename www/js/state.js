@@ -312,8 +312,9 @@ export class Store {
       if (v !== null && f.kind !== 'list') {
         parseField(f, String(v), { ...this.state, ...changes });
       }
-      this.state[k] = v;
     }
+    // A new object: a computation that kept the old one keeps the state it started from.
+    this.state = { ...this.state, ...changes };
     const hash = encode(this.fields, this.state);
     if ((push || this.sealed) && hash !== location.hash) history.pushState(null, '', hash);
     else history.replaceState(null, '', hash);
@@ -338,6 +339,9 @@ export class Store {
     for (const f of this.fields) if (!same(state[f.key], this.state[f.key])) changes[f.key] = state[f.key];
     this.state = state;
     this.sealed = true;
+    // The entry holds what was applied (a refused field dropped), so the address bar is the
+    // state and the second of hashchange/popstate finds it in step.
+    history.replaceState(history.state, '', encode(this.fields, this.state));
     if (Object.keys(changes).length > 0) for (const fn of this.listeners) fn(this.state, changes);
     return { changes, messages };
   }

@@ -3,7 +3,7 @@
 // both from the library's study module: one work_precision and one calibrate call per
 // method, run in parallel on the pool.
 import { duration, el, fmt } from '../dom.js';
-import { dataTable } from '../export.js';
+import { currentProvenance, dataTable, withProvenance } from '../export.js';
 import { align, lineChart } from '../charts.js';
 import { request } from '../state.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
@@ -94,7 +94,7 @@ function template(section, ctx, can, onRun) {
   const ui = {
     digits: stateInput(store, 'digits', 'digits r', { id: 'c-digits', error: ferr, attrs: { inputmode: 'numeric', size: 4 } }),
     run: el('button', { type: 'button', id: 'compare-run', text: 'Run comparison', disabled: !can,
-      onclick: () => { if (!refuseRun(ctx.notice, section, 'Comparison not run')) onRun(); } }),
+      onclick: () => { if (!refuseRun(ctx.notice, [section, document.getElementById('view-model')], 'Comparison not run')) onRun(); } }),
     status: el('p', { class: 'status', id: 'compare-status', role: 'status' }),
     out: el('div', { id: 'compare-out' }),
     calibrated: el('div', { id: 'calibrated' }),
@@ -125,10 +125,12 @@ export function mountCompare(section, ctx) {
   let charts = [];
 
   async function compare() {
-    store.seal(); // a computation keeps its history entry
     const s = store.state;
     const chosen = cat.methods.filter((m) => s.cm.includes(m.name));
     if (chosen.length === 0) { ui.status.textContent = 'Choose at least one method.'; return; }
+    store.seal(); // a computation keeps its history entry
+    // The runs are the chosen methods over tolerances, and calibrated: not the Model's method.
+    const prov = { ...currentProvenance(), method: chosen.map((m) => m.name).join(', '), accuracy: `work-precision over tolerances; calibrated to ${s.digits} digits` };
     const base = request(s, cat);
     delete base.tol;
     delete base.steps;
@@ -146,8 +148,10 @@ export function mountCompare(section, ctx) {
     const ref = wp.find((r) => r.ok)?.value.reference;
     const rows = workPrecisionRows(wp, chosen);
     for (const c of charts) c.destroy();
-    charts = renderWorkPrecision(ui.out, rows, chosen, ref);
-    renderCalibrated(ui.calibrated, calibratedRows(cal, chosen), s.digits, ref);
+    charts = withProvenance(prov, () => {
+      renderCalibrated(ui.calibrated, calibratedRows(cal, chosen), s.digits, ref);
+      return renderWorkPrecision(ui.out, rows, chosen, ref);
+    });
     const failed = results.filter((r) => !r.ok).length;
     ui.status.textContent = `${ref ? `Reference ${ref.method} tol ${ref.tol} (checked by ${ref.check_method}, agreement ${fmt(ref.agreement, 2)}). ` : ''}` +
       `${rows.length} runs and ${cal.length} calibrations in ${fmt(elapsed, 3)} s${failed ? `; ${failed} calls failed` : ''}.`;
@@ -155,6 +159,7 @@ export function mountCompare(section, ctx) {
 
   let autoRan = false;
   return {
-    activate(opts = {}) { if (can && (opts.run || (opts.fromLink && (!autoRan || opts.reload)))) { autoRan = true; compare(); } },
+    // A link applied while a comparison runs does not start a second one beside it.
+    activate(opts = {}) { if (can && !ui.run.disabled && (opts.run || (opts.fromLink && (!autoRan || opts.reload)))) { autoRan = true; compare(); } },
   };
 }

@@ -75,7 +75,7 @@ function paramField(form, p) {
     'aria-describedby': `m-${p.name}` });
   i.addEventListener('change', () => {
     const pv = presetOf(store.state, cat).params[p.name];
-    const text = decimalPoint(i.value.trim());
+    const text = decimalPoint(i.value.trim(), 'num');
     // Empty, or equal to the preset's value: not an override.
     if (text === '' || Number(text) === pv) { fieldError(i, ''); store.set({ [key]: null }); return; }
     commit(store, key, `${p.symbol} (${p.name})`, i, text);

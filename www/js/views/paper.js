@@ -3,7 +3,7 @@
 // the paper's case (docs/model.md §6). Table 2 is one study call per method, Tables 3 to 5
 // one per blade count, so that the pool runs them in parallel with progress and cancel.
 import { duration, el, fill, fmt } from '../dom.js';
-import { dataTable } from '../export.js';
+import { currentProvenance, dataTable, withProvenance } from '../export.js';
 import { lineChart } from '../charts.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
 import { runTasks, settingText, studyTasks } from '../compute.js';
@@ -244,6 +244,9 @@ export function mountPaper(section, ctx) {
     const s = store.state;
     const method = s.pm ?? (cat.methods.some((m) => m.name === 'hamming') ? 'hamming' : cat.methods[0].name);
     const req = { preset: FIT_PRESET };
+    // The tables' own configuration, not the Model view's.
+    const prov = { ...currentProvenance(), preset: FIT_PRESET, blades: `1 (Table 2), ${BLADES.join(', ')} (Tables 3-5)`, variant: 'as the preset', trim: 'as the preset',
+      parameters_changed: {}, method: `every method (Table 2), ${method} (Tables 3-5)`, scheme: 'n-pass and single-pass', eval: 'sparse and full', accuracy: `calibrated to ${s.pr} digits` };
     const calls = [
       ...cat.methods.map((m) => ['table2', req, [m.name], s.pr]),
       ...BLADES.map((b) => ['blade_study', req, method, [b], s.pr]),
@@ -255,15 +258,18 @@ export function mountPaper(section, ctx) {
     if (cancelled) { ui.status.textContent = 'Cancelled.'; return; }
     const r2 = results.slice(0, cat.methods.length);
     const rb = results.slice(cat.methods.length);
-    renderTable2(ui.t2, r2, s.pr, ctx.paper);
     const tables = bladeTables(rb, ctx.paper);
-    renderTables345(ui.t345, tables, { method, figures: s.pr, errors: rb.filter((r) => !r.ok).map((r) => r.error), ops: rb.find((r) => r.ok)?.value.ops });
     for (const c of charts) c.destroy();
-    charts = renderFigures(ui.figs, tables);
+    charts = withProvenance(prov, () => {
+      renderTable2(ui.t2, r2, s.pr, ctx.paper);
+      renderTables345(ui.t345, tables, { method, figures: s.pr, errors: rb.filter((r) => !r.ok).map((r) => r.error), ops: rb.find((r) => r.ok)?.value.ops });
+      return renderFigures(ui.figs, tables);
+    });
     const failed = results.filter((r) => !r.ok);
     ui.status.textContent = `Computed in ${fmt(elapsed, 3)} s on ${pool.size} workers${failed.length ? `; ${failed.length} calls failed (first: ${failed[0].error})` : ''}.`;
   }
 
   let autoRan = false;
-  return { activate(opts = {}) { if (can && (opts.run || (opts.fromLink && (!autoRan || opts.reload)))) { autoRan = true; compute(); } } };
+  // A link applied while the tables compute does not start a second run beside it.
+  return { activate(opts = {}) { if (can && !ui.run.disabled && (opts.run || (opts.fromLink && (!autoRan || opts.reload)))) { autoRan = true; compute(); } } };
 }

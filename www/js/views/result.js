@@ -1,7 +1,7 @@
 // Result: exponents, modes, multipliers on the complex plane, the FTM, statistics, the
 // Liouville and repeat checks and the time, for the configuration of the Model view.
 import { duration, el, fill, fmt } from '../dom.js';
-import { dataTable, describeFigure, figureExports } from '../export.js';
+import { currentProvenance, dataTable, describeFigure, figureExports, withProvenance } from '../export.js';
 import { complexPlane, PLANE_MIN_SIZE } from '../plane.js';
 import { fittedSvg } from '../fit.js';
 import { request } from '../state.js';
@@ -170,7 +170,7 @@ function calibrationNote(c) {
  * `run.job` is the job in flight: one started later supersedes this one.
  */
 async function calibrated(pool, run, req, digits) {
-  const job = pool.submit(studyTasks([['calibrate', req, digits]]), `Calibration to ${digits} figures`);
+  const job = pool.submit(studyTasks([['calibrate', req, digits]]), `Calibration to ${digits} figures`, { priority: true });
   run.job = job;
   const out = await track(job);
   if (run.job !== job || out.cancelled) return { cancelled: true };
@@ -193,6 +193,7 @@ async function compute(ctx, ui, run, force) {
   }
   const key = JSON.stringify([req, digits]);
   if (!force && key === run.key) return;
+  const prov = currentProvenance();
   if (run.job) run.job.cancel();
   run.key = key;
   ui.error.hidden = true;
@@ -221,7 +222,7 @@ async function compute(ctx, ui, run, force) {
   }
   const r = out.results[0];
   if (!r.ok) { renderError(ui, r.error); return; }
-  renderReport(ui, r.value, wall, note);
+  withProvenance(prov, () => renderReport(ui, r.value, wall, note));
   ui.status.textContent = `Done in ${duration(wall)} (page round trip).`;
 }
 

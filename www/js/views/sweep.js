@@ -2,7 +2,7 @@
 // boundary marked) and two parameters (a stability map). Each grid point is one FTM
 // request with the parameter overridden, run on the worker pool.
 import { el, fmt } from '../dom.js';
-import { dataTable, describeFigure, figureExports } from '../export.js';
+import { currentProvenance, dataTable, describeFigure, figureExports, withProvenance } from '../export.js';
 import { lineChart } from '../charts.js';
 import { request } from '../state.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
@@ -42,6 +42,8 @@ export function distinctModes(tracked, reports) {
 const paramLabel = (p) => `${p.symbol} (${p.name}${p.unit && p.unit !== '-' ? `, ${p.unit}` : ''})`;
 const withParams = (req, extra) => ({ ...req, params: { ...(req.params ?? {}), ...extra } });
 const unstable = (v) => (v > 0 ? 'unstable' : '');
+// The configuration a sweep runs is the Model view's: its refused entries count too.
+const modelView = () => document.getElementById('view-model');
 
 /** A small form bound to state keys: a parameter select and range/count inputs. */
 function controls(store, cat, keys, idPrefix) {
@@ -127,6 +129,7 @@ async function runLine(ctx, view) {
   const { run1, st1 } = view;
   store.seal(); // a computation keeps its history entry
   const s = store.state;
+  const prov = currentProvenance();
   if (s.acc === 'digits') { st1.textContent = 'A sweep runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
   const xs = linspace(s.s1a, s.s1b, s.s1n);
   const req = request(s, cat);
@@ -148,7 +151,7 @@ async function runLine(ctx, view) {
   const margin = tracked.margin.map((m) => (m === null ? NaN : m));
   const sweep = { key: s.s1, xl: view.label(s.s1), xs, modes: distinctModes(tracked, reports), margin, bounds: boundaries(xs, tracked, margin), results, tracked };
   for (const c of view.charts) c.destroy();
-  view.charts = renderLine(view.out1, sweep);
+  view.charts = withProvenance(prov, () => renderLine(view.out1, sweep));
   st1.textContent = `${xs.length} points in ${fmt(elapsed, 3)} s on ${pool.size} workers${failures.length ? `; ${failures.length} failed (first: ${failures[0]})` : ''}.`;
 }
 
@@ -181,6 +184,7 @@ async function runMap(ctx, view) {
   const { run2, st2 } = view;
   store.seal();
   const s = store.state;
+  const prov = currentProvenance();
   if (s.acc === 'digits') { st2.textContent = 'A map runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
   if (s.mx === s.my) { st2.textContent = 'Choose two different parameters.'; return; }
   const xs = linspace(s.mxa, s.mxb, s.mxn);
@@ -195,7 +199,7 @@ async function runMap(ctx, view) {
   if (cancelled) { st2.textContent = 'Cancelled.'; return; }
   const z = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? leastDamped(r.value).damping : NaN; }));
   const dof = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? leastDamped(r.value).dof : ''; }));
-  renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label });
+  withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label }));
   st2.textContent = `${reqs.length} points in ${fmt(elapsed, 3)} s on ${pool.size} workers.`;
 }
 
@@ -228,8 +232,8 @@ export function mountSweep(section, ctx) {
     ['my', 'y parameter', 'param'], ['mya', 'y from'], ['myb', 'y to'], ['myn', 'y points']], 'map');
   const view = {
     ...template(section, ctx, c1, c2, {
-      line: () => { if (!refuseRun(ctx.notice, c1.wrap, 'Sweep not run')) { store.set({ sv: 'line' }); runLine(ctx, view); } },
-      map: () => { if (!refuseRun(ctx.notice, c2.wrap, 'Map not run')) { store.set({ sv: 'map' }); runMap(ctx, view); } },
+      line: () => { if (!refuseRun(ctx.notice, [c1.wrap, modelView()], 'Sweep not run')) { store.set({ sv: 'line' }); runLine(ctx, view); } },
+      map: () => { if (!refuseRun(ctx.notice, [c2.wrap, modelView()], 'Map not run')) { store.set({ sv: 'map' }); runMap(ctx, view); } },
     }),
     label: (name) => paramLabel(params.get(name)),
     charts: [],
@@ -242,6 +246,7 @@ export function mountSweep(section, ctx) {
   return {
     activate(opts = {}) {
       // A shared link to this view shows its numbers: run the one-parameter sweep once.
+      if (view.run1.disabled || view.run2.disabled) return; // a run is going: no second beside it
       if (opts.run || (opts.fromLink && (!autoRan || opts.reload))) { autoRan = true; if (store.state.sv === 'map') runMap(ctx, view); else runLine(ctx, view); }
     },
   };
