@@ -695,6 +695,11 @@ const tests = {
       check(await page.locator(`#${id} tbody tr`).count() === 4, `${id} does not have the 4 blade counts`);
     }
     check(await page.locator('#figures figure.chart').count() === 4, 'Figures 1 to 4 are not all drawn');
+    // Each figure says what to notice, with the paper's numbers beside ours.
+    for (const c of await page.locator('#figures figure.chart .caption').allTextContents()) {
+      check(/^What to notice: /.test(c) && /The paper[^.]*\d/.test(c) && /Ours[^.]*\d/.test(c) && !/not computed/.test(c), `a figure caption lacks its finding or numbers: "${c}"`);
+    }
+    check(await page.locator('#figures figure.chart .caption').count() === 4, 'not every figure has a caption');
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

@@ -198,7 +198,27 @@ function renderFigures(figs, { xs, t3, t5 }) {
       data: [xs, col(t3, `paper_r_${f}`), col(t5, `paper_r_${f}`), col(t3, `r_${f}`), col(t5, `r_${f}`)],
     });
   };
-  return xs.length > 0 ? [fig(1, false), ratio(2, false), fig(3, true), ratio(4, true)] : [];
+  if (xs.length === 0) return [];
+  const charts = [fig(1, false), ratio(2, false), fig(3, true), ratio(4, true)];
+  charts.forEach((c, k) => c.figure.querySelector('figcaption').after(el('p', { class: 'note caption', text: figureCaption(k + 1, xs, col, t3) })));
+  return charts;
+}
+
+/** What to notice in Figure n, the paper's numbers beside ours (the ends of each curve). */
+function figureCaption(n, xs, col, t3) {
+  const f = n <= 2 ? 'full' : 'sparse';
+  const ends = (v, unit) => {
+    const i = v.findIndex((x) => x !== null);
+    const j = v.length - 1 - [...v].reverse().findIndex((x) => x !== null);
+    return i < 0 ? 'not computed' : `${fmt(v[i], 3)}${unit} at ${xs[i]} blade${xs[i] === 1 ? '' : 's'} to ${fmt(v[j], 3)}${unit} at ${xs[j]}`;
+  };
+  if (n % 2 === 1) {
+    return `What to notice: N-pass time grows faster with the blades than single pass, which is the cheaper scheme at every count${n === 3 ? ', and exploiting sparseness lowers both' : ''}. `
+      + `The paper (IBM 360/44, measured): N-pass ${ends(col(t3, `paper_np_${f}`), ' s')}, single pass ${ends(col(t3, `paper_sp_${f}`), ' s')}. `
+      + `Ours (this machine, measured): N-pass ${ends(col(t3, `np_${f}`), ' s')}, single pass ${ends(col(t3, `sp_${f}`), ' s')}.`;
+  }
+  return `What to notice: the single/N-pass ratio falls as blades are added, so single pass saves more on bigger rotors${n === 4 ? ' (sparse evaluation)' : ''}. `
+    + `The paper: ${ends(col(t3, `paper_r_${f}`), '')}. Ours: ${ends(col(t3, `r_${f}`), '')}.`;
 }
 
 /** The view's skeleton: the note on the paper's case, the controls and the empty outputs. */
