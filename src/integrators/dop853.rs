@@ -174,7 +174,6 @@ pub(crate) const BHH: [f64; 3] = [
 /// The Dormand-Prince 8(5,3) pair: twelve stages, the eighth-order weights propagated,
 /// DOP853's combined 5th/3rd-order error estimate.
 pub const TABLEAU: Tableau = Tableau {
-    stages: S,
     rows: &[
         Stage::real(C[1], A[1].split_at(1).0),
         Stage::real(C[2], A[2].split_at(2).0),
@@ -193,7 +192,6 @@ pub const TABLEAU: Tableau = Tableau {
     order: 8,
     end_stages_at_t1: false,
     fixed_end_at_tn: false,
-    hinit_order: 8,
 };
 
 /// DOP853's controller: β = 0 (no PI term), safety 0.9, step ratio in [0.333, 6].

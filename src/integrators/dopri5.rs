@@ -64,7 +64,6 @@ const E7: f64 = -1.0 / 40.0;
 /// seventh stage of the published tableau is the slope at the new point, FSAL), and the
 /// error weights E on the six stages and that slope.
 pub const TABLEAU: Tableau = Tableau {
-    stages: 6,
     rows: &[
         Stage::real(C2, &[A21]),
         Stage::real(C3, &[A31, A32]),
@@ -77,7 +76,6 @@ pub const TABLEAU: Tableau = Tableau {
     order: 5,
     end_stages_at_t1: true,
     fixed_end_at_tn: false,
-    hinit_order: 5,
 };
 
 /// DOPRI5's controller: Gustafsson's PI with β = 0.04, safety 0.9, step ratio in [0.2, 10].

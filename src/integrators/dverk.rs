@@ -101,7 +101,6 @@ const fn verner_row(s: usize) -> Stage {
 
 /// Verner's 6(5) pair in DVERK's integer form.
 pub const TABLEAU: Tableau = Tableau {
-    stages: 8,
     rows: &[
         verner_row(1),
         verner_row(2),
@@ -116,7 +115,6 @@ pub const TABLEAU: Tableau = Tableau {
     order: 6,
     end_stages_at_t1: false,
     fixed_end_at_tn: false,
-    hinit_order: 6,
 };
 
 /// DVERK's step control (this module's documentation).

@@ -211,12 +211,11 @@ pub enum ErrorEstimate {
     None,
 }
 
-/// An explicit Runge-Kutta pair: `stages` stages (the first is f(t, y); `rows` are the
-/// other s − 1), the propagated value `b`, the error estimate, and the order of the
-/// propagated solution.
+/// An explicit Runge-Kutta pair: its stages after the first, f(t, y), as `rows`, the
+/// propagated value `b`, the error estimate, and the order of the propagated solution (also
+/// Hairer's HINIT order for the starting step).
 #[derive(Clone, Copy, Debug)]
 pub struct Tableau {
-    pub stages: usize,
     pub rows: &'static [Stage],
     pub b: Comb,
     pub error: ErrorEstimate,
@@ -224,14 +223,17 @@ pub struct Tableau {
     /// On the last step, evaluate the stages at c = 1 at t1 itself (DOPRI5's port) rather
     /// than at t + h.
     pub end_stages_at_t1: bool,
-    /// Hairer's HINIT order for the starting step.
-    pub hinit_order: i32,
     /// At fixed steps, evaluate the stages at c = 1 at the grid point the step ends on
     /// (t1 on the last step: RK4's port) rather than at t + h.
     pub fixed_end_at_tn: bool,
 }
 
 impl Tableau {
+    /// The number of stages: the first, f(t, y), and one per row.
+    pub const fn stages(&self) -> usize {
+        self.rows.len() + 1
+    }
+
     /// Row r (0-based, r = 0 the first stage) of the stage matrix as real numbers, and b,
     /// c: the coefficients its tests check against the order conditions.
     pub fn real_a(&self, r: usize) -> Vec<f64> {
@@ -384,7 +386,7 @@ impl Control for Hairer {
             Some(h) if h > 0.0 => h.min(self.hmax),
             _ => {
                 let (k0, rest) = w.k.split_at_mut(1);
-                let how = StartNorm::Hairer { iord: tab.hinit_order };
+                let how = StartNorm::Hairer { iord: tab.order as i32 };
                 initial_step(sys, t0, y, &k0[0], self.dir, how, opts, &mut w.yt, &mut rest[0], stats).min(self.hmax)
             }
         };
@@ -419,7 +421,7 @@ impl Control for Hairer {
                 (err / n as f64).sqrt()
             }
             ErrorEstimate::Dop853 { bhh, .. } => {
-                let s = tab.stages;
+                let s = tab.stages();
                 let (mut err5, mut err3) = (0.0, 0.0);
                 for i in 0..n {
                     let (e5, inc) = (w.d[i], w.d3[i]);
@@ -480,7 +482,7 @@ impl Work {
         let grouped = tab.rows.iter().map(|r| r.arg.sum).chain([tab.b.sum]).any(|s| matches!(s, Sum::Grouped { .. }));
         let sized = |used: bool| if used { vec![0.0; n] } else { Vec::new() };
         Work {
-            k: (0..=tab.stages).map(|_| vec![0.0; n]).collect(),
+            k: (0..=tab.stages()).map(|_| vec![0.0; n]).collect(),
             yt: vec![0.0; n],
             ynew: vec![0.0; n],
             d: sized(!matches!(tab.error, ErrorEstimate::None)),
@@ -548,7 +550,7 @@ pub fn fixed<S: OdeSystem + ?Sized>(
         sys.rhs(t, y, &mut w.k[0]);
         w.stages(tab, sys, t, h, if tab.fixed_end_at_tn { tn } else { t + h }, y);
         y.copy_from_slice(&w.ynew);
-        tab.stages as u64
+        tab.stages() as u64
     })?;
     Ok(stats)
 }
@@ -571,7 +573,7 @@ pub fn integrate<S: OdeSystem + ?Sized, C: Control>(
         return fixed(tab, sys, k, t0, t1, y, opts);
     }
     let n = y.len();
-    let s = tab.stages;
+    let s = tab.stages();
     let mut stats = Stats { last_order: tab.order, ..Stats::default() };
     ctl.check(opts)?;
     let mut w = Work::new(tab, n);
@@ -662,7 +664,7 @@ mod tests {
         let mut checked = 0;
         for (name, tab) in tableaux() {
             let n = 7;
-            let k: Vec<Vec<f64>> = (0..=tab.stages).map(|_| (0..n).map(|_| rnd()).collect()).collect();
+            let k: Vec<Vec<f64>> = (0..=tab.stages()).map(|_| (0..n).map(|_| rnd()).collect()).collect();
             let sums = tab.rows.iter().map(|r| r.arg.sum).chain([tab.b.sum]).chain(match tab.error {
                 ErrorEstimate::Embedded { e, .. } => Some(e),
                 _ => None,
@@ -694,8 +696,8 @@ mod tests {
                 }
             }
             let c = tab.real_c();
-            assert_eq!(c.len(), tab.stages, "{name}");
-            for r in 1..tab.stages {
+            assert_eq!(c.len(), tab.stages(), "{name}");
+            for r in 1..tab.stages() {
                 let sum: f64 = tab.real_a(r).iter().sum();
                 assert!((sum - c[r]).abs() < 1e-14, "{name} row {r}: {sum} vs {}", c[r]);
             }

@@ -198,7 +198,6 @@ fn reinit_d(hist: &History, h: f64, d: &mut [f64]) {
 /// stage arguments y + (h·a21)·f and y + h·(a_1 k_1 + a_2 k_2 + …) written out, as DHPCG's
 /// lines.
 pub(crate) const RALSTON: Tableau = Tableau {
-    stages: 4,
     rows: &[
         Stage::real(RC2, &[RA21]),
         Stage { c: Frac::real(RC3), arg: Comb { h: Frac::ONE, sum: Sum::Terms(&[RA31, RA32]) } },
@@ -209,7 +208,6 @@ pub(crate) const RALSTON: Tableau = Tableau {
     order: 4,
     end_stages_at_t1: false,
     fixed_end_at_tn: false,
-    hinit_order: 4,
 };
 
 /// One Ralston RK4 step: y_out = y(x + h) from y, f = f(x, y). Three evaluations.
@@ -456,7 +454,6 @@ impl Settings {
 /// t1 inside the start grid x0..x3 (slot 3 − k holds x_k): y(t1) from the grid point on it
 /// or the quintic Hermite through three consecutive points around it; false when t1 lies
 /// beyond x3.
-#[allow(clippy::too_many_arguments)]
 fn land_in_start(hist: &History, xs: [f64; 4], t1: f64, dir: f64, h: f64, y: &mut [f64], scratch: &mut [f64]) -> bool {
     let close = |x: f64| ((x - t1) * dir).abs() <= 1e-9 * h.abs();
     for j in 1..4 {

@@ -23,7 +23,6 @@ pub const INFO: MethodInfo = MethodInfo {
 /// The classic tableau, each stage argument y + (h/2)·k_j or y + h·k3 and the new value
 /// y + (h/6)·((k1 + 2(k2 + k3)) + k4), the textbook's rounding.
 pub const TABLEAU: Tableau = Tableau {
-    stages: 4,
     rows: &[
         Stage { c: Frac::real(0.5), arg: Comb { h: Frac::real(0.5), sum: Sum::Stage(0) } },
         Stage { c: Frac::real(0.5), arg: Comb { h: Frac::real(0.5), sum: Sum::Stage(1) } },
@@ -34,7 +33,6 @@ pub const TABLEAU: Tableau = Tableau {
     order: 4,
     end_stages_at_t1: false,
     fixed_end_at_tn: true,
-    hinit_order: 4,
 };
 
 fn weights(k: &[Vec<f64>], out: &mut [f64]) {

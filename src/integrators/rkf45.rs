@@ -65,7 +65,6 @@ pub const INFO: MethodInfo = MethodInfo {
 /// The rows of subroutine FEHL: integer numerators over each row's divisor, summed as the
 /// Fortran groups them (stages k1..k6 are k[0..6]).
 pub const TABLEAU: Tableau = Tableau {
-    stages: 6,
     rows: &[
         Stage { c: Frac { p: 1.0, q: 4.0 }, arg: Comb { h: Frac { p: 1.0, q: 4.0 }, sum: Sum::Stage(0) } },
         Stage {
@@ -103,7 +102,6 @@ pub const TABLEAU: Tableau = Tableau {
     order: 5,
     end_stages_at_t1: false,
     fixed_end_at_tn: false,
-    hinit_order: 5,
 };
 
 fn row3(k: &[Vec<f64>], out: &mut [f64]) {

@@ -40,13 +40,16 @@ export function decimalPoint(text, kind = 'num') {
   return /^[+-]?\d*,\d+([eE][+-]?\d+)?$/.test(text) ? text.replace(',', '.') : text;
 }
 
+/** Show `text` as the message of an input in a `.field` with its own `.field-error`. */
+export function fieldError(input, text) {
+  const error = input.closest('.field')?.querySelector('.field-error');
+  if (error) showError(input, error, text);
+  else { input.setAttribute('aria-invalid', text === '' ? 'false' : 'true'); input.dataset.refusal = text; }
+}
+
 /** Forget every refused entry below `root` (a link applied replaces what was typed). */
 export function clearRefusals(root) {
-  for (const i of root.querySelectorAll('[aria-invalid="true"]')) {
-    const error = i.closest('.field')?.querySelector('.field-error');
-    if (error) showError(i, error, '');
-    else { i.setAttribute('aria-invalid', 'false'); i.dataset.refusal = ''; }
-  }
+  for (const i of root.querySelectorAll('[aria-invalid="true"]')) fieldError(i, '');
 }
 
 /**

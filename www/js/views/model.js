@@ -2,7 +2,7 @@
 // catalogue), presets, trim, blades, method, scheme, evaluation mode and accuracy.
 import { el, fmt } from '../dom.js';
 import { FieldError, parseField, presetOf } from '../state.js';
-import { decimalPoint, refuseRun, showError, stateInput, syncInput } from '../fields.js';
+import { decimalPoint, fieldError, refuseRun, stateInput, syncInput } from '../fields.js';
 
 // Which parameters each trim finds itself (src/model/trim.rs): their values here are then
 // not used as given.
@@ -11,8 +11,6 @@ const ACCURACY = ['default', 'tol', 'steps', 'digits'];
 const ACCURACY_TEXT = { default: 'library default', tol: 'tolerance', steps: 'fixed steps', digits: 'calibrate to r digits' };
 
 // The form's parts share `form`: {store, cat, inputs (state key → its input or select)}.
-
-const fieldError = (input, text) => showError(input, input.closest('.field').querySelector('.field-error'), text);
 
 /** Set a parameter from its input's text; the message names the field and its range. */
 function commit(store, key, label, input, text) {
