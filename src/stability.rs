@@ -91,7 +91,8 @@ pub struct Mode {
     pub per_rev: f64,
     /// −Re η / |η| with the per-rev frequency.
     pub damping_ratio: f64,
-    /// "flap" or "lag": the larger share of the eigenvector.
+    /// "flap" or "lag": the larger share of the eigenvector, or for a real multiplier the
+    /// blade subspace it belongs to (see `dof_labels`).
     pub dof: &'static str,
     /// Share of the eigenvector's squared magnitude in flap states.
     pub flap_share: f64,
@@ -119,35 +120,64 @@ fn eigenvector(phi: &DMatrix<f64>, l: Complex<f64>) -> Option<DVector<Complex<f6
     Some(v)
 }
 
+/// Share of the squared magnitude in flap states (β, β′ of each 4-state blade).
+fn flap_share_of(v: &DVector<Complex<f64>>) -> f64 {
+    let (mut f, mut t) = (0.0, 0.0);
+    for (i, x) in v.iter().enumerate() {
+        let w = x.norm_sqr();
+        t += w;
+        if i % 4 == 0 || i % 4 == 2 {
+            f += w;
+        }
+    }
+    if t > 0.0 { f / t } else { 0.5 }
+}
+
+/// Degree of freedom of each mode (`pairs`: complex pair or real multiplier, with its flap
+/// share). A blade has one flap and one lag subspace of two dimensions each, so `blades` of
+/// each: a complex pair takes one by its larger share, and the real multipliers fill the
+/// rest two by two, those with the larger flap shares as flap. Real multipliers come in
+/// twos when a pair's frequency locks at a multiple of ½ per rev; their eigenvectors are
+/// then mixtures whose own shares mislead (the lag pair's second multiplier can carry 58 %
+/// flap), while the subspace they span is the lag pair's. If the counts do not add up (a
+/// coupled model), each mode keeps the label of its own share.
+fn dof_labels(pairs: impl Iterator<Item = bool>, shares: &[f64], blades: usize, bs: usize) -> Vec<&'static str> {
+    let by_share = |s: f64| if s >= 0.5 { "flap" } else { "lag" };
+    let pairs: Vec<bool> = pairs.collect();
+    let mut dofs: Vec<&'static str> = shares.iter().map(|&s| by_share(s)).collect();
+    if bs != 4 {
+        return dofs;
+    }
+    let flap_pairs = pairs.iter().zip(&dofs).filter(|(p, d)| **p && **d == "flap").count();
+    let lag_pairs = pairs.iter().zip(&dofs).filter(|(p, d)| **p && **d == "lag").count();
+    let reals: Vec<usize> = (0..pairs.len()).filter(|&k| !pairs[k]).collect();
+    if flap_pairs > blades || lag_pairs > blades || reals.len() != 2 * (2 * blades - flap_pairs - lag_pairs) {
+        return dofs;
+    }
+    let mut ranked = reals;
+    ranked.sort_by(|&a, &b| shares[b].total_cmp(&shares[a]));
+    for (r, &k) in ranked.iter().enumerate() {
+        dofs[k] = if r < 2 * (blades - flap_pairs) { "flap" } else { "lag" };
+    }
+    dofs
+}
+
 /// Modes of an FTM for blades with `bs` states each ([β, ζ, β′, ζ′] or [β, β′]), and
 /// nominal frequencies p (flap) and ωζ (lag).
 pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, p: f64, wz: f64) -> Vec<Mode> {
     let m = DMatrix::from_row_slice(n, n, phi);
     let mut out = Vec::new();
+    let mut shares = Vec::new();
     for &l in mults {
         if l.im < 0.0 {
             continue;
         }
+        shares.push(if bs == 2 { 1.0 } else { eigenvector(&m, l.c()).map_or(0.5, |v| flap_share_of(&v)) });
+    }
+    let dofs = dof_labels(mults.iter().filter(|l| l.im >= 0.0).map(|l| l.im > 0.0), &shares, n / bs.max(1), bs);
+    for (k, &l) in mults.iter().filter(|l| l.im >= 0.0).enumerate() {
         let Ok(eta) = exponent(l) else { continue };
-        let flap_share = if bs == 2 {
-            1.0
-        } else {
-            match eigenvector(&m, l.c()) {
-                Some(v) => {
-                    let (mut f, mut t) = (0.0, 0.0);
-                    for i in 0..n {
-                        let w = v[i].norm_sqr();
-                        t += w;
-                        if i % 4 == 0 || i % 4 == 2 {
-                            f += w;
-                        }
-                    }
-                    if t > 0.0 { f / t } else { 0.5 }
-                }
-                None => 0.5,
-            }
-        };
-        let dof = if flap_share >= 0.5 { "flap" } else { "lag" };
+        let (flap_share, dof) = (shares[k], dofs[k]);
         let nominal = if dof == "flap" { p } else { wz };
         let b = eta.im.abs();
         let mut best = b;

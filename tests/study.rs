@@ -198,3 +198,70 @@ fn two_parameter_map_finds_the_flap_lag_instability() {
     assert!(row.iter().any(|m| m.unwrap() > 0.0), "no unstable point: {row:?}");
     assert!(row.first().unwrap().unwrap() < 0.0 && row.last().unwrap().unwrap() < 0.0);
 }
+
+/// The paper-nearest rotor at θ0 = `th0`, otherwise its preset.
+fn nearest_at(th0: f64) -> FtmRequest {
+    let mut r = FtmRequest { preset: Some("paper-nearest".into()), ..FtmRequest::default() };
+    r.params.insert("th0".into(), th0);
+    r
+}
+
+#[test]
+fn the_lag_frequency_locks_at_half_per_rev_and_both_branches_are_followed() {
+    // θ0 from 0.50 to 0.65: the lag frequency reaches ½/rev near 0.555 and leaves it near
+    // 0.585; in between its multipliers are real and negative with two dampings.
+    let axes = vec![Axis { param: "th0".into(), from: 0.50, to: 0.65, points: 16 }];
+    let s = sweep::sweep(&nearest_at(0.5), axes).unwrap();
+    let t = s.tracked.unwrap();
+    assert_eq!(t.locked.len(), 1, "{:?}", t.locked);
+    let l = &t.locked[0];
+    assert_eq!((l.first, l.last, l.at), (6, 8, 0.5), "{l:?}");
+    assert!((l.from - 0.56).abs() < 1e-12 && (l.to - 0.58).abs() < 1e-12);
+    let [a, b] = l.modes;
+    for i in 0..16 {
+        let (ea, eb) = (t.modes[a][i].unwrap(), t.modes[b][i].unwrap());
+        // Each point's multipliers, independently of the tracking: inside, two real negative
+        // ones of different magnitude; outside, none.
+        let mults = &s.points[i].exponents.as_ref().unwrap();
+        let halves = mults.iter().filter(|e| (e.im.abs() - 0.5).abs() < 1e-12).count();
+        if (6..=8).contains(&i) {
+            assert_eq!(halves, 2, "point {i}: {mults:?}");
+            assert!(ea.re > eb.re + 1e-3, "point {i}: branches {ea:?} {eb:?} not apart");
+        } else {
+            assert_eq!(halves, 0, "point {i}: {mults:?}");
+            assert!((ea.re - eb.re).abs() < 1e-9 && (ea.im + eb.im).abs() < 1e-9, "point {i}: not a pair");
+        }
+    }
+}
+
+#[test]
+fn no_locking_is_reported_where_no_pair_turns_real() {
+    let axes = vec![Axis { param: "th0".into(), from: 0.40, to: 0.50, points: 6 }];
+    let t = sweep::sweep(&nearest_at(0.4), axes).unwrap().tracked.unwrap();
+    assert!(t.locked.is_empty(), "{:?}", t.locked);
+}
+
+#[test]
+fn a_locked_pair_is_named_by_the_subspace_it_spans() {
+    // θ0 = 0.58: the lag pair is locked (two real negative multipliers). One eigenvector
+    // alone has more than half its magnitude in flap states, but together the two span the
+    // lag subspace: an orthonormal basis of their span has most of its weight in lag states.
+    let cfg = FtmConfig::from_request(&nearest_at(0.58)).unwrap();
+    let r = floquet_lab::api::run_ftm(&cfg).unwrap();
+    let reals: Vec<_> = r.modes.iter().filter(|m| !m.pair).collect();
+    assert_eq!(reals.len(), 2);
+    assert!(reals.iter().all(|m| m.dof == "lag" && m.multiplier.re < 0.0), "{reals:?}");
+    assert!(reals.iter().any(|m| m.flap_share > 0.5), "the case this test is for: {reals:?}");
+    let phi = nalgebra::DMatrix::from_row_slice(4, 4, &r.ftm);
+    let mut basis = Vec::new();
+    for m in &reals {
+        // The null space of Φ − ρI by SVD: the right singular vector of the smallest value.
+        let svd = (&phi - nalgebra::DMatrix::identity(4, 4) * m.multiplier.re).svd(true, true);
+        let k = svd.singular_values.imin();
+        assert!(svd.singular_values[k] < 1e-10);
+        basis.push(svd.v_t.unwrap().row(k).transpose());
+    }
+    let q = nalgebra::DMatrix::from_columns(&basis).qr().q();
+    let flap: f64 = [0, 2].iter().map(|&i| q.row(i).norm_squared()).sum::<f64>() / 2.0;
+    assert!(flap < 0.5, "subspace flap share {flap}");
+}

@@ -136,7 +136,80 @@ pub struct Tracked {
     pub margin: Vec<Option<f64>>,
     /// Parameter values where the margin crosses zero (linear interpolation).
     pub boundaries: Vec<f64>,
+    /// Intervals where an oscillatory mode's frequency locks to a multiple of ½ per rev.
+    pub locked: Vec<Locked>,
     pub failed: Vec<usize>,
+}
+
+/// Frequency locking: over consecutive points a complex-conjugate pair of modes has real
+/// multipliers (Im η at a multiple of ½) of different magnitude, so one frequency carries two
+/// dampings; on at least one side of the interval the two are a conjugate pair again.
+#[derive(Clone, Debug, Serialize)]
+pub struct Locked {
+    /// The two tracked modes (indices into `Tracked::modes`), the less damped first inside.
+    pub modes: [usize; 2],
+    /// First and last point of the interval (indices into `values`).
+    pub first: usize,
+    pub last: usize,
+    /// Their parameter values; the onset and end lie within one grid step outside.
+    pub from: f64,
+    pub to: f64,
+    /// The fractional frequency it locks at: 0 (positive multipliers) or 0.5 (negative).
+    pub at: f64,
+}
+
+/// Im η is a multiple of ½ to rounding: the multiplier is real.
+fn real_multiplier(e: C64) -> bool {
+    (2.0 * e.im - (2.0 * e.im).round()).abs() < 1e-9
+}
+
+/// a and b are a conjugate pair (Im η modulo 1), to a relative 1e-6.
+fn conjugates(a: C64, b: C64) -> bool {
+    let scale = a.re.abs().max(b.re.abs()).max(1e-12);
+    let im = a.im + b.im;
+    (a.re - b.re).abs() <= 1e-6 * scale && (im - im.round()).abs() <= 1e-6 && !real_multiplier(a)
+}
+
+/// The locked intervals of tracked modes: maximal runs of points where two modes are both
+/// real-multiplier modes with distinct dampings, and which are a conjugate pair at the point
+/// just before or just after the run.
+fn locked_intervals(values: &[f64], modes: &[Vec<Option<C64>>]) -> Vec<Locked> {
+    let at = |m: usize, i: usize| modes[m].get(i).copied().flatten();
+    let mut out: Vec<Locked> = Vec::new();
+    for m in 0..modes.len() {
+        let mut i = 0;
+        while i < values.len() {
+            if !at(m, i).is_some_and(real_multiplier) {
+                i += 1;
+                continue;
+            }
+            let first = i;
+            while i + 1 < values.len() && at(m, i + 1).is_some_and(real_multiplier) {
+                i += 1;
+            }
+            let last = i;
+            i += 1;
+            let pair = |k: usize| -> bool {
+                let edge = |j: Option<usize>| match (j.and_then(|j| at(m, j)), j.and_then(|j| at(k, j))) {
+                    (Some(a), Some(b)) => conjugates(a, b),
+                    _ => false,
+                };
+                let inside = (first..=last).all(|j| at(k, j).is_some_and(real_multiplier));
+                inside && (edge(first.checked_sub(1)) || edge(Some(last + 1).filter(|&j| j < values.len())))
+            };
+            let Some(k) = (0..modes.len()).find(|&k| k != m && pair(k)) else { continue };
+            if out.iter().any(|l| l.modes.contains(&m) && l.modes.contains(&k) && l.first == first) {
+                continue;
+            }
+            let mid = (first + last) / 2;
+            let (a, b) = (at(m, mid).unwrap(), at(k, mid).unwrap());
+            let modes = if a.re >= b.re { [m, k] } else { [k, m] };
+            let frac = a.im.abs().fract();
+            let at = if (frac - 0.5).abs() < 0.25 { 0.5 } else { 0.0 };
+            out.push(Locked { modes, first, last, from: values[first], to: values[last], at });
+        }
+    }
+    out
 }
 
 /// Follow modes through points sorted along one axis: each point's exponents are paired
@@ -213,7 +286,8 @@ pub fn track(points: &[Point]) -> Tracked {
             }
         }
     }
-    Tracked { values, modes, margin, boundaries, failed }
+    let locked = locked_intervals(&values, &modes);
+    Tracked { values, modes, margin, boundaries, locked, failed }
 }
 
 /// A finished sweep.

@@ -178,6 +178,29 @@ async function download(page, locator) {
   return { name: dl.suggestedFilename(), bytes: readFileSync(file) };
 }
 
+/**
+ * A chart's log axis labels every decade of its data: the decades the data's range spans
+ * (from the figure's own data table) against the labels the chart drew. Returns the count.
+ */
+async function checkDecades(fig, axis, what) {
+  const drawn = JSON.parse(await fig.getAttribute(`data-${axis}-decades`) ?? 'null');
+  check(drawn, `${what}: no ${axis} axis decades recorded`);
+  const cols = await fig.locator('.chart-data tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => Number(td.textContent))));
+  const vals = (axis === 'x' ? cols.map((r) => r[0]) : cols.flatMap((r) => r.slice(1))).filter((v) => v > 0 && Number.isFinite(v));
+  const [lo, hi] = [Math.ceil(Math.log10(Math.min(...vals)) - 1e-9), Math.floor(Math.log10(Math.max(...vals)) + 1e-9)];
+  const labels = new Set(drawn.labels.map(Number).map((v) => Math.round(Math.log10(v))));
+  for (let k = lo; k <= hi; k++) check(labels.has(k), `${what}: the decade 1e${k} is not labelled (labels ${drawn.labels})`);
+  return hi - lo + 1;
+}
+
+/** The point shapes of a chart's legend, one per series (a polygon's vertices, or 'circle'). */
+async function legendShapes(fig) {
+  return fig.locator('.u-legend .legend-icon').evaluateAll((icons) => icons.map((i) => {
+    const p = i.querySelector('polygon');
+    return p ? p.getAttribute('points') : i.querySelector('circle') ? 'circle' : 'none';
+  }));
+}
+
 async function shot(page, name) {
   mkdirSync(SHOTS, { recursive: true });
   await page.screenshot({ path: path.join(SHOTS, `${name}.png`) });
@@ -670,6 +693,27 @@ const tests = {
     const ham = cal.find((r) => r[0] === 'hamming');
     const cliSetting = cli.setting.tol !== undefined ? `tol ${cli.setting.tol.toExponential(2)}` : `${cli.setting.steps} steps`;
     check(ham && ham[2] === cliSetting, `hamming calibrated to "${ham?.[2]}" in the page, "${cliSetting}" by the CLI`);
+    // Each chart says what to notice, the paper's finding and ours; RK4 shows order 4.
+    const captions = await page.locator('#view-compare figure.chart .caption').allTextContents();
+    check(captions.length === 2, `${captions.length} Compare captions`);
+    for (const c of captions) check(/^What to notice: /.test(c) && /The paper[^.]*Hamming/.test(c) && /Ours, calibrated to 4 figures[^:]*: fastest \w+ at [\d.]+ (µs|ms)/.test(c), `a Compare caption: "${c}"`);
+    // RK4's slope in the caption is the least-squares slope of the CLI's own runs (errors in
+    // 1e-11 to 1e-1 against A evaluations), and an order near RK4's 4 (its damping error
+    // falls a little faster on this rotor: about 5).
+    const wp = JSON.parse(execFileSync(CLI, ['study', 'work-precision', '--preset', 'paper-nearest', '--methods', 'rk4', '--json'], { encoding: 'utf8', timeout: 240_000 }));
+    const pts = wp.series[0].points.filter((q) => q.max_damping_rel_error >= 1e-11 && q.max_damping_rel_error <= 1e-1)
+      .map((q) => [Math.log10(q.a_evaluations), Math.log10(q.max_damping_rel_error)]);
+    const [mx, my] = [0, 1].map((k) => pts.reduce((a, q) => a + q[k], 0) / pts.length);
+    const slope = pts.reduce((a, q) => a + (q[0] - mx) * (q[1] - my), 0) / pts.reduce((a, q) => a + (q[0] - mx) ** 2, 0);
+    const p4 = /rk4 ([\d.]+)/.exec(captions[0]);
+    check(p4 && Math.abs(Number(p4[1]) + slope) < 0.06 && Number(p4[1]) > 3.5 && Number(p4[1]) < 6, `RK4's slope in the caption ${p4?.[1]}, from the CLI's runs ${-slope}`);
+    // Every decade labelled on both log axes; the three series differ in point shape too.
+    for (const fig of await page.locator('#view-compare figure.chart').all()) {
+      check(await checkDecades(fig, 'y', 'Compare') >= 5, 'Compare: the error axis spans fewer than 5 decades');
+      await checkDecades(fig, 'x', 'Compare');
+      const shapes = await legendShapes(fig);
+      check(shapes.length === 3 && new Set(shapes).size === 3, `Compare legend shapes: ${shapes}`);
+    }
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
@@ -700,6 +744,13 @@ const tests = {
       check(/^What to notice: /.test(c) && /The paper[^.]*\d/.test(c) && /Ours[^.]*\d/.test(c) && !/not computed/.test(c), `a figure caption lacks its finding or numbers: "${c}"`);
     }
     check(await page.locator('#figures figure.chart .caption').count() === 4, 'not every figure has a caption');
+    // Figures 1 and 3 have log time axes: every decade labelled; eight series, eight shapes.
+    for (const n of [1, 3]) {
+      const fig = page.locator(`#figures figure.chart[data-name="figure${n}"]`);
+      await checkDecades(fig, 'y', `Fig. ${n}`);
+      const shapes = await legendShapes(fig);
+      check(shapes.length === 8 && new Set(shapes).size === 8, `Fig. ${n} legend shapes: ${shapes}`);
+    }
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
@@ -991,6 +1042,45 @@ const tests = {
     await page.waitForFunction(() => document.getElementById('sweep-status').textContent === 'Cancelled.', null, { timeout: 120_000 });
     await context.close();
   },
+
+  async 'the lag kink is frequency locking: both branches drawn, the interval shaded and said, Learn explains it'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=learn' });
+    check(/Frequency locking/.test(await page.locator('#l-lock').textContent()), 'Learn has no section on frequency locking');
+    await page.click('#example-locking');
+    await page.waitForFunction(() => /^26 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 180_000 });
+    const text = await page.locator('#sweep-boundary').textContent();
+    const m = /From th0 = ([0-9.]+) to ([0-9.]+) \(shaded[^)]*\) the lag mode’s frequency locks at ½ per rev[^(]*\(at th0 = ([0-9.]+): (-[0-9.]+) and (-[0-9.]+)\)/.exec(text);
+    check(m, `the sweep's sentence does not say where the lag frequency locks: "${text}"`);
+    check(Number(m[1]) === 0.56 && Number(m[2]) === 0.58, `locked from ${m[1]} to ${m[2]}, expected 0.56 to 0.58`);
+    // The two dampings said are the CLI's two real negative multipliers at that θ0.
+    const cli = cliReport(['--preset', 'paper-nearest', '--th0', m[3]]);
+    const reals = cli.modes.filter((x) => !x.pair && x.multiplier.re < 0).map((x) => x.damping).sort((a, b) => b - a);
+    check(reals.length === 2 && cli.modes.filter((x) => !x.pair).every((x) => x.dof === 'lag'), `the CLI at th0 = ${m[3]}: ${JSON.stringify(cli.modes)}`);
+    check(Math.abs(Number(m[4]) - reals[0]) < 1e-4 && Math.abs(Number(m[5]) - reals[1]) < 1e-4, `the sentence says ${m[4]} and ${m[5]}, the CLI ${reals}`);
+    // Both branches in the lag damping chart's data: through the interval, apart inside it.
+    const fig = page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"]');
+    const head = await fig.locator('.chart-data thead th').allTextContents();
+    check(head.length === 3 && /second branch/.test(head[2]), `the lag damping chart does not plot a second branch: ${head}`);
+    const rows = await fig.locator('.chart-data tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+    const at = (x) => rows.find((r) => Math.abs(Number(r[0]) - x) < 1e-9);
+    for (const x of [0.56, 0.57, 0.58]) check(Math.abs(Number(at(x)[1]) - Number(at(x)[2])) > 1e-3, `at th0 = ${x} the branches are not apart: ${at(x)}`);
+    for (const x of [0.55, 0.59]) check(Math.abs(Number(at(x)[1]) - Number(at(x)[2])) < 1e-6, `at th0 = ${x} the two branches should meet: ${at(x)}`);
+    check(at(0.5)[2] === '—' && at(0.65)[2] === '—', 'the second branch is drawn outside the interval');
+    // The shaded interval is in the figure's summary and in its SVG.
+    check(/shaded band from 0\.56 to 0\.58: lag locked at ½\/rev/.test(await fig.locator('.chart-summary').textContent()), 'the chart summary does not mention the shaded interval');
+    const svgText = (await download(page, fig.locator('button:has-text("SVG")'))).bytes.toString('utf8');
+    check(/<rect [^>]*fill="rgba\(240, 228, 66, 0.35\)"/.test(svgText) && />lag locked at ½\/rev</.test(svgText), 'the SVG has no labelled shaded interval');
+    check((svgText.match(/<polyline/g) ?? []).length === 2, 'the SVG does not draw two branches');
+    // The table has the second branch's column, filled only inside the interval.
+    const tableHead = await page.locator('#sweep-table thead th').allTextContents();
+    check(tableHead.some((t) => /lag Re η, second branch/.test(t)), `the sweep table has no second-branch column: ${tableHead}`);
+    // The table fits its half of the page at 1366 px: not clipped, no sideways scroll.
+    const fit = await page.locator('#sweep-table').evaluate((t) => { const b = t.closest('.table-scroll'); return { sw: b.scrollWidth, cw: b.clientWidth }; });
+    check(fit.sw <= fit.cw + 1, `the sweep table is ${fit.sw} px wide in a ${fit.cw} px box`);
+    await shot(page, 'sweep-locking');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {
@@ -1011,7 +1101,9 @@ async function main() {
   let failed = 0;
   try {
     browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: CHROMIUM_ARGS });
-    for (const [name, test] of Object.entries(tests)) {
+    // E2E_ONLY=text runs only the tests whose names contain it (for working on one).
+    const only = process.env.E2E_ONLY;
+    for (const [name, test] of Object.entries(tests).filter(([n]) => !only || n.includes(only))) {
       const t0 = Date.now();
       try {
         await withTimeout(test({ browser, url: server.url }), TEST_TIMEOUT_MS, name);

@@ -11,10 +11,63 @@ export const COLORS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#E69F00', '#
 const DASHES = [[], [10, 5], [3, 4], [12, 4, 3, 4], [6, 3], [2, 2], [14, 6], [8, 3, 2, 3]];
 const TEXT_PX = 14;
 const FONT = `${TEXT_PX}px system-ui, sans-serif`;
-/** A series' colour and dash: its own (spec.series[i].style = k picks the k-th), else by position. */
-const styleOf = (spec, i) => { const k = spec.series[i].style ?? i; return { color: COLORS[k % COLORS.length], dash: DASHES[k % DASHES.length] }; };
+/** Point shapes, so that series differ in a third way besides colour and dash. */
+const SHAPES = ['circle', 'square', 'triangle', 'diamond', 'down', 'star', 'hexagon', 'pentagon'];
+/** A series' colour, dash and point shape: its own (spec.series[i].style = k picks the k-th), else by position. */
+const styleOf = (spec, i) => {
+  const k = spec.series[i].style ?? i;
+  return { color: COLORS[k % COLORS.length], dash: DASHES[k % DASHES.length], shape: SHAPES[k % SHAPES.length] };
+};
+
+/** The vertices of a point shape of radius r at (x, y); null for a circle. */
+export function shapeVertices(shape, x, y, r) {
+  const poly = (k, rot, rr = () => r) => Array.from({ length: k }, (_, i) => {
+    const a = rot + (2 * Math.PI * i) / k;
+    return [x + rr(i) * Math.sin(a), y - rr(i) * Math.cos(a)];
+  });
+  switch (shape) {
+    case 'square': return poly(4, Math.PI / 4).map(([px, py]) => [x + (px - x) * 0.9, y + (py - y) * 0.9]);
+    case 'triangle': return poly(3, 0, () => 1.25 * r);
+    case 'down': return poly(3, Math.PI, () => 1.25 * r);
+    case 'diamond': return poly(4, 0, () => 1.3 * r);
+    case 'star': return poly(10, 0, (i) => (i % 2 ? 0.55 : 1.45) * r);
+    case 'hexagon': return poly(6, 0, () => 1.1 * r);
+    case 'pentagon': return poly(5, 0, () => 1.15 * r);
+    default: return null;
+  }
+}
+
+/** Add a point shape to a canvas path (Path2D or a 2D context). */
+function tracePoint(path, shape, x, y, r) {
+  const v = shapeVertices(shape, x, y, r);
+  if (!v) { path.moveTo(x + r, y); path.arc(x, y, r, 0, 2 * Math.PI); return; }
+  path.moveTo(v[0][0], v[0][1]);
+  for (const [px, py] of v.slice(1)) path.lineTo(px, py);
+  path.closePath();
+}
+
+/** A point shape as an SVG element. */
+function svgPoint(shape, x, y, r, fill) {
+  const v = shapeVertices(shape, x, y, r);
+  return v ? svg('polygon', { points: v.map(([a, b]) => `${a.toFixed(2)},${b.toFixed(2)}`).join(' '), fill })
+    : svg('circle', { cx: x.toFixed(2), cy: y.toFixed(2), r, fill });
+}
+
+/** uPlot's points drawn as the series' shape. */
+const shapedPoints = (shape) => (u, si, i0, i1) => {
+  const fill = new Path2D();
+  const r = 3.5 * devicePixelRatio;
+  const [xs, ys] = [u.data[0], u.data[si]];
+  for (let i = i0; i <= i1; i++) {
+    if (ys[i] === null || ys[i] === undefined || xs[i] === null) continue;
+    tracePoint(fill, shape, u.valToPos(xs[i], 'x', true), u.valToPos(ys[i], u.series[si].scale, true), r);
+  }
+  return { stroke: null, fill, clip: null, flags: 0 };
+};
 const AXIS_FONT = `bold ${TEXT_PX}px system-ui, sans-serif`;
 const MARKER_PX = 13;
+/** A shaded interval: Okabe-Ito yellow, light enough that every curve shows through. */
+const BAND_FILL = 'rgba(240, 228, 66, 0.35)';
 /** The smallest canvas text (px), told to tests on the figure: the canvas is never scaled. */
 const MIN_FONT_PX = Math.min(TEXT_PX, MARKER_PX);
 /** The narrowest plot whose axes and labels still fit; a narrower box scrolls sideways. */
@@ -52,6 +105,34 @@ function tooltipPlugin(spec) {
   };
 }
 
+/** Shaded intervals of x (spec.bands: [{from, to, label}]), under the series, labelled at the foot. */
+function bandPlugin(spec) {
+  return {
+    hooks: {
+      drawAxes: (u) => {
+        const ctx = u.ctx;
+        const r = devicePixelRatio;
+        for (const b of spec.bands ?? []) {
+          const [x0, x1] = [u.valToPos(b.from, 'x', true), u.valToPos(b.to, 'x', true)];
+          ctx.save();
+          ctx.fillStyle = BAND_FILL;
+          ctx.fillRect(Math.min(x0, x1), u.bbox.top, Math.max(Math.abs(x1 - x0), 2 * r), u.bbox.height);
+          ctx.font = `${MARKER_PX * r}px system-ui, sans-serif`;
+          const w = ctx.measureText(b.label).width;
+          const right = u.bbox.left + u.bbox.width;
+          const lx = Math.min(Math.max(u.bbox.left + 2 * r, (x0 + x1) / 2 - w / 2), right - w - 2 * r);
+          const ly = u.bbox.top + u.bbox.height - 6 * r;
+          ctx.fillStyle = 'rgba(255, 255, 255, 0.9)';
+          ctx.fillRect(lx - 2 * r, ly - MARKER_PX * r, w + 4 * r, (MARKER_PX + 4) * r);
+          ctx.fillStyle = '#5c4a00';
+          ctx.fillText(b.label, lx, ly);
+          ctx.restore();
+        }
+      },
+    },
+  };
+}
+
 function markerPlugin(spec) {
   return {
     hooks: {
@@ -82,6 +163,7 @@ function markerPlugin(spec) {
         }
         for (const h of spec.hlines ?? []) {
           const y = u.valToPos(h.y, 'y', true);
+          if (y < u.bbox.top || y > u.bbox.top + u.bbox.height) continue; // out of the plotted range
           ctx.save();
           ctx.strokeStyle = h.color ?? '#444';
           ctx.lineWidth = 1.5 * devicePixelRatio;
@@ -96,19 +178,33 @@ function markerPlugin(spec) {
   };
 }
 
-/**
- * Log axes: ticks and grid lines at whole decades only (uPlot's minor ones, 2…9 per decade,
- * crowd into grey bands), every k-th decade when they would be closer than 28 px.
- */
-const decades = (u, axisIdx, min, max) => {
-  const a = Math.ceil(Math.log10(min) - 1e-9);
-  const b = Math.floor(Math.log10(max) + 1e-9);
-  const px = (axisIdx === 0 ? u.bbox.width : u.bbox.height) / devicePixelRatio;
-  const step = Math.max(1, Math.ceil(((b - a + 1) * 28) / Math.max(px, 1)));
+/** Whole decades in [min, max]. */
+function decadesIn(min, max) {
   const out = [];
-  for (let k = a; k <= b; k += step) out.push(10 ** k);
+  for (let k = Math.ceil(Math.log10(min) - 1e-9); k <= Math.floor(Math.log10(max) + 1e-9); k++) out.push(10 ** k);
+  return out;
+}
+
+/**
+ * Log axes: ticks, grid lines and labels at every whole decade (uPlot's minor ones, 2…9 per
+ * decade, crowd into grey bands). The chart is made tall enough for a label at each (see
+ * logHeight); the labels drawn are told to tests on the figure.
+ */
+const decades = (figure) => (u, axisIdx, min, max) => {
+  const out = decadesIn(min, max);
+  figure.dataset[axisIdx === 0 ? 'xDecades' : 'yDecades'] = JSON.stringify({ min, max, labels: out.map((v) => fmt(v, 2)) });
   return out;
 };
+
+/** Plot height (px) with at least 20 px between decade labels on a log y axis. */
+function logHeight(spec) {
+  const h = spec.height ?? 320;
+  if (!spec.y.log) return h;
+  const ys = spec.data.slice(1).flat().filter((v) => v > 0 && Number.isFinite(v));
+  if (!ys.length) return h;
+  const n = Math.log10(Math.max(...ys)) - Math.log10(Math.min(...ys)) + 1;
+  return Math.max(h, Math.ceil(44 + 24 + 20 * (n + 1)));
+}
 
 function axisValues(log) {
   return (u, splits) => splits.map((v) => (v === null ? '' : log ? fmt(v, 2) : fmt(v, 4)));
@@ -117,7 +213,8 @@ function axisValues(log) {
 /**
  * A chart in `container`.
  * spec: {name, title, x: {label, log}, y: {label, log}, series: [{label, points?, line?}],
- *        data: [xs, ys…] (aligned, null for gaps), markers: [{x, label}], hlines: [{y}], height}
+ *        data: [xs, ys…] (aligned, null for gaps), markers: [{x, label}], bands: [{from, to, label}],
+ *        hlines: [{y}], height}
  */
 export function lineChart(container, spec) {
   const figure = el('figure', { class: 'chart', 'data-name': spec.name, 'data-min-font': MIN_FONT_PX });
@@ -131,7 +228,7 @@ export function lineChart(container, spec) {
   const width = avail();
   const opts = {
     width,
-    height: spec.height ?? 320,
+    height: logHeight(spec),
     pxAlign: 0,
     scales: {
       x: spec.x.log ? { distr: 3, log: 10 } : { time: false },
@@ -139,9 +236,9 @@ export function lineChart(container, spec) {
     },
     axes: [
       { label: spec.x.label, labelFont: AXIS_FONT, font: FONT, size: 44, values: axisValues(spec.x.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' },
-        ...(spec.x.ticks ? { splits: () => spec.x.ticks } : {}), ...(spec.x.log ? { splits: decades } : {}) },
+        ...(spec.x.ticks ? { splits: () => spec.x.ticks } : {}), ...(spec.x.log ? { splits: decades(figure), space: 10 } : {}) },
       { label: spec.y.label, labelFont: AXIS_FONT, font: FONT, size: 76, values: axisValues(spec.y.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' },
-        ...(spec.y.log ? { splits: decades } : {}) },
+        ...(spec.y.log ? { splits: decades(figure), space: 10 } : {}) },
     ],
     series: [
       { label: spec.x.label, value: (u, v) => fmt(v, 6) },
@@ -151,16 +248,17 @@ export function lineChart(container, spec) {
         width: 2.5,
         dash: styleOf(spec, i).dash,
         spanGaps: true,
-        points: { show: s.points ?? true, size: 7, fill: styleOf(spec, i).color },
+        points: { show: s.points ?? true, size: 7, fill: styleOf(spec, i).color, paths: shapedPoints(styleOf(spec, i).shape) },
         paths: s.line === false ? () => null : undefined,
         value: (u, v) => fmt(v, 6),
       })),
     ],
     legend: { show: true },
     cursor: { points: { size: 9 } },
-    plugins: [tooltipPlugin(spec), markerPlugin(spec)],
+    plugins: [tooltipPlugin(spec), bandPlugin(spec), markerPlugin(spec)],
   };
   const u = new uPlot(opts, spec.data, plot);
+  legendShapes(u, spec);
   const fit = () => {
     if (!figure.isConnected || figure.clientWidth === 0) return;
     const w = avail();
@@ -190,7 +288,8 @@ export function chartSummary(spec) {
   const [xs, ...ys] = spec.data;
   const log = [spec.x.log ? 'x' : null, spec.y.log ? 'y' : null].filter(Boolean);
   const curves = spec.series.map((s, i) => `${s.label}: ${range(ys[i])}`).join('; ');
-  const marks = (spec.markers ?? []).map((m) => `a vertical line marks ${spec.x.label} = ${m.label}`);
+  const marks = [...(spec.markers ?? []).map((m) => `a vertical line marks ${spec.x.label} = ${m.label}`),
+    ...(spec.bands ?? []).map((b) => `a shaded band from ${fmt(b.from, 4)} to ${fmt(b.to, 4)}: ${b.label}`)];
   return `${spec.series.length === 1 ? 'One curve' : `${spec.series.length} curves`} of ${spec.y.label} against ${spec.x.label} ` +
     `(${range(xs)}, ${xs.length} points${log.length === 2 ? '; logarithmic axes' : log.length ? `; logarithmic ${log[0]} axis` : ''}). ${curves}.` +
     `${marks.length ? ` ${marks.join('; ')}.` : ''}`;
@@ -203,6 +302,19 @@ function chartRows(spec) {
   const columns = keys.map((key) => ({ key, format: (v) => fmt(v, 6) }));
   const rows = spec.data[0].map((_, i) => Object.fromEntries(keys.map((k, j) => [k, spec.data[j][i] ?? null])));
   return { columns, rows };
+}
+
+/** uPlot's legend markers replaced by each series' dash and point shape, as in the exports. */
+function legendShapes(u, spec) {
+  u.root.querySelectorAll('.u-legend .u-series').forEach((row, i) => {
+    const mark = row.querySelector('.u-marker');
+    if (i === 0 || !mark) return;
+    const { color, dash, shape } = styleOf(spec, i - 1);
+    const icon = svg('svg', { width: 30, height: 12, viewBox: '0 0 30 12', 'aria-hidden': 'true', class: 'legend-icon' });
+    if (spec.series[i - 1].line !== false) icon.append(svg('line', { x1: 1, x2: 29, y1: 6, y2: 6, stroke: color, 'stroke-width': 2.5, 'stroke-dasharray': dash.join(' ') || null }));
+    if (spec.series[i - 1].points ?? true) icon.append(svgPoint(shape, 15, 6, 3.5, color));
+    mark.replaceWith(icon);
+  });
 }
 
 function legendEntries(spec) {
@@ -241,6 +353,10 @@ export async function chartPng(u, spec, line = '') {
     ctx.lineTo(x + 28 * r, y - 5 * r);
     ctx.stroke();
     ctx.setLineDash([]);
+    ctx.fillStyle = e.color;
+    ctx.beginPath();
+    tracePoint(ctx, e.shape, x + 14 * r, y - 5 * r, 3.5 * r);
+    ctx.fill();
     ctx.fillStyle = '#14212b';
     ctx.fillText(e.label, x + 36 * r, y);
   });
@@ -257,8 +373,7 @@ export function ticks(min, max, log) {
     const out = [];
     const a = Math.ceil(Math.log10(min) - 1e-9);
     const b = Math.floor(Math.log10(max) + 1e-9);
-    const step = Math.max(1, Math.ceil((b - a + 1) / 8));
-    for (let k = a; k <= b; k += step) out.push(10 ** k);
+    for (let k = a; k <= b; k++) out.push(10 ** k);
     return out;
   }
   const raw = (max - min) / 6;
@@ -310,6 +425,14 @@ export function chartSvg(u, spec) {
   const clip = svg('clipPath', { id: 'plot-area' }, svg('rect', { x: m.l, y: m.t, width: pw, height: ph }));
   root.append(svg('defs', {}, clip));
   const body = svg('g', { 'clip-path': 'url(#plot-area)' });
+  for (const b of spec.bands ?? []) {
+    const [x0, x1] = [X(b.from), X(b.to)];
+    body.append(svg('rect', { x: Math.min(x0, x1), y: m.t, width: Math.max(Math.abs(x1 - x0), 2), height: ph, fill: BAND_FILL }));
+    const w = 7 * String(b.label).length;
+    const lx = Math.min(Math.max(m.l + 2, (x0 + x1) / 2 - w / 2), m.l + pw - w - 2);
+    body.append(svg('rect', { x: lx - 2, y: m.t + ph - 20, width: w + 4, height: 16, fill: '#fff', 'fill-opacity': 0.9 }));
+    body.append(svg('text', { x: lx, y: m.t + ph - 8, fill: '#5c4a00', 'font-size': 13, text: b.label }));
+  }
   const xs = u.data[0];
   spec.series.forEach((s, k) => {
     const ys = u.data[k + 1];
@@ -326,7 +449,7 @@ export function chartSvg(u, spec) {
         fill: 'none', stroke: color, 'stroke-width': 2.5, 'stroke-dasharray': dash.join(' ') || null,
       }));
     }
-    if (s.points ?? true) for (const p of pts) body.append(svg('circle', { cx: p[0].toFixed(2), cy: p[1].toFixed(2), r: 3.5, fill: color }));
+    if (s.points ?? true) for (const p of pts) body.append(svgPoint(styleOf(spec, k).shape, p[0], p[1], 3.5, color));
   });
   for (const mk of spec.markers ?? []) {
     const x = X(mk.x);
@@ -339,6 +462,7 @@ export function chartSvg(u, spec) {
   }
   for (const h of spec.hlines ?? []) {
     const y = Y(h.y);
+    if (y < m.t || y > m.t + ph) continue;
     body.append(svg('line', { x1: m.l, x2: m.l + pw, y1: y, y2: y, stroke: '#444', 'stroke-width': 1.5 }));
   }
   root.append(body);
@@ -346,6 +470,7 @@ export function chartSvg(u, spec) {
     const x = 10 + (i % 3) * (W / 3);
     const y = H - legendH + 16 + 22 * Math.floor(i / 3);
     root.append(svg('line', { x1: x, x2: x + 28, y1: y - 5, y2: y - 5, stroke: e.color, 'stroke-width': 2.5, 'stroke-dasharray': e.dash.join(' ') || null }));
+    root.append(svgPoint(e.shape, x + 14, y - 5, 3.5, e.color));
     root.append(svg('text', { x: x + 36, y, fill: '#14212b', text: e.label }));
   });
   return root;

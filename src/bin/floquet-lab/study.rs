@@ -391,6 +391,14 @@ fn print_sweep(s: &sweep::Sweep, json: bool) -> Result<(), Failure> {
         } else {
             println!("stability boundary at {} = {:?}", a.param, t.boundaries);
         }
+        for l in &t.locked {
+            println!(
+                "frequency locked at {} per rev (real {} multipliers, two dampings) for {} from {} to {} (modes {} and {}; onset and end within one step outside)",
+                if l.at == 0.5 { "½" } else { "a whole number" },
+                if l.at == 0.5 { "negative" } else { "positive" },
+                a.param, l.from, l.to, l.modes[0] + 1, l.modes[1] + 1
+            );
+        }
     }
     if let Some(m) = &s.map {
         let (a0, a1) = (&s.axes[0], &s.axes[1]);

@@ -47,8 +47,36 @@ function calibratedRows(cal, chosen) {
   }).sort((a, b) => (a.at_bound === true) - (b.at_bound === true) || (a.seconds ?? Infinity) - (b.seconds ?? Infinity));
 }
 
+/**
+ * The slope of log error against log work over a curve's points with errors in [1e-11, 1e-1]
+ * (least squares; clear of the rounding floor): minus the order the method shows.
+ */
+export function workSlope(xs, ys) {
+  const pts = xs.map((x, i) => [Math.log10(x), Math.log10(ys[i])]).filter(([, ly]) => ly >= -11 && ly <= -1);
+  if (pts.length < 3) return null;
+  const mx = pts.reduce((a, [x]) => a + x, 0) / pts.length;
+  const my = pts.reduce((a, [, y]) => a + y, 0) / pts.length;
+  const sxx = pts.reduce((a, [x]) => a + (x - mx) ** 2, 0);
+  return sxx > 0 ? pts.reduce((a, [x, y]) => a + (x - mx) * (y - my), 0) / sxx : null;
+}
+
+/** What to notice in a work-precision chart, with the paper's finding beside ours. */
+function compareCaption(xKey, cs, cal, digits) {
+  const slopes = cs.map((c) => [c.name, workSlope(c.xs, c.ys)]).filter(([, k]) => k !== null).map(([n, k]) => `${n} ${fmt(-k, 2)}`);
+  const done = cal.filter((r) => r.seconds > 0 && !r.at_bound);
+  const hamming = done.findIndex((r) => r.method === 'hamming');
+  const ours = done.length === 0 ? `Ours: no calibrated run reached ${digits} figures.`
+    : `Ours, calibrated to ${digits} figures (the table above): fastest ${done[0].method} at ${duration(done[0].seconds)} per FTM` +
+      `${hamming < 0 ? ' (hamming not chosen or not calibrated)' : hamming === 0 ? ', which is hamming.' : `; hamming is ${hamming + 1} of ${done.length} at ${duration(done[hamming].seconds)}`}.`;
+  const what = xKey === 'a_evaluations'
+    ? 'What to notice: a curve further left reaches the same error with fewer A(ψ) evaluations, and the steeper it falls, the higher the order it shows (error ∝ evaluations^−p).'
+    : 'What to notice: the same runs against the time per FTM; a method whose steps cost more than their A(ψ) evaluations (multistep bookkeeping, implicit solves, many stages) moves right compared with the evaluations chart.';
+  return `${what}${slopes.length ? ` Measured p (slope between errors 1e-11 and 1e-1): ${slopes.join(', ')}.` : ''} ` +
+    `The paper (its concluding remarks, IBM 360/44): Hamming’s predictor-corrector in single pass was the most viable at three figures. ${ours}`.replace('..', '.');
+}
+
 /** The two work-precision charts and the table of their runs; returns the charts drawn. */
-function renderWorkPrecision(out, rows, chosen, ref) {
+function renderWorkPrecision(out, rows, chosen, ref, cal, digits) {
   out.replaceChildren();
   const curves = (xKey) => chosen.map((m) => {
     const pts = rows.filter((r) => r.method === m.name && r.error > 0 && r[xKey] > 0).sort((a, b) => a[xKey] - b[xKey]);
@@ -59,8 +87,10 @@ function renderWorkPrecision(out, rows, chosen, ref) {
   const chart = (xKey, xLabel, name, title) => {
     const cs = curves(xKey);
     if (cs.length === 0) return null;
-    return lineChart(out, { name, title, x: { label: xLabel, log: true }, y: { label: 'max |ΔRe η| / |Re η|', log: true },
-      series: cs.map((c) => ({ label: c.name, style: chosen.findIndex((m) => m.name === c.name) })), data: align(cs), height: 320 });
+    const c = lineChart(out, { name, title, x: { label: xLabel, log: true }, y: { label: 'max |ΔRe η| / |Re η|', log: true },
+      series: cs.map((k) => ({ label: k.name, style: chosen.findIndex((m) => m.name === k.name) })), data: align(cs), height: 320 });
+    c.figure.querySelector('figcaption').after(el('p', { class: 'note caption', text: compareCaption(xKey, cs, cal, digits) }));
+    return c;
   };
   const charts = [
     chart('a_evaluations', 'A(ψ) evaluations', 'work-precision-evaluations', 'Work-precision: damping error against A(ψ) evaluations'),
@@ -149,8 +179,9 @@ export function mountCompare(section, ctx) {
     const rows = workPrecisionRows(wp, chosen);
     for (const c of charts) c.destroy();
     charts = withProvenance(prov, () => {
-      renderCalibrated(ui.calibrated, calibratedRows(cal, chosen), s.digits, ref);
-      return renderWorkPrecision(ui.out, rows, chosen, ref);
+      const calRows = calibratedRows(cal, chosen);
+      renderCalibrated(ui.calibrated, calRows, s.digits, ref);
+      return renderWorkPrecision(ui.out, rows, chosen, ref, calRows, s.digits);
     });
     const failed = results.filter((r) => !r.ok).length;
     ui.status.textContent = `${ref ? `Reference ${ref.method} tol ${ref.tol} (checked by ${ref.check_method}, agreement ${fmt(ref.agreement, 2)}). ` : ''}` +

@@ -19,7 +19,7 @@ export function distinctModes(tracked, reports) {
   const first = reports.findIndex(Boolean);
   if (first < 0) return [];
   const kept = [];
-  for (const series of tracked.modes) {
+  for (const [index, series] of tracked.modes.entries()) {
     const e0 = series[first];
     if (!e0 || e0.im < -1e-12) continue;
     if (kept.some((k) => Math.abs(k.e0.re - e0.re) < 1e-8 && Math.abs(k.e0.im - e0.im) < 1e-8)) continue;
@@ -29,13 +29,37 @@ export function distinctModes(tracked, reports) {
     // per rev = k + Im η or k − Im η at the start; continue it with the unwrapped Im η.
     const sign = Math.abs((mode.per_rev - Math.round(mode.per_rev)) - mode.frequency) < 1e-9 ? 1 : -1;
     const perRev = series.map((e) => (e ? mode.per_rev + sign * (e.im - e0.im) : null));
-    kept.push({ e0, dof: mode.dof, damping: series.map((e) => (e ? e.re : null)), perRev });
+    kept.push({ e0, index, dof: mode.dof, damping: series.map((e) => (e ? e.re : null)), perRev, locks: lockedBranches(tracked, index) });
   }
   for (const k of kept) {
     const same = kept.filter((x) => x.dof === k.dof);
     k.name = same.length > 1 ? `${k.dof}${same.indexOf(k) + 1}` : k.dof;
   }
   return kept;
+}
+
+/**
+ * Where mode `index` is frequency-locked (study::sweep::track's intervals): its partner's
+ * damping, the second branch, over the interval and the points either side (where the two
+ * meet), null elsewhere, so both branches are drawn through the interval.
+ */
+function lockedBranches(tracked, index) {
+  return (tracked.locked ?? []).filter((l) => l.modes.includes(index)).map((l) => {
+    const other = l.modes[0] === index ? l.modes[1] : l.modes[0];
+    const damping = tracked.modes[other].map((e, i) => (e && i >= l.first - 1 && i <= l.last + 1 ? e.re : null));
+    return { ...l, damping };
+  });
+}
+
+/** What a frequency-locked interval means, with the two dampings in its middle. */
+function lockText(key, xs, modes) {
+  return modes.flatMap((m) => m.locks.map((l) => {
+    const mid = Math.floor((l.first + l.last) / 2);
+    const [a, b] = [m.damping[mid], l.damping[mid]].sort((p, q) => q - p);
+    const at = l.at === 0.5 ? 'locks at ½ per rev: its two multipliers are real and negative' : 'locks at a whole number per rev: its two multipliers are real and positive';
+    return `From ${key} = ${fmt(l.from, 4)} to ${fmt(l.to, 4)} (shaded; onset and end within one grid step outside) the ${m.name} mode’s frequency ${at}, ` +
+      `so one frequency carries two dampings (at ${key} = ${fmt(xs[mid], 4)}: ${fmt(a, 4)} and ${fmt(b, 4)}), drawn as two branches. This is frequency locking (Learn explains it).`;
+  })).join(' ');
 }
 
 /** A parameter as an axis label: symbol, name and unit. */
@@ -90,26 +114,37 @@ function boundaryText(key, xs, margin, bounds) {
 // the flap's), then the frequencies together.
 function lineCharts(out, { key, xl, xs, modes, bounds }) {
   const markers = bounds.map((b) => ({ x: b.x, label: `${fmt(b.x, 4)}` }));
+  const bandsOf = (m) => m.locks.map((l) => ({ from: l.from, to: l.to, label: `${m.name} locked at ${l.at === 0.5 ? '½' : 'n'}/rev` }));
   return [
     ...modes.map((m, k) => lineChart(out, { name: `sweep-${key}-${m.name}-damping`, title: `${m.name} mode: damping Re η against ${key}`,
-      x: { label: xl }, y: { label: 'Re η (per rad)' }, series: [{ label: `${m.name} mode`, style: k }], data: [xs, m.damping], markers, hlines: [{ y: 0 }], height: 220 })),
+      x: { label: xl }, y: { label: 'Re η (per rad)' },
+      series: [{ label: `${m.name} mode`, style: k }, ...m.locks.map((_, j) => ({ label: `${m.name}: second branch (locked)`, style: modes.length + k + j }))],
+      data: [xs, m.damping, ...m.locks.map((l) => l.damping)], markers, bands: bandsOf(m), hlines: [{ y: 0 }], height: 220 })),
     lineChart(out, { name: `sweep-${key}-frequency`, title: `Frequency against ${key}`, x: { label: xl }, y: { label: 'frequency (/rev)' },
-      series: modes.map((m, k) => ({ label: `${m.name} mode`, style: k })), data: [xs, ...modes.map((m) => m.perRev)], markers, height: 220 }),
+      series: modes.map((m, k) => ({ label: `${m.name} mode`, style: k })), data: [xs, ...modes.map((m) => m.perRev)], markers, bands: modes.flatMap(bandsOf), height: 220 }),
   ];
 }
 
 function lineTable({ key, xl, xs, modes, margin, results, tracked }) {
   const rows = xs.map((x, i) => {
     const row = { [key]: x };
-    for (const m of modes) { row[`${m.name}_damping`] = m.damping[i]; row[`${m.name}_per_rev`] = m.perRev[i]; }
+    for (const m of modes) {
+      row[`${m.name}_damping`] = m.damping[i];
+      m.locks.forEach((l, j) => { row[`${m.name}_branch${j + 2}_damping`] = i >= l.first && i <= l.last ? l.damping[i] : null; });
+      row[`${m.name}_per_rev`] = m.perRev[i];
+    }
     row.max_damping = Number.isFinite(margin[i]) ? margin[i] : null;
     row.error = results[i].ok ? '' : results[i].error;
     return row;
   });
+  // Six figures on screen, so that the table fits its half of the page; exports keep every digit.
+  const num = (c) => ({ ...c, format: (v) => fmt(v, 6) });
   return dataTable({
-    name: `sweep-${key}`, caption: `Sweep of ${key}`, id: 'sweep-table', meta: { boundaries: tracked.boundaries },
-    columns: [{ key, label: xl }, ...modes.flatMap((m) => [{ key: `${m.name}_damping`, label: `${m.name} Re η`, unit: 'per rad of ψ', cls: unstable }, { key: `${m.name}_per_rev`, label: `${m.name} /rev`, unit: '/rev' }]),
-      { key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ' }, { key: 'error', label: 'error' }],
+    name: `sweep-${key}`, caption: `Sweep of ${key} (6 significant figures; the CSV and JSON carry every digit)`, id: 'sweep-table', meta: { boundaries: tracked.boundaries, locked: tracked.locked },
+    columns: [{ key, label: xl }, ...modes.flatMap((m) => [num({ key: `${m.name}_damping`, label: `${m.name} Re η`, unit: 'per rad of ψ', cls: unstable }),
+      ...m.locks.map((_, j) => num({ key: `${m.name}_branch${j + 2}_damping`, label: `${m.name} Re η, second branch (locked)`, unit: 'per rad of ψ', cls: unstable })),
+      num({ key: `${m.name}_per_rev`, label: `${m.name} /rev`, unit: '/rev' })]),
+      num({ key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ' }), { key: 'error', label: 'error' }],
     rows,
   });
 }
@@ -118,7 +153,7 @@ function lineTable({ key, xl, xs, modes, margin, results, tracked }) {
 function renderLine(out, sweep) {
   out.replaceChildren();
   const charts = lineCharts(out, sweep);
-  out.prepend(el('p', { class: 'boundary', id: 'sweep-boundary', text: boundaryText(sweep.key, sweep.xs, sweep.margin, sweep.bounds) }));
+  out.prepend(el('p', { class: 'boundary', id: 'sweep-boundary', text: `${boundaryText(sweep.key, sweep.xs, sweep.margin, sweep.bounds)} ${lockText(sweep.key, sweep.xs, sweep.modes)}`.trim() }));
   out.append(lineTable(sweep));
   return charts;
 }
