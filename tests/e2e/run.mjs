@@ -1078,6 +1078,11 @@ const tests = {
     const fit = await page.locator('#sweep-table').evaluate((t) => { const b = t.closest('.table-scroll'); return { sw: b.scrollWidth, cw: b.clientWidth }; });
     check(fit.sw <= fit.cw + 1, `the sweep table is ${fit.sw} px wide in a ${fit.cw} px box`);
     await shot(page, 'sweep-locking');
+    // Result at θ0 = 0.58 names both real multipliers lag, locked (the CLI's labels agree).
+    await page.goto(`${url}#v=1&view=result&preset=paper-nearest&p.th0=0.58`);
+    check((await resultDone(page)).startsWith('Done'), 'Result at th0 = 0.58 did not compute');
+    const dofs = await page.locator('#modes tbody tr td:nth-child(2)').allTextContents();
+    check(dofs.filter((d) => d === 'lag, locked at ½/rev').length === 2 && dofs.filter((d) => d === 'flap').length === 1, `Result's modes at th0 = 0.58: ${dofs}`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

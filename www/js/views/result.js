@@ -19,14 +19,16 @@ const unstable = (v) => (v > 0 ? 'unstable' : '');
 const kv = (rows, name, caption) => dataTable({ name, caption, columns: [{ key: 'quantity' }, { key: 'value', format: (v) => (typeof v === 'number' ? fmt(v) : v ?? '—') }], rows });
 
 function modesTable(report) {
+  // Two real negative multipliers of one degree of freedom: a pair locked at ½/rev (Learn).
+  const locked = (m) => !m.pair && m.multiplier.re < 0 && report.modes.filter((x) => !x.pair && x.multiplier.re < 0 && x.dof === m.dof).length >= 2;
   const modes = report.modes.map((m, i) => ({
     mode: i + 1, dof: m.dof, damping: m.damping, frequency: m.frequency, per_rev: m.per_rev,
-    damping_ratio: m.damping_ratio, flap_share: m.flap_share, stable: m.damping < 0 ? 'yes' : 'no',
+    damping_ratio: m.damping_ratio, flap_share: m.flap_share, stable: m.damping < 0 ? 'yes' : 'no', locked: locked(m),
   }));
   return dataTable({
     name: 'modes', caption: 'Modes (least damped first)', id: 'modes',
     columns: [
-      { key: 'mode', label: '#' }, { key: 'dof', label: 'dof' },
+      { key: 'mode', label: '#' }, { key: 'dof', label: 'dof', format: (v, r) => (r.locked ? `${v}, locked at ½/rev` : v) },
       { key: 'damping', label: 'damping Re η', unit: 'per rad of ψ', title: 'per radian of azimuth; negative is stable', cls: unstable },
       { key: 'frequency', label: 'Im η', unit: '/rev', title: 'frequency modulo 1/rev, in [0, ½]' },
       { key: 'per_rev', label: 'frequency /rev', unit: '/rev' }, { key: 'damping_ratio', label: 'damping ratio', unit: '1' },
