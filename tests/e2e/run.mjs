@@ -72,8 +72,9 @@ function startServer() {
 }
 
 /** A fresh page that records every console error, page error, failed request and HTTP error. */
-async function openPage(browser, url, { hash = '', viewport = { width: 1366, height: 768 } } = {}) {
+async function openPage(browser, url, { hash = '', viewport = { width: 1366, height: 768 }, init = null } = {}) {
   const context = await browser.newContext({ viewport, acceptDownloads: true });
+  if (init) await context.addInitScript(init);
   const page = await context.newPage();
   const problems = [];
   const onConsole = (where) => (msg) => {
@@ -199,6 +200,12 @@ async function legendShapes(fig) {
     const p = i.querySelector('polygon');
     return p ? p.getAttribute('points') : i.querySelector('circle') ? 'circle' : 'none';
   }));
+}
+
+/** Until every shown figure has been redrawn for its box's current width (fit.js, charts.js). */
+async function figuresFitted(page) {
+  await page.waitForFunction(() => [...document.querySelectorAll('.figure-scroll, figure.chart')]
+    .every((b) => b.clientWidth === 0 || Number(b.dataset.fitFor) === b.clientWidth), null, { timeout: 60_000 });
 }
 
 async function shot(page, name) {
@@ -386,17 +393,19 @@ const tests = {
   async 'a single Compute runs ahead of a running map, not behind its queued points'({ browser, url }) {
     const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&preset=hover&method=rk4&acc=steps&steps=4000' });
     await page.click('#tab-sweep');
-    await setField(page, '#map-mxn', '40');
-    await setField(page, '#map-myn', '40');
+    // The largest map: thousands of points per worker on a 2-core machine, and still dozens
+    // each on 64 workers, against one point's wait for a Compute in the priority lane.
+    await setField(page, '#map-mxn', '61');
+    await setField(page, '#map-myn', '61');
     await page.click('#map-run');
-    await page.waitForFunction(() => /\d+ of 1600/.test(document.querySelector('#jobs .job')?.textContent ?? ''), null, { timeout: 60_000 });
+    await page.waitForFunction(() => /\d+ of 3721/.test(document.querySelector('#jobs .job')?.textContent ?? ''), null, { timeout: 60_000 });
     await page.click('#tab-model');
     await page.click('#compute');
     check((await resultDone(page)).startsWith('Done'), 'the Compute during the map failed');
     // Ordering, not time: the map's 1600 points are still being computed when the FTM is done.
     const mapStatus = await page.locator('#map-status').textContent();
     const left = await page.locator('#jobs .job').count();
-    check(!/^1600 points in/.test(mapStatus) && left === 1, `the Compute waited for the map (map: "${mapStatus}", ${left} job rows)`);
+    check(!/^3721 points in/.test(mapStatus) && left === 1, `the Compute waited for the map (map: "${mapStatus}", ${left} job rows)`);
     await page.locator('#jobs .job button:has-text("Cancel")').click();
     await page.waitForFunction(() => document.getElementById('map-status').textContent === 'Cancelled.', null, { timeout: 120_000 });
     check(problems.length === 0, problems.join('\n'));
@@ -910,6 +919,8 @@ const tests = {
           await page.setViewportSize({ width, height: 900 });
           await page.waitForFunction((w) => window.innerWidth === w, width, { timeout: 60_000 });
         }
+        // The figures redrawn for the new width (debounced), so that axe audits what is shown.
+        await figuresFitted(page);
         const tag = width ? `${v} at ${width} px` : v;
         // The whole document, so that the header and the tab bar are checked too (axe skips
         // the hidden panels).
@@ -984,9 +995,7 @@ const tests = {
       const drawn = [];
       for (const [w, h] of sizes) {
         await page.setViewportSize({ width: w, height: h });
-        // Until every shown figure has been redrawn for its box's current width.
-        await page.waitForFunction(() => [...document.querySelectorAll('.figure-scroll, figure.chart')]
-          .every((b) => b.clientWidth === 0 || Number(b.dataset.fitFor) === b.clientWidth), null, { timeout: 60_000 });
+        await figuresFitted(page);
         const m = await page.evaluate(() => {
           const iw = window.innerWidth;
           const clipped = (e) => { for (let a = e.parentElement; a; a = a.parentElement) if (a !== document.body && a !== document.documentElement && getComputedStyle(a).overflowX !== 'visible') return true; return false; };
@@ -1040,6 +1049,57 @@ const tests = {
     await shot(page, 'phone-progress-390');
     await cancel.click();
     await page.waitForFunction(() => document.getElementById('sweep-status').textContent === 'Cancelled.', null, { timeout: 120_000 });
+    await context.close();
+  },
+
+  async 'Back and Forward rerun a view only when it shows other inputs; never a view not run'({ browser, url }) {
+    // Count the computations each view starts (its status line turning to "Computing").
+    const init = () => {
+      window.runs = { sweep: 0, compare: 0, paper: 0 };
+      new MutationObserver((ms) => {
+        for (const m of ms) {
+          const t = m.target.nodeType === 1 ? m.target : m.target.parentElement;
+          for (const v of Object.keys(window.runs)) if (t?.id === `${v}-status` && /^Comput/.test(t.textContent) && m.type === 'childList') window.runs[v]++;
+        }
+      }).observe(document, { childList: true, subtree: true });
+    };
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=sweep&preset=hover&s1=th0&s1a=0&s1b=0.6&s1n=7', init });
+    const swept = (n) => page.waitForFunction((k) => window.runs.sweep === k && /^7 points in/.test(document.getElementById('sweep-status').textContent), n, { timeout: 120_000 });
+    await swept(1);
+    const lag = async () => (await page.locator('#sweep-table tbody tr').nth(3).locator('td').nth(1).textContent());
+    const lagFirst = await lag();
+    await page.click('#tab-model');
+    await setField(page, '#f-p\\.mu', '0.1');
+    await page.click('#tab-compare');
+    await page.click('#tab-sweep');
+    check(await lag() === lagFirst, 'a tab change alone reran the sweep');
+    const back = async (k) => { for (let i = 0; i < k; i++) await page.evaluate(() => history.back()); await page.waitForTimeout(400); };
+    // Back to Compare (never run): it stays empty, and Back to the sweep's own entry keeps it.
+    await back(1);
+    await page.waitForFunction(() => !document.getElementById('view-compare').hidden, null, { timeout: 30_000 });
+    await page.waitForTimeout(600);
+    check(await page.evaluate(() => window.runs.compare) === 0, 'Back to a Compare view never run started a comparison');
+    await back(3);
+    await page.waitForFunction(() => !document.getElementById('view-sweep').hidden, null, { timeout: 30_000 });
+    await page.waitForTimeout(600);
+    check(await page.evaluate(() => window.runs.sweep) === 1 && await lag() === lagFirst, `Back to the sweep's own entry reran it (${await page.evaluate(() => window.runs.sweep)} runs)`);
+    // Forward to the entry with μ = 0.1: the sweep shows other inputs, so it reruns once.
+    await page.evaluate(() => { for (let i = 0; i < 4; i++) history.forward(); });
+    await swept(2);
+    check(await lag() !== lagFirst && page.url().includes('p.mu=0.1'), `Forward to μ = 0.1 does not show its sweep (${page.url()})`);
+    // Compare's r has its own key: a refused entry there does not touch the Model's digits.
+    await page.click('#tab-compare');
+    await setField(page, '#c-digits', '0');
+    await page.click('#tab-model');
+    await page.check('#f-acc-digits');
+    check(await page.locator('#f-digits').inputValue() === '3', `the Model's digits show ${await page.locator('#f-digits').inputValue()}`);
+    await page.click('#compute');
+    check((await resultDone(page)).startsWith('Done'), 'Compute was refused for Compare\'s entry');
+    // An older link's digits still set Compare's r.
+    await page.evaluate(() => { location.hash = '#v=1&view=compare&digits=4&cm=rk4'; });
+    await page.waitForFunction(() => /calibrations in/.test(document.getElementById('compare-status').textContent), null, { timeout: 120_000 });
+    check(await page.locator('#c-digits').inputValue() === '4' && /giving 4 significant figures/.test(await page.locator('#calibrated h3').textContent()), 'an older link with digits=4 does not calibrate Compare to 4 figures');
+    check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
 

@@ -3,7 +3,7 @@
 import { el, message } from './dom.js';
 import { WorkerPool } from './pool.js';
 import { mountProgress } from './progress.js';
-import { Store, VIEWS, provenance } from './state.js';
+import { Store, VIEWS, entryIsOurs, provenance } from './state.js';
 import { describeExports } from './export.js';
 import { clearRefusals } from './fields.js';
 import { mountModel } from './views/model.js';
@@ -101,11 +101,12 @@ function boot(info, pool) {
   // the page had been opened with it (a view rerun when more than the view changed).
   const follow = () => {
     if (store.inStep()) return;
+    // Back and Forward return to entries the page made; a pasted or typed link is new.
+    const pasted = !entryIsOurs();
     clearRefusals(document.getElementById('views'));
     const { changes, messages } = store.load(location.hash);
     for (const m of messages) notice(m);
-    const rerun = Object.keys(changes).some((k) => k !== 'view');
-    select(store.state.view, { fromLink: true, reload: rerun });
+    select(store.state.view, { fromLink: true, reload: true, pasted });
   };
   window.addEventListener('popstate', follow);
   // A shown share link follows the state, so it never offers an older one.

@@ -34,3 +34,27 @@ export function leastDamped(report) {
 export function linspace(a, b, n) {
   return Array.from({ length: n }, (_, i) => (i === n - 1 ? b : a + ((b - a) * i) / (n - 1)));
 }
+
+/**
+ * When a view with a long computation of its own (Paper, Compare, Sweep) runs on being shown,
+ * from what its output depends on (`keyOf(state)`):
+ * - asked to (`opts.run`: an example, a rerun);
+ * - opened from a link (`opts.fromLink`), once;
+ * - on a pasted link (`opts.pasted`) when it does not show that link's inputs already;
+ * - on Back or Forward (`opts.reload`) only when it shows a result for other inputs: a view
+ *   never run stays empty until Run, and changes that are not its inputs never rerun it.
+ * `ran(state)` records the inputs of a computation as it starts (every Run, too).
+ */
+export function autoRun(keyOf) {
+  let shown = null;
+  return {
+    wants(opts, state) {
+      if (opts.run) return true;
+      if (!opts.fromLink) return false;
+      const key = keyOf(state);
+      if (!opts.reload || opts.pasted) return key !== shown;
+      return shown !== null && key !== shown;
+    },
+    ran(state) { shown = keyOf(state); },
+  };
+}

@@ -53,6 +53,9 @@ export function schema(cat) {
     { key: 'tol', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-8 },
     { key: 'steps', kind: 'int', min: 1, max: cat.steps_max, fallback: () => 200 },
     { key: 'digits', kind: 'int', min: 1, max: 12, fallback: () => 3 },
+    // Compare's own target figures. Before it had its own key Compare used `digits`, so it
+    // follows `digits` unless set: an older link opens with the same comparison.
+    { key: 'cd', kind: 'int', min: 1, max: 12, fallback: (s) => s.digits ?? 3 },
     ...cat.params.map((p) => ({ key: `p.${p.name}`, kind: 'num', min: p.min, max: p.max, fallback: () => null })),
     // One-parameter sweep.
     { key: 's1', kind: 'enum', values: paramNames, fallback: () => (params.has('mu') ? 'mu' : paramNames[0]) },
@@ -287,6 +290,12 @@ export function presetOf(state, cat) {
  * first change after either starts a new entry, which later changes replace, so Back steps
  * through views and computed states without one entry per keystroke.
  */
+/** The history state of the entries the page made (see Store.set). */
+const OURS = { floquetLab: 1 };
+
+/** True when the current history entry was made by the page (not a pasted or typed link). */
+export const entryIsOurs = () => history.state?.floquetLab === 1;
+
 export class Store {
   constructor(cat) {
     this.cat = cat;
@@ -297,8 +306,9 @@ export class Store {
     this.state = state;
     this.messages = messages;
     this.fromLink = location.hash.length > 1;
-    // The opened link's entry is kept: the first change makes a new one.
+    // The opened link's entry is kept (and marked as the page's): the first change makes a new one.
     this.sealed = true;
+    history.replaceState(OURS, '');
   }
 
   get(key) { return this.state[key]; }
@@ -316,8 +326,10 @@ export class Store {
     // A new object: a computation that kept the old one keeps the state it started from.
     this.state = { ...this.state, ...changes };
     const hash = encode(this.fields, this.state);
-    if ((push || this.sealed) && hash !== location.hash) history.pushState(null, '', hash);
-    else history.replaceState(null, '', hash);
+    // Entries the page made are marked, so that a pasted link (an unmarked entry) is told
+    // apart from Back and Forward.
+    if ((push || this.sealed) && hash !== location.hash) history.pushState(OURS, '', hash);
+    else history.replaceState(OURS, '', hash);
     this.sealed = false;
     for (const fn of this.listeners) fn(this.state, changes);
   }
@@ -341,7 +353,7 @@ export class Store {
     this.sealed = true;
     // The entry holds what was applied (a refused field dropped), so the address bar is the
     // state and the second of hashchange/popstate finds it in step.
-    history.replaceState(history.state, '', encode(this.fields, this.state));
+    history.replaceState(OURS, '', encode(this.fields, this.state));
     if (Object.keys(changes).length > 0) for (const fn of this.listeners) fn(this.state, changes);
     return { changes, messages };
   }

@@ -7,7 +7,7 @@ import { currentProvenance, dataTable, withProvenance } from '../export.js';
 import { align, lineChart } from '../charts.js';
 import { request } from '../state.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
-import { runTasks, settingText, studyTasks } from '../compute.js';
+import { autoRun, runTasks, settingText, studyTasks } from '../compute.js';
 
 const WORK_PRECISION_COLUMNS = [
   { key: 'method' }, { key: 'scheme' }, { key: 'setting' }, { key: 'steps' }, { key: 'a_evaluations', label: 'A evaluations' },
@@ -122,7 +122,7 @@ function template(section, ctx, can, onRun) {
   }
   const ferr = el('small', { class: 'field-error', role: 'alert', hidden: true });
   const ui = {
-    digits: stateInput(store, 'digits', 'digits r', { id: 'c-digits', error: ferr, attrs: { inputmode: 'numeric', size: 4 } }),
+    digits: stateInput(store, 'cd', 'digits r', { id: 'c-digits', error: ferr, attrs: { inputmode: 'numeric', size: 4 } }),
     run: el('button', { type: 'button', id: 'compare-run', text: 'Run comparison', disabled: !can,
       onclick: () => { if (!refuseRun(ctx.notice, [section, document.getElementById('view-model')], 'Comparison not run')) onRun(); } }),
     status: el('p', { class: 'status', id: 'compare-status', role: 'status' }),
@@ -148,25 +148,28 @@ export function mountCompare(section, ctx) {
   const ui = template(section, ctx, can, () => compare());
   const render = () => {
     for (const m of cat.methods) section.querySelector(`#cm-${m.name}`).checked = store.state.cm.includes(m.name);
-    syncInput(ui.digits, store.state.digits);
+    syncInput(ui.digits, store.state.cd);
   };
   store.subscribe(render);
   render();
   let charts = [];
+  // Its inputs: the Model's configuration without its accuracy setting, the methods, r.
+  const gate = autoRun((s) => { const { tol, steps, ...base } = request(s, cat); return JSON.stringify([base, s.cm, s.cd]); });
 
   async function compare() {
     const s = store.state;
     const chosen = cat.methods.filter((m) => s.cm.includes(m.name));
     if (chosen.length === 0) { ui.status.textContent = 'Choose at least one method.'; return; }
     store.seal(); // a computation keeps its history entry
+    gate.ran(s);
     // The runs are the chosen methods over tolerances, and calibrated: not the Model's method.
-    const prov = { ...currentProvenance(), method: chosen.map((m) => m.name).join(', '), accuracy: `work-precision over tolerances; calibrated to ${s.digits} digits` };
+    const prov = { ...currentProvenance(), method: chosen.map((m) => m.name).join(', '), accuracy: `work-precision over tolerances; calibrated to ${s.cd} digits` };
     const base = request(s, cat);
     delete base.tol;
     delete base.steps;
     const calls = [
       ...chosen.map((m) => ['work_precision', base, [m.name]]),
-      ...chosen.map((m) => ['calibrate', { ...base, method: m.name }, s.digits]),
+      ...chosen.map((m) => ['calibrate', { ...base, method: m.name }, s.cd]),
     ];
     ui.run.disabled = true;
     ui.status.textContent = `Computing ${chosen.length} work-precision series and ${chosen.length} calibrations…`;
@@ -180,17 +183,16 @@ export function mountCompare(section, ctx) {
     for (const c of charts) c.destroy();
     charts = withProvenance(prov, () => {
       const calRows = calibratedRows(cal, chosen);
-      renderCalibrated(ui.calibrated, calRows, s.digits, ref);
-      return renderWorkPrecision(ui.out, rows, chosen, ref, calRows, s.digits);
+      renderCalibrated(ui.calibrated, calRows, s.cd, ref);
+      return renderWorkPrecision(ui.out, rows, chosen, ref, calRows, s.cd);
     });
     const failed = results.filter((r) => !r.ok).length;
     ui.status.textContent = `${ref ? `Reference ${ref.method} tol ${ref.tol} (checked by ${ref.check_method}, agreement ${fmt(ref.agreement, 2)}). ` : ''}` +
       `${rows.length} runs and ${cal.length} calibrations in ${fmt(elapsed, 3)} s${failed ? `; ${failed} calls failed` : ''}.`;
   }
 
-  let autoRan = false;
   return {
     // A link applied while a comparison runs does not start a second one beside it.
-    activate(opts = {}) { if (can && !ui.run.disabled && (opts.run || (opts.fromLink && (!autoRan || opts.reload)))) { autoRan = true; compare(); } },
+    activate(opts = {}) { if (can && !ui.run.disabled && gate.wants(opts, store.state)) compare(); },
   };
 }

@@ -6,7 +6,7 @@ import { duration, el, fill, fmt } from '../dom.js';
 import { currentProvenance, dataTable, withProvenance } from '../export.js';
 import { lineChart } from '../charts.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
-import { runTasks, settingText, studyTasks } from '../compute.js';
+import { autoRun, runTasks, settingText, studyTasks } from '../compute.js';
 
 const FIT_PRESET = 'paper-fitted';
 const BLADES = [1, 3, 4, 5];
@@ -259,9 +259,12 @@ export function mountPaper(section, ctx) {
   render();
   let charts = [];
 
+  // Its inputs: its own method and figures (the tables' rotor is the paper's, not the Model's).
+  const gate = autoRun((s) => `${s.pm} ${s.pr}`);
   async function compute() {
     store.seal(); // a computation keeps its history entry
     const s = store.state;
+    gate.ran(s);
     const method = s.pm ?? (cat.methods.some((m) => m.name === 'hamming') ? 'hamming' : cat.methods[0].name);
     const req = { preset: FIT_PRESET };
     // The tables' own configuration, not the Model view's.
@@ -289,7 +292,7 @@ export function mountPaper(section, ctx) {
     ui.status.textContent = `Computed in ${fmt(elapsed, 3)} s on ${pool.size} workers${failed.length ? `; ${failed.length} calls failed (first: ${failed[0].error})` : ''}.`;
   }
 
-  let autoRan = false;
   // A link applied while the tables compute does not start a second run beside it.
-  return { activate(opts = {}) { if (can && !ui.run.disabled && (opts.run || (opts.fromLink && (!autoRan || opts.reload)))) { autoRan = true; compute(); } } };
+  // A link applied while the tables are computed does not start a second computation beside it.
+  return { activate(opts = {}) { if (can && !ui.run.disabled && gate.wants(opts, store.state)) compute(); } };
 }

@@ -6,7 +6,7 @@ import { currentProvenance, dataTable, describeFigure, figureExports, withProven
 import { lineChart } from '../charts.js';
 import { request } from '../state.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
-import { ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '../compute.js';
+import { autoRun, ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '../compute.js';
 import { MAP_MIN_WIDTH, stabilityMap } from '../stabmap.js';
 import { fittedSvg } from '../fit.js';
 
@@ -164,6 +164,7 @@ async function runLine(ctx, view) {
   const { run1, st1 } = view;
   store.seal(); // a computation keeps its history entry
   const s = store.state;
+  view.gate.ran(s);
   const prov = currentProvenance();
   if (s.acc === 'digits') { st1.textContent = 'A sweep runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
   const xs = linspace(s.s1a, s.s1b, s.s1n);
@@ -219,6 +220,7 @@ async function runMap(ctx, view) {
   const { run2, st2 } = view;
   store.seal();
   const s = store.state;
+  view.gate.ran(s);
   const prov = currentProvenance();
   if (s.acc === 'digits') { st2.textContent = 'A map runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
   if (s.mx === s.my) { st2.textContent = 'Choose two different parameters.'; return; }
@@ -272,17 +274,18 @@ export function mountSweep(section, ctx) {
     }),
     label: (name) => paramLabel(params.get(name)),
     charts: [],
+    // Its inputs: the Model's configuration and the range of the sweep (or map) shown.
+    gate: autoRun((s) => JSON.stringify([request(s, cat), s.sv, s.sv === 'map' ? [s.mx, s.mxa, s.mxb, s.mxn, s.my, s.mya, s.myb, s.myn] : [s.s1, s.s1a, s.s1b, s.s1n]])),
   };
   store.subscribe(() => { c1.render(); c2.render(); });
   c1.render();
   c2.render();
 
-  let autoRan = false;
   return {
     activate(opts = {}) {
       // A shared link to this view shows its numbers: run the one-parameter sweep once.
       if (view.run1.disabled || view.run2.disabled) return; // a run is going: no second beside it
-      if (opts.run || (opts.fromLink && (!autoRan || opts.reload))) { autoRan = true; if (store.state.sv === 'map') runMap(ctx, view); else runLine(ctx, view); }
+      if (view.gate.wants(opts, store.state)) { if (store.state.sv === 'map') runMap(ctx, view); else runLine(ctx, view); }
     },
   };
 }
