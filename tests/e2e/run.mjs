@@ -1138,6 +1138,17 @@ const tests = {
     const fit = await page.locator('#sweep-table').evaluate((t) => { const b = t.closest('.table-scroll'); return { sw: b.scrollWidth, cw: b.clientWidth }; });
     check(fit.sw <= fit.cw + 1, `the sweep table is ${fit.sw} px wide in a ${fit.cw} px box`);
     await shot(page, 'sweep-locking');
+    // On a tablet and a phone: the same sentence, shading and branches, no sideways page scroll.
+    for (const w of [768, 390]) {
+      await page.setViewportSize({ width: w, height: 900 });
+      await page.waitForFunction((x) => window.innerWidth === x, w, { timeout: 60_000 });
+      await figuresFitted(page);
+      const sw = await page.evaluate(() => document.documentElement.scrollWidth);
+      check(sw <= w, `the sweep with a locked interval is ${sw} px wide at ${w} px`);
+      check(await fig.locator('.chart-data thead th').count() === 3, `at ${w} px the lag chart lost its second branch`);
+      await shot(page, `sweep-locking-${w}`);
+    }
+    await page.setViewportSize({ width: 1366, height: 768 });
     // Result at θ0 = 0.58 names both real multipliers lag, locked (the CLI's labels agree).
     await page.goto(`${url}#v=1&view=result&preset=paper-nearest&p.th0=0.58`);
     check((await resultDone(page)).startsWith('Done'), 'Result at th0 = 0.58 did not compute');
