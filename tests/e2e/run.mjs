@@ -595,6 +595,17 @@ const tests = {
     const b = Number(m[1]);
     const lo = Math.floor(b / 0.05) * 0.05;
     check(lagAt(Number(lo.toFixed(2))) < 0 && lagAt(Number((lo + 0.05).toFixed(2))) > 0, `the CLI does not put the boundary between ${lo} and ${lo + 0.05} (page: ${b})`);
+    // The root loci: exponents per mode and multipliers against the unit circle, the lag mode's
+    // crossing marked at the boundary the library found (its margin interpolated, not the
+    // page's), and th0 written along the traces.
+    for (const name of ['locus-exponents-th0', 'locus-multipliers-th0']) {
+      const fig = page.locator(`#view-sweep figure[data-name="${name}"]`);
+      const labels = await fig.locator('svg .locus-crossing-label').allTextContents();
+      check(labels.length === (name.includes('multipliers') ? 2 : 1), `${name}: crossings ${labels}`);
+      for (const l of labels) check(Math.abs(Number(/≈ ([0-9.]+)/.exec(l)[1]) - b) < 5e-4, `${name}: crossing at ${l}, the boundary at ${b}`);
+      check(await fig.locator('svg .locus-value').count() >= 3, `${name}: no parameter values along the traces`);
+      check(/lag at th0 ≈ 0\.3/.test(await fig.locator('.chart-summary').textContent()), `${name}: the summary does not say the crossing`);
+    }
     const csv = await download(page, page.locator('#view-sweep .table-block[data-name="sweep-th0"] button:has-text("CSV")'));
     check(csv.name === 'sweep-th0.csv', `CSV file name ${csv.name}`);
     const { comments, rows } = csvParts(csv.bytes.toString('utf8'));

@@ -9,6 +9,7 @@ import { refuseRun, stateInput, syncInput } from '../fields.js';
 import { autoRun, ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '../compute.js';
 import { MAP_MIN_WIDTH, stabilityMap } from '../stabmap.js';
 import { fittedSvg } from '../fit.js';
+import { LOCUS_MIN_WIDTH, crossings, exponentLocus, multiplierLocus } from '../locus.js';
 
 /**
  * The modes of a tracked sweep worth drawing: one of each conjugate pair (Im η ≥ 0 where the
@@ -149,12 +150,31 @@ function lineTable({ key, xl, xs, modes, margin, results, tracked }) {
   });
 }
 
+/** The root loci of a one-parameter sweep: exponents and multipliers traced along it. */
+function lociFigures({ key, xs, modes, tracked }) {
+  const spec = { key, xs, modes, tracked };
+  const cross = modes.flatMap((m) => crossings(xs, m.damping, m.perRev).map((c) => `${m.name} at ${key} ≈ ${fmt(c.x, 4)}`));
+  const said = `${cross.length ? `It crosses into instability (✕): ${cross.join('; ')}` : 'No mode crosses Re η = 0'}; the numbers are the sweep's table below.`;
+  const figure = (name, what, make, min, max, summary) => {
+    const f = el('figure', { class: 'svg-figure', 'data-name': name },
+      fittedSvg(make, { min, max, label: `Figure: ${what}` }), figureExports(name, what, () => make(max)));
+    describeFigure(f, summary, { tableId: 'sweep-table' });
+    return f;
+  };
+  const range = `${key} from ${fmt(xs[0], 4)} to ${fmt(xs[xs.length - 1], 4)}`;
+  return el('div', { class: 'loci' },
+    figure(`locus-exponents-${key}`, `the exponents' locus along ${key}`, (w) => exponentLocus(spec, w), LOCUS_MIN_WIDTH, 560,
+      `Root locus: each mode's damping Re η (across) against its frequency per rev (up), traced as ${range}, the start drawn as the mode's shape and ${key} written at a few points; the tinted half-plane Re η > 0 is unstable. ${said}`),
+    figure(`locus-multipliers-${key}`, `the multipliers' locus along ${key}`, (w) => multiplierLocus(spec, w), LOCUS_MIN_WIDTH, 440,
+      `The multipliers Λ = e^(2πη) of every mode traced against the unit circle as ${range}; a mode is unstable outside the circle. ${said}`));
+}
+
 /** The one-parameter sweep's charts, boundary and table; returns the charts drawn. */
 function renderLine(out, sweep) {
   out.replaceChildren();
   const charts = lineCharts(out, sweep);
   out.prepend(el('p', { class: 'boundary', id: 'sweep-boundary', text: `${boundaryText(sweep.key, sweep.xs, sweep.margin, sweep.bounds)} ${lockText(sweep.key, sweep.xs, sweep.modes)}`.trim() }));
-  out.append(lineTable(sweep));
+  out.append(lociFigures(sweep), lineTable(sweep));
   return charts;
 }
 
