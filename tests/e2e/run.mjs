@@ -72,7 +72,9 @@ function startServer() {
 }
 
 /** A fresh page that records every console error, page error, failed request and HTTP error. */
-async function openPage(browser, url, { hash = '', viewport = { width: 1366, height: 768 }, init = null } = {}) {
+// Opened on the Model view by default (`#v=1`: every field at its default); the bare
+// address opens Start, and a test of that passes hash ''.
+async function openPage(browser, url, { hash = '#v=1', viewport = { width: 1366, height: 768 }, init = null } = {}) {
   const context = await browser.newContext({ viewport, acceptDownloads: true });
   if (init) await context.addInitScript(init);
   const page = await context.newPage();
@@ -228,7 +230,7 @@ const tests = {
     check(params >= 20, `the Model view shows ${params} parameters`);
     const mu = await page.locator('.param[data-param=mu] .help').textContent();
     check(/advance ratio/.test(mu) && /Range 0 to 1/.test(mu), `mu's line does not give its meaning and range: "${mu}"`);
-    for (const v of ['model', 'result', 'paper', 'compare', 'sweep', 'learn']) {
+    for (const v of ['start', 'model', 'result', 'paper', 'compare', 'sweep', 'learn']) {
       await page.click(`#tab-${v}`);
       check(await page.locator(`#view-${v}`).isVisible(), `the ${v} view does not show`);
       check((await page.locator(`#tab-${v}`).getAttribute('aria-selected')) === 'true', `the ${v} tab is not selected`);
@@ -297,7 +299,9 @@ const tests = {
     await page.keyboard.press('End');
     check(await page.locator('#view-learn').isVisible(), 'End did not open Learn');
     await page.keyboard.press('ArrowRight');
-    check(await page.locator('#view-model').isVisible(), 'ArrowRight from the last tab did not wrap to Model');
+    check(await page.locator('#view-start').isVisible(), 'ArrowRight from the last tab did not wrap to Start');
+    await page.keyboard.press('ArrowRight');
+    check(await page.locator('#view-model').isVisible(), 'ArrowRight from Start did not go to Model');
     await context.close();
   },
 
@@ -908,6 +912,7 @@ const tests = {
     };
     // Each view as a share link opens it, with its numbers computed where it computes.
     const views = [
+      ['start', '', async () => {}],
       ['model', '#v=1&view=model', async () => {}],
       ['result', '#v=1&view=result&preset=hover', resultDone],
       ['paper', '#v=1&view=paper', waitStatus('paper-status', '^Computed in', 300_000)],
@@ -987,6 +992,7 @@ const tests = {
     const statusIs = (id, re) => page => page.waitForFunction(([i, r]) => new RegExp(r).test(document.getElementById(i).textContent), [id, re.source], { timeout: 300_000 });
     // Each view opened by its link, with its results shown where it computes.
     const views = {
+      start: [''],
       model: ['#v=1&view=model'],
       result: ['#v=1&view=result&preset=hover', async (page) => check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute')],
       paper: ['#v=1&view=paper', statusIs('paper-status', /^Computed in/)],
@@ -1110,6 +1116,54 @@ const tests = {
     await page.evaluate(() => { location.hash = '#v=1&view=compare&digits=4&cm=rk4'; });
     await page.waitForFunction(() => /calibrations in/.test(document.getElementById('compare-status').textContent), null, { timeout: 120_000 });
     check(await page.locator('#c-digits').inputValue() === '4' && /giving 4 significant figures/.test(await page.locator('#calibrated h3').textContent()), 'an older link with digits=4 does not calibrate Compare to 4 figures');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'Start: the bare address opens lessons; a lesson sets its case, computes it and says what to notice; the projector setting'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '' });
+    check(!(await page.locator('#view-start').isHidden()), 'the bare address does not open Start');
+    check(/stable/.test(await page.locator('#view-start .start-line').textContent()), 'Start has no line saying what the tool does');
+    const lessons = await page.locator('#view-start button.lesson').count();
+    check(lessons >= 3 && lessons <= 5, `${lessons} lessons`);
+    // Lesson 1: hover in Result; the callout's |Λ| are the CLI's e^(2π Re η).
+    await page.click('#lesson-multiplier');
+    check((await resultDone(page)).startsWith('Done'), 'lesson 1 did not compute');
+    check((await pageReport(page)).config.preset === 'hover' && page.url().includes('lesson=1'), `lesson 1 did not set its case: ${page.url()}`);
+    const call = await page.locator('#view-result #lesson-callout').textContent();
+    const cli = cliReport(['--preset', 'hover']);
+    for (const dof of ['lag', 'flap']) {
+      const mag = Math.exp(2 * Math.PI * cli.modes.find((x) => x.dof === dof).damping);
+      check(call.includes(`|Λ| ≈ ${mag.toFixed(3)}`), `lesson 1 says ${call}; the CLI's ${dof} |Λ| is ${mag}`);
+    }
+    // Lesson 2: the trimmed rotor's μ sweep; its numbers are the CLI's.
+    await page.click('#lesson-next');
+    await page.waitForFunction(() => /^21 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 180_000 });
+    const lag = (mu) => cliReport(['--preset', 'propulsive-trim', '--CT_sigma', '0.2', '--mu', String(mu)]).modes.find((x) => x.dof === 'lag').damping;
+    const [l0, l2] = [lag(0), lag(0.2)];
+    check(Math.abs(l0 + 0.0020) < 0.00005 && Math.abs(l2 + 0.0001) < 0.00005 && Math.abs(l0 / l2 - 30) < 3, `lesson 2's "−0.0020 … −0.0001, thirty times" against the CLI's ${l0} and ${l2}`);
+    check(/Lesson 2 of/.test(await page.locator('#view-sweep #lesson-callout').textContent()), 'lesson 2 has no callout');
+    // A lesson is a link: opened fresh it shows the same callout; ending it removes it.
+    const link = page.url();
+    await page.click('#lesson-end');
+    check(await page.locator('#lesson-callout').count() === 0 && !page.url().includes('lesson='), 'ending the lesson left its callout');
+    const again = await openPage(browser, url, { hash: new URL(link).hash });
+    await again.page.waitForFunction(() => /^21 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 180_000 });
+    check(/Lesson 2 of/.test(await again.page.locator('#view-sweep #lesson-callout').textContent()), 'a lesson link does not show its lesson');
+    await again.context.close();
+    // The projector setting: larger text (help text at least 15 px) and larger chart type.
+    const helpPx = async () => page.evaluate(() => Number.parseFloat(getComputedStyle(document.querySelector('.help')).fontSize));
+    const before = await helpPx();
+    await Promise.all([page.waitForEvent('load'), page.click('#projector')]);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 60_000 });
+    await page.waitForFunction(() => /^21 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 180_000 });
+    const after = await helpPx();
+    check(before >= 12 && after >= 15 && await page.getAttribute('#projector', 'aria-pressed') === 'true', `help text ${before} px, with the projector ${after} px`);
+    const minFont = Number(await page.locator('#view-sweep figure.chart').first().getAttribute('data-min-font'));
+    check(minFont >= 18, `chart text with the projector: ${minFont} px`);
+    await shot(page, 'projector-sweep');
+    await page.click('#projector');
+    await page.waitForFunction(() => document.body.dataset.ready === 'true' && document.getElementById('projector').getAttribute('aria-pressed') === 'false', null, { timeout: 60_000 });
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

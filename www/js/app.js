@@ -12,9 +12,18 @@ import { mountPaper } from './views/paper.js';
 import { mountCompare } from './views/compare.js';
 import { mountSweep } from './views/sweep.js';
 import { mountLearn } from './views/learn.js';
+import { lessonCallout, mountStart } from './views/start.js';
+import { LESSONS } from './lessons.js';
+import { PROJECTOR, setProjector } from './display.js';
 
-const TITLES = { model: 'Model and method', result: 'Result', paper: 'Paper', compare: 'Compare', sweep: 'Sweep', learn: 'Learn' };
-const MOUNT = { model: mountModel, result: mountResult, paper: mountPaper, compare: mountCompare, sweep: mountSweep, learn: mountLearn };
+// The projector setting applies before anything is drawn.
+document.documentElement.classList.toggle('projector', PROJECTOR);
+const projector = document.getElementById('projector');
+projector.setAttribute('aria-pressed', String(PROJECTOR));
+projector.addEventListener('click', () => setProjector(!PROJECTOR));
+
+const TITLES = { start: 'Start', model: 'Model and method', result: 'Result', paper: 'Paper', compare: 'Compare', sweep: 'Sweep', learn: 'Learn' };
+const MOUNT = { start: mountStart, model: mountModel, result: mountResult, paper: mountPaper, compare: mountCompare, sweep: mountSweep, learn: mountLearn };
 
 const statusLine = document.getElementById('app-status');
 const notices = document.getElementById('notices');
@@ -76,7 +85,7 @@ function boot(info, pool) {
   for (const h of panels.querySelectorAll('.view-head h2')) h.tabIndex = -1;
 
   function select(view, opts = {}) {
-    if (store.state.view !== view) store.set({ view }, { push: true });
+    if (store.state.view !== view) store.set({ view }, { push: !opts.replace, replace: opts.replace === true });
     store.seal();
     for (const [v, tab] of tabs) {
       const on = v === view;
@@ -85,9 +94,19 @@ function boot(info, pool) {
       document.getElementById(`view-${v}`).hidden = !on;
     }
     document.title = `${TITLES[view]} · Floquet Lab`;
+    showLesson();
     if (opts.focus) document.querySelector(`#view-${view} .view-head h2`)?.focus();
     views.get(view).activate(opts);
   }
+
+  // The lesson being followed says what to notice at the top of its own view.
+  function showLesson() {
+    document.getElementById('lesson-callout')?.remove();
+    const n = store.state.lesson;
+    const view = store.state.view;
+    if (n > 0 && LESSONS[n - 1].view === view) document.querySelector(`#view-${view} .view-head`).after(lessonCallout(ctx, n));
+  }
+  store.subscribe((s, changes) => { if ('lesson' in changes) showLesson(); });
 
   for (const m of store.messages) notice(m);
   document.getElementById('version').textContent =
@@ -95,8 +114,8 @@ function boot(info, pool) {
   document.getElementById('copy-link').addEventListener('click', () => ctx.copyLink());
   document.getElementById('copy-link').disabled = false;
   statusLine.textContent = 'Ready.';
-  // A shared link shows its view with its numbers computed.
-  select(store.state.view, { fromLink: store.fromLink });
+  // A shared link shows its view with its numbers computed; the bare address opens Start.
+  select(store.fromLink ? store.state.view : 'start', { fromLink: store.fromLink, replace: true });
   // The address bar is the state: a pasted link, Back and Forward apply their fragment as if
   // the page had been opened with it (a view rerun when more than the view changed).
   const follow = () => {

@@ -5,11 +5,12 @@
 import uPlot from '../vendor/uplot/uPlot.esm.js';
 import { el, fmt, svg } from './dom.js';
 import { describeFigure, download, exportButtons, parameterLine, svgBlob, withParameterLine, wrapText } from './export.js';
+import { SCALE } from './display.js';
 
 /** Okabe-Ito colours (distinct for colour-blind readers), with dashes for print. */
 export const COLORS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#E69F00', '#56B4E9', '#000000', '#8C6D1F'];
 const DASHES = [[], [10, 5], [3, 4], [12, 4, 3, 4], [6, 3], [2, 2], [14, 6], [8, 3, 2, 3]];
-const TEXT_PX = 14;
+const TEXT_PX = Math.round(14 * SCALE);
 const FONT = `${TEXT_PX}px system-ui, sans-serif`;
 /** Point shapes, so that series differ in a third way besides colour and dash. */
 const SHAPES = ['circle', 'square', 'triangle', 'diamond', 'down', 'star', 'hexagon', 'pentagon'];
@@ -56,7 +57,7 @@ function svgPoint(shape, x, y, r, fill) {
 /** uPlot's points drawn as the series' shape. */
 const shapedPoints = (shape) => (u, si, i0, i1) => {
   const fill = new Path2D();
-  const r = 3.5 * devicePixelRatio;
+  const r = 3.5 * SCALE * devicePixelRatio;
   const [xs, ys] = [u.data[0], u.data[si]];
   for (let i = i0; i <= i1; i++) {
     if (ys[i] === null || ys[i] === undefined || xs[i] === null) continue;
@@ -65,7 +66,7 @@ const shapedPoints = (shape) => (u, si, i0, i1) => {
   return { stroke: null, fill, clip: null, flags: 0 };
 };
 const AXIS_FONT = `bold ${TEXT_PX}px system-ui, sans-serif`;
-const MARKER_PX = 13;
+const MARKER_PX = Math.round(13 * SCALE);
 /** A shaded interval: Okabe-Ito yellow, light enough that every curve shows through. */
 const BAND_FILL = 'rgba(240, 228, 66, 0.35)';
 /** The smallest canvas text (px), told to tests on the figure: the canvas is never scaled. */
@@ -198,12 +199,12 @@ const decades = (figure) => (u, axisIdx, min, max) => {
 
 /** Plot height (px) with at least 20 px between decade labels on a log y axis. */
 function logHeight(spec) {
-  const h = spec.height ?? 320;
+  const h = (spec.height ?? 320) * SCALE;
   if (!spec.y.log) return h;
   const ys = spec.data.slice(1).flat().filter((v) => v > 0 && Number.isFinite(v));
   if (!ys.length) return h;
   const n = Math.log10(Math.max(...ys)) - Math.log10(Math.min(...ys)) + 1;
-  return Math.max(h, Math.ceil(44 + 24 + 20 * (n + 1)));
+  return Math.max(h, Math.ceil((44 + 24 + 20 * (n + 1)) * SCALE));
 }
 
 function axisValues(log) {
@@ -235,9 +236,9 @@ export function lineChart(container, spec) {
       y: spec.y.log ? { distr: 3, log: 10 } : {},
     },
     axes: [
-      { label: spec.x.label, labelFont: AXIS_FONT, font: FONT, size: 44, values: axisValues(spec.x.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' },
+      { label: spec.x.label, labelFont: AXIS_FONT, font: FONT, size: 44 * SCALE, values: axisValues(spec.x.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' },
         ...(spec.x.ticks ? { splits: () => spec.x.ticks } : {}), ...(spec.x.log ? { splits: decades(figure), space: 10 } : {}) },
-      { label: spec.y.label, labelFont: AXIS_FONT, font: FONT, size: 76, values: axisValues(spec.y.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' },
+      { label: spec.y.label, labelFont: AXIS_FONT, font: FONT, size: 76 * SCALE, values: axisValues(spec.y.log), stroke: '#14212b', grid: { stroke: '#e2e7eb' },
         ...(spec.y.log ? { splits: decades(figure), space: 10 } : {}) },
     ],
     series: [
@@ -245,10 +246,10 @@ export function lineChart(container, spec) {
       ...spec.series.map((s, i) => ({
         label: s.label,
         stroke: styleOf(spec, i).color,
-        width: 2.5,
-        dash: styleOf(spec, i).dash,
+        width: 2.5 * SCALE,
+        dash: styleOf(spec, i).dash.map((d) => d * SCALE),
         spanGaps: true,
-        points: { show: s.points ?? true, size: 7, fill: styleOf(spec, i).color, paths: shapedPoints(styleOf(spec, i).shape) },
+        points: { show: s.points ?? true, size: 7 * SCALE, fill: styleOf(spec, i).color, paths: shapedPoints(styleOf(spec, i).shape) },
         paths: s.line === false ? () => null : undefined,
         value: (u, v) => fmt(v, 6),
       })),

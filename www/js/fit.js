@@ -2,6 +2,18 @@
 // it, so it is redrawn at the box's width instead (debounced on resize), between the widths
 // its labels need and its natural size; below that minimum the box scrolls sideways.
 import { el } from './dom.js';
+import { SCALE } from './display.js';
+
+/** make(w) drawn for a box w px wide: with the projector setting, drawn narrower and shown
+ * enlarged, so that its text and lines grow with it. */
+function drawAt(make, w) {
+  const node = make(Math.round(w / SCALE));
+  if (SCALE !== 1 && node.tagName?.toLowerCase() === 'svg') {
+    node.setAttribute('width', Math.round(Number(node.getAttribute('width')) * SCALE));
+    node.setAttribute('height', Math.round(Number(node.getAttribute('height')) * SCALE));
+  }
+  return node;
+}
 
 const SETTLE_MS = 120;
 
@@ -10,7 +22,7 @@ export function fittedSvg(make, { min, max, label = 'Figure' }) {
   // It scrolls on a narrow screen: reachable from the keyboard and named.
   const box = el('div', { class: 'figure-scroll', tabindex: '0', role: 'region', 'aria-label': label });
   let drawn = max;
-  box.append(make(max));
+  box.append(drawAt(make, max));
   let timer = null;
   const redraw = () => {
     timer = null;
@@ -21,7 +33,7 @@ export function fittedSvg(make, { min, max, label = 'Figure' }) {
     box.dataset.fitFor = box.clientWidth;
     if (Math.abs(w - drawn) < 4) return;
     drawn = w;
-    box.replaceChildren(make(w));
+    box.replaceChildren(drawAt(make, w));
   };
   let first = true;
   const ro = new ResizeObserver(() => {

@@ -8,8 +8,10 @@
 // its default alone; the other fields keep their values. An unknown version falls back
 // entirely.
 
+import { LESSONS } from './lessons.js';
+
 export const VERSION = 1;
-export const VIEWS = ['model', 'result', 'paper', 'compare', 'sweep', 'learn'];
+export const VIEWS = ['start', 'model', 'result', 'paper', 'compare', 'sweep', 'learn'];
 /** How the accuracy of a run is set: library default, tolerance, fixed steps, r digits. */
 export const ACCURACY = ['default', 'tol', 'steps', 'digits'];
 export const MAX_FRAGMENT = 4000;
@@ -84,6 +86,8 @@ export function schema(cat) {
     // every method is calibrated to (the paper: three).
     { key: 'pm', kind: 'enum', values: methods, fallback: () => (methods.includes('hamming') ? 'hamming' : null) },
     { key: 'pr', kind: 'int', min: 1, max: 12, fallback: () => 3 },
+    // The guided lesson being followed (1 to the number of lessons), 0 for none.
+    { key: 'lesson', kind: 'int', min: 0, max: LESSONS.length, fallback: () => 0 },
   ];
   return fields;
 }
@@ -314,8 +318,8 @@ export class Store {
   get(key) { return this.state[key]; }
 
   /** Set fields from an object; each value is checked as the URL codec would. `push`: a new
-   * history entry (a view change). */
-  set(changes, { push = false } = {}) {
+   * history entry (a view change); `replace`: the current entry changed in place. */
+  set(changes, { push = false, replace = false } = {}) {
     for (const [k, v] of Object.entries(changes)) {
       const f = this.byKey.get(k);
       if (!f) throw new Error(`unknown state field ${k}`);
@@ -328,7 +332,7 @@ export class Store {
     const hash = encode(this.fields, this.state);
     // Entries the page made are marked, so that a pasted link (an unmarked entry) is told
     // apart from Back and Forward.
-    if ((push || this.sealed) && hash !== location.hash) history.pushState(OURS, '', hash);
+    if (!replace && (push || this.sealed) && hash !== location.hash) history.pushState(OURS, '', hash);
     else history.replaceState(OURS, '', hash);
     this.sealed = false;
     for (const fn of this.listeners) fn(this.state, changes);

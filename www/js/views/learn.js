@@ -1,6 +1,7 @@
 // Learn: short explanations with equations (static MathML in index.html's template) and
 // guided examples that set a preset (and a sweep) and compute it.
 import { el } from '../dom.js';
+import { openCase } from './start.js';
 
 /** Each example: the state it sets (the rest at defaults of the preset) and the view. */
 const EXAMPLES = [
@@ -21,7 +22,7 @@ const EXAMPLES = [
 ];
 
 export function mountLearn(section, ctx) {
-  const { store, cat } = ctx;
+  const { cat } = ctx;
   const content = document.getElementById('learn-content').content.cloneNode(true);
   section.append(el('div', { class: 'view-head' }, el('h2', { text: 'Learn' })), content);
   // Display equations scroll sideways on a phone: reachable from the keyboard.
@@ -32,12 +33,8 @@ export function mountLearn(section, ctx) {
     if (!presets.has(ex.state.preset)) continue;
     if (ex.state.method && !cat.methods.some((m) => m.name === ex.state.method)) continue;
     if (ex.needs && !ctx.capabilities.includes(ex.needs)) continue;
-    const button = el('button', { type: 'button', class: 'example', id: `example-${ex.id}`, onclick: () => {
-      const reset = { blades: null, variant: null, trim: null, method: null, scheme: null, eval: null, acc: 'default' };
-      for (const p of cat.params) reset[`p.${p.name}`] = null;
-      store.set({ ...reset, ...ex.state });
-      ctx.show(ex.view, { force: true, run: ex.run === true, focus: true });
-    } }, el('strong', { text: ex.title }), el('span', { text: ex.text }));
+    const button = el('button', { type: 'button', class: 'example', id: `example-${ex.id}`, onclick: () => openCase(ctx, ex) },
+      el('strong', { text: ex.title }), el('span', { text: ex.text }));
     box.append(button);
   }
   return { activate() {} };

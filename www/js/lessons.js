@@ -1,0 +1,44 @@
+// Guided lessons for a class: each sets a case (the rest at the preset's defaults), opens the
+// view that shows it, computes it and says what to notice there. The numbers quoted are the
+// page's own for that case (a browser test checks them against the CLI).
+
+/** [{id, title, blurb, state, view, run, notice}]; `state.lesson` is its number, from 1. */
+export const LESSONS = [
+  {
+    id: 'multiplier', title: 'What a Floquet multiplier is',
+    blurb: 'A rotor in hover: two modes, each a point in the complex plane, and how fast a disturbance dies out.',
+    state: { preset: 'hover' }, view: 'result',
+    notice: 'Each mode is a multiplier Λ: after one revolution a disturbance in that mode is Λ times what it was. '
+      + 'Inside the unit circle it shrinks: |Λ| = e^(2π Re η). The lag mode sits just inside (|Λ| ≈ 0.990: about 1 % lost per revolution, '
+      + 'lightly damped); the flap mode lies near the centre (|Λ| ≈ 0.137: the air damps flapping within a revolution).',
+  },
+  {
+    id: 'forward-flight', title: 'Forward flight and the lag mode',
+    blurb: 'A trimmed rotor at constant thrust (C_T/σ = 0.2), from hover to μ = 0.4: the lag damping dips towards zero.',
+    state: { preset: 'propulsive-trim', 'p.CT_sigma': 0.2, s1: 'mu', s1a: 0, s1b: 0.4, s1n: 21, sv: 'line' }, view: 'sweep', run: true,
+    notice: 'At constant thrust the lag damping falls from about −0.0020 in hover to about −0.0001 near μ = 0.2: thirty times less, '
+      + 'its multiplier almost on the unit circle (the multipliers’ locus below the charts), and recovers at higher speed. '
+      + 'The flap mode stays heavily damped throughout. In Result, drag μ and watch the lag multiplier approach the circle.',
+  },
+  {
+    id: 'locking', title: 'Frequency locking: what only Floquet theory shows',
+    blurb: 'At μ = 0.4 the lag frequency locks at ½ per rev over a range of collective pitch, and its damping splits in two.',
+    state: { preset: 'paper-nearest', s1: 'th0', s1a: 0.45, s1b: 0.7, s1n: 26, sv: 'line' }, view: 'sweep', run: true,
+    notice: 'In the shaded interval the lag multipliers are real and negative: one frequency (½ per rev), two dampings, drawn as two branches. '
+      + 'The least damped one makes the kink in the lag damping. A constant-coefficient model cannot show this (Learn: frequency locking).',
+  },
+  {
+    id: 'passes', title: 'N-pass against single pass',
+    blurb: 'The paper’s timing study: N-pass integrates the N columns of Φ one by one, single pass all at once.',
+    state: { preset: 'paper-fitted' }, view: 'paper', run: true,
+    notice: 'Figures 2 and 4: the time of single pass over N-pass falls below 1 and keeps falling as blades are added, in the paper’s '
+      + 'measurements and in ours, because single pass evaluates A(ψ) once per stage instead of N times.',
+  },
+  {
+    id: 'paper', title: 'What the paper found',
+    blurb: 'Which method computes the FTM to three significant figures fastest? The paper’s question, answered on this machine.',
+    state: { preset: 'paper-nearest', cd: 3 }, view: 'compare', run: true,
+    notice: 'The calibrated table answers it, fastest first. The paper (1979) found Hamming’s predictor-corrector in single pass the most viable '
+      + 'at three figures; see where it ranks here, and how the error falls with the work in the two charts below.',
+  },
+];

@@ -1,0 +1,50 @@
+// Start: what the tool does in one line, and guided lessons as the first choice. A lesson
+// sets its case, opens its view, computes it and says there what to notice (the callout at
+// the top of that view, with the next lesson).
+import { el } from '../dom.js';
+import { LESSONS } from '../lessons.js';
+
+/** The fields a case resets before setting its own: the rest at the preset's defaults. */
+export function caseReset(cat) {
+  const reset = { blades: null, variant: null, trim: null, method: null, scheme: null, eval: null, acc: 'default', lesson: 0 };
+  for (const p of cat.params) reset[`p.${p.name}`] = null;
+  return reset;
+}
+
+/** Set a case and show its view, computed. */
+export function openCase(ctx, { state, view, run }, lesson = 0) {
+  ctx.store.set({ ...caseReset(ctx.cat), ...state, lesson });
+  ctx.show(view, { force: true, run: run === true, focus: true });
+}
+
+const available = (ctx, l) => ctx.cat.presets.some((p) => p.name === l.state.preset);
+
+/** The callout of lesson `n` (from 1) at the top of its view: what to notice, and what next. */
+export function lessonCallout(ctx, n) {
+  const l = LESSONS[n - 1];
+  const next = LESSONS.slice(n).find((x) => available(ctx, x));
+  const k = LESSONS.indexOf(next) + 1;
+  return el('aside', { class: 'lesson-callout', id: 'lesson-callout', 'aria-labelledby': 'lesson-callout-h' },
+    el('h3', { id: 'lesson-callout-h', text: `Lesson ${n} of ${LESSONS.length}: ${l.title}` }),
+    el('p', { text: `What to notice: ${l.notice}` }),
+    el('div', { class: 'actions' },
+      next ? el('button', { type: 'button', id: 'lesson-next', text: `Next: ${next.title}`, onclick: () => openCase(ctx, next, k) }) : null,
+      el('button', { type: 'button', class: 'secondary', id: 'lesson-all', text: 'All lessons', onclick: () => ctx.show('start', { focus: true }) }),
+      el('button', { type: 'button', class: 'secondary', id: 'lesson-end', text: 'End the lesson', onclick: () => ctx.store.set({ lesson: 0 }) })));
+}
+
+export function mountStart(section, ctx) {
+  const list = el('ol', { class: 'lessons' });
+  LESSONS.forEach((l, i) => {
+    if (!available(ctx, l)) return;
+    list.append(el('li', {}, el('button', { type: 'button', class: 'lesson', id: `lesson-${l.id}`, onclick: () => openCase(ctx, l, i + 1) },
+      el('strong', { text: `${i + 1}. ${l.title}` }), el('span', { text: l.blurb }))));
+  });
+  section.append(
+    el('div', { class: 'view-head' }, el('h2', { text: 'Start here' })),
+    el('p', { class: 'start-line', text: 'Floquet Lab tells whether a helicopter rotor’s flapping and lagging blades are stable, from the Floquet multipliers of their periodic equations, computed in your browser.' }),
+    el('h3', { text: 'Lessons: each sets a case, computes it and says what to notice' }),
+    list,
+    el('p', { class: 'note', text: 'Or set up your own rotor in Model and method, then Compute; Learn explains the theory; every state is a link (Copy link).' }));
+  return { activate() {} };
+}
