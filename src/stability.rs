@@ -91,8 +91,8 @@ pub struct Mode {
     pub per_rev: f64,
     /// −Re η / |η| with the per-rev frequency.
     pub damping_ratio: f64,
-    /// "flap" or "lag": the larger share of the eigenvector, or for a real multiplier the
-    /// blade subspace it belongs to (see `dof_labels`).
+    /// "flap" or "lag": the larger share of the eigenvector, or for real multipliers that of
+    /// the subspace the real multipliers of one sign span together (see `dof_labels`).
     pub dof: &'static str,
     /// Share of the eigenvector's squared magnitude in flap states.
     pub flap_share: f64,
@@ -133,31 +133,59 @@ fn flap_share_of(v: &DVector<Complex<f64>>) -> f64 {
     if t > 0.0 { f / t } else { 0.5 }
 }
 
-/// Degree of freedom of each mode (`pairs`: complex pair or real multiplier, with its flap
-/// share). A blade has one flap and one lag subspace of two dimensions each, so `blades` of
-/// each: a complex pair takes one by its larger share, and the real multipliers fill the
-/// rest two by two, those with the larger flap shares as flap. Real multipliers come in
-/// twos when a pair's frequency locks at a multiple of ½ per rev; their eigenvectors are
-/// then mixtures whose own shares mislead (the lag pair's second multiplier can carry 58 %
-/// flap), while the subspace they span is the lag pair's. If the counts do not add up (a
-/// coupled model), each mode keeps the label of its own share.
-fn dof_labels(pairs: impl Iterator<Item = bool>, shares: &[f64], blades: usize, bs: usize) -> Vec<&'static str> {
+/// A real multiplier's eigenvector (complex, of arbitrary phase from the solver) as a real
+/// unit vector: rotated so that its largest component is real.
+fn real_unit(v: &DVector<Complex<f64>>) -> DVector<f64> {
+    let big = v.iter().copied().max_by(|a, b| a.norm_sqr().total_cmp(&b.norm_sqr())).unwrap_or(Complex::new(1.0, 0.0));
+    let phase = if big.norm() > 0.0 { big.conj() / big.norm() } else { Complex::new(1.0, 0.0) };
+    let r = DVector::from_iterator(v.len(), v.iter().map(|x| (x * phase).re));
+    let n = r.norm();
+    if n > 0.0 { r / n } else { r }
+}
+
+/// Flap share of the span of real unit vectors: an orthonormal basis (modified Gram-Schmidt)
+/// and the mean squared weight of its flap states; None if they are dependent to rounding.
+fn span_flap_share(vs: &[DVector<f64>]) -> Option<f64> {
+    let mut basis: Vec<DVector<f64>> = Vec::with_capacity(vs.len());
+    for v in vs {
+        let mut w = v.clone();
+        for q in &basis {
+            let c = q.dot(&w);
+            w -= q * c;
+        }
+        let n = w.norm();
+        if n < 1e-8 {
+            return None;
+        }
+        basis.push(w / n);
+    }
+    let f: f64 = basis.iter().map(|q| q.iter().enumerate().filter(|(i, _)| i % 4 == 0 || i % 4 == 2).map(|(_, x)| x * x).sum::<f64>()).sum();
+    Some(f / basis.len() as f64)
+}
+
+/// Degree of freedom of each mode (complex pair or real multiplier, its eigenvector and flap
+/// share): a pair by its own share; the real multipliers of one sign together, by the flap
+/// share of the subspace their eigenvectors span. Real multipliers come in twos when a pair's
+/// frequency locks at a multiple of ½ per rev; their eigenvectors are then mixtures whose own
+/// shares mislead (at θ0 = 0.58 on paper-nearest one lag eigenvector is 59 % flap), while the
+/// plane they span continues the pair's (42 % flap there).
+fn dof_labels(modes: &[(bool, f64, Complex<f64>, Option<DVector<Complex<f64>>>)], bs: usize) -> Vec<&'static str> {
     let by_share = |s: f64| if s >= 0.5 { "flap" } else { "lag" };
-    let pairs: Vec<bool> = pairs.collect();
-    let mut dofs: Vec<&'static str> = shares.iter().map(|&s| by_share(s)).collect();
+    let mut dofs: Vec<&'static str> = modes.iter().map(|m| by_share(m.1)).collect();
     if bs != 4 {
         return dofs;
     }
-    let flap_pairs = pairs.iter().zip(&dofs).filter(|(p, d)| **p && **d == "flap").count();
-    let lag_pairs = pairs.iter().zip(&dofs).filter(|(p, d)| **p && **d == "lag").count();
-    let reals: Vec<usize> = (0..pairs.len()).filter(|&k| !pairs[k]).collect();
-    if flap_pairs > blades || lag_pairs > blades || reals.len() != 2 * (2 * blades - flap_pairs - lag_pairs) {
-        return dofs;
-    }
-    let mut ranked = reals;
-    ranked.sort_by(|&a, &b| shares[b].total_cmp(&shares[a]));
-    for (r, &k) in ranked.iter().enumerate() {
-        dofs[k] = if r < 2 * (blades - flap_pairs) { "flap" } else { "lag" };
+    for negative in [true, false] {
+        let group: Vec<usize> = (0..modes.len()).filter(|&k| !modes[k].0 && (modes[k].2.re < 0.0) == negative).collect();
+        if group.len() < 2 {
+            continue;
+        }
+        let vs: Option<Vec<DVector<f64>>> = group.iter().map(|&k| modes[k].3.as_ref().map(real_unit)).collect();
+        if let Some(share) = vs.and_then(|vs| span_flap_share(&vs)) {
+            for &k in &group {
+                dofs[k] = by_share(share);
+            }
+        }
     }
     dofs
 }
@@ -167,17 +195,19 @@ fn dof_labels(pairs: impl Iterator<Item = bool>, shares: &[f64], blades: usize, 
 pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, p: f64, wz: f64) -> Vec<Mode> {
     let m = DMatrix::from_row_slice(n, n, phi);
     let mut out = Vec::new();
-    let mut shares = Vec::new();
-    for &l in mults {
-        if l.im < 0.0 {
-            continue;
-        }
-        shares.push(if bs == 2 { 1.0 } else { eigenvector(&m, l.c()).map_or(0.5, |v| flap_share_of(&v)) });
-    }
-    let dofs = dof_labels(mults.iter().filter(|l| l.im >= 0.0).map(|l| l.im > 0.0), &shares, n / bs.max(1), bs);
+    let found: Vec<_> = mults
+        .iter()
+        .filter(|l| l.im >= 0.0)
+        .map(|&l| {
+            let v = if bs == 2 { None } else { eigenvector(&m, l.c()) };
+            let share = if bs == 2 { 1.0 } else { v.as_ref().map_or(0.5, flap_share_of) };
+            (l.im > 0.0, share, l.c(), v)
+        })
+        .collect();
+    let dofs = dof_labels(&found, bs);
     for (k, &l) in mults.iter().filter(|l| l.im >= 0.0).enumerate() {
         let Ok(eta) = exponent(l) else { continue };
-        let (flap_share, dof) = (shares[k], dofs[k]);
+        let (flap_share, dof) = (found[k].1, dofs[k]);
         let nominal = if dof == "flap" { p } else { wz };
         let b = eta.im.abs();
         let mut best = b;

@@ -265,3 +265,52 @@ fn a_locked_pair_is_named_by_the_subspace_it_spans() {
     let flap: f64 = [0, 2].iter().map(|&i| q.row(i).norm_squared()).sum::<f64>() / 2.0;
     assert!(flap < 0.5, "subspace flap share {flap}");
 }
+
+#[test]
+fn identical_blades_lock_together_one_interval_with_a_copy_per_blade() {
+    for (preset, n) in [("paper-3-blade", 3), ("paper-5-blade", 5)] {
+        let mut base = FtmRequest { preset: Some(preset.into()), ..FtmRequest::default() };
+        base.params.insert("th0".into(), 0.5);
+        let axes = vec![Axis { param: "th0".into(), from: 0.5, to: 0.65, points: 16 }];
+        let t = sweep::sweep(&base, axes).unwrap().tracked.unwrap();
+        assert_eq!(t.locked.len(), 1, "{preset}: {:?}", t.locked);
+        let l = &t.locked[0];
+        assert_eq!(l.copies.len(), n, "{preset}: {l:?}");
+        // Each copy pairs the two branches: the first less damped, the two apart.
+        let mid = (l.first + l.last) / 2;
+        let re = |m: usize| t.modes[m][mid].unwrap().re;
+        for [a, b] in &l.copies {
+            assert!(re(*a) > re(*b) + 1e-3 && (re(*a) - re(l.modes[0])).abs() < 1e-7 && (re(*b) - re(l.modes[1])).abs() < 1e-7, "{preset}: {l:?} {} {}", re(*a) - re(l.modes[0]), re(*b) - re(l.modes[1]));
+        }
+        let all: std::collections::HashSet<usize> = l.copies.iter().flatten().copied().collect();
+        assert_eq!(all.len(), 2 * n, "{preset}: a mode in two copies: {l:?}");
+    }
+}
+
+#[test]
+fn a_sweep_starting_or_lying_inside_the_locked_interval() {
+    // From inside: the interval starts at the first point; over the whole range: open.
+    let from_inside = vec![Axis { param: "th0".into(), from: 0.565, to: 0.65, points: 10 }];
+    let t = sweep::sweep(&nearest_at(0.565), from_inside).unwrap().tracked.unwrap();
+    assert_eq!(t.locked.len(), 1, "{:?}", t.locked);
+    assert!(t.locked[0].first == 0 && !t.locked[0].open && t.locked[0].last >= 1);
+    let inside = vec![Axis { param: "th0".into(), from: 0.561, to: 0.579, points: 4 }];
+    let t = sweep::sweep(&nearest_at(0.561), inside).unwrap().tracked.unwrap();
+    assert_eq!(t.locked.len(), 1, "{:?}", t.locked);
+    assert!(t.locked[0].open && t.locked[0].first == 0 && t.locked[0].last == 3 && t.locked[0].at == 0.5);
+}
+
+#[test]
+fn an_overdamped_pair_in_hover_is_real_and_positive_not_locked_at_a_half() {
+    // Hover has constant coefficients: a soft lag (ωζ = 0.6) with enough lag damping (cs)
+    // turns aperiodic, positive real multipliers: reported with at = 0, never at ½.
+    let mut base = FtmRequest { preset: Some("hover".into()), ..FtmRequest::default() };
+    base.params.insert("wz".into(), 0.6);
+    let axes = vec![Axis { param: "cs".into(), from: 0.0, to: 2.0, points: 11 }];
+    let s = sweep::sweep(&base, axes).unwrap();
+    let t = s.tracked.unwrap();
+    assert_eq!(t.locked.len(), 1, "{:?}", t.locked);
+    assert_eq!(t.locked[0].at, 0.0);
+    let last = s.points.last().unwrap().exponents.as_ref().unwrap();
+    assert!(last.iter().filter(|e| e.im.abs() < 1e-12).count() >= 2, "{last:?}");
+}

@@ -143,19 +143,26 @@ pub struct Tracked {
 
 /// Frequency locking: over consecutive points a complex-conjugate pair of modes has real
 /// multipliers (Im η at a multiple of ½) of different magnitude, so one frequency carries two
-/// dampings; on at least one side of the interval the two are a conjugate pair again.
+/// dampings; on at least one side of the interval the two are a conjugate pair again, or the
+/// interval is the whole sweep (`open`, only for negative multipliers: a pair of real negative
+/// multipliers has no constant-coefficient counterpart, so it is a locked pair).
 #[derive(Clone, Debug, Serialize)]
 pub struct Locked {
     /// The two tracked modes (indices into `Tracked::modes`), the less damped first inside.
     pub modes: [usize; 2],
+    /// Every blade's copy of the same pair (n identical blades repeat it n times), `modes` first.
+    pub copies: Vec<[usize; 2]>,
     /// First and last point of the interval (indices into `values`).
     pub first: usize,
     pub last: usize,
     /// Their parameter values; the onset and end lie within one grid step outside.
     pub from: f64,
     pub to: f64,
-    /// The fractional frequency it locks at: 0 (positive multipliers) or 0.5 (negative).
+    /// The fractional frequency it locks at: 0 (positive multipliers: locked at a whole
+    /// number per rev, or simply overdamped) or 0.5 (negative multipliers).
     pub at: f64,
+    /// No conjugate pair on either side: the sweep is locked from end to end.
+    pub open: bool,
 }
 
 /// Im η is a multiple of ½ to rounding: the multiplier is real.
@@ -170,46 +177,83 @@ fn conjugates(a: C64, b: C64) -> bool {
     (a.re - b.re).abs() <= 1e-6 * scale && (im - im.round()).abs() <= 1e-6 && !real_multiplier(a)
 }
 
-/// The locked intervals of tracked modes: maximal runs of points where two modes are both
-/// real-multiplier modes with distinct dampings, and which are a conjugate pair at the point
-/// just before or just after the run.
-fn locked_intervals(values: &[f64], modes: &[Vec<Option<C64>>]) -> Vec<Locked> {
-    let at = |m: usize, i: usize| modes[m].get(i).copied().flatten();
-    let mut out: Vec<Locked> = Vec::new();
-    for m in 0..modes.len() {
-        let mut i = 0;
-        while i < values.len() {
-            if !at(m, i).is_some_and(real_multiplier) {
-                i += 1;
-                continue;
-            }
-            let first = i;
-            while i + 1 < values.len() && at(m, i + 1).is_some_and(real_multiplier) {
-                i += 1;
-            }
-            let last = i;
-            i += 1;
-            let pair = |k: usize| -> bool {
-                let edge = |j: Option<usize>| match (j.and_then(|j| at(m, j)), j.and_then(|j| at(k, j))) {
-                    (Some(a), Some(b)) => conjugates(a, b),
-                    _ => false,
-                };
-                let inside = (first..=last).all(|j| at(k, j).is_some_and(real_multiplier));
-                inside && (edge(first.checked_sub(1)) || edge(Some(last + 1).filter(|&j| j < values.len())))
-            };
-            let Some(k) = (0..modes.len()).find(|&k| k != m && pair(k)) else { continue };
-            if out.iter().any(|l| l.modes.contains(&m) && l.modes.contains(&k) && l.first == first) {
-                continue;
-            }
-            let mid = (first + last) / 2;
-            let (a, b) = (at(m, mid).unwrap(), at(k, mid).unwrap());
-            let modes = if a.re >= b.re { [m, k] } else { [k, m] };
-            let frac = a.im.abs().fract();
-            let at = if (frac - 0.5).abs() < 0.25 { 0.5 } else { 0.0 };
-            out.push(Locked { modes, first, last, from: values[first], to: values[last], at });
+/// Equal to a relative 1e-6: two blades' copies of one mode (or the two of a pair outside).
+fn same_damping(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1e-12)
+}
+
+/// Maximal runs of points where mode `m` has a real multiplier; a failed point inside a run
+/// (real on both sides) does not split it.
+fn real_runs(modes: &[Vec<Option<C64>>], m: usize) -> Vec<(usize, usize)> {
+    let mut out: Vec<(usize, usize)> = Vec::new();
+    let mut open: Option<(usize, usize)> = None;
+    for (i, e) in modes[m].iter().enumerate() {
+        match e {
+            Some(e) if real_multiplier(*e) => open = Some(open.map_or((i, i), |(f, _)| (f, i))),
+            Some(_) => out.extend(open.take()),
+            None => {}
         }
     }
+    out.extend(open);
     out
+}
+
+/// The locked intervals of tracked modes (see [`Locked`]); every blade's copy of one
+/// interval is one entry.
+fn locked_intervals(values: &[f64], modes: &[Vec<Option<C64>>]) -> Vec<Locked> {
+    let at = |m: usize, i: usize| modes[m].get(i).copied().flatten();
+    let runs: Vec<Vec<(usize, usize)>> = (0..modes.len()).map(|m| real_runs(modes, m)).collect();
+    let mut used: Vec<(usize, usize)> = Vec::new(); // (mode, first point) already paired
+    let mut found: Vec<Locked> = Vec::new();
+    for m in 0..modes.len() {
+        for &(first, last) in &runs[m] {
+            if used.contains(&(m, first)) {
+                continue;
+            }
+            let valid: Vec<usize> = (first..=last).filter(|&i| at(m, i).is_some()).collect();
+            let mid = valid[valid.len() / 2];
+            let edge = |k: usize, j: Option<usize>| match (j.and_then(|j| at(m, j)), j.and_then(|j| at(k, j))) {
+                (Some(a), Some(b)) => conjugates(a, b),
+                _ => false,
+            };
+            let before = first.checked_sub(1);
+            let after = Some(last + 1).filter(|&j| j < values.len());
+            let candidate = |k: usize| {
+                k != m && !used.contains(&(k, first)) && runs[k].contains(&(first, last))
+                    && !same_damping(at(m, mid).unwrap().re, at(k, mid).unwrap().re)
+            };
+            let paired = (0..modes.len()).find(|&k| candidate(k) && (edge(k, before) || edge(k, after)));
+            let half = (at(m, mid).unwrap().im.abs().fract() - 0.5).abs() < 0.25;
+            let whole = first == 0 && last + 1 == values.len() && half;
+            let Some((k, open)) = paired.map(|k| (k, false)).or_else(|| (0..modes.len()).find(|&k| whole && candidate(k)).map(|k| (k, true))) else {
+                continue;
+            };
+            // Every blade's copy of the two branches: the same run and the same dampings. Which
+            // copy pairs with which is not defined for identical blades; they are paired in order.
+            let like = |x: usize| -> Vec<usize> {
+                (0..modes.len())
+                    .filter(|&j| !used.contains(&(j, first)) && runs[j].contains(&(first, last)) && same_damping(at(j, mid).unwrap().re, at(x, mid).unwrap().re))
+                    .collect()
+            };
+            let (ms, ks) = (like(m), like(k));
+            let upper = if at(m, mid).unwrap().re >= at(k, mid).unwrap().re { 0 } else { 1 };
+            let copies: Vec<[usize; 2]> = ms.iter().zip(&ks).map(|(&a, &b)| if upper == 0 { [a, b] } else { [b, a] }).collect();
+            for p in &copies {
+                used.extend([(p[0], first), (p[1], first)]);
+            }
+            found.push(Locked {
+                modes: copies[0],
+                copies,
+                first,
+                last,
+                from: values[first],
+                to: values[last],
+                at: if half { 0.5 } else { 0.0 },
+                open,
+            });
+        }
+    }
+    found
 }
 
 /// Follow modes through points sorted along one axis: each point's exponents are paired

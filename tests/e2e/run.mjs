@@ -720,7 +720,8 @@ const tests = {
     // Each chart says what to notice, the paper's finding and ours; RK4 shows order 4.
     const captions = await page.locator('#view-compare figure.chart .caption').allTextContents();
     check(captions.length === 2, `${captions.length} Compare captions`);
-    for (const c of captions) check(/^What to notice: /.test(c) && /The paper[^.]*Hamming/.test(c) && /Ours, calibrated to 4 figures[^:]*: fastest \w+ at [\d.]+ (µs|ms)/.test(c), `a Compare caption: "${c}"`);
+    for (const c of captions) check(/^What to notice: /.test(c) && /The paper[^.]*Hamming/.test(c) && /Ours, calibrated to 4 figures[^:]*: fastest \w+ at [\d.]+ (µs|ms)/.test(c) && !/\.\./.test(c), `a Compare caption: "${c}"`);
+    check(!/slope/.test(captions[1]), `the time chart's caption gives slopes: "${captions[1]}"`);
     // RK4's slope in the caption is the least-squares slope of the CLI's own runs (errors in
     // 1e-11 to 1e-1 against A evaluations), and an order near RK4's 4 (its damping error
     // falls a little faster on this rotor: about 5).
@@ -1112,10 +1113,25 @@ const tests = {
     check(await page.locator('#f-digits').inputValue() === '3', `the Model's digits show ${await page.locator('#f-digits').inputValue()}`);
     await page.click('#compute');
     check((await resultDone(page)).startsWith('Done'), 'Compute was refused for Compare\'s entry');
-    // An older link's digits still set Compare's r.
+    // An older link's digits still set Compare's r; a newer one sets each its own.
     await page.evaluate(() => { location.hash = '#v=1&view=compare&digits=4&cm=rk4'; });
     await page.waitForFunction(() => /calibrations in/.test(document.getElementById('compare-status').textContent), null, { timeout: 120_000 });
     check(await page.locator('#c-digits').inputValue() === '4' && /giving 4 significant figures/.test(await page.locator('#calibrated h3').textContent()), 'an older link with digits=4 does not calibrate Compare to 4 figures');
+    await page.evaluate(() => { location.hash = '#v=1&view=compare&acc=digits&digits=4&cd=5&cm=rk4'; });
+    await page.waitForFunction(() => /giving 5 significant figures/.test(document.querySelector('#calibrated h3')?.textContent ?? ''), null, { timeout: 120_000 });
+    check(await page.locator('#f-digits').inputValue() === '4', `the Model's digits with cd=5: ${await page.locator('#f-digits').inputValue()}`);
+    await setField(page, '#c-digits', '4');
+    check(!page.url().includes('cd=') && page.url().includes('digits=4'), `cd equal to digits is still written: ${page.url()}`);
+    // A history entry computed before a reload is computed again on Back after it.
+    const fresh = await openPage(browser, url, { hash: '#v=1&view=sweep&preset=hover&s1=th0&s1a=0&s1b=0.6&s1n=7', init });
+    await fresh.page.waitForFunction(() => window.runs.sweep === 1 && /^7 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 120_000 });
+    await fresh.page.click('#tab-model');
+    await fresh.page.reload();
+    await fresh.page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 60_000 });
+    await fresh.page.evaluate(() => history.back());
+    await fresh.page.waitForFunction(() => window.runs.sweep === 1 && /^7 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 120_000 })
+      .catch(() => { throw new Failure('Back to a sweep computed before a reload does not show it'); });
+    await fresh.context.close();
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

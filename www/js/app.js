@@ -3,7 +3,7 @@
 import { el, message } from './dom.js';
 import { WorkerPool } from './pool.js';
 import { mountProgress } from './progress.js';
-import { Store, VIEWS, entryIsOurs, provenance } from './state.js';
+import { Store, VIEWS, computedHere, entryIsOurs, provenance } from './state.js';
 import { describeExports } from './export.js';
 import { clearRefusals } from './fields.js';
 import { mountModel } from './views/model.js';
@@ -122,10 +122,11 @@ function boot(info, pool) {
     if (store.inStep()) return;
     // Back and Forward return to entries the page made; a pasted or typed link is new.
     const pasted = !entryIsOurs();
+    const computed = computedHere();
     clearRefusals(document.getElementById('views'));
-    const { changes, messages } = store.load(location.hash);
+    const { messages } = store.load(location.hash);
     for (const m of messages) notice(m);
-    select(store.state.view, { fromLink: true, reload: true, pasted });
+    select(store.state.view, { fromLink: true, reload: true, pasted, computed });
   };
   window.addEventListener('popstate', follow);
   // A shown share link follows the state, so it never offers an older one.

@@ -114,7 +114,10 @@ function bandPlugin(spec) {
         const ctx = u.ctx;
         const r = devicePixelRatio;
         for (const b of spec.bands ?? []) {
-          const [x0, x1] = [u.valToPos(b.from, 'x', true), u.valToPos(b.to, 'x', true)];
+          // Clipped to the plot: a band beyond the axis range is not drawn over the axes.
+          const clamp = (x) => Math.min(Math.max(x, u.bbox.left), u.bbox.left + u.bbox.width);
+          const [x0, x1] = [clamp(u.valToPos(b.from, 'x', true)), clamp(u.valToPos(b.to, 'x', true))];
+          if (x1 - x0 <= 0 && (b.from > u.scales.x.max || b.to < u.scales.x.min)) continue;
           ctx.save();
           ctx.fillStyle = BAND_FILL;
           ctx.fillRect(Math.min(x0, x1), u.bbox.top, Math.max(Math.abs(x1 - x0), 2 * r), u.bbox.height);
@@ -182,6 +185,7 @@ function markerPlugin(spec) {
 /** Whole decades in [min, max]. */
 function decadesIn(min, max) {
   const out = [];
+  if (!(min > 0 && max >= min && Number.isFinite(max))) return out;
   for (let k = Math.ceil(Math.log10(min) - 1e-9); k <= Math.floor(Math.log10(max) + 1e-9); k++) out.push(10 ** k);
   return out;
 }
@@ -203,7 +207,8 @@ function logHeight(spec) {
   if (!spec.y.log) return h;
   const ys = spec.data.slice(1).flat().filter((v) => v > 0 && Number.isFinite(v));
   if (!ys.length) return h;
-  const n = Math.log10(Math.max(...ys)) - Math.log10(Math.min(...ys)) + 1;
+  // The axis spans whole decades around the data: count those.
+  const n = Math.ceil(Math.log10(Math.max(...ys))) - Math.floor(Math.log10(Math.min(...ys))) + 1;
   return Math.max(h, Math.ceil((44 + 24 + 20 * (n + 1)) * SCALE));
 }
 
@@ -372,6 +377,7 @@ export function ticks(min, max, log) {
   if (!(max > min)) return [min];
   if (log) {
     const out = [];
+    if (!(min > 0)) return out;
     const a = Math.ceil(Math.log10(min) - 1e-9);
     const b = Math.floor(Math.log10(max) + 1e-9);
     for (let k = a; k <= b; k++) out.push(10 ** k);

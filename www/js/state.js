@@ -300,6 +300,14 @@ const OURS = { floquetLab: 1 };
 /** True when the current history entry was made by the page (not a pasted or typed link). */
 export const entryIsOurs = () => history.state?.floquetLab === 1;
 
+/** The views computed in the current history entry (Back to it computes them again). */
+export const computedHere = () => (Array.isArray(history.state?.computed) ? history.state.computed : []);
+
+/** Note in the current history entry that `view` computed there. */
+export function markComputed(view) {
+  history.replaceState({ ...OURS, computed: [...new Set([...computedHere(), view])] }, '');
+}
+
 export class Store {
   constructor(cat) {
     this.cat = cat;
@@ -357,7 +365,7 @@ export class Store {
     this.sealed = true;
     // The entry holds what was applied (a refused field dropped), so the address bar is the
     // state and the second of hashchange/popstate finds it in step.
-    history.replaceState(OURS, '', encode(this.fields, this.state));
+    history.replaceState({ ...OURS, computed: computedHere() }, '', encode(this.fields, this.state));
     if (Object.keys(changes).length > 0) for (const fn of this.listeners) fn(this.state, changes);
     return { changes, messages };
   }

@@ -365,6 +365,12 @@ fn merge_cmd(o: &Opts) -> Result<(), Failure> {
     print_sweep(&s, o.json)
 }
 
+/// A grid value as the sweep's table prints it, without float noise (0.58, not 0.5800000000000001).
+fn short(v: f64) -> String {
+    let t = format!("{v:.6}");
+    t.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 fn print_sweep(s: &sweep::Sweep, json: bool) -> Result<(), Failure> {
     if json {
         return emit(s);
@@ -392,12 +398,18 @@ fn print_sweep(s: &sweep::Sweep, json: bool) -> Result<(), Failure> {
             println!("stability boundary at {} = {:?}", a.param, t.boundaries);
         }
         for l in &t.locked {
-            println!(
-                "frequency locked at {} per rev (real {} multipliers, two dampings) for {} from {} to {} (modes {} and {}; onset and end within one step outside)",
-                if l.at == 0.5 { "½" } else { "a whole number" },
-                if l.at == 0.5 { "negative" } else { "positive" },
-                a.param, l.from, l.to, l.modes[0] + 1, l.modes[1] + 1
-            );
+            let range = if l.open {
+                format!("over the whole range of {}", a.param)
+            } else {
+                format!("for {} from {} to {} (onset and end within one step outside)", a.param, short(l.from), short(l.to))
+            };
+            let what = if l.at == 0.5 {
+                "frequency locked at ½ per rev (two real negative multipliers, two dampings)"
+            } else {
+                "a pair turned real (two positive multipliers): overdamped, or locked at a whole number per rev"
+            };
+            let copies = if l.copies.len() > 1 { format!(" (one such pair per blade, {} in all)", l.copies.len()) } else { String::new() };
+            println!("{what} {range}: modes {} and {}{copies}", l.modes[0] + 1, l.modes[1] + 1);
         }
     }
     if let Some(m) = &s.map {

@@ -67,12 +67,13 @@ function compareCaption(xKey, cs, cal, digits) {
   const hamming = done.findIndex((r) => r.method === 'hamming');
   const ours = done.length === 0 ? `Ours: no calibrated run reached ${digits} figures.`
     : `Ours, calibrated to ${digits} figures (the table above): fastest ${done[0].method} at ${duration(done[0].seconds)} per FTM` +
-      `${hamming < 0 ? ' (hamming not chosen or not calibrated)' : hamming === 0 ? ', which is hamming.' : `; hamming is ${hamming + 1} of ${done.length} at ${duration(done[hamming].seconds)}`}.`;
+      `${hamming < 0 ? ' (hamming not chosen or not calibrated)' : hamming === 0 ? ', which is hamming' : `; hamming is ${hamming + 1} of ${done.length} at ${duration(done[hamming].seconds)}`}.`;
   const what = xKey === 'a_evaluations'
     ? 'What to notice: a curve further left reaches the same error with fewer A(ψ) evaluations, and the steeper it falls, the higher the order it shows (error ∝ evaluations^−p).'
     : 'What to notice: the same runs against the time per FTM; a method whose steps cost more than their A(ψ) evaluations (multistep bookkeeping, implicit solves, many stages) moves right compared with the evaluations chart.';
-  return `${what}${slopes.length ? ` Measured p (slope between errors 1e-11 and 1e-1): ${slopes.join(', ')}.` : ''} ` +
-    `The paper (its concluding remarks, IBM 360/44): Hamming’s predictor-corrector in single pass was the most viable at three figures. ${ours}`.replace('..', '.');
+  // The slope is an order only against the work; against time it depends on the machine.
+  const observed = xKey === 'a_evaluations' && slopes.length ? ` Observed slopes (least squares between errors 1e-11 and 1e-1): ${slopes.join(', ')}.` : '';
+  return `${what}${observed} The paper (its concluding remarks, IBM 360/44): Hamming’s predictor-corrector in single pass was the most viable at three figures. ${ours}`;
 }
 
 /** The two work-precision charts and the table of their runs; returns the charts drawn. */
@@ -145,7 +146,7 @@ function template(section, ctx, can, onRun) {
 export function mountCompare(section, ctx) {
   const { store, cat, pool } = ctx;
   const can = ctx.capabilities.includes('work_precision') && ctx.capabilities.includes('calibrate');
-  const ui = template(section, ctx, can, () => compare());
+  const ui = template(section, ctx, can, () => gate.run(store.state, compare));
   const render = () => {
     for (const m of cat.methods) section.querySelector(`#cm-${m.name}`).checked = store.state.cm.includes(m.name);
     syncInput(ui.digits, store.state.cd);
@@ -154,14 +155,13 @@ export function mountCompare(section, ctx) {
   render();
   let charts = [];
   // Its inputs: the Model's configuration without its accuracy setting, the methods, r.
-  const gate = autoRun((s) => { const { tol, steps, ...base } = request(s, cat); return JSON.stringify([base, s.cm, s.cd]); });
+  const gate = autoRun('compare', (s) => { const { tol, steps, ...base } = request(s, cat); return JSON.stringify([base, s.cm, s.cd]); }, (o) => activate(o));
 
   async function compare() {
     const s = store.state;
     const chosen = cat.methods.filter((m) => s.cm.includes(m.name));
-    if (chosen.length === 0) { ui.status.textContent = 'Choose at least one method.'; return; }
+    if (chosen.length === 0) { ui.status.textContent = 'Choose at least one method.'; return false; }
     store.seal(); // a computation keeps its history entry
-    gate.ran(s);
     // The runs are the chosen methods over tolerances, and calibrated: not the Model's method.
     const prov = { ...currentProvenance(), method: chosen.map((m) => m.name).join(', '), accuracy: `work-precision over tolerances; calibrated to ${s.cd} digits` };
     const base = request(s, cat);
@@ -175,7 +175,7 @@ export function mountCompare(section, ctx) {
     ui.status.textContent = `Computing ${chosen.length} work-precision series and ${chosen.length} calibrations…`;
     const { cancelled, results, elapsed } = await runTasks(pool, 'Work-precision', studyTasks(calls));
     ui.run.disabled = false;
-    if (cancelled) { ui.status.textContent = 'Cancelled.'; return; }
+    if (cancelled) { ui.status.textContent = 'Cancelled.'; return false; }
     const wp = results.slice(0, chosen.length);
     const cal = results.slice(chosen.length);
     const ref = wp.find((r) => r.ok)?.value.reference;
@@ -189,10 +189,11 @@ export function mountCompare(section, ctx) {
     const failed = results.filter((r) => !r.ok).length;
     ui.status.textContent = `${ref ? `Reference ${ref.method} tol ${ref.tol} (checked by ${ref.check_method}, agreement ${fmt(ref.agreement, 2)}). ` : ''}` +
       `${rows.length} runs and ${cal.length} calibrations in ${fmt(elapsed, 3)} s${failed ? `; ${failed} calls failed` : ''}.`;
+    return true;
   }
 
-  return {
-    // A link applied while a comparison runs does not start a second one beside it.
-    activate(opts = {}) { if (can && !ui.run.disabled && gate.wants(opts, store.state)) compare(); },
+  const activate = (opts = {}) => {
+    if (can && gate.wants(opts, store.state) && !document.getElementById('view-compare').hidden) gate.run(store.state, compare);
   };
+  return { activate };
 }

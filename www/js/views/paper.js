@@ -253,18 +253,17 @@ function template(section, ctx, can, onRun) {
 export function mountPaper(section, ctx) {
   const { store, cat, pool } = ctx;
   const can = ctx.capabilities.includes('table2') && ctx.capabilities.includes('blade_study');
-  const ui = template(section, ctx, can, () => compute());
+  const ui = template(section, ctx, can, () => gate.run(store.state, compute));
   const render = () => { ui.methodSel.value = store.state.pm ?? 'hamming'; syncInput(ui.figIn, store.state.pr); };
   store.subscribe(render);
   render();
   let charts = [];
 
   // Its inputs: its own method and figures (the tables' rotor is the paper's, not the Model's).
-  const gate = autoRun((s) => `${s.pm} ${s.pr}`);
+  const gate = autoRun('paper', (s) => `${s.pm} ${s.pr}`, (o) => activate(o));
   async function compute() {
     store.seal(); // a computation keeps its history entry
     const s = store.state;
-    gate.ran(s);
     const method = s.pm ?? (cat.methods.some((m) => m.name === 'hamming') ? 'hamming' : cat.methods[0].name);
     const req = { preset: FIT_PRESET };
     // The tables' own configuration, not the Model view's.
@@ -278,7 +277,7 @@ export function mountPaper(section, ctx) {
     ui.status.textContent = 'Computing…';
     const { cancelled, results, elapsed } = await runTasks(pool, 'Paper tables', studyTasks(calls));
     ui.run.disabled = false;
-    if (cancelled) { ui.status.textContent = 'Cancelled.'; return; }
+    if (cancelled) { ui.status.textContent = 'Cancelled.'; return false; }
     const r2 = results.slice(0, cat.methods.length);
     const rb = results.slice(cat.methods.length);
     const tables = bladeTables(rb, ctx.paper);
@@ -290,9 +289,11 @@ export function mountPaper(section, ctx) {
     });
     const failed = results.filter((r) => !r.ok);
     ui.status.textContent = `Computed in ${fmt(elapsed, 3)} s on ${pool.size} workers${failed.length ? `; ${failed.length} calls failed (first: ${failed[0].error})` : ''}.`;
+    return true;
   }
 
-  // A link applied while the tables compute does not start a second run beside it.
-  // A link applied while the tables are computed does not start a second computation beside it.
-  return { activate(opts = {}) { if (can && !ui.run.disabled && gate.wants(opts, store.state)) compute(); } };
+  const activate = (opts = {}) => {
+    if (can && gate.wants(opts, store.state) && !document.getElementById('view-paper').hidden) gate.run(store.state, compute);
+  };
+  return { activate };
 }

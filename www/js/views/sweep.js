@@ -20,9 +20,12 @@ export function distinctModes(tracked, reports) {
   const first = reports.findIndex(Boolean);
   if (first < 0) return [];
   const kept = [];
+  // A sweep that starts inside a locked interval has both branches at Im η = ½: the second
+  // is drawn as the first's second branch, not as a mode of its own.
+  const seconds = new Set((tracked.locked ?? []).filter((l) => l.first <= first).flatMap((l) => l.copies.map((p) => p[1])));
   for (const [index, series] of tracked.modes.entries()) {
     const e0 = series[first];
-    if (!e0 || e0.im < -1e-12) continue;
+    if (!e0 || e0.im < -1e-12 || seconds.has(index)) continue;
     if (kept.some((k) => Math.abs(k.e0.re - e0.re) < 1e-8 && Math.abs(k.e0.im - e0.im) < 1e-8)) continue;
     // The report's mode it starts as: same damping, same frequency modulo 1.
     const dist = (m) => Math.abs(m.damping - e0.re) + Math.abs(((m.frequency - Math.abs(e0.im)) % 1 + 1.5) % 1 - 0.5);
@@ -45,8 +48,9 @@ export function distinctModes(tracked, reports) {
  * meet), null elsewhere, so both branches are drawn through the interval.
  */
 function lockedBranches(tracked, index) {
-  return (tracked.locked ?? []).filter((l) => l.modes.includes(index)).map((l) => {
-    const other = l.modes[0] === index ? l.modes[1] : l.modes[0];
+  return (tracked.locked ?? []).filter((l) => l.copies.some((p) => p.includes(index))).map((l) => {
+    const pair = l.copies.find((p) => p.includes(index));
+    const other = pair[0] === index ? pair[1] : pair[0];
     const damping = tracked.modes[other].map((e, i) => (e && i >= l.first - 1 && i <= l.last + 1 ? e.re : null));
     return { ...l, damping };
   });
@@ -57,9 +61,11 @@ function lockText(key, xs, modes) {
   return modes.flatMap((m) => m.locks.map((l) => {
     const mid = Math.floor((l.first + l.last) / 2);
     const [a, b] = [m.damping[mid], l.damping[mid]].sort((p, q) => q - p);
-    const at = l.at === 0.5 ? 'locks at ½ per rev: its two multipliers are real and negative' : 'locks at a whole number per rev: its two multipliers are real and positive';
-    return `From ${key} = ${fmt(l.from, 4)} to ${fmt(l.to, 4)} (shaded; onset and end within one grid step outside) the ${m.name} mode’s frequency ${at}, ` +
-      `so one frequency carries two dampings (at ${key} = ${fmt(xs[mid], 4)}: ${fmt(a, 4)} and ${fmt(b, 4)}), drawn as two branches. This is frequency locking (Learn explains it).`;
+    const where = l.open ? `Over the whole range of ${key} (shaded)` : `From ${key} = ${fmt(l.from, 4)} to ${fmt(l.to, 4)} (shaded; onset and end within one grid step outside)`;
+    const two = `(at ${key} = ${fmt(xs[mid], 4)}: ${fmt(a, 4)} and ${fmt(b, 4)}), drawn as two branches`;
+    return l.at === 0.5
+      ? `${where} the ${m.name} mode’s frequency locks at ½ per rev: its two multipliers are real and negative, so one frequency carries two dampings ${two}. This is frequency locking (Learn explains it).`
+      : `${where} the ${m.name} mode’s two multipliers are real and positive: it is overdamped there, or locked at a whole number per rev, with two dampings ${two}.`;
   })).join(' ');
 }
 
@@ -115,7 +121,7 @@ function boundaryText(key, xs, margin, bounds) {
 // the flap's), then the frequencies together.
 function lineCharts(out, { key, xl, xs, modes, bounds }) {
   const markers = bounds.map((b) => ({ x: b.x, label: `${fmt(b.x, 4)}` }));
-  const bandsOf = (m) => m.locks.map((l) => ({ from: l.from, to: l.to, label: `${m.name} locked at ${l.at === 0.5 ? '½' : 'n'}/rev` }));
+  const bandsOf = (m) => m.locks.map((l) => ({ from: l.from, to: l.to, label: l.at === 0.5 ? `${m.name} locked at ½/rev` : `${m.name}: real multipliers` }));
   return [
     ...modes.map((m, k) => lineChart(out, { name: `sweep-${key}-${m.name}-damping`, title: `${m.name} mode: damping Re η against ${key}`,
       x: { label: xl }, y: { label: 'Re η (per rad)' },
@@ -184,15 +190,14 @@ async function runLine(ctx, view) {
   const { run1, st1 } = view;
   store.seal(); // a computation keeps its history entry
   const s = store.state;
-  view.gate.ran(s);
   const prov = currentProvenance();
-  if (s.acc === 'digits') { st1.textContent = 'A sweep runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
+  if (s.acc === 'digits') { st1.textContent = 'A sweep runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return false; }
   const xs = linspace(s.s1a, s.s1b, s.s1n);
   const req = request(s, cat);
   run1.disabled = true;
   st1.textContent = `Computing ${xs.length} points…`;
   const { cancelled, results, elapsed } = await runTasks(pool, `Sweep of ${s.s1}`, ftmTasks(xs.map((x) => withParams(req, { [s.s1]: x }))));
-  if (cancelled) { run1.disabled = false; st1.textContent = 'Cancelled.'; return; }
+  if (cancelled) { run1.disabled = false; st1.textContent = 'Cancelled.'; return false; }
   const reports = results.map((r) => (r.ok ? r.value : null));
   const failures = results.map((r, i) => (r.ok ? null : `${s.s1} = ${fmt(xs[i])}: ${r.error}`)).filter(Boolean);
   const points = xs.map((x, i) => ({
@@ -201,14 +206,15 @@ async function runLine(ctx, view) {
   }));
   const tr = await runTasks(pool, 'Following the modes', studyTasks([['track_modes', points]]));
   run1.disabled = false;
-  if (tr.cancelled) { st1.textContent = 'Cancelled.'; return; }
-  if (!tr.results[0].ok) { st1.textContent = `Following the modes failed: ${tr.results[0].error}`; return; }
+  if (tr.cancelled) { st1.textContent = 'Cancelled.'; return false; }
+  if (!tr.results[0].ok) { st1.textContent = `Following the modes failed: ${tr.results[0].error}`; return false; }
   const tracked = tr.results[0].value;
   const margin = tracked.margin.map((m) => (m === null ? NaN : m));
   const sweep = { key: s.s1, xl: view.label(s.s1), xs, modes: distinctModes(tracked, reports), margin, bounds: boundaries(xs, tracked, margin), results, tracked };
   for (const c of view.charts) c.destroy();
   view.charts = withProvenance(prov, () => renderLine(view.out1, sweep));
   st1.textContent = `${xs.length} points in ${fmt(elapsed, 3)} s on ${pool.size} workers${failures.length ? `; ${failures.length} failed (first: ${failures[0]})` : ''}.`;
+  return true;
 }
 
 /** The map's summary, figure and table; z and dof are the least damped mode's, row by row of y. */
@@ -240,10 +246,9 @@ async function runMap(ctx, view) {
   const { run2, st2 } = view;
   store.seal();
   const s = store.state;
-  view.gate.ran(s);
   const prov = currentProvenance();
-  if (s.acc === 'digits') { st2.textContent = 'A map runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
-  if (s.mx === s.my) { st2.textContent = 'Choose two different parameters.'; return; }
+  if (s.acc === 'digits') { st2.textContent = 'A map runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return false; }
+  if (s.mx === s.my) { st2.textContent = 'Choose two different parameters.'; return false; }
   const xs = linspace(s.mxa, s.mxb, s.mxn);
   const ys = linspace(s.mya, s.myb, s.myn);
   const req = request(s, cat);
@@ -253,11 +258,12 @@ async function runMap(ctx, view) {
   st2.textContent = `Computing ${reqs.length} points…`;
   const { cancelled, results, elapsed } = await runTasks(pool, `Map of ${s.mx} × ${s.my}`, ftmTasks(reqs));
   run2.disabled = false;
-  if (cancelled) { st2.textContent = 'Cancelled.'; return; }
+  if (cancelled) { st2.textContent = 'Cancelled.'; return false; }
   const z = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? leastDamped(r.value).damping : NaN; }));
   const dof = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? leastDamped(r.value).dof : ''; }));
   withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label }));
   st2.textContent = `${reqs.length} points in ${fmt(elapsed, 3)} s on ${pool.size} workers.`;
+  return true;
 }
 
 /** The view's skeleton: both panels with their controls, Run buttons, status lines and outputs. */
@@ -289,23 +295,31 @@ export function mountSweep(section, ctx) {
     ['my', 'y parameter', 'param'], ['mya', 'y from'], ['myb', 'y to'], ['myn', 'y points']], 'map');
   const view = {
     ...template(section, ctx, c1, c2, {
-      line: () => { if (!refuseRun(ctx.notice, [c1.wrap, modelView()], 'Sweep not run')) { store.set({ sv: 'line' }); runLine(ctx, view); } },
-      map: () => { if (!refuseRun(ctx.notice, [c2.wrap, modelView()], 'Map not run')) { store.set({ sv: 'map' }); runMap(ctx, view); } },
+      line: () => { if (!refuseRun(ctx.notice, [c1.wrap, modelView()], 'Sweep not run')) { store.set({ sv: 'line' }); start('line'); } },
+      map: () => { if (!refuseRun(ctx.notice, [c2.wrap, modelView()], 'Map not run')) { store.set({ sv: 'map' }); start('map'); } },
     }),
     label: (name) => paramLabel(params.get(name)),
     charts: [],
-    // Its inputs: the Model's configuration and the range of the sweep (or map) shown.
-    gate: autoRun((s) => JSON.stringify([request(s, cat), s.sv, s.sv === 'map' ? [s.mx, s.mxa, s.mxb, s.mxn, s.my, s.mya, s.myb, s.myn] : [s.s1, s.s1a, s.s1b, s.s1n]])),
+    // Each panel's inputs: the Model's configuration and its range (one gate each, so that
+    // the line sweep and the map keep what each shows).
+    gates: {
+      line: autoRun('sweep-line', (s) => JSON.stringify([request(s, cat), s.s1, s.s1a, s.s1b, s.s1n]), (o) => activate(o)),
+      map: autoRun('sweep-map', (s) => JSON.stringify([request(s, cat), s.mx, s.mxa, s.mxb, s.mxn, s.my, s.mya, s.myb, s.myn]), (o) => activate(o)),
+    },
   };
   store.subscribe(() => { c1.render(); c2.render(); });
   c1.render();
   c2.render();
 
-  return {
-    activate(opts = {}) {
-      // A shared link to this view shows its numbers: run the one-parameter sweep once.
-      if (view.run1.disabled || view.run2.disabled) return; // a run is going: no second beside it
-      if (view.gate.wants(opts, store.state)) { if (store.state.sv === 'map') runMap(ctx, view); else runLine(ctx, view); }
-    },
-  };
+  const busy = () => view.gates.line.running || view.gates.map.running;
+  function start(kind) {
+    if (!busy()) view.gates[kind].run(store.state, () => (kind === 'map' ? runMap : runLine)(ctx, view));
+  }
+  function activate(opts = {}) {
+    // One computation at a time in this view: a link applied meanwhile waits for its end.
+    if (busy()) { view.gates[view.gates.line.running ? 'line' : 'map'].wants(opts, store.state); return; }
+    const kind = store.state.sv === 'map' ? 'map' : 'line';
+    if (!document.getElementById('view-sweep').hidden && view.gates[kind].wants(opts, store.state)) start(kind);
+  }
+  return { activate };
 }
