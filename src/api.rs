@@ -399,6 +399,8 @@ pub struct FtmReport {
     pub nonzeros: usize,
     /// What the preset is and how it relates to the paper.
     pub note: Option<String>,
+    /// Stable or not, the least damped mode and how fast a disturbance in it halves or doubles.
+    pub verdict: Option<crate::verdict::Verdict>,
 }
 
 /// Trim the blade of a configuration and build its rotor.
@@ -443,6 +445,12 @@ pub fn run_ftm(cfg: &FtmConfig) -> Result<FtmReport, ApiError> {
 pub fn run_ftm_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<FtmReport, ApiError> {
     cfg.validate()?;
     let start = crate::clock::now_seconds();
+    run_ftm_rotor(cfg, warm, start).map(|(report, _)| report)
+}
+
+/// [`run_ftm_from`] for a job that started at `start` (its budget runs from then), giving
+/// the rotor as well, for a computation that goes on with it (the time response).
+pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, start: f64) -> Result<(FtmReport, Rotor), ApiError> {
     let opts = cfg.options_until(start);
     let (mut rotor, tr, trim_seconds) = build_rotor_from(cfg, opts.deadline, warm)?;
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
@@ -454,7 +462,8 @@ pub fn run_ftm_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<Ft
     let repeat_error = if cfg.blades > 1 { Some(stability::repeat_error(&ftm.phi, n, cfg.blades, &exponents)?) } else { None };
     let note = run_note(cfg);
     let ld = tr.loads;
-    Ok(FtmReport {
+    let verdict = crate::verdict::verdict(&modes);
+    let report = FtmReport {
         config: cfg.summary(),
         n,
         exponents,
@@ -491,11 +500,13 @@ pub fn run_ftm_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<Ft
         },
         nonzeros: rotor.nonzeros(),
         note,
-    })
+        verdict,
+    };
+    Ok((report, rotor))
 }
 
 /// Say which limit was reached and how to raise it.
-fn budget_hint(e: IntegrationError, cfg: &FtmConfig) -> ApiError {
+pub(crate) fn budget_hint(e: IntegrationError, cfg: &FtmConfig) -> ApiError {
     let hint = match &e {
         IntegrationError::MaxSteps { .. } => format!(" (max_steps = {}; raise it or loosen the tolerance)", cfg.max_steps),
         IntegrationError::MaxEvaluations { .. } => format!(" (max_evaluations = {}; raise it or loosen the tolerance)", cfg.max_evaluations),

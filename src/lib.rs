@@ -26,7 +26,9 @@ pub mod bench;
 pub mod floquet;
 pub mod model;
 pub mod named;
+pub mod response;
 pub mod stability;
 pub mod study;
+pub mod verdict;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm_api;

@@ -102,7 +102,7 @@ pub struct Mode {
 
 /// Eigenvector of `phi` for the eigenvalue `l`, by two steps of inverse iteration with a
 /// slightly shifted eigenvalue (bounded work).
-fn eigenvector(phi: &DMatrix<f64>, l: Complex<f64>) -> Option<DVector<Complex<f64>>> {
+pub(crate) fn eigenvector(phi: &DMatrix<f64>, l: Complex<f64>) -> Option<DVector<Complex<f64>>> {
     let n = phi.nrows();
     let shift = l + Complex::new(1e-10 * l.norm().max(1e-300), 1e-10 * l.norm().max(1e-300));
     let m = DMatrix::from_fn(n, n, |i, j| Complex::new(phi[(i, j)], 0.0) - if i == j { shift } else { Complex::new(0.0, 0.0) });

@@ -278,3 +278,23 @@ pub fn bench_point(spec: JsValue) -> Result<JsValue, JsError> {
     let spec: crate::bench::SweepSpec = from_js(spec, "sweep spec")?;
     to_js(&crate::bench::point_breakdown(&spec).map_err(|e| JsError::new(&e.to_string()))?)
 }
+
+// ---- the time response (`crate::response`) -----------------------------------------------
+
+/// The response of the request's rotor to the disturbance `init` (`mode:K`, `flap:B`,
+/// `lag:B`, `vec:x1,…,xN`) over `revs` revolutions: the
+/// [`ResponseReport`](crate::response::ResponseReport) as `floquet-lab response --json`
+/// prints it, its `states` (samples × N, row-major) and `revolutions` as `Float64Array`s.
+#[wasm_bindgen]
+pub fn compute_response(request: JsValue, revs: u32, init: String) -> Result<JsValue, JsError> {
+    let req = request_of(request)?;
+    let mut r = crate::response::run_response_request(&req, revs as usize, &init).map_err(js_err)?;
+    let states = std::mem::take(&mut r.states);
+    let revolutions = std::mem::take(&mut r.revolutions);
+    let object = to_js(&r)?;
+    for (key, values) in [("states", states), ("revolutions", revolutions)] {
+        js_sys::Reflect::set(&object, &JsValue::from_str(key), &js_sys::Float64Array::from(&values[..]))
+            .map_err(|_| JsError::new("cannot set the response's arrays"))?;
+    }
+    Ok(object)
+}

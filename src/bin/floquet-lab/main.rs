@@ -10,6 +10,7 @@ use lexopt::prelude::*;
 use std::process::ExitCode;
 
 mod bench;
+mod response;
 mod study;
 
 const USAGE: &str = "\
@@ -17,6 +18,8 @@ floquet-lab: Floquet transition matrices and stability of flap-lag rotors
 
 USAGE:
   floquet-lab ftm [OPTIONS]        compute one FTM and its stability
+  floquet-lab response [OPTIONS]   the response to a disturbance over k revolutions
+                                   (`floquet-lab response --help`)
   floquet-lab methods [--json]     list the integration methods
   floquet-lab presets [--json]     list the presets
   floquet-lab params [--json]      list the model parameters with units, defaults and ranges
@@ -102,6 +105,7 @@ fn run() -> Result<(), Failure> {
     };
     match cmd.as_str() {
         "ftm" => ftm(&mut parser),
+        "response" => response::main(&mut parser),
         "methods" => listing(&mut parser, List::Methods),
         "presets" => listing(&mut parser, List::Presets),
         "params" => listing(&mut parser, List::Params),
@@ -115,7 +119,7 @@ fn run() -> Result<(), Failure> {
             print!("{USAGE}");
             Ok(())
         }
-        other => Err(bad(format!("unknown command '{other}'; commands: ftm, methods, presets, params, catalogue, study, bench, help"))),
+        other => Err(bad(format!("unknown command '{other}'; commands: ftm, response, methods, presets, params, catalogue, study, bench, help"))),
     }
 }
 
@@ -309,6 +313,10 @@ fn print_table(r: &FtmReport) {
             m.damping_ratio,
             mult
         );
+    }
+    if let Some(v) = &r.verdict {
+        println!();
+        println!("verdict: {}", v.sentence);
     }
     println!();
     let s = &r.stats.counts;
