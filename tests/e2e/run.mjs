@@ -758,6 +758,7 @@ const tests = {
     const valid = (f, state) => {
       if (f.kind === 'enum') return pick(f.values);
       if (f.kind === 'list') return f.values.filter(() => rand() < 0.5);
+      if (f.kind === 'nums') return Array.from({ length: Math.floor(rand() * 6) }, () => (rand() - 0.5) * 10 ** Math.floor(rand() * 7 - 3));
       const b = f.bounds ? f.bounds(state) : f;
       const v = b.min + rand() * (b.max - b.min);
       return f.kind === 'int' ? Math.round(v) : v;
@@ -990,6 +991,136 @@ const tests = {
     await cancel.click();
     await page.waitForFunction(() => document.getElementById('sweep-status').textContent === 'Cancelled.', null, { timeout: 120_000 });
     await context.close();
+  },
+  async 'time response: the plot appears, its samples equal the CLI\'s, the envelope is drawn, its settings are in the link'({ browser, url }) {
+    const cliResponse = (args) => JSON.parse(execFileSync(CLI, ['response', ...args, '--json'], { encoding: 'utf8', timeout: 240_000 }));
+    const responseOf = async (page, init, revs) => {
+      await page.waitForFunction(([i, k]) => {
+        const t = document.getElementById('response-json')?.textContent;
+        return t && t.includes(`"init":"${i}"`) && t.includes(`"revs":${k},`) && /^Done/.test(document.getElementById('response-status').textContent);
+      }, [init, revs], { timeout: 120_000 });
+      return JSON.parse(await page.locator('#response-json').textContent());
+    };
+    const sameStates = (got, want, what) => {
+      check(got.states.length === want.states.length && got.n === want.n, `${what}: ${got.states.length} numbers against the CLI's ${want.states.length}`);
+      const scale = want.states.reduce((a, v) => Math.max(a, Math.abs(v)), 0);
+      const dev = got.states.reduce((a, v, i) => Math.max(a, Math.abs(v - want.states[i])), 0) / scale;
+      check(dev <= 1e-9, `${what}: the page's response differs from the CLI's by ${dev} (relative)`);
+      check(JSON.stringify(got.labels) === JSON.stringify(want.labels) && got.revolutions.every((x, i) => x === want.revolutions[i]), `${what}: other labels or sample times`);
+      return dev;
+    };
+    const hash = '#v=1&view=result&preset=hover&p.th0=0.5&acc=tol&tol=1e-10&rk=12&ri=lag';
+    const { page, context, problems } = await openPage(browser, url, { hash });
+    check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute');
+    const got = await responseOf(page, 'lag:1', 12);
+    const want = cliResponse(['--preset', 'hover', '--th0', '0.5', '--tol', '1e-10', '--revs', '12', '--init', 'lag:1']);
+    const dev = sameStates(got, want, 'lag:1 over 12 revolutions');
+    // The chart: a curve for β1 and ζ1 and the two envelope curves, on the canvas.
+    const fig = page.locator('#view-result figure[data-name="response"]');
+    check(await fig.locator('canvas').count() >= 1, 'the response chart is not drawn');
+    const legend = await fig.locator('.u-legend').textContent();
+    check(/β1/.test(legend) && /ζ1/.test(legend) && /envelope/.test(legend), `the chart's legend is "${legend}"`);
+    // The envelope's numbers (in the figure's table) are A₀ e^(2π Re η r) of the CLI's mode.
+    const m = want.modes[want.envelope.mode - 1];
+    check(m.dof === 'lag' && want.envelope.damping === m.damping && m.damping > 0, `the envelope of lag:1 is mode ${want.envelope.mode} (${m.dof}, ${m.damping})`);
+    const rows = await fig.locator('details table tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((c) => Number(c.textContent))));
+    check(rows.length === want.revolutions.length, `the figure's table has ${rows.length} rows for ${want.revolutions.length} samples`);
+    for (let i = 0; i < rows.length; i += 48) {
+      const env = want.envelope.amplitude * Math.exp(2 * Math.PI * m.damping * want.revolutions[i]);
+      const [r, beta, zeta, up, down] = rows[i];
+      check(Math.abs(r - want.revolutions[i]) < 1e-9 && Math.abs(up - env) <= 1e-5 * env && Math.abs(down + env) <= 1e-5 * env, `row ${i}: envelope ${up}, ${down} against ±${env}`);
+      check(Math.abs(beta - want.states[i * 4]) <= 1e-5 * Math.max(1e-3, Math.abs(want.states[i * 4])) + 1e-9 && Math.abs(zeta - want.states[i * 4 + 1]) <= 1e-5, `row ${i}: β ${beta}, ζ ${zeta} against the CLI's`);
+    }
+    // Drawn: the envelope is the chart's only pure black (every other line and text is coloured or grey).
+    const black = await fig.locator('canvas').first().evaluate((c) => {
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let k = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 200 && d[i] < 12 && d[i + 1] < 12 && d[i + 2] < 12) k++;
+      return k;
+    });
+    check(black > 100, `the envelope is not on the canvas (${black} black pixels)`);
+    // The form: another mode and revolutions recompute, and the link follows.
+    await page.selectOption('#f-ri', 'mode');
+    await setField(page, '#f-rn', '2');
+    await setField(page, '#f-rk', '3');
+    const mode2 = await responseOf(page, 'mode:2', 3);
+    sameStates(mode2, cliResponse(['--preset', 'hover', '--th0', '0.5', '--tol', '1e-10', '--revs', '3', '--init', 'mode:2']), 'mode:2 over 3 revolutions');
+    const link = await page.evaluate(() => location.hash);
+    check(/[&]rk=3(&|$)/.test(link) && /[&]rn=2(&|$)/.test(link) && !/ri=/.test(link), `the link "${link}" does not hold the response's settings`);
+    // A vector starts from the state shown; its link opens with the same numbers.
+    await page.selectOption('#f-ri', 'vec');
+    const vec = await responseOf(page, `vec:${mode2.x0.map((v) => Number(v.toPrecision(6))).join(',')}`, 3);
+    const vecHash = await page.evaluate(() => location.hash);
+    check(/ri=vec/.test(vecHash) && /rv=/.test(vecHash), `the link "${vecHash}" lacks the vector`);
+    const second = await openPage(browser, url, { hash: vecHash });
+    const again = await responseOf(second.page, vec.init, 3);
+    check(JSON.stringify(again.states) === JSON.stringify(vec.states), 'the vector\'s link gives another response');
+    await second.context.close();
+    // Refusals: the form names the field and its range; the library names the mode's range.
+    await setField(page, '#f-rk', '51');
+    const msg = await page.locator('#f-rk').evaluate((i) => i.dataset.refusal);
+    check(/Revolutions k \(1 to 50\): 51 is out of range: allowed 1 to 50/.test(msg), `51 revolutions: "${msg}"`);
+    await setField(page, '#f-rk', '3');
+    await page.selectOption('#f-ri', 'mode');
+    await setField(page, '#f-rn', '9');
+    await page.waitForFunction(() => !document.getElementById('response-error').hidden, null, { timeout: 60_000 });
+    const err = await page.locator('#response-error').textContent();
+    check(/init mode = 9 is out of range: allowed 1 ≤ init mode ≤ 2/.test(err), `mode 9: "${err}"`);
+    console.log(`      lag:1 over 12 revolutions: the page's response is the CLI's to ${dev.toExponential(1)}; ${black} envelope pixels`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'time response: a link made before its fields existed opens with the same numbers and the defaults'({ browser, url }) {
+    const old = '#v=1&view=result&preset=hover&acc=tol&tol=1e-10';
+    const { page, context, problems } = await openPage(browser, url, { hash: old });
+    check((await resultDone(page)).startsWith('Done'), 'the old link did not compute');
+    const report = await pageReport(page);
+    const cli = cliReport(['--preset', 'hover', '--tol', '1e-10']);
+    const d = compareExponents(report.exponents, cli.exponents, EXPONENT_TOL, 'an old link');
+    check((await page.locator('#notices .notice').count()) === 0, `the old link shows messages: ${await page.locator('#notices').textContent()}`);
+    check(await page.evaluate(() => location.hash) === old, 'the old link was rewritten');
+    await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status').textContent), null, { timeout: 120_000 });
+    const r = JSON.parse(await page.locator('#response-json').textContent());
+    check(r.init === 'mode:1' && r.revs === 20, `the old link's response is ${r.init} over ${r.revs} revolutions, mode:1 over 20 expected`);
+    console.log(`      the old link's exponents equal the CLI's to ${d.toExponential(1)}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'verdict first: one sentence on an unstable and a stable case, its numbers from the CLI, unstable multipliers marked by shape'({ browser, url }) {
+    const cases = [
+      ['#v=1&view=result&preset=hover&p.th0=0.5', ['--preset', 'hover', '--th0', '0.5'], false],
+      ['#v=1&view=result&preset=paper-nearest', ['--preset', 'paper-nearest'], true],
+    ];
+    for (const [hash, args, stable] of cases) {
+      const { page, context, problems } = await openPage(browser, url, { hash });
+      check((await resultDone(page)).startsWith('Done'), `${hash}: not computed`);
+      const first = await page.locator('#result-body > *').first().getAttribute('id');
+      check(first === 'verdict', `${hash}: the Result opens with #${first}, not the verdict`);
+      const text = await page.locator('#verdict').textContent();
+      const cli = cliReport(args);
+      const least = cli.modes.reduce((a, m) => (m.damping > a.damping ? m : a));
+      const revs = Math.LN2 / (2 * Math.PI * Math.abs(least.damping));
+      const num = (re) => { const x = re.exec(text); check(x, `${hash}: "${text}" lacks ${re}`); return Number(x[1].replace('−', '-')); };
+      const near3 = (a, b) => Math.abs(a - b) <= 0.006 * Math.abs(b);
+      check(text.startsWith(stable ? 'Stable:' : 'Unstable:'), `${hash}: "${text}"`);
+      check(text.includes(`the ${least.dof} mode`), `${hash}: "${text}" does not name the ${least.dof} mode`);
+      check(near3(num(/at ([\d.]+)\/rev/), least.per_rev), `${hash}: the frequency in "${text}" is not ${least.per_rev}`);
+      check(near3(num(/damping ratio (−?[\d.]+)/), least.damping_ratio), `${hash}: the damping ratio in "${text}" is not ${least.damping_ratio}`);
+      check(near3(num(stable ? /takes ([\d.]+) revolutions to halve/ : /doubles every ([\d.]+) revolutions/), revs), `${hash}: "${text}": ln 2 / (2π |Re η|) = ${revs}`);
+      // The plane: each multiplier outside the circle is a diamond, each inside a circle.
+      const outside = cli.multipliers.filter((z) => Math.hypot(z.re, z.im) > 1).length;
+      const plane = page.locator('#view-result svg.plane');
+      const marks = await plane.evaluate((s) => ({ out: s.querySelectorAll('polygon.multiplier.outside').length, in: s.querySelectorAll('circle.multiplier.inside').length,
+        stroke: [...s.querySelectorAll('.multiplier')].map((e) => e.getAttribute('stroke')) }));
+      check(marks.out === outside && marks.in === cli.multipliers.length - outside, `${hash}: ${marks.out} diamonds and ${marks.in} circles for ${outside} of ${cli.multipliers.length} multipliers outside`);
+      if (outside) check(new Set(marks.stroke).size === 2, `${hash}: the outside marks' edge is not another colour: ${marks.stroke}`);
+      console.log(`      ${stable ? 'stable' : 'unstable'}: "${text}"`);
+      await shot(page, `verdict-${stable ? 'stable' : 'unstable'}`);
+      check(problems.length === 0, problems.join('\n'));
+      await context.close();
+    }
   },
 };
 

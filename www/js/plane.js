@@ -3,6 +3,11 @@
 import { fmt, svg } from './dom.js';
 
 const DOF_COLORS = { lag: '#D55E00', flap: '#0072B2' };
+/** The edge of a multiplier outside the unit circle. */
+const OUTSIDE = '#a4262c';
+
+/** The points of a diamond of half-width r centred on (x, y). */
+const diamond = (x, y, r) => [[x, y - r], [x + r, y], [x, y + r], [x - r, y]].map((p) => p.map((v) => v.toFixed(2)).join(',')).join(' ');
 /** The smallest text drawn, in px of the figure's own size. */
 export const PLANE_MIN_FONT = 13;
 /** The narrowest plane whose legend still fits. */
@@ -38,19 +43,20 @@ export function complexPlane(multipliers, dofs, { title = 'Floquet multipliers �
   multipliers.forEach((z, i) => {
     const dof = dofs?.[i] ?? null;
     const outside = Math.hypot(z.re, z.im) > 1;
-    const mark = svg('circle', {
-      cx: X(z.re).toFixed(2), cy: Y(z.im).toFixed(2), r: 6,
-      fill: DOF_COLORS[dof] ?? '#14212b', stroke: outside ? '#a4262c' : '#fff', 'stroke-width': outside ? 3 : 1.5,
-    });
-    mark.append(svg('title', { text: `Λ${i + 1} = ${fmt(z.re, 8)} ${z.im < 0 ? '−' : '+'} ${fmt(Math.abs(z.im), 8)}i, |Λ| = ${fmt(Math.hypot(z.re, z.im), 8)}${dof ? ` (${dof})` : ''}` }));
+    // Outside the circle (unstable): a diamond with a thick dark-red edge, not only a colour.
+    const mark = outside
+      ? svg('polygon', { points: diamond(X(z.re), Y(z.im), 9), fill: DOF_COLORS[dof] ?? '#14212b', stroke: OUTSIDE, 'stroke-width': 3, class: 'multiplier outside' })
+      : svg('circle', { cx: X(z.re).toFixed(2), cy: Y(z.im).toFixed(2), r: 6, fill: DOF_COLORS[dof] ?? '#14212b', stroke: '#fff', 'stroke-width': 1.5, class: 'multiplier inside' });
+    mark.append(svg('title', { text: `Λ${i + 1} = ${fmt(z.re, 8)} ${z.im < 0 ? '−' : '+'} ${fmt(Math.abs(z.im), 8)}i, |Λ| = ${fmt(Math.hypot(z.re, z.im), 8)}${dof ? ` (${dof})` : ''}${outside ? ', outside the circle: unstable' : ''}` }));
     root.append(mark);
   });
   let lx = 10;
   for (const [dof, color] of Object.entries(DOF_COLORS)) {
     root.append(svg('circle', { cx: lx + 6, cy: H - 14, r: 6, fill: color }));
     root.append(svg('text', { x: lx + 16, y: H - 10, fill: '#14212b', text: `${dof} mode` }));
-    lx += 100;
+    lx += 92;
   }
-  root.append(svg('text', { x: lx, y: H - 10, fill: '#5a6b78', text: 'outside: unstable' }));
+  root.append(svg('polygon', { points: diamond(lx + 6, H - 14, 8), fill: '#fff', stroke: OUTSIDE, 'stroke-width': 3 }));
+  root.append(svg('text', { x: lx + 18, y: H - 10, fill: '#5a6b78', text: '|Λ|>1 unstable' }));
   return root;
 }

@@ -22,6 +22,10 @@ const KEY = /^[A-Za-z][A-Za-z0-9_.]{0,39}$/;
 export const SWEEP_POINTS = { min: 2, max: 201 };
 export const MAP_POINTS = { min: 2, max: 61 };
 
+/** The time response: revolutions, and the kinds of disturbance (src/response.rs). */
+export const RESPONSE_REVS = { min: 1, max: 50 };
+export const RESPONSE_INITS = ['mode', 'flap', 'lag', 'vec'];
+
 export class FieldError extends Error {}
 
 /**
@@ -81,6 +85,13 @@ export function schema(cat) {
     // every method is calibrated to (the paper: three).
     { key: 'pm', kind: 'enum', values: methods, fallback: () => (methods.includes('hamming') ? 'hamming' : null) },
     { key: 'pr', kind: 'int', min: 1, max: 12, fallback: () => 3 },
+    // Result: the time response (revolutions, the disturbance: a mode or a blade's flap or
+    // lag, numbered from 1, or a whole state vector). Added after v=1 links existed: a link
+    // without them opens with these defaults and its numbers unchanged.
+    { key: 'rk', kind: 'int', ...RESPONSE_REVS, fallback: () => 20 },
+    { key: 'ri', kind: 'enum', values: RESPONSE_INITS, fallback: () => 'mode' },
+    { key: 'rn', kind: 'int', min: 1, max: 4 * cat.blades_max, fallback: () => 1 },
+    { key: 'rv', kind: 'nums', max: 4 * cat.blades_max, fallback: () => [] },
   ];
   return fields;
 }
@@ -114,6 +125,11 @@ export function parseField(field, text, state) {
       }
       if (new Set(items).size !== items.length) throw new FieldError('an item is given twice');
       return items;
+    }
+    case 'nums': {
+      const items = text === '' ? [] : text.split(',').map((t) => t.trim());
+      if (items.length > field.max) throw new FieldError(`more than ${field.max} numbers`);
+      return items.map(parseNumber);
     }
     case 'int':
     case 'num': {

@@ -3,6 +3,7 @@
 //
 // In:  {id, kind, payload}
 //   kind 'ftm'    payload: an FtmRequest (src/api.rs)            → an FtmReport
+//   kind 'response' payload: {request, revs, init}               → a ResponseReport
 //   kind 'study'  payload: {fn, args}: one call of the study module (calibrate, table2, …)
 // Out: {type: 'ready', version, catalogue, capabilities, paper}
 //      {type: 'init-error', error}
@@ -30,6 +31,11 @@ const ready = wasm.default().then(
 
 const TASKS = {
   ftm: (payload) => wasm.compute_ftm(payload),
+  // payload: {request, revs, init} → a ResponseReport (src/response.rs)
+  response: ({ request, revs, init }) => {
+    if (typeof wasm.compute_response !== 'function') throw new Error('this build of the WebAssembly module has no compute_response (the time response)');
+    return wasm.compute_response(request, revs, init);
+  },
   study: ({ fn, args }) => {
     if (!OPTIONAL.includes(fn) || typeof wasm[fn] !== 'function') throw new Error(`the library has no ${fn} in this build`);
     return wasm[fn](...args);

@@ -7,6 +7,7 @@ import { fittedSvg } from '../fit.js';
 import { request } from '../state.js';
 import { ftmTasks, settingText, studyTasks } from '../compute.js';
 import { track } from '../progress.js';
+import { mountResponse } from './response.js';
 
 /** The report as the CLI prints it with --json (typed arrays as plain lists). */
 export function plainReport(report) {
@@ -137,13 +138,16 @@ function configSummary(report) {
 function renderReport(ui, report, wall, calibration) {
   const raw = el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
     el('pre', { id: 'raw-json', tabindex: '0', 'aria-label': 'The report as JSON', text: JSON.stringify(plainReport(report), null, 2) }));
+  const v = report.verdict;
   fill(ui.body,
+    v ? el('p', { id: 'verdict', class: `verdict ${v.stable ? 'stable' : 'unstable'}`, text: v.sentence }) : null,
     el('p', { class: 'note', id: 'result-config', text: configSummary(report) }),
     calibration ? el('p', { class: 'boundary', id: 'result-calibration', text: calibration }) : null,
     report.note ? el('p', { class: 'note', text: report.note }) : null,
     el('div', { class: 'result-grid' },
       el('div', { class: 'col' }, modesTable(report), exponentsTable(report), checksTable(report)),
       el('div', { class: 'col' }, multiplierPlane(report), statsTable(report, wall))),
+    ui.response.section,
     el('div', { class: 'result-grid' }, el('div', { class: 'col' }, trimTable(report.trim)), el('div', { class: 'col wide' }, ftmTable(report))),
     raw);
   ui.body.hidden = false;
@@ -224,6 +228,7 @@ async function compute(ctx, ui, run, force) {
   if (!r.ok) { renderError(ui, r.error); return; }
   withProvenance(prov, () => renderReport(ui, r.value, wall, note));
   ui.status.textContent = `Done in ${duration(wall)} (page round trip).`;
+  ui.response.view.activate({ request: req, prov, n: r.value.n, force });
 }
 
 export function mountResult(section, ctx) {
@@ -231,7 +236,9 @@ export function mountResult(section, ctx) {
     status: el('p', { class: 'status', id: 'result-status', role: 'status', 'aria-live': 'polite', text: 'Not computed yet.' }),
     error: el('p', { class: 'error', id: 'result-error', role: 'alert', hidden: true }),
     body: el('div', { id: 'result-body', hidden: true }),
+    response: { section: el('section', { class: 'response', id: 'response', 'aria-labelledby': 'response-head' }) },
   };
+  ui.response.view = mountResponse(ui.response.section, ctx);
   const run = { key: null, job: null };
   const recompute = el('button', { type: 'button', text: 'Recompute', onclick: () => compute(ctx, ui, run, true) });
   section.append(
