@@ -79,6 +79,13 @@ fn the_sampled_response_equals_direct_integration_to_1e_8() {
         (config("paper-3-blade", |_| {}), 6, Initial::Flap(2)),
         (config("propulsive-trim", |_| {}), 8, Initial::Vector(vec![0.1, -0.2, 0.3, 0.05])),
         (config("classic-flap", |_| {}), 10, Initial::Mode(1)),
+        // A fixed-step method (its 4800 steps spread over the pass's 48 pieces) and N-pass.
+        (config("paper-fitted", |c| {
+            c.method = Method::Rk4;
+            c.tol = None;
+            c.steps = Some(4800);
+            c.scheme = floquet_lab::floquet::Scheme::NPass;
+        }), 10, Initial::Lag(1)),
     ];
     for (cfg, revs, init) in cases {
         let r = run_response(&cfg, revs, &init).unwrap();
