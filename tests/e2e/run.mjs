@@ -72,8 +72,9 @@ function startServer() {
 }
 
 /** A fresh page that records every console error, page error, failed request and HTTP error. */
-async function openPage(browser, url, { hash = '', viewport = { width: 1366, height: 768 } } = {}) {
+async function openPage(browser, url, { hash = '', viewport = { width: 1366, height: 768 }, init = null } = {}) {
   const context = await browser.newContext({ viewport, acceptDownloads: true });
+  if (init) await context.addInitScript(init);
   const page = await context.newPage();
   const problems = [];
   const onConsole = (where) => (msg) => {
@@ -176,6 +177,35 @@ async function download(page, locator) {
   const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 60_000 }), locator.click()]);
   const file = await dl.path();
   return { name: dl.suggestedFilename(), bytes: readFileSync(file) };
+}
+
+/**
+ * A chart's log axis labels every decade of its data: the decades the data's range spans
+ * (from the figure's own data table) against the labels the chart drew. Returns the count.
+ */
+async function checkDecades(fig, axis, what) {
+  const drawn = JSON.parse(await fig.getAttribute(`data-${axis}-decades`) ?? 'null');
+  check(drawn, `${what}: no ${axis} axis decades recorded`);
+  const cols = await fig.locator('.chart-data tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => Number(td.textContent))));
+  const vals = (axis === 'x' ? cols.map((r) => r[0]) : cols.flatMap((r) => r.slice(1))).filter((v) => v > 0 && Number.isFinite(v));
+  const [lo, hi] = [Math.ceil(Math.log10(Math.min(...vals)) - 1e-9), Math.floor(Math.log10(Math.max(...vals)) + 1e-9)];
+  const labels = new Set(drawn.labels.map(Number).map((v) => Math.round(Math.log10(v))));
+  for (let k = lo; k <= hi; k++) check(labels.has(k), `${what}: the decade 1e${k} is not labelled (labels ${drawn.labels})`);
+  return hi - lo + 1;
+}
+
+/** The point shapes of a chart's legend, one per series (a polygon's vertices, or 'circle'). */
+async function legendShapes(fig) {
+  return fig.locator('.u-legend .legend-icon').evaluateAll((icons) => icons.map((i) => {
+    const p = i.querySelector('polygon');
+    return p ? p.getAttribute('points') : i.querySelector('circle') ? 'circle' : 'none';
+  }));
+}
+
+/** Until every shown figure has been redrawn for its box's current width (fit.js, charts.js). */
+async function figuresFitted(page) {
+  await page.waitForFunction(() => [...document.querySelectorAll('.figure-scroll, figure.chart')]
+    .every((b) => b.clientWidth === 0 || Number(b.dataset.fitFor) === b.clientWidth), null, { timeout: 60_000 });
 }
 
 async function shot(page, name) {
@@ -363,17 +393,19 @@ const tests = {
   async 'a single Compute runs ahead of a running map, not behind its queued points'({ browser, url }) {
     const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&preset=hover&method=rk4&acc=steps&steps=4000' });
     await page.click('#tab-sweep');
-    await setField(page, '#map-mxn', '40');
-    await setField(page, '#map-myn', '40');
+    // The largest map: thousands of points per worker on a 2-core machine, and still dozens
+    // each on 64 workers, against one point's wait for a Compute in the priority lane.
+    await setField(page, '#map-mxn', '61');
+    await setField(page, '#map-myn', '61');
     await page.click('#map-run');
-    await page.waitForFunction(() => /\d+ of 1600/.test(document.querySelector('#jobs .job')?.textContent ?? ''), null, { timeout: 60_000 });
+    await page.waitForFunction(() => /\d+ of 3721/.test(document.querySelector('#jobs .job')?.textContent ?? ''), null, { timeout: 60_000 });
     await page.click('#tab-model');
     await page.click('#compute');
     check((await resultDone(page)).startsWith('Done'), 'the Compute during the map failed');
     // Ordering, not time: the map's 1600 points are still being computed when the FTM is done.
     const mapStatus = await page.locator('#map-status').textContent();
     const left = await page.locator('#jobs .job').count();
-    check(!/^1600 points in/.test(mapStatus) && left === 1, `the Compute waited for the map (map: "${mapStatus}", ${left} job rows)`);
+    check(!/^3721 points in/.test(mapStatus) && left === 1, `the Compute waited for the map (map: "${mapStatus}", ${left} job rows)`);
     await page.locator('#jobs .job button:has-text("Cancel")').click();
     await page.waitForFunction(() => document.getElementById('map-status').textContent === 'Cancelled.', null, { timeout: 120_000 });
     check(problems.length === 0, problems.join('\n'));
@@ -563,6 +595,17 @@ const tests = {
     const b = Number(m[1]);
     const lo = Math.floor(b / 0.05) * 0.05;
     check(lagAt(Number(lo.toFixed(2))) < 0 && lagAt(Number((lo + 0.05).toFixed(2))) > 0, `the CLI does not put the boundary between ${lo} and ${lo + 0.05} (page: ${b})`);
+    // The root loci: exponents per mode and multipliers against the unit circle, the lag mode's
+    // crossing marked at the boundary the library found (its margin interpolated, not the
+    // page's), and th0 written along the traces.
+    for (const name of ['locus-exponents-th0', 'locus-multipliers-th0']) {
+      const fig = page.locator(`#view-sweep figure[data-name="${name}"]`);
+      const labels = await fig.locator('svg .locus-crossing-label').allTextContents();
+      check(labels.length === (name.includes('multipliers') ? 2 : 1), `${name}: crossings ${labels}`);
+      for (const l of labels) check(Math.abs(Number(/≈ ([0-9.]+)/.exec(l)[1]) - b) < 5e-4, `${name}: crossing at ${l}, the boundary at ${b}`);
+      check(await fig.locator('svg .locus-value').count() >= 3, `${name}: no parameter values along the traces`);
+      check(/lag at th0 ≈ 0\.3/.test(await fig.locator('.chart-summary').textContent()), `${name}: the summary does not say the crossing`);
+    }
     const csv = await download(page, page.locator('#view-sweep .table-block[data-name="sweep-th0"] button:has-text("CSV")'));
     check(csv.name === 'sweep-th0.csv', `CSV file name ${csv.name}`);
     const { comments, rows } = csvParts(csv.bytes.toString('utf8'));
@@ -670,6 +713,27 @@ const tests = {
     const ham = cal.find((r) => r[0] === 'hamming');
     const cliSetting = cli.setting.tol !== undefined ? `tol ${cli.setting.tol.toExponential(2)}` : `${cli.setting.steps} steps`;
     check(ham && ham[2] === cliSetting, `hamming calibrated to "${ham?.[2]}" in the page, "${cliSetting}" by the CLI`);
+    // Each chart says what to notice, the paper's finding and ours; RK4 shows order 4.
+    const captions = await page.locator('#view-compare figure.chart .caption').allTextContents();
+    check(captions.length === 2, `${captions.length} Compare captions`);
+    for (const c of captions) check(/^What to notice: /.test(c) && /The paper[^.]*Hamming/.test(c) && /Ours, calibrated to 4 figures[^:]*: fastest \w+ at [\d.]+ (µs|ms)/.test(c), `a Compare caption: "${c}"`);
+    // RK4's slope in the caption is the least-squares slope of the CLI's own runs (errors in
+    // 1e-11 to 1e-1 against A evaluations), and an order near RK4's 4 (its damping error
+    // falls a little faster on this rotor: about 5).
+    const wp = JSON.parse(execFileSync(CLI, ['study', 'work-precision', '--preset', 'paper-nearest', '--methods', 'rk4', '--json'], { encoding: 'utf8', timeout: 240_000 }));
+    const pts = wp.series[0].points.filter((q) => q.max_damping_rel_error >= 1e-11 && q.max_damping_rel_error <= 1e-1)
+      .map((q) => [Math.log10(q.a_evaluations), Math.log10(q.max_damping_rel_error)]);
+    const [mx, my] = [0, 1].map((k) => pts.reduce((a, q) => a + q[k], 0) / pts.length);
+    const slope = pts.reduce((a, q) => a + (q[0] - mx) * (q[1] - my), 0) / pts.reduce((a, q) => a + (q[0] - mx) ** 2, 0);
+    const p4 = /rk4 ([\d.]+)/.exec(captions[0]);
+    check(p4 && Math.abs(Number(p4[1]) + slope) < 0.06 && Number(p4[1]) > 3.5 && Number(p4[1]) < 6, `RK4's slope in the caption ${p4?.[1]}, from the CLI's runs ${-slope}`);
+    // Every decade labelled on both log axes; the three series differ in point shape too.
+    for (const fig of await page.locator('#view-compare figure.chart').all()) {
+      check(await checkDecades(fig, 'y', 'Compare') >= 5, 'Compare: the error axis spans fewer than 5 decades');
+      await checkDecades(fig, 'x', 'Compare');
+      const shapes = await legendShapes(fig);
+      check(shapes.length === 3 && new Set(shapes).size === 3, `Compare legend shapes: ${shapes}`);
+    }
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
@@ -700,6 +764,13 @@ const tests = {
       check(/^What to notice: /.test(c) && /The paper[^.]*\d/.test(c) && /Ours[^.]*\d/.test(c) && !/not computed/.test(c), `a figure caption lacks its finding or numbers: "${c}"`);
     }
     check(await page.locator('#figures figure.chart .caption').count() === 4, 'not every figure has a caption');
+    // Figures 1 and 3 have log time axes: every decade labelled; eight series, eight shapes.
+    for (const n of [1, 3]) {
+      const fig = page.locator(`#figures figure.chart[data-name="figure${n}"]`);
+      await checkDecades(fig, 'y', `Fig. ${n}`);
+      const shapes = await legendShapes(fig);
+      check(shapes.length === 8 && new Set(shapes).size === 8, `Fig. ${n} legend shapes: ${shapes}`);
+    }
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
@@ -860,6 +931,8 @@ const tests = {
           await page.setViewportSize({ width, height: 900 });
           await page.waitForFunction((w) => window.innerWidth === w, width, { timeout: 60_000 });
         }
+        // The figures redrawn for the new width (debounced), so that axe audits what is shown.
+        await figuresFitted(page);
         const tag = width ? `${v} at ${width} px` : v;
         // The whole document, so that the header and the tab bar are checked too (axe skips
         // the hidden panels).
@@ -934,9 +1007,7 @@ const tests = {
       const drawn = [];
       for (const [w, h] of sizes) {
         await page.setViewportSize({ width: w, height: h });
-        // Until every shown figure has been redrawn for its box's current width.
-        await page.waitForFunction(() => [...document.querySelectorAll('.figure-scroll, figure.chart')]
-          .every((b) => b.clientWidth === 0 || Number(b.dataset.fitFor) === b.clientWidth), null, { timeout: 60_000 });
+        await figuresFitted(page);
         const m = await page.evaluate(() => {
           const iw = window.innerWidth;
           const clipped = (e) => { for (let a = e.parentElement; a; a = a.parentElement) if (a !== document.body && a !== document.documentElement && getComputedStyle(a).overflowX !== 'visible') return true; return false; };
@@ -990,6 +1061,112 @@ const tests = {
     await shot(page, 'phone-progress-390');
     await cancel.click();
     await page.waitForFunction(() => document.getElementById('sweep-status').textContent === 'Cancelled.', null, { timeout: 120_000 });
+    await context.close();
+  },
+
+  async 'Back and Forward rerun a view only when it shows other inputs; never a view not run'({ browser, url }) {
+    // Count the computations each view starts (its status line turning to "Computing").
+    const init = () => {
+      window.runs = { sweep: 0, compare: 0, paper: 0 };
+      new MutationObserver((ms) => {
+        for (const m of ms) {
+          const t = m.target.nodeType === 1 ? m.target : m.target.parentElement;
+          for (const v of Object.keys(window.runs)) if (t?.id === `${v}-status` && /^Comput/.test(t.textContent) && m.type === 'childList') window.runs[v]++;
+        }
+      }).observe(document, { childList: true, subtree: true });
+    };
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=sweep&preset=hover&s1=th0&s1a=0&s1b=0.6&s1n=7', init });
+    const swept = (n) => page.waitForFunction((k) => window.runs.sweep === k && /^7 points in/.test(document.getElementById('sweep-status').textContent), n, { timeout: 120_000 });
+    await swept(1);
+    const lag = async () => (await page.locator('#sweep-table tbody tr').nth(3).locator('td').nth(1).textContent());
+    const lagFirst = await lag();
+    await page.click('#tab-model');
+    await setField(page, '#f-p\\.mu', '0.1');
+    await page.click('#tab-compare');
+    await page.click('#tab-sweep');
+    check(await lag() === lagFirst, 'a tab change alone reran the sweep');
+    const back = async (k) => { for (let i = 0; i < k; i++) await page.evaluate(() => history.back()); await page.waitForTimeout(400); };
+    // Back to Compare (never run): it stays empty, and Back to the sweep's own entry keeps it.
+    await back(1);
+    await page.waitForFunction(() => !document.getElementById('view-compare').hidden, null, { timeout: 30_000 });
+    await page.waitForTimeout(600);
+    check(await page.evaluate(() => window.runs.compare) === 0, 'Back to a Compare view never run started a comparison');
+    await back(3);
+    await page.waitForFunction(() => !document.getElementById('view-sweep').hidden, null, { timeout: 30_000 });
+    await page.waitForTimeout(600);
+    check(await page.evaluate(() => window.runs.sweep) === 1 && await lag() === lagFirst, `Back to the sweep's own entry reran it (${await page.evaluate(() => window.runs.sweep)} runs)`);
+    // Forward to the entry with μ = 0.1: the sweep shows other inputs, so it reruns once.
+    await page.evaluate(() => { for (let i = 0; i < 4; i++) history.forward(); });
+    await swept(2);
+    check(await lag() !== lagFirst && page.url().includes('p.mu=0.1'), `Forward to μ = 0.1 does not show its sweep (${page.url()})`);
+    // Compare's r has its own key: a refused entry there does not touch the Model's digits.
+    await page.click('#tab-compare');
+    await setField(page, '#c-digits', '0');
+    await page.click('#tab-model');
+    await page.check('#f-acc-digits');
+    check(await page.locator('#f-digits').inputValue() === '3', `the Model's digits show ${await page.locator('#f-digits').inputValue()}`);
+    await page.click('#compute');
+    check((await resultDone(page)).startsWith('Done'), 'Compute was refused for Compare\'s entry');
+    // An older link's digits still set Compare's r.
+    await page.evaluate(() => { location.hash = '#v=1&view=compare&digits=4&cm=rk4'; });
+    await page.waitForFunction(() => /calibrations in/.test(document.getElementById('compare-status').textContent), null, { timeout: 120_000 });
+    check(await page.locator('#c-digits').inputValue() === '4' && /giving 4 significant figures/.test(await page.locator('#calibrated h3').textContent()), 'an older link with digits=4 does not calibrate Compare to 4 figures');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'the lag kink is frequency locking: both branches drawn, the interval shaded and said, Learn explains it'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=learn' });
+    check(/Frequency locking/.test(await page.locator('#l-lock').textContent()), 'Learn has no section on frequency locking');
+    await page.click('#example-locking');
+    await page.waitForFunction(() => /^26 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 180_000 });
+    const text = await page.locator('#sweep-boundary').textContent();
+    const m = /From th0 = ([0-9.]+) to ([0-9.]+) \(shaded[^)]*\) the lag mode’s frequency locks at ½ per rev[^(]*\(at th0 = ([0-9.]+): (-[0-9.]+) and (-[0-9.]+)\)/.exec(text);
+    check(m, `the sweep's sentence does not say where the lag frequency locks: "${text}"`);
+    check(Number(m[1]) === 0.56 && Number(m[2]) === 0.58, `locked from ${m[1]} to ${m[2]}, expected 0.56 to 0.58`);
+    // The two dampings said are the CLI's two real negative multipliers at that θ0.
+    const cli = cliReport(['--preset', 'paper-nearest', '--th0', m[3]]);
+    const reals = cli.modes.filter((x) => !x.pair && x.multiplier.re < 0).map((x) => x.damping).sort((a, b) => b - a);
+    check(reals.length === 2 && cli.modes.filter((x) => !x.pair).every((x) => x.dof === 'lag'), `the CLI at th0 = ${m[3]}: ${JSON.stringify(cli.modes)}`);
+    check(Math.abs(Number(m[4]) - reals[0]) < 1e-4 && Math.abs(Number(m[5]) - reals[1]) < 1e-4, `the sentence says ${m[4]} and ${m[5]}, the CLI ${reals}`);
+    // Both branches in the lag damping chart's data: through the interval, apart inside it.
+    const fig = page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"]');
+    const head = await fig.locator('.chart-data thead th').allTextContents();
+    check(head.length === 3 && /second branch/.test(head[2]), `the lag damping chart does not plot a second branch: ${head}`);
+    const rows = await fig.locator('.chart-data tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+    const at = (x) => rows.find((r) => Math.abs(Number(r[0]) - x) < 1e-9);
+    for (const x of [0.56, 0.57, 0.58]) check(Math.abs(Number(at(x)[1]) - Number(at(x)[2])) > 1e-3, `at th0 = ${x} the branches are not apart: ${at(x)}`);
+    for (const x of [0.55, 0.59]) check(Math.abs(Number(at(x)[1]) - Number(at(x)[2])) < 1e-6, `at th0 = ${x} the two branches should meet: ${at(x)}`);
+    check(at(0.5)[2] === '—' && at(0.65)[2] === '—', 'the second branch is drawn outside the interval');
+    // The shaded interval is in the figure's summary and in its SVG.
+    check(/shaded band from 0\.56 to 0\.58: lag locked at ½\/rev/.test(await fig.locator('.chart-summary').textContent()), 'the chart summary does not mention the shaded interval');
+    const svgText = (await download(page, fig.locator('button:has-text("SVG")'))).bytes.toString('utf8');
+    check(/<rect [^>]*fill="rgba\(240, 228, 66, 0.35\)"/.test(svgText) && />lag locked at ½\/rev</.test(svgText), 'the SVG has no labelled shaded interval');
+    check((svgText.match(/<polyline/g) ?? []).length === 2, 'the SVG does not draw two branches');
+    // The table has the second branch's column, filled only inside the interval.
+    const tableHead = await page.locator('#sweep-table thead th').allTextContents();
+    check(tableHead.some((t) => /lag Re η, second branch/.test(t)), `the sweep table has no second-branch column: ${tableHead}`);
+    // The table fits its half of the page at 1366 px: not clipped, no sideways scroll.
+    const fit = await page.locator('#sweep-table').evaluate((t) => { const b = t.closest('.table-scroll'); return { sw: b.scrollWidth, cw: b.clientWidth }; });
+    check(fit.sw <= fit.cw + 1, `the sweep table is ${fit.sw} px wide in a ${fit.cw} px box`);
+    await shot(page, 'sweep-locking');
+    // On a tablet and a phone: the same sentence, shading and branches, no sideways page scroll.
+    for (const w of [768, 390]) {
+      await page.setViewportSize({ width: w, height: 900 });
+      await page.waitForFunction((x) => window.innerWidth === x, w, { timeout: 60_000 });
+      await figuresFitted(page);
+      const sw = await page.evaluate(() => document.documentElement.scrollWidth);
+      check(sw <= w, `the sweep with a locked interval is ${sw} px wide at ${w} px`);
+      check(await fig.locator('.chart-data thead th').count() === 3, `at ${w} px the lag chart lost its second branch`);
+      await shot(page, `sweep-locking-${w}`);
+    }
+    await page.setViewportSize({ width: 1366, height: 768 });
+    // Result at θ0 = 0.58 names both real multipliers lag, locked (the CLI's labels agree).
+    await page.goto(`${url}#v=1&view=result&preset=paper-nearest&p.th0=0.58`);
+    check((await resultDone(page)).startsWith('Done'), 'Result at th0 = 0.58 did not compute');
+    const dofs = await page.locator('#modes tbody tr td:nth-child(2)').allTextContents();
+    check(dofs.filter((d) => d === 'lag, locked at ½/rev').length === 2 && dofs.filter((d) => d === 'flap').length === 1, `Result's modes at th0 = 0.58: ${dofs}`);
+    check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
   async 'time response: the plot appears, its samples equal the CLI\'s, the envelope is drawn, its settings are in the link'({ browser, url }) {
@@ -1142,7 +1319,9 @@ async function main() {
   let failed = 0;
   try {
     browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: CHROMIUM_ARGS });
-    for (const [name, test] of Object.entries(tests)) {
+    // E2E_ONLY=text runs only the tests whose names contain it (for working on one).
+    const only = process.env.E2E_ONLY;
+    for (const [name, test] of Object.entries(tests).filter(([n]) => !only || n.includes(only))) {
       const t0 = Date.now();
       try {
         await withTimeout(test({ browser, url: server.url }), TEST_TIMEOUT_MS, name);

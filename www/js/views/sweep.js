@@ -6,9 +6,10 @@ import { currentProvenance, dataTable, describeFigure, figureExports, withProven
 import { lineChart } from '../charts.js';
 import { request } from '../state.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
-import { ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '../compute.js';
+import { autoRun, ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '../compute.js';
 import { MAP_MIN_WIDTH, stabilityMap } from '../stabmap.js';
 import { fittedSvg } from '../fit.js';
+import { LOCUS_MIN_WIDTH, crossings, exponentLocus, multiplierLocus } from '../locus.js';
 
 /**
  * The modes of a tracked sweep worth drawing: one of each conjugate pair (Im η ≥ 0 where the
@@ -19,7 +20,7 @@ export function distinctModes(tracked, reports) {
   const first = reports.findIndex(Boolean);
   if (first < 0) return [];
   const kept = [];
-  for (const series of tracked.modes) {
+  for (const [index, series] of tracked.modes.entries()) {
     const e0 = series[first];
     if (!e0 || e0.im < -1e-12) continue;
     if (kept.some((k) => Math.abs(k.e0.re - e0.re) < 1e-8 && Math.abs(k.e0.im - e0.im) < 1e-8)) continue;
@@ -29,13 +30,37 @@ export function distinctModes(tracked, reports) {
     // per rev = k + Im η or k − Im η at the start; continue it with the unwrapped Im η.
     const sign = Math.abs((mode.per_rev - Math.round(mode.per_rev)) - mode.frequency) < 1e-9 ? 1 : -1;
     const perRev = series.map((e) => (e ? mode.per_rev + sign * (e.im - e0.im) : null));
-    kept.push({ e0, dof: mode.dof, damping: series.map((e) => (e ? e.re : null)), perRev });
+    kept.push({ e0, index, dof: mode.dof, damping: series.map((e) => (e ? e.re : null)), perRev, locks: lockedBranches(tracked, index) });
   }
   for (const k of kept) {
     const same = kept.filter((x) => x.dof === k.dof);
     k.name = same.length > 1 ? `${k.dof}${same.indexOf(k) + 1}` : k.dof;
   }
   return kept;
+}
+
+/**
+ * Where mode `index` is frequency-locked (study::sweep::track's intervals): its partner's
+ * damping, the second branch, over the interval and the points either side (where the two
+ * meet), null elsewhere, so both branches are drawn through the interval.
+ */
+function lockedBranches(tracked, index) {
+  return (tracked.locked ?? []).filter((l) => l.modes.includes(index)).map((l) => {
+    const other = l.modes[0] === index ? l.modes[1] : l.modes[0];
+    const damping = tracked.modes[other].map((e, i) => (e && i >= l.first - 1 && i <= l.last + 1 ? e.re : null));
+    return { ...l, damping };
+  });
+}
+
+/** What a frequency-locked interval means, with the two dampings in its middle. */
+function lockText(key, xs, modes) {
+  return modes.flatMap((m) => m.locks.map((l) => {
+    const mid = Math.floor((l.first + l.last) / 2);
+    const [a, b] = [m.damping[mid], l.damping[mid]].sort((p, q) => q - p);
+    const at = l.at === 0.5 ? 'locks at ½ per rev: its two multipliers are real and negative' : 'locks at a whole number per rev: its two multipliers are real and positive';
+    return `From ${key} = ${fmt(l.from, 4)} to ${fmt(l.to, 4)} (shaded; onset and end within one grid step outside) the ${m.name} mode’s frequency ${at}, ` +
+      `so one frequency carries two dampings (at ${key} = ${fmt(xs[mid], 4)}: ${fmt(a, 4)} and ${fmt(b, 4)}), drawn as two branches. This is frequency locking (Learn explains it).`;
+  })).join(' ');
 }
 
 /** A parameter as an axis label: symbol, name and unit. */
@@ -90,36 +115,66 @@ function boundaryText(key, xs, margin, bounds) {
 // the flap's), then the frequencies together.
 function lineCharts(out, { key, xl, xs, modes, bounds }) {
   const markers = bounds.map((b) => ({ x: b.x, label: `${fmt(b.x, 4)}` }));
+  const bandsOf = (m) => m.locks.map((l) => ({ from: l.from, to: l.to, label: `${m.name} locked at ${l.at === 0.5 ? '½' : 'n'}/rev` }));
   return [
     ...modes.map((m, k) => lineChart(out, { name: `sweep-${key}-${m.name}-damping`, title: `${m.name} mode: damping Re η against ${key}`,
-      x: { label: xl }, y: { label: 'Re η (per rad)' }, series: [{ label: `${m.name} mode`, style: k }], data: [xs, m.damping], markers, hlines: [{ y: 0 }], height: 220 })),
+      x: { label: xl }, y: { label: 'Re η (per rad)' },
+      series: [{ label: `${m.name} mode`, style: k }, ...m.locks.map((_, j) => ({ label: `${m.name}: second branch (locked)`, style: modes.length + k + j }))],
+      data: [xs, m.damping, ...m.locks.map((l) => l.damping)], markers, bands: bandsOf(m), hlines: [{ y: 0 }], height: 220 })),
     lineChart(out, { name: `sweep-${key}-frequency`, title: `Frequency against ${key}`, x: { label: xl }, y: { label: 'frequency (/rev)' },
-      series: modes.map((m, k) => ({ label: `${m.name} mode`, style: k })), data: [xs, ...modes.map((m) => m.perRev)], markers, height: 220 }),
+      series: modes.map((m, k) => ({ label: `${m.name} mode`, style: k })), data: [xs, ...modes.map((m) => m.perRev)], markers, bands: modes.flatMap(bandsOf), height: 220 }),
   ];
 }
 
 function lineTable({ key, xl, xs, modes, margin, results, tracked }) {
   const rows = xs.map((x, i) => {
     const row = { [key]: x };
-    for (const m of modes) { row[`${m.name}_damping`] = m.damping[i]; row[`${m.name}_per_rev`] = m.perRev[i]; }
+    for (const m of modes) {
+      row[`${m.name}_damping`] = m.damping[i];
+      m.locks.forEach((l, j) => { row[`${m.name}_branch${j + 2}_damping`] = i >= l.first && i <= l.last ? l.damping[i] : null; });
+      row[`${m.name}_per_rev`] = m.perRev[i];
+    }
     row.max_damping = Number.isFinite(margin[i]) ? margin[i] : null;
     row.error = results[i].ok ? '' : results[i].error;
     return row;
   });
+  // Six figures on screen, so that the table fits its half of the page; exports keep every digit.
+  const num = (c) => ({ ...c, format: (v) => fmt(v, 6) });
   return dataTable({
-    name: `sweep-${key}`, caption: `Sweep of ${key}`, id: 'sweep-table', meta: { boundaries: tracked.boundaries },
-    columns: [{ key, label: xl }, ...modes.flatMap((m) => [{ key: `${m.name}_damping`, label: `${m.name} Re η`, unit: 'per rad of ψ', cls: unstable }, { key: `${m.name}_per_rev`, label: `${m.name} /rev`, unit: '/rev' }]),
-      { key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ' }, { key: 'error', label: 'error' }],
+    name: `sweep-${key}`, caption: `Sweep of ${key} (6 significant figures; the CSV and JSON carry every digit)`, id: 'sweep-table', meta: { boundaries: tracked.boundaries, locked: tracked.locked },
+    columns: [{ key, label: xl }, ...modes.flatMap((m) => [num({ key: `${m.name}_damping`, label: `${m.name} Re η`, unit: 'per rad of ψ', cls: unstable }),
+      ...m.locks.map((_, j) => num({ key: `${m.name}_branch${j + 2}_damping`, label: `${m.name} Re η, second branch (locked)`, unit: 'per rad of ψ', cls: unstable })),
+      num({ key: `${m.name}_per_rev`, label: `${m.name} /rev`, unit: '/rev' })]),
+      num({ key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ' }), { key: 'error', label: 'error' }],
     rows,
   });
+}
+
+/** The root loci of a one-parameter sweep: exponents and multipliers traced along it. */
+function lociFigures({ key, xs, modes, tracked }) {
+  const spec = { key, xs, modes, tracked };
+  const cross = modes.flatMap((m) => crossings(xs, m.damping, m.perRev).map((c) => `${m.name} at ${key} ≈ ${fmt(c.x, 4)}`));
+  const said = `${cross.length ? `It crosses into instability (✕): ${cross.join('; ')}` : 'No mode crosses Re η = 0'}; the numbers are the sweep's table below.`;
+  const figure = (name, what, make, min, max, summary) => {
+    const f = el('figure', { class: 'svg-figure', 'data-name': name },
+      fittedSvg(make, { min, max, label: `Figure: ${what}` }), figureExports(name, what, () => make(max)));
+    describeFigure(f, summary, { tableId: 'sweep-table' });
+    return f;
+  };
+  const range = `${key} from ${fmt(xs[0], 4)} to ${fmt(xs[xs.length - 1], 4)}`;
+  return el('div', { class: 'loci' },
+    figure(`locus-exponents-${key}`, `the exponents' locus along ${key}`, (w) => exponentLocus(spec, w), LOCUS_MIN_WIDTH, 560,
+      `Root locus: each mode's damping Re η (across) against its frequency per rev (up), traced as ${range}, the start drawn as the mode's shape and ${key} written at a few points; the tinted half-plane Re η > 0 is unstable. ${said}`),
+    figure(`locus-multipliers-${key}`, `the multipliers' locus along ${key}`, (w) => multiplierLocus(spec, w), LOCUS_MIN_WIDTH, 440,
+      `The multipliers Λ = e^(2πη) of every mode traced against the unit circle as ${range}; a mode is unstable outside the circle. ${said}`));
 }
 
 /** The one-parameter sweep's charts, boundary and table; returns the charts drawn. */
 function renderLine(out, sweep) {
   out.replaceChildren();
   const charts = lineCharts(out, sweep);
-  out.prepend(el('p', { class: 'boundary', id: 'sweep-boundary', text: boundaryText(sweep.key, sweep.xs, sweep.margin, sweep.bounds) }));
-  out.append(lineTable(sweep));
+  out.prepend(el('p', { class: 'boundary', id: 'sweep-boundary', text: `${boundaryText(sweep.key, sweep.xs, sweep.margin, sweep.bounds)} ${lockText(sweep.key, sweep.xs, sweep.modes)}`.trim() }));
+  out.append(lociFigures(sweep), lineTable(sweep));
   return charts;
 }
 
@@ -129,6 +184,7 @@ async function runLine(ctx, view) {
   const { run1, st1 } = view;
   store.seal(); // a computation keeps its history entry
   const s = store.state;
+  view.gate.ran(s);
   const prov = currentProvenance();
   if (s.acc === 'digits') { st1.textContent = 'A sweep runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
   const xs = linspace(s.s1a, s.s1b, s.s1n);
@@ -184,6 +240,7 @@ async function runMap(ctx, view) {
   const { run2, st2 } = view;
   store.seal();
   const s = store.state;
+  view.gate.ran(s);
   const prov = currentProvenance();
   if (s.acc === 'digits') { st2.textContent = 'A map runs every point at one setting: choose a tolerance or fixed steps in Model and method (calibrate once in Result to find one).'; return; }
   if (s.mx === s.my) { st2.textContent = 'Choose two different parameters.'; return; }
@@ -237,17 +294,18 @@ export function mountSweep(section, ctx) {
     }),
     label: (name) => paramLabel(params.get(name)),
     charts: [],
+    // Its inputs: the Model's configuration and the range of the sweep (or map) shown.
+    gate: autoRun((s) => JSON.stringify([request(s, cat), s.sv, s.sv === 'map' ? [s.mx, s.mxa, s.mxb, s.mxn, s.my, s.mya, s.myb, s.myn] : [s.s1, s.s1a, s.s1b, s.s1n]])),
   };
   store.subscribe(() => { c1.render(); c2.render(); });
   c1.render();
   c2.render();
 
-  let autoRan = false;
   return {
     activate(opts = {}) {
       // A shared link to this view shows its numbers: run the one-parameter sweep once.
       if (view.run1.disabled || view.run2.disabled) return; // a run is going: no second beside it
-      if (opts.run || (opts.fromLink && (!autoRan || opts.reload))) { autoRan = true; if (store.state.sv === 'map') runMap(ctx, view); else runLine(ctx, view); }
+      if (view.gate.wants(opts, store.state)) { if (store.state.sv === 'map') runMap(ctx, view); else runLine(ctx, view); }
     },
   };
 }
