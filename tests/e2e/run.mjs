@@ -1299,6 +1299,42 @@ const tests = {
       await context.close();
     }
   },
+  async 'time response: axe finds no serious or critical violation in its panel, figure described, no sideways scroll, at 1366, 768 and 390 px'({ browser, url }) {
+    const axePath = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
+    // Three blades (six curves and a wide table) and the vector field shown.
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=paper-3-blade&rk=5&ri=flap&rn=2' });
+    check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute');
+    await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status').textContent), null, { timeout: 120_000 });
+    await page.selectOption('#f-ri', 'vec');
+    await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status').textContent) && document.getElementById('response-json').textContent.includes('"init":"vec:'), null, { timeout: 120_000 });
+    await page.route(`${url}axe.min.js`, (route) => route.fulfill({ path: axePath, contentType: 'text/javascript' }));
+    await page.addScriptTag({ url: `${url}axe.min.js` });
+    const found = [];
+    for (const width of [1366, 768, 390]) {
+      await page.setViewportSize({ width, height: 900 });
+      await page.waitForFunction((w) => window.innerWidth === w, width, { timeout: 60_000 });
+      await figuresFitted(page);
+      const out = await page.evaluate(async () => {
+        const r = await window.axe.run(document.getElementById('response'), { resultTypes: ['violations'] });
+        const bad = r.violations.filter((x) => x.impact === 'serious' || x.impact === 'critical').map((x) => `${x.id}: ${x.help} (${x.nodes.map((n) => n.target.join(' ')).slice(0, 2).join(' | ')})`);
+        const fig = document.querySelector('#response figure');
+        const described = (fig.getAttribute('aria-describedby') ?? '').split(' ').some((i) => document.getElementById(i)?.textContent.trim());
+        if (!described) bad.push('the response figure has no summary');
+        if (!fig.querySelector('details table tbody tr')) bad.push('the response figure has no table of its numbers');
+        for (const s of document.querySelectorAll('#response .table-scroll, #response .chart-plot, #response pre')) {
+          if (s.tabIndex !== 0 || !s.getAttribute('aria-label')) bad.push(`a scroll region (${s.className || s.tagName}) is not focusable and named`);
+        }
+        return { bad, sw: document.documentElement.scrollWidth, iw: window.innerWidth };
+      });
+      for (const b of out.bad) found.push(`${width} px: ${b}`);
+      if (out.sw > out.iw) found.push(`${width} px: the page is ${out.sw} px wide for ${out.iw}`);
+      await page.locator('#response').scrollIntoViewIfNeeded();
+      await shot(page, `response-${width}`);
+    }
+    check(found.length === 0, `${found.length} problems:\n${found.join('\n')}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {
