@@ -1224,6 +1224,11 @@ const tests = {
     sameStates(mode2, cliResponse(['--preset', 'hover', '--th0', '0.5', '--tol', '1e-10', '--revs', '3', '--init', 'mode:2']), 'mode:2 over 3 revolutions');
     const link = await page.evaluate(() => location.hash);
     check(/[&]rk=3(&|$)/.test(link) && /[&]rn=2(&|$)/.test(link) && !/ri=/.test(link), `the link "${link}" does not hold the response's settings`);
+    // Each response computed keeps its history entry: Back shows the one before, Forward returns.
+    await page.evaluate(() => history.back());
+    await responseOf(page, 'mode:2', 12);
+    await page.evaluate(() => history.forward());
+    check((await responseOf(page, 'mode:2', 3)).states.length === mode2.states.length, 'Forward does not return to 3 revolutions');
     // A vector starts from the state shown; its link opens with the same numbers.
     await page.selectOption('#f-ri', 'vec');
     const vec = await responseOf(page, `vec:${mode2.x0.map((v) => Number(v.toPrecision(6))).join(',')}`, 3);

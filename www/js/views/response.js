@@ -118,6 +118,8 @@ async function compute(ctx, ui, run, shown, force) {
   const s = ctx.store.state;
   const task = { request: shown.request, revs: s.rk, init: initText(s) };
   const key = JSON.stringify(task);
+  // A computation keeps its history entry (shown already or started now).
+  ctx.store.seal();
   if (!force && key === run.key) return;
   if (run.job) run.job.cancel();
   run.key = key;
