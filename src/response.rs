@@ -29,6 +29,8 @@ use std::f64::consts::TAU;
 
 pub const REVS_MIN: usize = 1;
 pub const REVS_MAX: usize = 50;
+/// Revolutions when none are asked for (the page's default too, `rk` in www/js/state.js).
+pub const DEFAULT_REVS: usize = 20;
 /// Samples per revolution of the response.
 pub const SAMPLES_PER_REV: usize = 48;
 /// Largest |component| of a user's initial vector.

@@ -1265,6 +1265,9 @@ const tests = {
     await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status').textContent), null, { timeout: 120_000 });
     const r = JSON.parse(await page.locator('#response-json').textContent());
     check(r.init === 'mode:1' && r.revs === 20, `the old link's response is ${r.init} over ${r.revs} revolutions, mode:1 over 20 expected`);
+    // The page's defaults are the CLI's.
+    const cliDefault = JSON.parse(execFileSync(CLI, ['response', '--preset', 'hover', '--tol', '1e-10', '--json'], { encoding: 'utf8', timeout: 240_000 }));
+    check(cliDefault.init === r.init && cliDefault.revs === r.revs && cliDefault.states.every((v, i) => Math.abs(v - r.states[i]) <= 1e-9), 'the page\'s default response is not the CLI\'s');
     console.log(`      the old link's exponents equal the CLI's to ${d.toExponential(1)}`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();

@@ -91,7 +91,7 @@ export function schema(cat) {
     // Result: the time response (revolutions, the disturbance: a mode or a blade's flap or
     // lag, numbered from 1, or a whole state vector). Added after v=1 links existed: a link
     // without them opens with these defaults and its numbers unchanged.
-    { key: 'rk', kind: 'int', ...RESPONSE_REVS, fallback: () => 20 },
+    { key: 'rk', kind: 'int', ...RESPONSE_REVS, fallback: () => 20 }, // response::DEFAULT_REVS
     { key: 'ri', kind: 'enum', values: RESPONSE_INITS, fallback: () => 'mode' },
     { key: 'rn', kind: 'int', min: 1, max: 4 * cat.blades_max, fallback: () => 1 },
     { key: 'rv', kind: 'nums', max: 4 * cat.blades_max, fallback: () => [] },

@@ -3,7 +3,7 @@
 
 use crate::{bad, ftm_option, next_tok, number, text, unknown, Failure, Tok};
 use floquet_lab::api::FtmRequest;
-use floquet_lab::response::{self, ResponseReport, REVS_MAX, REVS_MIN, SAMPLES_PER_REV};
+use floquet_lab::response::{self, ResponseReport, DEFAULT_REVS, REVS_MAX, REVS_MIN, SAMPLES_PER_REV};
 use floquet_lab::verdict::three_figures;
 
 const USAGE: &str = "\
@@ -12,7 +12,7 @@ floquet-lab response [FTM OPTIONS] [--revs k] [--init S] [--json]
 The response x(2πj + ψ) = Φ(ψ) Φ(2π)^j x(0) to a disturbance over k revolutions, sampled
 48 times a revolution: the FTM, then one pass over one revolution with the same method.
 
-  --revs k      revolutions, 1 to 50 (default 10)
+  --revs k      revolutions, 1 to 50 (default 20, as in the page)
   --init S      the disturbance at ψ = 0 (default mode:1):
                   mode:K   mode K of the FTM report's modes (1 = least damped): the real
                            part of its eigenvector, largest displacement 1
@@ -33,7 +33,7 @@ fn help() -> Result<(), Failure> {
 
 pub(crate) fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     let mut req = FtmRequest::default();
-    let (mut revs, mut init, mut json) = (10usize, "mode:1".to_string(), false);
+    let (mut revs, mut init, mut json) = (DEFAULT_REVS, "mode:1".to_string(), false);
     while let Some(arg) = next_tok(parser)? {
         if ftm_option(&arg, parser, &mut req)? {
             continue;
