@@ -41,6 +41,7 @@ function valid(f, v, state) {
     return true;
   }
   if (f.kind === 'list') return Array.isArray(v);
+  if (f.kind === 'nums') return Array.isArray(v) && v.length <= f.max && v.every(Number.isFinite);
   return true;
 }
 

@@ -94,7 +94,7 @@ export function schema(cat) {
     { key: 'rk', kind: 'int', ...RESPONSE_REVS, fallback: () => 20 }, // response::DEFAULT_REVS
     { key: 'ri', kind: 'enum', values: RESPONSE_INITS, fallback: () => 'mode' },
     { key: 'rn', kind: 'int', min: 1, max: 4 * cat.blades_max, fallback: () => 1 },
-    { key: 'rv', kind: 'nums', max: 4 * cat.blades_max, fallback: () => [] },
+    { key: 'rv', kind: 'nums', max: 4 * cat.blades_max, maxLength: 3000, fallback: () => [] },
   ];
   return fields;
 }
@@ -115,7 +115,8 @@ function parseNumber(text) {
 
 /** Check one raw text against its field; returns the value or throws a FieldError. */
 export function parseField(field, text, state) {
-  if (text.length > MAX_VALUE) throw new FieldError(`its value is longer than ${MAX_VALUE} characters`);
+  const longest = field.maxLength ?? MAX_VALUE;
+  if (text.length > longest) throw new FieldError(`its value is longer than ${longest} characters`);
   switch (field.kind) {
     case 'enum':
       if (!field.values.includes(text)) throw new FieldError(`"${text}" is not one of: ${field.values.join(', ')}`);

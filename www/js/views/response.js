@@ -6,7 +6,7 @@ import { el, fill, fmt } from '../dom.js';
 import { lineChart } from '../charts.js';
 import { withProvenance } from '../export.js';
 import { stateInput, syncInput } from '../fields.js';
-import { RESPONSE_INITS } from '../state.js';
+import { FieldError, RESPONSE_INITS } from '../state.js';
 import { track } from '../progress.js';
 
 const INIT_LABELS = { mode: 'a mode (its eigenvector’s real part)', flap: 'unit flap β = 1 of a blade', lag: 'unit lag ζ = 1 of a blade', vec: 'a state vector of my own' };
@@ -32,7 +32,12 @@ function controls(store, shownX0) {
     const next = { ri: select.value };
     const x0 = shownX0();
     if (select.value === 'vec' && store.state.rv.length === 0 && x0) next.rv = x0.map((v) => Number(v.toPrecision(6)));
-    store.set(next);
+    try {
+      store.set(next);
+    } catch (e) {
+      if (!(e instanceof FieldError)) throw e;
+      store.set({ ri: select.value });
+    }
   });
   const revs = field(store, 'rk', 'Revolutions k (1 to 50)', { inputmode: 'numeric', size: 4 });
   const number = field(store, 'rn', 'Mode number (1 = least damped)', { inputmode: 'numeric', size: 4 });
