@@ -18,9 +18,9 @@ export function initText(s) {
 }
 
 /** A labelled text field bound to a state key, with its own message. */
-function field(store, key, label, attrs) {
+function field(store, key, label, attrs, named = label) {
   const error = el('small', { class: 'field-error', role: 'alert', hidden: true });
-  const input = stateInput(store, key, label, { id: `f-${key}`, error, attrs });
+  const input = stateInput(store, key, named, { id: `f-${key}`, error, attrs });
   const text = el('label', { for: `f-${key}`, text: label });
   return { input, text, box: el('div', { class: 'field' }, text, input, error) };
 }
@@ -40,7 +40,7 @@ function controls(store, shownX0) {
     }
   });
   const revs = field(store, 'rk', 'Revolutions k (1 to 50)', { inputmode: 'numeric', size: 4 });
-  const number = field(store, 'rn', 'Mode number (1 = least damped)', { inputmode: 'numeric', size: 4 });
+  const number = field(store, 'rn', 'Mode number (1 = least damped)', { inputmode: 'numeric', size: 4 }, 'Mode or blade number');
   const vector = field(store, 'rv', 'State vector x(0): β1, ζ1, β1′, ζ1′, β2, … separated by commas', { inputmode: 'decimal', size: 40 });
   const wrap = el('div', { class: 'sweep-controls response-controls' }, revs.box,
     el('div', { class: 'field' }, el('label', { for: 'f-ri', text: 'Disturbance at ψ = 0' }), select), number.box, vector.box);
