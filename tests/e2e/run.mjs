@@ -1413,6 +1413,59 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+
+  async 'the rotor, animated: frames advance from the response without a computation; scrub, frame and exaggeration'({ browser, url }) {
+    // Count every message the page sends its workers: playing must send none.
+    const init = () => {
+      window.posted = 0;
+      const post = Worker.prototype.postMessage;
+      Worker.prototype.postMessage = function counted(...args) { window.posted++; return post.apply(this, args); };
+    };
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=paper-3-blade&rk=6&ri=flap&rn=2', init });
+    check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute');
+    await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status')?.textContent ?? ''), null, { timeout: 120_000 });
+    const canvas = page.locator('#rotor canvas.rotor-canvas');
+    await canvas.waitFor({ state: 'visible', timeout: 30_000 });
+    const frames = async () => Number(await canvas.getAttribute('data-frames'));
+    const sent = await page.evaluate(() => window.posted);
+    const f0 = await frames();
+    await page.click('#rotor-play');
+    await page.waitForFunction((f) => Number(document.querySelector('#rotor canvas').dataset.frames) > f + 20, f0, { timeout: 30_000 });
+    await page.click('#rotor-play');
+    const t = Number(await canvas.getAttribute('data-t'));
+    check(t > 0 && t <= 6, `the animation did not advance in revolutions: t = ${t}`);
+    check(await page.evaluate(() => window.posted) === sent, `playing sent ${await page.evaluate(() => window.posted) - sent} messages to the workers`);
+    // Scrubbing to a revolution draws that revolution; the picture differs between two times
+    // and between the hub and the fixed frame.
+    const pixels = () => canvas.evaluate((c) => { const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data; let h = 0; for (let i = 0; i < d.length; i += 97) h = (h * 31 + d[i]) >>> 0; return h; });
+    await page.locator('#rotor-scrub').fill('0');
+    const at0 = await pixels();
+    await page.locator('#rotor-scrub').fill('2.5');
+    check(Number(await canvas.getAttribute('data-t')) === 2.5 && await pixels() !== at0, 'scrubbing to revolution 2.5 did not redraw');
+    const hub = await pixels();
+    await page.check('#rotor-fixed');
+    check(await pixels() !== hub, 'the fixed frame draws the same picture as the hub frame');
+    // A bad exaggeration is refused and the one in use kept.
+    const ex = await page.locator('#rotor-ex').inputValue();
+    await page.fill('#rotor-ex', '0');
+    await page.locator('#rotor-ex').dispatchEvent('change');
+    check(await page.locator('#rotor-ex').inputValue() === ex, 'an exaggeration of 0 was taken');
+    // The state drawn at a revolution is the response's own sample there (blade 2, flap).
+    const r = JSON.parse(await page.locator('#response-json').textContent());
+    const k = r.revolutions.findIndex((x) => Math.abs(x - 2.5) < 1e-12);
+    const drawn = await page.evaluate(async (t2) => (await import('./js/rotor.js')).stateAt(JSON.parse(document.getElementById('response-json').textContent), t2), 2.5);
+    check(k > 0 && Math.abs(drawn[1].beta - r.states[k * r.n + 4]) < 1e-12, `blade 2's β at revolution 2.5: drawn ${drawn[1].beta}, sampled ${r.states[k * r.n + 4]}`);
+    for (const w of [1366, 390]) {
+      await page.setViewportSize({ width: w, height: w === 390 ? 844 : 768 });
+      await page.waitForFunction((x) => window.innerWidth === x, w, { timeout: 60_000 });
+      await canvas.scrollIntoViewIfNeeded();
+      const sw = await page.evaluate(() => document.documentElement.scrollWidth);
+      check(sw <= w, `the animation makes the page ${sw} px wide at ${w} px`);
+      await shot(page, `rotor-${w}`);
+    }
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {

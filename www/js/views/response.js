@@ -8,6 +8,7 @@ import { withProvenance } from '../export.js';
 import { stateInput, syncInput } from '../fields.js';
 import { FieldError, RESPONSE_INITS } from '../state.js';
 import { track } from '../progress.js';
+import { mountRotor } from '../rotor.js';
 
 const INIT_LABELS = { mode: 'a mode (its eigenvector’s real part)', flap: 'unit flap β = 1 of a blade', lag: 'unit lag ζ = 1 of a blade', vec: 'a state vector of my own' };
 const KEYS = ['rk', 'ri', 'rn', 'rv'];
@@ -102,15 +103,22 @@ function summary(r) {
 
 function render(ui, r) {
   if (ui.chart) ui.chart.destroy();
+  ui.rotor?.destroy();
   const plain = { ...r, states: Array.from(r.states), revolutions: Array.from(r.revolutions) };
   fill(ui.out, el('p', { id: 'response-summary', text: summary(r) }));
   ui.chart = lineChart(ui.out, responseSpec(r));
+  // The same response played on the blades (a mode start plays that mode on its own).
+  const anim = el('section', { class: 'rotor', id: 'rotor', 'aria-labelledby': 'rotor-head' }, el('h4', { id: 'rotor-head', text: 'The rotor, animated' }));
+  ui.out.append(anim);
+  ui.rotor = mountRotor(anim, r);
   ui.out.append(el('details', {}, el('summary', { text: 'The response as JSON (the same as floquet-lab response --json)' }),
     el('pre', { id: 'response-json', tabindex: '0', 'aria-label': 'The response as JSON', text: JSON.stringify(plain) })));
 }
 
 function showFailure(ui, text) {
   if (ui.chart) ui.chart.destroy();
+  ui.rotor?.destroy();
+  ui.rotor = null;
   ui.chart = null;
   fill(ui.out);
   ui.error.textContent = text;
