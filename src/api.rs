@@ -7,6 +7,7 @@
 
 use crate::floquet::{self, Scheme};
 use crate::integrators::{IntegrationError, Method, Options, Stats};
+use crate::model::inflow::{Coupling, InflowKind, InflowModel, InflowSettings, INFLOW_BLADES_MIN};
 use crate::model::orbit::FourierOrbit;
 use crate::model::params::{self, ParamError, RotorParams};
 use crate::model::presets;
@@ -73,6 +74,12 @@ pub struct FtmRequest {
     pub method: Option<String>,
     pub scheme: Option<String>,
     pub eval: Option<String>,
+    /// Inflow coupling: none (default), dynamic, quasi-steady (docs/inflow.md).
+    pub inflow: Option<String>,
+    /// impermeable-disc (default) or pitt-peters.
+    pub inflow_mass: Option<String>,
+    /// v (default) or ha-quang.
+    pub inflow_massflow: Option<String>,
     pub tol: Option<f64>,
     pub steps: Option<u64>,
     /// Initial step of adaptive methods (DHPCG and DRKGS never step above it), in radians
@@ -98,6 +105,7 @@ pub struct FtmConfig {
     pub method: Method,
     pub scheme: Scheme,
     pub eval: EvalMode,
+    pub inflow: InflowSettings,
     /// Tolerance of adaptive methods (rtol = atol = tol).
     pub tol: Option<f64>,
     /// Step count of fixed-step methods (or of adaptive ones run at fixed steps).
@@ -142,6 +150,7 @@ impl FtmConfig {
             method: DEFAULT_METHOD,
             scheme: Scheme::SinglePass,
             eval: EvalMode::Sparse,
+            inflow: p.inflow,
             tol: None,
             steps: None,
             h_init: None,
@@ -176,6 +185,15 @@ impl FtmConfig {
         }
         if let Some(v) = &r.eval {
             c.eval = choice("eval", v)?;
+        }
+        if let Some(v) = &r.inflow {
+            c.inflow.inflow = choice("inflow", v)?;
+        }
+        if let Some(v) = &r.inflow_mass {
+            c.inflow.inflow_mass = choice("inflow_mass", v)?;
+        }
+        if let Some(v) = &r.inflow_massflow {
+            c.inflow.inflow_massflow = choice("inflow_massflow", v)?;
         }
         c.tol = r.tol;
         c.steps = r.steps;
@@ -274,7 +292,36 @@ impl FtmConfig {
         if self.variant == Variant::ClassicFlap && self.trim != TrimMode::Fixed {
             return Err(ApiError::Conflict("the classic-flap variant has no trim: use trim = fixed".into()));
         }
+        self.validate_inflow()?;
         self.params.validate()?;
+        Ok(())
+    }
+
+    /// The combinations the inflow coupling needs (docs/inflow.md).
+    fn validate_inflow(&self) -> Result<(), ApiError> {
+        let kind = self.inflow.inflow;
+        if kind == InflowKind::None {
+            return Ok(());
+        }
+        if self.blades < INFLOW_BLADES_MIN {
+            return Err(ApiError::Conflict(format!(
+                "blades = {} is out of range with inflow = {}: allowed {INFLOW_BLADES_MIN} ≤ blades ≤ {BLADES_MAX} (the three inflow states take the rotor's collective and first cyclic blade motions, which need at least three blades), or inflow = none",
+                self.blades,
+                kind.name()
+            )));
+        }
+        if self.variant == Variant::ClassicFlap {
+            return Err(ApiError::Conflict(format!(
+                "inflow = {} needs the flap-lag equations: variant = exact or small (classic-flap has no trim and no thrust to couple)",
+                kind.name()
+            )));
+        }
+        if self.scheme == Scheme::Block {
+            return Err(ApiError::Conflict(format!(
+                "the block scheme integrates only the blades' diagonal blocks of A(ψ), which is exact only when the blades are uncoupled; with inflow = {} the wake couples every blade to every other, so Φ is not block-diagonal: use scheme = single-pass or n-pass",
+                kind.name()
+            )));
+        }
         Ok(())
     }
 
@@ -313,6 +360,7 @@ impl FtmConfig {
             method: self.method.name(),
             scheme: self.scheme.name(),
             eval: self.eval.name(),
+            inflow: self.inflow,
             tol: if self.method.is_adaptive() && o.fixed_steps.is_none() { Some(self.tol.unwrap_or(DEFAULT_TOL)) } else { None },
             steps: o.fixed_steps,
             params: self.params.to_map(),
@@ -330,6 +378,9 @@ pub struct ConfigSummary {
     pub method: &'static str,
     pub scheme: &'static str,
     pub eval: &'static str,
+    /// inflow, inflow_mass and inflow_massflow.
+    #[serde(flatten)]
+    pub inflow: InflowSettings,
     pub tol: Option<f64>,
     pub steps: Option<u64>,
     pub params: BTreeMap<String, f64>,
@@ -376,7 +427,7 @@ pub struct TrimReport {
 #[derive(Clone, Debug, Serialize)]
 pub struct FtmReport {
     pub config: ConfigSummary,
-    /// N = states per blade × blades.
+    /// N = states per blade × blades (+ 3 inflow states with dynamic inflow).
     pub n: usize,
     /// η = ln Λ / 2π, least damped first, conjugates as (+, −).
     pub exponents: Vec<C64>,
@@ -399,6 +450,8 @@ pub struct FtmReport {
     pub nonzeros: usize,
     /// What the preset is and how it relates to the paper.
     pub note: Option<String>,
+    /// The inflow operator (M, K and the mass flow they came from) with coupled blades.
+    pub inflow: Option<InflowModel>,
 }
 
 /// Trim the blade of a configuration and build its rotor.
@@ -422,7 +475,14 @@ pub fn build_rotor_from(
     let secs = crate::clock::now_seconds() - t0;
     let blade = Blade::new(tr.params(&cfg.params), cfg.variant);
     let orbit: FourierOrbit = tr.orbit.clone();
-    Ok((Rotor::new(blade, orbit, cfg.blades, cfg.eval), tr, secs))
+    let rotor = Rotor::new(blade, orbit, cfg.blades, cfg.eval);
+    if cfg.inflow.inflow == InflowKind::None {
+        return Ok((rotor, tr, secs));
+    }
+    // The inflow perturbation is about the trim's uniform λ and its thrust.
+    let p = &cfg.params;
+    let model = InflowModel::new(cfg.inflow, p.mu, tr.lam, p.sigma * tr.loads.ct_sigma, p.sigma).map_err(ApiError::Conflict)?;
+    Ok((rotor.with_coupling(Coupling::new(model, cfg.blades)), tr, secs))
 }
 
 /// Exponents and multipliers of an FTM, sorted as in the report.
@@ -448,10 +508,10 @@ pub fn run_ftm_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<Ft
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
     let n = ftm.n;
     let (exponents, multipliers) = spectrum(&ftm.phi, n)?;
-    let modes = stability::modes(&ftm.phi, n, &multipliers, rotor.bs, cfg.params.p, cfg.params.wz);
+    let modes = stability::modes(&ftm.phi, n, &multipliers, rotor.bs, rotor.blade_states(), cfg.params.p, cfg.params.wz);
     let (ti, ti_err) = floquet::trace_integral(|psi| rotor.trace(psi));
     let (liouville_error, det_ftm) = stability::liouville_error(&ftm.phi, n, ti);
-    let repeat_error = if cfg.blades > 1 { Some(stability::repeat_error(&ftm.phi, n, cfg.blades, &exponents)?) } else { None };
+    let repeat_error = if cfg.blades > 1 && rotor.coupling().is_none() { Some(stability::repeat_error(&ftm.phi, n, cfg.blades, &exponents)?) } else { None };
     let note = run_note(cfg);
     let ld = tr.loads;
     Ok(FtmReport {
@@ -491,6 +551,7 @@ pub fn run_ftm_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<Ft
         },
         nonzeros: rotor.nonzeros(),
         note,
+        inflow: rotor.coupling().map(|c| c.model.clone()),
     })
 }
 
@@ -523,6 +584,16 @@ fn run_note(cfg: &FtmConfig) -> Option<String> {
     if cfg.trim != p.trim {
         changed.push(format!("trim = {}", cfg.trim.name()));
     }
+    let (a, b) = (cfg.inflow, p.inflow);
+    for (name, differs, value) in [
+        ("inflow", a.inflow != b.inflow, a.inflow.name()),
+        ("inflow_mass", a.inflow_mass != b.inflow_mass, a.inflow_mass.name()),
+        ("inflow_massflow", a.inflow_massflow != b.inflow_massflow, a.inflow_massflow.name()),
+    ] {
+        if differs {
+            changed.push(format!("{name} = {value}"));
+        }
+    }
     for d in params::PARAMS {
         let (a, b) = (cfg.params.get(d.name).unwrap(), p.params.get(d.name).unwrap());
         if a != b {
@@ -545,6 +616,8 @@ pub fn run_request(req: &FtmRequest) -> Result<FtmReport, ApiError> {
 #[derive(Clone, Debug, Serialize)]
 pub struct Catalogue {
     pub params: Vec<params::ParamDef>,
+    /// The parameters chosen by name (inflow, inflow_mass, inflow_massflow).
+    pub choices: Vec<params::ChoiceDef>,
     pub presets: Vec<presets::Preset>,
     pub methods: Vec<crate::integrators::MethodInfo>,
     pub variants: Vec<&'static str>,
@@ -585,6 +658,7 @@ pub const FIGURES_MAX: u32 = 12;
 pub fn catalogue() -> Catalogue {
     Catalogue {
         params: params::PARAMS.to_vec(),
+        choices: params::choices(),
         presets: presets::all(),
         methods: Method::ALL.iter().map(|m| m.info()).collect(),
         variants: Variant::ALL.iter().map(|v| v.1).collect(),

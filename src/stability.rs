@@ -95,6 +95,8 @@ pub struct Mode {
     pub dof: &'static str,
     /// Share of the eigenvector's squared magnitude in flap states.
     pub flap_share: f64,
+    /// Share in the inflow states (0 without dynamic inflow).
+    pub inflow_share: f64,
     /// True for a complex-conjugate pair, false for a real multiplier.
     pub pair: bool,
     pub multiplier: C64,
@@ -119,9 +121,10 @@ fn eigenvector(phi: &DMatrix<f64>, l: Complex<f64>) -> Option<DVector<Complex<f6
     Some(v)
 }
 
-/// Modes of an FTM for blades with `bs` states each ([β, ζ, β′, ζ′] or [β, β′]), and
-/// nominal frequencies p (flap) and ωζ (lag).
-pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, p: f64, wz: f64) -> Vec<Mode> {
+/// Modes of an FTM for blades with `bs` states each ([β, ζ, β′, ζ′] or [β, β′]), the
+/// states from `blade_states` on being inflow states, and nominal frequencies p (flap) and
+/// ωζ (lag).
+pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usize, p: f64, wz: f64) -> Vec<Mode> {
     let m = DMatrix::from_row_slice(n, n, phi);
     let mut out = Vec::new();
     for &l in mults {
@@ -129,26 +132,39 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, p: f64, wz: f64) -
             continue;
         }
         let Ok(eta) = exponent(l) else { continue };
-        let flap_share = if bs == 2 {
-            1.0
+        let (flap_share, inflow_share) = if bs == 2 {
+            (1.0, 0.0)
         } else {
             match eigenvector(&m, l.c()) {
                 Some(v) => {
-                    let (mut f, mut t) = (0.0, 0.0);
+                    let (mut f, mut t, mut nu) = (0.0, 0.0, 0.0);
                     for i in 0..n {
                         let w = v[i].norm_sqr();
                         t += w;
-                        if i % 4 == 0 || i % 4 == 2 {
+                        if i >= blade_states {
+                            nu += w;
+                        } else if i % 4 == 0 || i % 4 == 2 {
                             f += w;
                         }
                     }
-                    if t > 0.0 { f / t } else { 0.5 }
+                    if t > 0.0 { (f / t, nu / t) } else { (0.5, 0.0) }
                 }
-                None => 0.5,
+                None => (0.5, 0.0),
             }
         };
-        let dof = if flap_share >= 0.5 { "flap" } else { "lag" };
-        let nominal = if dof == "flap" { p } else { wz };
+        let dof = if inflow_share > 0.5 {
+            "inflow"
+        } else if flap_share >= 0.5 - inflow_share / 2.0 {
+            "flap"
+        } else {
+            "lag"
+        };
+        // An inflow mode has no rotating natural frequency: its principal frequency stands.
+        let nominal = match dof {
+            "flap" => p,
+            "lag" => wz,
+            _ => eta.im.abs(),
+        };
         let b = eta.im.abs();
         let mut best = b;
         for k in 0..=8 {
@@ -166,6 +182,7 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, p: f64, wz: f64) -
             damping_ratio: if mag > 0.0 { -eta.re / mag } else { 0.0 },
             dof,
             flap_share,
+            inflow_share,
             pair: l.im > 0.0,
             multiplier: l,
         });

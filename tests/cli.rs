@@ -57,6 +57,11 @@ fn bad_input_exits_2_and_names_the_field_value_and_range() {
         (&["ftm", "--mu"], &["--mu", "value"]),
         (&["ftm", "--method", "rk4", "--tol", "1e-6"], &["tol", "steps"]),
         (&["frobnicate"], &["frobnicate"]),
+        (&["ftm", "--inflow", "wake"], &["inflow", "wake", "dynamic", "quasi-steady"]),
+        (&["ftm", "--preset", "paper-fitted", "--blades", "2", "--inflow", "dynamic"], &["blades = 2", "3 ≤ blades ≤ 32"]),
+        (&["ftm", "--preset", "inflow-3-blade-hover", "--scheme", "block"], &["block scheme", "uncoupled"]),
+        (&["ftm", "--inflow-mass", "heavy"], &["inflow_mass", "impermeable-disc", "pitt-peters"]),
+        (&["ftm", "--inflow-massflow", "u"], &["inflow_massflow", "ha-quang"]),
     ];
     for (args, words) in cases {
         let (code, out, err) = cli(args);
@@ -81,7 +86,7 @@ fn listings_work() {
     let (code, out, _) = cli(&["presets", "--json"]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v.as_array().unwrap().len(), 9);
+    assert_eq!(v.as_array().unwrap().len(), 14, "nine presets of the paper's rotor and five coupled by inflow");
 }
 
 #[test]
@@ -194,4 +199,28 @@ fn an_option_the_method_does_not_read_is_refused_by_name() {
     let (code, out, _) = cli(&["methods"]);
     assert_eq!(code, 0);
     assert!(out.contains("reads: atol, h_init, h_max, fixed_steps, weights"), "{out}");
+}
+
+/// A coupled preset with `--inflow dynamic` gives the reference case's exponents
+/// (tests/data/inflow_cases.json, case mu0.3_n4) and reports its inflow operator.
+#[test]
+fn coupled_preset_runs_with_dynamic_inflow() {
+    let (code, out, err) = cli(&["ftm", "--preset", "inflow-4-blade-mu0.3", "--inflow", "dynamic", "--method", "dop853", "--tol", "1e-12", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["n"], 19);
+    assert_eq!(v["config"]["inflow"], "dynamic");
+    assert_eq!(v["config"]["inflow_massflow"], "v");
+    assert_eq!(v["nonzeros"], 121);
+    let e = v["exponents"].as_array().unwrap();
+    let (re, im) = (e[0]["re"].as_f64().unwrap(), e[0]["im"].as_f64().unwrap());
+    assert!((re + 0.001531340673091).abs() < 1e-10 && (im - 0.4002438756371).abs() < 1e-10, "{:?}", e[0]);
+    assert!((v["inflow"]["v"].as_f64().unwrap() - 0.30339812452665677).abs() < 1e-12);
+    let (code, out, _) = cli(&["ftm", "--preset", "inflow-3-blade-hover", "--inflow", "quasi-steady", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["n"], 12);
+    let (code, out, _) = cli(&["params"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("inflow-massflow") && out.contains("impermeable-disc | pitt-peters"), "{out}");
 }

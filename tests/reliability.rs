@@ -21,6 +21,11 @@ fn word() -> impl Strategy<Value = String> {
         Just("full".to_string()),
         Just("exact".to_string()),
         Just("moment-propulsive".to_string()),
+        Just("dynamic".to_string()),
+        Just("quasi-steady".to_string()),
+        Just("pitt-peters".to_string()),
+        Just("ha-quang".to_string()),
+        Just("inflow-3-blade-hover".to_string()),
         "[a-zA-Z0-9_\\-]{0,12}",
         ".{0,40}",
     ]
@@ -59,8 +64,9 @@ fn request() -> impl Strategy<Value = FtmRequest> {
         proptest::option::of(any::<u64>()),
         proptest::collection::btree_map(param_name(), number(), 0..6),
         (proptest::option::of(any::<u64>()), proptest::option::of(any::<u64>()), proptest::option::of(number())),
+        (proptest::option::of(word()), proptest::option::of(word()), proptest::option::of(word())),
     )
-        .prop_map(|(preset, blades, variant, trim, method, scheme, eval, tol, steps, params, (ms, me, bs))| FtmRequest {
+        .prop_map(|(preset, blades, variant, trim, method, scheme, eval, tol, steps, params, (ms, me, bs), (inflow, inflow_mass, inflow_massflow))| FtmRequest {
             preset,
             blades,
             variant,
@@ -68,6 +74,9 @@ fn request() -> impl Strategy<Value = FtmRequest> {
             method,
             scheme,
             eval,
+            inflow,
+            inflow_mass,
+            inflow_massflow,
             tol,
             steps,
             h_init: None,

@@ -5,7 +5,7 @@
 //! [`Scalar`]; evaluated on dual numbers they give the exact Jacobian ∂F/∂y, which is the
 //! perturbation matrix A(ψ) along the trim orbit (§2.6).
 
-use super::dual::{Scalar, D4};
+use super::dual::{Scalar, D4, D7};
 use super::params::RotorParams;
 use serde::Serialize;
 
@@ -61,6 +61,7 @@ pub struct Blade {
 }
 
 /// The kinematic quantities of §2.1 and the radial integrals of §2.3.
+#[derive(Clone, Copy)]
 struct Aero<S> {
     t1: S,
     t0: S,
@@ -149,9 +150,16 @@ impl Blade {
     /// (β″, ζ″) of the nonlinear equations (§2.4, §2.8). Not for the classic variant.
     #[inline]
     pub fn accelerations<S: Scalar>(&self, psi: f64, y: &[S; 4]) -> (S, S) {
+        self.dynamics(y, &self.kinematics(psi, y)).0
+    }
+
+    /// (β″, ζ″) for the kinematics `aero` (which may carry an inflow perturbation), and
+    /// the flap-moment integral Fβ that the hub moments of docs/inflow.md §3 reuse.
+    #[inline]
+    fn dynamics<S: Scalar>(&self, y: &[S; 4], aero: &Aero<S>) -> ((S, S), S) {
         let p = &self.p;
         let [beta, zeta, dbeta, dzeta] = *y;
-        let Aero { t1, t0, p1, p0, theta, sb, cb } = self.kinematics(psi, y);
+        let Aero { t1, t0, p1, p0, theta, sb, cb } = *aero;
         let s2 = t1 * t1 * 0.25 + t0 * t1 * (2.0 / 3.0) + t0 * t0 * 0.5;
         let s2t = t1 * t1 * 0.2 + t0 * t1 * 0.5 + t0 * t0 * (1.0 / 3.0);
         let s11 = p1 * t1 * 0.25 + (p1 * t0 + p0 * t1) * (1.0 / 3.0) + p0 * t0 * 0.5;
@@ -165,15 +173,50 @@ impl Blade {
             Variant::Small => {
                 let ddb = f_beta * half_g - beta + beta * dzeta * 2.0 - fs_b;
                 let ddz = f_zeta * half_g - beta * dbeta * 2.0 - fs_z - dzeta * p.cs;
-                (ddb, ddz)
+                ((ddb, ddz), f_beta)
             }
             _ => {
                 let w = S::cst(1.0) - dzeta;
                 let ddb = f_beta * half_g - w * w * sb * cb - fs_b;
                 let num = cb * f_zeta * half_g - w * dbeta * sb * cb * 2.0 - fs_z - dzeta * p.cs;
-                (ddb, num / (cb * cb))
+                ((ddb, num / (cb * cb)), f_beta)
             }
         }
+    }
+
+    /// The blade under an inflow perturbation ν = (ν0, νs, νc) (docs/inflow.md §2, §3):
+    /// (β″, ζ″) and the blade's thrust and hub-moment integrands (τ_T, τ_s, τ_c), without
+    /// the factor σ/n. δλ = ν0 + r (νs sin φ + νc cos φ) is resolved normal to the blade like
+    /// λ, at the section's place in the disc (exact variant: r = x cos β, φ = ψ − ζ; small:
+    /// the textbook r = x, φ = ψ). On [`D7`] it gives the coupled rotor's new rows and columns.
+    #[inline]
+    pub fn inflow_response<S: Scalar>(&self, psi: f64, y: &[S; 4], nu: &[S; 3]) -> ((S, S), [S; 3]) {
+        let mut aero = self.kinematics(psi, y);
+        let (w_t, w_m, (sphi, cphi)) = match self.variant {
+            Variant::Small => (S::cst(1.0), S::cst(1.0), (S::cst(psi.sin()), S::cst(psi.cos()))),
+            _ => (aero.cb, aero.cb * aero.cb, (-y[1] + psi).sin_cos()),
+        };
+        aero.p0 = aero.p0 + nu[0] * w_t;
+        aero.p1 = aero.p1 + (nu[1] * sphi + nu[2] * cphi) * w_m;
+        let (acc, f_beta) = self.dynamics(y, &aero);
+        let Aero { t1, t0, p1, p0, theta, .. } = aero;
+        let i_t2 = t1 * t1 * (1.0 / 3.0) + t0 * t1 + t0 * t0;
+        let i_pt = p1 * t1 * (1.0 / 3.0) + (p1 * t0 + p0 * t1) * 0.5 + p0 * t0;
+        let s2 = t1 * t1 * 0.25 + t0 * t1 * (2.0 / 3.0) + t0 * t0 * 0.5;
+        let z = theta * i_t2 + s2 * self.p.thtw - i_pt * self.k;
+        let half_a = 0.5 * self.p.a;
+        let moment = w_m * f_beta * half_a;
+        (acc, [w_t * z * half_a, moment * sphi, moment * cphi])
+    }
+
+    /// At the state y (and ν = 0): ∂(β″, ζ″)/∂(y, ν) and ∂(τ_T, τ_s, τ_c)/∂(y, ν), columns
+    /// (β, ζ, β′, ζ′, ν0, νs, νc), by dual numbers.
+    #[inline]
+    pub fn coupled_jacobian(&self, psi: f64, y: &[f64; 4]) -> ([[f64; 7]; 2], [[f64; 7]; 3]) {
+        let yd: [D7; 4] = std::array::from_fn(|i| D7::var(y[i], i));
+        let nu: [D7; 3] = std::array::from_fn(|i| D7::var(0.0, 4 + i));
+        let ((ddb, ddz), tau) = self.inflow_response(psi, &yd, &nu);
+        ([ddb.d, ddz.d], [tau[0].d, tau[1].d, tau[2].d])
     }
 
     /// The classic flap equation β″ + C(ψ) β′ + K(ψ) β = 0 (§2.7): returns (C, K).

@@ -49,113 +49,103 @@ impl Scalar for f64 {
     }
 }
 
-/// A value with its gradient with respect to four independent variables.
+/// A value with its gradient with respect to K independent variables: four for the blade
+/// states, seven when the three inflow states join them (docs/inflow.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct D4 {
+pub struct Dual<const K: usize> {
     pub v: f64,
-    pub d: [f64; 4],
+    pub d: [f64; K],
 }
 
-impl D4 {
+/// The blade's own Jacobian: the four states y = [β, ζ, β′, ζ′].
+pub type D4 = Dual<4>;
+/// Blade states and the inflow states ν = (ν0, νs, νc).
+pub type D7 = Dual<7>;
+
+impl<const K: usize> Dual<K> {
     /// The k-th independent variable with value v.
-    pub fn var(v: f64, k: usize) -> D4 {
-        let mut d = [0.0; 4];
+    pub fn var(v: f64, k: usize) -> Self {
+        let mut d = [0.0; K];
         d[k] = 1.0;
-        D4 { v, d }
+        Dual { v, d }
     }
     #[inline]
-    fn map(self, v: f64, dv: f64) -> D4 {
-        D4 { v, d: [self.d[0] * dv, self.d[1] * dv, self.d[2] * dv, self.d[3] * dv] }
+    fn map(self, v: f64, dv: f64) -> Self {
+        Dual { v, d: std::array::from_fn(|i| self.d[i] * dv) }
     }
 }
 
-impl Add for D4 {
-    type Output = D4;
+impl<const K: usize> Add for Dual<K> {
+    type Output = Self;
     #[inline]
-    fn add(self, o: D4) -> D4 {
-        D4 { v: self.v + o.v, d: [self.d[0] + o.d[0], self.d[1] + o.d[1], self.d[2] + o.d[2], self.d[3] + o.d[3]] }
+    fn add(self, o: Self) -> Self {
+        Dual { v: self.v + o.v, d: std::array::from_fn(|i| self.d[i] + o.d[i]) }
     }
 }
-impl Sub for D4 {
-    type Output = D4;
+impl<const K: usize> Sub for Dual<K> {
+    type Output = Self;
     #[inline]
-    fn sub(self, o: D4) -> D4 {
-        D4 { v: self.v - o.v, d: [self.d[0] - o.d[0], self.d[1] - o.d[1], self.d[2] - o.d[2], self.d[3] - o.d[3]] }
+    fn sub(self, o: Self) -> Self {
+        Dual { v: self.v - o.v, d: std::array::from_fn(|i| self.d[i] - o.d[i]) }
     }
 }
-impl Mul for D4 {
-    type Output = D4;
+impl<const K: usize> Mul for Dual<K> {
+    type Output = Self;
     #[inline]
-    fn mul(self, o: D4) -> D4 {
+    fn mul(self, o: Self) -> Self {
         let (a, b) = (self.v, o.v);
-        D4 {
-            v: a * b,
-            d: [
-                self.d[0] * b + a * o.d[0],
-                self.d[1] * b + a * o.d[1],
-                self.d[2] * b + a * o.d[2],
-                self.d[3] * b + a * o.d[3],
-            ],
-        }
+        Dual { v: a * b, d: std::array::from_fn(|i| self.d[i] * b + a * o.d[i]) }
     }
 }
-impl Div for D4 {
-    type Output = D4;
+impl<const K: usize> Div for Dual<K> {
+    type Output = Self;
     #[inline]
-    fn div(self, o: D4) -> D4 {
+    fn div(self, o: Self) -> Self {
         let inv = 1.0 / o.v;
         let q = self.v * inv;
-        D4 {
-            v: q,
-            d: [
-                (self.d[0] - q * o.d[0]) * inv,
-                (self.d[1] - q * o.d[1]) * inv,
-                (self.d[2] - q * o.d[2]) * inv,
-                (self.d[3] - q * o.d[3]) * inv,
-            ],
-        }
+        Dual { v: q, d: std::array::from_fn(|i| (self.d[i] - q * o.d[i]) * inv) }
     }
 }
-impl Neg for D4 {
-    type Output = D4;
+impl<const K: usize> Neg for Dual<K> {
+    type Output = Self;
     #[inline]
-    fn neg(self) -> D4 {
-        D4 { v: -self.v, d: [-self.d[0], -self.d[1], -self.d[2], -self.d[3]] }
+    fn neg(self) -> Self {
+        Dual { v: -self.v, d: std::array::from_fn(|i| -self.d[i]) }
     }
 }
-impl Add<f64> for D4 {
-    type Output = D4;
+impl<const K: usize> Add<f64> for Dual<K> {
+    type Output = Self;
     #[inline]
-    fn add(self, o: f64) -> D4 {
-        D4 { v: self.v + o, d: self.d }
+    fn add(self, o: f64) -> Self {
+        Dual { v: self.v + o, d: self.d }
     }
 }
-impl Sub<f64> for D4 {
-    type Output = D4;
+impl<const K: usize> Sub<f64> for Dual<K> {
+    type Output = Self;
     #[inline]
-    fn sub(self, o: f64) -> D4 {
-        D4 { v: self.v - o, d: self.d }
+    fn sub(self, o: f64) -> Self {
+        Dual { v: self.v - o, d: self.d }
     }
 }
-impl Mul<f64> for D4 {
-    type Output = D4;
+impl<const K: usize> Mul<f64> for Dual<K> {
+    type Output = Self;
     #[inline]
-    fn mul(self, o: f64) -> D4 {
+    fn mul(self, o: f64) -> Self {
         self.map(self.v * o, o)
     }
 }
-impl Div<f64> for D4 {
-    type Output = D4;
+impl<const K: usize> Div<f64> for Dual<K> {
+    type Output = Self;
     #[inline]
-    fn div(self, o: f64) -> D4 {
+    fn div(self, o: f64) -> Self {
         self.map(self.v / o, 1.0 / o)
     }
 }
 
-impl Scalar for D4 {
+impl<const K: usize> Scalar for Dual<K> {
     #[inline]
     fn cst(v: f64) -> Self {
-        D4 { v, d: [0.0; 4] }
+        Dual { v, d: [0.0; K] }
     }
     #[inline]
     fn sin(self) -> Self {

@@ -3,6 +3,7 @@
 
 pub mod blade;
 pub mod dual;
+pub mod inflow;
 pub mod orbit;
 pub mod params;
 pub mod presets;

@@ -1,6 +1,7 @@
 //! Named configurations, defined once for the CLI, the wasm API and the page.
 
 use super::blade::Variant;
+use super::inflow::{InflowKind, InflowMass, InflowMassflow, InflowSettings};
 use super::params::RotorParams;
 use super::trim::TrimMode;
 use serde::Serialize;
@@ -16,6 +17,9 @@ pub struct Preset {
     pub variant: Variant,
     pub trim: TrimMode,
     pub params: RotorParams,
+    /// inflow, inflow_mass, inflow_massflow (none for the paper's uncoupled rotors).
+    #[serde(flatten)]
+    pub inflow: InflowSettings,
 }
 
 fn nearest() -> RotorParams {
@@ -41,6 +45,7 @@ pub fn all() -> Vec<Preset> {
             variant: Variant::Exact,
             trim: TrimMode::Fixed,
             params: nearest(),
+            inflow: InflowSettings::default(),
         },
         Preset {
             name: "paper-fitted",
@@ -50,6 +55,7 @@ pub fn all() -> Vec<Preset> {
             variant: Variant::Exact,
             trim: TrimMode::Fixed,
             params: fitted(),
+            inflow: InflowSettings::default(),
         },
         Preset {
             name: "hover",
@@ -59,6 +65,7 @@ pub fn all() -> Vec<Preset> {
             variant: Variant::Exact,
             trim: TrimMode::Fixed,
             params: RotorParams { mu: 0.0, ..nearest() },
+            inflow: InflowSettings::default(),
         },
         Preset {
             name: "propulsive-trim",
@@ -68,6 +75,7 @@ pub fn all() -> Vec<Preset> {
             variant: Variant::Exact,
             trim: TrimMode::MomentPropulsive,
             params: RotorParams { mu: 0.2, ..nearest() },
+            inflow: InflowSettings::default(),
         },
         Preset {
             name: "classic-flap",
@@ -77,6 +85,7 @@ pub fn all() -> Vec<Preset> {
             variant: Variant::ClassicFlap,
             trim: TrimMode::Fixed,
             params: nearest(),
+            inflow: InflowSettings::default(),
         },
     ];
     for n in [1usize, 3, 4, 5] {
@@ -98,9 +107,43 @@ pub fn all() -> Vec<Preset> {
             variant: Variant::Exact,
             trim: TrimMode::Fixed,
             params: fitted(),
+            inflow: InflowSettings::default(),
         });
     }
+    v.extend(coupled());
     v
+}
+
+/// The rotors of the reference cases of docs/inflow.md (tests/data/inflow_cases.json):
+/// moment and propulsive trim (C_T/σ = 0.1, σ = 0.05, f = 0.01), γ = 5, p = 1.15,
+/// ωζ = 1.4, exact equations, blades coupled by dynamic inflow.
+fn coupled() -> Vec<Preset> {
+    let dynamic = InflowSettings { inflow: InflowKind::Dynamic, ..InflowSettings::default() };
+    let haquang =
+        InflowSettings { inflow: InflowKind::Dynamic, inflow_mass: InflowMass::PittPeters, inflow_massflow: InflowMassflow::HaQuang };
+    let case = |name, title, blades, mu, inflow| Preset {
+        name,
+        title,
+        note: "Blades coupled by 3-state Pitt-Peters dynamic inflow about the uniform-inflow trim (docs/inflow.md); the exponents are those of the reference case of the same rotor in tests/data/inflow_cases.json.",
+        blades,
+        variant: Variant::Exact,
+        trim: TrimMode::MomentPropulsive,
+        params: RotorParams { mu, ..nearest() },
+        inflow,
+    };
+    vec![
+        case("inflow-3-blade-hover", "Three blades coupled by dynamic inflow, hover (N = 15)", 3, 0.0, dynamic),
+        case("inflow-4-blade-hover", "Four blades coupled by dynamic inflow, hover (N = 19)", 4, 0.0, dynamic),
+        case("inflow-3-blade-mu0.2", "Three blades coupled by dynamic inflow, μ = 0.2 (N = 15)", 3, 0.2, dynamic),
+        case("inflow-4-blade-mu0.3", "Four blades coupled by dynamic inflow, μ = 0.3 (N = 19)", 4, 0.3, dynamic),
+        case(
+            "inflow-3-blade-mu0.3-haquang",
+            "Three blades, dynamic inflow with Peters-HaQuang mass flow and m0 = 128/(75π), μ = 0.3 (N = 15)",
+            3,
+            0.3,
+            haquang,
+        ),
+    ]
 }
 
 /// Look a preset up by name.

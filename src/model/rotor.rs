@@ -19,6 +19,7 @@
 //!   into its coefficients.
 
 use super::blade::{Blade, Variant};
+use super::inflow::Coupling;
 use super::orbit::FourierOrbit;
 use crate::integrators::LinearOde;
 use serde::Serialize;
@@ -201,6 +202,8 @@ pub struct Rotor {
     shifted: Vec<Coefficients>,
     /// Work table of (cos jψ, sin jψ).
     trig: Vec<(f64, f64)>,
+    /// Blades coupled by the inflow (docs/inflow.md): the border of the arrowhead.
+    coupling: Option<Box<Coupling>>,
 }
 
 impl Rotor {
@@ -233,7 +236,31 @@ impl Rotor {
             series: None,
             shifted: Vec::new(),
             trig: Vec::new(),
+            coupling: None,
         }
+    }
+
+    /// The rotor with its blades coupled by `c` (for c.blades() = self.blades; the
+    /// variant has 4 states per blade).
+    pub fn with_coupling(mut self, c: Coupling) -> Rotor {
+        self.coupling = Some(Box::new(c));
+        self.set_mode(self.mode);
+        self
+    }
+
+    /// The inflow coupling, if any.
+    pub fn coupling(&self) -> Option<&Coupling> {
+        self.coupling.as_deref()
+    }
+
+    /// The inflow coupling, to change its model (the checks scale M or the border).
+    pub fn coupling_mut(&mut self) -> Option<&mut Coupling> {
+        self.coupling.as_deref_mut()
+    }
+
+    /// States of the blades alone (N without the inflow states).
+    pub fn blade_states(&self) -> usize {
+        self.bs * self.blades
     }
 
     fn install_series(&mut self, series: Option<ASeries>) {
@@ -278,7 +305,7 @@ impl Rotor {
     /// Switch between full and sparse evaluation (the trim and orbit stay).
     pub fn set_mode(&mut self, mode: EvalMode) {
         self.mode = mode;
-        let n = self.bs * self.blades;
+        let n = self.dim();
         self.dense = if mode == EvalMode::Full { vec![0.0; n * n] } else { Vec::new() };
     }
 
@@ -287,11 +314,17 @@ impl Rotor {
         let mut r = Rotor::new_dual(self.blade.clone(), self.orbit.clone(), blades, self.mode);
         r.install_series(self.series.clone());
         r.a_eval = if r.series.is_some() { self.a_eval } else { AEval::Dual };
-        r
+        match &self.coupling {
+            Some(c) => r.with_coupling(c.with_blades(blades)),
+            None => r,
+        }
     }
 
     /// Nonzeros of A: 10 per 4-state block, 3 per 2-state block.
     pub fn nonzeros(&self) -> usize {
+        if let Some(c) = &self.coupling {
+            return c.nonzeros();
+        }
         self.blades * (self.bs / 2 + (self.bs / 2) * self.bs)
     }
 
@@ -314,6 +347,11 @@ impl Rotor {
     /// when A is evaluated from it, so that Liouville's identity checks the A that was
     /// integrated.
     pub fn trace(&self, psi: f64) -> f64 {
+        let border = self.coupling.as_ref().map_or(0.0, |c| c.trace(&self.blade, &self.orbit, psi));
+        border + self.blade_trace(psi)
+    }
+
+    fn blade_trace(&self, psi: f64) -> f64 {
         if self.a_eval == AEval::Fourier {
             let (s1, c1) = psi.sin_cos();
             return self
@@ -341,9 +379,31 @@ impl Rotor {
     }
 }
 
+impl Rotor {
+    /// The blade blocks (and the coupling's border) of the dense A into `out`, whose other
+    /// entries are zero.
+    fn fill_blocks(&self, out: &mut [f64]) {
+        let n = self.dim();
+        let bs = self.bs;
+        let h = bs / 2;
+        for k in 0..self.blades {
+            let o = k * bs;
+            for i in 0..h {
+                out[(o + i) * n + o + h + i] = 1.0;
+                for c in 0..bs {
+                    out[(o + h + i) * n + o + c] = self.rows[k][i][c];
+                }
+            }
+        }
+        if let Some(c) = &self.coupling {
+            c.fill_dense(out, n);
+        }
+    }
+}
+
 impl LinearOde for Rotor {
     fn dim(&self) -> usize {
-        self.bs * self.blades
+        self.bs * self.blades + self.coupling.as_ref().map_or(0, |c| c.states())
     }
 
     fn eval_a(&mut self, t: f64) {
@@ -360,19 +420,13 @@ impl LinearOde for Rotor {
                 self.rows[k] = self.block_rows(t + TAU * k as f64 / self.blades as f64);
             }
         }
+        if let Some(c) = self.coupling.as_deref_mut() {
+            c.eval(&self.blade, &self.orbit, t);
+        }
         if self.mode == EvalMode::Full {
-            let n = self.dim();
-            let bs = self.bs;
-            let h = bs / 2;
-            for k in 0..self.blades {
-                let o = k * bs;
-                for i in 0..h {
-                    self.dense[(o + i) * n + o + h + i] = 1.0;
-                    for c in 0..bs {
-                        self.dense[(o + h + i) * n + o + c] = self.rows[k][i][c];
-                    }
-                }
-            }
+            let mut dense = std::mem::take(&mut self.dense);
+            self.fill_blocks(&mut dense);
+            self.dense = dense;
         }
     }
 
@@ -415,6 +469,9 @@ impl LinearOde for Rotor {
                         }
                     }
                 }
+                if let Some(c) = &self.coupling {
+                    c.apply(x, y, m);
+                }
             }
         }
     }
@@ -422,25 +479,15 @@ impl LinearOde for Rotor {
     fn dense_a(&self, out: &mut [f64]) {
         let n = self.dim();
         out[..n * n].fill(0.0);
-        let bs = self.bs;
-        let h = bs / 2;
-        for k in 0..self.blades {
-            let o = k * bs;
-            for i in 0..h {
-                out[(o + i) * n + o + h + i] = 1.0;
-                for c in 0..bs {
-                    out[(o + h + i) * n + o + c] = self.rows[k][i][c];
-                }
-            }
-        }
+        self.fill_blocks(out);
     }
 
     fn a_evaluations(&self) -> u64 {
         self.count
     }
 
-    /// The blades are uncoupled: A is block-diagonal with one block per blade.
+    /// Uncoupled blades: A is block-diagonal with one block per blade.
     fn block_size(&self) -> Option<usize> {
-        Some(self.bs)
+        if self.coupling.is_some() { None } else { Some(self.bs) }
     }
 }

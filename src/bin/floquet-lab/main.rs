@@ -29,7 +29,9 @@ USAGE:
 
 FTM OPTIONS:
   --preset P          paper-nearest (default), paper-fitted, hover, propulsive-trim,
-                      classic-flap, paper-1-blade, paper-3-blade, paper-4-blade, paper-5-blade
+                      classic-flap, paper-1-blade, paper-3-blade, paper-4-blade, paper-5-blade,
+                      inflow-3-blade-hover, inflow-4-blade-hover, inflow-3-blade-mu0.2,
+                      inflow-4-blade-mu0.3, inflow-3-blade-mu0.3-haquang
   --blades n          number of blades, 1 to 32
   --variant V         exact | small | classic-flap
   --trim T            fixed | thrust | moment-propulsive
@@ -37,6 +39,10 @@ FTM OPTIONS:
   --scheme S          single-pass (default) | n-pass | block (single pass over the diagonal
                       blocks only: the blades are uncoupled)
   --eval E            sparse (default) | full
+  --inflow I          none (default) | dynamic | quasi-steady: blades coupled by 3-state
+                      Pitt-Peters inflow (3 blades or more; docs/inflow.md)
+  --inflow-mass M     impermeable-disc (default, m0 = 8/(3π)) | pitt-peters (128/(75π))
+  --inflow-massflow F v (default, one V) | ha-quang (diag(V_T, V, V))
   --tol T             tolerance of adaptive methods, 1e-14 to 1; default 1e-8 (it sets the
                       tolerances the method reads: `floquet-lab methods` lists them)
   --steps K           step count of fixed-step methods (default 200), or fixed steps for adaptive ones
@@ -162,6 +168,15 @@ pub(crate) fn ftm_option(arg: &Tok, parser: &mut lexopt::Parser, req: &mut FtmRe
         "max-evaluations" => req.max_evaluations = Some(number(parser, "max-evaluations")?),
         "budget-seconds" => req.budget_seconds = Some(number(parser, "budget-seconds")?),
         other => {
+            if let Some(def) = params::find_choice(other) {
+                let v = Some(text(parser, other)?);
+                match def.name {
+                    "inflow" => req.inflow = v,
+                    "inflow_mass" => req.inflow_mass = v,
+                    _ => req.inflow_massflow = v,
+                }
+                return Ok(true);
+            }
             let Some(def) = params::find(other) else { return Ok(false) };
             let v: f64 = number(parser, other)?;
             req.params.insert(def.name.to_string(), v);
@@ -259,6 +274,9 @@ fn listing(parser: &mut lexopt::Parser, what: List) -> Result<(), Failure> {
                         d.name, d.long, d.unit, d.default, d.min, d.max, d.meaning
                     );
                 }
+                for d in params::choices() {
+                    println!("{:<16} {:<20} default {:<17} {}: {}", d.name, d.long, d.default, d.values.join(" | "), d.meaning);
+                }
             }
         }
     }
@@ -281,6 +299,18 @@ fn print_table(r: &FtmReport) {
         _ => String::new(),
     };
     println!("method: {} ({}), {}, {}", c.method, setting, c.scheme, c.eval);
+    if let Some(m) = &r.inflow {
+        println!(
+            "inflow: {} ({}, mass flow {}): V_T {:.6}  V {:.6}  χ {:.6}  m0 {:.6}",
+            c.inflow.inflow.name(),
+            c.inflow.inflow_mass.name(),
+            c.inflow.inflow_massflow.name(),
+            m.v_t,
+            m.v,
+            m.chi,
+            m.m[0]
+        );
+    }
     let t = &r.trim;
     println!(
         "trim: θ0 {:.6}  θc {:.6}  θs {:.6}  λ {:.6}  C_T/σ {:.6}  β0 {:.6}  β1c {:.6}  β1s {:.6}",
