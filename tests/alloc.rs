@@ -4,7 +4,11 @@
 
 mod zoo;
 
-use floquet_lab::integrators::{integrate, integrate_linear, Method, Options};
+use floquet_lab::api::{build_rotor, FtmConfig};
+use floquet_lab::floquet::{ftm, Scheme};
+use floquet_lab::integrators::{integrate, integrate_linear, LinearOde, Method, Options};
+use floquet_lab::model::inflow::InflowKind;
+use floquet_lab::model::{AEval, EvalMode};
 use std::alloc::{GlobalAlloc, Layout, System};
 
 struct Counting;
@@ -101,38 +105,52 @@ fn allocations_do_not_grow_with_steps() {
 /// and the products A·X allocate nothing, so the count does not grow with the step count.
 #[test]
 fn ftm_allocations_do_not_grow_with_steps() {
-    use floquet_lab::api::{build_rotor, FtmConfig};
-    use floquet_lab::floquet::{ftm, Scheme};
-    use floquet_lab::integrators::LinearOde;
-    use floquet_lab::model::{AEval, EvalMode};
-
     let mut cfg = FtmConfig::preset("paper-fitted").unwrap();
     cfg.blades = 3;
-    let (base, _, _) = build_rotor(&cfg).unwrap();
+    let methods = [Method::Rk4, Method::Hamming, Method::Dopri5, Method::Magnus4, Method::ShampineGordon];
+    check_rotor(&cfg, &methods);
+}
+
+/// The coupled rotor (docs/inflow.md): its border is evaluated into buffers sized once, so
+/// A(ψ), its products, its dense form and its trace allocate nothing, and an FTM's
+/// allocations do not grow with its steps.
+#[test]
+fn coupled_rotor_allocates_nothing_per_step() {
+    for kind in [InflowKind::Dynamic, InflowKind::QuasiSteady] {
+        let mut cfg = FtmConfig::preset("inflow-3-blade-mu0.2").unwrap();
+        cfg.inflow.inflow = kind;
+        check_rotor(&cfg, &[Method::Dopri5, Method::Magnus4]);
+    }
+}
+
+/// Every evaluation mode of `cfg`'s rotor: no allocation in A(ψ) and A·X, and the same
+/// allocations for a short and a long FTM with each of `methods` in both schemes.
+fn check_rotor(cfg: &FtmConfig, methods: &[Method]) {
+    let (base, _, _) = build_rotor(cfg).unwrap();
     for mode in [EvalMode::Sparse, EvalMode::Full] {
         for a_eval in [AEval::Fourier, AEval::Dual] {
             let mut rotor = base.clone();
             rotor.set_mode(mode);
             assert!(rotor.set_a_eval(a_eval));
-            // A(ψ) evaluations and products alone: no allocation at all.
+            // A(ψ) evaluations, products, the dense A and the trace alone: no allocation at all.
             let n = rotor.dim();
             let x = vec![0.5; n * n];
             let mut y = vec![0.0; n * n];
+            let mut dense = vec![0.0; n * n];
             let k = count(|| {
                 for j in 0..1000 {
                     rotor.eval_a(j as f64 * 0.01);
                     rotor.apply(&x, &mut y, n);
                     rotor.apply(&x[..n], &mut y[..n], 1);
+                    rotor.dense_a(&mut dense);
+                    std::hint::black_box(rotor.trace(j as f64 * 0.01));
                 }
             });
-            assert_eq!(k, 0, "{mode:?}/{a_eval:?}: A(ψ) evaluation or A·X allocated {k} times");
-            for &m in &[Method::Rk4, Method::Hamming, Method::Dopri5, Method::Magnus4, Method::ShampineGordon] {
+            assert_eq!(k, 0, "{mode:?}/{a_eval:?}: A(ψ), A·X or tr A allocated {k} times");
+            for &m in methods {
                 for scheme in [Scheme::SinglePass, Scheme::NPass] {
                     let runs: Vec<Options> = if m.is_adaptive() {
-                        vec![
-                            Options::with_tol(m, 1e-3),
-                            Options::with_tol(m, 1e-9),
-                        ]
+                        vec![Options::with_tol(m, 1e-3), Options::with_tol(m, 1e-9)]
                     } else {
                         vec![
                             Options { fixed_steps: Some(20), ..Options::default() },
@@ -150,58 +168,6 @@ fn ftm_allocations_do_not_grow_with_steps() {
                     println!("{m} {scheme:?} {mode:?} {a_eval:?}: (steps, allocations) {counts:?}");
                     assert!(counts[1].0 >= 3 * counts[0].0, "{m}: the runs should differ in length: {counts:?}");
                     assert_eq!(counts[0].1, counts[1].1, "{m} {scheme:?} {mode:?} {a_eval:?}: allocations grow with the steps: {counts:?}");
-                }
-            }
-        }
-    }
-}
-
-/// The coupled rotor (docs/inflow.md): its border is evaluated into buffers sized once, so
-/// A(ψ) evaluations and products allocate nothing, and an FTM's allocations do not grow
-/// with its steps.
-#[test]
-fn coupled_rotor_allocates_nothing_per_step() {
-    use floquet_lab::api::{build_rotor, FtmConfig};
-    use floquet_lab::floquet::{ftm, Scheme};
-    use floquet_lab::integrators::LinearOde;
-    use floquet_lab::model::inflow::InflowKind;
-    use floquet_lab::model::{AEval, EvalMode};
-
-    for kind in [InflowKind::Dynamic, InflowKind::QuasiSteady] {
-        let mut cfg = FtmConfig::preset("inflow-3-blade-mu0.2").unwrap();
-        cfg.inflow.inflow = kind;
-        let (base, _, _) = build_rotor(&cfg).unwrap();
-        for mode in [EvalMode::Sparse, EvalMode::Full] {
-            for a_eval in [AEval::Fourier, AEval::Dual] {
-                let mut rotor = base.clone();
-                rotor.set_mode(mode);
-                assert!(rotor.set_a_eval(a_eval));
-                let n = rotor.dim();
-                let x = vec![0.5; n * n];
-                let mut y = vec![0.0; n * n];
-                let mut dense = vec![0.0; n * n];
-                let k = count(|| {
-                    for j in 0..500 {
-                        rotor.eval_a(j as f64 * 0.01);
-                        rotor.apply(&x, &mut y, n);
-                        rotor.apply(&x[..n], &mut y[..n], 1);
-                        rotor.dense_a(&mut dense);
-                        let _ = rotor.trace(j as f64 * 0.01);
-                    }
-                });
-                assert_eq!(k, 0, "{kind:?} {mode:?}/{a_eval:?}: A(ψ), A·X or tr A allocated {k} times");
-                for scheme in [Scheme::SinglePass, Scheme::NPass] {
-                    let mut counts = vec![];
-                    for tol in [1e-3, 1e-9] {
-                        let opts = Options::with_tol(Method::Dopri5, tol);
-                        let mut steps = 0;
-                        let a = count(|| {
-                            steps = ftm(&mut rotor, Method::Dopri5, scheme, &opts).unwrap().stats.steps;
-                        });
-                        counts.push((steps, a));
-                    }
-                    assert!(counts[1].0 >= 3 * counts[0].0, "the runs should differ in length: {counts:?}");
-                    assert_eq!(counts[0].1, counts[1].1, "{kind:?} {scheme:?} {mode:?}: allocations grow with the steps: {counts:?}");
                 }
             }
         }

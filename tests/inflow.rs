@@ -100,21 +100,14 @@ fn coupled_jacobian_matches_finite_differences_at_random_states() {
     let mut rng = Lcg(20261215);
     for variant in [Variant::Exact, Variant::Small] {
         for case in 0..8 {
-            let p = RotorParams {
-                mu: rng.range(0.0, 0.5),
-                th0: rng.range(0.0, 0.3),
-                thc: rng.range(-0.05, 0.05),
-                ths: rng.range(-0.05, 0.05),
-                thtw: rng.range(-0.2, 0.0),
-                lam: rng.range(0.0, 0.08),
-                kb: rng.range(-0.5, 0.5),
-                kz: rng.range(-0.5, 0.5),
-                rc: if case >= 4 { rng.range(0.1, 1.0) } else { 0.0 },
-                cs: rng.range(0.0, 0.1),
-                wz: rng.range(0.6, 1.5),
-                p: rng.range(1.05, 1.3),
-                ..RotorParams::default()
-            };
+            // Every parameter the blade reads, drawn in its range (elastic coupling in half the cases).
+            let mut p = RotorParams::default();
+            let ranges = [("mu", 0.0, 0.5), ("th0", 0.0, 0.3), ("thc", -0.05, 0.05), ("ths", -0.05, 0.05), ("thtw", -0.2, 0.0),
+                ("lam", 0.0, 0.08), ("kb", -0.5, 0.5), ("kz", -0.5, 0.5), ("cs", 0.0, 0.1), ("wz", 0.6, 1.5), ("p", 1.05, 1.3),
+                ("R", if case >= 4 { 0.1 } else { 0.0 }, if case >= 4 { 1.0 } else { 0.0 })];
+            for (name, lo, hi) in ranges {
+                p.set(name, rng.range(lo, hi)).unwrap();
+            }
             let blade = Blade::new(p, variant);
             for _ in 0..20 {
                 let psi = rng.range(0.0, TAU);
