@@ -266,6 +266,8 @@ cmd_test() {
     node tests/e2e/view-lengths.mjs >/dev/null || { node tests/e2e/view-lengths.mjs | grep -i over; die "a view function is longer than 60 lines"; }
     say "URL codec fuzz test (10^5 links)"
     node tests/e2e/fuzz-url.mjs 100000
+    say "links made before the inflow parameters: the same state, link and request"
+    node tests/e2e/old-links.mjs
     say "WebAssembly against native: same steps, FTMs within 1e-12"
     FLOQUET_CLI=$ROOT/target/release/floquet-lab node tests/e2e/determinism.mjs
     FLOQUET_CLI=$ROOT/target/release/floquet-lab node tests/e2e/run.mjs

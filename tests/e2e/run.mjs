@@ -286,6 +286,29 @@ const tests = {
     await context.close();
   },
 
+  async 'a coupled preset (dynamic inflow) in the page equals the CLI; the inflow choice is in the form and the link'({ browser, url }) {
+    const expected = cliReport(['--preset', 'inflow-4-blade-mu0.3', '--method', 'dop853', '--tol', '1e-12']);
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=model&preset=inflow-4-blade-mu0.3&method=dop853&acc=tol&tol=1e-12' });
+    check((await page.locator('#f-inflow').inputValue()) === '', 'the inflow select does not stand for the preset');
+    await page.click('#compute');
+    check((await resultDone(page)).startsWith('Done'), `the Result view did not compute: ${await page.locator('#result-error').textContent()}`);
+    const got = await pageReport(page);
+    check(got.n === 19 && got.config.inflow === 'dynamic', `n = ${got.n}, inflow = ${got.config.inflow}`);
+    const largest = compareExponents(got.exponents, expected.exponents, EXPONENT_TOL, 'coupled rotor, page against CLI');
+    console.log(`      ${got.exponents.length} exponents, largest |page - CLI| = ${largest.toExponential(2)}`);
+    // The first exponent of the reference case mu0.3_n4 (tests/data/inflow_cases.json).
+    check(Math.abs(got.exponents[0].re + 0.001531340673091) < 1e-9, `least damped ${got.exponents[0].re}`);
+    await page.click('#tab-model');
+    await page.selectOption('#f-inflow', 'quasi-steady');
+    check(page.url().includes('inflow=quasi-steady'), `the link lacks the inflow choice: ${page.url()}`);
+    await page.click('#compute');
+    check((await resultDone(page)).startsWith('Done'), 'the quasi-steady rotor did not compute');
+    const qs = await pageReport(page);
+    check(qs.n === 16 && qs.config.inflow === 'quasi-steady', `quasi-steady: n = ${qs.n}, inflow = ${qs.config.inflow}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
   async 'paper-nearest (tol 1e-10) in the page equals the CLI to 1e-9'({ browser, url }) {
     const expected = cliReport(['--preset', 'paper-nearest', '--tol', '1e-10']);
     const { page, context, problems } = await openPage(browser, url);

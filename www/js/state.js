@@ -49,6 +49,9 @@ export function schema(cat) {
     { key: 'method', kind: 'enum', values: methods, fallback: () => null },
     { key: 'scheme', kind: 'enum', values: cat.schemes, fallback: () => null },
     { key: 'eval', kind: 'enum', values: cat.evals, fallback: () => null },
+    // The parameters chosen by name (the inflow model); unset, they are the preset's, so a
+    // link made before they existed decodes and encodes as it did.
+    ...choiceNames(cat).map((key) => ({ key, kind: 'enum', values: cat.choices.find((c) => c.name === key).values, fallback: () => null })),
     { key: 'acc', kind: 'enum', values: ACCURACY, fallback: () => 'default' },
     { key: 'tol', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-8 },
     { key: 'steps', kind: 'int', min: 1, max: cat.steps_max, fallback: () => 200 },
@@ -83,6 +86,11 @@ export function schema(cat) {
     { key: 'pr', kind: 'int', min: 1, max: 12, fallback: () => 3 },
   ];
   return fields;
+}
+
+/** The names of the catalogue's chosen-by-name parameters (none in an older catalogue). */
+export function choiceNames(cat) {
+  return (cat.choices ?? []).map((c) => c.name);
 }
 
 /** The default range of a parameter in a sweep: its allowed range, or a usual one. */
@@ -237,7 +245,7 @@ export function encode(fields, state) {
  */
 export function request(state, cat) {
   const req = { preset: state.preset };
-  for (const k of ['blades', 'variant', 'trim', 'method', 'scheme', 'eval']) {
+  for (const k of ['blades', 'variant', 'trim', 'method', 'scheme', 'eval', ...choiceNames(cat)]) {
     if (state[k] !== null && state[k] !== undefined) req[k] = state[k];
   }
   if (state.acc === 'tol') req.tol = state.tol;
@@ -271,6 +279,7 @@ export function provenance(store, version) {
   return {
     app: `floquet-lab ${version}`, drawn: new Date().toISOString(), link: store.link(), preset: s.preset,
     blades: or(s.blades, 'as the preset'), variant: or(s.variant, 'as the preset'), trim: or(s.trim, 'as the preset'),
+    ...Object.fromEntries(choiceNames(cat).map((k) => [k, or(s[k], 'as the preset')])),
     parameters_changed: changed,
     method: or(s.method, 'library default'), scheme: or(s.scheme, 'library default'), eval: or(s.eval, 'library default'), accuracy,
   };

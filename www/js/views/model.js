@@ -1,7 +1,7 @@
 // Model and method: every parameter with its unit, range and meaning (from the library's
 // catalogue), presets, trim, blades, method, scheme, evaluation mode and accuracy.
 import { el, fmt } from '../dom.js';
-import { FieldError, parseField, presetOf } from '../state.js';
+import { FieldError, choiceNames, parseField, presetOf } from '../state.js';
 import { decimalPoint, fieldError, refuseRun, stateInput, syncInput } from '../fields.js';
 
 // Which parameters each trim finds itself (src/model/trim.rs): their values here are then
@@ -49,12 +49,16 @@ function noOverrides(cat) {
   return clear;
 }
 
+/** The rotor fields set by the preset unless the state overrides them. */
+const rotorKeys = (cat) => ['blades', 'variant', 'trim', ...choiceNames(cat)];
+
 function rotorFieldset(form) {
   const { store, cat } = form;
   const presetSel = el('select', { id: 'f-preset', name: 'preset' });
   for (const p of cat.presets) presetSel.append(el('option', { value: p.name, text: `${p.name}: ${p.title}` }));
   // A preset is a whole configuration: drop the overrides of the previous one.
-  presetSel.addEventListener('change', () => store.set({ preset: presetSel.value, blades: null, variant: null, trim: null, ...noOverrides(cat) }));
+  presetSel.addEventListener('change', () => store.set({ preset: presetSel.value,
+    ...Object.fromEntries(rotorKeys(cat).map((k) => [k, null])), ...noOverrides(cat) }));
   form.inputs.set('preset', presetSel);
   const fromPreset = (list) => [{ value: '', label: 'as the preset' }, ...list.map((v) => ({ value: v }))];
   return el('fieldset', { class: 'rotor' }, el('legend', { text: 'Rotor' }),
@@ -62,6 +66,7 @@ function rotorFieldset(form) {
     textField(form, 'blades', 'Blades', `1 to ${cat.blades_max}; empty: as the preset`, { inputmode: 'numeric' }),
     selectField(form, 'variant', 'Model variant', fromPreset(cat.variants), 'exact, small (moderate deflection) or classic flap'),
     selectField(form, 'trim', 'Trim', fromPreset(cat.trims), 'how the controls and inflow are found'),
+    ...(cat.choices ?? []).map((c) => selectField(form, c.name, c.name.replace('_', ' '), fromPreset(c.values), c.meaning)),
     el('p', { class: 'note', id: 'preset-note' }));
 }
 
@@ -128,16 +133,16 @@ function viewHead(section, ctx) {
   return el('div', { class: 'view-head' }, el('h2', { text: 'Model and method' }), el('div', { class: 'actions' }, compute, copy));
 }
 
-function renderRotor(section, inputs, s, preset) {
+function renderRotor(section, inputs, s, preset, cat) {
   inputs.get('preset').value = preset.name;
   // The preset's note describes the preset: once its rotor is changed, say what differs.
   const changed = Object.keys(preset.params).filter((k) => s[`p.${k}`] !== null && s[`p.${k}`] !== undefined)
     .map((k) => `${k} = ${s[`p.${k}`]} (preset ${preset.params[k]})`);
-  const rotor = ['blades', 'variant', 'trim'].filter((k) => s[k] !== null && s[k] !== undefined).map((k) => `${k} ${s[k]}`);
+  const rotor = rotorKeys(cat).filter((k) => s[k] !== null && s[k] !== undefined).map((k) => `${k} ${s[k]}`);
   const differs = [...rotor, ...changed];
-  section.querySelector('#preset-note').textContent = `${preset.title}: ${preset.blades} blade${preset.blades === 1 ? '' : 's'}, ${preset.variant}, trim ${preset.trim}. ${preset.note}`
+  section.querySelector('#preset-note').textContent = `${preset.title}: ${preset.blades} blade${preset.blades === 1 ? '' : 's'}, ${preset.variant}, trim ${preset.trim}${preset.inflow && preset.inflow !== 'none' ? `, ${preset.inflow} inflow` : ''}. ${preset.note}`
     + (differs.length ? ` Changed here from the preset: ${differs.join(', ')}; the note above describes the preset, not this rotor.` : '');
-  for (const k of ['variant', 'trim']) inputs.get(k).value = s[k] ?? '';
+  for (const k of ['variant', 'trim', ...choiceNames(cat)]) inputs.get(k).value = s[k] ?? '';
   syncInput(inputs.get('blades'), s.blades);
   inputs.get('blades').placeholder = String(preset.blades);
 }
@@ -182,7 +187,7 @@ export function mountModel(section, ctx) {
   const render = () => {
     const s = store.state;
     const preset = presetOf(s, cat);
-    renderRotor(section, form.inputs, s, preset);
+    renderRotor(section, form.inputs, s, preset, cat);
     renderMethod(section, form.inputs, s, ctx.capabilities.includes('calibrate'));
     renderParams(cat, form.inputs, s, preset);
   };
