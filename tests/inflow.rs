@@ -434,3 +434,35 @@ fn requests_without_inflow_are_uncoupled() {
     assert!(r.inflow.is_none() && r.repeat_error.unwrap() < 1e-6);
     assert_eq!(r.config.inflow, Default::default());
 }
+
+/// docs/inflow.md §6, an analytic limit: hover, small variant, no drag, lag far away
+/// (ωζ = 20), quasi-steady inflow. The collective flap mode's damping coefficient becomes
+/// c = (γ/8)[1 − (2σa/9)/(4λ + σa/4)] (from δC_T = (σa/2)(−ν0/2 − β′/3), 4λν0 = δC_T and
+/// the flap moment −β′/4 − ν0/3), so Re η = −c/2; without inflow it is −γ/16.
+#[test]
+fn quasi_steady_collective_flap_damping_has_its_closed_form() {
+    use floquet_lab::model::inflow::{Coupling, InflowModel, InflowSettings};
+    use floquet_lab::model::trim::{trim, TrimMode};
+    use floquet_lab::model::Rotor;
+    // ωζ = 20 is beyond the parameter table's range, so the pieces are put together here.
+    let base = RotorParams { mu: 0.0, cd0: 0.0, wz: 20.0, ..RotorParams::default() };
+    let tr = trim(&base, Variant::Small, TrimMode::MomentPropulsive).unwrap();
+    assert!((tr.lam - 0.05).abs() < 1e-12, "hover momentum inflow √(C_T/2) = 0.05, got {}", tr.lam);
+    let settings = InflowSettings { inflow: InflowKind::QuasiSteady, ..InflowSettings::default() };
+    let model = InflowModel::new(settings, 0.0, tr.lam, base.sigma * tr.loads.ct_sigma, base.sigma).unwrap();
+    let blade = Blade::new(tr.params(&base), Variant::Small);
+    let mut rotor = Rotor::new(blade, tr.orbit.clone(), 3, EvalMode::Sparse).with_coupling(Coupling::new(model, 3));
+    let opts = floquet_lab::integrators::Options { rtol: 1e-12, atol: 1e-12, ..Default::default() };
+    let f = ftm(&mut rotor, Method::Dop853, Scheme::SinglePass, &opts).unwrap();
+    let (e, _) = api::spectrum(&f.phi, f.n).unwrap();
+    let sa = base.sigma * base.a;
+    let c = base.gamma / 8.0 * (1.0 - (2.0 * sa / 9.0) / (4.0 * tr.lam + sa / 4.0));
+    let nearest = e.iter().map(|z| (z.re + c / 2.0).abs()).fold(f64::INFINITY, f64::min);
+    println!("collective flap: analytic Re η = {:.7}, nearest exponent within {nearest:.1e}", -c / 2.0);
+    // The closed form drops the lag coupling and the coning terms: agreement to 1e-5.
+    assert!(nearest < 1e-5, "no exponent near the analytic {} (nearest {nearest:e}): {e:?}", -c / 2.0);
+    // The independent implementation's multiblade eigenvalue for this case (docs/inflow.md
+    // §6 quotes it as −0.2341763 ± 1.1259i): the same mode, to the digits quoted.
+    let mode = e.iter().find(|z| (z.re + c / 2.0).abs() < 1e-5 && z.im > 0.0).unwrap();
+    assert!((mode.re + 0.2341763).abs() < 1e-6 && (mode.im - 0.1259).abs() < 1e-4, "{mode:?}");
+}

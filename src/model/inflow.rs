@@ -97,8 +97,9 @@ pub struct InflowModel {
     /// Wake skew χ = atan(μ/λ) and X = tan(χ/2).
     pub chi: f64,
     pub x: f64,
-    /// Scales both border blocks of A (1: the model; 0: blades and inflow decoupled, the
-    /// check of docs/inflow.md §8 (a)). Not a user parameter.
+    /// Scales the aerodynamic coupling B, C and D (1: the model; 0: blades and inflow decoupled, the
+    /// check of docs/inflow.md §8 (a)). Not a user parameter, so not reported.
+    #[serde(skip)]
     pub border_scale: f64,
 }
 
