@@ -403,6 +403,28 @@ fn schemes_agree_on_the_coupled_rotor() {
     assert!(distance(&a.exponents, &b.exponents, false) < 1e-10);
 }
 
+/// The border's Fourier series (the default evaluation, as for the blade rows) gives the
+/// FTM that the dual numbers give.
+#[test]
+fn fourier_border_matches_dual_numbers() {
+    use floquet_lab::model::AEval;
+    for kind in [InflowKind::Dynamic, InflowKind::QuasiSteady] {
+        let mut cfg = tight("inflow-4-blade-mu0.3");
+        cfg.inflow.inflow = kind;
+        let (mut rotor, _, _) = api::build_rotor(&cfg).unwrap();
+        let s = rotor.coupling().unwrap().series().expect("the border has a series");
+        let (harmonics, err, scale) = (s.harmonics, s.truncation_error, s.scale);
+        assert!(err <= 1e-12 * scale, "{kind:?}: border series error {err:e}");
+        assert_eq!(rotor.a_eval(), AEval::Fourier);
+        let a = ftm(&mut rotor, Method::Dop853, Scheme::SinglePass, &cfg.options()).unwrap();
+        assert!(rotor.set_a_eval(AEval::Dual));
+        let b = ftm(&mut rotor, Method::Dop853, Scheme::SinglePass, &cfg.options()).unwrap();
+        let diff = a.phi.iter().zip(&b.phi).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        println!("{kind:?}: border series H = {}, FTMs from series and dual numbers within {diff:.1e}", harmonics);
+        assert!(diff < 1e-10, "{kind:?}: {diff:e}");
+    }
+}
+
 #[test]
 fn bad_inflow_requests_name_the_field_and_the_range() {
     let run = |req: FtmRequest| api::run_request(&req).unwrap_err().to_string();

@@ -7,6 +7,7 @@
 
 use super::blade::Blade;
 use super::orbit::FourierOrbit;
+use super::rotor::{series_at, Coefficients, Series};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -171,6 +172,10 @@ pub fn inverse3(a: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
 /// E_k = M⁻¹ (σ/n) C_k and N = M⁻¹((σ/n) Σ_k D_k − K). Quasi-steady (M = 0): ν is no state
 /// but ν = Σ_k E_k x_k with E_k = (K − (σ/n) Σ_k D_k)⁻¹ (σ/n) C_k, a rank-3 update of the
 /// blade rows.
+///
+/// A blade's B, C and D are smooth periodic functions of its azimuth, so, like the blade
+/// rows (`rotor::ASeries`), they are also kept as one Fourier series per rotor ([`Border`]
+/// entries), fitted from the dual numbers and read with each blade's shift folded in.
 #[derive(Clone, Debug)]
 pub struct Coupling {
     pub model: InflowModel,
@@ -178,19 +183,66 @@ pub struct Coupling {
     b: Vec<[[f64; 3]; 2]>,
     e: Vec<[[f64; 4]; 3]>,
     nn: [[f64; 3]; 3],
+    series: Option<Series<BORDER>>,
+    shifted: Vec<Coefficients<BORDER>>,
 }
 
 /// One blade's scaled terms at its azimuth: B_k (2×3), (σ/n) C_k (3×4), (σ/n) D_k (3×3).
 type BladeTerms = ([[f64; 3]; 2], [[f64; 4]; 3], [[f64; 3]; 3]);
 
+/// Entries of one blade's border terms: B (6), C (12), D (9), row by row.
+pub const BORDER: usize = 27;
+
+/// One blade's B, C and D (without σ/n) at its azimuth ψ, by dual numbers, flattened.
+fn border_entries(blade: &Blade, orbit: &FourierOrbit, psi: f64) -> [f64; BORDER] {
+    let (jb, jt) = blade.coupled_jacobian(psi, &orbit.eval(psi));
+    let mut r = [0.0; BORDER];
+    for i in 0..3 {
+        r[i] = jb[0][4 + i];
+        r[3 + i] = jb[1][4 + i];
+        r[6 + 4 * i..10 + 4 * i].copy_from_slice(&jt[i][..4]);
+        r[18 + 3 * i..21 + 3 * i].copy_from_slice(&jt[i][4..]);
+    }
+    r
+}
+
 impl Coupling {
     pub fn new(model: InflowModel, blades: usize) -> Coupling {
-        Coupling { model, blades, b: vec![[[0.0; 3]; 2]; blades], e: vec![[[0.0; 4]; 3]; blades], nn: [[0.0; 3]; 3] }
+        Coupling {
+            model,
+            blades,
+            b: vec![[[0.0; 3]; 2]; blades],
+            e: vec![[[0.0; 4]; 3]; blades],
+            nn: [[0.0; 3]; 3],
+            series: None,
+            shifted: Vec::new(),
+        }
+    }
+
+    /// Fit the series of the border terms for this blade and orbit (none when the fit does
+    /// not reach its target: the border is then always evaluated by dual numbers).
+    pub fn fit(&mut self, blade: &Blade, orbit: &FourierOrbit) {
+        self.install(Series::fit(|psi| border_entries(blade, orbit, psi)));
+    }
+
+    fn install(&mut self, series: Option<Series<BORDER>>) {
+        self.shifted = match &series {
+            Some(s) => (0..self.blades).map(|k| s.shifted(self.azimuth(0.0, k))).collect(),
+            None => Vec::new(),
+        };
+        self.series = series;
+    }
+
+    /// The border's series, if it has one.
+    pub fn series(&self) -> Option<&Series<BORDER>> {
+        self.series.as_ref()
     }
 
     /// The same inflow for another number of blades.
     pub fn with_blades(&self, blades: usize) -> Coupling {
-        Coupling::new(self.model.clone(), blades)
+        let mut c = Coupling::new(self.model.clone(), blades);
+        c.install(self.series.clone());
+        c
     }
 
     pub fn kind(&self) -> InflowKind {
@@ -213,14 +265,19 @@ impl Coupling {
         }
     }
 
-    fn blade_terms(&self, blade: &Blade, orbit: &FourierOrbit, psi_k: f64) -> BladeTerms {
+    /// Blade k's terms at rotor azimuth ψ, from the series when `fourier` (and there is
+    /// one), by dual numbers otherwise.
+    fn blade_terms(&self, blade: &Blade, orbit: &FourierOrbit, k: usize, psi: f64, fourier: bool) -> BladeTerms {
+        let r = match self.shifted.get(k) {
+            Some(c) if fourier => series_at(c, psi),
+            _ => border_entries(blade, orbit, self.azimuth(psi, k)),
+        };
         let s = self.model.border_scale;
         let w = s * self.model.sigma / self.blades as f64;
-        let (jb, jt) = blade.coupled_jacobian(psi_k, &orbit.eval(psi_k));
         (
-            std::array::from_fn(|r| std::array::from_fn(|j| s * jb[r][4 + j])),
-            std::array::from_fn(|i| std::array::from_fn(|c| w * jt[i][c])),
-            std::array::from_fn(|i| std::array::from_fn(|j| w * jt[i][4 + j])),
+            std::array::from_fn(|row| std::array::from_fn(|j| s * r[3 * row + j])),
+            std::array::from_fn(|i| std::array::from_fn(|c| w * r[6 + 4 * i + c])),
+            std::array::from_fn(|i| std::array::from_fn(|j| w * r[18 + 3 * i + j])),
         )
     }
 
@@ -246,11 +303,11 @@ impl Coupling {
         }
     }
 
-    /// Evaluate the border at ψ into the buffers.
-    pub fn eval(&mut self, blade: &Blade, orbit: &FourierOrbit, psi: f64) {
+    /// Evaluate the border at ψ into the buffers (from the series when `fourier`).
+    pub fn eval(&mut self, blade: &Blade, orbit: &FourierOrbit, psi: f64, fourier: bool) {
         let mut dbar = [[0.0; 3]; 3];
         for k in 0..self.blades {
-            let (b, c, d) = self.blade_terms(blade, orbit, self.azimuth(psi, k));
+            let (b, c, d) = self.blade_terms(blade, orbit, k, psi, fourier);
             self.b[k] = b;
             self.e[k] = c;
             for i in 0..3 {
@@ -267,14 +324,15 @@ impl Coupling {
         }
     }
 
-    /// The border's part of tr A(ψ), evaluated afresh (no buffers): tr N for dynamic
+    /// The border's part of tr A(ψ), evaluated afresh (no buffers) as [`Coupling::eval`]
+    /// would with the same `fourier`: tr N for dynamic
     /// inflow; Σ_k Σ_r B_k[r]·(K − D̄)⁻¹ (σ/n) C_k[:, 2 + r] quasi-steady.
-    pub fn trace(&self, blade: &Blade, orbit: &FourierOrbit, psi: f64) -> f64 {
+    pub fn trace(&self, blade: &Blade, orbit: &FourierOrbit, psi: f64, fourier: bool) -> f64 {
         let mut dbar = [[0.0; 3]; 3];
         // S = Σ_k Σ_r (σ/n) C_k[:, 2 + r] B_k[r]ᵀ, so that the quasi-steady trace is tr(W S).
         let mut s = [[0.0; 3]; 3];
         for k in 0..self.blades {
-            let (b, c, d) = self.blade_terms(blade, orbit, self.azimuth(psi, k));
+            let (b, c, d) = self.blade_terms(blade, orbit, k, psi, fourier);
             for i in 0..3 {
                 for j in 0..3 {
                     dbar[i][j] += d[i][j];

@@ -53,60 +53,58 @@ impl crate::named::Named for AEval {
 /// dual-number rows, relative to the largest entry.
 pub const A_SERIES_TARGET: f64 = 1e-12;
 
-/// The dense rows of one blade's block as Fourier series in ψ:
-/// r(ψ) = Σ_{j=0}^{H} (c_j cos jψ + s_j sin jψ), the 8 entries (row ∂β″/∂y then ∂ζ″/∂y)
-/// side by side.
+/// E smooth periodic functions of ψ as Fourier series side by side:
+/// r(ψ) = Σ_{j=0}^{H} (c_j cos jψ + s_j sin jψ).
 #[derive(Clone, Debug, Serialize)]
-pub struct ASeries {
+pub struct Series<const E: usize> {
     /// Harmonics kept (H).
     pub harmonics: usize,
     /// Samples the coefficients came from.
     pub samples: usize,
-    /// Largest |series − dual-number rows| at the azimuths between the samples.
+    /// Largest |series − sampled function| at the azimuths between the samples.
     pub truncation_error: f64,
-    /// Largest |entry| of the dense rows over the samples.
+    /// Largest |entry| over the samples.
     pub scale: f64,
     #[serde(skip)]
-    cos: Vec<[f64; 8]>,
+    cos: Vec<[f64; E]>,
     #[serde(skip)]
-    sin: Vec<[f64; 8]>,
+    sin: Vec<[f64; E]>,
 }
 
-impl ASeries {
-    /// Fit the series of `rows` (blade 0's dense rows at ψ): M samples, doubled from 64
-    /// to 1024 until the series matches `rows` to [`A_SERIES_TARGET`] (relative to the
+/// The dense rows of one blade's block, the 8 entries (row ∂β″/∂y then ∂ζ″/∂y) side by side.
+pub type ASeries = Series<8>;
+
+impl<const E: usize> Series<E> {
+    /// Fit the series of `flat` (blade 0's entries at ψ): M samples, doubled from 64
+    /// to 1024 until the series matches `flat` to [`A_SERIES_TARGET`] (relative to the
     /// largest entry) at the M points between the samples. None if it never does.
-    pub fn fit(rows: impl Fn(f64) -> [[f64; 4]; 2]) -> Option<ASeries> {
-        let flat = |psi: f64| -> [f64; 8] {
-            let r = rows(psi);
-            [r[0][0], r[0][1], r[0][2], r[0][3], r[1][0], r[1][1], r[1][2], r[1][3]]
-        };
+    pub fn fit(flat: impl Fn(f64) -> [f64; E]) -> Option<Series<E>> {
         let mut m = 64;
         while m <= 1024 {
             let dpsi = TAU / (2 * m) as f64;
-            let pts: Vec<[f64; 8]> = (0..2 * m).map(|j| flat(j as f64 * dpsi)).collect();
+            let pts: Vec<[f64; E]> = (0..2 * m).map(|j| flat(j as f64 * dpsi)).collect();
             let scale = pts.iter().flat_map(|p| p.iter()).fold(0.0f64, |a, v| a.max(v.abs())).max(f64::MIN_POSITIVE);
             let trig: Vec<(f64, f64)> = (0..m).map(|i| (TAU * i as f64 / m as f64).sin_cos()).collect();
             let half = m / 2;
-            let mut cos = vec![[0.0; 8]; half];
-            let mut sin = vec![[0.0; 8]; half];
+            let mut cos = vec![[0.0; E]; half];
+            let mut sin = vec![[0.0; E]; half];
             for k in 0..half {
                 for (j, p) in pts.iter().step_by(2).enumerate() {
                     let (sn, cs) = trig[(k * j) % m];
-                    for e in 0..8 {
+                    for e in 0..E {
                         cos[k][e] += p[e] * cs;
                         sin[k][e] += p[e] * sn;
                     }
                 }
                 let w = if k == 0 { 1.0 / m as f64 } else { 2.0 / m as f64 };
-                for e in 0..8 {
+                for e in 0..E {
                     cos[k][e] *= w;
                     sin[k][e] *= w;
                 }
             }
             // The fewest harmonics whose dropped tail is negligible against the target.
             let tail = |h: usize| -> f64 {
-                (0..8).map(|e| (h + 1..half).map(|k| cos[k][e].abs() + sin[k][e].abs()).sum::<f64>()).fold(0.0, f64::max)
+                (0..E).map(|e| (h + 1..half).map(|k| cos[k][e].abs() + sin[k][e].abs()).sum::<f64>()).fold(0.0, f64::max)
             };
             let mut h = half - 1;
             while h > 1 && tail(h - 1) < 0.1 * A_SERIES_TARGET * scale {
@@ -114,14 +112,14 @@ impl ASeries {
             }
             cos.truncate(h + 1);
             sin.truncate(h + 1);
-            let mut s = ASeries { harmonics: h, samples: m, truncation_error: 0.0, scale, cos, sin };
+            let mut s = Series { harmonics: h, samples: m, truncation_error: 0.0, scale, cos, sin };
             let mut err = 0.0f64;
             let mut tab = vec![(0.0, 0.0); h + 1];
             for (j, p) in pts.iter().enumerate().skip(1).step_by(2) {
-                let mut v = [0.0; 8];
+                let mut v = [0.0; E];
                 harmonics_table(j as f64 * dpsi, &mut tab);
                 sum_series(&s.cos, &s.sin, &tab, &mut v);
-                for e in 0..8 {
+                for e in 0..E {
                     err = err.max((v[e] - p[e]).abs());
                 }
             }
@@ -135,13 +133,13 @@ impl ASeries {
     }
 
     /// The coefficients of r(ψ + φ): c′_j = c_j cos jφ + s_j sin jφ, s′_j = s_j cos jφ − c_j sin jφ.
-    fn shifted(&self, phi: f64) -> Coefficients {
+    pub(crate) fn shifted(&self, phi: f64) -> Coefficients<E> {
         let mut tab = vec![(0.0, 0.0); self.harmonics + 1];
         harmonics_table(phi, &mut tab);
         let mut c = self.cos.clone();
         let mut s = self.sin.clone();
         for (j, &(cj, sj)) in tab.iter().enumerate() {
-            for e in 0..8 {
+            for e in 0..E {
                 c[j][e] = self.cos[j][e] * cj + self.sin[j][e] * sj;
                 s[j][e] = self.sin[j][e] * cj - self.cos[j][e] * sj;
             }
@@ -165,18 +163,36 @@ fn harmonics_table(psi: f64, tab: &mut [(f64, f64)]) {
 
 /// v = Σ_j cos[j]·tab[j].0 + sin[j]·tab[j].1.
 #[inline]
-fn sum_series(cos: &[[f64; 8]], sin: &[[f64; 8]], tab: &[(f64, f64)], v: &mut [f64; 8]) {
-    let mut acc = [0.0; 8];
+fn sum_series<const E: usize>(cos: &[[f64; E]], sin: &[[f64; E]], tab: &[(f64, f64)], v: &mut [f64; E]) {
+    let mut acc = [0.0; E];
     for ((cj, sj), &(c, s)) in cos.iter().zip(sin).zip(tab) {
-        for e in 0..8 {
+        for e in 0..E {
             acc[e] += cj[e] * c + sj[e] * s;
         }
     }
     *v = acc;
 }
 
-/// The cos and sin coefficients of one blade's series, 8 entries per harmonic.
-type Coefficients = (Vec<[f64; 8]>, Vec<[f64; 8]>);
+/// A blade's series (its coefficients) at ψ, with cos jψ, sin jψ by the angle-addition
+/// recurrence as it goes (no table).
+#[inline]
+pub(crate) fn series_at<const E: usize>(coefficients: &Coefficients<E>, psi: f64) -> [f64; E] {
+    let (s1, c1) = psi.sin_cos();
+    let (mut c, mut s) = (1.0, 0.0);
+    let mut acc = [0.0; E];
+    for (cj, sj) in coefficients.0.iter().zip(&coefficients.1) {
+        for e in 0..E {
+            acc[e] += cj[e] * c + sj[e] * s;
+        }
+        let cn = c * c1 - s * s1;
+        s = s * c1 + c * s1;
+        c = cn;
+    }
+    acc
+}
+
+/// The cos and sin coefficients of one blade's series, E entries per harmonic.
+pub(crate) type Coefficients<const E: usize> = (Vec<[f64; E]>, Vec<[f64; E]>);
 
 /// x′ = A(ψ) x for the whole rotor.
 #[derive(Clone, Debug)]
@@ -199,7 +215,7 @@ pub struct Rotor {
     /// fit did not reach its target: then A is always evaluated by dual numbers).
     series: Option<ASeries>,
     /// Per blade, the series shifted to that blade's azimuth: cos then sin coefficients.
-    shifted: Vec<Coefficients>,
+    shifted: Vec<Coefficients<8>>,
     /// Work table of (cos jψ, sin jψ).
     trig: Vec<(f64, f64)>,
     /// Blades coupled by the inflow (docs/inflow.md): the border of the arrowhead.
@@ -212,7 +228,10 @@ impl Rotor {
     pub fn new(blade: Blade, orbit: FourierOrbit, blades: usize, mode: EvalMode) -> Rotor {
         let mut r = Rotor::new_dual(blade, orbit, blades, mode);
         if r.blade.variant != Variant::ClassicFlap {
-            let series = ASeries::fit(|psi| r.block_rows(psi));
+            let series = ASeries::fit(|psi| {
+                let b = r.block_rows(psi);
+                [b[0][0], b[0][1], b[0][2], b[0][3], b[1][0], b[1][1], b[1][2], b[1][3]]
+            });
             r.install_series(series);
         }
         r
@@ -242,7 +261,10 @@ impl Rotor {
 
     /// The rotor with its blades coupled by `c` (for c.blades() = self.blades; the
     /// variant has 4 states per blade).
-    pub fn with_coupling(mut self, c: Coupling) -> Rotor {
+    pub fn with_coupling(mut self, mut c: Coupling) -> Rotor {
+        if c.series().is_none() {
+            c.fit(&self.blade, &self.orbit);
+        }
         self.coupling = Some(Box::new(c));
         self.set_mode(self.mode);
         self
@@ -347,7 +369,8 @@ impl Rotor {
     /// when A is evaluated from it, so that Liouville's identity checks the A that was
     /// integrated.
     pub fn trace(&self, psi: f64) -> f64 {
-        let border = self.coupling.as_ref().map_or(0.0, |c| c.trace(&self.blade, &self.orbit, psi));
+        let fourier = self.a_eval == AEval::Fourier;
+        let border = self.coupling.as_ref().map_or(0.0, |c| c.trace(&self.blade, &self.orbit, psi, fourier));
         border + self.blade_trace(psi)
     }
 
@@ -421,7 +444,7 @@ impl LinearOde for Rotor {
             }
         }
         if let Some(c) = self.coupling.as_deref_mut() {
-            c.eval(&self.blade, &self.orbit, t);
+            c.eval(&self.blade, &self.orbit, t, self.a_eval == AEval::Fourier);
         }
         if self.mode == EvalMode::Full {
             let mut dense = std::mem::take(&mut self.dense);
