@@ -84,7 +84,9 @@ impl Initial {
     /// Check the blade, the degree of freedom and the vector against the configuration
     /// (the mode number is checked once the modes are known).
     fn check(&self, cfg: &FtmConfig) -> Result<(), ApiError> {
-        let n = cfg.variant.states() * cfg.blades;
+        // Dynamic inflow adds its three states after the blades'.
+        let extra = if cfg.inflow.inflow == crate::model::inflow::InflowKind::Dynamic { 3 } else { 0 };
+        let n = cfg.variant.states() * cfg.blades + extra;
         let blade = |b: usize| -> Result<(), ApiError> {
             if (1..=cfg.blades).contains(&b) {
                 return Ok(());
@@ -103,10 +105,11 @@ impl Initial {
             Initial::Vector(x) => {
                 if x.len() != n {
                     return Err(ApiError::Conflict(format!(
-                        "init vector has {} components; this rotor has N = {n} states ({} per blade × {} blades)",
+                        "init vector has {} components; this rotor has N = {n} states ({} per blade × {} blades{})",
                         x.len(),
                         cfg.variant.states(),
-                        cfg.blades
+                        cfg.blades,
+                        if extra > 0 { " + 3 inflow states" } else { "" }
                     )));
                 }
                 if let Some(v) = x.iter().find(|v| !(v.is_finite() && v.abs() <= VECTOR_MAX)) {
@@ -148,6 +151,8 @@ pub struct ResponseReport {
     pub config: ConfigSummary,
     pub n: usize,
     pub blades: usize,
+    /// States of the blades (β, ζ, β′, ζ′ each); with dynamic inflow ν0, νs, νc follow.
+    pub blade_states: usize,
     pub revs: usize,
     pub samples_per_rev: usize,
     /// The initial state as asked (canonical text) and as used.
@@ -168,24 +173,28 @@ pub struct ResponseReport {
     pub stats: Stats,
 }
 
-fn labels(bs: usize, blades: usize) -> Vec<String> {
-    (1..=blades)
+fn labels(bs: usize, blades: usize, n: usize) -> Vec<String> {
+    let mut out: Vec<String> = (1..=blades)
         .flat_map(|b| if bs == 2 { vec![format!("β{b}"), format!("β{b}′")] } else { vec![format!("β{b}"), format!("ζ{b}"), format!("β{b}′"), format!("ζ{b}′")] })
-        .collect()
+        .collect();
+    // The dynamic-inflow states follow the blades' (docs/inflow.md).
+    out.extend(["ν0", "νs", "νc"].iter().take(n - out.len()).map(|s| s.to_string()));
+    out
 }
 
-/// Displacement states (β, ζ): the first half of each blade's block.
-fn is_displacement(i: usize, bs: usize) -> bool {
-    i % bs < bs / 2
+/// Displacement states (β, ζ): the first half of each blade's block (not the inflow states
+/// that follow the blades').
+fn is_displacement(i: usize, bs: usize, blade_states: usize) -> bool {
+    i < blade_states && i % bs < bs / 2
 }
 
 /// The real part of the eigenvector of `phi` for `mode`, turned so that its largest
 /// displacement component is real and positive, and scaled so that it is 1.
-fn mode_shape(phi: &[f64], n: usize, bs: usize, mode: &Mode) -> Result<Vec<f64>, ApiError> {
+fn mode_shape(phi: &[f64], n: usize, bs: usize, blade_states: usize, mode: &Mode) -> Result<Vec<f64>, ApiError> {
     let m = DMatrix::from_row_slice(n, n, phi);
     let v = stability::eigenvector(&m, mode.multiplier.c())
         .ok_or_else(|| ApiError::Conflict("the mode's eigenvector could not be computed (singular shift)".into()))?;
-    let big = (0..n).filter(|&i| is_displacement(i, bs)).max_by(|&a, &b| v[a].norm().total_cmp(&v[b].norm())).unwrap_or(0);
+    let big = (0..n).filter(|&i| is_displacement(i, bs, blade_states)).max_by(|&a, &b| v[a].norm().total_cmp(&v[b].norm())).unwrap_or(0);
     let scale = v[big].norm();
     if !(scale.is_finite() && scale > 0.0) {
         return Err(ApiError::Conflict("the mode has no displacement component".into()));
@@ -197,14 +206,14 @@ fn mode_shape(phi: &[f64], n: usize, bs: usize, mode: &Mode) -> Result<Vec<f64>,
     Ok(x)
 }
 
-fn initial_state(init: &Initial, phi: &[f64], n: usize, bs: usize, modes: &[Mode]) -> Result<Vec<f64>, ApiError> {
+fn initial_state(init: &Initial, phi: &[f64], n: usize, bs: usize, blade_states: usize, modes: &[Mode]) -> Result<Vec<f64>, ApiError> {
     let mut x = vec![0.0; n];
     match init {
         Initial::Mode(k) => {
             if !(1..=modes.len()).contains(k) {
                 return Err(ApiError::Range { field: "init mode", value: k.to_string(), min: "1".into(), max: modes.len().to_string() });
             }
-            return mode_shape(phi, n, bs, &modes[k - 1]);
+            return mode_shape(phi, n, bs, blade_states, &modes[k - 1]);
         }
         Initial::Flap(b) => x[(b - 1) * bs] = 1.0,
         Initial::Lag(b) => x[(b - 1) * bs + 1] = 1.0,
@@ -233,7 +242,8 @@ pub fn run_response(cfg: &FtmConfig, revs: usize, init: &Initial) -> Result<Resp
     let (report, mut rotor) = run_ftm_rotor(cfg, None, start)?;
     let (n, bs, k, m) = (report.n, rotor.bs, revs, SAMPLES_PER_REV);
     let phi = &report.ftm;
-    let x0 = initial_state(init, phi, n, bs, &report.modes)?;
+    let blade_states = rotor.blade_states();
+    let x0 = initial_state(init, phi, n, bs, blade_states, &report.modes)?;
     // Y = [x0, Φx0, …, Φ^{k−1}x0] (N×k, row-major), and Φᵏx0 for the last sample.
     let mut y = vec![0.0; n * k];
     let mut col = x0.clone();
@@ -283,7 +293,7 @@ pub fn run_response(cfg: &FtmConfig, revs: usize, init: &Initial) -> Result<Resp
         }
     }
     let revolutions = (0..samples).map(|i| if i % m == 0 { (i / m) as f64 } else { i as f64 / m as f64 }).collect();
-    let disp_max = |row: &[f64]| row.iter().enumerate().filter(|(i, _)| is_displacement(*i, bs)).fold(0.0f64, |a, (_, v)| a.max(v.abs()));
+    let disp_max = |row: &[f64]| row.iter().enumerate().filter(|(i, _)| is_displacement(*i, bs, blade_states)).fold(0.0f64, |a, (_, v)| a.max(v.abs()));
     let mut amplitude = disp_max(&x0);
     if amplitude == 0.0 {
         amplitude = (0..=m).map(|s| disp_max(&states[s * n..(s + 1) * n])).fold(0.0, f64::max);
@@ -298,7 +308,8 @@ pub fn run_response(cfg: &FtmConfig, revs: usize, init: &Initial) -> Result<Resp
         samples_per_rev: m,
         init: init.name(),
         x0,
-        labels: labels(bs, cfg.blades),
+        labels: labels(bs, cfg.blades, n),
+        blade_states,
         revolutions,
         states,
         envelope: Envelope { mode: em, dof: mode.dof, damping: mode.damping, amplitude },

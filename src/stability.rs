@@ -96,6 +96,8 @@ pub struct Mode {
     pub dof: &'static str,
     /// Share of the eigenvector's squared magnitude in flap states.
     pub flap_share: f64,
+    /// Share in the inflow states (0 without dynamic inflow).
+    pub inflow_share: f64,
     /// True for a complex-conjugate pair, false for a real multiplier.
     pub pair: bool,
     pub multiplier: C64,
@@ -120,17 +122,32 @@ pub(crate) fn eigenvector(phi: &DMatrix<f64>, l: Complex<f64>) -> Option<DVector
     Some(v)
 }
 
-/// Share of the squared magnitude in flap states (β, β′ of each 4-state blade).
-fn flap_share_of(v: &DVector<Complex<f64>>) -> f64 {
-    let (mut f, mut t) = (0.0, 0.0);
+/// Shares of the squared magnitude in flap states (β, β′ of each 4-state blade) and in
+/// inflow states (from `blade_states` on).
+fn shares_of(v: &DVector<Complex<f64>>, blade_states: usize) -> (f64, f64) {
+    let (mut f, mut t, mut nu) = (0.0, 0.0, 0.0);
     for (i, x) in v.iter().enumerate() {
         let w = x.norm_sqr();
         t += w;
-        if i % 4 == 0 || i % 4 == 2 {
+        if i >= blade_states {
+            nu += w;
+        } else if i % 4 == 0 || i % 4 == 2 {
             f += w;
         }
     }
-    if t > 0.0 { f / t } else { 0.5 }
+    if t > 0.0 { (f / t, nu / t) } else { (0.5, 0.0) }
+}
+
+/// A mode's degree of freedom from its shares: inflow when most of it is in the inflow
+/// states, else flap or lag by the larger share of the blade states.
+fn by_shares(flap: f64, inflow: f64) -> &'static str {
+    if inflow > 0.5 {
+        "inflow"
+    } else if flap >= 0.5 - inflow / 2.0 {
+        "flap"
+    } else {
+        "lag"
+    }
 }
 
 /// A real multiplier's eigenvector (complex, of arbitrary phase from the solver) as a real
@@ -169,18 +186,19 @@ fn span_flap_share(vs: &[DVector<f64>]) -> Option<f64> {
 /// frequency locks at a multiple of ½ per rev; their eigenvectors are then mixtures whose own
 /// shares mislead (at θ0 = 0.58 on paper-nearest one lag eigenvector is 59 % flap), while the
 /// plane they span continues the pair's (42 % flap there).
-fn dof_labels(modes: &[(bool, f64, Complex<f64>, Option<DVector<Complex<f64>>>)], bs: usize) -> Vec<&'static str> {
+/// With coupled blades (inflow states) each mode keeps the label of its own shares.
+fn dof_labels(modes: &[Found], bs: usize, coupled: bool) -> Vec<&'static str> {
     let by_share = |s: f64| if s >= 0.5 { "flap" } else { "lag" };
-    let mut dofs: Vec<&'static str> = modes.iter().map(|m| by_share(m.1)).collect();
-    if bs != 4 {
+    let mut dofs: Vec<&'static str> = modes.iter().map(|m| by_shares(m.1, m.2)).collect();
+    if bs != 4 || coupled {
         return dofs;
     }
     for negative in [true, false] {
-        let group: Vec<usize> = (0..modes.len()).filter(|&k| !modes[k].0 && (modes[k].2.re < 0.0) == negative).collect();
+        let group: Vec<usize> = (0..modes.len()).filter(|&k| !modes[k].0 && (modes[k].3.re < 0.0) == negative).collect();
         if group.len() < 2 {
             continue;
         }
-        let vs: Option<Vec<DVector<f64>>> = group.iter().map(|&k| modes[k].3.as_ref().map(real_unit)).collect();
+        let vs: Option<Vec<DVector<f64>>> = group.iter().map(|&k| modes[k].4.as_ref().map(real_unit)).collect();
         if let Some(share) = vs.and_then(|vs| span_flap_share(&vs)) {
             for &k in &group {
                 dofs[k] = by_share(share);
@@ -190,25 +208,35 @@ fn dof_labels(modes: &[(bool, f64, Complex<f64>, Option<DVector<Complex<f64>>>)]
     dofs
 }
 
-/// Modes of an FTM for blades with `bs` states each ([β, ζ, β′, ζ′] or [β, β′]), and
-/// nominal frequencies p (flap) and ωζ (lag).
-pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, p: f64, wz: f64) -> Vec<Mode> {
+/// A multiplier with Im ≥ 0 on its way to a mode: complex pair or not, flap and inflow
+/// shares, the multiplier, its eigenvector.
+type Found = (bool, f64, f64, Complex<f64>, Option<DVector<Complex<f64>>>);
+
+/// Modes of an FTM for blades with `bs` states each ([β, ζ, β′, ζ′] or [β, β′]), the
+/// states from `blade_states` on being inflow states, and nominal frequencies p (flap) and
+/// ωζ (lag).
+pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usize, p: f64, wz: f64) -> Vec<Mode> {
     let m = DMatrix::from_row_slice(n, n, phi);
     let mut out = Vec::new();
-    let found: Vec<_> = mults
+    let found: Vec<Found> = mults
         .iter()
         .filter(|l| l.im >= 0.0)
         .map(|&l| {
             let v = if bs == 2 { None } else { eigenvector(&m, l.c()) };
-            let share = if bs == 2 { 1.0 } else { v.as_ref().map_or(0.5, flap_share_of) };
-            (l.im > 0.0, share, l.c(), v)
+            let (flap, inflow) = if bs == 2 { (1.0, 0.0) } else { v.as_ref().map_or((0.5, 0.0), |v| shares_of(v, blade_states)) };
+            (l.im > 0.0, flap, inflow, l.c(), v)
         })
         .collect();
-    let dofs = dof_labels(&found, bs);
+    let dofs = dof_labels(&found, bs, blade_states < n);
     for (k, &l) in mults.iter().filter(|l| l.im >= 0.0).enumerate() {
         let Ok(eta) = exponent(l) else { continue };
-        let (flap_share, dof) = (found[k].1, dofs[k]);
-        let nominal = if dof == "flap" { p } else { wz };
+        let (flap_share, inflow_share, dof) = (found[k].1, found[k].2, dofs[k]);
+        // An inflow mode has no rotating natural frequency: its principal frequency stands.
+        let nominal = match dof {
+            "flap" => p,
+            "lag" => wz,
+            _ => eta.im.abs(),
+        };
         let b = eta.im.abs();
         let mut best = b;
         for k in 0..=8 {
@@ -226,6 +254,7 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, p: f64, wz: f64) -
             damping_ratio: if mag > 0.0 { -eta.re / mag } else { 0.0 },
             dof,
             flap_share,
+            inflow_share,
             pair: l.im > 0.0,
             multiplier: l,
         });

@@ -17,16 +17,16 @@ export function stateAt(r, t) {
   while (k > 0 && revs[k] > x) k--;
   while (k < last - 1 && revs[k + 1] < x) k++;
   const f = last === 0 ? 0 : (x - revs[k]) / (revs[k + 1] - revs[k] || 1);
-  const bs = r.n / r.blades;
+  const bs = r.blade_states / r.blades;
   const value = (i) => r.states[k * r.n + i] * (1 - f) + r.states[Math.min(last, k + 1) * r.n + i] * f;
   return Array.from({ length: r.blades }, (_, b) => ({ beta: value(b * bs), zeta: bs === 4 ? value(b * bs + 1) : 0 }));
 }
 
 /** The exaggeration that makes the largest displacement of the response about 20°. */
 export function autoExaggeration(r) {
-  const bs = r.n / r.blades;
+  const bs = r.blade_states / r.blades;
   let big = 0;
-  for (let i = 0; i < r.states.length; i++) if (i % bs < bs / 2) big = Math.max(big, Math.abs(r.states[i]));
+  for (let i = 0; i < r.states.length; i++) if (i % r.n < r.blade_states && (i % r.n) % bs < bs / 2) big = Math.max(big, Math.abs(r.states[i]));
   const ex = big > 0 ? (20 * Math.PI) / 180 / big : 1;
   return Math.max(1, Math.min(1000, Number(ex.toPrecision(1))));
 }

@@ -69,9 +69,10 @@ function initWords(r) {
 /** A curve per blade's β and ζ, and the envelope ±A₀ e^(Re η ψ) dashed over them. */
 function responseSpec(r) {
   const { n, blades, envelope: env } = r;
-  const bs = n / blades;
+  const bs = r.blade_states / blades;
   const revs = Array.from(r.revolutions);
-  const shown = r.labels.map((label, i) => ({ label, i })).filter(({ i }) => i % bs < bs / 2);
+  // β and ζ of each blade, and with dynamic inflow its states ν0, νs, νc.
+  const shown = r.labels.map((label, i) => ({ label, i })).filter(({ i }) => i >= r.blade_states || i % bs < bs / 2);
   const series = shown.map(({ i }) => Array.from({ length: revs.length }, (_, k) => r.states[k * n + i]));
   const upper = revs.map((x) => env.amplitude * Math.exp(2 * Math.PI * env.damping * x));
   // Styles 0-5 and 7 for the states, 6 (black, long dashes) for the envelope.
@@ -89,12 +90,13 @@ function responseSpec(r) {
 function summary(r) {
   const env = r.envelope;
   const m = r.modes[env.mode - 1];
-  const bs = r.n / r.blades;
+  const bs = r.blade_states / r.blades;
+  const disp = (_, i) => i < r.blade_states && i % bs < bs / 2;
   const last = r.states.subarray((r.revolutions.length - 1) * r.n);
-  const end = Math.max(...Array.from(last).filter((_, i) => i % bs < bs / 2).map(Math.abs));
+  const end = Math.max(...Array.from(last).filter(disp).map(Math.abs));
   const perRev = Math.exp(2 * Math.PI * env.damping);
   const halves = Math.LN2 / (2 * Math.PI * Math.abs(env.damping));
-  return `Started by ${initWords(r)}, the largest |β| or |ζ| is ${fmt(r.x0.filter((_, i) => i % bs < bs / 2).reduce((a, v) => Math.max(a, Math.abs(v)), 0), 4)} rad at ψ = 0 ` +
+  return `Started by ${initWords(r)}, the largest |β| or |ζ| is ${fmt(r.x0.filter(disp).reduce((a, v) => Math.max(a, Math.abs(v)), 0), 4)} rad at ψ = 0 ` +
     `and ${fmt(end, 4)} rad after ${r.revs} revolutions (envelope amplitude A₀ = ${fmt(env.amplitude, 4)} rad). ` +
     `The envelope is that of mode ${env.mode} (${m.dof}, ${fmt(m.per_rev, 4)}/rev): Re η = ${fmt(env.damping, 4)} per radian, so the amplitude is multiplied by ` +
     `e^(2π Re η) = ${fmt(perRev, 4)} each revolution and ${env.damping < 0 ? 'halves' : 'doubles'} in ln 2 / (2π |Re η|) = ${fmt(halves, 3)} revolutions.` +

@@ -311,13 +311,12 @@ export function mountSweep(section, ctx) {
   c1.render();
   c2.render();
 
-  const busy = () => view.gates.line.running || view.gates.map.running;
+  // The two panels compute independently, each one computation at a time (a link applied
+  // during one is applied when it ends).
   function start(kind) {
-    if (!busy()) view.gates[kind].run(store.state, () => (kind === 'map' ? runMap : runLine)(ctx, view));
+    view.gates[kind].run(store.state, () => (kind === 'map' ? runMap : runLine)(ctx, view));
   }
   function activate(opts = {}) {
-    // One computation at a time in this view: a link applied meanwhile waits for its end.
-    if (busy()) { view.gates[view.gates.line.running ? 'line' : 'map'].wants(opts, store.state); return; }
     const kind = store.state.sv === 'map' ? 'map' : 'line';
     if (!document.getElementById('view-sweep').hidden && view.gates[kind].wants(opts, store.state)) start(kind);
   }
