@@ -121,6 +121,8 @@ async function main() {
       wasm.sweep_first = await page.evaluate((s) => floquetBench.sweep(s), native.sweep.spec);
       wasm.sweep = await page.evaluate((s) => floquetBench.sweep(s), native.sweep.spec);
     }
+    wasm.live = [];
+    for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.live.push(await liveLatency(browser, server.url, preset));
     if (problems.length) wasm.errors.push(...problems);
   } finally {
     await browser.close();
@@ -134,6 +136,33 @@ async function main() {
     console.error(`bench.mjs: ${wasm.errors.length} errors:\n  ${wasm.errors.join('\n  ')}`);
     process.exitCode = 1;
   }
+}
+
+/**
+ * The live sliders in the page itself (index.html, 2 workers): from a μ slider move to the
+ * result, the multipliers, the response and the animation redrawn, one move after the
+ * other drawn (the page measures it: Result's data-live-latency). 30 moves after 5 of warm-up.
+ */
+async function liveLatency(browser, base, preset) {
+  const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
+  await page.goto(`${base}/index.html#v=1&view=result&preset=${preset}&rk=5`);
+  await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status')?.textContent ?? ''), null, { timeout: 120_000 });
+  await page.click('#live summary');
+  const ms = [];
+  for (let i = 0; i < 35; i++) {
+    const mu = 0.1 + 0.3 * ((i * 7) % 30) / 30;
+    const n = await page.evaluate((v) => {
+      const s = document.getElementById('live-mu');
+      s.value = v;
+      s.dispatchEvent(new Event('input', { bubbles: true }));
+      return Number(document.getElementById('view-result').dataset.liveDrawn ?? 0);
+    }, mu);
+    await page.waitForFunction((k) => Number(document.getElementById('view-result').dataset.liveDrawn) > k, n, { timeout: 60_000 });
+    if (i >= 5) ms.push(Number(await page.evaluate(() => document.getElementById('view-result').dataset.liveLatency)));
+  }
+  await page.close();
+  ms.sort((a, b) => a - b);
+  return { preset, moves: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)], max_ms: ms[ms.length - 1] };
 }
 
 function render(native, wasm, { load0, load1 }) {
@@ -234,6 +263,16 @@ function render(native, wasm, { load0, load1 }) {
       L.push(`| ${name} | ${us(native.point[k])} | ${us(wasm.point[k])} |`);
     }
     L.push(`| shooting iterations / orbit harmonics / samples | ${native.point.shooting_iterations} / ${native.point.orbit_harmonics} / ${native.point.orbit_samples} | |`);
+    L.push('');
+  }
+
+  // ---- live sliders ----
+  if (wasm.live?.length) {
+    L.push('## Live sliders in the page', '');
+    L.push('From a μ slider move in the Result view to the result, the multipliers, the time response (5 revolutions) and the animation redrawn, measured by the page (`index.html` with its worker pool, headless Chromium); 30 moves after 5 of warm-up, each waited for. Target: 50 ms.', '');
+    L.push('| preset | median | 90th percentile | slowest | target met (median) |');
+    L.push('|---|---|---|---|---|');
+    for (const l of wasm.live) L.push(`| ${l.preset} | ${l.median_ms.toFixed(1)} ms | ${l.p90_ms.toFixed(1)} ms | ${l.max_ms.toFixed(1)} ms | ${l.median_ms <= 50 ? 'yes' : 'no'} |`);
     L.push('');
   }
 

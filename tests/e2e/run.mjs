@@ -1489,6 +1489,43 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+
+  async 'live sliders: a drag recomputes while it moves, the latest value wins, no queue of stale jobs'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=paper-5-blade&rk=3' });
+    check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute');
+    await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status')?.textContent ?? ''), null, { timeout: 120_000 });
+    await page.click('#live summary');
+    const entries = await page.evaluate(() => history.length);
+    // Seven moves in one go, as a fast drag gives: the first computes, the six others wait
+    // and are replaced by the last, so two computations in all.
+    await page.evaluate(() => {
+      const s = document.getElementById('live-mu');
+      for (const v of [0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4]) { s.value = v; s.dispatchEvent(new Event('input', { bubbles: true })); }
+      s.dispatchEvent(new Event('change', { bubbles: true }));
+    });
+    await page.waitForFunction(() => document.getElementById('view-result').dataset.liveDrawn === '2', null, { timeout: 120_000 });
+    await page.waitForTimeout(500);
+    check(await page.evaluate(() => document.getElementById('view-result').dataset.liveDrawn) === '2', 'more than two computations for seven moves');
+    const rep = await pageReport(page);
+    const cli = cliReport(['--preset', 'paper-5-blade', '--mu', '0.4']);
+    check(rep.config.params.mu === 0.4 && page.url().includes('p.mu=0.4'), `the result is not for the last value: μ = ${rep.config.params.mu}, ${page.url()}`);
+    compareExponents(rep.exponents, cli.exponents, 1e-9, 'live μ = 0.4');
+    const resp = JSON.parse(await page.locator('#response-json').textContent());
+    check(resp.config.params.mu === 0.4, `the response is for μ = ${resp.config.params.mu}`);
+    check(await page.locator('#live-mu + output').textContent() === '0.4', 'the slider does not show its value');
+    check(await page.evaluate(() => history.length) === entries + 1, `one drag made ${await page.evaluate(() => history.length) - entries} history entries`);
+    // The blades slider too: three blades, N = 12.
+    await page.evaluate(() => { const s = document.getElementById('live-blades'); s.value = 3; s.dispatchEvent(new Event('input', { bubbles: true })); s.dispatchEvent(new Event('change', { bubbles: true })); });
+    await page.waitForFunction(() => document.getElementById('view-result').dataset.liveDrawn === '3', null, { timeout: 120_000 });
+    check((await pageReport(page)).n === 12, 'the blades slider did not give N = 12');
+    await shot(page, 'live-1366');
+    await page.setViewportSize({ width: 390, height: 844 });
+    await page.waitForFunction(() => window.innerWidth === 390, null, { timeout: 60_000 });
+    check(await page.evaluate(() => document.documentElement.scrollWidth) <= 390, 'the live panel scrolls sideways at 390 px');
+    await shot(page, 'live-390');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {

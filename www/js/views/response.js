@@ -183,7 +183,8 @@ export function mountResponse(section, ctx) {
     /** opts: {request, prov, n} of the report the Result view shows; force: compute again. */
     activate(opts = {}) {
       if (opts.request) shown = { request: opts.request, prov: opts.prov, n: opts.n };
-      if (shown) compute(ctx, ui, run, shown, opts.force === true);
+      // The promise of the computation, for the live mode to wait on.
+      return shown ? compute(ctx, ui, run, shown, opts.force === true) : Promise.resolve();
     },
   };
 }

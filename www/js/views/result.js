@@ -8,6 +8,7 @@ import { request } from '../state.js';
 import { ftmTasks, settingText, studyTasks } from '../compute.js';
 import { track } from '../progress.js';
 import { mountResponse } from './response.js';
+import { liveScheduler, mountLive } from './live.js';
 
 /** The report as the CLI prints it with --json (typed arrays as plain lists). */
 export function plainReport(report) {
@@ -230,7 +231,7 @@ async function compute(ctx, ui, run, force) {
   if (!r.ok) { renderError(ui, r.error); return; }
   withProvenance(prov, () => renderReport(ui, r.value, wall, note));
   ui.status.textContent = `Done in ${duration(wall)} (page round trip).`;
-  ui.response.view.activate({ request: req, prov, n: r.value.n, force });
+  await ui.response.view.activate({ request: req, prov, n: r.value.n, force });
 }
 
 export function mountResult(section, ctx) {
@@ -242,11 +243,14 @@ export function mountResult(section, ctx) {
   };
   ui.response.view = mountResponse(ui.response.section, ctx);
   const run = { key: null, job: null };
+  // Live sliders: one computation at a time, then the latest value; latencies kept in order.
+  const latencies = [];
+  const live = liveScheduler(() => compute(ctx, ui, run, false), (ms) => { latencies.push(ms); section.dataset.liveDrawn = latencies.length; section.dataset.liveLatency = ms.toFixed(1); });
   const recompute = el('button', { type: 'button', text: 'Recompute', onclick: () => compute(ctx, ui, run, true) });
   section.append(
     el('div', { class: 'view-head' }, el('h2', { text: 'Result' }),
       el('div', { class: 'actions' }, recompute, el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() }))),
-    ui.status, ui.error, ui.body);
+    mountLive(ctx, (t0) => live.request(t0)), ui.status, ui.error, ui.body);
   return {
     activate(opts = {}) { compute(ctx, ui, run, opts.force === true); },
   };

@@ -1,0 +1,68 @@
+// Live mode: sliders for the parameters a class varies (μ, θ0, ωζ, p, γ, blades). Moving one
+// sets the state and asks the Result view to recompute while dragging; the Result view runs
+// one computation at a time and then the latest value, so no queue of stale jobs builds up
+// (see liveScheduler). Each redraw's latency from the slider is kept for the benchmarks.
+import { el, fmt } from '../dom.js';
+import { presetOf, sweepRange } from '../state.js';
+
+const PARAMS = ['mu', 'th0', 'wz', 'p', 'gamma'];
+/** Slider positions per parameter: fine enough to drag smoothly, coarse enough to read. */
+const STEPS = 200;
+
+/** The value a parameter has in a state: its own, else the preset's. */
+const valueOf = (s, cat, name) => s[`p.${name}`] ?? presetOf(s, cat).params[name];
+
+/**
+ * Latest value wins: `step()` runs `compute()` (a promise) unless one is running, in which
+ * case it runs once more when that one ends, for the state as it is then. Returns
+ * {request(t0)}, where t0 is when the slider moved; `onDrawn(latency)` gets each redraw's.
+ */
+export function liveScheduler(compute, onDrawn) {
+  let busy = false;
+  let again = null;
+  const step = async (t0) => {
+    if (busy) { again = again ?? t0; return; }
+    busy = true;
+    try { await compute(); onDrawn(performance.now() - t0); } finally { busy = false; }
+    if (again !== null) { const t = again; again = null; step(t); }
+  };
+  return { request: step };
+}
+
+/** The sliders; `changed(t0)` is called on every move with the time it happened. */
+export function mountLive(ctx, changed) {
+  const { store, cat } = ctx;
+  const sliders = [];
+  // One history entry per drag: its first move makes it, the others replace it.
+  let dragging = false;
+  const set = (changes) => { store.set(changes, { replace: dragging }); dragging = true; };
+  const end = () => { dragging = false; };
+  const row = (label, input, out) => el('div', { class: 'live-row' }, el('label', { for: input.id, text: label }), input, out);
+  const rows = PARAMS.map((name) => cat.params.find((p) => p.name === name)).filter(Boolean).map((p) => {
+    const [lo, hi] = sweepRange(p);
+    const input = el('input', { type: 'range', id: `live-${p.name}`, min: lo, max: hi, step: (hi - lo) / STEPS });
+    const out = el('output', { for: input.id, class: 'live-value' });
+    input.addEventListener('input', () => { const t0 = performance.now(); set({ [`p.${p.name}`]: Number(input.value) }); changed(t0); });
+    input.addEventListener('change', end);
+    sliders.push({ input, out, get: (s) => valueOf(s, cat, p.name) });
+    return row(`${p.symbol} ${p.name}`, input, out);
+  });
+  const blades = el('input', { type: 'range', id: 'live-blades', min: 1, max: Math.min(cat.blades_max, 8), step: 1 });
+  const bladesOut = el('output', { for: 'live-blades', class: 'live-value' });
+  blades.addEventListener('input', () => { const t0 = performance.now(); set({ blades: Number(blades.value) }); changed(t0); });
+  blades.addEventListener('change', end);
+  sliders.push({ input: blades, out: bladesOut, get: (s) => s.blades ?? presetOf(s, cat).blades });
+  const render = (s) => {
+    for (const { input, out, get } of sliders) {
+      const v = get(s);
+      if (document.activeElement !== input) input.value = v;
+      out.textContent = fmt(v, 4);
+    }
+  };
+  store.subscribe(render);
+  render(store.state);
+  return el('details', { class: 'live', id: 'live' },
+    el('summary', { text: 'Live: drag a parameter and watch the result, the multipliers and the rotor follow' }),
+    el('div', { class: 'live-grid' }, ...rows, row('blades', blades, bladesOut)),
+    el('p', { class: 'note', text: 'Each move recomputes the trim, the FTM and the response; while one computation runs the next waits for it and takes the latest value.' }));
+}
