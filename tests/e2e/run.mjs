@@ -1183,6 +1183,23 @@ const tests = {
     const [l0, l2] = [lag(0), lag(0.2)];
     check(Math.abs(l0 + 0.0020) < 0.00005 && Math.abs(l2 + 0.0001) < 0.00005 && Math.abs(l0 / l2 - 30) < 3, `lesson 2's "−0.0020 … −0.0001, thirty times" against the CLI's ${l0} and ${l2}`);
     check(/Lesson 2 of/.test(await page.locator('#view-sweep #lesson-callout').textContent()), 'lesson 2 has no callout');
+    // The last lesson: the wake couples the blades; its numbers are the CLI's, with and without inflow.
+    const wakeLink = await openPage(browser, url, { hash: '' });
+    await wakeLink.page.click('#lesson-wake');
+    check((await resultDone(wakeLink.page)).startsWith('Done'), 'the wake lesson did not compute');
+    const wake = await wakeLink.page.locator('#view-result #lesson-callout').textContent();
+    const coupled = cliReport(['--preset', 'inflow-4-blade-hover']).modes;
+    const alone = cliReport(['--preset', 'inflow-4-blade-hover', '--inflow', 'none']).modes;
+    const lagC = coupled.filter((x) => x.dof === 'lag').map((x) => x.damping);
+    const said = (v, d) => wake.includes(v.toFixed(d).replace('-', '−'));
+    check(alone.filter((x) => x.dof === 'lag').length === 4 && new Set(alone.map((x) => x.damping.toFixed(9))).size === 2, `without inflow the modes are not four copies: ${JSON.stringify(alone.map((x) => x.damping))}`);
+    check(said(alone.find((x) => x.dof === 'lag').damping, 6) && said(alone.find((x) => x.dof === 'flap').damping, 4), `the wake lesson's uncoupled values: ${wake}`);
+    check(said(Math.max(...lagC), 5) && said(Math.min(...lagC), 5) && said(Math.max(...coupled.filter((x) => x.dof === 'flap').map((x) => x.damping)), 3), `the wake lesson's coupled values: ${wake}`);
+    for (const dof of ['lag', 'flap']) {
+      const a = alone.find((x) => x.dof === dof).damping;
+      check(coupled.some((x) => Math.abs(x.damping - a) < 1e-6), `no coupled ${dof} mode keeps the lone blade's damping ${a}`);
+    }
+    await wakeLink.context.close();
     // A lesson is a link: opened fresh it shows the same callout; ending it removes it.
     const link = page.url();
     await page.click('#lesson-end');

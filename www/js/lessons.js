@@ -21,13 +21,6 @@ export const LESSONS = [
       + 'The flap mode stays heavily damped throughout. In Result, drag μ and watch the lag multiplier approach the circle.',
   },
   {
-    id: 'locking', title: 'Frequency locking: what only Floquet theory shows',
-    blurb: 'At μ = 0.4 the lag frequency locks at ½ per rev over a range of collective pitch, and its damping splits in two.',
-    state: { preset: 'paper-nearest', s1: 'th0', s1a: 0.45, s1b: 0.7, s1n: 26, sv: 'line' }, view: 'sweep', run: true,
-    notice: 'In the shaded interval the lag multipliers are real and negative: one frequency (½ per rev), two dampings, drawn as two branches. '
-      + 'The least damped one makes the kink in the lag damping. A constant-coefficient model cannot show this (Learn: frequency locking).',
-  },
-  {
     id: 'passes', title: 'N-pass against single pass',
     blurb: 'The paper’s timing study: N-pass integrates the N columns of Φ one by one, single pass all at once.',
     state: { preset: 'paper-fitted' }, view: 'paper', run: true,
@@ -40,5 +33,14 @@ export const LESSONS = [
     state: { preset: 'paper-nearest', cd: 3 }, view: 'compare', run: true,
     notice: 'The calibrated table answers it, fastest first. The paper (1979) found Hamming’s predictor-corrector in single pass the most viable '
       + 'at three figures; see where it ranks here, and how the error falls with the work in the two charts below.',
+  },
+  {
+    id: 'wake', title: 'The wake couples the blades',
+    blurb: 'Four blades in hover, tied together by their dynamic inflow: the modes that each blade had alone split apart.',
+    state: { preset: 'inflow-4-blade-hover' }, view: 'result',
+    notice: 'Without the wake (inflow none in Model) the four blades are alike and every mode comes four times: lag −0.001679, flap −0.3155. '
+      + 'With it the copies split: the lag dampings spread from −0.00164 to −0.00264 and one flap mode keeps only −0.190 of its damping, because the wake '
+      + 'answers the blades’ collective and cyclic motions. One lag and one flap mode keep the lone blade’s values exactly: the reactionless ones, whose '
+      + 'loads cancel at the hub, which the wake does not feel.',
   },
 ];

@@ -140,7 +140,7 @@ async function compute(ctx, ui, run, shown, force) {
   run.key = key;
   ui.error.hidden = true;
   if (s.ri === 'vec' && s.rv.length === 0) {
-    showFailure(ui, `State vector x(0) is empty: give the ${shown.n} numbers β1, ζ1, β1′, ζ1′, β2, … separated by commas.`);
+    showFailure(ui, `State vector x(0) is empty: give the ${shown.n ?? 'N'} numbers β1, ζ1, β1′, ζ1′, β2, … separated by commas.`);
     return;
   }
   ui.status.textContent = `Computing the response over ${s.rk} revolutions…`;

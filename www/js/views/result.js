@@ -218,6 +218,8 @@ async function compute(ctx, ui, run, force) {
   // One FTM: ahead of a running sweep's or map's queued points.
   const job = pool.submit(ftmTasks([req]), 'FTM', { priority: true });
   run.job = job;
+  // The response needs only the request: it is computed beside the FTM, on another worker.
+  const response = ui.response.view.activate({ request: req, prov, n: ui.n, force });
   const out = await track(job);
   if (run.job !== job) return;
   run.job = null;
@@ -229,9 +231,10 @@ async function compute(ctx, ui, run, force) {
   }
   const r = out.results[0];
   if (!r.ok) { renderError(ui, r.error); return; }
+  ui.n = r.value.n;
   withProvenance(prov, () => renderReport(ui, r.value, wall, note));
   ui.status.textContent = `Done in ${duration(wall)} (page round trip).`;
-  await ui.response.view.activate({ request: req, prov, n: r.value.n, force });
+  await response;
 }
 
 export function mountResult(section, ctx) {
