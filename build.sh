@@ -231,7 +231,8 @@ cmd_serve() {
 }
 
 # What the browser tests need from Debian: Chromium (Playwright drives the system browser;
-# it cannot download its own here), python3 for the static server, Node.js and npm.
+# it cannot download its own here), python3 for the static server, Node.js and npm; and GNU
+# parallel for the test of the README's cluster recipe (tools/cluster/test.sh).
 # Installed when missing, as root or through password-less sudo; otherwise the message
 # says the one command to run.
 ensure_test_packages() {
@@ -240,6 +241,7 @@ ensure_test_packages() {
     command -v python3 >/dev/null || missing+=(python3)
     command -v node >/dev/null || missing+=(nodejs)
     command -v npm >/dev/null || missing+=(npm)
+    command -v parallel >/dev/null || missing+=(parallel)
     if [ ${#missing[@]} -gt 0 ]; then
         apt_install "${missing[@]}"
     fi
@@ -256,6 +258,8 @@ cmd_test() {
     "$cargo" test --release
     say "native CLI: cargo build --release --bin floquet-lab"
     "$cargo" build --release --bin floquet-lab
+    say "the cluster recipes (Slurm array, GNU parallel): 4 shards against the whole map"
+    FLOQUET_CLI=$ROOT/target/release/floquet-lab bash tools/cluster/test.sh
     cmd_wasm
     say "browser tests (tests/e2e)"
     if [ ! -d tests/e2e/node_modules/playwright-core ] || [ ! -d tests/e2e/node_modules/axe-core ]; then

@@ -224,3 +224,29 @@ fn coupled_preset_runs_with_dynamic_inflow() {
     assert_eq!(code, 0);
     assert!(out.contains("inflow-massflow") && out.contains("impermeable-disc | pitt-peters"), "{out}");
 }
+
+#[test]
+fn a_million_point_map_runs_as_shards_but_not_in_one_process() {
+    let map = ["study", "sweep", "--preset", "hover", "--steps", "64", "--method", "rk4", "--param", "mu", "--from", "0", "--to", "0.5", "--points", "1000",
+        "--param2", "th0", "--from2", "0", "--to2", "0.4", "--points2", "1000"];
+    let (code, _, err) = cli(&map);
+    assert_ne!(code, 0);
+    assert!(err.contains("points = 1000000") && err.contains("100000"), "{err}");
+    // Shard 0 of 250000: points 0, 250000, 500000 and 750000 of the grid, after the header.
+    let sharded: Vec<&str> = map.iter().copied().chain(["--shard", "0/250000"]).collect();
+    let (code, out, err) = cli(&sharded);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 5);
+    assert_eq!(lines[0]["total"], 1_000_000);
+    let idx: Vec<u64> = lines[1..].iter().map(|p| p["index"].as_u64().unwrap()).collect();
+    assert_eq!(idx, [0, 250_000, 500_000, 750_000]);
+    // Point 750000 is row 750 (μ = 750/999 · 0.5), column 0 (θ0 = 0).
+    let v = lines[4]["values"].as_array().unwrap();
+    assert!((v[0].as_f64().unwrap() - 0.5 * 750.0 / 999.0).abs() < 1e-15 && v[1].as_f64().unwrap() == 0.0, "{v:?}");
+    let too_big: Vec<&str> = ["study", "sweep", "--preset", "hover", "--param", "mu", "--from", "0", "--to", "0.5", "--points", "100000",
+        "--param2", "th0", "--from2", "0", "--to2", "0.4", "--points2", "101", "--shard", "0/10"].to_vec();
+    let (code, _, err) = cli(&too_big);
+    assert_ne!(code, 0);
+    assert!(err.contains("10000000"), "{err}");
+}

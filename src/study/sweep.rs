@@ -18,6 +18,9 @@ pub struct Axis {
 }
 
 pub const MAX_POINTS: usize = 100_000;
+/// A sharded grid: its shards stream their points (`--shard i/n`) and `study merge` joins
+/// them, so it may be larger than a sweep held in one process (a 1000 × 1000 map).
+pub const MAX_SHARDED_POINTS: usize = 10_000_000;
 
 impl Axis {
     /// Check the parameter name, the range and the point count.

@@ -308,8 +308,8 @@ fn sweep_cmd(o: &Opts) -> Result<(), Failure> {
     if let Some((i, n)) = o.shard {
         FtmConfig::from_request(&o.req)?;
         let total = sweep::grid_size(&ax);
-        if total > sweep::MAX_POINTS {
-            return Err(ApiError::Range { field: "points", value: total.to_string(), min: "2".into(), max: sweep::MAX_POINTS.to_string() }.into());
+        if total > sweep::MAX_SHARDED_POINTS {
+            return Err(ApiError::Range { field: "points", value: total.to_string(), min: "2".into(), max: sweep::MAX_SHARDED_POINTS.to_string() }.into());
         }
         let out = std::io::stdout();
         let mut w = out.lock();
