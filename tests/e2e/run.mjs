@@ -1543,6 +1543,43 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+
+  async 'a 101 × 101 map: a coarse picture first, refined in place, one image not one element per cell'({ browser, url }) {
+    // Long tasks are logged, not asserted (times are not tested): the structure is.
+    const init = () => {
+      window.longest = 0;
+      new PerformanceObserver((l) => { for (const e of l.getEntries()) window.longest = Math.max(window.longest, e.duration); }).observe({ type: 'longtask', buffered: true });
+      window.partials = new Set();
+      new MutationObserver(() => { const f = document.querySelector('#map-out figure'); if (f?.dataset.partial) window.partials.add(f.dataset.partial); }).observe(document, { subtree: true, childList: true, attributes: true });
+    };
+    const hash = '#v=1&view=sweep&preset=hover&method=rk4&acc=steps&steps=32&sv=map&mx=mu&mxa=0&mxb=0.5&mxn=101&my=th0&mya=0&myb=0.5&myn=101';
+    const { page, context, problems } = await openPage(browser, url, { hash, init });
+    await page.waitForFunction(() => /^10201 points in/.test(document.getElementById('map-status').textContent), null, { timeout: 300_000 });
+    const partials = await page.evaluate(() => [...window.partials].map(Number));
+    check(partials.length >= 2 && partials.every((p) => p > 0 && p < 10201), `the map was not drawn coarse first and refined: partial pictures at ${partials}`);
+    const fig = page.locator('#map-out figure[data-name="stability-map"]');
+    const svgInfo = await fig.locator('svg').first().evaluate((g) => ({ all: g.querySelectorAll('*').length, rects: g.querySelectorAll('rect').length, image: g.querySelector('image.map-cells')?.getAttribute('href') ?? '' }));
+    check(svgInfo.all < 400 && svgInfo.rects < 100 && svgInfo.image.startsWith('data:image/png'), `the map draws ${svgInfo.all} elements (${svgInfo.rects} rectangles)`);
+    const px = await page.evaluate((src) => new Promise((res) => { const im = new Image(); im.onload = () => res([im.width, im.height]); im.src = src; }), svgInfo.image);
+    check(px[0] === 200 && px[1] === 200, `the cell image is ${px}, not 2 × 100 half-cells a side`);
+    // The numbers: nodes against the CLI's least damped mode.
+    const table = page.locator('#map-table');
+    check(await table.getAttribute('data-rows') === '10201' && await table.locator('tbody tr').count() === 500, 'the points table does not show 500 of its 10201 rows');
+    await page.click('#map-out details.map-points summary');
+    const csv = await download(page, page.locator('#map-out .table-block button:has-text("CSV")'));
+    const { rows } = csvParts(csv.bytes.toString('utf8'));
+    check(rows.length === 10202, `the map CSV has ${rows.length} lines`);
+    for (const k of [0, 5050, 10200, 3333]) {
+      const [mu, th0, d] = rows[1 + k].map(Number);
+      const cli = cliReport(['--preset', 'hover', '--method', 'rk4', '--steps', '32', '--mu', String(mu), '--th0', String(th0)]);
+      const least = Math.max(...cli.modes.map((m) => m.damping));
+      check(Math.abs(d - least) < 1e-9, `map node ${k} (μ ${mu}, θ0 ${th0}): ${d} against the CLI's ${least}`);
+    }
+    console.log(`      ${partials.length} partial pictures; the longest main-thread task ${(await page.evaluate(() => window.longest)).toFixed(0)} ms (logged, not tested)`);
+    await shot(page, 'map-101');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {

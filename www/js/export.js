@@ -118,11 +118,13 @@ export function exportButtons(what, items) {
  * A table with CSV and JSON export. columns: [{key, label, title?, format?(v, row), cls?(v, row)}];
  * rows: objects with the raw values (exports carry them unformatted).
  */
-export function dataTable({ name, caption, columns, rows, meta, id }) {
-  const table = el('table', { id, class: 'data' },
-    caption ? el('caption', { text: caption }) : null,
+export function dataTable({ name, caption, columns, rows, meta, id, shown = Infinity }) {
+  // A very long table shows its first `shown` rows on screen; the exports carry every row.
+  const cut = rows.length > shown;
+  const table = el('table', { id, class: 'data', 'data-rows': rows.length },
+    caption ? el('caption', { text: cut ? `${caption} (the first ${shown} of ${rows.length} rows; the CSV and JSON have all)` : caption }) : null,
     el('thead', {}, el('tr', {}, columns.map((c) => el('th', { scope: 'col', text: c.label ?? c.key, title: c.title })))),
-    el('tbody', {}, rows.map((r) => el('tr', {}, columns.map((c) => {
+    el('tbody', {}, (cut ? rows.slice(0, shown) : rows).map((r) => el('tr', {}, columns.map((c) => {
       const v = r[c.key];
       const text = c.format ? c.format(v, r) : typeof v === 'number' ? fmt(v) : v ?? '—';
       return el('td', { class: [typeof v === 'number' ? '' : 'text', c.cls ? c.cls(v, r) : ''].join(' ').trim() || null, text });

@@ -9,12 +9,45 @@ import { ticks } from './charts.js';
  * saturating at +pos. The two sides have their own scales, so that a weak instability
  * beside strong damping is still seen.
  */
-function color(d, neg, pos) {
-  if (!Number.isFinite(d)) return '#bbb';
+function rgb(d, neg, pos) {
+  if (!Number.isFinite(d)) return [187, 187, 187];
   const t = d < 0 ? Math.max(-1, d / neg) : Math.min(1, d / pos);
   const mix = (a, b, f) => Math.round(a + (b - a) * f);
-  if (t <= 0) { const f = -t; return `rgb(${mix(247, 33, f)},${mix(247, 102, f)},${mix(247, 172, f)})`; }
-  return `rgb(${mix(247, 178, t)},${mix(247, 24, t)},${mix(247, 43, t)})`;
+  if (t <= 0) { const f = -t; return [mix(247, 33, f), mix(247, 102, f), mix(247, 172, f)]; }
+  return [mix(247, 178, t), mix(247, 24, t), mix(247, 43, t)];
+}
+function color(d, neg, pos) {
+  const [r, g, b] = rgb(d, neg, pos);
+  return Number.isFinite(d) ? `rgb(${r},${g},${b})` : '#bbb';
+}
+
+/** Above this many cells the map draws them as one image, not one rectangle each. */
+export const RECT_CELLS = 2500;
+
+/**
+ * The cells as one image of half-cells (an interior cell is 2 × 2 pixels, an edge cell 1
+ * wide: cells are centred on the grid nodes), drawn without smoothing.
+ */
+function cellImage(xs, ys, z, neg, pos) {
+  const [w, h] = [2 * (xs.length - 1), 2 * (ys.length - 1)];
+  const canvas = document.createElement('canvas');
+  canvas.width = w;
+  canvas.height = h;
+  const ctx = canvas.getContext('2d');
+  const img = ctx.createImageData(w, h);
+  for (let py = 0; py < h; py++) {
+    // Pixel p (from the low end) lies in the cell of node ⌊(p + 1)/2⌋; pixel rows run
+    // downwards, y upwards.
+    const j = Math.floor((h - py) / 2);
+    for (let px = 0; px < w; px++) {
+      const i = Math.floor((px + 1) / 2);
+      const [r, g, b] = rgb(z[j][i], neg, pos);
+      const k = 4 * (py * w + px);
+      img.data[k] = r; img.data[k + 1] = g; img.data[k + 2] = b; img.data[k + 3] = 255;
+    }
+  }
+  ctx.putImageData(img, 0, 0);
+  return canvas.toDataURL('image/png');
 }
 
 /** Points of the zero contour between grid nodes (linear interpolation on each cell edge). */
@@ -88,7 +121,9 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }, W = 640) {
   const ex = edges(xs);
   const ey = edges(ys);
   const cells = svg('g', {});
-  ys.forEach((yv, j) => xs.forEach((xv, i) => {
+  if (xs.length * ys.length > RECT_CELLS) {
+    cells.append(svg('image', { href: cellImage(xs, ys, z, neg, pos), x: m.l, y: m.t, width: pw, height: ph, preserveAspectRatio: 'none', 'image-rendering': 'optimizeSpeed', class: 'map-cells' }));
+  } else ys.forEach((yv, j) => xs.forEach((xv, i) => {
     const r = svg('rect', {
       x: X(ex[i][0]).toFixed(2), y: Y(ey[j][1]).toFixed(2),
       width: (X(ex[i][1]) - X(ex[i][0]) + 0.5).toFixed(2), height: (Y(ey[j][0]) - Y(ey[j][1]) + 0.5).toFixed(2),

@@ -22,7 +22,7 @@ const KEY = /^[A-Za-z][A-Za-z0-9_.]{0,39}$/;
 
 /** Sweep grid limits: a 1-D sweep of up to 201 points, a map of up to 61×61. */
 export const SWEEP_POINTS = { min: 2, max: 201 };
-export const MAP_POINTS = { min: 2, max: 61 };
+export const MAP_POINTS = { min: 2, max: 201 };
 
 /** The time response: revolutions, and the kinds of disturbance (src/response.rs). */
 export const RESPONSE_REVS = { min: 1, max: 50 };

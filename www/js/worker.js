@@ -3,6 +3,8 @@
 //
 // In:  {id, kind, payload}
 //   kind 'ftm'    payload: an FtmRequest (src/api.rs)            → an FtmReport
+//   kind 'margin' payload: an FtmRequest → {damping, dof} of its least damped mode only
+//                 (a map point: thousands of them, so nothing else is sent or kept)
 //   kind 'response' payload: {request, revs, init}               → a ResponseReport
 //   kind 'study'  payload: {fn, args}: one call of the study module (calibrate, table2, …)
 // Out: {type: 'ready', version, catalogue, capabilities, paper}
@@ -31,6 +33,10 @@ const ready = wasm.default().then(
 
 const TASKS = {
   ftm: (payload) => wasm.compute_ftm(payload),
+  margin: (payload) => {
+    const m = wasm.compute_ftm(payload).modes.reduce((a, x) => (x.damping > a.damping ? x : a));
+    return { damping: m.damping, dof: m.dof };
+  },
   // payload: {request, revs, init} → a ResponseReport (src/response.rs)
   response: ({ request, revs, init }) => {
     if (typeof wasm.compute_response !== 'function') throw new Error('this build of the WebAssembly module has no compute_response (the time response)');

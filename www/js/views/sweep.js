@@ -9,6 +9,7 @@ import { refuseRun, stateInput, syncInput } from '../fields.js';
 import { autoRun, ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '../compute.js';
 import { MAP_MIN_WIDTH, stabilityMap } from '../stabmap.js';
 import { fittedSvg } from '../fit.js';
+import { track } from '../progress.js';
 import { LOCUS_MIN_WIDTH, crossings, exponentLocus, multiplierLocus } from '../locus.js';
 
 /**
@@ -217,28 +218,57 @@ async function runLine(ctx, view) {
   return true;
 }
 
-/** The map's summary, figure and table; z and dof are the least damped mode's, row by row of y. */
-function renderMap(out, { s, xs, ys, z, dof, results, label }) {
+/** The map's summary, figure and table; z and dof are the least damped mode's, row by row of
+ * y. While it is computed (`partial`: the points done) the summary and the figure only. */
+function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null }) {
   const spec = { xs, ys, z, xLabel: label(s.mx), yLabel: label(s.my), title: `Stability map: least damped mode over ${s.mx} and ${s.my}` };
   // On screen at the box's width; the downloads at the natural size.
   const make = (w = 640) => stabilityMap(spec, w);
-  const failed = results.filter((r) => !r.ok).length;
   const unstableCount = z.flat().filter((d) => d > 0).length;
+  const n = xs.length * ys.length;
+  const figure = el('figure', { class: 'svg-figure', 'data-name': 'stability-map', 'data-partial': partial ?? '' },
+    fittedSvg(make, { min: MAP_MIN_WIDTH, max: 640, label: `Figure: ${spec.title}` }), figureExports(`map-${s.mx}-${s.my}`, 'the stability map', () => make()));
+  if (partial !== null) {
+    describeFigure(figure, `A first picture of the ${xs.length} × ${ys.length} map from ${partial} of its ${n} points, each point not yet computed coloured as the nearest coarser one; refined as the points come.`, { tableId: 'map-summary' });
+    out.replaceChildren(el('p', { class: 'boundary', id: 'map-summary', text: `${partial} of ${n} points so far, coarse to fine: the picture is refined as they come.` }), figure);
+    return;
+  }
+  const failed = results.filter((r) => !r.ok).length;
   const rows = [];
   ys.forEach((y, j) => xs.forEach((x, i) => rows.push({ [s.mx]: x, [s.my]: y, max_damping: Number.isFinite(z[j][i]) ? z[j][i] : null, dof: dof[j][i], error: results[j * xs.length + i].ok ? '' : results[j * xs.length + i].error })));
-  const figure = el('figure', { class: 'svg-figure', 'data-name': 'stability-map' },
-    fittedSvg(make, { min: MAP_MIN_WIDTH, max: 640, label: `Figure: ${spec.title}` }), figureExports(`map-${s.mx}-${s.my}`, 'the stability map', () => make()));
   // The map's numbers are the points table below it.
   describeFigure(figure, `Stability map of ${xs.length} × ${ys.length} points over ${spec.xLabel} (${fmt(xs[0])} to ${fmt(xs[xs.length - 1])}) and ${spec.yLabel} ` +
     `(${fmt(ys[0])} to ${fmt(ys[ys.length - 1])}), each cell coloured by max Re η, blue stable, red unstable (${unstableCount} unstable); the points are listed in the table below.`, { tableId: 'map-table' });
   out.replaceChildren(
     el('p', { class: 'boundary', id: 'map-summary', text: `${unstableCount} of ${results.length} points unstable; the black line is the boundary max Re η = 0 (linear between grid points)${failed ? `; ${failed} failed (grey)` : ''}.` }),
     figure,
-    // Hundreds of rows: collapsed until asked for (their exports work either way).
+    // Up to 40 401 rows: collapsed until asked for, the first 500 on screen (the exports have all).
     el('details', { class: 'map-points' }, el('summary', { text: `The ${rows.length} points as a table` }),
-      dataTable({ name: `map-${s.mx}-${s.my}`, caption: 'Stability map points', id: 'map-table',
+      dataTable({ name: `map-${s.mx}-${s.my}`, caption: 'Stability map points', id: 'map-table', shown: 500,
         columns: [{ key: s.mx, label: label(s.mx) }, { key: s.my, label: label(s.my) }, { key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ', cls: unstable }, { key: 'dof', label: 'least damped' }, { key: 'error' }], rows })),
   );
+}
+
+/** Grid indices (row-major) coarse to fine: every 16th node of both axes, then every 8th, … */
+export function coarseToFine(nx, ny) {
+  const order = [];
+  const seen = new Uint8Array(nx * ny);
+  for (let st = 16; st >= 1; st /= 2) {
+    for (let j = 0; j < ny; j += st) for (let i = 0; i < nx; i += st) if (!seen[j * nx + i]) { seen[j * nx + i] = 1; order.push(j * nx + i); }
+  }
+  return order;
+}
+
+/** Max Re η on the grid from the points computed so far: a node not yet computed takes the
+ * value of the nearest coarser node that is (NaN while none is). */
+function coarseDamping(nx, ny, at) {
+  return Array.from({ length: ny }, (_, j) => Array.from({ length: nx }, (_, i) => {
+    for (let st = 1; st <= 16; st *= 2) {
+      const r = at((j - (j % st)) * nx + (i - (i % st)));
+      if (r) return r.ok ? r.value.damping : NaN;
+    }
+    return NaN;
+  }));
 }
 
 async function runMap(ctx, view) {
@@ -252,17 +282,33 @@ async function runMap(ctx, view) {
   const xs = linspace(s.mxa, s.mxb, s.mxn);
   const ys = linspace(s.mya, s.myb, s.myn);
   const req = request(s, cat);
-  const reqs = [];
-  for (const y of ys) for (const x of xs) reqs.push(withParams(req, { [s.mx]: x, [s.my]: y }));
+  // Coarse to fine: a first picture from every 16th node, refined in place as points come.
+  const order = coarseToFine(xs.length, ys.length);
+  const tasks = order.map((k) => ({ kind: 'margin', payload: withParams(req, { [s.mx]: xs[k % xs.length], [s.my]: ys[Math.floor(k / xs.length)] }) }));
   run2.disabled = true;
-  st2.textContent = `Computing ${reqs.length} points…`;
-  const { cancelled, results, elapsed } = await runTasks(pool, `Map of ${s.mx} × ${s.my}`, ftmTasks(reqs));
+  st2.textContent = `Computing ${tasks.length} points, coarse to fine…`;
+  const slot = new Int32Array(order.length);
+  order.forEach((k, t) => { slot[k] = t; });
+  const job = pool.submit(tasks, `Map of ${s.mx} × ${s.my}`);
+  const at = (k) => job.results[slot[k]];
+  let pending = null;
+  const picture = () => {
+    pending = null;
+    if (job.finished) return;
+    const z = coarseDamping(xs.length, ys.length, at);
+    withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, results: null, label: view.label, partial: job.done }));
+  };
+  // A picture at most every 400 ms: each is one image and a contour, never one element per cell.
+  job.onProgress(() => { if (!pending) pending = setTimeout(picture, 400); });
+  const { cancelled } = await track(job);
+  clearTimeout(pending);
   run2.disabled = false;
   if (cancelled) { st2.textContent = 'Cancelled.'; return false; }
-  const z = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? leastDamped(r.value).damping : NaN; }));
-  const dof = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? leastDamped(r.value).dof : ''; }));
+  const results = ys.flatMap((_, j) => xs.map((_, i) => at(j * xs.length + i)));
+  const z = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? r.value.damping : NaN; }));
+  const dof = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? r.value.dof : ''; }));
   withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label }));
-  st2.textContent = `${reqs.length} points in ${fmt(elapsed, 3)} s on ${pool.size} workers.`;
+  st2.textContent = `${tasks.length} points in ${fmt(job.elapsed, 3)} s on ${pool.size} workers.`;
   return true;
 }
 
