@@ -23,7 +23,7 @@ use crate::api::{budget_hint, run_ftm_rotor, ApiError, ConfigSummary, FtmConfig}
 use crate::integrators::{integrate_linear, Stats};
 use crate::model::Variant;
 use crate::stability::{self, Mode};
-use nalgebra::{Complex, DMatrix};
+use nalgebra::DMatrix;
 use serde::Serialize;
 use std::f64::consts::TAU;
 
@@ -185,16 +185,8 @@ fn mode_shape(phi: &[f64], n: usize, bs: usize, mode: &Mode) -> Result<Vec<f64>,
     let m = DMatrix::from_row_slice(n, n, phi);
     let v = stability::eigenvector(&m, mode.multiplier.c())
         .ok_or_else(|| ApiError::Conflict("the mode's eigenvector could not be computed (singular shift)".into()))?;
-    let big = (0..n).filter(|&i| is_displacement(i, bs)).max_by(|&a, &b| v[a].norm().total_cmp(&v[b].norm())).unwrap_or(0);
-    let scale = v[big].norm();
-    if !(scale.is_finite() && scale > 0.0) {
-        return Err(ApiError::Conflict("the mode has no displacement component".into()));
-    }
-    let turn = v[big].conj() / Complex::new(scale * scale, 0.0);
-    let mut x: Vec<f64> = (0..n).map(|i| (v[i] * turn).re).collect();
-    // |v_big|² / |v_big|², exactly.
-    x[big] = 1.0;
-    Ok(x)
+    let w = stability::displacement_normalised(&v, bs).ok_or_else(|| ApiError::Conflict("the mode has no displacement component".into()))?;
+    Ok(w.iter().map(|z| z.re).collect())
 }
 
 fn initial_state(init: &Initial, phi: &[f64], n: usize, bs: usize, modes: &[Mode]) -> Result<Vec<f64>, ApiError> {

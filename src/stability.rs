@@ -99,17 +99,45 @@ pub struct Mode {
     /// True for a complex-conjugate pair, false for a real multiplier.
     pub pair: bool,
     pub multiplier: C64,
+    /// The mode shape: per blade the complex flap (β) and lag (ζ) displacement amplitude of
+    /// the mode's eigenvector v (Φ v = Λ v), so that blade b moves as Re(shape[b] · e^(ηψ))
+    /// along the mode, up to a common factor. Normalised so that the largest displacement
+    /// component of all blades has modulus 1 and phase 0 (exactly 1 + 0i); the modulus is
+    /// the amplitude and the argument the phase of each component relative to it. For a
+    /// real multiplier the shape is real up to rounding. `lag` is None (null in JSON) for
+    /// flap-only blades ([β, β′]). The multipliers of an n-blade rotor without coupling
+    /// repeat n times: each copy's shape is then an eigenvector of its own, found from a
+    /// start on one blade (the k-th copy from blade k, then matched to the copies by their
+    /// multipliers), so that on such a rotor each copy lives on one blade.
+    pub shape: Vec<BladeShape>,
+}
+
+/// The flap and lag displacement of one blade in a mode shape (see [`Mode::shape`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct BladeShape {
+    pub flap: C64,
+    pub lag: Option<C64>,
 }
 
 /// Eigenvector of `phi` for the eigenvalue `l`, by two steps of inverse iteration with a
 /// slightly shifted eigenvalue (bounded work).
 pub(crate) fn eigenvector(phi: &DMatrix<f64>, l: Complex<f64>) -> Option<DVector<Complex<f64>>> {
     let n = phi.nrows();
-    let shift = l + Complex::new(1e-10 * l.norm().max(1e-300), 1e-10 * l.norm().max(1e-300));
+    inverse_iteration(phi, l, 1e-10, DVector::from_fn(n, |i, _| start_entry(i)), 2)
+}
+
+/// Entry i of the start vector of inverse iteration.
+fn start_entry(i: usize) -> Complex<f64> {
+    Complex::new(1.0 + 0.1 * i as f64, 0.3)
+}
+
+/// `steps` steps of inverse iteration from `v` with the shift l + offset·|l|·(1 + i).
+fn inverse_iteration(phi: &DMatrix<f64>, l: Complex<f64>, offset: f64, mut v: DVector<Complex<f64>>, steps: usize) -> Option<DVector<Complex<f64>>> {
+    let n = phi.nrows();
+    let shift = l + Complex::new(offset * l.norm().max(1e-300), offset * l.norm().max(1e-300));
     let m = DMatrix::from_fn(n, n, |i, j| Complex::new(phi[(i, j)], 0.0) - if i == j { shift } else { Complex::new(0.0, 0.0) });
     let lu = m.lu();
-    let mut v = DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.1 * i as f64, 0.3));
-    for _ in 0..2 {
+    for _ in 0..steps {
         v = lu.solve(&v)?;
         let nv = v.norm();
         if !(nv.is_finite() && nv > 0.0) {
@@ -118,6 +146,97 @@ pub(crate) fn eigenvector(phi: &DMatrix<f64>, l: Complex<f64>) -> Option<DVector
         v /= Complex::new(nv, 0.0);
     }
     Some(v)
+}
+
+/// `v` turned and scaled so that its largest displacement component (state i with
+/// i mod bs < bs/2) is exactly 1; None if it has no displacement.
+pub(crate) fn displacement_normalised(v: &DVector<Complex<f64>>, bs: usize) -> Option<DVector<Complex<f64>>> {
+    let big = (0..v.len()).filter(|&i| i % bs < bs / 2).max_by(|&a, &b| v[a].norm().total_cmp(&v[b].norm()))?;
+    let scale = v[big].norm();
+    if !(scale.is_finite() && scale > 0.0) {
+        return None;
+    }
+    let turn = v[big].conj() / Complex::new(scale * scale, 0.0);
+    let mut w = v * turn;
+    // |v_big|² / |v_big|², exactly.
+    w[big] = Complex::new(1.0, 0.0);
+    Some(w)
+}
+
+/// Multipliers closer than this (relative) are copies of one another in `shape_vectors`.
+const COPY_TOL: f64 = 1e-3;
+/// Copies closer than this (relative) are one repeated multiplier to rounding.
+const REPEATED_TOL: f64 = 1e-14;
+
+/// The eigenvector of each multiplier of `mults` (in their order) for its mode shape.
+/// Multipliers within [`COPY_TOL`] of each other are copies (an n-blade rotor repeats each
+/// mode n times); the k-th copy is found by inverse iteration shifted to its multiplier from
+/// a start on blade k (mod the blade count) alone. On a rotor without coupling Φ is block
+/// diagonal, so that start stays on its blade and finds that blade's eigenvector. Each copy
+/// then takes the vector whose Rayleigh quotient is nearest its multiplier, unless they are
+/// repeated to rounding ([`REPEATED_TOL`]), when the k-th keeps the k-th.
+fn shape_vectors(phi: &DMatrix<f64>, mults: &[Complex<f64>], bs: usize) -> Vec<Option<DVector<Complex<f64>>>> {
+    let n = phi.nrows();
+    let blades = (n / bs).max(1);
+    let near = |a: Complex<f64>, b: Complex<f64>, tol: f64| (a - b).norm() <= tol * a.norm().max(b.norm()).max(1e-300);
+    let phi_c = phi.map(|x| Complex::new(x, 0.0));
+    let mut out: Vec<Option<DVector<Complex<f64>>>> = vec![None; mults.len()];
+    let mut done = vec![false; mults.len()];
+    for k in 0..mults.len() {
+        if done[k] {
+            continue;
+        }
+        let group: Vec<usize> = (k..mults.len()).filter(|&j| !done[j] && near(mults[k], mults[j], COPY_TOL)).collect();
+        let vs: Vec<Option<DVector<Complex<f64>>>> = group
+            .iter()
+            .enumerate()
+            .map(|(c, &j)| {
+                let blade = c % blades;
+                let start = DVector::from_fn(n, |i, _| if i / bs == blade { start_entry(i) } else { Complex::new(0.0, 0.0) });
+                inverse_iteration(phi, mults[j], 1e-13, start.clone(), 3).or_else(|| inverse_iteration(phi, mults[j], 1e-10, start, 3))
+            })
+            .collect();
+        let repeated = group.iter().all(|&j| near(mults[k], mults[j], REPEATED_TOL));
+        let mut free = vec![true; vs.len()];
+        if repeated {
+            for (c, &j) in group.iter().enumerate() {
+                out[j] = vs[c].clone();
+            }
+        } else {
+            let rq: Vec<Option<Complex<f64>>> = vs.iter().map(|v| v.as_ref().map(|v| v.dotc(&(&phi_c * v)) / v.norm_squared())).collect();
+            let mut cand: Vec<(f64, usize, usize)> = Vec::with_capacity(group.len() * vs.len());
+            for (g, &j) in group.iter().enumerate() {
+                for (c, r) in rq.iter().enumerate() {
+                    if let Some(r) = r {
+                        cand.push(((r - mults[j]).norm(), g, c));
+                    }
+                }
+            }
+            cand.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut taken = vec![false; group.len()];
+            for (_, g, c) in cand {
+                if !taken[g] && free[c] {
+                    taken[g] = true;
+                    free[c] = false;
+                    out[group[g]] = vs[c].clone();
+                }
+            }
+        }
+        for &j in &group {
+            done[j] = true;
+        }
+    }
+    out
+}
+
+/// The mode shape of eigenvector `v` (see [`Mode::shape`]); empty if there is none.
+fn blade_shapes(v: Option<&DVector<Complex<f64>>>, bs: usize) -> Vec<BladeShape> {
+    let Some(w) = v.and_then(|v| displacement_normalised(v, bs)) else { return Vec::new() };
+    // + 0.0 turns the −0 of a blade that does not move into 0.
+    let c = |z: Complex<f64>| C64 { re: z.re + 0.0, im: z.im + 0.0 };
+    (0..w.len() / bs)
+        .map(|b| BladeShape { flap: c(w[b * bs]), lag: (bs == 4).then(|| c(w[b * bs + 1])) })
+        .collect()
 }
 
 /// Share of the squared magnitude in flap states (β, β′ of each 4-state blade).
@@ -228,9 +347,14 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, p: f64, wz: f64) -
             flap_share,
             pair: l.im > 0.0,
             multiplier: l,
+            shape: Vec::new(),
         });
     }
     out.sort_by(|a, b| b.damping.partial_cmp(&a.damping).unwrap_or(std::cmp::Ordering::Equal));
+    let order: Vec<Complex<f64>> = out.iter().map(|m| m.multiplier.c()).collect();
+    for (mode, v) in out.iter_mut().zip(shape_vectors(&m, &order, bs)) {
+        mode.shape = blade_shapes(v.as_ref(), bs);
+    }
     out
 }
 
