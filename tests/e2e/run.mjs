@@ -1413,6 +1413,70 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+
+  async 'mode shapes: the phasor table equals the CLI\'s shapes, one phasor figure per mode with an arrow per drawn component'({ browser, url }) {
+    const amp = (z) => Math.hypot(z.re, z.im);
+    const deg = (z) => (Math.atan2(z.im, z.re) * 180) / Math.PI;
+    const MIN_DRAWN = 0.01;
+    const seen = [];
+    // One blade, three blades, and two flap-only blades.
+    for (const [preset, blades] of [['paper-nearest', null], ['paper-3-blade', null], ['classic-flap', 2]]) {
+      const expected = cliReport(['--preset', preset, ...(blades ? ['--blades', String(blades)] : [])]);
+      const { page, context, problems } = await openPage(browser, url, { hash: `#v=1&view=result&preset=${preset}${blades ? `&blades=${blades}` : ''}` });
+      check((await resultDone(page)).startsWith('Done'), `${preset}: the Result view did not compute`);
+      check(expected.config.blades === (blades ?? expected.config.blades) && (await pageReport(page)).config.blades === expected.config.blades, `${preset}: the page did not take the blades`);
+      const n = expected.config.blades;
+      const rows = await page.locator('#mode-shapes tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+      check(rows.length === expected.modes.length * n, `${preset}: the shapes table has ${rows.length} rows for ${expected.modes.length} modes × ${n} blades`);
+      let largest = 0;
+      expected.modes.forEach((m, i) => m.shape.forEach((b, j) => {
+        const r = rows[i * n + j];
+        check(Number(r[0]) === i + 1 && r[1] === m.dof && Number(r[2]) === j + 1, `${preset}: row ${i * n + j + 1} is ${r.slice(0, 3)}, not mode ${i + 1} (${m.dof}) blade ${j + 1}`);
+        for (const [dof, col] of [['flap', 3], ['lag', 5]]) {
+          const z = b[dof];
+          if (z === null) { check(r[col] === '—' && r[col + 1] === '—', `${preset}: mode ${i + 1} blade ${j + 1} has no ${dof}, the table shows ${r[col]}, ${r[col + 1]}`); continue; }
+          const d = Math.abs(Number(r[col]) - amp(z));
+          largest = Math.max(largest, d);
+          check(d <= 1e-6, `${preset}: mode ${i + 1} blade ${j + 1}: |${dof}| ${r[col]} in the page, ${amp(z)} from the CLI`);
+          if (amp(z) === 0) check(r[col + 1] === '—', `${preset}: a still ${dof} has the phase ${r[col + 1]}`);
+          else if (amp(z) > 1e-9) {
+            const dp = Math.abs(((Number(r[col + 1]) - deg(z) + 540) % 360) - 180);
+            largest = Math.max(largest, dp);
+            check(dp <= 1e-6, `${preset}: mode ${i + 1} blade ${j + 1}: arg ${dof} ${r[col + 1]}° in the page, ${deg(z)}° from the CLI`);
+          }
+        }
+      }));
+      // One phasor figure per mode, described; one arrow per component drawn, flap and lag
+      // told apart by line and head as well as colour, each labelled by its blade.
+      const figs = page.locator('#shapes figure.phasor-figure');
+      check(await figs.count() === expected.modes.length, `${preset}: ${await figs.count()} phasor figures for ${expected.modes.length} modes`);
+      for (const [i, m] of expected.modes.entries()) {
+        const fig = figs.nth(i);
+        const want = (dof) => m.shape.filter((b) => b[dof] && amp(b[dof]) >= MIN_DRAWN).length;
+        const drawn = await fig.evaluate((f) => ({
+          flap: f.querySelectorAll('svg g.phasor-arrow.flap').length,
+          lag: f.querySelectorAll('svg g.phasor-arrow.lag').length,
+          dashedFlap: f.querySelectorAll('g.phasor-arrow.flap line[stroke-dasharray]').length,
+          solidLag: [...f.querySelectorAll('g.phasor-arrow.lag line')].filter((l) => !l.getAttribute('stroke-dasharray')).length,
+          openFlap: [...f.querySelectorAll('g.phasor-arrow.flap polygon')].filter((p) => p.getAttribute('fill') === '#fff').length,
+          labels: [...f.querySelectorAll('g.phasor-arrow')].map((g) => `${g.classList[1]}:${g.dataset.blade}:${g.querySelector('text').textContent}`),
+          summary: document.getElementById(f.getAttribute('aria-describedby'))?.textContent ?? '',
+          details: f.getAttribute('aria-details'),
+        }));
+        check(drawn.flap === want('flap') && drawn.lag === want('lag'), `${preset} mode ${i + 1}: ${drawn.flap} flap and ${drawn.lag} lag arrows, ${want('flap')} and ${want('lag')} expected`);
+        check(drawn.dashedFlap === 0 && drawn.solidLag === 0 && drawn.openFlap === 0, `${preset} mode ${i + 1}: flap and lag arrows differ only by colour`);
+        for (const l of drawn.labels) {
+          const [dof, blade, text] = l.split(':');
+          check(text === `${dof === 'flap' ? 'β' : 'ζ'}${blade}`, `${preset} mode ${i + 1}: an arrow of ${dof} of blade ${blade} is labelled "${text}"`);
+        }
+        check(drawn.summary.startsWith(`Mode ${i + 1} (${m.dof})`) && drawn.details === 'mode-shapes', `${preset} mode ${i + 1}: summary "${drawn.summary}", details ${drawn.details}`);
+      }
+      seen.push(`${preset}: ${expected.modes.length} modes, largest |page − CLI| ${largest.toExponential(1)}`);
+      check(problems.length === 0, problems.join('\n'));
+      await context.close();
+    }
+    console.log(`      ${seen.join('; ')}`);
+  },
 };
 
 function withTimeout(promise, ms, what) {

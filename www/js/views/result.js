@@ -3,6 +3,7 @@
 import { duration, el, fill, fmt } from '../dom.js';
 import { currentProvenance, dataTable, describeFigure, figureExports, withProvenance } from '../export.js';
 import { complexPlane, PLANE_MIN_SIZE } from '../plane.js';
+import { phasorDiagram, phasorSheet, shapeRows, shapeSummary } from '../phasors.js';
 import { fittedSvg } from '../fit.js';
 import { request } from '../state.js';
 import { ftmTasks, settingText, studyTasks } from '../compute.js';
@@ -37,6 +38,37 @@ function modesTable(report) {
     ],
     rows: modes,
   });
+}
+
+/**
+ * The mode shapes beside the modes table: a phasor diagram per mode (figures described by a
+ * sentence each, their numbers in the table below them) and the table of amplitudes and
+ * phases of β and ζ of every blade.
+ */
+function modeShapes(report) {
+  if (!report.modes.length || !report.modes[0].shape?.length) return null;
+  const angle = (v) => (v === null ? '—' : `${fmt(v, 10)}`);
+  const table = dataTable({
+    name: 'mode-shapes', caption: 'Mode shapes: amplitude and phase of each blade’s flap β and lag ζ', id: 'mode-shapes',
+    columns: [
+      { key: 'mode', label: 'mode' }, { key: 'dof', label: 'dof' }, { key: 'blade', label: 'blade' },
+      { key: 'flap_amplitude', label: '|β|', unit: '1' }, { key: 'flap_phase', label: 'arg β', unit: 'deg', format: angle },
+      { key: 'lag_amplitude', label: '|ζ|', unit: '1' }, { key: 'lag_phase', label: 'arg ζ', unit: 'deg', format: angle },
+    ],
+    rows: shapeRows(report.modes),
+  });
+  const figures = report.modes.map((m, i) => {
+    const figure = el('figure', { class: 'svg-figure phasor-figure', 'data-name': `shape-${i + 1}` }, phasorDiagram(m, i + 1));
+    describeFigure(figure, shapeSummary(m, i + 1), { tableId: 'mode-shapes' });
+    return figure;
+  });
+  return el('section', { class: 'mode-shapes', id: 'shapes', 'aria-labelledby': 'shapes-head' },
+    el('h3', { id: 'shapes-head', text: 'Mode shapes' }),
+    el('p', { class: 'note', text: 'Each blade’s flap β (solid, filled head) and lag ζ (dashed, open head) as a phasor: its length is the amplitude, ' +
+      'the circle being the mode’s largest displacement, and its angle, counterclockwise from the right, the phase (the largest at 0°).' }),
+    el('div', { class: 'phasor-grid' }, figures),
+    figureExports('mode-shapes', 'the mode shapes', () => phasorSheet(report.modes)),
+    table);
 }
 
 function exponentsTable(report) {
@@ -147,7 +179,7 @@ function renderReport(ui, report, wall, calibration) {
     calibration ? el('p', { class: 'boundary', id: 'result-calibration', text: calibration }) : null,
     report.note ? el('p', { class: 'note', text: report.note }) : null,
     el('div', { class: 'result-grid' },
-      el('div', { class: 'col' }, modesTable(report), exponentsTable(report), checksTable(report)),
+      el('div', { class: 'col' }, modesTable(report), modeShapes(report), exponentsTable(report), checksTable(report)),
       el('div', { class: 'col' }, multiplierPlane(report), statsTable(report, wall))),
     ui.response.section,
     el('div', { class: 'result-grid' }, el('div', { class: 'col' }, trimTable(report.trim)), el('div', { class: 'col wide' }, ftmTable(report))),
