@@ -23,7 +23,6 @@ use crate::api::{budget_hint, run_ftm_rotor, ApiError, ConfigSummary, FtmConfig}
 use crate::integrators::{integrate_linear, Stats};
 use crate::model::Variant;
 use crate::stability::{self, Mode};
-use nalgebra::DMatrix;
 use serde::Serialize;
 use std::f64::consts::TAU;
 
@@ -179,24 +178,23 @@ fn is_displacement(i: usize, bs: usize) -> bool {
     i % bs < bs / 2
 }
 
-/// The real part of the eigenvector of `phi` for `mode`, turned so that its largest
-/// displacement component is real and positive, and scaled so that it is 1.
-fn mode_shape(phi: &[f64], n: usize, bs: usize, mode: &Mode) -> Result<Vec<f64>, ApiError> {
-    let m = DMatrix::from_row_slice(n, n, phi);
-    let v = stability::eigenvector(&m, mode.multiplier.c())
-        .ok_or_else(|| ApiError::Conflict("the mode's eigenvector could not be computed (singular shift)".into()))?;
-    let w = stability::displacement_normalised(&v, bs).ok_or_else(|| ApiError::Conflict("the mode has no displacement component".into()))?;
+/// The real part of the mode's eigenvector (the one its shape is taken from, see
+/// [`Mode::shape`]), turned so that its largest displacement component is real and positive,
+/// and scaled so that it is 1.
+fn mode_shape(bs: usize, mode: &Mode) -> Result<Vec<f64>, ApiError> {
+    let v = mode.vector.as_ref().ok_or_else(|| ApiError::Conflict("the mode's eigenvector could not be computed (singular shift)".into()))?;
+    let w = stability::displacement_normalised(v, bs).ok_or_else(|| ApiError::Conflict("the mode has no displacement component".into()))?;
     Ok(w.iter().map(|z| z.re).collect())
 }
 
-fn initial_state(init: &Initial, phi: &[f64], n: usize, bs: usize, modes: &[Mode]) -> Result<Vec<f64>, ApiError> {
+fn initial_state(init: &Initial, n: usize, bs: usize, modes: &[Mode]) -> Result<Vec<f64>, ApiError> {
     let mut x = vec![0.0; n];
     match init {
         Initial::Mode(k) => {
             if !(1..=modes.len()).contains(k) {
                 return Err(ApiError::Range { field: "init mode", value: k.to_string(), min: "1".into(), max: modes.len().to_string() });
             }
-            return mode_shape(phi, n, bs, &modes[k - 1]);
+            return mode_shape(bs, &modes[k - 1]);
         }
         Initial::Flap(b) => x[(b - 1) * bs] = 1.0,
         Initial::Lag(b) => x[(b - 1) * bs + 1] = 1.0,
@@ -225,7 +223,7 @@ pub fn run_response(cfg: &FtmConfig, revs: usize, init: &Initial) -> Result<Resp
     let (report, mut rotor) = run_ftm_rotor(cfg, None, start)?;
     let (n, bs, k, m) = (report.n, rotor.bs, revs, SAMPLES_PER_REV);
     let phi = &report.ftm;
-    let x0 = initial_state(init, phi, n, bs, &report.modes)?;
+    let x0 = initial_state(init, n, bs, &report.modes)?;
     // Y = [x0, Φx0, …, Φ^{k−1}x0] (N×k, row-major), and Φᵏx0 for the last sample.
     let mut y = vec![0.0; n * k];
     let mut col = x0.clone();

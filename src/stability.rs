@@ -110,6 +110,9 @@ pub struct Mode {
     /// start on one blade (the k-th copy from blade k, then matched to the copies by their
     /// multipliers), so that on such a rotor each copy lives on one blade.
     pub shape: Vec<BladeShape>,
+    /// The eigenvector the shape is taken from (velocities too), unit length.
+    #[serde(skip)]
+    pub(crate) vector: Option<DVector<Complex<f64>>>,
 }
 
 /// The flap and lag displacement of one blade in a mode shape (see [`Mode::shape`]).
@@ -348,12 +351,14 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, p: f64, wz: f64) -
             pair: l.im > 0.0,
             multiplier: l,
             shape: Vec::new(),
+            vector: None,
         });
     }
     out.sort_by(|a, b| b.damping.partial_cmp(&a.damping).unwrap_or(std::cmp::Ordering::Equal));
     let order: Vec<Complex<f64>> = out.iter().map(|m| m.multiplier.c()).collect();
     for (mode, v) in out.iter_mut().zip(shape_vectors(&m, &order, bs)) {
         mode.shape = blade_shapes(v.as_ref(), bs);
+        mode.vector = v;
     }
     out
 }

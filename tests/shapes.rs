@@ -4,6 +4,7 @@
 //! and where the copies of a mode of an uncoupled n-blade rotor live.
 
 use floquet_lab::api::{run_ftm, FtmConfig, FtmReport};
+use floquet_lab::response::{run_response, Initial};
 use floquet_lab::stability::{BladeShape, Mode};
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -166,3 +167,23 @@ fn each_copy_of_an_uncoupled_rotors_mode_lives_on_one_blade_of_its_own() {
     }
 }
 
+
+/// A response started from mode k starts from the real part of the eigenvector its shape
+/// shows: the same displacements, and on an uncoupled rotor the same one blade.
+#[test]
+fn a_response_from_a_mode_starts_from_its_shape() {
+    let mut cfg = FtmConfig::preset("paper-3-blade").unwrap();
+    cfg.tol = Some(1e-10);
+    let r = run_ftm(&cfg).unwrap();
+    for k in 1..=r.modes.len() {
+        let resp = run_response(&cfg, 1, &Initial::Mode(k)).unwrap();
+        let shape = &r.modes[k - 1].shape;
+        for (b, s) in shape.iter().enumerate() {
+            let (beta, zeta) = (resp.x0[4 * b], resp.x0[4 * b + 1]);
+            assert!((beta - s.flap.re).abs() <= 1e-12 && (zeta - s.lag.unwrap().re).abs() <= 1e-12, "mode {k} blade {}: x0 ({beta}, {zeta}), shape ({}, {})", b + 1, s.flap.re, s.lag.unwrap().re);
+            if moving(&r.modes[k - 1]) != [b] {
+                assert!(resp.x0[4 * b..4 * b + 4].iter().all(|&x| x == 0.0), "mode {k}: the start moves blade {} too", b + 1);
+            }
+        }
+    }
+}
