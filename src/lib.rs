@@ -25,6 +25,7 @@ pub mod api;
 pub mod bench;
 pub mod floquet;
 pub mod model;
+pub mod multiblade;
 pub mod named;
 pub mod response;
 pub mod stability;

@@ -101,6 +101,14 @@ pub struct Mode {
     /// True for a complex-conjugate pair, false for a real multiplier.
     pub pair: bool,
     pub multiplier: C64,
+    /// The rotor engineer's name: dof and multiblade component, for a cyclic pair
+    /// progressive or regressive with its fixed-frame frequency (`crate::multiblade`);
+    /// "flap" or "lag" for a single blade.
+    pub name: String,
+    /// Share of each multiblade component of the eigenvector at ψ = 0 (empty for one blade).
+    pub multiblade: std::collections::BTreeMap<String, f64>,
+    /// A cyclic pair's frequency in the fixed frame (per_rev ± j), per rev.
+    pub fixed_frame_frequency: Option<f64>,
 }
 
 /// Eigenvector of `phi` for the eigenvalue `l`, by two steps of inverse iteration with a
@@ -190,7 +198,25 @@ fn span_flap_share(vs: &[DVector<f64>]) -> Option<f64> {
 fn dof_labels(modes: &[Found], bs: usize, coupled: bool) -> Vec<&'static str> {
     let by_share = |s: f64| if s >= 0.5 { "flap" } else { "lag" };
     let mut dofs: Vec<&'static str> = modes.iter().map(|m| by_shares(m.1, m.2)).collect();
-    if bs != 4 || coupled {
+    if coupled {
+        // Three inflow states make three eigenvalues: those with the largest inflow shares
+        // (a pair counting two). The inflow states, of the order of λ, are small beside the
+        // blade angles they move with, so a share above ½ would miss them.
+        let mut by_inflow: Vec<usize> = (0..modes.len()).collect();
+        by_inflow.sort_by(|&a, &b| modes[b].2.total_cmp(&modes[a].2));
+        let mut left = 3;
+        for k in by_inflow {
+            let c = if modes[k].0 { 2 } else { 1 };
+            if c <= left {
+                dofs[k] = "inflow";
+                left -= c;
+            } else if dofs[k] == "inflow" {
+                dofs[k] = if modes[k].1 >= 0.5 - modes[k].2 / 2.0 { "flap" } else { "lag" };
+            }
+        }
+        return dofs;
+    }
+    if bs != 4 {
         return dofs;
     }
     for negative in [true, false] {
@@ -222,12 +248,15 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
         .iter()
         .filter(|l| l.im >= 0.0)
         .map(|&l| {
-            let v = if bs == 2 { None } else { eigenvector(&m, l.c()) };
+            let v = if bs == 2 && blade_states == bs { None } else { eigenvector(&m, l.c()) };
             let (flap, inflow) = if bs == 2 { (1.0, 0.0) } else { v.as_ref().map_or((0.5, 0.0), |v| shares_of(v, blade_states)) };
             (l.im > 0.0, flap, inflow, l.c(), v)
         })
         .collect();
     let dofs = dof_labels(&found, bs, blade_states < n);
+    let ls: Vec<Complex<f64>> = found.iter().map(|f| f.3).collect();
+    let given: Vec<Option<DVector<Complex<f64>>>> = found.iter().map(|f| f.4.clone()).collect();
+    let vectors = crate::multiblade::vectors(&m, &ls, &given, blade_states / bs, bs);
     for (k, &l) in mults.iter().filter(|l| l.im >= 0.0).enumerate() {
         let Ok(eta) = exponent(l) else { continue };
         let (flap_share, inflow_share, dof) = (found[k].1, found[k].2, dofs[k]);
@@ -247,6 +276,7 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
             }
         }
         let mag = eta.re.hypot(best);
+        let mb = crate::multiblade::describe(vectors[k].as_ref(), blade_states / bs, bs, dof, l.im > 0.0, b, best);
         out.push(Mode {
             damping: eta.re,
             frequency: b,
@@ -257,6 +287,9 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
             inflow_share,
             pair: l.im > 0.0,
             multiplier: l,
+            name: mb.name,
+            multiblade: mb.shares,
+            fixed_frame_frequency: mb.fixed_frame_frequency,
         });
     }
     out.sort_by(|a, b| b.damping.partial_cmp(&a.damping).unwrap_or(std::cmp::Ordering::Equal));

@@ -276,6 +276,46 @@ fn hover_exponents_are_the_multiblade_eigenvalues() {
         let case = cases().into_iter().find(|c| c["name"] == if blades == 3 { "hover_n3" } else { "hover_n4" }).unwrap();
         let d0 = distance(&eig(&a0, 4), &exps(&case["uncoupled_single_blade_exponents"]), true);
         assert!(d0 < 1e-9, "{preset}: A0 against the uncoupled blade {d0:e}");
+        check_names_against_multiblade(preset, &r.modes, &mbc, size, blades);
+    }
+}
+
+/// Each mode's name against the constant-coefficient multiblade system: the eigenvalue s of
+/// the same damping (to 1e-9) has |Im s| = the named fixed-frame frequency (a cyclic pair:
+/// ω + 1 progressive, |ω − 1| regressive; collective and differential: ω itself), and its
+/// eigenvector's largest block (collective, 1c + 1s, differential, inflow) is the named one.
+fn check_names_against_multiblade(preset: &str, modes: &[stability::Mode], mbc: &[f64], size: usize, blades: usize) {
+    use nalgebra::Complex;
+    let m = DMatrix::from_row_slice(size, size, mbc).map(|x| Complex::new(x, 0.0));
+    let spectrum = eig(mbc, size);
+    for mode in modes.iter().filter(|m| m.pair && !m.name.starts_with("inflow")) {
+        let s = spectrum
+            .iter()
+            .filter(|s| s.im > 0.0 && (s.re - mode.damping).abs() < 1e-9)
+            .min_by(|a, b| (a.re - mode.damping).abs().total_cmp(&(b.re - mode.damping).abs()))
+            .unwrap_or_else(|| panic!("{preset}: no multiblade eigenvalue for {}", mode.name));
+        let named = mode.fixed_frame_frequency.unwrap_or(mode.per_rev);
+        println!("{preset}: {:<55} s = {:.6} + {:.6}i", mode.name, s.re, s.im);
+        assert!((s.im - named).abs() < 1e-8, "{preset}: {} but the multiblade eigenvalue is {s:?}", mode.name);
+        // The eigenvector by inverse iteration, and its blocks' squared norms.
+        let shift = Complex::new(s.re + 1e-9, s.im + 1e-9);
+        let lu = (m.clone() - DMatrix::from_diagonal_element(size, size, shift)).lu();
+        let mut x = nalgebra::DVector::from_element(size, Complex::new(1.0, 0.3));
+        for _ in 0..3 {
+            x = lu.solve(&x).unwrap();
+            x.unscale_mut(x.norm());
+        }
+        let block = |b: usize| (0..4).map(|i| x[4 * b + i].norm_sqr()).sum::<f64>();
+        let nb = (size - 3) / 4;
+        let flap_lag = |b: usize| {
+            let (f, l) = ([0, 2].iter().map(|&i| x[4 * b + i].norm_sqr()).sum::<f64>(), [1, 3].iter().map(|&i| x[4 * b + i].norm_sqr()).sum::<f64>());
+            if f > l { "flap" } else { "lag" }
+        };
+        let (coll, cyc, diff) = (block(0), block(1) + block(2), if nb == 4 { block(3) } else { 0.0 });
+        let (which, b) = if coll >= cyc && coll >= diff { ("collective", 0) } else if cyc >= diff { ("1c/1s", 1) } else { ("differential", 3) };
+        assert!(mode.name.contains(which), "{preset}: {} but the multiblade eigenvector is mostly {which}", mode.name);
+        assert!(mode.name.starts_with(flap_lag(b)), "{preset}: {} but the multiblade eigenvector is {}", mode.name, flap_lag(b));
+        assert_eq!(blades % 2 == 0, nb == 4);
     }
 }
 

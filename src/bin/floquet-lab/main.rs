@@ -325,7 +325,7 @@ fn print_table(r: &FtmReport) {
         t.iterations, t.residual, t.shooting_iterations, t.harmonics, t.truncation_error
     );
     println!();
-    println!("{:>4}  {:>12} {:>12}  {:>9}  {:>5}  {:>11}  {:>24}", "mode", "damping", "frequency", "per rev", "dof", "damp. ratio", "multiplier");
+    println!("{:>4}  {:>12} {:>12}  {:>9}  {:>5}  {:>11}  {:>24}  name", "mode", "damping", "frequency", "per rev", "dof", "damp. ratio", "multiplier");
     for (i, m) in r.modes.iter().enumerate() {
         let f = if m.pair { format!("±{:.6}", m.frequency) } else { format!("{:.6}", m.frequency) };
         let mult = if m.pair {
@@ -334,14 +334,15 @@ fn print_table(r: &FtmReport) {
             format!("{:.6}", m.multiplier.re)
         };
         println!(
-            "{:>4}  {:>12.6} {:>12}  {:>9.4}  {:>5}  {:>11.5}  {:>24}",
+            "{:>4}  {:>12.6} {:>12}  {:>9.4}  {:>5}  {:>11.5}  {:>24}  {}",
             i + 1,
             m.damping,
             f,
             m.per_rev,
             m.dof,
             m.damping_ratio,
-            mult
+            mult,
+            m.name
         );
     }
     if let Some(v) = &r.verdict {
