@@ -1489,6 +1489,49 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+
+  async 'mode names and multiblade shares in Result equal the CLI (coupled 4-blade hover, paper-4-blade)'({ browser, url }) {
+    for (const preset of ['inflow-4-blade-hover', 'paper-4-blade']) {
+      const expected = cliReport(['--preset', preset, '--method', 'dop853', '--tol', '1e-12']);
+      const { page, context, problems } = await openPage(browser, url, { hash: `#v=1&view=result&preset=${preset}&method=dop853&acc=tol&tol=1e-12` });
+      check((await resultDone(page)).startsWith('Done'), `${preset}: the Result view did not compute: ${await page.locator('#result-error').textContent()}`);
+      const got = await pageReport(page);
+      const header = await page.locator('#modes thead th').allTextContents();
+      const col = (label) => header.findIndex((h) => h.startsWith(label)) + 1;
+      check(col('name') > 0 && col('multiblade shares') > 0, `${preset}: the modes table's columns: ${header}`);
+      const names = await page.locator(`#modes tbody tr td:nth-child(${col('name')})`).allTextContents();
+      const shares = await page.locator(`#modes tbody tr td:nth-child(${col('multiblade shares')})`).allTextContents();
+      check(names.length === expected.modes.length, `${preset}: ${names.length} rows, the CLI ${expected.modes.length} modes`);
+      // Identical blades' copies of one mode share a multiplier to rounding, so their order
+      // is the eigen-solver's: modes are matched by name, each name once.
+      const byName = (modes) => new Map(modes.map((m) => [m.name, m]));
+      const cli = byName(expected.modes);
+      check(cli.size === expected.modes.length, `${preset}: the CLI names two modes alike: ${expected.modes.map((m) => m.name)}`);
+      check(JSON.stringify([...names].sort()) === JSON.stringify([...cli.keys()].sort()), `${preset}: page names ${names}\nCLI names ${[...cli.keys()]}`);
+      for (const [i, m] of got.modes.entries()) {
+        const e = cli.get(m.name);
+        check(e && names[i] === m.name, `${preset}: row ${i + 1} shows "${names[i]}", the report "${m.name}"`);
+        check(Math.abs(m.damping - e.damping) < 1e-9, `${preset} ${m.name}: damping ${m.damping} against ${e.damping}`);
+        const keys = Object.keys(e.multiblade);
+        check(JSON.stringify(Object.keys(m.multiblade)) === JSON.stringify(keys), `${preset} ${m.name}: components ${Object.keys(m.multiblade)} against ${keys}`);
+        for (const k of keys) check(Math.abs(m.multiblade[k] - e.multiblade[k]) < 1e-6, `${preset} ${m.name}: ${k} ${m.multiblade[k]} against ${e.multiblade[k]}`);
+        // The cell: the largest shares (≥ 0.05), two decimals, as the CLI's.
+        const top = Object.entries(e.multiblade).filter(([, v]) => v >= 0.05).sort((a, b) => b[1] - a[1]).slice(0, 3);
+        for (const [k, v] of top) check(shares[i].includes(`${k} ${v.toFixed(2)}`), `${preset} ${m.name}: the shares cell "${shares[i]}" lacks ${k} ${v.toFixed(2)}`);
+      }
+      if (preset === 'paper-4-blade') {
+        for (const dof of ['flap', 'lag']) {
+          for (const part of ['collective', 'differential', 'progressive (1c/1s)', 'regressive (1c/1s)']) {
+            check(names.some((n) => n.startsWith(`${dof} ${part}`)), `${preset}: no "${dof} ${part}" mode among ${names}`);
+          }
+        }
+      } else {
+        check(names.filter((n) => n.startsWith('inflow')).length === 2, `${preset}: inflow modes among ${names}`);
+      }
+      check(problems.length === 0, problems.join('\n'));
+      await context.close();
+    }
+  },
 };
 
 function withTimeout(promise, ms, what) {

@@ -19,11 +19,17 @@ const unstable = (v) => (v > 0 ? 'unstable' : '');
 /** A table of quantities and their values. */
 const kv = (rows, name, caption) => dataTable({ name, caption, columns: [{ key: 'quantity' }, { key: 'value', format: (v) => (typeof v === 'number' ? fmt(v) : v ?? '—') }], rows });
 
+/** A mode's largest multiblade shares, compact: "lag 1c 0.50 · lag 1s 0.50" (at most 3, ≥ 0.05). */
+export function topShares(multiblade) {
+  const top = Object.entries(multiblade ?? {}).filter(([, v]) => v >= 0.05).sort((a, b) => b[1] - a[1]).slice(0, 3);
+  return top.length ? top.map(([k, v]) => `${k} ${v.toFixed(2)}`).join(' · ') : '—';
+}
+
 function modesTable(report) {
   // Two real negative multipliers of one degree of freedom: a pair locked at ½/rev (Learn).
   const locked = (m) => !m.pair && m.multiplier.re < 0 && report.modes.filter((x) => !x.pair && x.multiplier.re < 0 && x.dof === m.dof).length >= 2;
   const modes = report.modes.map((m, i) => ({
-    mode: i + 1, dof: m.dof, damping: m.damping, frequency: m.frequency, per_rev: m.per_rev,
+    mode: i + 1, dof: m.dof, name: m.name, shares: topShares(m.multiblade), damping: m.damping, frequency: m.frequency, per_rev: m.per_rev,
     damping_ratio: m.damping_ratio, flap_share: m.flap_share, stable: m.damping < 0 ? 'yes' : 'no', locked: locked(m),
   }));
   return dataTable({
@@ -34,6 +40,8 @@ function modesTable(report) {
       { key: 'frequency', label: 'Im η', unit: '/rev', title: 'frequency modulo 1/rev, in [0, ½]' },
       { key: 'per_rev', label: 'frequency /rev', unit: '/rev' }, { key: 'damping_ratio', label: 'damping ratio', unit: '1' },
       { key: 'flap_share', label: 'flap share', unit: '1' }, { key: 'stable', label: 'stable' },
+      { key: 'name', label: 'name', title: 'degree of freedom and multiblade component; a cyclic pair progressive or regressive with its fixed-frame frequency' },
+      { key: 'shares', label: 'multiblade shares', title: 'the largest shares of the eigenvector at ψ = 0 in multiblade coordinates' },
     ],
     rows: modes,
   });
