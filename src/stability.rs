@@ -108,13 +108,21 @@ pub struct Mode {
     /// the amplitude and the argument the phase of each component relative to it. For a
     /// real multiplier the shape is real up to rounding. `lag` is None (null in JSON) for
     /// flap-only blades ([β, β′]). The multipliers of an n-blade rotor without coupling
-    /// repeat n times: each copy's shape is then an eigenvector of its own, found from a
-    /// start on one blade (the k-th copy from blade k, then matched to the copies by their
-    /// multipliers), so that on such a rotor each copy lives on one blade.
+    /// repeat n times: each copy's shape is then the eigenvector of the repeated eigenspace
+    /// that is most in one multiblade pattern (`crate::multiblade::vectors`), the one its
+    /// `name` says (collective, cyclic progressive or regressive, differential).
     pub shape: Vec<BladeShape>,
     /// The eigenvector the shape is taken from (velocities too), unit length.
     #[serde(skip)]
     pub(crate) vector: Option<DVector<Complex<f64>>>,
+    /// The rotor engineer's name: dof and multiblade component, for a cyclic pair
+    /// progressive or regressive with its fixed-frame frequency (`crate::multiblade`);
+    /// "flap" or "lag" for a single blade.
+    pub name: String,
+    /// Share of each multiblade component of the eigenvector at ψ = 0 (empty for one blade).
+    pub multiblade: std::collections::BTreeMap<String, f64>,
+    /// A cyclic pair's frequency in the fixed frame (per_rev ± j), per rev.
+    pub fixed_frame_frequency: Option<f64>,
 }
 
 /// The flap and lag displacement of one blade in a mode shape (see [`Mode::shape`]).
@@ -167,72 +175,6 @@ pub(crate) fn displacement_normalised(v: &DVector<Complex<f64>>, bs: usize, blad
     // |v_big|² / |v_big|², exactly.
     w[big] = Complex::new(1.0, 0.0);
     Some(w)
-}
-
-/// Multipliers closer than this (relative) are copies of one another in `shape_vectors`.
-const COPY_TOL: f64 = 1e-3;
-/// Copies closer than this (relative) are one repeated multiplier to rounding.
-const REPEATED_TOL: f64 = 1e-14;
-
-/// The eigenvector of each multiplier of `mults` (in their order) for its mode shape.
-/// Multipliers within [`COPY_TOL`] of each other are copies (an n-blade rotor repeats each
-/// mode n times); the k-th copy is found by inverse iteration shifted to its multiplier from
-/// a start on blade k (mod the blade count) alone. On a rotor without coupling Φ is block
-/// diagonal, so that start stays on its blade and finds that blade's eigenvector. Each copy
-/// then takes the vector whose Rayleigh quotient is nearest its multiplier, unless they are
-/// repeated to rounding ([`REPEATED_TOL`]), when the k-th keeps the k-th.
-fn shape_vectors(phi: &DMatrix<f64>, mults: &[Complex<f64>], bs: usize, blade_states: usize) -> Vec<Option<DVector<Complex<f64>>>> {
-    let n = phi.nrows();
-    let blades = (blade_states / bs).max(1);
-    let near = |a: Complex<f64>, b: Complex<f64>, tol: f64| (a - b).norm() <= tol * a.norm().max(b.norm()).max(1e-300);
-    let phi_c = phi.map(|x| Complex::new(x, 0.0));
-    let mut out: Vec<Option<DVector<Complex<f64>>>> = vec![None; mults.len()];
-    let mut done = vec![false; mults.len()];
-    for k in 0..mults.len() {
-        if done[k] {
-            continue;
-        }
-        let group: Vec<usize> = (k..mults.len()).filter(|&j| !done[j] && near(mults[k], mults[j], COPY_TOL)).collect();
-        let vs: Vec<Option<DVector<Complex<f64>>>> = group
-            .iter()
-            .enumerate()
-            .map(|(c, &j)| {
-                let blade = c % blades;
-                let start = DVector::from_fn(n, |i, _| if i < blade_states && i / bs == blade { start_entry(i) } else { Complex::new(0.0, 0.0) });
-                inverse_iteration(phi, mults[j], 1e-13, start.clone(), 3).or_else(|| inverse_iteration(phi, mults[j], 1e-10, start, 3))
-            })
-            .collect();
-        let repeated = group.iter().all(|&j| near(mults[k], mults[j], REPEATED_TOL));
-        let mut free = vec![true; vs.len()];
-        if repeated {
-            for (c, &j) in group.iter().enumerate() {
-                out[j] = vs[c].clone();
-            }
-        } else {
-            let rq: Vec<Option<Complex<f64>>> = vs.iter().map(|v| v.as_ref().map(|v| v.dotc(&(&phi_c * v)) / v.norm_squared())).collect();
-            let mut cand: Vec<(f64, usize, usize)> = Vec::with_capacity(group.len() * vs.len());
-            for (g, &j) in group.iter().enumerate() {
-                for (c, r) in rq.iter().enumerate() {
-                    if let Some(r) = r {
-                        cand.push(((r - mults[j]).norm(), g, c));
-                    }
-                }
-            }
-            cand.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let mut taken = vec![false; group.len()];
-            for (_, g, c) in cand {
-                if !taken[g] && free[c] {
-                    taken[g] = true;
-                    free[c] = false;
-                    out[group[g]] = vs[c].clone();
-                }
-            }
-        }
-        for &j in &group {
-            done[j] = true;
-        }
-    }
-    out
 }
 
 /// The mode shape of eigenvector `v` (see [`Mode::shape`]); empty if there is none.
@@ -313,7 +255,25 @@ fn span_flap_share(vs: &[DVector<f64>]) -> Option<f64> {
 fn dof_labels(modes: &[Found], bs: usize, coupled: bool) -> Vec<&'static str> {
     let by_share = |s: f64| if s >= 0.5 { "flap" } else { "lag" };
     let mut dofs: Vec<&'static str> = modes.iter().map(|m| by_shares(m.1, m.2)).collect();
-    if bs != 4 || coupled {
+    if coupled {
+        // Three inflow states make three eigenvalues: those with the largest inflow shares
+        // (a pair counting two). The inflow states, of the order of λ, are small beside the
+        // blade angles they move with, so a share above ½ would miss them.
+        let mut by_inflow: Vec<usize> = (0..modes.len()).collect();
+        by_inflow.sort_by(|&a, &b| modes[b].2.total_cmp(&modes[a].2));
+        let mut left = 3;
+        for k in by_inflow {
+            let c = if modes[k].0 { 2 } else { 1 };
+            if c <= left {
+                dofs[k] = "inflow";
+                left -= c;
+            } else if dofs[k] == "inflow" {
+                dofs[k] = if modes[k].1 >= 0.5 - modes[k].2 / 2.0 { "flap" } else { "lag" };
+            }
+        }
+        return dofs;
+    }
+    if bs != 4 {
         return dofs;
     }
     for negative in [true, false] {
@@ -345,12 +305,15 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
         .iter()
         .filter(|l| l.im >= 0.0)
         .map(|&l| {
-            let v = if bs == 2 { None } else { eigenvector(&m, l.c()) };
+            let v = eigenvector(&m, l.c());
             let (flap, inflow) = if bs == 2 { (1.0, 0.0) } else { v.as_ref().map_or((0.5, 0.0), |v| shares_of(v, blade_states)) };
             (l.im > 0.0, flap, inflow, l.c(), v)
         })
         .collect();
     let dofs = dof_labels(&found, bs, blade_states < n);
+    let ls: Vec<Complex<f64>> = found.iter().map(|f| f.3).collect();
+    let given: Vec<Option<DVector<Complex<f64>>>> = found.iter().map(|f| f.4.clone()).collect();
+    let vectors = crate::multiblade::vectors(&m, &ls, &given, blade_states / bs, bs);
     for (k, &l) in mults.iter().filter(|l| l.im >= 0.0).enumerate() {
         let Ok(eta) = exponent(l) else { continue };
         let (flap_share, inflow_share, dof) = (found[k].1, found[k].2, dofs[k]);
@@ -370,6 +333,7 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
             }
         }
         let mag = eta.re.hypot(best);
+        let mb = crate::multiblade::describe(vectors[k].as_ref(), blade_states / bs, bs, dof, l.im > 0.0, b, best);
         out.push(Mode {
             damping: eta.re,
             frequency: b,
@@ -380,16 +344,15 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
             inflow_share,
             pair: l.im > 0.0,
             multiplier: l,
-            shape: Vec::new(),
-            vector: None,
+            name: mb.name,
+            multiblade: mb.shares,
+            fixed_frame_frequency: mb.fixed_frame_frequency,
+            // The shape is the eigenvector the name describes.
+            shape: blade_shapes(vectors[k].as_ref(), bs, blade_states),
+            vector: vectors[k].clone(),
         });
     }
     out.sort_by(|a, b| b.damping.partial_cmp(&a.damping).unwrap_or(std::cmp::Ordering::Equal));
-    let order: Vec<Complex<f64>> = out.iter().map(|m| m.multiplier.c()).collect();
-    for (mode, v) in out.iter_mut().zip(shape_vectors(&m, &order, bs, blade_states)) {
-        mode.shape = blade_shapes(v.as_ref(), bs, blade_states);
-        mode.vector = v;
-    }
     out
 }
 

@@ -69,8 +69,10 @@ fn check_eigen(r: &FtmReport) -> f64 {
         } else {
             assert!(m.shape.iter().all(|b| b.lag.is_some()), "a flap-lag blade has no lag amplitude");
         }
-        // The eigenvectors for Λ to 1e-10 (a repeated multiplier's copies differ by rounding).
-        let null = null_space(shifted(&r.ftm, n, m.multiplier.c()), 1e-10);
+        // The eigenvectors for Λ to 1e-7: the copies of a repeated multiplier differ by the
+        // integration error, and a shape may be any vector of their eigenspace (the one its
+        // multiblade name describes); |Φv − Λv| below checks it is an eigenvector still.
+        let null = null_space(shifted(&r.ftm, n, m.multiplier.c()), 1e-7);
         let (res, v) = fit(&null, bs, &d);
         let eig = (&phi * &v - &v * m.multiplier.c()).norm() / v.norm();
         assert!(res <= 1e-8, "{:?} mode {}: the shape is {res:e} (relative) from the displacements of the eigenvectors for Λ ({} of them)", r.config.preset, k + 1, null.ncols());
@@ -116,60 +118,51 @@ fn shapes_are_eigenvector_displacements_normalised_to_one() {
     }
 }
 
-/// The blades a shape moves (a component above 1e-12) and whether any other is exactly zero.
-fn moving(m: &Mode) -> Vec<usize> {
-    let amp = |b: &BladeShape| b.flap.c().norm().max(b.lag.map_or(0.0, |z| z.c().norm()));
-    m.shape.iter().enumerate().filter(|(_, b)| amp(b) > 1e-12).map(|(i, _)| i).collect()
-}
-
 #[test]
-fn each_copy_of_an_uncoupled_rotors_mode_lives_on_one_blade_of_its_own() {
-    for (preset, blades) in [("paper-3-blade", 3), ("paper-5-blade", 5), ("hover", 3), ("classic-flap", 4)] {
-        let r = report(preset, |c| c.blades = blades);
-        let (n, bs) = (r.n, r.n / blades);
-        // The copies of one single-blade mode: n modes in a row of (nearly) one multiplier.
-        assert_eq!(r.modes.len() % blades, 0);
-        for group in r.modes.chunks(blades) {
-            let l = group[0].multiplier.c();
-            assert!(group.iter().all(|m| (m.multiplier.c() - l).norm() < 1e-6 * l.norm()), "{preset}: the modes do not come in {blades} copies");
-            let mut on: Vec<usize> = Vec::new();
-            for m in group {
-                let b = moving(m);
-                assert_eq!(b.len(), 1, "{preset}: a copy moves blades {b:?}, not one");
-                // Every other blade is exactly still (Φ is block diagonal).
-                for (i, s) in m.shape.iter().enumerate().filter(|(i, _)| *i != b[0]) {
-                    assert!(s.flap.re == 0.0 && s.flap.im == 0.0 && s.lag.is_none_or(|z| z.re == 0.0 && z.im == 0.0), "blade {i} moves a little");
-                }
-                // Its blade's shape is the shape of that blade's own block of Φ (4×4 or 2×2).
-                let o = b[0] * bs;
-                let block: Vec<f64> = (0..bs).flat_map(|i| (0..bs).map(move |j| (i, j))).map(|(i, j)| r.ftm[(o + i) * n + o + j]).collect();
-                let null = null_space(shifted(&block, bs, m.multiplier.c()), 1e-9);
-                assert_eq!(null.ncols(), 1);
-                let s = &m.shape[b[0]];
-                let d = displacements(std::slice::from_ref(s), bs);
-                let (res, _) = fit(&null, bs, &d);
-                assert!(res <= 1e-8, "{preset}: blade {}'s shape is {res:e} from its block's", b[0] + 1);
-                on.push(b[0]);
+fn in_hover_each_copy_of_a_mode_shows_the_multiblade_pattern_its_name_says() {
+    // In hover the n copies of a blade mode are the multiblade patterns exactly: blade k
+    // moves as e^{2πi m k / n} times blade 0, with m = 0 (collective), n/2 (differential)
+    // and ±1 (the cyclic pair, one direction for progressive, the other for regressive).
+    for blades in [3, 4] {
+        let r = report("hover", |c| c.blades = blades);
+        let bs = r.n / blades;
+        let mut steps: Vec<(String, f64)> = Vec::new();
+        for m in &r.modes {
+            let b0 = m.shape[0].flap.c();
+            assert!(b0.norm() > 1e-6, "{}: blade 1 does not move", m.name);
+            // The same amplitude on every blade, and one phase step from blade to blade.
+            let step = (m.shape[1].flap.c() / b0).arg();
+            for (k, s) in m.shape.iter().enumerate() {
+                let want = b0 * C::from_polar(1.0, step * k as f64);
+                assert!((s.flap.c() - want).norm() < 1e-7, "{} ({blades} blades): blade {} is not blade 1 turned by {step} per blade", m.name, k + 1);
             }
-            on.sort();
-            assert_eq!(on, (0..blades).collect::<Vec<_>>(), "{preset}: the {blades} copies do not take a blade each");
-        }
-        // In hover A is constant: every blade's copy has the same shape.
-        if preset == "hover" {
-            for group in r.modes.chunks(blades) {
-                let s0 = group[0].shape[moving(&group[0])[0]];
-                for m in group {
-                    let s = m.shape[moving(m)[0]];
-                    assert!((s.flap.c() - s0.flap.c()).norm() < 1e-8 && (s.lag.unwrap().c() - s0.lag.unwrap().c()).norm() < 1e-8, "hover: the copies' shapes differ");
+            let expected = if m.name.contains("collective") {
+                Some(0.0)
+            } else if m.name.contains("differential") {
+                Some(std::f64::consts::PI)
+            } else {
+                None
+            };
+            match expected {
+                Some(e) => assert!((step.abs() - e).abs() < 1e-7, "{}: phase step {step}", m.name),
+                None => {
+                    assert!(m.name.contains("progressive") || m.name.contains("regressive"), "{}", m.name);
+                    assert!((step.abs() - std::f64::consts::TAU / blades as f64).abs() < 1e-7, "{}: phase step {step}", m.name);
                 }
             }
+            steps.push((m.name.clone(), step));
         }
+        // Progressive and regressive step opposite ways, for each dof.
+        for dof in ["flap", "lag"] {
+            let of = |w: &str| steps.iter().find(|(n, _)| n.starts_with(dof) && n.contains(w)).map(|(_, s)| *s).unwrap();
+            assert!(of("progressive") * of("regressive") < 0.0, "{dof}: progressive {} and regressive {} step the same way", of("progressive"), of("regressive"));
+        }
+        assert_eq!(bs, 4);
     }
 }
 
-
 /// A response started from mode k starts from the real part of the eigenvector its shape
-/// shows: the same displacements, and on an uncoupled rotor the same one blade.
+/// shows: the same displacements.
 #[test]
 fn a_response_from_a_mode_starts_from_its_shape() {
     let mut cfg = FtmConfig::preset("paper-3-blade").unwrap();
@@ -181,9 +174,6 @@ fn a_response_from_a_mode_starts_from_its_shape() {
         for (b, s) in shape.iter().enumerate() {
             let (beta, zeta) = (resp.x0[4 * b], resp.x0[4 * b + 1]);
             assert!((beta - s.flap.re).abs() <= 1e-12 && (zeta - s.lag.unwrap().re).abs() <= 1e-12, "mode {k} blade {}: x0 ({beta}, {zeta}), shape ({}, {})", b + 1, s.flap.re, s.lag.unwrap().re);
-            if moving(&r.modes[k - 1]) != [b] {
-                assert!(resp.x0[4 * b..4 * b + 4].iter().all(|&x| x == 0.0), "mode {k}: the start moves blade {} too", b + 1);
-            }
         }
     }
 }
