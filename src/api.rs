@@ -495,6 +495,15 @@ pub fn spectrum(phi: &[f64], n: usize) -> Result<(Vec<C64>, Vec<C64>), ApiError>
     Ok((pairs.iter().map(|p| p.0).collect(), pairs.iter().map(|p| p.1).collect()))
 }
 
+/// Exponents, multipliers and the passage eigenvalues μ (μⁿ = Λ) of a cyclic scheme's
+/// R = S⁻¹Φ(2π/n), sorted as in the report.
+pub fn passage_spectrum(r: &[f64], n: usize, blades: usize) -> Result<(Vec<C64>, Vec<C64>, Vec<C64>), ApiError> {
+    let lm = stability::passage_multipliers(r, n, blades)?;
+    let mut t: Vec<(C64, C64, C64)> = lm.iter().map(|&(l, m)| stability::exponent(l).map(|e| (e, l, m))).collect::<Result<_, _>>()?;
+    t.sort_by(|a, b| stability::compare(a.0, b.0));
+    Ok((t.iter().map(|v| v.0).collect(), t.iter().map(|v| v.1).collect(), t.iter().map(|v| v.2).collect()))
+}
+
 /// Run one configuration end to end.
 pub fn run_ftm(cfg: &FtmConfig) -> Result<FtmReport, ApiError> {
     run_ftm_from(cfg, None)
@@ -515,8 +524,15 @@ pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, star
     let (mut rotor, tr, trim_seconds) = build_rotor_from(cfg, opts.deadline, warm)?;
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
     let n = ftm.n;
-    let (exponents, multipliers) = spectrum(&ftm.phi, n)?;
-    let modes = stability::modes(&ftm.phi, n, &multipliers, rotor.bs, rotor.blade_states(), cfg.params.p, cfg.params.wz);
+    let (exponents, multipliers, mu) = match &ftm.passage {
+        Some(p) => passage_spectrum(&p.r, n, p.blades)?,
+        None => {
+            let (e, m) = spectrum(&ftm.phi, n)?;
+            (e, m, Vec::new())
+        }
+    };
+    let passage = ftm.passage.as_ref().map(|p| stability::PassageSpectrum { r: &p.r, mu: &mu, blades: p.blades });
+    let modes = stability::modes(&ftm.phi, n, &multipliers, rotor.bs, rotor.blade_states(), cfg.params.p, cfg.params.wz, passage.as_ref());
     let (ti, ti_err) = floquet::trace_integral(|psi| rotor.trace(psi));
     let (liouville_error, det_ftm) = stability::liouville_error(&ftm.phi, n, ti);
     let repeat_error = if cfg.blades > 1 && rotor.coupling().is_none() { Some(stability::repeat_error(&ftm.phi, n, cfg.blades, &exponents)?) } else { None };

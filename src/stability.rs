@@ -66,17 +66,51 @@ pub fn exponent(l: C64) -> Result<C64, StabilityError> {
 /// order does not depend on the eigen-solver's. Real parts closer than 1e-9 count as
 /// equal, which keeps the n copies of a mode of an n-blade rotor together.
 pub fn order(pairs: &mut [(C64, C64)]) {
-    pairs.sort_by(|a, b| {
-        let (x, y) = (a.0, b.0);
-        if (x.re - y.re).abs() > 1e-9 * x.re.abs().max(y.re.abs()).max(1e-3) {
-            y.re.partial_cmp(&x.re).unwrap()
-        } else {
-            y.im.abs()
-                .partial_cmp(&x.im.abs())
-                .unwrap()
-                .then(y.im.partial_cmp(&x.im).unwrap())
-        }
-    });
+    pairs.sort_by(|a, b| compare(a.0, b.0));
+}
+
+/// The order of [`order`] on two exponents.
+pub fn compare(x: C64, y: C64) -> std::cmp::Ordering {
+    if (x.re - y.re).abs() > 1e-9 * x.re.abs().max(y.re.abs()).max(1e-3) {
+        y.re.partial_cmp(&x.re).unwrap()
+    } else {
+        y.im.abs().partial_cmp(&x.im.abs()).unwrap().then(y.im.partial_cmp(&x.im).unwrap())
+    }
+}
+
+/// The multipliers of Φ(2π) = Rⁿ from the eigenvalues μ of R = S⁻¹Φ(2π/n) (cyclic
+/// schemes): Λ = μⁿ, with an imaginary part below 1e-12 |Λ| (rounding of a real Λ reached
+/// from a complex μ) set to zero so that real multipliers stay real. Gives (Λ, μ) pairs.
+pub fn passage_multipliers(r: &[f64], n: usize, blades: usize) -> Result<Vec<(C64, C64)>, StabilityError> {
+    let mu = multipliers(r, n)?;
+    Ok(mu
+        .into_iter()
+        .map(|m| {
+            let mut l = m.c().powi(blades as i32);
+            if l.im.abs() <= 1e-12 * l.norm() {
+                l.im = 0.0;
+            }
+            (C64::from(l), m)
+        })
+        .collect())
+}
+
+/// The passage exponent's frequency n·arg μ / 2π ∈ (−n/2, n/2]: the mode's frequency per
+/// rev known modulo n (instead of modulo 1), as seen at a fixed azimuth of the disc.
+pub fn passage_frequency(mu: C64, blades: usize) -> f64 {
+    let mut arg = mu.im.atan2(mu.re);
+    if arg <= -std::f64::consts::PI {
+        arg = std::f64::consts::PI;
+    }
+    blades as f64 * arg / TAU
+}
+
+/// What the cyclic schemes add to the modes: R = S⁻¹Φ(2π/n) (row-major N×N), the
+/// eigenvalue μ of R behind each multiplier (in the multipliers' order), and n.
+pub struct PassageSpectrum<'a> {
+    pub r: &'a [f64],
+    pub mu: &'a [C64],
+    pub blades: usize,
 }
 
 /// One mode (an exponent with Im η ≥ 0; its conjugate is implied for pairs).
@@ -101,6 +135,13 @@ pub struct Mode {
     /// True for a complex-conjugate pair, false for a real multiplier.
     pub pair: bool,
     pub multiplier: C64,
+    /// Cyclic schemes: the eigenvalue μ of S⁻¹Φ(2π/n) with μⁿ = Λ.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub passage_multiplier: Option<C64>,
+    /// Cyclic schemes: n·arg μ / 2π ∈ (−n/2, n/2], the frequency per rev known modulo n
+    /// instead of 1 (it equals `frequency` modulo 1), as seen at a fixed azimuth of the disc.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub passage_frequency: Option<f64>,
 }
 
 /// Eigenvector of `phi` for the eigenvalue `l`, by two steps of inverse iteration with a
@@ -214,21 +255,26 @@ type Found = (bool, f64, f64, Complex<f64>, Option<DVector<Complex<f64>>>);
 
 /// Modes of an FTM for blades with `bs` states each ([β, ζ, β′, ζ′] or [β, β′]), the
 /// states from `blade_states` on being inflow states, and nominal frequencies p (flap) and
-/// ωζ (lag).
-pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usize, p: f64, wz: f64) -> Vec<Mode> {
-    let m = DMatrix::from_row_slice(n, n, phi);
+/// ωζ (lag). With a cyclic scheme's `passage`, each eigenvector is R's for μ (also one of
+/// Φ(2π) = Rⁿ for Λ = μⁿ, and well defined where Λ repeats: the n copies of an uncoupled
+/// blade's multiplier are n distinct μ), and each mode carries its μ and passage frequency.
+pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usize, p: f64, wz: f64, passage: Option<&PassageSpectrum>) -> Vec<Mode> {
+    let m = DMatrix::from_row_slice(n, n, passage.map_or(phi, |s| s.r));
     let mut out = Vec::new();
-    let found: Vec<Found> = mults
+    let mu_of = |k: usize| passage.map(|s| s.mu[k]);
+    let kept: Vec<usize> = (0..mults.len()).filter(|&k| mults[k].im >= 0.0).collect();
+    let found: Vec<Found> = kept
         .iter()
-        .filter(|l| l.im >= 0.0)
-        .map(|&l| {
-            let v = if bs == 2 { None } else { eigenvector(&m, l.c()) };
+        .map(|&k| {
+            let l = mults[k];
+            let v = if bs == 2 { None } else { eigenvector(&m, mu_of(k).unwrap_or(l).c()) };
             let (flap, inflow) = if bs == 2 { (1.0, 0.0) } else { v.as_ref().map_or((0.5, 0.0), |v| shares_of(v, blade_states)) };
             (l.im > 0.0, flap, inflow, l.c(), v)
         })
         .collect();
     let dofs = dof_labels(&found, bs, blade_states < n);
-    for (k, &l) in mults.iter().filter(|l| l.im >= 0.0).enumerate() {
+    for (k, &idx) in kept.iter().enumerate() {
+        let l = mults[idx];
         let Ok(eta) = exponent(l) else { continue };
         let (flap_share, inflow_share, dof) = (found[k].1, found[k].2, dofs[k]);
         // An inflow mode has no rotating natural frequency: its principal frequency stands.
@@ -257,6 +303,8 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
             inflow_share,
             pair: l.im > 0.0,
             multiplier: l,
+            passage_multiplier: mu_of(idx),
+            passage_frequency: passage.map(|s| passage_frequency(s.mu[idx], s.blades)),
         });
     }
     out.sort_by(|a, b| b.damping.partial_cmp(&a.damping).unwrap_or(std::cmp::Ordering::Equal));

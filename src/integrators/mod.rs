@@ -60,6 +60,23 @@ pub trait LinearOde {
     fn block_size(&self) -> Option<usize> {
         None
     }
+    /// `Some` when the system is isotropic under a blade passage (equal, equally spaced
+    /// blades): A(t + 2π/n) = S A(t) Sᵀ with S the shift of [`Passage`]; the FTM engine's
+    /// cyclic schemes need it.
+    fn passage(&self) -> Option<Passage> {
+        None
+    }
+}
+
+/// The symmetry of an isotropic rotor under one blade passage T = 2π/`blades`: the state
+/// is `blades` blocks of `block` states followed by `fixed` states (the inflow's), and
+/// A(t + T) = S A(t) Sᵀ with S the shift (S x)_k = x_{k+1 mod n} of the blade blocks, the
+/// fixed states unchanged (docs/numerics.md, "Floquet over one blade passage").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Passage {
+    pub blades: usize,
+    pub block: usize,
+    pub fixed: usize,
 }
 
 /// Single-pass adapter: the state is the whole N×m matrix X (row-major), so one A(t)

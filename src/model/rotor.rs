@@ -513,4 +513,10 @@ impl LinearOde for Rotor {
     fn block_size(&self) -> Option<usize> {
         if self.coupling.is_some() { None } else { Some(self.bs) }
     }
+
+    /// Every rotor is isotropic: one blade and one orbit for all, blade k read at
+    /// ψ + 2πk/n, and the inflow's fixed-frame states summed over all blades alike.
+    fn passage(&self) -> Option<crate::integrators::Passage> {
+        Some(crate::integrators::Passage { blades: self.blades, block: self.bs, fixed: self.coupling.as_ref().map_or(0, |c| c.states()) })
+    }
 }

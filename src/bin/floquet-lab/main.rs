@@ -40,7 +40,9 @@ FTM OPTIONS:
   --trim T            fixed | thrust | moment-propulsive
   --method M          integration method (see `floquet-lab methods`); default dopri5
   --scheme S          single-pass (default) | n-pass | block (single pass over the diagonal
-                      blocks only: the blades are uncoupled)
+                      blocks only: the blades are uncoupled) | cyclic | cyclic-n-pass
+                      (single or N-pass over one blade passage 2π/n only, Φ(2π) = (S⁻¹Φ(2π/n))ⁿ;
+                      --steps then counts steps per revolution)
   --eval E            sparse (default) | full
   --inflow I          none (default) | dynamic | quasi-steady: blades coupled by 3-state
                       Pitt-Peters inflow (3 blades or more; docs/inflow.md)
@@ -325,7 +327,9 @@ fn print_table(r: &FtmReport) {
         t.iterations, t.residual, t.shooting_iterations, t.harmonics, t.truncation_error
     );
     println!();
-    println!("{:>4}  {:>12} {:>12}  {:>9}  {:>5}  {:>11}  {:>24}", "mode", "damping", "frequency", "per rev", "dof", "damp. ratio", "multiplier");
+    let cyclic = r.modes.iter().any(|m| m.passage_frequency.is_some());
+    let head = if cyclic { format!("  passage freq. (mod {})", r.config.blades) } else { String::new() };
+    println!("{:>4}  {:>12} {:>12}  {:>9}  {:>5}  {:>11}  {:>24}{head}", "mode", "damping", "frequency", "per rev", "dof", "damp. ratio", "multiplier");
     for (i, m) in r.modes.iter().enumerate() {
         let f = if m.pair { format!("±{:.6}", m.frequency) } else { format!("{:.6}", m.frequency) };
         let mult = if m.pair {
@@ -333,8 +337,9 @@ fn print_table(r: &FtmReport) {
         } else {
             format!("{:.6}", m.multiplier.re)
         };
+        let passage = m.passage_frequency.map_or(String::new(), |f| format!("  {f:>21.6}"));
         println!(
-            "{:>4}  {:>12.6} {:>12}  {:>9.4}  {:>5}  {:>11.5}  {:>24}",
+            "{:>4}  {:>12.6} {:>12}  {:>9.4}  {:>5}  {:>11.5}  {:>24}{passage}",
             i + 1,
             m.damping,
             f,
