@@ -1489,6 +1489,27 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+  async 'the cyclic scheme is in the select; a coupled preset computed with it equals the CLI (cyclic and full revolution) to 1e-9'({ browser, url }) {
+    const args = ['--preset', 'inflow-4-blade-mu0.3', '--method', 'dop853', '--tol', '1e-12'];
+    const full = cliReport(args);
+    const cyclic = cliReport([...args, '--scheme', 'cyclic']);
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=model&preset=inflow-4-blade-mu0.3&method=dop853&acc=tol&tol=1e-12' });
+    const schemes = await page.locator('#f-scheme option').evaluateAll((os) => os.map((o) => o.value));
+    check(schemes.includes('cyclic') && schemes.includes('cyclic-n-pass'), `the scheme select offers ${schemes.join(', ')}`);
+    await page.selectOption('#f-scheme', 'cyclic');
+    check(page.url().includes('scheme=cyclic'), `the link lacks the scheme: ${page.url()}`);
+    await page.click('#compute');
+    check((await resultDone(page)).startsWith('Done'), `the Result view did not compute: ${await page.locator('#result-error').textContent()}`);
+    const got = await pageReport(page);
+    check(got.n === 19 && got.config.scheme === 'cyclic', `n = ${got.n}, scheme = ${got.config.scheme}`);
+    const dc = compareExponents(got.exponents, cyclic.exponents, EXPONENT_TOL, 'cyclic, page against CLI');
+    const df = compareExponents(got.exponents, full.exponents, EXPONENT_TOL, 'cyclic page against the full-revolution CLI');
+    console.log(`      largest |page - CLI cyclic| = ${dc.toExponential(2)}, |page - CLI full revolution| = ${df.toExponential(2)}`);
+    check(got.stats.a_evaluations * 3 < full.stats.a_evaluations, `A evaluations: ${got.stats.a_evaluations} cyclic, ${full.stats.a_evaluations} full`);
+    check(got.modes.every((m) => typeof m.passage_frequency === 'number'), 'a cyclic mode lacks its passage frequency');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {

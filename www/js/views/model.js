@@ -116,7 +116,7 @@ function methodFieldset(form) {
   }
   return el('fieldset', { class: 'method' }, el('legend', { text: 'Method' }),
     selectField(form, 'method', 'Integration method', methodOpts, 'the list comes from the library'),
-    selectField(form, 'scheme', 'Scheme', [{ value: '', label: 'library default' }, ...cat.schemes.map((v) => ({ value: v }))], 'n-pass: N integrations; single-pass: one of Φ′ = AΦ'),
+    selectField(form, 'scheme', 'Scheme', [{ value: '', label: 'library default' }, ...cat.schemes.map((v) => ({ value: v }))], 'n-pass: N integrations; single-pass: one of Φ′ = AΦ; cyclic (and cyclic-n-pass): over one blade passage 2π/n only, Φ(2π) = (S⁻¹Φ(2π/n))ⁿ'),
     selectField(form, 'eval', 'A(ψ) evaluation', [{ value: '', label: 'library default' }, ...cat.evals.map((v) => ({ value: v }))], 'sparse: only the nonzeros of A(ψ)'),
     el('div', { class: 'field' }, el('span', { class: 'label', text: 'Accuracy' }), accRadios),
     textField(form, 'tol', 'Tolerance (rtol = atol)', `${cat.tol_min} to ${cat.tol_max}; adaptive methods`, { inputmode: 'decimal' }),
