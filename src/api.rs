@@ -500,7 +500,7 @@ pub fn spectrum(phi: &[f64], n: usize) -> Result<(Vec<C64>, Vec<C64>), ApiError>
 pub fn passage_spectrum(r: &[f64], n: usize, blades: usize) -> Result<(Vec<C64>, Vec<C64>, Vec<C64>), ApiError> {
     let lm = stability::passage_multipliers(r, n, blades)?;
     let mut t: Vec<(C64, C64, C64)> = lm.iter().map(|&(l, m)| stability::exponent(l).map(|e| (e, l, m))).collect::<Result<_, _>>()?;
-    t.sort_by(|a, b| stability::compare(a.0, b.0));
+    stability::order_by(&mut t, |v| v.0);
     Ok((t.iter().map(|v| v.0).collect(), t.iter().map(|v| v.1).collect(), t.iter().map(|v| v.2).collect()))
 }
 

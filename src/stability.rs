@@ -66,15 +66,24 @@ pub fn exponent(l: C64) -> Result<C64, StabilityError> {
 /// order does not depend on the eigen-solver's. Real parts closer than 1e-9 count as
 /// equal, which keeps the n copies of a mode of an n-blade rotor together.
 pub fn order(pairs: &mut [(C64, C64)]) {
-    pairs.sort_by(|a, b| compare(a.0, b.0));
+    order_by(pairs, |p| p.0);
 }
 
-/// The order of [`order`] on two exponents.
-pub fn compare(x: C64, y: C64) -> std::cmp::Ordering {
-    if (x.re - y.re).abs() > 1e-9 * x.re.abs().max(y.re.abs()).max(1e-3) {
-        y.re.partial_cmp(&x.re).unwrap()
-    } else {
-        y.im.abs().partial_cmp(&x.im.abs()).unwrap().then(y.im.partial_cmp(&x.im).unwrap())
+/// [`order`] for anything with an exponent `key`. A comparison with a tolerance is not a
+/// total order (a ≈ b ≈ c with a ≉ c), which a sort may refuse (it panicked from about 20
+/// blades): so the real parts are sorted exactly first, then each run of real parts within
+/// the tolerance of its first is one cluster, ordered by |Im η| and Im η.
+pub fn order_by<T>(v: &mut [T], key: impl Fn(&T) -> C64) {
+    v.sort_by(|a, b| key(b).re.total_cmp(&key(a).re));
+    let mut i = 0;
+    while i < v.len() {
+        let r0 = key(&v[i]).re;
+        let mut j = i + 1;
+        while j < v.len() && (key(&v[j]).re - r0).abs() <= 1e-9 * r0.abs().max(key(&v[j]).re.abs()).max(1e-3) {
+            j += 1;
+        }
+        v[i..j].sort_by(|a, b| key(b).im.abs().total_cmp(&key(a).im.abs()).then(key(b).im.total_cmp(&key(a).im)));
+        i = j;
     }
 }
 
@@ -137,8 +146,8 @@ pub struct Mode {
     pub multiplier: C64,
     /// The mode shape: per blade the complex flap (β) and lag (ζ) displacement amplitude of
     /// the mode's eigenvector v (Φ v = Λ v), so that blade b moves as Re(shape[b] · e^(ηψ))
-    /// along the mode, up to a common factor. Normalised so that the largest displacement
-    /// component of all blades has modulus 1 and phase 0 (exactly 1 + 0i); the modulus is
+    /// along the mode, up to a common factor. Normalised so that the first of the largest
+    /// displacement components (to 1e-6) is exactly 1 + 0i; the modulus is
     /// the amplitude and the argument the phase of each component relative to it. For a
     /// real multiplier the shape is real up to rounding. `lag` is None (null in JSON) for
     /// flap-only blades ([β, β′]). The multipliers of an n-blade rotor without coupling
@@ -206,7 +215,11 @@ fn inverse_iteration(phi: &DMatrix<f64>, l: Complex<f64>, offset: f64, mut v: DV
 /// i mod bs < bs/2; inflow states after `blade_states` are not displacements) is exactly 1;
 /// None if it has no displacement.
 pub(crate) fn displacement_normalised(v: &DVector<Complex<f64>>, bs: usize, blade_states: usize) -> Option<DVector<Complex<f64>>> {
-    let big = (0..blade_states.min(v.len())).filter(|&i| i % bs < bs / 2).max_by(|&a, &b| v[a].norm().total_cmp(&v[b].norm()))?;
+    let disp = || (0..blade_states.min(v.len())).filter(|&i| i % bs < bs / 2);
+    let top = disp().map(|i| v[i].norm()).fold(0.0, f64::max);
+    // The first of the largest to 1e-6: a multiblade pattern has equal amplitudes on every
+    // blade, and the choice must not hang on rounding (native and wasm round differently).
+    let big = disp().find(|&i| v[i].norm() >= top * (1.0 - 1e-6))?;
     let scale = v[big].norm();
     if !(scale.is_finite() && scale > 0.0) {
         return None;
@@ -342,7 +355,11 @@ type Found = (bool, f64, f64, Complex<f64>, Option<DVector<Complex<f64>>>);
 /// Φ(2π) = Rⁿ for Λ = μⁿ, and well defined where Λ repeats: the n copies of an uncoupled
 /// blade's multiplier are n distinct μ), and each mode carries its μ and passage frequency.
 pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usize, p: f64, wz: f64, passage: Option<&PassageSpectrum>) -> Vec<Mode> {
-    let m = DMatrix::from_row_slice(n, n, passage.map_or(phi, |s| s.r));
+    // Shares, names and shapes from Φ(2π) itself, whatever the scheme: a cyclic run's Φ(2π) is
+    // the full revolution's (Rⁿ exactly), and where Λ repeats (identical blades, a locked
+    // pair) multiblade::vectors picks the cleanest pattern of its eigenspace, the same as
+    // single pass does; R's μ is kept for the passage frequency.
+    let m = DMatrix::from_row_slice(n, n, phi);
     let mut out = Vec::new();
     let mu_of = |k: usize| passage.map(|s| s.mu[k]);
     let kept: Vec<usize> = (0..mults.len()).filter(|&k| mults[k].im >= 0.0).collect();
@@ -350,14 +367,13 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
         .iter()
         .map(|&k| {
             let l = mults[k];
-            let v = eigenvector(&m, mu_of(k).unwrap_or(l).c());
+            let v = eigenvector(&m, l.c());
             let (flap, inflow) = if bs == 2 { (1.0, 0.0) } else { v.as_ref().map_or((0.5, 0.0), |v| shares_of(v, blade_states)) };
             (l.im > 0.0, flap, inflow, l.c(), v)
         })
         .collect();
     let dofs = dof_labels(&found, bs, blade_states < n);
-    // With a cyclic scheme the eigenvectors are R's, for its eigenvalues μ.
-    let ls: Vec<Complex<f64>> = kept.iter().map(|&k| mu_of(k).unwrap_or(mults[k]).c()).collect();
+    let ls: Vec<Complex<f64>> = kept.iter().map(|&k| mults[k].c()).collect();
     let given: Vec<Option<DVector<Complex<f64>>>> = found.iter().map(|f| f.4.clone()).collect();
     let vectors = crate::multiblade::vectors(&m, &ls, &given, blade_states / bs, bs);
     for (k, &idx) in kept.iter().enumerate() {

@@ -250,3 +250,17 @@ fn a_million_point_map_runs_as_shards_but_not_in_one_process() {
     assert_ne!(code, 0);
     assert!(err.contains("10000000"), "{err}");
 }
+
+#[test]
+fn twenty_and_more_blades_are_sorted_without_a_panic() {
+    // The copies of each mode agree only to the integration error: a sort whose comparison
+    // used a tolerance was not a total order and panicked from about 20 blades.
+    for blades in ["20", "32"] {
+        let (code, out, err) = cli(&["ftm", "--preset", "paper-5-blade", "--blades", blades, "--json"]);
+        assert_eq!(code, 0, "{blades} blades: {err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let re: Vec<f64> = v["exponents"].as_array().unwrap().iter().map(|e| e["re"].as_f64().unwrap()).collect();
+        // Least damped first, to the clustering tolerance.
+        assert!(re.windows(2).all(|w| w[0] >= w[1] - 1e-9 * w[0].abs().max(1e-3)), "{blades} blades: not sorted");
+    }
+}

@@ -299,3 +299,32 @@ fn a_system_without_the_symmetry_is_refused() {
     }
     assert!(floquet_lab::floquet::ftm(&mut Plain(0), Method::Dopri5, Scheme::SinglePass, &opts).is_ok());
 }
+
+#[test]
+fn cyclic_names_and_shapes_are_the_full_revolutions_also_where_multipliers_lock() {
+    // Four blades at θ0 = 0.58: the lag pair is locked (real multipliers, four copies each),
+    // where R's eigenvalues μ are complex; names and shapes come from Φ(2π) either way.
+    let run = |scheme: Scheme| {
+        let mut cfg = floquet_lab::api::FtmConfig::preset("paper-nearest").unwrap();
+        cfg.blades = 4;
+        cfg.params.th0 = 0.58;
+        cfg.scheme = scheme;
+        cfg.tol = Some(1e-11);
+        floquet_lab::api::run_ftm(&cfg).unwrap()
+    };
+    let (full, cyc) = (run(Scheme::SinglePass), run(Scheme::Cyclic));
+    let names = |r: &floquet_lab::api::FtmReport| {
+        let mut v: Vec<String> = r.modes.iter().map(|m| m.name.clone()).collect();
+        v.sort();
+        v
+    };
+    assert_eq!(names(&full), names(&cyc));
+    assert!(full.modes.iter().filter(|m| !m.pair).count() >= 8, "θ0 = 0.58 no longer locks");
+    for m in &cyc.modes {
+        let f = full.modes.iter().find(|x| x.name == m.name && (x.damping - m.damping).abs() < 1e-8).expect("the same mode in single pass");
+        let amp = |s: &[floquet_lab::stability::BladeShape]| s.iter().map(|b| b.flap.c().norm()).collect::<Vec<_>>();
+        for (a, b) in amp(&m.shape).iter().zip(amp(&f.shape)) {
+            assert!((a - b).abs() < 1e-6, "{}: flap amplitudes {:?} against {:?}", m.name, amp(&m.shape), amp(&f.shape));
+        }
+    }
+}

@@ -82,11 +82,12 @@ fn check_eigen(r: &FtmReport) -> f64 {
     worst
 }
 
-/// The largest modulus is 1, and that component is exactly 1 + 0i.
+/// The largest modulus is 1 (to 1e-6), and one component is exactly 1 + 0i.
 fn check_normalised(m: &Mode) {
     let all: Vec<C> = m.shape.iter().flat_map(|b| std::iter::once(b.flap.c()).chain(b.lag.map(|z| z.c()))).collect();
     let top = all.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    assert_eq!(top, 1.0, "largest modulus {top}");
+    // The first component of the largest modulus to 1e-6 is the one scaled to 1.
+    assert!((1.0..=1.0 + 1e-6).contains(&top), "largest modulus {top}");
     assert!(all.iter().any(|z| z.re == 1.0 && z.im == 0.0), "no component is exactly 1 + 0i: {all:?}");
 }
 

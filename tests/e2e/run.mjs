@@ -389,7 +389,7 @@ const tests = {
     check(/^Sweep not run: 2 fields/.test(text) && text.includes('points: ') && text.includes('to: "abc" is not a number'), `the sweep's refusal does not name both fields: "${text}"`);
     check((await page.locator('#sweep-out').textContent()) === '' && (await page.locator('#sweep-status').textContent()) === '', 'the sweep ran with refused entries');
     // The map likewise.
-    await setField(page, '#map-mxn', '200');
+    await setField(page, '#map-mxn', '300');
     const before2 = await notices();
     await page.click('#map-run');
     await page.waitForFunction((n) => document.querySelectorAll('#notices .notice').length > n, before2, { timeout: 60_000 });
@@ -1181,7 +1181,7 @@ const tests = {
     await page.waitForFunction(() => /^21 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 180_000 });
     const lag = (mu) => cliReport(['--preset', 'propulsive-trim', '--CT_sigma', '0.2', '--mu', String(mu)]).modes.find((x) => x.dof === 'lag').damping;
     const [l0, l2] = [lag(0), lag(0.2)];
-    check(Math.abs(l0 + 0.0020) < 0.00005 && Math.abs(l2 + 0.0001) < 0.00005 && Math.abs(l0 / l2 - 30) < 3, `lesson 2's "−0.0020 … −0.0001, thirty times" against the CLI's ${l0} and ${l2}`);
+    check(Math.abs(l0 + 0.0020) < 0.00005 && Math.abs(l2 + 0.00007) < 0.000005 && Math.abs(l0 / l2 - 30) < 3, `lesson 2's "−0.0020 … −0.00007, thirty times" against the CLI's ${l0} and ${l2}`);
     check(/Lesson 2 of/.test(await page.locator('#view-sweep #lesson-callout').textContent()), 'lesson 2 has no callout');
     // The last lesson: the wake couples the blades; its numbers are the CLI's, with and without inflow.
     const wakeLink = await openPage(browser, url, { hash: '' });
@@ -1231,7 +1231,7 @@ const tests = {
     await page.click('#example-locking');
     await page.waitForFunction(() => /^26 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 180_000 });
     const text = await page.locator('#sweep-boundary').textContent();
-    const m = /From th0 = ([0-9.]+) to ([0-9.]+) \(shaded[^)]*\) the lag mode’s frequency locks at ½ per rev[^(]*\(at th0 = ([0-9.]+): (-[0-9.]+) and (-[0-9.]+)\)/.exec(text);
+    const m = /From th0 = ([0-9.]+) to ([0-9.]+) \(shaded[^)]*\) the lag mode’s frequency locks at 1\.5 per rev \(Im η = ½\)[^(]*\(at th0 = ([0-9.]+): (-[0-9.]+) and (-[0-9.]+)\)/.exec(text);
     check(m, `the sweep's sentence does not say where the lag frequency locks: "${text}"`);
     check(Number(m[1]) === 0.56 && Number(m[2]) === 0.58, `locked from ${m[1]} to ${m[2]}, expected 0.56 to 0.58`);
     // The two dampings said are the CLI's two real negative multipliers at that θ0.
@@ -1249,9 +1249,9 @@ const tests = {
     for (const x of [0.55, 0.59]) check(Math.abs(Number(at(x)[1]) - Number(at(x)[2])) < 1e-6, `at th0 = ${x} the two branches should meet: ${at(x)}`);
     check(at(0.5)[2] === '—' && at(0.65)[2] === '—', 'the second branch is drawn outside the interval');
     // The shaded interval is in the figure's summary and in its SVG.
-    check(/shaded band from 0\.56 to 0\.58: lag locked at ½\/rev/.test(await fig.locator('.chart-summary').textContent()), 'the chart summary does not mention the shaded interval');
+    check(/shaded band from 0\.56 to 0\.58: lag locked at 1\.5\/rev/.test(await fig.locator('.chart-summary').textContent()), 'the chart summary does not mention the shaded interval');
     const svgText = (await download(page, fig.locator('button:has-text("SVG")'))).bytes.toString('utf8');
-    check(/<rect [^>]*fill="rgba\(240, 228, 66, 0.35\)"/.test(svgText) && />lag locked at ½\/rev</.test(svgText), 'the SVG has no labelled shaded interval');
+    check(/<rect [^>]*fill="rgba\(240, 228, 66, 0.35\)"/.test(svgText) && />lag locked at 1\.5\/rev</.test(svgText), 'the SVG has no labelled shaded interval');
     check((svgText.match(/<polyline/g) ?? []).length === 2, 'the SVG does not draw two branches');
     // The table has the second branch's column, filled only inside the interval.
     const tableHead = await page.locator('#sweep-table thead th').allTextContents();
@@ -1275,7 +1275,7 @@ const tests = {
     await page.goto(`${url}#v=1&view=result&preset=paper-nearest&p.th0=0.58`);
     check((await resultDone(page)).startsWith('Done'), 'Result at th0 = 0.58 did not compute');
     const dofs = await page.locator('#modes tbody tr td:nth-child(2)').allTextContents();
-    check(dofs.filter((d) => d === 'lag, locked at ½/rev').length === 2 && dofs.filter((d) => d === 'flap').length === 1, `Result's modes at th0 = 0.58: ${dofs}`);
+    check(dofs.filter((d) => d === 'lag, locked at 1.5/rev').length === 2 && dofs.filter((d) => d === 'flap').length === 1, `Result's modes at th0 = 0.58: ${dofs}`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
@@ -1596,7 +1596,11 @@ const tests = {
       const rows = await page.locator('#mode-shapes tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
       check(rows.length === expected.modes.length * n, `${preset}: the shapes table has ${rows.length} rows for ${expected.modes.length} modes × ${n} blades`);
       let largest = 0;
-      expected.modes.forEach((m, i) => m.shape.forEach((b, j) => {
+      // Identical blades' copies of a mode may come in another order in the page (their
+      // exponents agree to rounding): each page mode is matched to the CLI's by its name.
+      const pageModes = (await pageReport(page)).modes;
+      const match = (i) => expected.modes.find((x) => x.name === pageModes[i].name && Math.abs(x.damping - pageModes[i].damping) < 1e-8) ?? expected.modes[i];
+      expected.modes.map((_, i) => match(i)).forEach((m, i) => m.shape.forEach((b, j) => {
         const r = rows[i * n + j];
         check(Number(r[0]) === i + 1 && r[1] === m.dof && Number(r[2]) === j + 1, `${preset}: row ${i * n + j + 1} is ${r.slice(0, 3)}, not mode ${i + 1} (${m.dof}) blade ${j + 1}`);
         for (const [dof, col] of [['flap', 3], ['lag', 5]]) {
@@ -1617,7 +1621,7 @@ const tests = {
       // told apart by line and head as well as colour, each labelled by its blade.
       const figs = page.locator('#shapes figure.phasor-figure');
       check(await figs.count() === expected.modes.length, `${preset}: ${await figs.count()} phasor figures for ${expected.modes.length} modes`);
-      for (const [i, m] of expected.modes.entries()) {
+      for (const [i, m] of expected.modes.map((_, k) => match(k)).entries()) {
         const fig = figs.nth(i);
         const want = (dof) => m.shape.filter((b) => b[dof] && amp(b[dof]) >= MIN_DRAWN).length;
         const drawn = await fig.evaluate((f) => ({

@@ -16,7 +16,7 @@ export const LESSONS = [
     id: 'forward-flight', title: 'Forward flight and the lag mode',
     blurb: 'A trimmed rotor at constant thrust (C_T/σ = 0.2), from hover to μ = 0.4: the lag damping dips towards zero.',
     state: { preset: 'propulsive-trim', 'p.CT_sigma': 0.2, s1: 'mu', s1a: 0, s1b: 0.4, s1n: 21, sv: 'line' }, view: 'sweep', run: true,
-    notice: 'At constant thrust the lag damping falls from about −0.0020 in hover to about −0.0001 near μ = 0.2: thirty times less, '
+    notice: 'At constant thrust the lag damping falls from about −0.0020 in hover to about −0.00007 at μ = 0.2: thirty times less, '
       + 'its multiplier almost on the unit circle (the multipliers’ locus below the charts), and recovers at higher speed. '
       + 'The flap mode stays heavily damped throughout. In Result, drag μ and watch the lag multiplier approach the circle.',
   },
@@ -39,7 +39,7 @@ export const LESSONS = [
     blurb: 'Four blades in hover, tied together by their dynamic inflow: the modes that each blade had alone split apart.',
     state: { preset: 'inflow-4-blade-hover' }, view: 'result',
     notice: 'Without the wake (inflow none in Model) the four blades are alike and every mode comes four times: lag −0.001679, flap −0.3155. '
-      + 'With it the copies split: the lag dampings spread from −0.00164 to −0.00264 and one flap mode keeps only −0.190 of its damping, because the wake '
+      + 'With it the copies split: the lag dampings spread from −0.00164 to −0.00264 and one flap mode keeps only −0.190 of its −0.3155 (60 %), because the wake '
       + 'answers the blades’ collective and cyclic motions. One lag and one flap mode keep the lone blade’s values exactly: the reactionless ones, whose '
       + 'loads cancel at the hub, which the wake does not feel.',
   },

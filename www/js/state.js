@@ -98,8 +98,9 @@ export function schema(cat) {
     // without them opens with these defaults and its numbers unchanged.
     { key: 'rk', kind: 'int', ...RESPONSE_REVS, fallback: () => 20 }, // response::DEFAULT_REVS
     { key: 'ri', kind: 'enum', values: RESPONSE_INITS, fallback: () => 'mode' },
-    { key: 'rn', kind: 'int', min: 1, max: 4 * cat.blades_max, fallback: () => 1 },
-    { key: 'rv', kind: 'nums', max: 4 * cat.blades_max, maxLength: 3000, fallback: () => [] },
+    // N is 4n + 3 with dynamic inflow.
+    { key: 'rn', kind: 'int', min: 1, max: 4 * cat.blades_max + 3, fallback: () => 1 },
+    { key: 'rv', kind: 'nums', max: 4 * cat.blades_max + 3, maxLength: 3000, fallback: () => [] },
     // The guided lesson being followed (1 to the number of lessons), 0 for none.
     { key: 'lesson', kind: 'int', min: 0, max: LESSONS.length, fallback: () => 0 },
   ];

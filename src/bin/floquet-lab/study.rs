@@ -404,7 +404,7 @@ fn print_sweep(s: &sweep::Sweep, json: bool) -> Result<(), Failure> {
                 format!("for {} from {} to {} (onset and end within one step outside)", a.param, short(l.from), short(l.to))
             };
             let what = if l.at == 0.5 {
-                "frequency locked at ½ per rev (two real negative multipliers, two dampings)"
+                "frequency locked at k + ½ per rev, Im η = ½ (two real negative multipliers, two dampings)"
             } else {
                 "a pair turned real (two positive multipliers): overdamped, or locked at a whole number per rev"
             };

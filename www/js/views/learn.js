@@ -11,7 +11,7 @@ const EXAMPLES = [
     state: { preset: 'paper-fitted' }, view: 'result' },
   { id: 'lag-boundary', title: 'Where the lag mode loses stability', text: 'Hover, stiff in-plane lag: sweep the collective θ0 from 0 to 0.6 rad and find where the lag damping crosses zero.',
     state: { preset: 'hover', s1: 'th0', s1a: 0, s1b: 0.6, s1n: 25 }, view: 'sweep', run: true },
-  { id: 'locking', title: 'Frequency locking in forward flight', text: 'paper-nearest (μ = 0.4): sweep θ0 from 0.45 to 0.7. Near 0.56 the lag frequency locks at ½/rev and its damping splits into two branches (shaded).',
+  { id: 'locking', title: 'Frequency locking in forward flight', text: 'paper-nearest (μ = 0.4): sweep θ0 from 0.45 to 0.7. Near 0.56 the lag frequency locks at 1.5/rev (Im η = ½) and its damping splits into two branches (shaded).',
     state: { preset: 'paper-nearest', s1: 'th0', s1a: 0.45, s1b: 0.7, s1n: 26, sv: 'line' }, view: 'sweep', run: true },
   { id: 'blades', title: 'Five blades, sparse', text: 'paper-5-blade: N = 20, the single-blade exponents repeated five times (see the repeat check), A(ψ) 50 nonzeros of 400.',
     state: { preset: 'paper-5-blade', eval: 'sparse' }, view: 'result' },

@@ -23,8 +23,14 @@ export function liveScheduler(compute, onDrawn) {
   const step = async (t0) => {
     if (busy) { again = again ?? t0; return; }
     busy = true;
-    try { await compute(); onDrawn(performance.now() - t0); } finally { busy = false; }
-    if (again !== null) { const t = again; again = null; step(t); }
+    try {
+      await compute();
+      onDrawn(performance.now() - t0);
+    } finally {
+      busy = false;
+      // The latest value is computed even when this one failed.
+      if (again !== null) { const t = again; again = null; step(t); }
+    }
   };
   return { request: step };
 }
@@ -53,6 +59,9 @@ export function mountLive(ctx, changed) {
   blades.addEventListener('change', end);
   sliders.push({ input: blades, out: bladesOut, get: (s) => s.blades ?? presetOf(s, cat).blades });
   const render = (s) => {
+    // Dynamic inflow needs three blades at least.
+    const inflow = s.inflow ?? presetOf(s, cat).inflow;
+    blades.min = inflow && inflow !== 'none' ? 3 : 1;
     for (const { input, out, get } of sliders) {
       const v = get(s);
       if (document.activeElement !== input) input.value = v;

@@ -28,7 +28,7 @@ export function topShares(multiblade) {
 }
 
 function modesTable(report) {
-  // Two real negative multipliers of one degree of freedom: a pair locked at ½/rev (Learn).
+  // Two real negative multipliers of one degree of freedom: a pair locked at k + ½ per rev, Im η = ½ (Learn).
   const locked = (m) => !m.pair && m.multiplier.re < 0 && report.modes.filter((x) => !x.pair && x.multiplier.re < 0 && x.dof === m.dof).length >= 2;
   const modes = report.modes.map((m, i) => ({
     mode: i + 1, dof: m.dof, name: m.name, shares: topShares(m.multiblade), damping: m.damping, frequency: m.frequency, per_rev: m.per_rev,
@@ -37,7 +37,7 @@ function modesTable(report) {
   return dataTable({
     name: 'modes', caption: 'Modes (least damped first)', id: 'modes',
     columns: [
-      { key: 'mode', label: '#' }, { key: 'dof', label: 'dof', format: (v, r) => (r.locked ? `${v}, locked at ½/rev` : v) },
+      { key: 'mode', label: '#' }, { key: 'dof', label: 'dof', format: (v, r) => (r.locked ? `${v}, locked at ${fmt(r.per_rev, 4)}/rev` : v) },
       { key: 'damping', label: 'damping Re η', unit: 'per rad of ψ', title: 'per radian of azimuth; negative is stable', cls: unstable },
       { key: 'frequency', label: 'Im η', unit: '/rev', title: 'frequency modulo 1/rev, in [0, ½]' },
       { key: 'per_rev', label: 'frequency /rev', unit: '/rev' }, { key: 'damping_ratio', label: 'damping ratio', unit: '1' },

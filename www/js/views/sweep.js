@@ -65,7 +65,7 @@ function lockText(key, xs, modes) {
     const where = l.open ? `Over the whole range of ${key} (shaded)` : `From ${key} = ${fmt(l.from, 4)} to ${fmt(l.to, 4)} (shaded; onset and end within one grid step outside)`;
     const two = `(at ${key} = ${fmt(xs[mid], 4)}: ${fmt(a, 4)} and ${fmt(b, 4)}), drawn as two branches`;
     return l.at === 0.5
-      ? `${where} the ${m.name} mode’s frequency locks at ½ per rev: its two multipliers are real and negative, so one frequency carries two dampings ${two}. This is frequency locking (Learn explains it).`
+      ? `${where} the ${m.name} mode’s frequency locks at ${fmt(m.perRev[mid], 4)} per rev (Im η = ½): its two multipliers are real and negative, so one frequency carries two dampings ${two}. This is frequency locking (Learn explains it).`
       : `${where} the ${m.name} mode’s two multipliers are real and positive: it is overdamped there, or locked at a whole number per rev, with two dampings ${two}.`;
   })).join(' ');
 }
@@ -122,7 +122,7 @@ function boundaryText(key, xs, margin, bounds) {
 // the flap's), then the frequencies together.
 function lineCharts(out, { key, xl, xs, modes, bounds }) {
   const markers = bounds.map((b) => ({ x: b.x, label: `${fmt(b.x, 4)}` }));
-  const bandsOf = (m) => m.locks.map((l) => ({ from: l.from, to: l.to, label: l.at === 0.5 ? `${m.name} locked at ½/rev` : `${m.name}: real multipliers` }));
+  const bandsOf = (m) => m.locks.map((l) => ({ from: l.from, to: l.to, label: l.at === 0.5 ? `${m.name} locked at ${fmt(m.perRev[Math.floor((l.first + l.last) / 2)], 3)}/rev` : `${m.name}: real multipliers` }));
   return [
     ...modes.map((m, k) => lineChart(out, { name: `sweep-${key}-${m.name}-damping`, title: `${m.name} mode: damping Re η against ${key}`,
       x: { label: xl }, y: { label: 'Re η (per rad)' },
