@@ -307,7 +307,6 @@ fn span_flap_share(vs: &[DVector<f64>]) -> Option<f64> {
 /// plane they span continues the pair's (42 % flap there).
 /// With coupled blades (inflow states) each mode keeps the label of its own shares.
 fn dof_labels(modes: &[Found], bs: usize, coupled: bool) -> Vec<&'static str> {
-    let by_share = |s: f64| if s >= 0.5 { "flap" } else { "lag" };
     let mut dofs: Vec<&'static str> = modes.iter().map(|m| by_shares(m.1, m.2)).collect();
     if coupled {
         // Three inflow states make three eigenvalues: those with the largest inflow shares
@@ -338,7 +337,7 @@ fn dof_labels(modes: &[Found], bs: usize, coupled: bool) -> Vec<&'static str> {
         let vs: Option<Vec<DVector<f64>>> = group.iter().map(|&k| modes[k].4.as_ref().map(real_unit)).collect();
         if let Some(share) = vs.and_then(|vs| span_flap_share(&vs)) {
             for &k in &group {
-                dofs[k] = by_share(share);
+                dofs[k] = by_shares(share, 0.0);
             }
         }
     }
