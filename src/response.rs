@@ -19,9 +19,9 @@
 //! largest displacement |β| or |ζ| at ψ = 0 (for a mode start, 1). At whole revolutions a
 //! mode start stays inside it: |x_i(2πj)| = |Re(Λʲ v_i)| ≤ |Λ|ʲ |v_i| ≤ e^{2πj Re η} A₀.
 
-use crate::api::{budget_hint, run_ftm_rotor, ApiError, ConfigSummary, FtmConfig};
+use crate::api::{budget_hint, run_ftm_rotor, ApiError, ConfigSummary, FtmConfig, FtmReport};
 use crate::integrators::{integrate_linear, Stats};
-use crate::model::Variant;
+use crate::model::{Rotor, Variant};
 use crate::stability::{self, Mode};
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -229,7 +229,24 @@ pub fn run_response(cfg: &FtmConfig, revs: usize, init: &Initial) -> Result<Resp
     cfg.validate()?;
     init.check(cfg)?;
     let start = crate::clock::now_seconds();
-    let (report, mut rotor) = run_ftm_rotor(cfg, None, start)?;
+    let (report, rotor) = run_ftm_rotor(cfg, None, start)?;
+    respond(cfg, &report, rotor, revs, init, start)
+}
+
+/// The FTM report and the response from one trim and one FTM (what the page shows
+/// together). The response's own error (a start this rotor does not have, k out of range)
+/// comes beside a report that stands; an error of the FTM is the call's.
+pub fn run_report_and_response(cfg: &FtmConfig, revs: usize, init: &Initial) -> Result<(FtmReport, Result<ResponseReport, ApiError>), ApiError> {
+    cfg.validate()?;
+    let checked = check_revs(revs).and_then(|_| init.check(cfg));
+    let start = crate::clock::now_seconds();
+    let (report, rotor) = run_ftm_rotor(cfg, None, start)?;
+    let response = checked.and_then(|_| respond(cfg, &report, rotor, revs, init, start));
+    Ok((report, response))
+}
+
+/// The response of `report`'s rotor (its FTM and modes) over `revs` revolutions from `init`.
+fn respond(cfg: &FtmConfig, report: &FtmReport, mut rotor: Rotor, revs: usize, init: &Initial, start: f64) -> Result<ResponseReport, ApiError> {
     let (n, bs, k, m) = (report.n, rotor.bs, revs, SAMPLES_PER_REV);
     let phi = &report.ftm;
     let blade_states = rotor.blade_states();
@@ -303,7 +320,7 @@ pub fn run_response(cfg: &FtmConfig, revs: usize, init: &Initial) -> Result<Resp
         revolutions,
         states,
         envelope: Envelope { mode: em, dof: mode.dof, damping: mode.damping, amplitude },
-        modes: report.modes,
+        modes: report.modes.clone(),
         closure_error: closure / scale.max(f64::MIN_POSITIVE),
         stats,
     })
@@ -314,4 +331,14 @@ pub fn run_response_request(req: &crate::api::FtmRequest, revs: usize, init: &st
     check_revs(revs)?;
     let init = Initial::parse(init)?;
     run_response(&FtmConfig::from_request(req)?, revs, &init)
+}
+
+/// [`run_report_and_response`] of a request: `init` as [`Initial::parse`] reads it (a start
+/// that does not parse is the response's error, beside the report).
+pub fn run_report_and_response_request(req: &crate::api::FtmRequest, revs: usize, init: &str) -> Result<(FtmReport, Result<ResponseReport, ApiError>), ApiError> {
+    let cfg = FtmConfig::from_request(req)?;
+    match Initial::parse(init) {
+        Ok(init) => run_report_and_response(&cfg, revs, &init),
+        Err(e) => Ok((crate::api::run_ftm(&cfg)?, Err(e))),
+    }
 }

@@ -65,7 +65,11 @@ pub fn version() -> String {
 pub fn compute_ftm(request: JsValue) -> Result<JsValue, JsError> {
     let req: FtmRequest = serde_wasm_bindgen::from_value(request)
         .map_err(|e| JsError::new(&format!("invalid request: {e}")))?;
-    let mut report = api::run_request(&req).map_err(|e| JsError::new(&e.to_string()))?;
+    report_js(api::run_request(&req).map_err(|e| JsError::new(&e.to_string()))?)
+}
+
+/// A report as an object, its FTM as a Float64Array.
+fn report_js(mut report: api::FtmReport) -> Result<JsValue, JsError> {
     let ftm = std::mem::take(&mut report.ftm);
     let object = to_js(&report)?;
     js_sys::Reflect::set(&object, &JsValue::from_str("ftm"), &js_sys::Float64Array::from(&ftm[..]))
@@ -288,7 +292,11 @@ pub fn bench_point(spec: JsValue) -> Result<JsValue, JsError> {
 #[wasm_bindgen]
 pub fn compute_response(request: JsValue, revs: u32, init: String) -> Result<JsValue, JsError> {
     let req = request_of(request)?;
-    let mut r = crate::response::run_response_request(&req, revs as usize, &init).map_err(js_err)?;
+    response_js(crate::response::run_response_request(&req, revs as usize, &init).map_err(js_err)?)
+}
+
+/// A response as an object, its samples as Float64Arrays.
+fn response_js(mut r: crate::response::ResponseReport) -> Result<JsValue, JsError> {
     let states = std::mem::take(&mut r.states);
     let revolutions = std::mem::take(&mut r.revolutions);
     let object = to_js(&r)?;
@@ -297,4 +305,21 @@ pub fn compute_response(request: JsValue, revs: u32, init: String) -> Result<JsV
             .map_err(|_| JsError::new("cannot set the response's arrays"))?;
     }
     Ok(object)
+}
+
+/// The report of [`compute_ftm`] and the response of [`compute_response`] from one trim and
+/// one FTM: `{report, response}`, or `{report, response_error}` when only the response
+/// fails (its start or k); an error of the FTM is thrown.
+#[wasm_bindgen]
+pub fn compute_ftm_response(request: JsValue, revs: u32, init: String) -> Result<JsValue, JsError> {
+    let req = request_of(request)?;
+    let (report, response) = crate::response::run_report_and_response_request(&req, revs as usize, &init).map_err(js_err)?;
+    let out = js_sys::Object::new();
+    let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &JsValue::from_str(k), v).map(|_| ()).map_err(|_| JsError::new("cannot set the result"));
+    set("report", &report_js(report)?)?;
+    match response {
+        Ok(r) => set("response", &response_js(r)?)?,
+        Err(e) => set("response_error", &JsValue::from_str(&e.to_string()))?,
+    }
+    Ok(out.into())
 }

@@ -190,3 +190,31 @@ fn the_cli_prints_the_response_as_json_and_refuses_bad_flags() {
         assert!(e.contains(want), "{args:?}: {e}");
     }
 }
+
+/// The page's one task (report and response from one trim and one FTM) gives what the two
+/// separate calls give, and a response's own error comes beside a report that stands.
+#[test]
+fn the_report_and_response_from_one_ftm_equal_the_separate_calls() {
+    use floquet_lab::response::{run_report_and_response, run_report_and_response_request};
+    let cfg = config("paper-3-blade", |c| c.tol = Some(1e-9));
+    let init = Initial::parse("lag:2").unwrap();
+    let (report, response) = run_report_and_response(&cfg, 4, &init).unwrap();
+    let response = response.unwrap();
+    let alone = api::run_ftm(&cfg).unwrap();
+    let separate = run_response(&cfg, 4, &init).unwrap();
+    assert_eq!(report.ftm, alone.ftm);
+    assert_eq!(report.exponents.iter().map(|z| (z.re, z.im)).collect::<Vec<_>>(), alone.exponents.iter().map(|z| (z.re, z.im)).collect::<Vec<_>>());
+    assert_eq!(response.states, separate.states);
+    assert_eq!(response.envelope.mode, separate.envelope.mode);
+    // A start this rotor does not have (blade 5 of 3), and one that does not parse.
+    for bad in ["lag:5", "wobble:1"] {
+        let req = api::FtmRequest { preset: Some("paper-3-blade".into()), ..Default::default() };
+        let (report, response) = run_report_and_response_request(&req, 4, bad).unwrap();
+        assert_eq!(report.n, 12);
+        let e = response.err().expect("the bad start is refused").to_string();
+        assert!(e.contains("init"), "{bad}: {e}");
+    }
+    // k out of range is the response's error too.
+    let (_, response) = run_report_and_response(&cfg, 51, &init).unwrap();
+    assert!(response.err().unwrap().to_string().contains("50"));
+}

@@ -123,6 +123,10 @@ async function main() {
     }
     wasm.live = [];
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.live.push(await liveLatency(browser, server.url, preset));
+    wasm.compute = [];
+    for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.compute.push(await computeLatency(browser, server.url, preset));
+    const h5 = native.cases.find((c) => c.method === 'hamming' && c.scheme === 'single-pass' && c.blades === 5 && c.eval === 'sparse' && c.a_eval === 'fourier');
+    if (h5) wasm.map = await mapTime(browser, server.url, h5.setting);
     if (problems.length) wasm.errors.push(...problems);
   } finally {
     await browser.close();
@@ -163,6 +167,71 @@ async function liveLatency(browser, base, preset) {
   await page.close();
   ms.sort((a, b) => a - b);
   return { preset, moves: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)], max_ms: ms[ms.length - 1] };
+}
+
+/**
+ * One Compute in the Result view, from the click on Recompute to the report and the
+ * response painted (the page's status says Done for both): 20 clicks after 3 of warm-up.
+ */
+async function computeLatency(browser, base, preset) {
+  const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
+  await page.goto(`${base}/index.html#v=1&view=result&preset=${preset}&rk=5`);
+  await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status')?.textContent ?? ''), null, { timeout: 120_000 });
+  const ms = [];
+  for (let i = 0; i < 23; i++) {
+    const t = await page.evaluate(async () => {
+      const status = document.getElementById('result-status');
+      const resp = document.getElementById('response-status');
+      const done = () => /^Done/.test(status.textContent) && /^Done/.test(resp.textContent);
+      const t0 = performance.now();
+      document.querySelector('#view-result .view-head button').click();
+      await new Promise((ok) => { const poll = () => (done() ? ok() : setTimeout(poll, 0)); setTimeout(poll, 0); });
+      // Painted: the first task after the next animation frame.
+      await new Promise((ok) => requestAnimationFrame(() => setTimeout(ok, 0)));
+      return performance.now() - t0;
+    });
+    if (i >= 3) ms.push(t);
+  }
+  await page.close();
+  ms.sort((a, b) => a - b);
+  return { preset, clicks: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)] };
+}
+
+/**
+ * A 100 × 100 stability map of the 5-blade rotor (μ 0.2 to 0.4 × ωζ 0.8 to 1.6) in the Sweep
+ * view, Hamming single pass at `setting` (3 figures): from the click on Run map to the first
+ * coarse picture and to the last point drawn, with the longest main-thread task seen.
+ * The page computes the map once from the link first (module compilation and tier-up).
+ */
+async function mapTime(browser, base, setting) {
+  const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
+  const acc = setting.tol != null ? `acc=tol&tol=${setting.tol}` : `acc=steps&steps=${setting.steps}`;
+  await page.goto(`${base}/index.html#v=1&view=sweep&preset=paper-5-blade&method=hamming&scheme=single-pass&${acc}&sv=map&mx=mu&mxa=0.2&mxb=0.4&mxn=100&my=wz&mya=0.8&myb=1.6&myn=100`);
+  const finished = () => /^10000 points in/.test(document.getElementById('map-status')?.textContent ?? '');
+  await page.waitForFunction(finished, null, { timeout: 600_000 });
+  const out = await page.evaluate(async () => {
+    let longest = 0;
+    const po = new PerformanceObserver((l) => { for (const e of l.getEntries()) longest = Math.max(longest, e.duration); });
+    po.observe({ type: 'longtask' });
+    const status = document.getElementById('map-status');
+    const t0 = performance.now();
+    let first = null;
+    const mo = new MutationObserver(() => {
+      const f = document.querySelector('#map-out figure[data-name="stability-map"]');
+      if (first === null && f && Number(f.dataset.partial) > 0) first = performance.now() - t0;
+    });
+    mo.observe(document.getElementById('map-out'), { subtree: true, childList: true, attributes: true });
+    status.textContent = '';
+    document.getElementById('map-run').click();
+    await new Promise((ok) => { const poll = () => (/^10000 points in/.test(status.textContent) ? ok() : setTimeout(poll, 20)); poll(); });
+    await new Promise((done) => requestAnimationFrame(() => setTimeout(done, 0)));
+    const total = performance.now() - t0;
+    mo.disconnect();
+    po.disconnect();
+    return { first_ms: first, total_ms: total, longest_task_ms: longest };
+  });
+  await page.close();
+  return { setting, ...out };
 }
 
 function render(native, wasm, { load0, load1 }) {
@@ -269,10 +338,27 @@ function render(native, wasm, { load0, load1 }) {
   // ---- live sliders ----
   if (wasm.live?.length) {
     L.push('## Live sliders in the page', '');
-    L.push('From a μ slider move in the Result view to the result, the multipliers, the time response (5 revolutions) and the animation redrawn, measured by the page (`index.html` with its worker pool, headless Chromium); 30 moves after 5 of warm-up, each waited for. Target: 50 ms.', '');
+    L.push('From a μ slider move in the Result view to the verdict, the modes, the multipliers, the time response (5 revolutions) and the animation redrawn and painted (to the first task after the next animation frame), measured by the page (`index.html` with its worker pool, headless Chromium); 30 moves after 5 of warm-up, each waited for. The report and the response come from one trim and one FTM in one worker task; the tables below them (mode shapes, exponents, checks, trim, FTM) are redrawn when the page is next idle. Target: 50 ms.', '');
     L.push('| preset | median | 90th percentile | slowest | target met (median) |');
     L.push('|---|---|---|---|---|');
     for (const l of wasm.live) L.push(`| ${l.preset} | ${l.median_ms.toFixed(1)} ms | ${l.p90_ms.toFixed(1)} ms | ${l.max_ms.toFixed(1)} ms | ${l.median_ms <= 50 ? 'yes' : 'no'} |`);
+    L.push('');
+  }
+  if (wasm.compute?.length) {
+    L.push('## One Compute in the page', '');
+    L.push('From a click on Recompute in the Result view to the whole report and its time response (5 revolutions) painted (the page\'s default method, DOPRI5 at tol 1e-8, from a cold trim); 20 clicks after 3 of warm-up. Target: 30 ms.', '');
+    L.push('| preset | median | 90th percentile | target met (median) |');
+    L.push('|---|---|---|---|');
+    for (const c of wasm.compute) L.push(`| ${c.preset} | ${c.median_ms.toFixed(1)} ms | ${c.p90_ms.toFixed(1)} ms | ${c.median_ms <= 30 ? 'yes' : 'no'} |`);
+    L.push('');
+  }
+  if (wasm.map) {
+    const m = wasm.map;
+    L.push('## A 100 × 100 stability map in the page', '');
+    L.push(`The 5-blade rotor (paper-5-blade), μ 0.2 to 0.4 × ωζ 0.8 to 1.6, Hamming single pass sparse at ${setting(m.setting)} (3 figures), 2 workers: from the click on Run map to the first coarse picture and to the last of the 10 000 points drawn. Targets: 0.5 s and 4 s.`, '');
+    L.push('| first picture | whole map | points per second | longest main-thread task | targets met |');
+    L.push('|---|---|---|---|---|');
+    L.push(`| ${m.first_ms === null ? '—' : `${(m.first_ms / 1e3).toFixed(2)} s`} | ${(m.total_ms / 1e3).toFixed(2)} s | ${(1e7 / m.total_ms).toFixed(0)} | ${m.longest_task_ms.toFixed(0)} ms | ${m.first_ms !== null && m.first_ms <= 500 ? 'yes' : 'no'} / ${m.total_ms <= 4000 ? 'yes' : 'no'} |`);
     L.push('');
   }
 

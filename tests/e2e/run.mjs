@@ -181,6 +181,14 @@ async function download(page, locator) {
   return { name: dl.suggestedFilename(), bytes: readFileSync(file) };
 }
 
+/** A chart figure's data table (built when its <details> is first opened): the table's locator. */
+async function chartData(fig) {
+  await fig.locator('details.chart-data').evaluate((d) => { d.open = true; });
+  const table = fig.locator('.chart-data table');
+  await table.waitFor({ state: 'attached', timeout: 60_000 });
+  return table;
+}
+
 /**
  * A chart's log axis labels every decade of its data: the decades the data's range spans
  * (from the figure's own data table) against the labels the chart drew. Returns the count.
@@ -188,7 +196,7 @@ async function download(page, locator) {
 async function checkDecades(fig, axis, what) {
   const drawn = JSON.parse(await fig.getAttribute(`data-${axis}-decades`) ?? 'null');
   check(drawn, `${what}: no ${axis} axis decades recorded`);
-  const cols = await fig.locator('.chart-data tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => Number(td.textContent))));
+  const cols = await (await chartData(fig)).locator('tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => Number(td.textContent))));
   const vals = (axis === 'x' ? cols.map((r) => r[0]) : cols.flatMap((r) => r.slice(1))).filter((v) => v > 0 && Number.isFinite(v));
   const [lo, hi] = [Math.ceil(Math.log10(Math.min(...vals)) - 1e-9), Math.floor(Math.log10(Math.max(...vals)) + 1e-9)];
   const labels = new Set(drawn.labels.map(Number).map((v) => Math.round(Math.log10(v))));
@@ -966,6 +974,9 @@ const tests = {
         // The whole document, so that the header and the tab bar are checked too (axe skips
         // the hidden panels).
         const violations = await page.evaluate(async () => {
+          // The figures' data tables are built when opened: open them, so that axe sees them too.
+          for (const d of document.querySelectorAll('details.chart-data')) d.open = true;
+          await new Promise((done) => setTimeout(done, 100));
           const r = await window.axe.run(document, { resultTypes: ['violations'] });
           return r.violations.map((x) => ({ id: x.id, impact: x.impact, help: x.help, count: x.nodes.length, targets: x.nodes.slice(0, 3).map((n) => n.target.join(' ')) }));
         });
@@ -1241,9 +1252,10 @@ const tests = {
     check(Math.abs(Number(m[4]) - reals[0]) < 1e-4 && Math.abs(Number(m[5]) - reals[1]) < 1e-4, `the sentence says ${m[4]} and ${m[5]}, the CLI ${reals}`);
     // Both branches in the lag damping chart's data: through the interval, apart inside it.
     const fig = page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"]');
-    const head = await fig.locator('.chart-data thead th').allTextContents();
+    const data = await chartData(fig);
+    const head = await data.locator('thead th').allTextContents();
     check(head.length === 3 && /second branch/.test(head[2]), `the lag damping chart does not plot a second branch: ${head}`);
-    const rows = await fig.locator('.chart-data tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+    const rows = await data.locator('tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
     const at = (x) => rows.find((r) => Math.abs(Number(r[0]) - x) < 1e-9);
     for (const x of [0.56, 0.57, 0.58]) check(Math.abs(Number(at(x)[1]) - Number(at(x)[2])) > 1e-3, `at th0 = ${x} the branches are not apart: ${at(x)}`);
     for (const x of [0.55, 0.59]) check(Math.abs(Number(at(x)[1]) - Number(at(x)[2])) < 1e-6, `at th0 = ${x} the two branches should meet: ${at(x)}`);
@@ -1267,7 +1279,7 @@ const tests = {
       await figuresFitted(page);
       const sw = await page.evaluate(() => document.documentElement.scrollWidth);
       check(sw <= w, `the sweep with a locked interval is ${sw} px wide at ${w} px`);
-      check(await fig.locator('.chart-data thead th').count() === 3, `at ${w} px the lag chart lost its second branch`);
+      check(await (await chartData(fig)).locator('thead th').count() === 3, `at ${w} px the lag chart lost its second branch`);
       await shot(page, `sweep-locking-${w}`);
     }
     await page.setViewportSize({ width: 1366, height: 768 });
@@ -1310,7 +1322,7 @@ const tests = {
     // The envelope's numbers (in the figure's table) are A₀ e^(2π Re η r) of the CLI's mode.
     const m = want.modes[want.envelope.mode - 1];
     check(m.dof === 'lag' && want.envelope.damping === m.damping && m.damping > 0, `the envelope of lag:1 is mode ${want.envelope.mode} (${m.dof}, ${m.damping})`);
-    const rows = await fig.locator('details table tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((c) => Number(c.textContent))));
+    const rows = await (await chartData(fig)).locator('tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].map((c) => Number(c.textContent))));
     check(rows.length === want.revolutions.length, `the figure's table has ${rows.length} rows for ${want.revolutions.length} samples`);
     for (let i = 0; i < rows.length; i += 48) {
       const env = want.envelope.amplitude * Math.exp(2 * Math.PI * m.damping * want.revolutions[i]);
@@ -1433,6 +1445,8 @@ const tests = {
       await page.waitForFunction((w) => window.innerWidth === w, width, { timeout: 60_000 });
       await figuresFitted(page);
       const out = await page.evaluate(async () => {
+        for (const d of document.querySelectorAll('#response details.chart-data')) d.open = true;
+        await new Promise((done) => setTimeout(done, 100));
         const r = await window.axe.run(document.getElementById('response'), { resultTypes: ['violations'] });
         const bad = r.violations.filter((x) => x.impact === 'serious' || x.impact === 'critical').map((x) => `${x.id}: ${x.help} (${x.nodes.map((n) => n.target.join(' ')).slice(0, 2).join(' | ')})`);
         const fig = document.querySelector('#response figure');
@@ -1527,6 +1541,12 @@ const tests = {
     const cli = cliReport(['--preset', 'paper-5-blade', '--mu', '0.4']);
     check(rep.config.params.mu === 0.4 && page.url().includes('p.mu=0.4'), `the result is not for the last value: μ = ${rep.config.params.mu}, ${page.url()}`);
     compareExponents(rep.exponents, cli.exponents, 1e-9, 'live μ = 0.4');
+    // The tables below the live blocks follow when the page is idle: for the last value too.
+    await page.waitForFunction(() => document.getElementById('result-body').dataset.complete === 'true', null, { timeout: 60_000 });
+    const shownRe = await page.locator('#exponents tbody tr').evaluateAll((trs) => trs.map((tr) => Number(tr.cells[1].textContent)));
+    check(shownRe.length === cli.exponents.length && shownRe.every((v, i) => Math.abs(v - cli.exponents[i].re) <= 1e-5 * Math.abs(cli.exponents[i].re) + 1e-12),
+      `the exponents table after the drag is not the CLI's at μ = 0.4: ${shownRe.slice(0, 3)} against ${cli.exponents.slice(0, 3).map((z) => z.re)}`);
+    check(await page.locator('#result-body [aria-busy]').count() === 0, 'a table is still marked busy after the drag');
     const resp = JSON.parse(await page.locator('#response-json').textContent());
     check(resp.config.params.mu === 0.4, `the response is for μ = ${resp.config.params.mu}`);
     check(await page.locator('#live-mu + output').textContent() === '0.4', 'the slider does not show its value');

@@ -274,14 +274,35 @@ export function lineChart(container, spec) {
   };
   const ro = new ResizeObserver(fit);
   ro.observe(figure);
-  const line = parameterLine();
+  let line = parameterLine();
   const exports = exportButtons(spec.title, [
     ['PNG', async () => download(`${spec.name}.png`, await chartPng(u, spec, line))],
     ['SVG', () => download(`${spec.name}.svg`, svgBlob(withParameterLine(chartSvg(u, spec), line)))],
   ]);
   figure.append(exports);
-  describeFigure(figure, chartSummary(spec), { name: spec.name, caption: `The numbers of “${spec.title}”`, ...chartRows(spec) });
-  return { u, figure, destroy: () => { ro.disconnect(); u.destroy(); figure.remove(); } };
+  const describe = describeFigure(figure, chartSummary(spec), { name: spec.name, caption: `The numbers of “${spec.title}”`, ...chartRows(spec) });
+  const labels = (sp) => JSON.stringify(sp.series.map((x) => [x.label, x.style ?? null, x.points ?? null, x.line ?? null]));
+  const shape = JSON.stringify([labels(spec), spec.x, spec.y, spec.markers ?? [], spec.bands ?? [], spec.hlines ?? []]);
+  return {
+    u, figure,
+    destroy: () => { ro.disconnect(); u.destroy(); figure.remove(); },
+    /**
+     * The same chart with new data (a live redraw): true when drawn in place, false when
+     * `next` has other series, axes or marks and needs a chart of its own.
+     */
+    update(next) {
+      if (JSON.stringify([labels(next), next.x, next.y, next.markers ?? [], next.bands ?? [], next.hlines ?? []]) !== shape || next.height !== spec.height) return false;
+      spec = next;
+      line = parameterLine();
+      title.textContent = next.title;
+      exports.setAttribute('aria-label', `Export ${next.title}`);
+      for (const b of exports.querySelectorAll('button')) b.title = `Download ${next.title} as ${b.textContent}`;
+      plot.setAttribute('aria-label', `Chart: ${next.title}`);
+      u.setData(next.data);
+      describe(chartSummary(next), chartRows(next).rows);
+      return true;
+    },
+  };
 }
 
 const range = (vs) => {

@@ -146,18 +146,31 @@ let described = 0;
 /**
  * A figure's text alternative: `summary`, a sentence shown below it and referenced as its
  * description, and the numbers it plots, as a table in a closed <details>, or, when
- * `tableId` names a table the page shows already, referenced by aria-details.
+ * `tableId` names a table the page shows already, referenced by aria-details. Returns
+ * update(summary, rows), which describes a redrawn figure in place.
  */
 export function describeFigure(figure, summary, { name, caption, columns, rows, tableId } = {}) {
   const id = `figure-summary-${++described}`;
   figure.setAttribute('aria-describedby', id);
-  figure.append(el('p', { class: 'chart-summary', id, text: summary }));
+  const sentence = el('p', { class: 'chart-summary', id, text: summary });
+  figure.append(sentence);
   if (tableId) {
     figure.setAttribute('aria-details', tableId);
-    return;
+    return (text) => { sentence.textContent = text; };
   }
-  figure.append(el('details', { class: 'chart-data' }, el('summary', { text: 'The numbers of this figure as a table' }),
-    dataTable({ name: `${name}-data`, caption, columns, rows })));
+  // The table is built when it is opened: a live redraw or a long response would otherwise
+  // build thousands of hidden cells each time.
+  let shown = rows;
+  const details = el('details', { class: 'chart-data' }, el('summary', { text: 'The numbers of this figure as a table' }));
+  const table = () => details.append(dataTable({ name: `${name}-data`, caption, columns, rows: shown }));
+  details.addEventListener('toggle', () => { if (details.open && !details.querySelector('.table-block')) table(); });
+  figure.append(details);
+  return (text, next) => {
+    sentence.textContent = text;
+    shown = next;
+    details.querySelector('.table-block')?.remove();
+    if (details.open) table();
+  };
 }
 
 /** An SVG element as a standalone SVG file. */

@@ -89,14 +89,16 @@ function control(label, input) {
   return el('label', { class: 'check rotor-control' }, `${label} `, input);
 }
 
+const label = (r) => `The ${r.blades} blades of the rotor seen from above and from the side, moving as the response above (its numbers are the response's table)`;
+
 /**
  * The animation of response `r` in `container`: play/pause, speed, exaggeration, scrub by
- * revolution, hub frame rotating or fixed. Returns {destroy}. The canvas counts its frames
+ * revolution, hub frame rotating or fixed. Returns {destroy, update(r)}. The canvas counts its frames
  * (`data-frames`) for the tests.
  */
 export function mountRotor(container, r) {
   const state = { t: 0, playing: false, speed: 0.5, ex: autoExaggeration(r), fixed: false, raf: 0, last: null, frames: 0 };
-  const canvas = el('canvas', { class: 'rotor-canvas', role: 'img', 'aria-label': `The ${r.blades} blades of the rotor seen from above and from the side, moving as the response above (its numbers are the response's table)` });
+  const canvas = el('canvas', { class: 'rotor-canvas', role: 'img', 'aria-label': label(r) });
   const play = el('button', { type: 'button', id: 'rotor-play', text: 'Play' });
   const scrub = el('input', { type: 'range', id: 'rotor-scrub', min: 0, max: r.revs, step: 1 / r.samples_per_rev, value: 0, 'aria-label': 'Revolution' });
   const speed = el('select', { id: 'rotor-speed' }, SPEEDS.map((v) => el('option', { value: v, text: `${v} rev/s`, selected: v === state.speed })));
@@ -105,8 +107,10 @@ export function mountRotor(container, r) {
   const box = el('div', { class: 'rotor-box' }, canvas);
   container.append(el('div', { class: 'rotor-controls' }, play, control('revolution', scrub), control('speed', speed),
     control('exaggeration ×', ex), control('fixed frame (the rotor turns)', fixed)), box);
+  // The box's width as the ResizeObserver last saw it: a frame never forces a layout.
+  let boxWidth = 0;
   const frame = () => {
-    const w = Math.max(MIN_WIDTH, box.clientWidth || 640);
+    const w = Math.max(MIN_WIDTH, boxWidth || 640);
     const h = Math.round((w >= 2 * MIN_WIDTH ? w / 2 : w * 1.25) * 0.9);
     const dpr = devicePixelRatio || 1;
     if (canvas.width !== Math.round(w * dpr)) { canvas.width = Math.round(w * dpr); canvas.height = Math.round(h * dpr); canvas.style.width = `${w}px`; canvas.style.height = `${h}px`; }
@@ -142,8 +146,25 @@ export function mountRotor(container, r) {
     frame();
   });
   fixed.addEventListener('change', () => { state.fixed = fixed.checked; frame(); });
-  const ro = new ResizeObserver(() => { if (box.clientWidth > 0) frame(); });
+  // The first frame is drawn when the box is first laid out (before it is painted).
+  const ro = new ResizeObserver((entries) => {
+    boxWidth = entries[entries.length - 1].contentRect.width;
+    if (boxWidth > 0) frame();
+  });
   ro.observe(box);
-  frame();
-  return { destroy: () => { state.playing = false; cancelAnimationFrame(state.raf); ro.disconnect(); } };
+  return {
+    destroy: () => { state.playing = false; cancelAnimationFrame(state.raf); ro.disconnect(); },
+    /** Another response of the same rotor (a live redraw): played from the same revolution. */
+    update(next) {
+      const auto = state.ex === autoExaggeration(r);
+      r = next;
+      if (auto) { state.ex = autoExaggeration(r); ex.value = state.ex; }
+      scrub.max = r.revs;
+      scrub.step = 1 / r.samples_per_rev;
+      state.t = Math.min(state.t, r.revs);
+      scrub.value = state.t;
+      canvas.setAttribute('aria-label', label(r));
+      frame();
+    },
+  };
 }

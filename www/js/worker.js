@@ -6,6 +6,7 @@
 //   kind 'margin' payload: an FtmRequest → {damping, dof} of its least damped mode only
 //                 (a map point: thousands of them, so nothing else is sent or kept)
 //   kind 'response' payload: {request, revs, init}               → a ResponseReport
+//   kind 'ftm-response' payload: {request, revs, init} → {report, response | response_error}
 //   kind 'study'  payload: {fn, args}: one call of the study module (calibrate, table2, …)
 // Out: {type: 'ready', version, catalogue, capabilities, paper}
 //      {type: 'init-error', error}
@@ -41,6 +42,12 @@ const TASKS = {
   response: ({ request, revs, init }) => {
     if (typeof wasm.compute_response !== 'function') throw new Error('this build of the WebAssembly module has no compute_response (the time response)');
     return wasm.compute_response(request, revs, init);
+  },
+  // payload: {request, revs, init} → {report, response} or {report, response_error}: the
+  // Result view's report and response from one trim and one FTM
+  'ftm-response': ({ request, revs, init }) => {
+    if (typeof wasm.compute_ftm_response !== 'function') throw new Error('this build of the WebAssembly module has no compute_ftm_response (the report with its time response)');
+    return wasm.compute_ftm_response(request, revs, init);
   },
   study: ({ fn, args }) => {
     if (!OPTIONAL.includes(fn) || typeof wasm[fn] !== 'function') throw new Error(`the library has no ${fn} in this build`);

@@ -25,7 +25,9 @@ export function liveScheduler(compute, onDrawn) {
     busy = true;
     try {
       await compute();
-      onDrawn(performance.now() - t0);
+      // The latency ends when the browser has painted the redraw: the first task after the
+      // next animation frame (its style, layout and paint included).
+      requestAnimationFrame(() => setTimeout(() => onDrawn(performance.now() - t0), 0));
     } finally {
       busy = false;
       // The latest value is computed even when this one failed.

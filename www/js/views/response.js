@@ -104,11 +104,20 @@ function summary(r) {
 }
 
 function render(ui, r) {
+  const plain = { ...r, states: Array.from(r.states), revolutions: Array.from(r.revolutions) };
+  const spec = responseSpec(r);
+  // Another response of the same rotor and start (a live redraw): the chart and the
+  // animation are redrawn in place.
+  if (ui.chart && ui.rotor && ui.chart.update(spec)) {
+    ui.out.querySelector('#response-summary').textContent = summary(r);
+    ui.rotor.update(r);
+    ui.out.querySelector('#response-json').textContent = JSON.stringify(plain);
+    return;
+  }
   if (ui.chart) ui.chart.destroy();
   ui.rotor?.destroy();
-  const plain = { ...r, states: Array.from(r.states), revolutions: Array.from(r.revolutions) };
   fill(ui.out, el('p', { id: 'response-summary', text: summary(r) }));
-  ui.chart = lineChart(ui.out, responseSpec(r));
+  ui.chart = lineChart(ui.out, spec);
   // The same response played on the blades (a mode start plays that mode on its own).
   const anim = el('section', { class: 'rotor', id: 'rotor', 'aria-labelledby': 'rotor-head' }, el('h4', { id: 'rotor-head', text: 'The rotor, animated' }));
   ui.out.append(anim);
@@ -154,8 +163,10 @@ async function compute(ctx, ui, run, shown, force) {
   if (!r.ok) { showFailure(ui, `Time response: ${r.error}`); return; }
   ui.shown = r.value;
   withProvenance(shown.prov, () => render(ui, r.value));
-  ui.status.textContent = `Done: ${r.value.revolutions.length} samples, ${r.value.samples_per_rev} a revolution.`;
+  ui.status.textContent = doneText(r.value);
 }
+
+const doneText = (r) => `Done: ${r.revolutions.length} samples, ${r.samples_per_rev} a revolution.`;
 
 export function mountResponse(section, ctx) {
   const { store } = ctx;
@@ -180,6 +191,27 @@ export function mountResponse(section, ctx) {
     if (shown && visible && KEYS.some((k) => k in changes)) compute(ctx, ui, run, shown, false);
   });
   return {
+    /**
+     * The task that computes this view's response of `request` beside its report (kind
+     * 'ftm-response'), or null when this view shows a message instead (an empty vector).
+     */
+    taskFor(request) {
+      const s = store.state;
+      return s.ri === 'vec' && s.rv.length === 0 ? null : { request, revs: s.rk, init: initText(s) };
+    },
+    /** Show the response `value` (or its `error`) of `task`, computed for the report of opts. */
+    show(opts, task, value, error) {
+      shown = { request: opts.request, prov: opts.prov, n: opts.n };
+      store.seal();
+      if (run.job) run.job.cancel();
+      run.job = null;
+      run.key = JSON.stringify(task);
+      ui.error.hidden = true;
+      if (!value) { showFailure(ui, `Time response: ${error}`); return; }
+      ui.shown = value;
+      withProvenance(shown.prov, () => render(ui, value));
+      ui.status.textContent = doneText(value);
+    },
     /** opts: {request, prov, n} of the report the Result view shows; force: compute again. */
     activate(opts = {}) {
       if (opts.request) shown = { request: opts.request, prov: opts.prov, n: opts.n };

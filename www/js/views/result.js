@@ -178,26 +178,83 @@ function configSummary(report) {
     `${c.method}, ${c.scheme}, ${c.eval}${c.tol != null ? `, tol ${c.tol}` : ''}${c.steps != null ? `, ${c.steps} steps` : ''}.`;
 }
 
-function renderReport(ui, report, wall, calibration) {
-  const raw = el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
-    el('pre', { id: 'raw-json', tabindex: '0', 'aria-label': 'The report as JSON', text: JSON.stringify(plainReport(report), null, 2) }));
+/**
+ * The report's blocks. `live` are those a slider drag redraws at once: the verdict, the
+ * modes and the multipliers, on screen beside the sliders; the others (shapes, tables,
+ * FTM) are a few thousand elements below them, redrawn when the page is next idle.
+ */
+function reportParts(report, wall, calibration) {
   const v = report.verdict;
-  fill(ui.body,
-    v ? el('p', { id: 'verdict', class: `verdict ${v.stable ? 'stable' : 'unstable'}`, text: v.sentence }) : null,
-    el('p', { class: 'note', id: 'result-config', text: configSummary(report) }),
-    calibration ? el('p', { class: 'boundary', id: 'result-calibration', text: calibration }) : null,
-    report.note ? el('p', { class: 'note', text: report.note }) : null,
+  return {
+    live: {
+      verdict: () => (v ? el('p', { id: 'verdict', class: `verdict ${v.stable ? 'stable' : 'unstable'}`, text: v.sentence }) : el('p', { hidden: true })),
+      config: () => el('p', { class: 'note', id: 'result-config', text: configSummary(report) }),
+      calibration: () => (calibration ? el('p', { class: 'boundary', id: 'result-calibration', text: calibration }) : el('p', { hidden: true })),
+      note: () => (report.note ? el('p', { class: 'note', text: report.note }) : el('p', { hidden: true })),
+      modes: () => modesTable(report),
+      plane: () => multiplierPlane(report),
+      raw: () => el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
+        el('pre', { id: 'raw-json', tabindex: '0', 'aria-label': 'The report as JSON', text: JSON.stringify(plainReport(report), null, 2) })),
+    },
+    idle: {
+      shapes: () => modeShapes(report) ?? el('div', { hidden: true }),
+      exponents: () => exponentsTable(report),
+      checks: () => checksTable(report),
+      stats: () => statsTable(report, wall),
+      trim: () => trimTable(report.trim),
+      ftm: () => ftmTable(report),
+    },
+  };
+}
+
+const build = (makers) => Object.fromEntries(Object.entries(makers).map(([k, f]) => [k, f()]));
+
+/** The whole report, built at once. */
+function renderReport(ui, report, wall, calibration) {
+  cancelIdle(ui);
+  const parts = reportParts(report, wall, calibration);
+  const n = { ...build(parts.live), ...build(parts.idle) };
+  fill(ui.body, n.verdict, n.config, n.calibration, n.note,
     el('div', { class: 'result-grid' },
-      el('div', { class: 'col' }, modesTable(report), modeShapes(report), exponentsTable(report), checksTable(report)),
-      el('div', { class: 'col' }, multiplierPlane(report), statsTable(report, wall))),
+      el('div', { class: 'col' }, n.modes, n.shapes, n.exponents, n.checks),
+      el('div', { class: 'col' }, n.plane, n.stats)),
     ui.response.section,
-    el('div', { class: 'result-grid' }, el('div', { class: 'col' }, trimTable(report.trim)), el('div', { class: 'col wide' }, ftmTable(report))),
-    raw);
+    el('div', { class: 'result-grid' }, el('div', { class: 'col' }, n.trim), el('div', { class: 'col wide' }, n.ftm)),
+    n.raw);
+  ui.nodes = n;
+  ui.shownN = report.n;
   ui.body.hidden = false;
+}
+
+function cancelIdle(ui) {
+  if (ui.idle) cancelIdleCallback(ui.idle);
+  ui.idle = 0;
+}
+
+/**
+ * A live redraw: the live blocks replaced now; the others when the page is idle (the layout
+ * keeps the previous ones meanwhile, marked busy). A report of another size is drawn whole.
+ * `prov` is the provenance the exports of the deferred blocks carry.
+ */
+function renderLive(ui, report, wall, calibration, prov) {
+  if (!ui.nodes || ui.shownN !== report.n || ui.body.hidden) { renderReport(ui, report, wall, calibration); return; }
+  cancelIdle(ui);
+  const parts = reportParts(report, wall, calibration);
+  for (const [k, make] of Object.entries(parts.live)) { const node = make(); ui.nodes[k].replaceWith(node); ui.nodes[k] = node; }
+  for (const k of Object.keys(parts.idle)) ui.nodes[k].setAttribute('aria-busy', 'true');
+  ui.body.dataset.complete = 'false';
+  ui.idle = requestIdleCallback(() => {
+    ui.idle = 0;
+    withProvenance(prov, () => {
+      for (const [k, make] of Object.entries(parts.idle)) { const node = make(); ui.nodes[k].replaceWith(node); ui.nodes[k] = node; }
+    });
+    ui.body.dataset.complete = 'true';
+  }, { timeout: 1000 });
 }
 
 /** An error in place of the report; `status` is the status line's text. */
 function renderError(ui, text, status = 'Failed.') {
+  cancelIdle(ui);
   ui.body.hidden = true;
   ui.error.hidden = false;
   ui.error.textContent = text;
@@ -228,9 +285,10 @@ async function calibrated(pool, run, req, digits) {
 
 /**
  * Compute the state's request (calibrated first when asked) unless the same one is shown
- * already; `run` remembers what is shown (`key`) and what is running (`job`).
+ * already; `run` remembers what is shown (`key`) and what is running (`job`); `live`: a
+ * slider's redraw (renderLive).
  */
-async function compute(ctx, ui, run, force) {
+async function compute(ctx, ui, run, force, live = false) {
   const { store, cat, pool } = ctx;
   let req = request(store.state, cat);
   const digits = store.state.acc === 'digits' ? store.state.digits : null;
@@ -255,11 +313,13 @@ async function compute(ctx, ui, run, force) {
     note = c.note;
   }
   ui.status.textContent = 'Computing…';
-  // One FTM: ahead of a running sweep's or map's queued points.
-  const job = pool.submit(ftmTasks([req]), 'FTM', { priority: true });
+  // The report and the time response from one trim and one FTM, ahead of a running sweep's
+  // or map's queued points; the response view computes on its own only when it shows a
+  // message instead.
+  const task = ui.response.view.taskFor(req);
+  const job = pool.submit(task ? [{ kind: 'ftm-response', payload: task }] : ftmTasks([req]), 'FTM', { priority: true });
   run.job = job;
-  // The response needs only the request: it is computed beside the FTM, on another worker.
-  const response = ui.response.view.activate({ request: req, prov, n: ui.n, force });
+  const response = task ? null : ui.response.view.activate({ request: req, prov, n: ui.n, force });
   const out = await track(job);
   if (run.job !== job) return;
   run.job = null;
@@ -270,10 +330,18 @@ async function compute(ctx, ui, run, force) {
     return;
   }
   const r = out.results[0];
-  if (!r.ok) { renderError(ui, r.error); return; }
-  ui.n = r.value.n;
-  withProvenance(prov, () => renderReport(ui, r.value, wall, note));
+  const shown = { request: req, prov, n: ui.n };
+  if (!r.ok) {
+    renderError(ui, r.error);
+    if (task) ui.response.view.show(shown, task, null, r.error);
+    return;
+  }
+  const report = task ? r.value.report : r.value;
+  ui.n = report.n;
+  withProvenance(prov, () => (live ? renderLive(ui, report, wall, note, prov) : renderReport(ui, report, wall, note)));
+  if (!live) ui.body.dataset.complete = 'true';
   ui.status.textContent = `Done in ${duration(wall)} (page round trip).`;
+  if (task) ui.response.view.show({ ...shown, n: report.n }, task, r.value.response, r.value.response_error);
   await response;
 }
 
@@ -288,7 +356,7 @@ export function mountResult(section, ctx) {
   const run = { key: null, job: null };
   // Live sliders: one computation at a time, then the latest value; latencies kept in order.
   const latencies = [];
-  const live = liveScheduler(() => compute(ctx, ui, run, false), (ms) => { latencies.push(ms); section.dataset.liveDrawn = latencies.length; section.dataset.liveLatency = ms.toFixed(1); });
+  const live = liveScheduler(() => compute(ctx, ui, run, false, true), (ms) => { latencies.push(ms); section.dataset.liveDrawn = latencies.length; section.dataset.liveLatency = ms.toFixed(1); });
   const recompute = el('button', { type: 'button', text: 'Recompute', onclick: () => compute(ctx, ui, run, true) });
   section.append(
     el('div', { class: 'view-head' }, el('h2', { text: 'Result' }),
