@@ -307,6 +307,27 @@ fn response_js(mut r: crate::response::ResponseReport) -> Result<JsValue, JsErro
     Ok(object)
 }
 
+/// The least damped mode of each point of a stability-map chunk (`study::map::margins`):
+/// `values` holds `names.len()` numbers a point. Returns `{damping: Float64Array, dof,
+/// error}`, a point that failed with NaN damping, an empty dof and its message.
+#[wasm_bindgen]
+pub fn map_margins(request: JsValue, names: Vec<String>, values: Vec<f64>) -> Result<JsValue, JsError> {
+    let req = request_of(request)?;
+    let points = crate::study::map::margins(&req, &names, &values).map_err(js_err)?;
+    let damping: Vec<f64> = points.iter().map(|p| p.as_ref().map_or(f64::NAN, |m| m.damping)).collect();
+    let dof = js_sys::Array::new();
+    let error = js_sys::Array::new();
+    for p in &points {
+        dof.push(&JsValue::from_str(p.as_ref().map_or("", |m| m.dof)));
+        error.push(&p.as_ref().err().map_or(JsValue::NULL, |e| JsValue::from_str(e)));
+    }
+    let out = js_sys::Object::new();
+    for (k, v) in [("damping", js_sys::Float64Array::from(&damping[..]).into()), ("dof", dof.into()), ("error", error.into())] {
+        js_sys::Reflect::set(&out, &JsValue::from_str(k), &v).map_err(|_| JsError::new("cannot set the map's margins"))?;
+    }
+    Ok(out.into())
+}
+
 /// The report of [`compute_ftm`] and the response of [`compute_response`] from one trim and
 /// one FTM: `{report, response}`, or `{report, response_error}` when only the response
 /// fails (its start or k); an error of the FTM is thrown.

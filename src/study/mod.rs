@@ -5,6 +5,7 @@
 pub mod accuracy;
 pub mod calibrate;
 pub mod paper;
+pub mod map;
 pub mod run;
 pub mod sweep;
 pub mod tables;

@@ -1,6 +1,6 @@
 // A pool of module workers (worker.js), one per core (navigator.hardwareConcurrency).
 //
-// pool.submit(tasks, label, {priority}) returns a Job: its tasks are queued and handed to idle
+// pool.submit(tasks, label, {priority, units, failedUnits}) returns a Job: its tasks are queued and handed to idle
 // workers, a priority job's (a single Compute) before every other queued task, so it never
 // waits behind a running sweep or map;
 // job.promise resolves, when all have answered or the job was cancelled, to
@@ -11,12 +11,22 @@
 const WORKER_URL = new URL('./worker.js', import.meta.url);
 
 export class Job {
-  constructor(pool, tasks, label) {
+  /**
+   * `units`: what each task computes, counted for the progress (a map task is a chunk of
+   * points), one each by default; `failedUnits(result)`: how many of a task's units failed
+   * (all of them when the task itself failed).
+   */
+  constructor(pool, tasks, label, { units = null, failedUnits = null } = {}) {
     this.pool = pool;
     this.label = label;
     this.total = tasks.length;
     this.done = 0;
     this.failed = 0;
+    this.units = units ?? tasks.map(() => 1);
+    this.failedUnits = failedUnits;
+    this.unitsTotal = this.units.reduce((a, u) => a + u, 0);
+    this.unitsDone = 0;
+    this.unitsFailed = 0;
     this.results = new Array(tasks.length);
     this.started = performance.now();
     this.finished = false;
@@ -34,6 +44,8 @@ export class Job {
     this.results[index] = result;
     this.done += 1;
     if (!result.ok) this.failed += 1;
+    this.unitsDone += this.units[index];
+    this.unitsFailed += !result.ok ? this.units[index] : this.failedUnits ? this.failedUnits(result) : 0;
     for (const fn of this.listeners) fn(this);
     if (this.done === this.total) this.finish();
   }
@@ -47,9 +59,9 @@ export class Job {
 
   /** Seconds left, estimated from the pace so far; null before the first answer. */
   remaining() {
-    if (this.done === 0) return null;
+    if (this.unitsDone === 0) return null;
     const elapsed = (performance.now() - this.started) / 1e3;
-    return (elapsed / this.done) * (this.total - this.done);
+    return (elapsed / this.unitsDone) * (this.unitsTotal - this.unitsDone);
   }
 
   cancel() {
@@ -146,8 +158,8 @@ export class WorkerPool {
   }
 
   /** Queue tasks [{kind, payload}] as one job; `priority`: ahead of every other queued task. */
-  submit(tasks, label, { priority = false } = {}) {
-    const job = new Job(this, tasks, label);
+  submit(tasks, label, { priority = false, units = null, failedUnits = null } = {}) {
+    const job = new Job(this, tasks, label, { units, failedUnits });
     if (this.broken) {
       tasks.forEach((_, i) => job.settle(i, { ok: false, error: 'the compute workers are not available' }));
       return job;

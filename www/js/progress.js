@@ -17,17 +17,17 @@ export function track(job) {
   let text;
   const update = () => {
     if (!row) return;
-    bar.max = job.total;
-    bar.value = job.done;
+    bar.max = job.unitsTotal;
+    bar.value = job.unitsDone;
     const left = job.remaining();
     const elapsed = (performance.now() - job.started) / 1e3;
-    const failed = job.failed ? ` · ${job.failed} failed` : '';
-    text.textContent = `${job.done} of ${job.total}${failed} · ${duration(elapsed)} so far · ` +
+    const failed = job.unitsFailed ? ` · ${job.unitsFailed} failed` : '';
+    text.textContent = `${job.unitsDone} of ${job.unitsTotal}${failed} · ${duration(elapsed)} so far · ` +
       (left === null ? 'estimating the time left…' : `about ${duration(left)} left`);
   };
   const show = () => {
     if (job.finished) return;
-    bar = el('progress', { max: job.total, value: job.done, 'aria-label': `${job.label}: progress` });
+    bar = el('progress', { max: job.unitsTotal, value: job.unitsDone, 'aria-label': `${job.label}: progress` });
     text = el('span', { class: 'progress-text' });
     const cancel = el('button', { type: 'button', class: 'secondary cancel', text: 'Cancel', onclick: () => job.cancel() });
     row = el('div', { class: 'job', role: 'status', 'data-job': job.label }, el('strong', { text: job.label }), bar, text, cancel);

@@ -3,8 +3,8 @@
 //
 // In:  {id, kind, payload}
 //   kind 'ftm'    payload: an FtmRequest (src/api.rs)            → an FtmReport
-//   kind 'margin' payload: an FtmRequest → {damping, dof} of its least damped mode only
-//                 (a map point: thousands of them, so nothing else is sent or kept)
+//   kind 'margins' payload: {request, names, values} → {damping, dof, error}: a chunk of
+//                 map points, each trim started from the previous point's
 //   kind 'response' payload: {request, revs, init}               → a ResponseReport
 //   kind 'ftm-response' payload: {request, revs, init} → {report, response | response_error}
 //   kind 'study'  payload: {fn, args}: one call of the study module (calibrate, table2, …)
@@ -34,9 +34,11 @@ const ready = wasm.default().then(
 
 const TASKS = {
   ftm: (payload) => wasm.compute_ftm(payload),
-  margin: (payload) => {
-    const m = wasm.compute_ftm(payload).modes.reduce((a, x) => (x.damping > a.damping ? x : a));
-    return { damping: m.damping, dof: m.dof };
+  // payload: {request, names, values} → {damping, dof, error} of a chunk of map points, each
+  // trim started from the previous point's (src/study/map.rs)
+  margins: ({ request, names, values }) => {
+    if (typeof wasm.map_margins !== 'function') throw new Error('this build of the WebAssembly module has no map_margins (stability maps)');
+    return wasm.map_margins(request, names, Float64Array.from(values));
   },
   // payload: {request, revs, init} → a ResponseReport (src/response.rs)
   response: ({ request, revs, init }) => {

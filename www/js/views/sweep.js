@@ -259,6 +259,18 @@ export function coarseToFine(nx, ny) {
   return order;
 }
 
+/** Points a map task computes: short enough to cancel at once and to give a first picture soon. */
+const MAP_CHUNK = 24;
+
+/** Point `i` of a settled 'margins' task as a task result ({ok, value: {damping, dof}} or
+ * {ok: false, error}); undefined while the task runs. */
+function pointOf(task, i) {
+  if (!task) return undefined;
+  if (!task.ok) return task;
+  const v = task.value;
+  return v.error[i] === null ? { ok: true, value: { damping: v.damping[i], dof: v.dof[i] } } : { ok: false, error: v.error[i] };
+}
+
 /** Max Re η on the grid from the points computed so far: a node not yet computed takes the
  * value of the nearest coarser node that is (NaN while none is). */
 function coarseDamping(nx, ny, at) {
@@ -283,20 +295,27 @@ async function runMap(ctx, view) {
   const ys = linspace(s.mya, s.myb, s.myn);
   const req = request(s, cat);
   // Coarse to fine: a first picture from every 16th node, refined in place as points come.
+  // Tasks of MAP_CHUNK points in that order (mostly along a row), each trim started from the
+  // previous point's.
   const order = coarseToFine(xs.length, ys.length);
-  const tasks = order.map((k) => ({ kind: 'margin', payload: withParams(req, { [s.mx]: xs[k % xs.length], [s.my]: ys[Math.floor(k / xs.length)] }) }));
+  const chunks = [];
+  for (let c = 0; c < order.length; c += MAP_CHUNK) chunks.push(order.slice(c, c + MAP_CHUNK));
+  const tasks = chunks.map((ks) => ({
+    kind: 'margins',
+    payload: { request: req, names: [s.mx, s.my], values: ks.flatMap((k) => [xs[k % xs.length], ys[Math.floor(k / xs.length)]]) },
+  }));
   run2.disabled = true;
-  st2.textContent = `Computing ${tasks.length} points, coarse to fine…`;
+  st2.textContent = `Computing ${order.length} points, coarse to fine…`;
   const slot = new Int32Array(order.length);
   order.forEach((k, t) => { slot[k] = t; });
-  const job = pool.submit(tasks, `Map of ${s.mx} × ${s.my}`);
-  const at = (k) => job.results[slot[k]];
+  const job = pool.submit(tasks, `Map of ${s.mx} × ${s.my}`, { units: chunks.map((ks) => ks.length), failedUnits: (r) => r.value.error.filter((e) => e !== null).length });
+  const at = (k) => pointOf(job.results[Math.floor(slot[k] / MAP_CHUNK)], slot[k] % MAP_CHUNK);
   let pending = null;
   const picture = () => {
     pending = null;
     if (job.finished) return;
     const z = coarseDamping(xs.length, ys.length, at);
-    withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, results: null, label: view.label, partial: job.done }));
+    withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, results: null, label: view.label, partial: job.unitsDone }));
   };
   // A picture at most every 400 ms: each is one image and a contour, never one element per cell.
   job.onProgress(() => { if (!pending) pending = setTimeout(picture, 400); });
@@ -308,7 +327,7 @@ async function runMap(ctx, view) {
   const z = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? r.value.damping : NaN; }));
   const dof = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? r.value.dof : ''; }));
   withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label }));
-  st2.textContent = `${tasks.length} points in ${fmt(job.elapsed, 3)} s on ${pool.size} workers.`;
+  st2.textContent = `${order.length} points in ${fmt(job.elapsed, 3)} s on ${pool.size} workers.`;
   return true;
 }
 

@@ -1,0 +1,68 @@
+//! Stability-map points as the page computes them: a chunk of points, each reduced to its
+//! least damped mode (damping and degree of freedom), each trim started from the previous
+//! point's in the chunk. Neighbouring points of a map are close, so a warm-started Newton
+//! shooting needs fewer iterations; a warm-started point that fails is computed again from
+//! a cold start ([`super::sweep::point_from`] does the same), so a warm start never turns a
+//! point into a failure.
+
+use crate::api::{self, ApiError, FtmRequest};
+use crate::model::params;
+use crate::model::trim::TrimStart;
+use serde::Serialize;
+
+/// The least damped mode of one point.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Margin {
+    /// max Re η over the modes (per radian of azimuth; positive is unstable).
+    pub damping: f64,
+    /// Its degree of freedom ("flap", "lag" or "inflow").
+    pub dof: &'static str,
+}
+
+/// Chunks larger than this are refused (a chunk is one worker task: it must stay short).
+pub const MAX_CHUNK: usize = 4096;
+
+/// The margins of the points `values` (`names.len()` values a point, in the order of
+/// `names`) of the rotor `base`: one result a point, in order; a point's error is its own.
+/// An unknown parameter name or a ragged `values` is the call's error.
+pub fn margins(base: &FtmRequest, names: &[String], values: &[f64]) -> Result<Vec<Result<Margin, String>>, ApiError> {
+    let names: Vec<&'static str> = names
+        .iter()
+        .map(|n| params::find(n).map(|d| d.name).ok_or_else(|| ApiError::Conflict(format!("map parameter '{n}' is not a parameter (the catalogue lists them)"))))
+        .collect::<Result<_, _>>()?;
+    if names.is_empty() || values.len() % names.len() != 0 {
+        return Err(ApiError::Conflict(format!("map values: {} numbers are not whole points of {} values", values.len(), names.len())));
+    }
+    let count = values.len() / names.len();
+    if count > MAX_CHUNK {
+        return Err(ApiError::Range { field: "map chunk points", value: count.to_string(), min: "1".into(), max: MAX_CHUNK.to_string() });
+    }
+    let mut warm: Option<TrimStart> = None;
+    let mut out = Vec::with_capacity(count);
+    for point in values.chunks(names.len()) {
+        let mut req = base.clone();
+        for (name, v) in names.iter().zip(point) {
+            req.params.insert(name.to_string(), *v);
+        }
+        let run = |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_ftm_from(&c, w));
+        let result = match (warm, run(warm)) {
+            (Some(_), Err(_)) => run(None),
+            (_, r) => r,
+        };
+        match result {
+            Ok(r) => {
+                warm = Some(TrimStart { y0: r.trim.y0, controls: [r.trim.th0, r.trim.thc, r.trim.ths, r.trim.lam] });
+                let m = r.modes.iter().fold(None::<&crate::stability::Mode>, |a, m| match a {
+                    Some(b) if b.damping >= m.damping => Some(b),
+                    _ => Some(m),
+                });
+                out.push(m.map(|m| Margin { damping: m.damping, dof: m.dof }).ok_or_else(|| "no modes".to_string()));
+            }
+            Err(e) => {
+                warm = None;
+                out.push(Err(e.to_string()));
+            }
+        }
+    }
+    Ok(out)
+}
