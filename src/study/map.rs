@@ -2,10 +2,10 @@
 //! least damped mode (damping and degree of freedom), each trim started from the previous
 //! point's in the chunk. Neighbouring points of a map are close, so a warm-started Newton
 //! shooting needs fewer iterations; a warm-started point that fails is computed again from
-//! a cold start ([`super::sweep::point_from`] does the same), so a warm start never turns a
-//! point into a failure.
+//! a cold start ([`report_from`]), so a warm start never turns a point into a failure.
 
-use crate::api::{self, ApiError, FtmRequest};
+use super::sweep::{next_start, report_from};
+use crate::api::{ApiError, FtmRequest};
 use crate::model::params;
 use crate::model::trim::TrimStart;
 use serde::Serialize;
@@ -44,14 +44,9 @@ pub fn margins(base: &FtmRequest, names: &[String], values: &[f64]) -> Result<Ve
         for (name, v) in names.iter().zip(point) {
             req.params.insert(name.to_string(), *v);
         }
-        let run = |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_ftm_from(&c, w));
-        let result = match (warm, run(warm)) {
-            (Some(_), Err(_)) => run(None),
-            (_, r) => r,
-        };
-        match result {
+        match report_from(&req, warm) {
             Ok(r) => {
-                warm = Some(TrimStart { y0: r.trim.y0, controls: [r.trim.th0, r.trim.thc, r.trim.ths, r.trim.lam] });
+                warm = Some(next_start(&r));
                 let m = r.modes.iter().fold(None::<&crate::stability::Mode>, |a, m| match a {
                     Some(b) if b.damping >= m.damping => Some(b),
                     _ => Some(m),

@@ -80,9 +80,8 @@ pub fn point(base: &FtmRequest, axes: &[Axis], index: usize) -> Point {
     point_from(base, axes, index, None).0
 }
 
-/// [`point`] with the trim started from `warm`; also returns the point's trim as the next
-/// start. A warm-started point that fails is computed again from a cold start, so a warm
-/// start never turns a point into a failure.
+/// [`point`] with the trim started from `warm` ([`report_from`]); also returns the point's
+/// trim as the next start.
 pub fn point_from(base: &FtmRequest, axes: &[Axis], index: usize, warm: Option<TrimStart>) -> (Point, Option<TrimStart>) {
     let values = grid_values(axes, index);
     let mut req = base.clone();
@@ -90,19 +89,29 @@ pub fn point_from(base: &FtmRequest, axes: &[Axis], index: usize, warm: Option<T
         let name = params::find(&a.param).map(|d| d.name).unwrap_or(&a.param);
         req.params.insert(name.to_string(), *v);
     }
-    let run = |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_ftm_from(&c, w));
-    let result = match (warm, run(warm)) {
-        (Some(_), Err(_)) => run(None),
-        (_, r) => r,
-    };
-    match result {
+    match report_from(&req, warm) {
         Ok(r) => {
             let margin = r.exponents.iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max);
-            let next = TrimStart { y0: r.trim.y0, controls: [r.trim.th0, r.trim.thc, r.trim.ths, r.trim.lam] };
+            let next = next_start(&r);
             (Point { index, values, exponents: Some(r.exponents), margin: Some(margin), error: None }, Some(next))
         }
         Err(e) => (Point { index, values, exponents: None, margin: None, error: Some(e.to_string()) }, None),
     }
+}
+
+/// The report of `req` with its trim started from `warm`. A warm-started point that fails is
+/// computed again from a cold start, so a warm start never turns a point into a failure.
+pub fn report_from(req: &FtmRequest, warm: Option<TrimStart>) -> Result<api::FtmReport, ApiError> {
+    let run = |w| api::FtmConfig::from_request(req).and_then(|c| api::run_ftm_from(&c, w));
+    match (warm, run(warm)) {
+        (Some(_), Err(_)) => run(None),
+        (_, r) => r,
+    }
+}
+
+/// The trim of a report as the start of the next point's.
+pub fn next_start(r: &api::FtmReport) -> TrimStart {
+    TrimStart { y0: r.trim.y0, controls: [r.trim.th0, r.trim.thc, r.trim.ths, r.trim.lam] }
 }
 
 /// Points of `indices` in order, each trim started from the previous points' (extrapolated
