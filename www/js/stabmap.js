@@ -35,15 +35,19 @@ function cellImage(xs, ys, z, neg, pos) {
   canvas.height = h;
   const ctx = canvas.getContext('2d');
   const img = ctx.createImageData(w, h);
+  // One colour a node (a node covers up to 2 × 2 pixels).
+  const node = new Uint8ClampedArray(xs.length * ys.length * 3);
+  for (let j = 0; j < ys.length; j++) {
+    for (let i = 0; i < xs.length; i++) node.set(rgb(z[j][i], neg, pos), 3 * (j * xs.length + i));
+  }
   for (let py = 0; py < h; py++) {
     // Pixel p (from the low end) lies in the cell of node ⌊(p + 1)/2⌋; pixel rows run
     // downwards, y upwards.
     const j = Math.floor((h - py) / 2);
     for (let px = 0; px < w; px++) {
-      const i = Math.floor((px + 1) / 2);
-      const [r, g, b] = rgb(z[j][i], neg, pos);
+      const c = 3 * (j * xs.length + Math.floor((px + 1) / 2));
       const k = 4 * (py * w + px);
-      img.data[k] = r; img.data[k + 1] = g; img.data[k + 2] = b; img.data[k + 3] = 255;
+      img.data[k] = node[c]; img.data[k + 1] = node[c + 1]; img.data[k + 2] = node[c + 2]; img.data[k + 3] = 255;
     }
   }
   ctx.putImageData(img, 0, 0);
@@ -110,8 +114,8 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }, W = 640) {
   const X = (v) => m.l + ((v - x0) / (x1 - x0)) * pw;
   const Y = (v) => m.t + ph - ((v - y0) / (y1 - y0)) * ph;
   const finite = z.flat().filter(Number.isFinite);
-  const neg = Math.max(1e-9, ...finite.map((d) => -d));
-  const pos = Math.max(1e-9, ...finite);
+  const neg = finite.reduce((a, d) => Math.max(a, -d), 1e-9);
+  const pos = finite.reduce((a, d) => Math.max(a, d), 1e-9);
   const root = svg('svg', { width: W, height: H, viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': title,
     'font-family': 'system-ui, sans-serif', 'font-size': 13, class: 'stabmap', 'data-min-font': MAP_MIN_FONT });
   root.append(svg('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }));
@@ -133,11 +137,9 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }, W = 640) {
     cells.append(r);
   }));
   root.append(cells);
-  const line = svg('g', { stroke: '#14212b', 'stroke-width': 2.5, fill: 'none' });
-  for (const [a, b] of zeroContour(xs, ys, z)) {
-    line.append(svg('line', { x1: X(a[0]).toFixed(2), y1: Y(a[1]).toFixed(2), x2: X(b[0]).toFixed(2), y2: Y(b[1]).toFixed(2) }));
-  }
-  root.append(line);
+  // The boundary as one path of segments (a large map has thousands).
+  const d = zeroContour(xs, ys, z).map(([a, b]) => `M${X(a[0]).toFixed(2)} ${Y(a[1]).toFixed(2)}L${X(b[0]).toFixed(2)} ${Y(b[1]).toFixed(2)}`).join('');
+  if (d) root.append(svg('path', { class: 'map-boundary', d, stroke: '#14212b', 'stroke-width': 2.5, fill: 'none' }));
   root.append(svg('rect', { x: m.l, y: m.t, width: pw, height: ph, fill: 'none', stroke: '#14212b' }));
   for (const t of spaced(ticks(x0, x1, false), pw, 44)) {
     root.append(svg('line', { x1: X(t), x2: X(t), y1: m.t + ph, y2: m.t + ph + 5, stroke: '#14212b' }));

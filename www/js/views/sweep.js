@@ -271,13 +271,14 @@ function pointOf(task, i) {
   return v.error[i] === null ? { ok: true, value: { damping: v.damping[i], dof: v.dof[i] } } : { ok: false, error: v.error[i] };
 }
 
-/** Max Re η on the grid from the points computed so far: a node not yet computed takes the
- * value of the nearest coarser node that is (NaN while none is). */
-function coarseDamping(nx, ny, at) {
+/** Max Re η on the grid from the points computed so far (`have[k]`, `damp[k]`, NaN where a
+ * point failed): a node not yet computed takes the value of the nearest coarser node that is
+ * (NaN while none is). */
+function coarseDamping(nx, ny, have, damp) {
   return Array.from({ length: ny }, (_, j) => Array.from({ length: nx }, (_, i) => {
     for (let st = 1; st <= 16; st *= 2) {
-      const r = at((j - (j % st)) * nx + (i - (i % st)));
-      if (r) return r.ok ? r.value.damping : NaN;
+      const k = (j - (j % st)) * nx + (i - (i % st));
+      if (have[k]) return damp[k];
     }
     return NaN;
   }));
@@ -310,11 +311,24 @@ async function runMap(ctx, view) {
   order.forEach((k, t) => { slot[k] = t; });
   const job = pool.submit(tasks, `Map of ${s.mx} × ${s.my}`, { units: chunks.map((ks) => ks.length), failedUnits: (r) => r.value.error.filter((e) => e !== null).length });
   const at = (k) => pointOf(job.results[Math.floor(slot[k] / MAP_CHUNK)], slot[k] % MAP_CHUNK);
+  // The points answered so far, gathered from each task once.
+  const have = new Uint8Array(order.length);
+  const damp = new Float64Array(order.length);
+  const gathered = new Uint8Array(tasks.length);
+  const gather = () => {
+    chunks.forEach((ks, t) => {
+      const r = job.results[t];
+      if (!r || gathered[t]) return;
+      gathered[t] = 1;
+      ks.forEach((k, i) => { have[k] = 1; damp[k] = r.ok && r.value.error[i] === null ? r.value.damping[i] : NaN; });
+    });
+  };
   let pending = null;
   const picture = () => {
     pending = null;
     if (job.finished) return;
-    const z = coarseDamping(xs.length, ys.length, at);
+    gather();
+    const z = coarseDamping(xs.length, ys.length, have, damp);
     withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, results: null, label: view.label, partial: job.unitsDone }));
   };
   // A picture at most every 400 ms: each is one image and a contour, never one element per cell.
