@@ -12,7 +12,7 @@ use std::f64::consts::{LN_2, TAU};
 pub struct Verdict {
     /// Every mode decays (every Re η < 0).
     pub stable: bool,
-    /// Modes (as listed in the report's `modes`, an oscillating pair counted once) that grow or hold.
+    /// Modes (as listed in the report's `modes`, an oscillating pair counted once) that grow (Re η > 0).
     pub unstable_modes: usize,
     /// The least damped mode, numbered from 1 in the report's `modes` (least damped first).
     pub mode: usize,
@@ -45,8 +45,10 @@ pub fn three_figures(x: f64) -> String {
 /// The verdict of modes sorted least damped first (as [`crate::stability::modes`] gives them).
 pub fn verdict(modes: &[Mode]) -> Option<Verdict> {
     let (i, m) = modes.iter().enumerate().max_by(|a, b| a.1.damping.total_cmp(&b.1.damping))?;
-    let unstable = modes.iter().filter(|m| m.damping >= 0.0).count();
-    let stable = unstable == 0;
+    // A mode of damping exactly 0 neither grows nor dies out: it is not counted as growing,
+    // and the rotor is not called stable.
+    let unstable = modes.iter().filter(|m| m.damping > 0.0).count();
+    let stable = m.damping < 0.0;
     let revs = revs_to_factor_two(m.damping);
     let what = format!(
         "the {} mode at {}/rev (damping ratio {})",

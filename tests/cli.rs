@@ -264,3 +264,12 @@ fn twenty_and_more_blades_are_sorted_without_a_panic() {
         assert!(re.windows(2).all(|w| w[0] >= w[1] - 1e-9 * w[0].abs().max(1e-3)), "{blades} blades: not sorted");
     }
 }
+
+#[test]
+fn the_cyclic_header_gives_the_steps_taken_a_passage_and_a_revolution() {
+    let (code, out, err) = cli(&["ftm", "--preset", "inflow-4-blade-hover", "--scheme", "cyclic", "--steps", "130", "--method", "rk4"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("rk4 (130 steps asked: 33 a blade passage, 132 a revolution), cyclic"), "{out}");
+    // The cost line counts the passage's steps.
+    assert!(out.contains("cost: 33 steps"), "{out}");
+}

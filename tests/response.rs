@@ -218,3 +218,19 @@ fn the_report_and_response_from_one_ftm_equal_the_separate_calls() {
     let (_, response) = run_report_and_response(&cfg, 51, &init).unwrap();
     assert!(response.err().unwrap().to_string().contains("50"));
 }
+
+/// A mode of damping exactly 0 neither grows nor dies out: the verdict says so and does not
+/// count it among the growing modes.
+#[test]
+fn a_neutral_mode_is_neither_stable_nor_counted_as_growing() {
+    let mut modes = api::run_ftm(&config("paper-3-blade", |_| {})).unwrap().modes;
+    assert!(modes.len() >= 3 && modes.iter().all(|m| m.damping < 0.0));
+    modes[1].damping = 0.0;
+    let v = floquet_lab::verdict::verdict(&modes).unwrap();
+    assert!(!v.stable && v.unstable_modes == 0 && v.mode == 2 && v.revs_to_halve.is_none() && v.revs_to_double.is_none(), "{v:?}");
+    assert!(v.sentence.starts_with("Neutrally stable"), "{}", v.sentence);
+    modes[2].damping = 0.01;
+    let v = floquet_lab::verdict::verdict(&modes).unwrap();
+    assert!(!v.stable && v.unstable_modes == 1 && v.mode == 3, "{v:?}");
+    assert!(v.sentence.starts_with("Unstable: one mode grows."), "{}", v.sentence);
+}

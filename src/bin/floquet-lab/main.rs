@@ -301,6 +301,12 @@ fn print_table(r: &FtmReport) {
     );
     let setting = match (c.tol, c.steps) {
         (Some(t), _) => format!("tol {t:e}"),
+        // The cyclic schemes integrate one blade passage: ⌈K/n⌉ steps each, n of them a
+        // revolution.
+        (None, Some(k)) if c.scheme.starts_with("cyclic") => {
+            let per = k.div_ceil(c.blades as u64);
+            format!("{k} steps asked: {per} a blade passage, {} a revolution", per * c.blades as u64)
+        }
         (None, Some(k)) => format!("{k} steps"),
         _ => String::new(),
     };

@@ -42,7 +42,7 @@ function controls(store, shownX0) {
   });
   const revs = field(store, 'rk', 'Revolutions k (1 to 50)', { inputmode: 'numeric', size: 4 });
   const number = field(store, 'rn', 'Mode number (1 = least damped)', { inputmode: 'numeric', size: 4 }, 'Mode or blade number');
-  const vector = field(store, 'rv', 'State vector x(0): β1, ζ1, β1′, ζ1′, β2, … separated by commas', { inputmode: 'decimal', size: 40 });
+  const vector = field(store, 'rv', 'State vector x(0): β1, ζ1, β1′, ζ1′, β2, … (then ν0, νs, νc with dynamic inflow), separated by commas', { inputmode: 'decimal', size: 40 });
   const wrap = el('div', { class: 'sweep-controls response-controls' }, revs.box,
     el('div', { class: 'field' }, el('label', { for: 'f-ri', text: 'Disturbance at ψ = 0' }), select), number.box, vector.box);
   const render = (s) => {
@@ -149,7 +149,7 @@ async function compute(ctx, ui, run, shown, force) {
   run.key = key;
   ui.error.hidden = true;
   if (s.ri === 'vec' && s.rv.length === 0) {
-    showFailure(ui, `State vector x(0) is empty: give the ${shown.n ?? 'N'} numbers β1, ζ1, β1′, ζ1′, β2, … separated by commas.`);
+    showFailure(ui, `State vector x(0) is empty: give the N numbers β1, ζ1, β1′, ζ1′, β2, … (then ν0, νs, νc with dynamic inflow) separated by commas${shown.n ? ` (N = ${shown.n} for the rotor last computed)` : ''}.`);
     return;
   }
   ui.status.textContent = `Computing the response over ${s.rk} revolutions…`;
