@@ -1551,9 +1551,17 @@ const tests = {
     check(resp.config.params.mu === 0.4, `the response is for μ = ${resp.config.params.mu}`);
     check(await page.locator('#live-mu + output').textContent() === '0.4', 'the slider does not show its value');
     check(await page.evaluate(() => history.length) === entries + 1, `one drag made ${await page.evaluate(() => history.length) - entries} history entries`);
+    // While a drag goes on (no change event yet) the address bar follows within a moment.
+    await page.evaluate(() => {
+      const s = document.getElementById('live-th0');
+      for (const v of [0.2, 0.21, 0.22]) { s.value = v; s.dispatchEvent(new Event('input', { bubbles: true })); }
+    });
+    await page.waitForFunction(() => location.hash.includes('p.th0=0.22'), null, { timeout: 5_000 });
+    await page.evaluate(() => document.getElementById('live-th0').dispatchEvent(new Event('change', { bubbles: true })));
+    await page.waitForFunction(() => document.getElementById('view-result').dataset.liveDrawn === '4', null, { timeout: 120_000 });
     // The blades slider too: three blades, N = 12.
     await page.evaluate(() => { const s = document.getElementById('live-blades'); s.value = 3; s.dispatchEvent(new Event('input', { bubbles: true })); s.dispatchEvent(new Event('change', { bubbles: true })); });
-    await page.waitForFunction(() => document.getElementById('view-result').dataset.liveDrawn === '3', null, { timeout: 120_000 });
+    await page.waitForFunction(() => document.getElementById('view-result').dataset.liveDrawn === '5', null, { timeout: 120_000 });
     check((await pageReport(page)).n === 12, 'the blades slider did not give N = 12');
     await shot(page, 'live-1366');
     await page.setViewportSize({ width: 390, height: 844 });

@@ -323,6 +323,8 @@ export function presetOf(state, cat) {
  */
 /** The history state of the entries the page made (see Store.set). */
 const OURS = { floquetLab: 1 };
+/** The longest the address bar lags a slider drag. */
+const LAZY_MS = 250;
 
 /** True when the current history entry was made by the page (not a pasted or typed link). */
 export const entryIsOurs = () => history.state?.floquetLab === 1;
@@ -347,14 +349,18 @@ export class Store {
     this.fromLink = location.hash.length > 1;
     // The opened link's entry is kept (and marked as the page's): the first change makes a new one.
     this.sealed = true;
+    this.lazyTimer = null;
     history.replaceState(OURS, '');
   }
 
   get(key) { return this.state[key]; }
 
   /** Set fields from an object; each value is checked as the URL codec would. `push`: a new
-   * history entry (a view change); `replace`: the current entry changed in place. */
-  set(changes, { push = false, replace = false } = {}) {
+   * history entry (a view change); `replace`: the current entry changed in place; `lazy`
+   * (with replace): the address bar follows within LAZY_MS or at flush() (a slider drag
+   * moves dozens of times a second, and each history write costs the page milliseconds and
+   * counts against the browser's limit of history writes). */
+  set(changes, { push = false, replace = false, lazy = false } = {}) {
     for (const [k, v] of Object.entries(changes)) {
       const f = this.byKey.get(k);
       if (!f) throw new Error(`unknown state field ${k}`);
@@ -365,12 +371,31 @@ export class Store {
     // A new object: a computation that kept the old one keeps the state it started from.
     this.state = { ...this.state, ...changes };
     const hash = encode(this.fields, this.state);
-    // Entries the page made are marked, so that a pasted link (an unmarked entry) is told
-    // apart from Back and Forward.
-    if (!replace && (push || this.sealed) && hash !== location.hash) history.pushState(OURS, '', hash);
-    else history.replaceState(OURS, '', hash);
+    if (lazy && replace) {
+      this.lazyHash = hash;
+      this.lazyTimer ??= setTimeout(() => this.flush(), LAZY_MS);
+    } else {
+      // The entry being left gets the drag's last state first.
+      this.flush();
+      // Entries the page made are marked, so that a pasted link (an unmarked entry) is told
+      // apart from Back and Forward.
+      if (!replace && (push || this.sealed) && hash !== location.hash) history.pushState(OURS, '', hash);
+      else history.replaceState(OURS, '', hash);
+    }
     this.sealed = false;
     for (const fn of this.listeners) fn(this.state, changes);
+  }
+
+  /** Write a lazy change to the address bar now. */
+  flush() {
+    if (this.lazyTimer === null) return;
+    this.cancelLazy();
+    if (this.lazyHash !== location.hash) history.replaceState(OURS, '', this.lazyHash);
+  }
+
+  cancelLazy() {
+    clearTimeout(this.lazyTimer);
+    this.lazyTimer = null;
   }
 
   /** Keep the current history entry as it is (after a view change or a computation). */
@@ -385,6 +410,8 @@ export class Store {
    * the changed fields and the link's messages.
    */
   load(hash) {
+    // A drag's lazy write must not land on the entry Back or Forward went to.
+    this.cancelLazy();
     const { state, messages } = decode(this.fields, hash);
     const changes = {};
     for (const f of this.fields) if (!same(state[f.key], this.state[f.key])) changes[f.key] = state[f.key];

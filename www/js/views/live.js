@@ -43,8 +43,8 @@ export function mountLive(ctx, changed) {
   const sliders = [];
   // One history entry per drag: its first move makes it, the others replace it.
   let dragging = false;
-  const set = (changes) => { store.set(changes, { replace: dragging }); dragging = true; };
-  const end = () => { dragging = false; };
+  const set = (changes) => { store.set(changes, { replace: dragging, lazy: dragging }); dragging = true; };
+  const end = () => { dragging = false; store.flush(); };
   const row = (label, input, out) => el('div', { class: 'live-row' }, el('label', { for: input.id, text: label }), input, out);
   const rows = PARAMS.map((name) => cat.params.find((p) => p.name === name)).filter(Boolean).map((p) => {
     const [lo, hi] = sweepRange(p);
