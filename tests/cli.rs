@@ -86,7 +86,7 @@ fn listings_work() {
     let (code, out, _) = cli(&["presets", "--json"]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v.as_array().unwrap().len(), 14, "nine presets of the paper's rotor and five coupled by inflow");
+    assert_eq!(v.as_array().unwrap().len(), 15, "nine presets of the paper's rotor and six coupled by inflow");
 }
 
 #[test]

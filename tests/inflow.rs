@@ -187,6 +187,19 @@ fn hover_self_coupling_has_its_closed_form() {
     }
 }
 
+/// The largest difference between a report's M, K and a reference case's.
+fn operator_error(m: &floquet_lab::model::inflow::InflowModel, inf: &Value) -> f64 {
+    let mut err = 0.0f64;
+    for i in 0..3 {
+        for j in 0..3 {
+            let mij = if i == j { m.m[i] } else { 0.0 };
+            err = err.max((mij - inf["M"][i][j].as_f64().unwrap()).abs());
+            err = err.max((m.k[i][j] - inf["K"][i][j].as_f64().unwrap()).abs());
+        }
+    }
+    err
+}
+
 #[test]
 fn reference_cases_are_reproduced_with_their_trim() {
     for case in cases() {
@@ -208,14 +221,7 @@ fn reference_cases_are_reproduced_with_their_trim() {
         assert!(trim_err < 1e-10, "{name}: trim differs by {trim_err:e}");
         // The inflow operator.
         let (m, inf) = (r.inflow.as_ref().unwrap(), &case["inflow"]);
-        let mut op_err = 0.0f64;
-        for i in 0..3 {
-            for j in 0..3 {
-                let mij = if i == j { m.m[i] } else { 0.0 };
-                op_err = op_err.max((mij - inf["M"][i][j].as_f64().unwrap()).abs());
-                op_err = op_err.max((m.k[i][j] - inf["K"][i][j].as_f64().unwrap()).abs());
-            }
-        }
+        let mut op_err = operator_error(m, inf);
         for (got, key) in [(m.v_t, "V_T"), (m.v, "V"), (m.chi, "chi"), (m.x, "X"), (m.lam_i, "lam_i"), (m.ct, "CT")] {
             op_err = op_err.max((got - inf[key].as_f64().unwrap()).abs());
         }
@@ -527,4 +533,56 @@ fn quasi_steady_collective_flap_damping_has_its_closed_form() {
     // §6 quotes it as −0.2341763 ± 1.1259i): the same mode, to the digits quoted.
     let mode = e.iter().find(|z| (z.re + c / 2.0).abs() < 1e-5 && z.im > 0.0).unwrap();
     assert!((mode.re + 0.2341763).abs() < 1e-6 && (mode.im - 0.1259).abs() < 1e-4, "{mode:?}");
+}
+
+/// The three-blade rotor at μ = 0.3 with the default inflow (m0 = 8/(3π), mass flow V) has no
+/// reference case of its own, but σ is held, so its uniform-inflow trim, M and K are the
+/// four-blade case's at μ = 0.3, and with the border off its exponents are three copies of
+/// that case's uncoupled blade and the eigenvalues of −M⁻¹K (all from the reference file).
+/// Its cyclic multipliers equal the full revolution's, and Liouville holds.
+#[test]
+fn three_blade_rotor_at_mu_03_with_the_default_inflow() {
+    let case = cases().into_iter().find(|c| c["name"] == "mu0.3_n4").unwrap();
+    let cfg = tight("inflow-3-blade-mu0.3");
+    assert_eq!(cfg.blades, 3);
+    assert_eq!((cfg.inflow.inflow, cfg.inflow.inflow_mass, cfg.inflow.inflow_massflow), (InflowKind::Dynamic, InflowMass::ImpermeableDisc, InflowMassflow::V));
+    let r = api::run_ftm(&cfg).unwrap();
+    assert_eq!(r.n, 15);
+    let p = &case["params"];
+    let mut trim_err = 0.0f64;
+    for (got, key) in [(r.trim.th0, "th0"), (r.trim.thc, "thc"), (r.trim.ths, "ths"), (r.trim.lam, "lam")] {
+        trim_err = trim_err.max((got - p[key].as_f64().unwrap()).abs());
+    }
+    let inf = &case["inflow"];
+    let op_err = operator_error(r.inflow.as_ref().unwrap(), inf);
+    assert!(trim_err < 1e-10 && op_err < 1e-10, "trim {trim_err:e}, M/K {op_err:e}");
+    // Coupling off.
+    let (mut rotor, _, _) = api::build_rotor(&cfg).unwrap();
+    rotor.coupling_mut().unwrap().model.border_scale = 0.0;
+    let f = ftm(&mut rotor, Method::Dop853, Scheme::SinglePass, &cfg.options()).unwrap();
+    let (got, _) = api::spectrum(&f.phi, f.n).unwrap();
+    let mut want = Vec::new();
+    for _ in 0..3 {
+        want.extend(exps(&case["uncoupled_single_blade_exponents"]));
+    }
+    let a: Vec<f64> = (0..9).map(|e| -inf["K"][e / 3][e % 3].as_f64().unwrap() / inf["M"][e / 3][e / 3].as_f64().unwrap()).collect();
+    want.extend(eig(&a, 3));
+    let off = distance(&got, &want, true);
+    // Cyclic against the full revolution, single and N-pass, two methods.
+    let mut cyc_err = 0.0f64;
+    for method in [Method::Dop853, Method::Dopri5] {
+        let full = api::run_ftm(&FtmConfig { method, ..cfg.clone() }).unwrap();
+        for scheme in [Scheme::Cyclic, Scheme::CyclicNPass] {
+            let c = api::run_ftm(&FtmConfig { method, scheme, ..cfg.clone() }).unwrap();
+            let d = distance(&full.exponents, &c.exponents, false);
+            cyc_err = cyc_err.max(d);
+        }
+    }
+    let sum_re: f64 = r.exponents.iter().map(|e| e.re).sum();
+    println!("inflow-3-blade-mu0.3: trim {trim_err:.1e}, M/K {op_err:.1e}, coupling off {off:.1e}, cyclic {cyc_err:.1e}, Liouville {:.1e}", r.liouville_error);
+    assert!(off < 1e-10, "coupling off: {off:e}");
+    assert!(cyc_err < 1e-10, "cyclic against full revolution: {cyc_err:e}");
+    assert!(r.liouville_error < 1e-9, "Liouville error {:e}", r.liouville_error);
+    assert!((sum_re - r.trace_integral / TAU).abs() < 1e-10, "Σ Re η = {sum_re} against ⟨tr A⟩");
+    assert!(r.exponents.iter().all(|e| e.re < 0.0), "the coupled rotor is stable: {:?}", r.exponents);
 }

@@ -135,6 +135,10 @@ fn coupled() -> Vec<Preset> {
         case("inflow-3-blade-hover", "Three blades coupled by dynamic inflow, hover (N = 15)", 3, 0.0, dynamic),
         case("inflow-4-blade-hover", "Four blades coupled by dynamic inflow, hover (N = 19)", 4, 0.0, dynamic),
         case("inflow-3-blade-mu0.2", "Three blades coupled by dynamic inflow, μ = 0.2 (N = 15)", 3, 0.2, dynamic),
+        Preset {
+            note: "Blades coupled by 3-state Pitt-Peters dynamic inflow about the uniform-inflow trim (docs/inflow.md), with the default m0 = 8/(3π) and mass flow V. Its trim, M, K and uncoupled blade are those of the four-blade reference case at μ = 0.3 in tests/data/inflow_cases.json (σ is held, so they do not depend on n).",
+            ..case("inflow-3-blade-mu0.3", "Three blades coupled by dynamic inflow, μ = 0.3 (N = 15)", 3, 0.3, dynamic)
+        },
         case("inflow-4-blade-mu0.3", "Four blades coupled by dynamic inflow, μ = 0.3 (N = 19)", 4, 0.3, dynamic),
         case(
             "inflow-3-blade-mu0.3-haquang",

@@ -34,7 +34,7 @@ FTM OPTIONS:
   --preset P          paper-nearest (default), paper-fitted, hover, propulsive-trim,
                       classic-flap, paper-1-blade, paper-3-blade, paper-4-blade, paper-5-blade,
                       inflow-3-blade-hover, inflow-4-blade-hover, inflow-3-blade-mu0.2,
-                      inflow-4-blade-mu0.3, inflow-3-blade-mu0.3-haquang
+                      inflow-3-blade-mu0.3, inflow-4-blade-mu0.3, inflow-3-blade-mu0.3-haquang
   --blades n          number of blades, 1 to 32
   --variant V         exact | small | classic-flap
   --trim T            fixed | thrust | moment-propulsive
