@@ -1713,6 +1713,58 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+  async 'a coupled sweep and map draw the uncoupled rotor beside on request, its numbers the CLI\'s with --inflow none'({ browser, url }) {
+    const base = '#v=1&view=sweep&preset=inflow-4-blade-mu0.3&s1=kz&s1a=-0.4&s1b=0.4&s1n=5';
+    const cliSweep = (extra) => JSON.parse(execFileSync(CLI, ['study', 'sweep', '--preset', 'inflow-4-blade-mu0.3', ...extra, '--json'], { encoding: 'utf8', timeout: 240_000 }));
+    const line = ['--param', 'kz', '--from', '-0.4', '--to', '0.4', '--points', '5'];
+    const [none, dynamic] = [cliSweep([...line, '--inflow', 'none']), cliSweep(line)];
+    const { page, context, problems } = await openPage(browser, url, { hash: `${base}&su=on` });
+    await page.waitForFunction(() => /^5 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 240_000 });
+    check(await page.locator('#sweep-uncoupled').isChecked() && await page.locator('#sweep-uncoupled').isEnabled(), 'the checkbox is not checked and enabled');
+    const { rows } = csvParts((await download(page, page.locator('#view-sweep .table-block[data-name="sweep-kz"] button:has-text("CSV")'))).bytes.toString('utf8'));
+    const col = (k) => { const i = rows[0].indexOf(k); check(i >= 0, `the CSV lacks ${k}: ${rows[0]}`); return rows.slice(1).map((r) => Number(r[i])); };
+    const [um, cm, ul, uf] = ['uncoupled_max_damping', 'max_damping', 'uncoupled_lag_damping', 'uncoupled_flap_damping'].map(col);
+    let worst = 0;
+    for (let i = 0; i < 5; i++) {
+      const near = (v) => Math.min(...none.points[i].exponents.map((e) => Math.abs(e.re - v)));
+      worst = Math.max(worst, Math.abs(um[i] - none.points[i].margin), near(ul[i]), near(uf[i]));
+      check(Math.abs(cm[i] - dynamic.points[i].margin) < 1e-9, `coupled max Re η at point ${i}: ${cm[i]} against the CLI's ${dynamic.points[i].margin}`);
+      check(Math.abs(uf[i] - ul[i]) > 0.1, `the uncoupled flap and lag columns are one mode at point ${i}: ${uf[i]}, ${ul[i]}`);
+    }
+    check(worst < 1e-9, `the uncoupled curve differs from the CLI's --inflow none by ${worst}`);
+    check(Math.abs(um[0] - cm[0]) > 1e-5, `the uncoupled and coupled margins are the same at kz = -0.4: ${um[0]}, ${cm[0]}`);
+    console.log(`      uncoupled columns within ${worst.toExponential(2)} of the CLI; max Re η at kz = -0.4: coupled ${cm[0]}, uncoupled ${um[0]}`);
+    const boundary = await page.locator('#sweep-boundary').textContent();
+    check((boundary.match(/kz ≈ [0-9.]+ \(stable → unstable\)/g) ?? []).length === 2 && boundary.includes('uncoupled rotor (inflow none'), `the boundary text does not give both boundaries: "${boundary}"`);
+    // The lag1 chart's SVG draws both, each in its own stroke and dash, both named.
+    const svgText = (await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-kz-lag1-damping"] button:has-text("SVG")'))).bytes.toString('utf8');
+    const attr = (tag, a) => new RegExp(`\\s${a}="([^"]*)"`).exec(tag)?.[1] ?? '';
+    const lines = (svgText.match(/<polyline[^>]*>/g) ?? []).map((t) => `${attr(t, 'stroke')}|${attr(t, 'stroke-dasharray')}`);
+    check(lines.length === 2 && lines[0] !== lines[1] && svgText.includes('lag mode, uncoupled (inflow none)'), `the lag1 chart SVG: ${lines} ${svgText.includes('uncoupled')}`);
+    // Off: the key leaves the link, the columns go.
+    await page.uncheck('#sweep-uncoupled');
+    check(!page.url().includes('su='), `the link keeps su: ${page.url()}`);
+    // The map, with the uncoupled boundary over it.
+    await page.goto(`${url}${base}&su=on&sv=map&mx=kz&mxa=-0.4&mxb=0.4&mxn=3&my=mu&mya=0.2&myb=0.3&myn=2`);
+    await page.waitForFunction(() => /^6 points in .*uncoupled/.test(document.getElementById('map-status').textContent), null, { timeout: 240_000 });
+    const map = cliSweep(['--param', 'kz', '--from', '-0.4', '--to', '0.4', '--points', '3', '--param2', 'mu', '--from2', '0.2', '--to2', '0.3', '--points2', '2', '--inflow', 'none']);
+    await page.locator('#view-sweep details.map-points summary').click();
+    const mrows = csvParts((await download(page, page.locator('#view-sweep .table-block[data-name="map-kz-mu"] button:has-text("CSV")'))).bytes.toString('utf8')).rows;
+    const [ix, iy, iu] = ['kz', 'mu', 'uncoupled_max_damping'].map((k) => mrows[0].indexOf(k));
+    let mworst = 0;
+    for (const r of mrows.slice(1)) {
+      const pt = map.points.find((q) => Math.abs(q.values[0] - Number(r[ix])) < 1e-12 && Math.abs(q.values[1] - Number(r[iy])) < 1e-12);
+      check(pt, `no CLI point at kz = ${r[ix]}, mu = ${r[iy]}`);
+      if (pt) mworst = Math.max(mworst, Math.abs(Number(r[iu]) - pt.margin));
+    }
+    check(mrows.length === 7 && mworst < 1e-9, `the map's uncoupled column: ${mrows.length - 1} rows, within ${mworst} of the CLI`);
+    const dashed = await page.locator('#view-sweep figure[data-name="stability-map"] svg .map-boundary-uncoupled line').count();
+    check(dashed >= 1, `the map draws ${dashed} segments of the uncoupled boundary`);
+    const mapSvg = (await download(page, page.locator('#view-sweep figure[data-name="stability-map"] button:has-text("SVG")'))).bytes.toString('utf8');
+    check(mapSvg.includes('map-boundary-uncoupled') && mapSvg.includes('uncoupled (inflow none)'), 'the map SVG lacks the uncoupled boundary or its legend');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {

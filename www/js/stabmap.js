@@ -90,15 +90,20 @@ function wrap(text, chars) {
 /** Ticks no closer than `gap` px on an axis `len` px long. */
 const spaced = (ts, len, gap) => ts.filter((_, i) => i % Math.max(1, Math.ceil((ts.length * gap) / len)) === 0);
 
+/** The second boundary's look: the uncoupled rotor's, over the coupled map. */
+const BESIDE = { stroke: '#E69F00', dash: '9 5' };
+
 /**
- * xs, ys: grid values; z[j][i]: damping at (xs[i], ys[j]) (NaN where the run failed).
+ * xs, ys: grid values; z[j][i]: damping at (xs[i], ys[j]) (NaN where the run failed); zu,
+ * when given, the same grid's damping of a second rotor (the uncoupled one), whose boundary
+ * is drawn dashed over the map with a legend under it.
  * W: the width to draw at (640 is the natural size; the plot keeps its aspect).
  */
-export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }, W = 640) {
+export function stabilityMap({ xs, ys, z, zu = null, xLabel, yLabel, title }, W = 640) {
   // About 9.5 px a character of the bold 15 px title.
   const titleLines = wrap(title, Math.floor((W - 16) / 9.5));
   // Room under the title for the colour bar's heading, above its top value.
-  const m = { l: 86, r: 120, t: 36 + 18 * titleLines.length, b: 60 };
+  const m = { l: 86, r: 120, t: 36 + 18 * titleLines.length, b: zu ? 84 : 60 };
   const pw = W - m.l - m.r;
   // Tall enough for the rotated y label when the map is narrow.
   const ph = Math.max(180, Math.round((pw * 370) / 434));
@@ -138,6 +143,19 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }, W = 640) {
     line.append(svg('line', { x1: X(a[0]).toFixed(2), y1: Y(a[1]).toFixed(2), x2: X(b[0]).toFixed(2), y2: Y(b[1]).toFixed(2) }));
   }
   root.append(line);
+  if (zu) {
+    const beside = svg('g', { stroke: BESIDE.stroke, 'stroke-width': 2.5, 'stroke-dasharray': BESIDE.dash, fill: 'none', class: 'map-boundary-uncoupled' });
+    for (const [a, b] of zeroContour(xs, ys, zu)) {
+      beside.append(svg('line', { x1: X(a[0]).toFixed(2), y1: Y(a[1]).toFixed(2), x2: X(b[0]).toFixed(2), y2: Y(b[1]).toFixed(2) }));
+    }
+    root.append(beside);
+    // The legend: the two boundaries, under the x label.
+    const ly = H - 12;
+    root.append(svg('line', { x1: m.l, x2: m.l + 28, y1: ly - 4, y2: ly - 4, stroke: '#14212b', 'stroke-width': 2.5 }));
+    root.append(svg('text', { x: m.l + 34, y: ly, fill: '#14212b', text: 'boundary' }));
+    root.append(svg('line', { x1: m.l + 120, x2: m.l + 148, y1: ly - 4, y2: ly - 4, stroke: BESIDE.stroke, 'stroke-width': 2.5, 'stroke-dasharray': BESIDE.dash }));
+    root.append(svg('text', { x: m.l + 154, y: ly, fill: '#14212b', text: 'uncoupled (inflow none)' }));
+  }
   root.append(svg('rect', { x: m.l, y: m.t, width: pw, height: ph, fill: 'none', stroke: '#14212b' }));
   for (const t of spaced(ticks(x0, x1, false), pw, 44)) {
     root.append(svg('line', { x1: X(t), x2: X(t), y1: m.t + ph, y2: m.t + ph + 5, stroke: '#14212b' }));
@@ -147,7 +165,7 @@ export function stabilityMap({ xs, ys, z, xLabel, yLabel, title }, W = 640) {
     root.append(svg('line', { x1: m.l - 5, x2: m.l, y1: Y(t), y2: Y(t), stroke: '#14212b' }));
     root.append(svg('text', { x: m.l - 8, y: Y(t) + 4, 'text-anchor': 'end', fill: '#14212b', text: fmt(t, 4) }));
   }
-  root.append(svg('text', { x: m.l + pw / 2, y: H - 16, 'text-anchor': 'middle', 'font-weight': 'bold', fill: '#14212b', text: xLabel }));
+  root.append(svg('text', { x: m.l + pw / 2, y: m.t + ph + 44, 'text-anchor': 'middle', 'font-weight': 'bold', fill: '#14212b', text: xLabel }));
   root.append(svg('text', { x: 18, y: m.t + ph / 2, 'text-anchor': 'middle', 'font-weight': 'bold', fill: '#14212b', transform: `rotate(-90 18 ${m.t + ph / 2})`, text: yLabel }));
   // Colour bar: the upper half for unstable values (0 to +pos), the lower for stable (−neg to 0).
   const bx = W - m.r + 30;

@@ -82,6 +82,9 @@ export function schema(cat) {
     range('mya', 'my', 0),
     range('myb', 'my', 1),
     { key: 'myn', kind: 'int', ...MAP_POINTS, fallback: () => 12 },
+    // A coupled rotor's sweep and map with the uncoupled rotor (inflow none) beside. Added
+    // after v=1 links existed: a link without it draws the coupled rotor alone, as before.
+    { key: 'su', kind: 'enum', values: ['off', 'on'], fallback: () => 'off' },
     // Work-precision comparison.
     // The paper's six methods and two modern pairs, as far as the catalogue has them.
     { key: 'cm', kind: 'list', values: methods, fallback: () => {

@@ -4,7 +4,7 @@
 import { el, fmt } from '../dom.js';
 import { currentProvenance, dataTable, describeFigure, figureExports, withProvenance } from '../export.js';
 import { lineChart } from '../charts.js';
-import { request } from '../state.js';
+import { presetOf, request } from '../state.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
 import { autoRun, ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '../compute.js';
 import { MAP_MIN_WIDTH, stabilityMap } from '../stabmap.js';
@@ -76,6 +76,17 @@ const withParams = (req, extra) => ({ ...req, params: { ...(req.params ?? {}), .
 const unstable = (v) => (v > 0 ? 'unstable' : '');
 // The configuration a sweep runs is the Model view's: its refused entries count too.
 const modelView = () => document.getElementById('view-model');
+/** Whether the Model's rotor is coupled by inflow (the state's choice, else its preset's). */
+const isCoupled = (s, cat) => { const i = s.inflow ?? presetOf(s, cat).inflow; return Boolean(i) && i !== 'none'; };
+/** Whether a sweep or map also computes the uncoupled rotor (inflow = none) beside the coupled one. */
+export const besideUncoupled = (s, cat) => s.su === 'on' && isCoupled(s, cat);
+const UNCOUPLED = 'uncoupled (inflow none)';
+/** `count` chart styles not in `used`, black and brown first (they repeat when too few are free). */
+function freeStyles(used, count) {
+  const free = [6, 7, 5, 4, 3, 2, 1, 0].filter((k) => !used.some((u) => u % 8 === k));
+  const pool = free.length ? free : [6, 7];
+  return Array.from({ length: count }, (_, i) => pool[i % pool.length]);
+}
 
 /** A small form bound to state keys: a parameter select and range/count inputs. */
 function controls(store, cat, keys, idPrefix) {
@@ -120,20 +131,35 @@ function boundaryText(key, xs, margin, bounds) {
 
 // One damping chart per mode, each on its own scale (the lag damping is a hundredth of
 // the flap's), then the frequencies together.
-function lineCharts(out, { key, xl, xs, modes, bounds }) {
+// With the uncoupled rotor beside (`uncoupled`), each damping chart also draws the uncoupled
+// mode(s) of the same degree of freedom, and the frequency chart all of them, each in a style
+// of its own and named in the legend.
+function lineCharts(out, { key, xl, xs, modes, bounds, uncoupled = null }) {
   const markers = bounds.map((b) => ({ x: b.x, label: `${fmt(b.x, 4)}` }));
   const bandsOf = (m) => m.locks.map((l) => ({ from: l.from, to: l.to, label: l.at === 0.5 ? `${m.name} locked at ${fmt(m.perRev[Math.floor((l.first + l.last) / 2)], 3)}/rev` : `${m.name}: real multipliers` }));
-  return [
-    ...modes.map((m, k) => lineChart(out, { name: `sweep-${key}-${m.name}-damping`, title: `${m.name} mode: damping Re η against ${key}`,
+  const others = (m) => (uncoupled ? uncoupled.modes.filter((u) => u.dof === m.dof) : []);
+  const damping = (m, k) => {
+    const own = [{ label: `${m.name} mode`, style: k }, ...m.locks.map((_, j) => ({ label: `${m.name}: second branch (locked)`, style: modes.length + k + j }))];
+    const styles = freeStyles(own.map((o) => o.style), others(m).length);
+    return lineChart(out, { name: `sweep-${key}-${m.name}-damping`, title: `${m.name} mode: damping Re η against ${key}`,
       x: { label: xl }, y: { label: 'Re η (per rad)' },
-      series: [{ label: `${m.name} mode`, style: k }, ...m.locks.map((_, j) => ({ label: `${m.name}: second branch (locked)`, style: modes.length + k + j }))],
-      data: [xs, m.damping, ...m.locks.map((l) => l.damping)], markers, bands: bandsOf(m), hlines: [{ y: 0 }], height: 220 })),
+      series: [...own, ...others(m).map((u, j) => ({ label: `${u.name} mode, ${UNCOUPLED}`, style: styles[j] }))],
+      data: [xs, m.damping, ...m.locks.map((l) => l.damping), ...others(m).map((u) => u.damping)], markers, bands: bandsOf(m), hlines: [{ y: 0 }], height: 220 });
+  };
+  const extra = uncoupled ? uncoupled.modes : [];
+  const styles = freeStyles(modes.map((_, k) => k), extra.length);
+  return [
+    ...modes.map(damping),
     lineChart(out, { name: `sweep-${key}-frequency`, title: `Frequency against ${key}`, x: { label: xl }, y: { label: 'frequency (/rev)' },
-      series: modes.map((m, k) => ({ label: `${m.name} mode`, style: k })), data: [xs, ...modes.map((m) => m.perRev)], markers, bands: modes.flatMap(bandsOf), height: 220 }),
+      series: [...modes.map((m, k) => ({ label: `${m.name} mode`, style: k })), ...extra.map((u, j) => ({ label: `${u.name} mode, ${UNCOUPLED}`, style: styles[j] }))],
+      data: [xs, ...modes.map((m) => m.perRev), ...extra.map((u) => u.perRev)], markers, bands: modes.flatMap(bandsOf), height: 220 }),
   ];
 }
 
-function lineTable({ key, xl, xs, modes, margin, results, tracked }) {
+// Six figures on screen, so that the table fits its half of the page; exports keep every digit.
+const num = (c) => ({ ...c, format: (v) => fmt(v, 6) });
+
+function lineTable({ key, xl, xs, modes, margin, results, tracked, uncoupled = null }) {
   const rows = xs.map((x, i) => {
     const row = { [key]: x };
     for (const m of modes) {
@@ -142,17 +168,23 @@ function lineTable({ key, xl, xs, modes, margin, results, tracked }) {
       row[`${m.name}_per_rev`] = m.perRev[i];
     }
     row.max_damping = Number.isFinite(margin[i]) ? margin[i] : null;
-    row.error = results[i].ok ? '' : results[i].error;
+    if (uncoupled) {
+      for (const u of uncoupled.modes) { row[`uncoupled_${u.name}_damping`] = u.damping[i]; row[`uncoupled_${u.name}_per_rev`] = u.perRev[i]; }
+      row.uncoupled_max_damping = Number.isFinite(uncoupled.margin[i]) ? uncoupled.margin[i] : null;
+    }
+    row.error = [results[i].ok ? '' : results[i].error, uncoupled && !uncoupled.results[i].ok ? `uncoupled: ${uncoupled.results[i].error}` : ''].filter(Boolean).join('; ');
     return row;
   });
-  // Six figures on screen, so that the table fits its half of the page; exports keep every digit.
-  const num = (c) => ({ ...c, format: (v) => fmt(v, 6) });
+  const beside = uncoupled ? [...uncoupled.modes.flatMap((u) => [
+    num({ key: `uncoupled_${u.name}_damping`, label: `${u.name} Re η, ${UNCOUPLED}`, unit: 'per rad of ψ', cls: unstable }),
+    num({ key: `uncoupled_${u.name}_per_rev`, label: `${u.name} /rev, ${UNCOUPLED}`, unit: '/rev' })]),
+  num({ key: 'uncoupled_max_damping', label: `max Re η, ${UNCOUPLED}`, unit: 'per rad of ψ' })] : [];
   return dataTable({
     name: `sweep-${key}`, caption: `Sweep of ${key} (6 significant figures; the CSV and JSON carry every digit)`, id: 'sweep-table', meta: { boundaries: tracked.boundaries, locked: tracked.locked },
     columns: [{ key, label: xl }, ...modes.flatMap((m) => [num({ key: `${m.name}_damping`, label: `${m.name} Re η`, unit: 'per rad of ψ', cls: unstable }),
       ...m.locks.map((_, j) => num({ key: `${m.name}_branch${j + 2}_damping`, label: `${m.name} Re η, second branch (locked)`, unit: 'per rad of ψ', cls: unstable })),
       num({ key: `${m.name}_per_rev`, label: `${m.name} /rev`, unit: '/rev' })]),
-      num({ key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ' }), { key: 'error', label: 'error' }],
+      num({ key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ' }), ...beside, { key: 'error', label: 'error' }],
     rows,
   });
 }
@@ -180,12 +212,35 @@ function lociFigures({ key, xs, modes, tracked }) {
 function renderLine(out, sweep) {
   out.replaceChildren();
   const charts = lineCharts(out, sweep);
-  out.prepend(el('p', { class: 'boundary', id: 'sweep-boundary', text: `${boundaryText(sweep.key, sweep.xs, sweep.margin, sweep.bounds)} ${lockText(sweep.key, sweep.xs, sweep.modes)}`.trim() }));
+  const u = sweep.uncoupled;
+  const beside = u ? ` The uncoupled rotor (inflow none, drawn beside in its own colour and dash): ${boundaryText(sweep.key, sweep.xs, u.margin, u.bounds)}` : '';
+  out.prepend(el('p', { class: 'boundary', id: 'sweep-boundary', text: `${boundaryText(sweep.key, sweep.xs, sweep.margin, sweep.bounds)} ${lockText(sweep.key, sweep.xs, sweep.modes)}${beside}`.trim() }));
   out.append(lociFigures(sweep), lineTable(sweep));
   return charts;
 }
 
-/** Sweep one parameter, then let the library follow the modes along it (study::sweep::track). */
+/**
+ * One request swept over xs, its modes followed by the library (study::sweep::track): the
+ * results, the modes to draw, the margin and the boundaries, or a status text.
+ */
+async function sweepOf(pool, key, xs, req, what) {
+  const { cancelled, results, elapsed } = await runTasks(pool, `Sweep of ${key}${what}`, ftmTasks(xs.map((x) => withParams(req, { [key]: x }))));
+  if (cancelled) return { status: 'Cancelled.' };
+  const reports = results.map((r) => (r.ok ? r.value : null));
+  const points = xs.map((x, i) => ({
+    index: i, values: [x], exponents: reports[i]?.exponents ?? null,
+    margin: reports[i] ? leastDamped(reports[i]).damping : null, error: results[i].ok ? null : results[i].error,
+  }));
+  const tr = await runTasks(pool, `Following the modes${what}`, studyTasks([['track_modes', points]]));
+  if (tr.cancelled) return { status: 'Cancelled.' };
+  if (!tr.results[0].ok) return { status: `Following the modes${what} failed: ${tr.results[0].error}` };
+  const tracked = tr.results[0].value;
+  const margin = tracked.margin.map((m) => (m === null ? NaN : m));
+  const failures = results.map((r, i) => (r.ok ? null : `${key} = ${fmt(xs[i])}: ${r.error}`)).filter(Boolean);
+  return { results, elapsed, failures, tracked, margin, modes: distinctModes(tracked, reports), bounds: boundaries(xs, tracked, margin) };
+}
+
+/** Sweep one parameter (and, on request, the uncoupled rotor beside a coupled one). */
 async function runLine(ctx, view) {
   const { store, cat, pool } = ctx;
   const { run1, st1 } = view;
@@ -197,31 +252,23 @@ async function runLine(ctx, view) {
   const req = request(s, cat);
   run1.disabled = true;
   st1.textContent = `Computing ${xs.length} points…`;
-  const { cancelled, results, elapsed } = await runTasks(pool, `Sweep of ${s.s1}`, ftmTasks(xs.map((x) => withParams(req, { [s.s1]: x }))));
-  if (cancelled) { run1.disabled = false; st1.textContent = 'Cancelled.'; return false; }
-  const reports = results.map((r) => (r.ok ? r.value : null));
-  const failures = results.map((r, i) => (r.ok ? null : `${s.s1} = ${fmt(xs[i])}: ${r.error}`)).filter(Boolean);
-  const points = xs.map((x, i) => ({
-    index: i, values: [x], exponents: reports[i]?.exponents ?? null,
-    margin: reports[i] ? leastDamped(reports[i]).damping : null, error: results[i].ok ? null : results[i].error,
-  }));
-  const tr = await runTasks(pool, 'Following the modes', studyTasks([['track_modes', points]]));
+  const main = await sweepOf(pool, s.s1, xs, req, '');
+  const beside = besideUncoupled(s, cat) && !main.status ? await sweepOf(pool, s.s1, xs, { ...req, inflow: 'none' }, `, ${UNCOUPLED}`) : null;
   run1.disabled = false;
-  if (tr.cancelled) { st1.textContent = 'Cancelled.'; return false; }
-  if (!tr.results[0].ok) { st1.textContent = `Following the modes failed: ${tr.results[0].error}`; return false; }
-  const tracked = tr.results[0].value;
-  const margin = tracked.margin.map((m) => (m === null ? NaN : m));
-  const sweep = { key: s.s1, xl: view.label(s.s1), xs, modes: distinctModes(tracked, reports), margin, bounds: boundaries(xs, tracked, margin), results, tracked };
+  const status = main.status ?? beside?.status;
+  if (status) { st1.textContent = status; return false; }
+  const sweep = { key: s.s1, xl: view.label(s.s1), xs, ...main, uncoupled: beside };
   for (const c of view.charts) c.destroy();
   view.charts = withProvenance(prov, () => renderLine(view.out1, sweep));
-  st1.textContent = `${xs.length} points in ${fmt(elapsed, 3)} s on ${pool.size} workers${failures.length ? `; ${failures.length} failed (first: ${failures[0]})` : ''}.`;
+  const failed = (r, what) => (r.failures.length ? `; ${r.failures.length} failed${what} (first: ${r.failures[0]})` : '');
+  st1.textContent = `${xs.length} points in ${fmt(main.elapsed + (beside?.elapsed ?? 0), 3)} s on ${pool.size} workers${beside ? ', the coupled and the uncoupled rotor' : ''}${failed(main, '')}${beside ? failed(beside, ' uncoupled') : ''}.`;
   return true;
 }
 
 /** The map's summary, figure and table; z and dof are the least damped mode's, row by row of
  * y. While it is computed (`partial`: the points done) the summary and the figure only. */
-function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null }) {
-  const spec = { xs, ys, z, xLabel: label(s.mx), yLabel: label(s.my), title: `Stability map: least damped mode over ${s.mx} and ${s.my}` };
+function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null, uncoupled = null }) {
+  const spec = { xs, ys, z, zu: uncoupled?.z ?? null, xLabel: label(s.mx), yLabel: label(s.my), title: `Stability map: least damped mode over ${s.mx} and ${s.my}` };
   // On screen at the box's width; the downloads at the natural size.
   const make = (w = 640) => stabilityMap(spec, w);
   const unstableCount = z.flat().filter((d) => d > 0).length;
@@ -235,17 +282,25 @@ function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null }) {
   }
   const failed = results.filter((r) => !r.ok).length;
   const rows = [];
-  ys.forEach((y, j) => xs.forEach((x, i) => rows.push({ [s.mx]: x, [s.my]: y, max_damping: Number.isFinite(z[j][i]) ? z[j][i] : null, dof: dof[j][i], error: results[j * xs.length + i].ok ? '' : results[j * xs.length + i].error })));
+  const finite = (v) => (Number.isFinite(v) ? v : null);
+  ys.forEach((y, j) => xs.forEach((x, i) => {
+    const [r, ru] = [results[j * xs.length + i], uncoupled?.results[j * xs.length + i]];
+    rows.push({ [s.mx]: x, [s.my]: y, max_damping: finite(z[j][i]), dof: dof[j][i],
+      ...(uncoupled ? { uncoupled_max_damping: finite(uncoupled.z[j][i]) } : {}),
+      error: [r.ok ? '' : r.error, ru && !ru.ok ? `uncoupled: ${ru.error}` : ''].filter(Boolean).join('; ') });
+  }));
+  const uncoupledText = uncoupled ? `; the dashed line is the boundary of the uncoupled rotor (inflow none), ${uncoupled.z.flat().filter((d) => d > 0).length} of its points unstable${uncoupled.z.flat().some((d) => d > 0) && uncoupled.z.flat().some((d) => d <= 0) ? '' : ' (no boundary inside the map)'}` : '';
   // The map's numbers are the points table below it.
   describeFigure(figure, `Stability map of ${xs.length} × ${ys.length} points over ${spec.xLabel} (${fmt(xs[0])} to ${fmt(xs[xs.length - 1])}) and ${spec.yLabel} ` +
     `(${fmt(ys[0])} to ${fmt(ys[ys.length - 1])}), each cell coloured by max Re η, blue stable, red unstable (${unstableCount} unstable); the points are listed in the table below.`, { tableId: 'map-table' });
   out.replaceChildren(
-    el('p', { class: 'boundary', id: 'map-summary', text: `${unstableCount} of ${results.length} points unstable; the black line is the boundary max Re η = 0 (linear between grid points)${failed ? `; ${failed} failed (grey)` : ''}.` }),
+    el('p', { class: 'boundary', id: 'map-summary', text: `${unstableCount} of ${results.length} points unstable; the black line is the boundary max Re η = 0 (linear between grid points)${failed ? `; ${failed} failed (grey)` : ''}${uncoupledText}.` }),
     figure,
     // Up to 40 401 rows: collapsed until asked for, the first 500 on screen (the exports have all).
     el('details', { class: 'map-points' }, el('summary', { text: `The ${rows.length} points as a table` }),
       dataTable({ name: `map-${s.mx}-${s.my}`, caption: 'Stability map points', id: 'map-table', shown: 500,
-        columns: [{ key: s.mx, label: label(s.mx) }, { key: s.my, label: label(s.my) }, { key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ', cls: unstable }, { key: 'dof', label: 'least damped' }, { key: 'error' }], rows })),
+        columns: [{ key: s.mx, label: label(s.mx) }, { key: s.my, label: label(s.my) }, { key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ', cls: unstable }, { key: 'dof', label: 'least damped' },
+          ...(uncoupled ? [{ key: 'uncoupled_max_damping', label: `max Re η, ${UNCOUPLED}`, unit: 'per rad of ψ', cls: unstable }] : []), { key: 'error' }], rows })),
   );
 }
 
@@ -305,10 +360,22 @@ async function runMap(ctx, view) {
   run2.disabled = false;
   if (cancelled) { st2.textContent = 'Cancelled.'; return false; }
   const results = ys.flatMap((_, j) => xs.map((_, i) => at(j * xs.length + i)));
-  const z = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? r.value.damping : NaN; }));
-  const dof = ys.map((_, j) => xs.map((_, i) => { const r = results[j * xs.length + i]; return r.ok ? r.value.dof : ''; }));
-  withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label }));
-  st2.textContent = `${tasks.length} points in ${fmt(job.elapsed, 3)} s on ${pool.size} workers.`;
+  const grid = (rs, f) => ys.map((_, j) => xs.map((_, i) => { const r = rs[j * xs.length + i]; return r.ok ? f(r.value) : f(null); }));
+  const z = grid(results, (v) => (v ? v.damping : NaN));
+  const dof = grid(results, (v) => (v ? v.dof : ''));
+  let uncoupled = null;
+  if (besideUncoupled(s, cat)) {
+    // The same grid, row by row, with inflow = none: its boundary is drawn over the map.
+    run2.disabled = true;
+    st2.textContent = `Computing the ${tasks.length} points of the uncoupled rotor…`;
+    const grid2 = ys.flatMap((y) => xs.map((x) => ({ kind: 'margin', payload: withParams({ ...req, inflow: 'none' }, { [s.mx]: x, [s.my]: y }) })));
+    const u = await runTasks(pool, `Map of ${s.mx} × ${s.my}, ${UNCOUPLED}`, grid2);
+    run2.disabled = false;
+    if (u.cancelled) { st2.textContent = 'Cancelled.'; return false; }
+    uncoupled = { results: u.results, z: grid(u.results, (v) => (v ? v.damping : NaN)), elapsed: u.elapsed };
+  }
+  withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label, uncoupled }));
+  st2.textContent = `${tasks.length} points in ${fmt(job.elapsed + (uncoupled?.elapsed ?? 0), 3)} s on ${pool.size} workers${uncoupled ? `, and as many of the uncoupled rotor` : ''}.`;
   return true;
 }
 
@@ -321,11 +388,14 @@ function template(section, ctx, c1, c2, { line, map }) {
     out2: el('div', { id: 'map-out' }),
     st1: el('p', { class: 'status', id: 'sweep-status', role: 'status' }),
     st2: el('p', { class: 'status', id: 'map-status', role: 'status' }),
+    beside: el('input', { type: 'checkbox', id: 'sweep-uncoupled', onchange: (e) => ctx.store.set({ su: e.target.checked ? 'on' : 'off' }) }),
+    besideHint: el('small', { id: 'sweep-uncoupled-hint' }),
   };
   section.append(
     el('div', { class: 'view-head' }, el('h2', { text: 'Sweep' }),
       el('div', { class: 'actions' }, el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() }))),
     el('p', { class: 'note', text: 'Every point is one FTM of the configuration in Model and method with the swept parameter(s) changed, computed on all cores. The library follows each mode continuously along a one-parameter sweep (study::sweep::track); a mode is named by the degree of freedom it starts as, and n blades’ repeated copies are shown once. The map colours each point by its least damped mode.' }),
+    el('div', { class: 'field sweep-beside' }, ui.beside, el('label', { for: 'sweep-uncoupled', text: ' Draw the uncoupled rotor beside (the same sweep with inflow = none)' }), ' ', ui.besideHint),
     el('div', { class: 'sweep-panels' },
       el('section', { class: 'panel', 'aria-labelledby': 'sweep1-h' }, el('h3', { id: 'sweep1-h', text: 'One parameter' }), c1.wrap, el('div', { class: 'actions' }, ui.run1), ui.st1, ui.out1),
       el('section', { class: 'panel', 'aria-labelledby': 'sweep2-h' }, el('h3', { id: 'sweep2-h', text: 'Two parameters: stability map' }), c2.wrap, el('div', { class: 'actions' }, ui.run2), ui.st2, ui.out2)),
@@ -349,13 +419,20 @@ export function mountSweep(section, ctx) {
     // Each panel's inputs: the Model's configuration and its range (one gate each, so that
     // the line sweep and the map keep what each shows).
     gates: {
-      line: autoRun('sweep-line', (s) => JSON.stringify([request(s, cat), s.s1, s.s1a, s.s1b, s.s1n]), (o) => activate(o)),
-      map: autoRun('sweep-map', (s) => JSON.stringify([request(s, cat), s.mx, s.mxa, s.mxb, s.mxn, s.my, s.mya, s.myb, s.myn]), (o) => activate(o)),
+      line: autoRun('sweep-line', (s) => JSON.stringify([request(s, cat), s.s1, s.s1a, s.s1b, s.s1n, besideUncoupled(s, cat)]), (o) => activate(o)),
+      map: autoRun('sweep-map', (s) => JSON.stringify([request(s, cat), s.mx, s.mxa, s.mxb, s.mxn, s.my, s.mya, s.myb, s.myn, besideUncoupled(s, cat)]), (o) => activate(o)),
     },
   };
-  store.subscribe(() => { c1.render(); c2.render(); });
+  const renderBeside = () => {
+    const coupled = isCoupled(store.state, cat);
+    view.beside.checked = store.state.su === 'on';
+    view.beside.disabled = !coupled;
+    view.besideHint.textContent = coupled ? '' : '(for a rotor coupled by inflow: choose one in Model and method)';
+  };
+  store.subscribe(() => { c1.render(); c2.render(); renderBeside(); });
   c1.render();
   c2.render();
+  renderBeside();
 
   // The two panels compute independently, each one computation at a time (a link applied
   // during one is applied when it ends).
