@@ -187,6 +187,16 @@ pub fn blade_study(request: JsValue, method: String, blades: Vec<u32>, figures: 
     to_js(&tables::blade_study(&cfg, m, &blades, figures).map_err(js_err)?)
 }
 
+/// Beyond the paper (`study::coupled`): `methods` calibrated to `figures` in N-pass, single
+/// pass, cyclic and cyclic N-pass on the request's rotor coupled by inflow, each timed with
+/// the sparse and the full evaluation, with the nonzeros of A(ψ) counted.
+#[wasm_bindgen]
+pub fn coupled_study(request: JsValue, methods: JsValue, figures: u32) -> Result<JsValue, JsError> {
+    check_figures(figures)?;
+    let cfg = study_config(request)?;
+    to_js(&study::coupled::coupled_study(&cfg, &methods_of(methods)?, figures).map_err(js_err)?)
+}
+
 /// Work-precision series of `methods` in the request's scheme: `{reference, series}`.
 #[wasm_bindgen]
 pub fn work_precision(request: JsValue, methods: JsValue) -> Result<JsValue, JsError> {

@@ -4,6 +4,7 @@
 
 pub mod accuracy;
 pub mod calibrate;
+pub mod coupled;
 pub mod paper;
 pub mod run;
 pub mod sweep;

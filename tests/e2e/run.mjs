@@ -1765,6 +1765,38 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+  async 'Paper: beyond the paper, the coupled rotor calibrated in four schemes, its counts the CLI\'s'({ browser, url }) {
+    const cli = JSON.parse(execFileSync(CLI, ['study', 'coupled', '--methods', 'rk4,dopri5,hamming', '--json'], { encoding: 'utf8', timeout: 240_000 }));
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=model' });
+    await page.click('#tab-paper');
+    await page.click('#coupled-run');
+    await page.waitForFunction(() => /^Computed in/.test(document.getElementById('coupled-status').textContent), null, { timeout: 600_000 });
+    const status = await page.locator('#coupled-status').textContent();
+    check(!/failed/.test(status), `status: "${status}"`);
+    const head = await page.locator('#coupled-data thead th').allTextContents();
+    const rows = await page.locator('#coupled-data tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+    const col = (re) => head.findIndex((t) => re.test(t));
+    const [im, is, ist, ia, ifig] = [/^method/, /^scheme/, /^steps/, /^A evals/, /^sig\. fig\./].map(col);
+    const methods = await page.locator('#f-method option').count() - 1;
+    check(rows.length === 4 * methods, `${rows.length} rows for ${methods} methods in 4 schemes`);
+    for (const r of rows) check(Number(r[ifig]) >= 3, `${r[im]} ${r[is]}: ${r[ifig]} figures`);
+    // Steps and A evaluations are counts: the page's equal the CLI's, method by method.
+    let compared = 0;
+    for (const row of cli.rows) {
+      for (const c of row.cells) {
+        const r = rows.find((x) => x[im] === row.method && x[is] === c.scheme);
+        check(r && Number(r[ist]) === c.steps && Number(r[ia]) === c.a_evaluations, `${row.method} ${c.scheme}: page ${r?.[ist]} steps, ${r?.[ia]} A evaluations; CLI ${c.steps}, ${c.a_evaluations}`);
+        compared += 1;
+      }
+    }
+    check(compared === 12, `${compared} cells compared`);
+    const findings = await page.locator('#coupled-findings').textContent();
+    check(findings.includes('121 nonzeros of 361') && findings.includes('40 of 256'), `the findings lack the nonzeros: ${findings}`);
+    const d = Number(/differ by (\d(?:\.\d+)?e[+-]?\d+)/.exec(findings)?.[1]);
+    check(d < 1e-10, `cyclic against full revolution: ${d}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {

@@ -16,7 +16,7 @@ import * as wasm from '../pkg/floquet_lab.js';
 const message = (e) => (e && typeof e.message === 'string' ? e.message : String(e));
 
 // Functions of the study module (src/wasm_api.rs) this page uses when the build has them.
-const OPTIONAL = ['reference', 'calibrate', 'table2', 'blade_study', 'work_precision', 'track_modes'];
+const OPTIONAL = ['reference', 'calibrate', 'table2', 'blade_study', 'work_precision', 'track_modes', 'coupled_study'];
 
 const ready = wasm.default().then(
   () => {

@@ -221,8 +221,55 @@ function figureCaption(n, xs, col, t3) {
     + `The paper: ${ends(col(t3, `paper_r_${f}`), '')}. Ours: ${ends(col(t3, `r_${f}`), '')}.`;
 }
 
+// Beyond the paper: the comparison rerun on the rotor coupled by dynamic inflow
+// (study::coupled), one study call per method.
+const COUPLED_PRESET = 'inflow-4-blade-mu0.3';
+const COUPLED_SCHEMES = ['n-pass', 'single-pass', 'cyclic', 'cyclic-n-pass'];
+const COUPLED_COLUMNS = [
+  { key: 'method' }, { key: 'scheme' }, { key: 'setting', label: 'setting (calibrated)' }, { key: 'figures', label: 'sig. fig.' },
+  { key: 'error', label: 'max damping error', format: num(2) }, { key: 'steps' }, { key: 'rejected' }, { key: 'a_evaluations', label: 'A evals' },
+  { key: 'flops', label: 'A·X multiply-adds (sparse)', format: num(3) }, { key: 'seconds', label: 'time sparse', format: seconds },
+  { key: 'seconds_full', label: 'time full', format: seconds }, { key: 'sparse_over_full', label: 'sparse/full', format: ratio3 },
+];
+
+/** What the coupled study's rows say: nonzeros, the cyclic check, the cheapest per scheme. */
+function coupledFindings(first, rows, figures) {
+  const sp = first.sparseness;
+  const pct = (a, n) => fmt((100 * a) / (n * n), 3);
+  const lines = [
+    `A(ψ) has ${sp.nonzeros} nonzeros of ${sp.n * sp.n} (${pct(sp.nonzeros, sp.n)} %) with the inflow coupling (the arrowhead), against ${sp.uncoupled_nonzeros} of ${sp.uncoupled_n * sp.uncoupled_n} (${pct(sp.uncoupled_nonzeros, sp.uncoupled_n)} %) for the same blades uncoupled: a sparse single-pass product A·Φ costs ${fmt(sp.nonzeros / sp.n, 3)} of the full one's N³ multiply-adds, uncoupled ${fmt(sp.uncoupled_nonzeros / sp.uncoupled_n, 3)}.`,
+    `Cyclic against full revolution (DOP853, tol 1e-12): the multipliers differ by ${first.cyclic_multiplier_difference.toExponential(1)}.`,
+  ];
+  for (const scheme of COUPLED_SCHEMES) {
+    const cells = rows.filter((r) => r.scheme === scheme && !r.at_bound && Number.isFinite(r.seconds));
+    if (!cells.length) continue;
+    const best = cells.reduce((a, b) => (b.seconds < a.seconds ? b : a));
+    const fewest = cells.reduce((a, b) => (b.a_evaluations < a.a_evaluations ? b : a));
+    lines.push(`${scheme} at ${figures} figures: cheapest ${best.method} (${duration(best.seconds)}, ${best.steps} steps, ${best.a_evaluations} A evaluations); fewest A evaluations ${fewest.method} (${fewest.a_evaluations}).`);
+  }
+  return lines;
+}
+
+function renderCoupled(out, results, figures) {
+  const ok = results.filter((r) => r.ok).map((r) => r.value);
+  if (ok.length === 0) { out.replaceChildren(el('p', { class: 'error', text: results[0]?.error ?? 'no result' })); return; }
+  const rows = ok.flatMap((t) => t.rows.flatMap((r) => [
+    ...r.cells.map((c) => ({ method: r.method, scheme: c.scheme, setting: settingText(c.setting) + (c.at_bound ? ' (at bound: not the cheapest)' : ''), at_bound: c.at_bound,
+      figures: c.figures, error: c.max_damping_rel_error, steps: c.steps, rejected: c.rejected, a_evaluations: c.a_evaluations, flops: c.product_flops_sparse,
+      seconds: c.seconds, seconds_full: c.seconds_full, sparse_over_full: c.seconds / c.seconds_full })),
+    ...r.errors.map((e) => ({ method: r.method, setting: e }))]));
+  for (const r of results) if (!r.ok) rows.push({ method: '—', setting: r.error });
+  const first = ok[0];
+  out.replaceChildren(
+    el('h3', { text: `Beyond the paper: the coupled rotor (${COUPLED_PRESET}, N = ${first.n}), every method calibrated to ${figures} figures in four schemes` }),
+    el('p', { class: 'note', text: `The paper kept its blades uncoupled on purpose. Here ${first.blades} blades are coupled by 3-state dynamic inflow at μ = 0.3: A(ψ) is no longer block-diagonal, and N-pass against single pass, sparse against full and one blade passage (cyclic) against the full revolution are compared again, each method calibrated against ${first.reference.method} at tol ${first.reference.tol}. Counts (steps, A evaluations, multiply-adds) are the facts; times are this browser's, in one run.` }),
+    el('ul', { class: 'findings', id: 'coupled-findings' }, coupledFindings(first, rows, figures).map((t) => el('li', { text: t }))),
+    dataTable({ name: 'coupled-study', caption: `Beyond the paper: ${COUPLED_PRESET}, calibrated to ${figures} figures`, id: 'coupled-data', columns: COUPLED_COLUMNS, rows,
+      meta: { figures, preset: COUPLED_PRESET, reference: first.reference, sparseness: first.sparseness, cyclic_multiplier_difference: first.cyclic_multiplier_difference } }));
+}
+
 /** The view's skeleton: the note on the paper's case, the controls and the empty outputs. */
-function template(section, ctx, can, onRun) {
+function template(section, ctx, can, onRun, onCoupled) {
   const { store, cat } = ctx;
   const ui = {
     methodSel: el('select', { id: 'p-method' }, cat.methods.map((m) => el('option', { value: m.name, text: `${m.name} (order ${m.order})` }))),
@@ -232,6 +279,10 @@ function template(section, ctx, can, onRun) {
     t2: el('div', { id: 'table2' }),
     t345: el('div', { id: 'tables345' }),
     figs: el('div', { id: 'figures', class: 'figures' }),
+    coupledRun: el('button', { type: 'button', id: 'coupled-run', text: 'Compute beyond the paper (coupled rotor)', disabled: !can || !ctx.capabilities.includes('coupled_study'),
+      onclick: () => { if (!refuseRun(ctx.notice, section, 'Not computed')) onCoupled(); } }),
+    coupledStatus: el('p', { class: 'status', id: 'coupled-status', role: 'status' }),
+    coupled: el('div', { id: 'coupled' }),
   };
   ui.methodSel.addEventListener('change', () => store.set({ pm: ui.methodSel.value }));
   const perr = el('small', { class: 'field-error', role: 'alert', hidden: true });
@@ -246,14 +297,34 @@ function template(section, ctx, can, onRun) {
       el('div', { class: 'actions' }, ui.run)),
     el('p', { class: 'note', text: `Every method of the library is calibrated, as the paper did by trial and error, to the largest tolerance (or fewest steps) that gives r significant figures (eq. 14) on every damping value of ${FIT_PRESET}, against the library's reference; times are medians of runs repeated for at least 50 ms.` }),
     ...(can ? [] : [el('p', { class: 'waiting', text: 'This build of the wasm module has no study functions (table2, blade_study): the tables cannot be computed.' })]),
-    ui.status, ui.t2, ui.t345, ui.figs);
+    ui.status, ui.t2, ui.t345, ui.figs,
+    el('section', { class: 'beyond', 'aria-labelledby': 'beyond-h' }, el('h3', { id: 'beyond-h', text: 'Beyond the paper: the coupled rotor' }),
+      el('p', { class: 'note', text: `The same comparison on four blades coupled by dynamic inflow (${COUPLED_PRESET}), with the cyclic schemes (one blade passage), at the figures above. The CLI gives it as floquet-lab study coupled.` }),
+      el('div', { class: 'actions' }, ui.coupledRun), ui.coupledStatus, ui.coupled));
   return ui;
+}
+
+/** Beyond the paper computed: one coupled_study call per method on the pool. */
+async function computeCoupled({ store, cat, pool }, ui) {
+  store.seal(); // a computation keeps its history entry
+  const s = store.state;
+  const prov = { ...currentProvenance(), preset: COUPLED_PRESET, blades: 'as the preset', variant: 'as the preset', trim: 'as the preset', parameters_changed: {},
+    method: 'every method', scheme: COUPLED_SCHEMES.join(', '), eval: 'sparse and full', accuracy: `calibrated to ${s.pr} digits` };
+  ui.coupledRun.disabled = true;
+  ui.coupledStatus.textContent = 'Computing…';
+  const { cancelled, results, elapsed } = await runTasks(pool, 'Beyond the paper', studyTasks(cat.methods.map((m) => ['coupled_study', { preset: COUPLED_PRESET }, [m.name], s.pr])));
+  ui.coupledRun.disabled = false;
+  if (cancelled) { ui.coupledStatus.textContent = 'Cancelled.'; return false; }
+  withProvenance(prov, () => renderCoupled(ui.coupled, results, s.pr));
+  const failed = results.filter((r) => !r.ok);
+  ui.coupledStatus.textContent = `Computed in ${fmt(elapsed, 3)} s on ${pool.size} workers${failed.length ? `; ${failed.length} calls failed (first: ${failed[0].error})` : ''}.`;
+  return true;
 }
 
 export function mountPaper(section, ctx) {
   const { store, cat, pool } = ctx;
   const can = ctx.capabilities.includes('table2') && ctx.capabilities.includes('blade_study');
-  const ui = template(section, ctx, can, () => gate.run(store.state, compute));
+  const ui = template(section, ctx, can, () => gate.run(store.state, compute), () => coupledGate.run(store.state, () => computeCoupled(ctx, ui)));
   const render = () => { ui.methodSel.value = store.state.pm ?? 'hamming'; syncInput(ui.figIn, store.state.pr); };
   store.subscribe(render);
   render();
@@ -292,8 +363,13 @@ export function mountPaper(section, ctx) {
     return true;
   }
 
+  // Beyond the paper: its own button and gate. It runs when asked, and again on Back or
+  // Forward to an entry where it was computed; a link opened or pasted does not start it.
+  const coupledGate = autoRun('paper-coupled', (s) => `${s.pr}`, (o) => activate(o));
   const activate = (opts = {}) => {
-    if (can && gate.wants(opts, store.state) && !document.getElementById('view-paper').hidden) gate.run(store.state, compute);
+    if (document.getElementById('view-paper').hidden) return;
+    if (can && gate.wants(opts, store.state)) gate.run(store.state, compute);
+    if (ctx.capabilities.includes('coupled_study') && coupledGate.wants({ ...opts, run: false, fromLink: opts.fromLink && opts.reload && !opts.pasted }, store.state)) coupledGate.run(store.state, () => computeCoupled(ctx, ui));
   };
   return { activate };
 }
