@@ -201,8 +201,14 @@ pub struct AEvalTime {
 pub fn time_a_eval(rotors: &mut Rotors, blades: usize, a_eval: &str) -> Result<AEvalTime, ApiError> {
     let ae = a_eval_mode(a_eval)?;
     let rotor = rotors.get(blades, EvalMode::Sparse, ae);
+    let s = a_eval_seconds(rotor);
+    Ok(AEvalTime { blades, a_eval: rotor.a_eval().name().into(), seconds: s, seconds_per_block: s / blades as f64 })
+}
+
+/// The median time of one `eval_a` of `rotor`, seconds: 64 evaluations per timed call, at
+/// azimuths spread over the revolution.
+fn a_eval_seconds(rotor: &mut Rotor) -> f64 {
     let mut psi = 0.0;
-    // 64 evaluations per timed call, at azimuths spread over the revolution.
     let t = time_repeated::<()>(|| {
         for _ in 0..64 {
             psi += 0.0981;
@@ -212,8 +218,7 @@ pub fn time_a_eval(rotors: &mut Rotors, blades: usize, a_eval: &str) -> Result<A
         Ok(())
     })
     .unwrap_or_else(|_| unreachable!());
-    let s = t.median_seconds / 64.0;
-    Ok(AEvalTime { blades, a_eval: rotor.a_eval().name().into(), seconds: s, seconds_per_block: s / blades as f64 })
+    t.median_seconds / 64.0
 }
 
 /// Median time of one `f64::sin_cos` (the elementary function A(ψ) calls), seconds.
@@ -473,4 +478,166 @@ pub fn point_breakdown(spec: &SweepSpec) -> Result<PointBreakdown, ApiError> {
         orbit_harmonics: tr.orbit.harmonics,
         orbit_samples: tr.orbit.samples,
     })
+}
+
+// ---- the coupled rotor and the cyclic scheme ---------------------------------------------
+
+/// The coupled benchmark rotor: four blades coupled by dynamic inflow at μ = 0.3 (N = 19).
+pub const COUPLED_PRESET: &str = "inflow-4-blade-mu0.3";
+/// The coupled rotor's schemes; the uncoupled five-blade rotor runs `cyclic` only.
+pub const COUPLED_SCHEMES: [Scheme; 4] = [Scheme::NPass, Scheme::SinglePass, Scheme::Cyclic, Scheme::CyclicNPass];
+/// The two rotors of these rows, by name.
+pub const COUPLED: &str = "coupled-4";
+pub const UNCOUPLED_5: &str = "uncoupled-5";
+
+/// The coupled rotor ([`COUPLED_PRESET`]) and the bench rotor with five blades, trimmed once.
+pub struct CoupledRotors {
+    coupled: Rotor,
+    uncoupled: Rotor,
+}
+
+impl CoupledRotors {
+    pub fn new() -> Result<CoupledRotors, ApiError> {
+        Ok(CoupledRotors { coupled: api::build_rotor(&FtmConfig::preset(COUPLED_PRESET)?)?.0, uncoupled: bench_rotor(5, EvalMode::Sparse)? })
+    }
+    /// The rotor named `name` ([`COUPLED`] or [`UNCOUPLED_5`]) in evaluation mode `eval`.
+    pub fn get(&mut self, name: &str, eval: EvalMode) -> Result<&mut Rotor, ApiError> {
+        let r = match name {
+            COUPLED => &mut self.coupled,
+            UNCOUPLED_5 => &mut self.uncoupled,
+            other => return Err(ApiError::Choice { field: "rotor", value: other.into(), allowed: format!("{COUPLED}, {UNCOUPLED_5}") }),
+        };
+        if r.mode != eval {
+            r.set_mode(eval);
+        }
+        Ok(r)
+    }
+}
+
+/// A case of these rows: a method in a scheme on one of the two rotors, at its calibrated setting.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CoupledCase {
+    pub rotor: String,
+    pub method: String,
+    pub scheme: String,
+    pub setting: Setting,
+    pub figures: u32,
+    /// The calibration stopped at the loosest setting of its search (not the cheapest).
+    pub at_bound: bool,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CoupledPlan {
+    pub figures: u32,
+    pub cases: Vec<CoupledCase>,
+    /// "rotor method scheme: error" for each case that could not be calibrated.
+    pub failures: Vec<String>,
+    pub seconds: f64,
+}
+
+/// Calibrate every method in [`COUPLED_SCHEMES`] on the coupled rotor and in the cyclic
+/// scheme on the uncoupled five-blade rotor (sparse evaluation).
+pub fn coupled_plan(methods: &[Method], figures: u32) -> Result<CoupledPlan, ApiError> {
+    let t0 = now_seconds();
+    let mut rotors = CoupledRotors::new()?;
+    let (mut cases, mut failures) = (Vec::new(), Vec::new());
+    for (name, schemes) in [(COUPLED, &COUPLED_SCHEMES[..]), (UNCOUPLED_5, &[Scheme::Cyclic][..])] {
+        let rotor = rotors.get(name, EvalMode::Sparse)?;
+        let r = reference(rotor)?;
+        for &m in methods {
+            for &s in schemes {
+                match calibrate(rotor, m, s, &r, figures) {
+                    Ok(c) => cases.push(CoupledCase {
+                        rotor: name.into(),
+                        method: m.name().into(),
+                        scheme: s.name().into(),
+                        setting: c.setting,
+                        figures: c.figures,
+                        at_bound: c.at_bound,
+                    }),
+                    Err(e) => failures.push(format!("{name} {} {}: {e}", m.name(), s.name())),
+                }
+            }
+        }
+    }
+    Ok(CoupledPlan { figures, cases, failures, seconds: now_seconds() - t0 })
+}
+
+/// The time of one coupled case in one evaluation mode, with what bounds it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CoupledTime {
+    pub rotor: String,
+    pub method: String,
+    pub scheme: String,
+    pub eval: String,
+    pub setting: Setting,
+    pub at_bound: bool,
+    pub n: usize,
+    pub nonzeros: usize,
+    /// Median time of one FTM, seconds.
+    pub seconds: f64,
+    pub runs: usize,
+    /// Multiply-adds of the A·X products in this evaluation: rhs evaluations × (nonzeros,
+    /// or N² for full) × the columns of each product (N in single pass, 1 in N-pass).
+    pub product_flops: u64,
+    #[serde(flatten)]
+    pub stats: Stats,
+}
+
+/// Time one FTM of a coupled case in evaluation `eval` (`sparse`/`full`).
+pub fn time_coupled_case(rotors: &mut CoupledRotors, case: &CoupledCase, eval: &str) -> Result<CoupledTime, ApiError> {
+    let (m, s, e) = (method(&case.method)?, scheme(&case.scheme)?, eval_mode(eval)?);
+    let rotor = rotors.get(&case.rotor, e)?;
+    let opts = case.setting.options(m);
+    let f = floquet::ftm(rotor, m, s, &opts)?;
+    let t = time_repeated(|| floquet::ftm(rotor, m, s, &opts).map(|_| ()).map_err(ApiError::from))?;
+    let (n, nonzeros) = (rotor.dim(), rotor.nonzeros());
+    let cols = if matches!(s, Scheme::SinglePass | Scheme::Cyclic | Scheme::Block) { n as u64 } else { 1 };
+    let per = if e == EvalMode::Full { (n * n) as u64 } else { nonzeros as u64 };
+    Ok(CoupledTime {
+        rotor: case.rotor.clone(),
+        method: case.method.clone(),
+        scheme: case.scheme.clone(),
+        eval: eval.into(),
+        setting: case.setting,
+        at_bound: case.at_bound,
+        n,
+        nonzeros,
+        seconds: t.median_seconds,
+        runs: t.runs,
+        product_flops: f.stats.rhs_evaluations * per * cols,
+        stats: f.stats,
+    })
+}
+
+/// The time of one A(ψ) evaluation of a coupled-rows rotor (sparse), seconds.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CoupledAEval {
+    pub rotor: String,
+    pub n: usize,
+    pub nonzeros: usize,
+    pub seconds: f64,
+}
+
+pub fn time_coupled_a_eval(rotors: &mut CoupledRotors, name: &str) -> Result<CoupledAEval, ApiError> {
+    let rotor = rotors.get(name, EvalMode::Sparse)?;
+    let seconds = a_eval_seconds(rotor);
+    Ok(CoupledAEval { rotor: name.into(), n: rotor.dim(), nonzeros: rotor.nonzeros(), seconds })
+}
+
+/// The coupled sweep point: trim + FTM + report of the coupled rotor at μ = 0.3 with
+/// `case`'s method, scheme and setting (the middle of a 3-point μ axis, for [`point_breakdown`]).
+pub fn coupled_point_spec(case: &CoupledCase) -> SweepSpec {
+    let mut base = FtmRequest {
+        preset: Some(COUPLED_PRESET.into()),
+        method: Some(case.method.clone()),
+        scheme: Some(case.scheme.clone()),
+        eval: Some("sparse".into()),
+        ..FtmRequest::default()
+    };
+    match case.setting {
+        Setting::Tol(t) => base.tol = Some(t),
+        Setting::Steps(k) => base.steps = Some(k),
+    }
+    SweepSpec { base, axis: Axis { param: "mu".into(), from: 0.25, to: 0.35, points: 3 } }
 }

@@ -289,6 +289,34 @@ pub fn bench_point(spec: JsValue) -> Result<JsValue, JsError> {
     to_js(&crate::bench::point_breakdown(&spec).map_err(|e| JsError::new(&e.to_string()))?)
 }
 
+thread_local! {
+    static COUPLED_ROTORS: std::cell::RefCell<Option<crate::bench::CoupledRotors>> = const { std::cell::RefCell::new(None) };
+}
+
+fn with_coupled_rotors<T>(f: impl FnOnce(&mut crate::bench::CoupledRotors) -> Result<T, ApiError>) -> Result<T, JsError> {
+    COUPLED_ROTORS.with(|cell| {
+        let mut slot = cell.borrow_mut();
+        if slot.is_none() {
+            *slot = Some(crate::bench::CoupledRotors::new().map_err(js_err)?);
+        }
+        f(slot.as_mut().expect("just set")).map_err(js_err)
+    })
+}
+
+/// Time one case of the coupled rows (`{rotor, method, scheme, setting, figures, at_bound}`)
+/// with evaluation `eval` ("sparse"/"full").
+#[wasm_bindgen]
+pub fn bench_coupled_case(case: JsValue, eval: &str) -> Result<JsValue, JsError> {
+    let case: crate::bench::CoupledCase = from_js(case, "case")?;
+    to_js(&with_coupled_rotors(|r| crate::bench::time_coupled_case(r, &case, eval))?)
+}
+
+/// Time one A(ψ) evaluation of a rotor of the coupled rows ("coupled-4" or "uncoupled-5").
+#[wasm_bindgen]
+pub fn bench_coupled_a_eval(rotor: &str) -> Result<JsValue, JsError> {
+    to_js(&with_coupled_rotors(|r| crate::bench::time_coupled_a_eval(r, rotor))?)
+}
+
 // ---- the time response (`crate::response`) -----------------------------------------------
 
 /// The response of the request's rotor to the disturbance `init` (`mode:K`, `flap:B`,

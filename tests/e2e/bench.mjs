@@ -121,6 +121,7 @@ async function main() {
       wasm.sweep_first = await page.evaluate((s) => floquetBench.sweep(s), native.sweep.spec);
       wasm.sweep = await page.evaluate((s) => floquetBench.sweep(s), native.sweep.spec);
     }
+    if (native.coupled) wasm.coupled = await coupledRows(page, native.coupled, wasm.errors);
     wasm.live = [];
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.live.push(await liveLatency(browser, server.url, preset));
     if (problems.length) wasm.errors.push(...problems);
@@ -163,6 +164,87 @@ async function liveLatency(browser, base, preset) {
   await page.close();
   ms.sort((a, b) => a - b);
   return { preset, moves: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)], max_ms: ms[ms.length - 1] };
+}
+
+/** The coupled rows in Chromium: every case sparse and full (second of two timings), the
+ *  A(ψ) times of both rotors and the coupled sweep point. */
+async function coupledRows(page, coupled, errors) {
+  const out = { cases: [], a_eval: [], point: null };
+  for (const c of coupled.plan.cases) {
+    for (const ev of ['sparse', 'full']) {
+      try {
+        await page.evaluate(([cc, e]) => floquetBench.coupledCase(cc, e), [c, ev]);
+        out.cases.push(await page.evaluate(([cc, e]) => floquetBench.coupledCase(cc, e), [c, ev]));
+      } catch (e) {
+        errors.push(`${c.rotor} ${c.method} ${c.scheme} ${ev}: ${e.message}`);
+      }
+    }
+  }
+  for (const r of ['coupled-4', 'uncoupled-5']) {
+    await page.evaluate((rr) => floquetBench.coupledAEval(rr), r);
+    out.a_eval.push(await page.evaluate((rr) => floquetBench.coupledAEval(rr), r));
+  }
+  if (coupled.point_spec) {
+    await page.evaluate((s) => floquetBench.point(s), coupled.point_spec);
+    out.point = await page.evaluate((s) => floquetBench.point(s), coupled.point_spec);
+  }
+  return out;
+}
+
+/** What bounds one coupled cell: A(ψ) evaluations × their time, and the A·X products'
+ *  multiply-adds at the rate the full evaluation implies (its extra multiply-adds over its
+ *  extra time), the rest being the integrator's own vector work on Φ. */
+function coupledBound(sparse, full, aEval) {
+  const a = sparse.a_evaluations * aEval.seconds;
+  const rate = full && full.seconds > sparse.seconds ? (full.product_flops - sparse.product_flops) / (full.seconds - sparse.seconds) : NaN;
+  const prod = sparse.product_flops / rate;
+  const share = (x) => (Number.isFinite(x) ? `${(100 * x / sparse.seconds).toFixed(0)} %` : '–');
+  return `${sparse.steps} steps; A(ψ): ${sparse.a_evaluations} × ${ns(aEval.seconds)} = ${us(a)} (${share(a)}); A·X: ${sparse.product_flops.toExponential(2)} multiply-adds` +
+    (Number.isFinite(rate) ? ` at ${(rate / 1e9).toFixed(2)} G/s (implied by the full run) = ${us(prod)} (${share(prod)})` : '') + `; the rest is the method's own work on the ${sparse.n}² components of Φ`;
+}
+
+function renderCoupled(nat, wa) {
+  const k = (c) => `${c.rotor}|${c.method}|${c.scheme}|${c.eval}`;
+  const N = new Map(nat.cases.map((c) => [k(c), c]));
+  const W = new Map(wa.cases.map((c) => [k(c), c]));
+  const get = (m, rotor, method, scheme, ev = 'sparse') => m.get(k({ rotor, method, scheme, eval: ev }));
+  const aOf = (list, rotor) => list.find((a) => a.rotor === rotor);
+  const best = (rotor, scheme) => wa.cases.filter((c) => c.rotor === rotor && c.scheme === scheme && c.eval === 'sparse' && !c.at_bound).sort((a, b) => a.seconds - b.seconds)[0];
+  const met = (v, t) => (Number.isFinite(v) ? (v <= t ? 'yes' : 'no') : '–');
+  const L = ['## The coupled rotor and the cyclic scheme', ''];
+  const ac = aOf(nat.a_eval, 'coupled-4'), au = aOf(nat.a_eval, 'uncoupled-5');
+  L.push(`Rotors: \`coupled-4\` is \`inflow-4-blade-mu0.3\` (4 blades coupled by dynamic inflow, μ = 0.3, moment and propulsive trim; N = ${ac?.n}, A(ψ) has ${ac?.nonzeros} nonzeros of ${ac ? ac.n * ac.n : '?'}); \`uncoupled-5\` is the bench rotor with 5 blades (N = ${au?.n}, ${au?.nonzeros} nonzeros). Each case calibrated for ${nat.plan.figures} figures (sparse evaluation, \`bench::coupled_plan\`); "full" is the same setting with the dense A(ψ). Targets are Chromium's; the best method is the fastest there among the cases not at the bound of the calibration's search.`, '');
+  L.push('| figure | native | Chromium (wasm) | target | met | what bounds it (Chromium, counts from the run) |');
+  L.push('|---|---|---|---|---|---|');
+  const bc = best('coupled-4', 'cyclic');
+  if (bc) {
+    const [nc, wf, nf] = [get(N, 'coupled-4', bc.method, 'cyclic'), get(W, 'coupled-4', bc.method, 'single-pass'), get(N, 'coupled-4', bc.method, 'single-pass')];
+    const wa4 = aOf(wa.a_eval, 'coupled-4');
+    L.push(`| coupled 4-blade FTM (N = 19), best method with the cyclic scheme: ${bc.method} (${setting(bc.setting)}) | ${us(nc?.seconds)} | ${us(bc.seconds)} | ≤ 40 µs | ${met(bc.seconds, 40e-6)} | ${coupledBound(bc, get(W, 'coupled-4', bc.method, 'cyclic', 'full'), wa4)} |`);
+    if (wf) L.push(`| the same method over the full revolution (single pass) | ${us(nf?.seconds)} | ${us(wf.seconds)} | ≤ 120 µs | ${met(wf.seconds, 120e-6)} | ${coupledBound(wf, get(W, 'coupled-4', bc.method, 'single-pass', 'full'), wa4)} |`);
+    if (wf) L.push(`| cyclic / full revolution time at n = 4 | ${r2(nc?.seconds / nf?.seconds)} | ${r2(bc.seconds / wf.seconds)} | ≤ 0.35 | ${met(bc.seconds / wf.seconds, 0.35)} | A(ψ) evaluations ${bc.a_evaluations} / ${wf.a_evaluations} = ${r2(bc.a_evaluations / wf.a_evaluations)}, multiply-adds ${r2(bc.product_flops / wf.product_flops)}, steps ${bc.steps} / ${wf.steps}: one passage is a quarter of the revolution, but the step control's start and the power (S⁻¹Φ(T))⁴ (dense N³ products) are paid once |`);
+  }
+  const bu = best('uncoupled-5', 'cyclic');
+  if (bu) {
+    L.push(`| uncoupled 5-blade FTM, cyclic scheme: ${bu.method} (${setting(bu.setting)}) | ${us(get(N, 'uncoupled-5', bu.method, 'cyclic')?.seconds)} | ${us(bu.seconds)} | ≤ 30 µs (block scheme over the revolution: 57 µs) | ${met(bu.seconds, 30e-6)} | ${coupledBound(bu, get(W, 'uncoupled-5', bu.method, 'cyclic', 'full'), aOf(wa.a_eval, 'uncoupled-5'))} |`);
+  }
+  if (nat.point && wa.point) {
+    const sp = nat.point_spec.base;
+    L.push(`| coupled sweep point: trim + FTM + report (${sp.method} ${sp.scheme}, ${sp.tol != null ? `tol ${sp.tol.toExponential(2)}` : `${sp.steps} steps`}, μ = 0.3; the fastest cyclic case natively) | ${us(nat.point.total_seconds)} | ${us(wa.point.total_seconds)} | ≤ 3 ms | ${met(wa.point.total_seconds, 3e-3)} | trim ${us(wa.point.trim_seconds)} (${(100 * wa.point.trim_seconds / wa.point.total_seconds).toFixed(0)} %: ${nat.point_trim_iterations ?? '?'} Newton iterations of the moment and propulsive trim, ${wa.point.shooting_iterations} shooting iteration(s), the orbit's ${wa.point.orbit_harmonics} harmonics from ${wa.point.orbit_samples} samples), FTM ${us(wa.point.ftm_seconds)}, the rest (spectrum, modes, multiblade names, checks) ${us(wa.point.other_seconds)} |`);
+  }
+  L.push('');
+  L.push('| rotor | one A(ψ) native | wasm |', '|---|---|---|');
+  for (const a of nat.a_eval) L.push(`| ${a.rotor} (N = ${a.n}, ${a.nonzeros} nonzeros) | ${ns(a.seconds)} | ${ns(aOf(wa.a_eval, a.rotor)?.seconds)} |`);
+  L.push('');
+  L.push('| rotor | method | scheme | setting | steps | A(ψ) evals | A·X multiply-adds sparse | sparse native | full native | sparse wasm | full wasm | wasm/native (sparse) |');
+  L.push('|---|---|---|---|---|---|---|---|---|---|---|---|');
+  for (const c of nat.plan.cases) {
+    const s = get(N, c.rotor, c.method, c.scheme), w = get(W, c.rotor, c.method, c.scheme);
+    L.push(`| ${c.rotor} | ${c.method} | ${c.scheme} | ${setting(c.setting)}${c.at_bound ? ' (at bound)' : ''} | ${s?.steps ?? '–'} | ${s?.a_evaluations ?? '–'} | ${s ? s.product_flops.toExponential(2) : '–'} | ${us(s?.seconds)} | ${us(get(N, c.rotor, c.method, c.scheme, 'full')?.seconds)} | ${us(w?.seconds)} | ${us(get(W, c.rotor, c.method, c.scheme, 'full')?.seconds)} | ${r2(w?.seconds / s?.seconds)} |`);
+  }
+  for (const f of nat.plan.failures) L.push(`| not calibrated: ${f} | | | | | | | | | | | |`);
+  L.push('');
+  return L;
 }
 
 function render(native, wasm, { load0, load1 }) {
@@ -288,6 +370,8 @@ function render(native, wasm, { load0, load1 }) {
   }
   L.push('* wasm/native: Chromium runs the same code 1.1-1.4× slower in most cells (median above); one `sin_cos` is 1.7× slower in wasm (libm compiled to wasm against glibc\'s), which weighs on the dual-number path (4 calls per blade) more than on the series (1 per evaluation).');
   L.push('* Fourier vs dual A(ψ): the series costs 8·(H+1) multiply-add pairs per blade and one shared table; at one blade the table\'s recurrence (a serial chain of H steps) dominates, hence the lower implied rate there.', '');
+
+  if (native.coupled && wasm.coupled) L.push(...renderCoupled(native.coupled, wasm.coupled));
 
   // ---- all cases ----
   L.push('## Every method × scheme × evaluation × blades', '');

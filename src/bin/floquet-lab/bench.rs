@@ -20,6 +20,9 @@ operation counts, and sweep throughput; one JSON object on stdout
   --sweep-points K     points of the sweep (default 1000; 0 skips it)
   --plan-only          print only the calibrated plan (the input of --plan)
   --threads T          sweep threads (default: one per core)
+  --no-coupled         skip the rows of the coupled 4-blade rotor (N = 19, every method in
+                       N-pass, single pass, cyclic and cyclic N-pass), the uncoupled 5-blade
+                       rotor in the cyclic scheme and the coupled sweep point
 ";
 
 #[derive(Serialize)]
@@ -32,6 +35,55 @@ struct Output {
     tally_matches_dual: bool,
     sweep: Option<SweepOut>,
     point: Option<bench::PointBreakdown>,
+    coupled: Option<CoupledOut>,
+}
+
+/// The coupled rows: their plan, the FTM times (sparse and full), A(ψ) times and the
+/// coupled sweep point with the method and setting whose cyclic run is fastest natively.
+#[derive(Serialize)]
+struct CoupledOut {
+    plan: bench::CoupledPlan,
+    cases: Vec<bench::CoupledTime>,
+    a_eval: Vec<bench::CoupledAEval>,
+    point_spec: Option<bench::SweepSpec>,
+    point: Option<bench::PointBreakdown>,
+    /// Newton iterations of the point's moment and propulsive trim (each one shooting and
+    /// one loads evaluation over the orbit).
+    point_trim_iterations: Option<usize>,
+}
+
+fn coupled_bench(methods: &[Method], figures: u32) -> Result<CoupledOut, Failure> {
+    eprintln!("bench: calibrating the coupled rows ({} methods)", methods.len());
+    let plan = bench::coupled_plan(methods, figures).map_err(fail)?;
+    let mut rotors = bench::CoupledRotors::new().map_err(fail)?;
+    let mut cases = Vec::new();
+    for c in &plan.cases {
+        for eval in ["sparse", "full"] {
+            match bench::time_coupled_case(&mut rotors, c, eval) {
+                Ok(t) => cases.push(t),
+                Err(e) => eprintln!("bench: {} {} {} {eval}: {e}", c.rotor, c.method, c.scheme),
+            }
+        }
+    }
+    let a_eval = [bench::COUPLED, bench::UNCOUPLED_5].iter().map(|r| bench::time_coupled_a_eval(&mut rotors, r)).collect::<Result<Vec<_>, _>>().map_err(fail)?;
+    // The sweep point runs the fastest coupled cyclic case (not at the bound of its search).
+    let best = cases
+        .iter()
+        .filter(|t| t.rotor == bench::COUPLED && t.scheme == "cyclic" && t.eval == "sparse" && !t.at_bound)
+        .min_by(|a, b| a.seconds.total_cmp(&b.seconds))
+        .and_then(|t| plan.cases.iter().find(|c| c.rotor == t.rotor && c.method == t.method && c.scheme == t.scheme));
+    let point_spec = best.map(bench::coupled_point_spec);
+    let point = point_spec.as_ref().map(|s| bench::point_breakdown(s).map_err(fail)).transpose()?;
+    let point_trim_iterations = match &point_spec {
+        Some(s) => {
+            let mut req = s.base.clone();
+            req.params.insert(s.axis.param.clone(), s.axis.value(s.axis.points / 2));
+            let cfg = floquet_lab::api::FtmConfig::from_request(&req).map_err(fail)?;
+            Some(floquet_lab::api::run_ftm(&cfg).map_err(fail)?.trim.iterations)
+        }
+        None => None,
+    };
+    Ok(CoupledOut { plan, cases, a_eval, point_spec, point, point_trim_iterations })
 }
 
 #[derive(Serialize)]
@@ -57,6 +109,7 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     let mut figures = bench::FIGURES;
     let mut sweep_points = 1000usize;
     let mut threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let mut with_coupled = true;
     while let Some(arg) = next_tok(parser)? {
         let Tok::Long(name) = arg else { return Err(unknown(arg)) };
         match name.as_str() {
@@ -84,6 +137,7 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
             "figures" => figures = number(parser, "figures")?,
             "sweep-points" => sweep_points = number(parser, "sweep-points")?,
             "threads" => threads = number::<usize>(parser, "threads")?.max(1),
+            "no-coupled" => with_coupled = false,
             _ => return Err(unknown(Tok::Long(name))),
         }
     }
@@ -143,7 +197,8 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     } else {
         (None, None)
     };
-    let out = Output { plan, cases, a_eval, sin_cos_seconds, op_counts, tally_matches_dual: bench::tally_matches_dual(), sweep, point };
+    let coupled = if with_coupled { Some(coupled_bench(&methods, figures)?) } else { None };
+    let out = Output { plan, cases, a_eval, sin_cos_seconds, op_counts, tally_matches_dual: bench::tally_matches_dual(), sweep, point, coupled };
     println!("{}", serde_json::to_string(&out).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
     Ok(())
 }
