@@ -292,7 +292,7 @@ function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null, unc
   const uncoupledText = uncoupled ? `; the dashed line is the boundary of the uncoupled rotor (inflow none), ${uncoupled.z.flat().filter((d) => d > 0).length} of its points unstable${uncoupled.z.flat().some((d) => d > 0) && uncoupled.z.flat().some((d) => d <= 0) ? '' : ' (no boundary inside the map)'}` : '';
   // The map's numbers are the points table below it.
   describeFigure(figure, `Stability map of ${xs.length} × ${ys.length} points over ${spec.xLabel} (${fmt(xs[0])} to ${fmt(xs[xs.length - 1])}) and ${spec.yLabel} ` +
-    `(${fmt(ys[0])} to ${fmt(ys[ys.length - 1])}), each cell coloured by max Re η, blue stable, red unstable (${unstableCount} unstable); the points are listed in the table below.`, { tableId: 'map-table' });
+    `(${fmt(ys[0])} to ${fmt(ys[ys.length - 1])}), each cell coloured by max Re η, blue stable, red unstable (${unstableCount} unstable)${uncoupled ? '; the dashed orange line is the boundary of the uncoupled rotor (inflow none) over the same grid' : ''}; the points are listed in the table below.`, { tableId: 'map-table' });
   out.replaceChildren(
     el('p', { class: 'boundary', id: 'map-summary', text: `${unstableCount} of ${results.length} points unstable; the black line is the boundary max Re η = 0 (linear between grid points)${failed ? `; ${failed} failed (grey)` : ''}${uncoupledText}.` }),
     figure,
@@ -365,6 +365,8 @@ async function runMap(ctx, view) {
   const dof = grid(results, (v) => (v ? v.dof : ''));
   let uncoupled = null;
   if (besideUncoupled(s, cat)) {
+    // The coupled map as soon as it is done; the uncoupled boundary is drawn over it after.
+    withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label }));
     // The same grid, row by row, with inflow = none: its boundary is drawn over the map.
     run2.disabled = true;
     st2.textContent = `Computing the ${tasks.length} points of the uncoupled rotor…`;
