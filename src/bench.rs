@@ -617,12 +617,28 @@ pub struct CoupledAEval {
     pub n: usize,
     pub nonzeros: usize,
     pub seconds: f64,
+    /// Harmonics of the blade rows' series (H_A) and of the inflow border's (H_B, 27
+    /// entries per blade: B, C and D of docs/inflow.md), when there are series.
+    pub blade_harmonics: Option<usize>,
+    pub border_harmonics: Option<usize>,
+    /// Flops of one evaluation from the series: per blade 8 entries × 4 × (H_A + 1), and
+    /// with the border 27 × 4 × (H_B + 1) plus its own cos/sin recurrence 6 × (H_B + 1);
+    /// once the blade rows' recurrence 6 × (H_A + 1).
+    pub flops: Option<u64>,
+    /// `sin_cos` calls of one evaluation (one for the blade rows, one per blade's border).
+    pub sin_cos: u64,
 }
 
 pub fn time_coupled_a_eval(rotors: &mut CoupledRotors, name: &str) -> Result<CoupledAEval, ApiError> {
     let rotor = rotors.get(name, EvalMode::Sparse)?;
     let seconds = a_eval_seconds(rotor);
-    Ok(CoupledAEval { rotor: name.into(), n: rotor.dim(), nonzeros: rotor.nonzeros(), seconds })
+    let ha = rotor.a_series().map(|s| s.harmonics);
+    let hb = rotor.coupling().and_then(|c| c.series()).map(|s| s.harmonics);
+    let n = rotor.blades as u64;
+    let border = |h: usize| n * (27 * 4 + 6) * (h as u64 + 1);
+    let flops = ha.map(|h| n * 8 * 4 * (h as u64 + 1) + 6 * (h as u64 + 1) + hb.map_or(0, border));
+    let sin_cos = 1 + if hb.is_some() { n } else { 0 };
+    Ok(CoupledAEval { rotor: name.into(), n: rotor.dim(), nonzeros: rotor.nonzeros(), seconds, blade_harmonics: ha, border_harmonics: hb, flops, sin_cos })
 }
 
 /// The coupled sweep point: trim + FTM + report of the coupled rotor at μ = 0.3 with

@@ -233,8 +233,9 @@ function renderCoupled(nat, wa) {
     L.push(`| coupled sweep point: trim + FTM + report (${sp.method} ${sp.scheme}, ${sp.tol != null ? `tol ${sp.tol.toExponential(2)}` : `${sp.steps} steps`}, μ = 0.3; the fastest cyclic case natively) | ${us(nat.point.total_seconds)} | ${us(wa.point.total_seconds)} | ≤ 3 ms | ${met(wa.point.total_seconds, 3e-3)} | trim ${us(wa.point.trim_seconds)} (${(100 * wa.point.trim_seconds / wa.point.total_seconds).toFixed(0)} %: ${nat.point_trim_iterations ?? '?'} Newton iterations of the moment and propulsive trim, ${wa.point.shooting_iterations} shooting iteration(s), the orbit's ${wa.point.orbit_harmonics} harmonics from ${wa.point.orbit_samples} samples), FTM ${us(wa.point.ftm_seconds)}, the rest (spectrum, modes, multiblade names, checks) ${us(wa.point.other_seconds)} |`);
   }
   L.push('');
-  L.push('| rotor | one A(ψ) native | wasm |', '|---|---|---|');
-  for (const a of nat.a_eval) L.push(`| ${a.rotor} (N = ${a.n}, ${a.nonzeros} nonzeros) | ${ns(a.seconds)} | ${ns(aOf(wa.a_eval, a.rotor)?.seconds)} |`);
+  L.push('One A(ψ) from its series (`bench::time_coupled_a_eval`): per blade 8 entries of the blade rows × (H_A + 1) harmonics and, coupled, the inflow border\'s 27 entries (B, C, D) × (H_B + 1) with their own cos/sin recurrence, each a multiply-add pair; the A(ψ) time of the bounds above is this one.', '');
+  L.push('| rotor | H_A / H_B | flops | sin_cos | one A(ψ) native | wasm |', '|---|---|---|---|---|---|');
+  for (const a of nat.a_eval) L.push(`| ${a.rotor} (N = ${a.n}, ${a.nonzeros} nonzeros) | ${a.blade_harmonics ?? '–'} / ${a.border_harmonics ?? '–'} | ${a.flops ?? '–'} | ${a.sin_cos} | ${ns(a.seconds)} | ${ns(aOf(wa.a_eval, a.rotor)?.seconds)} |`);
   L.push('');
   L.push('| rotor | method | scheme | setting | steps | A(ψ) evals | A·X multiply-adds sparse | sparse native | full native | sparse wasm | full wasm | wasm/native (sparse) |');
   L.push('|---|---|---|---|---|---|---|---|---|---|---|---|');
