@@ -191,6 +191,16 @@ pub fn blade_study(request: JsValue, method: String, blades: Vec<u32>, figures: 
     to_js(&tables::blade_study(&cfg, m, &blades, figures).map_err(js_err)?)
 }
 
+/// Beyond the paper (`study::coupled`): `methods` calibrated to `figures` in N-pass, single
+/// pass, cyclic and cyclic N-pass on the request's rotor coupled by inflow, each timed with
+/// the sparse and the full evaluation, with the nonzeros of A(ψ) counted.
+#[wasm_bindgen]
+pub fn coupled_study(request: JsValue, methods: JsValue, figures: u32) -> Result<JsValue, JsError> {
+    check_figures(figures)?;
+    let cfg = study_config(request)?;
+    to_js(&study::coupled::coupled_study(&cfg, &methods_of(methods)?, figures).map_err(js_err)?)
+}
+
 /// Work-precision series of `methods` in the request's scheme: `{reference, series}`.
 #[wasm_bindgen]
 pub fn work_precision(request: JsValue, methods: JsValue) -> Result<JsValue, JsError> {
@@ -281,6 +291,34 @@ pub fn bench_sweep_chunk(spec: JsValue, start: usize, end: usize) -> Result<JsVa
 pub fn bench_point(spec: JsValue) -> Result<JsValue, JsError> {
     let spec: crate::bench::SweepSpec = from_js(spec, "sweep spec")?;
     to_js(&crate::bench::point_breakdown(&spec).map_err(|e| JsError::new(&e.to_string()))?)
+}
+
+thread_local! {
+    static COUPLED_ROTORS: std::cell::RefCell<Option<crate::bench::CoupledRotors>> = const { std::cell::RefCell::new(None) };
+}
+
+fn with_coupled_rotors<T>(f: impl FnOnce(&mut crate::bench::CoupledRotors) -> Result<T, ApiError>) -> Result<T, JsError> {
+    COUPLED_ROTORS.with(|cell| {
+        let mut slot = cell.borrow_mut();
+        if slot.is_none() {
+            *slot = Some(crate::bench::CoupledRotors::new().map_err(js_err)?);
+        }
+        f(slot.as_mut().expect("just set")).map_err(js_err)
+    })
+}
+
+/// Time one case of the coupled rows (`{rotor, method, scheme, setting, figures, at_bound}`)
+/// with evaluation `eval` ("sparse"/"full").
+#[wasm_bindgen]
+pub fn bench_coupled_case(case: JsValue, eval: &str) -> Result<JsValue, JsError> {
+    let case: crate::bench::CoupledCase = from_js(case, "case")?;
+    to_js(&with_coupled_rotors(|r| crate::bench::time_coupled_case(r, &case, eval))?)
+}
+
+/// Time one A(ψ) evaluation of a rotor of the coupled rows ("coupled-4" or "uncoupled-5").
+#[wasm_bindgen]
+pub fn bench_coupled_a_eval(rotor: &str) -> Result<JsValue, JsError> {
+    to_js(&with_coupled_rotors(|r| crate::bench::time_coupled_a_eval(r, rotor))?)
 }
 
 // ---- the time response (`crate::response`) -----------------------------------------------

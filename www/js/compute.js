@@ -3,8 +3,8 @@ import { track } from './progress.js';
 import { markComputed } from './state.js';
 
 /** Run tasks [{kind, payload}] as one tracked job; resolves to {cancelled, results, elapsed}. */
-export async function runTasks(pool, label, tasks) {
-  const job = pool.submit(tasks, label);
+export async function runTasks(pool, label, tasks, opts = {}) {
+  const job = pool.submit(tasks, label, opts);
   const out = await track(job);
   return { ...out, elapsed: job.elapsed, job };
 }
