@@ -353,6 +353,44 @@ function coarseDamping(nx, ny, have, damp) {
   }));
 }
 
+/**
+ * While `job` (the map tasks of `chunks`) runs, draw(z) its picture so far at most every
+ * 400 ms (one image and a contour each, never one element per cell); returns stop().
+ */
+function partialPictures(job, chunks, nx, ny, draw) {
+  // The points answered so far, gathered from each task once.
+  const have = new Uint8Array(nx * ny);
+  const damp = new Float64Array(nx * ny);
+  const gathered = new Uint8Array(chunks.length);
+  let pending = null;
+  const picture = () => {
+    pending = null;
+    if (job.finished) return;
+    chunks.forEach((ks, t) => {
+      const r = job.results[t];
+      if (!r || gathered[t]) return;
+      gathered[t] = 1;
+      ks.forEach((k, i) => { have[k] = 1; damp[k] = r.ok && r.value.error[i] === null ? r.value.damping[i] : NaN; });
+    });
+    draw(coarseDamping(nx, ny, have, damp));
+  };
+  job.onProgress(() => { if (!pending) pending = setTimeout(picture, 400); });
+  return () => clearTimeout(pending);
+}
+
+/** The same grid with inflow = none (`req`), row by row: {results, elapsed} in row-major
+ * order, or null when cancelled. */
+async function uncoupledMap(pool, { run2, st2 }, req, s, xs, ys) {
+  run2.disabled = true;
+  st2.textContent = `Computing the ${xs.length * ys.length} points of the uncoupled rotor…`;
+  const rowMajor = ys.flatMap((_, j) => xs.map((_, i) => j * xs.length + i));
+  const m = marginTasks(req, s, xs, ys, rowMajor);
+  const u = await runTasks(pool, `Map of ${s.mx} × ${s.my}, ${UNCOUPLED}`, m.tasks, m.opts);
+  run2.disabled = false;
+  if (u.cancelled) { st2.textContent = 'Cancelled.'; return null; }
+  return { results: rowMajor.map((k) => pointOf(u.results[Math.floor(k / MAP_CHUNK)], k % MAP_CHUNK)), elapsed: u.elapsed };
+}
+
 async function runMap(ctx, view) {
   const { store, cat, pool } = ctx;
   const { run2, st2 } = view;
@@ -375,30 +413,10 @@ async function runMap(ctx, view) {
   order.forEach((k, t) => { slot[k] = t; });
   const job = pool.submit(tasks, `Map of ${s.mx} × ${s.my}`, opts);
   const at = (k) => pointOf(job.results[Math.floor(slot[k] / MAP_CHUNK)], slot[k] % MAP_CHUNK);
-  // The points answered so far, gathered from each task once.
-  const have = new Uint8Array(order.length);
-  const damp = new Float64Array(order.length);
-  const gathered = new Uint8Array(tasks.length);
-  const gather = () => {
-    chunks.forEach((ks, t) => {
-      const r = job.results[t];
-      if (!r || gathered[t]) return;
-      gathered[t] = 1;
-      ks.forEach((k, i) => { have[k] = 1; damp[k] = r.ok && r.value.error[i] === null ? r.value.damping[i] : NaN; });
-    });
-  };
-  let pending = null;
-  const picture = () => {
-    pending = null;
-    if (job.finished) return;
-    gather();
-    const z = coarseDamping(xs.length, ys.length, have, damp);
-    withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, results: null, label: view.label, partial: job.unitsDone }));
-  };
-  // A picture at most every 400 ms: each is one image and a contour, never one element per cell.
-  job.onProgress(() => { if (!pending) pending = setTimeout(picture, 400); });
+  const stop = partialPictures(job, chunks, xs.length, ys.length,
+    (z) => withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, results: null, label: view.label, partial: job.unitsDone })));
   const { cancelled } = await track(job);
-  clearTimeout(pending);
+  stop();
   run2.disabled = false;
   if (cancelled) { st2.textContent = 'Cancelled.'; return false; }
   const results = ys.flatMap((_, j) => xs.map((_, i) => at(j * xs.length + i)));
@@ -409,16 +427,9 @@ async function runMap(ctx, view) {
   if (besideUncoupled(s, cat)) {
     // The coupled map as soon as it is done; the uncoupled boundary is drawn over it after.
     withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label }));
-    // The same grid, row by row, with inflow = none: its boundary is drawn over the map.
-    run2.disabled = true;
-    st2.textContent = `Computing the ${order.length} points of the uncoupled rotor…`;
-    const rowMajor = ys.flatMap((_, j) => xs.map((_, i) => j * xs.length + i));
-    const m2 = marginTasks({ ...req, inflow: 'none' }, s, xs, ys, rowMajor);
-    const u = await runTasks(pool, `Map of ${s.mx} × ${s.my}, ${UNCOUPLED}`, m2.tasks, m2.opts);
-    run2.disabled = false;
-    if (u.cancelled) { st2.textContent = 'Cancelled.'; return false; }
-    const ur = rowMajor.map((k) => pointOf(u.results[Math.floor(k / MAP_CHUNK)], k % MAP_CHUNK));
-    uncoupled = { results: ur, z: grid(ur, (v) => (v ? v.damping : NaN)), elapsed: u.elapsed };
+    uncoupled = await uncoupledMap(pool, view, { ...req, inflow: 'none' }, s, xs, ys);
+    if (!uncoupled) return false;
+    uncoupled.z = grid(uncoupled.results, (v) => (v ? v.damping : NaN));
   }
   withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label, uncoupled }));
   st2.textContent = `${order.length} points in ${fmt(job.elapsed + (uncoupled?.elapsed ?? 0), 3)} s on ${pool.size} workers${uncoupled ? `, and as many of the uncoupled rotor` : ''}.`;
