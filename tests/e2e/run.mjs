@@ -1537,12 +1537,13 @@ const tests = {
     await page.waitForFunction(() => document.getElementById('view-result').dataset.liveDrawn === '2', null, { timeout: 120_000 });
     await page.waitForTimeout(500);
     check(await page.evaluate(() => document.getElementById('view-result').dataset.liveDrawn) === '2', 'more than two computations for seven moves');
+    // The JSON and the tables below the live blocks follow when the page is idle.
+    await page.waitForFunction(() => document.getElementById('result-body').dataset.complete === 'true' && document.getElementById('response-out').dataset.complete === 'true', null, { timeout: 60_000 });
     const rep = await pageReport(page);
     const cli = cliReport(['--preset', 'paper-5-blade', '--mu', '0.4']);
     check(rep.config.params.mu === 0.4 && page.url().includes('p.mu=0.4'), `the result is not for the last value: μ = ${rep.config.params.mu}, ${page.url()}`);
     compareExponents(rep.exponents, cli.exponents, 1e-9, 'live μ = 0.4');
-    // The tables below the live blocks follow when the page is idle: for the last value too.
-    await page.waitForFunction(() => document.getElementById('result-body').dataset.complete === 'true', null, { timeout: 60_000 });
+    // The tables below the live blocks are for the last value too.
     const shownRe = await page.locator('#exponents tbody tr').evaluateAll((trs) => trs.map((tr) => Number(tr.cells[1].textContent)));
     check(shownRe.length === cli.exponents.length && shownRe.every((v, i) => Math.abs(v - cli.exponents[i].re) <= 1e-5 * Math.abs(cli.exponents[i].re) + 1e-12),
       `the exponents table after the drag is not the CLI's at μ = 0.4: ${shownRe.slice(0, 3)} against ${cli.exponents.slice(0, 3).map((z) => z.re)}`);
@@ -1561,7 +1562,7 @@ const tests = {
     await page.waitForFunction(() => document.getElementById('view-result').dataset.liveDrawn === '4', null, { timeout: 120_000 });
     // The blades slider too: three blades, N = 12.
     await page.evaluate(() => { const s = document.getElementById('live-blades'); s.value = 3; s.dispatchEvent(new Event('input', { bubbles: true })); s.dispatchEvent(new Event('change', { bubbles: true })); });
-    await page.waitForFunction(() => document.getElementById('view-result').dataset.liveDrawn === '5', null, { timeout: 120_000 });
+    await page.waitForFunction(() => document.getElementById('view-result').dataset.liveDrawn === '5' && document.getElementById('result-body').dataset.complete === 'true', null, { timeout: 120_000 });
     check((await pageReport(page)).n === 12, 'the blades slider did not give N = 12');
     await shot(page, 'live-1366');
     await page.setViewportSize({ width: 390, height: 844 });

@@ -103,17 +103,25 @@ function summary(r) {
     (r.init.startsWith('mode') ? '' : ' A start that is not a mode excites several modes; each decays or grows at its own rate (the modes table), and the least damped one is what remains.');
 }
 
-function render(ui, r) {
+/** Draw response `r`; `live` (a slider's redraw): its JSON when the page is next idle. */
+function render(ui, r, live = false) {
   const plain = { ...r, states: Array.from(r.states), revolutions: Array.from(r.revolutions) };
   const spec = responseSpec(r);
   // Another response of the same rotor and start (a live redraw): the chart and the
   // animation are redrawn in place.
+  if (ui.idle) cancelIdleCallback(ui.idle);
+  ui.idle = 0;
   if (ui.chart && ui.rotor && ui.chart.update(spec)) {
     ui.out.querySelector('#response-summary').textContent = summary(r);
     ui.rotor.update(r);
-    ui.out.querySelector('#response-json').textContent = JSON.stringify(plain);
+    const json = () => { ui.out.querySelector('#response-json').textContent = JSON.stringify(plain); ui.out.dataset.complete = 'true'; };
+    if (!live) { json(); return; }
+    // The JSON (a hundred thousand characters) when the page is next idle.
+    ui.out.dataset.complete = 'false';
+    ui.idle = requestIdleCallback(() => { ui.idle = 0; json(); }, { timeout: 1000 });
     return;
   }
+  ui.out.dataset.complete = 'true';
   if (ui.chart) ui.chart.destroy();
   ui.rotor?.destroy();
   fill(ui.out, el('p', { id: 'response-summary', text: summary(r) }));
@@ -127,6 +135,8 @@ function render(ui, r) {
 }
 
 function showFailure(ui, text) {
+  if (ui.idle) cancelIdleCallback(ui.idle);
+  ui.idle = 0;
   if (ui.chart) ui.chart.destroy();
   ui.rotor?.destroy();
   ui.rotor = null;
@@ -199,8 +209,9 @@ export function mountResponse(section, ctx) {
       const s = store.state;
       return s.ri === 'vec' && s.rv.length === 0 ? null : { request, revs: s.rk, init: initText(s) };
     },
-    /** Show the response `value` (or its `error`) of `task`, computed for the report of opts. */
-    show(opts, task, value, error) {
+    /** Show the response `value` (or its `error`) of `task`, computed for the report of
+     * opts; `live`: a slider's redraw. */
+    show(opts, task, value, error, live = false) {
       shown = { request: opts.request, prov: opts.prov, n: opts.n };
       store.seal();
       if (run.job) run.job.cancel();
@@ -209,7 +220,7 @@ export function mountResponse(section, ctx) {
       ui.error.hidden = true;
       if (!value) { showFailure(ui, `Time response: ${error}`); return; }
       ui.shown = value;
-      withProvenance(shown.prov, () => render(ui, value));
+      withProvenance(shown.prov, () => render(ui, value, live));
       ui.status.textContent = doneText(value);
     },
     /** opts: {request, prov, n} of the report the Result view shows; force: compute again. */

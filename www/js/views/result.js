@@ -181,7 +181,7 @@ function configSummary(report) {
 /**
  * The report's blocks. `live` are those a slider drag redraws at once: the verdict, the
  * modes and the multipliers, on screen beside the sliders; the others (shapes, tables,
- * FTM) are a few thousand elements below them, redrawn when the page is next idle.
+ * FTM, the JSON) are a few thousand elements below them, redrawn when the page is next idle.
  */
 function reportParts(report, wall, calibration) {
   const v = report.verdict;
@@ -193,10 +193,10 @@ function reportParts(report, wall, calibration) {
       note: () => (report.note ? el('p', { class: 'note', text: report.note }) : el('p', { hidden: true })),
       modes: () => modesTable(report),
       plane: () => multiplierPlane(report),
-      raw: () => el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
-        el('pre', { id: 'raw-json', tabindex: '0', 'aria-label': 'The report as JSON', text: JSON.stringify(plainReport(report), null, 2) })),
     },
     idle: {
+      raw: () => el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
+        el('pre', { id: 'raw-json', tabindex: '0', 'aria-label': 'The report as JSON', text: JSON.stringify(plainReport(report), null, 2) })),
       shapes: () => modeShapes(report) ?? el('div', { hidden: true }),
       exponents: () => exponentsTable(report),
       checks: () => checksTable(report),
@@ -341,7 +341,7 @@ async function compute(ctx, ui, run, force, live = false) {
   withProvenance(prov, () => (live ? renderLive(ui, report, wall, note, prov) : renderReport(ui, report, wall, note)));
   if (!live) ui.body.dataset.complete = 'true';
   ui.status.textContent = `Done in ${duration(wall)} (page round trip).`;
-  if (task) ui.response.view.show({ ...shown, n: report.n }, task, r.value.response, r.value.response_error);
+  if (task) ui.response.view.show({ ...shown, n: report.n }, task, r.value.response, r.value.response_error, live);
   await response;
 }
 
