@@ -226,7 +226,7 @@ function renderCoupled(nat, wa) {
   }
   const bu = best('uncoupled-5', 'cyclic');
   if (bu) {
-    L.push(`| uncoupled 5-blade FTM, cyclic scheme: ${bu.method} (${setting(bu.setting)}) | ${us(get(N, 'uncoupled-5', bu.method, 'cyclic')?.seconds)} | ${us(bu.seconds)} | ≤ 30 µs (block scheme over the revolution: 57 µs) | ${met(bu.seconds, 30e-6)} | ${coupledBound(bu, get(W, 'uncoupled-5', bu.method, 'cyclic', 'full'), aOf(wa.a_eval, 'uncoupled-5'))} |`);
+    L.push(`| uncoupled 5-blade FTM, cyclic scheme: ${bu.method} (${setting(bu.setting)}) | ${us(get(N, 'uncoupled-5', bu.method, 'cyclic')?.seconds)} | ${us(bu.seconds)} | ≤ 30 µs (block scheme over the revolution: 57 µs) | ${met(bu.seconds, 30e-6)} | ${coupledBound(bu, get(W, 'uncoupled-5', bu.method, 'cyclic', 'full'), aOf(wa.a_eval, 'uncoupled-5'))}: the cyclic scheme carries all ${bu.n}² = ${bu.n * bu.n} components of Φ, where the block scheme carries the blades' ${bu.n / 4} blocks of 16 (${4 * bu.n}) |`);
   }
   if (nat.point && wa.point) {
     const sp = nat.point_spec.base;
