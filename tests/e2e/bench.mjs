@@ -195,9 +195,12 @@ async function computeLatency(browser, base, preset) {
     });
     if (i >= 3) ms.push(t);
   }
+  // What the page builds for it: the elements of the report and of the response.
+  const elements = await page.evaluate(() => document.querySelectorAll('#result-body *').length);
+  const worker = Number(/Done in ([\d.]+) ms/.exec(await page.locator('#result-status').textContent())?.[1] ?? NaN);
   await page.close();
   ms.sort((a, b) => a - b);
-  return { preset, clicks: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)] };
+  return { preset, clicks: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)], elements, last_round_trip_ms: worker };
 }
 
 /**
@@ -432,9 +435,10 @@ function render(native, wasm, { load0, load1 }) {
   if (wasm.compute?.length) {
     L.push('## One Compute in the page', '');
     L.push('From a click on Recompute in the Result view to the whole report and its time response (5 revolutions) painted (the page\'s default method, DOPRI5 at tol 1e-8, from a cold trim); 20 clicks after 3 of warm-up. Target: 30 ms.', '');
-    L.push('| preset | median | 90th percentile | target met (median) |');
-    L.push('|---|---|---|---|');
-    for (const c of wasm.compute) L.push(`| ${c.preset} | ${c.median_ms.toFixed(1)} ms | ${c.p90_ms.toFixed(1)} ms | ${c.median_ms <= 30 ? 'yes' : 'no'} |`);
+    L.push('| preset | median | 90th percentile | target met (median) | worker round trip (the last click) | elements drawn |');
+    L.push('|---|---|---|---|---|---|');
+    for (const c of wasm.compute) L.push(`| ${c.preset} | ${c.median_ms.toFixed(1)} ms | ${c.p90_ms.toFixed(1)} ms | ${c.median_ms <= 30 ? 'yes' : 'no'} | ${Number.isFinite(c.last_round_trip_ms) ? `${c.last_round_trip_ms.toFixed(1)} ms` : '—'} | ${c.elements} |`);
+    L.push('', 'What bounds it: the worker\'s round trip (trim, FTM, report and response) is the smaller part; the rest is the page building the report (the mode shapes draw a phasor figure for each of the N modes, the FTM table N² cells) and the browser\'s style, layout and paint of it, which grow with the elements drawn.');
     L.push('');
   }
   const maps = [wasm.map, wasm.map_coupled].filter(Boolean);
