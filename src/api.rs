@@ -8,11 +8,12 @@
 use crate::floquet::{self, Scheme};
 use crate::integrators::{IntegrationError, Method, Options, Stats};
 use crate::model::inflow::{Coupling, InflowKind, InflowModel, InflowSettings, INFLOW_BLADES_MIN};
-use crate::model::orbit::FourierOrbit;
+use crate::exponent_bound::{self, ExponentBound};
+use crate::model::orbit::{Accuracy, FourierOrbit};
 use crate::model::params::{self, ParamError, RotorParams};
 use crate::model::presets;
 use crate::model::trim::{self, TrimError, TrimMode};
-use crate::model::{Blade, EvalMode, Rotor, Variant};
+use crate::model::{AEval, Blade, EvalMode, Rotor, Variant};
 use crate::named::Named;
 use crate::stability::{self, Mode, StabilityError, C64};
 use serde::{Deserialize, Serialize};
@@ -114,6 +115,11 @@ pub struct FtmConfig {
     pub max_steps: u64,
     pub max_evaluations: u64,
     pub budget_seconds: f64,
+    /// Significant figures the exponents need (1 to 12): below 8 the orbit and the trim are
+    /// solved only as tightly as that needs, with a safety factor of 10 on the bound of
+    /// docs/trim.md; None, 8 and above: as tightly as double precision allows. (Not a field
+    /// of [`FtmRequest`]: the CLI's `--trim-figures` and wasm `compute_ftm`'s second argument.)
+    pub trim_figures: Option<u32>,
     pub params: RotorParams,
 }
 
@@ -157,6 +163,7 @@ impl FtmConfig {
             max_steps: DEFAULT_MAX_STEPS,
             max_evaluations: DEFAULT_MAX_EVALUATIONS,
             budget_seconds: DEFAULT_BUDGET_SECONDS,
+            trim_figures: None,
             params: p.params,
         })
     }
@@ -226,6 +233,11 @@ impl FtmConfig {
         }
         if let Some(t) = self.tol {
             check_tol("tol", t)?;
+        }
+        if let Some(f) = self.trim_figures {
+            if !(FIGURES_MIN..=FIGURES_MAX).contains(&f) {
+                return Err(ApiError::Range { field: "trim_figures", value: f.to_string(), min: FIGURES_MIN.to_string(), max: FIGURES_MAX.to_string() });
+            }
         }
         if let Some(k) = self.steps {
             if !(STEPS_MIN..=STEPS_MAX).contains(&k) {
@@ -420,6 +432,11 @@ pub struct TrimReport {
     pub samples: usize,
     /// Largest deviation of the Fourier series from the integrated orbit.
     pub truncation_error: f64,
+    /// The target the orbit, the trim and the series were solved to (1e-12: the tightest).
+    pub tolerance: f64,
+    /// First-order bound on the exponents' error from the trim (docs/trim.md); None for
+    /// coupled blades and the classic flap equation.
+    pub bound: Option<crate::exponent_bound::ExponentBound>,
     pub seconds: f64,
 }
 
@@ -472,19 +489,86 @@ pub fn build_rotor_from(
     deadline: Option<f64>,
     start: Option<trim::TrimStart>,
 ) -> Result<(Rotor, trim::Trim, f64), ApiError> {
-    let t0 = crate::clock::now_seconds();
-    let tr = trim::trim_from(&cfg.params, cfg.variant, cfg.trim, trim::TRIM_MAX_ITER, deadline, start)?;
-    let secs = crate::clock::now_seconds() - t0;
+    build_rotor_bounded(cfg, deadline, start, false).map(|(r, t, s, _)| (r, t, s))
+}
+
+/// The rotor of an uncoupled blade with its trim solved to `acc`, and the trim's bound on
+/// the exponent error.
+fn trimmed_rotor(
+    cfg: &FtmConfig,
+    deadline: Option<f64>,
+    start: Option<trim::TrimStart>,
+    acc: &Accuracy,
+    want_bound: bool,
+) -> Result<(Rotor, trim::Trim, Option<ExponentBound>), ApiError> {
+    let tr = trim::trim_to(&cfg.params, cfg.variant, cfg.trim, trim::TRIM_MAX_ITER, deadline, start, acc)?;
     let blade = Blade::new(tr.params(&cfg.params), cfg.variant);
     let orbit: FourierOrbit = tr.orbit.clone();
-    let rotor = Rotor::new(blade, orbit, cfg.blades, cfg.eval);
+    let rotor = Rotor::new_to(blade, orbit, cfg.blades, cfg.eval, acc.a_series_target);
+    let series_error = if rotor.a_eval() == AEval::Fourier { rotor.a_series().map_or(0.0, |s| s.truncation_error) } else { 0.0 };
+    let bound = if want_bound && cfg.inflow.inflow == InflowKind::None { exponent_bound::bound(&rotor.blade, &tr, series_error) } else { None };
+    Ok((rotor, tr, bound))
+}
+
+/// The first target tried for `figures` figures: 10^−(f+3) (docs/trim.md).
+fn first_target(figures: u32) -> f64 {
+    10f64.powi(-(figures as i32 + 3))
+}
+
+/// How much the bound must shrink to leave `figures` figures with a safety factor of 10
+/// on every damping value (≤ 1 when it already does): max over the blade's exponents of
+/// bound_i / (½·10^−f·|Re η_i|).
+fn excess(b: &ExponentBound, figures: u32) -> f64 {
+    let need = 0.5 * 10f64.powi(-(figures as i32));
+    b.bounds.iter().zip(&b.exponents).map(|(&bi, e)| bi / (need * e.re.abs())).fold(0.0, f64::max)
+}
+
+/// [`build_rotor_from`] with the trim's bound on the exponent error. With `figures` below
+/// 8 on uncoupled blades the trim is solved to 10^−(f+3) first (or to the target a sweep's
+/// neighbour suggests: its own times half its margin to the need); when its bound leaves
+/// fewer than f figures with a safety factor of 10 it is solved again to a target smaller
+/// by the excess (times 2), and failing that at the tightest. `report`: compute the bound
+/// also when no loosening needs it.
+pub fn build_rotor_bounded(
+    cfg: &FtmConfig,
+    deadline: Option<f64>,
+    start: Option<trim::TrimStart>,
+    report: bool,
+) -> Result<(Rotor, trim::Trim, f64, Option<ExponentBound>), ApiError> {
+    let t0 = crate::clock::now_seconds();
+    let loose = cfg.trim_figures.filter(|&f| f < 8 && cfg.inflow.inflow == InflowKind::None && cfg.variant != Variant::ClassicFlap);
+    let (rotor, tr, bound) = match loose {
+        None => trimmed_rotor(cfg, deadline, start, &Accuracy::TIGHT, report)?,
+        Some(f) => {
+            // A sweep's neighbour suggests the first try (below).
+            let mut tau = start.and_then(|s| s.tolerance).unwrap_or_else(|| first_target(f));
+            let mut out = trimmed_rotor(cfg, deadline, start, &Accuracy::at(tau), true)?;
+            let mut x = out.2.as_ref().map_or(f64::INFINITY, |b| excess(b, f));
+            for _ in 0..2 {
+                if x <= 1.0 {
+                    break;
+                }
+                tau = if x.is_finite() { tau / (2.0 * x) } else { 0.0 };
+                let warm = Some(trim::TrimStart::of(&out.1));
+                out = trimmed_rotor(cfg, deadline, warm, &Accuracy::at(tau), true)?;
+                x = out.2.as_ref().map_or(f64::INFINITY, |b| excess(b, f));
+            }
+            // The next point's first try: the target that leaves it a factor 2 below the
+            // need (the bound is about proportional to τ), at most 10^−(f+3).
+            if x.is_finite() && x > 0.0 && !out.1.accuracy.is_tight() {
+                out.1.next_tolerance = Some((tau / (2.0 * x)).min(first_target(f)));
+            }
+            out
+        }
+    };
+    let secs = crate::clock::now_seconds() - t0;
     if cfg.inflow.inflow == InflowKind::None {
-        return Ok((rotor, tr, secs));
+        return Ok((rotor, tr, secs, bound));
     }
     // The inflow perturbation is about the trim's uniform λ and its thrust.
     let p = &cfg.params;
     let model = InflowModel::new(cfg.inflow, p.mu, tr.lam, p.sigma * tr.loads.ct_sigma, p.sigma).map_err(ApiError::Conflict)?;
-    Ok((rotor.with_coupling(Coupling::new(model, cfg.blades)), tr, secs))
+    Ok((rotor.with_coupling(Coupling::new(model, cfg.blades)), tr, secs, None))
 }
 
 /// Exponents and multipliers of an FTM, sorted as in the report.
@@ -521,16 +605,10 @@ pub fn run_ftm_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<Ft
 /// the rotor as well, for a computation that goes on with it (the time response).
 pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, start: f64) -> Result<(FtmReport, Rotor), ApiError> {
     let opts = cfg.options_until(start);
-    let (mut rotor, tr, trim_seconds) = build_rotor_from(cfg, opts.deadline, warm)?;
+    let (mut rotor, tr, trim_seconds, bound) = build_rotor_bounded(cfg, opts.deadline, warm, true)?;
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
     let n = ftm.n;
-    let (exponents, multipliers, mu) = match &ftm.passage {
-        Some(p) => passage_spectrum(&p.r, n, p.blades)?,
-        None => {
-            let (e, m) = spectrum(&ftm.phi, n)?;
-            (e, m, Vec::new())
-        }
-    };
+    let (exponents, multipliers, mu) = ftm_spectrum(&ftm)?;
     let passage = ftm.passage.as_ref().map(|p| stability::PassageSpectrum { r: &p.r, mu: &mu, blades: p.blades });
     let modes = stability::modes(&ftm.phi, n, &multipliers, rotor.bs, rotor.blade_states(), cfg.params.p, cfg.params.wz, passage.as_ref());
     let (ti, ti_err) = floquet::trace_integral(|psi| rotor.trace(psi));
@@ -572,6 +650,8 @@ pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, star
             harmonics: tr.orbit.harmonics,
             samples: tr.orbit.samples,
             truncation_error: tr.orbit.truncation_error,
+            tolerance: tr.accuracy.shoot_tol,
+            bound,
             seconds: trim_seconds,
         },
         nonzeros: rotor.nonzeros(),
@@ -580,6 +660,28 @@ pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, star
         inflow: rotor.coupling().map(|c| c.model.clone()),
     };
     Ok((report, rotor))
+}
+
+/// Exponents, multipliers and (cyclic schemes) passage eigenvalues of an FTM, as reported.
+fn ftm_spectrum(ftm: &floquet::Ftm) -> Result<(Vec<C64>, Vec<C64>, Vec<C64>), ApiError> {
+    match &ftm.passage {
+        Some(p) => passage_spectrum(&p.r, ftm.n, p.blades),
+        None => {
+            let (e, m) = spectrum(&ftm.phi, ftm.n)?;
+            Ok((e, m, Vec::new()))
+        }
+    }
+}
+
+/// What a sweep point needs: the exponents (as [`run_ftm_from`] reports them) and the
+/// trim to start the next point from, without the modes, the Liouville and repetition
+/// checks or the trim's bound (unless `trim_figures` needs it).
+pub fn run_exponents_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Vec<C64>, trim::TrimStart), ApiError> {
+    cfg.validate()?;
+    let opts = cfg.options_until(crate::clock::now_seconds());
+    let (mut rotor, tr, _, _) = build_rotor_bounded(cfg, opts.deadline, warm, false)?;
+    let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
+    Ok((ftm_spectrum(&ftm)?.0, trim::TrimStart::of(&tr)))
 }
 
 /// Say which limit was reached and how to raise it.

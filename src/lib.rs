@@ -20,6 +20,7 @@
 //! ```
 
 pub mod clock;
+pub mod exponent_bound;
 pub mod integrators;
 pub mod api;
 pub mod bench;

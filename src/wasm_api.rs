@@ -61,11 +61,15 @@ pub fn version() -> String {
 /// A `JsError` with the [`ApiError`](crate::api::ApiError) text for invalid input or a
 /// failed computation, or naming the offending key when the object does not have the
 /// request's shape (unknown field, wrong type).
+///
+/// `trim_figures` (optional): the significant figures the exponents need, 1 to 12
+/// ([`FtmConfig::trim_figures`]); omitted, the trim is solved as tightly as it can be.
 #[wasm_bindgen]
-pub fn compute_ftm(request: JsValue) -> Result<JsValue, JsError> {
+pub fn compute_ftm(request: JsValue, trim_figures: Option<u32>) -> Result<JsValue, JsError> {
     let req: FtmRequest = serde_wasm_bindgen::from_value(request)
         .map_err(|e| JsError::new(&format!("invalid request: {e}")))?;
-    let mut report = api::run_request(&req).map_err(|e| JsError::new(&e.to_string()))?;
+    let cfg = FtmConfig { trim_figures, ..FtmConfig::from_request(&req).map_err(js_err)? };
+    let mut report = api::run_ftm(&cfg).map_err(|e| JsError::new(&e.to_string()))?;
     let ftm = std::mem::take(&mut report.ftm);
     let object = to_js(&report)?;
     js_sys::Reflect::set(&object, &JsValue::from_str("ftm"), &js_sys::Float64Array::from(&ftm[..]))

@@ -22,6 +22,56 @@ const SHOOT_AMPLITUDE_LIMIT: f64 = 1.5;
 /// Fourier truncation target: largest deviation of the series from the integrated orbit.
 const FOURIER_TARGET: f64 = 1e-12;
 
+/// How tightly the orbit (and the trim around it) is solved: the shooting residual, the
+/// integrator's tolerances, the Fourier series' target. [`Accuracy::TIGHT`] is the default
+/// (every figure double precision can give); [`Accuracy::at`] loosens all of them together
+/// for an answer that needs fewer figures (docs/trim.md).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Accuracy {
+    /// Newton shooting stops when max |y(2π) − y0| is below this.
+    pub shoot_tol: f64,
+    pub rtol: f64,
+    pub atol: f64,
+    /// Largest deviation of the orbit's Fourier series from the integrated orbit.
+    pub fourier_target: f64,
+    /// Trim residual target (C_T/σ, β1c, β1s in rad, λ).
+    pub trim_tol: f64,
+    /// The A(ψ) series' target, relative to its largest entry.
+    pub a_series_target: f64,
+}
+
+impl Accuracy {
+    pub const TIGHT: Accuracy = Accuracy {
+        shoot_tol: SHOOT_TOL,
+        rtol: ORBIT_RTOL,
+        atol: ORBIT_ATOL,
+        fourier_target: FOURIER_TARGET,
+        trim_tol: 1e-11,
+        a_series_target: super::rotor::A_SERIES_TARGET,
+    };
+
+    /// Every target at `tau` (the integrator's rtol a tenth of it, atol a hundredth), never
+    /// tighter than [`Accuracy::TIGHT`]; `tau` at or below 1e-12 is [`Accuracy::TIGHT`].
+    pub fn at(tau: f64) -> Accuracy {
+        let t = Accuracy::TIGHT;
+        if !(tau > t.shoot_tol) {
+            return t;
+        }
+        Accuracy {
+            shoot_tol: tau,
+            rtol: (0.1 * tau).max(t.rtol),
+            atol: (0.01 * tau).max(t.atol),
+            fourier_target: tau.max(t.fourier_target),
+            trim_tol: tau.max(t.trim_tol),
+            a_series_target: tau.max(t.a_series_target),
+        }
+    }
+
+    pub fn is_tight(&self) -> bool {
+        *self == Accuracy::TIGHT
+    }
+}
+
 /// A failure to find the orbit.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum OrbitError {
@@ -37,8 +87,8 @@ pub enum OrbitError {
     Fourier { target: f64, reached: f64, samples: usize },
 }
 
-fn orbit_options(deadline: Option<f64>) -> Options {
-    Options { rtol: ORBIT_RTOL, atol: ORBIT_ATOL, max_steps: 200_000, deadline, ..Options::default() }
+fn orbit_options(acc: &Accuracy, deadline: Option<f64>) -> Options {
+    Options { rtol: acc.rtol, atol: acc.atol, max_steps: 200_000, deadline, ..Options::default() }
 }
 
 /// [y, Φ (4×4 row-major), running integrals of the load integrands] with y′ = F,
@@ -103,12 +153,15 @@ pub struct Shooting {
     pub monodromy: [f64; 16],
     pub iterations: usize,
     pub residual: f64,
+    /// Accepted DOP853 steps over all the revolutions of the 27-state variational system
+    /// this shooting integrated.
+    pub steps: u64,
 }
 
 /// Find y*(0) by Newton shooting from `guess`, giving up at the wall-clock `deadline`
 /// ([`crate::clock::now_seconds`] value) if one is set.
 pub fn shoot(blade: &Blade, guess: [f64; 4], deadline: Option<f64>) -> Result<Shooting, OrbitError> {
-    Ok(shoot_with_loads(blade, guess, deadline)?.0)
+    Ok(shoot_with_loads(blade, guess, &Accuracy::TIGHT, deadline)?.0)
 }
 
 /// Residual above which a shooting iteration integrates at [`LOOSE_RTOL`]: far from the
@@ -122,14 +175,16 @@ const LOOSE_RTOL: f64 = 1e-9;
 /// [`LOOSE_RTOL`]; once the residual is below it every integration is at the orbit
 /// tolerance, so convergence (residual < 1e-12), the monodromy matrix and the loads are
 /// always those of a tight integration.
-pub fn shoot_with_loads(blade: &Blade, guess: [f64; 4], deadline: Option<f64>) -> Result<(Shooting, Loads), OrbitError> {
-    let tight = orbit_options(deadline);
-    let loose = Options { rtol: LOOSE_RTOL, atol: LOOSE_RTOL * 0.1, ..orbit_options(deadline) };
+pub fn shoot_with_loads(blade: &Blade, guess: [f64; 4], acc: &Accuracy, deadline: Option<f64>) -> Result<(Shooting, Loads), OrbitError> {
+    let tight = orbit_options(acc, deadline);
+    let loose_rtol = LOOSE_RTOL.max(acc.rtol);
+    let loose = Options { rtol: loose_rtol, atol: loose_rtol * 0.1, ..orbit_options(acc, deadline) };
     let mut y0 = guess;
     let mut state = [0.0; VAR_DIM];
     let mut last_res = f64::INFINITY;
     // The residual of the last integration and whether it was tight.
     let mut prev: Option<(f64, bool)> = None;
+    let mut steps = 0;
     for it in 0..SHOOT_MAX_ITER {
         state.fill(0.0);
         state[..4].copy_from_slice(&y0);
@@ -140,7 +195,7 @@ pub fn shoot_with_loads(blade: &Blade, guess: [f64; 4], deadline: Option<f64>) -
         // The first iteration from a cold guess is loose too when the guess is zero.
         let is_tight = is_tight && !(prev.is_none() && guess == [0.0; 4]);
         let opts = if is_tight { &tight } else { &loose };
-        integrators::integrate(ORBIT_METHOD, &mut Variational(blade), 0.0, TAU, &mut state, opts)?;
+        steps += integrators::integrate(ORBIT_METHOD, &mut Variational(blade), 0.0, TAU, &mut state, opts)?.steps;
         let mut r = [0.0; 4];
         for i in 0..4 {
             r[i] = state[i] - y0[i];
@@ -148,15 +203,15 @@ pub fn shoot_with_loads(blade: &Blade, guess: [f64; 4], deadline: Option<f64>) -
         let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut mono = [0.0; 16];
         mono.copy_from_slice(&state[4..20]);
-        if res < SHOOT_TOL && is_tight {
+        if res < acc.shoot_tol && is_tight {
             let mut m = [0.0; N_LOADS];
             for i in 0..N_LOADS {
                 m[i] = state[20 + i] / TAU;
             }
-            return Ok((Shooting { y0, monodromy: mono, iterations: it, residual: res }, Loads::from_means(&m)));
+            return Ok((Shooting { y0, monodromy: mono, iterations: it, residual: res, steps }, Loads::from_means(&m)));
         }
         prev = Some((res, is_tight));
-        if res < SHOOT_TOL {
+        if res < acc.shoot_tol {
             // Converged on a loose integration: confirm with a tight one from the same y0.
             continue;
         }
@@ -182,7 +237,7 @@ pub fn shoot_with_loads(blade: &Blade, guess: [f64; 4], deadline: Option<f64>) -
 pub fn loads(blade: &Blade, y0: &[f64; 4], deadline: Option<f64>) -> Result<Loads, OrbitError> {
     let mut s = vec![0.0; 4 + N_LOADS];
     s[..4].copy_from_slice(y0);
-    integrators::integrate(ORBIT_METHOD, &mut WithLoads(blade), 0.0, TAU, &mut s, &orbit_options(deadline))?;
+    integrators::integrate(ORBIT_METHOD, &mut WithLoads(blade), 0.0, TAU, &mut s, &orbit_options(&Accuracy::TIGHT, deadline))?;
     let mut m = [0.0; N_LOADS];
     for i in 0..N_LOADS {
         m[i] = s[4 + i] / TAU;
@@ -232,21 +287,29 @@ impl FourierOrbit {
 
     /// Sample the orbit from y*(0) at 2M points, fit M of them, and check the others.
     pub fn fit(blade: &Blade, y0: &[f64; 4], deadline: Option<f64>) -> Result<FourierOrbit, OrbitError> {
+        Self::fit_to(blade, y0, &Accuracy::TIGHT, deadline)
+    }
+
+    /// [`FourierOrbit::fit`] to the targets of `acc` (64 samples first, or 32 for a
+    /// target of 1e-8 and looser).
+    pub fn fit_to(blade: &Blade, y0: &[f64; 4], acc: &Accuracy, deadline: Option<f64>) -> Result<FourierOrbit, OrbitError> {
+        let target = acc.fourier_target;
         let mut reached = f64::INFINITY;
-        let mut m = 64;
+        let mut m = if target >= 1e-8 { 32 } else { 64 };
         while m <= 1024 {
-            let fo = Self::fit_with(blade, y0, m, deadline)?;
-            if fo.truncation_error <= FOURIER_TARGET {
+            let fo = Self::fit_with(blade, y0, m, acc, deadline)?;
+            if fo.truncation_error <= target {
                 return Ok(fo);
             }
             reached = fo.truncation_error;
             m *= 2;
         }
-        Err(OrbitError::Fourier { target: FOURIER_TARGET, reached, samples: m / 2 })
+        Err(OrbitError::Fourier { target, reached, samples: m / 2 })
     }
 
-    fn fit_with(blade: &Blade, y0: &[f64; 4], m: usize, deadline: Option<f64>) -> Result<FourierOrbit, OrbitError> {
-        let mut opts = orbit_options(deadline);
+    fn fit_with(blade: &Blade, y0: &[f64; 4], m: usize, acc: &Accuracy, deadline: Option<f64>) -> Result<FourierOrbit, OrbitError> {
+        let target = acc.fourier_target;
+        let mut opts = orbit_options(acc, deadline);
         let mut sys = Plain(blade);
         let mut s = [0.0; 4];
         s.copy_from_slice(y0);
@@ -282,7 +345,7 @@ impl FourierOrbit {
             (0..4).map(|c| (h + 1..half).map(|k| a[c][k].abs() + b[c][k].abs()).sum::<f64>()).fold(0.0, f64::max)
         };
         let mut h = half - 1;
-        while h > 1 && tail(h - 1) < 0.1 * FOURIER_TARGET {
+        while h > 1 && tail(h - 1) < 0.1 * target {
             h -= 1;
         }
         for c in 0..4 {

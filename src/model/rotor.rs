@@ -79,7 +79,13 @@ impl<const E: usize> Series<E> {
     /// to 1024 until the series matches `flat` to [`A_SERIES_TARGET`] (relative to the
     /// largest entry) at the M points between the samples. None if it never does.
     pub fn fit(flat: impl Fn(f64) -> [f64; E]) -> Option<Series<E>> {
-        let mut m = 64;
+        Self::fit_to(flat, A_SERIES_TARGET)
+    }
+
+    /// [`Series::fit`] to a relative `target` (64 samples first, or 32 for a target of
+    /// 1e-8 and looser).
+    pub fn fit_to(flat: impl Fn(f64) -> [f64; E], target: f64) -> Option<Series<E>> {
+        let mut m = if target >= 1e-8 { 32 } else { 64 };
         while m <= 1024 {
             let dpsi = TAU / (2 * m) as f64;
             let pts: Vec<[f64; E]> = (0..2 * m).map(|j| flat(j as f64 * dpsi)).collect();
@@ -107,7 +113,7 @@ impl<const E: usize> Series<E> {
                 (0..E).map(|e| (h + 1..half).map(|k| cos[k][e].abs() + sin[k][e].abs()).sum::<f64>()).fold(0.0, f64::max)
             };
             let mut h = half - 1;
-            while h > 1 && tail(h - 1) < 0.1 * A_SERIES_TARGET * scale {
+            while h > 1 && tail(h - 1) < 0.1 * target * scale {
                 h -= 1;
             }
             cos.truncate(h + 1);
@@ -124,7 +130,7 @@ impl<const E: usize> Series<E> {
                 }
             }
             s.truncation_error = err;
-            if err <= A_SERIES_TARGET * scale {
+            if err <= target * scale {
                 return Some(s);
             }
             m *= 2;
@@ -226,12 +232,17 @@ impl Rotor {
     /// The rotor with A(ψ) from its Fourier series ([`AEval::Fourier`]) when the series
     /// reaches its target, by dual numbers otherwise.
     pub fn new(blade: Blade, orbit: FourierOrbit, blades: usize, mode: EvalMode) -> Rotor {
+        Rotor::new_to(blade, orbit, blades, mode, A_SERIES_TARGET)
+    }
+
+    /// [`Rotor::new`] with the A(ψ) series fitted to a relative `target`.
+    pub fn new_to(blade: Blade, orbit: FourierOrbit, blades: usize, mode: EvalMode, target: f64) -> Rotor {
         let mut r = Rotor::new_dual(blade, orbit, blades, mode);
         if r.blade.variant != Variant::ClassicFlap {
-            let series = ASeries::fit(|psi| {
+            let series = ASeries::fit_to(|psi| {
                 let b = r.block_rows(psi);
                 [b[0][0], b[0][1], b[0][2], b[0][3], b[1][0], b[1][1], b[1][2], b[1][3]]
-            });
+            }, target);
             r.install_series(series);
         }
         r

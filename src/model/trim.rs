@@ -13,7 +13,7 @@
 //! a handful of iterations and has a single residual to report.
 
 use super::blade::{Blade, Loads, Variant};
-use super::orbit::{self, OrbitError};
+use super::orbit::{self, Accuracy, OrbitError};
 use super::params::RotorParams;
 use serde::Serialize;
 
@@ -41,8 +41,6 @@ impl TrimMode {
     }
 }
 
-/// Trim residual target (C_T/σ, β1c, β1s in rad, λ).
-const TRIM_TOL: f64 = 1e-11;
 pub const TRIM_MAX_ITER: usize = 30;
 
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -70,6 +68,27 @@ pub struct Trim {
     pub loads: Loads,
     pub shooting: orbit::Shooting,
     pub orbit: orbit::FourierOrbit,
+    /// The targets the orbit and the trim were solved to.
+    pub accuracy: Accuracy,
+    /// The target a neighbouring trim should try first (set by the caller that checked
+    /// this one's bound; None: the default first try).
+    pub next_tolerance: Option<f64>,
+    /// Orbits solved (Newton shooting from a start) and their DOP853 steps, over the trim.
+    pub orbit_solves: usize,
+    pub orbit_steps: u64,
+    /// The residuals' Jacobian in the unknowns and the monodromy matrix's derivatives in
+    /// them, from the last Newton iteration (None when no iteration ran).
+    #[serde(skip)]
+    pub sensitivity: Option<Sensitivity>,
+}
+
+/// Derivatives of the trim's last Newton iteration (finite differences): the residuals'
+/// Jacobian `jac[(row, col)]` over the unknowns (rows and columns in [`TrimMode::unknowns`]
+/// order) and ∂M/∂x_u (row-major 4×4) per unknown.
+#[derive(Clone, Debug)]
+pub struct Sensitivity {
+    pub jac: nalgebra::DMatrix<f64>,
+    pub dmono: Vec<[f64; 16]>,
 }
 
 impl Trim {
@@ -85,11 +104,12 @@ fn evaluate(
     variant: Variant,
     x: &[f64; 4],
     guess: [f64; 4],
+    acc: &Accuracy,
     deadline: Option<f64>,
 ) -> Result<(orbit::Shooting, Loads), OrbitError> {
     let p = RotorParams { th0: x[0], thc: x[1], ths: x[2], lam: x[3], ..base.clone() };
     let blade = Blade::new(p, variant);
-    orbit::shoot_with_loads(&blade, guess, deadline)
+    orbit::shoot_with_loads(&blade, guess, acc, deadline)
 }
 
 /// Residuals of the trim conditions for `mode` (unused entries are zero).
@@ -124,22 +144,48 @@ pub fn trim(base: &RotorParams, variant: Variant, mode: TrimMode) -> Result<Trim
 }
 
 /// Where a trim starts: y*(0) and the controls (θ0, θc, θs, λ) of a neighbouring
-/// solution (warm start in sweeps). Only the start changes, not the convergence tests.
+/// solution (warm start in sweeps), and that solution's derivatives, which a trim solved
+/// looser than the tightest takes as its first Jacobian (updated by Broyden's rule) instead
+/// of differencing. Only the start changes, not the convergence tests.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct TrimStart {
     pub y0: [f64; 4],
     pub controls: [f64; 4],
+    /// The neighbour's residual Jacobian (row-major k×k, k unknowns) and ∂M/∂x_u.
+    #[serde(skip)]
+    pub derivatives: Option<(usize, [f64; 16], [[f64; 16]; 4])>,
+    /// The target the neighbour's bound suggests (a sweep's next point tries it first).
+    #[serde(skip)]
+    pub tolerance: Option<f64>,
 }
 
 impl TrimStart {
     /// The start of a trim result.
     pub fn of(t: &Trim) -> TrimStart {
-        TrimStart { y0: t.shooting.y0, controls: [t.th0, t.thc, t.ths, t.lam] }
+        let derivatives = t.sensitivity.as_ref().map(|s| {
+            let k = s.jac.nrows();
+            let mut jac = [0.0; 16];
+            let mut dm = [[0.0; 16]; 4];
+            for r in 0..k {
+                for c in 0..k {
+                    jac[r * k + c] = s.jac[(r, c)];
+                }
+                dm[r] = s.dmono[r];
+            }
+            (k, jac, dm)
+        });
+        let tolerance = t.next_tolerance;
+        TrimStart { y0: t.shooting.y0, controls: [t.th0, t.thc, t.ths, t.lam], derivatives, tolerance }
     }
     /// Linear extrapolation 2·self − older (the next point of an evenly spaced sweep).
     pub fn extrapolate(&self, older: &TrimStart) -> TrimStart {
         let ex = |a: [f64; 4], b: [f64; 4]| std::array::from_fn(|i| 2.0 * a[i] - b[i]);
-        TrimStart { y0: ex(self.y0, older.y0), controls: ex(self.controls, older.controls) }
+        TrimStart { y0: ex(self.y0, older.y0), controls: ex(self.controls, older.controls), derivatives: self.derivatives, tolerance: self.tolerance }
+    }
+    /// The carried derivatives for `k` unknowns.
+    fn sensitivity(&self, k: usize) -> Option<Sensitivity> {
+        let (n, jac, dm) = self.derivatives?;
+        (n == k && k > 0).then(|| Sensitivity { jac: nalgebra::DMatrix::from_row_slice(k, k, &jac[..k * k]), dmono: dm[..k].to_vec() })
     }
 }
 
@@ -151,18 +197,20 @@ pub fn trim_with_limit(
     max_iter: usize,
     deadline: Option<f64>,
 ) -> Result<Trim, TrimError> {
-    trim_from(base, variant, mode, max_iter, deadline, None)
+    trim_to(base, variant, mode, max_iter, deadline, None, &Accuracy::TIGHT)
 }
 
 /// [`trim_with_limit`] starting from `start` (shooting from its y*(0); the unknown controls
-/// from its controls) instead of from rest and the given controls.
-pub fn trim_from(
+/// from its controls) instead of from rest and the given controls, with the orbit and the
+/// trim solved to the targets of `acc` ([`Accuracy::TIGHT`]: the tightest).
+pub fn trim_to(
     base: &RotorParams,
     variant: Variant,
     mode: TrimMode,
     max_iter: usize,
     deadline: Option<f64>,
     start: Option<TrimStart>,
+    acc: &Accuracy,
 ) -> Result<Trim, TrimError> {
     if variant == Variant::ClassicFlap {
         // The classic flap equation is linear about β = 0: no orbit, no trim.
@@ -175,8 +223,13 @@ pub fn trim_from(
             iterations: 0,
             residual: 0.0,
             loads: Loads::default(),
-            shooting: orbit::Shooting { y0: [0.0; 4], monodromy: [0.0; 16], iterations: 0, residual: 0.0 },
+            shooting: orbit::Shooting { y0: [0.0; 4], monodromy: [0.0; 16], iterations: 0, residual: 0.0, steps: 0 },
             orbit: orbit::FourierOrbit::zero(),
+            accuracy: *acc,
+            next_tolerance: None,
+            orbit_solves: 0,
+            orbit_steps: 0,
+            sensitivity: None,
         });
     }
     // Momentum inflow of hover as the start value for propulsive trim.
@@ -202,35 +255,67 @@ pub fn trim_from(
             x = [base.th0, base.thc, base.ths, lam_start];
         }
     }
-    let (mut sh, mut ld) = evaluate(base, variant, &x, guess, deadline)?;
+    let solves = std::cell::Cell::new(0usize);
+    let steps_total = std::cell::Cell::new(0u64);
+    let evaluate = |base: &RotorParams, variant, x: &[f64; 4], guess, acc: &Accuracy, deadline| {
+        solves.set(solves.get() + 1);
+        let out = evaluate(base, variant, x, guess, acc, deadline);
+        if let Ok((sh, _)) = &out {
+            steps_total.set(steps_total.get() + sh.steps);
+        }
+        out
+    };
+    let (mut sh, mut ld) = evaluate(base, variant, &x, guess, acc, deadline)?;
     guess = sh.y0;
     let mut r = residuals(mode, base, &x, &ld);
     let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mut iterations = 0;
-    while norm(&r) > TRIM_TOL {
+    let mut sensitivity = None;
+    // The finite-difference step: 1e-6, or √rtol (at most 1e-4) above the integration noise
+    // of a looser orbit.
+    let step = acc.rtol.sqrt().clamp(1e-6, 1e-4);
+    let k = unknowns.len();
+    // A looser trim starts from the neighbour's Jacobian (Broyden-updated after each step)
+    // and differences only when a step with it fails to reduce the residual.
+    let mut carried = if acc.is_tight() { None } else { start.and_then(|s| s.sensitivity(k)) };
+    while norm(&r) > acc.trim_tol {
         if iterations == max_iter {
             return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: max_iter });
         }
         iterations += 1;
-        let k = unknowns.len();
-        // Finite-difference Jacobian of the residuals in the unknowns.
-        let mut jac = nalgebra::DMatrix::<f64>::zeros(k, k);
-        for (col, &u) in unknowns.iter().enumerate() {
-            let step = 1e-6;
-            let mut xp = x;
-            xp[u] += step;
-            let (_, ldp) = evaluate(base, variant, &xp, guess, deadline)?;
-            let rp = residuals(mode, base, &xp, &ldp);
-            for (row, &v) in unknowns.iter().enumerate() {
-                jac[(row, col)] = (rp[v] - r[v]) / step;
+        let reused = carried.is_some();
+        let jac = match carried.take() {
+            Some(s) => {
+                let j = s.jac.clone();
+                sensitivity = Some(s);
+                j
             }
-        }
+            None => {
+                // Finite-difference Jacobian of the residuals in the unknowns.
+                let mut jac = nalgebra::DMatrix::<f64>::zeros(k, k);
+                let mut dmono = Vec::with_capacity(k);
+                for (col, &u) in unknowns.iter().enumerate() {
+                    let mut xp = x;
+                    xp[u] += step;
+                    let (shp, ldp) = evaluate(base, variant, &xp, guess, acc, deadline)?;
+                    let rp = residuals(mode, base, &xp, &ldp);
+                    for (row, &v) in unknowns.iter().enumerate() {
+                        jac[(row, col)] = (rp[v] - r[v]) / step;
+                    }
+                    dmono.push(std::array::from_fn(|i| (shp.monodromy[i] - sh.monodromy[i]) / step));
+                }
+                sensitivity = Some(Sensitivity { jac: jac.clone(), dmono });
+                jac
+            }
+        };
         let rhs = nalgebra::DVector::from_iterator(k, unknowns.iter().map(|&u| -r[u]));
-        let delta = jac.lu().solve(&rhs).ok_or_else(|| TrimError::NotConverged {
-            residual: norm(&r),
-            iterations,
-            limit: max_iter,
-        })?;
+        let Some(delta) = jac.clone().lu().solve(&rhs) else {
+            if reused {
+                continue;
+            }
+            return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: max_iter });
+        };
+        let r_before = r;
         // Damped Newton: halve the step until the residual falls. A step that leaves the
         // controls' allowed range is not tried (an orbit far outside it can be expensive
         // or meaningless); if every damped step leaves it, the trim needs controls the
@@ -238,7 +323,8 @@ pub fn trim_from(
         let mut lambda = 1.0;
         let mut accepted = false;
         let mut violation = None;
-        for _ in 0..8 {
+        // With a carried Jacobian only the full step is tried.
+        for _ in 0..if reused { 1 } else { 8 } {
             let mut xn = x;
             for (i, &u) in unknowns.iter().enumerate() {
                 xn[u] += lambda * delta[i];
@@ -248,7 +334,7 @@ pub fn trim_from(
                 lambda *= 0.5;
                 continue;
             }
-            if let Ok((shn, ldn)) = evaluate(base, variant, &xn, guess, deadline) {
+            if let Ok((shn, ldn)) = evaluate(base, variant, &xn, guess, acc, deadline) {
                 let rn = residuals(mode, base, &xn, &ldn);
                 if norm(&rn) < norm(&r) || lambda < 0.01 {
                     x = xn;
@@ -262,18 +348,32 @@ pub fn trim_from(
             }
             lambda *= 0.5;
         }
+        if !accepted && reused {
+            // Difference the Jacobian afresh in the next iteration.
+            continue;
+        }
         if !accepted {
             if let Some(v) = violation {
                 return Err(TrimError::OutOfRange(v));
             }
             return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: max_iter });
         }
+        if !acc.is_tight() {
+            // Broyden's update J += (Δr − J Δx) Δxᵀ / ΔxᵀΔx for the next iteration.
+            let dx = nalgebra::DVector::from_iterator(k, delta.iter().map(|d| lambda * d));
+            let dr = nalgebra::DVector::from_iterator(k, unknowns.iter().map(|&u| r[u] - r_before[u]));
+            let dd = dx.dot(&dx);
+            if dd > 0.0 {
+                let j = &jac + (&dr - &jac * &dx) * dx.transpose() / dd;
+                carried = sensitivity.as_ref().map(|s| Sensitivity { jac: j, dmono: s.dmono.clone() });
+            }
+        }
     }
     if let Some(v) = out_of_range(&x) {
         return Err(TrimError::OutOfRange(v));
     }
     let blade = Blade::new(RotorParams { th0: x[0], thc: x[1], ths: x[2], lam: x[3], ..base.clone() }, variant);
-    let fo = orbit::FourierOrbit::fit(&blade, &sh.y0, deadline)?;
+    let fo = orbit::FourierOrbit::fit_to(&blade, &sh.y0, acc, deadline)?;
     Ok(Trim {
         mode,
         th0: x[0],
@@ -285,5 +385,10 @@ pub fn trim_from(
         loads: ld,
         shooting: sh,
         orbit: fo,
+        accuracy: *acc,
+        next_tolerance: None,
+        orbit_solves: solves.get(),
+        orbit_steps: steps_total.get(),
+        sensitivity,
     })
 }

@@ -77,29 +77,38 @@ pub fn grid_values(axes: &[Axis], mut idx: usize) -> Vec<f64> {
 
 /// Evaluate one grid point; a failure is recorded in the point, not raised.
 pub fn point(base: &FtmRequest, axes: &[Axis], index: usize) -> Point {
-    point_from(base, axes, index, None).0
+    point_to(base, axes, index, None, None).0
+}
+
+/// [`point`] with the trim solved to what `trim_figures` figures need
+/// ([`api::FtmConfig::trim_figures`]; None: the tightest).
+pub fn point_figures(base: &FtmRequest, axes: &[Axis], index: usize, trim_figures: Option<u32>) -> Point {
+    point_to(base, axes, index, None, trim_figures).0
 }
 
 /// [`point`] with the trim started from `warm`; also returns the point's trim as the next
 /// start. A warm-started point that fails is computed again from a cold start, so a warm
 /// start never turns a point into a failure.
 pub fn point_from(base: &FtmRequest, axes: &[Axis], index: usize, warm: Option<TrimStart>) -> (Point, Option<TrimStart>) {
+    point_to(base, axes, index, warm, None)
+}
+
+fn point_to(base: &FtmRequest, axes: &[Axis], index: usize, warm: Option<TrimStart>, trim_figures: Option<u32>) -> (Point, Option<TrimStart>) {
     let values = grid_values(axes, index);
     let mut req = base.clone();
     for (a, v) in axes.iter().zip(&values) {
         let name = params::find(&a.param).map(|d| d.name).unwrap_or(&a.param);
         req.params.insert(name.to_string(), *v);
     }
-    let run = |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_ftm_from(&c, w));
+    let run = |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_exponents_from(&api::FtmConfig { trim_figures, ..c }, w));
     let result = match (warm, run(warm)) {
         (Some(_), Err(_)) => run(None),
         (_, r) => r,
     };
     match result {
-        Ok(r) => {
-            let margin = r.exponents.iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max);
-            let next = TrimStart { y0: r.trim.y0, controls: [r.trim.th0, r.trim.thc, r.trim.ths, r.trim.lam] };
-            (Point { index, values, exponents: Some(r.exponents), margin: Some(margin), error: None }, Some(next))
+        Ok((exponents, next)) => {
+            let margin = exponents.iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max);
+            (Point { index, values, exponents: Some(exponents), margin: Some(margin), error: None }, Some(next))
         }
         Err(e) => (Point { index, values, exponents: None, margin: None, error: Some(e.to_string()) }, None),
     }
@@ -109,6 +118,11 @@ pub fn point_from(base: &FtmRequest, axes: &[Axis], index: usize, warm: Option<T
 /// linearly from the last two when both succeeded): the neighbours of an evenly spaced
 /// sweep are close, so Newton shooting needs fewer iterations.
 pub fn points_warm(base: &FtmRequest, axes: &[Axis], indices: impl IntoIterator<Item = usize>) -> Vec<Point> {
+    points_warm_to(base, axes, indices, None)
+}
+
+/// [`points_warm`] with the trims solved to what `trim_figures` figures need.
+pub fn points_warm_to(base: &FtmRequest, axes: &[Axis], indices: impl IntoIterator<Item = usize>, trim_figures: Option<u32>) -> Vec<Point> {
     let mut out = Vec::new();
     let (mut last, mut older): (Option<TrimStart>, Option<TrimStart>) = (None, None);
     for i in indices {
@@ -116,7 +130,7 @@ pub fn points_warm(base: &FtmRequest, axes: &[Axis], indices: impl IntoIterator<
             (Some(a), Some(b)) => Some(a.extrapolate(&b)),
             (a, _) => a,
         };
-        let (p, next) = point_from(base, axes, i, warm);
+        let (p, next) = point_to(base, axes, i, warm, trim_figures);
         older = if next.is_some() { last } else { None };
         last = next;
         out.push(p);
@@ -373,6 +387,11 @@ pub fn assemble(axes: Vec<Axis>, mut points: Vec<Point>) -> Result<Sweep, ApiErr
 
 /// Run a whole sweep in this process.
 pub fn sweep(base: &FtmRequest, axes: Vec<Axis>) -> Result<Sweep, ApiError> {
+    sweep_to(base, axes, None)
+}
+
+/// [`sweep`] with the trims solved to what `trim_figures` figures need.
+pub fn sweep_to(base: &FtmRequest, axes: Vec<Axis>, trim_figures: Option<u32>) -> Result<Sweep, ApiError> {
     if axes.is_empty() || axes.len() > 2 {
         return Err(ApiError::Conflict("a sweep has one or two parameters".into()));
     }
@@ -388,7 +407,7 @@ pub fn sweep(base: &FtmRequest, axes: Vec<Axis>) -> Result<Sweep, ApiError> {
         });
     }
     // Validate the base once, so a bad base is one error rather than a failed sweep.
-    crate::api::FtmConfig::from_request(base)?;
-    let points = points_warm(base, &axes, 0..grid_size(&axes));
+    crate::api::FtmConfig { trim_figures, ..crate::api::FtmConfig::from_request(base)? }.validate()?;
+    let points = points_warm_to(base, &axes, 0..grid_size(&axes), trim_figures);
     assemble(axes, points)
 }

@@ -1713,6 +1713,25 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+  async 'the trim table states what the trim was solved to and its bound on the exponent error, as the CLI'({ browser, url }) {
+    const expected = cliReport(['--preset', 'propulsive-trim']);
+    const { page, context, problems } = await openPage(browser, url);
+    await page.selectOption('#f-preset', 'propulsive-trim');
+    await page.click('#compute');
+    const status = await resultDone(page);
+    check(status.startsWith('Done'), `the Result view says "${status}"`);
+    const cell = async (q) => (await page.locator('#view-result tr', { hasText: q }).first().locator('td').nth(1).textContent()).trim();
+    const tol = Number(await cell('orbit and trim solved to'));
+    const bound = Number(await cell('exponent error from the trim'));
+    check(tol === expected.trim.tolerance, `solved to ${tol} in the page, ${expected.trim.tolerance} from the CLI`);
+    // At the tightest trim the bound's inputs (shooting and trim residuals near 1e-13) are
+    // rounding-level and differ between the native and the wasm build in their last digits.
+    check(expected.trim.bound && Math.abs(bound - expected.trim.bound.bound) <= 1e-3 * expected.trim.bound.bound, `bound ${bound} in the page, ${expected.trim.bound?.bound} from the CLI`);
+    check(bound > 0 && bound < 1e-9, `the tightest trim's bound is ${bound}, not between 0 and 1e-9`);
+    console.log(`      solved to ${tol}, exponent error from the trim ≤ ${bound}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {

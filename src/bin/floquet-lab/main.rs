@@ -2,7 +2,7 @@
 //! alone; messages go to stderr. Exit status: 0 success, 1 computation failed (trim,
 //! integration), 2 bad input.
 
-use floquet_lab::api::{self, ApiError, FtmReport, FtmRequest};
+use floquet_lab::api::{self, ApiError, FtmConfig, FtmReport, FtmRequest};
 use floquet_lab::integrators::Method;
 use floquet_lab::named::Named;
 use floquet_lab::model::{params, presets};
@@ -56,6 +56,9 @@ FTM OPTIONS:
   --max-steps K       most steps per integration (default 1000000)
   --max-evaluations E most right-hand side evaluations per integration (default 50000000)
   --budget-seconds S  wall-clock budget of the job (default 120)
+  --trim-figures r    (ftm only) significant figures the exponents need, 1 to 12: below 8 the
+                      orbit and the trim are solved only as tightly as that needs (docs/trim.md);
+                      default: as tightly as double precision allows
   --<param> v         any model parameter by short or long name, e.g. --mu 0.3, --lock-number 6
   --json              one JSON object on stdout instead of the table
 ";
@@ -202,12 +205,14 @@ pub(crate) fn unknown(arg: Tok) -> Failure {
 fn ftm(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     let mut req = FtmRequest::default();
     let mut json = false;
+    let mut trim_figures = None;
     while let Some(arg) = next_tok(parser)? {
         if ftm_option(&arg, parser, &mut req)? {
             continue;
         }
         match arg {
             Tok::Long(n) if n == "json" => json = true,
+            Tok::Long(n) if n == "trim-figures" => trim_figures = Some(number(parser, "trim-figures")?),
             Tok::Long(n) if n == "help" => {
                 print!("{USAGE}");
                 return Ok(());
@@ -219,7 +224,8 @@ fn ftm(parser: &mut lexopt::Parser) -> Result<(), Failure> {
             other => return Err(unknown(other)),
         }
     }
-    let report = api::run_request(&req)?;
+    let cfg = FtmConfig { trim_figures, ..FtmConfig::from_request(&req)? };
+    let report = api::run_ftm(&cfg)?;
     if json {
         println!("{}", serde_json::to_string(&report).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
     } else {
@@ -326,6 +332,9 @@ fn print_table(r: &FtmReport) {
         "      {} trim iterations (residual {:.1e}), orbit by Newton shooting ({} iterations), {} harmonics (truncation error {:.1e})",
         t.iterations, t.residual, t.shooting_iterations, t.harmonics, t.truncation_error
     );
+    if let Some(b) = &t.bound {
+        println!("      solved to {:.0e}: exponent error from the trim ≤ {:.1e} (first order, docs/trim.md)", t.tolerance, b.bound);
+    }
     println!();
     let cyclic = r.modes.iter().any(|m| m.passage_frequency.is_some());
     let head = if cyclic { format!("  passage freq. (mod {})", r.config.blades) } else { String::new() };

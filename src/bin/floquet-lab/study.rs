@@ -29,7 +29,9 @@ the preset defaults to paper-fitted, whose exponents are the paper's)
   study sweep           --param P --from a --to b --points n [--param2 Q --from2 c --to2 d
                         --points2 m] [--shard i/n]: exponents of every mode over a range, modes
                         followed continuously; two parameters give a stability map. With
-                        --shard i/n, only every n-th point, as JSON lines, for a job array
+                        --shard i/n, only every n-th point, as JSON lines, for a job array;
+                        --trim-figures r (1 to 12): each trim solved only as tightly as r
+                        figures of the exponents need (docs/trim.md; default the tightest)
   study merge FILE…     merge the JSON-lines output of the shards into the finished sweep
 
   --figures r           target significant figures (1 to 12, default 3)
@@ -47,6 +49,7 @@ struct Opts {
     axes: [(Option<String>, Option<f64>, Option<f64>, Option<usize>); 2],
     shard: Option<(usize, usize)>,
     files: Vec<String>,
+    trim_figures: Option<u32>,
 }
 
 fn method(name: &str) -> Result<Method, Failure> {
@@ -64,6 +67,7 @@ fn parse(parser: &mut lexopt::Parser) -> Result<Opts, Failure> {
         axes: Default::default(),
         shard: None,
         files: Vec::new(),
+        trim_figures: None,
     };
     while let Some(arg) = next_tok(parser)? {
         if ftm_option(&arg, parser, &mut o.req)? {
@@ -86,6 +90,7 @@ fn parse(parser: &mut lexopt::Parser) -> Result<Opts, Failure> {
                 }
                 o.figures = r;
             }
+            "trim-figures" => o.trim_figures = Some(number(parser, "trim-figures")?),
             "methods" => {
                 let v = text(parser, "methods")?;
                 o.methods = Some(v.split(',').map(|s| method(s.trim())).collect::<Result<_, _>>()?);
@@ -306,7 +311,7 @@ struct ShardHeader {
 fn sweep_cmd(o: &Opts) -> Result<(), Failure> {
     let ax = axes(o)?;
     if let Some((i, n)) = o.shard {
-        FtmConfig::from_request(&o.req)?;
+        FtmConfig { trim_figures: o.trim_figures, ..FtmConfig::from_request(&o.req)? }.validate()?;
         let total = sweep::grid_size(&ax);
         if total > sweep::MAX_SHARDED_POINTS {
             return Err(ApiError::Range { field: "points", value: total.to_string(), min: "2".into(), max: sweep::MAX_SHARDED_POINTS.to_string() }.into());
@@ -317,12 +322,12 @@ fn sweep_cmd(o: &Opts) -> Result<(), Failure> {
         let write_err = |e: std::io::Error| Failure { code: 1, msg: format!("writing the shard to stdout: {e}") };
         writeln!(w, "{}", serde_json::to_string(&header).unwrap()).map_err(write_err)?;
         for idx in sweep::shard_indices(total, i, n) {
-            let p = sweep::point(&o.req, &ax, idx);
+            let p = sweep::point_figures(&o.req, &ax, idx, o.trim_figures);
             writeln!(w, "{}", serde_json::to_string(&p).unwrap()).map_err(write_err)?;
         }
         return Ok(());
     }
-    let s = sweep::sweep(&o.req, ax)?;
+    let s = sweep::sweep_to(&o.req, ax, o.trim_figures)?;
     print_sweep(&s, o.json)
 }
 

@@ -153,6 +153,8 @@ function trimTable(t) {
     { quantity: 'β1s', value: t.beta1s }, { quantity: 'ζ0', value: t.zeta0 }, { quantity: 'trim iterations', value: t.iterations },
     { quantity: 'trim residual', value: t.residual }, { quantity: 'shooting residual', value: t.shooting_residual },
     { quantity: 'Fourier harmonics of y*(ψ)', value: t.harmonics }, { quantity: 'Fourier truncation error', value: t.truncation_error },
+    { quantity: 'orbit and trim solved to', value: t.tolerance },
+    { quantity: 'exponent error from the trim ≤ (first order, docs/trim.md)', value: t.bound ? t.bound.bound : 'not bounded (coupled blades or no orbit)' },
   ], 'trim', 'Trim and periodic orbit');
 }
 

@@ -1,0 +1,193 @@
+//! The trim's first-order bound on the exponent error (docs/trim.md) against exponent
+//! changes measured by re-running the FTM with deliberately perturbed orbits and controls,
+//! and the accuracy-driven trim (`trim_figures`) against the tightest trim.
+
+use floquet_lab::api::{self, ApiError, FtmConfig, FtmRequest};
+use floquet_lab::exponent_bound::{self, ExponentBound};
+use floquet_lab::floquet::{self, Scheme};
+use floquet_lab::integrators::{Method, Options};
+use floquet_lab::model::orbit::{Accuracy, FourierOrbit};
+use floquet_lab::model::trim::{self, Trim, TrimMode};
+use floquet_lab::model::{Blade, EvalMode, Rotor, RotorParams, Variant};
+use floquet_lab::stability::C64;
+
+/// One blade of the paper-fitted rotor at μ = 0.3 under `mode`.
+fn config(mode: TrimMode) -> FtmConfig {
+    let mut c = FtmConfig::preset("paper-fitted").unwrap();
+    c.blades = 1;
+    c.trim = mode;
+    c.params.mu = 0.3;
+    c
+}
+
+fn tight_trim(cfg: &FtmConfig) -> Trim {
+    trim::trim_to(&cfg.params, cfg.variant, cfg.trim, trim::TRIM_MAX_ITER, None, None, &Accuracy::TIGHT).unwrap()
+}
+
+/// Exponents of one blade about `orbit` at the controls of `p`, A(ψ) by dual numbers
+/// (no series), DOP853 at 1e-12: an FTM independent of the bound's RK4 revolution.
+fn exponents(p: &RotorParams, orbit: FourierOrbit) -> Vec<C64> {
+    let mut rotor = Rotor::new_dual(Blade::new(p.clone(), Variant::Exact), orbit, 1, EvalMode::Sparse);
+    let opts = Options { rtol: 1e-12, atol: 1e-12, ..Options::default() };
+    let f = floquet::ftm(&mut rotor, Method::Dop853, Scheme::SinglePass, &opts).unwrap();
+    api::spectrum(&f.phi, f.n).unwrap().0
+}
+
+fn nearest(list: &[C64], e: C64) -> usize {
+    let d = |x: &C64| (x.re - e.re).hypot(x.im - e.im);
+    (0..list.len()).min_by(|&a, &b| d(&list[a]).total_cmp(&d(&list[b]))).unwrap()
+}
+
+/// |Δη| for each of the bound's exponents: its nearest in `base`, and that one's nearest
+/// in `moved`.
+fn changes(bound: &ExponentBound, base: &[C64], moved: &[C64]) -> Vec<f64> {
+    bound
+        .exponents
+        .iter()
+        .map(|&e| {
+            let b = base[nearest(base, e)];
+            let m = moved[nearest(moved, b)];
+            (m.re - b.re).hypot(m.im - b.im)
+        })
+        .collect()
+}
+
+/// Orbit errors of size δ, one state component and one harmonic at a time: every change is
+/// within S_orbit·δ (first order, 1 % slack for the second-order part), and the worst of
+/// them reaches at least a thirtieth of it (the bound is not vacuous).
+#[test]
+fn orbit_errors_stay_within_the_bound_and_approach_it() {
+    let cfg = config(TrimMode::Fixed);
+    let tr = tight_trim(&cfg);
+    let p = tr.params(&cfg.params);
+    let blade = Blade::new(p.clone(), Variant::Exact);
+    let b = exponent_bound::bound(&blade, &tr, 0.0).unwrap();
+    let base = exponents(&p, tr.orbit.clone());
+    let delta = 1e-6;
+    let mut closest = 0.0f64;
+    for c in 0..4 {
+        for (k, sine) in [(0, false), (1, false), (1, true), (2, true)] {
+            let mut orbit = tr.orbit.clone();
+            if sine {
+                orbit.b[c][k] += delta;
+            } else {
+                orbit.a[c][k] += delta;
+            }
+            let moved = exponents(&p, orbit);
+            for (i, d) in changes(&b, &base, &moved).iter().enumerate() {
+                let limit = b.orbit_coefficients[i] * delta;
+                assert!(*d <= 1.01 * limit, "component {c}, harmonic {k} (sin {sine}): exponent {i} moved {d:.3e} > bound {limit:.3e}");
+                closest = closest.max(d / limit);
+            }
+        }
+    }
+    println!("orbit perturbations of 1e-6: the worst reaches {closest:.3} of the bound");
+    assert!(closest >= 1.0 / 30.0, "the worst perturbation reaches only {closest:.3e} of the bound");
+}
+
+/// Control errors of size δ, one unknown at a time (the orbit solved again at the moved
+/// controls): the change matches |∂η/∂x_u|·δ from the trim's derivatives to 20 %, for the
+/// exponents it moves by more than 1e-3·δ.
+#[test]
+fn control_errors_match_the_trim_derivatives() {
+    let cfg = config(TrimMode::MomentPropulsive);
+    let tr = tight_trim(&cfg);
+    assert!(tr.iterations > 0, "the trim iterated, so it has derivatives");
+    let p = tr.params(&cfg.params);
+    let blade = Blade::new(p.clone(), Variant::Exact);
+    let b = exponent_bound::bound(&blade, &tr, 0.0).unwrap();
+    let fixed = |q: &RotorParams| trim::trim_to(q, Variant::Exact, TrimMode::Fixed, 1, None, None, &Accuracy::TIGHT).unwrap();
+    let base = exponents(&p, fixed(&p).orbit);
+    let delta = 1e-6;
+    let mut checked = 0;
+    for (u, name) in TrimMode::MomentPropulsive.unknowns().iter().enumerate() {
+        let mut q = p.clone();
+        q.set(name, q.get(name).unwrap() + delta).unwrap();
+        let moved = exponents(&q, fixed(&q).orbit);
+        for (i, d) in changes(&b, &base, &moved).iter().enumerate() {
+            let predicted = b.control_coefficients[i][u] * delta;
+            if predicted > 1e-3 * delta {
+                let ratio = d / predicted;
+                assert!((0.8..=1.2).contains(&ratio), "{name}: exponent {i} moved {d:.3e}, predicted {predicted:.3e}");
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 8, "only {checked} exponent-control pairs were large enough to check");
+}
+
+/// A 5-blade moment-propulsive point at 3 figures: its exponents are within the reported
+/// bound of the tightest trim's (same FTM), the bound leaves 3 figures with a factor of 10,
+/// and the trim was solved looser than the tightest (it did something).
+#[test]
+fn three_figures_stay_within_the_reported_bound() {
+    let mut cfg = config(TrimMode::MomentPropulsive);
+    cfg.blades = 5;
+    cfg.method = Method::Hamming;
+    cfg.tol = Some(1e-6);
+    let tight = api::run_ftm(&cfg).unwrap();
+    let loose = api::run_ftm(&FtmConfig { trim_figures: Some(3), ..cfg.clone() }).unwrap();
+    let b = loose.trim.bound.as_ref().unwrap();
+    assert!(loose.trim.tolerance >= 1e-7, "solved to {:e}", loose.trim.tolerance);
+    for (e, bi) in b.exponents.iter().zip(&b.bounds) {
+        assert!(*bi <= 0.5e-3 * e.re.abs(), "bound {bi:.2e} leaves fewer than 3 figures with a factor 10 on Re η = {:.3e}", e.re);
+    }
+    let mut worst = 0.0f64;
+    for e in &loose.exponents {
+        let t = tight.exponents[nearest(&tight.exponents, *e)];
+        let d = (e.re - t.re).hypot(e.im - t.im);
+        worst = worst.max(d);
+        assert!(d <= b.bound, "exponent {e:?} is {d:.2e} from the tight trim's, bound {:.2e}", b.bound);
+    }
+    println!("3 figures: solved to {:e}, bound {:.2e}, largest change from the tightest trim {worst:.2e}", loose.trim.tolerance, b.bound);
+}
+
+/// A warm-started 5-blade moment-propulsive sweep at trim_figures = 3 (Broyden-carried
+/// trim Jacobians) gives every damping value of the tightest sweep to 3 figures with a
+/// factor of 10 to spare: |Δ Re η| ≤ ½·10⁻³ |Re η|.
+#[test]
+fn a_three_figure_sweep_keeps_three_figures_of_the_tightest_sweep() {
+    use floquet_lab::study::sweep::{self, Axis};
+    let base = FtmRequest {
+        preset: Some("paper-fitted".into()),
+        blades: Some(5),
+        trim: Some("moment-propulsive".into()),
+        method: Some("hamming".into()),
+        tol: Some(1e-6),
+        ..FtmRequest::default()
+    };
+    let axis = [Axis { param: "mu".into(), from: 0.2, to: 0.4, points: 9 }];
+    let tight = sweep::points_warm(&base, &axis, 0..9);
+    let loose = sweep::points_warm_to(&base, &axis, 0..9, Some(3));
+    let mut worst = 0.0f64;
+    for (a, t) in loose.iter().zip(&tight) {
+        let (ea, et) = (a.exponents.as_ref().unwrap(), t.exponents.as_ref().unwrap());
+        for e in ea {
+            let r = et[nearest(et, *e)];
+            let rel = (e.re - r.re).abs() / r.re.abs();
+            worst = worst.max(rel);
+            assert!(rel <= 0.5e-3, "μ = {}: Re η {} against {} (relative {rel:.2e})", a.values[0], e.re, r.re);
+        }
+    }
+    println!("3-figure sweep: largest relative damping change from the tightest sweep {worst:.2e}");
+}
+
+/// trim_figures at 8 and more is the tightest trim to the bit; out of range it is refused
+/// by name.
+#[test]
+fn eight_figures_change_nothing_and_bad_figures_are_refused() {
+    let req = FtmRequest { preset: Some("propulsive-trim".into()), tol: Some(1e-8), ..FtmRequest::default() };
+    let a = api::run_request(&req).unwrap();
+    let cfg = FtmConfig::from_request(&req).unwrap();
+    for f in [8, 12] {
+        let b = api::run_ftm(&FtmConfig { trim_figures: Some(f), ..cfg.clone() }).unwrap();
+        assert_eq!(a.ftm, b.ftm, "trim_figures = {f}");
+        assert_eq!(b.trim.tolerance, 1e-12);
+    }
+    for f in [0, 13] {
+        match api::run_ftm(&FtmConfig { trim_figures: Some(f), ..cfg.clone() }) {
+            Err(ApiError::Range { field, .. }) => assert_eq!(field, "trim_figures"),
+            other => panic!("trim_figures = {f}: {other:?}"),
+        }
+    }
+}
