@@ -17,7 +17,7 @@ use crate::clock::now_seconds;
 use crate::floquet::{self, Scheme};
 use crate::integrators::{LinearOde, Method, Stats};
 use crate::model::dual::{Scalar, D4};
-use crate::model::{AEval, EvalMode, Rotor};
+use crate::model::{trim, AEval, EvalMode, Rotor};
 use crate::named::Named;
 use crate::study::run::{time_repeated, Setting};
 use crate::study::sweep::{self, Axis};
@@ -472,5 +472,85 @@ pub fn point_breakdown(spec: &SweepSpec) -> Result<PointBreakdown, ApiError> {
         shooting_iterations: tr.shooting.iterations,
         orbit_harmonics: tr.orbit.harmonics,
         orbit_samples: tr.orbit.samples,
+    })
+}
+
+/// One trimmed sweep point: the 5-blade rotor of the sweep at its middle μ under
+/// moment-propulsive trim, the FTM at the sweep's setting (3 figures), the trim solved to
+/// what 3 figures need (`trim_figures` = 3) and only what a sweep point needs (the
+/// exponents), its trim warm-started from the two previous points as a sweep starts it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TrimmedPoint {
+    /// The warm-started point as the sweep computes it (trim, FTM, exponents).
+    pub point_seconds: f64,
+    /// Its parts: the trim (orbit, loads, Fourier fit, A(ψ) series, bound), the FTM, the
+    /// exponents.
+    pub trim_seconds: f64,
+    pub ftm_seconds: f64,
+    pub spectrum_seconds: f64,
+    /// The same point at the tightest trim with the full report (the sweep before
+    /// `trim_figures` and the sweep report).
+    pub tight_point_seconds: f64,
+    pub trim_iterations: usize,
+    pub shooting_iterations: usize,
+    /// Orbits the trim solved (start, difference columns, steps) and the DOP853 steps of
+    /// their variational revolutions; the FTM's A(ψ) evaluations.
+    pub orbit_solves: usize,
+    pub orbit_steps: u64,
+    pub ftm_a_evaluations: u64,
+    /// Unknown controls of the trim (finite-difference columns per Newton iteration).
+    pub unknowns: usize,
+    pub harmonics: usize,
+    pub samples: usize,
+    /// The target the trim was solved to, and its bound on the exponent error.
+    pub tolerance: f64,
+    pub bound: f64,
+}
+
+/// The request of [`TrimmedPoint`] at sweep index `i`.
+fn trimmed_request(spec: &SweepSpec, i: usize, figures: Option<u32>) -> Result<FtmConfig, ApiError> {
+    let mut req = spec.base.clone();
+    req.trim = Some("moment-propulsive".into());
+    req.params.insert(spec.axis.param.clone(), spec.axis.value(i));
+    Ok(FtmConfig { trim_figures: figures, ..FtmConfig::from_request(&req)? })
+}
+
+/// Time [`TrimmedPoint`] (each part the median of its repetitions).
+pub fn trimmed_point(spec: &SweepSpec) -> Result<TrimmedPoint, ApiError> {
+    let mid = spec.axis.points / 2;
+    if mid < 2 {
+        return Err(ApiError::Conflict("the trimmed sweep point needs a sweep of at least 4 points (two before the middle)".into()));
+    }
+    let start_of = |i: usize, figures| -> Result<trim::TrimStart, ApiError> { Ok(api::run_exponents_from(&trimmed_request(spec, i, figures)?, None)?.1) };
+    let (a, b) = (start_of(mid - 1, Some(3))?, start_of(mid - 2, Some(3))?);
+    let warm = Some(a.extrapolate(&b));
+    let cfg = trimmed_request(spec, mid, Some(3))?;
+    let point = time_repeated(|| api::run_exponents_from(&cfg, warm).map(|_| ()))?.median_seconds;
+    let trim_s = time_repeated(|| api::build_rotor_bounded(&cfg, None, warm, false).map(|_| ()))?.median_seconds;
+    let (mut rotor, tr, _, bound) = api::build_rotor_bounded(&cfg, None, warm, true)?;
+    let opts = cfg.options();
+    let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts)?;
+    let ftm_s = time_repeated(|| floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map(|_| ()).map_err(ApiError::from))?.median_seconds;
+    let spectrum_s = time_repeated(|| api::spectrum(&ftm.phi, ftm.n).map(|_| ()))?.median_seconds;
+    let tight_cfg = trimmed_request(spec, mid, None)?;
+    let (ta, tb) = (start_of(mid - 1, None)?, start_of(mid - 2, None)?);
+    let tight_warm = Some(ta.extrapolate(&tb));
+    let tight = time_repeated(|| api::run_ftm_from(&tight_cfg, tight_warm).map(|_| ()))?.median_seconds;
+    Ok(TrimmedPoint {
+        point_seconds: point,
+        trim_seconds: trim_s,
+        ftm_seconds: ftm_s,
+        spectrum_seconds: spectrum_s,
+        tight_point_seconds: tight,
+        trim_iterations: tr.iterations,
+        shooting_iterations: tr.shooting.iterations,
+        orbit_solves: tr.orbit_solves,
+        orbit_steps: tr.orbit_steps,
+        ftm_a_evaluations: ftm.stats.a_evaluations,
+        unknowns: tr.mode.unknowns().len(),
+        harmonics: tr.orbit.harmonics,
+        samples: tr.orbit.samples,
+        tolerance: tr.accuracy.shoot_tol,
+        bound: bound.map_or(f64::NAN, |b| b.bound),
     })
 }

@@ -283,6 +283,13 @@ pub fn bench_point(spec: JsValue) -> Result<JsValue, JsError> {
     to_js(&crate::bench::point_breakdown(&spec).map_err(|e| JsError::new(&e.to_string()))?)
 }
 
+/// The time of one trimmed sweep point (moment-propulsive, 3 figures) and its parts.
+#[wasm_bindgen]
+pub fn bench_trimmed_point(spec: JsValue) -> Result<JsValue, JsError> {
+    let spec: crate::bench::SweepSpec = from_js(spec, "sweep spec")?;
+    to_js(&crate::bench::trimmed_point(&spec).map_err(|e| JsError::new(&e.to_string()))?)
+}
+
 // ---- the time response (`crate::response`) -----------------------------------------------
 
 /// The response of the request's rotor to the disturbance `init` (`mode:K`, `flap:B`,

@@ -1,7 +1,7 @@
 // Benchmarks in the browser: the same library code as `floquet-lab bench` (src/bench.rs),
 // compiled to WebAssembly. tests/e2e/bench.mjs drives this page headless through
 // window.floquetBench; nothing here runs on its own except loading the module.
-import init, { bench_a_eval, bench_case, bench_point, bench_sin_cos, version } from './pkg/floquet_lab.js';
+import init, { bench_a_eval, bench_case, bench_point, bench_sin_cos, bench_trimmed_point, version } from './pkg/floquet_lab.js';
 
 const status = document.getElementById('status');
 
@@ -40,6 +40,7 @@ init().then(() => {
     aEval: (blades, aEval) => bench_a_eval(blades, aEval),
     sinCos: () => bench_sin_cos(),
     point: (spec) => bench_point(spec),
+    trimmedPoint: (spec) => bench_trimmed_point(spec),
     sweep,
   };
   status.textContent = `ready (floquet-lab ${version()})`;

@@ -116,6 +116,10 @@ async function main() {
     if (native.sweep) {
       await page.evaluate((s) => floquetBench.point(s), native.sweep.spec);
       wasm.point = await page.evaluate((s) => floquetBench.point(s), native.sweep.spec);
+      if (native.trimmed_point) {
+        await page.evaluate((s) => floquetBench.trimmedPoint(s), native.sweep.spec);
+        wasm.trimmed_point = await page.evaluate((s) => floquetBench.trimmedPoint(s), native.sweep.spec);
+      }
       // A fresh pool of workers each time: the first sweep includes every worker's module
       // compilation and tier-up, the second what the browser has cached by then.
       wasm.sweep_first = await page.evaluate((s) => floquetBench.sweep(s), native.sweep.spec);
@@ -266,6 +270,8 @@ function render(native, wasm, { load0, load1 }) {
     L.push('');
   }
 
+  L.push(...trimmedPointSection(native, wasm));
+
   // ---- live sliders ----
   if (wasm.live?.length) {
     L.push('## Live sliders in the page', '');
@@ -316,3 +322,32 @@ function render(native, wasm, { load0, load1 }) {
 }
 
 main().catch((e) => { console.error(`bench.mjs: ${e.stack || e}`); process.exit(1); });
+
+/** The trimmed sweep point (src/bench.rs `trimmed_point`): its parts, the target and, where
+ *  it is missed, the work that bounds it. */
+function trimmedPointSection(native, wasm) {
+  const n = native.trimmed_point;
+  const w = wasm.trimmed_point;
+  if (!n || !w) return [];
+  const L = ['## One trimmed sweep point', ''];
+  const ax = native.sweep.spec.axis;
+  const mu = ax.from + ((ax.to - ax.from) * Math.floor(ax.points / 2)) / (ax.points - 1);
+  L.push(`The 5-blade rotor at μ = ${mu.toFixed(3)} under moment-propulsive trim, Hamming single pass at the sweep's 3-figure setting, the trim solved to what 3 figures need (\`trim_figures\` = 3, docs/trim.md) and warm-started from the two previous points, only the exponents computed (as \`study sweep\` computes a point). Each part is the median of its own repetitions.`, '');
+  L.push('| part | native | wasm |');
+  L.push('|---|---|---|');
+  for (const [k, name] of [['point_seconds', '**whole point** (target ≤ 0.4 ms in Chromium)'], ['trim_seconds', 'trim: orbit, loads, orbit and A(ψ) series, bound'], ['ftm_seconds', 'FTM'], ['spectrum_seconds', 'exponents (the sweep report)'], ['tight_point_seconds', 'the same point at the tightest trim with the full report']]) {
+    L.push(`| ${name} | ${us(n[k])} | ${us(w[k])} |`);
+  }
+  L.push(`| trim iterations / orbits solved / DOP853 steps of their revolutions | ${n.trim_iterations} / ${n.orbit_solves} / ${n.orbit_steps} | |`);
+  L.push(`| solved to / bound on the exponent error / orbit harmonics / samples | ${n.tolerance.toExponential(0)} / ${n.bound.toExponential(1)} / ${n.harmonics} / ${n.samples} | |`);
+  L.push('');
+  const met = w.point_seconds <= 0.4e-3;
+  L.push(`Target ≤ 0.4 ms in Chromium: ${met ? 'met' : 'missed'} (${us(w.point_seconds)}).`);
+  if (!met) {
+    const perStep = n.trim_seconds / Math.max(1, n.orbit_steps);
+    L.push(`What bounds it: the trim, ${(100 * n.trim_seconds / n.point_seconds).toFixed(0)} % of the point natively. It solved ${n.orbit_solves} orbits (the start, then per Newton iteration either one step with the carried Broyden Jacobian or ${n.unknowns} difference columns and a step), ${n.orbit_steps} DOP853 steps of the 27-state variational system in all (12 stages each: ${12 * n.orbit_steps} evaluations of the blade equations and their dual-number Jacobian), ${us(perStep)} per step including the Fourier fits; the FTM took ${n.ftm_a_evaluations} A(ψ) evaluations.`);
+  }
+  L.push('');
+  return L;
+}
+

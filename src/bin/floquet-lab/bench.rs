@@ -32,6 +32,7 @@ struct Output {
     tally_matches_dual: bool,
     sweep: Option<SweepOut>,
     point: Option<bench::PointBreakdown>,
+    trimmed_point: Option<bench::TrimmedPoint>,
 }
 
 #[derive(Serialize)]
@@ -123,9 +124,11 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     }
     let sin_cos_seconds = bench::time_sin_cos();
     let op_counts = bench::op_counts().map_err(fail)?;
+    let mut trimmed = None;
     let (sweep, point) = if sweep_points >= 2 {
         let spec = bench::default_sweep(sweep_points, sweep_setting(&plan)?);
         let point = bench::point_breakdown(&spec).map_err(fail)?;
+        trimmed = Some(bench::trimmed_point(&spec).map_err(fail)?);
         let t0 = floquet_lab::clock::now_seconds();
         let per = sweep_points.div_ceil(threads);
         let chunks: Vec<SweepChunk> = std::thread::scope(|s| {
@@ -143,7 +146,7 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     } else {
         (None, None)
     };
-    let out = Output { plan, cases, a_eval, sin_cos_seconds, op_counts, tally_matches_dual: bench::tally_matches_dual(), sweep, point };
+    let out = Output { plan, cases, a_eval, sin_cos_seconds, op_counts, tally_matches_dual: bench::tally_matches_dual(), sweep, point, trimmed_point: trimmed };
     println!("{}", serde_json::to_string(&out).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
     Ok(())
 }
