@@ -290,12 +290,12 @@ impl FourierOrbit {
         Self::fit_to(blade, y0, &Accuracy::TIGHT, deadline)
     }
 
-    /// [`FourierOrbit::fit`] to the targets of `acc` (64 samples first, or 32 for a
-    /// target of 1e-8 and looser).
+    /// [`FourierOrbit::fit`] to the targets of `acc` (64 samples first; 32 for a target of
+    /// 1e-8 and looser, 16 for 1e-7 and looser).
     pub fn fit_to(blade: &Blade, y0: &[f64; 4], acc: &Accuracy, deadline: Option<f64>) -> Result<FourierOrbit, OrbitError> {
         let target = acc.fourier_target;
         let mut reached = f64::INFINITY;
-        let mut m = if target >= 1e-8 { 32 } else { 64 };
+        let mut m = if target >= 1e-7 { 16 } else if target >= 1e-8 { 32 } else { 64 };
         while m <= 1024 {
             let fo = Self::fit_with(blade, y0, m, acc, deadline)?;
             if fo.truncation_error <= target {
