@@ -61,11 +61,15 @@ pub fn version() -> String {
 /// A `JsError` with the [`ApiError`](crate::api::ApiError) text for invalid input or a
 /// failed computation, or naming the offending key when the object does not have the
 /// request's shape (unknown field, wrong type).
+///
+/// `trim_figures` (optional): the significant figures the exponents need, 1 to 12
+/// ([`FtmConfig::trim_figures`]); omitted, the trim is solved as tightly as it can be.
 #[wasm_bindgen]
-pub fn compute_ftm(request: JsValue) -> Result<JsValue, JsError> {
+pub fn compute_ftm(request: JsValue, trim_figures: Option<u32>) -> Result<JsValue, JsError> {
     let req: FtmRequest = serde_wasm_bindgen::from_value(request)
         .map_err(|e| JsError::new(&format!("invalid request: {e}")))?;
-    report_js(api::run_request(&req).map_err(|e| JsError::new(&e.to_string()))?)
+    let cfg = FtmConfig { trim_figures, ..FtmConfig::from_request(&req).map_err(js_err)? };
+    report_js(api::run_ftm(&cfg).map_err(|e| JsError::new(&e.to_string()))?)
 }
 
 /// A report as an object, its FTM as a Float64Array.
@@ -319,6 +323,13 @@ pub fn bench_coupled_case(case: JsValue, eval: &str) -> Result<JsValue, JsError>
 #[wasm_bindgen]
 pub fn bench_coupled_a_eval(rotor: &str) -> Result<JsValue, JsError> {
     to_js(&with_coupled_rotors(|r| crate::bench::time_coupled_a_eval(r, rotor))?)
+}
+
+/// The time of one trimmed sweep point (moment-propulsive, 3 figures) and its parts.
+#[wasm_bindgen]
+pub fn bench_trimmed_point(spec: JsValue) -> Result<JsValue, JsError> {
+    let spec: crate::bench::SweepSpec = from_js(spec, "sweep spec")?;
+    to_js(&crate::bench::trimmed_point(&spec).map_err(|e| JsError::new(&e.to_string()))?)
 }
 
 // ---- the time response (`crate::response`) -----------------------------------------------

@@ -36,6 +36,7 @@ struct Output {
     sweep: Option<SweepOut>,
     point: Option<bench::PointBreakdown>,
     coupled: Option<CoupledOut>,
+    trimmed_point: Option<bench::TrimmedPoint>,
 }
 
 /// The coupled rows: their plan, the FTM times (sparse and full), A(ψ) times and the
@@ -177,9 +178,11 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     }
     let sin_cos_seconds = bench::time_sin_cos();
     let op_counts = bench::op_counts().map_err(fail)?;
+    let mut trimmed = None;
     let (sweep, point) = if sweep_points >= 2 {
         let spec = bench::default_sweep(sweep_points, sweep_setting(&plan)?);
         let point = bench::point_breakdown(&spec).map_err(fail)?;
+        trimmed = Some(bench::trimmed_point(&spec).map_err(fail)?);
         let t0 = floquet_lab::clock::now_seconds();
         let per = sweep_points.div_ceil(threads);
         let chunks: Vec<SweepChunk> = std::thread::scope(|s| {
@@ -198,7 +201,7 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
         (None, None)
     };
     let coupled = if with_coupled { Some(coupled_bench(&methods, figures)?) } else { None };
-    let out = Output { plan, cases, a_eval, sin_cos_seconds, op_counts, tally_matches_dual: bench::tally_matches_dual(), sweep, point, coupled };
+    let out = Output { plan, cases, a_eval, sin_cos_seconds, op_counts, tally_matches_dual: bench::tally_matches_dual(), sweep, point, coupled, trimmed_point: trimmed };
     println!("{}", serde_json::to_string(&out).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
     Ok(())
 }
