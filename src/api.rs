@@ -520,7 +520,8 @@ fn first_target(figures: u32) -> f64 {
 /// bound_i / (½·10^−f·|Re η_i|).
 fn excess(b: &ExponentBound, figures: u32) -> f64 {
     let need = 0.5 * 10f64.powi(-(figures as i32));
-    b.bounds.iter().zip(&b.exponents).map(|(&bi, e)| bi / (need * e.re.abs())).fold(0.0, f64::max)
+    // A bound that is not a number leaves no figure known.
+    b.bounds.iter().zip(&b.exponents).map(|(&bi, e)| bi / (need * e.re.abs())).map(|v| if v.is_nan() { f64::INFINITY } else { v }).fold(0.0, f64::max)
 }
 
 /// [`build_rotor_from`] with the trim's bound on the exponent error. With `figures` below
@@ -553,9 +554,12 @@ pub fn build_rotor_bounded(
                 out = trimmed_rotor(cfg, deadline, warm, &Accuracy::at(tau), true)?;
                 x = out.2.as_ref().map_or(f64::INFINITY, |b| excess(b, f));
             }
-            // The next point's first try: the target that leaves it a factor 2 below the
-            // need (the bound is about proportional to τ), at most 10^−(f+3).
-            if x.is_finite() && x > 0.0 && !out.1.accuracy.is_tight() {
+            if x > 1.0 && !out.1.accuracy.is_tight() {
+                // Two tighter tries still leave fewer figures than asked: the tightest trim.
+                out = trimmed_rotor(cfg, deadline, Some(trim::TrimStart::of(&out.1)), &Accuracy::TIGHT, true)?;
+            } else if x.is_finite() && x > 0.0 && !out.1.accuracy.is_tight() {
+                // The next point's first try: the target that leaves it a factor 2 below the
+                // need (the bound is about proportional to τ), at most 10^−(f+3).
                 out.1.next_tolerance = Some((tau / (2.0 * x)).min(first_target(f)));
             }
             out

@@ -138,6 +138,8 @@ pub fn bound(blade: &Blade, tr: &Trim, series_error: f64) -> Option<ExponentBoun
             let e = (0..inv.nrows()).map(|i| inv.row(i).iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max) * tr.residual;
             (e, s.dmono.as_slice())
         }
+        // Trimmed controls with a residual but no derivatives to carry it: no bound.
+        None if tr.residual > 0.0 => return None,
         _ => (0.0, &[][..]),
     };
     let inverses: Vec<Matrix4<f64>> = rev.phi[..STEPS].iter().map(|p| p.try_inverse()).collect::<Option<_>>()?;

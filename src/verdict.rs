@@ -44,6 +44,10 @@ pub fn three_figures(x: f64) -> String {
 
 /// The verdict of modes sorted least damped first (as [`crate::stability::modes`] gives them).
 pub fn verdict(modes: &[Mode]) -> Option<Verdict> {
+    // A damping that is not a number gives no verdict at all, not a neutral one.
+    if modes.iter().any(|m| !m.damping.is_finite()) {
+        return None;
+    }
     let (i, m) = modes.iter().enumerate().max_by(|a, b| a.1.damping.total_cmp(&b.1.damping))?;
     // A mode of damping exactly 0 neither grows nor dies out: it is not counted as growing,
     // and the rotor is not called stable.

@@ -233,4 +233,6 @@ fn a_neutral_mode_is_neither_stable_nor_counted_as_growing() {
     let v = floquet_lab::verdict::verdict(&modes).unwrap();
     assert!(!v.stable && v.unstable_modes == 1 && v.mode == 3, "{v:?}");
     assert!(v.sentence.starts_with("Unstable: one mode grows."), "{}", v.sentence);
+    modes[0].damping = f64::NAN;
+    assert!(floquet_lab::verdict::verdict(&modes).is_none(), "a NaN damping gave a verdict");
 }

@@ -369,6 +369,11 @@ pub fn trim_to(
             }
         }
     }
+    // The derivatives the trim ends with: Broyden's last update, or with no iteration at all
+    // the neighbour's, which the bound's control term then uses.
+    if let Some(c) = carried {
+        sensitivity = Some(c);
+    }
     if let Some(v) = out_of_range(&x) {
         return Err(TrimError::OutOfRange(v));
     }

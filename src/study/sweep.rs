@@ -86,12 +86,8 @@ pub fn point_figures(base: &FtmRequest, axes: &[Axis], index: usize, trim_figure
     point_to(base, axes, index, None, trim_figures).0
 }
 
-/// [`point`] with the trim started from `warm` ([`report_from`]); also returns the point's
-/// trim as the next start.
-pub fn point_from(base: &FtmRequest, axes: &[Axis], index: usize, warm: Option<TrimStart>) -> (Point, Option<TrimStart>) {
-    point_to(base, axes, index, warm, None)
-}
-
+/// [`point`] with the trim started from `warm` ([`warm_or_cold`]) and solved to what
+/// `trim_figures` need; also returns the point's trim as the next start.
 fn point_to(base: &FtmRequest, axes: &[Axis], index: usize, warm: Option<TrimStart>, trim_figures: Option<u32>) -> (Point, Option<TrimStart>) {
     let values = grid_values(axes, index);
     let mut req = base.clone();

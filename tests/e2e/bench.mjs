@@ -451,10 +451,11 @@ function render(native, wasm, { load0, load1 }) {
   if (maps.length) {
     L.push('## A 100 × 100 stability map in the page', '');
     L.push(`μ 0.2 to 0.4 × ωζ 0.8 to 1.6, sparse evaluation at the 3-figure setting, ${wasm.info?.cores ?? '?'} workers: from the click on Run map to the first coarse picture and to the last of the 10 000 points drawn (each worker task 24 points, each trim started from the previous point's). Targets: 0.5 s and 4 s.`, '');
+    L.push('Long tasks are those the browser reports (PerformanceObserver, type longtask: over 50 ms).', '');
     L.push('| rotor | method | first picture | whole map | points per second | longest main-thread task | targets met |');
     L.push('|---|---|---|---|---|---|---|');
     for (const m of maps) {
-      L.push(`| ${m.preset} | ${m.method} ${m.scheme}, ${setting(m.setting)} | ${m.first_ms === null ? '—' : `${(m.first_ms / 1e3).toFixed(2)} s`} | ${(m.total_ms / 1e3).toFixed(2)} s | ${(1e7 / m.total_ms).toFixed(0)} | ${m.longest_task_ms.toFixed(0)} ms | ${m.first_ms !== null && m.first_ms <= 500 ? 'yes' : 'no'} / ${m.total_ms <= 4000 ? 'yes' : 'no'} |`);
+      L.push(`| ${m.preset} | ${m.method} ${m.scheme}, ${setting(m.setting)} | ${m.first_ms === null ? '—' : `${(m.first_ms / 1e3).toFixed(2)} s`} | ${(m.total_ms / 1e3).toFixed(2)} s | ${(1e7 / m.total_ms).toFixed(0)} | ${m.longest_task_ms > 0 ? `${m.longest_task_ms.toFixed(0)} ms` : 'none over 50 ms'} | ${m.first_ms !== null && m.first_ms <= 500 ? 'yes' : 'no'} / ${m.total_ms <= 4000 ? 'yes' : 'no'} |`);
     }
     if (native.point && wasm.point && wasm.map) {
       L.push('', `What bounds the 5-blade map: 10 000 points × one sweep point (${us(wasm.point.total_seconds)} in wasm, cold trim) / 2 workers = ${(1e4 * wasm.point.total_seconds / 2).toFixed(1)} s; warm-started trims take fewer shooting iterations.`);

@@ -1045,6 +1045,9 @@ const tests = {
       // Opened on a phone, then the window widened: the figures must follow it.
       const { page, context, problems } = await openPage(browser, url, { hash, viewport: { width: sizes[0][0], height: sizes[0][1] } });
       await computed?.(page);
+      // Content-visibility (the Result's off-screen blocks) contains their paint, which would
+      // hide an overflow from this test: every block is laid out and painted here.
+      await page.evaluate(() => { for (const e of document.querySelectorAll('body *')) if (getComputedStyle(e).contentVisibility !== 'visible') e.style.contentVisibility = 'visible'; });
       const drawn = [];
       for (const [w, h] of sizes) {
         await page.setViewportSize({ width: w, height: h });

@@ -299,7 +299,7 @@ export function lineChart(container, spec) {
       for (const b of exports.querySelectorAll('button')) b.title = `Download ${next.title} as ${b.textContent}`;
       plot.setAttribute('aria-label', `Chart: ${next.title}`);
       u.setData(next.data);
-      describe(chartSummary(next), chartRows(next).rows);
+      describe(chartSummary(next), () => chartRows(next).rows);
       return true;
     },
   };

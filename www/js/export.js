@@ -160,14 +160,21 @@ export function describeFigure(figure, summary, { name, caption, columns, rows, 
   }
   // The table is built when it is opened: a live redraw or a long response would otherwise
   // build thousands of hidden cells each time.
+  // Built later, the table keeps the provenance of the numbers it shows (the computation's,
+  // not the state's when it is opened); `next` of an update may be a function giving the rows.
   let shown = rows;
+  let prov = provenanceNow();
   const details = el('details', { class: 'chart-data' }, el('summary', { text: 'The numbers of this figure as a table' }));
-  const table = () => details.append(dataTable({ name: `${name}-data`, caption, columns, rows: shown }));
+  const table = () => {
+    if (typeof shown === 'function') shown = shown();
+    details.append(withProvenance(prov, () => dataTable({ name: `${name}-data`, caption, columns, rows: shown })));
+  };
   details.addEventListener('toggle', () => { if (details.open && !details.querySelector('.table-block')) table(); });
   figure.append(details);
   return (text, next) => {
     sentence.textContent = text;
     shown = next;
+    prov = provenanceNow();
     details.querySelector('.table-block')?.remove();
     if (details.open) table();
   };

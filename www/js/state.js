@@ -353,6 +353,8 @@ export class Store {
     // The opened link's entry is kept (and marked as the page's): the first change makes a new one.
     this.sealed = true;
     this.lazyTimer = null;
+    // A page left during a drag keeps the drag's last state in its entry.
+    addEventListener('pagehide', () => this.flush());
     history.replaceState(OURS, '');
   }
 

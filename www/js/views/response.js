@@ -213,6 +213,9 @@ export function mountResponse(section, ctx) {
      * opts; `live`: a slider's redraw. */
     show(opts, task, value, error, live = false) {
       shown = { request: opts.request, prov: opts.prov, n: opts.n };
+      // The settings changed while it was computed (the view has started their own): that one stands.
+      const now = this.taskFor(opts.request);
+      if (!now || JSON.stringify(now) !== JSON.stringify(task)) { compute(ctx, ui, run, shown, false); return; }
       store.seal();
       if (run.job) run.job.cancel();
       run.job = null;

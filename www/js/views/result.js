@@ -154,7 +154,7 @@ function trimTable(t) {
     { quantity: 'trim residual', value: t.residual }, { quantity: 'shooting residual', value: t.shooting_residual },
     { quantity: 'Fourier harmonics of y*(ψ)', value: t.harmonics }, { quantity: 'Fourier truncation error', value: t.truncation_error },
     { quantity: 'orbit and trim solved to', value: t.tolerance },
-    { quantity: 'exponent error from the trim ≤ (first order, docs/trim.md)', value: t.bound ? t.bound.bound : 'not bounded (coupled blades or no orbit)' },
+    { quantity: 'exponent error from the trim ≤ (first order, docs/trim.md)', value: t.bound ? t.bound.bound : 'not bounded (coupled blades, no orbit, or a multiplier that is not simple)' },
   ], 'trim', 'Trim and periodic orbit');
 }
 
@@ -226,6 +226,7 @@ function renderReport(ui, report, wall, calibration) {
   ui.nodes = n;
   ui.shownN = report.n;
   ui.body.hidden = false;
+  ui.body.dataset.complete = 'true';
 }
 
 function cancelIdle(ui) {
@@ -341,7 +342,6 @@ async function compute(ctx, ui, run, force, live = false) {
   const report = task ? r.value.report : r.value;
   ui.n = report.n;
   withProvenance(prov, () => (live ? renderLive(ui, report, wall, note, prov) : renderReport(ui, report, wall, note)));
-  if (!live) ui.body.dataset.complete = 'true';
   ui.status.textContent = `Done in ${duration(wall)} (page round trip).`;
   if (task) ui.response.view.show({ ...shown, n: report.n }, task, r.value.response, r.value.response_error, live);
   await response;
