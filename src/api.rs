@@ -602,14 +602,26 @@ pub fn run_ftm(cfg: &FtmConfig) -> Result<FtmReport, ApiError> {
 pub fn run_ftm_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<FtmReport, ApiError> {
     cfg.validate()?;
     let start = crate::clock::now_seconds();
-    run_ftm_rotor(cfg, warm, start).map(|(report, _)| report)
+    run_ftm_rotor_with(cfg, warm, start, true).map(|(report, _)| report)
+}
+
+/// [`run_ftm_from`] without the trim's bound on the exponent error (`trim.bound` is null)
+/// unless `trim_figures` needs it: for a map point, which keeps only its least damped mode.
+pub fn run_ftm_unbounded_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<FtmReport, ApiError> {
+    cfg.validate()?;
+    let start = crate::clock::now_seconds();
+    run_ftm_rotor_with(cfg, warm, start, false).map(|(report, _)| report)
 }
 
 /// [`run_ftm_from`] for a job that started at `start` (its budget runs from then), giving
 /// the rotor as well, for a computation that goes on with it (the time response).
 pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, start: f64) -> Result<(FtmReport, Rotor), ApiError> {
+    run_ftm_rotor_with(cfg, warm, start, true)
+}
+
+fn run_ftm_rotor_with(cfg: &FtmConfig, warm: Option<trim::TrimStart>, start: f64, with_bound: bool) -> Result<(FtmReport, Rotor), ApiError> {
     let opts = cfg.options_until(start);
-    let (mut rotor, tr, trim_seconds, bound) = build_rotor_bounded(cfg, opts.deadline, warm, true)?;
+    let (mut rotor, tr, trim_seconds, bound) = build_rotor_bounded(cfg, opts.deadline, warm, with_bound)?;
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
     let n = ftm.n;
     let (exponents, multipliers, mu) = ftm_spectrum(&ftm)?;

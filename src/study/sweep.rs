@@ -114,9 +114,10 @@ pub fn warm_or_cold<T>(warm: Option<TrimStart>, run: impl Fn(Option<TrimStart>) 
     }
 }
 
-/// The whole report of `req` with its trim started from `warm` ([`warm_or_cold`]).
+/// The report of `req` (without the trim's bound, [`api::run_ftm_unbounded_from`]) with
+/// its trim started from `warm` ([`warm_or_cold`]).
 pub fn report_from(req: &FtmRequest, warm: Option<TrimStart>) -> Result<api::FtmReport, ApiError> {
-    warm_or_cold(warm, |w| api::FtmConfig::from_request(req).and_then(|c| api::run_ftm_from(&c, w)))
+    warm_or_cold(warm, |w| api::FtmConfig::from_request(req).and_then(|c| api::run_ftm_unbounded_from(&c, w)))
 }
 
 /// The trim of a report as the start of the next point's (its controls and orbit; a report
