@@ -602,26 +602,14 @@ pub fn run_ftm(cfg: &FtmConfig) -> Result<FtmReport, ApiError> {
 pub fn run_ftm_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<FtmReport, ApiError> {
     cfg.validate()?;
     let start = crate::clock::now_seconds();
-    run_ftm_rotor_with(cfg, warm, start, true).map(|(report, _)| report)
-}
-
-/// [`run_ftm_from`] without the trim's bound on the exponent error (`trim.bound` is null)
-/// unless `trim_figures` needs it: for a map point, which keeps only its least damped mode.
-pub fn run_ftm_unbounded_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<FtmReport, ApiError> {
-    cfg.validate()?;
-    let start = crate::clock::now_seconds();
-    run_ftm_rotor_with(cfg, warm, start, false).map(|(report, _)| report)
+    run_ftm_rotor(cfg, warm, start).map(|(report, _)| report)
 }
 
 /// [`run_ftm_from`] for a job that started at `start` (its budget runs from then), giving
 /// the rotor as well, for a computation that goes on with it (the time response).
 pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, start: f64) -> Result<(FtmReport, Rotor), ApiError> {
-    run_ftm_rotor_with(cfg, warm, start, true)
-}
-
-fn run_ftm_rotor_with(cfg: &FtmConfig, warm: Option<trim::TrimStart>, start: f64, with_bound: bool) -> Result<(FtmReport, Rotor), ApiError> {
     let opts = cfg.options_until(start);
-    let (mut rotor, tr, trim_seconds, bound) = build_rotor_bounded(cfg, opts.deadline, warm, with_bound)?;
+    let (mut rotor, tr, trim_seconds, bound) = build_rotor_bounded(cfg, opts.deadline, warm, true)?;
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
     let n = ftm.n;
     let (exponents, multipliers, mu) = ftm_spectrum(&ftm)?;
@@ -693,11 +681,29 @@ fn ftm_spectrum(ftm: &floquet::Ftm) -> Result<(Vec<C64>, Vec<C64>, Vec<C64>), Ap
 /// trim to start the next point from, without the modes, the Liouville and repetition
 /// checks or the trim's bound (unless `trim_figures` needs it).
 pub fn run_exponents_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Vec<C64>, trim::TrimStart), ApiError> {
+    let (_, tr, ftm) = lean_ftm(cfg, warm)?;
+    Ok((ftm_spectrum(&ftm)?.0, trim::TrimStart::of(&tr)))
+}
+
+/// The rotor, its trim (without the bound unless `trim_figures` needs it) and its FTM.
+fn lean_ftm(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Rotor, trim::Trim, floquet::Ftm), ApiError> {
     cfg.validate()?;
     let opts = cfg.options_until(crate::clock::now_seconds());
     let (mut rotor, tr, _, _) = build_rotor_bounded(cfg, opts.deadline, warm, false)?;
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
-    Ok((ftm_spectrum(&ftm)?.0, trim::TrimStart::of(&tr)))
+    Ok((rotor, tr, ftm))
+}
+
+/// What a map point needs: the damping and degree of freedom of the least damped mode (as
+/// [`run_ftm_from`]'s modes give them, [`stability::least_damped`]) and the trim to start the
+/// next point from, without the other modes, the checks or the trim's bound (unless
+/// `trim_figures` needs it).
+pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<((f64, &'static str), trim::TrimStart), ApiError> {
+    let (rotor, tr, ftm) = lean_ftm(cfg, warm)?;
+    let (_, multipliers, _) = ftm_spectrum(&ftm)?;
+    let margin = stability::least_damped(&ftm.phi, ftm.n, &multipliers, rotor.bs, rotor.blade_states())
+        .ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))?;
+    Ok((margin, trim::TrimStart::of(&tr)))
 }
 
 /// Say which limit was reached and how to raise it.

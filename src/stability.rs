@@ -348,6 +348,45 @@ fn dof_labels(modes: &[Found], bs: usize, coupled: bool) -> Vec<&'static str> {
 /// shares, the multiplier, its eigenvector.
 type Found = (bool, f64, f64, Complex<f64>, Option<DVector<Complex<f64>>>);
 
+/// The multipliers a mode is made of: one of each conjugate pair (Im ≥ 0) and the real ones.
+fn kept_of(mults: &[C64]) -> Vec<usize> {
+    (0..mults.len()).filter(|&k| mults[k].im >= 0.0).collect()
+}
+
+/// Multiplier `l` of `m` on its way to a mode: its eigenvector and shares.
+fn found_of(m: &DMatrix<f64>, l: C64, bs: usize, blade_states: usize) -> Found {
+    let v = eigenvector(m, l.c());
+    let (flap, inflow) = if bs == 2 { (1.0, 0.0) } else { v.as_ref().map_or((0.5, 0.0), |v| shares_of(v, blade_states)) };
+    (l.im > 0.0, flap, inflow, l.c(), v)
+}
+
+/// The least damped of the [`modes`] (the first of the largest Re η in the order of
+/// `mults`): its damping and its degree of freedom as [`modes`] names it, from the
+/// eigenvectors that name depends on only (its own; a real multiplier's, those of the real
+/// multipliers of its sign too; with inflow states, all), not the shapes, multiblade names
+/// and the other modes' vectors. None without a mode.
+pub fn least_damped(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usize) -> Option<(f64, &'static str)> {
+    let kept = kept_of(mults);
+    let mut best: Option<(usize, f64)> = None;
+    for (k, &idx) in kept.iter().enumerate() {
+        if let Ok(eta) = exponent(mults[idx]) {
+            if best.map_or(true, |(_, d)| eta.re > d) {
+                best = Some((k, eta.re));
+            }
+        }
+    }
+    let (top, damping) = best?;
+    let m = DMatrix::from_row_slice(n, n, phi);
+    let l = |k: usize| mults[kept[k]];
+    let coupled = blade_states < n;
+    let needed = |k: usize| coupled || k == top || (l(top).im == 0.0 && l(k).im == 0.0 && (l(k).re < 0.0) == (l(top).re < 0.0));
+    // The other modes' entries only say that they are not in the label's group.
+    let found: Vec<Found> = (0..kept.len())
+        .map(|k| if needed(k) { found_of(&m, l(k), bs, blade_states) } else { (l(k).im > 0.0, 0.5, 0.0, l(k).c(), None) })
+        .collect();
+    Some((damping, dof_labels(&found, bs, coupled)[top]))
+}
+
 /// Modes of an FTM for blades with `bs` states each ([β, ζ, β′, ζ′] or [β, β′]), the
 /// states from `blade_states` on being inflow states, and nominal frequencies p (flap) and
 /// ωζ (lag). With a cyclic scheme's `passage`, each eigenvector is R's for μ (also one of
@@ -361,16 +400,8 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
     let m = DMatrix::from_row_slice(n, n, phi);
     let mut out = Vec::new();
     let mu_of = |k: usize| passage.map(|s| s.mu[k]);
-    let kept: Vec<usize> = (0..mults.len()).filter(|&k| mults[k].im >= 0.0).collect();
-    let found: Vec<Found> = kept
-        .iter()
-        .map(|&k| {
-            let l = mults[k];
-            let v = eigenvector(&m, l.c());
-            let (flap, inflow) = if bs == 2 { (1.0, 0.0) } else { v.as_ref().map_or((0.5, 0.0), |v| shares_of(v, blade_states)) };
-            (l.im > 0.0, flap, inflow, l.c(), v)
-        })
-        .collect();
+    let kept = kept_of(mults);
+    let found: Vec<Found> = kept.iter().map(|&k| found_of(&m, mults[k], bs, blade_states)).collect();
     let dofs = dof_labels(&found, bs, blade_states < n);
     let ls: Vec<Complex<f64>> = kept.iter().map(|&k| mults[k].c()).collect();
     let given: Vec<Option<DVector<Complex<f64>>>> = found.iter().map(|f| f.4.clone()).collect();

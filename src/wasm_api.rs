@@ -360,9 +360,9 @@ fn response_js(mut r: crate::response::ResponseReport) -> Result<JsValue, JsErro
 /// `values` holds `names.len()` numbers a point. Returns `{damping: Float64Array, dof,
 /// error}`, a point that failed with NaN damping, an empty dof and its message.
 #[wasm_bindgen]
-pub fn map_margins(request: JsValue, names: Vec<String>, values: Vec<f64>) -> Result<JsValue, JsError> {
+pub fn map_margins(request: JsValue, names: Vec<String>, values: Vec<f64>, trim_figures: Option<u32>) -> Result<JsValue, JsError> {
     let req = request_of(request)?;
-    let points = crate::study::map::margins(&req, &names, &values).map_err(js_err)?;
+    let points = crate::study::map::margins_to(&req, &names, &values, trim_figures).map_err(js_err)?;
     let damping: Vec<f64> = points.iter().map(|p| p.as_ref().map_or(f64::NAN, |m| m.damping)).collect();
     let dof = js_sys::Array::new();
     let error = js_sys::Array::new();

@@ -2,10 +2,10 @@
 //! least damped mode (damping and degree of freedom), each trim started from the previous
 //! point's in the chunk. Neighbouring points of a map are close, so a warm-started Newton
 //! shooting needs fewer iterations; a warm-started point that fails is computed again from
-//! a cold start ([`report_from`]), so a warm start never turns a point into a failure.
+//! a cold start ([`warm_or_cold`]), so a warm start never turns a point into a failure.
 
-use super::sweep::{next_start, report_from};
-use crate::api::{ApiError, FtmRequest};
+use super::sweep::warm_or_cold;
+use crate::api::{self, ApiError, FtmRequest};
 use crate::model::params;
 use crate::model::trim::TrimStart;
 use serde::Serialize;
@@ -26,6 +26,12 @@ pub const MAX_CHUNK: usize = 4096;
 /// `names`) of the rotor `base`: one result a point, in order; a point's error is its own.
 /// An unknown parameter name or a ragged `values` is the call's error.
 pub fn margins(base: &FtmRequest, names: &[String], values: &[f64]) -> Result<Vec<Result<Margin, String>>, ApiError> {
+    margins_to(base, names, values, None)
+}
+
+/// [`margins`] with each trim solved to what `trim_figures` figures need
+/// ([`crate::api::FtmConfig::trim_figures`]; None: the tightest).
+pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figures: Option<u32>) -> Result<Vec<Result<Margin, String>>, ApiError> {
     let names: Vec<&'static str> = names
         .iter()
         .map(|n| params::find(n).map(|d| d.name).ok_or_else(|| ApiError::Conflict(format!("map parameter '{n}' is not a parameter (the catalogue lists them)"))))
@@ -37,6 +43,11 @@ pub fn margins(base: &FtmRequest, names: &[String], values: &[f64]) -> Result<Ve
     if count > MAX_CHUNK {
         return Err(ApiError::Range { field: "map chunk points", value: count.to_string(), min: "1".into(), max: MAX_CHUNK.to_string() });
     }
+    if let Some(f) = trim_figures {
+        if !(api::FIGURES_MIN..=api::FIGURES_MAX).contains(&f) {
+            return Err(ApiError::Range { field: "trim_figures", value: f.to_string(), min: api::FIGURES_MIN.to_string(), max: api::FIGURES_MAX.to_string() });
+        }
+    }
     let mut warm: Option<TrimStart> = None;
     let mut out = Vec::with_capacity(count);
     for point in values.chunks(names.len()) {
@@ -44,14 +55,11 @@ pub fn margins(base: &FtmRequest, names: &[String], values: &[f64]) -> Result<Ve
         for (name, v) in names.iter().zip(point) {
             req.params.insert(name.to_string(), *v);
         }
-        match report_from(&req, warm) {
-            Ok(r) => {
-                warm = Some(next_start(&r));
-                let m = r.modes.iter().fold(None::<&crate::stability::Mode>, |a, m| match a {
-                    Some(b) if b.damping >= m.damping => Some(b),
-                    _ => Some(m),
-                });
-                out.push(m.map(|m| Margin { damping: m.damping, dof: m.dof }).ok_or_else(|| "no modes".to_string()));
+        let run = |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_margin_from(&api::FtmConfig { trim_figures, ..c }, w));
+        match warm_or_cold(warm, run) {
+            Ok(((damping, dof), next)) => {
+                warm = Some(next);
+                out.push(Ok(Margin { damping, dof }));
             }
             Err(e) => {
                 warm = None;

@@ -114,18 +114,6 @@ pub fn warm_or_cold<T>(warm: Option<TrimStart>, run: impl Fn(Option<TrimStart>) 
     }
 }
 
-/// The report of `req` (without the trim's bound, [`api::run_ftm_unbounded_from`]) with
-/// its trim started from `warm` ([`warm_or_cold`]).
-pub fn report_from(req: &FtmRequest, warm: Option<TrimStart>) -> Result<api::FtmReport, ApiError> {
-    warm_or_cold(warm, |w| api::FtmConfig::from_request(req).and_then(|c| api::run_ftm_unbounded_from(&c, w)))
-}
-
-/// The trim of a report as the start of the next point's (its controls and orbit; a report
-/// keeps no trim Jacobian to carry).
-pub fn next_start(r: &api::FtmReport) -> TrimStart {
-    TrimStart { y0: r.trim.y0, controls: [r.trim.th0, r.trim.thc, r.trim.ths, r.trim.lam], derivatives: None, tolerance: None }
-}
-
 /// Points of `indices` in order, each trim started from the previous points' (extrapolated
 /// linearly from the last two when both succeeded): the neighbours of an evenly spaced
 /// sweep are close, so Newton shooting needs fewer iterations.

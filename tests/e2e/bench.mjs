@@ -132,8 +132,12 @@ async function main() {
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.compute.push(await computeLatency(browser, server.url, preset));
     const h5 = native.cases.find((c) => c.method === 'hamming' && c.scheme === 'single-pass' && c.blades === 5 && c.eval === 'sparse' && c.a_eval === 'fourier');
     if (h5) wasm.map = await mapTime(browser, server.url, { preset: 'paper-5-blade', method: 'hamming', scheme: 'single-pass', setting: h5.setting });
+    // The same map with every trim solved to what 3 figures need (mf=3).
+    if (h5) wasm.map_figures = await mapTime(browser, server.url, { preset: 'paper-5-blade', method: 'hamming', scheme: 'single-pass', setting: h5.setting, figures: 3 });
     const cp = native.coupled?.point_spec?.base;
-    if (cp) wasm.map_coupled = await mapTime(browser, server.url, { preset: cp.preset, method: cp.method, scheme: cp.scheme, setting: cp.tol != null ? { tol: cp.tol } : { steps: cp.steps } });
+    const cset = cp && (cp.tol != null ? { tol: cp.tol } : { steps: cp.steps });
+    if (cp) wasm.map_coupled = await mapTime(browser, server.url, { preset: cp.preset, method: cp.method, scheme: cp.scheme, setting: cset });
+    if (cp) wasm.map_coupled_figures = await mapTime(browser, server.url, { preset: cp.preset, method: cp.method, scheme: cp.scheme, setting: cset, figures: 3 });
     if (problems.length) wasm.errors.push(...problems);
   } finally {
     await browser.close();
@@ -213,10 +217,11 @@ async function computeLatency(browser, base, preset) {
  * coarse picture and to the last point drawn, with the longest main-thread task seen.
  * The page computes the map once from the link first (module compilation and tier-up).
  */
-async function mapTime(browser, base, { preset, method, scheme, setting }) {
+async function mapTime(browser, base, { preset, method, scheme, setting, figures = null }) {
   const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
   const acc = setting.tol != null ? `acc=tol&tol=${setting.tol}` : `acc=steps&steps=${setting.steps}`;
-  await page.goto(`${base}/index.html#v=1&view=sweep&preset=${preset}&method=${method}&scheme=${scheme}&${acc}&sv=map&mx=mu&mxa=0.2&mxb=0.4&mxn=100&my=wz&mya=0.8&myb=1.6&myn=100`);
+  const mf = figures === null ? '' : `&mf=${figures}`;
+  await page.goto(`${base}/index.html#v=1&view=sweep&preset=${preset}&method=${method}&scheme=${scheme}&${acc}&sv=map&mx=mu&mxa=0.2&mxb=0.4&mxn=100&my=wz&mya=0.8&myb=1.6&myn=100${mf}`);
   const finished = () => /^10000 points in/.test(document.getElementById('map-status')?.textContent ?? '');
   await page.waitForFunction(finished, null, { timeout: 600_000 });
   const out = await page.evaluate(async () => {
@@ -241,7 +246,7 @@ async function mapTime(browser, base, { preset, method, scheme, setting }) {
     return { first_ms: first, total_ms: total, longest_task_ms: longest };
   });
   await page.close();
-  return { preset, method, scheme, setting, ...out };
+  return { preset, method, scheme, setting, figures, ...out };
 }
 
 /** The coupled rows in Chromium: every case sparse and full (second of two timings), the
@@ -447,15 +452,16 @@ function render(native, wasm, { load0, load1 }) {
     L.push('', 'What bounds it: the worker\'s round trip (trim, FTM, report and response) is the smaller part; the rest is the page building the report (the mode shapes draw a phasor figure for each of the N modes, the FTM table N² cells) and the browser\'s style, layout and paint of it, which grow with the elements drawn.');
     L.push('');
   }
-  const maps = [wasm.map, wasm.map_coupled].filter(Boolean);
+  const maps = [wasm.map, wasm.map_figures, wasm.map_coupled, wasm.map_coupled_figures].filter(Boolean);
   if (maps.length) {
     L.push('## A 100 × 100 stability map in the page', '');
     L.push(`μ 0.2 to 0.4 × ωζ 0.8 to 1.6, sparse evaluation at the 3-figure setting, ${wasm.info?.cores ?? '?'} workers: from the click on Run map to the first coarse picture and to the last of the 10 000 points drawn (each worker task 24 points, each trim started from the previous point's). Targets: 0.5 s and 4 s.`, '');
     L.push('Long tasks are those the browser reports (PerformanceObserver, type longtask: over 50 ms).', '');
-    L.push('| rotor | method | first picture | whole map | points per second | longest main-thread task | targets met |');
-    L.push('|---|---|---|---|---|---|---|');
+    L.push('The trim: the tightest (the default), or solved to what 3 figures of the damping need (the map\'s "Trim each point to" setting, `mf=3`; docs/trim.md).', '');
+    L.push('| rotor | method | trim | first picture | whole map | points per second | longest main-thread task | targets met |');
+    L.push('|---|---|---|---|---|---|---|---|');
     for (const m of maps) {
-      L.push(`| ${m.preset} | ${m.method} ${m.scheme}, ${setting(m.setting)} | ${m.first_ms === null ? '—' : `${(m.first_ms / 1e3).toFixed(2)} s`} | ${(m.total_ms / 1e3).toFixed(2)} s | ${(1e7 / m.total_ms).toFixed(0)} | ${m.longest_task_ms > 0 ? `${m.longest_task_ms.toFixed(0)} ms` : 'none over 50 ms'} | ${m.first_ms !== null && m.first_ms <= 500 ? 'yes' : 'no'} / ${m.total_ms <= 4000 ? 'yes' : 'no'} |`);
+      L.push(`| ${m.preset} | ${m.method} ${m.scheme}, ${setting(m.setting)} | ${m.figures === null ? 'tightest' : `${m.figures} figures`} | ${m.first_ms === null ? '—' : `${(m.first_ms / 1e3).toFixed(2)} s`} | ${(m.total_ms / 1e3).toFixed(2)} s | ${(1e7 / m.total_ms).toFixed(0)} | ${m.longest_task_ms > 0 ? `${m.longest_task_ms.toFixed(0)} ms` : 'none over 50 ms'} | ${m.first_ms !== null && m.first_ms <= 500 ? 'yes' : 'no'} / ${m.total_ms <= 4000 ? 'yes' : 'no'} |`);
     }
     if (native.point && wasm.point && wasm.map) {
       L.push('', `What bounds the 5-blade map: 10 000 points × one sweep point (${us(wasm.point.total_seconds)} in wasm, cold trim) / 2 workers = ${(1e4 * wasm.point.total_seconds / 2).toFixed(1)} s; warm-started trims take fewer shooting iterations.`);

@@ -1849,6 +1849,49 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+  async 'a map trimmed to what 3 figures need keeps them against the CLI\'s tightest, and says so'({ browser, url }) {
+    const grid = ['--param', 'mu', '--from', '0.2', '--to', '0.35', '--points', '4', '--param2', 'th0', '--from2', '0.2', '--to2', '0.28', '--points2', '3'];
+    const cli = (extra) => JSON.parse(execFileSync(CLI, ['study', 'sweep', '--preset', 'paper-5-blade', '--trim', 'moment-propulsive', '--method', 'dop853', '--tol', '1e-9', ...grid, ...extra, '--json'], { encoding: 'utf8', timeout: 240_000 }));
+    const [tight, loose] = [cli([]), cli(['--trim-figures', '3'])];
+    const base = '#v=1&view=sweep&preset=paper-5-blade&trim=moment-propulsive&method=dop853&acc=tol&tol=1e-9&sv=map&mx=mu&mxa=0.2&mxb=0.35&mxn=4&my=th0&mya=0.2&myb=0.28&myn=3';
+    const { page, context, problems } = await openPage(browser, url, { hash: `${base}&mf=3` });
+    await page.waitForFunction(() => /^12 points in/.test(document.getElementById('map-status').textContent), null, { timeout: 240_000 });
+    const status = await page.locator('#map-status').textContent();
+    check(status.includes('what 3 figures of the damping need') && (await page.locator('#map-figures').inputValue()) === '3', `the map's status or setting: "${status}"`);
+    const rowsOf = async () => {
+      await page.locator('#view-sweep details.map-points summary').click();
+      const r = csvParts((await download(page, page.locator('#view-sweep .table-block[data-name="map-mu-th0"] button:has-text("CSV")'))).bytes.toString('utf8')).rows;
+      await page.locator('#view-sweep details.map-points summary').click();
+      return r;
+    };
+    const compare = (rows, ref) => {
+      const [ix, iy, id] = ['mu', 'th0', 'max_damping'].map((k) => rows[0].indexOf(k));
+      let worst = 0;
+      for (const r of rows.slice(1)) {
+        const pt = ref.points.find((q) => Math.abs(q.values[0] - Number(r[ix])) < 1e-12 && Math.abs(q.values[1] - Number(r[iy])) < 1e-12);
+        check(pt, `no CLI point at mu = ${r[ix]}, th0 = ${r[iy]}`);
+        if (pt) worst = Math.max(worst, Math.abs(Number(r[id]) - pt.margin) / Math.abs(pt.margin));
+      }
+      return worst;
+    };
+    const rows = await rowsOf();
+    const [vsTight, vsLoose] = [compare(rows, tight), compare(rows, loose)];
+    // Three figures: within half a unit of the third of the tightest trim's damping; not the
+    // tightest's numbers themselves (else the setting did nothing).
+    check(rows.length === 13 && vsTight <= 0.5e-3 && vsTight > 1e-12, `3 figures: ${rows.length - 1} rows, ${vsTight} from the tightest`);
+    check(vsLoose <= 0.5e-3, `3 figures: ${vsLoose} from the CLI's --trim-figures 3`);
+    // Back to the tightest: the key leaves the link and the map is the CLI's tightest.
+    await page.selectOption('#map-figures', 'tight');
+    await page.click('#map-run');
+    await page.waitForFunction(() => /^12 points in/.test(document.getElementById('map-status').textContent) && !/figures/.test(document.getElementById('map-status').textContent), null, { timeout: 240_000 });
+    check(!page.url().includes('mf='), `the link keeps mf: ${page.url()}`);
+    const tightWorst = compare(await rowsOf(), tight);
+    check(tightWorst < 1e-9, `the tightest map is ${tightWorst} from the CLI's`);
+    console.log(`      3 figures: ${vsTight.toExponential(2)} from the tightest, ${vsLoose.toExponential(2)} from the CLI's; tightest ${tightWorst.toExponential(2)}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
 };
 
 function withTimeout(promise, ms, what) {

@@ -23,6 +23,8 @@ const KEY = /^[A-Za-z][A-Za-z0-9_.]{0,39}$/;
 /** Sweep grid limits: a 1-D sweep of up to 201 points, a map of up to 61×61. */
 export const SWEEP_POINTS = { min: 2, max: 201 };
 export const MAP_POINTS = { min: 2, max: 201 };
+// A map's trim: the tightest, or what 1 to 7 figures need (8 and more are the tightest).
+export const MAP_FIGURES = ['tight', '1', '2', '3', '4', '5', '6', '7'];
 
 /** The time response: revolutions, and the kinds of disturbance (src/response.rs). */
 export const RESPONSE_REVS = { min: 1, max: 50 };
@@ -85,6 +87,9 @@ export function schema(cat) {
     // A coupled rotor's sweep and map with the uncoupled rotor (inflow none) beside. Added
     // after v=1 links existed: a link without it draws the coupled rotor alone, as before.
     { key: 'su', kind: 'enum', values: ['off', 'on'], fallback: () => 'off' },
+    // A map's trims solved to what this many figures of the damping need (docs/trim.md), or
+    // the tightest. Added after v=1 links existed: a link without it keeps the tightest.
+    { key: 'mf', kind: 'enum', values: MAP_FIGURES, fallback: () => 'tight' },
     // Work-precision comparison.
     // The paper's six methods and two modern pairs, as far as the catalogue has them.
     { key: 'cm', kind: 'list', values: methods, fallback: () => {

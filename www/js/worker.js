@@ -34,11 +34,12 @@ const ready = wasm.default().then(
 
 const TASKS = {
   ftm: (payload) => wasm.compute_ftm(payload),
-  // payload: {request, names, values} → {damping, dof, error} of a chunk of map points, each
-  // trim started from the previous point's (src/study/map.rs)
-  margins: ({ request, names, values }) => {
+  // payload: {request, names, values, figures} → {damping, dof, error} of a chunk of map
+  // points, each trim started from the previous point's and solved to what `figures` need
+  // (null: the tightest) (src/study/map.rs)
+  margins: ({ request, names, values, figures }) => {
     if (typeof wasm.map_margins !== 'function') throw new Error('this build of the WebAssembly module has no map_margins (stability maps)');
-    return wasm.map_margins(request, names, Float64Array.from(values));
+    return wasm.map_margins(request, names, Float64Array.from(values), figures ?? undefined);
   },
   // payload: {request, revs, init} → a ResponseReport (src/response.rs)
   response: ({ request, revs, init }) => {

@@ -4,7 +4,7 @@
 import { el, fmt } from '../dom.js';
 import { currentProvenance, dataTable, describeFigure, figureExports, withProvenance } from '../export.js';
 import { lineChart } from '../charts.js';
-import { presetOf, request } from '../state.js';
+import { MAP_FIGURES, presetOf, request } from '../state.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
 import { autoRun, ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '../compute.js';
 import { MAP_MIN_WIDTH, stabilityMap } from '../stabmap.js';
@@ -294,7 +294,7 @@ function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null, unc
   describeFigure(figure, `Stability map of ${xs.length} × ${ys.length} points over ${spec.xLabel} (${fmt(xs[0])} to ${fmt(xs[xs.length - 1])}) and ${spec.yLabel} ` +
     `(${fmt(ys[0])} to ${fmt(ys[ys.length - 1])}), each cell coloured by max Re η, blue stable, red unstable (${unstableCount} unstable)${uncoupled ? '; the dashed orange line is the boundary of the uncoupled rotor (inflow none) over the same grid' : ''}; the points are listed in the table below.`, { tableId: 'map-table' });
   out.replaceChildren(
-    el('p', { class: 'boundary', id: 'map-summary', text: `${unstableCount} of ${results.length} points unstable; the black line is the boundary max Re η = 0 (linear between grid points)${failed ? `; ${failed} failed (grey)` : ''}${uncoupledText}.` }),
+    el('p', { class: 'boundary', id: 'map-summary', text: `${unstableCount} of ${results.length} points unstable; the black line is the boundary max Re η = 0 (linear between grid points)${failed ? `; ${failed} failed (grey)` : ''}${uncoupledText}${trimWords(s)}.` }),
     figure,
     // Up to 40 401 rows: collapsed until asked for, the first 500 on screen (the exports have all).
     el('details', { class: 'map-points' }, el('summary', { text: `The ${rows.length} points as a table` }),
@@ -314,6 +314,12 @@ export function coarseToFine(nx, ny) {
   return order;
 }
 
+/** The figures a map's trims are solved for (`mf`), null for the tightest trim. */
+const mapFigures = (s) => (s.mf === 'tight' ? null : Number(s.mf));
+
+/** How a map's trims were solved, for its status and description. */
+const trimWords = (s) => (mapFigures(s) === null ? '' : `, each trim solved to what ${s.mf} figure${s.mf === '1' ? '' : 's'} of the damping need${s.mf === '1' ? 's' : ''} (docs/trim.md)`);
+
 /** Points a map task computes: short enough to cancel at once and to give a first picture soon. */
 const MAP_CHUNK = 24;
 
@@ -324,9 +330,10 @@ const MAP_CHUNK = 24;
 function marginTasks(req, s, xs, ys, ks) {
   const chunks = [];
   for (let c = 0; c < ks.length; c += MAP_CHUNK) chunks.push(ks.slice(c, c + MAP_CHUNK));
+  const figures = mapFigures(s);
   const tasks = chunks.map((part) => ({
     kind: 'margins',
-    payload: { request: req, names: [s.mx, s.my], values: part.flatMap((k) => [xs[k % xs.length], ys[Math.floor(k / xs.length)]]) },
+    payload: { request: req, names: [s.mx, s.my], values: part.flatMap((k) => [xs[k % xs.length], ys[Math.floor(k / xs.length)]]), figures },
   }));
   return { chunks, tasks, opts: { units: chunks.map((part) => part.length), failedUnits: (r) => r.value.error.filter((e) => e !== null).length } };
 }
@@ -432,7 +439,7 @@ async function runMap(ctx, view) {
     uncoupled.z = grid(uncoupled.results, (v) => (v ? v.damping : NaN));
   }
   withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label, uncoupled }));
-  st2.textContent = `${order.length} points in ${fmt(job.elapsed + (uncoupled?.elapsed ?? 0), 3)} s on ${pool.size} workers${uncoupled ? `, and as many of the uncoupled rotor` : ''}.`;
+  st2.textContent = `${order.length} points in ${fmt(job.elapsed + (uncoupled?.elapsed ?? 0), 3)} s on ${pool.size} workers${uncoupled ? `, and as many of the uncoupled rotor` : ''}${trimWords(s)}.`;
   return true;
 }
 
@@ -447,6 +454,8 @@ function template(section, ctx, c1, c2, { line, map }) {
     st2: el('p', { class: 'status', id: 'map-status', role: 'status' }),
     beside: el('input', { type: 'checkbox', id: 'sweep-uncoupled', onchange: (e) => ctx.store.set({ su: e.target.checked ? 'on' : 'off' }) }),
     besideHint: el('small', { id: 'sweep-uncoupled-hint' }),
+    figures: el('select', { id: 'map-figures', onchange: (e) => ctx.store.set({ mf: e.target.value }) },
+      ...MAP_FIGURES.map((v) => el('option', { value: v, text: v === 'tight' ? 'the tightest (every figure double precision gives)' : `what ${v} figure${v === '1' ? '' : 's'} of the damping need${v === '1' ? 's' : ''} (faster)` }))),
   };
   section.append(
     el('div', { class: 'view-head' }, el('h2', { text: 'Sweep' }),
@@ -455,7 +464,9 @@ function template(section, ctx, c1, c2, { line, map }) {
     el('div', { class: 'field sweep-beside' }, ui.beside, el('label', { for: 'sweep-uncoupled', text: ' Draw the uncoupled rotor beside (the same sweep with inflow = none)' }), ' ', ui.besideHint),
     el('div', { class: 'sweep-panels' },
       el('section', { class: 'panel', 'aria-labelledby': 'sweep1-h' }, el('h3', { id: 'sweep1-h', text: 'One parameter' }), c1.wrap, el('div', { class: 'actions' }, ui.run1), ui.st1, ui.out1),
-      el('section', { class: 'panel', 'aria-labelledby': 'sweep2-h' }, el('h3', { id: 'sweep2-h', text: 'Two parameters: stability map' }), c2.wrap, el('div', { class: 'actions' }, ui.run2), ui.st2, ui.out2)),
+      el('section', { class: 'panel', 'aria-labelledby': 'sweep2-h' }, el('h3', { id: 'sweep2-h', text: 'Two parameters: stability map' }), c2.wrap,
+        el('div', { class: 'field map-figures' }, el('label', { for: 'map-figures', text: 'Trim each point to ' }), ui.figures),
+        el('div', { class: 'actions' }, ui.run2), ui.st2, ui.out2)),
   );
   return ui;
 }
@@ -477,12 +488,13 @@ export function mountSweep(section, ctx) {
     // the line sweep and the map keep what each shows).
     gates: {
       line: autoRun('sweep-line', (s) => JSON.stringify([request(s, cat), s.s1, s.s1a, s.s1b, s.s1n, besideUncoupled(s, cat)]), (o) => activate(o)),
-      map: autoRun('sweep-map', (s) => JSON.stringify([request(s, cat), s.mx, s.mxa, s.mxb, s.mxn, s.my, s.mya, s.myb, s.myn, besideUncoupled(s, cat)]), (o) => activate(o)),
+      map: autoRun('sweep-map', (s) => JSON.stringify([request(s, cat), s.mx, s.mxa, s.mxb, s.mxn, s.my, s.mya, s.myb, s.myn, besideUncoupled(s, cat), s.mf]), (o) => activate(o)),
     },
   };
   const renderBeside = () => {
     const coupled = isCoupled(store.state, cat);
     view.beside.checked = store.state.su === 'on';
+    view.figures.value = store.state.mf;
     view.beside.disabled = !coupled;
     view.besideHint.textContent = coupled ? '' : '(for a rotor coupled by inflow: choose one in Model and method)';
   };
