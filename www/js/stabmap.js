@@ -24,13 +24,21 @@ function color(d, neg, pos) {
 /** Above this many cells the map draws them as one image, not one rectangle each. */
 export const RECT_CELLS = 2500;
 
+let canvasOf = null;
+const imageOf = new WeakMap();
+
 /**
  * The cells as one image of half-cells (an interior cell is 2 × 2 pixels, an edge cell 1
  * wide: cells are centred on the grid nodes), drawn without smoothing.
  */
 function cellImage(xs, ys, z, neg, pos) {
+  // A figure drawn again at another width (or for its download) has the same cells.
+  const memo = imageOf.get(z);
+  if (memo && memo.neg === neg && memo.pos === pos && memo.nx === xs.length) return memo.url;
   const [w, h] = [2 * (xs.length - 1), 2 * (ys.length - 1)];
-  const canvas = document.createElement('canvas');
+  // One canvas for every picture (a map in progress draws one every 400 ms).
+  canvasOf ??= document.createElement('canvas');
+  const canvas = canvasOf;
   canvas.width = w;
   canvas.height = h;
   const ctx = canvas.getContext('2d');
@@ -51,7 +59,9 @@ function cellImage(xs, ys, z, neg, pos) {
     }
   }
   ctx.putImageData(img, 0, 0);
-  return canvas.toDataURL('image/png');
+  const url = canvas.toDataURL('image/png');
+  imageOf.set(z, { neg, pos, nx: xs.length, url });
+  return url;
 }
 
 /** Points of the zero contour between grid nodes (linear interpolation on each cell edge). */
