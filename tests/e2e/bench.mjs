@@ -134,6 +134,9 @@ async function main() {
     if (h5) wasm.map = await mapTime(browser, server.url, { preset: 'paper-5-blade', method: 'hamming', scheme: 'single-pass', setting: h5.setting });
     // The same map with every trim solved to what 3 figures need (mf=3).
     if (h5) wasm.map_figures = await mapTime(browser, server.url, { preset: 'paper-5-blade', method: 'hamming', scheme: 'single-pass', setting: h5.setting, figures: 3 });
+    // And with the block scheme (uncoupled blades: Φ block-diagonal) at its own 3-figure setting.
+    const b5 = native.cases.find((c) => c.method === 'hamming' && c.scheme === 'block' && c.blades === 5 && c.eval === 'sparse' && c.a_eval === 'fourier');
+    if (b5) wasm.map_block = await mapTime(browser, server.url, { preset: 'paper-5-blade', method: 'hamming', scheme: 'block', setting: b5.setting, figures: 3 });
     const cp = native.coupled?.point_spec?.base;
     const cset = cp && (cp.tol != null ? { tol: cp.tol } : { steps: cp.steps });
     if (cp) wasm.map_coupled = await mapTime(browser, server.url, { preset: cp.preset, method: cp.method, scheme: cp.scheme, setting: cset });
@@ -452,7 +455,7 @@ function render(native, wasm, { load0, load1 }) {
     L.push('', 'What bounds it: the worker\'s round trip (trim, FTM, report and response) is the smaller part; the rest is the page building the report (the mode shapes draw a phasor figure for each of the N modes, the FTM table N² cells) and the browser\'s style, layout and paint of it, which grow with the elements drawn.');
     L.push('');
   }
-  const maps = [wasm.map, wasm.map_figures, wasm.map_coupled, wasm.map_coupled_figures].filter(Boolean);
+  const maps = [wasm.map, wasm.map_figures, wasm.map_block, wasm.map_coupled, wasm.map_coupled_figures].filter(Boolean);
   if (maps.length) {
     L.push('## A 100 × 100 stability map in the page', '');
     L.push(`μ 0.2 to 0.4 × ωζ 0.8 to 1.6, sparse evaluation at the 3-figure setting, ${wasm.info?.cores ?? '?'} workers: from the click on Run map to the first coarse picture and to the last of the 10 000 points drawn (each worker task 24 points, each trim started from the previous point's). Targets: 0.5 s and 4 s.`, '');
