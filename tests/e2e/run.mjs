@@ -100,9 +100,16 @@ async function openPage(browser, url, { hash = '#v=1', viewport = { width: 1366,
   return { page, context, problems };
 }
 
-/** Wait until the Result view has finished (done or failed) and return its status text. */
+/**
+ * Wait until the Result view has finished (done, its report built whole, or failed) and
+ * return its status text. The blocks below the first screen are built after Done is shown
+ * (`#result-body[data-complete]`).
+ */
 async function resultDone(page) {
-  await page.waitForFunction(() => /^(Done|Failed|Cancelled|Not computed)/.test(document.getElementById('result-status').textContent), null, { timeout: 180_000 });
+  await page.waitForFunction(() => {
+    const status = document.getElementById('result-status').textContent;
+    return /^Done/.test(status) ? document.getElementById('result-body').dataset.complete === 'true' : /^(Failed|Cancelled|Not computed)/.test(status);
+  }, null, { timeout: 180_000 });
   return page.locator('#result-status').textContent();
 }
 
@@ -1846,6 +1853,75 @@ const tests = {
     check(expected.trim.bound && Math.abs(bound - expected.trim.bound.bound) <= 1e-3 * expected.trim.bound.bound, `bound ${bound} in the page, ${expected.trim.bound?.bound} from the CLI`);
     check(bound > 0 && bound < 1e-9, `the tightest trim's bound is ${bound}, not between 0 and 1e-9`);
     console.log(`      solved to ${tol}, exponent error from the trim ≤ ${bound}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'Result: the first screen at once, the blocks below it built when scrolled to, idle or printed, each with its own Compute\'s numbers'({ browser, url }) {
+    // The page's idle callbacks are held here and run when the test says.
+    const init = () => {
+      let id = 0;
+      window.heldIdle = new Map();
+      window.requestIdleCallback = (f) => { window.heldIdle.set(++id, f); return id; };
+      window.cancelIdleCallback = (k) => { window.heldIdle.delete(k); };
+    };
+    const base = '#v=1&view=result&preset=paper-5-blade&acc=tol&tol=1e-10';
+    const { page, context, problems } = await openPage(browser, url, { hash: base, init });
+    // Drawn: the modes table (built at once) shows the CLI's least damped mode.
+    const drawn = (want) => page.waitForFunction((w) => {
+      const td = document.querySelector('#modes tbody tr td:nth-child(3)');
+      return /^Done/.test(document.getElementById('result-status').textContent) && td && Math.abs(Number(td.textContent) - w) < 1e-8;
+    }, want.modes[0].damping, { timeout: 120_000 });
+    const state = () => page.evaluate(() => ({
+      complete: document.getElementById('result-body').dataset.complete,
+      busy: document.querySelectorAll('#result-body [aria-busy="true"]').length,
+      waiting: [...document.querySelectorAll('#result-body .pending-block')].map((e) => e.dataset.part),
+      ftm: !!document.getElementById('ftm'), raw: !!document.getElementById('raw-json'), held: window.heldIdle.size,
+    }));
+    // The FTM table's cells (6 figures) against a report's Φ(2π), and the raw JSON's exponents.
+    const sameNumbers = async (want, what) => {
+      const cells = await page.locator('#ftm tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.cells].slice(1).map((c) => Number(c.textContent))));
+      const n = want.n;
+      check(cells.length === n && cells.every((r) => r.length === n), `${what}: the FTM table is ${cells.length}×${cells[0]?.length}, not ${n}×${n}`);
+      cells.forEach((r, i) => r.forEach((v, j) => { const w = want.ftm[i * n + j]; check(Math.abs(v - w) <= 1e-5 * Math.abs(w) + 1e-12, `${what}: Φ[${i + 1}][${j + 1}] is ${v} in the page, ${w} from the CLI`); }));
+      compareExponents((await pageReport(page)).exponents, want.exponents, 1e-9, `${what}: the raw JSON`);
+      check(await page.locator('#shapes figure.phasor-figure').count() === want.modes.length, `${what}: not one phasor figure per mode`);
+    };
+    const first = cliReport(['--preset', 'paper-5-blade', '--tol', '1e-10']);
+    await drawn(first);
+    let s = await state();
+    check(s.complete === 'false' && s.held >= 1 && !s.ftm && !s.raw && s.waiting.includes('ftm') && s.waiting.includes('raw') && s.busy === s.waiting.length,
+      `a whole report before the page was idle: ${JSON.stringify(s)}, not the first screen with the FTM and the JSON waiting, busy`);
+    // Scrolled to (no idle callback run): the FTM is built, the mode shapes far above it wait.
+    await page.evaluate(() => document.querySelector('.pending-block[data-part="ftm"]').scrollIntoView());
+    await page.locator('#ftm').waitFor({ state: 'attached', timeout: 30_000 });
+    s = await state();
+    check(s.complete === 'false' && s.waiting.includes('shapes') && !s.waiting.includes('ftm'), `after scrolling to the FTM: ${JSON.stringify(s)}`);
+    // Printed: everything is built first.
+    const printed = await page.evaluate(() => { dispatchEvent(new Event('beforeprint')); return document.getElementById('result-body').dataset.complete; });
+    s = await state();
+    check(printed === 'true' && s.busy === 0 && s.waiting.length === 0, `before printing the report is not whole: ${JSON.stringify(s)}`);
+    await sameNumbers(first, 'paper-5-blade');
+    // Another μ, the same size: the blocks below are the previous report's, marked busy,
+    // until the page is idle; the animation off screen is drawn when scrolled to.
+    await page.evaluate(() => scrollTo(0, 0));
+    const frames = Number(await page.locator('#rotor canvas').getAttribute('data-frames'));
+    const second = cliReport(['--preset', 'paper-5-blade', '--tol', '1e-10', '--mu', '0.3']);
+    await page.evaluate((h) => { location.hash = h; }, `${base}&p.mu=0.3`);
+    await drawn(second);
+    s = await state();
+    check(s.complete === 'false' && s.ftm && s.raw && s.busy === 6 && s.held >= 1, `μ = 0.3 drawn: ${JSON.stringify(s)}, not the previous blocks marked busy`);
+    check(Number(await page.locator('#rotor canvas').getAttribute('data-frames')) === frames, 'the animation was drawn off screen');
+    const ran = await page.evaluate(() => {
+      let k = 0;
+      while (window.heldIdle.size && k < 100) for (const [id, f] of [...window.heldIdle]) { window.heldIdle.delete(id); f({ timeRemaining: () => 50, didTimeout: false }); k++; }
+      return k;
+    });
+    s = await state();
+    check(s.complete === 'true' && s.busy === 0 && ran >= 6, `after ${ran} idle callbacks: ${JSON.stringify(s)}`);
+    await sameNumbers(second, 'μ = 0.3');
+    await page.locator('#rotor canvas').scrollIntoViewIfNeeded();
+    await page.waitForFunction((f) => Number(document.querySelector('#rotor canvas').dataset.frames) > f, frames, { timeout: 30_000 });
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

@@ -109,6 +109,9 @@ export function mountRotor(container, r) {
     control('exaggeration ×', ex), control('fixed frame (the rotor turns)', fixed)), box);
   // The box's width as the ResizeObserver last saw it: a frame never forces a layout.
   let boxWidth = 0;
+  // On screen (IntersectionObserver below), and a frame owed to the box when it comes back.
+  let onScreen = true;
+  let stale = false;
   const frame = () => {
     const w = Math.max(MIN_WIDTH, boxWidth || 640);
     const h = Math.round((w >= 2 * MIN_WIDTH ? w / 2 : w * 1.25) * 0.9);
@@ -117,6 +120,7 @@ export function mountRotor(container, r) {
     const ctx = canvas.getContext('2d');
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     draw(ctx, w, h, r, state.t, state);
+    stale = false;
     state.frames += 1;
     canvas.dataset.frames = state.frames;
     canvas.dataset.t = state.t;
@@ -146,14 +150,22 @@ export function mountRotor(container, r) {
     frame();
   });
   fixed.addEventListener('change', () => { state.fixed = fixed.checked; frame(); });
+  // A new response or a new width is drawn at once on screen (within 200 px of it), else when
+  // the box comes back on screen (`stale`); the user's own moves are drawn at once.
+  const redraw = () => { if (onScreen) frame(); else stale = true; };
+  const io = new IntersectionObserver((entries) => {
+    onScreen = entries[entries.length - 1].isIntersecting;
+    if (onScreen && stale) frame();
+  }, { rootMargin: '200px 0px' });
+  io.observe(box);
   // The first frame is drawn when the box is first laid out (before it is painted).
   const ro = new ResizeObserver((entries) => {
     boxWidth = entries[entries.length - 1].contentRect.width;
-    if (boxWidth > 0) frame();
+    if (boxWidth > 0) redraw();
   });
   ro.observe(box);
   return {
-    destroy: () => { state.playing = false; cancelAnimationFrame(state.raf); ro.disconnect(); },
+    destroy: () => { state.playing = false; cancelAnimationFrame(state.raf); ro.disconnect(); io.disconnect(); },
     /** Another response of the same rotor (a live redraw): played from the same revolution. */
     update(next) {
       const auto = state.ex === autoExaggeration(r);
@@ -164,7 +176,7 @@ export function mountRotor(container, r) {
       state.t = Math.min(state.t, r.revs);
       scrub.value = state.t;
       canvas.setAttribute('aria-label', label(r));
-      frame();
+      redraw();
     },
   };
 }

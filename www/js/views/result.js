@@ -181,9 +181,10 @@ function configSummary(report) {
 }
 
 /**
- * The report's blocks. `live` are those a slider drag redraws at once: the verdict, the
- * modes and the multipliers, on screen beside the sliders; the others (shapes, tables,
- * FTM, the JSON) are a few thousand elements below them, redrawn when the page is next idle.
+ * The report's blocks. `live` are those every Compute and slider drag draws at once: the
+ * verdict, the modes, the multipliers and the statistics, on the first screen; the others
+ * (shapes, tables, FTM, the JSON) are a few thousand elements below them, built right after
+ * (deferBlocks).
  */
 function reportParts(report, wall, calibration) {
   const v = report.verdict;
@@ -195,6 +196,7 @@ function reportParts(report, wall, calibration) {
       note: () => (report.note ? el('p', { class: 'note', text: report.note }) : el('p', { hidden: true })),
       modes: () => modesTable(report),
       plane: () => multiplierPlane(report),
+      stats: () => statsTable(report, wall),
     },
     idle: {
       raw: () => el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
@@ -202,7 +204,6 @@ function reportParts(report, wall, calibration) {
       shapes: () => modeShapes(report) ?? el('div', { hidden: true }),
       exponents: () => exponentsTable(report),
       checks: () => checksTable(report),
-      stats: () => statsTable(report, wall),
       trim: () => trimTable(report.trim),
       ftm: () => ftmTable(report),
     },
@@ -211,11 +212,16 @@ function reportParts(report, wall, calibration) {
 
 const build = (makers) => Object.fromEntries(Object.entries(makers).map(([k, f]) => [k, f()]));
 
-/** The whole report, built at once. */
-function renderReport(ui, report, wall, calibration) {
-  cancelIdle(ui);
+/**
+ * The whole report: the live blocks built at once, the others in placeholders of the height
+ * their CSS reserves until laid out (contain-intrinsic-size), built right after
+ * (deferBlocks). `prov` is the provenance their exports carry.
+ */
+function renderReport(ui, report, wall, calibration, prov) {
+  cancelDeferred(ui);
   const parts = reportParts(report, wall, calibration);
-  const n = { ...build(parts.live), ...build(parts.idle) };
+  const waiting = Object.fromEntries(Object.keys(parts.idle).map((k) => [k, el('div', { class: 'pending-block', 'data-part': k })]));
+  const n = { ...build(parts.live), ...waiting };
   fill(ui.body, n.verdict, n.config, n.calibration, n.note,
     el('div', { class: 'result-grid' },
       el('div', { class: 'col' }, n.modes, n.shapes, n.exponents, n.checks),
@@ -226,38 +232,74 @@ function renderReport(ui, report, wall, calibration) {
   ui.nodes = n;
   ui.shownN = report.n;
   ui.body.hidden = false;
-  ui.body.dataset.complete = 'true';
+  deferBlocks(ui, parts.idle, prov);
 }
 
-function cancelIdle(ui) {
-  if (ui.idle) cancelIdleCallback(ui.idle);
-  ui.idle = 0;
+/** Stop building the blocks of the report drawn before. */
+function cancelDeferred(ui) {
+  ui.deferred?.cancel();
+  ui.deferred = null;
 }
 
 /**
- * A live redraw: the live blocks replaced now; the others when the page is idle (the layout
- * keeps the previous ones meanwhile, marked busy). A report of another size is drawn whole.
- * `prov` is the provenance the exports of the deferred blocks carry.
+ * Build the blocks `makers` in place of `ui.nodes` (placeholders, or the blocks of the
+ * report before, marked busy meanwhile): each as soon as it comes within a quarter of a
+ * screen of the viewport, the others in document order when the page is idle (one an idle
+ * period, so that each is laid out in a frame of its own), all at once before printing
+ * (`ui.deferred.flush`).
+ * `#result-body[data-complete]` is 'true' when the last is built.
  */
-function renderLive(ui, report, wall, calibration, prov) {
-  if (!ui.nodes || ui.shownN !== report.n || ui.body.hidden) { renderReport(ui, report, wall, calibration); return; }
-  cancelIdle(ui);
+function deferBlocks(ui, makers, prov) {
+  const pending = new Map(Object.entries(makers));
+  const keyOf = new Map();
+  const observer = new IntersectionObserver((entries) => {
+    for (const e of entries) if (e.isIntersecting) make(keyOf.get(e.target));
+  }, { rootMargin: '25% 0px' });
+  let idle = 0;
+  const stop = () => { observer.disconnect(); if (idle) cancelIdleCallback(idle); idle = 0; };
+  function make(k) {
+    const f = pending.get(k);
+    if (!f) return;
+    pending.delete(k);
+    const node = withProvenance(prov, f);
+    ui.nodes[k].replaceWith(node);
+    ui.nodes[k] = node;
+    if (pending.size) return;
+    stop();
+    ui.body.dataset.complete = 'true';
+  }
+  const step = () => {
+    idle = 0;
+    make(pending.keys().next().value);
+    if (pending.size) idle = requestIdleCallback(step, { timeout: 1000 });
+  };
+  ui.body.dataset.complete = pending.size ? 'false' : 'true';
+  for (const k of pending.keys()) {
+    ui.nodes[k].setAttribute('aria-busy', 'true');
+    keyOf.set(ui.nodes[k], k);
+    observer.observe(ui.nodes[k]);
+  }
+  if (pending.size) idle = requestIdleCallback(step, { timeout: 1000 });
+  ui.deferred = { cancel: stop, flush: () => { for (const k of [...pending.keys()]) make(k); } };
+}
+
+/**
+ * A report of the size shown (a Compute again, a slider's redraw): the live blocks replaced
+ * now, the others built after (deferBlocks), the previous ones shown meanwhile, marked busy;
+ * removing the previous ones costs as much as building the new. A report of another size is
+ * drawn whole. `prov` is the provenance the exports of the deferred blocks carry.
+ */
+function renderInPlace(ui, report, wall, calibration, prov) {
+  if (!ui.nodes || ui.shownN !== report.n || ui.body.hidden) { renderReport(ui, report, wall, calibration, prov); return; }
+  cancelDeferred(ui);
   const parts = reportParts(report, wall, calibration);
   for (const [k, make] of Object.entries(parts.live)) { const node = make(); ui.nodes[k].replaceWith(node); ui.nodes[k] = node; }
-  for (const k of Object.keys(parts.idle)) ui.nodes[k].setAttribute('aria-busy', 'true');
-  ui.body.dataset.complete = 'false';
-  ui.idle = requestIdleCallback(() => {
-    ui.idle = 0;
-    withProvenance(prov, () => {
-      for (const [k, make] of Object.entries(parts.idle)) { const node = make(); ui.nodes[k].replaceWith(node); ui.nodes[k] = node; }
-    });
-    ui.body.dataset.complete = 'true';
-  }, { timeout: 1000 });
+  deferBlocks(ui, parts.idle, prov);
 }
 
 /** An error in place of the report; `status` is the status line's text. */
 function renderError(ui, text, status = 'Failed.') {
-  cancelIdle(ui);
+  cancelDeferred(ui);
   ui.body.hidden = true;
   ui.error.hidden = false;
   ui.error.textContent = text;
@@ -289,7 +331,7 @@ async function calibrated(pool, run, req, digits) {
 /**
  * Compute the state's request (calibrated first when asked) unless the same one is shown
  * already; `run` remembers what is shown (`key`) and what is running (`job`); `live`: a
- * slider's redraw (renderLive).
+ * slider's redraw (the response's JSON is then built when the page is idle).
  */
 async function compute(ctx, ui, run, force, live = false) {
   const { store, cat, pool } = ctx;
@@ -341,7 +383,7 @@ async function compute(ctx, ui, run, force, live = false) {
   }
   const report = task ? r.value.report : r.value;
   ui.n = report.n;
-  withProvenance(prov, () => (live ? renderLive(ui, report, wall, note, prov) : renderReport(ui, report, wall, note)));
+  withProvenance(prov, () => renderInPlace(ui, report, wall, note, prov));
   ui.status.textContent = `Done in ${duration(wall)} (page round trip).`;
   if (task) ui.response.view.show({ ...shown, n: report.n }, task, r.value.response, r.value.response_error, live);
   await response;
@@ -355,6 +397,8 @@ export function mountResult(section, ctx) {
     response: { section: el('section', { class: 'response', id: 'response', 'aria-labelledby': 'response-head' }) },
   };
   ui.response.view = mountResponse(ui.response.section, ctx);
+  // A printed report is whole.
+  addEventListener('beforeprint', () => ui.deferred?.flush());
   const run = { key: null, job: null };
   // Live sliders: one computation at a time, then the latest value; latencies kept in order.
   const latencies = [];
