@@ -177,34 +177,54 @@ async function liveLatency(browser, base, preset) {
 }
 
 /**
- * One Compute in the Result view, from the click on Recompute to the report and the
- * response painted (the page's status says Done for both): 20 clicks after 3 of warm-up.
+ * One Compute in the Result view, from the click on Recompute to the report's first screen
+ * and the response painted (the page's status says Done for both), and to the whole report
+ * painted (the blocks below the first screen are built after it: `#result-body[data-complete]`),
+ * each click on a settled page: 20 clicks after 3 of warm-up. With each click the page's own
+ * round trip to the worker (its status line), the longest main-thread task (PerformanceObserver,
+ * over 50 ms) and the elements drawn at once and in the whole report.
  */
 async function computeLatency(browser, base, preset) {
   const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
   await page.goto(`${base}/index.html#v=1&view=result&preset=${preset}&rk=5`);
-  await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status')?.textContent ?? ''), null, { timeout: 120_000 });
-  const ms = [];
+  await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status')?.textContent ?? '') && document.getElementById('result-body').dataset.complete === 'true', null, { timeout: 120_000 });
+  const clicks = [];
   for (let i = 0; i < 23; i++) {
-    const t = await page.evaluate(async () => {
+    const c = await page.evaluate(async () => {
       const status = document.getElementById('result-status');
       const resp = document.getElementById('response-status');
-      const done = () => /^Done/.test(status.textContent) && /^Done/.test(resp.textContent);
+      const body = document.getElementById('result-body');
+      const until = (ok) => new Promise((done) => { const poll = () => (ok() ? done() : setTimeout(poll, 0)); setTimeout(poll, 0); });
+      // Painted: the first task after the next animation frame.
+      const painted = () => new Promise((ok) => requestAnimationFrame(() => setTimeout(ok, 0)));
+      let longest = 0;
+      const po = new PerformanceObserver((l) => { for (const e of l.getEntries()) longest = Math.max(longest, e.duration); });
+      po.observe({ type: 'longtask' });
       const t0 = performance.now();
       document.querySelector('#view-result .view-head button').click();
-      await new Promise((ok) => { const poll = () => (done() ? ok() : setTimeout(poll, 0)); setTimeout(poll, 0); });
-      // Painted: the first task after the next animation frame.
-      await new Promise((ok) => requestAnimationFrame(() => setTimeout(ok, 0)));
-      return performance.now() - t0;
+      await until(() => /^Done/.test(status.textContent) && /^Done/.test(resp.textContent));
+      await painted();
+      const drawn = performance.now() - t0;
+      // Drawn for this click: not the previous report's blocks still waiting (busy).
+      const first = body.querySelectorAll('*:not([aria-busy], [aria-busy] *)').length;
+      await until(() => body.dataset.complete === 'true');
+      await painted();
+      const whole = performance.now() - t0;
+      for (const e of po.takeRecords()) longest = Math.max(longest, e.duration);
+      po.disconnect();
+      const trip = Number(/Done in ([\d.]+) ms/.exec(status.textContent)?.[1] ?? NaN);
+      return { drawn, whole, trip, first, elements: body.querySelectorAll('*').length, longest };
     });
-    if (i >= 3) ms.push(t);
+    if (i >= 3) clicks.push(c);
   }
-  // What the page builds for it: the elements of the report and of the response.
-  const elements = await page.evaluate(() => document.querySelectorAll('#result-body *').length);
-  const worker = Number(/Done in ([\d.]+) ms/.exec(await page.locator('#result-status').textContent())?.[1] ?? NaN);
   await page.close();
-  ms.sort((a, b) => a - b);
-  return { preset, clicks: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)], elements, last_round_trip_ms: worker };
+  const ms = clicks.map((c) => c.drawn).sort((a, b) => a - b);
+  return {
+    preset, clicks: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)],
+    round_trip_ms: median(clicks.map((c) => c.trip)), after_round_trip_ms: median(clicks.map((c) => c.drawn - c.trip)),
+    whole_ms: median(clicks.map((c) => c.whole)), longest_task_ms: Math.max(...clicks.map((c) => c.longest)),
+    elements_first: median(clicks.map((c) => c.first)), elements: median(clicks.map((c) => c.elements)),
+  };
 }
 
 /**
@@ -440,11 +460,15 @@ function render(native, wasm, { load0, load1 }) {
   }
   if (wasm.compute?.length) {
     L.push('## One Compute in the page', '');
-    L.push('From a click on Recompute in the Result view to the whole report and its time response (5 revolutions) painted (the page\'s default method, DOPRI5 at tol 1e-8, from a cold trim); 20 clicks after 3 of warm-up. Target: 30 ms.', '');
-    L.push('| preset | median | 90th percentile | target met (median) | worker round trip (the last click) | elements drawn |');
-    L.push('|---|---|---|---|---|---|');
-    for (const c of wasm.compute) L.push(`| ${c.preset} | ${c.median_ms.toFixed(1)} ms | ${c.p90_ms.toFixed(1)} ms | ${c.median_ms <= 30 ? 'yes' : 'no'} | ${Number.isFinite(c.last_round_trip_ms) ? `${c.last_round_trip_ms.toFixed(1)} ms` : '—'} | ${c.elements} |`);
-    L.push('', 'What bounds it: the worker\'s round trip (trim, FTM, report and response) is the smaller part; the rest is the page building the report (the mode shapes draw a phasor figure for each of the N modes, the FTM table N² cells) and the browser\'s style, layout and paint of it, which grow with the elements drawn.');
+    L.push('From a click on Recompute in the Result view to the report\'s first screen (verdict, modes, multipliers, statistics) and its time response (5 revolutions) painted, the page\'s status saying Done for both (the page\'s default method, DOPRI5 at tol 1e-8, from a cold trim); 20 clicks after 3 of warm-up, each on a settled page. Target: 30 ms. ' +
+      'The blocks below the first screen (mode shapes, exponents, checks, trim, FTM, JSON) are built after it, each when scrolled to or one an idle period: "whole report" is the click to the last of them painted. Long tasks are those the browser reports (over 50 ms), from the click to the whole report.', '');
+    L.push('| preset | median | 90th percentile | target met (median) | worker round trip (median) | after the round trip (median) | whole report (median) | longest main-thread task | elements drawn at once / whole |');
+    L.push('|---|---|---|---|---|---|---|---|---|');
+    const ms = (x) => (Number.isFinite(x) ? `${x.toFixed(1)} ms` : '—');
+    for (const c of wasm.compute) {
+      L.push(`| ${c.preset} | ${ms(c.median_ms)} | ${ms(c.p90_ms)} | ${c.median_ms <= 30 ? 'yes' : 'no'} | ${ms(c.round_trip_ms)} | ${ms(c.after_round_trip_ms)} | ${ms(c.whole_ms)} | ${c.longest_task_ms > 0 ? ms(c.longest_task_ms) : 'none over 50 ms'} | ${c.elements_first} / ${c.elements} |`);
+    }
+    L.push('', 'What bounds it: the worker\'s round trip (trim, FTM, report and response), then the page drawing the first screen: its script, and the next frame\'s style, layout and paint (the wait for that frame included), which grow with the elements drawn at once.');
     L.push('');
   }
   const maps = [wasm.map, wasm.map_coupled].filter(Boolean);
