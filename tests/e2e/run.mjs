@@ -1922,6 +1922,21 @@ const tests = {
     await sameNumbers(second, 'μ = 0.3');
     await page.locator('#rotor canvas').scrollIntoViewIfNeeded();
     await page.waitForFunction((f) => Number(document.querySelector('#rotor canvas').dataset.frames) > f, frames, { timeout: 30_000 });
+    // A third μ with the animation off screen: printing draws it.
+    await page.evaluate(() => scrollTo(0, 0));
+    const before = Number(await page.locator('#rotor canvas').getAttribute('data-frames'));
+    await page.evaluate((h) => { location.hash = h; }, `${base}&p.mu=0.35`);
+    await page.waitForFunction((w) => {
+      const td = document.querySelector('#modes tbody tr td:nth-child(3)');
+      return /^Done/.test(document.getElementById('response-status').textContent) && td && Math.abs(Number(td.textContent) - w) > 1e-6;
+    }, second.modes[0].damping, { timeout: 120_000 });
+    const printedFrames = await page.evaluate(() => {
+      const c = document.querySelector('#rotor canvas');
+      const off = Number(c.dataset.frames);
+      dispatchEvent(new Event('beforeprint'));
+      return [off, Number(c.dataset.frames)];
+    });
+    check(printedFrames[0] === before && printedFrames[1] === before + 1, `the animation off screen: ${printedFrames[0] - before} frames drawn before printing, ${printedFrames[1] - printedFrames[0]} for it`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

@@ -275,10 +275,10 @@ export function lineChart(container, spec) {
   const ro = new ResizeObserver(fit);
   ro.observe(figure);
   // New data (update) for a chart more than half a screen away is drawn when it comes
-  // nearer or before an export (`owed`): a canvas off screen is not painted.
+  // nearer, before an export or before printing (`owed`): a canvas off screen is not painted.
   let near = true;
   let owed = null;
-  const pay = () => { if (owed) { const d = owed; owed = null; u.setData(d); } };
+  const pay = () => { removeEventListener('beforeprint', pay); if (owed) { const d = owed; owed = null; u.setData(d); } };
   const io = new IntersectionObserver((entries) => { near = entries[entries.length - 1].isIntersecting; if (near) pay(); }, { rootMargin: '50% 0px' });
   io.observe(figure);
   let line = parameterLine();
@@ -292,7 +292,7 @@ export function lineChart(container, spec) {
   const shape = JSON.stringify([labels(spec), spec.x, spec.y, spec.markers ?? [], spec.bands ?? [], spec.hlines ?? []]);
   return {
     u, figure,
-    destroy: () => { ro.disconnect(); io.disconnect(); u.destroy(); figure.remove(); },
+    destroy: () => { ro.disconnect(); io.disconnect(); removeEventListener('beforeprint', pay); u.destroy(); figure.remove(); },
     /**
      * The same chart with new data (a live redraw): true when drawn in place, false when
      * `next` has other series, axes or marks and needs a chart of its own.
@@ -305,7 +305,7 @@ export function lineChart(container, spec) {
       exports.setAttribute('aria-label', `Export ${next.title}`);
       for (const b of exports.querySelectorAll('button')) b.title = `Download ${next.title} as ${b.textContent}`;
       plot.setAttribute('aria-label', `Chart: ${next.title}`);
-      if (near) { owed = null; u.setData(next.data); } else owed = next.data;
+      if (near) { owed = null; u.setData(next.data); } else { owed = next.data; addEventListener('beforeprint', pay); }
       describe(chartSummary(next), () => chartRows(next).rows);
       return true;
     },

@@ -151,11 +151,12 @@ export function mountRotor(container, r) {
   });
   fixed.addEventListener('change', () => { state.fixed = fixed.checked; frame(); });
   // A new response or a new width is drawn at once on screen (within 200 px of it), else when
-  // the box comes back on screen (`stale`); the user's own moves are drawn at once.
-  const redraw = () => { if (onScreen) frame(); else stale = true; };
+  // the box comes back on screen or before printing (`stale`); the user's own moves at once.
+  const owed = () => { removeEventListener('beforeprint', owed); if (stale) frame(); };
+  const redraw = () => { if (onScreen) frame(); else { stale = true; addEventListener('beforeprint', owed); } };
   const io = new IntersectionObserver((entries) => {
     onScreen = entries[entries.length - 1].isIntersecting;
-    if (onScreen && stale) frame();
+    if (onScreen) owed();
   }, { rootMargin: '200px 0px' });
   io.observe(box);
   // The first frame is drawn when the box is first laid out (before it is painted).
@@ -165,7 +166,7 @@ export function mountRotor(container, r) {
   });
   ro.observe(box);
   return {
-    destroy: () => { state.playing = false; cancelAnimationFrame(state.raf); ro.disconnect(); io.disconnect(); },
+    destroy: () => { state.playing = false; cancelAnimationFrame(state.raf); ro.disconnect(); io.disconnect(); removeEventListener('beforeprint', owed); },
     /** Another response of the same rotor (a live redraw): played from the same revolution. */
     update(next) {
       const auto = state.ex === autoExaggeration(r);
