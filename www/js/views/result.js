@@ -256,7 +256,9 @@ function deferBlocks(ui, makers, prov) {
     for (const e of entries) if (e.isIntersecting) make(keyOf.get(e.target));
   }, { rootMargin: '25% 0px' });
   let idle = 0;
-  const stop = () => { observer.disconnect(); if (idle) cancelIdleCallback(idle); idle = 0; };
+  // Stopped (the report is whole, or another replaces it): an intersection already queued
+  // builds nothing.
+  const stop = () => { pending.clear(); observer.disconnect(); if (idle) cancelIdleCallback(idle); idle = 0; };
   function make(k) {
     const f = pending.get(k);
     if (!f) return;
