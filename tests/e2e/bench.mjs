@@ -460,7 +460,7 @@ function render(native, wasm, { load0, load1 }) {
   // ---- live sliders ----
   if (wasm.live?.length) {
     L.push('## Live sliders in the page', '');
-    L.push('From a μ slider move in the Result view to the verdict, the modes, the multipliers, the time response (5 revolutions) and the animation redrawn and painted (to the first task after the next animation frame), measured by the page (`index.html` with its worker pool, headless Chromium); 30 moves after 5 of warm-up, each waited for. The report and the response come from one trim and one FTM in one worker task; the tables below them (mode shapes, exponents, checks, trim, FTM) are redrawn when the page is next idle. Target: 50 ms.', '');
+    L.push('From a μ slider move in the Result view to the verdict, the modes, the multipliers, the time response (5 revolutions) and the animation redrawn (the chart and the animation only where on screen; off screen they are drawn when scrolled to) and painted (to the first task after the next animation frame), measured by the page (`index.html` with its worker pool, headless Chromium); 30 moves after 5 of warm-up, each waited for. The report and the response come from one trim and one FTM in one worker task; the tables below them (mode shapes, exponents, checks, trim, FTM) are redrawn when the page is next idle. Target: 50 ms.', '');
     L.push('| preset | median | 90th percentile | slowest | target met (median) |');
     L.push('|---|---|---|---|---|');
     for (const l of wasm.live) L.push(`| ${l.preset} | ${l.median_ms.toFixed(1)} ms | ${l.p90_ms.toFixed(1)} ms | ${l.max_ms.toFixed(1)} ms | ${l.median_ms <= 50 ? 'yes' : 'no'} |`);
