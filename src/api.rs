@@ -492,8 +492,9 @@ pub fn build_rotor_from(
     build_rotor_bounded(cfg, deadline, start, false).map(|(r, t, s, _)| (r, t, s))
 }
 
-/// The rotor of an uncoupled blade with its trim solved to `acc`, and the trim's bound on
-/// the exponent error.
+/// The rotor of a configuration with its trim solved to `acc` (and, with inflow, its
+/// blades coupled about the trim's uniform λ and thrust), and the trim's bound on the
+/// exponent error.
 fn trimmed_rotor(
     cfg: &FtmConfig,
     deadline: Option<f64>,
@@ -505,9 +506,32 @@ fn trimmed_rotor(
     let blade = Blade::new(tr.params(&cfg.params), cfg.variant);
     let orbit: FourierOrbit = tr.orbit.clone();
     let rotor = Rotor::new_to(blade, orbit, cfg.blades, cfg.eval, acc.a_series_target);
-    let series_error = if rotor.a_eval() == AEval::Fourier { rotor.a_series().map_or(0.0, |s| s.truncation_error) } else { 0.0 };
-    let bound = if want_bound && cfg.inflow.inflow == InflowKind::None { exponent_bound::bound(&rotor.blade, &tr, series_error) } else { None };
+    let fourier = rotor.a_eval() == AEval::Fourier;
+    let series_error = if fourier { rotor.a_series().map_or(0.0, |s| s.truncation_error) } else { 0.0 };
+    if cfg.inflow.inflow == InflowKind::None {
+        let bound = if want_bound { exponent_bound::bound(&rotor.blade, &tr, series_error) } else { None };
+        return Ok((rotor, tr, bound));
+    }
+    // The inflow perturbation is about the trim's uniform λ and its thrust.
+    let p = &cfg.params;
+    let model = InflowModel::new(cfg.inflow, p.mu, tr.lam, p.sigma * tr.loads.ct_sigma, p.sigma).map_err(ApiError::Conflict)?;
+    let mut coupling = Coupling::new(model.clone(), cfg.blades);
+    coupling.fit_to(&rotor.blade, &rotor.orbit, acc.a_series_target);
+    let rotor = rotor.with_coupling(coupling);
+    let border_error = if fourier { rotor.coupling().and_then(|c| c.series()).map_or(0.0, |s| s.truncation_error) } else { 0.0 };
+    let bound = if want_bound { exponent_bound::coupled_bound(&rotor.blade, &tr, &model, cfg.blades, series_error, border_error) } else { None };
     Ok((rotor, tr, bound))
+}
+
+/// Whether `trim_figures` can loosen the trim of `cfg`: the bound covers uncoupled blades
+/// with an orbit, and blades coupled by dynamic inflow under a trim with a thrust condition
+/// (docs/trim.md §5).
+fn bounded(cfg: &FtmConfig) -> bool {
+    match cfg.inflow.inflow {
+        InflowKind::None => cfg.variant != Variant::ClassicFlap,
+        InflowKind::Dynamic => cfg.variant != Variant::ClassicFlap && cfg.trim != trim::TrimMode::Fixed,
+        InflowKind::QuasiSteady => false,
+    }
 }
 
 /// The first target tried for `figures` figures: 10^−(f+3) (docs/trim.md).
@@ -525,7 +549,7 @@ fn excess(b: &ExponentBound, figures: u32) -> f64 {
 }
 
 /// [`build_rotor_from`] with the trim's bound on the exponent error. With `figures` below
-/// 8 on uncoupled blades the trim is solved to 10^−(f+3) first (or to the target a sweep's
+/// 8 (uncoupled blades, or blades coupled by dynamic inflow under a thrust condition) the trim is solved to 10^−(f+3) first (or to the target a sweep's
 /// neighbour suggests: its own times half its margin to the need); when its bound leaves
 /// fewer than f figures with a safety factor of 10 it is solved again to a target smaller
 /// by the excess (times 2), and failing that at the tightest. `report`: compute the bound
@@ -537,7 +561,7 @@ pub fn build_rotor_bounded(
     report: bool,
 ) -> Result<(Rotor, trim::Trim, f64, Option<ExponentBound>), ApiError> {
     let t0 = crate::clock::now_seconds();
-    let loose = cfg.trim_figures.filter(|&f| f < 8 && cfg.inflow.inflow == InflowKind::None && cfg.variant != Variant::ClassicFlap);
+    let loose = cfg.trim_figures.filter(|&f| f < 8 && bounded(cfg));
     let (rotor, tr, bound) = match loose {
         None => trimmed_rotor(cfg, deadline, start, &Accuracy::TIGHT, report)?,
         Some(f) => {
@@ -566,13 +590,7 @@ pub fn build_rotor_bounded(
         }
     };
     let secs = crate::clock::now_seconds() - t0;
-    if cfg.inflow.inflow == InflowKind::None {
-        return Ok((rotor, tr, secs, bound));
-    }
-    // The inflow perturbation is about the trim's uniform λ and its thrust.
-    let p = &cfg.params;
-    let model = InflowModel::new(cfg.inflow, p.mu, tr.lam, p.sigma * tr.loads.ct_sigma, p.sigma).map_err(ApiError::Conflict)?;
-    Ok((rotor.with_coupling(Coupling::new(model, cfg.blades)), tr, secs, None))
+    Ok((rotor, tr, secs, bound))
 }
 
 /// Exponents and multipliers of an FTM, sorted as in the report.

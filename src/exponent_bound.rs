@@ -16,8 +16,9 @@
 //!
 //! the last from the trim's own derivatives of M in the controls.
 
+use crate::model::inflow::{InflowKind, InflowModel};
 use crate::model::orbit::{FourierOrbit, Shooting};
-use crate::model::trim::Trim;
+use crate::model::trim::{Sensitivity, Trim, TrimMode};
 use crate::model::Blade;
 use crate::stability::{self, C64};
 use nalgebra::{Complex, DMatrix, Matrix4, Vector4};
@@ -50,8 +51,65 @@ pub struct ExponentBound {
     /// Per exponent, |∂η/∂x_u| for each unknown control in the trim mode's order (empty
     /// when no trim iteration ran).
     pub control_coefficients: Vec<Vec<f64>>,
+    /// Coupled blades only (docs/trim.md §5): the inflow border's series error (absolute,
+    /// per entry of B, C, D), the inflow model's thrust error |δC_T|, and per exponent
+    /// their coefficients |δη| per unit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub border_error: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub thrust_error: Option<f64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub border_coefficients: Vec<f64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub thrust_coefficients: Vec<f64>,
     /// The largest of `bounds`.
     pub bound: f64,
+}
+
+impl ExponentBound {
+    /// The bound from its parts (uncoupled: no border or thrust terms), `bound` the largest.
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        orbit_error: f64,
+        control_error: f64,
+        series_error: f64,
+        exponents: Vec<C64>,
+        bounds: Vec<f64>,
+        orbit_coefficients: Vec<f64>,
+        series_coefficients: Vec<f64>,
+        control_coefficients: Vec<Vec<f64>>,
+    ) -> ExponentBound {
+        let bound = bounds.iter().fold(0.0f64, |a, &b| a.max(b));
+        ExponentBound {
+            orbit_error,
+            control_error,
+            series_error,
+            exponents,
+            bounds,
+            orbit_coefficients,
+            series_coefficients,
+            control_coefficients,
+            border_error: None,
+            thrust_error: None,
+            border_coefficients: Vec::new(),
+            thrust_coefficients: Vec::new(),
+            bound,
+        }
+    }
+}
+
+/// The controls' error bound ‖J⁻¹‖∞ · residual and the derivatives it came from (None
+/// without derivatives and with a zero residual: error 0); Err when the trim has a
+/// residual but no derivatives to carry it, or J is singular: no bound.
+fn controls(tr: &Trim) -> Result<(f64, Option<&Sensitivity>), ()> {
+    match &tr.sensitivity {
+        Some(s) if tr.residual > 0.0 => {
+            let inv = s.jac.clone().try_inverse().ok_or(())?;
+            Ok(((0..inv.nrows()).map(|i| inv.row(i).iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max) * tr.residual, Some(s)))
+        }
+        None if tr.residual > 0.0 => Err(()),
+        _ => Ok((0.0, None)),
+    }
 }
 
 /// Φ at the step points and the blade's dense rows there.
@@ -132,16 +190,9 @@ pub fn bound(blade: &Blade, tr: &Trim, series_error: f64) -> Option<ExponentBoun
     let mdt = md.transpose();
     let e_orbit = orbit_error(tr, &tr.shooting, &rev);
     // Control error: |δx| ≤ |J⁻¹| · residual (every residual at most tr.residual).
-    let (control_error, dmono) = match &tr.sensitivity {
-        Some(s) if tr.residual > 0.0 => {
-            let inv = s.jac.clone().try_inverse()?;
-            let e = (0..inv.nrows()).map(|i| inv.row(i).iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max) * tr.residual;
-            (e, s.dmono.as_slice())
-        }
-        // Trimmed controls with a residual but no derivatives to carry it: no bound.
-        None if tr.residual > 0.0 => return None,
-        _ => (0.0, &[][..]),
-    };
+    // Trimmed controls with a residual but no derivatives to carry it: no bound.
+    let (control_error, sens) = controls(tr).ok()?;
+    let dmono = sens.map_or(&[][..], |s| s.dmono.as_slice());
     let inverses: Vec<Matrix4<f64>> = rev.phi[..STEPS].iter().map(|p| p.try_inverse()).collect::<Option<_>>()?;
     // ∂(rows)/∂y_c at each quadrature point, by differences.
     let drows: Vec<[[[f64; 4]; 2]; 4]> = (0..STEPS)
@@ -195,16 +246,313 @@ pub fn bound(blade: &Blade, tr: &Trim, series_error: f64) -> Option<ExponentBoun
         ss.push(q * s_series);
         sc.push(s_control);
     }
-    let worst = bounds.iter().fold(0.0f64, |a, &b| a.max(b));
+    Some(ExponentBound::new(e_orbit, control_error, series_error, exponents, bounds, so, ss, sc))
+}
+
+// ---- blades coupled by dynamic inflow ------------------------------------------------------
+
+/// One blade's raw pieces of the coupled A(ψ) at its azimuth: the dual-number Jacobian of
+/// its two dense rows in (y, ν) (2×7: the blade rows and B) and of the inflow forcing (3×7:
+/// C and D), as `Blade::coupled_jacobian` gives them.
+type Pieces = ([[f64; 7]; 2], [[f64; 7]; 3]);
+
+/// A change of one blade's pieces, row by row: its two dense rows, then the three inflow
+/// rows, each over the blade's 4 columns and the inflow's 3.
+type Flat = [f64; 35];
+
+fn flat_diff(a: &Pieces, b: &Pieces, h: f64) -> Flat {
+    std::array::from_fn(|e| {
+        let (row, col) = (e / 7, e % 7);
+        if row < 2 { (a.0[row][col] - b.0[row][col]) / h } else { (a.1[row - 2][col] - b.1[row - 2][col]) / h }
+    })
+}
+
+/// Σ_e d_e G_e for the complex G (re, im): ℓᵀ δA r of a piece change (four partial sums
+/// a part, so that the loop vectorises).
+#[inline]
+fn flat_dot(d: &Flat, g_re: &Flat, g_im: &Flat) -> Complex<f64> {
+    let (mut re, mut im) = ([0.0; 4], [0.0; 4]);
+    for ((dc, rc), ic) in d.chunks_exact(4).zip(g_re.chunks_exact(4)).zip(g_im.chunks_exact(4)) {
+        for l in 0..4 {
+            re[l] += dc[l] * rc[l];
+            im[l] += dc[l] * ic[l];
+        }
+    }
+    let (mut sr, mut si) = (re[0] + re[1] + re[2] + re[3], im[0] + im[1] + im[2] + im[3]);
+    for e in 32..35 {
+        sr += d[e] * g_re[e];
+        si += d[e] * g_im[e];
+    }
+    Complex::new(sr, si)
+}
+
+/// The dense coupled A (dynamic inflow, N = 4n + 3) at rotor azimuth ψ from each blade's
+/// pieces at its own azimuth (docs/inflow.md §5).
+fn coupled_a(per_blade: &[&Pieces], k_mat: &[[f64; 3]; 3], m: &[f64; 3], sn: f64) -> DMatrix<f64> {
+    let n = per_blade.len();
+    let nb = 4 * n;
+    let mut a = DMatrix::zeros(nb + 3, nb + 3);
+    let mut dbar = [[0.0; 3]; 3];
+    for (k, (jb, jt)) in per_blade.iter().enumerate() {
+        a[(4 * k, 4 * k + 2)] = 1.0;
+        a[(4 * k + 1, 4 * k + 3)] = 1.0;
+        for r in 0..2 {
+            for c in 0..4 {
+                a[(4 * k + 2 + r, 4 * k + c)] = jb[r][c];
+            }
+            for j in 0..3 {
+                a[(4 * k + 2 + r, nb + j)] = jb[r][4 + j];
+            }
+        }
+        for i in 0..3 {
+            for c in 0..4 {
+                a[(nb + i, 4 * k + c)] = sn * jt[i][c] / m[i];
+            }
+            for j in 0..3 {
+                dbar[i][j] += sn * jt[i][4 + j];
+            }
+        }
+    }
+    for i in 0..3 {
+        for j in 0..3 {
+            a[(nb + i, nb + j)] = (dbar[i][j] - k_mat[i][j]) / m[i];
+        }
+    }
+    a
+}
+
+/// RK4 over one revolution of S = `steps` steps for x′ = A x + g, A and g given at the
+/// half steps (index i at ψ = i·h/2, read modulo 2S): x at the step points from `x0`.
+fn rk4_points<T>(steps: usize, h: f64, x0: T, f: impl Fn(usize, &T) -> T, axpy: impl Fn(&T, &T, f64) -> T) -> Vec<T>
+where
+    T: Clone,
+{
+    let mut out = Vec::with_capacity(steps + 1);
+    let mut x = x0;
+    for j in 0..steps {
+        out.push(x.clone());
+        let k1 = f(2 * j, &x);
+        let k2 = f(2 * j + 1, &axpy(&x, &k1, 0.5 * h));
+        let k3 = f(2 * j + 1, &axpy(&x, &k2, 0.5 * h));
+        let k4 = f(2 * j + 2, &axpy(&x, &k3, h));
+        let sum = axpy(&axpy(&axpy(&k1, &k2, 2.0), &k3, 2.0), &k4, 1.0);
+        x = axpy(&x, &sum, h / 6.0);
+    }
+    out.push(x);
+    out
+}
+
+/// The bound for `blades` blades coupled by the dynamic inflow `model` (docs/trim.md §5):
+/// the exponents of the whole rotor (N = 4n + 3), Φ by RK4 over S steps (S the multiple of
+/// n at or above 32, so that every blade's azimuth is a step point), the same orbit error
+/// as [`bound`] in every blade's rows and in the inflow border (B, C, D), the blade rows'
+/// series error `series_error` and the border's `border_error`, the controls' error through
+/// the blade (the orbit's derivative in each control from the periodic variational
+/// equation) and, for λ, through M ν′ + K ν as well, and the model's thrust error
+/// σ |C_T/σ − target|. None for quasi-steady inflow, a trim without a thrust condition
+/// (fixed controls: the model's thrust is then the orbit's own, which this bound does not
+/// carry), a blade without an orbit, or a multiplier that is not simple.
+pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usize, series_error: f64, border_error: f64) -> Option<ExponentBound> {
+    if blade.variant.states() != 4 || model.settings.inflow != InflowKind::Dynamic || tr.mode == TrimMode::Fixed || blades < 3 {
+        return None;
+    }
+    let n = blades;
+    let nb = 4 * n;
+    let dim = nb + 3;
+    let steps = STEPS.div_ceil(n) * n;
+    let h = TAU / steps as f64;
+    let sn = model.sigma / n as f64;
+    let w = [sn / model.m[0], sn / model.m[1], sn / model.m[2]];
+    let p = tr.params(&blade.p);
+    // The orbit and blade 0's pieces at the half steps (blade k at ψ reads index + k·2S/n).
+    let ys: Vec<[f64; 4]> = (0..2 * steps).map(|i| tr.orbit.eval(i as f64 * 0.5 * h)).collect();
+    let half: Vec<Pieces> = (0..2 * steps).map(|i| blade.coupled_jacobian(i as f64 * 0.5 * h, &ys[i])).collect();
+    let shift = 2 * steps / n;
+    let a_at = |i: usize| {
+        let per: Vec<&Pieces> = (0..n).map(|k| &half[(i + k * shift) % (2 * steps)]).collect();
+        coupled_a(&per, &model.k, &model.m, sn)
+    };
+    let a_half: Vec<DMatrix<f64>> = (0..2 * steps).map(a_at).collect();
+    let phi = rk4_points(steps, h, DMatrix::<f64>::identity(dim, dim), |i, x| &a_half[i % (2 * steps)] * x, |x, y, c| x + y * c);
+    let mono = &phi[steps];
+    let flat: Vec<f64> = (0..dim * dim).map(|i| mono[(i / dim, i % dim)]).collect();
+    let mults = stability::multipliers(&flat, dim).ok()?;
+    let mdt = mono.transpose();
+    // The blade's own 4×4 A_b (its block, uncoupled) and Φ_b at the step points, for the
+    // orbit error and the orbit's derivatives in the controls.
+    let ab = |i: usize| {
+        let (jb, _) = &half[i % (2 * steps)];
+        let mut a = Matrix4::zeros();
+        a[(0, 2)] = 1.0;
+        a[(1, 3)] = 1.0;
+        for c in 0..4 {
+            a[(2, c)] = jb[0][c];
+            a[(3, c)] = jb[1][c];
+        }
+        a
+    };
+    let phib = rk4_points(steps, h, Matrix4::identity(), |i, x| ab(i) * x, |x, y, c| x + y * c);
+    let rev = Revolution { phi: phib, rows: Vec::new(), psi: Vec::new() };
+    let e_orbit = orbit_error(tr, &tr.shooting, &rev);
+    let (control_error, sens) = controls(tr).ok()?;
+    let k_unknowns = sens.map_or(0, |s| s.jac.nrows());
+    let names = tr.mode.unknowns();
+    if k_unknowns != 0 && k_unknowns != names.len() {
+        return None;
+    }
+    // ∂pieces/∂y_c at the step points.
+    let dy: Vec<[Flat; 4]> = (0..steps)
+        .map(|j| {
+            let psi = j as f64 * h;
+            std::array::from_fn(|c| {
+                let mut yp = ys[2 * j];
+                yp[c] += DY;
+                flat_diff(&blade.coupled_jacobian(psi, &yp), &half[2 * j], DY)
+            })
+        })
+        .collect();
+    // Per unknown control: the pieces' total derivative at the step points (direct, and
+    // through the orbit's derivative z_u, the periodic solution of z′ = A_b z + ∂F/∂x_u),
+    // and for λ the inflow operator's ∂K/∂λ at the same thrust.
+    let k_of = |lam: f64, ct: f64| InflowModel::new(model.settings, p.mu, lam, ct, model.sigma).ok().map(|m| m.k);
+    let dk_of = |lam: f64, ct: f64, step: f64| -> Option<[[f64; 3]; 3]> {
+        let kp = k_of(lam, ct)?;
+        Some(std::array::from_fn(|i| std::array::from_fn(|j| (kp[i][j] - model.k[i][j]) / step)))
+    };
+    let mut dpieces: Vec<Vec<Flat>> = Vec::new();
+    let mut dk: Vec<[[f64; 3]; 3]> = Vec::new();
+    if k_unknowns > 0 {
+        let f0: Vec<[f64; 4]> = (0..2 * steps).map(|i| blade.rhs(i as f64 * 0.5 * h, &ys[i])).collect();
+        for name in names {
+            let v = p.get(name)?;
+            let step = 1e-6 * v.abs().max(1.0);
+            let mut q = p.clone();
+            q.set_unchecked(name, v + step);
+            let bq = Blade::new(q, blade.variant);
+            let g: Vec<Vector4<f64>> = (0..2 * steps)
+                .map(|i| {
+                    let f1 = bq.rhs(i as f64 * 0.5 * h, &ys[i]);
+                    Vector4::from_fn(|r, _| (f1[r] - f0[i][r]) / step)
+                })
+                .collect();
+            // Particular solution from z(0) = 0, then z(0) = (I − Φ_b(2π))⁻¹ z_p(2π).
+            let zp = rk4_points(steps, h, Vector4::zeros(), |i, z| ab(i) * z + g[i % (2 * steps)], |x, y, c| x + y * c);
+            let z0 = (Matrix4::identity() - rev.phi[steps]).try_inverse()? * zp[steps];
+            let d: Vec<Flat> = (0..steps)
+                .map(|j| {
+                    let zj = rev.phi[j] * z0 + zp[j];
+                    let mut t = flat_diff(&bq.coupled_jacobian(j as f64 * h, &ys[2 * j]), &half[2 * j], step);
+                    for c in 0..4 {
+                        for e in 0..35 {
+                            t[e] += dy[j][c][e] * zj[c];
+                        }
+                    }
+                    t
+                })
+                .collect();
+            dpieces.push(d);
+            dk.push(if *name == "lam" { dk_of(tr.lam + step, model.ct, step)? } else { [[0.0; 3]; 3] });
+        }
+    }
+    // The model's thrust: the exact trim's C_T is σ·target, the model's σ·C_T/σ of the orbit.
+    let ct_error = (model.sigma * (tr.loads.ct_sigma - p.ct_sigma)).abs();
+    let ct_step = 1e-6 * model.ct.abs().max(1e-6);
+    let dk_ct = dk_of(tr.lam, model.ct + ct_step, ct_step)?;
+    // ℓ(ψ_j) = Φ_j⁻ᵀ w: one LU of Φ_jᵀ per step point.
+    let lus: Vec<_> = phi[..steps].iter().map(|q| q.transpose().lu()).collect();
+    // A conjugate multiplier shares its partner's eigenvectors, conjugated, and its bound.
+    let mut partner: Vec<Option<usize>> = vec![None; mults.len()];
+    let mut reps: Vec<usize> = Vec::new();
+    for (i, l) in mults.iter().enumerate() {
+        partner[i] = reps.iter().copied().find(|&r| l.im != 0.0 && mults[r].re == l.re && mults[r].im == -l.im);
+        if partner[i].is_none() {
+            reps.push(i);
+        }
+    }
+    let m = reps.len();
+    let (mut v_re, mut v_im, mut w_re, mut w_im) = (DMatrix::zeros(dim, m), DMatrix::zeros(dim, m), DMatrix::zeros(dim, m), DMatrix::zeros(dim, m));
+    let mut wv = vec![0.0; m];
+    for (c, &i) in reps.iter().enumerate() {
+        let lc = mults[i].c();
+        let v = stability::eigenvector(mono, lc)?;
+        let wl = stability::eigenvector(&mdt, lc)?;
+        wv[c] = wl.dot(&v).norm();
+        if !(wv[c] > 0.0 && wv[c].is_finite()) {
+            return None;
+        }
+        for r in 0..dim {
+            (v_re[(r, c)], v_im[(r, c)], w_re[(r, c)], w_im[(r, c)]) = (v[r].re, v[r].im, wl[r].re, wl[r].im);
+        }
+    }
+    let zero = Complex::new(0.0, 0.0);
+    let (mut s_orbit, mut s_series, mut s_border) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+    let mut s_ct = vec![zero; m];
+    let mut s_control = vec![vec![zero; dpieces.len()]; m];
+    let (mut r, mut ell) = (vec![zero; dim], vec![zero; dim]);
+    let (mut g_re, mut g_im) = ([0.0; 35], [0.0; 35]);
+    let k_product = |dkm: &[[f64; 3]; 3], ell: &[Complex<f64>], r: &[Complex<f64>]| -> Complex<f64> {
+        (0..3).fold(zero, |a, i| a - ell[nb + i] * (0..3).fold(zero, |b, j| b + r[nb + j] * dkm[i][j]) / model.m[i])
+    };
+    for j in 0..steps {
+        let (rr, ri) = (&phi[j] * &v_re, &phi[j] * &v_im);
+        let (lr, li) = (lus[j].solve(&w_re)?, lus[j].solve(&w_im)?);
+        for c in 0..m {
+            for a in 0..dim {
+                r[a] = Complex::new(rr[(a, c)], ri[(a, c)]);
+                ell[a] = Complex::new(lr[(a, c)], li[(a, c)]);
+            }
+            let r_nu: f64 = r[nb..].iter().map(|z| z.norm()).sum();
+            let ell_nu: f64 = (0..3).map(|i| ell[nb + i].norm() * w[i]).sum();
+            for k in 0..n {
+                let idx = (j + k * steps / n) % steps;
+                let r_k: f64 = r[4 * k..4 * k + 4].iter().map(|z| z.norm()).sum();
+                let ell_k = ell[4 * k + 2].norm() + ell[4 * k + 3].norm();
+                s_series[c] += ell_k * r_k;
+                s_border[c] += ell_k * r_nu + ell_nu * (r_k + r_nu);
+                // G = ℓ_rows ⊗ r_cols over blade k's block of δA (the inflow rows scaled by w).
+                for row in 0..5 {
+                    let lrow = if row < 2 { ell[4 * k + 2 + row] } else { ell[nb + row - 2] * w[row - 2] };
+                    for col in 0..7 {
+                        let rc = if col < 4 { r[4 * k + col] } else { r[nb + col - 4] };
+                        let g = lrow * rc;
+                        (g_re[7 * row + col], g_im[7 * row + col]) = (g.re, g.im);
+                    }
+                }
+                for d in &dy[idx] {
+                    s_orbit[c] += flat_dot(d, &g_re, &g_im).norm();
+                }
+                for (u, d) in dpieces.iter().enumerate() {
+                    s_control[c][u] += flat_dot(&d[idx], &g_re, &g_im);
+                }
+            }
+            for (u, dkm) in dk.iter().enumerate() {
+                s_control[c][u] += k_product(dkm, &ell, &r);
+            }
+            s_ct[c] += k_product(&dk_ct, &ell, &r);
+        }
+    }
+    let (mut exponents, mut bounds) = (Vec::with_capacity(dim), Vec::with_capacity(dim));
+    let (mut so, mut ss, mut sc, mut sb, mut st) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (i, l) in mults.iter().enumerate() {
+        let c = reps.iter().position(|&r| r == partner[i].unwrap_or(i))?;
+        // Trapezoid over the period: Σ (2π/S) f / 2π = Σ f / S.
+        let q = 1.0 / (steps as f64 * wv[c]);
+        let controls: Vec<f64> = s_control[c].iter().map(|z| q * z.norm()).collect();
+        let b = q * (s_orbit[c] * e_orbit + s_series[c] * series_error + s_border[c] * border_error + s_ct[c].norm() * ct_error)
+            + controls.iter().sum::<f64>() * control_error;
+        exponents.push(stability::exponent(*l).ok()?);
+        bounds.push(b);
+        so.push(q * s_orbit[c]);
+        ss.push(q * s_series[c]);
+        sc.push(controls);
+        sb.push(q * s_border[c]);
+        st.push(q * s_ct[c].norm());
+    }
     Some(ExponentBound {
-        orbit_error: e_orbit,
-        control_error,
-        series_error,
-        exponents,
-        bounds,
-        orbit_coefficients: so,
-        series_coefficients: ss,
-        control_coefficients: sc,
-        bound: worst,
+        border_error: Some(border_error),
+        thrust_error: Some(ct_error),
+        border_coefficients: sb,
+        thrust_coefficients: st,
+        ..ExponentBound::new(e_orbit, control_error, series_error, exponents, bounds, so, ss, sc)
     })
 }

@@ -1,6 +1,7 @@
 //! The trim's first-order bound on the exponent error (docs/trim.md) against exponent
 //! changes measured by re-running the FTM with deliberately perturbed orbits and controls,
-//! and the accuracy-driven trim (`trim_figures`) against the tightest trim.
+//! and the accuracy-driven trim (`trim_figures`) against the tightest trim; for uncoupled
+//! blades and for blades coupled by dynamic inflow (§5, also perturbing the inflow's thrust).
 
 use floquet_lab::api::{self, ApiError, FtmConfig, FtmRequest};
 use floquet_lab::exponent_bound::{self, ExponentBound};
@@ -8,7 +9,8 @@ use floquet_lab::floquet::{self, Scheme};
 use floquet_lab::integrators::{Method, Options};
 use floquet_lab::model::orbit::{Accuracy, FourierOrbit};
 use floquet_lab::model::trim::{self, Trim, TrimMode};
-use floquet_lab::model::{Blade, EvalMode, Rotor, RotorParams, Variant};
+use floquet_lab::model::inflow::{Coupling, InflowModel};
+use floquet_lab::model::{AEval, Blade, EvalMode, Rotor, RotorParams, Variant};
 use floquet_lab::stability::C64;
 
 /// One blade of the paper-fitted rotor at μ = 0.3 under `mode`.
@@ -52,6 +54,31 @@ fn changes(bound: &ExponentBound, base: &[C64], moved: &[C64]) -> Vec<f64> {
         .collect()
 }
 
+/// Orbit errors of size δ = 1e-6 in one state component and one harmonic at a time (the
+/// mean, cos ψ, sin ψ, sin 2ψ of β, ζ, β′, ζ′): every exponent of `b` moves by at most
+/// S_orbit·δ (1 % slack for the second order); the largest fraction of it reached.
+fn orbit_perturbations(b: &ExponentBound, base: &[C64], orbit0: &FourierOrbit, moved_of: impl Fn(FourierOrbit) -> Vec<C64>) -> f64 {
+    let delta = 1e-6;
+    let mut closest = 0.0f64;
+    for c in 0..4 {
+        for (k, sine) in [(0, false), (1, false), (1, true), (2, true)] {
+            let mut orbit = orbit0.clone();
+            if sine {
+                orbit.b[c][k] += delta;
+            } else {
+                orbit.a[c][k] += delta;
+            }
+            let moved = moved_of(orbit);
+            for (i, d) in changes(b, base, &moved).iter().enumerate() {
+                let limit = b.orbit_coefficients[i] * delta;
+                assert!(*d <= 1.01 * limit, "component {c}, harmonic {k} (sin {sine}): exponent {i} moved {d:.3e} > bound {limit:.3e}");
+                closest = closest.max(d / limit);
+            }
+        }
+    }
+    closest
+}
+
 /// Orbit errors of size δ, one state component and one harmonic at a time: every change is
 /// within S_orbit·δ (first order, 1 % slack for the second-order part), and the worst of
 /// them reaches at least a thirtieth of it (the bound is not vacuous).
@@ -63,24 +90,7 @@ fn orbit_errors_stay_within_the_bound_and_approach_it() {
     let blade = Blade::new(p.clone(), Variant::Exact);
     let b = exponent_bound::bound(&blade, &tr, 0.0).unwrap();
     let base = exponents(&p, tr.orbit.clone());
-    let delta = 1e-6;
-    let mut closest = 0.0f64;
-    for c in 0..4 {
-        for (k, sine) in [(0, false), (1, false), (1, true), (2, true)] {
-            let mut orbit = tr.orbit.clone();
-            if sine {
-                orbit.b[c][k] += delta;
-            } else {
-                orbit.a[c][k] += delta;
-            }
-            let moved = exponents(&p, orbit);
-            for (i, d) in changes(&b, &base, &moved).iter().enumerate() {
-                let limit = b.orbit_coefficients[i] * delta;
-                assert!(*d <= 1.01 * limit, "component {c}, harmonic {k} (sin {sine}): exponent {i} moved {d:.3e} > bound {limit:.3e}");
-                closest = closest.max(d / limit);
-            }
-        }
-    }
+    let closest = orbit_perturbations(&b, &base, &tr.orbit, |o| exponents(&p, o));
     println!("orbit perturbations of 1e-6: the worst reaches {closest:.3} of the bound");
     assert!(closest >= 1.0 / 30.0, "the worst perturbation reaches only {closest:.3e} of the bound");
 }
@@ -116,19 +126,16 @@ fn control_errors_match_the_trim_derivatives() {
     assert!(checked >= 8, "only {checked} exponent-control pairs were large enough to check");
 }
 
-/// A 5-blade moment-propulsive point at 3 figures: its exponents are within the reported
-/// bound of the tightest trim's (same FTM), the bound leaves 3 figures with a factor of 10,
-/// and the trim was solved looser than the tightest (it did something).
-#[test]
-fn three_figures_stay_within_the_reported_bound() {
-    let mut cfg = config(TrimMode::MomentPropulsive);
-    cfg.blades = 5;
-    cfg.method = Method::Hamming;
-    cfg.tol = Some(1e-6);
-    let tight = api::run_ftm(&cfg).unwrap();
+/// `cfg` at trim_figures = 3 against its tightest trim (same FTM): solved looser than
+/// 1e-7, the bound leaves 3 figures with a factor of 10 on every exponent, and every
+/// exponent is within the reported bound of the tightest trim's; (tolerance, bound, the
+/// largest change).
+fn three_figures_within_the_bound(cfg: &FtmConfig) -> (f64, f64, f64) {
+    let tight = api::run_ftm(cfg).unwrap();
     let loose = api::run_ftm(&FtmConfig { trim_figures: Some(3), ..cfg.clone() }).unwrap();
     let b = loose.trim.bound.as_ref().unwrap();
     assert!(loose.trim.tolerance >= 1e-7, "solved to {:e}", loose.trim.tolerance);
+    assert_eq!(b.exponents.len(), if cfg.inflow.inflow == floquet_lab::model::inflow::InflowKind::None { 4 } else { tight.exponents.len() });
     for (e, bi) in b.exponents.iter().zip(&b.bounds) {
         assert!(*bi <= 0.5e-3 * e.re.abs(), "bound {bi:.2e} leaves fewer than 3 figures with a factor 10 on Re η = {:.3e}", e.re);
     }
@@ -139,26 +146,31 @@ fn three_figures_stay_within_the_reported_bound() {
         worst = worst.max(d);
         assert!(d <= b.bound, "exponent {e:?} is {d:.2e} from the tight trim's, bound {:.2e}", b.bound);
     }
-    println!("3 figures: solved to {:e}, bound {:.2e}, largest change from the tightest trim {worst:.2e}", loose.trim.tolerance, b.bound);
+    (loose.trim.tolerance, b.bound, worst)
 }
 
-/// A warm-started 5-blade moment-propulsive sweep at trim_figures = 3 (Broyden-carried
-/// trim Jacobians) gives every damping value of the tightest sweep to 3 figures with a
-/// factor of 10 to spare: |Δ Re η| ≤ ½·10⁻³ |Re η|.
+/// A 5-blade moment-propulsive point at 3 figures: its exponents are within the reported
+/// bound of the tightest trim's (same FTM), the bound leaves 3 figures with a factor of 10,
+/// and the trim was solved looser than the tightest (it did something).
 #[test]
-fn a_three_figure_sweep_keeps_three_figures_of_the_tightest_sweep() {
-    use floquet_lab::study::sweep::{self, Axis};
-    let base = FtmRequest {
-        preset: Some("paper-fitted".into()),
-        blades: Some(5),
-        trim: Some("moment-propulsive".into()),
-        method: Some("hamming".into()),
-        tol: Some(1e-6),
-        ..FtmRequest::default()
-    };
-    let axis = [Axis { param: "mu".into(), from: 0.2, to: 0.4, points: 9 }];
-    let tight = sweep::points_warm(&base, &axis, 0..9);
-    let loose = sweep::points_warm_to(&base, &axis, 0..9, Some(3));
+fn three_figures_stay_within_the_reported_bound() {
+    let mut cfg = config(TrimMode::MomentPropulsive);
+    cfg.blades = 5;
+    cfg.method = Method::Hamming;
+    cfg.tol = Some(1e-6);
+    let (tol, bound, worst) = three_figures_within_the_bound(&cfg);
+    println!("3 figures: solved to {tol:e}, bound {bound:.2e}, largest change from the tightest trim {worst:.2e}");
+}
+
+/// The warm-started sweep of `base` along `axis` at trim_figures = 3 against the same
+/// sweep at the tightest trim: every damping value within ½·10⁻³ relative (3 figures with a
+/// factor of 10 to spare); the largest relative change.
+fn three_figure_sweep_change(base: &FtmRequest, axis: floquet_lab::study::sweep::Axis) -> f64 {
+    use floquet_lab::study::sweep;
+    let k = axis.points;
+    let axis = [axis];
+    let tight = sweep::points_warm(base, &axis, 0..k);
+    let loose = sweep::points_warm_to(base, &axis, 0..k, Some(3));
     let mut worst = 0.0f64;
     for (a, t) in loose.iter().zip(&tight) {
         let (ea, et) = (a.exponents.as_ref().unwrap(), t.exponents.as_ref().unwrap());
@@ -169,6 +181,24 @@ fn a_three_figure_sweep_keeps_three_figures_of_the_tightest_sweep() {
             assert!(rel <= 0.5e-3, "μ = {}: Re η {} against {} (relative {rel:.2e})", a.values[0], e.re, r.re);
         }
     }
+    worst
+}
+
+/// A warm-started 5-blade moment-propulsive sweep at trim_figures = 3 (Broyden-carried
+/// trim Jacobians) gives every damping value of the tightest sweep to 3 figures with a
+/// factor of 10 to spare: |Δ Re η| ≤ ½·10⁻³ |Re η|.
+#[test]
+fn a_three_figure_sweep_keeps_three_figures_of_the_tightest_sweep() {
+    use floquet_lab::study::sweep::Axis;
+    let base = FtmRequest {
+        preset: Some("paper-fitted".into()),
+        blades: Some(5),
+        trim: Some("moment-propulsive".into()),
+        method: Some("hamming".into()),
+        tol: Some(1e-6),
+        ..FtmRequest::default()
+    };
+    let worst = three_figure_sweep_change(&base, Axis { param: "mu".into(), from: 0.2, to: 0.4, points: 9 });
     println!("3-figure sweep: largest relative damping change from the tightest sweep {worst:.2e}");
 }
 
@@ -189,5 +219,148 @@ fn eight_figures_change_nothing_and_bad_figures_are_refused() {
             Err(ApiError::Range { field, .. }) => assert_eq!(field, "trim_figures"),
             other => panic!("trim_figures = {f}: {other:?}"),
         }
+    }
+}
+
+// ---- blades coupled by dynamic inflow (docs/trim.md §5) ----------------------------------
+
+const PRESET: &str = "inflow-4-blade-mu0.3";
+
+fn coupled_config() -> FtmConfig {
+    FtmConfig::preset(PRESET).unwrap()
+}
+
+fn model(cfg: &FtmConfig, lam: f64, ct: f64) -> InflowModel {
+    InflowModel::new(cfg.inflow, cfg.params.mu, lam, ct, cfg.params.sigma).unwrap()
+}
+
+/// Exponents of the coupled rotor about `orbit` at the controls of `p` with the inflow
+/// operator `m`, A(ψ) and the border by dual numbers (no series), DOP853 at 1e-12 single
+/// pass: an FTM independent of the bound's RK4 revolution.
+fn coupled_exponents(cfg: &FtmConfig, p: &RotorParams, orbit: FourierOrbit, m: InflowModel) -> Vec<C64> {
+    let mut rotor = Rotor::new_dual(Blade::new(p.clone(), Variant::Exact), orbit, cfg.blades, EvalMode::Sparse).with_coupling(Coupling::new(m, cfg.blades));
+    rotor.set_a_eval(AEval::Dual);
+    assert_eq!(rotor.a_eval(), AEval::Dual);
+    let opts = Options { rtol: 1e-12, atol: 1e-12, ..Options::default() };
+    let f = floquet::ftm(&mut rotor, Method::Dop853, Scheme::SinglePass, &opts).unwrap();
+    api::spectrum(&f.phi, f.n).unwrap().0
+}
+
+struct Case {
+    cfg: FtmConfig,
+    tr: Trim,
+    p: RotorParams,
+    model: InflowModel,
+    bound: ExponentBound,
+    base: Vec<C64>,
+}
+
+fn coupled_case() -> Case {
+    let cfg = coupled_config();
+    assert_eq!(cfg.trim, TrimMode::MomentPropulsive);
+    let tr = tight_trim(&cfg);
+    assert!(tr.iterations > 0, "the trim iterated, so it has derivatives");
+    let p = tr.params(&cfg.params);
+    let model = model(&cfg, tr.lam, cfg.params.sigma * tr.loads.ct_sigma);
+    let blade = Blade::new(p.clone(), Variant::Exact);
+    let bound = exponent_bound::coupled_bound(&blade, &tr, &model, cfg.blades, 0.0, 0.0).unwrap();
+    assert_eq!(bound.exponents.len(), 4 * cfg.blades + 3);
+    let base = coupled_exponents(&cfg, &p, tr.orbit.clone(), model.clone());
+    // The bound's RK4 exponents are the FTM's to a few digits (the same system).
+    for e in &bound.exponents {
+        let b = base[nearest(&base, *e)];
+        assert!((e.re - b.re).hypot(e.im - b.im) <= 1e-3 * b.re.hypot(b.im).max(1e-2), "bound's exponent {e:?} against the FTM's {b:?}");
+    }
+    Case { cfg, tr, p, model, bound, base }
+}
+
+/// Orbit errors of size δ, one state component and one harmonic at a time, in every
+/// blade's rows and the inflow border at once: every change is within S_orbit·δ (1 %
+/// slack for the second order), and the worst reaches at least a thirtieth of it.
+#[test]
+fn coupled_orbit_errors_stay_within_the_bound_and_approach_it() {
+    let c = coupled_case();
+    let closest = orbit_perturbations(&c.bound, &c.base, &c.tr.orbit, |o| coupled_exponents(&c.cfg, &c.p, o, c.model.clone()));
+    println!("coupled orbit perturbations of 1e-6: the worst reaches {closest:.3} of the bound");
+    assert!(closest >= 1.0 / 30.0, "the worst perturbation reaches only {closest:.3e} of the bound");
+}
+
+/// Control errors of size δ, one unknown at a time (the orbit solved again at the moved
+/// controls; a moved λ moves the inflow operator too, at the same thrust): the change
+/// matches |∂η/∂x_u|·δ to 5 % for the exponents it moves by more than 1e-3·δ. And the
+/// inflow operator's thrust moved by δ: the change matches |∂η/∂C_T|·δ to 5 %.
+#[test]
+fn coupled_control_and_thrust_errors_match_the_derivatives() {
+    let c = coupled_case();
+    let fixed = |q: &RotorParams| trim::trim_to(q, Variant::Exact, TrimMode::Fixed, 1, None, None, &Accuracy::TIGHT).unwrap();
+    let delta = 1e-6;
+    let mut checked = 0;
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for (u, name) in TrimMode::MomentPropulsive.unknowns().iter().enumerate() {
+        let mut q = c.p.clone();
+        q.set(name, q.get(name).unwrap() + delta).unwrap();
+        let m = if *name == "lam" { model(&c.cfg, c.tr.lam + delta, c.model.ct) } else { c.model.clone() };
+        let moved = coupled_exponents(&c.cfg, &q, fixed(&q).orbit, m);
+        for (i, d) in changes(&c.bound, &c.base, &moved).iter().enumerate() {
+            let predicted = c.bound.control_coefficients[i][u] * delta;
+            if predicted > 1e-3 * delta {
+                let ratio = d / predicted;
+                assert!((0.95..=1.05).contains(&ratio), "{name}: exponent {i} moved {d:.3e}, predicted {predicted:.3e}");
+                (lo, hi) = (lo.min(ratio), hi.max(ratio));
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 30, "only {checked} exponent-control pairs were large enough to check");
+    let dct = 1e-6 * c.model.ct;
+    let moved = coupled_exponents(&c.cfg, &c.p, c.tr.orbit.clone(), model(&c.cfg, c.tr.lam, c.model.ct + dct));
+    let mut thrust_checked = 0;
+    for (i, d) in changes(&c.bound, &c.base, &moved).iter().enumerate() {
+        let predicted = c.bound.thrust_coefficients[i] * dct;
+        if predicted > 1e-3 * dct {
+            let ratio = d / predicted;
+            assert!((0.95..=1.05).contains(&ratio), "C_T: exponent {i} moved {d:.3e}, predicted {predicted:.3e}");
+            (lo, hi) = (lo.min(ratio), hi.max(ratio));
+            thrust_checked += 1;
+        }
+    }
+    assert!(thrust_checked >= 3, "only {thrust_checked} exponents move with the inflow's thrust");
+    println!("coupled controls: {checked} pairs, thrust: {thrust_checked} exponents; measured/predicted {lo:.5} to {hi:.5}");
+}
+
+/// The coupled 4-blade point at 3 figures: its exponents are within the reported bound of
+/// the tightest trim's (same FTM, tight enough to leave the trim's part), the bound leaves 3
+/// figures with a factor of 10, and the trim was solved looser than the tightest.
+#[test]
+fn coupled_three_figures_stay_within_the_reported_bound() {
+    let mut cfg = coupled_config();
+    cfg.method = Method::Dop853;
+    cfg.tol = Some(1e-11);
+    let (tol, bound, worst) = three_figures_within_the_bound(&cfg);
+    println!("coupled, 3 figures: solved to {tol:e}, bound {bound:.2e}, largest change from the tightest trim {worst:.2e}");
+}
+
+/// A warm-started coupled sweep at trim_figures = 3 (Broyden-carried trim Jacobians) gives
+/// every damping value of the tightest sweep to 3 figures with a factor of 10 to spare.
+#[test]
+fn a_coupled_three_figure_sweep_keeps_three_figures_of_the_tightest_sweep() {
+    use floquet_lab::study::sweep::Axis;
+    let base = FtmRequest { preset: Some(PRESET.into()), method: Some("dop853".into()), tol: Some(1e-10), ..FtmRequest::default() };
+    let worst = three_figure_sweep_change(&base, Axis { param: "mu".into(), from: 0.25, to: 0.35, points: 6 });
+    println!("coupled 3-figure sweep: largest relative damping change from the tightest sweep {worst:.2e}");
+}
+
+/// Where the bound does not reach, `trim_figures` changes nothing: quasi-steady inflow and
+/// fixed controls keep the tightest trim to the bit.
+#[test]
+fn coupled_cases_without_a_bound_keep_the_tightest_trim() {
+    for (inflow, trim_mode) in [("quasi-steady", "moment-propulsive"), ("dynamic", "fixed")] {
+        let req = FtmRequest { preset: Some(PRESET.into()), inflow: Some(inflow.into()), trim: Some(trim_mode.into()), tol: Some(1e-8), ..FtmRequest::default() };
+        let cfg = FtmConfig::from_request(&req).unwrap();
+        let a = api::run_ftm(&cfg).unwrap();
+        let b = api::run_ftm(&FtmConfig { trim_figures: Some(3), ..cfg.clone() }).unwrap();
+        assert_eq!(a.ftm, b.ftm, "{inflow} {trim_mode}");
+        assert_eq!(b.trim.tolerance, 1e-12);
+        assert!(b.trim.bound.is_none(), "{inflow} {trim_mode}: a bound where none is derived");
     }
 }

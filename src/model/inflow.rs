@@ -225,6 +225,12 @@ impl Coupling {
         self.install(Series::fit(|psi| border_entries(blade, orbit, psi)));
     }
 
+    /// [`Coupling::fit`] to a relative `target` (`Series::fit_to`: a trim solved looser than
+    /// the tightest needs no tighter series).
+    pub fn fit_to(&mut self, blade: &Blade, orbit: &FourierOrbit, target: f64) {
+        self.install(Series::fit_to(|psi| border_entries(blade, orbit, psi), target));
+    }
+
     fn install(&mut self, series: Option<Series<BORDER>>) {
         self.shifted = match &series {
             Some(s) => (0..self.blades).map(|k| s.shifted(self.azimuth(0.0, k))).collect(),
