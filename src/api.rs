@@ -505,22 +505,31 @@ fn trimmed_rotor(
     let tr = trim::trim_to(&cfg.params, cfg.variant, cfg.trim, trim::TRIM_MAX_ITER, deadline, start, acc)?;
     let blade = Blade::new(tr.params(&cfg.params), cfg.variant);
     let orbit: FourierOrbit = tr.orbit.clone();
-    let rotor = Rotor::new_to(blade, orbit, cfg.blades, cfg.eval, acc.a_series_target);
+    let mut rotor = Rotor::new_to(blade, orbit, cfg.blades, cfg.eval, acc.a_series_target);
+    if cfg.inflow.inflow != InflowKind::None {
+        // The inflow perturbation is about the trim's uniform λ and its thrust.
+        let p = &cfg.params;
+        let model = InflowModel::new(cfg.inflow, p.mu, tr.lam, p.sigma * tr.loads.ct_sigma, p.sigma).map_err(ApiError::Conflict)?;
+        let mut coupling = Coupling::new(model, cfg.blades);
+        coupling.fit_to(&rotor.blade, &rotor.orbit, acc.a_series_target);
+        rotor = rotor.with_coupling(coupling);
+    }
+    let bound = if want_bound { trim_bound(&rotor, &tr) } else { None };
+    Ok((rotor, tr, bound))
+}
+
+/// The trim's bound on the exponent error of `rotor` built about `tr` (docs/trim.md; §5
+/// for blades coupled by dynamic inflow), with the series errors of the rotor's A(ψ).
+pub fn trim_bound(rotor: &Rotor, tr: &trim::Trim) -> Option<ExponentBound> {
     let fourier = rotor.a_eval() == AEval::Fourier;
     let series_error = if fourier { rotor.a_series().map_or(0.0, |s| s.truncation_error) } else { 0.0 };
-    if cfg.inflow.inflow == InflowKind::None {
-        let bound = if want_bound { exponent_bound::bound(&rotor.blade, &tr, series_error) } else { None };
-        return Ok((rotor, tr, bound));
+    match rotor.coupling() {
+        None => exponent_bound::bound(&rotor.blade, tr, series_error),
+        Some(c) => {
+            let border_error = if fourier { c.series().map_or(0.0, |s| s.truncation_error) } else { 0.0 };
+            exponent_bound::coupled_bound(&rotor.blade, tr, &c.model, rotor.blades, series_error, border_error)
+        }
     }
-    // The inflow perturbation is about the trim's uniform λ and its thrust.
-    let p = &cfg.params;
-    let model = InflowModel::new(cfg.inflow, p.mu, tr.lam, p.sigma * tr.loads.ct_sigma, p.sigma).map_err(ApiError::Conflict)?;
-    let mut coupling = Coupling::new(model.clone(), cfg.blades);
-    coupling.fit_to(&rotor.blade, &rotor.orbit, acc.a_series_target);
-    let rotor = rotor.with_coupling(coupling);
-    let border_error = if fourier { rotor.coupling().and_then(|c| c.series()).map_or(0.0, |s| s.truncation_error) } else { 0.0 };
-    let bound = if want_bound { exponent_bound::coupled_bound(&rotor.blade, &tr, &model, cfg.blades, series_error, border_error) } else { None };
-    Ok((rotor, tr, bound))
 }
 
 /// Whether `trim_figures` can loosen the trim of `cfg`: the bound covers uncoupled blades

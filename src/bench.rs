@@ -658,6 +658,13 @@ pub fn coupled_point_spec(case: &CoupledCase) -> SweepSpec {
     SweepSpec { base, axis: Axis { param: "mu".into(), from: 0.25, to: 0.35, points: 3 } }
 }
 
+/// The coupled sweep point at 3 figures ([`trimmed_point`]): `case`'s method, scheme and
+/// setting on the coupled rotor at μ = 0.30, warm-started from μ = 0.29 and 0.28 (a 5-point
+/// μ axis 0.28 to 0.32).
+pub fn coupled_trimmed_spec(case: &CoupledCase) -> SweepSpec {
+    SweepSpec { axis: Axis { param: "mu".into(), from: 0.28, to: 0.32, points: 5 }, ..coupled_point_spec(case) }
+}
+
 /// One trimmed sweep point: the 5-blade rotor of the sweep at its middle μ under
 /// moment-propulsive trim, the FTM at the sweep's setting (3 figures), the trim solved to
 /// what 3 figures need (`trim_figures` = 3) and only what a sweep point needs (the
@@ -671,6 +678,8 @@ pub struct TrimmedPoint {
     pub trim_seconds: f64,
     pub ftm_seconds: f64,
     pub spectrum_seconds: f64,
+    /// The trim's bound alone ([`api::trim_bound`]), a part of `trim_seconds`.
+    pub bound_seconds: f64,
     /// The same point at the tightest trim with the full report (the sweep before
     /// `trim_figures` and the sweep report).
     pub tight_point_seconds: f64,
@@ -715,6 +724,7 @@ pub fn trimmed_point(spec: &SweepSpec) -> Result<TrimmedPoint, ApiError> {
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts)?;
     let ftm_s = time_repeated(|| floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map(|_| ()).map_err(ApiError::from))?.median_seconds;
     let spectrum_s = time_repeated(|| api::spectrum(&ftm.phi, ftm.n).map(|_| ()))?.median_seconds;
+    let bound_s = time_repeated(|| api::trim_bound(&rotor, &tr).map(|_| ()).ok_or(ApiError::Conflict("the trimmed point has no bound".into())))?.median_seconds;
     let tight_cfg = trimmed_request(spec, mid, None)?;
     let (ta, tb) = (start_of(mid - 1, None)?, start_of(mid - 2, None)?);
     let tight_warm = Some(ta.extrapolate(&tb));
@@ -724,6 +734,7 @@ pub fn trimmed_point(spec: &SweepSpec) -> Result<TrimmedPoint, ApiError> {
         trim_seconds: trim_s,
         ftm_seconds: ftm_s,
         spectrum_seconds: spectrum_s,
+        bound_seconds: bound_s,
         tight_point_seconds: tight,
         trim_iterations: tr.iterations,
         shooting_iterations: tr.shooting.iterations,

@@ -266,6 +266,10 @@ async function coupledRows(page, coupled, errors) {
     await page.evaluate((s) => floquetBench.point(s), coupled.point_spec);
     out.point = await page.evaluate((s) => floquetBench.point(s), coupled.point_spec);
   }
+  if (coupled.trimmed_spec) {
+    await page.evaluate((s) => floquetBench.trimmedPoint(s), coupled.trimmed_spec);
+    out.trimmed_point = await page.evaluate((s) => floquetBench.trimmedPoint(s), coupled.trimmed_spec);
+  }
   return out;
 }
 
@@ -310,6 +314,7 @@ function renderCoupled(nat, wa) {
     const sp = nat.point_spec.base;
     L.push(`| coupled sweep point: trim + FTM + report (${sp.method} ${sp.scheme}, ${sp.tol != null ? `tol ${sp.tol.toExponential(2)}` : `${sp.steps} steps`}, μ = 0.3; the fastest cyclic case natively) | ${us(nat.point.total_seconds)} | ${us(wa.point.total_seconds)} | ≤ 3 ms | ${met(wa.point.total_seconds, 3e-3)} | trim ${us(wa.point.trim_seconds)} (${(100 * wa.point.trim_seconds / wa.point.total_seconds).toFixed(0)} %: ${nat.point_trim_iterations ?? '?'} Newton iterations of the moment and propulsive trim, ${wa.point.shooting_iterations} shooting iteration(s), the orbit's ${wa.point.orbit_harmonics} harmonics from ${wa.point.orbit_samples} samples), FTM ${us(wa.point.ftm_seconds)}, the rest (spectrum, modes, multiblade names, checks) ${us(wa.point.other_seconds)} |`);
   }
+  L.push(...coupledTrimmedRow(nat, wa));
   L.push('');
   L.push('One A(ψ) from its series (`bench::time_coupled_a_eval`): per blade 8 entries of the blade rows × (H_A + 1) harmonics and, coupled, the inflow border\'s 27 entries (B, C, D) × (H_B + 1) with their own cos/sin recurrence, each a multiply-add pair; the A(ψ) time of the bounds above is this one.', '');
   L.push('| rotor | H_A / H_B | flops | sin_cos | one A(ψ) native | wasm |', '|---|---|---|---|---|---|');
@@ -506,6 +511,29 @@ function render(native, wasm, { load0, load1 }) {
 
 main().catch((e) => { console.error(`bench.mjs: ${e.stack || e}`); process.exit(1); });
 
+/** The coupled sweep point as a sweep at 3 figures computes it (src/bench.rs
+ *  `coupled_trimmed_spec`, `trimmed_point`): its row, and what bounds it with the bound's
+ *  operation counts (docs/trim.md §5). */
+function coupledTrimmedRow(nat, wa) {
+  const n = nat.trimmed_point;
+  const w = wa.trimmed_point;
+  if (!n || !w) return [];
+  const sp = nat.trimmed_spec.base;
+  const ax = nat.trimmed_spec.axis;
+  const step = (ax.to - ax.from) / (ax.points - 1);
+  const mu = ax.from + step * Math.floor(ax.points / 2);
+  const blades = 4;
+  const S = Math.ceil(32 / blades) * blades;
+  const N = 4 * blades + 3;
+  const jac = (6 + n.unknowns) * S;
+  const pct = (x) => `${(100 * x / w.point_seconds).toFixed(0)} %`;
+  const met = w.point_seconds <= 3e-3 ? 'yes' : 'no';
+  return [`| coupled sweep point at 3 figures, as a sweep computes it: trim warm-started from μ = ${(mu - step).toFixed(2)} and ${(mu - 2 * step).toFixed(2)} (\`trim_figures\` = 3), FTM, exponents (${sp.method} ${sp.scheme}, ${sp.tol != null ? `tol ${sp.tol.toExponential(2)}` : `${sp.steps} steps`}, μ = ${mu.toFixed(2)}) | ${us(n.point_seconds)} | ${us(w.point_seconds)} | ≤ 3 ms | ${met} | ` +
+    `trim ${us(w.trim_seconds)} (${pct(w.trim_seconds)}; ${n.trim_iterations} Newton iteration(s), ${n.orbit_solves} orbit(s) solved, ${n.orbit_steps} DOP853 steps of the 27-state variational system, solved to ${n.tolerance.toExponential(0)}, bound ${n.bound.toExponential(1)}, the orbit's ${n.harmonics} harmonics from ${n.samples} samples), ` +
+    `of it the bound ${us(w.bound_seconds)} (${pct(w.bound_seconds)}: ${jac} dual-number evaluations of the blade's coupled Jacobian (2S half steps, 4S for ∂/∂y, ${n.unknowns}S for the controls, S = ${S}), ${4 * S} dense ${N}×${N} products for Φ by RK4 (${(4 * S * N * N * N / 1e6).toFixed(2)} M multiply-adds), ${S} LU factorisations of Φᵀ for the left vectors, two inverse iterations per exponent up to conjugates); ` +
+    `FTM ${us(w.ftm_seconds)}, exponents ${us(w.spectrum_seconds)}; at the tightest trim with the full report ${us(w.tight_point_seconds)} |`];
+}
+
 /** The trimmed sweep point (src/bench.rs `trimmed_point`): its parts, the target and, where
  *  it is missed, the work that bounds it. */
 function trimmedPointSection(native, wasm) {
@@ -518,7 +546,7 @@ function trimmedPointSection(native, wasm) {
   L.push(`The 5-blade rotor at μ = ${mu.toFixed(3)} under moment-propulsive trim, Hamming single pass at the sweep's 3-figure setting, the trim solved to what 3 figures need (\`trim_figures\` = 3, docs/trim.md) and warm-started from the two previous points, only the exponents computed (as \`study sweep\` computes a point). Each part is the median of its own repetitions.`, '');
   L.push('| part | native | wasm |');
   L.push('|---|---|---|');
-  for (const [k, name] of [['point_seconds', '**whole point** (target ≤ 0.4 ms in Chromium)'], ['trim_seconds', 'trim: orbit, loads, orbit and A(ψ) series, bound'], ['ftm_seconds', 'FTM'], ['spectrum_seconds', 'exponents (the sweep report)'], ['tight_point_seconds', 'the same point at the tightest trim with the full report']]) {
+  for (const [k, name] of [['point_seconds', '**whole point** (target ≤ 0.4 ms in Chromium)'], ['trim_seconds', 'trim: orbit, loads, orbit and A(ψ) series, bound'], ['ftm_seconds', 'FTM'], ['spectrum_seconds', 'exponents (the sweep report)'], ['bound_seconds', 'of the trim, the bound'], ['tight_point_seconds', 'the same point at the tightest trim with the full report']]) {
     L.push(`| ${name} | ${us(n[k])} | ${us(w[k])} |`);
   }
   L.push(`| trim iterations / orbits solved / DOP853 steps of their revolutions | ${n.trim_iterations} / ${n.orbit_solves} / ${n.orbit_steps} | |`);

@@ -51,6 +51,10 @@ struct CoupledOut {
     /// Newton iterations of the point's moment and propulsive trim (each one shooting and
     /// one loads evaluation over the orbit).
     point_trim_iterations: Option<usize>,
+    /// The same rotor and case as a sweep computes a point at 3 figures (warm-started,
+    /// `trim_figures` = 3, exponents only).
+    trimmed_spec: Option<bench::SweepSpec>,
+    trimmed_point: Option<bench::TrimmedPoint>,
 }
 
 fn coupled_bench(methods: &[Method], figures: u32) -> Result<CoupledOut, Failure> {
@@ -84,7 +88,9 @@ fn coupled_bench(methods: &[Method], figures: u32) -> Result<CoupledOut, Failure
         }
         None => None,
     };
-    Ok(CoupledOut { plan, cases, a_eval, point_spec, point, point_trim_iterations })
+    let trimmed_spec = best.map(bench::coupled_trimmed_spec);
+    let trimmed_point = trimmed_spec.as_ref().map(|s| bench::trimmed_point(s).map_err(fail)).transpose()?;
+    Ok(CoupledOut { plan, cases, a_eval, point_spec, point, point_trim_iterations, trimmed_spec, trimmed_point })
 }
 
 #[derive(Serialize)]
