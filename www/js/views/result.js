@@ -154,7 +154,7 @@ function trimTable(t) {
     { quantity: 'trim residual', value: t.residual }, { quantity: 'shooting residual', value: t.shooting_residual },
     { quantity: 'Fourier harmonics of y*(ψ)', value: t.harmonics }, { quantity: 'Fourier truncation error', value: t.truncation_error },
     { quantity: 'orbit and trim solved to', value: t.tolerance },
-    { quantity: 'exponent error from the trim ≤ (first order, docs/trim.md)', value: t.bound ? t.bound.bound : 'not bounded (coupled blades, no orbit, or a multiplier that is not simple)' },
+    { quantity: 'exponent error from the trim ≤ (first order, docs/trim.md)', value: t.bound ? t.bound.bound : 'not bounded (quasi-steady inflow, coupled blades at fixed controls, no orbit, or a multiplier that is not simple)' },
   ], 'trim', 'Trim and periodic orbit');
 }
 
