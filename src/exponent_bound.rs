@@ -373,7 +373,24 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
         coupled_a(&per, &model.k, &model.m, sn)
     };
     let a_half: Vec<DMatrix<f64>> = (0..2 * steps).map(a_at).collect();
-    let phi = rk4_points(steps, h, DMatrix::<f64>::identity(dim, dim), |i, x| &a_half[i % (2 * steps)] * x, |x, y, c| x + y * c);
+    // Each step's RK4 propagator P_j (Φ_{j+1} = P_j Φ_j), kept for the left vectors.
+    let eye = DMatrix::<f64>::identity(dim, dim);
+    let props: Vec<DMatrix<f64>> = (0..steps)
+        .map(|j| {
+            let (a0, am, a1) = (&a_half[2 * j], &a_half[2 * j + 1], &a_half[(2 * j + 2) % (2 * steps)]);
+            let k1 = a0.clone();
+            let k2 = am * (&eye + &k1 * (0.5 * h));
+            let k3 = am * (&eye + &k2 * (0.5 * h));
+            let k4 = a1 * (&eye + &k3 * h);
+            &eye + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+        })
+        .collect();
+    let mut phi = Vec::with_capacity(steps + 1);
+    phi.push(eye.clone());
+    for pj in &props {
+        let next = pj * phi.last().expect("Φ_0 is there");
+        phi.push(next);
+    }
     let mono = &phi[steps];
     let flat: Vec<f64> = (0..dim * dim).map(|i| mono[(i / dim, i % dim)]).collect();
     let mults = stability::multipliers(&flat, dim).ok()?;
@@ -458,8 +475,7 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     let ct_error = (model.sigma * (tr.loads.ct_sigma - p.ct_sigma)).abs();
     let ct_step = 1e-6 * model.ct.abs().max(1e-6);
     let dk_ct = dk_of(tr.lam, model.ct + ct_step, ct_step)?;
-    // ℓ(ψ_j) = Φ_j⁻ᵀ w: one LU of Φ_jᵀ per step point.
-    let lus: Vec<_> = phi[..steps].iter().map(|q| q.transpose().lu()).collect();
+
     // A conjugate multiplier shares its partner's eigenvectors, conjugated, and its bound.
     let mut partner: Vec<Option<usize>> = vec![None; mults.len()];
     let mut reps: Vec<usize> = Vec::new();
@@ -484,6 +500,25 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
             (v_re[(r, c)], v_im[(r, c)], w_re[(r, c)], w_im[(r, c)]) = (v[r].re, v[r].im, wl[r].re, wl[r].im);
         }
     }
+    // ℓ(ψ_j)ᵀ = wᵀ Φ_j⁻¹ = (wᵀ/λ) P_{S−1} ⋯ P_j, backwards from ℓ(2π) = w/λ (so that
+    // ℓ_jᵀ r_j = wᵀ v at every step point, as in exact arithmetic).
+    let mut l_at: Vec<(DMatrix<f64>, DMatrix<f64>)> = vec![(DMatrix::zeros(0, 0), DMatrix::zeros(0, 0)); steps + 1];
+    {
+        let (mut lr, mut li) = (DMatrix::zeros(dim, m), DMatrix::zeros(dim, m));
+        for (c, &i) in reps.iter().enumerate() {
+            let inv = Complex::new(1.0, 0.0) / mults[i].c();
+            for a in 0..dim {
+                let z = Complex::new(w_re[(a, c)], w_im[(a, c)]) * inv;
+                (lr[(a, c)], li[(a, c)]) = (z.re, z.im);
+            }
+        }
+        l_at[steps] = (lr, li);
+        for j in (0..steps).rev() {
+            let pt = props[j].transpose();
+            let next = (&pt * &l_at[j + 1].0, &pt * &l_at[j + 1].1);
+            l_at[j] = next;
+        }
+    }
     let zero = Complex::new(0.0, 0.0);
     let (mut s_orbit, mut s_series, mut s_border) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
     let mut s_ct = vec![zero; m];
@@ -495,7 +530,7 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     };
     for j in 0..steps {
         let (rr, ri) = (&phi[j] * &v_re, &phi[j] * &v_im);
-        let (lr, li) = (lus[j].solve(&w_re)?, lus[j].solve(&w_im)?);
+        let (lr, li) = (&l_at[j].0, &l_at[j].1);
         for c in 0..m {
             for a in 0..dim {
                 r[a] = Complex::new(rr[(a, c)], ri[(a, c)]);
