@@ -394,7 +394,6 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     let mono = &phi[steps];
     let flat: Vec<f64> = (0..dim * dim).map(|i| mono[(i / dim, i % dim)]).collect();
     let mults = stability::multipliers(&flat, dim).ok()?;
-    let mdt = mono.transpose();
     // The blade's own 4×4 A_b (its block, uncoupled) and Φ_b at the step points, for the
     // orbit error and the orbit's derivatives in the controls.
     let ab = |i: usize| {
@@ -487,12 +486,22 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     }
     let m = reps.len();
     let (mut v_re, mut v_im, mut w_re, mut w_im) = (DMatrix::zeros(dim, m), DMatrix::zeros(dim, m), DMatrix::zeros(dim, m), DMatrix::zeros(dim, m));
+    // Right eigenvectors by inverse iteration (a conjugate multiplier's conjugated), the left
+    // ones the rows of their inverse (wᵀv = 1; the multipliers are simple, or it is singular).
+    let mut right: Vec<nalgebra::DVector<Complex<f64>>> = Vec::with_capacity(mults.len());
+    for (i, l) in mults.iter().enumerate() {
+        let v = match partner[i] {
+            Some(r) => right[r].map(|z| z.conj()),
+            None => stability::eigenvector(mono, l.c())?,
+        };
+        right.push(v);
+    }
+    let left = DMatrix::from_columns(&right).try_inverse()?;
     let mut wv = vec![0.0; m];
     for (c, &i) in reps.iter().enumerate() {
-        let lc = mults[i].c();
-        let v = stability::eigenvector(mono, lc)?;
-        let wl = stability::eigenvector(&mdt, lc)?;
-        wv[c] = wl.dot(&v).norm();
+        let v = &right[i];
+        let wl = left.row(i).transpose();
+        wv[c] = wl.dot(v).norm();
         if !(wv[c] > 0.0 && wv[c].is_finite()) {
             return None;
         }
