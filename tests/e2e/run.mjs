@@ -1981,6 +1981,28 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+  async 'a coupled rotor\'s map trimmed to what 3 figures need keeps them against the CLI\'s tightest'({ browser, url }) {
+    const grid = ['--param', 'mu', '--from', '0.25', '--to', '0.35', '--points', '3', '--param2', 'th0', '--from2', '0.2', '--to2', '0.24', '--points2', '2'];
+    const cli = (extra) => JSON.parse(execFileSync(CLI, ['study', 'sweep', '--preset', 'inflow-4-blade-mu0.3', '--method', 'dop853', '--tol', '1e-9', ...grid, ...extra, '--json'], { encoding: 'utf8', timeout: 240_000 }));
+    const [tight, loose] = [cli([]), cli(['--trim-figures', '3'])];
+    const hash = '#v=1&view=sweep&preset=inflow-4-blade-mu0.3&method=dop853&acc=tol&tol=1e-9&sv=map&mx=mu&mxa=0.25&mxb=0.35&mxn=3&my=th0&mya=0.2&myb=0.24&myn=2&mf=3';
+    const { page, context, problems } = await openPage(browser, url, { hash });
+    await page.waitForFunction(() => /^6 points in .*3 figures/.test(document.getElementById('map-status').textContent), null, { timeout: 240_000 });
+    await page.locator('#view-sweep details.map-points summary').click();
+    const rows = csvParts((await download(page, page.locator('#view-sweep .table-block[data-name="map-mu-th0"] button:has-text("CSV")'))).bytes.toString('utf8')).rows;
+    const [ix, iy, id] = ['mu', 'th0', 'max_damping'].map((k) => rows[0].indexOf(k));
+    const worst = (ref) => Math.max(...rows.slice(1).map((r) => {
+      const pt = ref.points.find((q) => Math.abs(q.values[0] - Number(r[ix])) < 1e-12 && Math.abs(q.values[1] - Number(r[iy])) < 1e-12);
+      return pt ? Math.abs(Number(r[id]) - pt.margin) / Math.abs(pt.margin) : Infinity;
+    }));
+    const [vsTight, vsLoose] = [worst(tight), worst(loose)];
+    check(rows.length === 7 && vsTight <= 0.5e-3 && vsTight > 1e-12, `coupled, 3 figures: ${rows.length - 1} rows, ${vsTight} from the tightest`);
+    check(vsLoose <= 0.5e-3, `coupled, 3 figures: ${vsLoose} from the CLI's --trim-figures 3`);
+    console.log(`      coupled, 3 figures: ${vsTight.toExponential(2)} from the tightest, ${vsLoose.toExponential(2)} from the CLI's`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
 };
 
 function withTimeout(promise, ms, what) {
