@@ -737,3 +737,171 @@ pub fn trimmed_point(spec: &SweepSpec) -> Result<TrimmedPoint, ApiError> {
         bound: bound.map_or(f64::NAN, |b| b.bound),
     })
 }
+
+/// One orbit solver at one start (see [`orbit_solvers`]).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct OrbitSolverRow {
+    /// "shooting" (Newton shooting with DOP853 and the variational equations, then the
+    /// Fourier fit) or "harmonic-balance" (src/model/harmonic.rs).
+    pub solver: String,
+    /// "cold" (from rest) or "warm" (from the two previous sweep points, extrapolated).
+    pub start: String,
+    pub seconds: f64,
+    /// Newton iterations (shooting: revolutions of the variational system).
+    pub iterations: usize,
+    /// Shooting: accepted DOP853 steps of the 27-state variational system; harmonic
+    /// balance: blade equations on dual numbers (with the Jacobian), then on f64.
+    pub steps: u64,
+    pub jacobian_evaluations: usize,
+    pub evaluations: usize,
+    /// Harmonics of the series and the samples or collocation points it came from.
+    pub harmonics: usize,
+    pub samples: usize,
+    /// Largest |series − tightest shooting orbit| over ψ (997 azimuths, four states).
+    pub deviation: f64,
+}
+
+/// The orbit alone at the middle point of [`trimmed_point`]'s sweep, at the controls and the
+/// target its 3-figure trim ended with: Newton shooting (plus the Fourier fit) against
+/// harmonic balance, cold and warm.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct OrbitSolvers {
+    pub tolerance: f64,
+    pub rows: Vec<OrbitSolverRow>,
+}
+
+pub fn orbit_solvers(spec: &SweepSpec) -> Result<OrbitSolvers, ApiError> {
+    use crate::model::orbit::{self, Accuracy, FourierOrbit, OrbitSolver};
+    use crate::model::{harmonic, Blade};
+    let mid = spec.axis.points / 2;
+    if mid < 2 {
+        return Err(ApiError::Conflict("the orbit solvers need a sweep of at least 4 points (two before the middle)".into()));
+    }
+    let trim_at = |i: usize, warm| -> Result<trim::Trim, ApiError> {
+        let cfg = trimmed_request(spec, i, Some(3))?;
+        Ok(api::build_rotor_bounded(&cfg, None, warm, false)?.1)
+    };
+    let (a, b) = (trim_at(mid - 1, None)?, trim_at(mid - 2, None)?);
+    let warm = trim::TrimStart::of(&a).extrapolate(&trim::TrimStart::of(&b));
+    let cfg = trimmed_request(spec, mid, Some(3))?;
+    let tr = trim_at(mid, Some(warm))?;
+    let acc = Accuracy { solver: OrbitSolver::Shooting, ..tr.accuracy };
+    let blade = Blade::new(tr.params(&cfg.params), cfg.variant);
+    let tight = orbit::shoot(&blade, tr.shooting.y0, None).map_err(|e| ApiError::Conflict(e.to_string()))?;
+    let tight = FourierOrbit::fit(&blade, &tight.y0, None).map_err(|e| ApiError::Conflict(e.to_string()))?;
+    let start_orbit = a.orbit.extrapolate(&b.orbit);
+    let deviation = |o: &FourierOrbit| {
+        (0..997).map(|i| std::f64::consts::TAU * (i as f64 + 0.31) / 997.0).fold(0.0f64, |d, psi| {
+            let (x, y) = (o.eval(psi), tight.eval(psi));
+            (0..4).fold(d, |d, c| d.max((x[c] - y[c]).abs()))
+        })
+    };
+    let fail = |e: orbit::OrbitError| ApiError::Conflict(e.to_string());
+    let mut rows = Vec::new();
+    for (start, y0, so) in [("cold", [0.0; 4], None), ("warm", warm.y0, Some(&start_orbit))] {
+        let shoot = || -> Result<(orbit::Shooting, FourierOrbit), ApiError> {
+            let (sh, _) = orbit::shoot_with_loads(&blade, y0, &acc, None).map_err(fail)?;
+            let fo = FourierOrbit::fit_to(&blade, &sh.y0, &acc, None).map_err(fail)?;
+            Ok((sh, fo))
+        };
+        let seconds = time_repeated(|| shoot().map(|r| drop(black_box(r))))?.median_seconds;
+        let (sh, fo) = shoot()?;
+        rows.push(OrbitSolverRow {
+            solver: solver_name(OrbitSolver::Shooting).into(),
+            start: start.into(),
+            seconds,
+            iterations: sh.iterations + 1,
+            steps: sh.steps,
+            jacobian_evaluations: 0,
+            evaluations: 0,
+            harmonics: fo.harmonics,
+            samples: fo.samples,
+            deviation: deviation(&fo),
+        });
+        let hb = || harmonic::solve(&blade, so, &acc, None).map_err(fail);
+        let seconds = time_repeated(|| hb().map(|r| drop(black_box(r))))?.median_seconds;
+        let h = hb()?;
+        rows.push(OrbitSolverRow {
+            solver: solver_name(OrbitSolver::HarmonicBalance).into(),
+            start: start.into(),
+            seconds,
+            iterations: h.iterations,
+            steps: 0,
+            jacobian_evaluations: h.jacobian_evaluations,
+            evaluations: h.evaluations,
+            harmonics: h.orbit.harmonics,
+            samples: h.points,
+            deviation: deviation(&h.orbit),
+        });
+    }
+    Ok(OrbitSolvers { tolerance: acc.shoot_tol, rows })
+}
+
+/// The whole trimmed point of [`trimmed_point`] (trim at the 3-figure target its first try
+/// used, the A(ψ) series, the trim's bound, the FTM and the spectrum) with each orbit
+/// solver, cold (the trim from its default start) and warm (from the two previous points).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PointSolverRow {
+    pub solver: String,
+    pub start: String,
+    pub seconds: f64,
+    pub trim_iterations: usize,
+    pub orbit_solves: usize,
+    /// Newton iterations of the last orbit solve.
+    pub orbit_iterations: usize,
+    pub harmonics: usize,
+    pub bound: f64,
+}
+
+/// [`orbit_solvers`] and [`PointSolverRow`]s at the middle point of the sweep.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SolverComparison {
+    pub orbit: OrbitSolvers,
+    pub point: Vec<PointSolverRow>,
+}
+
+pub fn solver_comparison(spec: &SweepSpec) -> Result<SolverComparison, ApiError> {
+    use crate::model::orbit::{Accuracy, OrbitSolver};
+    use crate::model::Blade;
+    let orbit = orbit_solvers(spec)?;
+    let mid = spec.axis.points / 2;
+    let start_of = |i: usize| -> Result<trim::TrimStart, ApiError> { Ok(api::run_exponents_from(&trimmed_request(spec, i, Some(3))?, None)?.1) };
+    let warm = start_of(mid - 1)?.extrapolate(&start_of(mid - 2)?);
+    let cfg = trimmed_request(spec, mid, Some(3))?;
+    let opts = cfg.options();
+    let mut point = Vec::new();
+    for solver in [OrbitSolver::Shooting, OrbitSolver::HarmonicBalance] {
+        let acc = Accuracy { solver, ..Accuracy::at(orbit.tolerance) };
+        for (start, from) in [("cold", None), ("warm", Some(warm))] {
+            let run = || -> Result<(trim::Trim, f64), ApiError> {
+                let tr = trim::trim_to(&cfg.params, cfg.variant, cfg.trim, trim::TRIM_MAX_ITER, None, from, &acc)?;
+                let mut rotor = Rotor::new_to(Blade::new(tr.params(&cfg.params), cfg.variant), tr.orbit.clone(), cfg.blades, cfg.eval, acc.a_series_target);
+                let series_error = if rotor.a_eval() == AEval::Fourier { rotor.a_series().map_or(0.0, |s| s.truncation_error) } else { 0.0 };
+                let bound = crate::exponent_bound::bound(&rotor.blade, &tr, series_error).map_or(f64::NAN, |b| b.bound);
+                let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts)?;
+                black_box(api::spectrum(&ftm.phi, ftm.n)?);
+                Ok((tr, bound))
+            };
+            let seconds = time_repeated(|| run().map(|r| drop(black_box(r))))?.median_seconds;
+            let (tr, bound) = run()?;
+            point.push(PointSolverRow {
+                solver: solver_name(solver).into(),
+                start: start.into(),
+                seconds,
+                trim_iterations: tr.iterations,
+                orbit_solves: tr.orbit_solves,
+                orbit_iterations: tr.shooting.iterations + usize::from(solver == OrbitSolver::Shooting),
+                harmonics: tr.orbit.harmonics,
+                bound,
+            });
+        }
+    }
+    Ok(SolverComparison { orbit, point })
+}
+
+fn solver_name(s: crate::model::orbit::OrbitSolver) -> &'static str {
+    match s {
+        crate::model::orbit::OrbitSolver::Shooting => "shooting",
+        crate::model::orbit::OrbitSolver::HarmonicBalance => "harmonic-balance",
+    }
+}

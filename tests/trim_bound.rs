@@ -1,11 +1,14 @@
 //! The trim's first-order bound on the exponent error (docs/trim.md) against exponent
 //! changes measured by re-running the FTM with deliberately perturbed orbits and controls,
-//! and the accuracy-driven trim (`trim_figures`) against the tightest trim.
+//! the accuracy-driven trim (`trim_figures`) against the tightest trim, and harmonic balance
+//! (src/model/harmonic.rs, the orbit solver of the looser trims) against the tightest
+//! Newton-shooting orbit (DOP853 at 1e-13, residual 1e-12).
 
 use floquet_lab::api::{self, ApiError, FtmConfig, FtmRequest};
 use floquet_lab::exponent_bound::{self, ExponentBound};
 use floquet_lab::floquet::{self, Scheme};
 use floquet_lab::integrators::{Method, Options};
+use floquet_lab::model::harmonic;
 use floquet_lab::model::orbit::{Accuracy, FourierOrbit};
 use floquet_lab::model::trim::{self, Trim, TrimMode};
 use floquet_lab::model::{Blade, EvalMode, Rotor, RotorParams, Variant};
@@ -190,4 +193,126 @@ fn eight_figures_change_nothing_and_bad_figures_are_refused() {
             other => panic!("trim_figures = {f}: {other:?}"),
         }
     }
+}
+
+/// The tight moment-propulsive trim of one blade at `mu`, and its trimmed parameters.
+fn tight_trim_at(mu: f64) -> (RotorParams, Trim) {
+    let mut cfg = config(TrimMode::MomentPropulsive);
+    cfg.params.mu = mu;
+    let tr = tight_trim(&cfg);
+    (tr.params(&cfg.params), tr)
+}
+
+/// Largest |a(ψ) − b(ψ)| over the four states at 997 azimuths (not the collocation grid).
+fn deviation(a: &FourierOrbit, b: &FourierOrbit) -> f64 {
+    let mut d = 0.0f64;
+    for i in 0..997 {
+        let psi = std::f64::consts::TAU * (i as f64 + 0.31) / 997.0;
+        let (ya, yb) = (a.eval(psi), b.eval(psi));
+        for c in 0..4 {
+            d = d.max((ya[c] - yb[c]).abs());
+        }
+    }
+    d
+}
+
+/// At the targets of 3 and 6 figures (τ = 1e-6, 1e-9), cold and warm: the orbit is within
+/// τ of the tight shooting orbit, and within its own error estimate; the loads within 10 τ.
+#[test]
+fn orbit_and_loads_match_tight_shooting() {
+    for mu in [0.1, 0.3, 0.45] {
+        let (p, tr) = tight_trim_at(mu);
+        let blade = Blade::new(p.clone(), Variant::Exact);
+        for tau in [1e-6, 1e-9] {
+            let acc = Accuracy::at(tau);
+            let (_, neighbour) = tight_trim_at(mu - 0.01);
+            for start in [None, Some(&neighbour.orbit)] {
+                let hb = harmonic::solve(&blade, start, &acc, None).unwrap();
+                let d = deviation(&hb.orbit, &tr.orbit);
+                println!(
+                    "μ {mu}, τ {tau:e}, warm {}: M {} H {} iterations {} deviation {d:.2e} estimate {:.2e} (defect {:.2e}, ‖L⁻¹‖ {:.2} {:.2})",
+                    start.is_some(),
+                    hb.points,
+                    hb.orbit.harmonics,
+                    hb.iterations,
+                    hb.orbit.truncation_error,
+                    hb.defect,
+                    hb.inverse_norm[0],
+                    hb.inverse_norm[1]
+                );
+                assert!(d <= tau, "μ {mu}, τ {tau:e}: the orbit is {d:.2e} from the tight one");
+                assert!(d <= hb.orbit.truncation_error, "μ {mu}, τ {tau:e}: deviation {d:.2e} above the estimate {:.2e}", hb.orbit.truncation_error);
+                let (l, t) = (hb.loads, tr.loads);
+                for (name, a, b) in [
+                    ("ct_sigma", l.ct_sigma, t.ct_sigma),
+                    ("ch_sigma", l.ch_sigma, t.ch_sigma),
+                    ("cy_sigma", l.cy_sigma, t.cy_sigma),
+                    ("beta0", l.beta0, t.beta0),
+                    ("beta1c", l.beta1c, t.beta1c),
+                    ("beta1s", l.beta1s, t.beta1s),
+                    ("zeta0", l.zeta0, t.zeta0),
+                ] {
+                    assert!((a - b).abs() <= 10.0 * tau, "μ {mu}, τ {tau:e}: {name} {a} against {b}");
+                }
+            }
+        }
+    }
+}
+
+/// The exponents of a blade about the harmonic-balance orbit at the tight controls are within
+/// the first-order bound of docs/trim.md (orbit error = the harmonic-balance estimate) of the
+/// tight orbit's, and that bound leaves 3 (resp. 6) figures with a factor of 10.
+#[test]
+fn exponents_stay_within_the_bound() {
+    let (p, tr) = tight_trim_at(0.3);
+    let blade = Blade::new(p.clone(), Variant::Exact);
+    let base = exponents(&p, tr.orbit.clone());
+    for (figures, tau) in [(3, 1e-6), (6, 1e-9)] {
+        let hb = harmonic::solve(&blade, None, &Accuracy::at(tau), None).unwrap();
+        // The trim with its orbit replaced: no shooting residual, no control error.
+        let mut t = tr.clone();
+        t.orbit = hb.orbit.clone();
+        t.shooting.residual = 0.0;
+        t.residual = 0.0;
+        t.accuracy = Accuracy::at(tau);
+        let b = exponent_bound::bound(&blade, &t, 0.0).unwrap();
+        let moved = exponents(&p, hb.orbit.clone());
+        let need = 0.5 * 10f64.powi(-figures);
+        let mut worst = 0.0f64;
+        for (e, bi) in b.exponents.iter().zip(&b.bounds) {
+            assert!(*bi <= need * e.re.abs(), "{figures} figures: bound {bi:.2e} on Re η = {:.3e}", e.re);
+            let (x, y) = (base[nearest(&base, *e)], moved[nearest(&moved, *e)]);
+            let d = (x.re - y.re).hypot(x.im - y.im);
+            worst = worst.max(d / bi);
+            assert!(d <= *bi, "{figures} figures: exponent {x:?} moved {d:.2e} > bound {bi:.2e}");
+        }
+        println!("{figures} figures: bound {:.2e}, largest change / bound {worst:.3}", b.bound);
+    }
+}
+
+/// The RK4 monodromy matrix about a harmonic-balance orbit (what the looser trims difference
+/// for ∂M/∂x_u) against the tightest shooting's DOP853 monodromy matrix, and its differences
+/// in θ0 against the shooting's: both within 0.2 % of the largest entry.
+#[test]
+fn harmonic_balance_monodromy_matches_shooting() {
+    let (p, tr) = tight_trim_at(0.3);
+    let acc = Accuracy::at(1e-6);
+    let solve = |q: &RotorParams| {
+        let blade = Blade::new(q.clone(), Variant::Exact);
+        let hb = harmonic::solve(&blade, None, &acc, None).unwrap();
+        let sh = floquet_lab::model::orbit::shoot(&blade, tr.shooting.y0, None).unwrap();
+        (harmonic::monodromy(&blade, &hb.orbit).unwrap(), sh.monodromy)
+    };
+    let (m_hb, m_sh) = solve(&p);
+    let step = 1e-4;
+    let mut q = p.clone();
+    q.th0 += step;
+    let (d_hb, d_sh) = solve(&q);
+    let scale = m_sh.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let dm: Vec<(f64, f64)> = (0..16).map(|i| ((d_hb[i] - m_hb[i]) / step, (d_sh[i] - m_sh[i]) / step)).collect();
+    let dscale = dm.iter().fold(0.0f64, |a, v| a.max(v.1.abs()));
+    let err = (0..16).fold(0.0f64, |a, i| a.max((m_hb[i] - m_sh[i]).abs())) / scale;
+    let derr = dm.iter().fold(0.0f64, |a, v| a.max((v.0 - v.1).abs())) / dscale;
+    println!("monodromy: relative error {err:.2e}, of ∂M/∂θ0 {derr:.2e}");
+    assert!(err <= 2e-3 && derr <= 2e-3, "monodromy {err:.2e}, derivative {derr:.2e}");
 }

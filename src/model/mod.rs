@@ -3,6 +3,7 @@
 
 pub mod blade;
 pub mod dual;
+pub mod harmonic;
 pub mod inflow;
 pub mod orbit;
 pub mod params;

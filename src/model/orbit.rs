@@ -38,6 +38,18 @@ pub struct Accuracy {
     pub trim_tol: f64,
     /// The A(ψ) series' target, relative to its largest entry.
     pub a_series_target: f64,
+    /// How the trim finds the orbit.
+    pub solver: OrbitSolver,
+}
+
+/// The trim's orbit solver.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OrbitSolver {
+    /// Newton shooting with DOP853 and the variational equations, then the Fourier fit.
+    Shooting,
+    /// Harmonic balance (src/model/harmonic.rs): Newton on the Fourier series itself.
+    HarmonicBalance,
 }
 
 impl Accuracy {
@@ -48,10 +60,13 @@ impl Accuracy {
         fourier_target: FOURIER_TARGET,
         trim_tol: 1e-11,
         a_series_target: super::rotor::A_SERIES_TARGET,
+        solver: OrbitSolver::Shooting,
     };
 
     /// Every target at `tau` (the integrator's rtol a tenth of it, atol a hundredth), never
-    /// tighter than [`Accuracy::TIGHT`]; `tau` at or below 1e-12 is [`Accuracy::TIGHT`].
+    /// tighter than [`Accuracy::TIGHT`], the orbit by harmonic balance (measured faster than
+    /// shooting at these targets, docs/trim.md §5); `tau` at or below 1e-12 is
+    /// [`Accuracy::TIGHT`].
     pub fn at(tau: f64) -> Accuracy {
         let t = Accuracy::TIGHT;
         if !(tau > t.shoot_tol) {
@@ -64,6 +79,7 @@ impl Accuracy {
             fourier_target: tau.max(t.fourier_target),
             trim_tol: tau.max(t.trim_tol),
             a_series_target: tau.max(t.a_series_target),
+            solver: OrbitSolver::HarmonicBalance,
         }
     }
 
@@ -283,6 +299,16 @@ impl FourierOrbit {
             c = cn;
         }
         y
+    }
+
+    /// Linear extrapolation 2·self − older, coefficient by coefficient (the start of the
+    /// next point of an evenly spaced sweep).
+    pub fn extrapolate(&self, older: &FourierOrbit) -> FourierOrbit {
+        let h = self.harmonics.max(older.harmonics);
+        let coef = |v: &[Vec<f64>; 4], w: &[Vec<f64>; 4]| -> [Vec<f64>; 4] {
+            std::array::from_fn(|c| (0..=h).map(|k| 2.0 * v[c].get(k).unwrap_or(&0.0) - w[c].get(k).unwrap_or(&0.0)).collect())
+        };
+        FourierOrbit { harmonics: h, samples: 0, truncation_error: f64::NAN, a: coef(&self.a, &older.a), b: coef(&self.b, &older.b) }
     }
 
     /// Sample the orbit from y*(0) at 2M points, fit M of them, and check the others.

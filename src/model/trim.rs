@@ -13,7 +13,8 @@
 //! a handful of iterations and has a single residual to report.
 
 use super::blade::{Blade, Loads, Variant};
-use super::orbit::{self, Accuracy, OrbitError};
+use super::orbit::{self, Accuracy, FourierOrbit, OrbitError};
+use super::harmonic;
 use super::params::RotorParams;
 use serde::Serialize;
 
@@ -98,18 +99,37 @@ impl Trim {
     }
 }
 
-/// Orbit and loads for the given controls, starting Newton shooting at `guess`.
+/// One orbit at given controls: from Newton shooting (no series yet), or from harmonic
+/// balance with its series.
+type Solved = (orbit::Shooting, Loads, Option<FourierOrbit>);
+
+/// Orbit and loads for the given controls, by Newton shooting from `guess` or (the solver
+/// of the looser targets of [`Accuracy::at`]) by harmonic balance from `start` (src/model/harmonic.rs, measured faster
+/// in docs/trim.md §5), whose [`orbit::Shooting`] has the orbit's y*(0), no shooting
+/// residual (its error is in the series' truncation error), no DOP853 steps, the Newton
+/// iterations, and the monodromy matrix only when `monodromy` asks for it (zeros otherwise).
 fn evaluate(
     base: &RotorParams,
     variant: Variant,
     x: &[f64; 4],
-    guess: [f64; 4],
+    (guess, start): ([f64; 4], Option<&FourierOrbit>),
+    monodromy: bool,
     acc: &Accuracy,
     deadline: Option<f64>,
-) -> Result<(orbit::Shooting, Loads), OrbitError> {
-    let p = RotorParams { th0: x[0], thc: x[1], ths: x[2], lam: x[3], ..base.clone() };
-    let blade = Blade::new(p, variant);
-    orbit::shoot_with_loads(&blade, guess, acc, deadline)
+) -> Result<Solved, OrbitError> {
+    let blade = blade_at(base, variant, x);
+    if acc.solver == orbit::OrbitSolver::Shooting {
+        let (sh, ld) = orbit::shoot_with_loads(&blade, guess, acc, deadline)?;
+        return Ok((sh, ld, None));
+    }
+    let h = harmonic::solve(&blade, start, acc, deadline)?;
+    let monodromy = if monodromy { harmonic::monodromy(&blade, &h.orbit)? } else { [0.0; 16] };
+    let sh = orbit::Shooting { y0: h.orbit.eval(0.0), monodromy, iterations: h.iterations, residual: 0.0, steps: 0 };
+    Ok((sh, h.loads, Some(h.orbit)))
+}
+
+fn blade_at(base: &RotorParams, variant: Variant, x: &[f64; 4]) -> Blade {
+    Blade::new(RotorParams { th0: x[0], thc: x[1], ths: x[2], lam: x[3], ..base.clone() }, variant)
 }
 
 /// Residuals of the trim conditions for `mode` (unused entries are zero).
@@ -157,6 +177,48 @@ pub struct TrimStart {
     /// The target the neighbour's bound suggests (a sweep's next point tries it first).
     #[serde(skip)]
     pub tolerance: Option<f64>,
+    /// The neighbour's (β, ζ) series, where harmonic balance starts from.
+    #[serde(skip)]
+    pub orbit: Option<StartSeries>,
+}
+
+/// Harmonics of (β, ζ) a [`TrimStart`] carries.
+pub const START_HARMONICS: usize = 15;
+
+/// The mean, cos kψ and sin kψ coefficients (k = 1..=[`START_HARMONICS`]) of β and ζ:
+/// `c[s][0]` the mean, `c[s][2k − 1]` the cos and `c[s][2k]` the sin coefficient.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StartSeries {
+    pub c: [[f64; 2 * START_HARMONICS + 1]; 2],
+}
+
+impl StartSeries {
+    /// The first [`START_HARMONICS`] harmonics of β and ζ of `fo`.
+    pub fn of(fo: &FourierOrbit) -> StartSeries {
+        let mut c = [[0.0; 2 * START_HARMONICS + 1]; 2];
+        for (s, cs) in c.iter_mut().enumerate() {
+            cs[0] = fo.a[s][0];
+            for k in 1..=fo.harmonics.min(START_HARMONICS) {
+                cs[2 * k - 1] = fo.a[s][k];
+                cs[2 * k] = fo.b[s][k];
+            }
+        }
+        StartSeries { c }
+    }
+    /// The series of all four states (the rates differentiated).
+    pub fn orbit(&self) -> FourierOrbit {
+        let h = START_HARMONICS;
+        let mut a: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; h + 1]);
+        let mut b: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; h + 1]);
+        for s in 0..2 {
+            a[s][0] = self.c[s][0];
+            for k in 1..=h {
+                (a[s][k], b[s][k]) = (self.c[s][2 * k - 1], self.c[s][2 * k]);
+                (a[2 + s][k], b[2 + s][k]) = (k as f64 * b[s][k], -(k as f64) * a[s][k]);
+            }
+        }
+        FourierOrbit { harmonics: h, samples: 0, truncation_error: f64::NAN, a, b }
+    }
 }
 
 impl TrimStart {
@@ -175,12 +237,17 @@ impl TrimStart {
             (k, jac, dm)
         });
         let tolerance = t.next_tolerance;
-        TrimStart { y0: t.shooting.y0, controls: [t.th0, t.thc, t.ths, t.lam], derivatives, tolerance }
+        let orbit = (t.orbit.harmonics > 0).then(|| StartSeries::of(&t.orbit));
+        TrimStart { y0: t.shooting.y0, controls: [t.th0, t.thc, t.ths, t.lam], derivatives, tolerance, orbit }
     }
     /// Linear extrapolation 2·self − older (the next point of an evenly spaced sweep).
     pub fn extrapolate(&self, older: &TrimStart) -> TrimStart {
         let ex = |a: [f64; 4], b: [f64; 4]| std::array::from_fn(|i| 2.0 * a[i] - b[i]);
-        TrimStart { y0: ex(self.y0, older.y0), controls: ex(self.controls, older.controls), derivatives: self.derivatives, tolerance: self.tolerance }
+        let orbit = match (self.orbit, older.orbit) {
+            (Some(a), Some(b)) => Some(StartSeries { c: std::array::from_fn(|s| std::array::from_fn(|k| 2.0 * a.c[s][k] - b.c[s][k])) }),
+            (a, _) => a,
+        };
+        TrimStart { y0: ex(self.y0, older.y0), controls: ex(self.controls, older.controls), derivatives: self.derivatives, tolerance: self.tolerance, orbit }
     }
     /// The carried derivatives for `k` unknowns.
     fn sensitivity(&self, k: usize) -> Option<Sensitivity> {
@@ -245,8 +312,11 @@ pub fn trim_to(
         TrimMode::MomentPropulsive => &[0, 1, 2, 3],
     };
     let mut guess = [0.0; 4];
+    // Harmonic balance's start: the neighbour's series (None: from rest).
+    let mut series: Option<FourierOrbit> = None;
     if let Some(s) = start {
         guess = s.y0;
+        series = s.orbit.map(|o| o.orbit());
         for &u in unknowns {
             x[u] = s.controls[u];
         }
@@ -257,16 +327,17 @@ pub fn trim_to(
     }
     let solves = std::cell::Cell::new(0usize);
     let steps_total = std::cell::Cell::new(0u64);
-    let evaluate = |base: &RotorParams, variant, x: &[f64; 4], guess, acc: &Accuracy, deadline| {
+    let evaluate = |base: &RotorParams, variant, x: &[f64; 4], guess: ([f64; 4], Option<&FourierOrbit>), monodromy, acc: &Accuracy, deadline| {
         solves.set(solves.get() + 1);
-        let out = evaluate(base, variant, x, guess, acc, deadline);
-        if let Ok((sh, _)) = &out {
+        let out = evaluate(base, variant, x, guess, monodromy, acc, deadline);
+        if let Ok((sh, _, _)) = &out {
             steps_total.set(steps_total.get() + sh.steps);
         }
         out
     };
-    let (mut sh, mut ld) = evaluate(base, variant, &x, guess, acc, deadline)?;
+    let (mut sh, mut ld, fo) = evaluate(base, variant, &x, (guess, series.as_ref()), false, acc, deadline)?;
     guess = sh.y0;
+    series = fo;
     let mut r = residuals(mode, base, &x, &ld);
     let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mut iterations = 0;
@@ -294,10 +365,14 @@ pub fn trim_to(
                 // Finite-difference Jacobian of the residuals in the unknowns.
                 let mut jac = nalgebra::DMatrix::<f64>::zeros(k, k);
                 let mut dmono = Vec::with_capacity(k);
+                if let Some(o) = &series {
+                    // Harmonic balance gives no monodromy matrix: the base one for ∂M/∂x_u.
+                    sh.monodromy = harmonic::monodromy(&blade_at(base, variant, &x), o)?;
+                }
                 for (col, &u) in unknowns.iter().enumerate() {
                     let mut xp = x;
                     xp[u] += step;
-                    let (shp, ldp) = evaluate(base, variant, &xp, guess, acc, deadline)?;
+                    let (shp, ldp, _) = evaluate(base, variant, &xp, (guess, series.as_ref()), true, acc, deadline)?;
                     let rp = residuals(mode, base, &xp, &ldp);
                     for (row, &v) in unknowns.iter().enumerate() {
                         jac[(row, col)] = (rp[v] - r[v]) / step;
@@ -334,7 +409,7 @@ pub fn trim_to(
                 lambda *= 0.5;
                 continue;
             }
-            if let Ok((shn, ldn)) = evaluate(base, variant, &xn, guess, acc, deadline) {
+            if let Ok((shn, ldn, fon)) = evaluate(base, variant, &xn, (guess, series.as_ref()), false, acc, deadline) {
                 let rn = residuals(mode, base, &xn, &ldn);
                 if norm(&rn) < norm(&r) || lambda < 0.01 {
                     x = xn;
@@ -342,6 +417,7 @@ pub fn trim_to(
                     ld = ldn;
                     r = rn;
                     guess = sh.y0;
+                    series = fon;
                     accepted = true;
                     break;
                 }
@@ -377,8 +453,10 @@ pub fn trim_to(
     if let Some(v) = out_of_range(&x) {
         return Err(TrimError::OutOfRange(v));
     }
-    let blade = Blade::new(RotorParams { th0: x[0], thc: x[1], ths: x[2], lam: x[3], ..base.clone() }, variant);
-    let fo = orbit::FourierOrbit::fit_to(&blade, &sh.y0, acc, deadline)?;
+    let fo = match series {
+        Some(fo) => fo,
+        None => FourierOrbit::fit_to(&blade_at(base, variant, &x), &sh.y0, acc, deadline)?,
+    };
     Ok(Trim {
         mode,
         th0: x[0],

@@ -123,7 +123,7 @@ pub fn report_from(req: &FtmRequest, warm: Option<TrimStart>) -> Result<api::Ftm
 /// The trim of a report as the start of the next point's (its controls and orbit; a report
 /// keeps no trim Jacobian to carry).
 pub fn next_start(r: &api::FtmReport) -> TrimStart {
-    TrimStart { y0: r.trim.y0, controls: [r.trim.th0, r.trim.thc, r.trim.ths, r.trim.lam], derivatives: None, tolerance: None }
+    TrimStart { y0: r.trim.y0, controls: [r.trim.th0, r.trim.thc, r.trim.ths, r.trim.lam], derivatives: None, tolerance: None, orbit: None }
 }
 
 /// Points of `indices` in order, each trim started from the previous points' (extrapolated

@@ -37,6 +37,7 @@ struct Output {
     point: Option<bench::PointBreakdown>,
     coupled: Option<CoupledOut>,
     trimmed_point: Option<bench::TrimmedPoint>,
+    orbit_solvers: Option<bench::SolverComparison>,
 }
 
 /// The coupled rows: their plan, the FTM times (sparse and full), A(ψ) times and the
@@ -179,10 +180,12 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     let sin_cos_seconds = bench::time_sin_cos();
     let op_counts = bench::op_counts().map_err(fail)?;
     let mut trimmed = None;
+    let mut orbit_solvers = None;
     let (sweep, point) = if sweep_points >= 2 {
         let spec = bench::default_sweep(sweep_points, sweep_setting(&plan)?);
         let point = bench::point_breakdown(&spec).map_err(fail)?;
         trimmed = Some(bench::trimmed_point(&spec).map_err(fail)?);
+        orbit_solvers = Some(bench::solver_comparison(&spec).map_err(fail)?);
         let t0 = floquet_lab::clock::now_seconds();
         let per = sweep_points.div_ceil(threads);
         let chunks: Vec<SweepChunk> = std::thread::scope(|s| {
@@ -201,7 +204,7 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
         (None, None)
     };
     let coupled = if with_coupled { Some(coupled_bench(&methods, figures)?) } else { None };
-    let out = Output { plan, cases, a_eval, sin_cos_seconds, op_counts, tally_matches_dual: bench::tally_matches_dual(), sweep, point, coupled, trimmed_point: trimmed };
+    let out = Output { plan, cases, a_eval, sin_cos_seconds, op_counts, tally_matches_dual: bench::tally_matches_dual(), sweep, point, coupled, trimmed_point: trimmed, orbit_solvers };
     println!("{}", serde_json::to_string(&out).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
     Ok(())
 }
