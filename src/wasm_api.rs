@@ -332,6 +332,14 @@ pub fn bench_trimmed_point(spec: JsValue) -> Result<JsValue, JsError> {
     to_js(&crate::bench::trimmed_point(&spec).map_err(|e| JsError::new(&e.to_string()))?)
 }
 
+/// Newton shooting against harmonic balance at the trimmed sweep point: the orbit alone and
+/// the whole point, cold and warm.
+#[wasm_bindgen]
+pub fn bench_solver_comparison(spec: JsValue) -> Result<JsValue, JsError> {
+    let spec: crate::bench::SweepSpec = from_js(spec, "sweep spec")?;
+    to_js(&crate::bench::solver_comparison(&spec).map_err(|e| JsError::new(&e.to_string()))?)
+}
+
 // ---- the time response (`crate::response`) -----------------------------------------------
 
 /// The response of the request's rotor to the disturbance `init` (`mode:K`, `flap:B`,

@@ -1,7 +1,7 @@
 // Benchmarks in the browser: the same library code as `floquet-lab bench` (src/bench.rs),
 // compiled to WebAssembly. tests/e2e/bench.mjs drives this page headless through
 // window.floquetBench; nothing here runs on its own except loading the module.
-import init, { bench_a_eval, bench_case, bench_coupled_a_eval, bench_coupled_case, bench_point, bench_sin_cos, bench_trimmed_point, version } from './pkg/floquet_lab.js';
+import init, { bench_a_eval, bench_case, bench_coupled_a_eval, bench_coupled_case, bench_point, bench_sin_cos, bench_solver_comparison, bench_trimmed_point, version } from './pkg/floquet_lab.js';
 
 const status = document.getElementById('status');
 
@@ -43,6 +43,7 @@ init().then(() => {
     coupledCase: (c, evalMode) => bench_coupled_case(c, evalMode),
     coupledAEval: (rotor) => bench_coupled_a_eval(rotor),
     trimmedPoint: (spec) => bench_trimmed_point(spec),
+    orbitSolvers: (spec) => bench_solver_comparison(spec),
     sweep,
   };
   status.textContent = `ready (floquet-lab ${version()})`;

@@ -12,7 +12,8 @@
 //! midpoints between them, and the orbit error is estimated as the discrete Green's
 //! operator's norm ‖L⁻¹‖∞ (L the collocation Jacobian) times the largest defect, for the
 //! angles and, through the differentiation matrix, for the rates. H starts where the Fourier
-//! fit of the shot orbit starts (7 harmonics for targets of 1e-7 and looser, 15 tighter) and grows (H → 2H + 1) until the estimate meets the target.
+//! fit of the shot orbit starts (7 harmonics for targets of 1e-7 and looser, 15 tighter;
+//! more when the start has more) and grows (H → 2H + 1) until the estimate meets the target.
 
 use super::blade::{Blade, Loads, N_LOADS};
 use super::dual::D4;
@@ -21,11 +22,13 @@ use crate::integrators::{self, IntegrationError, Method, OdeSystem, Options};
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use std::f64::consts::{PI, TAU};
+use std::sync::OnceLock;
 
 /// Newton iterations per harmonic count.
 const MAX_ITER: usize = 30;
-/// Largest harmonic count tried.
-const MAX_HARMONICS: usize = 63;
+/// The harmonic counts tried, in order (H → 2H + 1): their grids are built once.
+const HARMONICS: [usize; 4] = [7, 15, 31, 63];
+static GRIDS: [OnceLock<Grid>; 4] = [OnceLock::new(), OnceLock::new(), OnceLock::new(), OnceLock::new()];
 /// Largest |β|, |ζ| at a collocation point (as in Newton shooting): a fast exit when Newton
 /// runs away near a resonance.
 const AMPLITUDE_LIMIT: f64 = 1.5;
@@ -57,14 +60,17 @@ pub struct HarmonicOrbit {
 struct Grid {
     m: usize,
     psi: Vec<f64>,
-    /// First and second derivative matrices (row-major M×M).
+    /// First and second derivative matrices (row-major M×M); the first also as a matrix.
     d1: Vec<f64>,
+    d1m: DMatrix<f64>,
     d2: Vec<f64>,
     /// Interpolation to the midpoints ψ_j + π/M, of the values, the first and the second
     /// derivatives.
     s0: Vec<f64>,
     s1: Vec<f64>,
     s2: Vec<f64>,
+    /// (sin, cos) of 2π i / M, i = 0..M (the DFT's factors).
+    trig: Vec<(f64, f64)>,
 }
 
 fn matmul(a: &[f64], b: &[f64], m: usize) -> Vec<f64> {
@@ -107,7 +113,9 @@ impl Grid {
         }
         let s1 = matmul(&s0, &d1, m);
         let s2 = matmul(&s0, &d2, m);
-        Grid { m, psi, d1, d2, s0, s1, s2 }
+        let d1m = DMatrix::from_row_slice(m, m, &d1);
+        let trig = (0..m).map(|i| (TAU * i as f64 / m as f64).sin_cos()).collect();
+        Grid { m, psi, d1, d1m, d2, s0, s1, s2, trig }
     }
 
     fn apply(mat: &[f64], q: &[f64], j: usize, m: usize) -> f64 {
@@ -125,24 +133,28 @@ fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
 /// Gives up at the wall-clock `deadline` ([`crate::clock::now_seconds`] value) if one is set.
 pub fn solve(blade: &Blade, start: Option<&FourierOrbit>, acc: &Accuracy, deadline: Option<f64>) -> Result<HarmonicOrbit, OrbitError> {
     let target = acc.fourier_target;
-    let mut harmonics = if target >= 1e-7 { 7 } else { 15 };
+    // A start with more harmonics than the first grid has starts on the grid that has them.
+    let first = if target >= 1e-7 { 0 } else { 1 };
+    let needed = start.map_or(0, |s| (0..=s.harmonics).rev().find(|&k| (0..4).any(|c| s.a[c][k] != 0.0 || s.b[c][k] != 0.0)).unwrap_or(0));
+    let mut level = (first..HARMONICS.len()).find(|&l| HARMONICS[l] >= needed).unwrap_or(HARMONICS.len() - 1);
     let mut q: Vec<f64> = Vec::new();
     let (mut iterations, mut jac_evals, mut evals) = (0, 0, 0);
     let mut reached = f64::INFINITY;
     loop {
-        let g = Grid::new(harmonics);
+        let harmonics = HARMONICS[level];
+        let g = GRIDS[level].get_or_init(|| Grid::new(harmonics));
         let m = g.m;
         // Start values at the collocation points: the previous harmonic count's series, the
         // neighbour's orbit, or rest.
         let prev = std::mem::take(&mut q);
         q = vec![0.0; 2 * m];
         if !prev.is_empty() {
-            let fo = series(&prev, (prev.len() / 2 - 1) / 2, target, 0.0);
-            fill(&mut q, &g, &fo);
+            let fo = series(&prev, GRIDS[level - 1].get().expect("the previous grid"), target, 0.0);
+            fill(&mut q, g, &fo);
         } else if let Some(s) = start {
-            fill(&mut q, &g, s);
+            fill(&mut q, g, s);
         }
-        let (lu, its, je) = newton(blade, &g, &mut q, target, deadline)?;
+        let (lu, its, je) = newton(blade, g, &mut q, target, deadline)?;
         iterations += its;
         jac_evals += je;
         // A posteriori: the defect at the collocation points and the midpoints.
@@ -171,17 +183,15 @@ pub fn solve(blade: &Blade, start: Option<&FourierOrbit>, acc: &Accuracy, deadli
         let angles = (0..n).map(|i| (0..n).map(|k| inv[(i, k)].abs()).sum::<f64>()).fold(0.0, f64::max);
         let mut rates = 0.0f64;
         for c in 0..2 {
-            for j in 0..m {
-                let row: f64 = (0..n).map(|k| (0..m).map(|l| g.d1[j * m + l] * inv[(c * m + l, k)]).sum::<f64>().abs()).sum();
-                rates = rates.max(row);
-            }
+            let dz = &g.d1m * inv.rows(c * m, m);
+            rates = rates.max(dz.row_iter().map(|r| r.iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max));
         }
         let estimate = angles.max(rates) * defect;
-        if estimate <= target || harmonics >= MAX_HARMONICS {
+        if estimate <= target || level + 1 == HARMONICS.len() {
             if !(estimate <= target) {
                 return Err(OrbitError::Fourier { target, reached: estimate, samples: m });
             }
-            let orbit = series(&q, harmonics, target, estimate);
+            let orbit = series(&q, g, target, estimate);
             let means: [f64; N_LOADS] = std::array::from_fn(|i| load_sum[i] / (2 * m) as f64);
             return Ok(HarmonicOrbit {
                 orbit,
@@ -199,7 +209,7 @@ pub fn solve(blade: &Blade, start: Option<&FourierOrbit>, acc: &Accuracy, deadli
             return Err(OrbitError::Fourier { target, reached: estimate, samples: m });
         }
         reached = estimate;
-        harmonics = 2 * harmonics + 1;
+        level += 1;
     }
 }
 
@@ -284,17 +294,18 @@ fn newton(blade: &Blade, g: &Grid, q: &mut [f64], target: f64, deadline: Option<
     Err(OrbitError::NotConverged { residual: last_res, iterations: MAX_ITER, limit: MAX_ITER })
 }
 
-/// The four-state series of the collocation values `q` (M = 2H + 1 per angle), keeping the
+/// The four-state series of the collocation values `q` on `g` (M = 2H + 1 per angle), keeping the
 /// fewest harmonics whose dropped tail is below a tenth of `target`; its truncation error is
 /// `estimate` plus the dropped tail.
-fn series(q: &[f64], harmonics: usize, target: f64, estimate: f64) -> FourierOrbit {
-    let m = 2 * harmonics + 1;
+fn series(q: &[f64], g: &Grid, target: f64, estimate: f64) -> FourierOrbit {
+    let m = g.m;
+    let harmonics = (m - 1) / 2;
     let mut a: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; harmonics + 1]);
     let mut b: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; harmonics + 1]);
     for k in 0..=harmonics {
         let w = if k == 0 { 1.0 / m as f64 } else { 2.0 / m as f64 };
         for j in 0..m {
-            let (sn, cs) = (TAU * ((k * j) % m) as f64 / m as f64).sin_cos();
+            let (sn, cs) = g.trig[(k * j) % m];
             for c in 0..2 {
                 a[c][k] += w * q[c * m + j] * cs;
                 b[c][k] += w * q[c * m + j] * sn;

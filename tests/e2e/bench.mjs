@@ -120,6 +120,10 @@ async function main() {
         await page.evaluate((s) => floquetBench.trimmedPoint(s), native.sweep.spec);
         wasm.trimmed_point = await page.evaluate((s) => floquetBench.trimmedPoint(s), native.sweep.spec);
       }
+      if (native.orbit_solvers) {
+        await page.evaluate((s) => floquetBench.orbitSolvers(s), native.sweep.spec);
+        wasm.orbit_solvers = await page.evaluate((s) => floquetBench.orbitSolvers(s), native.sweep.spec);
+      }
       // A fresh pool of workers each time: the first sweep includes every worker's module
       // compilation and tier-up, the second what the browser has cached by then.
       wasm.sweep_first = await page.evaluate((s) => floquetBench.sweep(s), native.sweep.spec);
@@ -428,6 +432,7 @@ function render(native, wasm, { load0, load1 }) {
   }
 
   L.push(...trimmedPointSection(native, wasm));
+  L.push(...orbitSolversSection(native, wasm));
 
   // ---- live sliders ----
   if (wasm.live?.length) {
@@ -528,9 +533,36 @@ function trimmedPointSection(native, wasm) {
   L.push(`Target ≤ 0.4 ms in Chromium: ${met ? 'met' : 'missed'} (${us(w.point_seconds)}).`);
   if (!met) {
     const perStep = n.trim_seconds / Math.max(1, n.orbit_steps);
-    L.push(`What bounds it: the trim, ${(100 * n.trim_seconds / n.point_seconds).toFixed(0)} % of the point natively. It solved ${n.orbit_solves} orbits (the start, then per Newton iteration either one step with the carried Broyden Jacobian or ${n.unknowns} difference columns and a step), ${n.orbit_steps} DOP853 steps of the 27-state variational system in all (12 stages each: ${12 * n.orbit_steps} evaluations of the blade equations and their dual-number Jacobian), ${us(perStep)} per step including the Fourier fits; the FTM took ${n.ftm_a_evaluations} A(ψ) evaluations.`);
+    const solves = `${n.orbit_solves} orbits (the start, then per Newton iteration either one step with the carried Broyden Jacobian or ${n.unknowns} difference columns and a step)`;
+    const how = n.orbit_steps > 0
+      ? `${n.orbit_steps} DOP853 steps of the 27-state variational system in all (12 stages each: ${12 * n.orbit_steps} evaluations of the blade equations and their dual-number Jacobian), ${us(perStep)} per step including the Fourier fits`
+      : `by harmonic balance (${n.shooting_iterations} Newton iteration(s) of the last on ${n.samples} collocation points; see the next section)`;
+    L.push(`What bounds it: the trim, ${(100 * n.trim_seconds / n.point_seconds).toFixed(0)} % of the point natively. It solved ${solves}, ${how}; the FTM took ${n.ftm_a_evaluations} A(ψ) evaluations.`);
   }
   L.push('');
   return L;
 }
 
+/** Newton shooting against harmonic balance (src/bench.rs `solver_comparison`): the orbit
+ *  alone and the whole trimmed point, cold and warm. */
+function orbitSolversSection(native, wasm) {
+  const n = native.orbit_solvers;
+  const w = wasm.orbit_solvers;
+  if (!n || !w) return [];
+  const L = ['## Orbit solvers: Newton shooting against harmonic balance', ''];
+  L.push(`The trimmed point above with its orbit found by Newton shooting (DOP853 and the variational equations, then the Fourier fit) or by harmonic balance (Newton on the Fourier series at 2H + 1 collocation points, src/model/harmonic.rs; the solver of every trim looser than the tightest), at the target the 3-figure trim used (${n.orbit.tolerance.toExponential(1)}). Cold: from rest (the trim from its default controls); warm: from the two previous sweep points, extrapolated. Deviation: largest |series − tightest shooting orbit| over ψ. Each time the median of its own repetitions.`, '');
+  L.push('| orbit alone | start | native | wasm | Newton iterations | DOP853 steps / dual + f64 evaluations | harmonics / samples | deviation |');
+  L.push('|---|---|---|---|---|---|---|---|');
+  n.orbit.rows.forEach((r, i) => {
+    const work = r.solver === 'shooting' ? `${r.steps} steps` : `${r.jacobian_evaluations} + ${r.evaluations}`;
+    L.push(`| ${r.solver} | ${r.start} | ${us(r.seconds)} | ${us(w.orbit.rows[i]?.seconds)} | ${r.iterations} | ${work} | ${r.harmonics} / ${r.samples} | ${r.deviation.toExponential(1)} |`);
+  });
+  L.push('');
+  L.push('| whole trimmed point | start | native | wasm | trim iterations / orbits solved | harmonics | bound |');
+  L.push('|---|---|---|---|---|---|---|');
+  n.point.forEach((r, i) => {
+    L.push(`| ${r.solver} | ${r.start} | ${us(r.seconds)} | ${us(w.point[i]?.seconds)} | ${r.trim_iterations} / ${r.orbit_solves} | ${r.harmonics} | ${r.bound.toExponential(1)} |`);
+  });
+  L.push('');
+  return L;
+}
