@@ -316,3 +316,41 @@ fn harmonic_balance_monodromy_matches_shooting() {
     println!("monodromy: relative error {err:.2e}, of ∂M/∂θ0 {derr:.2e}");
     assert!(err <= 2e-3 && derr <= 2e-3, "monodromy {err:.2e}, derivative {derr:.2e}");
 }
+
+/// At the 1/rev lag resonance (ωζ = 1, where shooting finds no orbit, tests/study.rs)
+/// harmonic balance fails with an orbit error, and so does the 3-figure trim (which then
+/// tries shooting), not a panic or NaN.
+#[test]
+fn harmonic_balance_reports_a_resonance() {
+    let mut cfg = FtmConfig::preset("paper-nearest").unwrap();
+    cfg.params.wz = 1.0;
+    let blade = Blade::new(cfg.params.clone(), cfg.variant);
+    assert!(harmonic::solve(&blade, None, &Accuracy::at(1e-6), None).is_err());
+    match api::run_ftm(&FtmConfig { trim_figures: Some(3), ..cfg.clone() }) {
+        Err(e) => assert!(e.to_string().contains("orbit"), "{e}"),
+        Ok(r) => panic!("a 3-figure trim at the 1/rev resonance gave exponents {:?}", &r.exponents[..2]),
+    }
+}
+
+/// Near the resonance (ωζ = 1.01) harmonic balance from rest diverges and shooting does not:
+/// the 3-figure trim falls back to shooting, and its exponents are within its reported bound
+/// of the tightest trim's.
+#[test]
+fn a_trim_where_harmonic_balance_fails_falls_back_to_shooting() {
+    let mut cfg = FtmConfig::preset("paper-nearest").unwrap();
+    cfg.params.wz = 1.01;
+    let blade = Blade::new(cfg.params.clone(), cfg.variant);
+    match harmonic::solve(&blade, None, &Accuracy::at(1e-6), None) {
+        Err(e) => assert!(e.to_string().contains("harmonic balance"), "{e}"),
+        Ok(h) => panic!("harmonic balance converged ({} points)", h.points),
+    }
+    let tight = api::run_ftm(&cfg).unwrap();
+    let loose = api::run_ftm(&FtmConfig { trim_figures: Some(3), ..cfg.clone() }).unwrap();
+    let b = loose.trim.bound.as_ref().unwrap();
+    assert!(loose.trim.tolerance > 1e-12, "solved to {:e}", loose.trim.tolerance);
+    for e in &loose.exponents {
+        let t = tight.exponents[nearest(&tight.exponents, *e)];
+        let d = (e.re - t.re).hypot(e.im - t.im);
+        assert!(d <= b.bound, "exponent {e:?} is {d:.2e} from the tight trim's, bound {:.2e}", b.bound);
+    }
+}

@@ -283,7 +283,7 @@ fn newton(blade: &Blade, g: &Grid, q: &mut [f64], target: f64, deadline: Option<
         }
         let amplitude = max_abs(q.iter().copied());
         if !(amplitude <= AMPLITUDE_LIMIT) {
-            return Err(OrbitError::Diverged { amplitude, limit: AMPLITUDE_LIMIT, iterations: it + 1 });
+            return Err(OrbitError::HarmonicDiverged { amplitude, limit: AMPLITUDE_LIMIT, iterations: it + 1 });
         }
         // Quadratic convergence leaves an error of order step² after a step of a tenth of
         // the target; the defect measured afterwards (at these points too) checks it.

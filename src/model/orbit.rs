@@ -99,6 +99,8 @@ pub enum OrbitError {
     Singular,
     #[error("periodic orbit diverged: Newton shooting reached |y(0)| = {amplitude:.3} (> {limit} rad, rad/rev) after {iterations} iterations; a 1/rev resonance (ωζ or p near 1) or an unstable trim")]
     Diverged { amplitude: f64, limit: f64, iterations: usize },
+    #[error("periodic orbit diverged: harmonic balance reached |β| or |ζ| = {amplitude:.3} (> {limit} rad) at a collocation point after {iterations} Newton iterations; a 1/rev resonance (ωζ or p near 1) or an unstable trim")]
+    HarmonicDiverged { amplitude: f64, limit: f64, iterations: usize },
     #[error("Fourier series of the orbit did not reach {target:e} (reached {reached:e} with {samples} samples)")]
     Fourier { target: f64, reached: f64, samples: usize },
 }

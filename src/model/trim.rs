@@ -108,6 +108,7 @@ type Solved = (orbit::Shooting, Loads, Option<FourierOrbit>);
 /// in docs/trim.md §5), whose [`orbit::Shooting`] has the orbit's y*(0), no shooting
 /// residual (its error is in the series' truncation error), no DOP853 steps, the Newton
 /// iterations, and the monodromy matrix only when `monodromy` asks for it (zeros otherwise).
+/// Where harmonic balance fails, Newton shooting is tried and its orbit fitted.
 fn evaluate(
     base: &RotorParams,
     variant: Variant,
@@ -118,11 +119,25 @@ fn evaluate(
     deadline: Option<f64>,
 ) -> Result<Solved, OrbitError> {
     let blade = blade_at(base, variant, x);
+    let shoot = || orbit::shoot_with_loads(&blade, guess, acc, deadline).map(|(sh, ld)| (sh, ld, None));
     if acc.solver == orbit::OrbitSolver::Shooting {
-        let (sh, ld) = orbit::shoot_with_loads(&blade, guess, acc, deadline)?;
-        return Ok((sh, ld, None));
+        return shoot();
     }
-    let h = harmonic::solve(&blade, start, acc, deadline)?;
+    let h = match harmonic::solve(&blade, start, acc, deadline) {
+        Ok(h) => h,
+        Err(e @ OrbitError::Integration(crate::integrators::IntegrationError::Deadline { .. })) => return Err(e),
+        // Where harmonic balance fails (near a resonance, far from its start), shooting may
+        // not: its orbit fitted, and with the RK4 monodromy about the fit when asked for, so
+        // that the difference columns' ∂M/∂x_u compare like with like.
+        Err(_) => {
+            let (mut sh, ld, _) = shoot()?;
+            let fo = FourierOrbit::fit_to(&blade, &sh.y0, acc, deadline)?;
+            if monodromy {
+                sh.monodromy = harmonic::monodromy(&blade, &fo)?;
+            }
+            return Ok((sh, ld, Some(fo)));
+        }
+    };
     let monodromy = if monodromy { harmonic::monodromy(&blade, &h.orbit)? } else { [0.0; 16] };
     let sh = orbit::Shooting { y0: h.orbit.eval(0.0), monodromy, iterations: h.iterations, residual: 0.0, steps: 0 };
     Ok((sh, h.loads, Some(h.orbit)))
