@@ -425,6 +425,10 @@ pub struct TrimReport {
     pub zeta0: f64,
     /// y*(0) = [β, ζ, β′, ζ′].
     pub y0: [f64; 4],
+    /// How the orbit was found: "shooting" (Newton shooting, DOP853), "harmonic-balance"
+    /// (the looser trims, docs/trim.md §6: its Newton iterations are `shooting_iterations`,
+    /// its error estimate `truncation_error`, `shooting_residual` 0), null without an orbit.
+    pub orbit_solver: Option<crate::model::orbit::OrbitSolver>,
     pub shooting_iterations: usize,
     pub shooting_residual: f64,
     /// Fourier harmonics kept for y*(ψ).
@@ -576,15 +580,24 @@ pub fn build_rotor_bounded(
         Some(f) => {
             // A sweep's neighbour suggests the first try (below).
             let mut tau = start.and_then(|s| s.tolerance).unwrap_or_else(|| first_target(f));
-            let mut out = trimmed_rotor(cfg, deadline, start, &Accuracy::at(tau), true)?;
+            // A looser try that fails (its orbit or its trim) is no answer: the tightest trim is.
+            let tight = |start| trimmed_rotor(cfg, deadline, start, &Accuracy::TIGHT, true);
+            let mut out = match trimmed_rotor(cfg, deadline, start, &Accuracy::at(tau), true) {
+                Ok(o) => o,
+                Err(_) => tight(start)?,
+            };
             let mut x = out.2.as_ref().map_or(f64::INFINITY, |b| excess(b, f));
             for _ in 0..2 {
-                if x <= 1.0 {
+                // At the tightest there is nothing tighter to try.
+                if x <= 1.0 || out.1.accuracy.is_tight() {
                     break;
                 }
                 tau = if x.is_finite() { tau / (2.0 * x) } else { 0.0 };
                 let warm = Some(trim::TrimStart::of(&out.1));
-                out = trimmed_rotor(cfg, deadline, warm, &Accuracy::at(tau), true)?;
+                out = match trimmed_rotor(cfg, deadline, warm, &Accuracy::at(tau), true) {
+                    Ok(o) => o,
+                    Err(_) => tight(warm)?,
+                };
                 x = out.2.as_ref().map_or(f64::INFINITY, |b| excess(b, f));
             }
             if x > 1.0 && !out.1.accuracy.is_tight() {
@@ -676,6 +689,7 @@ pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, star
             beta1s: ld.beta1s,
             zeta0: ld.zeta0,
             y0: tr.shooting.y0,
+            orbit_solver: tr.orbit_solver(),
             shooting_iterations: tr.shooting.iterations,
             shooting_residual: tr.shooting.residual,
             harmonics: tr.orbit.harmonics,
@@ -722,15 +736,15 @@ fn lean_ftm(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Rotor, tr
 }
 
 /// What a map point needs: the damping and degree of freedom of the least damped mode (as
-/// [`run_ftm_from`]'s modes give them, [`stability::least_damped`]) and the trim to start the
-/// next point from, without the other modes, the checks or the trim's bound (unless
+/// [`run_ftm_from`]'s modes give them, [`stability::least_damped`]), the target its trim was
+/// solved to and the trim to start the next point from, without the other modes, the checks or the trim's bound (unless
 /// `trim_figures` needs it).
-pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<((f64, &'static str), trim::TrimStart), ApiError> {
+pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<((f64, &'static str), f64, trim::TrimStart), ApiError> {
     let (rotor, tr, ftm) = lean_ftm(cfg, warm)?;
     let (_, multipliers, _) = ftm_spectrum(&ftm)?;
     let margin = stability::least_damped(&ftm.phi, ftm.n, &multipliers, rotor.bs, rotor.blade_states())
         .ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))?;
-    Ok((margin, trim::TrimStart::of(&tr)))
+    Ok((margin, tr.accuracy.shoot_tol, trim::TrimStart::of(&tr)))
 }
 
 /// Say which limit was reached and how to raise it.

@@ -527,3 +527,34 @@ fn a_trim_where_harmonic_balance_fails_falls_back_to_shooting() {
         assert!(d <= b.bound, "exponent {e:?} is {d:.2e} from the tight trim's, bound {:.2e}", b.bound);
     }
 }
+
+/// The report names the orbit's solver: harmonic balance at 3 figures, Newton shooting at
+/// the tightest trim and where harmonic balance fails (ωζ = 1.01 from rest, as above), none
+/// for the classic flap equation.
+#[test]
+fn the_report_names_the_orbit_solver() {
+    use floquet_lab::model::orbit::OrbitSolver;
+    let solver = |preset: &str, wz: Option<f64>, figures: Option<u32>| {
+        let mut req = FtmRequest { preset: Some(preset.into()), tol: Some(1e-8), ..FtmRequest::default() };
+        if let Some(w) = wz {
+            req.params.insert("wz".into(), w);
+        }
+        let r = api::run_ftm(&FtmConfig { trim_figures: figures, ..FtmConfig::from_request(&req).unwrap() }).unwrap();
+        (r.trim.orbit_solver, r.trim.shooting_residual)
+    };
+    let (hb, hb_res) = solver("paper-fitted", None, Some(3));
+    assert_eq!(hb, Some(OrbitSolver::HarmonicBalance));
+    assert_eq!(hb_res, 0.0);
+    let (tight, tight_res) = solver("paper-fitted", None, None);
+    assert_eq!(tight, Some(OrbitSolver::Shooting));
+    assert!(tight_res > 0.0 && tight_res < 1e-12, "{tight_res}");
+    // From rest at ωζ = 1.01 harmonic balance fails (above) and the trim's orbit is shot.
+    let mut cfg = FtmConfig::preset("paper-nearest").unwrap();
+    cfg.params.wz = 1.01;
+    let tr = trim::trim_to(&cfg.params, cfg.variant, TrimMode::Fixed, 40, None, None, &Accuracy::at(1e-6)).unwrap();
+    assert_eq!(tr.orbit_solver(), Some(OrbitSolver::Shooting));
+    cfg.params.wz = 1.4;
+    let tr = trim::trim_to(&cfg.params, cfg.variant, TrimMode::Fixed, 40, None, None, &Accuracy::at(1e-6)).unwrap();
+    assert_eq!(tr.orbit_solver(), Some(OrbitSolver::HarmonicBalance));
+    assert_eq!(solver("classic-flap", None, Some(3)).0, None);
+}

@@ -83,6 +83,21 @@ pub struct Trim {
     pub sensitivity: Option<Sensitivity>,
 }
 
+impl Trim {
+    /// How its orbit was found: harmonic balance (which leaves no DOP853 steps in its
+    /// [`orbit::Shooting`]) or Newton shooting (also where harmonic balance failed and
+    /// shooting was tried); None without an orbit (the classic flap equation).
+    pub fn orbit_solver(&self) -> Option<orbit::OrbitSolver> {
+        if self.orbit_solves == 0 {
+            None
+        } else if self.accuracy.solver == orbit::OrbitSolver::HarmonicBalance && self.shooting.steps == 0 {
+            Some(orbit::OrbitSolver::HarmonicBalance)
+        } else {
+            Some(orbit::OrbitSolver::Shooting)
+        }
+    }
+}
+
 /// Derivatives of the trim's last Newton iteration (finite differences): the residuals'
 /// Jacobian `jac[(row, col)]` over the unknowns (rows and columns in [`TrimMode::unknowns`]
 /// order) and ∂M/∂x_u (row-major 4×4) per unknown.

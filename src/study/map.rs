@@ -1,8 +1,9 @@
 //! Stability-map points as the page computes them: a chunk of points, each reduced to its
 //! least damped mode (damping and degree of freedom), each trim started from the previous
-//! point's in the chunk. Neighbouring points of a map are close, so a warm-started Newton
-//! shooting needs fewer iterations; a warm-started point that fails is computed again from
-//! a cold start ([`warm_or_cold`]), so a warm start never turns a point into a failure.
+//! point's in the chunk (mostly along a row of the grid: the page's coarse-to-fine order
+//! steps along rows and jumps between them), so the trim needs fewer iterations; a
+//! warm-started point that fails is computed again from a cold start ([`warm_or_cold`]), so
+//! a warm start never turns a point into a failure.
 
 use super::sweep::warm_or_cold;
 use crate::api::{self, ApiError, FtmRequest};
@@ -17,6 +18,8 @@ pub struct Margin {
     pub damping: f64,
     /// Its degree of freedom ("flap", "lag" or "inflow").
     pub dof: &'static str,
+    /// The target the point's trim was solved to (1e-12: the tightest).
+    pub tolerance: f64,
 }
 
 /// Chunks larger than this are refused (a chunk is one worker task: it must stay short).
@@ -50,16 +53,26 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
     }
     let mut warm: Option<TrimStart> = None;
     let mut out = Vec::with_capacity(count);
+    let mut previous: Option<&[f64]> = None;
     for point in values.chunks(names.len()) {
+        // The trim Jacobian and ∂M/∂x_u carry to a point along the same row or column only:
+        // a chunk of the coarse-to-fine order also jumps between rows, and a Broyden start
+        // (and the bound's control part) from a distant point's derivatives is no start.
+        if previous.is_some_and(|p| p.iter().zip(point).filter(|(a, b)| a != b).count() > 1) {
+            if let Some(w) = warm.as_mut() {
+                w.derivatives = None;
+            }
+        }
+        previous = Some(point);
         let mut req = base.clone();
         for (name, v) in names.iter().zip(point) {
             req.params.insert(name.to_string(), *v);
         }
         let run = |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_margin_from(&api::FtmConfig { trim_figures, ..c }, w));
         match warm_or_cold(warm, run) {
-            Ok(((damping, dof), next)) => {
+            Ok(((damping, dof), tolerance, next)) => {
                 warm = Some(next);
-                out.push(Ok(Margin { damping, dof }));
+                out.push(Ok(Margin { damping, dof, tolerance }));
             }
             Err(e) => {
                 warm = None;

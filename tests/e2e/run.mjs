@@ -1883,6 +1883,9 @@ const tests = {
     };
     const rows = await rowsOf();
     const [vsTight, vsLoose] = [compare(rows, tight), compare(rows, loose)];
+    // Each point says what its trim was solved to (looser than the tightest, 1e-12).
+    const tols = rows.slice(1).map((r) => Number(r[rows[0].indexOf('trim_tolerance')]));
+    check(tols.length === 12 && tols.every((t) => t > 1e-12 && t <= 1e-5), `the points' trim tolerances: ${tols}`);
     // Three figures: within half a unit of the third of the tightest trim's damping; not the
     // tightest's numbers themselves (else the setting did nothing).
     check(rows.length === 13 && vsTight <= 0.5e-3 && vsTight > 1e-12, `3 figures: ${rows.length - 1} rows, ${vsTight} from the tightest`);
@@ -1999,6 +2002,11 @@ const tests = {
     check(rows.length === 7 && vsTight <= 0.5e-3 && vsTight > 1e-12, `coupled, 3 figures: ${rows.length - 1} rows, ${vsTight} from the tightest`);
     check(vsLoose <= 0.5e-3, `coupled, 3 figures: ${vsLoose} from the CLI's --trim-figures 3`);
     console.log(`      coupled, 3 figures: ${vsTight.toExponential(2)} from the tightest, ${vsLoose.toExponential(2)} from the CLI's`);
+    // Quasi-steady inflow has no trim bound: the map says its trims stayed the tightest.
+    await page.goto(`${url}${hash.replace('&mf=3', '&inflow=quasi-steady&mf=3')}`);
+    await page.waitForFunction(() => /^6 points in.*tightest/.test(document.getElementById('map-status').textContent), null, { timeout: 240_000 }).catch(() => {});
+    const qs = await page.locator('#map-status').textContent();
+    check(qs.includes('every trim at the tightest') && !qs.includes('each trim solved'), `quasi-steady map status: "${qs}"`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

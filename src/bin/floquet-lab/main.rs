@@ -334,8 +334,12 @@ fn print_table(r: &FtmReport) {
         "trim: θ0 {:.6}  θc {:.6}  θs {:.6}  λ {:.6}  C_T/σ {:.6}  β0 {:.6}  β1c {:.6}  β1s {:.6}",
         t.th0, t.thc, t.ths, t.lam, t.ct_sigma, t.beta0, t.beta1c, t.beta1s
     );
+    let (by, error) = match t.orbit_solver {
+        Some(floquet_lab::model::orbit::OrbitSolver::HarmonicBalance) => ("harmonic balance", "error estimate"),
+        _ => ("Newton shooting", "truncation error"),
+    };
     println!(
-        "      {} trim iterations (residual {:.1e}), orbit by Newton shooting ({} iterations), {} harmonics (truncation error {:.1e})",
+        "      {} trim iterations (residual {:.1e}), orbit by {by} ({} iterations), {} harmonics ({error} {:.1e})",
         t.iterations, t.residual, t.shooting_iterations, t.harmonics, t.truncation_error
     );
     if let Some(b) = &t.bound {

@@ -145,14 +145,25 @@ function statsTable(report, wall) {
   ], 'statistics', 'Statistics and time');
 }
 
+/** How the orbit was found, with the numbers that say how well (a report from before
+ * harmonic balance has no orbit_solver: shooting). */
+function orbitRows(t) {
+  if (t.orbit_solver === 'harmonic-balance') {
+    return [{ quantity: 'periodic orbit by', value: 'harmonic balance (docs/trim.md §6)' }, { quantity: 'harmonic-balance Newton iterations', value: t.shooting_iterations },
+      { quantity: 'orbit error estimate (series and defect)', value: t.truncation_error }];
+  }
+  return [{ quantity: 'periodic orbit by', value: t.orbit_solver === null ? 'none (no orbit)' : 'Newton shooting (DOP853)' }, { quantity: 'shooting residual', value: t.shooting_residual },
+    { quantity: 'Fourier truncation error', value: t.truncation_error }];
+}
+
 function trimTable(t) {
   return kv([
     { quantity: 'trim', value: t.mode }, { quantity: 'θ0 (rad)', value: t.th0 }, { quantity: 'θc (rad)', value: t.thc },
     { quantity: 'θs (rad)', value: t.ths }, { quantity: 'λ', value: t.lam }, { quantity: 'C_T/σ', value: t.ct_sigma },
     { quantity: 'C_H/σ', value: t.ch_sigma }, { quantity: 'β0', value: t.beta0 }, { quantity: 'β1c', value: t.beta1c },
     { quantity: 'β1s', value: t.beta1s }, { quantity: 'ζ0', value: t.zeta0 }, { quantity: 'trim iterations', value: t.iterations },
-    { quantity: 'trim residual', value: t.residual }, { quantity: 'shooting residual', value: t.shooting_residual },
-    { quantity: 'Fourier harmonics of y*(ψ)', value: t.harmonics }, { quantity: 'Fourier truncation error', value: t.truncation_error },
+    { quantity: 'trim residual', value: t.residual }, ...orbitRows(t),
+    { quantity: 'Fourier harmonics of y*(ψ)', value: t.harmonics },
     { quantity: 'orbit and trim solved to', value: t.tolerance },
     { quantity: 'exponent error from the trim ≤ (first order, docs/trim.md)', value: t.bound ? t.bound.bound : 'not bounded (quasi-steady inflow, coupled blades at fixed controls, no orbit, or a multiplier that is not simple)' },
   ], 'trim', 'Trim and periodic orbit');
@@ -198,14 +209,15 @@ function reportParts(report, wall, calibration) {
       plane: () => multiplierPlane(report),
       stats: () => statsTable(report, wall),
     },
+    // In page order: the idle builds go down the page.
     idle: {
-      raw: () => el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
-        el('pre', { id: 'raw-json', tabindex: '0', 'aria-label': 'The report as JSON', text: JSON.stringify(plainReport(report), null, 2) })),
       shapes: () => modeShapes(report) ?? el('div', { hidden: true }),
       exponents: () => exponentsTable(report),
       checks: () => checksTable(report),
       trim: () => trimTable(report.trim),
       ftm: () => ftmTable(report),
+      raw: () => el('details', {}, el('summary', { text: 'The report as JSON (the same as floquet-lab ftm --json)' }),
+        el('pre', { id: 'raw-json', tabindex: '0', 'aria-label': 'The report as JSON', text: JSON.stringify(plainReport(report), null, 2) })),
     },
   };
 }

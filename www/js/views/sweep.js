@@ -283,24 +283,27 @@ function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null, unc
   const failed = results.filter((r) => !r.ok).length;
   const rows = [];
   const finite = (v) => (Number.isFinite(v) ? v : null);
+  const figures = mapFigures(s) !== null;
   ys.forEach((y, j) => xs.forEach((x, i) => {
     const [r, ru] = [results[j * xs.length + i], uncoupled?.results[j * xs.length + i]];
     rows.push({ [s.mx]: x, [s.my]: y, max_damping: finite(z[j][i]), dof: dof[j][i],
       ...(uncoupled ? { uncoupled_max_damping: finite(uncoupled.z[j][i]) } : {}),
+      ...(figures ? { trim_tolerance: r.ok ? r.value.tolerance : null } : {}),
       error: [r.ok ? '' : r.error, ru && !ru.ok ? `uncoupled: ${ru.error}` : ''].filter(Boolean).join('; ') });
   }));
   const uncoupledText = uncoupled ? `; the dashed line is the boundary of the uncoupled rotor (inflow none), ${uncoupled.z.flat().filter((d) => d > 0).length} of its points unstable${uncoupled.z.flat().some((d) => d > 0) && uncoupled.z.flat().some((d) => d <= 0) ? '' : ' (no boundary inside the map)'}` : '';
   // The map's numbers are the points table below it.
   describeFigure(figure, `Stability map of ${xs.length} × ${ys.length} points over ${spec.xLabel} (${fmt(xs[0])} to ${fmt(xs[xs.length - 1])}) and ${spec.yLabel} ` +
-    `(${fmt(ys[0])} to ${fmt(ys[ys.length - 1])}), each cell coloured by max Re η, blue stable, red unstable (${unstableCount} unstable)${uncoupled ? '; the dashed orange line is the boundary of the uncoupled rotor (inflow none) over the same grid' : ''}; the points are listed in the table below.`, { tableId: 'map-table' });
+    `(${fmt(ys[0])} to ${fmt(ys[ys.length - 1])}), each cell coloured by max Re η, blue stable, red unstable (${unstableCount} unstable)${uncoupled ? '; the dashed orange line is the boundary of the uncoupled rotor (inflow none) over the same grid' : ''}${trimWords(s, results)}; the points are listed in the table below.`, { tableId: 'map-table' });
   out.replaceChildren(
-    el('p', { class: 'boundary', id: 'map-summary', text: `${unstableCount} of ${results.length} points unstable; the black line is the boundary max Re η = 0 (linear between grid points)${failed ? `; ${failed} failed (grey)` : ''}${uncoupledText}${trimWords(s)}.` }),
+    el('p', { class: 'boundary', id: 'map-summary', text: `${unstableCount} of ${results.length} points unstable; the black line is the boundary max Re η = 0 (linear between grid points)${failed ? `; ${failed} failed (grey)` : ''}${uncoupledText}${trimWords(s, results)}.` }),
     figure,
     // Up to 40 401 rows: collapsed until asked for, the first 500 on screen (the exports have all).
     el('details', { class: 'map-points' }, el('summary', { text: `The ${rows.length} points as a table` }),
       dataTable({ name: `map-${s.mx}-${s.my}`, caption: 'Stability map points', id: 'map-table', shown: 500,
         columns: [{ key: s.mx, label: label(s.mx) }, { key: s.my, label: label(s.my) }, { key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ', cls: unstable }, { key: 'dof', label: 'least damped' },
-          ...(uncoupled ? [{ key: 'uncoupled_max_damping', label: `max Re η, ${UNCOUPLED}`, unit: 'per rad of ψ', cls: unstable }] : []), { key: 'error' }], rows })),
+          ...(uncoupled ? [{ key: 'uncoupled_max_damping', label: `max Re η, ${UNCOUPLED}`, unit: 'per rad of ψ', cls: unstable }] : []),
+          ...(figures ? [{ key: 'trim_tolerance', label: 'trim solved to' }] : []), { key: 'error' }], rows })),
   );
 }
 
@@ -317,8 +320,15 @@ export function coarseToFine(nx, ny) {
 /** The figures a map's trims are solved for (`mf`), null for the tightest trim. */
 const mapFigures = (s) => (s.mf === 'tight' ? null : Number(s.mf));
 
-/** How a map's trims were solved, for its status and description. */
-const trimWords = (s) => (mapFigures(s) === null ? '' : `, each trim solved to what ${s.mf} figure${s.mf === '1' ? '' : 's'} of the damping need${s.mf === '1' ? 's' : ''} (docs/trim.md)`);
+/** How a map's trims were solved (`results`: its points), for its status and description:
+ * a rotor the trim's bound does not cover keeps the tightest trim whatever `mf` asks. */
+function trimWords(s, results) {
+  if (mapFigures(s) === null) return '';
+  const loosened = results.filter((r) => r.ok && r.value.tolerance > 1e-12).length;
+  const need = `what ${s.mf} figure${s.mf === '1' ? '' : 's'} of the damping need${s.mf === '1' ? 's' : ''}`;
+  if (loosened === 0) return `; every trim at the tightest: this rotor's trim has no bound to solve it to ${need} by (docs/trim.md)`;
+  return `, each trim solved to ${need} (docs/trim.md)${loosened < results.length ? `, ${results.length - loosened} of them at the tightest` : ''}`;
+}
 
 /** Points a map task computes: short enough to cancel at once and to give a first picture soon. */
 const MAP_CHUNK = 24;
@@ -344,7 +354,7 @@ function pointOf(task, i) {
   if (!task) return undefined;
   if (!task.ok) return task;
   const v = task.value;
-  return v.error[i] === null ? { ok: true, value: { damping: v.damping[i], dof: v.dof[i] } } : { ok: false, error: v.error[i] };
+  return v.error[i] === null ? { ok: true, value: { damping: v.damping[i], dof: v.dof[i], tolerance: v.tolerance?.[i] ?? 1e-12 } } : { ok: false, error: v.error[i] };
 }
 
 /** Max Re η on the grid from the points computed so far (`have[k]`, `damp[k]`, NaN where a
@@ -439,7 +449,7 @@ async function runMap(ctx, view) {
     uncoupled.z = grid(uncoupled.results, (v) => (v ? v.damping : NaN));
   }
   withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, dof, results, label: view.label, uncoupled }));
-  st2.textContent = `${order.length} points in ${fmt(job.elapsed + (uncoupled?.elapsed ?? 0), 3)} s on ${pool.size} workers${uncoupled ? `, and as many of the uncoupled rotor` : ''}${trimWords(s)}.`;
+  st2.textContent = `${order.length} points in ${fmt(job.elapsed + (uncoupled?.elapsed ?? 0), 3)} s on ${pool.size} workers${uncoupled ? `, and as many of the uncoupled rotor` : ''}${trimWords(s, results)}.`;
   return true;
 }
 
