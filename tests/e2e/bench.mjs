@@ -501,7 +501,13 @@ function render(native, wasm, { load0, load1 }) {
       L.push(`| ${m.preset} | ${m.method} ${m.scheme}, ${setting(m.setting)} | ${m.figures === null ? 'tightest' : `${m.figures} figures`} | ${m.first_ms === null ? '—' : `${(m.first_ms / 1e3).toFixed(2)} s`} | ${(m.total_ms / 1e3).toFixed(2)} s | ${(1e7 / m.total_ms).toFixed(0)} | ${m.longest_task_ms > 0 ? `${m.longest_task_ms.toFixed(0)} ms` : 'none over 50 ms'} | ${m.first_ms !== null && m.first_ms <= 500 ? 'yes' : 'no'} / ${m.total_ms <= 4000 ? 'yes' : 'no'} |`);
     }
     if (native.point && wasm.point && wasm.map) {
-      L.push('', `What bounds the 5-blade map: 10 000 points × one sweep point (${us(wasm.point.total_seconds)} in wasm, cold trim) / 2 workers = ${(1e4 * wasm.point.total_seconds / 2).toFixed(1)} s; warm-started trims take fewer shooting iterations.`);
+      L.push('', `What bounds the 5-blade map at the tightest trim: 10 000 points × one sweep point (${us(wasm.point.total_seconds)} in wasm, cold trim) / 2 workers = ${(1e4 * wasm.point.total_seconds / 2).toFixed(1)} s; warm-started trims take fewer shooting iterations.`);
+    }
+    const ct = wasm.coupled?.trimmed_point;
+    const cm = wasm.map_coupled_figures;
+    if (ct && cm) {
+      const per = (1e4 * ct.point_seconds) / 2;
+      L.push('', `What bounds the coupled map at 3 figures: 10 000 points × the coupled sweep point at 3 figures (${us(ct.point_seconds)} in wasm, warm-started, of which the trim's bound ${us(ct.bound_seconds)}: its operation counts are in "The coupled rotor and the cyclic scheme" below) / 2 workers = ${per.toFixed(1)} s of the ${(cm.total_ms / 1e3).toFixed(1)} s measured; the rest is not broken down here (a map's chunks also start cold and jump between rows). Its first picture is the first chunk of 24 points: ${cm.first_ms === null ? '—' : `${(cm.first_ms / 1e3).toFixed(2)} s`}.`);
     }
     L.push('');
   }

@@ -371,8 +371,8 @@ function coarseDamping(nx, ny, have, damp) {
 }
 
 /**
- * While `job` (the map tasks of `chunks`) runs, draw(z) its picture so far at most every
- * 400 ms (one image and a contour each, never one element per cell); returns stop().
+ * While `job` (the map tasks of `chunks`) runs, draw(z) its picture so far: first when the
+ * first task is in, then at most every 400 ms (one image and a contour each, never one element per cell); returns stop().
  */
 function partialPictures(job, chunks, nx, ny, draw) {
   // The points answered so far, gathered from each task once.
@@ -391,7 +391,9 @@ function partialPictures(job, chunks, nx, ny, draw) {
     });
     draw(coarseDamping(nx, ny, have, damp));
   };
-  job.onProgress(() => { if (!pending) pending = setTimeout(picture, 400); });
+  // The first picture as soon as the first points are in, the next at most every 400 ms.
+  let drawn = false;
+  job.onProgress(() => { if (!pending) { pending = setTimeout(picture, drawn ? 400 : 0); drawn = true; } });
   return () => clearTimeout(pending);
 }
 
