@@ -15,9 +15,7 @@ fn alone(mu: f64, th0: f64) -> (f64, &'static str) {
     let mut req = request();
     req.params.insert("mu".into(), mu);
     req.params.insert("th0".into(), th0);
-    let r = api::run_ftm(&FtmConfig::from_request(&req).unwrap()).unwrap();
-    let m = r.modes.iter().fold(&r.modes[0], |a, m| if m.damping > a.damping { m } else { a });
-    (m.damping, m.dof)
+    least_of(&api::run_ftm(&FtmConfig::from_request(&req).unwrap()).unwrap())
 }
 
 #[test]

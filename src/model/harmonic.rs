@@ -231,6 +231,7 @@ fn newton(blade: &Blade, g: &Grid, q: &mut [f64], target: f64, deadline: Option<
     let mut r = DVector::<f64>::zeros(n);
     let mut last_res = f64::INFINITY;
     let mut step = vec![0.0; n];
+    let mut delta = DVector::<f64>::zeros(n);
     let mut evals = 0;
     for it in 0..MAX_ITER {
         if deadline.is_some_and(|d| crate::clock::now_seconds() > d) {
@@ -272,8 +273,10 @@ fn newton(blade: &Blade, g: &Grid, q: &mut [f64], target: f64, deadline: Option<
             continue;
         }
         last_res = res;
+        // The factors are returned with the orbit (its error estimate): jac is rebuilt next.
         let lu = jac.clone().lu();
-        let mut delta = -r.clone();
+        delta.copy_from(&r);
+        delta.neg_mut();
         if !lu.solve_mut(&mut delta) {
             return Err(OrbitError::Singular);
         }
