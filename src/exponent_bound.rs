@@ -267,46 +267,25 @@ fn flat_diff(a: &Pieces, b: &Pieces, h: f64) -> Flat {
     })
 }
 
-/// Σ_e d_e G_e for the complex G (re, im): ℓᵀ δA r of a piece change (four partial sums
-/// a part, so that the loop vectorises).
-#[inline]
-fn flat_dot(d: &Flat, g_re: &Flat, g_im: &Flat) -> Complex<f64> {
-    let (mut re, mut im) = ([0.0; 4], [0.0; 4]);
-    for ((dc, rc), ic) in d.chunks_exact(4).zip(g_re.chunks_exact(4)).zip(g_im.chunks_exact(4)) {
-        for l in 0..4 {
-            re[l] += dc[l] * rc[l];
-            im[l] += dc[l] * ic[l];
-        }
-    }
-    let (mut sr, mut si) = (re[0] + re[1] + re[2] + re[3], im[0] + im[1] + im[2] + im[3]);
-    for e in 32..35 {
-        sr += d[e] * g_re[e];
-        si += d[e] * g_im[e];
-    }
-    Complex::new(sr, si)
-}
-
-/// The dense coupled A (dynamic inflow, N = 4n + 3) at rotor azimuth ψ from each blade's
-/// pieces at its own azimuth (docs/inflow.md §5).
-fn coupled_a(per_blade: &[&Pieces], k_mat: &[[f64; 3]; 3], m: &[f64; 3], sn: f64) -> DMatrix<f64> {
-    let n = per_blade.len();
-    let nb = 4 * n;
-    let mut a = DMatrix::zeros(nb + 3, nb + 3);
+/// The coupled A (dynamic inflow, N = 4n + 3) at one rotor azimuth from each blade's
+/// pieces at its own azimuth (docs/inflow.md §5), entry by entry in a fixed order (its
+/// sparsity does not change with ψ): every blade's two kinematic entries and its two
+/// dense rows over its own states and the inflow's, the inflow rows over the blade states,
+/// then the inflow's own 3×3 block.
+fn coupled_entries(per_blade: &[&Pieces], k_mat: &[[f64; 3]; 3], m: &[f64; 3], sn: f64, mut put: impl FnMut(usize, usize, f64)) {
+    let nb = 4 * per_blade.len();
     let mut dbar = [[0.0; 3]; 3];
     for (k, (jb, jt)) in per_blade.iter().enumerate() {
-        a[(4 * k, 4 * k + 2)] = 1.0;
-        a[(4 * k + 1, 4 * k + 3)] = 1.0;
+        put(4 * k, 4 * k + 2, 1.0);
+        put(4 * k + 1, 4 * k + 3, 1.0);
         for r in 0..2 {
-            for c in 0..4 {
-                a[(4 * k + 2 + r, 4 * k + c)] = jb[r][c];
-            }
-            for j in 0..3 {
-                a[(4 * k + 2 + r, nb + j)] = jb[r][4 + j];
+            for c in 0..7 {
+                put(4 * k + 2 + r, if c < 4 { 4 * k + c } else { nb + c - 4 }, jb[r][c]);
             }
         }
         for i in 0..3 {
             for c in 0..4 {
-                a[(nb + i, 4 * k + c)] = sn * jt[i][c] / m[i];
+                put(nb + i, 4 * k + c, sn * jt[i][c] / m[i]);
             }
             for j in 0..3 {
                 dbar[i][j] += sn * jt[i][4 + j];
@@ -315,10 +294,61 @@ fn coupled_a(per_blade: &[&Pieces], k_mat: &[[f64; 3]; 3], m: &[f64; 3], sn: f64
     }
     for i in 0..3 {
         for j in 0..3 {
-            a[(nb + i, nb + j)] = (dbar[i][j] - k_mat[i][j]) / m[i];
+            put(nb + i, nb + j, (dbar[i][j] - k_mat[i][j]) / m[i]);
         }
     }
-    a
+}
+
+/// A sparse A(ψ) at the half steps of one revolution: its (row, column) pattern and the
+/// values, `pattern.len()` a half step.
+struct HalfSteps {
+    pattern: Vec<(usize, usize)>,
+    values: Vec<f64>,
+}
+
+impl HalfSteps {
+    fn at(&self, i: usize) -> &[f64] {
+        let e = self.pattern.len();
+        &self.values[i * e..(i + 1) * e]
+    }
+
+    /// y = A x (or Aᵀ x) for the row-major `dim` × `w` blocks x, y.
+    fn product(&self, a: &[f64], transpose: bool, x: &[f64], y: &mut [f64], w: usize) {
+        y.fill(0.0);
+        for (&(r, c), &v) in self.pattern.iter().zip(a) {
+            let (to, from) = if transpose { (c, r) } else { (r, c) };
+            let (yr, xr) = (&mut y[to * w..(to + 1) * w], &x[from * w..(from + 1) * w]);
+            for (yi, xi) in yr.iter_mut().zip(xr) {
+                *yi += v * xi;
+            }
+        }
+    }
+
+    /// One RK4 step of x′ = A x over h with A = a0, am, a1 at its start, middle and end, in
+    /// place; `k` holds five scratch blocks of x's size. With `transpose`, x ← Pᵀ x for that
+    /// step's propagator P, which is the same RK4 step with Aᵀ and the ends swapped (a1ᵀ
+    /// first): the products of P's expansion in h, transposed, come in reverse order.
+    #[allow(clippy::too_many_arguments)]
+    fn rk4_step(&self, a0: &[f64], am: &[f64], a1: &[f64], transpose: bool, h: f64, x: &mut [f64], w: usize, k: &mut [Vec<f64>; 5]) {
+        let (first, last) = if transpose { (a1, a0) } else { (a0, a1) };
+        let [k1, k2, k3, k4, t] = k;
+        self.product(first, transpose, x, k1, w);
+        t.iter_mut().zip(x.iter()).zip(k1.iter()).for_each(|((t, x), k)| *t = x + 0.5 * h * k);
+        self.product(am, transpose, t, k2, w);
+        t.iter_mut().zip(x.iter()).zip(k2.iter()).for_each(|((t, x), k)| *t = x + 0.5 * h * k);
+        self.product(am, transpose, t, k3, w);
+        t.iter_mut().zip(x.iter()).zip(k3.iter()).for_each(|((t, x), k)| *t = x + h * k);
+        self.product(last, transpose, t, k4, w);
+        for i in 0..x.len() {
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+}
+
+/// |z| without `hypot`'s care for overflow (these are O(1) products of eigenvectors).
+#[inline]
+fn abs(z: Complex<f64>) -> f64 {
+    (z.re * z.re + z.im * z.im).sqrt()
 }
 
 /// RK4 over one revolution of S = `steps` steps for x′ = A x + g, A and g given at the
@@ -367,31 +397,45 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     // The orbit and blade 0's pieces at the half steps (blade k at ψ reads index + k·2S/n).
     let ys: Vec<[f64; 4]> = (0..2 * steps).map(|i| tr.orbit.eval(i as f64 * 0.5 * h)).collect();
     let half: Vec<Pieces> = (0..2 * steps).map(|i| blade.coupled_jacobian(i as f64 * 0.5 * h, &ys[i])).collect();
-    let shift = 2 * steps / n;
-    let a_at = |i: usize| {
+    // The blades are identical and evenly spaced, so A(ψ + 2π/n) = Π A(ψ) Π⁻¹ with Π the
+    // blade shift ((Π x)_k = x_{k+1}, the inflow states unchanged): the revolution is n
+    // copies of its first passage (P = S/n steps). Φ(2π) = Rⁿ with R = Π⁻¹ Φ(2π/n), and over
+    // passage p the integrands below repeat those of the first passage with the blades
+    // renamed (r picks up μ^p and ℓ μ^−p, R v = μ v): the sums over the revolution are n
+    // times the sums over the first passage, blades and all.
+    let pass = steps / n;
+    let shift = 2 * pass;
+    let mut a_half = HalfSteps { pattern: Vec::new(), values: Vec::new() };
+    for i in 0..=2 * pass {
         let per: Vec<&Pieces> = (0..n).map(|k| &half[(i + k * shift) % (2 * steps)]).collect();
-        coupled_a(&per, &model.k, &model.m, sn)
-    };
-    let a_half: Vec<DMatrix<f64>> = (0..2 * steps).map(a_at).collect();
-    // Each step's RK4 propagator P_j (Φ_{j+1} = P_j Φ_j), kept for the left vectors.
-    let eye = DMatrix::<f64>::identity(dim, dim);
-    let props: Vec<DMatrix<f64>> = (0..steps)
-        .map(|j| {
-            let (a0, am, a1) = (&a_half[2 * j], &a_half[2 * j + 1], &a_half[(2 * j + 2) % (2 * steps)]);
-            let k1 = a0.clone();
-            let k2 = am * (&eye + &k1 * (0.5 * h));
-            let k3 = am * (&eye + &k2 * (0.5 * h));
-            let k4 = a1 * (&eye + &k3 * h);
-            &eye + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
-        })
-        .collect();
-    let mut phi = Vec::with_capacity(steps + 1);
-    phi.push(eye.clone());
-    for pj in &props {
-        let next = pj * phi.last().expect("Φ_0 is there");
-        phi.push(next);
+        let first = i == 0;
+        coupled_entries(&per, &model.k, &model.m, sn, |r, c, v| {
+            if first {
+                a_half.pattern.push((r, c));
+            }
+            a_half.values.push(v);
+        });
     }
-    let mono = &phi[steps];
+    let a_of = |i: usize| a_half.at(i);
+    // Φ at the first passage's step points (row-major, Φ_0 = I), by RK4 with the sparse A.
+    let mut scratch: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; dim * dim]);
+    let mut phi = vec![0.0; (pass + 1) * dim * dim];
+    for a in 0..dim {
+        phi[a * dim + a] = 1.0;
+    }
+    for j in 0..pass {
+        let (done, next) = phi.split_at_mut((j + 1) * dim * dim);
+        let x = &mut next[..dim * dim];
+        x.copy_from_slice(&done[j * dim * dim..]);
+        a_half.rk4_step(a_of(2 * j), a_of(2 * j + 1), a_of(2 * j + 2), false, h, x, dim, &mut scratch);
+    }
+    let t_pass = DMatrix::from_row_slice(dim, dim, &phi[pass * dim * dim..]);
+    // R = Π⁻¹ Φ(2π/n): blade block k of Φ(2π/n) is block k + 1 of R.
+    let r_pass = DMatrix::from_fn(dim, dim, |i, j| if i < nb { t_pass[((i + nb - 4) % nb, j)] } else { t_pass[(i, j)] });
+    let mut mono = r_pass.clone();
+    for _ in 1..n {
+        mono = &r_pass * &mono;
+    }
     let flat: Vec<f64> = (0..dim * dim).map(|i| mono[(i / dim, i % dim)]).collect();
     let mults = stability::multipliers(&flat, dim).ok()?;
     // The blade's own 4×4 A_b (its block, uncoupled) and Φ_b at the step points, for the
@@ -492,7 +536,7 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     for (i, l) in mults.iter().enumerate() {
         let v = match partner[i] {
             Some(r) => right[r].map(|z| z.conj()),
-            None => stability::eigenvector(mono, l.c())?,
+            None => stability::eigenvector(&mono, l.c())?,
         };
         right.push(v);
     }
@@ -509,65 +553,106 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
             (v_re[(r, c)], v_im[(r, c)], w_re[(r, c)], w_im[(r, c)]) = (v[r].re, v[r].im, wl[r].re, wl[r].im);
         }
     }
-    // ℓ(ψ_j)ᵀ = wᵀ Φ_j⁻¹ = (wᵀ/λ) P_{S−1} ⋯ P_j, backwards from ℓ(2π) = w/λ (so that
-    // ℓ_jᵀ r_j = wᵀ v at every step point, as in exact arithmetic).
-    let mut l_at: Vec<(DMatrix<f64>, DMatrix<f64>)> = vec![(DMatrix::zeros(0, 0), DMatrix::zeros(0, 0)); steps + 1];
-    {
-        let (mut lr, mut li) = (DMatrix::zeros(dim, m), DMatrix::zeros(dim, m));
-        for (c, &i) in reps.iter().enumerate() {
-            let inv = Complex::new(1.0, 0.0) / mults[i].c();
-            for a in 0..dim {
-                let z = Complex::new(w_re[(a, c)], w_im[(a, c)]) * inv;
-                (lr[(a, c)], li[(a, c)]) = (z.re, z.im);
+    // The right vectors r_j = Φ_j v and the left ones ℓ(ψ_j)ᵀ = wᵀ Φ_j⁻¹ = (wᵀ/λ) P_{S−1} ⋯ P_j,
+    // backwards from ℓ(2π) = w/λ through the step propagators' transposes (so that ℓ_jᵀ r_j
+    // = wᵀ v at every step point, as in exact arithmetic), as dim × 2m blocks: the real
+    // parts of the m vectors, then their imaginary parts (P is real).
+    let cols = 2 * m;
+    let mut right_at = vec![0.0; pass * dim * cols];
+    for j in 0..pass {
+        let (p, out) = (&phi[j * dim * dim..(j + 1) * dim * dim], &mut right_at[j * dim * cols..(j + 1) * dim * cols]);
+        for a in 0..dim {
+            let row = &mut out[a * cols..(a + 1) * cols];
+            for b in 0..dim {
+                let pab = p[a * dim + b];
+                for c in 0..m {
+                    row[c] += pab * v_re[(b, c)];
+                    row[m + c] += pab * v_im[(b, c)];
+                }
             }
         }
-        l_at[steps] = (lr, li);
-        for j in (0..steps).rev() {
-            let pt = props[j].transpose();
-            let next = (&pt * &l_at[j + 1].0, &pt * &l_at[j + 1].1);
-            l_at[j] = next;
+    }
+    // ℓ at the passage's end: Φ(2π/n)⁻ᵀ w.
+    let t_inv = t_pass.try_inverse()?;
+    let mut left_at = vec![0.0; (pass + 1) * dim * cols];
+    {
+        let end = &mut left_at[pass * dim * cols..];
+        for a in 0..dim {
+            for b in 0..dim {
+                let tba = t_inv[(b, a)];
+                for c in 0..m {
+                    end[a * cols + c] += tba * w_re[(b, c)];
+                    end[a * cols + m + c] += tba * w_im[(b, c)];
+                }
+            }
         }
+    }
+    let mut scratch: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; dim * cols]);
+    for j in (0..pass).rev() {
+        let (before, after) = left_at.split_at_mut((j + 1) * dim * cols);
+        let x = &mut before[j * dim * cols..];
+        x.copy_from_slice(&after[..dim * cols]);
+        a_half.rk4_step(a_of(2 * j), a_of(2 * j + 1), a_of(2 * j + 2), true, h, x, cols, &mut scratch);
     }
     let zero = Complex::new(0.0, 0.0);
     let (mut s_orbit, mut s_series, mut s_border) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
     let mut s_ct = vec![zero; m];
     let mut s_control = vec![vec![zero; dpieces.len()]; m];
     let (mut r, mut ell) = (vec![zero; dim], vec![zero; dim]);
-    let (mut g_re, mut g_im) = ([0.0; 35], [0.0; 35]);
     let k_product = |dkm: &[[f64; 3]; 3], ell: &[Complex<f64>], r: &[Complex<f64>]| -> Complex<f64> {
         (0..3).fold(zero, |a, i| a - ell[nb + i] * (0..3).fold(zero, |b, j| b + r[nb + j] * dkm[i][j]) / model.m[i])
     };
-    for j in 0..steps {
-        let (rr, ri) = (&phi[j] * &v_re, &phi[j] * &v_im);
-        let (lr, li) = (&l_at[j].0, &l_at[j].1);
-        for c in 0..m {
-            for a in 0..dim {
-                r[a] = Complex::new(rr[(a, c)], ri[(a, c)]);
-                ell[a] = Complex::new(lr[(a, c)], li[(a, c)]);
-            }
-            let r_nu: f64 = r[nb..].iter().map(|z| z.norm()).sum();
-            let ell_nu: f64 = (0..3).map(|i| ell[nb + i].norm() * w[i]).sum();
-            for k in 0..n {
-                let idx = (j + k * steps / n) % steps;
-                let r_k: f64 = r[4 * k..4 * k + 4].iter().map(|z| z.norm()).sum();
-                let ell_k = ell[4 * k + 2].norm() + ell[4 * k + 3].norm();
-                s_series[c] += ell_k * r_k;
-                s_border[c] += ell_k * r_nu + ell_nu * (r_k + r_nu);
-                // G = ℓ_rows ⊗ r_cols over blade k's block of δA (the inflow rows scaled by w).
+    // Per step point and blade k: U_d = d · r over blade k's block of δA (d: the four ∂/∂y_c,
+    // then each control's total derivative; the 2m columns of r: real parts, then imaginary
+    // ones), then ℓᵀ δA r = Σ_rows ℓ_row U_d,row (the inflow rows scaled by w).
+    let nd = 4 + dpieces.len();
+    let mut u_buf = vec![0.0; nd * 5 * cols];
+    for j in 0..pass {
+        let (rj, lj) = (&right_at[j * dim * cols..(j + 1) * dim * cols], &left_at[j * dim * cols..(j + 1) * dim * cols]);
+        for k in 0..n {
+            let idx = (j + k * pass) % steps;
+            u_buf.fill(0.0);
+            for di in 0..nd {
+                let d: &Flat = if di < 4 { &dy[idx][di] } else { &dpieces[di - 4][idx] };
                 for row in 0..5 {
-                    let lrow = if row < 2 { ell[4 * k + 2 + row] } else { ell[nb + row - 2] * w[row - 2] };
+                    let u = &mut u_buf[(di * 5 + row) * cols..(di * 5 + row + 1) * cols];
                     for col in 0..7 {
-                        let rc = if col < 4 { r[4 * k + col] } else { r[nb + col - 4] };
-                        let g = lrow * rc;
-                        (g_re[7 * row + col], g_im[7 * row + col]) = (g.re, g.im);
+                        let a = if col < 4 { 4 * k + col } else { nb + col - 4 };
+                        let dv = d[7 * row + col];
+                        for (ui, ri) in u.iter_mut().zip(&rj[a * cols..(a + 1) * cols]) {
+                            *ui += dv * ri;
+                        }
                     }
                 }
-                for d in &dy[idx] {
-                    s_orbit[c] += flat_dot(d, &g_re, &g_im).norm();
+            }
+            for di in 0..nd {
+                for c in 0..m {
+                    let mut z = zero;
+                    for row in 0..5 {
+                        let (a, s) = if row < 2 { (4 * k + 2 + row, 1.0) } else { (nb + row - 2, w[row - 2]) };
+                        let u = &u_buf[(di * 5 + row) * cols..(di * 5 + row + 1) * cols];
+                        z += Complex::new(lj[a * cols + c] * s, lj[a * cols + m + c] * s) * Complex::new(u[c], u[m + c]);
+                    }
+                    if di < 4 {
+                        s_orbit[c] += abs(z);
+                    } else {
+                        s_control[c][di - 4] += z;
+                    }
                 }
-                for (u, d) in dpieces.iter().enumerate() {
-                    s_control[c][u] += flat_dot(&d[idx], &g_re, &g_im);
-                }
+            }
+        }
+        for c in 0..m {
+            for a in 0..dim {
+                r[a] = Complex::new(rj[a * cols + c], rj[a * cols + m + c]);
+                ell[a] = Complex::new(lj[a * cols + c], lj[a * cols + m + c]);
+            }
+            let r_nu: f64 = r[nb..].iter().map(|&z| abs(z)).sum();
+            let ell_nu: f64 = (0..3).map(|i| abs(ell[nb + i]) * w[i]).sum();
+            for k in 0..n {
+                let r_k: f64 = r[4 * k..4 * k + 4].iter().map(|&z| abs(z)).sum();
+                let ell_k = abs(ell[4 * k + 2]) + abs(ell[4 * k + 3]);
+                s_series[c] += ell_k * r_k;
+                s_border[c] += ell_k * r_nu + ell_nu * (r_k + r_nu);
             }
             for (u, dkm) in dk.iter().enumerate() {
                 s_control[c][u] += k_product(dkm, &ell, &r);
@@ -579,8 +664,9 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     let (mut so, mut ss, mut sc, mut sb, mut st) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for (i, l) in mults.iter().enumerate() {
         let c = reps.iter().position(|&r| r == partner[i].unwrap_or(i))?;
-        // Trapezoid over the period: Σ (2π/S) f / 2π = Σ f / S.
-        let q = 1.0 / (steps as f64 * wv[c]);
+        // Trapezoid over the period: Σ (2π/S) f / 2π = Σ f / S, the sums n times the
+        // first passage's.
+        let q = n as f64 / (steps as f64 * wv[c]);
         let controls: Vec<f64> = s_control[c].iter().map(|z| q * z.norm()).collect();
         let b = q * (s_orbit[c] * e_orbit + s_series[c] * series_error + s_border[c] * border_error + s_ct[c].norm() * ct_error)
             + controls.iter().sum::<f64>() * control_error;
