@@ -753,15 +753,18 @@ pub fn trimmed_point(spec: &SweepSpec) -> Result<TrimmedPoint, ApiError> {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct OrbitSolverRow {
     /// "shooting" (Newton shooting with DOP853 and the variational equations, then the
-    /// Fourier fit) or "harmonic-balance" (src/model/harmonic.rs).
+    /// Fourier fit), "shooting-chord" (warm only: the orbit and its loads alone, each step
+    /// with the previous sweep point's monodromy, [`crate::model::orbit::shoot_chord`], then
+    /// the Fourier fit) or "harmonic-balance" (src/model/harmonic.rs).
     pub solver: String,
     /// "cold" (from rest) or "warm" (from the two previous sweep points, extrapolated).
     pub start: String,
     pub seconds: f64,
     /// Newton iterations (shooting: revolutions of the variational system).
     pub iterations: usize,
-    /// Shooting: accepted DOP853 steps of the 27-state variational system; harmonic
-    /// balance: blade equations on dual numbers (with the Jacobian), then on f64.
+    /// Shooting: accepted DOP853 steps of the 27-state variational system (the chord: of
+    /// the 11 states of the orbit and its loads); harmonic balance: blade equations on dual
+    /// numbers (with the Jacobian), then on f64.
     pub steps: u64,
     pub jacobian_evaluations: usize,
     pub evaluations: usize,
@@ -829,6 +832,28 @@ pub fn orbit_solvers(spec: &SweepSpec) -> Result<OrbitSolvers, ApiError> {
             samples: fo.samples,
             deviation: deviation(&fo),
         });
+        if let Some(m0) = so.map(|_| &a.shooting.monodromy) {
+            // Shooting without the variational equations: the previous point's monodromy.
+            let chord = || -> Result<(orbit::Chord, FourierOrbit), ApiError> {
+                let (c, _) = orbit::shoot_chord(&blade, y0, m0, &acc, None).map_err(fail)?;
+                let fo = FourierOrbit::fit_to(&blade, &c.y0, &acc, None).map_err(fail)?;
+                Ok((c, fo))
+            };
+            let seconds = time_repeated(|| chord().map(|r| drop(black_box(r))))?.median_seconds;
+            let (c, fo) = chord()?;
+            rows.push(OrbitSolverRow {
+                solver: "shooting-chord".into(),
+                start: start.into(),
+                seconds,
+                iterations: c.iterations,
+                steps: c.steps,
+                jacobian_evaluations: 0,
+                evaluations: 0,
+                harmonics: fo.harmonics,
+                samples: fo.samples,
+                deviation: deviation(&fo),
+            });
+        }
         let hb = || harmonic::solve(&blade, so, &acc, None).map_err(fail);
         let seconds = time_repeated(|| hb().map(|r| drop(black_box(r))))?.median_seconds;
         let h = hb()?;

@@ -558,3 +558,33 @@ fn the_report_names_the_orbit_solver() {
     assert_eq!(tr.orbit_solver(), Some(OrbitSolver::HarmonicBalance));
     assert_eq!(solver("classic-flap", None, Some(3)).0, None);
 }
+
+/// Shooting without the variational equations (the chord method, measured in the bench's
+/// "Orbit solvers"): from the neighbouring point's monodromy it reaches the tight orbit's
+/// y*(0) to the target, in more revolutions than Newton's 2; a chord matrix that does not
+/// contract (3·I: each step moves y(0) the wrong way) is an error, not an orbit.
+#[test]
+fn chord_shooting_converges_from_a_neighbour_and_refuses_a_bad_chord() {
+    use floquet_lab::model::orbit::shoot_chord;
+    for mu in [0.1, 0.3, 0.45] {
+        let (p, tr) = tight_trim_at(mu);
+        let (_, neighbour) = tight_trim_at(mu - 0.01);
+        let blade = Blade::new(p, Variant::Exact);
+        for tau in [1e-6, 1e-9] {
+            let acc = Accuracy::at(tau);
+            let (c, loads) = shoot_chord(&blade, neighbour.shooting.y0, &neighbour.shooting.monodromy, &acc, None).unwrap();
+            let d = c.y0.iter().zip(&tr.shooting.y0).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            println!("μ {mu}, τ {tau:e}: {} revolutions, {} steps, residual {:.1e}, |y0 − y*0| {d:.1e}", c.iterations, c.steps, c.residual);
+            assert!(c.residual < acc.shoot_tol, "μ {mu}: residual {:.1e}", c.residual);
+            // The fixed point's error is the residual amplified by (M − I)⁻¹ (‖·‖ of a few here).
+            assert!(d < 10.0 * tau, "μ {mu}, τ {tau:e}: y0 is {d:.1e} from the tight orbit's");
+            assert!((loads.ct_sigma - tr.loads.ct_sigma).abs() < 10.0 * tau, "μ {mu}: C_T/σ {} against {}", loads.ct_sigma, tr.loads.ct_sigma);
+            assert!(c.iterations >= 2, "μ {mu}: a neighbour's start is not the orbit");
+        }
+        let mut bad = [0.0; 16];
+        for i in 0..4 {
+            bad[5 * i] = 3.0;
+        }
+        assert!(shoot_chord(&blade, neighbour.shooting.y0, &bad, &Accuracy::at(1e-9), None).is_err(), "μ {mu}: a chord 3·I gave an orbit");
+    }
+}

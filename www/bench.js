@@ -1,7 +1,8 @@
 // Benchmarks in the browser: the same library code as `floquet-lab bench` (src/bench.rs),
 // compiled to WebAssembly. tests/e2e/bench.mjs drives this page headless through
 // window.floquetBench; nothing here runs on its own except loading the module.
-import init, { bench_a_eval, bench_case, bench_coupled_a_eval, bench_coupled_case, bench_point, bench_sin_cos, bench_solver_comparison, bench_trimmed_point, version } from './pkg/floquet_lab.js';
+import init, { bench_a_eval, bench_case, bench_coupled_a_eval, bench_coupled_case, bench_point, bench_sin_cos, bench_solver_comparison, bench_trimmed_point, map_margins, version } from './pkg/floquet_lab.js';
+import { coarseToFine, linspace, mapChunks } from './js/mapgrid.js';
 
 const status = document.getElementById('status');
 
@@ -21,6 +22,23 @@ async function sweep(spec, workers = navigator.hardwareConcurrency || 1) {
   } finally {
     pool.forEach((w) => w.terminate());
   }
+}
+
+/** A stability map's chunks as the page computes them (js/mapgrid.js: coarse to fine, the
+ *  same chunks and request), one after another on this thread: {seconds, chunks, points,
+ *  failed}, for what the map's time in the page is made of. `grid`: {mx, mxa, mxb, mxn, my,
+ *  mya, myb, myn}. */
+function mapSerial(request, grid, figures) {
+  const xs = linspace(grid.mxa, grid.mxb, grid.mxn);
+  const ys = linspace(grid.mya, grid.myb, grid.myn);
+  const chunks = mapChunks(xs, ys, coarseToFine(xs.length, ys.length));
+  let failed = 0;
+  const t0 = performance.now();
+  for (const { values } of chunks) {
+    const r = map_margins(request, [grid.mx, grid.my], Float64Array.from(values), figures ?? undefined);
+    failed += r.error.filter((e) => e !== null).length;
+  }
+  return { seconds: (performance.now() - t0) / 1000, chunks: chunks.length, points: xs.length * ys.length, failed };
 }
 
 function call(worker, msg) {
@@ -45,6 +63,7 @@ init().then(() => {
     trimmedPoint: (spec) => bench_trimmed_point(spec),
     orbitSolvers: (spec) => bench_solver_comparison(spec),
     sweep,
+    mapSerial,
   };
   status.textContent = `ready (floquet-lab ${version()})`;
 }, (e) => {

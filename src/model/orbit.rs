@@ -251,6 +251,54 @@ pub fn shoot_with_loads(blade: &Blade, guess: [f64; 4], acc: &Accuracy, deadline
     Err(OrbitError::NotConverged { residual: last_res, iterations: SHOOT_MAX_ITER, limit: SHOOT_MAX_ITER })
 }
 
+/// Result of [`shoot_chord`].
+#[derive(Clone, Debug, Serialize)]
+pub struct Chord {
+    pub y0: [f64; 4],
+    /// Revolutions integrated (the last one confirms the residual).
+    pub iterations: usize,
+    pub residual: f64,
+    /// Accepted DOP853 steps over all of them, of the 4 + 7 states of the orbit and its loads.
+    pub steps: u64,
+}
+
+/// Shooting with the cheapest variational solve there is, none: the chord method. Every
+/// revolution integrates the orbit and its load integrals alone (4 + 7 states, the blade
+/// equations on f64), and every step solves (M₀ − I) δ = −r with the monodromy `m0` of a
+/// neighbouring orbit (row-major 4×4) instead of this orbit's own, so it converges linearly,
+/// at the rate ‖(M₀ − I)⁻¹ (M − M₀)‖. It is measured against Newton shooting and harmonic
+/// balance (`bench::orbit_solvers`, docs/trim.md §6) and not used by the trim: its orbit has
+/// no monodromy of its own, which the trim's control derivatives and its bound need.
+pub fn shoot_chord(blade: &Blade, guess: [f64; 4], m0: &[f64; 16], acc: &Accuracy, deadline: Option<f64>) -> Result<(Chord, Loads), OrbitError> {
+    let opts = orbit_options(acc, deadline);
+    let lu = (nalgebra::Matrix4::from_row_slice(m0) - nalgebra::Matrix4::identity()).lu();
+    let mut y0 = guess;
+    let mut state = [0.0; 4 + N_LOADS];
+    let mut steps = 0;
+    let mut last_res = f64::INFINITY;
+    for it in 0..SHOOT_MAX_ITER {
+        state.fill(0.0);
+        state[..4].copy_from_slice(&y0);
+        steps += integrators::integrate(ORBIT_METHOD, &mut WithLoads(blade), 0.0, TAU, &mut state, &opts)?.steps;
+        let r: [f64; 4] = std::array::from_fn(|i| state[i] - y0[i]);
+        let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if res < acc.shoot_tol {
+            let means: [f64; N_LOADS] = std::array::from_fn(|i| state[4 + i] / TAU);
+            return Ok((Chord { y0, iterations: it + 1, residual: res, steps }, Loads::from_means(&means)));
+        }
+        if !(res < last_res) {
+            // A chord that does not contract is no solver here.
+            return Err(OrbitError::NotConverged { residual: res, iterations: it + 1, limit: SHOOT_MAX_ITER });
+        }
+        last_res = res;
+        let delta = lu.solve(&nalgebra::Vector4::new(-r[0], -r[1], -r[2], -r[3])).ok_or(OrbitError::Singular)?;
+        for i in 0..4 {
+            y0[i] += delta[i];
+        }
+    }
+    Err(OrbitError::NotConverged { residual: last_res, iterations: SHOOT_MAX_ITER, limit: SHOOT_MAX_ITER })
+}
+
 /// Loads over one revolution starting from y*(0).
 pub fn loads(blade: &Blade, y0: &[f64; 4], deadline: Option<f64>) -> Result<Loads, OrbitError> {
     let mut s = vec![0.0; 4 + N_LOADS];

@@ -145,6 +145,11 @@ async function main() {
     const cset = cp && (cp.tol != null ? { tol: cp.tol } : { steps: cp.steps });
     if (cp) wasm.map_coupled = await mapTime(browser, server.url, { preset: cp.preset, method: cp.method, scheme: cp.scheme, setting: cset });
     if (cp) wasm.map_coupled_figures = await mapTime(browser, server.url, { preset: cp.preset, method: cp.method, scheme: cp.scheme, setting: cset, figures: 3 });
+    // The loosened maps' chunks once more, one after another on the bench page's thread:
+    // what the points cost, against what the page and its workers add.
+    for (const m of [wasm.map_figures, wasm.map_block, wasm.map_coupled_figures]) {
+      if (m?.request) m.serial = await page.evaluate(([r, g, f]) => floquetBench.mapSerial(r, g, f), [m.request, m.grid, m.figures]);
+    }
     if (problems.length) wasm.errors.push(...problems);
   } finally {
     await browser.close();
@@ -263,6 +268,13 @@ async function mapTime(browser, base, { preset, method, scheme, setting, figures
       if (first === null && f && Number(f.dataset.partial) > 0) first = performance.now() - t0;
     });
     mo.observe(document.getElementById('map-out'), { subtree: true, childList: true, attributes: true });
+    // The request the page sends its workers, for the same chunks timed one after another.
+    let request = null;
+    const post = Worker.prototype.postMessage;
+    Worker.prototype.postMessage = function (msg, ...rest) {
+      if (request === null && msg?.kind === 'margins') request = msg.payload.request;
+      return post.call(this, msg, ...rest);
+    };
     status.textContent = '';
     document.getElementById('map-run').click();
     await new Promise((ok) => { const poll = () => (/^10000 points in/.test(status.textContent) ? ok() : setTimeout(poll, 20)); poll(); });
@@ -270,10 +282,12 @@ async function mapTime(browser, base, { preset, method, scheme, setting, figures
     const total = performance.now() - t0;
     mo.disconnect();
     po.disconnect();
-    return { first_ms: first, total_ms: total, longest_task_ms: longest };
+    Worker.prototype.postMessage = post;
+    return { first_ms: first, total_ms: total, longest_task_ms: longest, request };
   });
   await page.close();
-  return { preset, method, scheme, setting, figures, ...out };
+  const grid = { mx: 'mu', mxa: 0.2, mxb: 0.4, mxn: 100, my: 'wz', mya: 0.8, myb: 1.6, myn: 100 };
+  return { preset, method, scheme, setting, figures, grid, ...out };
 }
 
 /** The coupled rows in Chromium: every case sparse and full (second of two timings), the
@@ -507,7 +521,18 @@ function render(native, wasm, { load0, load1 }) {
     const cm = wasm.map_coupled_figures;
     if (ct && cm) {
       const per = (1e4 * ct.point_seconds) / 2;
-      L.push('', `What bounds the coupled map at 3 figures: 10 000 points × the coupled sweep point at 3 figures (${us(ct.point_seconds)} in wasm, warm-started, of which the trim's bound ${us(ct.bound_seconds)}: its operation counts are in "The coupled rotor and the cyclic scheme" below) / 2 workers = ${per.toFixed(1)} s of the ${(cm.total_ms / 1e3).toFixed(1)} s measured; the rest is not broken down here (a map's chunks also start cold and jump between rows). Its first picture is the first chunk of 24 points: ${cm.first_ms === null ? '—' : `${(cm.first_ms / 1e3).toFixed(2)} s`}.`);
+      L.push('', `What bounds the coupled map at 3 figures: 10 000 points × the coupled sweep point at 3 figures (${us(ct.point_seconds)} in wasm, warm-started, of which the trim's bound ${us(ct.bound_seconds)}: its operation counts are in "The coupled rotor and the cyclic scheme" below) / 2 workers = ${per.toFixed(1)} s of the ${(cm.total_ms / 1e3).toFixed(1)} s measured. Its first picture is the first chunk of 24 points: ${cm.first_ms === null ? '—' : `${(cm.first_ms / 1e3).toFixed(2)} s`}.`);
+    }
+    const serial = maps.filter((m) => m.serial);
+    if (serial.length) {
+      L.push('', `Where a loosened map's time goes: the same chunks (coarse to fine, 24 points each, each chunk's first trim from rest, the request the page sent) computed one after another in one wasm instance on the bench page's thread, against the page's time on ${wasm.info?.cores ?? '?'} workers. What one instance needs is the points' own cost; the page's time beyond it divided by the workers is the pool, the page and the browser sharing the cores.`, '');
+      L.push('| rotor | method | points one after another | per point | ÷ workers | the page | the page beyond it |');
+      L.push('|---|---|---|---|---|---|---|');
+      const cores = wasm.info?.cores ?? 2;
+      for (const m of serial) {
+        const w = m.serial.seconds / cores;
+        L.push(`| ${m.preset} | ${m.method} ${m.scheme}, ${m.figures} figures | ${m.serial.seconds.toFixed(2)} s${m.serial.failed ? ` (${m.serial.failed} failed)` : ''} | ${us(m.serial.seconds / m.serial.points)} | ${w.toFixed(2)} s | ${(m.total_ms / 1e3).toFixed(2)} s | ${(m.total_ms / 1e3 - w).toFixed(2)} s |`);
+      }
     }
     L.push('');
   }
@@ -559,6 +584,7 @@ main().catch((e) => { console.error(`bench.mjs: ${e.stack || e}`); process.exit(
  *  `coupled_trimmed_spec`, `trimmed_point`): its row, and what bounds it with the bound's
  *  operation counts (docs/trim.md §5). */
 function coupledTrimmedRow(nat, wa) {
+  const nnz = nat.a_eval?.find((a) => a.rotor === 'coupled-4')?.nonzeros;
   const n = nat.trimmed_point;
   const w = wa.trimmed_point;
   if (!n || !w) return [];
@@ -574,7 +600,7 @@ function coupledTrimmedRow(nat, wa) {
   const met = w.point_seconds <= 3e-3 ? 'yes' : 'no';
   return [`| coupled sweep point at 3 figures, as a sweep computes it: trim warm-started from μ = ${(mu - step).toFixed(2)} and ${(mu - 2 * step).toFixed(2)} (\`trim_figures\` = 3), FTM, exponents (${sp.method} ${sp.scheme}, ${sp.tol != null ? `tol ${sp.tol.toExponential(2)}` : `${sp.steps} steps`}, μ = ${mu.toFixed(2)}) | ${us(n.point_seconds)} | ${us(w.point_seconds)} | ≤ 3 ms | ${met} | ` +
     `trim ${us(w.trim_seconds)} (${pct(w.trim_seconds)}; ${n.trim_iterations} Newton iteration(s), ${n.orbit_solves} orbit(s) solved, ${n.orbit_steps} DOP853 steps of the 27-state variational system, solved to ${n.tolerance.toExponential(0)}, bound ${n.bound.toExponential(1)}, the orbit's ${n.harmonics} harmonics from ${n.samples} samples), ` +
-    `of it the bound ${us(w.bound_seconds)} (${pct(w.bound_seconds)}: ${jac} dual-number evaluations of the blade's coupled Jacobian (2S half steps, 4S for ∂/∂y, ${n.unknowns}S for the controls, S = ${S}), ${4 * S} dense ${N}×${N} products for Φ and its ${S} RK4 step propagators (${(4 * S * N * N * N / 1e6).toFixed(2)} M multiply-adds), the left vectors carried backwards through the propagators, one inverse iteration per exponent up to conjugates and the inverse of the eigenvector matrix); ` +
+    `of it the bound ${us(w.bound_seconds)} (${pct(w.bound_seconds)}: ${jac} dual-number evaluations of the blade's coupled Jacobian (2S half steps, 4S for ∂/∂y, ${n.unknowns}S for the controls, S = ${S}); Φ over the first of the ${blades} blade passages only (the revolution repeats it with the blades renamed): ${4 * S / blades} RK4 stage products of A's ${nnz ?? '?'} nonzeros by the ${N} columns of Φ, the same backwards for the left vectors, Φ(2π) = R^${blades} by ${blades - 1} dense ${N}×${N} products; one inverse iteration per exponent up to conjugates and the inverse of the eigenvector matrix; the integrands at ${S / blades} step points × ${blades} blades); ` +
     `FTM ${us(w.ftm_seconds)}, exponents ${us(w.spectrum_seconds)}; at the tightest trim with the full report ${us(w.tight_point_seconds)} |`];
 }
 
@@ -617,11 +643,11 @@ function orbitSolversSection(native, wasm) {
   const w = wasm.orbit_solvers;
   if (!n || !w) return [];
   const L = ['## Orbit solvers: Newton shooting against harmonic balance', ''];
-  L.push(`The trimmed point above with its orbit found by Newton shooting (DOP853 and the variational equations, then the Fourier fit) or by harmonic balance (Newton on the Fourier series at 2H + 1 collocation points, src/model/harmonic.rs; the solver of every trim looser than the tightest), at the target the 3-figure trim used (${n.orbit.tolerance.toExponential(1)}). Cold: from rest (the trim from its default controls); warm: from the two previous sweep points, extrapolated. Deviation: largest |series − tightest shooting orbit| over ψ. Each time the median of its own repetitions.`, '');
+  L.push(`The trimmed point above with its orbit found by Newton shooting (DOP853 and the variational equations, then the Fourier fit), by shooting without the variational equations (shooting-chord, warm only: the orbit and its loads alone, 11 states, each Newton step with the previous sweep point's monodromy, then the same fit) or by harmonic balance (Newton on the Fourier series at 2H + 1 collocation points, src/model/harmonic.rs; the solver of every trim looser than the tightest), at the target the 3-figure trim used (${n.orbit.tolerance.toExponential(1)}). Cold: from rest (the trim from its default controls); warm: from the two previous sweep points, extrapolated. Deviation: largest |series − tightest shooting orbit| over ψ. Each time the median of its own repetitions.`, '');
   L.push('| orbit alone | start | native | wasm | Newton iterations | DOP853 steps / dual + f64 evaluations | harmonics / samples | deviation |');
   L.push('|---|---|---|---|---|---|---|---|');
   n.orbit.rows.forEach((r, i) => {
-    const work = r.solver === 'shooting' ? `${r.steps} steps` : `${r.jacobian_evaluations} + ${r.evaluations}`;
+    const work = r.solver.startsWith('shooting') ? `${r.steps} steps` : `${r.jacobian_evaluations} + ${r.evaluations}`;
     L.push(`| ${r.solver} | ${r.start} | ${us(r.seconds)} | ${us(w.orbit.rows[i]?.seconds)} | ${r.iterations} | ${work} | ${r.harmonics} / ${r.samples} | ${r.deviation.toExponential(1)} |`);
   });
   L.push('');

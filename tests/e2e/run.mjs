@@ -2007,6 +2007,12 @@ const tests = {
     await page.waitForFunction(() => /^6 points in.*tightest/.test(document.getElementById('map-status').textContent), null, { timeout: 240_000 }).catch(() => {});
     const qs = await page.locator('#map-status').textContent();
     check(qs.includes('every trim at the tightest') && !qs.includes('each trim solved'), `quasi-steady map status: "${qs}"`);
+    // Points that fail (ωζ at the 1/rev resonance) have no trim: none of them is counted as
+    // trimmed at the tightest.
+    await page.goto(`${url}#v=1&view=sweep&preset=inflow-4-blade-mu0.3&method=dverk&scheme=cyclic&acc=tol&tol=0.0195&sv=map&mx=mu&mxa=0.2444&mxb=0.2525&mxn=2&my=wz&mya=0.99394&myb=1.2&myn=2&mf=3`);
+    await page.waitForFunction(() => /^4 points in/.test(document.getElementById('map-status').textContent), null, { timeout: 240_000 });
+    const [rs, summary] = [await page.locator('#map-status').textContent(), await page.locator('#map-summary').textContent()];
+    check(/; 2 failed \(grey\)/.test(summary) && rs.includes('each trim solved to what 3 figures') && !rs.includes('at the tightest'), `a map with 2 failed points: "${summary}" / "${rs}"`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

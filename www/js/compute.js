@@ -31,10 +31,7 @@ export function leastDamped(report) {
   return report.modes.reduce((a, m) => (m.damping > a.damping ? m : a), report.modes[0]);
 }
 
-/** Evenly spaced values from a to b, n of them (n ≥ 2), endpoints exact. */
-export function linspace(a, b, n) {
-  return Array.from({ length: n }, (_, i) => (i === n - 1 ? b : a + ((b - a) * i) / (n - 1)));
-}
+export { linspace } from './mapgrid.js';
 
 /**
  * When a view with a long computation of its own (Paper, Compare, Sweep) runs on being shown,

@@ -10,6 +10,7 @@ import { autoRun, ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '
 import { MAP_MIN_WIDTH, stabilityMap } from '../stabmap.js';
 import { fittedSvg } from '../fit.js';
 import { track } from '../progress.js';
+import { MAP_CHUNK, coarseToFine, mapChunks } from '../mapgrid.js';
 import { LOCUS_MIN_WIDTH, crossings, exponentLocus, multiplierLocus } from '../locus.js';
 
 /**
@@ -307,16 +308,6 @@ function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null, unc
   );
 }
 
-/** Grid indices (row-major) coarse to fine: every 16th node of both axes, then every 8th, … */
-export function coarseToFine(nx, ny) {
-  const order = [];
-  const seen = new Uint8Array(nx * ny);
-  for (let st = 16; st >= 1; st /= 2) {
-    for (let j = 0; j < ny; j += st) for (let i = 0; i < nx; i += st) if (!seen[j * nx + i]) { seen[j * nx + i] = 1; order.push(j * nx + i); }
-  }
-  return order;
-}
-
 /** The figures a map's trims are solved for (`mf`), null for the tightest trim. */
 const mapFigures = (s) => (s.mf === 'tight' ? null : Number(s.mf));
 
@@ -324,27 +315,24 @@ const mapFigures = (s) => (s.mf === 'tight' ? null : Number(s.mf));
  * a rotor the trim's bound does not cover keeps the tightest trim whatever `mf` asks. */
 function trimWords(s, results) {
   if (mapFigures(s) === null) return '';
+  // Failed points have no trim to count either way.
+  const solved = results.filter((r) => r.ok).length;
   const loosened = results.filter((r) => r.ok && r.value.tolerance > 1e-12).length;
   const need = `what ${s.mf} figure${s.mf === '1' ? '' : 's'} of the damping need${s.mf === '1' ? 's' : ''}`;
+  if (solved === 0) return '';
   if (loosened === 0) return `; every trim at the tightest: this rotor's trim has no bound to solve it to ${need} by (docs/trim.md)`;
-  return `, each trim solved to ${need} (docs/trim.md)${loosened < results.length ? `, ${results.length - loosened} of them at the tightest` : ''}`;
+  return `, each trim solved to ${need} (docs/trim.md)${loosened < solved ? `, ${solved - loosened} of them at the tightest` : ''}`;
 }
-
-/** Points a map task computes: short enough to cancel at once and to give a first picture soon. */
-const MAP_CHUNK = 24;
 
 /**
  * The map tasks of the grid nodes `ks` (row-major indices) in that order, MAP_CHUNK a task,
  * and the pool options that count their points.
  */
 function marginTasks(req, s, xs, ys, ks) {
-  const chunks = [];
-  for (let c = 0; c < ks.length; c += MAP_CHUNK) chunks.push(ks.slice(c, c + MAP_CHUNK));
+  const parts = mapChunks(xs, ys, ks);
+  const chunks = parts.map((c) => c.part);
   const figures = mapFigures(s);
-  const tasks = chunks.map((part) => ({
-    kind: 'margins',
-    payload: { request: req, names: [s.mx, s.my], values: part.flatMap((k) => [xs[k % xs.length], ys[Math.floor(k / xs.length)]]), figures },
-  }));
+  const tasks = parts.map(({ values }) => ({ kind: 'margins', payload: { request: req, names: [s.mx, s.my], values, figures } }));
   return { chunks, tasks, opts: { units: chunks.map((part) => part.length), failedUnits: (r) => r.value.error.filter((e) => e !== null).length } };
 }
 
