@@ -31,7 +31,7 @@ async function sweep(spec, workers = navigator.hardwareConcurrency || 1) {
 function mapSerial(request, grid, figures) {
   const xs = linspace(grid.mxa, grid.mxb, grid.mxn);
   const ys = linspace(grid.mya, grid.myb, grid.myn);
-  const chunks = mapChunks(xs, ys, coarseToFine(xs.length, ys.length));
+  const { chunks } = mapChunks(xs, ys, coarseToFine(xs.length, ys.length));
   let failed = 0;
   const t0 = performance.now();
   for (const { values } of chunks) {

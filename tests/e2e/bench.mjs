@@ -506,7 +506,7 @@ function render(native, wasm, { load0, load1 }) {
   const maps = [wasm.map, wasm.map_figures, wasm.map_block, wasm.map_coupled, wasm.map_coupled_figures].filter(Boolean);
   if (maps.length) {
     L.push('## A 100 × 100 stability map in the page', '');
-    L.push(`μ 0.2 to 0.4 × ωζ 0.8 to 1.6, sparse evaluation at the 3-figure setting, ${wasm.info?.cores ?? '?'} workers: from the click on Run map to the first coarse picture and to the last of the 10 000 points drawn (each worker task 24 points, each trim started from the previous point's). Targets: 0.5 s and 4 s.`, '');
+    L.push(`μ 0.2 to 0.4 × ωζ 0.8 to 1.6, sparse evaluation at the 3-figure setting, ${wasm.info?.cores ?? '?'} workers: from the click on Run map to the first coarse picture and to the last of the 10 000 points drawn (each worker task 24 points for the first pictures, then a grid row's points at the two finest levels, www/js/mapgrid.js; each trim started from the previous point's). Targets: 0.5 s and 4 s.`, '');
     L.push('Long tasks are those the browser reports (PerformanceObserver, type longtask: over 50 ms).', '');
     L.push('The trim: the tightest (the default), or solved to what 3 figures of the damping need (the map\'s "Trim each point to" setting, `mf=3`; docs/trim.md).', '');
     L.push('| rotor | method | trim | first picture | whole map | points per second | longest main-thread task | targets met |');
@@ -521,17 +521,17 @@ function render(native, wasm, { load0, load1 }) {
     const cm = wasm.map_coupled_figures;
     if (ct && cm) {
       const per = (1e4 * ct.point_seconds) / 2;
-      L.push('', `What bounds the coupled map at 3 figures: 10 000 points × the coupled sweep point at 3 figures (${us(ct.point_seconds)} in wasm, warm-started, of which the trim's bound ${us(ct.bound_seconds)}: its operation counts are in "The coupled rotor and the cyclic scheme" below) / 2 workers = ${per.toFixed(1)} s of the ${(cm.total_ms / 1e3).toFixed(1)} s measured. Its first picture is the first chunk of 24 points: ${cm.first_ms === null ? '—' : `${(cm.first_ms / 1e3).toFixed(2)} s`}.`);
+      L.push('', `What bounds the coupled map at 3 figures: 10 000 points × the coupled sweep point at 3 figures (${us(ct.point_seconds)} in wasm, warm-started, of which the trim's bound ${us(ct.bound_seconds)}: its operation counts are in "The coupled rotor and the cyclic scheme" below) / 2 workers = ${per.toFixed(1)} s of the ${(cm.total_ms / 1e3).toFixed(1)} s measured. Its first picture is the first chunk's 24 points: ${cm.first_ms === null ? '—' : `${(cm.first_ms / 1e3).toFixed(2)} s`}.`);
     }
     const serial = maps.filter((m) => m.serial);
     if (serial.length) {
-      L.push('', `Where a loosened map's time goes: the same chunks (coarse to fine, 24 points each, each chunk's first trim from rest, the request the page sent) computed one after another in one wasm instance on the bench page's thread, against the page's time on ${wasm.info?.cores ?? '?'} workers. What one instance needs is the points' own cost; the page's time beyond it divided by the workers is the pool, the page and the browser sharing the cores.`, '');
-      L.push('| rotor | method | points one after another | per point | ÷ workers | the page | the page beyond it |');
-      L.push('|---|---|---|---|---|---|---|');
+      L.push('', `Where a loosened map's time goes: the same chunks (coarse to fine, as the page makes them, each chunk's first trim from rest, the request the page sent; their number under chunks) computed one after another in one wasm instance on the bench page's thread, against the page's time on ${wasm.info?.cores ?? '?'} workers. What one instance needs is the points' own cost; the page's time beyond it divided by the workers is the pool, the page and the browser sharing the cores.`, '');
+      L.push('| rotor | method | chunks | points one after another | per point | ÷ workers | the page | the page beyond it |');
+      L.push('|---|---|---|---|---|---|---|---|');
       const cores = wasm.info?.cores ?? 2;
       for (const m of serial) {
         const w = m.serial.seconds / cores;
-        L.push(`| ${m.preset} | ${m.method} ${m.scheme}, ${m.figures} figures | ${m.serial.seconds.toFixed(2)} s${m.serial.failed ? ` (${m.serial.failed} failed)` : ''} | ${us(m.serial.seconds / m.serial.points)} | ${w.toFixed(2)} s | ${(m.total_ms / 1e3).toFixed(2)} s | ${(m.total_ms / 1e3 - w).toFixed(2)} s |`);
+        L.push(`| ${m.preset} | ${m.method} ${m.scheme}, ${m.figures} figures | ${m.serial.chunks} | ${m.serial.seconds.toFixed(2)} s${m.serial.failed ? ` (${m.serial.failed} failed)` : ''} | ${us(m.serial.seconds / m.serial.points)} | ${w.toFixed(2)} s | ${(m.total_ms / 1e3).toFixed(2)} s | ${(m.total_ms / 1e3 - w).toFixed(2)} s |`);
       }
     }
     L.push('');

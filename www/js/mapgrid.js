@@ -6,7 +6,8 @@ export function linspace(a, b, n) {
   return Array.from({ length: n }, (_, i) => (i === n - 1 ? b : a + ((b - a) * i) / (n - 1)));
 }
 
-/** Points a map task computes: short enough to cancel at once and to give a first picture soon. */
+/** Points a map task computes while the map's first picture is made: short, so that the
+ *  first picture comes soon. */
 export const MAP_CHUNK = 24;
 
 /** Grid indices (row-major) coarse to fine: every 16th node of both axes, then every 8th, … */
@@ -19,13 +20,28 @@ export function coarseToFine(nx, ny) {
   return order;
 }
 
-/** The grid nodes `ks` (row-major indices into xs × ys) in chunks of MAP_CHUNK: each
- *  chunk's points (kept) and its values, x then y a point. */
+/**
+ * The grid nodes `ks` (row-major indices into xs × ys) in chunks, one worker task each, in
+ * that order: MAP_CHUNK points a chunk for as many points as the grid has nodes every 4th
+ * of both axes (coarse to fine: the first pictures), then a chunk ends only where the next
+ * node is on another grid row, so that each trim starts from its neighbour on the row and
+ * fewer chunks start cold. {chunks: [{part, values (x then y a point), start (its first
+ * position in ks)}], chunkAt: the chunk of each position in ks}.
+ */
 export function mapChunks(xs, ys, ks) {
-  const out = [];
-  for (let c = 0; c < ks.length; c += MAP_CHUNK) {
-    const part = ks.slice(c, c + MAP_CHUNK);
-    out.push({ part, values: part.flatMap((k) => [xs[k % xs.length], ys[Math.floor(k / xs.length)]]) });
+  const nx = xs.length;
+  const first = Math.ceil(nx / 4) * Math.ceil(ys.length / 4);
+  const chunks = [];
+  const chunkAt = new Int32Array(ks.length);
+  let start = 0;
+  for (let t = 0; t <= ks.length; t++) {
+    const size = t - start;
+    const end = t === ks.length || (t <= first ? size === MAP_CHUNK : Math.floor(ks[t] / nx) !== Math.floor(ks[t - 1] / nx));
+    if (!end || size === 0) continue;
+    const part = ks.slice(start, t);
+    chunkAt.fill(chunks.length, start, t);
+    chunks.push({ part, start, values: part.flatMap((k) => [xs[k % nx], ys[Math.floor(k / nx)]]) });
+    start = t;
   }
-  return out;
+  return { chunks, chunkAt };
 }

@@ -10,7 +10,7 @@ import { autoRun, ftmTasks, leastDamped, linspace, runTasks, studyTasks } from '
 import { MAP_MIN_WIDTH, stabilityMap } from '../stabmap.js';
 import { fittedSvg } from '../fit.js';
 import { track } from '../progress.js';
-import { MAP_CHUNK, coarseToFine, mapChunks } from '../mapgrid.js';
+import { coarseToFine, mapChunks } from '../mapgrid.js';
 import { LOCUS_MIN_WIDTH, crossings, exponentLocus, multiplierLocus } from '../locus.js';
 
 /**
@@ -325,15 +325,18 @@ function trimWords(s, results) {
 }
 
 /**
- * The map tasks of the grid nodes `ks` (row-major indices) in that order, MAP_CHUNK a task,
- * and the pool options that count their points.
+ * The map tasks of the grid nodes `ks` (row-major indices) in that order (chunked as
+ * mapChunks says), the pool options that count their points, and resultAt(results, t): the
+ * result of position t of ks.
  */
 function marginTasks(req, s, xs, ys, ks) {
-  const parts = mapChunks(xs, ys, ks);
+  const { chunks: parts, chunkAt } = mapChunks(xs, ys, ks);
   const chunks = parts.map((c) => c.part);
   const figures = mapFigures(s);
   const tasks = parts.map(({ values }) => ({ kind: 'margins', payload: { request: req, names: [s.mx, s.my], values, figures } }));
-  return { chunks, tasks, opts: { units: chunks.map((part) => part.length), failedUnits: (r) => r.value.error.filter((e) => e !== null).length } };
+  // The result of position t of ks, from its task's results (undefined while it runs).
+  const resultAt = (results, t) => pointOf(results[chunkAt[t]], t - parts[chunkAt[t]].start);
+  return { chunks, tasks, resultAt, opts: { units: chunks.map((part) => part.length), failedUnits: (r) => r.value.error.filter((e) => e !== null).length } };
 }
 
 /** Point `i` of a settled 'margins' task as a task result ({ok, value: {damping, dof}} or
@@ -395,7 +398,7 @@ async function uncoupledMap(pool, { run2, st2 }, req, s, xs, ys) {
   const u = await runTasks(pool, `Map of ${s.mx} × ${s.my}, ${UNCOUPLED}`, m.tasks, m.opts);
   run2.disabled = false;
   if (u.cancelled) { st2.textContent = 'Cancelled.'; return null; }
-  return { results: rowMajor.map((k) => pointOf(u.results[Math.floor(k / MAP_CHUNK)], k % MAP_CHUNK)), elapsed: u.elapsed };
+  return { results: rowMajor.map((_, t) => m.resultAt(u.results, t)), elapsed: u.elapsed };
 }
 
 async function runMap(ctx, view) {
@@ -410,16 +413,16 @@ async function runMap(ctx, view) {
   const ys = linspace(s.mya, s.myb, s.myn);
   const req = request(s, cat);
   // Coarse to fine: a first picture from every 16th node, refined in place as points come.
-  // Tasks of MAP_CHUNK points in that order (mostly along a row), each trim started from the
-  // previous point's.
+  // Tasks of short chunks for the first pictures, then a grid row's points each (mapChunks),
+  // each trim started from the previous point's.
   const order = coarseToFine(xs.length, ys.length);
-  const { chunks, tasks, opts } = marginTasks(req, s, xs, ys, order);
+  const { chunks, tasks, resultAt, opts } = marginTasks(req, s, xs, ys, order);
   run2.disabled = true;
   st2.textContent = `Computing ${order.length} points, coarse to fine…`;
   const slot = new Int32Array(order.length);
   order.forEach((k, t) => { slot[k] = t; });
   const job = pool.submit(tasks, `Map of ${s.mx} × ${s.my}`, opts);
-  const at = (k) => pointOf(job.results[Math.floor(slot[k] / MAP_CHUNK)], slot[k] % MAP_CHUNK);
+  const at = (k) => resultAt(job.results, slot[k]);
   const stop = partialPictures(job, chunks, xs.length, ys.length,
     (z) => withProvenance(prov, () => renderMap(view.out2, { s, xs, ys, z, results: null, label: view.label, partial: job.unitsDone })));
   const { cancelled } = await track(job);
