@@ -261,10 +261,14 @@ type Pieces = ([[f64; 7]; 2], [[f64; 7]; 3]);
 type Flat = [f64; 35];
 
 fn flat_diff(a: &Pieces, b: &Pieces, h: f64) -> Flat {
-    std::array::from_fn(|e| {
-        let (row, col) = (e / 7, e % 7);
-        if row < 2 { (a.0[row][col] - b.0[row][col]) / h } else { (a.1[row - 2][col] - b.1[row - 2][col]) / h }
-    })
+    let mut d = [0.0; 35];
+    let rows = a.0.iter().chain(&a.1).zip(b.0.iter().chain(&b.1));
+    for (out, (ra, rb)) in d.chunks_exact_mut(7).zip(rows) {
+        for ((o, x), y) in out.iter_mut().zip(ra).zip(rb) {
+            *o = (x - y) / h;
+        }
+    }
+    d
 }
 
 /// The coupled A (dynamic inflow, N = 4n + 3) at one rotor azimuth from each blade's
@@ -529,7 +533,10 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
         }
     }
     let m = reps.len();
-    let (mut v_re, mut v_im, mut w_re, mut w_im) = (DMatrix::zeros(dim, m), DMatrix::zeros(dim, m), DMatrix::zeros(dim, m), DMatrix::zeros(dim, m));
+    // The right and left eigenvectors of the representatives as dim × 2m row-major blocks:
+    // their real parts, then their imaginary parts.
+    let cols = 2 * m;
+    let (mut v_blk, mut w_blk) = (vec![0.0; dim * cols], vec![0.0; dim * cols]);
     // Right eigenvectors by inverse iteration (a conjugate multiplier's conjugated), the left
     // ones the rows of their inverse (wᵀv = 1; the multipliers are simple, or it is singular).
     let mut right: Vec<nalgebra::DVector<Complex<f64>>> = Vec::with_capacity(mults.len());
@@ -550,14 +557,14 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
             return None;
         }
         for r in 0..dim {
-            (v_re[(r, c)], v_im[(r, c)], w_re[(r, c)], w_im[(r, c)]) = (v[r].re, v[r].im, wl[r].re, wl[r].im);
+            (v_blk[r * cols + c], v_blk[r * cols + m + c]) = (v[r].re, v[r].im);
+            (w_blk[r * cols + c], w_blk[r * cols + m + c]) = (wl[r].re, wl[r].im);
         }
     }
-    // The right vectors r_j = Φ_j v and the left ones ℓ(ψ_j)ᵀ = wᵀ Φ_j⁻¹ = (wᵀ/λ) P_{S−1} ⋯ P_j,
-    // backwards from ℓ(2π) = w/λ through the step propagators' transposes (so that ℓ_jᵀ r_j
-    // = wᵀ v at every step point, as in exact arithmetic), as dim × 2m blocks: the real
-    // parts of the m vectors, then their imaginary parts (P is real).
-    let cols = 2 * m;
+    // The right vectors r_j = Φ_j v and the left ones ℓ(ψ_j)ᵀ = wᵀ Φ_j⁻¹ = ℓ(2π/n)ᵀ P_{S/n−1} ⋯ P_j,
+    // backwards from ℓ(2π/n) = Φ(2π/n)⁻ᵀ w through the step propagators' transposes (so that
+    // ℓ_jᵀ r_j = wᵀ v at every step point, as in exact arithmetic), as blocks like v's (P is
+    // real).
     let mut right_at = vec![0.0; pass * dim * cols];
     for j in 0..pass {
         let (p, out) = (&phi[j * dim * dim..(j + 1) * dim * dim], &mut right_at[j * dim * cols..(j + 1) * dim * cols]);
@@ -565,25 +572,19 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
             let row = &mut out[a * cols..(a + 1) * cols];
             for b in 0..dim {
                 let pab = p[a * dim + b];
-                for c in 0..m {
-                    row[c] += pab * v_re[(b, c)];
-                    row[m + c] += pab * v_im[(b, c)];
+                for (o, v) in row.iter_mut().zip(&v_blk[b * cols..(b + 1) * cols]) {
+                    *o += pab * v;
                 }
             }
         }
     }
-    // ℓ at the passage's end: Φ(2π/n)⁻ᵀ w.
     let t_inv = t_pass.try_inverse()?;
     let mut left_at = vec![0.0; (pass + 1) * dim * cols];
-    {
-        let end = &mut left_at[pass * dim * cols..];
-        for a in 0..dim {
-            for b in 0..dim {
-                let tba = t_inv[(b, a)];
-                for c in 0..m {
-                    end[a * cols + c] += tba * w_re[(b, c)];
-                    end[a * cols + m + c] += tba * w_im[(b, c)];
-                }
+    for (a, row) in left_at[pass * dim * cols..].chunks_exact_mut(cols).enumerate() {
+        for b in 0..dim {
+            let tba = t_inv[(b, a)];
+            for (o, w) in row.iter_mut().zip(&w_blk[b * cols..(b + 1) * cols]) {
+                *o += tba * w;
             }
         }
     }
