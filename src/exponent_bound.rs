@@ -16,6 +16,8 @@
 //!
 //! the last from the trim's own derivatives of M in the controls.
 
+use crate::floquet;
+use crate::integrators::Passage;
 use crate::model::inflow::{InflowKind, InflowModel};
 use crate::model::orbit::{FourierOrbit, Shooting};
 use crate::model::trim::{Sensitivity, Trim, TrimMode};
@@ -303,7 +305,7 @@ fn coupled_entries(per_blade: &[&Pieces], k_mat: &[[f64; 3]; 3], m: &[f64; 3], s
     }
 }
 
-/// A sparse A(ψ) at the half steps of one revolution: its (row, column) pattern and the
+/// A sparse A(ψ) at the half steps of the first blade passage: its (row, column) pattern and the
 /// values, `pattern.len()` a half step.
 struct HalfSteps {
     pattern: Vec<(usize, usize)>,
@@ -377,15 +379,17 @@ where
 }
 
 /// The bound for `blades` blades coupled by the dynamic inflow `model` (docs/trim.md §5):
-/// the exponents of the whole rotor (N = 4n + 3), Φ by RK4 over S steps (S the multiple of
-/// n at or above 32, so that every blade's azimuth is a step point), the same orbit error
+/// the exponents of the whole rotor (N = 4n + 3), Φ by RK4 with S steps a revolution (S the
+/// multiple of n at or above 32, so that every blade's azimuth is a step point) over the
+/// first blade passage, the exponents from the passage operator's eigenpairs, the same orbit error
 /// as [`bound`] in every blade's rows and in the inflow border (B, C, D), the blade rows'
 /// series error `series_error` and the border's `border_error`, the controls' error through
 /// the blade (the orbit's derivative in each control from the periodic variational
 /// equation) and, for λ, through M ν′ + K ν as well, and the model's thrust error
 /// σ |C_T/σ − target|. None for quasi-steady inflow, a trim without a thrust condition
 /// (fixed controls: the model's thrust is then the orbit's own, which this bound does not
-/// carry), a blade without an orbit, or a multiplier that is not simple.
+/// carry), a blade without an orbit, or an eigenvalue of the passage operator that is not
+/// simple.
 pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usize, series_error: f64, border_error: f64) -> Option<ExponentBound> {
     if blade.variant.states() != 4 || model.settings.inflow != InflowKind::Dynamic || tr.mode == TrimMode::Fixed || blades < 3 {
         return None;
@@ -434,14 +438,14 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
         a_half.rk4_step(a_of(2 * j), a_of(2 * j + 1), a_of(2 * j + 2), false, h, x, dim, &mut scratch);
     }
     let t_pass = DMatrix::from_row_slice(dim, dim, &phi[pass * dim * dim..]);
-    // R = Π⁻¹ Φ(2π/n): blade block k of Φ(2π/n) is block k + 1 of R.
-    let r_pass = DMatrix::from_fn(dim, dim, |i, j| if i < nb { t_pass[((i + nb - 4) % nb, j)] } else { t_pass[(i, j)] });
-    let mut mono = r_pass.clone();
-    for _ in 1..n {
-        mono = &r_pass * &mono;
-    }
-    let flat: Vec<f64> = (0..dim * dim).map(|i| mono[(i / dim, i % dim)]).collect();
-    let mults = stability::multipliers(&flat, dim).ok()?;
+    // R = Π⁻¹ Φ(2π/n) and its eigenvalues μ (the multipliers are λ = μⁿ). R's eigenpairs,
+    // not Φ(2π)'s: every error term here is the same for every blade (one orbit, one series),
+    // so it keeps the blade-shift symmetry and each μ moves as a simple eigenvalue, where a
+    // λ of Φ(2π) repeats (blades beyond the inflow's classes 0 and ±1, from n = 5 on; or
+    // μ, μ̄ with a real μⁿ).
+    let r_flat = floquet::shift_rows(&phi[pass * dim * dim..], dim, Passage { blades: n, block: 4, fixed: 3 });
+    let r_pass = DMatrix::from_row_slice(dim, dim, &r_flat);
+    let mus = stability::multipliers(&r_flat, dim).ok()?;
     // The blade's own 4×4 A_b (its block, uncoupled) and Φ_b at the step points, for the
     // orbit error and the orbit's derivatives in the controls.
     let ab = |i: usize| {
@@ -523,11 +527,11 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     let ct_step = 1e-6 * model.ct.abs().max(1e-6);
     let dk_ct = dk_of(tr.lam, model.ct + ct_step, ct_step)?;
 
-    // A conjugate multiplier shares its partner's eigenvectors, conjugated, and its bound.
-    let mut partner: Vec<Option<usize>> = vec![None; mults.len()];
+    // A conjugate μ shares its partner's eigenvectors, conjugated, and its bound.
+    let mut partner: Vec<Option<usize>> = vec![None; mus.len()];
     let mut reps: Vec<usize> = Vec::new();
-    for (i, l) in mults.iter().enumerate() {
-        partner[i] = reps.iter().copied().find(|&r| l.im != 0.0 && mults[r].re == l.re && mults[r].im == -l.im);
+    for (i, l) in mus.iter().enumerate() {
+        partner[i] = reps.iter().copied().find(|&r| l.im != 0.0 && mus[r].re == l.re && mus[r].im == -l.im);
         if partner[i].is_none() {
             reps.push(i);
         }
@@ -537,13 +541,13 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     // their real parts, then their imaginary parts.
     let cols = 2 * m;
     let (mut v_blk, mut w_blk) = (vec![0.0; dim * cols], vec![0.0; dim * cols]);
-    // Right eigenvectors by inverse iteration (a conjugate multiplier's conjugated), the left
-    // ones the rows of their inverse (wᵀv = 1; the multipliers are simple, or it is singular).
-    let mut right: Vec<nalgebra::DVector<Complex<f64>>> = Vec::with_capacity(mults.len());
-    for (i, l) in mults.iter().enumerate() {
+    // Right eigenvectors of R by inverse iteration (a conjugate μ's conjugated), the left ones
+    // the rows of their inverse (wᵀv = 1; the μ are simple, or it is singular).
+    let mut right: Vec<nalgebra::DVector<Complex<f64>>> = Vec::with_capacity(mus.len());
+    for (i, l) in mus.iter().enumerate() {
         let v = match partner[i] {
             Some(r) => right[r].map(|z| z.conj()),
-            None => stability::eigenvector(&mono, l.c())?,
+            None => stability::eigenvector(&r_pass, l.c())?,
         };
         right.push(v);
     }
@@ -663,7 +667,7 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     }
     let (mut exponents, mut bounds) = (Vec::with_capacity(dim), Vec::with_capacity(dim));
     let (mut so, mut ss, mut sc, mut sb, mut st) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for (i, l) in mults.iter().enumerate() {
+    for (i, l) in mus.iter().enumerate() {
         let c = reps.iter().position(|&r| r == partner[i].unwrap_or(i))?;
         // Trapezoid over the period: Σ (2π/S) f / 2π = Σ f / S, the sums n times the
         // first passage's.
@@ -671,7 +675,7 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
         let controls: Vec<f64> = s_control[c].iter().map(|z| q * z.norm()).collect();
         let b = q * (s_orbit[c] * e_orbit + s_series[c] * series_error + s_border[c] * border_error + s_ct[c].norm() * ct_error)
             + controls.iter().sum::<f64>() * control_error;
-        exponents.push(stability::exponent(*l).ok()?);
+        exponents.push(stability::exponent(C64::from(l.c().powu(n as u32))).ok()?);
         bounds.push(b);
         so.push(q * s_orbit[c]);
         ss.push(q * s_series[c]);

@@ -66,6 +66,13 @@ fn orbit_perturbations(b: &ExponentBound, base: &[C64], orbit0: &FourierOrbit, m
     for c in 0..4 {
         for (k, sine) in [(0, false), (1, false), (1, true), (2, true)] {
             let mut orbit = orbit0.clone();
+            if orbit.harmonics < k {
+                // An orbit without that harmonic (hover) gets it, at zero.
+                orbit.harmonics = k;
+                for v in orbit.a.iter_mut().chain(orbit.b.iter_mut()) {
+                    v.resize(k + 1, 0.0);
+                }
+            }
             if sine {
                 orbit.b[c][k] += delta;
             } else {
@@ -96,6 +103,19 @@ fn orbit_errors_stay_within_the_bound_and_approach_it() {
     let closest = orbit_perturbations(&b, &base, &tr.orbit, |o| exponents(&p, o));
     println!("orbit perturbations of 1e-6: the worst reaches {closest:.3} of the bound");
     assert!(closest >= 1.0 / 30.0, "the worst perturbation reaches only {closest:.3e} of the bound");
+}
+
+/// The same with 3 blades (33 RK4 steps, 11 a blade passage) and 5 (where the blade
+/// multipliers of the shift classes ±2, which the 3-state inflow does not reach, repeat in
+/// Φ(2π): the bound takes the passage operator's eigenpairs, whose eigenvalues stay simple).
+#[test]
+fn coupled_orbit_errors_stay_within_the_bound_for_3_and_5_blades() {
+    for (preset, blades) in [(PRESET, 3), (PRESET, 5), ("inflow-4-blade-hover", 5)] {
+        let c = coupled_case_of(FtmConfig { blades, ..FtmConfig::preset(preset).unwrap() });
+        let closest = orbit_perturbations(&c.bound, &c.base, &c.tr.orbit, |o| coupled_exponents(&c.cfg, &c.p, o, c.model.clone()));
+        println!("{preset}, {blades} blades: coupled orbit perturbations of 1e-6 reach {closest:.3} of the bound");
+        assert!(closest >= 1.0 / 30.0, "{preset}, {blades} blades: the worst perturbation reaches only {closest:.3e} of the bound");
+    }
 }
 
 /// Control errors of size δ, one unknown at a time (the orbit solved again at the moved
@@ -259,7 +279,10 @@ struct Case {
 }
 
 fn coupled_case() -> Case {
-    let cfg = coupled_config();
+    coupled_case_of(coupled_config())
+}
+
+fn coupled_case_of(cfg: FtmConfig) -> Case {
     assert_eq!(cfg.trim, TrimMode::MomentPropulsive);
     let tr = tight_trim(&cfg);
     assert!(tr.iterations > 0, "the trim iterated, so it has derivatives");
