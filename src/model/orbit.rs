@@ -265,8 +265,9 @@ pub struct Chord {
 /// Shooting with the cheapest variational solve there is, none: the chord method. Every
 /// revolution integrates the orbit and its load integrals alone (4 + 7 states, the blade
 /// equations on f64), and every step solves (M₀ − I) δ = −r with the monodromy `m0` of a
-/// neighbouring orbit (row-major 4×4) instead of this orbit's own, so it converges linearly,
-/// at the rate ‖(M₀ − I)⁻¹ (M − M₀)‖. It is measured against Newton shooting and harmonic
+/// neighbouring orbit (row-major 4×4) instead of this orbit's own, so it converges linearly
+/// where the rate ‖(M₀ − I)⁻¹ (M − M₀)‖ is below 1, and returns an error as soon as a
+/// revolution's residual does not fall. It is measured against Newton shooting and harmonic
 /// balance (`bench::orbit_solvers`, docs/trim.md §6) and not used by the trim: its orbit has
 /// no monodromy of its own, which the trim's control derivatives and its bound need.
 pub fn shoot_chord(blade: &Blade, guess: [f64; 4], m0: &[f64; 16], acc: &Accuracy, deadline: Option<f64>) -> Result<(Chord, Loads), OrbitError> {

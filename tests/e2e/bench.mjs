@@ -148,7 +148,11 @@ async function main() {
     // The loosened maps' chunks once more, one after another on the bench page's thread:
     // what the points cost, against what the page and its workers add.
     for (const m of [wasm.map_figures, wasm.map_block, wasm.map_coupled_figures]) {
-      if (m?.request) m.serial = await page.evaluate(([r, g, f]) => floquetBench.mapSerial(r, g, f), [m.request, m.grid, m.figures]);
+      try {
+        if (m?.request) m.serial = await page.evaluate(([r, g, f]) => floquetBench.mapSerial(r, g, f), [m.request, m.grid, m.figures]);
+      } catch (e) {
+        wasm.errors.push(`map chunks one after another (${m.preset} ${m.method} ${m.scheme}): ${e.message}`);
+      }
     }
     if (problems.length) wasm.errors.push(...problems);
   } finally {
@@ -253,7 +257,9 @@ async function mapTime(browser, base, { preset, method, scheme, setting, figures
   const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
   const acc = setting.tol != null ? `acc=tol&tol=${setting.tol}` : `acc=steps&steps=${setting.steps}`;
   const mf = figures === null ? '' : `&mf=${figures}`;
-  await page.goto(`${base}/index.html#v=1&view=sweep&preset=${preset}&method=${method}&scheme=${scheme}&${acc}&sv=map&mx=mu&mxa=0.2&mxb=0.4&mxn=100&my=wz&mya=0.8&myb=1.6&myn=100${mf}`);
+  const grid = { mx: 'mu', mxa: 0.2, mxb: 0.4, mxn: 100, my: 'wz', mya: 0.8, myb: 1.6, myn: 100 };
+  const map = Object.entries(grid).map(([k, v]) => `${k}=${v}`).join('&');
+  await page.goto(`${base}/index.html#v=1&view=sweep&preset=${preset}&method=${method}&scheme=${scheme}&${acc}&sv=map&${map}${mf}`);
   const finished = () => /^10000 points in/.test(document.getElementById('map-status')?.textContent ?? '');
   await page.waitForFunction(finished, null, { timeout: 600_000 });
   const out = await page.evaluate(async () => {
@@ -286,7 +292,6 @@ async function mapTime(browser, base, { preset, method, scheme, setting, figures
     return { first_ms: first, total_ms: total, longest_task_ms: longest, request };
   });
   await page.close();
-  const grid = { mx: 'mu', mxa: 0.2, mxb: 0.4, mxn: 100, my: 'wz', mya: 0.8, myb: 1.6, myn: 100 };
   return { preset, method, scheme, setting, figures, grid, ...out };
 }
 
@@ -506,7 +511,7 @@ function render(native, wasm, { load0, load1 }) {
   const maps = [wasm.map, wasm.map_figures, wasm.map_block, wasm.map_coupled, wasm.map_coupled_figures].filter(Boolean);
   if (maps.length) {
     L.push('## A 100 × 100 stability map in the page', '');
-    L.push(`μ 0.2 to 0.4 × ωζ 0.8 to 1.6, sparse evaluation at the 3-figure setting, ${wasm.info?.cores ?? '?'} workers: from the click on Run map to the first coarse picture and to the last of the 10 000 points drawn (each worker task 24 points for the first pictures, then a grid row's points at the two finest levels, www/js/mapgrid.js; each trim started from the previous point's). Targets: 0.5 s and 4 s.`, '');
+    L.push(`μ 0.2 to 0.4 × ωζ 0.8 to 1.6, sparse evaluation at the 3-figure setting, ${wasm.info?.cores ?? '?'} workers: from the click on Run map to the first coarse picture and to the last of the 10 000 points drawn (each worker task 24 points for the first pictures, then at most 48 points of one grid row, www/js/mapgrid.js; each trim started from the previous point's). Targets: 0.5 s and 4 s.`, '');
     L.push('Long tasks are those the browser reports (PerformanceObserver, type longtask: over 50 ms).', '');
     L.push('The trim: the tightest (the default), or solved to what 3 figures of the damping need (the map\'s "Trim each point to" setting, `mf=3`; docs/trim.md).', '');
     L.push('| rotor | method | trim | first picture | whole map | points per second | longest main-thread task | targets met |');
@@ -520,12 +525,12 @@ function render(native, wasm, { load0, load1 }) {
     const ct = wasm.coupled?.trimmed_point;
     const cm = wasm.map_coupled_figures;
     if (ct && cm) {
-      const per = (1e4 * ct.point_seconds) / 2;
-      L.push('', `What bounds the coupled map at 3 figures: 10 000 points × the coupled sweep point at 3 figures (${us(ct.point_seconds)} in wasm, warm-started, of which the trim's bound ${us(ct.bound_seconds)}: its operation counts are in "The coupled rotor and the cyclic scheme" below) / 2 workers = ${per.toFixed(1)} s of the ${(cm.total_ms / 1e3).toFixed(1)} s measured. Its first picture is the first chunk's 24 points: ${cm.first_ms === null ? '—' : `${(cm.first_ms / 1e3).toFixed(2)} s`}.`);
+      const per = (1e4 * ct.point_seconds) / (wasm.info?.cores ?? 2);
+      L.push('', `What bounds the coupled map at 3 figures: 10 000 points × the coupled sweep point at 3 figures (${us(ct.point_seconds)} in wasm, warm-started, of which the trim's bound ${us(ct.bound_seconds)}: its operation counts are in "The coupled rotor and the cyclic scheme" below) / ${wasm.info?.cores ?? 2} workers = ${per.toFixed(1)} s of the ${(cm.total_ms / 1e3).toFixed(1)} s measured. Its first picture is the first chunk's 24 points: ${cm.first_ms === null ? '—' : `${(cm.first_ms / 1e3).toFixed(2)} s`}.`);
     }
     const serial = maps.filter((m) => m.serial);
     if (serial.length) {
-      L.push('', `Where a loosened map's time goes: the same chunks (coarse to fine, as the page makes them, each chunk's first trim from rest, the request the page sent; their number under chunks) computed one after another in one wasm instance on the bench page's thread, against the page's time on ${wasm.info?.cores ?? '?'} workers. What one instance needs is the points' own cost; the page's time beyond it divided by the workers is the pool, the page and the browser sharing the cores.`, '');
+      L.push('', `Where a loosened map's time goes: the same chunks (coarse to fine, as the page makes them, each chunk's first trim from rest, the request the page sent; their number under chunks) computed one after another in one wasm instance on the bench page's thread, against the page's time on ${wasm.info?.cores ?? '?'} workers. The time one instance needs divided by the workers is what the points themselves cost the page; the page's time beyond that is the pool, the page and the browser sharing the cores.`, '');
       L.push('| rotor | method | chunks | points one after another | per point | ÷ workers | the page | the page beyond it |');
       L.push('|---|---|---|---|---|---|---|---|');
       const cores = wasm.info?.cores ?? 2;
@@ -600,7 +605,7 @@ function coupledTrimmedRow(nat, wa) {
   const met = w.point_seconds <= 3e-3 ? 'yes' : 'no';
   return [`| coupled sweep point at 3 figures, as a sweep computes it: trim warm-started from μ = ${(mu - step).toFixed(2)} and ${(mu - 2 * step).toFixed(2)} (\`trim_figures\` = 3), FTM, exponents (${sp.method} ${sp.scheme}, ${sp.tol != null ? `tol ${sp.tol.toExponential(2)}` : `${sp.steps} steps`}, μ = ${mu.toFixed(2)}) | ${us(n.point_seconds)} | ${us(w.point_seconds)} | ≤ 3 ms | ${met} | ` +
     `trim ${us(w.trim_seconds)} (${pct(w.trim_seconds)}; ${n.trim_iterations} Newton iteration(s), ${n.orbit_solves} orbit(s) solved, ${n.orbit_steps} DOP853 steps of the 27-state variational system, solved to ${n.tolerance.toExponential(0)}, bound ${n.bound.toExponential(1)}, the orbit's ${n.harmonics} harmonics from ${n.samples} samples), ` +
-    `of it the bound ${us(w.bound_seconds)} (${pct(w.bound_seconds)}: ${jac} dual-number evaluations of the blade's coupled Jacobian (2S half steps, 4S for ∂/∂y, ${n.unknowns}S for the controls, S = ${S}); Φ over the first of the ${blades} blade passages only (the revolution repeats it with the blades renamed): ${4 * S / blades} RK4 stage products of A's ${nnz ?? '?'} nonzeros by the ${N} columns of Φ, the same backwards for the left vectors, Φ(2π) = R^${blades} by ${blades - 1} dense ${N}×${N} products; one inverse iteration per exponent up to conjugates and the inverse of the eigenvector matrix; the integrands at ${S / blades} step points × ${blades} blades); ` +
+    `of it the bound ${us(w.bound_seconds)} (${pct(w.bound_seconds)}: ${jac} dual-number evaluations of the blade's coupled Jacobian (2S half steps, 4S for ∂/∂y, ${n.unknowns}S for the controls, S = ${S}); Φ over the first of the ${blades} blade passages only (the revolution repeats it with the blades renamed): ${4 * S / blades} RK4 stage products of A's ${nnz ?? '?'} nonzeros by the ${N} columns of Φ, as many backwards by the left vectors' real and imaginary columns, the dense products Φ_j v at the ${S / blades} step points; one inverse iteration per eigenvalue of the passage operator up to conjugates, the inverse of the eigenvector matrix; the integrands at ${S / blades} step points × ${blades} blades); ` +
     `FTM ${us(w.ftm_seconds)}, exponents ${us(w.spectrum_seconds)}; at the tightest trim with the full report ${us(w.tight_point_seconds)} |`];
 }
 
@@ -644,6 +649,8 @@ function orbitSolversSection(native, wasm) {
   if (!n || !w) return [];
   const L = ['## Orbit solvers: Newton shooting against harmonic balance', ''];
   L.push(`The trimmed point above with its orbit found by Newton shooting (DOP853 and the variational equations, then the Fourier fit), by shooting without the variational equations (shooting-chord, warm only: the orbit and its loads alone, 11 states, each Newton step with the previous sweep point's monodromy, then the same fit) or by harmonic balance (Newton on the Fourier series at 2H + 1 collocation points, src/model/harmonic.rs; the solver of every trim looser than the tightest), at the target the 3-figure trim used (${n.orbit.tolerance.toExponential(1)}). Cold: from rest (the trim from its default controls); warm: from the two previous sweep points, extrapolated. Deviation: largest |series − tightest shooting orbit| over ψ. Each time the median of its own repetitions.`, '');
+  const chord = n.orbit.rows.find((r) => r.solver === 'shooting-chord');
+  if (chord?.iterations === 1) L.push('At this point the warm start (extrapolated) already meets the target: the warm shooting rows integrate one revolution each (27 states with the variational equations, 11 without) and then fit the orbit; from a neighbour\'s y*(0) the chord takes 2 to 5 revolutions (tests/trim_bound.rs).', '');
   L.push('| orbit alone | start | native | wasm | Newton iterations | DOP853 steps / dual + f64 evaluations | harmonics / samples | deviation |');
   L.push('|---|---|---|---|---|---|---|---|');
   n.orbit.rows.forEach((r, i) => {

@@ -20,28 +20,36 @@ export function coarseToFine(nx, ny) {
   return order;
 }
 
+/** Most points of a chunk after the first pictures: a priority Compute waits for one
+ *  running chunk at most (about 0.6 s at the tightest trim of a coupled rotor). */
+export const ROW_CHUNK = 48;
+
 /**
  * The grid nodes `ks` (row-major indices into xs × ys) in chunks, one worker task each, in
- * that order: MAP_CHUNK points a chunk for as many points as the grid has nodes every 4th
- * of both axes (coarse to fine: the first pictures), then a chunk ends only where the next
- * node is on another grid row, so that each trim starts from its neighbour on the row and
- * fewer chunks start cold. {chunks: [{part, values (x then y a point), start (its first
- * position in ks)}], chunkAt: the chunk of each position in ks}.
+ * that order: MAP_CHUNK points a chunk for the first `first` positions (by default as many as
+ * the grid has nodes every 4th of both axes: coarse to fine, the first pictures), then each
+ * run of nodes on one grid row in nearly equal chunks of at most ROW_CHUNK, so that each
+ * trim starts from its neighbour on the row. {chunks: [{part, values (x then y a point),
+ * start (its first position in ks)}], chunkAt: the chunk of each position in ks}.
  */
-export function mapChunks(xs, ys, ks) {
+export function mapChunks(xs, ys, ks, first = Math.ceil(xs.length / 4) * Math.ceil(ys.length / 4)) {
   const nx = xs.length;
-  const first = Math.ceil(nx / 4) * Math.ceil(ys.length / 4);
   const chunks = [];
   const chunkAt = new Int32Array(ks.length);
-  let start = 0;
-  for (let t = 0; t <= ks.length; t++) {
-    const size = t - start;
-    const end = t === ks.length || (t <= first ? size === MAP_CHUNK : Math.floor(ks[t] / nx) !== Math.floor(ks[t - 1] / nx));
-    if (!end || size === 0) continue;
-    const part = ks.slice(start, t);
-    chunkAt.fill(chunks.length, start, t);
+  const push = (start, end) => {
+    const part = ks.slice(start, end);
+    chunkAt.fill(chunks.length, start, end);
     chunks.push({ part, start, values: part.flatMap((k) => [xs[k % nx], ys[Math.floor(k / nx)]]) });
-    start = t;
+  };
+  const head = Math.min(first, ks.length);
+  for (let t = 0; t < head; t += MAP_CHUNK) push(t, Math.min(t + MAP_CHUNK, head));
+  for (let t = head; t < ks.length;) {
+    const row = Math.floor(ks[t] / nx);
+    let end = t;
+    while (end < ks.length && Math.floor(ks[end] / nx) === row) end++;
+    const parts = Math.ceil((end - t) / ROW_CHUNK);
+    for (let p = 0; p < parts; p++) push(t + Math.floor(((end - t) * p) / parts), t + Math.floor(((end - t) * (p + 1)) / parts));
+    t = end;
   }
   return { chunks, chunkAt };
 }

@@ -2,7 +2,7 @@
 //
 // pool.submit(tasks, label, {priority, units, failedUnits}) returns a Job: its tasks are queued and handed to idle
 // workers, a priority job's (a single Compute) before every other queued task, so it never
-// waits behind a running sweep or map;
+// waits behind a running sweep's or map's queued tasks, only for a worker's current one;
 // job.promise resolves, when all have answered or the job was cancelled, to
 // {cancelled, results}, results[i] = {ok: true, value} | {ok: false, error} in task order.
 // job.cancel() drops the job's queued tasks and terminates the workers running its tasks

@@ -326,11 +326,11 @@ function trimWords(s, results) {
 
 /**
  * The map tasks of the grid nodes `ks` (row-major indices) in that order (chunked as
- * mapChunks says), the pool options that count their points, and resultAt(results, t): the
+ * mapChunks says, `first` its short chunks' positions), the pool options that count their points, and resultAt(results, t): the
  * result of position t of ks.
  */
-function marginTasks(req, s, xs, ys, ks) {
-  const { chunks: parts, chunkAt } = mapChunks(xs, ys, ks);
+function marginTasks(req, s, xs, ys, ks, first = undefined) {
+  const { chunks: parts, chunkAt } = mapChunks(xs, ys, ks, first);
   const chunks = parts.map((c) => c.part);
   const figures = mapFigures(s);
   const tasks = parts.map(({ values }) => ({ kind: 'margins', payload: { request: req, names: [s.mx, s.my], values, figures } }));
@@ -394,7 +394,8 @@ async function uncoupledMap(pool, { run2, st2 }, req, s, xs, ys) {
   run2.disabled = true;
   st2.textContent = `Computing the ${xs.length * ys.length} points of the uncoupled rotor…`;
   const rowMajor = ys.flatMap((_, j) => xs.map((_, i) => j * xs.length + i));
-  const m = marginTasks(req, s, xs, ys, rowMajor);
+  // No pictures to make first: row chunks from the start.
+  const m = marginTasks(req, s, xs, ys, rowMajor, 0);
   const u = await runTasks(pool, `Map of ${s.mx} × ${s.my}, ${UNCOUPLED}`, m.tasks, m.opts);
   run2.disabled = false;
   if (u.cancelled) { st2.textContent = 'Cancelled.'; return null; }
@@ -413,7 +414,7 @@ async function runMap(ctx, view) {
   const ys = linspace(s.mya, s.myb, s.myn);
   const req = request(s, cat);
   // Coarse to fine: a first picture from every 16th node, refined in place as points come.
-  // Tasks of short chunks for the first pictures, then a grid row's points each (mapChunks),
+  // Tasks of short chunks for the first pictures, then of one grid row's points (mapChunks),
   // each trim started from the previous point's.
   const order = coarseToFine(xs.length, ys.length);
   const { chunks, tasks, resultAt, opts } = marginTasks(req, s, xs, ys, order);
