@@ -832,8 +832,9 @@ pub fn orbit_solvers(spec: &SweepSpec) -> Result<OrbitSolvers, ApiError> {
             samples: fo.samples,
             deviation: deviation(&fo),
         });
-        if let Some(m0) = so.map(|_| &a.shooting.monodromy) {
+        if so.is_some() {
             // Shooting without the variational equations: the previous point's monodromy.
+            let m0 = &a.shooting.monodromy;
             let chord = || -> Result<(orbit::Chord, FourierOrbit), ApiError> {
                 let (c, _) = orbit::shoot_chord(&blade, y0, m0, &acc, None).map_err(fail)?;
                 let fo = FourierOrbit::fit_to(&blade, &c.y0, &acc, None).map_err(fail)?;

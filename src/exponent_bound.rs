@@ -414,8 +414,10 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     let pass = steps / n;
     let shift = 2 * pass;
     let mut a_half = HalfSteps { pattern: Vec::new(), values: Vec::new() };
+    let mut per: Vec<&Pieces> = Vec::with_capacity(n);
     for i in 0..=2 * pass {
-        let per: Vec<&Pieces> = (0..n).map(|k| &half[(i + k * shift) % (2 * steps)]).collect();
+        per.clear();
+        per.extend((0..n).map(|k| &half[(i + k * shift) % (2 * steps)]));
         let first = i == 0;
         coupled_entries(&per, &model.k, &model.m, sn, |r, c, v| {
             if first {

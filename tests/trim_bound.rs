@@ -584,7 +584,7 @@ fn the_report_names_the_orbit_solver() {
 
 /// Shooting without the variational equations (the chord method, measured in the bench's
 /// "Orbit solvers"): from the neighbouring point's monodromy it reaches the tight orbit's
-/// y*(0) to the target, in more revolutions than Newton's 2; a chord matrix that does not
+/// y*(0) to the target, in at least 2 revolutions (the neighbour's start is not the orbit); a chord matrix that does not
 /// contract (3·I: each step moves y(0) the wrong way) is an error, not an orbit.
 #[test]
 fn chord_shooting_converges_from_a_neighbour_and_refuses_a_bad_chord() {

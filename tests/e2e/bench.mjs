@@ -526,7 +526,7 @@ function render(native, wasm, { load0, load1 }) {
     const cm = wasm.map_coupled_figures;
     if (ct && cm) {
       const per = (1e4 * ct.point_seconds) / (wasm.info?.cores ?? 2);
-      L.push('', `What bounds the coupled map at 3 figures: 10 000 points × the coupled sweep point at 3 figures (${us(ct.point_seconds)} in wasm, warm-started, of which the trim's bound ${us(ct.bound_seconds)}: its operation counts are in "The coupled rotor and the cyclic scheme" below) / ${wasm.info?.cores ?? 2} workers = ${per.toFixed(1)} s of the ${(cm.total_ms / 1e3).toFixed(1)} s measured. Its first picture is the first chunk's 24 points: ${cm.first_ms === null ? '—' : `${(cm.first_ms / 1e3).toFixed(2)} s`}.`);
+      L.push('', `What bounds the coupled map at 3 figures: 10 000 points × the coupled sweep point at 3 figures (${us(ct.point_seconds)} in wasm, warm-started, of which the trim's bound ${us(ct.bound_seconds)}: its operation counts are in "The coupled rotor and the cyclic scheme" below) / ${wasm.info?.cores ?? 2} workers = ${per.toFixed(1)} s of the ${(cm.total_ms / 1e3).toFixed(1)} s measured. Its first picture is the first chunk's (at most 24 points): ${cm.first_ms === null ? '—' : `${(cm.first_ms / 1e3).toFixed(2)} s`}.`);
     }
     const serial = maps.filter((m) => m.serial);
     if (serial.length) {

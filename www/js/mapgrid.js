@@ -26,7 +26,7 @@ export const ROW_CHUNK = 48;
 
 /**
  * The grid nodes `ks` (row-major indices into xs × ys) in chunks, one worker task each, in
- * that order: MAP_CHUNK points a chunk for the first `first` positions (by default as many as
+ * that order: at most MAP_CHUNK points a chunk for the first `first` positions (by default as many as
  * the grid has nodes every 4th of both axes: coarse to fine, the first pictures), then each
  * run of nodes on one grid row in nearly equal chunks of at most ROW_CHUNK, so that each
  * trim starts from its neighbour on the row. {chunks: [{part, values (x then y a point),
@@ -41,14 +41,18 @@ export function mapChunks(xs, ys, ks, first = Math.ceil(xs.length / 4) * Math.ce
     chunkAt.fill(chunks.length, start, end);
     chunks.push({ part, start, values: part.flatMap((k) => [xs[k % nx], ys[Math.floor(k / nx)]]) });
   };
+  // Positions start to end in nearly equal chunks of at most `most`.
+  const split = (start, end, most) => {
+    const parts = Math.ceil((end - start) / most);
+    for (let p = 0; p < parts; p++) push(start + Math.floor(((end - start) * p) / parts), start + Math.floor(((end - start) * (p + 1)) / parts));
+  };
   const head = Math.min(first, ks.length);
-  for (let t = 0; t < head; t += MAP_CHUNK) push(t, Math.min(t + MAP_CHUNK, head));
+  split(0, head, MAP_CHUNK);
   for (let t = head; t < ks.length;) {
     const row = Math.floor(ks[t] / nx);
     let end = t;
     while (end < ks.length && Math.floor(ks[end] / nx) === row) end++;
-    const parts = Math.ceil((end - t) / ROW_CHUNK);
-    for (let p = 0; p < parts; p++) push(t + Math.floor(((end - t) * p) / parts), t + Math.floor(((end - t) * (p + 1)) / parts));
+    split(t, end, ROW_CHUNK);
     t = end;
   }
   return { chunks, chunkAt };
