@@ -754,8 +754,8 @@ pub fn trimmed_point(spec: &SweepSpec) -> Result<TrimmedPoint, ApiError> {
 pub struct OrbitSolverRow {
     /// "shooting" (Newton shooting with DOP853 and the variational equations, then the
     /// Fourier fit), "shooting-chord" (warm only: the orbit and its loads alone, each step
-    /// with the previous sweep point's monodromy, [`crate::model::orbit::shoot_chord`], then
-    /// the Fourier fit) or "harmonic-balance" (src/model/harmonic.rs).
+    /// with the previous sweep point's monodromy by RK4 about its series,
+    /// [`crate::model::orbit::shoot_chord`], then the Fourier fit) or "harmonic-balance" (src/model/harmonic.rs).
     pub solver: String,
     /// "cold" (from rest) or "warm" (from the two previous sweep points, extrapolated).
     pub start: String,
@@ -811,6 +811,10 @@ pub fn orbit_solvers(spec: &SweepSpec) -> Result<OrbitSolvers, ApiError> {
         })
     };
     let fail = |e: orbit::OrbitError| ApiError::Conflict(e.to_string());
+    // The chord's matrix: the previous point's monodromy, by RK4 about its series (its
+    // 3-figure trim solved the orbit by harmonic balance, which gives none).
+    let cfg_a = trimmed_request(spec, mid - 1, Some(3))?;
+    let m0 = harmonic::monodromy(&Blade::new(a.params(&cfg_a.params), cfg_a.variant), &a.orbit).map_err(fail)?;
     let mut rows = Vec::new();
     for (start, y0, so) in [("cold", [0.0; 4], None), ("warm", warm.y0, Some(&start_orbit))] {
         let shoot = || -> Result<(orbit::Shooting, FourierOrbit), ApiError> {
@@ -834,9 +838,8 @@ pub fn orbit_solvers(spec: &SweepSpec) -> Result<OrbitSolvers, ApiError> {
         });
         if so.is_some() {
             // Shooting without the variational equations: the previous point's monodromy.
-            let m0 = &a.shooting.monodromy;
             let chord = || -> Result<(orbit::Chord, FourierOrbit), ApiError> {
-                let (c, _) = orbit::shoot_chord(&blade, y0, m0, &acc, None).map_err(fail)?;
+                let (c, _) = orbit::shoot_chord(&blade, y0, &m0, &acc, None).map_err(fail)?;
                 let fo = FourierOrbit::fit_to(&blade, &c.y0, &acc, None).map_err(fail)?;
                 Ok((c, fo))
             };

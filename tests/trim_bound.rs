@@ -107,7 +107,7 @@ fn orbit_errors_stay_within_the_bound_and_approach_it() {
 
 /// The same with 3 blades (33 RK4 steps, 11 a blade passage) and 5 (where the blade
 /// multipliers of the shift classes ±2, which the 3-state inflow does not reach, repeat in
-/// Φ(2π): the bound takes the passage operator's eigenpairs, whose eigenvalues stay simple).
+/// Φ(2π) in hover and nearly repeat at μ = 0.3: the bound takes the passage operator's eigenpairs, whose eigenvalues stay simple).
 #[test]
 fn coupled_orbit_errors_stay_within_the_bound_for_3_and_5_blades() {
     for (preset, blades) in [(PRESET, 3), (PRESET, 5), ("inflow-4-blade-hover", 5)] {

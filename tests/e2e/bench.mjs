@@ -511,7 +511,7 @@ function render(native, wasm, { load0, load1 }) {
   const maps = [wasm.map, wasm.map_figures, wasm.map_block, wasm.map_coupled, wasm.map_coupled_figures].filter(Boolean);
   if (maps.length) {
     L.push('## A 100 × 100 stability map in the page', '');
-    L.push(`μ 0.2 to 0.4 × ωζ 0.8 to 1.6, sparse evaluation at the 3-figure setting, ${wasm.info?.cores ?? '?'} workers: from the click on Run map to the first coarse picture and to the last of the 10 000 points drawn (each worker task 24 points for the first pictures, then at most 48 points of one grid row, www/js/mapgrid.js; each trim started from the previous point's). Targets: 0.5 s and 4 s.`, '');
+    L.push(`μ 0.2 to 0.4 × ωζ 0.8 to 1.6, sparse evaluation at the 3-figure setting, ${wasm.info?.cores ?? '?'} workers: from the click on Run map to the first coarse picture and to the last of the 10 000 points drawn (each worker task at most 24 points for the first pictures, then at most 48 points of one grid row, www/js/mapgrid.js; each trim started from the previous point's). Targets: 0.5 s and 4 s.`, '');
     L.push('Long tasks are those the browser reports (PerformanceObserver, type longtask: over 50 ms).', '');
     L.push('The trim: the tightest (the default), or solved to what 3 figures of the damping need (the map\'s "Trim each point to" setting, `mf=3`; docs/trim.md).', '');
     L.push('| rotor | method | trim | first picture | whole map | points per second | longest main-thread task | targets met |');
