@@ -609,37 +609,38 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     let k_product = |dkm: &[[f64; 3]; 3], ell: &[Complex<f64>], r: &[Complex<f64>]| -> Complex<f64> {
         (0..3).fold(zero, |a, i| a - ell[nb + i] * (0..3).fold(zero, |b, j| b + r[nb + j] * dkm[i][j]) / model.m[i])
     };
-    // Per step point and blade k: U_d = d · r over blade k's block of δA (d: the four ∂/∂y_c,
-    // then each control's total derivative; the 2m columns of r: real parts, then imaginary
-    // ones), then ℓᵀ δA r = Σ_rows ℓ_row U_d,row (the inflow rows scaled by w).
+    // Per step point, blade k and exponent: the 5 × 7 products O = ℓ_row r_col over blade k's
+    // block of δA (its two dense rows and the inflow rows, the latter scaled by w; its own
+    // states' and the inflow's columns), then ℓᵀ δA r = Σ d ∘ O for each d (the four ∂/∂y_c,
+    // then each control's total derivative).
     let nd = 4 + dpieces.len();
-    let mut u_buf = vec![0.0; nd * 5 * cols];
+    let (mut o_re, mut o_im) = ([0.0; 35], [0.0; 35]);
     for j in 0..pass {
         let (rj, lj) = (&right_at[j * dim * cols..(j + 1) * dim * cols], &left_at[j * dim * cols..(j + 1) * dim * cols]);
         for k in 0..n {
             let idx = (j + k * pass) % steps;
-            u_buf.fill(0.0);
-            for di in 0..nd {
-                let d: &Flat = if di < 4 { &dy[idx][di] } else { &dpieces[di - 4][idx] };
+            for c in 0..m {
+                let (mut rr, mut ri) = ([0.0; 7], [0.0; 7]);
+                for col in 0..7 {
+                    let a = if col < 4 { 4 * k + col } else { nb + col - 4 };
+                    (rr[col], ri[col]) = (rj[a * cols + c], rj[a * cols + m + c]);
+                }
                 for row in 0..5 {
-                    let u = &mut u_buf[(di * 5 + row) * cols..(di * 5 + row + 1) * cols];
+                    let (a, s) = if row < 2 { (4 * k + 2 + row, 1.0) } else { (nb + row - 2, w[row - 2]) };
+                    let (lr, li) = (lj[a * cols + c] * s, lj[a * cols + m + c] * s);
                     for col in 0..7 {
-                        let a = if col < 4 { 4 * k + col } else { nb + col - 4 };
-                        let dv = d[7 * row + col];
-                        for (ui, ri) in u.iter_mut().zip(&rj[a * cols..(a + 1) * cols]) {
-                            *ui += dv * ri;
-                        }
+                        o_re[7 * row + col] = lr * rr[col] - li * ri[col];
+                        o_im[7 * row + col] = lr * ri[col] + li * rr[col];
                     }
                 }
-            }
-            for di in 0..nd {
-                for c in 0..m {
-                    let mut z = zero;
-                    for row in 0..5 {
-                        let (a, s) = if row < 2 { (4 * k + 2 + row, 1.0) } else { (nb + row - 2, w[row - 2]) };
-                        let u = &u_buf[(di * 5 + row) * cols..(di * 5 + row + 1) * cols];
-                        z += Complex::new(lj[a * cols + c] * s, lj[a * cols + m + c] * s) * Complex::new(u[c], u[m + c]);
+                for di in 0..nd {
+                    let d: &Flat = if di < 4 { &dy[idx][di] } else { &dpieces[di - 4][idx] };
+                    let (mut zr, mut zi) = (0.0, 0.0);
+                    for e in 0..35 {
+                        zr += d[e] * o_re[e];
+                        zi += d[e] * o_im[e];
                     }
+                    let z = Complex::new(zr, zi);
                     if di < 4 {
                         s_orbit[c] += abs(z);
                     } else {

@@ -421,13 +421,19 @@ fn orbit_and_loads_match_tight_shooting() {
         let blade = Blade::new(p.clone(), Variant::Exact);
         for tau in [1e-6, 1e-9] {
             let acc = Accuracy::at(tau);
-            let (_, neighbour) = tight_trim_at(mu - 0.01);
-            for start in [None, Some(&neighbour.orbit)] {
+            let (q, neighbour) = tight_trim_at(mu - 0.01);
+            // The neighbour solved by harmonic balance names the grid to start on.
+            let solved = harmonic::solve(&Blade::new(q, Variant::Exact), None, &acc, None).unwrap();
+            for start in [None, Some(&neighbour.orbit), Some(&solved.orbit)] {
                 let hb = harmonic::solve(&blade, start, &acc, None).unwrap();
+                if start.is_some_and(|s| s.start_points > 0) {
+                    // Started on the predicted grid, and it met τ there: no grid was refined.
+                    assert_eq!(hb.points, solved.orbit.start_points, "μ {mu}, τ {tau:e}: the neighbour's grid did not meet τ");
+                }
                 let d = deviation(&hb.orbit, &tr.orbit);
                 println!(
-                    "μ {mu}, τ {tau:e}, warm {}: M {} H {} iterations {} deviation {d:.2e} estimate {:.2e} (defect {:.2e}, ‖L⁻¹‖ {:.2} {:.2})",
-                    start.is_some(),
+                    "μ {mu}, τ {tau:e}, start {}: M {} H {} iterations {} deviation {d:.2e} estimate {:.2e} (defect {:.2e}, ‖L⁻¹‖ {:.2} {:.2})",
+                    start.map_or("rest", |s| if s.start_points > 0 { "harmonic balance" } else { "shot" }),
                     hb.points,
                     hb.orbit.harmonics,
                     hb.iterations,

@@ -13,7 +13,9 @@
 //! operator's norm ‖L⁻¹‖∞ (L the collocation Jacobian) times the largest defect, for the
 //! angles and, through the differentiation matrix, for the rates. H starts where the Fourier
 //! fit of the shot orbit starts (7 harmonics for targets of 1e-7 and looser, 15 tighter;
-//! more when the start has more) and grows (H → 2H + 1) until the estimate meets the target.
+//! more when the start has more, and on the grid predicted from the start's own solve when
+//! harmonic balance solved it) and grows (by at least 1.4 in H, up to 63) until the estimate
+//! meets the target.
 
 use super::blade::{Blade, Loads, N_LOADS};
 use super::dual::D4;
@@ -26,9 +28,19 @@ use std::sync::OnceLock;
 
 /// Newton iterations per harmonic count.
 const MAX_ITER: usize = 30;
-/// The harmonic counts tried, in order (H → 2H + 1): their grids are built once.
-const HARMONICS: [usize; 4] = [7, 15, 31, 63];
-static GRIDS: [OnceLock<Grid>; 4] = [OnceLock::new(), OnceLock::new(), OnceLock::new(), OnceLock::new()];
+/// The harmonic counts of the grids (their grids built once). A solve refines by a factor of
+/// at least 1.4 in H ([`next_grid`]); a start from a neighbour's orbit may land on any of them
+/// ([`start_grid`]), so that the grid solved on is close to the coarsest that meets the
+/// target (the solve's cost grows as H³).
+const HARMONICS: [usize; 12] = [7, 9, 11, 13, 15, 18, 21, 25, 31, 37, 45, 63];
+static GRIDS: [OnceLock<Grid>; 12] = [const { OnceLock::new() }; 12];
+/// The grid of 15 harmonics, where targets tighter than 1e-7 start.
+const FIFTEEN: usize = 4;
+
+/// The next grid after `level` when its orbit misses the target: H at least 1.4 times.
+fn next_grid(level: usize) -> usize {
+    (level + 1..HARMONICS.len()).find(|&l| HARMONICS[l] * 10 >= HARMONICS[level] * 14).unwrap_or(HARMONICS.len() - 1)
+}
 /// Largest |β|, |ζ| at a collocation point (as in Newton shooting): a fast exit when Newton
 /// runs away near a resonance.
 const AMPLITUDE_LIMIT: f64 = 1.5;
@@ -134,12 +146,18 @@ fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
 pub fn solve(blade: &Blade, start: Option<&FourierOrbit>, acc: &Accuracy, deadline: Option<f64>) -> Result<HarmonicOrbit, OrbitError> {
     let target = acc.fourier_target;
     // A start with more harmonics than the first grid has starts on the grid that has them.
-    let first = if target >= 1e-7 { 0 } else { 1 };
+    let first = if target >= 1e-7 { 0 } else { FIFTEEN };
     let needed = start.map_or(0, |s| (0..=s.harmonics).rev().find(|&k| (0..4).any(|c| s.a[c][k] != 0.0 || s.b[c][k] != 0.0)).unwrap_or(0));
+    // A start solved by harmonic balance names the grid to start on (its series keeps fewer
+    // harmonics than the grid needs to meet the target: the grids below it would be solved
+    // only to be refined).
+    let hinted = start.and_then(|s| HARMONICS.iter().position(|&h| 2 * h + 1 == s.start_points));
+    let first = hinted.unwrap_or(first);
     let mut level = (first..HARMONICS.len()).find(|&l| HARMONICS[l] >= needed).unwrap_or(HARMONICS.len() - 1);
     let mut q: Vec<f64> = Vec::new();
     let (mut iterations, mut jac_evals, mut evals) = (0, 0, 0);
     let mut reached = f64::INFINITY;
+    let mut prev_grid = level;
     loop {
         let harmonics = HARMONICS[level];
         let g = GRIDS[level].get_or_init(|| Grid::new(harmonics));
@@ -149,7 +167,7 @@ pub fn solve(blade: &Blade, start: Option<&FourierOrbit>, acc: &Accuracy, deadli
         let prev = std::mem::take(&mut q);
         q = vec![0.0; 2 * m];
         if !prev.is_empty() {
-            let fo = series(&prev, GRIDS[level - 1].get().expect("the previous grid"), target, 0.0);
+            let fo = series(&prev, GRIDS[prev_grid].get().expect("the previous grid"), target, 0.0);
             fill(&mut q, g, &fo);
         } else if let Some(s) = start {
             fill(&mut q, g, s);
@@ -191,7 +209,8 @@ pub fn solve(blade: &Blade, start: Option<&FourierOrbit>, acc: &Accuracy, deadli
             if !(estimate <= target) {
                 return Err(OrbitError::Fourier { target, reached: estimate, samples: m });
             }
-            let orbit = series(&q, g, target, estimate);
+            let mut orbit = series(&q, g, target, estimate);
+            orbit.start_points = 2 * HARMONICS[start_grid(&q, g, level, angles.max(rates), target)] + 1;
             let means: [f64; N_LOADS] = std::array::from_fn(|i| load_sum[i] / (2 * m) as f64);
             return Ok(HarmonicOrbit {
                 orbit,
@@ -209,8 +228,40 @@ pub fn solve(blade: &Blade, start: Option<&FourierOrbit>, acc: &Accuracy, deadli
             return Err(OrbitError::Fourier { target, reached: estimate, samples: m });
         }
         reached = estimate;
-        level += 1;
+        // The next grid's start values interpolate the series of this one.
+        prev_grid = level;
+        level = next_grid(level);
     }
+}
+
+/// The coarsest grid at or below `level` on which an orbit near the one solved (`q` on `g`,
+/// the grid of `level`) is predicted to meet `target`: the harmonics a coarser grid cannot
+/// hold leave it a defect of about Σ k² (|a_k| + |b_k|) over them (measured: 0.65 of the
+/// defect of the orbit solved on that grid), taken twice, times the inverse norm, within
+/// half the target. A wrong prediction costs a solve on that grid, which then refines.
+fn start_grid(q: &[f64], g: &Grid, level: usize, inverse_norm: f64, target: f64) -> usize {
+    let m = g.m;
+    let top = (m - 1) / 2;
+    // |a_k| + |b_k| of β and ζ from the DFT of the collocation values.
+    let amp: Vec<[f64; 2]> = (0..=top)
+        .map(|k| {
+            std::array::from_fn(|c| {
+                let (mut a, mut b) = (0.0, 0.0);
+                for j in 0..m {
+                    let (sn, cs) = g.trig[(k * j) % m];
+                    a += q[c * m + j] * cs;
+                    b += q[c * m + j] * sn;
+                }
+                2.0 / m as f64 * (a.abs() + b.abs())
+            })
+        })
+        .collect();
+    (0..level)
+        .find(|&l| {
+            let defect = (0..2).map(|c| (HARMONICS[l] + 1..=top).map(|k| (k * k) as f64 * amp[k][c]).sum::<f64>()).fold(0.0, f64::max);
+            2.0 * defect * inverse_norm <= 0.5 * target
+        })
+        .unwrap_or(level)
 }
 
 /// (β, ζ) of `fo` at the collocation points of `g`.
@@ -330,7 +381,7 @@ fn series(q: &[f64], g: &Grid, target: f64, estimate: f64) -> FourierOrbit {
         a[c].truncate(h + 1);
         b[c].truncate(h + 1);
     }
-    FourierOrbit { harmonics: h, samples: m, truncation_error: estimate + dropped, a, b }
+    FourierOrbit { harmonics: h, samples: m, truncation_error: estimate + dropped, a, b, start_points: 0 }
 }
 
 /// Φ′ = A(ψ) Φ about a series orbit, A from the dual-number Jacobian.

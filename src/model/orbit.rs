@@ -325,13 +325,17 @@ pub struct FourierOrbit {
     pub a: [Vec<f64>; 4],
     /// sin coefficients, `b[c][k]` (`b[c][0]` = 0).
     pub b: [Vec<f64>; 4],
+    /// For an orbit solved by harmonic balance, the collocation points (M) a neighbouring
+    /// orbit started from this one is solved on first (`harmonic::solve`); 0 otherwise.
+    #[serde(skip)]
+    pub start_points: usize,
 }
 
 impl FourierOrbit {
     /// The zero orbit (classic flap variant, no trim).
     pub fn zero() -> FourierOrbit {
         let z = || vec![0.0];
-        FourierOrbit { harmonics: 0, samples: 0, truncation_error: 0.0, a: [z(), z(), z(), z()], b: [z(), z(), z(), z()] }
+        FourierOrbit { harmonics: 0, samples: 0, truncation_error: 0.0, a: [z(), z(), z(), z()], b: [z(), z(), z(), z()], start_points: 0 }
     }
 
     /// Evaluate y*(ψ) with the angle-addition recurrence (no trigonometric call per
@@ -359,7 +363,7 @@ impl FourierOrbit {
         let coef = |v: &[Vec<f64>; 4], w: &[Vec<f64>; 4]| -> [Vec<f64>; 4] {
             std::array::from_fn(|c| (0..=h).map(|k| 2.0 * v[c].get(k).unwrap_or(&0.0) - w[c].get(k).unwrap_or(&0.0)).collect())
         };
-        FourierOrbit { harmonics: h, samples: 0, truncation_error: f64::NAN, a: coef(&self.a, &older.a), b: coef(&self.b, &older.b) }
+        FourierOrbit { harmonics: h, samples: 0, truncation_error: f64::NAN, a: coef(&self.a, &older.a), b: coef(&self.b, &older.b), start_points: self.start_points }
     }
 
     /// Sample the orbit from y*(0) at 2M points, fit M of them, and check the others.
@@ -429,7 +433,7 @@ impl FourierOrbit {
             a[c].truncate(h + 1);
             b[c].truncate(h + 1);
         }
-        let mut fo = FourierOrbit { harmonics: h, samples: m, truncation_error: 0.0, a, b };
+        let mut fo = FourierOrbit { harmonics: h, samples: m, truncation_error: 0.0, a, b, start_points: 0 };
         let mut err = 0.0f64;
         for (j, p) in pts.iter().enumerate().skip(1).step_by(2) {
             let e = fo.eval(j as f64 * dpsi);

@@ -220,6 +220,8 @@ pub const START_HARMONICS: usize = 15;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StartSeries {
     pub c: [[f64; 2 * START_HARMONICS + 1]; 2],
+    /// [`FourierOrbit::start_points`] of the series it came from.
+    pub start_points: usize,
 }
 
 impl StartSeries {
@@ -233,7 +235,7 @@ impl StartSeries {
                 cs[2 * k] = fo.b[s][k];
             }
         }
-        StartSeries { c }
+        StartSeries { c, start_points: fo.start_points }
     }
     /// The series of all four states (the rates differentiated).
     pub fn orbit(&self) -> FourierOrbit {
@@ -247,7 +249,7 @@ impl StartSeries {
                 (a[2 + s][k], b[2 + s][k]) = (k as f64 * b[s][k], -(k as f64) * a[s][k]);
             }
         }
-        FourierOrbit { harmonics: h, samples: 0, truncation_error: f64::NAN, a, b }
+        FourierOrbit { harmonics: h, samples: 0, truncation_error: f64::NAN, a, b, start_points: self.start_points }
     }
 }
 
@@ -274,7 +276,7 @@ impl TrimStart {
     pub fn extrapolate(&self, older: &TrimStart) -> TrimStart {
         let ex = |a: [f64; 4], b: [f64; 4]| std::array::from_fn(|i| 2.0 * a[i] - b[i]);
         let orbit = match (self.orbit, older.orbit) {
-            (Some(a), Some(b)) => Some(StartSeries { c: std::array::from_fn(|s| std::array::from_fn(|k| 2.0 * a.c[s][k] - b.c[s][k])) }),
+            (Some(a), Some(b)) => Some(StartSeries { c: std::array::from_fn(|s| std::array::from_fn(|k| 2.0 * a.c[s][k] - b.c[s][k])), start_points: a.start_points }),
             (a, _) => a,
         };
         TrimStart { y0: ex(self.y0, older.y0), controls: ex(self.controls, older.controls), derivatives: self.derivatives, tolerance: self.tolerance, orbit }
