@@ -545,11 +545,12 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
     let (mut v_blk, mut w_blk) = (vec![0.0; dim * cols], vec![0.0; dim * cols]);
     // Right eigenvectors of R by inverse iteration (a conjugate μ's conjugated), the left ones
     // the rows of their inverse (wᵀv = 1; the μ are simple, or it is singular).
+    let mut own = stability::eigenvectors(&r_pass, &reps.iter().map(|&i| mus[i].c()).collect::<Vec<_>>()).into_iter();
     let mut right: Vec<nalgebra::DVector<Complex<f64>>> = Vec::with_capacity(mus.len());
-    for (i, l) in mus.iter().enumerate() {
+    for i in 0..mus.len() {
         let v = match partner[i] {
             Some(r) => right[r].map(|z| z.conj()),
-            None => stability::eigenvector(&r_pass, l.c())?,
+            None => own.next().flatten()?,
         };
         right.push(v);
     }

@@ -189,6 +189,81 @@ pub(crate) fn eigenvector(phi: &DMatrix<f64>, l: Complex<f64>) -> Option<DVector
     inverse_iteration(phi, l, 1e-10, DVector::from_fn(n, |i, _| start_entry(i)), 2)
 }
 
+/// [`eigenvector`] for each of the eigenvalues `ls` of one matrix: the same inverse
+/// iteration (shift, start, two steps), on the Hessenberg form H = Qᵀ phi Q computed once,
+/// so that each shifted solve is an O(n²) elimination of H's subdiagonal instead of an
+/// O(n³) LU of phi (v = Q y for H's vector y; Q is orthogonal, so the norms are the same).
+/// None for an eigenvalue whose shifted H is singular.
+pub(crate) fn eigenvectors(phi: &DMatrix<f64>, ls: &[Complex<f64>]) -> Vec<Option<DVector<Complex<f64>>>> {
+    let n = phi.nrows();
+    if n < 3 {
+        return ls.iter().map(|&l| eigenvector(phi, l)).collect();
+    }
+    let (q, h) = nalgebra::linalg::Hessenberg::new(phi.clone()).unpack();
+    let zero = Complex::new(0.0, 0.0);
+    let start: Vec<Complex<f64>> = (0..n).map(|i| (0..n).fold(zero, |a, k| a + start_entry(k) * q[(k, i)])).collect();
+    // Row-major H − σI, its L multipliers below the diagonal, and the row swaps.
+    let mut a = vec![zero; n * n];
+    let mut swapped = vec![false; n];
+    let mut y = vec![zero; n];
+    ls.iter()
+        .map(|&l| {
+            let off = 1e-10 * l.norm().max(1e-300);
+            let shift = l + Complex::new(off, off);
+            for i in 0..n {
+                for j in 0..n {
+                    a[i * n + j] = if j + 1 >= i { Complex::new(h[(i, j)], 0.0) } else { zero };
+                }
+                a[i * n + i] -= shift;
+            }
+            for k in 0..n - 1 {
+                swapped[k] = a[(k + 1) * n + k].norm_sqr() > a[k * n + k].norm_sqr();
+                if swapped[k] {
+                    for j in k..n {
+                        a.swap(k * n + j, (k + 1) * n + j);
+                    }
+                }
+                let p = a[k * n + k];
+                if p == zero {
+                    return None;
+                }
+                let f = a[(k + 1) * n + k] / p;
+                a[(k + 1) * n + k] = f;
+                for j in k + 1..n {
+                    let t = a[k * n + j];
+                    a[(k + 1) * n + j] -= f * t;
+                }
+            }
+            if a[n * n - 1] == zero {
+                return None;
+            }
+            y.copy_from_slice(&start);
+            for _ in 0..2 {
+                for k in 0..n - 1 {
+                    if swapped[k] {
+                        y.swap(k, k + 1);
+                    }
+                    let t = y[k];
+                    y[k + 1] -= a[(k + 1) * n + k] * t;
+                }
+                for i in (0..n).rev() {
+                    let mut s = y[i];
+                    for j in i + 1..n {
+                        s -= a[i * n + j] * y[j];
+                    }
+                    y[i] = s / a[i * n + i];
+                }
+                let norm = y.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+                if !(norm.is_finite() && norm > 0.0) {
+                    return None;
+                }
+                y.iter_mut().for_each(|z| *z /= norm);
+            }
+            Some(DVector::from_fn(n, |i, _| (0..n).fold(zero, |acc, k| acc + y[k] * q[(i, k)])))
+        })
+        .collect()
+}
+
 /// Entry i of the start vector of inverse iteration.
 fn start_entry(i: usize) -> Complex<f64> {
     Complex::new(1.0 + 0.1 * i as f64, 0.3)
@@ -353,9 +428,8 @@ fn kept_of(mults: &[C64]) -> Vec<usize> {
     (0..mults.len()).filter(|&k| mults[k].im >= 0.0).collect()
 }
 
-/// Multiplier `l` of `m` on its way to a mode: its eigenvector and shares.
-fn found_of(m: &DMatrix<f64>, l: C64, bs: usize, blade_states: usize) -> Found {
-    let v = eigenvector(m, l.c());
+/// Multiplier `l` on its way to a mode, with its eigenvector `v`: its shares.
+fn found_of(v: Option<DVector<Complex<f64>>>, l: C64, bs: usize, blade_states: usize) -> Found {
     let (flap, inflow) = if bs == 2 { (1.0, 0.0) } else { v.as_ref().map_or((0.5, 0.0), |v| shares_of(v, blade_states)) };
     (l.im > 0.0, flap, inflow, l.c(), v)
 }
@@ -381,8 +455,10 @@ pub fn least_damped(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_state
     let coupled = blade_states < n;
     let needed = |k: usize| coupled || k == top || (l(top).im == 0.0 && l(k).im == 0.0 && (l(k).re < 0.0) == (l(top).re < 0.0));
     // The other modes' entries only say that they are not in the label's group.
+    let wanted: Vec<usize> = (0..kept.len()).filter(|&k| needed(k)).collect();
+    let mut vs = eigenvectors(&m, &wanted.iter().map(|&k| l(k).c()).collect::<Vec<_>>()).into_iter();
     let found: Vec<Found> = (0..kept.len())
-        .map(|k| if needed(k) { found_of(&m, l(k), bs, blade_states) } else { (l(k).im > 0.0, 0.5, 0.0, l(k).c(), None) })
+        .map(|k| if needed(k) { found_of(vs.next().flatten(), l(k), bs, blade_states) } else { (l(k).im > 0.0, 0.5, 0.0, l(k).c(), None) })
         .collect();
     Some((damping, dof_labels(&found, bs, coupled)[top]))
 }
@@ -401,7 +477,9 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
     let mut out = Vec::new();
     let mu_of = |k: usize| passage.map(|s| s.mu[k]);
     let kept = kept_of(mults);
-    let found: Vec<Found> = kept.iter().map(|&k| found_of(&m, mults[k], bs, blade_states)).collect();
+    // One LU a multiplier ([`eigenvector`]), as the reports have always had them: the shapes are
+    // shown to 10 digits, and the Hessenberg form's rounding differs in the last of them.
+    let found: Vec<Found> = kept.iter().map(|&k| found_of(eigenvector(&m, mults[k].c()), mults[k], bs, blade_states)).collect();
     let dofs = dof_labels(&found, bs, blade_states < n);
     let ls: Vec<Complex<f64>> = kept.iter().map(|&k| mults[k].c()).collect();
     let given: Vec<Option<DVector<Complex<f64>>>> = found.iter().map(|f| f.4.clone()).collect();
@@ -485,4 +563,47 @@ pub fn repeat_error(phi: &[f64], n: usize, blades: usize, exps: &[C64]) -> Resul
         }
     }
     Ok(worst)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 12 × 12 matrix S D S⁻¹ with known eigenvalues: conjugate pairs (two of them 1e-6
+    /// apart, like a rotor's blade copies), real ones of both signs.
+    fn known() -> (DMatrix<f64>, Vec<Complex<f64>>) {
+        let pairs = [(0.9, 0.3), (0.9, 0.300001), (-0.5, 0.7), (0.2, -0.95)];
+        let reals = [0.7, -0.4, 1.3, 0.05];
+        let n = 2 * pairs.len() + reals.len();
+        let mut d = DMatrix::<f64>::zeros(n, n);
+        let mut eig = Vec::new();
+        for (k, &(re, im)) in pairs.iter().enumerate() {
+            let i = 2 * k;
+            (d[(i, i)], d[(i, i + 1)], d[(i + 1, i)], d[(i + 1, i + 1)]) = (re, im, -im, re);
+            eig.extend([Complex::new(re, im), Complex::new(re, -im)]);
+        }
+        for (k, &r) in reals.iter().enumerate() {
+            d[(2 * pairs.len() + k, 2 * pairs.len() + k)] = r;
+            eig.push(Complex::new(r, 0.0));
+        }
+        let s = DMatrix::from_fn(n, n, |i, j| if i == j { 2.0 } else { ((3 * i + 7 * j) % 11) as f64 / 11.0 - 0.45 });
+        (&s * d * s.clone().try_inverse().unwrap(), eig)
+    }
+
+    #[test]
+    fn hessenberg_eigenvectors_solve_the_eigenproblem_and_match_one_lu_each() {
+        let (a, eig) = known();
+        let vs = eigenvectors(&a, &eig);
+        let scale = a.norm();
+        for (l, v) in eig.iter().zip(&vs) {
+            let v = v.as_ref().expect("an eigenvector");
+            let ac = a.map(|x| Complex::new(x, 0.0));
+            // The residual against the known eigenvalue, not the iteration's own shift.
+            let r = (&ac * v - v * *l).norm() / v.norm();
+            assert!(r <= 1e-8 * scale, "λ = {l}: residual {r:.2e}");
+            let w = eigenvector(&a, *l).unwrap();
+            let overlap = v.dotc(&w).norm() / (v.norm() * w.norm());
+            assert!((1.0 - overlap).abs() <= 1e-9, "λ = {l}: overlap with the LU's vector {overlap}");
+        }
+    }
 }

@@ -1,7 +1,8 @@
 //! Stability-map points as the page computes them: a chunk of points, each reduced to its
 //! least damped mode (damping and degree of freedom), each trim started from the previous
 //! point's in the chunk (mostly along a row of the grid: the page's coarse-to-fine order
-//! steps along rows and jumps between them), so the trim needs fewer iterations; a
+//! steps along rows and jumps between them; extrapolated from the two before it where the
+//! three are evenly spaced on a row or column), so the trim needs fewer iterations; a
 //! warm-started point that fails is computed again from a cold start ([`warm_or_cold`]), so
 //! a warm start never turns a point into a failure.
 
@@ -52,8 +53,11 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
         }
     }
     let mut warm: Option<TrimStart> = None;
+    // The start before `warm` (its point's), while the two lie on the current line.
+    let mut older: Option<TrimStart> = None;
     let mut out = Vec::with_capacity(count);
     let mut previous: Option<&[f64]> = None;
+    let mut before: Option<&[f64]> = None;
     for point in values.chunks(names.len()) {
         // The trim Jacobian and ∂M/∂x_u carry to a point along the same row or column only:
         // a chunk of the coarse-to-fine order also jumps between rows, and a Broyden start
@@ -63,22 +67,59 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
                 w.derivatives = None;
             }
         }
+        // Three evenly spaced points of one row or column (a chunk of a grid row): the start
+        // extrapolated from the two before, as a sweep's is (`sweep::points_warm_to`).
+        let start = match (previous, before, &warm, &older) {
+            (Some(p), Some(b), Some(w), Some(o)) if evenly_spaced(b, p, point) => Some(w.extrapolate(o)),
+            _ => warm.clone(),
+        };
+        before = previous;
         previous = Some(point);
         let mut req = base.clone();
         for (name, v) in names.iter().zip(point) {
             req.params.insert(name.to_string(), *v);
         }
         let run = |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_margin_from(&api::FtmConfig { trim_figures, ..c }, w));
-        match warm_or_cold(warm, run) {
+        match warm_or_cold(start, run) {
             Ok(((damping, dof), tolerance, next)) => {
-                warm = Some(next);
+                older = warm.replace(next);
                 out.push(Ok(Margin { damping, dof, tolerance }));
             }
             Err(e) => {
-                warm = None;
+                (warm, older) = (None, None);
                 out.push(Err(e.to_string()));
             }
         }
     }
     Ok(out)
+}
+
+/// c − b = b − a in one coordinate (to a relative 1e-9), the others equal.
+fn evenly_spaced(a: &[f64], b: &[f64], c: &[f64]) -> bool {
+    let moved: Vec<usize> = (0..a.len()).filter(|&i| a[i] != b[i] || b[i] != c[i]).collect();
+    match moved[..] {
+        [i] => {
+            let (d1, d2) = (b[i] - a[i], c[i] - b[i]);
+            d1 != 0.0 && (d2 - d1).abs() <= 1e-9 * d1.abs()
+        }
+        _ => false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::evenly_spaced;
+
+    #[test]
+    fn extrapolation_only_along_evenly_spaced_rows_and_columns() {
+        // A grid row (linspace's rounding included) and a column.
+        let xs: Vec<f64> = (0..5).map(|i| 0.2 + 0.2 * i as f64 / 99.0).collect();
+        assert!(evenly_spaced(&[xs[0], 1.2], &[xs[1], 1.2], &[xs[2], 1.2]));
+        assert!(evenly_spaced(&[0.3, 0.8], &[0.3, 0.808], &[0.3, 0.816]));
+        // Uneven, a jump to another row, a corner, a repeated point.
+        assert!(!evenly_spaced(&[0.2, 1.2], &[0.25, 1.2], &[0.31, 1.2]));
+        assert!(!evenly_spaced(&[0.2, 1.2], &[0.25, 1.2], &[0.3, 1.3]));
+        assert!(!evenly_spaced(&[0.2, 1.2], &[0.25, 1.2], &[0.25, 1.3]));
+        assert!(!evenly_spaced(&[0.2, 1.2], &[0.2, 1.2], &[0.2, 1.2]));
+    }
 }
