@@ -215,14 +215,22 @@ async function computeLatency(browser, base, preset) {
       const resp = document.getElementById('response-status');
       const body = document.getElementById('result-body');
       const until = (ok) => new Promise((done) => { const poll = () => (ok() ? done() : setTimeout(poll, 0)); setTimeout(poll, 0); });
+      // Seen as it happens: a MutationObserver's callback runs in the task that changed the
+      // statuses (a poll by timer, clamped to 4 ms, can miss the frame that draws them and
+      // add one).
+      const seen = (ok) => new Promise((done) => {
+        const mo = new MutationObserver(() => { if (ok()) { mo.disconnect(); done(); } });
+        for (const e of [status, resp]) mo.observe(e, { childList: true, characterData: true, subtree: true });
+      });
       // Painted: the first task after the next animation frame.
       const painted = () => new Promise((ok) => requestAnimationFrame(() => setTimeout(ok, 0)));
       let longest = 0;
       const po = new PerformanceObserver((l) => { for (const e of l.getEntries()) longest = Math.max(longest, e.duration); });
       po.observe({ type: 'longtask' });
+      const both = seen(() => /^Done/.test(status.textContent) && /^Done/.test(resp.textContent));
       const t0 = performance.now();
       document.querySelector('#view-result .view-head button').click();
-      await until(() => /^Done/.test(status.textContent) && /^Done/.test(resp.textContent));
+      await both;
       await painted();
       const drawn = performance.now() - t0;
       // Drawn for this click: not the previous report's blocks still waiting (busy).

@@ -117,6 +117,13 @@ async function pageReport(page) {
   return JSON.parse(await page.locator('#raw-json').textContent());
 }
 
+/** The time response shown, once drawn (Done) and its JSON written (`#response-out[data-complete]`,
+ * after the chart and the rotor, when the page is idle). */
+async function pageResponse(page) {
+  await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status')?.textContent ?? '') && document.getElementById('response-out').dataset.complete === 'true', null, { timeout: 120_000 });
+  return JSON.parse(await page.locator('#response-json').textContent());
+}
+
 /** Set a text field in the page the way a user does (type, then leave the field). */
 async function setField(page, selector, value) {
   await page.fill(selector, value);
@@ -1306,7 +1313,8 @@ const tests = {
     const responseOf = async (page, init, revs) => {
       await page.waitForFunction(([i, k]) => {
         const t = document.getElementById('response-json')?.textContent;
-        return t && t.includes(`"init":"${i}"`) && t.includes(`"revs":${k},`) && /^Done/.test(document.getElementById('response-status').textContent);
+        return t && t.includes(`"init":"${i}"`) && t.includes(`"revs":${k},`) && /^Done/.test(document.getElementById('response-status').textContent) &&
+          document.getElementById('response-out').dataset.complete === 'true';
       }, [init, revs], { timeout: 120_000 });
       return JSON.parse(await page.locator('#response-json').textContent());
     };
@@ -1394,8 +1402,7 @@ const tests = {
     const d = compareExponents(report.exponents, cli.exponents, EXPONENT_TOL, 'an old link');
     check((await page.locator('#notices .notice').count()) === 0, `the old link shows messages: ${await page.locator('#notices').textContent()}`);
     check(await page.evaluate(() => location.hash) === old, 'the old link was rewritten');
-    await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status').textContent), null, { timeout: 120_000 });
-    const r = JSON.parse(await page.locator('#response-json').textContent());
+    const r = await pageResponse(page);
     check(r.init === 'mode:1' && r.revs === 20, `the old link's response is ${r.init} over ${r.revs} revolutions, mode:1 over 20 expected`);
     // The page's defaults are the CLI's.
     const cliDefault = JSON.parse(execFileSync(CLI, ['response', '--preset', 'hover', '--tol', '1e-10', '--json'], { encoding: 'utf8', timeout: 240_000 }));
@@ -1446,7 +1453,7 @@ const tests = {
     check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute');
     await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status').textContent), null, { timeout: 120_000 });
     await page.selectOption('#f-ri', 'vec');
-    await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status').textContent) && document.getElementById('response-json').textContent.includes('"init":"vec:'), null, { timeout: 120_000 });
+    await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status').textContent) && document.getElementById('response-out').dataset.complete === 'true' && document.getElementById('response-json').textContent.includes('"init":"vec:'), null, { timeout: 120_000 });
     await page.route(`${url}axe.min.js`, (route) => route.fulfill({ path: axePath, contentType: 'text/javascript' }));
     await page.addScriptTag({ url: `${url}axe.min.js` });
     const found = [];
@@ -1515,7 +1522,7 @@ const tests = {
     await page.locator('#rotor-ex').dispatchEvent('change');
     check(await page.locator('#rotor-ex').inputValue() === ex, 'an exaggeration of 0 was taken');
     // The state drawn at a revolution is the response's own sample there (blade 2, flap).
-    const r = JSON.parse(await page.locator('#response-json').textContent());
+    const r = await pageResponse(page);
     const k = r.revolutions.findIndex((x) => Math.abs(x - 2.5) < 1e-12);
     const drawn = await page.evaluate(async (t2) => (await import('./js/rotor.js')).stateAt(JSON.parse(document.getElementById('response-json').textContent), t2), 2.5);
     check(k > 0 && Math.abs(drawn[1].beta - r.states[k * r.n + 4]) < 1e-12, `blade 2's β at revolution 2.5: drawn ${drawn[1].beta}, sampled ${r.states[k * r.n + 4]}`);

@@ -103,40 +103,49 @@ function summary(r) {
     (r.init.startsWith('mode') ? '' : ' A start that is not a mode excites several modes; each decays or grows at its own rate (the modes table), and the least damped one is what remains.');
 }
 
-/** Draw response `r`; `live` (a slider's redraw): its JSON when the page is next idle. */
-function render(ui, r, live = false) {
-  const plain = { ...r, states: Array.from(r.states), revolutions: Array.from(r.revolutions) };
+/**
+ * Draw response `r`. Its JSON (a hundred thousand characters, in a closed <details>) is
+ * written when the page is next idle, after the chart and the rotor are drawn (or at once
+ * when the <details> is opened); `#response-out[data-complete]` is 'true' once it is.
+ */
+function render(ui, r) {
   const spec = responseSpec(r);
-  // Another response of the same rotor and start (a live redraw): the chart and the
-  // animation are redrawn in place.
   if (ui.idle) cancelIdleCallback(ui.idle);
   ui.idle = 0;
-  if (ui.chart && ui.rotor && ui.chart.update(spec)) {
-    ui.out.querySelector('#response-summary').textContent = summary(r);
+  // Another response of the same rotor and start (a Compute again, a live redraw): the
+  // chart and the animation are redrawn in place.
+  if (!(ui.chart && ui.rotor && ui.chart.update(spec))) {
+    if (ui.chart) ui.chart.destroy();
+    ui.rotor?.destroy();
+    fill(ui.out, el('p', { id: 'response-summary' }));
+    ui.chart = lineChart(ui.out, spec);
+    // The same response played on the blades (a mode start plays that mode on its own).
+    const anim = el('section', { class: 'rotor', id: 'rotor', 'aria-labelledby': 'rotor-head' }, el('h4', { id: 'rotor-head', text: 'The rotor, animated' }));
+    ui.out.append(anim);
+    ui.rotor = mountRotor(anim, r);
+    const details = el('details', {}, el('summary', { text: 'The response as JSON (the same as floquet-lab response --json)' }),
+      el('pre', { id: 'response-json', tabindex: '0', 'aria-label': 'The response as JSON' }));
+    details.addEventListener('toggle', () => ui.writeJson?.());
+    ui.out.append(details);
+  } else {
     ui.rotor.update(r);
-    const json = () => { ui.out.querySelector('#response-json').textContent = JSON.stringify(plain); ui.out.dataset.complete = 'true'; };
-    if (!live) { json(); return; }
-    // The JSON (a hundred thousand characters) when the page is next idle.
-    ui.out.dataset.complete = 'false';
-    ui.idle = requestIdleCallback(() => { ui.idle = 0; json(); }, { timeout: 1000 });
-    return;
   }
-  ui.out.dataset.complete = 'true';
-  if (ui.chart) ui.chart.destroy();
-  ui.rotor?.destroy();
-  fill(ui.out, el('p', { id: 'response-summary', text: summary(r) }));
-  ui.chart = lineChart(ui.out, spec);
-  // The same response played on the blades (a mode start plays that mode on its own).
-  const anim = el('section', { class: 'rotor', id: 'rotor', 'aria-labelledby': 'rotor-head' }, el('h4', { id: 'rotor-head', text: 'The rotor, animated' }));
-  ui.out.append(anim);
-  ui.rotor = mountRotor(anim, r);
-  ui.out.append(el('details', {}, el('summary', { text: 'The response as JSON (the same as floquet-lab response --json)' }),
-    el('pre', { id: 'response-json', tabindex: '0', 'aria-label': 'The response as JSON', text: JSON.stringify(plain) })));
+  ui.out.querySelector('#response-summary').textContent = summary(r);
+  ui.out.dataset.complete = 'false';
+  ui.writeJson = () => {
+    if (ui.idle) cancelIdleCallback(ui.idle);
+    ui.idle = 0;
+    ui.writeJson = null;
+    ui.out.querySelector('#response-json').textContent = JSON.stringify({ ...r, states: Array.from(r.states), revolutions: Array.from(r.revolutions) });
+    ui.out.dataset.complete = 'true';
+  };
+  ui.idle = requestIdleCallback(() => ui.writeJson?.(), { timeout: 1000 });
 }
 
 function showFailure(ui, text) {
   if (ui.idle) cancelIdleCallback(ui.idle);
   ui.idle = 0;
+  ui.writeJson = null;
   if (ui.chart) ui.chart.destroy();
   ui.rotor?.destroy();
   ui.rotor = null;
@@ -209,9 +218,8 @@ export function mountResponse(section, ctx) {
       const s = store.state;
       return s.ri === 'vec' && s.rv.length === 0 ? null : { request, revs: s.rk, init: initText(s) };
     },
-    /** Show the response `value` (or its `error`) of `task`, computed for the report of
-     * opts; `live`: a slider's redraw. */
-    show(opts, task, value, error, live = false) {
+    /** Show the response `value` (or its `error`) of `task`, computed for the report of opts. */
+    show(opts, task, value, error) {
       shown = { request: opts.request, prov: opts.prov, n: opts.n };
       // The settings changed while it was computed (the view has started their own): that one stands.
       const now = this.taskFor(opts.request);
@@ -223,7 +231,7 @@ export function mountResponse(section, ctx) {
       ui.error.hidden = true;
       if (!value) { showFailure(ui, `Time response: ${error}`); return; }
       ui.shown = value;
-      withProvenance(shown.prov, () => render(ui, value, live));
+      withProvenance(shown.prov, () => render(ui, value));
       ui.status.textContent = doneText(value);
     },
     /** opts: {request, prov, n} of the report the Result view shows; force: compute again. */

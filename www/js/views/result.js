@@ -344,10 +344,9 @@ async function calibrated(pool, run, req, digits) {
 
 /**
  * Compute the state's request (calibrated first when asked) unless the same one is shown
- * already; `run` remembers what is shown (`key`) and what is running (`job`); `live`: a
- * slider's redraw (the response's JSON is then built when the page is idle).
+ * already; `run` remembers what is shown (`key`) and what is running (`job`).
  */
-async function compute(ctx, ui, run, force, live = false) {
+async function compute(ctx, ui, run, force) {
   const { store, cat, pool } = ctx;
   let req = request(store.state, cat);
   const digits = store.state.acc === 'digits' ? store.state.digits : null;
@@ -399,7 +398,7 @@ async function compute(ctx, ui, run, force, live = false) {
   ui.n = report.n;
   withProvenance(prov, () => renderInPlace(ui, report, wall, note, prov));
   ui.status.textContent = `Done in ${duration(wall)} (page round trip).`;
-  if (task) ui.response.view.show({ ...shown, n: report.n }, task, r.value.response, r.value.response_error, live);
+  if (task) ui.response.view.show({ ...shown, n: report.n }, task, r.value.response, r.value.response_error);
   await response;
 }
 
@@ -416,7 +415,7 @@ export function mountResult(section, ctx) {
   const run = { key: null, job: null };
   // Live sliders: one computation at a time, then the latest value; latencies kept in order.
   const latencies = [];
-  const live = liveScheduler(() => compute(ctx, ui, run, false, true), (ms) => { latencies.push(ms); section.dataset.liveDrawn = latencies.length; section.dataset.liveLatency = ms.toFixed(1); });
+  const live = liveScheduler(() => compute(ctx, ui, run, false), (ms) => { latencies.push(ms); section.dataset.liveDrawn = latencies.length; section.dataset.liveLatency = ms.toFixed(1); });
   const recompute = el('button', { type: 'button', text: 'Recompute', onclick: () => compute(ctx, ui, run, true) });
   section.append(
     el('div', { class: 'view-head' }, el('h2', { text: 'Result' }),
