@@ -17,12 +17,16 @@ function drawAt(make, w) {
 
 const SETTLE_MS = 120;
 
-/** A scrolling box holding make(width), redrawn when the box's width changes. */
-export function fittedSvg(make, { min, max, label = 'Figure' }) {
+/**
+ * A scrolling box holding make(width), redrawn when the box's width changes. `width`: the
+ * box width expected (a figure replacing one of the same place: the width it was fitted to),
+ * drawn at first so that the first fit has nothing to redraw.
+ */
+export function fittedSvg(make, { min, max, label = 'Figure', width = max }) {
   // It scrolls on a narrow screen: reachable from the keyboard and named.
   const box = el('div', { class: 'figure-scroll', tabindex: '0', role: 'region', 'aria-label': label });
-  let drawn = max;
-  box.append(drawAt(make, max));
+  let drawn = Math.round(Math.max(min, Math.min(max, Number.isFinite(width) && width > 0 ? width : max)));
+  box.append(drawAt(make, drawn));
   let timer = null;
   const redraw = () => {
     timer = null;

@@ -15,6 +15,8 @@ export function track(job) {
   let row = null;
   let bar;
   let text;
+  // Four times a second, not with every task: a map's tasks come tens a second, and each
+  // change of the bar is a frame to paint on a machine whose cores are computing the map.
   const update = () => {
     if (!row) return;
     bar.max = job.unitsTotal;
@@ -22,8 +24,9 @@ export function track(job) {
     const left = job.remaining();
     const elapsed = (performance.now() - job.started) / 1e3;
     const failed = job.unitsFailed ? ` · ${job.unitsFailed} failed` : '';
-    text.textContent = `${job.unitsDone} of ${job.unitsTotal}${failed} · ${duration(elapsed)} so far · ` +
+    const now = `${job.unitsDone} of ${job.unitsTotal}${failed} · ${duration(elapsed)} so far · ` +
       (left === null ? 'estimating the time left…' : `about ${duration(left)} left`);
+    if (text.textContent !== now) text.textContent = now;
   };
   const show = () => {
     if (job.finished) return;
@@ -36,7 +39,6 @@ export function track(job) {
   };
   const timer = setTimeout(show, SHOW_AFTER_MS);
   const ticker = setInterval(update, 250);
-  job.onProgress(update);
   return job.promise.finally(() => {
     clearTimeout(timer);
     clearInterval(ticker);

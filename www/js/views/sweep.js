@@ -274,8 +274,10 @@ function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null, unc
   const make = (w = 640) => stabilityMap(spec, w);
   const unstableCount = z.flat().filter((d) => d > 0).length;
   const n = xs.length * ys.length;
+  // The picture before it (a map refined as it comes) says the width its box was fitted to.
+  const width = Number(out.querySelector('figure[data-name="stability-map"] .figure-scroll')?.dataset.fitFor);
   const figure = el('figure', { class: 'svg-figure', 'data-name': 'stability-map', 'data-partial': partial ?? '' },
-    fittedSvg(make, { min: MAP_MIN_WIDTH, max: 640, label: `Figure: ${spec.title}` }), figureExports(`map-${s.mx}-${s.my}`, 'the stability map', () => make()));
+    fittedSvg(make, { min: MAP_MIN_WIDTH, max: 640, label: `Figure: ${spec.title}`, width }), figureExports(`map-${s.mx}-${s.my}`, 'the stability map', () => make()));
   if (partial !== null) {
     describeFigure(figure, `A first picture of the ${xs.length} × ${ys.length} map from ${partial} of its ${n} points, each point not yet computed coloured as the nearest coarser one; refined as the points come.`, { tableId: 'map-summary' });
     out.replaceChildren(el('p', { class: 'boundary', id: 'map-summary', text: `${partial} of ${n} points so far, coarse to fine: the picture is refined as they come.` }), figure);
