@@ -428,7 +428,7 @@ fn orbit_and_loads_match_tight_shooting() {
                 let hb = harmonic::solve(&blade, start, &acc, None).unwrap();
                 if start.is_some_and(|s| s.start_points > 0) {
                     // Started on the predicted grid, and it met τ there: no grid was refined.
-                    assert_eq!(hb.points, solved.orbit.start_points, "μ {mu}, τ {tau:e}: the neighbour's grid did not meet τ");
+                    assert_eq!(hb.points, solved.orbit.start_points, "μ {mu}, τ {tau:e}: the solve did not end on the grid the neighbour named");
                 }
                 let d = deviation(&hb.orbit, &tr.orbit);
                 println!(

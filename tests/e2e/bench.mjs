@@ -238,6 +238,8 @@ async function computeLatency(browser, base, preset) {
       await until(() => body.dataset.complete === 'true');
       await painted();
       const whole = performance.now() - t0;
+      // Settled for the next click: the response's JSON written too (when the page is idle).
+      await until(() => document.getElementById('response-out').dataset.complete === 'true');
       for (const e of po.takeRecords()) longest = Math.max(longest, e.duration);
       po.disconnect();
       const trip = Number(/Done in ([\d.]+) ms/.exec(status.textContent)?.[1] ?? NaN);
@@ -505,7 +507,7 @@ function render(native, wasm, { load0, load1 }) {
   }
   if (wasm.compute?.length) {
     L.push('## One Compute in the page', '');
-    L.push('From a click on Recompute in the Result view to the report\'s first screen (verdict, modes, multipliers, statistics) and its time response (5 revolutions) painted, the page\'s status saying Done for both (the page\'s default method, DOPRI5 at tol 1e-8, from a cold trim); 20 clicks after 3 of warm-up, each on a settled page. Target: 30 ms. ' +
+    L.push('From a click on Recompute in the Result view to the report\'s first screen (verdict, modes, multipliers, statistics) and its time response (5 revolutions) painted, the page\'s status saying Done for both (seen in the task that sets them, by a MutationObserver; the page\'s default method, DOPRI5 at tol 1e-8, from a cold trim); 20 clicks after 3 of warm-up, each on a settled page. Target: 30 ms. ' +
       'The blocks below the first screen (mode shapes, exponents, checks, trim, FTM, JSON) are built after it, each when scrolled to or one an idle period: "whole report" is the click to the last of them painted. Long tasks are those the browser reports (over 50 ms), from the click to the whole report.', '');
     L.push('| preset | median | 90th percentile | target met (median) | worker round trip (median) | after the round trip (median) | whole report (median) | longest main-thread task | elements drawn at once / whole |');
     L.push('|---|---|---|---|---|---|---|---|---|');

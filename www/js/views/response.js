@@ -139,13 +139,17 @@ function render(ui, r) {
     ui.out.querySelector('#response-json').textContent = JSON.stringify({ ...r, states: Array.from(r.states), revolutions: Array.from(r.revolutions) });
     ui.out.dataset.complete = 'true';
   };
-  ui.idle = requestIdleCallback(() => ui.writeJson?.(), { timeout: 1000 });
+  // Opened already: it shows this response's at once.
+  if (ui.out.querySelector('#response-json')?.closest('details')?.open) ui.writeJson();
+  else ui.idle = requestIdleCallback(() => ui.writeJson?.(), { timeout: 1000 });
 }
 
 function showFailure(ui, text) {
   if (ui.idle) cancelIdleCallback(ui.idle);
   ui.idle = 0;
   ui.writeJson = null;
+  // Nothing is left to write.
+  ui.out.dataset.complete = 'true';
   if (ui.chart) ui.chart.destroy();
   ui.rotor?.destroy();
   ui.rotor = null;
