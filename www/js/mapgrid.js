@@ -36,10 +36,16 @@ export function mapChunks(xs, ys, ks, first = Math.ceil(xs.length / 4) * Math.ce
   const nx = xs.length;
   const chunks = [];
   const chunkAt = new Int32Array(ks.length);
+  // Built with plain loops: a 200 × 200 map has 40 000 points to place in the click's task.
   const push = (start, end) => {
     const part = ks.slice(start, end);
     chunkAt.fill(chunks.length, start, end);
-    chunks.push({ part, start, values: part.flatMap((k) => [xs[k % nx], ys[Math.floor(k / nx)]]) });
+    const values = new Array(2 * part.length);
+    for (let i = 0; i < part.length; i++) {
+      values[2 * i] = xs[part[i] % nx];
+      values[2 * i + 1] = ys[Math.floor(part[i] / nx)];
+    }
+    chunks.push({ part, start, values });
   };
   // Positions start to end in nearly equal chunks of at most `most`.
   const split = (start, end, most) => {

@@ -70,7 +70,11 @@ export function zeroContour(xs, ys, z) {
   const at = (i, j) => z[j][i];
   const cross = (x0, y0, v0, x1, y1, v1) => { const f = v0 / (v0 - v1); return [x0 + f * (x1 - x0), y0 + f * (y1 - y0)]; };
   for (let j = 0; j + 1 < ys.length; j++) {
+    const [lo, hi] = [z[j], z[j + 1]];
     for (let i = 0; i + 1 < xs.length; i++) {
+      // Most cells have one sign at all four corners (or a failed one): no segment, nothing built.
+      const s = (lo[i] > 0) + (lo[i + 1] > 0) + (hi[i + 1] > 0) + (hi[i] > 0);
+      if (s === 0 || s === 4 || !(Number.isFinite(lo[i]) && Number.isFinite(lo[i + 1]) && Number.isFinite(hi[i + 1]) && Number.isFinite(hi[i]))) continue;
       const c = [[xs[i], ys[j], at(i, j)], [xs[i + 1], ys[j], at(i + 1, j)], [xs[i + 1], ys[j + 1], at(i + 1, j + 1)], [xs[i], ys[j + 1], at(i, j + 1)]];
       if (c.some((p) => !Number.isFinite(p[2]))) continue;
       const pts = [];
