@@ -287,13 +287,20 @@ function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null, unc
   const rows = [];
   const finite = (v) => (Number.isFinite(v) ? v : null);
   const figures = mapFigures(s) !== null;
-  ys.forEach((y, j) => xs.forEach((x, i) => {
-    const [r, ru] = [results[j * xs.length + i], uncoupled?.results[j * xs.length + i]];
-    rows.push({ [s.mx]: x, [s.my]: y, max_damping: finite(z[j][i]), dof: dof[j][i],
-      ...(uncoupled ? { uncoupled_max_damping: finite(uncoupled.z[j][i]) } : {}),
-      ...(figures ? { trim_tolerance: r.ok ? r.value.tolerance : null } : {}),
-      error: [r.ok ? '' : r.error, ru && !ru.ok ? `uncoupled: ${ru.error}` : ''].filter(Boolean).join('; ') });
-  }));
+  // Plain loops and assignments (ten thousand rows and more, in the task that finishes the map).
+  for (let j = 0; j < ys.length; j++) {
+    for (let i = 0; i < xs.length; i++) {
+      const r = results[j * xs.length + i];
+      const ru = uncoupled?.results[j * xs.length + i];
+      const row = { [s.mx]: xs[i], [s.my]: ys[j], max_damping: finite(z[j][i]), dof: dof[j][i] };
+      if (uncoupled) row.uncoupled_max_damping = finite(uncoupled.z[j][i]);
+      if (figures) row.trim_tolerance = r.ok ? r.value.tolerance : null;
+      const own = r.ok ? '' : r.error;
+      const other = ru && !ru.ok ? `uncoupled: ${ru.error}` : '';
+      row.error = own && other ? `${own}; ${other}` : own || other;
+      rows.push(row);
+    }
+  }
   const uncoupledText = uncoupled ? `; the dashed line is the boundary of the uncoupled rotor (inflow none), ${uncoupled.z.flat().filter((d) => d > 0).length} of its points unstable${uncoupled.z.flat().some((d) => d > 0) && uncoupled.z.flat().some((d) => d <= 0) ? '' : ' (no boundary inside the map)'}` : '';
   // The map's numbers are the points table below it.
   describeFigure(figure, `Stability map of ${xs.length} × ${ys.length} points over ${spec.xLabel} (${fmt(xs[0])} to ${fmt(xs[xs.length - 1])}) and ${spec.yLabel} ` +
