@@ -193,7 +193,7 @@ pub(crate) fn eigenvector(phi: &DMatrix<f64>, l: Complex<f64>) -> Option<DVector
 /// iteration (shift, start, two steps), on the Hessenberg form H = Qᵀ phi Q computed once,
 /// so that each shifted solve is an O(n²) elimination of H's subdiagonal instead of an
 /// O(n³) LU of phi (v = Q y for H's vector y; Q is orthogonal, so the norms are the same).
-/// None for an eigenvalue whose shifted H is singular or whose iterate is not finite.
+/// None for an eigenvalue whose shifted H is singular or whose iterate is zero or not finite.
 pub(crate) fn eigenvectors(phi: &DMatrix<f64>, ls: &[Complex<f64>]) -> Vec<Option<DVector<Complex<f64>>>> {
     let n = phi.nrows();
     if n < 3 {

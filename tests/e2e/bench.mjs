@@ -207,7 +207,8 @@ async function liveLatency(browser, base, preset) {
 async function computeLatency(browser, base, preset) {
   const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
   await page.goto(`${base}/index.html#v=1&view=result&preset=${preset}&rk=5`);
-  await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status')?.textContent ?? '') && document.getElementById('result-body').dataset.complete === 'true', null, { timeout: 120_000 });
+  await page.waitForFunction(() => /^Done/.test(document.getElementById('response-status')?.textContent ?? '') && document.getElementById('result-body').dataset.complete === 'true' &&
+    document.getElementById('response-out').dataset.complete === 'true', null, { timeout: 120_000 });
   const clicks = [];
   for (let i = 0; i < 23; i++) {
     const c = await page.evaluate(async () => {
@@ -238,10 +239,10 @@ async function computeLatency(browser, base, preset) {
       await until(() => body.dataset.complete === 'true');
       await painted();
       const whole = performance.now() - t0;
-      // Settled for the next click: the response's JSON written too (when the page is idle).
-      await until(() => document.getElementById('response-out').dataset.complete === 'true');
       for (const e of po.takeRecords()) longest = Math.max(longest, e.duration);
       po.disconnect();
+      // Settled for the next click: the response's JSON written too (when the page is idle).
+      await until(() => document.getElementById('response-out').dataset.complete === 'true');
       const trip = Number(/Done in ([\d.]+) ms/.exec(status.textContent)?.[1] ?? NaN);
       return { drawn, whole, trip, first, elements: body.querySelectorAll('*').length, longest };
     });

@@ -36,7 +36,7 @@ export function mapChunks(xs, ys, ks, first = Math.ceil(xs.length / 4) * Math.ce
   const nx = xs.length;
   const chunks = [];
   const chunkAt = new Int32Array(ks.length);
-  // Built with plain loops: a 200 × 200 map has 40 000 points to place in the click's task.
+  // Built with plain loops: a 201 × 201 map has 40 401 points to place in the click's task.
   const push = (start, end) => {
     const part = ks.slice(start, end);
     chunkAt.fill(chunks.length, start, end);

@@ -105,8 +105,9 @@ function summary(r) {
 
 /**
  * Draw response `r`. Its JSON (a hundred thousand characters, in a closed <details>) is
- * written when the page is next idle, after the chart and the rotor are drawn (or at once
- * when the <details> is opened); `#response-out[data-complete]` is 'true' once it is.
+ * written when the page is next idle, after the chart and the rotor are drawn (at once when
+ * the <details> is open or opened); `#response-out[data-complete]` is 'true' once it is (and
+ * after a failure, which leaves nothing to write).
  */
 function render(ui, r) {
   const spec = responseSpec(r);
