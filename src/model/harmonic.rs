@@ -167,7 +167,7 @@ pub fn solve(blade: &Blade, start: Option<&FourierOrbit>, acc: &Accuracy, deadli
         let prev = std::mem::take(&mut q);
         q = vec![0.0; 2 * m];
         if !prev.is_empty() {
-            let fo = series(&prev, GRIDS[prev_grid].get().expect("the previous grid"), target, 0.0);
+            let fo = series(&prev, GRIDS[prev_grid].get().expect("the previous grid"), target, 0.0, None);
             fill(&mut q, g, &fo);
         } else if let Some(s) = start {
             fill(&mut q, g, s);
@@ -209,8 +209,7 @@ pub fn solve(blade: &Blade, start: Option<&FourierOrbit>, acc: &Accuracy, deadli
             if !(estimate <= target) {
                 return Err(OrbitError::Fourier { target, reached: estimate, samples: m });
             }
-            let mut orbit = series(&q, g, target, estimate);
-            orbit.start_points = 2 * HARMONICS[start_grid(&q, g, level, angles.max(rates), target)] + 1;
+            let orbit = series(&q, g, target, estimate, Some((level, angles.max(rates))));
             let means: [f64; N_LOADS] = std::array::from_fn(|i| load_sum[i] / (2 * m) as f64);
             return Ok(HarmonicOrbit {
                 orbit,
@@ -234,31 +233,16 @@ pub fn solve(blade: &Blade, start: Option<&FourierOrbit>, acc: &Accuracy, deadli
     }
 }
 
-/// The coarsest grid at or below `level` on which an orbit near the one solved (`q` on `g`,
-/// the grid of `level`) is predicted to meet `target`: the harmonics a coarser grid cannot
-/// hold leave it a defect of about Σ k² (|a_k| + |b_k|) over them (measured: 0.65 of the
-/// defect of the orbit solved on that grid), taken twice, times the inverse norm, within
-/// half the target. A wrong prediction costs a solve on that grid, which then refines.
-fn start_grid(q: &[f64], g: &Grid, level: usize, inverse_norm: f64, target: f64) -> usize {
-    let m = g.m;
-    let top = (m - 1) / 2;
-    // |a_k| + |b_k| of β and ζ from the DFT of the collocation values.
-    let amp: Vec<[f64; 2]> = (0..=top)
-        .map(|k| {
-            std::array::from_fn(|c| {
-                let (mut a, mut b) = (0.0, 0.0);
-                for j in 0..m {
-                    let (sn, cs) = g.trig[(k * j) % m];
-                    a += q[c * m + j] * cs;
-                    b += q[c * m + j] * sn;
-                }
-                2.0 / m as f64 * (a.abs() + b.abs())
-            })
-        })
-        .collect();
+/// The coarsest grid at or below `level` on which an orbit near the one solved on the grid of
+/// `level` (its β and ζ coefficients `a`, `b` up to H = `top`) is predicted to meet `target`:
+/// the harmonics a coarser grid cannot hold leave it a defect of about Σ k² (|a_k| + |b_k|)
+/// over them (measured: 0.65 of the defect of the orbit solved on that grid), taken twice,
+/// times the inverse norm, within half the target. A wrong prediction costs a solve on that
+/// grid, which then refines.
+fn start_grid(a: &[Vec<f64>; 4], b: &[Vec<f64>; 4], top: usize, level: usize, inverse_norm: f64, target: f64) -> usize {
     (0..level)
         .find(|&l| {
-            let defect = (0..2).map(|c| (HARMONICS[l] + 1..=top).map(|k| (k * k) as f64 * amp[k][c]).sum::<f64>()).fold(0.0, f64::max);
+            let defect = (0..2).map(|c| (HARMONICS[l] + 1..=top).map(|k| (k * k) as f64 * (a[c][k].abs() + b[c][k].abs())).sum::<f64>()).fold(0.0, f64::max);
             2.0 * defect * inverse_norm <= 0.5 * target
         })
         .unwrap_or(level)
@@ -350,8 +334,10 @@ fn newton(blade: &Blade, g: &Grid, q: &mut [f64], target: f64, deadline: Option<
 
 /// The four-state series of the collocation values `q` on `g` (M = 2H + 1 per angle), keeping the
 /// fewest harmonics whose dropped tail is below a tenth of `target`; its truncation error is
-/// `estimate` plus the dropped tail.
-fn series(q: &[f64], g: &Grid, target: f64, estimate: f64) -> FourierOrbit {
+/// `estimate` plus the dropped tail. With `solved` = (its grid's level, ‖L⁻¹‖) of an orbit that
+/// met the target, also the grid a neighbour starts on ([`start_grid`], from the coefficients
+/// before the truncation).
+fn series(q: &[f64], g: &Grid, target: f64, estimate: f64, solved: Option<(usize, f64)>) -> FourierOrbit {
     let m = g.m;
     let harmonics = (m - 1) / 2;
     let mut a: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; harmonics + 1]);
@@ -371,6 +357,7 @@ fn series(q: &[f64], g: &Grid, target: f64, estimate: f64) -> FourierOrbit {
             b[2 + c][k] = -(k as f64) * a[c][k];
         }
     }
+    let start_points = solved.map_or(0, |(level, norm)| 2 * HARMONICS[start_grid(&a, &b, harmonics, level, norm, target)] + 1);
     let tail = |h: usize| -> f64 { (0..4).map(|c| (h + 1..=harmonics).map(|k| a[c][k].abs() + b[c][k].abs()).sum::<f64>()).fold(0.0, f64::max) };
     let mut h = harmonics;
     while h > 1 && tail(h - 1) < 0.1 * target {
@@ -381,7 +368,7 @@ fn series(q: &[f64], g: &Grid, target: f64, estimate: f64) -> FourierOrbit {
         a[c].truncate(h + 1);
         b[c].truncate(h + 1);
     }
-    FourierOrbit { harmonics: h, samples: m, truncation_error: estimate + dropped, a, b, start_points: 0 }
+    FourierOrbit { harmonics: h, samples: m, truncation_error: estimate + dropped, a, b, start_points }
 }
 
 /// Φ′ = A(ψ) Φ about a series orbit, A from the dual-number Jacobian.

@@ -71,7 +71,7 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
         // extrapolated from the two before, as a sweep's is (`sweep::points_warm_to`).
         let start = match (previous, before, &warm, &older) {
             (Some(p), Some(b), Some(w), Some(o)) if evenly_spaced(b, p, point) => Some(w.extrapolate(o)),
-            _ => warm.clone(),
+            _ => warm,
         };
         before = previous;
         previous = Some(point);
