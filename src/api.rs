@@ -8,7 +8,7 @@
 use crate::floquet::{self, Scheme};
 use crate::integrators::{IntegrationError, Method, Options, Stats};
 use crate::model::inflow::{Coupling, InflowKind, InflowModel, InflowSettings, INFLOW_BLADES_MIN};
-use crate::exponent_bound::{self, ExponentBound};
+use crate::exponent_bound::{self, ExponentBound, Sensitivities, TrimErrors};
 use crate::model::orbit::{Accuracy, FourierOrbit};
 use crate::model::params::{self, ParamError, RotorParams};
 use crate::model::presets;
@@ -525,15 +525,28 @@ fn trimmed_rotor(
 /// The trim's bound on the exponent error of `rotor` built about `tr` (docs/trim.md; §5
 /// for blades coupled by dynamic inflow), with the series errors of the rotor's A(ψ).
 pub fn trim_bound(rotor: &Rotor, tr: &trim::Trim) -> Option<ExponentBound> {
-    let fourier = rotor.a_eval() == AEval::Fourier;
-    let series_error = if fourier { rotor.a_series().map_or(0.0, |s| s.truncation_error) } else { 0.0 };
+    let (series_error, border_error) = series_errors(rotor);
     match rotor.coupling() {
         None => exponent_bound::bound(&rotor.blade, tr, series_error),
-        Some(c) => {
-            let border_error = if fourier { c.series().map_or(0.0, |s| s.truncation_error) } else { 0.0 };
-            exponent_bound::coupled_bound(&rotor.blade, tr, &c.model, rotor.blades, series_error, border_error)
-        }
+        Some(c) => exponent_bound::coupled_bound(&rotor.blade, tr, &c.model, rotor.blades, series_error, border_error),
     }
+}
+
+/// The error terms [`trim_bound`] would multiply by its coefficients, without computing
+/// them ([`exponent_bound::trim_errors`]; None for a shooting orbit with a residual).
+pub fn trim_errors(rotor: &Rotor, tr: &trim::Trim) -> Option<TrimErrors> {
+    let (series_error, border_error) = series_errors(rotor);
+    exponent_bound::trim_errors(&rotor.blade, tr, rotor.coupling().map(|c| &c.model), series_error, border_error)
+}
+
+/// The A(ψ) series' entry errors of the blade rows and of the inflow border (0 where A
+/// comes from dual numbers).
+fn series_errors(rotor: &Rotor) -> (f64, f64) {
+    if rotor.a_eval() != AEval::Fourier {
+        return (0.0, 0.0);
+    }
+    let series = rotor.a_series().map_or(0.0, |s| s.truncation_error);
+    (series, rotor.coupling().and_then(|c| c.series()).map_or(0.0, |s| s.truncation_error))
 }
 
 /// Whether `trim_figures` can loosen the trim of `cfg`: the bound covers uncoupled blades
@@ -722,29 +735,129 @@ fn ftm_spectrum(ftm: &floquet::Ftm) -> Result<(Vec<C64>, Vec<C64>, Vec<C64>), Ap
 /// trim to start the next point from, without the modes, the Liouville and repetition
 /// checks or the trim's bound (unless `trim_figures` needs it).
 pub fn run_exponents_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Vec<C64>, trim::TrimStart), ApiError> {
-    let (_, tr, ftm) = lean_ftm(cfg, warm)?;
+    let (_, tr, ftm, _) = lean_ftm(cfg, warm)?;
     Ok((ftm_spectrum(&ftm)?.0, trim::TrimStart::of(&tr)))
 }
 
 /// The rotor, its trim (without the bound unless `trim_figures` needs it) and its FTM.
-fn lean_ftm(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Rotor, trim::Trim, floquet::Ftm), ApiError> {
+#[allow(clippy::type_complexity)]
+fn lean_ftm(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Rotor, trim::Trim, floquet::Ftm, Option<ExponentBound>), ApiError> {
     cfg.validate()?;
     let opts = cfg.options_until(crate::clock::now_seconds());
-    let (mut rotor, tr, _, _) = build_rotor_bounded(cfg, opts.deadline, warm, false)?;
+    let (mut rotor, tr, _, bound) = build_rotor_bounded(cfg, opts.deadline, warm, false)?;
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
-    Ok((rotor, tr, ftm))
+    Ok((rotor, tr, ftm, bound))
 }
 
 /// What a map point needs: the damping and degree of freedom of the least damped mode (as
 /// [`run_ftm_from`]'s modes give them, [`stability::least_damped`]), the target its trim was
 /// solved to and the trim to start the next point from, without the other modes, the checks or the trim's bound (unless
 /// `trim_figures` needs it).
-pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<((f64, &'static str), f64, trim::TrimStart), ApiError> {
-    let (rotor, tr, ftm) = lean_ftm(cfg, warm)?;
+///
+/// With `trim_figures` and a start that carries a neighbour's bound coefficients (a map's
+/// row, docs/trim.md §7) and `carry`, the trim is checked with those coefficients and its
+/// own error terms, within [`CARRY_MARGIN`] of the need, and its bound is computed afresh
+/// only where that check fails or the coefficients have been carried [`CARRY_POINTS`]
+/// points ([`study::map::margins_to`](crate::study::map::margins_to) checks the points so
+/// carried against the next bound it computes). The next start carries the coefficients and
+/// a first target aimed at a quarter of the need.
+pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>, carry: bool) -> Result<MarginPoint, ApiError> {
+    let figures = cfg.trim_figures.filter(|&f| f < 8 && bounded(cfg));
+    let mut warm = warm;
+    let mut drift = None;
+    if let (Some(f), Some(w)) = (figures, warm) {
+        if let (Some(s), Some(tau)) = (w.sensitivities, w.tolerance) {
+            match carried_margin(cfg, w, s, tau, f, carry && s.age < CARRY_POINTS)? {
+                Ok(point) => return Ok(point),
+                // The first try's own bound asks for a tighter trim: the usual tries from there.
+                Err((tighter, d)) => {
+                    warm = Some(trim::TrimStart { tolerance: tighter.or(w.tolerance), sensitivities: None, ..w });
+                    drift = d;
+                }
+            }
+        }
+    }
+    let (rotor, tr, ftm, bound) = lean_ftm(cfg, warm)?;
     let (_, multipliers, _) = ftm_spectrum(&ftm)?;
     let margin = stability::least_damped(&ftm.phi, ftm.n, &multipliers, rotor.bs, rotor.blade_states())
         .ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))?;
-    Ok((margin, tr.accuracy.shoot_tol, trim::TrimStart::of(&tr)))
+    let mut next = trim::TrimStart::of(&tr);
+    if let (Some(f), Some(b)) = (figures, bound.as_ref()) {
+        if next.tolerance.is_some() {
+            next.tolerance = aimed(tr.accuracy.shoot_tol, excess(b, f), f);
+        }
+        next.sensitivities = b.sensitivities();
+    }
+    Ok(MarginPoint { margin, tolerance: tr.accuracy.shoot_tol, next, check: TrimCheck::Own { drift } })
+}
+
+/// A map point: the damping and degree of freedom of its least damped mode, the target its
+/// trim was solved to, the start of the next point and how its trim was checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MarginPoint {
+    pub margin: (f64, &'static str),
+    pub tolerance: f64,
+    pub next: trim::TrimStart,
+    pub check: TrimCheck,
+}
+
+/// How a map point's trim was checked (docs/trim.md §7).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TrimCheck {
+    /// With a neighbour's coefficients and its own error terms: their estimate of the
+    /// bound over the need (at most [`CARRY_MARGIN`]).
+    Carried(f64),
+    /// With its own bound (or none needed: the tightest trim). `drift`: where the start
+    /// carried a neighbour's coefficients, the point's own bound over their estimate at
+    /// the same trim (over the need both).
+    Own { drift: Option<f64> },
+}
+
+/// Points a map carries a bound's coefficients along its row before computing them again.
+pub const CARRY_POINTS: u32 = 8;
+/// The share of the need a carried check may use: the rest covers how the coefficients
+/// change along the row (docs/trim.md §7 measures it).
+pub const CARRY_MARGIN: f64 = 0.5;
+
+/// The next point's first target: the one that leaves its excess at a quarter of the need
+/// (the bound is about proportional to τ), at most 10^−(f+3); None for an excess that is
+/// not a positive number.
+fn aimed(tau: f64, x: f64, figures: u32) -> Option<f64> {
+    (x.is_finite() && x > 0.0).then(|| (tau / (4.0 * x)).min(first_target(figures)))
+}
+
+/// A map point trimmed to the neighbour's suggested target `tau` and, with `carry`, checked
+/// with the neighbour's coefficients `s`; where that check fails or is not asked for, with
+/// this trim's own bound. Err: the target the usual tries start from (this trim's bound
+/// asks for a tighter one, or the trim failed: None) and the drift, as in [`TrimCheck`].
+#[allow(clippy::type_complexity)]
+fn carried_margin(cfg: &FtmConfig, warm: trim::TrimStart, s: Sensitivities, tau: f64, f: u32, carry: bool) -> Result<Result<MarginPoint, (Option<f64>, Option<f64>)>, ApiError> {
+    cfg.validate()?;
+    let opts = cfg.options_until(crate::clock::now_seconds());
+    let Ok((mut rotor, tr, _)) = trimmed_rotor(cfg, opts.deadline, Some(warm), &Accuracy::at(tau), false) else {
+        return Ok(Err((None, None)));
+    };
+    let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
+    let (exponents, multipliers, _) = ftm_spectrum(&ftm)?;
+    let least = exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
+    let need = 0.5 * 10f64.powi(-(f as i32));
+    let estimate = trim_errors(&rotor, &tr).map(|e| s.relative(&e, least) / need).filter(|x| !x.is_nan());
+    let (x, sensitivities, check) = match estimate {
+        Some(x) if carry && x <= CARRY_MARGIN => (x, Some(Sensitivities { age: s.age + 1, ..s }), TrimCheck::Carried(x)),
+        _ => {
+            let Some(b) = trim_bound(&rotor, &tr) else { return Ok(Err((None, None))) };
+            let x = excess(&b, f);
+            let drift = estimate.map(|e| x / e);
+            if x.is_nan() || x > 1.0 {
+                return Ok(Err((x.is_finite().then(|| tau / (2.0 * x)), drift)));
+            }
+            (x, b.sensitivities(), TrimCheck::Own { drift })
+        }
+    };
+    let margin = stability::least_damped(&ftm.phi, ftm.n, &multipliers, rotor.bs, rotor.blade_states())
+        .ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))?;
+    let next = trim::TrimStart { tolerance: aimed(tau, x, f), sensitivities, ..trim::TrimStart::of(&tr) };
+    Ok(Ok(MarginPoint { margin, tolerance: tr.accuracy.shoot_tol, next, check }))
 }
 
 /// Say which limit was reached and how to raise it.

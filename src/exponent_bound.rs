@@ -100,6 +100,93 @@ impl ExponentBound {
     }
 }
 
+/// A trim's own error terms, which a bound's coefficients multiply.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrimErrors {
+    pub orbit: f64,
+    pub control: f64,
+    pub series: f64,
+    pub border: f64,
+    pub thrust: f64,
+}
+
+/// A bound's coefficients reduced to one number per error term, for the next points of a
+/// map's row (docs/trim.md §7): C_t = max_i S_{t,i}·m/|Re η_i| over the exponents i, with
+/// m = min_i |Re η_i| (the control term's S the sum over the controls). For any errors e,
+/// Σ_t C_t e_t / m is then at least max_i B_i/|Re η_i| with the bound's own coefficients,
+/// the quantity a trim's figures are checked on; `age` counts the points it has been
+/// carried to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sensitivities {
+    pub orbit: f64,
+    pub control: f64,
+    pub series: f64,
+    pub border: f64,
+    pub thrust: f64,
+    pub age: u32,
+}
+
+impl Sensitivities {
+    /// The estimate of max_i B_i/|Re η_i| at a point with errors `e` whose exponents'
+    /// least |Re η| is `m` (NaN-free inputs give a number; m = 0 gives ∞).
+    pub fn relative(&self, e: &TrimErrors, m: f64) -> f64 {
+        (self.orbit * e.orbit + self.control * e.control + self.series * e.series + self.border * e.border + self.thrust * e.thrust) / m
+    }
+}
+
+impl ExponentBound {
+    /// The error terms this bound was computed with.
+    pub fn errors(&self) -> TrimErrors {
+        TrimErrors {
+            orbit: self.orbit_error,
+            control: self.control_error,
+            series: self.series_error,
+            border: self.border_error.unwrap_or(0.0),
+            thrust: self.thrust_error.unwrap_or(0.0),
+        }
+    }
+
+    /// Its coefficients as [`Sensitivities`] (age 0); None when an exponent has Re η = 0
+    /// or a coefficient is not a finite number.
+    pub fn sensitivities(&self) -> Option<Sensitivities> {
+        let m = self.exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
+        if !(m > 0.0 && m.is_finite()) {
+            return None;
+        }
+        let (mut c, n) = (Sensitivities { orbit: 0.0, control: 0.0, series: 0.0, border: 0.0, thrust: 0.0, age: 0 }, self.exponents.len());
+        let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
+        for i in 0..n {
+            let w = m / self.exponents[i].re.abs();
+            c.orbit = c.orbit.max(w * self.orbit_coefficients[i]);
+            c.series = c.series.max(w * self.series_coefficients[i]);
+            c.control = c.control.max(w * self.control_coefficients[i].iter().sum::<f64>());
+            c.border = c.border.max(w * at(&self.border_coefficients, i));
+            c.thrust = c.thrust.max(w * at(&self.thrust_coefficients, i));
+        }
+        [c.orbit, c.control, c.series, c.border, c.thrust].iter().all(|v| v.is_finite()).then_some(c)
+    }
+}
+
+/// The error terms of a trim solved by harmonic balance (the orbit's own estimate: no
+/// shooting residual to carry over the revolution) for a rotor with the given series
+/// errors and, for blades coupled by dynamic inflow, the `model` (its thrust error):
+/// those a fresh [`bound`] or [`coupled_bound`] would compute. None for a shooting
+/// orbit with a residual (its term needs the blade's Φ) or without a control bound.
+pub fn trim_errors(blade: &Blade, tr: &Trim, model: Option<&InflowModel>, series_error: f64, border_error: f64) -> Option<TrimErrors> {
+    if tr.shooting.residual != 0.0 {
+        return None;
+    }
+    let (control, _) = controls(tr).ok()?;
+    let thrust = model.map_or(0.0, |m| thrust_error(tr, m, blade.p.ct_sigma));
+    Some(TrimErrors { orbit: orbit_error_terms(tr, &tr.shooting), control, series: series_error, border: if model.is_some() { border_error } else { 0.0 }, thrust })
+}
+
+/// The model's thrust error: the exact trim's C_T is σ·target, the model's σ·C_T/σ of the
+/// orbit.
+fn thrust_error(tr: &Trim, model: &InflowModel, target: f64) -> f64 {
+    (model.sigma * (tr.loads.ct_sigma - target)).abs()
+}
+
 /// The controls' error bound ‖J⁻¹‖∞ · residual and the derivatives it came from (None
 /// without derivatives and with a zero residual: error 0); Err when the trim has a
 /// residual but no derivatives to carry it, or J is singular: no bound.
@@ -168,9 +255,15 @@ fn orbit_error(tr: &Trim, sh: &Shooting, rev: &Revolution) -> f64 {
     let m = Matrix4::from_row_slice(&sh.monodromy) - Matrix4::identity();
     let inv_norm = m.try_inverse().map_or(f64::INFINITY, |i| row_sum_norm(&i));
     let phi_max = rev.phi.iter().map(row_sum_norm).fold(1.0, f64::max);
+    phi_max * inv_norm * sh.residual + orbit_error_terms(tr, sh)
+}
+
+/// [`orbit_error`] without the shooting residual's term: the integration tolerances and
+/// the Fourier truncation.
+fn orbit_error_terms(tr: &Trim, sh: &Shooting) -> f64 {
     let ymax = sh.y0.iter().fold(1.0f64, |a, v| a.max(v.abs()));
     let acc = &tr.accuracy;
-    phi_max * inv_norm * sh.residual + 10.0 * (acc.rtol * ymax + acc.atol) + tr.orbit.truncation_error
+    10.0 * (acc.rtol * ymax + acc.atol) + tr.orbit.truncation_error
 }
 
 fn row_sum_norm(m: &Matrix4<f64>) -> f64 {
@@ -524,8 +617,7 @@ pub fn coupled_bound(blade: &Blade, tr: &Trim, model: &InflowModel, blades: usiz
             dk.push(if *name == "lam" { dk_of(tr.lam + step, model.ct, step)? } else { [[0.0; 3]; 3] });
         }
     }
-    // The model's thrust: the exact trim's C_T is σ·target, the model's σ·C_T/σ of the orbit.
-    let ct_error = (model.sigma * (tr.loads.ct_sigma - p.ct_sigma)).abs();
+    let ct_error = thrust_error(tr, model, p.ct_sigma);
     let ct_step = 1e-6 * model.ct.abs().max(1e-6);
     let dk_ct = dk_of(tr.lam, model.ct + ct_step, ct_step)?;
 

@@ -367,14 +367,16 @@ fn response_js(mut r: crate::response::ResponseReport) -> Result<JsValue, JsErro
 /// The least damped mode of each point of a stability-map chunk (`study::map::margins`):
 /// `values` holds `names.len()` numbers a point, each trim solved to what `trim_figures`
 /// need (None: the tightest). Returns `{damping: Float64Array, tolerance: Float64Array (the
-/// target each trim was solved to), dof, error}`, a point that failed with NaN damping and
-/// tolerance, an empty dof and its message.
+/// target each trim was solved to), carried: Uint8Array (1 where the trim was checked with a
+/// row neighbour's bound coefficients, docs/trim.md §7), dof, error}`, a point that failed
+/// with NaN damping and tolerance, an empty dof and its message.
 #[wasm_bindgen]
 pub fn map_margins(request: JsValue, names: Vec<String>, values: Vec<f64>, trim_figures: Option<u32>) -> Result<JsValue, JsError> {
     let req = request_of(request)?;
     let points = crate::study::map::margins_to(&req, &names, &values, trim_figures).map_err(js_err)?;
     let damping: Vec<f64> = points.iter().map(|p| p.as_ref().map_or(f64::NAN, |m| m.damping)).collect();
     let tolerance: Vec<f64> = points.iter().map(|p| p.as_ref().map_or(f64::NAN, |m| m.tolerance)).collect();
+    let carried: Vec<u8> = points.iter().map(|p| p.as_ref().is_ok_and(|m| matches!(m.check, crate::api::TrimCheck::Carried(_))) as u8).collect();
     let dof = js_sys::Array::new();
     let error = js_sys::Array::new();
     for p in &points {
@@ -385,6 +387,7 @@ pub fn map_margins(request: JsValue, names: Vec<String>, values: Vec<f64>, trim_
     for (k, v) in [
         ("damping", js_sys::Float64Array::from(&damping[..]).into()),
         ("tolerance", js_sys::Float64Array::from(&tolerance[..]).into()),
+        ("carried", js_sys::Uint8Array::from(&carried[..]).into()),
         ("dof", dof.into()),
         ("error", error.into()),
     ] {

@@ -3,7 +3,7 @@
 //! each trim starts from the previous point's; a point's failure is its own; bad calls are
 //! refused with the field named.
 
-use floquet_lab::api::{self, FtmConfig, FtmRequest};
+use floquet_lab::api::{self, FtmConfig, FtmRequest, TrimCheck, CARRY_MARGIN};
 use floquet_lab::study::map::{margins, margins_to, MAX_CHUNK};
 
 fn request() -> FtmRequest {
@@ -141,4 +141,70 @@ fn a_real_least_damped_mode_is_named_by_the_plane_it_shares() {
     let full = modes(&rows, 4, &mults, 4, 4, 1.1, 1.4, None);
     assert_eq!(full[0].dof, dof);
     assert!((full[0].damping - damping).abs() < 1e-15);
+}
+
+/// A row of the page's coupled map (docs/trim.md §7) and of the 5-blade one: μ from 0.2 to
+/// 0.4 at the grid's spacing (100 points), at one ωζ.
+fn row_request(coupled: bool) -> FtmRequest {
+    if coupled {
+        FtmRequest { preset: Some("inflow-4-blade-mu0.3".into()), method: Some("dverk".into()), scheme: Some("cyclic".into()), tol: Some(0.0195), ..Default::default() }
+    } else {
+        FtmRequest { preset: Some("paper-5-blade".into()), method: Some("hamming".into()), trim: Some("moment-propulsive".into()), ..Default::default() }
+    }
+}
+
+fn row_point(req: &FtmRequest, mu: f64, wz: f64) -> FtmConfig {
+    let mut req = req.clone();
+    req.params.insert("mu".into(), mu);
+    req.params.insert("wz".into(), wz);
+    FtmConfig { trim_figures: Some(3), ..FtmConfig::from_request(&req).unwrap() }
+}
+
+#[test]
+fn a_trim_passed_with_carried_coefficients_passes_its_own_bound() {
+    for (coupled, wz, points) in [(true, 1.0, 60), (true, 1.6, 40), (false, 1.2, 40)] {
+        let req = row_request(coupled);
+        let (mut start, mut carried, mut worst_drift, mut worst_own) = (None, 0, 0.0f64, 0.0f64);
+        for i in 0..points {
+            let cfg = row_point(&req, 0.2 + 0.2 * i as f64 / 99.0, wz);
+            let p = api::run_margin_from(&cfg, start, true).unwrap();
+            if let TrimCheck::Carried(x) = p.check {
+                assert!(x <= CARRY_MARGIN, "{x}");
+                // The same start without carrying: the same trim, checked with its own bound.
+                let own = api::run_margin_from(&cfg, start, false).unwrap();
+                assert_eq!(own.margin, p.margin, "coupled {coupled}, point {i}: another trim");
+                let TrimCheck::Own { drift: Some(d) } = own.check else { panic!("point {i}: {:?}", own.check) };
+                let x_own = x * d;
+                assert!(x_own <= 1.0, "coupled {coupled}, ωζ {wz}, point {i}: the own bound is {x_own:.3} of the need, the carried estimate {x:.3}");
+                (carried, worst_drift, worst_own) = (carried + 1, worst_drift.max(d), worst_own.max(x_own));
+            }
+            start = Some(p.next);
+        }
+        // Most points carry (else nothing was tested), and the drift over up to
+        // CARRY_POINTS points stays well inside the margin's factor.
+        assert!(carried >= points / 2, "coupled {coupled}, ωζ {wz}: {carried} of {points} carried");
+        assert!(worst_drift <= 0.75 / CARRY_MARGIN, "coupled {coupled}, ωζ {wz}: drift {worst_drift:.3}");
+        assert!(worst_own > 0.05, "coupled {coupled}, ωζ {wz}: own bounds {worst_own:.3} of the need at most");
+    }
+}
+
+#[test]
+fn a_coupled_map_row_with_carried_coefficients_keeps_three_figures() {
+    let req = row_request(true);
+    let names = ["mu".to_string(), "wz".to_string()];
+    let values: Vec<f64> = (0..50).flat_map(|i| [0.2 + 0.2 * i as f64 / 99.0, 1.2]).collect();
+    let loose = margins_to(&req, &names, &values, Some(3)).unwrap();
+    let tight = margins_to(&req, &names, &values, None).unwrap();
+    let mut carried = 0;
+    for (i, (l, t)) in loose.iter().zip(&tight).enumerate() {
+        let (l, t) = (l.as_ref().unwrap(), t.as_ref().unwrap());
+        assert_eq!(l.dof, t.dof, "point {i}");
+        let change = (l.damping - t.damping).abs() / t.damping.abs();
+        assert!(change <= 0.5e-3, "point {i}: {} against {}", l.damping, t.damping);
+        carried += matches!(l.check, TrimCheck::Carried(_)) as usize;
+        assert!(matches!(t.check, TrimCheck::Own { drift: None }), "point {i}: {:?}", t.check);
+    }
+    // The last point of the row checks with its own bound.
+    assert!(matches!(loose[49].as_ref().unwrap().check, TrimCheck::Own { .. }));
+    assert!(carried >= 30, "{carried} of 50 carried");
 }

@@ -210,6 +210,10 @@ pub struct TrimStart {
     /// The neighbour's (β, ζ) series, where harmonic balance starts from.
     #[serde(skip)]
     pub orbit: Option<StartSeries>,
+    /// The coefficients of the bound of a neighbour along a map's row (docs/trim.md §7),
+    /// set by the map, not by [`TrimStart::of`].
+    #[serde(skip)]
+    pub sensitivities: Option<crate::exponent_bound::Sensitivities>,
 }
 
 /// Harmonics of (β, ζ) a [`TrimStart`] carries.
@@ -270,7 +274,7 @@ impl TrimStart {
         });
         let tolerance = t.next_tolerance;
         let orbit = (t.orbit.harmonics > 0).then(|| StartSeries::of(&t.orbit));
-        TrimStart { y0: t.shooting.y0, controls: [t.th0, t.thc, t.ths, t.lam], derivatives, tolerance, orbit }
+        TrimStart { y0: t.shooting.y0, controls: [t.th0, t.thc, t.ths, t.lam], derivatives, tolerance, orbit, sensitivities: None }
     }
     /// Linear extrapolation 2·self − older (the next point of an evenly spaced sweep).
     pub fn extrapolate(&self, older: &TrimStart) -> TrimStart {
@@ -279,7 +283,7 @@ impl TrimStart {
             (Some(a), Some(b)) => Some(StartSeries { c: std::array::from_fn(|s| std::array::from_fn(|k| 2.0 * a.c[s][k] - b.c[s][k])), start_points: a.start_points }),
             (a, _) => a,
         };
-        TrimStart { y0: ex(self.y0, older.y0), controls: ex(self.controls, older.controls), derivatives: self.derivatives, tolerance: self.tolerance, orbit }
+        TrimStart { y0: ex(self.y0, older.y0), controls: ex(self.controls, older.controls), orbit, ..*self }
     }
     /// The carried derivatives for `k` unknowns.
     fn sensitivity(&self, k: usize) -> Option<Sensitivity> {

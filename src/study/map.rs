@@ -7,7 +7,7 @@
 //! a warm start never turns a point into a failure.
 
 use super::sweep::warm_or_cold;
-use crate::api::{self, ApiError, FtmRequest};
+use crate::api::{self, ApiError, FtmRequest, MarginPoint, TrimCheck};
 use crate::model::params;
 use crate::model::trim::TrimStart;
 use serde::Serialize;
@@ -21,6 +21,9 @@ pub struct Margin {
     pub dof: &'static str,
     /// The target the point's trim was solved to (1e-12: the tightest).
     pub tolerance: f64,
+    /// How its trim was checked (docs/trim.md §7).
+    #[serde(skip)]
+    pub check: TrimCheck,
 }
 
 /// Chunks larger than this are refused (a chunk is one worker task: it must stay short).
@@ -52,19 +55,63 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
             return Err(ApiError::Range { field: "trim_figures", value: f.to_string(), min: api::FIGURES_MIN.to_string(), max: api::FIGURES_MAX.to_string() });
         }
     }
+    let request = |point: &[f64]| {
+        let mut req = base.clone();
+        for (name, v) in names.iter().zip(point) {
+            req.params.insert(name.to_string(), *v);
+        }
+        req
+    };
+    let run = |point: &[f64], start: Option<TrimStart>, carry: bool| {
+        let req = request(point);
+        warm_or_cold(start, |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_margin_from(&api::FtmConfig { trim_figures, ..c }, w, carry)))
+    };
+    let margin = |p: &MarginPoint| Margin { damping: p.margin.0, dof: p.margin.1, tolerance: p.tolerance, check: p.check };
+    let points: Vec<&[f64]> = values.chunks(names.len()).collect();
+    let mut out: Vec<Result<Margin, String>> = Vec::with_capacity(count);
+    // The points checked with carried coefficients since the last own bound of their row:
+    // (index, the check's estimate, the start they were computed from).
+    let mut pending: Vec<(usize, f64, Option<TrimStart>)> = Vec::new();
+    // Settle them with the drift of the own bound that ends their run (None: the run ended
+    // without one, so the last of them is computed again with its own bound): a point whose
+    // estimate, grown by the drift, leaves less than the need is computed again with its own.
+    let settle = |pending: &mut Vec<(usize, f64, Option<TrimStart>)>, out: &mut Vec<Result<Margin, String>>, drift: Option<f64>| {
+        let drift = match drift {
+            Some(d) => Some(d),
+            None => pending.pop().and_then(|(i, _, start)| match run(points[i], start, false) {
+                Ok(p) => {
+                    out[i] = Ok(margin(&p));
+                    match p.check {
+                        TrimCheck::Own { drift } => drift,
+                        TrimCheck::Carried(_) => None,
+                    }
+                }
+                Err(e) => {
+                    out[i] = Err(e.to_string());
+                    None
+                }
+            }),
+        };
+        for (i, x, start) in pending.drain(..) {
+            if needs_own_bound(x, drift) {
+                out[i] = run(points[i], start, false).map(|p| margin(&p)).map_err(|e| e.to_string());
+            }
+        }
+    };
     let mut warm: Option<TrimStart> = None;
     // The start before `warm` (its point's), while the two lie on the current line.
     let mut older: Option<TrimStart> = None;
-    let mut out = Vec::with_capacity(count);
     let mut previous: Option<&[f64]> = None;
     let mut before: Option<&[f64]> = None;
-    for point in values.chunks(names.len()) {
-        // The trim Jacobian and ∂M/∂x_u carry to a point along the same row or column only:
-        // a chunk of the coarse-to-fine order also jumps between rows, and a Broyden start
-        // (and the bound's control part) from a distant point's derivatives is no start.
-        if previous.is_some_and(|p| p.iter().zip(point).filter(|(a, b)| a != b).count() > 1) {
+    for (idx, &point) in points.iter().enumerate() {
+        // The trim Jacobian, ∂M/∂x_u and the bound's coefficients carry to a point along the
+        // same row or column only: a chunk of the coarse-to-fine order also jumps between
+        // rows, and a Broyden start (and the bound's control part) from a distant point's
+        // derivatives is no start, nor its coefficients a check (docs/trim.md §7).
+        if previous.is_some_and(|p| jumps(p, point)) {
+            settle(&mut pending, &mut out, None);
             if let Some(w) = warm.as_mut() {
-                w.derivatives = None;
+                (w.derivatives, w.sensitivities) = (None, None);
             }
         }
         // Three evenly spaced points of one row or column (a chunk of a grid row): the start
@@ -75,23 +122,40 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
         };
         before = previous;
         previous = Some(point);
-        let mut req = base.clone();
-        for (name, v) in names.iter().zip(point) {
-            req.params.insert(name.to_string(), *v);
-        }
-        let run = |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_margin_from(&api::FtmConfig { trim_figures, ..c }, w));
-        match warm_or_cold(start, run) {
-            Ok(((damping, dof), tolerance, next)) => {
-                older = warm.replace(next);
-                out.push(Ok(Margin { damping, dof, tolerance }));
+        // The last point of a run along a line checks with its own bound, which settles the
+        // points before it that carried coefficients.
+        let carry = points.get(idx + 1).is_some_and(|next| !jumps(point, next));
+        match run(point, start, carry) {
+            Ok(p) => {
+                match p.check {
+                    TrimCheck::Carried(x) => pending.push((idx, x, start)),
+                    TrimCheck::Own { drift } => settle(&mut pending, &mut out, drift),
+                }
+                out.push(Ok(margin(&p)));
+                older = warm.replace(p.next);
             }
             Err(e) => {
+                settle(&mut pending, &mut out, None);
                 (warm, older) = (None, None);
                 out.push(Err(e.to_string()));
             }
         }
     }
+    settle(&mut pending, &mut out, None);
     Ok(out)
+}
+
+/// Whether a point passed by a carried check with estimate `x` (over the need) must be
+/// computed again with its own bound, given the drift of the own bound that ended its run
+/// (None: its run had none): the estimate grown by the drift, never shrunk by it, exceeds
+/// the need.
+fn needs_own_bound(x: f64, drift: Option<f64>) -> bool {
+    drift.filter(|d| !d.is_nan()).is_none_or(|d| x * d.max(1.0) > 1.0)
+}
+
+/// Whether a and b differ in more than one coordinate (not on one row or column).
+fn jumps(a: &[f64], b: &[f64]) -> bool {
+    a.iter().zip(b).filter(|(x, y)| x != y).count() > 1
 }
 
 /// c − b = b − a in one coordinate (to a relative 1e-9), the others equal.
@@ -108,7 +172,18 @@ fn evenly_spaced(a: &[f64], b: &[f64], c: &[f64]) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::evenly_spaced;
+    use super::{evenly_spaced, needs_own_bound};
+
+    #[test]
+    fn a_carried_point_is_computed_again_where_the_drift_leaves_less_than_the_need() {
+        assert!(!needs_own_bound(0.4, Some(1.2)));
+        assert!(!needs_own_bound(0.5, Some(2.0)));
+        assert!(needs_own_bound(0.5, Some(2.01)));
+        // A drift below 1 does not loosen the check; none (or not a number) recomputes.
+        assert!(!needs_own_bound(0.5, Some(0.5)));
+        assert!(needs_own_bound(0.1, None));
+        assert!(needs_own_bound(0.1, Some(f64::NAN)));
+    }
 
     #[test]
     fn extrapolation_only_along_evenly_spaced_rows_and_columns() {

@@ -1893,6 +1893,12 @@ const tests = {
     // Each point says what its trim was solved to (looser than the tightest, 1e-12).
     const tols = rows.slice(1).map((r) => Number(r[rows[0].indexOf('trim_tolerance')]));
     check(tols.length === 12 && tols.every((t) => t > 1e-12 && t <= 1e-5), `the points' trim tolerances: ${tols}`);
+    // And how each was checked: the inner points of the row θ0 = 0.24 (computed in a run of
+    // four along it) with their neighbour's coefficients, as the status counts (docs/trim.md §7).
+    const checkedWith = rows.slice(1).map((r) => r[rows[0].indexOf('trim_checked')]);
+    const carried = checkedWith.filter((c) => c === "neighbour's coefficients").length;
+    check(checkedWith.every((c) => c === 'own bound' || c === "neighbour's coefficients") && carried >= 1 && carried <= 4, `the points' checks: ${checkedWith}`);
+    check(status.includes(`; ${carried} checked with the bound coefficients of a neighbour on their row`), `the status counts the carried checks: "${status}"`);
     // Three figures: within half a unit of the third of the tightest trim's damping; not the
     // tightest's numbers themselves (else the setting did nothing).
     check(rows.length === 13 && vsTight <= 0.5e-3 && vsTight > 1e-12, `3 figures: ${rows.length - 1} rows, ${vsTight} from the tightest`);

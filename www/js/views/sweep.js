@@ -294,7 +294,10 @@ function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null, unc
       const ru = uncoupled?.results[j * xs.length + i];
       const row = { [s.mx]: xs[i], [s.my]: ys[j], max_damping: finite(z[j][i]), dof: dof[j][i] };
       if (uncoupled) row.uncoupled_max_damping = finite(uncoupled.z[j][i]);
-      if (figures) row.trim_tolerance = r.ok ? r.value.tolerance : null;
+      if (figures) {
+        row.trim_tolerance = r.ok ? r.value.tolerance : null;
+        row.trim_checked = !r.ok ? '' : r.value.carried ? CHECK_CARRIED : r.value.tolerance > 1e-12 ? 'own bound' : 'tightest';
+      }
       const own = r.ok ? '' : r.error;
       const other = ru && !ru.ok ? `uncoupled: ${ru.error}` : '';
       row.error = own && other ? `${own}; ${other}` : own || other;
@@ -313,9 +316,12 @@ function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null, unc
       dataTable({ name: `map-${s.mx}-${s.my}`, caption: 'Stability map points', id: 'map-table', shown: 500,
         columns: [{ key: s.mx, label: label(s.mx) }, { key: s.my, label: label(s.my) }, { key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ', cls: unstable }, { key: 'dof', label: 'least damped' },
           ...(uncoupled ? [{ key: 'uncoupled_max_damping', label: `max Re η, ${UNCOUPLED}`, unit: 'per rad of ψ', cls: unstable }] : []),
-          ...(figures ? [{ key: 'trim_tolerance', label: 'trim solved to' }] : []), { key: 'error' }], rows })),
+          ...(figures ? [{ key: 'trim_tolerance', label: 'trim solved to' }, { key: 'trim_checked', label: 'trim checked with' }] : []), { key: 'error' }], rows })),
   );
 }
+
+/** The points table's word for a trim checked with a row neighbour's bound coefficients. */
+const CHECK_CARRIED = "neighbour's coefficients";
 
 /** The figures a map's trims are solved for (`mf`), null for the tightest trim. */
 const mapFigures = (s) => (s.mf === 'tight' ? null : Number(s.mf));
@@ -330,7 +336,9 @@ function trimWords(s, results) {
   const need = `what ${s.mf} figure${s.mf === '1' ? '' : 's'} of the damping need${s.mf === '1' ? 's' : ''}`;
   if (solved === 0) return '';
   if (loosened === 0) return `; every trim at the tightest: this rotor's trim has no bound to solve it to ${need} by (docs/trim.md)`;
-  return `, each trim solved to ${need} (docs/trim.md)${loosened < solved ? `, ${solved - loosened} of them at the tightest` : ''}`;
+  const carried = results.filter((r) => r.ok && r.value.carried).length;
+  return `, each trim solved to ${need} (docs/trim.md)${loosened < solved ? `, ${solved - loosened} of them at the tightest` : ''}` +
+    `${carried ? `; ${carried} checked with the bound coefficients of a neighbour on their row, the rest with their own bound` : ''}`;
 }
 
 /**
@@ -354,7 +362,7 @@ function pointOf(task, i) {
   if (!task) return undefined;
   if (!task.ok) return task;
   const v = task.value;
-  return v.error[i] === null ? { ok: true, value: { damping: v.damping[i], dof: v.dof[i], tolerance: v.tolerance?.[i] ?? 1e-12 } } : { ok: false, error: v.error[i] };
+  return v.error[i] === null ? { ok: true, value: { damping: v.damping[i], dof: v.dof[i], tolerance: v.tolerance?.[i] ?? 1e-12, carried: v.carried?.[i] === 1 } } : { ok: false, error: v.error[i] };
 }
 
 /** Max Re η on the grid from the points computed so far (`have[k]`, `damp[k]`, NaN where a
