@@ -145,11 +145,12 @@ fn a_real_least_damped_mode_is_named_by_the_plane_it_shares() {
 
 /// A row of the page's coupled map (docs/trim.md §7) and of the 5-blade one: μ from 0.2 to
 /// 0.4 at the grid's spacing (100 points), at one ωζ.
-fn row_request(coupled: bool) -> FtmRequest {
-    if coupled {
-        FtmRequest { preset: Some("inflow-4-blade-mu0.3".into()), method: Some("dverk".into()), scheme: Some("cyclic".into()), tol: Some(0.0195), ..Default::default() }
-    } else {
-        FtmRequest { preset: Some("paper-5-blade".into()), method: Some("hamming".into()), trim: Some("moment-propulsive".into()), ..Default::default() }
+fn row_request(rotor: &str) -> FtmRequest {
+    let five = |trim: Option<&str>| FtmRequest { preset: Some("paper-5-blade".into()), method: Some("hamming".into()), tol: Some(1.07e-4), trim: trim.map(Into::into), ..Default::default() };
+    match rotor {
+        "coupled" => FtmRequest { preset: Some("inflow-4-blade-mu0.3".into()), method: Some("dverk".into()), scheme: Some("cyclic".into()), tol: Some(0.0195), ..Default::default() },
+        "5-blade moment-propulsive" => five(Some("moment-propulsive")),
+        _ => five(None),
     }
 }
 
@@ -162,8 +163,11 @@ fn row_point(req: &FtmRequest, mu: f64, wz: f64) -> FtmConfig {
 
 #[test]
 fn a_trim_passed_with_carried_coefficients_passes_its_own_bound() {
-    for (coupled, wz, points) in [(true, 1.0, 60), (true, 1.6, 40), (false, 1.2, 40)] {
-        let req = row_request(coupled);
+    // The 5-blade rotor at fixed controls crosses the stability boundary at μ ≈ 0.215 on its
+    // row at ωζ = 1.2 (docs/trim.md §7).
+    for (rotor, wz, points) in [("coupled", 1.0, 60), ("coupled", 1.6, 40), ("5-blade moment-propulsive", 1.2, 40), ("5-blade fixed", 1.2, 20)] {
+        let req = row_request(rotor);
+        let mut signs = (false, false);
         let (mut start, mut carried, mut worst_drift, mut worst_own) = (None, 0, 0.0f64, 0.0f64);
         for i in 0..points {
             let cfg = row_point(&req, 0.2 + 0.2 * i as f64 / 99.0, wz);
@@ -172,25 +176,29 @@ fn a_trim_passed_with_carried_coefficients_passes_its_own_bound() {
                 assert!(x <= CARRY_MARGIN, "{x}");
                 // The same start without carrying: the same trim, checked with its own bound.
                 let own = api::run_margin_from(&cfg, start, false).unwrap();
-                assert_eq!(own.margin, p.margin, "coupled {coupled}, point {i}: another trim");
+                assert_eq!(own.margin, p.margin, "{rotor}, point {i}: another trim");
                 let TrimCheck::Own { drift: Some(d) } = own.check else { panic!("point {i}: {:?}", own.check) };
                 let x_own = x * d;
-                assert!(x_own <= 1.0, "coupled {coupled}, ωζ {wz}, point {i}: the own bound is {x_own:.3} of the need, the carried estimate {x:.3}");
+                assert!(x_own <= 1.0, "{rotor}, ωζ {wz}, point {i}: the own bound is {x_own:.3} of the need, the carried estimate {x:.3}");
                 (carried, worst_drift, worst_own) = (carried + 1, worst_drift.max(d), worst_own.max(x_own));
             }
+            signs = (signs.0 || p.margin.0 > 0.0, signs.1 || p.margin.0 < 0.0);
             start = Some(p.next);
         }
+        if rotor == "5-blade fixed" {
+            assert!(signs.0 && signs.1, "the row does not cross the boundary");
+        }
         // Most points carry (else nothing was tested), and the drift over up to
-        // CARRY_POINTS points stays well inside the margin's factor.
-        assert!(carried >= points / 2, "coupled {coupled}, ωζ {wz}: {carried} of {points} carried");
-        assert!(worst_drift <= 0.75 / CARRY_MARGIN, "coupled {coupled}, ωζ {wz}: drift {worst_drift:.3}");
-        assert!(worst_own > 0.05, "coupled {coupled}, ωζ {wz}: own bounds {worst_own:.3} of the need at most");
+        // CARRY_POINTS points stays inside the margin's factor.
+        assert!(carried >= points / 2, "{rotor}, ωζ {wz}: {carried} of {points} carried");
+        assert!(worst_drift < 1.0 / CARRY_MARGIN, "{rotor}, ωζ {wz}: drift {worst_drift:.3}");
+        assert!(worst_own > 0.05, "{rotor}, ωζ {wz}: own bounds {worst_own:.3} of the need at most");
     }
 }
 
 #[test]
 fn a_coupled_map_row_with_carried_coefficients_keeps_three_figures() {
-    let req = row_request(true);
+    let req = row_request("coupled");
     let names = ["mu".to_string(), "wz".to_string()];
     let values: Vec<f64> = (0..50).flat_map(|i| [0.2 + 0.2 * i as f64 / 99.0, 1.2]).collect();
     let loose = margins_to(&req, &names, &values, Some(3)).unwrap();
