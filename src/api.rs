@@ -755,12 +755,14 @@ fn lean_ftm(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Rotor, tr
 /// `trim_figures` needs it).
 ///
 /// With `trim_figures` and a start that carries a neighbour's bound coefficients (a map's
-/// row, docs/trim.md §7) and `carry`, the trim is checked with those coefficients and its
-/// own error terms, within [`CARRY_MARGIN`] of the need, and its bound is computed afresh
-/// only where that check fails or the coefficients have been carried [`CARRY_POINTS`]
-/// points ([`study::map::margins_to`](crate::study::map::margins_to) checks the points so
-/// carried against the next bound it computes). The next start carries the coefficients and
-/// a first target aimed at a quarter of the need.
+/// row of a coupled rotor in a cyclic scheme, docs/trim.md §7) and `carry`, the trim is
+/// checked with those coefficients, its own error terms and its FTM's least damping and
+/// eigenvalue separation, within [`CARRY_MARGIN`] of the need, and its bound is computed
+/// afresh only where that check fails or the coefficients have been carried
+/// [`CARRY_POINTS`] points ([`study::map::margins_to`](crate::study::map::margins_to)
+/// checks the points so carried against the next bound it computes). The next start
+/// carries the coefficients (where the FTM gives the passage eigenvalues) and a first
+/// target aimed at a quarter of the need.
 pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>, carry: bool) -> Result<MarginPoint, ApiError> {
     let figures = cfg.trim_figures.filter(|&f| f < 8 && bounded(cfg));
     let mut warm = warm;
@@ -778,7 +780,7 @@ pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>, carry: bo
         }
     }
     let (rotor, tr, ftm, bound) = lean_ftm(cfg, warm)?;
-    let (_, multipliers, _) = ftm_spectrum(&ftm)?;
+    let (_, multipliers, mu) = ftm_spectrum(&ftm)?;
     let margin = stability::least_damped(&ftm.phi, ftm.n, &multipliers, rotor.bs, rotor.blade_states())
         .ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))?;
     let mut next = trim::TrimStart::of(&tr);
@@ -786,7 +788,7 @@ pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>, carry: bo
         if next.tolerance.is_some() {
             next.tolerance = aimed(tr.accuracy.shoot_tol, excess(b, f), f);
         }
-        next.sensitivities = b.sensitivities();
+        next.sensitivities = carried_from(b, &mu);
     }
     Ok(MarginPoint { margin, tolerance: tr.accuracy.shoot_tol, next, check: TrimCheck::Own { drift } })
 }
@@ -819,6 +821,27 @@ pub const CARRY_POINTS: u32 = 8;
 /// change along the row (docs/trim.md §7 measures it).
 pub const CARRY_MARGIN: f64 = 0.5;
 
+/// The coefficients a map carries from a point's own bound, with the separation of its
+/// FTM's passage eigenvalues; None without them. Only a cyclic scheme's FTM of blades
+/// coupled by inflow has them as the bound's own (R's, all distinct in general): an
+/// uncoupled rotor's repeat each blade's n times, and its bound is one blade's and cheap.
+fn carried_from(b: &ExponentBound, mu: &[C64]) -> Option<Sensitivities> {
+    let separation = separation(mu)?;
+    b.border_error.and(b.sensitivities()).map(|s| Sensitivities { separation, ..s })
+}
+
+/// The least distance between two of the eigenvalues `mu` (None for fewer than two).
+fn separation(mu: &[C64]) -> Option<f64> {
+    let mut least: Option<f64> = None;
+    for (i, a) in mu.iter().enumerate() {
+        for b in &mu[i + 1..] {
+            let d = (a.re - b.re).hypot(a.im - b.im);
+            least = Some(least.map_or(d, |l| l.min(d)));
+        }
+    }
+    least
+}
+
 /// The next point's first target: the one that leaves its excess at a quarter of the need
 /// (the bound is about proportional to τ), at most 10^−(f+3); None for an excess that is
 /// not a positive number.
@@ -835,23 +858,27 @@ fn carried_margin(cfg: &FtmConfig, warm: trim::TrimStart, s: Sensitivities, tau:
     cfg.validate()?;
     let opts = cfg.options_until(crate::clock::now_seconds());
     let Ok((mut rotor, tr, _)) = trimmed_rotor(cfg, opts.deadline, Some(warm), &Accuracy::at(tau), false) else {
-        return Ok(Err((None, None)));
+        return Ok(Err((Some(0.0), None)));
     };
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
-    let (exponents, multipliers, _) = ftm_spectrum(&ftm)?;
+    let (exponents, multipliers, mu) = ftm_spectrum(&ftm)?;
     let least = exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
     let need = 0.5 * 10f64.powi(-(f as i32));
-    let estimate = trim_errors(&rotor, &tr).map(|e| s.relative(&e, least) / need).filter(|x| !x.is_nan());
+    // Where two eigenvalues have come closer than where the coefficients were computed, they
+    // grow by the ratio (docs/trim.md §7).
+    let closer = separation(&mu).map(|d| (s.separation / d).max(1.0));
+    let estimate = trim_errors(&rotor, &tr).zip(closer).map(|(e, c)| c * s.relative(&e, least) / need).filter(|x| !x.is_nan());
     let (x, sensitivities, check) = match estimate {
         Some(x) if carry && x <= CARRY_MARGIN => (x, Some(Sensitivities { age: s.age + 1, ..s }), TrimCheck::Carried(x)),
         _ => {
-            let Some(b) = trim_bound(&rotor, &tr) else { return Ok(Err((None, None))) };
+            // No bound (or no trim, above): what the usual tries would come to, the tightest.
+            let Some(b) = trim_bound(&rotor, &tr) else { return Ok(Err((Some(0.0), None))) };
             let x = excess(&b, f);
             let drift = estimate.map(|e| x / e);
             if x.is_nan() || x > 1.0 {
-                return Ok(Err((x.is_finite().then(|| tau / (2.0 * x)), drift)));
+                return Ok(Err((Some(if x.is_finite() { tau / (2.0 * x) } else { 0.0 }), drift)));
             }
-            (x, b.sensitivities(), TrimCheck::Own { drift })
+            (x, carried_from(&b, &mu), TrimCheck::Own { drift })
         }
     };
     let margin = stability::least_damped(&ftm.phi, ftm.n, &multipliers, rotor.bs, rotor.blade_states())

@@ -115,7 +115,9 @@ pub struct TrimErrors {
 /// m = min_i |Re η_i| (the control term's S the sum over the controls). For any errors e,
 /// Σ_t C_t e_t / m is then at least max_i B_i/|Re η_i| with the bound's own coefficients,
 /// the quantity a trim's figures are checked on; `age` counts the points it has been
-/// carried to.
+/// carried to. The coefficients grow like 1/(distance between two eigenvalues) where two
+/// meet, which the least |Re η| does not see: `separation` is that distance where they were
+/// computed, as the map measures it (docs/trim.md §7; ∞ until set).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sensitivities {
     pub orbit: f64,
@@ -123,6 +125,7 @@ pub struct Sensitivities {
     pub series: f64,
     pub border: f64,
     pub thrust: f64,
+    pub separation: f64,
     pub age: u32,
 }
 
@@ -146,14 +149,14 @@ impl ExponentBound {
         }
     }
 
-    /// Its coefficients as [`Sensitivities`] (age 0); None when an exponent has Re η = 0
+    /// Its coefficients as [`Sensitivities`] (age 0, separation ∞); None when an exponent has Re η = 0
     /// or a coefficient is not a finite number.
     pub fn sensitivities(&self) -> Option<Sensitivities> {
         let m = self.exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
         if !(m > 0.0 && m.is_finite()) {
             return None;
         }
-        let (mut c, n) = (Sensitivities { orbit: 0.0, control: 0.0, series: 0.0, border: 0.0, thrust: 0.0, age: 0 }, self.exponents.len());
+        let (mut c, n) = (Sensitivities { orbit: 0.0, control: 0.0, series: 0.0, border: 0.0, thrust: 0.0, separation: f64::INFINITY, age: 0 }, self.exponents.len());
         let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
         for i in 0..n {
             let w = m / self.exponents[i].re.abs();

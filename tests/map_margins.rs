@@ -163,14 +163,25 @@ fn row_point(req: &FtmRequest, mu: f64, wz: f64) -> FtmConfig {
 
 #[test]
 fn a_trim_passed_with_carried_coefficients_passes_its_own_bound() {
+    let row = |wz: f64, points: usize| (0..points).map(|i| (0.2 + 0.2 * i as f64 / 99.0, wz)).collect::<Vec<_>>();
+    // Across the ½-rev lag resonance (ωζ = 0.5): where two eigenvalues come close, the
+    // coefficients grow (docs/trim.md §7).
+    let column: Vec<(f64, f64)> = (0..48).map(|i| (0.35, 0.49 + 0.02 * i as f64 / 47.0)).collect();
     // The 5-blade rotor at fixed controls crosses the stability boundary at μ ≈ 0.215 on its
-    // row at ωζ = 1.2 (docs/trim.md §7).
-    for (rotor, wz, points) in [("coupled", 1.0, 60), ("coupled", 1.6, 40), ("5-blade moment-propulsive", 1.2, 40), ("5-blade fixed", 1.2, 20)] {
+    // row at ωζ = 1.2; an uncoupled rotor's bound is its own at every point.
+    let cases = [
+        ("coupled", row(1.0, 60), true),
+        ("coupled", row(1.6, 40), true),
+        ("coupled", column, false),
+        ("5-blade moment-propulsive", row(1.2, 30), true),
+        ("5-blade fixed", row(1.2, 20), true),
+    ];
+    for (rotor, points, steady) in cases {
         let req = row_request(rotor);
         let mut signs = (false, false);
         let (mut start, mut carried, mut worst_drift, mut worst_own) = (None, 0, 0.0f64, 0.0f64);
-        for i in 0..points {
-            let cfg = row_point(&req, 0.2 + 0.2 * i as f64 / 99.0, wz);
+        for (i, &(mu, wz)) in points.iter().enumerate() {
+            let cfg = row_point(&req, mu, wz);
             let p = api::run_margin_from(&cfg, start, true).unwrap();
             if let TrimCheck::Carried(x) = p.check {
                 assert!(x <= CARRY_MARGIN, "{x}");
@@ -179,20 +190,24 @@ fn a_trim_passed_with_carried_coefficients_passes_its_own_bound() {
                 assert_eq!(own.margin, p.margin, "{rotor}, point {i}: another trim");
                 let TrimCheck::Own { drift: Some(d) } = own.check else { panic!("point {i}: {:?}", own.check) };
                 let x_own = x * d;
-                assert!(x_own <= 1.0, "{rotor}, ωζ {wz}, point {i}: the own bound is {x_own:.3} of the need, the carried estimate {x:.3}");
+                assert!(x_own <= 1.0, "{rotor}, μ {mu}, ωζ {wz}: the own bound is {x_own:.3} of the need, the carried estimate {x:.3}");
                 (carried, worst_drift, worst_own) = (carried + 1, worst_drift.max(d), worst_own.max(x_own));
             }
             signs = (signs.0 || p.margin.0 > 0.0, signs.1 || p.margin.0 < 0.0);
             start = Some(p.next);
         }
-        if rotor == "5-blade fixed" {
-            assert!(signs.0 && signs.1, "the row does not cross the boundary");
+        if rotor.starts_with("5-blade") {
+            assert_eq!(carried, 0, "{rotor}");
+            if rotor == "5-blade fixed" {
+                assert!(signs.0 && signs.1, "the row does not cross the boundary");
+            }
+            continue;
         }
-        // Most points carry (else nothing was tested), and the drift over up to
-        // CARRY_POINTS points stays inside the margin's factor.
-        assert!(carried >= points / 2, "{rotor}, ωζ {wz}: {carried} of {points} carried");
-        assert!(worst_drift < 1.0 / CARRY_MARGIN, "{rotor}, ωζ {wz}: drift {worst_drift:.3}");
-        assert!(worst_own > 0.05, "{rotor}, ωζ {wz}: own bounds {worst_own:.3} of the need at most");
+        // Most points carry (else nothing was tested); away from the resonance the drift over
+        // up to CARRY_POINTS points stays inside the margin's factor.
+        assert!(carried >= points.len() / 2, "{rotor}: {carried} of {} carried", points.len());
+        assert!(!steady || worst_drift < 1.0 / CARRY_MARGIN, "{rotor}: drift {worst_drift:.3}");
+        assert!(worst_own > 0.05, "{rotor}: own bounds {worst_own:.3} of the need at most");
     }
 }
 

@@ -643,8 +643,13 @@ fn a_bounds_carried_coefficients_cover_it_and_its_error_terms_are_the_trims() {
             ("orbit", exponent_bound::TrimErrors { orbit: 2.0 * e.orbit, ..e }),
             ("control", exponent_bound::TrimErrors { control: 2.0 * e.control, ..e }),
             ("series", exponent_bound::TrimErrors { series: 2.0 * e.series + 1e-9, ..e }),
+            ("border", exponent_bound::TrimErrors { border: 2.0 * e.border + 1e-9, ..e }),
+            ("thrust", exponent_bound::TrimErrors { thrust: 2.0 * e.thrust + 1e-9, ..e }),
         ] {
-            assert!(s.relative(&more, least) > carried, "{:?}: {name}", cfg.preset);
+            let coupled = cfg.inflow.inflow != floquet_lab::model::inflow::InflowKind::None;
+            if coupled || !matches!(name, "border" | "thrust") {
+                assert!(s.relative(&more, least) > carried, "{:?}: {name}", cfg.preset);
+            }
         }
     }
 }

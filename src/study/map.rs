@@ -150,7 +150,13 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
 /// (None: its run had none): the estimate grown by the drift, never shrunk by it, exceeds
 /// the need.
 fn needs_own_bound(x: f64, drift: Option<f64>) -> bool {
-    drift.filter(|d| !d.is_nan()).is_none_or(|d| x * d.max(1.0) > 1.0)
+    match drift {
+        Some(d) if !d.is_nan() => {
+            let grown = x * d.max(1.0);
+            grown.is_nan() || grown > 1.0
+        }
+        _ => true,
+    }
 }
 
 /// Whether a and b differ in more than one coordinate (not on one row or column).
@@ -183,6 +189,7 @@ mod tests {
         assert!(!needs_own_bound(0.5, Some(0.5)));
         assert!(needs_own_bound(0.1, None));
         assert!(needs_own_bound(0.1, Some(f64::NAN)));
+        assert!(needs_own_bound(0.0, Some(f64::INFINITY)));
     }
 
     #[test]

@@ -1893,12 +1893,10 @@ const tests = {
     // Each point says what its trim was solved to (looser than the tightest, 1e-12).
     const tols = rows.slice(1).map((r) => Number(r[rows[0].indexOf('trim_tolerance')]));
     check(tols.length === 12 && tols.every((t) => t > 1e-12 && t <= 1e-5), `the points' trim tolerances: ${tols}`);
-    // And how each was checked: the inner points of the row θ0 = 0.24 (computed in a run of
-    // four along it) with their neighbour's coefficients, as the status counts (docs/trim.md §7).
+    // And how each was checked: an uncoupled rotor's points each with their own bound
+    // (docs/trim.md §7).
     const checkedWith = rows.slice(1).map((r) => r[rows[0].indexOf('trim_checked')]);
-    const carried = checkedWith.filter((c) => c === "neighbour's coefficients").length;
-    check(checkedWith.every((c) => c === 'own bound' || c === "neighbour's coefficients") && carried >= 1 && carried <= 4, `the points' checks: ${checkedWith}`);
-    check(status.includes(`; ${carried} checked with the bound coefficients of a neighbour on their row`), `the status counts the carried checks: "${status}"`);
+    check(checkedWith.every((c) => c === 'own bound') && !status.includes('checked with the bound coefficients'), `the points' checks: ${checkedWith} / "${status}"`);
     // Three figures: within half a unit of the third of the tightest trim's damping; not the
     // tightest's numbers themselves (else the setting did nothing).
     check(rows.length === 13 && vsTight <= 0.5e-3 && vsTight > 1e-12, `3 figures: ${rows.length - 1} rows, ${vsTight} from the tightest`);
@@ -2015,6 +2013,30 @@ const tests = {
     check(rows.length === 7 && vsTight <= 0.5e-3 && vsTight > 1e-12, `coupled, 3 figures: ${rows.length - 1} rows, ${vsTight} from the tightest`);
     check(vsLoose <= 0.5e-3, `coupled, 3 figures: ${vsLoose} from the CLI's --trim-figures 3`);
     console.log(`      coupled, 3 figures: ${vsTight.toExponential(2)} from the tightest, ${vsLoose.toExponential(2)} from the CLI's`);
+    // With a cyclic scheme a row's inner points may be checked with a neighbour's bound
+    // coefficients (docs/trim.md §7), still within half a unit of the third figure of the
+    // tightest trim. The order (www/js/mapgrid.js) runs (4, 0), (1, 0), (3, 0) along the first
+    // row and the second row in order: four inner points at most; that the check passes for
+    // at least one is what these numbers do, not the order.
+    {
+      const g = ['--param', 'mu', '--from', '0.25', '--to', '0.35', '--points', '5', '--param2', 'wz', '--from2', '1.2', '--to2', '1.3', '--points2', '2'];
+      const ref = JSON.parse(execFileSync(CLI, ['study', 'sweep', '--preset', 'inflow-4-blade-mu0.3', '--method', 'dverk', '--scheme', 'cyclic', '--tol', '0.0195', ...g, '--json'], { encoding: 'utf8', timeout: 240_000 }));
+      await page.goto(`${url}#v=1&view=sweep&preset=inflow-4-blade-mu0.3&method=dverk&scheme=cyclic&acc=tol&tol=0.0195&sv=map&mx=mu&mxa=0.25&mxb=0.35&mxn=5&my=wz&mya=1.2&myb=1.3&myn=2&mf=3`);
+      await page.waitForFunction(() => /^10 points in/.test(document.getElementById('map-status').textContent), null, { timeout: 240_000 });
+      const st = await page.locator('#map-status').textContent();
+      await page.locator('#view-sweep details.map-points summary').click();
+      const cr = csvParts((await download(page, page.locator('#view-sweep .table-block[data-name="map-mu-wz"] button:has-text("CSV")'))).bytes.toString('utf8')).rows;
+      const [cx, cy, cd, cc] = ['mu', 'wz', 'max_damping', 'trim_checked'].map((k) => cr[0].indexOf(k));
+      const far = Math.max(...cr.slice(1).map((r) => {
+        const pt = ref.points.find((q) => Math.abs(q.values[0] - Number(r[cx])) < 1e-12 && Math.abs(q.values[1] - Number(r[cy])) < 1e-12);
+        return pt ? Math.abs(Number(r[cd]) - pt.margin) / Math.abs(pt.margin) : Infinity;
+      }));
+      const carried = cr.slice(1).filter((r) => r[cc] === "neighbour's coefficients").length;
+      check(cr.length === 11 && far <= 0.5e-3, `cyclic coupled map, 3 figures: ${cr.length - 1} rows, ${far} from the tightest`);
+      check(carried >= 1 && carried <= 4 && cr.slice(1).every((r) => r[cc] === 'own bound' || r[cc] === "neighbour's coefficients"), `cyclic coupled map: ${cr.slice(1).map((r) => r[cc])}`);
+      check(st.includes(`; ${carried} checked with the bound coefficients of a neighbour on their row, ${10 - carried} with their own bound`), `the status counts the carried checks: "${st}"`);
+      console.log(`      cyclic coupled, 3 figures: ${carried} of 10 points carried, ${far.toExponential(2)} from the tightest`);
+    }
     // Quasi-steady inflow has no trim bound: the map says its trims stayed the tightest.
     await page.goto(`${url}${hash.replace('&mf=3', '&inflow=quasi-steady&mf=3')}`);
     await page.waitForFunction(() => /^6 points in.*tightest/.test(document.getElementById('map-status').textContent), null, { timeout: 240_000 }).catch(() => {});

@@ -296,7 +296,7 @@ function renderMap(out, { s, xs, ys, z, dof, results, label, partial = null, unc
       if (uncoupled) row.uncoupled_max_damping = finite(uncoupled.z[j][i]);
       if (figures) {
         row.trim_tolerance = r.ok ? r.value.tolerance : null;
-        row.trim_checked = !r.ok ? '' : r.value.carried ? CHECK_CARRIED : r.value.tolerance > 1e-12 ? 'own bound' : 'tightest';
+        row.trim_checked = !r.ok ? '' : r.value.carried ? CHECK_CARRIED : r.value.tolerance > 1e-12 ? 'own bound' : 'none (tightest trim)';
       }
       const own = r.ok ? '' : r.error;
       const other = ru && !ru.ok ? `uncoupled: ${ru.error}` : '';
@@ -338,7 +338,7 @@ function trimWords(s, results) {
   if (loosened === 0) return `; every trim at the tightest: this rotor's trim has no bound to solve it to ${need} by (docs/trim.md)`;
   const carried = results.filter((r) => r.ok && r.value.carried).length;
   return `, each trim solved to ${need} (docs/trim.md)${loosened < solved ? `, ${solved - loosened} of them at the tightest` : ''}` +
-    `${carried ? `; ${carried} checked with the bound coefficients of a neighbour on their row, the rest with their own bound` : ''}`;
+    `${carried ? `; ${carried} checked with the bound coefficients of a neighbour on their row, ${loosened - carried} with their own bound` : ''}`;
 }
 
 /**
