@@ -597,6 +597,7 @@ pub fn build_rotor_bounded(
             let tight = |start| trimmed_rotor(cfg, deadline, start, &Accuracy::TIGHT, true);
             let mut out = match trimmed_rotor(cfg, deadline, start, &Accuracy::at(tau), true) {
                 Ok(o) => o,
+                Err(e) if Accuracy::at(tau).is_tight() => return Err(e),
                 Err(_) => tight(start)?,
             };
             let mut x = out.2.as_ref().map_or(f64::INFINITY, |b| excess(b, f));
@@ -773,14 +774,14 @@ pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>, carry: bo
                 Ok(point) => return Ok(point),
                 // The first try's own bound asks for a tighter trim: the usual tries from there.
                 Err((tighter, d)) => {
-                    warm = Some(trim::TrimStart { tolerance: tighter.or(w.tolerance), sensitivities: None, ..w });
+                    warm = Some(trim::TrimStart { tolerance: Some(tighter), sensitivities: None, ..w });
                     drift = d;
                 }
             }
         }
     }
     let (rotor, tr, ftm, bound) = lean_ftm(cfg, warm)?;
-    let (_, multipliers, mu) = ftm_spectrum(&ftm)?;
+    let (exponents, multipliers, mu) = ftm_spectrum(&ftm)?;
     let margin = stability::least_damped(&ftm.phi, ftm.n, &multipliers, rotor.bs, rotor.blade_states())
         .ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))?;
     let mut next = trim::TrimStart::of(&tr);
@@ -788,7 +789,7 @@ pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>, carry: bo
         if next.tolerance.is_some() {
             next.tolerance = aimed(tr.accuracy.shoot_tol, excess(b, f), f);
         }
-        next.sensitivities = carried_from(b, &mu);
+        next.sensitivities = carried_from(b, &exponents, &mu);
     }
     Ok(MarginPoint { margin, tolerance: tr.accuracy.shoot_tol, next, check: TrimCheck::Own { drift } })
 }
@@ -807,8 +808,9 @@ pub struct MarginPoint {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TrimCheck {
     /// With a neighbour's coefficients and its own error terms: their estimate of the
-    /// bound over the need (at most [`CARRY_MARGIN`]).
-    Carried(f64),
+    /// bound over the need (at most [`CARRY_MARGIN`]), and the factor it includes for
+    /// eigenvalues that have come closer (at least 1).
+    Carried { estimate: f64, closer: f64 },
     /// With its own bound (or none needed: the tightest trim). `drift`: where the start
     /// carried a neighbour's coefficients, the point's own bound over their estimate at
     /// the same trim (over the need both).
@@ -821,25 +823,34 @@ pub const CARRY_POINTS: u32 = 8;
 /// change along the row (docs/trim.md §7 measures it).
 pub const CARRY_MARGIN: f64 = 0.5;
 
-/// The coefficients a map carries from a point's own bound, with the separation of its
-/// FTM's passage eigenvalues; None without them. Only a cyclic scheme's FTM of blades
-/// coupled by inflow has them as the bound's own (R's, all distinct in general): an
-/// uncoupled rotor's repeat each blade's n times, and its bound is one blade's and cheap.
-fn carried_from(b: &ExponentBound, mu: &[C64]) -> Option<Sensitivities> {
-    let separation = separation(mu)?;
-    b.border_error.and(b.sensitivities()).map(|s| Sensitivities { separation, ..s })
+/// The coefficients a map carries from a point's own bound, with the closeness of its
+/// FTM's passage eigenvalues ([`closeness`]); None without them. Only a cyclic scheme's FTM
+/// gives the passage eigenvalues the bound's own exponents come from (R's, distinct in
+/// general), and only blades coupled by inflow carry: an uncoupled rotor's bound is one
+/// blade's 4 × 4 and cheap, and its carried check was not safe (docs/trim.md §7).
+fn carried_from(b: &ExponentBound, exponents: &[C64], mu: &[C64]) -> Option<Sensitivities> {
+    let coupled = b.border_error.is_some();
+    let separation = closeness(exponents, mu).filter(|c| c.is_finite())?;
+    coupled.then(|| b.sensitivities()).flatten().map(|s| Sensitivities { separation, ..s })
 }
 
-/// The least distance between two of the eigenvalues `mu` (None for fewer than two).
-fn separation(mu: &[C64]) -> Option<f64> {
-    let mut least: Option<f64> = None;
-    for (i, a) in mu.iter().enumerate() {
-        for b in &mu[i + 1..] {
-            let d = (a.re - b.re).hypot(a.im - b.im);
-            least = Some(least.map_or(d, |l| l.min(d)));
-        }
+/// max_i (m/|Re η_i|)/d_i over the passage eigenvalues μ_i (their exponents η_i in the same
+/// order, m the least |Re η|, d_i the distance from μ_i to the nearest other μ): a bound's
+/// coefficient of mode i grows like 1/d_i where two eigenvalues meet, and enters the
+/// carried coefficients weighted by m/|Re η_i|. None for fewer than two; ∞ where two
+/// coincide or a damping is 0.
+fn closeness(exponents: &[C64], mu: &[C64]) -> Option<f64> {
+    if mu.len() < 2 || mu.len() != exponents.len() {
+        return None;
     }
-    least
+    let m = exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
+    let mut most = 0.0f64;
+    for (i, a) in mu.iter().enumerate() {
+        let d = mu.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, b)| (a.re - b.re).hypot(a.im - b.im)).fold(f64::INFINITY, f64::min);
+        let w = m / exponents[i].re.abs();
+        most = most.max(if w.is_nan() { f64::INFINITY } else { w / d });
+    }
+    Some(most)
 }
 
 /// The next point's first target: the one that leaves its excess at a quarter of the need
@@ -851,34 +862,35 @@ fn aimed(tau: f64, x: f64, figures: u32) -> Option<f64> {
 
 /// A map point trimmed to the neighbour's suggested target `tau` and, with `carry`, checked
 /// with the neighbour's coefficients `s`; where that check fails or is not asked for, with
-/// this trim's own bound. Err: the target the usual tries start from (this trim's bound
-/// asks for a tighter one, or the trim failed: None) and the drift, as in [`TrimCheck`].
+/// this trim's own bound. Err: the target the usual tries start from (the tighter one this
+/// trim's bound asks for; 0, the tightest, where the trim failed or has no bound) and the
+/// drift, as in [`TrimCheck`].
 #[allow(clippy::type_complexity)]
-fn carried_margin(cfg: &FtmConfig, warm: trim::TrimStart, s: Sensitivities, tau: f64, f: u32, carry: bool) -> Result<Result<MarginPoint, (Option<f64>, Option<f64>)>, ApiError> {
+fn carried_margin(cfg: &FtmConfig, warm: trim::TrimStart, s: Sensitivities, tau: f64, f: u32, carry: bool) -> Result<Result<MarginPoint, (f64, Option<f64>)>, ApiError> {
     cfg.validate()?;
     let opts = cfg.options_until(crate::clock::now_seconds());
     let Ok((mut rotor, tr, _)) = trimmed_rotor(cfg, opts.deadline, Some(warm), &Accuracy::at(tau), false) else {
-        return Ok(Err((Some(0.0), None)));
+        return Ok(Err((0.0, None)));
     };
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
     let (exponents, multipliers, mu) = ftm_spectrum(&ftm)?;
     let least = exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
     let need = 0.5 * 10f64.powi(-(f as i32));
-    // Where two eigenvalues have come closer than where the coefficients were computed, they
-    // grow by the ratio (docs/trim.md §7).
-    let closer = separation(&mu).map(|d| (s.separation / d).max(1.0));
-    let estimate = trim_errors(&rotor, &tr).zip(closer).map(|(e, c)| c * s.relative(&e, least) / need).filter(|x| !x.is_nan());
+    // Where the eigenvalues have come closer than where the coefficients were computed, the
+    // coefficients grow by the ratio (docs/trim.md §7); none that is a number: no estimate.
+    let closer = closeness(&exponents, &mu).map(|c| c / s.separation).filter(|r| r.is_finite()).map(|r| r.max(1.0));
+    let estimate = trim_errors(&rotor, &tr).zip(closer).map(|(e, c)| (c * s.relative(&e, least) / need, c)).filter(|(x, _)| !x.is_nan());
     let (x, sensitivities, check) = match estimate {
-        Some(x) if carry && x <= CARRY_MARGIN => (x, Some(Sensitivities { age: s.age + 1, ..s }), TrimCheck::Carried(x)),
+        Some((x, closer)) if carry && x <= CARRY_MARGIN => (x, Some(Sensitivities { age: s.age + 1, ..s }), TrimCheck::Carried { estimate: x, closer }),
         _ => {
             // No bound (or no trim, above): what the usual tries would come to, the tightest.
-            let Some(b) = trim_bound(&rotor, &tr) else { return Ok(Err((Some(0.0), None))) };
+            let Some(b) = trim_bound(&rotor, &tr) else { return Ok(Err((0.0, None))) };
             let x = excess(&b, f);
-            let drift = estimate.map(|e| x / e);
+            let drift = estimate.map(|(e, _)| x / e);
             if x.is_nan() || x > 1.0 {
-                return Ok(Err((Some(if x.is_finite() { tau / (2.0 * x) } else { 0.0 }), drift)));
+                return Ok(Err((if x.is_finite() { tau / (2.0 * x) } else { 0.0 }, drift)));
             }
-            (x, carried_from(&b, &mu), TrimCheck::Own { drift })
+            (x, carried_from(&b, &exponents, &mu), TrimCheck::Own { drift })
         }
     };
     let margin = stability::least_damped(&ftm.phi, ftm.n, &multipliers, rotor.bs, rotor.blade_states())

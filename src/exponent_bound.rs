@@ -116,8 +116,8 @@ pub struct TrimErrors {
 /// Σ_t C_t e_t / m is then at least max_i B_i/|Re η_i| with the bound's own coefficients,
 /// the quantity a trim's figures are checked on; `age` counts the points it has been
 /// carried to. The coefficients grow like 1/(distance between two eigenvalues) where two
-/// meet, which the least |Re η| does not see: `separation` is that distance where they were
-/// computed, as the map measures it (docs/trim.md §7; ∞ until set).
+/// meet, which the least |Re η| does not see: `separation` is how close they are where the
+/// coefficients were computed, as the map measures it (docs/trim.md §7; ∞ until set).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sensitivities {
     pub orbit: f64,

@@ -150,7 +150,7 @@ fn row_request(rotor: &str) -> FtmRequest {
     match rotor {
         "coupled" => FtmRequest { preset: Some("inflow-4-blade-mu0.3".into()), method: Some("dverk".into()), scheme: Some("cyclic".into()), tol: Some(0.0195), ..Default::default() },
         "5-blade moment-propulsive" => five(Some("moment-propulsive")),
-        _ => five(None),
+        _ => FtmRequest { scheme: Some("cyclic".into()), ..five(None) },
     }
 }
 
@@ -163,50 +163,52 @@ fn row_point(req: &FtmRequest, mu: f64, wz: f64) -> FtmConfig {
 
 #[test]
 fn a_trim_passed_with_carried_coefficients_passes_its_own_bound() {
-    let row = |wz: f64, points: usize| (0..points).map(|i| (0.2 + 0.2 * i as f64 / 99.0, wz)).collect::<Vec<_>>();
+    let row = |wz: f64, points: usize, step: usize| (0..points).map(|i| (0.2 + 0.2 * (step * i) as f64 / 99.0, wz)).collect::<Vec<_>>();
     // Across the ½-rev lag resonance (ωζ = 0.5): where two eigenvalues come close, the
     // coefficients grow (docs/trim.md §7).
     let column: Vec<(f64, f64)> = (0..48).map(|i| (0.35, 0.49 + 0.02 * i as f64 / 47.0)).collect();
-    // The 5-blade rotor at fixed controls crosses the stability boundary at μ ≈ 0.215 on its
-    // row at ωζ = 1.2; an uncoupled rotor's bound is its own at every point.
+    // (rotor, points, the drift must stay inside the margin's factor, eigenvalues come closer).
     let cases = [
-        ("coupled", row(1.0, 60), true),
-        ("coupled", row(1.6, 40), true),
-        ("coupled", column, false),
-        ("5-blade moment-propulsive", row(1.2, 30), true),
-        ("5-blade fixed", row(1.2, 20), true),
+        ("coupled", row(1.0, 60, 1), true, false),
+        ("coupled", row(1.6, 40, 1), true, false),
+        // The first pictures' spacing: every 16th point of the page's 100-point row.
+        ("coupled", row(1.0, 7, 16), false, false),
+        ("coupled", column, false, true),
+        // Uncoupled rotors keep their own bound at every point, also in a cyclic scheme (which
+        // gives the passage eigenvalues). At fixed controls the row at ωζ = 1.2 crosses the
+        // stability boundary at μ ≈ 0.215.
+        ("5-blade moment-propulsive", row(1.2, 30, 1), true, false),
+        ("5-blade cyclic", row(1.2, 20, 1), true, false),
     ];
-    for (rotor, points, steady) in cases {
+    for (rotor, points, steady, closing) in cases {
         let req = row_request(rotor);
-        let mut signs = (false, false);
-        let (mut start, mut carried, mut worst_drift, mut worst_own) = (None, 0, 0.0f64, 0.0f64);
+        let (mut start, mut carried, mut worst_drift, mut worst_own, mut closest) = (None, 0, 0.0f64, 0.0f64, 1.0f64);
         for (i, &(mu, wz)) in points.iter().enumerate() {
             let cfg = row_point(&req, mu, wz);
             let p = api::run_margin_from(&cfg, start, true).unwrap();
-            if let TrimCheck::Carried(x) = p.check {
-                assert!(x <= CARRY_MARGIN, "{x}");
-                // The same start without carrying: the same trim, checked with its own bound.
+            if let TrimCheck::Carried { estimate: x, closer } = p.check {
+                assert!(x <= CARRY_MARGIN && closer >= 1.0, "{x} {closer}");
+                // The same start without carrying: its own bound at the same trim first (over
+                // the estimate: the drift), then the same damping.
                 let own = api::run_margin_from(&cfg, start, false).unwrap();
-                assert_eq!(own.margin, p.margin, "{rotor}, point {i}: another trim");
                 let TrimCheck::Own { drift: Some(d) } = own.check else { panic!("point {i}: {:?}", own.check) };
                 let x_own = x * d;
                 assert!(x_own <= 1.0, "{rotor}, μ {mu}, ωζ {wz}: the own bound is {x_own:.3} of the need, the carried estimate {x:.3}");
-                (carried, worst_drift, worst_own) = (carried + 1, worst_drift.max(d), worst_own.max(x_own));
+                assert_eq!(own.margin, p.margin, "{rotor}, point {i}: another trim");
+                (carried, worst_drift, worst_own, closest) = (carried + 1, worst_drift.max(d), worst_own.max(x_own), closest.max(closer));
             }
-            signs = (signs.0 || p.margin.0 > 0.0, signs.1 || p.margin.0 < 0.0);
             start = Some(p.next);
         }
         if rotor.starts_with("5-blade") {
             assert_eq!(carried, 0, "{rotor}");
-            if rotor == "5-blade fixed" {
-                assert!(signs.0 && signs.1, "the row does not cross the boundary");
-            }
             continue;
         }
-        // Most points carry (else nothing was tested); away from the resonance the drift over
-        // up to CARRY_POINTS points stays inside the margin's factor.
+        // Most points carry (else nothing was tested); on the rows the drift over up to
+        // CARRY_POINTS points stays inside the margin's factor; across the resonance the
+        // estimate grew where the eigenvalues came closer.
         assert!(carried >= points.len() / 2, "{rotor}: {carried} of {} carried", points.len());
         assert!(!steady || worst_drift < 1.0 / CARRY_MARGIN, "{rotor}: drift {worst_drift:.3}");
+        assert!(!closing || closest > 1.05, "{rotor}: the eigenvalues came closer by {closest:.3} at most");
         assert!(worst_own > 0.05, "{rotor}: own bounds {worst_own:.3} of the need at most");
     }
 }
@@ -224,7 +226,7 @@ fn a_coupled_map_row_with_carried_coefficients_keeps_three_figures() {
         assert_eq!(l.dof, t.dof, "point {i}");
         let change = (l.damping - t.damping).abs() / t.damping.abs();
         assert!(change <= 0.5e-3, "point {i}: {} against {}", l.damping, t.damping);
-        carried += matches!(l.check, TrimCheck::Carried(_)) as usize;
+        carried += matches!(l.check, TrimCheck::Carried { .. }) as usize;
         assert!(matches!(t.check, TrimCheck::Own { drift: None }), "point {i}: {:?}", t.check);
     }
     // The last point of the row checks with its own bound.

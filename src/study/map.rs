@@ -83,7 +83,7 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
                     out[i] = Ok(margin(&p));
                     match p.check {
                         TrimCheck::Own { drift } => drift,
-                        TrimCheck::Carried(_) => None,
+                        TrimCheck::Carried { .. } => None,
                     }
                 }
                 Err(e) => {
@@ -128,7 +128,7 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
         match run(point, start, carry) {
             Ok(p) => {
                 match p.check {
-                    TrimCheck::Carried(x) => pending.push((idx, x, start)),
+                    TrimCheck::Carried { estimate, .. } => pending.push((idx, estimate, start)),
                     TrimCheck::Own { drift } => settle(&mut pending, &mut out, drift),
                 }
                 out.push(Ok(margin(&p)));

@@ -2015,9 +2015,10 @@ const tests = {
     console.log(`      coupled, 3 figures: ${vsTight.toExponential(2)} from the tightest, ${vsLoose.toExponential(2)} from the CLI's`);
     // With a cyclic scheme a row's inner points may be checked with a neighbour's bound
     // coefficients (docs/trim.md §7), still within half a unit of the third figure of the
-    // tightest trim. The order (www/js/mapgrid.js) runs (4, 0), (1, 0), (3, 0) along the first
-    // row and the second row in order: four inner points at most; that the check passes for
-    // at least one is what these numbers do, not the order.
+    // tightest trim. The chunks (www/js/mapgrid.js) are (0, 0), (4, 0); then (2, 0), (1, 0),
+    // (3, 0); then the second row in order. A chunk's first point has no neighbour's and its
+    // last checks with its own bound: four points at most, (1, 0) and (1..3, 1); that the
+    // check passes for at least one is what these numbers do, not the order.
     {
       const g = ['--param', 'mu', '--from', '0.25', '--to', '0.35', '--points', '5', '--param2', 'wz', '--from2', '1.2', '--to2', '1.3', '--points2', '2'];
       const ref = JSON.parse(execFileSync(CLI, ['study', 'sweep', '--preset', 'inflow-4-blade-mu0.3', '--method', 'dverk', '--scheme', 'cyclic', '--tol', '0.0195', ...g, '--json'], { encoding: 'utf8', timeout: 240_000 }));
@@ -2032,7 +2033,7 @@ const tests = {
         return pt ? Math.abs(Number(r[cd]) - pt.margin) / Math.abs(pt.margin) : Infinity;
       }));
       const carried = cr.slice(1).filter((r) => r[cc] === "neighbour's coefficients").length;
-      check(cr.length === 11 && far <= 0.5e-3, `cyclic coupled map, 3 figures: ${cr.length - 1} rows, ${far} from the tightest`);
+      check(cr.length === 11 && far <= 0.5e-3 && far > 1e-12, `cyclic coupled map, 3 figures: ${cr.length - 1} rows, ${far} from the tightest`);
       check(carried >= 1 && carried <= 4 && cr.slice(1).every((r) => r[cc] === 'own bound' || r[cc] === "neighbour's coefficients"), `cyclic coupled map: ${cr.slice(1).map((r) => r[cc])}`);
       check(st.includes(`; ${carried} checked with the bound coefficients of a neighbour on their row, ${10 - carried} with their own bound`), `the status counts the carried checks: "${st}"`);
       console.log(`      cyclic coupled, 3 figures: ${carried} of 10 points carried, ${far.toExponential(2)} from the tightest`);

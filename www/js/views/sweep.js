@@ -337,8 +337,9 @@ function trimWords(s, results) {
   if (solved === 0) return '';
   if (loosened === 0) return `; every trim at the tightest: this rotor's trim has no bound to solve it to ${need} by (docs/trim.md)`;
   const carried = results.filter((r) => r.ok && r.value.carried).length;
+  const own = results.filter((r) => r.ok && !r.value.carried && r.value.tolerance > 1e-12).length;
   return `, each trim solved to ${need} (docs/trim.md)${loosened < solved ? `, ${solved - loosened} of them at the tightest` : ''}` +
-    `${carried ? `; ${carried} checked with the bound coefficients of a neighbour on their row, ${loosened - carried} with their own bound` : ''}`;
+    `${carried ? `; ${carried} checked with the bound coefficients of a neighbour on their row, ${own} with their own bound` : ''}`;
 }
 
 /**
