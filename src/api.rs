@@ -758,12 +758,12 @@ fn lean_ftm(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Rotor, tr
 /// With `trim_figures` and a start that carries a neighbour's bound coefficients (a map's
 /// row of a coupled rotor in a cyclic scheme, docs/trim.md §7) and `carry`, the trim is
 /// checked with those coefficients, its own error terms and its FTM's least damping and
-/// eigenvalue separation, within [`CARRY_MARGIN`] of the need, and its bound is computed
-/// afresh only where that check fails or the coefficients have been carried
+/// closeness of eigenvalues (κ), within [`CARRY_MARGIN`] of the need, and its bound is
+/// computed afresh only where that check fails or the coefficients have been carried
 /// [`CARRY_POINTS`] points ([`study::map::margins_to`](crate::study::map::margins_to)
 /// checks the points so carried against the next bound it computes). The next start
-/// carries the coefficients (where the FTM gives the passage eigenvalues) and a first
-/// target aimed at a quarter of the need.
+/// carries the coefficients (where the FTM gives the passage eigenvalues) and then a first
+/// target aimed at a quarter of the need, otherwise at half, as a sweep's.
 pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>, carry: bool) -> Result<MarginPoint, ApiError> {
     let figures = cfg.trim_figures.filter(|&f| f < 8 && bounded(cfg));
     let mut warm = warm;
@@ -786,10 +786,10 @@ pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>, carry: bo
         .ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))?;
     let mut next = trim::TrimStart::of(&tr);
     if let (Some(f), Some(b)) = (figures, bound.as_ref()) {
-        if next.tolerance.is_some() {
+        next.sensitivities = carried_from(b, &exponents, &mu, f);
+        if next.tolerance.is_some() && next.sensitivities.is_some() {
             next.tolerance = aimed(tr.accuracy.shoot_tol, excess(b, f), f);
         }
-        next.sensitivities = carried_from(b, &exponents, &mu);
     }
     Ok(MarginPoint { margin, tolerance: tr.accuracy.shoot_tol, next, check: TrimCheck::Own { drift } })
 }
@@ -827,11 +827,21 @@ pub const CARRY_MARGIN: f64 = 0.5;
 /// FTM's passage eigenvalues ([`closeness`]); None without them. Only a cyclic scheme's FTM
 /// gives the passage eigenvalues the bound's own exponents come from (R's, distinct in
 /// general), and only blades coupled by inflow carry: an uncoupled rotor's bound is one
-/// blade's 4 × 4 and cheap, and its carried check was not safe (docs/trim.md §7).
-fn carried_from(b: &ExponentBound, exponents: &[C64], mu: &[C64]) -> Option<Sensitivities> {
-    let coupled = b.border_error.is_some();
-    let separation = closeness(exponents, mu).filter(|c| c.is_finite())?;
-    coupled.then(|| b.sensitivities()).flatten().map(|s| Sensitivities { separation, ..s })
+/// blade's 4 × 4 and cheap, and a carried check without κ was not safe for it
+/// (docs/trim.md §7). The coefficients are normalised by the bound's own least |Re η|
+/// (RK4) and the check divides by the FTM's: they are grown so that at this point the
+/// estimate with the FTM's is at least the bound's own excess.
+fn carried_from(b: &ExponentBound, exponents: &[C64], mu: &[C64], figures: u32) -> Option<Sensitivities> {
+    if b.border_error.is_none() {
+        return None;
+    }
+    let closeness = closeness(exponents, mu).filter(|c| c.is_finite())?;
+    let s = b.sensitivities()?;
+    let least = exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
+    let need = 0.5 * 10f64.powi(-(figures as i32));
+    let (own, estimate) = (excess(b, figures), s.relative(&b.errors(), least) / need);
+    let grow = if estimate > 0.0 { (own / estimate).max(1.0) } else { 1.0 };
+    grow.is_finite().then(|| Sensitivities { closeness, ..s.scaled(grow) })
 }
 
 /// max_i (m/|Re η_i|)/d_i over the passage eigenvalues μ_i (their exponents η_i in the same
@@ -847,8 +857,8 @@ fn closeness(exponents: &[C64], mu: &[C64]) -> Option<f64> {
     let mut most = 0.0f64;
     for (i, a) in mu.iter().enumerate() {
         let d = mu.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, b)| (a.re - b.re).hypot(a.im - b.im)).fold(f64::INFINITY, f64::min);
-        let w = m / exponents[i].re.abs();
-        most = most.max(if w.is_nan() { f64::INFINITY } else { w / d });
+        let k = m / exponents[i].re.abs() / d;
+        most = most.max(if k.is_nan() { f64::INFINITY } else { k });
     }
     Some(most)
 }
@@ -878,7 +888,7 @@ fn carried_margin(cfg: &FtmConfig, warm: trim::TrimStart, s: Sensitivities, tau:
     let need = 0.5 * 10f64.powi(-(f as i32));
     // Where the eigenvalues have come closer than where the coefficients were computed, the
     // coefficients grow by the ratio (docs/trim.md §7); none that is a number: no estimate.
-    let closer = closeness(&exponents, &mu).map(|c| c / s.separation).filter(|r| r.is_finite()).map(|r| r.max(1.0));
+    let closer = closeness(&exponents, &mu).map(|c| c / s.closeness).filter(|r| r.is_finite()).map(|r| r.max(1.0));
     let estimate = trim_errors(&rotor, &tr).zip(closer).map(|(e, c)| (c * s.relative(&e, least) / need, c)).filter(|(x, _)| !x.is_nan());
     let (x, sensitivities, check) = match estimate {
         Some((x, closer)) if carry && x <= CARRY_MARGIN => (x, Some(Sensitivities { age: s.age + 1, ..s }), TrimCheck::Carried { estimate: x, closer }),
@@ -890,12 +900,15 @@ fn carried_margin(cfg: &FtmConfig, warm: trim::TrimStart, s: Sensitivities, tau:
             if x.is_nan() || x > 1.0 {
                 return Ok(Err((if x.is_finite() { tau / (2.0 * x) } else { 0.0 }, drift)));
             }
-            (x, carried_from(&b, &exponents, &mu), TrimCheck::Own { drift })
+            (x, carried_from(&b, &exponents, &mu, f), TrimCheck::Own { drift })
         }
     };
     let margin = stability::least_damped(&ftm.phi, ftm.n, &multipliers, rotor.bs, rotor.blade_states())
         .ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))?;
-    let next = trim::TrimStart { tolerance: aimed(tau, x, f), sensitivities, ..trim::TrimStart::of(&tr) };
+    // The first target of the next point: a quarter of the need where it will carry, half
+    // otherwise (as `build_rotor_bounded` aims).
+    let tolerance = if sensitivities.is_some() { aimed(tau, x, f) } else { (x.is_finite() && x > 0.0).then(|| (tau / (2.0 * x)).min(first_target(f))) };
+    let next = trim::TrimStart { tolerance, sensitivities, ..trim::TrimStart::of(&tr) };
     Ok(Ok(MarginPoint { margin, tolerance: tr.accuracy.shoot_tol, next, check }))
 }
 

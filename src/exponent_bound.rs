@@ -116,8 +116,9 @@ pub struct TrimErrors {
 /// Σ_t C_t e_t / m is then at least max_i B_i/|Re η_i| with the bound's own coefficients,
 /// the quantity a trim's figures are checked on; `age` counts the points it has been
 /// carried to. The coefficients grow like 1/(distance between two eigenvalues) where two
-/// meet, which the least |Re η| does not see: `separation` is how close they are where the
-/// coefficients were computed, as the map measures it (docs/trim.md §7; ∞ until set).
+/// meet, which the least |Re η| does not see: `closeness` is how close they are where the
+/// coefficients were computed, as `api::run_margin_from` measures it (κ₀, docs/trim.md §7;
+/// NaN until set, which leaves no estimate).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sensitivities {
     pub orbit: f64,
@@ -125,7 +126,7 @@ pub struct Sensitivities {
     pub series: f64,
     pub border: f64,
     pub thrust: f64,
-    pub separation: f64,
+    pub closeness: f64,
     pub age: u32,
 }
 
@@ -134,6 +135,12 @@ impl Sensitivities {
     /// least |Re η| is `m` (NaN-free inputs give a number; m = 0 gives ∞).
     pub fn relative(&self, e: &TrimErrors, m: f64) -> f64 {
         (self.orbit * e.orbit + self.control * e.control + self.series * e.series + self.border * e.border + self.thrust * e.thrust) / m
+    }
+
+    /// The coefficients times `factor`.
+    pub fn scaled(&self, factor: f64) -> Sensitivities {
+        let k = |v: f64| v * factor;
+        Sensitivities { orbit: k(self.orbit), control: k(self.control), series: k(self.series), border: k(self.border), thrust: k(self.thrust), ..*self }
     }
 }
 
@@ -149,22 +156,24 @@ impl ExponentBound {
         }
     }
 
-    /// Its coefficients as [`Sensitivities`] (age 0, separation ∞); None when an exponent has Re η = 0
+    /// Its coefficients as [`Sensitivities`] (age 0, closeness unset); None when an exponent has Re η = 0
     /// or a coefficient is not a finite number.
     pub fn sensitivities(&self) -> Option<Sensitivities> {
         let m = self.exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
         if !(m > 0.0 && m.is_finite()) {
             return None;
         }
-        let (mut c, n) = (Sensitivities { orbit: 0.0, control: 0.0, series: 0.0, border: 0.0, thrust: 0.0, separation: f64::INFINITY, age: 0 }, self.exponents.len());
+        let (mut c, n) = (Sensitivities { orbit: 0.0, control: 0.0, series: 0.0, border: 0.0, thrust: 0.0, closeness: f64::NAN, age: 0 }, self.exponents.len());
         let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
+        // A coefficient that is not a number counts as ∞ (f64::max would drop it).
+        let big = |v: f64| if v.is_nan() { f64::INFINITY } else { v };
         for i in 0..n {
             let w = m / self.exponents[i].re.abs();
-            c.orbit = c.orbit.max(w * self.orbit_coefficients[i]);
-            c.series = c.series.max(w * self.series_coefficients[i]);
-            c.control = c.control.max(w * self.control_coefficients[i].iter().sum::<f64>());
-            c.border = c.border.max(w * at(&self.border_coefficients, i));
-            c.thrust = c.thrust.max(w * at(&self.thrust_coefficients, i));
+            c.orbit = c.orbit.max(big(w * self.orbit_coefficients[i]));
+            c.series = c.series.max(big(w * self.series_coefficients[i]));
+            c.control = c.control.max(big(w * self.control_coefficients[i].iter().sum::<f64>()));
+            c.border = c.border.max(big(w * at(&self.border_coefficients, i)));
+            c.thrust = c.thrust.max(big(w * at(&self.thrust_coefficients, i)));
         }
         [c.orbit, c.control, c.series, c.border, c.thrust].iter().all(|v| v.is_finite()).then_some(c)
     }

@@ -149,7 +149,7 @@ fn row_request(rotor: &str) -> FtmRequest {
     let five = |trim: Option<&str>| FtmRequest { preset: Some("paper-5-blade".into()), method: Some("hamming".into()), tol: Some(1.07e-4), trim: trim.map(Into::into), ..Default::default() };
     match rotor {
         "coupled" => FtmRequest { preset: Some("inflow-4-blade-mu0.3".into()), method: Some("dverk".into()), scheme: Some("cyclic".into()), tol: Some(0.0195), ..Default::default() },
-        "5-blade moment-propulsive" => five(Some("moment-propulsive")),
+        "5-blade moment-propulsive" => FtmRequest { scheme: Some("cyclic".into()), ..five(Some("moment-propulsive")) },
         _ => FtmRequest { scheme: Some("cyclic".into()), ..five(None) },
     }
 }
@@ -175,9 +175,10 @@ fn a_trim_passed_with_carried_coefficients_passes_its_own_bound() {
         ("coupled", row(1.0, 7, 16), false, false),
         ("coupled", column, false, true),
         // Uncoupled rotors keep their own bound at every point, also in a cyclic scheme (which
-        // gives the passage eigenvalues). At fixed controls the row at ωζ = 1.2 crosses the
-        // stability boundary at μ ≈ 0.215.
-        ("5-blade moment-propulsive", row(1.2, 30, 1), true, false),
+        // gives the passage eigenvalues): across the ½-rev lag resonance, where a check
+        // without κ passed trims whose own bound exceeded the need, and at fixed controls on
+        // the row at ωζ = 1.2, which crosses the stability boundary at μ ≈ 0.215.
+        ("5-blade moment-propulsive", (0..24).map(|i| (0.35, 0.495 + 0.01 * i as f64 / 23.0)).collect(), true, false),
         ("5-blade cyclic", row(1.2, 20, 1), true, false),
     ];
     for (rotor, points, steady, closing) in cases {

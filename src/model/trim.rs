@@ -211,7 +211,7 @@ pub struct TrimStart {
     #[serde(skip)]
     pub orbit: Option<StartSeries>,
     /// The coefficients of the bound of a neighbour along a map's row (docs/trim.md §7),
-    /// set by the map, not by [`TrimStart::of`].
+    /// set by `api::run_margin_from`, not by [`TrimStart::of`].
     #[serde(skip)]
     pub sensitivities: Option<crate::exponent_bound::Sensitivities>,
 }

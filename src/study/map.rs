@@ -74,7 +74,7 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
     let mut pending: Vec<(usize, f64, Option<TrimStart>)> = Vec::new();
     // Settle them with the drift of the own bound that ends their run (None: the run ended
     // without one, so the last of them is computed again with its own bound): a point whose
-    // estimate, grown by the drift, leaves less than the need is computed again with its own.
+    // estimate, grown by the drift, exceeds the need is computed again with its own.
     let settle = |pending: &mut Vec<(usize, f64, Option<TrimStart>)>, out: &mut Vec<Result<Margin, String>>, drift: Option<f64>| {
         let drift = match drift {
             Some(d) => Some(d),

@@ -537,7 +537,7 @@ function render(native, wasm, { load0, load1 }) {
     const cm = wasm.map_coupled_figures;
     if (ct && cm) {
       const per = (1e4 * ct.point_seconds) / (wasm.info?.cores ?? 2);
-      const own = cm.serial ? ` A map point costs less: it checks its trim with the bound coefficients of a neighbour on its row where it can (docs/trim.md §7), and the same chunks one after another take ${us(cm.serial.seconds / cm.serial.points)} a point (the next table), ${(cm.serial.seconds / (wasm.info?.cores ?? 2)).toFixed(1)} s on ${wasm.info?.cores ?? 2} workers.` : '';
+      const own = cm.serial ? ` A map point costs less: it checks its trim with the bound coefficients of a neighbour on its row where it can (docs/trim.md §7), computes only its least damped mode and starts from points of its chunk; the same chunks one after another take ${us(cm.serial.seconds / cm.serial.points)} a point (the next table), ${(cm.serial.seconds / (wasm.info?.cores ?? 2)).toFixed(1)} s on ${wasm.info?.cores ?? 2} workers.` : '';
       L.push('', `What bounds the coupled map at 3 figures: the points. With its own bound at every point, 10 000 points × the coupled sweep point at 3 figures (${us(ct.point_seconds)} in wasm, warm-started, of which the trim's bound ${us(ct.bound_seconds)}: its operation counts are in "The coupled rotor and the cyclic scheme" below) / ${wasm.info?.cores ?? 2} workers would be ${per.toFixed(1)} s against the ${(cm.total_ms / 1e3).toFixed(1)} s measured.${own} Its first picture is the first chunk's (at most 24 points): ${cm.first_ms === null ? '—' : `${(cm.first_ms / 1e3).toFixed(2)} s`}.`);
     }
     const serial = maps.filter((m) => m.serial);
