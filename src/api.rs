@@ -565,11 +565,16 @@ fn first_target(figures: u32) -> f64 {
     10f64.powi(-(figures as i32 + 3))
 }
 
+/// Half a unit of the `figures`-th figure, relative: ½·10^−f (the need of [`excess`]).
+fn need(figures: u32) -> f64 {
+    0.5 * 10f64.powi(-(figures as i32))
+}
+
 /// How much the bound must shrink to leave `figures` figures with a safety factor of 10
 /// on every damping value (≤ 1 when it already does): max over the blade's exponents of
 /// bound_i / (½·10^−f·|Re η_i|).
 fn excess(b: &ExponentBound, figures: u32) -> f64 {
-    let need = 0.5 * 10f64.powi(-(figures as i32));
+    let need = need(figures);
     // A bound that is not a number leaves no figure known.
     b.bounds.iter().zip(&b.exponents).map(|(&bi, e)| bi / (need * e.re.abs())).map(|v| if v.is_nan() { f64::INFINITY } else { v }).fold(0.0, f64::max)
 }
@@ -620,7 +625,7 @@ pub fn build_rotor_bounded(
             } else if x.is_finite() && x > 0.0 && !out.1.accuracy.is_tight() {
                 // The next point's first try: the target that leaves it a factor 2 below the
                 // need (the bound is about proportional to τ), at most 10^−(f+3).
-                out.1.next_tolerance = Some((tau / (2.0 * x)).min(first_target(f)));
+                out.1.next_tolerance = aimed(tau, x, f, 0.5);
             }
             out
         }
@@ -782,16 +787,20 @@ pub fn run_margin_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>, carry: bo
     }
     let (rotor, tr, ftm, bound) = lean_ftm(cfg, warm)?;
     let (exponents, multipliers, mu) = ftm_spectrum(&ftm)?;
-    let margin = stability::least_damped(&ftm.phi, ftm.n, &multipliers, rotor.bs, rotor.blade_states())
-        .ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))?;
+    let margin = least_damped_of(&ftm, &rotor, &multipliers)?;
     let mut next = trim::TrimStart::of(&tr);
     if let (Some(f), Some(b)) = (figures, bound.as_ref()) {
         next.sensitivities = carried_from(b, &exponents, &mu, f);
         if next.tolerance.is_some() && next.sensitivities.is_some() {
-            next.tolerance = aimed(tr.accuracy.shoot_tol, excess(b, f), f);
+            next.tolerance = aimed(tr.accuracy.shoot_tol, excess(b, f), f, 0.25);
         }
     }
     Ok(MarginPoint { margin, tolerance: tr.accuracy.shoot_tol, next, check: TrimCheck::Own { drift } })
+}
+
+/// The damping and degree of freedom of the FTM's least damped mode.
+fn least_damped_of(ftm: &floquet::Ftm, rotor: &Rotor, multipliers: &[C64]) -> Result<(f64, &'static str), ApiError> {
+    stability::least_damped(&ftm.phi, ftm.n, multipliers, rotor.bs, rotor.blade_states()).ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))
 }
 
 /// A map point: the damping and degree of freedom of its least damped mode, the target its
@@ -837,8 +846,8 @@ fn carried_from(b: &ExponentBound, exponents: &[C64], mu: &[C64], figures: u32) 
     }
     let closeness = closeness(exponents, mu).filter(|c| c.is_finite())?;
     let s = b.sensitivities()?;
-    let least = exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
-    let need = 0.5 * 10f64.powi(-(figures as i32));
+    let least = exponent_bound::least_damping(exponents);
+    let need = need(figures);
     let (own, estimate) = (excess(b, figures), s.relative(&b.errors(), least) / need);
     let grow = if estimate > 0.0 { (own / estimate).max(1.0) } else { 1.0 };
     grow.is_finite().then(|| Sensitivities { closeness, ..s.scaled(grow) })
@@ -853,7 +862,7 @@ fn closeness(exponents: &[C64], mu: &[C64]) -> Option<f64> {
     if mu.len() < 2 || mu.len() != exponents.len() {
         return None;
     }
-    let m = exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
+    let m = exponent_bound::least_damping(exponents);
     let mut most = 0.0f64;
     for (i, a) in mu.iter().enumerate() {
         let d = mu.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, b)| (a.re - b.re).hypot(a.im - b.im)).fold(f64::INFINITY, f64::min);
@@ -863,11 +872,11 @@ fn closeness(exponents: &[C64], mu: &[C64]) -> Option<f64> {
     Some(most)
 }
 
-/// The next point's first target: the one that leaves its excess at a quarter of the need
+/// The next point's first target: the one that leaves its excess x at `share` of the need
 /// (the bound is about proportional to τ), at most 10^−(f+3); None for an excess that is
 /// not a positive number.
-fn aimed(tau: f64, x: f64, figures: u32) -> Option<f64> {
-    (x.is_finite() && x > 0.0).then(|| (tau / (4.0 * x)).min(first_target(figures)))
+fn aimed(tau: f64, x: f64, figures: u32, share: f64) -> Option<f64> {
+    (x.is_finite() && x > 0.0).then(|| (tau * share / x).min(first_target(figures)))
 }
 
 /// A map point trimmed to the neighbour's suggested target `tau` and, with `carry`, checked
@@ -884,8 +893,8 @@ fn carried_margin(cfg: &FtmConfig, warm: trim::TrimStart, s: Sensitivities, tau:
     };
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
     let (exponents, multipliers, mu) = ftm_spectrum(&ftm)?;
-    let least = exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
-    let need = 0.5 * 10f64.powi(-(f as i32));
+    let least = exponent_bound::least_damping(&exponents);
+    let need = need(f);
     // Where the eigenvalues have come closer than where the coefficients were computed, the
     // coefficients grow by the ratio (docs/trim.md §7); none that is a number: no estimate.
     let closer = closeness(&exponents, &mu).map(|c| c / s.closeness).filter(|r| r.is_finite()).map(|r| r.max(1.0));
@@ -903,11 +912,10 @@ fn carried_margin(cfg: &FtmConfig, warm: trim::TrimStart, s: Sensitivities, tau:
             (x, carried_from(&b, &exponents, &mu, f), TrimCheck::Own { drift })
         }
     };
-    let margin = stability::least_damped(&ftm.phi, ftm.n, &multipliers, rotor.bs, rotor.blade_states())
-        .ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))?;
+    let margin = least_damped_of(&ftm, &rotor, &multipliers)?;
     // The first target of the next point: a quarter of the need where it will carry, half
     // otherwise (as `build_rotor_bounded` aims).
-    let tolerance = if sensitivities.is_some() { aimed(tau, x, f) } else { (x.is_finite() && x > 0.0).then(|| (tau / (2.0 * x)).min(first_target(f))) };
+    let tolerance = aimed(tau, x, f, if sensitivities.is_some() { 0.25 } else { 0.5 });
     let next = trim::TrimStart { tolerance, sensitivities, ..trim::TrimStart::of(&tr) };
     Ok(Ok(MarginPoint { margin, tolerance: tr.accuracy.shoot_tol, next, check }))
 }

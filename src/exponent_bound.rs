@@ -159,7 +159,7 @@ impl ExponentBound {
     /// Its coefficients as [`Sensitivities`] (age 0, closeness unset); None when an exponent has Re η = 0
     /// or a coefficient is not a finite number.
     pub fn sensitivities(&self) -> Option<Sensitivities> {
-        let m = self.exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
+        let m = least_damping(&self.exponents);
         if !(m > 0.0 && m.is_finite()) {
             return None;
         }
@@ -177,6 +177,11 @@ impl ExponentBound {
         }
         [c.orbit, c.control, c.series, c.border, c.thrust].iter().all(|v| v.is_finite()).then_some(c)
     }
+}
+
+/// min_i |Re η_i| (∞ for none): the m of [`Sensitivities`].
+pub fn least_damping(exponents: &[C64]) -> f64 {
+    exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min)
 }
 
 /// The error terms of a trim solved by harmonic balance (the orbit's own estimate: no
