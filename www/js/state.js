@@ -36,30 +36,35 @@ export class FieldError extends Error {}
  * The fields of the state for a catalogue. Each field: key (in the URL), kind
  * (enum | int | num | list), its allowed values or range, and its default; `fallback(state)`
  * gives a default that depends on fields decoded before it (a sweep's range depends on the
- * parameter swept).
+ * parameter swept). The order is the link's: a field's fallback sees only those before it.
  */
 export function schema(cat) {
-  const params = new Map(cat.params.map((p) => [p.name, p]));
-  const methods = cat.methods.map((m) => m.name);
+  // The rotor's parameters, each the preset's unless set.
+  const paramFields = cat.params.map((p) => ({ key: `p.${p.name}`, kind: 'num', min: p.min, max: p.max, fallback: () => null }));
+  return [...rotorFields(cat), ...accuracyFields(cat), ...paramFields, ...sweepFields(cat), ...viewFields(cat)];
+}
+
+/** The view, and the rotor and method as the preset has them unless set. */
+function rotorFields(cat) {
   const presetNames = cat.presets.map((p) => p.name);
-  const paramNames = cat.params.map((p) => p.name);
-  const range = (key, axis, end) => ({
-    key, kind: 'num', label: `${key} (${end === 0 ? 'start' : 'end'} of the range of the parameter in ${axis})`,
-    bounds: (s) => params.get(s[axis]),
-    fallback: (s) => { const p = params.get(s[axis]); return sweepRange(p)[end]; },
-  });
-  const fields = [
+  return [
     { key: 'view', kind: 'enum', values: VIEWS, fallback: () => 'model' },
     { key: 'preset', kind: 'enum', values: presetNames, fallback: () => presetNames[0] },
     { key: 'blades', kind: 'int', min: 1, max: cat.blades_max, fallback: () => null },
     { key: 'variant', kind: 'enum', values: cat.variants, fallback: () => null },
     { key: 'trim', kind: 'enum', values: cat.trims, fallback: () => null },
-    { key: 'method', kind: 'enum', values: methods, fallback: () => null },
+    { key: 'method', kind: 'enum', values: cat.methods.map((m) => m.name), fallback: () => null },
     { key: 'scheme', kind: 'enum', values: cat.schemes, fallback: () => null },
     { key: 'eval', kind: 'enum', values: cat.evals, fallback: () => null },
     // The parameters chosen by name (the inflow model); unset, they are the preset's, so a
     // link made before they existed decodes and encodes as it did.
     ...choiceNames(cat).map((key) => ({ key, kind: 'enum', values: cat.choices.find((c) => c.name === key).values, fallback: () => null })),
+  ];
+}
+
+/** How the accuracy of a run is set, and Compare's target figures. */
+function accuracyFields(cat) {
+  return [
     { key: 'acc', kind: 'enum', values: ACCURACY, fallback: () => 'default' },
     { key: 'tol', kind: 'num', min: cat.tol_min, max: cat.tol_max, fallback: () => 1e-8 },
     { key: 'steps', kind: 'int', min: 1, max: cat.steps_max, fallback: () => 200 },
@@ -67,7 +72,24 @@ export function schema(cat) {
     // Compare's own target figures. Before it had its own key Compare used `digits`, so it
     // follows `digits` unless set: an older link opens with the same comparison.
     { key: 'cd', kind: 'int', min: 1, max: 12, fallback: (s) => s.digits ?? 3 },
-    ...cat.params.map((p) => ({ key: `p.${p.name}`, kind: 'num', min: p.min, max: p.max, fallback: () => null })),
+  ];
+}
+
+/** One end of the range swept along `axis`: bounded by, and by default, the parameter swept. */
+function rangeField(params, key, axis, end) {
+  return {
+    key, kind: 'num', label: `${key} (${end === 0 ? 'start' : 'end'} of the range of the parameter in ${axis})`,
+    bounds: (s) => params.get(s[axis]),
+    fallback: (s) => { const p = params.get(s[axis]); return sweepRange(p)[end]; },
+  };
+}
+
+/** The one-parameter sweep and the two-parameter stability map. */
+function sweepFields(cat) {
+  const params = new Map(cat.params.map((p) => [p.name, p]));
+  const paramNames = cat.params.map((p) => p.name);
+  const range = (key, axis, end) => rangeField(params, key, axis, end);
+  return [
     // One-parameter sweep.
     { key: 's1', kind: 'enum', values: paramNames, fallback: () => (params.has('mu') ? 'mu' : paramNames[0]) },
     range('s1a', 's1', 0),
@@ -90,6 +112,13 @@ export function schema(cat) {
     // A map's trims solved to what this many figures of the damping need (docs/trim.md), or
     // the tightest. Added after v=1 links existed: a link without it keeps the tightest.
     { key: 'mf', kind: 'enum', values: MAP_FIGURES, fallback: () => 'tight' },
+  ];
+}
+
+/** Compare's methods, the Paper view's, the Result's time response, and the lesson followed. */
+function viewFields(cat) {
+  const methods = cat.methods.map((m) => m.name);
+  return [
     // Work-precision comparison.
     // The paper's six methods and two modern pairs, as far as the catalogue has them.
     { key: 'cm', kind: 'list', values: methods, fallback: () => {
@@ -112,7 +141,6 @@ export function schema(cat) {
     // The guided lesson being followed (1 to the number of lessons), 0 for none.
     { key: 'lesson', kind: 'int', min: 0, max: LESSONS.length, fallback: () => 0 },
   ];
-  return fields;
 }
 
 /** The names of the catalogue's chosen-by-name parameters (none in an older catalogue). */
@@ -176,58 +204,61 @@ export function defaults(fields) {
   return s;
 }
 
+/** The fragment without its '#'; one longer than MAX_FRAGMENT is refused whole. */
+function fragmentText(fragment, messages) {
+  const text = fragment.startsWith('#') ? fragment.slice(1) : fragment;
+  if (text.length <= MAX_FRAGMENT) return text;
+  messages.push(`The link is longer than ${MAX_FRAGMENT} characters: it was ignored and the defaults are used.`);
+  return '';
+}
+
 /**
- * Decode a fragment ("#v=1&…" or "v=1&…") into {state, messages}. Messages name each field
- * that was refused and say that its default is used.
+ * The fragment's key=value pairs, percent-decoded, by key: a pair that is not properly
+ * encoded or whose key is not a field name is dropped, and a key given twice maps to null
+ * (its default is used).
  */
-export function decode(fields, fragment) {
-  const messages = [];
-  let text = fragment.startsWith('#') ? fragment.slice(1) : fragment;
-  if (text.length > MAX_FRAGMENT) {
-    messages.push(`The link is longer than ${MAX_FRAGMENT} characters: it was ignored and the defaults are used.`);
-    text = '';
-  }
+function rawPairs(text, messages) {
   const raw = new Map();
-  if (text !== '') {
-    for (const part of text.split('&')) {
-      if (part === '') continue;
-      const eq = part.indexOf('=');
-      let key;
-      let value;
-      try {
-        key = decodeURIComponent(eq < 0 ? part : part.slice(0, eq));
-        value = eq < 0 ? '' : decodeURIComponent(part.slice(eq + 1).replaceAll('+', ' '));
-      } catch {
-        messages.push(`Link: "${part.slice(0, 40)}" is not properly encoded: ignored.`);
-        continue;
-      }
-      if (!KEY.test(key)) {
-        messages.push(`Link: "${key.slice(0, 40)}" is not a field name: ignored.`);
-        continue;
-      }
-      if (raw.has(key)) {
-        messages.push(`Link: ${key} is given twice: its default is used.`);
-        raw.set(key, null);
-        continue;
-      }
-      raw.set(key, value);
+  if (text === '') return raw;
+  for (const part of text.split('&')) {
+    if (part === '') continue;
+    const eq = part.indexOf('=');
+    let key;
+    let value;
+    try {
+      key = decodeURIComponent(eq < 0 ? part : part.slice(0, eq));
+      value = eq < 0 ? '' : decodeURIComponent(part.slice(eq + 1).replaceAll('+', ' '));
+    } catch {
+      messages.push(`Link: "${part.slice(0, 40)}" is not properly encoded: ignored.`);
+      continue;
     }
-  }
-  const known = new Set(['v', ...fields.map((f) => f.key)]);
-  for (const key of raw.keys()) {
-    if (!known.has(key)) messages.push(`Link: unknown field ${key}: ignored.`);
-  }
-  if (raw.size > 0) {
-    const v = raw.get('v');
-    if (v !== String(VERSION)) {
-      messages.push(
-        v === undefined || v === null
-          ? 'Link: no version (v=1): it was ignored and the defaults are used.'
-          : `Link: version v=${String(v).slice(0, 20)} is not known (this page reads v=${VERSION}): the defaults are used.`,
-      );
-      return { state: defaults(fields), messages };
+    if (!KEY.test(key)) {
+      messages.push(`Link: "${key.slice(0, 40)}" is not a field name: ignored.`);
+      continue;
     }
+    if (raw.has(key)) {
+      messages.push(`Link: ${key} is given twice: its default is used.`);
+      raw.set(key, null);
+      continue;
+    }
+    raw.set(key, value);
   }
+  return raw;
+}
+
+/** True when the link's v is this page's version; else says why the link is not read. */
+function versionKnown(v, messages) {
+  if (v === String(VERSION)) return true;
+  messages.push(
+    v === undefined || v === null
+      ? 'Link: no version (v=1): it was ignored and the defaults are used.'
+      : `Link: version v=${String(v).slice(0, 20)} is not known (this page reads v=${VERSION}): the defaults are used.`,
+  );
+  return false;
+}
+
+/** Each field from its raw text, in schema order; one that is absent or refused takes its default. */
+function decodeFields(fields, raw, messages) {
   const state = {};
   for (const f of fields) {
     const def = f.fallback(state);
@@ -244,7 +275,22 @@ export function decode(fields, fragment) {
       state[f.key] = def;
     }
   }
-  return { state, messages };
+  return state;
+}
+
+/**
+ * Decode a fragment ("#v=1&…" or "v=1&…") into {state, messages}. Messages name each field
+ * that was refused and say that its default is used.
+ */
+export function decode(fields, fragment) {
+  const messages = [];
+  const raw = rawPairs(fragmentText(fragment, messages), messages);
+  const known = new Set(['v', ...fields.map((f) => f.key)]);
+  for (const key of raw.keys()) {
+    if (!known.has(key)) messages.push(`Link: unknown field ${key}: ignored.`);
+  }
+  if (raw.size > 0 && !versionKnown(raw.get('v'), messages)) return { state: defaults(fields), messages };
+  return { state: decodeFields(fields, raw, messages), messages };
 }
 
 function show(v) {
