@@ -216,23 +216,9 @@ function axisValues(log) {
   return (u, splits) => splits.map((v) => (v === null ? '' : log ? fmt(v, 2) : fmt(v, 4)));
 }
 
-/**
- * A chart in `container`.
- * spec: {name, title, x: {label, log}, y: {label, log}, series: [{label, points?, line?}],
- *        data: [xs, ys…] (aligned, null for gaps), markers: [{x, label}], bands: [{from, to, label}],
- *        hlines: [{y}], height}
- */
-export function lineChart(container, spec) {
-  const figure = el('figure', { class: 'chart', 'data-name': spec.name, 'data-min-font': MIN_FONT_PX });
-  const title = el('figcaption', { text: spec.title });
-  // It scrolls on a narrow screen: reachable from the keyboard and named.
-  const plot = el('div', { class: 'chart-plot', tabindex: '0', role: 'region', 'aria-label': `Chart: ${spec.title}` });
-  figure.append(title, plot);
-  container.append(figure);
-  // The figure's own width (it may sit in a grid cell narrower than the container).
-  const avail = () => Math.max(MIN_WIDTH, Math.min((figure.clientWidth || container.clientWidth || 640) - 18, 900));
-  const width = avail();
-  const opts = {
+/** uPlot's options for a chart: scales, axes (log ones with decade ticks), styled series. */
+function chartOptions(spec, figure, width) {
+  return {
     width,
     height: logHeight(spec),
     pxAlign: 0,
@@ -263,8 +249,10 @@ export function lineChart(container, spec) {
     cursor: { points: { size: 9 } },
     plugins: [tooltipPlugin(spec), bandPlugin(spec), markerPlugin(spec)],
   };
-  const u = new uPlot(opts, spec.data, plot);
-  legendShapes(u, spec);
+}
+
+/** Resize the plot with its figure; returns the observer. */
+function fitToFigure(figure, u, avail) {
   const fit = () => {
     if (!figure.isConnected || figure.clientWidth === 0) return;
     const w = avail();
@@ -274,38 +262,78 @@ export function lineChart(container, spec) {
   };
   const ro = new ResizeObserver(fit);
   ro.observe(figure);
-  // New data (update) for a chart more than half a screen away is drawn when it comes
-  // nearer, before an export or before printing (`owed`): a canvas off screen is not painted.
+  return ro;
+}
+
+/**
+ * New data (update) for a chart more than half a screen away is drawn when it comes nearer,
+ * before an export or before printing (`owed`): a canvas off screen is not painted.
+ * Returns {draw(data), pay() (draw what is owed now), stop()}.
+ */
+function drawWhenNear(figure, u) {
   let near = true;
   let owed = null;
   const pay = () => { removeEventListener('beforeprint', pay); if (owed) { const d = owed; owed = null; u.setData(d); } };
   const io = new IntersectionObserver((entries) => { near = entries[entries.length - 1].isIntersecting; if (near) pay(); }, { rootMargin: '50% 0px' });
   io.observe(figure);
+  return {
+    pay,
+    draw(data) {
+      if (near) { owed = null; u.setData(data); } else { owed = data; addEventListener('beforeprint', pay); }
+    },
+    stop() { io.disconnect(); removeEventListener('beforeprint', pay); },
+  };
+}
+
+/** What a chart's look depends on besides its data: an update that changes it needs a new chart. */
+function chartShape(spec) {
+  const labels = JSON.stringify(spec.series.map((x) => [x.label, x.style ?? null, x.points ?? null, x.line ?? null]));
+  return JSON.stringify([labels, spec.x, spec.y, spec.markers ?? [], spec.bands ?? [], spec.hlines ?? []]);
+}
+
+/**
+ * A chart in `container`.
+ * spec: {name, title, x: {label, log}, y: {label, log}, series: [{label, points?, line?}],
+ *        data: [xs, ys…] (aligned, null for gaps), markers: [{x, label}], bands: [{from, to, label}],
+ *        hlines: [{y}], height}
+ */
+export function lineChart(container, spec) {
+  const figure = el('figure', { class: 'chart', 'data-name': spec.name, 'data-min-font': MIN_FONT_PX });
+  const title = el('figcaption', { text: spec.title });
+  // It scrolls on a narrow screen: reachable from the keyboard and named.
+  const plot = el('div', { class: 'chart-plot', tabindex: '0', role: 'region', 'aria-label': `Chart: ${spec.title}` });
+  figure.append(title, plot);
+  container.append(figure);
+  // The figure's own width (it may sit in a grid cell narrower than the container).
+  const avail = () => Math.max(MIN_WIDTH, Math.min((figure.clientWidth || container.clientWidth || 640) - 18, 900));
+  const u = new uPlot(chartOptions(spec, figure, avail()), spec.data, plot);
+  legendShapes(u, spec);
+  const ro = fitToFigure(figure, u, avail);
+  const drawer = drawWhenNear(figure, u);
   let line = parameterLine();
   const exports = exportButtons(spec.title, [
-    ['PNG', async () => { pay(); download(`${spec.name}.png`, await chartPng(u, spec, line)); }],
-    ['SVG', () => { pay(); download(`${spec.name}.svg`, svgBlob(withParameterLine(chartSvg(u, spec), line))); }],
+    ['PNG', async () => { drawer.pay(); download(`${spec.name}.png`, await chartPng(u, spec, line)); }],
+    ['SVG', () => { drawer.pay(); download(`${spec.name}.svg`, svgBlob(withParameterLine(chartSvg(u, spec), line))); }],
   ]);
   figure.append(exports);
   const describe = describeFigure(figure, chartSummary(spec), { name: spec.name, caption: `The numbers of “${spec.title}”`, ...chartRows(spec) });
-  const labels = (sp) => JSON.stringify(sp.series.map((x) => [x.label, x.style ?? null, x.points ?? null, x.line ?? null]));
-  const shape = JSON.stringify([labels(spec), spec.x, spec.y, spec.markers ?? [], spec.bands ?? [], spec.hlines ?? []]);
+  const shape = chartShape(spec);
   return {
     u, figure,
-    destroy: () => { ro.disconnect(); io.disconnect(); removeEventListener('beforeprint', pay); u.destroy(); figure.remove(); },
+    destroy: () => { ro.disconnect(); drawer.stop(); u.destroy(); figure.remove(); },
     /**
      * The same chart with new data (a live redraw): true when drawn in place, false when
      * `next` has other series, axes or marks and needs a chart of its own.
      */
     update(next) {
-      if (JSON.stringify([labels(next), next.x, next.y, next.markers ?? [], next.bands ?? [], next.hlines ?? []]) !== shape || next.height !== spec.height) return false;
+      if (chartShape(next) !== shape || next.height !== spec.height) return false;
       spec = next;
       line = parameterLine();
       title.textContent = next.title;
       exports.setAttribute('aria-label', `Export ${next.title}`);
       for (const b of exports.querySelectorAll('button')) b.title = `Download ${next.title} as ${b.textContent}`;
       plot.setAttribute('aria-label', `Chart: ${next.title}`);
-      if (near) { owed = null; u.setData(next.data); } else { owed = next.data; addEventListener('beforeprint', pay); }
+      drawer.draw(next.data);
       describe(chartSummary(next), () => chartRows(next).rows);
       return true;
     },
@@ -419,11 +447,13 @@ export function ticks(min, max, log) {
   return out;
 }
 
-/** The chart redrawn as SVG from its data and uPlot's current scales. */
-export function chartSvg(u, spec) {
+/**
+ * The SVG export's geometry: size, margins (the legend's rows below), plot area and the maps
+ * from data to pixels on uPlot's current scales.
+ */
+function svgGeometry(u, spec, entries) {
   const W = 760;
   const H = 440;
-  const entries = legendEntries(spec);
   const legendH = 22 * Math.ceil(entries.length / 3) + 10;
   const m = { l: 92, r: 20, t: 44, b: 62 + legendH };
   const pw = W - m.l - m.r;
@@ -438,9 +468,12 @@ export function chartSvg(u, spec) {
   };
   const X = (v) => m.l + map(v, sx, pw, false);
   const Y = (v) => m.t + map(v, sy, ph, true);
-  const root = svg('svg', { width: W, height: H, viewBox: `0 0 ${W} ${H}`, 'font-family': 'system-ui, sans-serif', 'font-size': 14 });
-  root.append(svg('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }));
-  root.append(svg('text', { x: 10, y: 24, 'font-size': 16, 'font-weight': 'bold', fill: '#14212b', text: spec.title }));
+  return { W, H, legendH, m, pw, ph, sx, sy, X, Y };
+}
+
+/** Grid lines, tick labels, the plot's frame and the two axis labels. */
+function svgAxes(root, spec, g) {
+  const { m, pw, ph, sx, sy, X, Y } = g;
   const grid = svg('g', { stroke: '#e2e7eb' });
   const labels = svg('g', { fill: '#14212b' });
   for (const t of spec.x.ticks ?? ticks(sx.min, sx.max, spec.x.log)) {
@@ -457,9 +490,11 @@ export function chartSvg(u, spec) {
   root.append(svg('rect', { x: m.l, y: m.t, width: pw, height: ph, fill: 'none', stroke: '#14212b' }));
   root.append(svg('text', { x: m.l + pw / 2, y: m.t + ph + 44, 'text-anchor': 'middle', 'font-weight': 'bold', text: spec.x.label }));
   root.append(svg('text', { x: 18, y: m.t + ph / 2, 'text-anchor': 'middle', 'font-weight': 'bold', transform: `rotate(-90 18 ${m.t + ph / 2})`, text: spec.y.label }));
-  const clip = svg('clipPath', { id: 'plot-area' }, svg('rect', { x: m.l, y: m.t, width: pw, height: ph }));
-  root.append(svg('defs', {}, clip));
-  const body = svg('g', { 'clip-path': 'url(#plot-area)' });
+}
+
+/** Shaded bands, each labelled at the bottom of the plot inside it where it fits. */
+function svgBands(body, spec, g) {
+  const { m, pw, ph, X } = g;
   for (const b of spec.bands ?? []) {
     const [x0, x1] = [X(b.from), X(b.to)];
     body.append(svg('rect', { x: Math.min(x0, x1), y: m.t, width: Math.max(Math.abs(x1 - x0), 2), height: ph, fill: BAND_FILL }));
@@ -468,6 +503,11 @@ export function chartSvg(u, spec) {
     body.append(svg('rect', { x: lx - 2, y: m.t + ph - 20, width: w + 4, height: 16, fill: '#fff', 'fill-opacity': 0.9 }));
     body.append(svg('text', { x: lx, y: m.t + ph - 8, fill: '#5c4a00', 'font-size': 13, text: b.label }));
   }
+}
+
+/** Each series as a polyline and its point shapes; gaps and values a log axis cannot show are skipped. */
+function svgSeries(body, u, spec, g) {
+  const { X, Y } = g;
   const xs = u.data[0];
   spec.series.forEach((s, k) => {
     const ys = u.data[k + 1];
@@ -486,6 +526,11 @@ export function chartSvg(u, spec) {
     }
     if (s.points ?? true) for (const p of pts) body.append(svgPoint(styleOf(spec, k).shape, p[0], p[1], 3.5, color));
   });
+}
+
+/** Vertical markers with their labels, and horizontal lines inside the plot. */
+function svgMarks(body, spec, g) {
+  const { m, pw, ph, X, Y } = g;
   for (const mk of spec.markers ?? []) {
     const x = X(mk.x);
     body.append(svg('line', { x1: x, x2: x, y1: m.t, y2: m.t + ph, stroke: '#a4262c', 'stroke-width': 2, 'stroke-dasharray': '6 4' }));
@@ -500,7 +545,11 @@ export function chartSvg(u, spec) {
     if (y < m.t || y > m.t + ph) continue;
     body.append(svg('line', { x1: m.l, x2: m.l + pw, y1: y, y2: y, stroke: '#444', 'stroke-width': 1.5 }));
   }
-  root.append(body);
+}
+
+/** The legend below the plot, three entries a row, each with its dash and point shape. */
+function svgLegend(root, entries, g) {
+  const { W, H, legendH } = g;
   entries.forEach((e, i) => {
     const x = 10 + (i % 3) * (W / 3);
     const y = H - legendH + 16 + 22 * Math.floor(i / 3);
@@ -508,6 +557,26 @@ export function chartSvg(u, spec) {
     root.append(svgPoint(e.shape, x + 14, y - 5, 3.5, e.color));
     root.append(svg('text', { x: x + 36, y, fill: '#14212b', text: e.label }));
   });
+}
+
+/** The chart redrawn as SVG from its data and uPlot's current scales. */
+export function chartSvg(u, spec) {
+  const entries = legendEntries(spec);
+  const g = svgGeometry(u, spec, entries);
+  const { W, H, m, pw, ph } = g;
+  const root = svg('svg', { width: W, height: H, viewBox: `0 0 ${W} ${H}`, 'font-family': 'system-ui, sans-serif', 'font-size': 14 });
+  root.append(svg('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }));
+  root.append(svg('text', { x: 10, y: 24, 'font-size': 16, 'font-weight': 'bold', fill: '#14212b', text: spec.title }));
+  svgAxes(root, spec, g);
+  // Bands, curves and marks are clipped to the plot area.
+  const clip = svg('clipPath', { id: 'plot-area' }, svg('rect', { x: m.l, y: m.t, width: pw, height: ph }));
+  root.append(svg('defs', {}, clip));
+  const body = svg('g', { 'clip-path': 'url(#plot-area)' });
+  svgBands(body, spec, g);
+  svgSeries(body, u, spec, g);
+  svgMarks(body, spec, g);
+  root.append(body);
+  svgLegend(root, entries, g);
   return root;
 }
 
