@@ -91,13 +91,8 @@ function control(label, input) {
 
 const label = (r) => `The ${r.blades} blades of the rotor seen from above and from the side, moving as the response above (its numbers are the response's table)`;
 
-/**
- * The animation of response `r` in `container`: play/pause, speed, exaggeration, scrub by
- * revolution, hub frame rotating or fixed. Returns {destroy, update(r)}. The canvas counts its frames
- * (`data-frames`) for the tests.
- */
-export function mountRotor(container, r) {
-  const state = { t: 0, playing: false, speed: 0.5, ex: autoExaggeration(r), fixed: false, raf: 0, last: null, frames: 0 };
+/** The controls above the canvas, and the box the canvas fills; returns the elements. */
+function rotorSkeleton(container, r, state) {
   const canvas = el('canvas', { class: 'rotor-canvas', role: 'img', 'aria-label': label(r) });
   const play = el('button', { type: 'button', id: 'rotor-play', text: 'Play' });
   const scrub = el('input', { type: 'range', id: 'rotor-scrub', min: 0, max: r.revs, step: 1 / r.samples_per_rev, value: 0, 'aria-label': 'Revolution' });
@@ -107,6 +102,15 @@ export function mountRotor(container, r) {
   const box = el('div', { class: 'rotor-box' }, canvas);
   container.append(el('div', { class: 'rotor-controls' }, play, control('revolution', scrub), control('speed', speed),
     control('exaggeration ×', ex), control('fixed frame (the rotor turns)', fixed)), box);
+  return { canvas, play, scrub, speed, ex, fixed, box };
+}
+
+/**
+ * The canvas's frames at the box's width: `frame` draws now (the user's own moves); `redraw`
+ * (a new response or a new width) draws at once on screen (within 200 px of it), else when
+ * the box comes back on screen or before printing (`stale`). Returns {frame, redraw, stop}.
+ */
+function rotorPainter(canvas, box, state) {
   // The box's width as the ResizeObserver last saw it: a frame never forces a layout.
   let boxWidth = 0;
   // On screen (IntersectionObserver below), and a frame owed to the box when it comes back.
@@ -119,39 +123,12 @@ export function mountRotor(container, r) {
     if (canvas.width !== Math.round(w * dpr)) { canvas.width = Math.round(w * dpr); canvas.height = Math.round(h * dpr); canvas.style.width = `${w}px`; canvas.style.height = `${h}px`; }
     const ctx = canvas.getContext('2d');
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    draw(ctx, w, h, r, state.t, state);
+    draw(ctx, w, h, state.r, state.t, state);
     stale = false;
     state.frames += 1;
     canvas.dataset.frames = state.frames;
     canvas.dataset.t = state.t;
   };
-  const tick = (now) => {
-    if (!state.playing) return;
-    if (state.last !== null) state.t += ((now - state.last) / 1000) * state.speed;
-    state.last = now;
-    if (state.t >= r.revs) { state.t = r.revs; state.playing = false; play.textContent = 'Play'; }
-    scrub.value = state.t;
-    frame();
-    if (state.playing) state.raf = requestAnimationFrame(tick);
-  };
-  play.addEventListener('click', () => {
-    state.playing = !state.playing;
-    play.textContent = state.playing ? 'Pause' : 'Play';
-    if (state.playing) { if (state.t >= r.revs) state.t = 0; state.last = null; state.raf = requestAnimationFrame(tick); }
-  });
-  scrub.addEventListener('input', () => { state.t = Number(scrub.value); frame(); });
-  speed.addEventListener('change', () => { state.speed = Number(speed.value); });
-  ex.addEventListener('change', () => {
-    const v = Number(ex.value);
-    // Out of range or not a number: the field is reset to the value in use, and says why.
-    if (!(v >= 1 && v <= 1000)) { ex.value = state.ex; ex.setCustomValidity('exaggeration: a number from 1 to 1000'); ex.reportValidity(); return; }
-    ex.setCustomValidity('');
-    state.ex = v;
-    frame();
-  });
-  fixed.addEventListener('change', () => { state.fixed = fixed.checked; frame(); });
-  // A new response or a new width is drawn at once on screen (within 200 px of it), else when
-  // the box comes back on screen or before printing (`stale`); the user's own moves at once.
   const owed = () => { removeEventListener('beforeprint', owed); if (stale) frame(); };
   const redraw = () => { if (onScreen) frame(); else { stale = true; addEventListener('beforeprint', owed); } };
   const io = new IntersectionObserver((entries) => {
@@ -165,19 +142,67 @@ export function mountRotor(container, r) {
     if (boxWidth > 0) redraw();
   });
   ro.observe(box);
+  return { frame, redraw, stop: () => { ro.disconnect(); io.disconnect(); removeEventListener('beforeprint', owed); } };
+}
+
+/** Play and Pause: the revolution advances in real time at the chosen speed, up to the end. */
+function wirePlay({ play, scrub }, state, frame) {
+  const tick = (now) => {
+    if (!state.playing) return;
+    if (state.last !== null) state.t += ((now - state.last) / 1000) * state.speed;
+    state.last = now;
+    if (state.t >= state.r.revs) { state.t = state.r.revs; state.playing = false; play.textContent = 'Play'; }
+    scrub.value = state.t;
+    frame();
+    if (state.playing) state.raf = requestAnimationFrame(tick);
+  };
+  play.addEventListener('click', () => {
+    state.playing = !state.playing;
+    play.textContent = state.playing ? 'Pause' : 'Play';
+    if (state.playing) { if (state.t >= state.r.revs) state.t = 0; state.last = null; state.raf = requestAnimationFrame(tick); }
+  });
+}
+
+/** The revolution, speed, exaggeration and frame controls, each applied at once. */
+function wireControls({ scrub, speed, ex, fixed }, state, frame) {
+  scrub.addEventListener('input', () => { state.t = Number(scrub.value); frame(); });
+  speed.addEventListener('change', () => { state.speed = Number(speed.value); });
+  ex.addEventListener('change', () => {
+    const v = Number(ex.value);
+    // Out of range or not a number: the field is reset to the value in use, and says why.
+    if (!(v >= 1 && v <= 1000)) { ex.value = state.ex; ex.setCustomValidity('exaggeration: a number from 1 to 1000'); ex.reportValidity(); return; }
+    ex.setCustomValidity('');
+    state.ex = v;
+    frame();
+  });
+  fixed.addEventListener('change', () => { state.fixed = fixed.checked; frame(); });
+}
+
+/**
+ * The animation of response `r` in `container`: play/pause, speed, exaggeration, scrub by
+ * revolution, hub frame rotating or fixed. Returns {destroy, update(r)}. The canvas counts its frames
+ * (`data-frames`) for the tests.
+ */
+export function mountRotor(container, r) {
+  // state.r is the response shown: update replaces it.
+  const state = { r, t: 0, playing: false, speed: 0.5, ex: autoExaggeration(r), fixed: false, raf: 0, last: null, frames: 0 };
+  const ui = rotorSkeleton(container, r, state);
+  const painter = rotorPainter(ui.canvas, ui.box, state);
+  wirePlay(ui, state, painter.frame);
+  wireControls(ui, state, painter.frame);
   return {
-    destroy: () => { state.playing = false; cancelAnimationFrame(state.raf); ro.disconnect(); io.disconnect(); removeEventListener('beforeprint', owed); },
+    destroy: () => { state.playing = false; cancelAnimationFrame(state.raf); painter.stop(); },
     /** Another response of the same rotor (a live redraw): played from the same revolution. */
     update(next) {
-      const auto = state.ex === autoExaggeration(r);
-      r = next;
-      if (auto) { state.ex = autoExaggeration(r); ex.value = state.ex; }
-      scrub.max = r.revs;
-      scrub.step = 1 / r.samples_per_rev;
-      state.t = Math.min(state.t, r.revs);
-      scrub.value = state.t;
-      canvas.setAttribute('aria-label', label(r));
-      redraw();
+      const auto = state.ex === autoExaggeration(state.r);
+      state.r = next;
+      if (auto) { state.ex = autoExaggeration(next); ui.ex.value = state.ex; }
+      ui.scrub.max = next.revs;
+      ui.scrub.step = 1 / next.samples_per_rev;
+      state.t = Math.min(state.t, next.revs);
+      ui.scrub.value = state.t;
+      ui.canvas.setAttribute('aria-label', label(next));
+      painter.redraw();
     },
   };
 }
