@@ -111,15 +111,8 @@ const spaced = (ts, len, gap) => ts.filter((_, i) => i % Math.max(1, Math.ceil((
 /** The second boundary's look: the uncoupled rotor's, over the coupled map. */
 const BESIDE = { stroke: '#E69F00', dash: '9 5' };
 
-/**
- * xs, ys: grid values; z[j][i]: damping at (xs[i], ys[j]) (NaN where the run failed); zu,
- * when given, the same grid's damping of a second rotor (the uncoupled one), whose boundary
- * is drawn dashed over the map with a legend under it.
- * W: the width to draw at (640 is the natural size; the plot keeps its aspect).
- */
-export function stabilityMap({ xs, ys, z, zu = null, xLabel, yLabel, title }, W = 640) {
-  // About 9.5 px a character of the bold 15 px title.
-  const titleLines = wrap(title, Math.floor((W - 16) / 9.5));
+/** The map's size, margins (the title's lines above) and the maps from grid values to pixels. */
+function mapGeometry(W, titleLines, xs, ys, zu) {
   // Room under the title for the colour bar's heading, above its top value.
   const m = { l: 86, r: 120, t: 36 + 18 * titleLines.length, b: zu ? 84 : 60 };
   const pw = W - m.l - m.r;
@@ -132,13 +125,12 @@ export function stabilityMap({ xs, ys, z, zu = null, xLabel, yLabel, title }, W 
   const y1 = ys[ys.length - 1];
   const X = (v) => m.l + ((v - x0) / (x1 - x0)) * pw;
   const Y = (v) => m.t + ph - ((v - y0) / (y1 - y0)) * ph;
-  const finite = z.flat().filter(Number.isFinite);
-  const neg = finite.reduce((a, d) => Math.max(a, -d), 1e-9);
-  const pos = finite.reduce((a, d) => Math.max(a, d), 1e-9);
-  const root = svg('svg', { width: W, height: H, viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': title,
-    'font-family': 'system-ui, sans-serif', 'font-size': 13, class: 'stabmap', 'data-min-font': MAP_MIN_FONT });
-  root.append(svg('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }));
-  titleLines.forEach((t, k) => root.append(svg('text', { x: 8, y: 22 + 18 * k, 'font-weight': 'bold', 'font-size': 15, fill: '#14212b', text: t })));
+  return { W, H, m, pw, ph, x0, x1, y0, y1, X, Y };
+}
+
+/** The coloured cells: one rect each with its value as a tooltip, or one image for a large grid. */
+function mapCells(g, { xs, ys, z, xLabel, yLabel }, neg, pos) {
+  const { m, pw, ph, X, Y } = g;
   // Cells centred on grid nodes.
   const edges = (v) => v.map((_, i) => [i === 0 ? v[0] : (v[i - 1] + v[i]) / 2, i === v.length - 1 ? v[i] : (v[i] + v[i + 1]) / 2]);
   const ex = edges(xs);
@@ -155,21 +147,30 @@ export function stabilityMap({ xs, ys, z, zu = null, xLabel, yLabel, title }, W 
     r.append(svg('title', { text: `${xLabel} = ${fmt(xv, 6)}, ${yLabel} = ${fmt(yv, 6)}: damping ${fmt(z[j][i], 6)}` }));
     cells.append(r);
   }));
-  root.append(cells);
+  return cells;
+}
+
+/** The boundary Re η = 0, and with zu the second rotor's dashed over it and a legend for both. */
+function mapBoundaries(root, g, { xs, ys, z, zu }) {
+  const { H, m, X, Y } = g;
   // Each boundary as one path of segments (a large map has thousands).
   const boundary = (zz) => zeroContour(xs, ys, zz).map(([a, b]) => `M${X(a[0]).toFixed(2)} ${Y(a[1]).toFixed(2)}L${X(b[0]).toFixed(2)} ${Y(b[1]).toFixed(2)}`).join('');
   const d = boundary(z);
   if (d) root.append(svg('path', { class: 'map-boundary', d, stroke: '#14212b', 'stroke-width': 2.5, fill: 'none' }));
-  if (zu) {
-    const du = boundary(zu);
-    if (du) root.append(svg('path', { class: 'map-boundary-uncoupled', d: du, stroke: BESIDE.stroke, 'stroke-width': 2.5, 'stroke-dasharray': BESIDE.dash, fill: 'none' }));
-    // The legend: the two boundaries, under the x label.
-    const ly = H - 12;
-    root.append(svg('line', { x1: m.l, x2: m.l + 28, y1: ly - 4, y2: ly - 4, stroke: '#14212b', 'stroke-width': 2.5 }));
-    root.append(svg('text', { x: m.l + 34, y: ly, fill: '#14212b', text: 'boundary' }));
-    root.append(svg('line', { x1: m.l + 120, x2: m.l + 148, y1: ly - 4, y2: ly - 4, stroke: BESIDE.stroke, 'stroke-width': 2.5, 'stroke-dasharray': BESIDE.dash }));
-    root.append(svg('text', { x: m.l + 154, y: ly, fill: '#14212b', text: 'uncoupled (inflow none)' }));
-  }
+  if (!zu) return;
+  const du = boundary(zu);
+  if (du) root.append(svg('path', { class: 'map-boundary-uncoupled', d: du, stroke: BESIDE.stroke, 'stroke-width': 2.5, 'stroke-dasharray': BESIDE.dash, fill: 'none' }));
+  // The legend: the two boundaries, under the x label.
+  const ly = H - 12;
+  root.append(svg('line', { x1: m.l, x2: m.l + 28, y1: ly - 4, y2: ly - 4, stroke: '#14212b', 'stroke-width': 2.5 }));
+  root.append(svg('text', { x: m.l + 34, y: ly, fill: '#14212b', text: 'boundary' }));
+  root.append(svg('line', { x1: m.l + 120, x2: m.l + 148, y1: ly - 4, y2: ly - 4, stroke: BESIDE.stroke, 'stroke-width': 2.5, 'stroke-dasharray': BESIDE.dash }));
+  root.append(svg('text', { x: m.l + 154, y: ly, fill: '#14212b', text: 'uncoupled (inflow none)' }));
+}
+
+/** The plot's frame, the ticks no closer than a label needs, and the axis labels. */
+function mapAxes(root, g, xLabel, yLabel) {
+  const { m, pw, ph, x0, x1, y0, y1, X, Y } = g;
   root.append(svg('rect', { x: m.l, y: m.t, width: pw, height: ph, fill: 'none', stroke: '#14212b' }));
   for (const t of spaced(ticks(x0, x1, false), pw, 44)) {
     root.append(svg('line', { x1: X(t), x2: X(t), y1: m.t + ph, y2: m.t + ph + 5, stroke: '#14212b' }));
@@ -181,7 +182,11 @@ export function stabilityMap({ xs, ys, z, zu = null, xLabel, yLabel, title }, W 
   }
   root.append(svg('text', { x: m.l + pw / 2, y: m.t + ph + 44, 'text-anchor': 'middle', 'font-weight': 'bold', fill: '#14212b', text: xLabel }));
   root.append(svg('text', { x: 18, y: m.t + ph / 2, 'text-anchor': 'middle', 'font-weight': 'bold', fill: '#14212b', transform: `rotate(-90 18 ${m.t + ph / 2})`, text: yLabel }));
-  // Colour bar: the upper half for unstable values (0 to +pos), the lower for stable (−neg to 0).
+}
+
+/** Colour bar: the upper half for unstable values (0 to +pos), the lower for stable (−neg to 0). */
+function colourBar(root, g, neg, pos, anyUnstable) {
+  const { W, m, ph } = g;
   const bx = W - m.r + 30;
   const steps = 40;
   for (let k = 0; k < steps; k++) {
@@ -190,7 +195,6 @@ export function stabilityMap({ xs, ys, z, zu = null, xLabel, yLabel, title }, W 
     root.append(svg('rect', { x: bx, y: m.t + (k * ph) / steps, width: 18, height: ph / steps + 0.5, fill: color(d, neg, pos) }));
   }
   root.append(svg('rect', { x: bx, y: m.t, width: 18, height: ph, fill: 'none', stroke: '#14212b' }));
-  const anyUnstable = finite.some((d) => d > 0);
   for (const [y, label] of [[m.t, anyUnstable ? `+${fmt(pos, 3)}` : '+'], [m.t + ph / 2, '0'], [m.t + ph, `−${fmt(neg, 3)}`]]) {
     root.append(svg('text', { x: bx + 24, y: y + 4, fill: '#14212b', text: label }));
   }
@@ -198,5 +202,29 @@ export function stabilityMap({ xs, ys, z, zu = null, xLabel, yLabel, title }, W 
   // The words sit mid-way in each half, clear of the tick values at the ends and at 0.
   root.append(svg('text', { x: bx + 24, y: m.t + ph / 4 + 4, fill: '#a4262c', 'font-size': MAP_MIN_FONT, text: 'unstable' }));
   root.append(svg('text', { x: bx + 24, y: m.t + (3 * ph) / 4 + 4, fill: '#2166ac', 'font-size': MAP_MIN_FONT, text: 'stable' }));
+}
+
+/**
+ * xs, ys: grid values; z[j][i]: damping at (xs[i], ys[j]) (NaN where the run failed); zu,
+ * when given, the same grid's damping of a second rotor (the uncoupled one), whose boundary
+ * is drawn dashed over the map with a legend under it.
+ * W: the width to draw at (640 is the natural size; the plot keeps its aspect).
+ */
+export function stabilityMap({ xs, ys, z, zu = null, xLabel, yLabel, title }, W = 640) {
+  const grid = { xs, ys, z, zu, xLabel, yLabel };
+  // About 9.5 px a character of the bold 15 px title.
+  const titleLines = wrap(title, Math.floor((W - 16) / 9.5));
+  const g = mapGeometry(W, titleLines, xs, ys, zu);
+  const finite = z.flat().filter(Number.isFinite);
+  const neg = finite.reduce((a, d) => Math.max(a, -d), 1e-9);
+  const pos = finite.reduce((a, d) => Math.max(a, d), 1e-9);
+  const root = svg('svg', { width: W, height: g.H, viewBox: `0 0 ${W} ${g.H}`, role: 'img', 'aria-label': title,
+    'font-family': 'system-ui, sans-serif', 'font-size': 13, class: 'stabmap', 'data-min-font': MAP_MIN_FONT });
+  root.append(svg('rect', { x: 0, y: 0, width: W, height: g.H, fill: '#fff' }));
+  titleLines.forEach((t, k) => root.append(svg('text', { x: 8, y: 22 + 18 * k, 'font-weight': 'bold', 'font-size': 15, fill: '#14212b', text: t })));
+  root.append(mapCells(g, grid, neg, pos));
+  mapBoundaries(root, g, grid);
+  mapAxes(root, g, xLabel, yLabel);
+  colourBar(root, g, neg, pos, finite.some((d) => d > 0));
   return root;
 }
