@@ -266,8 +266,8 @@ cmd_test() {
         say "npm ci in tests/e2e"
         (cd tests/e2e && npm ci --no-audit --no-fund) || die "npm ci in tests/e2e failed"
     fi
-    say "view function lengths (at most 60 lines each)"
-    node tests/e2e/view-lengths.mjs >/dev/null || { node tests/e2e/view-lengths.mjs | grep -i over; die "a view function is longer than 60 lines"; }
+    say "function lengths in www/js (at most 60 lines each)"
+    node tests/e2e/view-lengths.mjs >/dev/null || { node tests/e2e/view-lengths.mjs | grep -i over; die "a function in www/js is longer than 60 lines"; }
     say "URL codec fuzz test (10^5 links)"
     node tests/e2e/fuzz-url.mjs 100000
     say "links made before the inflow parameters: the same state, link and request"

@@ -1,14 +1,15 @@
-// The length of every function in www/js/views (declarations, methods and arrow functions,
-// nested ones included), so that a view stays readable top to bottom: prints each named
-// function with its line count, the longest inline callback of each file, and exits
-// non-zero when any function is longer than the limit (60 lines; `node view-lengths.mjs N`
-// for another). Reads the files as text with a small tokenizer: no dependencies.
-import { readdirSync, readFileSync } from 'node:fs';
+// The length of every function in www/js and its subfolders, views included (declarations,
+// methods and arrow functions, nested ones included; not www/vendor, which is uPlot as
+// shipped), so that each module stays readable top to bottom: prints each named function with
+// its line count, the longest inline callback of each file, and exits non-zero when any
+// function is longer than the limit (60 lines; `node view-lengths.mjs N` for another). Reads
+// the files as text with a small tokenizer: no dependencies.
+import { readdirSync, readFileSync, statSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
-const VIEWS = path.resolve(HERE, '../../www/js/views');
+const JS = path.resolve(HERE, '../../www/js');
 const LIMIT = Number(process.argv[2] ?? 60);
 const KEYWORDS = new Set(['if', 'for', 'while', 'switch', 'catch', 'function', 'return', 'typeof', 'new', 'await', 'in', 'of']);
 
@@ -155,9 +156,18 @@ function functionsOf(src) {
   return found.map((f) => ({ ...f, lines: f.end - f.start + 1 }));
 }
 
+/** Every .js file under dir, as paths relative to it, in sorted order. */
+function jsFiles(dir, rel = '') {
+  return readdirSync(path.join(dir, rel)).sort().flatMap((name) => {
+    const sub = path.join(rel, name);
+    if (statSync(path.join(dir, sub)).isDirectory()) return jsFiles(dir, sub);
+    return name.endsWith('.js') ? [sub] : [];
+  });
+}
+
 let over = 0;
-for (const file of readdirSync(VIEWS).filter((f) => f.endsWith('.js')).sort()) {
-  const fns = functionsOf(readFileSync(path.join(VIEWS, file), 'utf8'));
+for (const file of jsFiles(JS)) {
+  const fns = functionsOf(readFileSync(path.join(JS, file), 'utf8'));
   const named = fns.filter((f) => f.name);
   const inline = fns.filter((f) => !f.name).sort((a, b) => b.lines - a.lines);
   console.log(`${file}`);
