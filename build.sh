@@ -33,6 +33,8 @@ if [ -d "$CARGO_BIN_DIR" ]; then PATH=$CARGO_BIN_DIR:$PATH; fi
 WASM_TARGET=wasm32-unknown-unknown
 CRATE_LIB=floquet_lab
 PKG_DIR=www/pkg
+# The bench page's module: the page's code and the benchmarks (cargo feature bench).
+BENCH_PKG_DIR=www/bench-pkg
 ROUTE=${FLOQUET_WASM_ROUTE:-auto}
 SIMD=${FLOQUET_WASM_SIMD:-1}
 if [ "$SIMD" = 1 ]; then
@@ -140,8 +142,15 @@ ensure_offline_route() {
     [ -d /usr/lib/rustlib/src/rust/library ] || die "rust-web-src did not provide /usr/lib/rustlib/src/rust/library"
 }
 
-# Sets WASM_OUT to the built .wasm file.
+# Sets WASM_OUT to the built .wasm file. $1: cargo features ("" for the page's module;
+# "bench" for the bench page's, in a target directory of its own).
 build_wasm_module() {
+    local features=${1:-}
+    local feature_args=() feature_dir=
+    if [ -n "$features" ]; then
+        feature_args=(--features "$features")
+        feature_dir=-$features
+    fi
     local route=$ROUTE
     if [ "$route" = auto ]; then
         if rustup_route_available; then
@@ -151,7 +160,7 @@ build_wasm_module() {
             route=offline
         fi
     fi
-    local target_dir=$ROOT/target-wasm/$route$WASM_DIR_SUFFIX
+    local target_dir=$ROOT/target-wasm/$route$WASM_DIR_SUFFIX$feature_dir
     case $route in
         rustup)
             command -v rustup >/dev/null || die "FLOQUET_WASM_ROUTE=rustup but rustup is not installed"
@@ -160,7 +169,7 @@ build_wasm_module() {
             say "route: rustup ($("$(rustup_bin rustc)" --version))"
             say "cargo build --release --target $WASM_TARGET (target dir ${target_dir#"$ROOT"/})"
             env -u RUSTC -u RUSTC_BOOTSTRAP CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="$WASM_RUSTFLAGS" \
-                "$(rustup_bin cargo)" build --release --lib \
+                "$(rustup_bin cargo)" build --release --lib "${feature_args[@]}" \
                 --target "$WASM_TARGET" --target-dir "$target_dir"
             ;;
         offline)
@@ -170,7 +179,7 @@ build_wasm_module() {
             PATH=/usr/bin:$PATH RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc RUSTC_BOOTSTRAP=1 \
                 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER=wasm-ld \
                 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="$WASM_RUSTFLAGS" \
-                /usr/bin/cargo build --release --lib --target "$WASM_TARGET" --target-dir "$target_dir" \
+                /usr/bin/cargo build --release --lib "${feature_args[@]}" --target "$WASM_TARGET" --target-dir "$target_dir" \
                 -Zbuild-std=std,panic_abort
             ;;
         *) die "FLOQUET_WASM_ROUTE must be auto, rustup or offline (got '$ROUTE')" ;;
@@ -197,13 +206,15 @@ find_wasm_opt() {
     fi
 }
 
-cmd_wasm() {
+# Builds a module into $1 (www/…) with the cargo features $2 and optimises it.
+build_pkg() {
+    local pkg=$1 features=${2:-}
     ensure_wasm_bindgen
-    build_wasm_module
-    say "wasm-bindgen --target web --out-dir $PKG_DIR"
-    rm -rf "$PKG_DIR"
-    wasm-bindgen --target web --no-typescript --out-dir "$PKG_DIR" "$WASM_OUT"
-    local bg=$PKG_DIR/${CRATE_LIB}_bg.wasm
+    build_wasm_module "$features"
+    say "wasm-bindgen --target web --out-dir $pkg"
+    rm -rf "$pkg"
+    wasm-bindgen --target web --no-typescript --out-dir "$pkg" "$WASM_OUT"
+    local bg=$pkg/${CRATE_LIB}_bg.wasm
     # Binaryen <= 108 (Debian 12 ships 108) mislabels wasm-bindgen's externref table when it
     # rewrites the module, and the page then fails at load in WebAssembly.Table.set/grow;
     # fixed in binaryen 110. So only a new enough wasm-opt is used: the installed one if it
@@ -219,7 +230,12 @@ cmd_wasm() {
             "$bg" -o "$bg.opt" || die "wasm-opt failed on $bg"
         mv "$bg.opt" "$bg"
     fi
-    say "wrote $PKG_DIR/ ($(du -k "$bg" | cut -f1) KiB of wasm)"
+    say "wrote $pkg/ ($(du -k "$bg" | cut -f1) KiB of wasm, $(( $(gzip -9 -c "$bg" | wc -c) / 1024 )) KiB gzipped)"
+}
+
+# The page's module: no benchmark code.
+cmd_wasm() {
+    build_pkg "$PKG_DIR"
 }
 
 cmd_serve() {
@@ -293,11 +309,21 @@ cmd_vendor() {
 }
 
 cmd_bench() {
-    local cargo
+    local cargo out=BENCHMARKS.md
+    # Every figure of BENCHMARKS.md names the commit that reproduces it: a tree with changes
+    # is refused, or (FLOQUET_BENCH_DIRTY=1) measured into target/bench/ only.
+    if [ -n "$(git -C "$ROOT" status --porcelain 2>/dev/null)" ]; then
+        [ "${FLOQUET_BENCH_DIRTY:-0}" = 1 ] \
+            || die "the tree has uncommitted changes (git status): commit them so BENCHMARKS.md names a commit that reproduces it, or set FLOQUET_BENCH_DIRTY=1 to write target/bench/BENCHMARKS.md instead"
+        out=target/bench/BENCHMARKS.md
+        say "uncommitted changes: the report goes to $out, not BENCHMARKS.md"
+    fi
     cargo=$(host_cargo)
-    say "native CLI: cargo build --release --bin floquet-lab"
-    "$cargo" build --release --bin floquet-lab
+    say "native CLI with the benchmarks: cargo build --release --features bench --bin floquet-lab"
+    "$cargo" build --release --features bench --bin floquet-lab
     cmd_wasm
+    say "the bench page's module (with the benchmarks): $BENCH_PKG_DIR"
+    build_pkg "$BENCH_PKG_DIR" bench
     command -v node >/dev/null || die "node is needed for the browser benchmarks (Debian package nodejs, or Node 20)"
     if [ ! -d tests/e2e/node_modules/playwright-core ] || [ ! -d tests/e2e/node_modules/axe-core ]; then
         say "npm ci in tests/e2e"
@@ -306,8 +332,8 @@ cmd_bench() {
     mkdir -p target/bench
     say "native benchmarks: floquet-lab bench $* (calibration first; several minutes)"
     target/release/floquet-lab bench "$@" > target/bench/native.json
-    say "browser benchmarks (tests/e2e/bench.mjs), then BENCHMARKS.md"
-    node tests/e2e/bench.mjs --native target/bench/native.json --out BENCHMARKS.md
+    say "browser benchmarks (tests/e2e/bench.mjs), then $out"
+    node tests/e2e/bench.mjs --native target/bench/native.json --out "$out"
 }
 
 case ${1:-} in

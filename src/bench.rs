@@ -3,25 +3,25 @@
 //! time the same work. `./build.sh bench` runs both and writes BENCHMARKS.md.
 //!
 //! * [`calibrate_plan`]: per method × scheme × blades, the setting (tolerance or step
-//!   count) calibrated for r significant figures with [`crate::study::calibrate`] against
-//!   [`crate::study::reference`] (sparse evaluation; full takes the same setting).
+//!   count) calibrated for r significant figures with [`crate::analysis::study::calibrate`] against
+//!   [`crate::analysis::study::reference`] (sparse evaluation; full takes the same setting).
 //! * [`time_case`]: the median time of one FTM for a case in an evaluation mode
-//!   (timing by repetition, [`crate::study::run::time_repeated`]).
+//!   (timing by repetition, [`crate::analysis::study::run::time_repeated`]).
 //! * [`time_a_eval`]: the time of one A(ψ) evaluation; [`op_counts`]: its operation count.
 //! * [`sweep_chunk`]: a stretch of a parameter sweep, the way `study sweep` computes it.
 //!
 //! Nothing here asserts a time: the figures are reported, the targets are read off them.
 
 use crate::api::{self, ApiError, FtmConfig, FtmRequest};
-use crate::clock::now_seconds;
+use crate::base::clock::now_seconds;
 use crate::floquet::{self, Scheme};
 use crate::integrators::{LinearOde, Method, Stats};
 use crate::model::dual::{Scalar, D4};
 use crate::model::{trim, AEval, EvalMode, Rotor};
-use crate::named::Named;
-use crate::study::run::{time_repeated, Setting};
-use crate::study::sweep::{self, Axis};
-use crate::study::{calibrate, reference};
+use crate::base::named::Named;
+use crate::analysis::study::run::{time_repeated, Setting};
+use crate::analysis::study::sweep::{self, Axis};
+use crate::analysis::study::{calibrate, reference};
 use serde::{Deserialize, Serialize};
 use std::hint::black_box;
 
@@ -917,7 +917,7 @@ pub fn solver_comparison(spec: &SweepSpec) -> Result<SolverComparison, ApiError>
                 let tr = trim::trim_to(&cfg.params, cfg.variant, cfg.trim, trim::TRIM_MAX_ITER, None, from, &acc)?;
                 let mut rotor = Rotor::new_to(Blade::new(tr.params(&cfg.params), cfg.variant), tr.orbit.clone(), cfg.blades, cfg.eval, acc.a_series_target);
                 let series_error = if rotor.a_eval() == AEval::Fourier { rotor.a_series().map_or(0.0, |s| s.truncation_error) } else { 0.0 };
-                let bound = crate::exponent_bound::bound(&rotor.blade, &tr, series_error).map_or(f64::NAN, |b| b.bound);
+                let bound = crate::bound::bound(&rotor.blade, &tr, series_error).map_or(f64::NAN, |b| b.bound);
                 let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts)?;
                 black_box(api::spectrum(&ftm.phi, ftm.n)?);
                 Ok((tr, bound))

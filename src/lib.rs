@@ -19,18 +19,14 @@
 //! assert!(report.exponents.iter().all(|e| e.re < 0.0));
 //! ```
 
-pub mod clock;
-pub mod exponent_bound;
-pub mod integrators;
+pub mod analysis;
 pub mod api;
+pub mod base;
+#[cfg(feature = "bench")]
 pub mod bench;
+pub mod bound;
 pub mod floquet;
+pub mod integrators;
 pub mod model;
-pub mod multiblade;
-pub mod named;
-pub mod response;
-pub mod stability;
-pub mod study;
-pub mod verdict;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm_api;

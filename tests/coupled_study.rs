@@ -1,4 +1,4 @@
-//! The study beyond the paper (src/study/coupled.rs) on the four-blade rotor coupled by
+//! The study beyond the paper (src/analysis/study/coupled.rs) on the four-blade rotor coupled by
 //! dynamic inflow: every calibrated setting reaches its figures against the reference case
 //! of tests/data/inflow_cases.json (an independent implementation, to 12 digits, tighter
 //! than three figures by nine orders); the cyclic multipliers equal the full revolution's;
@@ -7,8 +7,8 @@
 use floquet_lab::api::FtmConfig;
 use floquet_lab::integrators::Method;
 use floquet_lab::model::inflow::InflowKind;
-use floquet_lab::stability::C64;
-use floquet_lab::study::coupled::{self, coupled_study, SCHEMES};
+use floquet_lab::floquet::spectrum::C64;
+use floquet_lab::analysis::study::coupled::{self, coupled_study, SCHEMES};
 use serde_json::Value;
 
 /// The reference exponents of the case `mu0.3_n4` (the preset's rotor).

@@ -6,8 +6,8 @@ use floquet_lab::api::{self, FtmConfig, FtmReport};
 use floquet_lab::floquet::Scheme;
 use floquet_lab::integrators::{LinearOde, Method, Passage};
 use floquet_lab::model::inflow::InflowKind;
-use floquet_lab::named::Named;
-use floquet_lab::stability::C64;
+use floquet_lab::base::named::Named;
+use floquet_lab::floquet::spectrum::C64;
 use std::f64::consts::TAU;
 
 const UNCOUPLED: [&str; 3] = ["paper-3-blade", "paper-4-blade", "paper-5-blade"];
@@ -322,7 +322,7 @@ fn cyclic_names_and_shapes_are_the_full_revolutions_also_where_multipliers_lock(
     assert!(full.modes.iter().filter(|m| !m.pair).count() >= 8, "θ0 = 0.58 no longer locks");
     for m in &cyc.modes {
         let f = full.modes.iter().find(|x| x.name == m.name && (x.damping - m.damping).abs() < 1e-8).expect("the same mode in single pass");
-        let amp = |s: &[floquet_lab::stability::BladeShape]| s.iter().map(|b| b.flap.c().norm()).collect::<Vec<_>>();
+        let amp = |s: &[floquet_lab::floquet::spectrum::BladeShape]| s.iter().map(|b| b.flap.c().norm()).collect::<Vec<_>>();
         for (a, b) in amp(&m.shape).iter().zip(amp(&f.shape)) {
             assert!((a - b).abs() < 1e-6, "{}: flap amplitudes {:?} against {:?}", m.name, amp(&m.shape), amp(&f.shape));
         }

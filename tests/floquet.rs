@@ -5,7 +5,7 @@ use floquet_lab::api::{self, FtmConfig, FtmReport};
 use floquet_lab::floquet::{self, Scheme};
 use floquet_lab::integrators::{LinearOde, Method, Options};
 use floquet_lab::model::{EvalMode, Variant};
-use floquet_lab::stability::C64;
+use floquet_lab::floquet::spectrum::C64;
 use nalgebra::DMatrix;
 
 fn run(preset: &str, f: impl FnOnce(&mut FtmConfig)) -> FtmReport {
@@ -179,7 +179,7 @@ fn repeat_check_sees_a_broken_blade() {
     let n = r.n;
     phi[5 * n + 5] += 1e-3;
     let (exps, _) = api::spectrum(&phi, n).unwrap();
-    let rep = floquet_lab::stability::repeat_error(&phi, n, 3, &exps).unwrap();
+    let rep = floquet_lab::floquet::spectrum::repeat_error(&phi, n, 3, &exps).unwrap();
     assert!(rep > 1e-5, "repeat error {rep:.2e} missed a perturbed block");
 }
 

@@ -5,8 +5,8 @@
 use floquet_lab::api::FtmConfig;
 use floquet_lab::floquet::Scheme;
 use floquet_lab::integrators::Method;
-use floquet_lab::study::run::{run, Setting};
-use floquet_lab::study::{self, tables};
+use floquet_lab::analysis::study::run::{run, Setting};
+use floquet_lab::analysis::study::{self, tables};
 
 #[test]
 fn every_method_reaches_three_and_eight_figures() {
@@ -87,7 +87,7 @@ fn ftm_bits_snapshot() {
                     }
                     Err(e) => format!("error {e}"),
                 };
-                out += &format!("{preset} {m} {} {}: {}\n", floquet_lab::named::Named::name(scheme), setting.describe(), line);
+                out += &format!("{preset} {m} {} {}: {}\n", floquet_lab::base::named::Named::name(scheme), setting.describe(), line);
             }
         }
     }

@@ -9,7 +9,7 @@ use floquet_lab::integrators::Method;
 use floquet_lab::model::dual::D7;
 use floquet_lab::model::inflow::{InflowKind, InflowMass, InflowMassflow};
 use floquet_lab::model::{Blade, EvalMode, RotorParams, Variant};
-use floquet_lab::stability::{self, C64};
+use floquet_lab::floquet::spectrum::{self, C64};
 use nalgebra::DMatrix;
 use serde_json::Value;
 use std::f64::consts::TAU;
@@ -290,7 +290,7 @@ fn hover_exponents_are_the_multiblade_eigenvalues() {
 /// the same damping (to 1e-9) has |Im s| = the named fixed-frame frequency (a cyclic pair:
 /// ω + 1 progressive, |ω − 1| regressive; collective and differential: ω itself), and its
 /// eigenvector's largest block (collective, 1c + 1s, differential, inflow) is the named one.
-fn check_names_against_multiblade(preset: &str, modes: &[stability::Mode], mbc: &[f64], size: usize, blades: usize) {
+fn check_names_against_multiblade(preset: &str, modes: &[spectrum::Mode], mbc: &[f64], size: usize, blades: usize) {
     use nalgebra::Complex;
     let m = DMatrix::from_row_slice(size, size, mbc).map(|x| Complex::new(x, 0.0));
     let spectrum = eig(mbc, size);
@@ -408,9 +408,9 @@ fn small_inflow_mass_tends_to_the_quasi_steady_rotor() {
         c.model.m = c.model.m.map(|m| m * scale);
         let f = ftm(&mut rotor, Method::Dop853, Scheme::SinglePass, &cfg.options()).unwrap();
         // The three inflow multipliers are e^{−2π·O(1/scale)}: keep the 12 largest.
-        let mut mults = stability::multipliers(&f.phi, f.n).unwrap();
+        let mut mults = spectrum::multipliers(&f.phi, f.n).unwrap();
         mults.sort_by(|a, b| b.c().norm().partial_cmp(&a.c().norm()).unwrap());
-        let blade: Vec<C64> = mults[..12].iter().map(|&l| stability::exponent(l).unwrap()).collect();
+        let blade: Vec<C64> = mults[..12].iter().map(|&l| spectrum::exponent(l).unwrap()).collect();
         dist.push(distance(&blade, &qs.exponents, false));
     }
     println!("quasi-steady limit: M × 1e-2: {:.3e}, M × 1e-3: {:.3e}", dist[0], dist[1]);

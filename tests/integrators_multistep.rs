@@ -1,7 +1,7 @@
 //! Tests of the multistep and exponential integrators: Hamming (DHPCG), ABM4, Gear
 //! (DIFSUB Adams and BDF), Shampine-Gordon (DE/STEP), Hsu, Magnus 4/6, Gauss-Legendre 6.
 
-use floquet_lab::integrators::hamming::{Hamming, HammingEvent};
+use floquet_lab::integrators::multistep::hamming::{Hamming, HammingEvent};
 use floquet_lab::integrators::{
     integrate, integrate_linear, IntegrationError, LinearOde, Method, OdeSystem, Options,
 };

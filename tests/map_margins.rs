@@ -3,8 +3,9 @@
 //! each trim starts from the previous point's; a point's failure is its own; bad calls are
 //! refused with the field named.
 
-use floquet_lab::api::{self, FtmConfig, FtmRequest, TrimCheck, CARRY_MARGIN};
-use floquet_lab::study::map::{margins, margins_to, MAX_CHUNK};
+use floquet_lab::api::{self, FtmConfig, FtmRequest};
+use floquet_lab::bound::carry::{TrimCheck, CARRY_MARGIN};
+use floquet_lab::analysis::study::map::{margins, margins_to, MAX_CHUNK};
 
 fn request() -> FtmRequest {
     FtmRequest { preset: Some("paper-3-blade".into()), method: Some("dop853".into()), tol: Some(1e-10), ..Default::default() }
@@ -118,7 +119,7 @@ fn a_map_trimmed_to_three_figures_keeps_them() {
 
 #[test]
 fn a_real_least_damped_mode_is_named_by_the_plane_it_shares() {
-    use floquet_lab::stability::{least_damped, modes, C64};
+    use floquet_lab::floquet::spectrum::{least_damped, modes, C64};
     use nalgebra::{DMatrix, DVector};
     // One 4-state blade [β, ζ, β′, ζ′] (flap states 0 and 2). Two negative real multipliers
     // whose eigenvectors v = u1 ± 2·u2 are each 64 % flap, while the plane they span, of

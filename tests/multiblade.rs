@@ -1,17 +1,17 @@
-//! Multiblade coordinates and mode names (src/multiblade.rs, docs/model.md): whirls built by
+//! Multiblade coordinates and mode names (src/floquet/multiblade.rs, docs/model.md): whirls built by
 //! hand and named against the motion they make in the fixed frame, the eigenspaces of
 //! identical uncoupled blades split into their multiblade patterns, and the shares' sums.
 //! The coupled hover names against the constant-coefficient multiblade eigenvalues are in
 //! tests/inflow.rs (`hover_exponents_are_the_multiblade_eigenvalues`).
 
 use floquet_lab::api::{self, FtmConfig};
-use floquet_lab::multiblade;
+use floquet_lab::floquet::multiblade;
 use nalgebra::{Complex, DVector};
 use std::f64::consts::{PI, TAU};
 
 /// A pure lag whirl of n blades: blade k moves as Re u e^{i(Ωψ + 2πmk/n)}. Returns the
 /// eigenvector at ψ = 0 and Im η of its multiplier e^{2πiΩ}, both for the member with
-/// Im ≥ 0 of the conjugate pair (as `stability::modes` sees them).
+/// Im ≥ 0 of the conjugate pair (as `spectrum::modes` sees them).
 fn whirl(n: usize, omega: f64, m: i32) -> (DVector<Complex<f64>>, f64) {
     let mut v = DVector::from_element(4 * n, Complex::new(0.0, 0.0));
     for k in 0..n {

@@ -5,7 +5,7 @@ use floquet_lab::api::{self, FtmConfig, FtmRequest};
 use floquet_lab::floquet::{self, Scheme};
 use floquet_lab::integrators::{IntegrationError, LinearOde, Method, Options};
 use floquet_lab::model::params::PARAMS;
-use floquet_lab::study::sweep::Axis;
+use floquet_lab::analysis::study::sweep::Axis;
 use proptest::prelude::*;
 
 /// Strings that look like the fields a user or a link may send, good and bad.
@@ -127,7 +127,7 @@ proptest! {
     fn sweep_axes_never_panic(p in param_name(), from in number(), to in number(), points in any::<usize>()) {
         let a = Axis { param: p, from, to, points };
         if a.validate().is_ok() {
-            prop_assert!((2..=floquet_lab::study::sweep::MAX_POINTS).contains(&a.points));
+            prop_assert!((2..=floquet_lab::analysis::study::sweep::MAX_POINTS).contains(&a.points));
             prop_assert!(a.value(0).is_finite() && a.value(a.points - 1).is_finite());
         }
     }
@@ -217,12 +217,12 @@ fn a_tight_budget_stops_the_job_with_a_message() {
     // 1 ns per reading the same job completes. No wall time is measured.
     let req = FtmRequest { preset: Some("paper-5-blade".into()), tol: Some(1e-10), budget_seconds: Some(1.0), ..FtmRequest::default() };
     {
-        let _clock = floquet_lab::clock::simulate(0.01);
+        let _clock = floquet_lab::base::clock::simulate(0.01);
         let e = api::run_request(&req).unwrap_err().to_string();
         assert!(e.contains("budget"), "{e}");
     }
     {
-        let _clock = floquet_lab::clock::simulate(1e-9);
+        let _clock = floquet_lab::base::clock::simulate(1e-9);
         api::run_request(&req).unwrap();
     }
     let req = FtmRequest { tol: Some(1e-12), max_evaluations: Some(100), ..FtmRequest::default() };

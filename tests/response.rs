@@ -1,4 +1,4 @@
-//! The time response (`floquet_lab::response`) against direct integration of x′ = A(ψ)x over
+//! The time response (`floquet_lab::analysis::response`) against direct integration of x′ = A(ψ)x over
 //! the same k revolutions by an independent integrator: classical Runge-Kutta written here,
 //! at two step sizes with Richardson extrapolation, on A(ψ) by dual numbers (the response
 //! uses the Fourier series of A and the library's integrators). Also the verdict's numbers,
@@ -7,8 +7,8 @@
 use floquet_lab::api::{self, FtmConfig};
 use floquet_lab::integrators::{LinearOde, Method};
 use floquet_lab::model::AEval;
-use floquet_lab::response::{run_response, Initial, ResponseReport, SAMPLES_PER_REV};
-use floquet_lab::verdict::revs_to_factor_two;
+use floquet_lab::analysis::response::{run_response, Initial, ResponseReport, SAMPLES_PER_REV};
+use floquet_lab::floquet::verdict::revs_to_factor_two;
 use std::f64::consts::TAU;
 use std::process::Command;
 
@@ -195,7 +195,7 @@ fn the_cli_prints_the_response_as_json_and_refuses_bad_flags() {
 /// separate calls give, and a response's own error comes beside a report that stands.
 #[test]
 fn the_report_and_response_from_one_ftm_equal_the_separate_calls() {
-    use floquet_lab::response::{run_report_and_response, run_report_and_response_request};
+    use floquet_lab::analysis::response::{run_report_and_response, run_report_and_response_request};
     let cfg = config("paper-3-blade", |c| c.tol = Some(1e-9));
     let init = Initial::parse("lag:2").unwrap();
     let (report, response) = run_report_and_response(&cfg, 4, &init).unwrap();
@@ -226,13 +226,13 @@ fn a_neutral_mode_is_neither_stable_nor_counted_as_growing() {
     let mut modes = api::run_ftm(&config("paper-3-blade", |_| {})).unwrap().modes;
     assert!(modes.len() >= 3 && modes.iter().all(|m| m.damping < 0.0));
     modes[1].damping = 0.0;
-    let v = floquet_lab::verdict::verdict(&modes).unwrap();
+    let v = floquet_lab::floquet::verdict::verdict(&modes).unwrap();
     assert!(!v.stable && v.unstable_modes == 0 && v.mode == 2 && v.revs_to_halve.is_none() && v.revs_to_double.is_none(), "{v:?}");
     assert!(v.sentence.starts_with("Neutrally stable"), "{}", v.sentence);
     modes[2].damping = 0.01;
-    let v = floquet_lab::verdict::verdict(&modes).unwrap();
+    let v = floquet_lab::floquet::verdict::verdict(&modes).unwrap();
     assert!(!v.stable && v.unstable_modes == 1 && v.mode == 3, "{v:?}");
     assert!(v.sentence.starts_with("Unstable: one mode grows."), "{}", v.sentence);
     modes[0].damping = f64::NAN;
-    assert!(floquet_lab::verdict::verdict(&modes).is_none(), "a NaN damping gave a verdict");
+    assert!(floquet_lab::floquet::verdict::verdict(&modes).is_none(), "a NaN damping gave a verdict");
 }

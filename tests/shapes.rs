@@ -4,8 +4,8 @@
 //! and where the copies of a mode of an uncoupled n-blade rotor live.
 
 use floquet_lab::api::{run_ftm, FtmConfig, FtmReport};
-use floquet_lab::response::{run_response, Initial};
-use floquet_lab::stability::{BladeShape, Mode};
+use floquet_lab::analysis::response::{run_response, Initial};
+use floquet_lab::floquet::spectrum::{BladeShape, Mode};
 use nalgebra::{Complex, DMatrix, DVector};
 
 type C = Complex<f64>;

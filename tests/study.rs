@@ -3,9 +3,9 @@
 use floquet_lab::api::{FtmConfig, FtmRequest};
 use floquet_lab::floquet::Scheme;
 use floquet_lab::integrators::Method;
-use floquet_lab::study::run::{run, Setting};
-use floquet_lab::study::sweep::{self, Axis};
-use floquet_lab::study::{self, significant_figures, tables};
+use floquet_lab::analysis::study::run::{run, Setting};
+use floquet_lab::analysis::study::sweep::{self, Axis};
+use floquet_lab::analysis::study::{self, significant_figures, tables};
 
 #[test]
 fn significant_figures_follow_equation_14() {
@@ -100,7 +100,7 @@ fn calibration_reports_the_edge_of_its_search() {
 /// less often than N-pass. Times are injected, not measured (no test asserts on a clock).
 #[test]
 fn time_model_follows_equations_12_and_13() {
-    use floquet_lab::study::timemodel::{general, hamming_npass, hamming_single, OpTimes};
+    use floquet_lab::analysis::study::timemodel::{general, hamming_npass, hamming_single, OpTimes};
     let ops = OpTimes { add: 1.3e-9, mul: 1.7e-9 };
     let (tau, sigma) = (2.9e-6, 37.0);
     for n in 1..=5usize {

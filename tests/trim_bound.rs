@@ -6,7 +6,7 @@
 //! against the tightest Newton-shooting orbit (DOP853 at 1e-13, residual 1e-12).
 
 use floquet_lab::api::{self, ApiError, FtmConfig, FtmRequest};
-use floquet_lab::exponent_bound::{self, ExponentBound};
+use floquet_lab::bound::{self, ExponentBound};
 use floquet_lab::floquet::{self, Scheme};
 use floquet_lab::integrators::{Method, Options};
 use floquet_lab::model::harmonic;
@@ -14,7 +14,7 @@ use floquet_lab::model::orbit::{Accuracy, FourierOrbit};
 use floquet_lab::model::trim::{self, Trim, TrimMode};
 use floquet_lab::model::inflow::{Coupling, InflowModel};
 use floquet_lab::model::{AEval, Blade, EvalMode, Rotor, RotorParams, Variant};
-use floquet_lab::stability::C64;
+use floquet_lab::floquet::spectrum::C64;
 
 /// One blade of the paper-fitted rotor at μ = 0.3 under `mode`.
 fn config(mode: TrimMode) -> FtmConfig {
@@ -98,7 +98,7 @@ fn orbit_errors_stay_within_the_bound_and_approach_it() {
     let tr = tight_trim(&cfg);
     let p = tr.params(&cfg.params);
     let blade = Blade::new(p.clone(), Variant::Exact);
-    let b = exponent_bound::bound(&blade, &tr, 0.0).unwrap();
+    let b = bound::bound(&blade, &tr, 0.0).unwrap();
     let base = exponents(&p, tr.orbit.clone());
     let closest = orbit_perturbations(&b, &base, &tr.orbit, |o| exponents(&p, o));
     println!("orbit perturbations of 1e-6: the worst reaches {closest:.3} of the bound");
@@ -128,7 +128,7 @@ fn control_errors_match_the_trim_derivatives() {
     assert!(tr.iterations > 0, "the trim iterated, so it has derivatives");
     let p = tr.params(&cfg.params);
     let blade = Blade::new(p.clone(), Variant::Exact);
-    let b = exponent_bound::bound(&blade, &tr, 0.0).unwrap();
+    let b = bound::bound(&blade, &tr, 0.0).unwrap();
     let fixed = |q: &RotorParams| trim::trim_to(q, Variant::Exact, TrimMode::Fixed, 1, None, None, &Accuracy::TIGHT).unwrap();
     let base = exponents(&p, fixed(&p).orbit);
     let delta = 1e-6;
@@ -188,8 +188,8 @@ fn three_figures_stay_within_the_reported_bound() {
 /// The warm-started sweep of `base` along `axis` at trim_figures = 3 against the same
 /// sweep at the tightest trim: every damping value within ½·10⁻³ relative (3 figures with a
 /// factor of 10 to spare); the largest relative change.
-fn three_figure_sweep_change(base: &FtmRequest, axis: floquet_lab::study::sweep::Axis) -> f64 {
-    use floquet_lab::study::sweep;
+fn three_figure_sweep_change(base: &FtmRequest, axis: floquet_lab::analysis::study::sweep::Axis) -> f64 {
+    use floquet_lab::analysis::study::sweep;
     let k = axis.points;
     let axis = [axis];
     let tight = sweep::points_warm(base, &axis, 0..k);
@@ -212,7 +212,7 @@ fn three_figure_sweep_change(base: &FtmRequest, axis: floquet_lab::study::sweep:
 /// factor of 10 to spare: |Δ Re η| ≤ ½·10⁻³ |Re η|.
 #[test]
 fn a_three_figure_sweep_keeps_three_figures_of_the_tightest_sweep() {
-    use floquet_lab::study::sweep::Axis;
+    use floquet_lab::analysis::study::sweep::Axis;
     let base = FtmRequest {
         preset: Some("paper-fitted".into()),
         blades: Some(5),
@@ -289,7 +289,7 @@ fn coupled_case_of(cfg: FtmConfig) -> Case {
     let p = tr.params(&cfg.params);
     let model = model(&cfg, tr.lam, cfg.params.sigma * tr.loads.ct_sigma);
     let blade = Blade::new(p.clone(), Variant::Exact);
-    let bound = exponent_bound::coupled_bound(&blade, &tr, &model, cfg.blades, 0.0, 0.0).unwrap();
+    let bound = bound::coupled_bound(&blade, &tr, &model, cfg.blades, 0.0, 0.0).unwrap();
     assert_eq!(bound.exponents.len(), 4 * cfg.blades + 3);
     let base = coupled_exponents(&cfg, &p, tr.orbit.clone(), model.clone());
     // The bound's RK4 exponents are the FTM's to a few digits (the same system).
@@ -370,7 +370,7 @@ fn coupled_three_figures_stay_within_the_reported_bound() {
 /// every damping value of the tightest sweep to 3 figures with a factor of 10 to spare.
 #[test]
 fn a_coupled_three_figure_sweep_keeps_three_figures_of_the_tightest_sweep() {
-    use floquet_lab::study::sweep::Axis;
+    use floquet_lab::analysis::study::sweep::Axis;
     let base = FtmRequest { preset: Some(PRESET.into()), method: Some("dop853".into()), tol: Some(1e-10), ..FtmRequest::default() };
     let worst = three_figure_sweep_change(&base, Axis { param: "mu".into(), from: 0.25, to: 0.35, points: 6 });
     println!("coupled 3-figure sweep: largest relative damping change from the tightest sweep {worst:.2e}");
@@ -477,7 +477,7 @@ fn exponents_stay_within_the_bound() {
         t.shooting.residual = 0.0;
         t.residual = 0.0;
         t.accuracy = Accuracy::at(tau);
-        let b = exponent_bound::bound(&blade, &t, 0.0).unwrap();
+        let b = bound::bound(&blade, &t, 0.0).unwrap();
         let moved = exponents(&p, hb.orbit.clone());
         let need = 0.5 * 10f64.powi(-figures);
         let mut worst = 0.0f64;
@@ -640,11 +640,11 @@ fn a_bounds_carried_coefficients_cover_it_and_its_error_terms_are_the_trims() {
         // Each term counts: doubling one error grows the estimate.
         let e = b.errors();
         for (name, more) in [
-            ("orbit", exponent_bound::TrimErrors { orbit: 2.0 * e.orbit, ..e }),
-            ("control", exponent_bound::TrimErrors { control: 2.0 * e.control, ..e }),
-            ("series", exponent_bound::TrimErrors { series: 2.0 * e.series + 1e-9, ..e }),
-            ("border", exponent_bound::TrimErrors { border: 2.0 * e.border + 1e-9, ..e }),
-            ("thrust", exponent_bound::TrimErrors { thrust: 2.0 * e.thrust + 1e-9, ..e }),
+            ("orbit", bound::TrimErrors { orbit: 2.0 * e.orbit, ..e }),
+            ("control", bound::TrimErrors { control: 2.0 * e.control, ..e }),
+            ("series", bound::TrimErrors { series: 2.0 * e.series + 1e-9, ..e }),
+            ("border", bound::TrimErrors { border: 2.0 * e.border + 1e-9, ..e }),
+            ("thrust", bound::TrimErrors { thrust: 2.0 * e.thrust + 1e-9, ..e }),
         ] {
             let coupled = cfg.inflow.inflow != floquet_lab::model::inflow::InflowKind::None;
             if coupled || !matches!(name, "border" | "thrust") {

@@ -1,7 +1,7 @@
 // One worker of the benchmark sweep pool (www/bench.js): loads the WebAssembly module and
 // computes a contiguous stretch of a sweep with the library's own sweep code.
 // In: {op: 'ready'} or {op: 'sweep', spec, start, end}. Out: {ok, result} or {ok: false, error}.
-import init, { bench_sweep_chunk } from './pkg/floquet_lab.js';
+import init, { bench_sweep_chunk } from './bench-pkg/floquet_lab.js';
 
 const ready = init();
 

@@ -22,7 +22,7 @@ pub enum Variant {
     ClassicFlap,
 }
 
-impl crate::named::Named for Variant {
+impl crate::base::named::Named for Variant {
     const ALL: &'static [(Variant, &'static str)] = &[(Variant::Exact, "exact"), (Variant::Small, "small"), (Variant::ClassicFlap, "classic-flap")];
 }
 

@@ -142,7 +142,7 @@ fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
 
 /// The orbit of `blade` by harmonic balance, to `acc.fourier_target` (estimated), from
 /// `start` (a neighbouring orbit; None: from rest).
-/// Gives up at the wall-clock `deadline` ([`crate::clock::now_seconds`] value) if one is set.
+/// Gives up at the wall-clock `deadline` ([`crate::base::clock::now_seconds`] value) if one is set.
 pub fn solve(blade: &Blade, start: Option<&FourierOrbit>, acc: &Accuracy, deadline: Option<f64>) -> Result<HarmonicOrbit, OrbitError> {
     let target = acc.fourier_target;
     // A start with more harmonics than the first grid has starts on the grid that has them.
@@ -269,7 +269,7 @@ fn newton(blade: &Blade, g: &Grid, q: &mut [f64], target: f64, deadline: Option<
     let mut delta = DVector::<f64>::zeros(n);
     let mut evals = 0;
     for it in 0..MAX_ITER {
-        if deadline.is_some_and(|d| crate::clock::now_seconds() > d) {
+        if deadline.is_some_and(|d| crate::base::clock::now_seconds() > d) {
             return Err(IntegrationError::Deadline { t: 0.0, steps: it as u64 }.into());
         }
         jac.fill(0.0);

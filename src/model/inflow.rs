@@ -7,7 +7,7 @@
 
 use super::blade::Blade;
 use super::orbit::FourierOrbit;
-use super::rotor::{series_at, Coefficients, Series};
+use super::series::{series_at, Coefficients, Series};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -46,15 +46,15 @@ pub enum InflowMassflow {
     HaQuang,
 }
 
-impl crate::named::Named for InflowKind {
+impl crate::base::named::Named for InflowKind {
     const ALL: &'static [(InflowKind, &'static str)] =
         &[(InflowKind::None, "none"), (InflowKind::Dynamic, "dynamic"), (InflowKind::QuasiSteady, "quasi-steady")];
 }
-impl crate::named::Named for InflowMass {
+impl crate::base::named::Named for InflowMass {
     const ALL: &'static [(InflowMass, &'static str)] =
         &[(InflowMass::ImpermeableDisc, "impermeable-disc"), (InflowMass::PittPeters, "pitt-peters")];
 }
-impl crate::named::Named for InflowMassflow {
+impl crate::base::named::Named for InflowMassflow {
     const ALL: &'static [(InflowMassflow, &'static str)] = &[(InflowMassflow::V, "v"), (InflowMassflow::HaQuang, "ha-quang")];
 }
 
@@ -114,7 +114,7 @@ impl InflowModel {
         if !(lam > 0.0 && lam.is_finite()) {
             return Err(format!(
                 "inflow = {} needs flow down through the disc: the trim has lam = {lam}, allowed lam > 0",
-                crate::named::Named::name(settings.inflow)
+                crate::base::named::Named::name(settings.inflow)
             ));
         }
         if !(ct > 0.0 && ct.is_finite()) {

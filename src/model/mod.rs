@@ -2,6 +2,7 @@
 //! n-blade A(ψ) in full and sparse form, and the presets.
 
 pub mod blade;
+pub mod choices;
 pub mod dual;
 pub mod harmonic;
 pub mod inflow;
@@ -9,6 +10,7 @@ pub mod orbit;
 pub mod params;
 pub mod presets;
 pub mod rotor;
+pub mod series;
 pub mod trim;
 
 pub use blade::{Blade, Variant};

@@ -59,7 +59,7 @@ impl Accuracy {
         atol: ORBIT_ATOL,
         fourier_target: FOURIER_TARGET,
         trim_tol: 1e-11,
-        a_series_target: super::rotor::A_SERIES_TARGET,
+        a_series_target: super::series::A_SERIES_TARGET,
         solver: OrbitSolver::Shooting,
     };
 
@@ -177,7 +177,7 @@ pub struct Shooting {
 }
 
 /// Find y*(0) by Newton shooting from `guess`, giving up at the wall-clock `deadline`
-/// ([`crate::clock::now_seconds`] value) if one is set.
+/// ([`crate::base::clock::now_seconds`] value) if one is set.
 pub fn shoot(blade: &Blade, guess: [f64; 4], deadline: Option<f64>) -> Result<Shooting, OrbitError> {
     Ok(shoot_with_loads(blade, guess, &Accuracy::TIGHT, deadline)?.0)
 }

@@ -27,7 +27,7 @@ pub enum TrimMode {
     MomentPropulsive,
 }
 
-impl crate::named::Named for TrimMode {
+impl crate::base::named::Named for TrimMode {
     const ALL: &'static [(TrimMode, &'static str)] = &[(TrimMode::Fixed, "fixed"), (TrimMode::Thrust, "thrust"), (TrimMode::MomentPropulsive, "moment-propulsive")];
 }
 
@@ -210,10 +210,6 @@ pub struct TrimStart {
     /// The neighbour's (β, ζ) series, where harmonic balance starts from.
     #[serde(skip)]
     pub orbit: Option<StartSeries>,
-    /// The coefficients of the bound of a neighbour along a map's row (docs/trim.md §7),
-    /// set by `api::run_margin_from`, not by [`TrimStart::of`].
-    #[serde(skip)]
-    pub sensitivities: Option<crate::exponent_bound::Sensitivities>,
 }
 
 /// Harmonics of (β, ζ) a [`TrimStart`] carries.
@@ -274,7 +270,7 @@ impl TrimStart {
         });
         let tolerance = t.next_tolerance;
         let orbit = (t.orbit.harmonics > 0).then(|| StartSeries::of(&t.orbit));
-        TrimStart { y0: t.shooting.y0, controls: [t.th0, t.thc, t.ths, t.lam], derivatives, tolerance, orbit, sensitivities: None }
+        TrimStart { y0: t.shooting.y0, controls: [t.th0, t.thc, t.ths, t.lam], derivatives, tolerance, orbit }
     }
     /// Linear extrapolation 2·self − older (the next point of an evenly spaced sweep).
     pub fn extrapolate(&self, older: &TrimStart) -> TrimStart {

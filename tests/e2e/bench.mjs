@@ -1,12 +1,12 @@
 // The browser half of the benchmarks, and BENCHMARKS.md: `./build.sh bench` runs
 // `floquet-lab bench` natively (its JSON is --native FILE), then this script, which serves
 // www/, opens www/bench.html in headless Debian Chromium, times the same cases with the
-// library compiled to WebAssembly (src/bench.rs through the exports of src/wasm_api.rs),
+// library compiled to WebAssembly (src/bench.rs through the exports of src/wasm_api/),
 // runs the sweep through a pool of module workers (one per core), and writes the report.
 //
 //   node tests/e2e/bench.mjs --native target/bench/native.json --out BENCHMARKS.md
 //
-// Needs www/pkg (./build.sh wasm) and Chromium at /usr/bin/chromium (or CHROMIUM).
+// Needs www/pkg and www/bench-pkg (./build.sh bench builds both) and Chromium at /usr/bin/chromium (or CHROMIUM).
 import { execFileSync, spawn } from 'node:child_process';
 import { readFileSync, writeFileSync } from 'node:fs';
 import os from 'node:os';

@@ -2,7 +2,7 @@
 // arrow for its flap β and one for its lag ζ: the length is the amplitude and the angle
 // (counterclockwise from the right) the phase of that component of the mode's shape, which
 // the library normalises so that its largest displacement is 1 at 0° (Mode::shape in
-// src/stability.rs). Flap and lag differ in colour (Okabe-Ito, as on the complex plane), in
+// src/floquet/spectrum.rs). Flap and lag differ in colour (Okabe-Ito, as on the complex plane), in
 // line (solid, dashed) and in arrow head (filled, open), and every arrow is labelled βb / ζb.
 import { fmt, svg } from './dom.js';
 import { SCALE } from './display.js';

@@ -1,4 +1,4 @@
-// The rotor, animated: the blades of a computed time response (src/response.rs) seen from
+// The rotor, animated: the blades of a computed time response (src/analysis/response.rs) seen from
 // above and from the side, flapping and lagging as the response plays. Every frame is drawn
 // from the response's samples (linear between them): nothing is computed per frame.
 import { el, fmt } from './dom.js';

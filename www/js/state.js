@@ -26,7 +26,7 @@ export const MAP_POINTS = { min: 2, max: 201 };
 // A map's trim: the tightest, or what 1 to 7 figures need (8 and more are the tightest).
 export const MAP_FIGURES = ['tight', '1', '2', '3', '4', '5', '6', '7'];
 
-/** The time response: revolutions, and the kinds of disturbance (src/response.rs). */
+/** The time response: revolutions, and the kinds of disturbance (src/analysis/response.rs). */
 export const RESPONSE_REVS = { min: 1, max: 50 };
 export const RESPONSE_INITS = ['mode', 'flap', 'lag', 'vec'];
 
@@ -319,7 +319,7 @@ export function encode(fields, state) {
 }
 
 /**
- * The FtmRequest (src/api.rs) of a state: the preset, the fields set away from it, and the
+ * The FtmRequest (src/api/config.rs) of a state: the preset, the fields set away from it, and the
  * accuracy setting. `digits` (calibration) is not part of a request: the caller calibrates.
  */
 export function request(state, cat) {

@@ -2,7 +2,7 @@
 // One task at a time; the pool (pool.js) gives each worker its next task when it answers.
 //
 // In:  {id, kind, payload}
-//   kind 'ftm'    payload: an FtmRequest (src/api.rs)            → an FtmReport
+//   kind 'ftm'    payload: an FtmRequest (src/api/)            → an FtmReport
 //   kind 'margins' payload: {request, names, values} → {damping, dof, error}: a chunk of
 //                 map points, each trim started from the previous point's
 //   kind 'response' payload: {request, revs, init}               → a ResponseReport
@@ -16,7 +16,7 @@ import * as wasm from '../pkg/floquet_lab.js';
 
 const message = (e) => (e && typeof e.message === 'string' ? e.message : String(e));
 
-// Functions of the study module (src/wasm_api.rs) this page uses when the build has them.
+// Functions of the study module (src/wasm_api/) this page uses when the build has them.
 const OPTIONAL = ['reference', 'calibrate', 'table2', 'blade_study', 'work_precision', 'track_modes', 'coupled_study'];
 
 const ready = wasm.default().then(
@@ -36,12 +36,12 @@ const TASKS = {
   ftm: (payload) => wasm.compute_ftm(payload),
   // payload: {request, names, values, figures} → {damping, dof, error} of a chunk of map
   // points, each trim started from the previous point's and solved to what `figures` need
-  // (null: the tightest) (src/study/map.rs)
+  // (null: the tightest) (src/analysis/study/map.rs)
   margins: ({ request, names, values, figures }) => {
     if (typeof wasm.map_margins !== 'function') throw new Error('this build of the WebAssembly module has no map_margins (stability maps)');
     return wasm.map_margins(request, names, Float64Array.from(values), figures ?? undefined);
   },
-  // payload: {request, revs, init} → a ResponseReport (src/response.rs)
+  // payload: {request, revs, init} → a ResponseReport (src/analysis/response.rs)
   response: ({ request, revs, init }) => {
     if (typeof wasm.compute_response !== 'function') throw new Error('this build of the WebAssembly module has no compute_response (the time response)');
     return wasm.compute_response(request, revs, init);

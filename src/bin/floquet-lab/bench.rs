@@ -4,7 +4,7 @@
 use super::{bad, next_tok, number, text, unknown, Failure, Tok};
 use floquet_lab::bench::{self, Case, CaseTime, Plan, Rotors, SweepChunk};
 use floquet_lab::integrators::Method;
-use floquet_lab::study::run::Setting;
+use floquet_lab::analysis::study::run::Setting;
 use serde::Serialize;
 
 pub const BENCH_USAGE: &str = "\
@@ -192,7 +192,7 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
         let point = bench::point_breakdown(&spec).map_err(fail)?;
         trimmed = Some(bench::trimmed_point(&spec).map_err(fail)?);
         orbit_solvers = Some(bench::solver_comparison(&spec).map_err(fail)?);
-        let t0 = floquet_lab::clock::now_seconds();
+        let t0 = floquet_lab::base::clock::now_seconds();
         let per = sweep_points.div_ceil(threads);
         let chunks: Vec<SweepChunk> = std::thread::scope(|s| {
             let hs: Vec<_> = (0..threads)
@@ -203,7 +203,7 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
                 .collect();
             hs.into_iter().map(|h| h.join().expect("sweep thread")).collect()
         });
-        let seconds = floquet_lab::clock::now_seconds() - t0;
+        let seconds = floquet_lab::base::clock::now_seconds() - t0;
         let failed = chunks.iter().map(|c| c.failed).sum();
         (Some(SweepOut { spec: spec.clone(), points: sweep_points, threads, seconds, ftms_per_second: sweep_points as f64 / seconds, failed, chunks }), Some(point))
     } else {

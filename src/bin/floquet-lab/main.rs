@@ -4,11 +4,12 @@
 
 use floquet_lab::api::{self, ApiError, FtmConfig, FtmReport, FtmRequest};
 use floquet_lab::integrators::Method;
-use floquet_lab::named::Named;
-use floquet_lab::model::{params, presets};
+use floquet_lab::base::named::Named;
+use floquet_lab::model::{choices, params, presets};
 use lexopt::prelude::*;
 use std::process::ExitCode;
 
+#[cfg(feature = "bench")]
 mod bench;
 mod response;
 mod study;
@@ -26,8 +27,9 @@ USAGE:
   floquet-lab catalogue            every parameter, preset, method and limit as one JSON object
   floquet-lab study CMD [OPTIONS]  the paper's study: tables 2-5, figures, calibration,
                                    work-precision, sweeps (`floquet-lab study help`)
-  floquet-lab bench [OPTIONS]      benchmarks as JSON (`floquet-lab bench --help`; ./build.sh bench
-                                   runs them natively and in Chromium and writes BENCHMARKS.md)
+  floquet-lab bench [OPTIONS]      benchmarks as JSON (`floquet-lab bench --help`; built with
+                                   --features bench: ./build.sh bench builds it, runs it natively
+                                   and in Chromium and writes BENCHMARKS.md)
   floquet-lab help                 this text
 
 FTM OPTIONS:
@@ -125,7 +127,10 @@ fn run() -> Result<(), Failure> {
             println!("{}", serde_json::to_string(&api::catalogue()).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
             Ok(())
         }
+        #[cfg(feature = "bench")]
         "bench" => bench::main(&mut parser),
+        #[cfg(not(feature = "bench"))]
+        "bench" => Err(Failure { code: 2, msg: "this floquet-lab was built without the benchmarks: ./build.sh bench builds them (cargo build --release --features bench)".into() }),
         "help" => {
             print!("{USAGE}");
             Ok(())
@@ -177,7 +182,7 @@ pub(crate) fn ftm_option(arg: &Tok, parser: &mut lexopt::Parser, req: &mut FtmRe
         "max-evaluations" => req.max_evaluations = Some(number(parser, "max-evaluations")?),
         "budget-seconds" => req.budget_seconds = Some(number(parser, "budget-seconds")?),
         other => {
-            if let Some(def) = params::find_choice(other) {
+            if let Some(def) = choices::find_choice(other) {
                 let v = Some(text(parser, other)?);
                 match def.name {
                     "inflow" => req.inflow = v,
@@ -286,7 +291,7 @@ fn listing(parser: &mut lexopt::Parser, what: List) -> Result<(), Failure> {
                         d.name, d.long, d.unit, d.default, d.min, d.max, d.meaning
                     );
                 }
-                for d in params::choices() {
+                for d in choices::choices() {
                     println!("{:<16} {:<20} default {:<17} {}: {}", d.name, d.long, d.default, d.values.join(" | "), d.meaning);
                 }
             }

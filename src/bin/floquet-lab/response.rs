@@ -1,10 +1,10 @@
 //! `floquet-lab response`: the response to a disturbance over k revolutions
-//! (`floquet_lab::response`), as a table of whole revolutions or as JSON.
+//! (`floquet_lab::analysis::response`), as a table of whole revolutions or as JSON.
 
 use crate::{bad, ftm_option, next_tok, number, text, unknown, Failure, Tok};
 use floquet_lab::api::FtmRequest;
-use floquet_lab::response::{self, ResponseReport, DEFAULT_REVS, REVS_MAX, REVS_MIN, SAMPLES_PER_REV};
-use floquet_lab::verdict::three_figures;
+use floquet_lab::analysis::response::{self, ResponseReport, DEFAULT_REVS, REVS_MAX, REVS_MIN, SAMPLES_PER_REV};
+use floquet_lab::floquet::verdict::three_figures;
 
 const USAGE: &str = "\
 floquet-lab response [FTM OPTIONS] [--revs k] [--init S] [--json]

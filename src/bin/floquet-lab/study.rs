@@ -3,9 +3,9 @@
 use super::{bad, ftm_option, next_tok, number, text, unknown, Failure, Tok};
 use floquet_lab::api::{ApiError, FtmConfig, FtmRequest};
 use floquet_lab::integrators::Method;
-use floquet_lab::named::Named;
-use floquet_lab::study::sweep::{self, Axis, Point};
-use floquet_lab::study::{self, tables};
+use floquet_lab::base::named::Named;
+use floquet_lab::analysis::study::sweep::{self, Axis, Point};
+use floquet_lab::analysis::study::{self, tables};
 use lexopt::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::io::{BufRead, Write};
@@ -445,7 +445,7 @@ fn print_sweep(s: &sweep::Sweep, json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
-fn paper_row(p: &floquet_lab::study::paper::TimeRow) -> String {
+fn paper_row(p: &floquet_lab::analysis::study::paper::TimeRow) -> String {
     let o = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_else(|| "*".into());
     format!("{} blade(s): {} {} {} {}, ratios {} {}", p.0, p.1, o(p.2), p.3, o(p.4), p.5, o(p.6))
 }

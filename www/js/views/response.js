@@ -1,4 +1,4 @@
-// Result: the time response to a disturbance over k revolutions (src/response.rs), β and ζ
+// Result: the time response to a disturbance over k revolutions (src/analysis/response.rs), β and ζ
 // of each blade against revolutions with the envelope A₀ e^(Re η ψ) of a mode over them.
 // A panel of the Result view: it answers for the request the Result view computed, with
 // the revolutions and the disturbance from the state (rk, ri, rn, rv in the link).

@@ -1,0 +1,260 @@
+//! One configuration end to end, trim → A(ψ) → FTM → spectrum → modes and checks, and the
+//! report the CLI prints with `--json` and the page receives ([`FtmReport`]).
+
+use crate::floquet;
+use crate::integrators::Stats;
+use crate::model::inflow::InflowModel;
+use crate::model::params::{self};
+use crate::model::presets;
+use crate::model::trim;
+use crate::model::Rotor;
+use crate::base::named::Named;
+use crate::floquet::spectrum::{self, Mode, C64};
+use serde::Serialize;
+
+use crate::bound::ExponentBound;
+use super::error::*;
+use super::config::*;
+use super::build::*;
+
+/// Counts and time of one FTM: the integrator's [`Stats`] (flattened into the same JSON
+/// object) and the integration's wall time.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunStats {
+    #[serde(flatten)]
+    pub counts: Stats,
+    pub seconds: f64,
+}
+
+/// The trim as found.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrimReport {
+    pub mode: &'static str,
+    pub th0: f64,
+    pub thc: f64,
+    pub ths: f64,
+    pub lam: f64,
+    pub iterations: usize,
+    pub residual: f64,
+    pub ct_sigma: f64,
+    pub ch_sigma: f64,
+    pub beta0: f64,
+    pub beta1c: f64,
+    pub beta1s: f64,
+    pub zeta0: f64,
+    /// y*(0) = [β, ζ, β′, ζ′].
+    pub y0: [f64; 4],
+    /// How the orbit was found: "shooting" (Newton shooting, DOP853), "harmonic-balance"
+    /// (the looser trims, docs/trim.md §6: its Newton iterations are `shooting_iterations`,
+    /// its error estimate `truncation_error`, `shooting_residual` 0), null without an orbit.
+    pub orbit_solver: Option<crate::model::orbit::OrbitSolver>,
+    pub shooting_iterations: usize,
+    pub shooting_residual: f64,
+    /// Fourier harmonics kept for y*(ψ).
+    pub harmonics: usize,
+    pub samples: usize,
+    /// Largest deviation of the Fourier series from the integrated orbit.
+    pub truncation_error: f64,
+    /// The target the orbit, the trim and the series were solved to (1e-12: the tightest).
+    pub tolerance: f64,
+    /// First-order bound on the exponents' error from the trim (docs/trim.md); None for
+    /// coupled blades and the classic flap equation.
+    pub bound: Option<crate::bound::ExponentBound>,
+    pub seconds: f64,
+}
+
+/// Everything one FTM run gives.
+#[derive(Clone, Debug, Serialize)]
+pub struct FtmReport {
+    pub config: ConfigSummary,
+    /// N = states per blade × blades (+ 3 inflow states with dynamic inflow).
+    pub n: usize,
+    /// η = ln Λ / 2π, least damped first, conjugates as (+, −).
+    pub exponents: Vec<C64>,
+    /// Λ in the same order.
+    pub multipliers: Vec<C64>,
+    pub modes: Vec<Mode>,
+    /// Φ(2π), row-major N×N.
+    pub ftm: Vec<f64>,
+    pub stats: RunStats,
+    /// |det Φ − e^{∫tr A}| / e^{∫tr A}.
+    pub liouville_error: f64,
+    pub det_ftm: f64,
+    /// ∫₀^{2π} tr A dψ and its quadrature error bound.
+    pub trace_integral: f64,
+    pub trace_integral_error: f64,
+    /// n > 1: largest distance of the N exponents from n copies of the single-blade set.
+    pub repeat_error: Option<f64>,
+    pub trim: TrimReport,
+    /// Nonzeros of A(ψ) and N².
+    pub nonzeros: usize,
+    /// What the preset is and how it relates to the paper.
+    pub note: Option<String>,
+    /// Stable or not, the least damped mode and how fast a disturbance in it halves or doubles.
+    pub verdict: Option<crate::floquet::verdict::Verdict>,
+    /// The inflow operator (M, K and the mass flow they came from) with coupled blades.
+    pub inflow: Option<InflowModel>,
+}
+
+/// Exponents and multipliers of an FTM, sorted as in the report.
+pub fn spectrum(phi: &[f64], n: usize) -> Result<(Vec<C64>, Vec<C64>), ApiError> {
+    let mults = spectrum::multipliers(phi, n)?;
+    let mut pairs: Vec<(C64, C64)> = mults.iter().map(|&l| spectrum::exponent(l).map(|e| (e, l))).collect::<Result<_, _>>()?;
+    spectrum::order(&mut pairs);
+    Ok((pairs.iter().map(|p| p.0).collect(), pairs.iter().map(|p| p.1).collect()))
+}
+
+/// Exponents, multipliers and the passage eigenvalues μ (μⁿ = Λ) of a cyclic scheme's
+/// R = S⁻¹Φ(2π/n), sorted as in the report.
+pub fn passage_spectrum(r: &[f64], n: usize, blades: usize) -> Result<(Vec<C64>, Vec<C64>, Vec<C64>), ApiError> {
+    let lm = spectrum::passage_multipliers(r, n, blades)?;
+    let mut t: Vec<(C64, C64, C64)> = lm.iter().map(|&(l, m)| spectrum::exponent(l).map(|e| (e, l, m))).collect::<Result<_, _>>()?;
+    spectrum::order_by(&mut t, |v| v.0);
+    Ok((t.iter().map(|v| v.0).collect(), t.iter().map(|v| v.1).collect(), t.iter().map(|v| v.2).collect()))
+}
+
+/// Run one configuration end to end.
+pub fn run_ftm(cfg: &FtmConfig) -> Result<FtmReport, ApiError> {
+    run_ftm_from(cfg, None)
+}
+
+/// [`run_ftm`] with the trim started from `warm` (sweeps start each point from its
+/// neighbour; the result is the same to the trim's and the orbit's tolerances).
+pub fn run_ftm_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<FtmReport, ApiError> {
+    cfg.validate()?;
+    let start = crate::base::clock::now_seconds();
+    run_ftm_rotor(cfg, warm, start).map(|(report, _)| report)
+}
+
+/// [`run_ftm_from`] for a job that started at `start` (its budget runs from then), giving
+/// the rotor as well, for a computation that goes on with it (the time response).
+pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, start: f64) -> Result<(FtmReport, Rotor), ApiError> {
+    let opts = cfg.options_until(start);
+    let (mut rotor, tr, trim_seconds, bound) = build_rotor_bounded(cfg, opts.deadline, warm, true)?;
+    let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
+    let n = ftm.n;
+    let (exponents, multipliers, mu) = ftm_spectrum(&ftm)?;
+    let passage = ftm.passage.as_ref().map(|p| spectrum::PassageSpectrum { r: &p.r, mu: &mu, blades: p.blades });
+    let modes = spectrum::modes(&ftm.phi, n, &multipliers, rotor.bs, rotor.blade_states(), cfg.params.p, cfg.params.wz, passage.as_ref());
+    let (ti, ti_err) = floquet::trace_integral(|psi| rotor.trace(psi));
+    let (liouville_error, det_ftm) = spectrum::liouville_error(&ftm.phi, n, ti);
+    let repeat_error = if cfg.blades > 1 && rotor.coupling().is_none() { Some(spectrum::repeat_error(&ftm.phi, n, cfg.blades, &exponents)?) } else { None };
+    let note = run_note(cfg);
+    let ld = tr.loads;
+    let verdict = crate::floquet::verdict::verdict(&modes);
+    let report = FtmReport {
+        config: cfg.summary(),
+        n,
+        exponents,
+        multipliers,
+        modes,
+        stats: RunStats { counts: ftm.stats.clone(), seconds: ftm.seconds },
+        ftm: ftm.phi,
+        liouville_error,
+        det_ftm,
+        trace_integral: ti,
+        trace_integral_error: ti_err,
+        repeat_error,
+        trim: TrimReport {
+            mode: tr.mode.name(),
+            th0: tr.th0,
+            thc: tr.thc,
+            ths: tr.ths,
+            lam: tr.lam,
+            iterations: tr.iterations,
+            residual: tr.residual,
+            ct_sigma: ld.ct_sigma,
+            ch_sigma: ld.ch_sigma,
+            beta0: ld.beta0,
+            beta1c: ld.beta1c,
+            beta1s: ld.beta1s,
+            zeta0: ld.zeta0,
+            y0: tr.shooting.y0,
+            orbit_solver: tr.orbit_solver(),
+            shooting_iterations: tr.shooting.iterations,
+            shooting_residual: tr.shooting.residual,
+            harmonics: tr.orbit.harmonics,
+            samples: tr.orbit.samples,
+            truncation_error: tr.orbit.truncation_error,
+            tolerance: tr.accuracy.shoot_tol,
+            bound,
+            seconds: trim_seconds,
+        },
+        nonzeros: rotor.nonzeros(),
+        note,
+        verdict,
+        inflow: rotor.coupling().map(|c| c.model.clone()),
+    };
+    Ok((report, rotor))
+}
+
+/// Exponents, multipliers and (cyclic schemes) passage eigenvalues of an FTM, as reported.
+pub(crate) fn ftm_spectrum(ftm: &floquet::Ftm) -> Result<(Vec<C64>, Vec<C64>, Vec<C64>), ApiError> {
+    match &ftm.passage {
+        Some(p) => passage_spectrum(&p.r, ftm.n, p.blades),
+        None => {
+            let (e, m) = spectrum(&ftm.phi, ftm.n)?;
+            Ok((e, m, Vec::new()))
+        }
+    }
+}
+
+/// The rotor, its trim (without the bound unless `trim_figures` needs it) and its FTM.
+#[allow(clippy::type_complexity)]
+pub(crate) fn lean_ftm(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Rotor, trim::Trim, floquet::Ftm, Option<ExponentBound>), ApiError> {
+    cfg.validate()?;
+    let opts = cfg.options_until(crate::base::clock::now_seconds());
+    let (mut rotor, tr, _, bound) = build_rotor_bounded(cfg, opts.deadline, warm, false)?;
+    let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
+    Ok((rotor, tr, ftm, bound))
+}
+
+/// What a sweep point needs: the exponents (as [`run_ftm_from`] reports them) and the
+/// trim to start the next point from, without the modes, the Liouville and repetition
+/// checks or the trim's bound (unless `trim_figures` needs it).
+pub fn run_exponents_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Vec<C64>, trim::TrimStart), ApiError> {
+    let (_, tr, ftm, _) = lean_ftm(cfg, warm)?;
+    Ok((ftm_spectrum(&ftm)?.0, trim::TrimStart::of(&tr)))
+}
+
+/// The preset's note, prefixed by what this run changed from the preset, so that a note
+/// never describes a configuration other than the one computed.
+pub(crate) fn run_note(cfg: &FtmConfig) -> Option<String> {
+    let p = presets::find(cfg.preset.as_deref()?)?;
+    let mut changed = Vec::new();
+    if cfg.blades != p.blades {
+        changed.push(format!("blades = {}", cfg.blades));
+    }
+    if cfg.variant != p.variant {
+        changed.push(format!("variant = {}", cfg.variant.name()));
+    }
+    if cfg.trim != p.trim {
+        changed.push(format!("trim = {}", cfg.trim.name()));
+    }
+    let (a, b) = (cfg.inflow, p.inflow);
+    for (name, differs, value) in [
+        ("inflow", a.inflow != b.inflow, a.inflow.name()),
+        ("inflow_mass", a.inflow_mass != b.inflow_mass, a.inflow_mass.name()),
+        ("inflow_massflow", a.inflow_massflow != b.inflow_massflow, a.inflow_massflow.name()),
+    ] {
+        if differs {
+            changed.push(format!("{name} = {value}"));
+        }
+    }
+    for d in params::PARAMS {
+        let (a, b) = (cfg.params.get(d.name).unwrap(), p.params.get(d.name).unwrap());
+        if a != b {
+            changed.push(format!("{} = {a}", d.name));
+        }
+    }
+    if changed.is_empty() {
+        Some(p.note.to_string())
+    } else {
+        Some(format!("Preset {} with {} changed. The preset itself: {}", p.name, changed.join(", "), p.note))
+    }
+}
+
+/// Validate and run a request.
+pub fn run_request(req: &FtmRequest) -> Result<FtmReport, ApiError> {
+    run_ftm(&FtmConfig::from_request(req)?)
+}

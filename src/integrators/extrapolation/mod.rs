@@ -1,0 +1,3 @@
+//! Extrapolation: DREBS (Gragg-Bulirsch-Stoer).
+
+pub mod drebs;
