@@ -119,25 +119,69 @@ impl Integrator for Abm4 {
         y: &mut [f64],
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
-        let mut run = Run::new(t0, t1, opts, 4);
+        let run = Run::new(t0, t1, opts, 4);
         if run.is_empty() {
             return Ok(run.stats);
         }
-        let (n, dir) = (y.len(), run.dir);
         let fixed = crate::integrators::optional_steps(opts)?;
         if fixed.is_none() && !(opts.rtol > 0.0 || opts.atol > 0.0) {
             return Err(IntegrationError::InvalidOption("rtol or atol must be positive".into()));
         }
-        let mut rk = Rk4Work::new(n);
-        // f history: fh[j] = f_{n-j} (rotated by index)
+        let mut m = State::start(sys, run, y, fixed);
+        if let Some(k) = fixed {
+            return fixed_run(sys, t0, t1, y, k, &mut m.rk, &mut m.fh, &mut m.yp, &mut m.fp, &mut m.yc, opts, m.run.stats);
+        }
+        loop {
+            m.run.budget(m.t)?;
+            let remaining = (t1 - m.t) * m.run.dir;
+            if remaining <= 0.0 {
+                return Ok(m.run.stats);
+            }
+            if m.h < opts.h_min || m.h <= 4.0 * f64::EPSILON * m.t.abs() {
+                return Err(IntegrationError::StepTooSmall { t: m.t, h: m.h, rule: RULE_TOO_SMALL });
+            }
+            let finishing = remaining <= 4.0 * m.h * (1.0 + 1e-12);
+            if finishing || m.valid < 4 {
+                if m.rk4(sys, y, remaining, finishing)? {
+                    return Ok(m.run.stats);
+                }
+            } else {
+                m.pece(sys, y)?;
+            }
+        }
+    }
+}
+
+/// What ABM4 carries from step to step: the f history, the work space (which the fixed-step
+/// run borrows), the step, and how much of the history the next PECE step may use.
+struct State<'o> {
+    run: Run<'o>,
+    n: usize,
+    rk: Rk4Work,
+    // f history: fh[j] = f_{n-j} (rotated by index)
+    fh: Vec<f64>,
+    head: usize, // slot of f_n
+    yp: Vec<f64>,
+    fp: Vec<f64>,
+    yc: Vec<f64>,
+    t: f64,
+    h: f64,
+    valid: usize, // equally spaced f values in the history
+    since_change: u64,
+}
+
+impl<'o> State<'o> {
+    /// f₀ and the first step (K equal steps, `h_init`, or Hairer's heuristic).
+    fn start<S: OdeSystem + ?Sized>(sys: &mut S, mut run: Run<'o>, y: &[f64], fixed: Option<u64>) -> Self {
+        let (n, dir, opts) = (y.len(), run.dir, run.opts);
+        let (t0, t1) = (run.t0, run.t1);
+        let rk = Rk4Work::new(n);
         let mut fh = vec![0.0; 4 * n];
-        let mut head = 0usize; // slot of f_n
-        let slot = |head: usize, back: usize| ((head + 4 - back) % 4) * n;
-        let (mut yp, mut fp, mut yc) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let mut t = t0;
+        let (mut yp, mut fp, yc) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let t = t0;
         sys.rhs(t, y, &mut fh[0..n]);
         run.stats.rhs_evaluations += 1;
-        let mut h = match (fixed, opts.h_init) {
+        let h = match (fixed, opts.h_init) {
             (Some(k), _) => (t1 - t0).abs() / k as f64,
             (None, Some(h)) if h > 0.0 => h.min(opts.h_max),
             _ => {
@@ -145,103 +189,119 @@ impl Integrator for Abm4 {
                 initial_step(sys, t, y, &f0, dir, StartNorm::Rms { order: 4 }, opts, &mut yp, &mut fp, &mut run.stats)
             }
         };
-        if let Some(k) = fixed {
-            return fixed_run(sys, t0, t1, y, k, &mut rk, &mut fh, &mut yp, &mut fp, &mut yc, opts, run.stats);
+        State { run, n, rk, fh, head: 0, yp, fp, yc, t, h, valid: 1, since_change: 0 }
+    }
+
+    /// Offset of f_{n−back} in the history.
+    fn slot(&self, back: usize) -> usize {
+        ((self.head + 4 - back) % 4) * self.n
+    }
+
+    /// f at the new point (t, y) becomes f_n.
+    fn push_f<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, y: &[f64]) {
+        self.head = (self.head + 1) % 4;
+        let s0 = self.slot(0);
+        sys.rhs(t, y, &mut self.fh[s0..s0 + self.n]);
+        self.run.stats.rhs_evaluations += 1;
+    }
+
+    /// The history no longer holds equally spaced values: the next steps are RK4.
+    fn restart(&mut self) {
+        self.valid = 1;
+        self.since_change = 0;
+    }
+
+    /// A tested RK4 step: (re)start, or equal steps no longer than h to t1. True once at t1.
+    fn rk4<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, y: &mut [f64], remaining: f64, finishing: bool) -> Result<bool, IntegrationError> {
+        let (n, dir) = (self.n, self.run.dir);
+        let (hs, last) = if finishing {
+            let m = (remaining / self.h * (1.0 - 1e-12)).ceil().max(1.0);
+            (remaining / m, m == 1.0)
+        } else {
+            (self.h, false)
+        };
+        let s0 = self.slot(0);
+        let est = self.rk.doubled(sys, self.t, dir * hs, y, &self.fh[s0..s0 + n], &mut self.yc, &mut self.fp, &mut self.yp, self.run.opts, &mut self.run.stats);
+        if est.is_nan() || !all_finite(y) {
+            return Err(IntegrationError::NonFinite { t: self.t + dir * hs, step: self.run.stats.steps + 1 });
         }
-        let mut valid = 1usize; // equally spaced f values in the history
-        let mut since_change = 0u64;
-        loop {
-            run.budget(t)?;
-            let remaining = (t1 - t) * dir;
-            if remaining <= 0.0 {
-                return Ok(run.stats);
+        if est > 1.0 {
+            // Rejected: back to y_n, smaller step, restart.
+            y.copy_from_slice(&self.yp);
+            self.run.stats.rejected += 1;
+            self.h = hs * (0.9 * est.powf(-0.2)).max(0.2);
+            self.restart();
+            return Ok(false);
+        }
+        self.t = if last { self.run.t1 } else { self.t + dir * hs };
+        self.run.stats.accepted(self.t, hs, y)?;
+        if last {
+            return Ok(true);
+        }
+        self.push_f(sys, self.t, y);
+        if finishing {
+            // The finishing steps have length hs ≤ h; the history no longer matters.
+            self.h = hs;
+            self.valid = 1;
+        } else {
+            self.valid += 1;
+        }
+        Ok(false)
+    }
+
+    /// One PECE step of h, or its rejection with a smaller h and a restart.
+    fn pece<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, y: &mut [f64]) -> Result<(), IntegrationError> {
+        let n = self.n;
+        let hs = self.run.dir * self.h;
+        let tn = self.t + hs;
+        pece_predict(&self.fh, self.head, n, hs, y, &mut self.yp);
+        sys.rhs(tn, &self.yp, &mut self.fp);
+        pece_correct(&self.fh, self.head, n, hs, y, &self.fp, &mut self.yc);
+        self.run.stats.rhs_evaluations += 1;
+        if !all_finite(&self.yc) {
+            return Err(IntegrationError::NonFinite { t: tn, step: self.run.stats.steps + 1 });
+        }
+        let est = self.milne(y);
+        if est > 1.0 {
+            self.run.stats.rejected += 1;
+            self.h *= (0.9 * est.powf(-0.2)).max(0.2);
+            self.h = self.h.min(self.run.opts.h_max);
+            self.restart();
+            return Ok(());
+        }
+        y.copy_from_slice(&self.yc);
+        self.push_f(sys, tn, y);
+        self.since_change += 1;
+        self.run.stats.last_step = self.h.abs();
+        self.control(est);
+        self.t = tn;
+        self.run.stats.steps += 1;
+        Ok(())
+    }
+
+    /// Milne's estimate of the corrector's local error, in the RMS norm.
+    fn milne(&self, y: &[f64]) -> f64 {
+        let (n, opts) = (self.n, self.run.opts);
+        let (yp, yc) = (&self.yp, &self.yc);
+        let mut est = 0.0;
+        for i in 0..n {
+            let sc = opts.atol + opts.rtol * y[i].abs().max(yc[i].abs());
+            let e = 19.0 / 270.0 * (yc[i] - yp[i]) / sc;
+            est += e * e;
+        }
+        (est / n as f64).sqrt()
+    }
+
+    /// After an accepted PECE step: grow h (at most 4×, and restart) once 4 steps of it
+    /// have passed with an estimate far below 1.
+    fn control(&mut self, est: f64) {
+        let h_max = self.run.opts.h_max;
+        if self.since_change >= 4 {
+            let grow = 0.9 * est.max(1e-300).powf(-0.2);
+            if grow >= 2.0 && self.h < h_max {
+                self.h = (self.h * grow.min(4.0)).min(h_max);
+                self.restart();
             }
-            if h < opts.h_min || h <= 4.0 * f64::EPSILON * t.abs() {
-                return Err(IntegrationError::StepTooSmall { t, h, rule: RULE_TOO_SMALL });
-            }
-            let finishing = remaining <= 4.0 * h * (1.0 + 1e-12);
-            if finishing || valid < 4 {
-                // A tested RK4 step: (re)start, or equal steps no longer than h to t1.
-                let (hs, last) = if finishing {
-                    let m = (remaining / h * (1.0 - 1e-12)).ceil().max(1.0);
-                    (remaining / m, m == 1.0)
-                } else {
-                    (h, false)
-                };
-                let s0 = slot(head, 0);
-                let est = rk.doubled(sys, t, dir * hs, y, &fh[s0..s0 + n], &mut yc, &mut fp, &mut yp, opts, &mut run.stats);
-                if est.is_nan() || !all_finite(y) {
-                    return Err(IntegrationError::NonFinite { t: t + dir * hs, step: run.stats.steps + 1 });
-                }
-                if est > 1.0 {
-                    // Rejected: back to y_n, smaller step, restart.
-                    y.copy_from_slice(&yp);
-                    run.stats.rejected += 1;
-                    h = hs * (0.9 * est.powf(-0.2)).max(0.2);
-                    valid = 1;
-                    since_change = 0;
-                    continue;
-                }
-                t = if last { t1 } else { t + dir * hs };
-                run.stats.accepted(t, hs, y)?;
-                if last {
-                    return Ok(run.stats);
-                }
-                head = (head + 1) % 4;
-                let s0 = slot(head, 0);
-                sys.rhs(t, y, &mut fh[s0..s0 + n]);
-                run.stats.rhs_evaluations += 1;
-                if finishing {
-                    // The finishing steps have length hs ≤ h; the history no longer matters.
-                    h = hs;
-                    valid = 1;
-                } else {
-                    valid += 1;
-                }
-                continue;
-            }
-            // PECE
-            let hs = dir * h;
-            let tn = t + hs;
-            pece_predict(&fh, head, n, hs, y, &mut yp);
-            sys.rhs(tn, &yp, &mut fp);
-            pece_correct(&fh, head, n, hs, y, &fp, &mut yc);
-            run.stats.rhs_evaluations += 1;
-            if !all_finite(&yc) {
-                return Err(IntegrationError::NonFinite { t: tn, step: run.stats.steps + 1 });
-            }
-            let mut est = 0.0;
-            for i in 0..n {
-                let sc = opts.atol + opts.rtol * y[i].abs().max(yc[i].abs());
-                let e = 19.0 / 270.0 * (yc[i] - yp[i]) / sc;
-                est += e * e;
-            }
-            est = (est / n as f64).sqrt();
-            if est > 1.0 {
-                run.stats.rejected += 1;
-                h *= (0.9 * est.powf(-0.2)).max(0.2);
-                h = h.min(opts.h_max);
-                valid = 1;
-                since_change = 0;
-                continue;
-            }
-            y.copy_from_slice(&yc);
-            head = (head + 1) % 4;
-            let s0 = slot(head, 0);
-            sys.rhs(tn, y, &mut fh[s0..s0 + n]);
-            run.stats.rhs_evaluations += 1;
-            since_change += 1;
-            run.stats.last_step = h.abs();
-            if since_change >= 4 {
-                let grow = 0.9 * est.max(1e-300).powf(-0.2);
-                if grow >= 2.0 && h < opts.h_max {
-                    h = (h * grow.min(4.0)).min(opts.h_max);
-                    valid = 1;
-                    since_change = 0;
-                }
-            }
-            t = tn;
-            run.stats.steps += 1;
         }
     }
 }
