@@ -331,109 +331,186 @@ pub fn trim_to(
             sensitivity: None,
         });
     }
-    // Momentum inflow of hover as the start value for propulsive trim.
-    let lam_start = if mode == TrimMode::MomentPropulsive {
-        (base.sigma * base.ct_sigma / 2.0).sqrt().max(base.lam)
-    } else {
-        base.lam
-    };
-    let mut x = [base.th0, base.thc, base.ths, lam_start];
-    let unknowns: &[usize] = match mode {
-        TrimMode::Fixed => &[],
-        TrimMode::Thrust => &[0],
-        TrimMode::MomentPropulsive => &[0, 1, 2, 3],
-    };
-    let mut guess = [0.0; 4];
-    // Harmonic balance's start: the neighbour's series (None: from rest).
-    let mut series: Option<FourierOrbit> = None;
-    if let Some(s) = start {
-        guess = s.y0;
-        series = s.orbit.map(|o| o.orbit());
-        for &u in unknowns {
-            x[u] = s.controls[u];
-        }
-        // A start outside the controls' range is no start.
-        if out_of_range(&x).is_some() {
-            x = [base.th0, base.thc, base.ths, lam_start];
-        }
-    }
-    let solves = std::cell::Cell::new(0usize);
-    let steps_total = std::cell::Cell::new(0u64);
-    let evaluate = |base: &RotorParams, variant, x: &[f64; 4], guess: ([f64; 4], Option<&FourierOrbit>), monodromy, acc: &Accuracy, deadline| {
-        solves.set(solves.get() + 1);
-        let out = evaluate(base, variant, x, guess, monodromy, acc, deadline);
+    let orbits = Orbits { base, variant, acc, deadline, solves: 0, steps: 0 };
+    let mut newton = Newton::start(orbits, mode, max_iter, start)?;
+    newton.iterate()?;
+    newton.finish()
+}
+
+/// The orbits of one trim (its base, variant, targets and deadline fixed), counted.
+struct Orbits<'a> {
+    base: &'a RotorParams,
+    variant: Variant,
+    acc: &'a Accuracy,
+    deadline: Option<f64>,
+    /// Orbits solved and their DOP853 steps.
+    solves: usize,
+    steps: u64,
+}
+
+impl Orbits<'_> {
+    /// [`evaluate`] at the controls `x`.
+    fn solve(&mut self, x: &[f64; 4], from: ([f64; 4], Option<&FourierOrbit>), monodromy: bool) -> Result<Solved, OrbitError> {
+        self.solves += 1;
+        let out = evaluate(self.base, self.variant, x, from, monodromy, self.acc, self.deadline);
         if let Ok((sh, _, _)) = &out {
-            steps_total.set(steps_total.get() + sh.steps);
+            self.steps += sh.steps;
         }
         out
-    };
-    let (mut sh, mut ld, fo) = evaluate(base, variant, &x, (guess, series.as_ref()), false, acc, deadline)?;
-    guess = sh.y0;
-    series = fo;
-    let mut r = residuals(mode, base, &x, &ld);
-    let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let mut iterations = 0;
-    let mut sensitivity = None;
-    // The finite-difference step: 1e-6, or √rtol (at most 1e-4) above the integration noise
-    // of a looser orbit.
-    let step = acc.rtol.sqrt().clamp(1e-6, 1e-4);
-    let k = unknowns.len();
-    // A looser trim starts from the neighbour's Jacobian (Broyden-updated after each step)
-    // and differences only when a step with it fails to reduce the residual.
-    let mut carried = if acc.is_tight() { None } else { start.and_then(|s| s.sensitivity(k)) };
-    while norm(&r) > acc.trim_tol {
-        if iterations == max_iter {
-            return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: max_iter });
+    }
+}
+
+/// The largest residual.
+fn norm(r: &[f64; 4]) -> f64 {
+    r.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// The damped Newton iteration of a trim: the controls with their orbit, loads and
+/// residuals, and the derivatives carried from one iteration to the next.
+struct Newton<'a> {
+    orbits: Orbits<'a>,
+    mode: TrimMode,
+    max_iter: usize,
+    /// Indices of the unknowns in x = (θ0, θc, θs, λ).
+    unknowns: &'static [usize],
+    x: [f64; 4],
+    sh: orbit::Shooting,
+    ld: Loads,
+    r: [f64; 4],
+    /// Where the next orbit starts: shooting from guess, harmonic balance from series
+    /// (None: from rest).
+    guess: [f64; 4],
+    series: Option<FourierOrbit>,
+    iterations: usize,
+    sensitivity: Option<Sensitivity>,
+    /// A Jacobian to take instead of differencing (the neighbour's, then Broyden's).
+    carried: Option<Sensitivity>,
+    /// The finite-difference step.
+    step: f64,
+}
+
+impl<'a> Newton<'a> {
+    /// The start controls and their orbit.
+    fn start(mut orbits: Orbits<'a>, mode: TrimMode, max_iter: usize, start: Option<TrimStart>) -> Result<Self, TrimError> {
+        let (base, acc) = (orbits.base, orbits.acc);
+        // Momentum inflow of hover as the start value for propulsive trim.
+        let lam_start = if mode == TrimMode::MomentPropulsive {
+            (base.sigma * base.ct_sigma / 2.0).sqrt().max(base.lam)
+        } else {
+            base.lam
+        };
+        let mut x = [base.th0, base.thc, base.ths, lam_start];
+        let unknowns: &[usize] = match mode {
+            TrimMode::Fixed => &[],
+            TrimMode::Thrust => &[0],
+            TrimMode::MomentPropulsive => &[0, 1, 2, 3],
+        };
+        let mut guess = [0.0; 4];
+        // Harmonic balance's start: the neighbour's series (None: from rest).
+        let mut series: Option<FourierOrbit> = None;
+        if let Some(s) = start {
+            guess = s.y0;
+            series = s.orbit.map(|o| o.orbit());
+            for &u in unknowns {
+                x[u] = s.controls[u];
+            }
+            // A start outside the controls' range is no start.
+            if out_of_range(&x).is_some() {
+                x = [base.th0, base.thc, base.ths, lam_start];
+            }
         }
-        iterations += 1;
-        let reused = carried.is_some();
-        let jac = match carried.take() {
-            Some(s) => {
-                let j = s.jac.clone();
-                sensitivity = Some(s);
-                j
+        let (sh, ld, fo) = orbits.solve(&x, (guess, series.as_ref()), false)?;
+        let r = residuals(mode, base, &x, &ld);
+        // The finite-difference step: 1e-6, or √rtol (at most 1e-4) above the integration noise
+        // of a looser orbit.
+        let step = acc.rtol.sqrt().clamp(1e-6, 1e-4);
+        let k = unknowns.len();
+        // A looser trim starts from the neighbour's Jacobian (Broyden-updated after each step)
+        // and differences only when a step with it fails to reduce the residual.
+        let carried = if acc.is_tight() { None } else { start.and_then(|s| s.sensitivity(k)) };
+        Ok(Newton { orbits, mode, max_iter, unknowns, x, guess: sh.y0, sh, ld, r, series: fo, iterations: 0, sensitivity: None, carried, step })
+    }
+
+    fn not_converged(&self) -> TrimError {
+        TrimError::NotConverged { residual: norm(&self.r), iterations: self.iterations, limit: self.max_iter }
+    }
+
+    /// Newton steps until the residual meets the trim tolerance.
+    fn iterate(&mut self) -> Result<(), TrimError> {
+        let k = self.unknowns.len();
+        while norm(&self.r) > self.orbits.acc.trim_tol {
+            if self.iterations == self.max_iter {
+                return Err(self.not_converged());
             }
-            None => {
-                // Finite-difference Jacobian of the residuals in the unknowns.
-                let mut jac = nalgebra::DMatrix::<f64>::zeros(k, k);
-                let mut dmono = Vec::with_capacity(k);
-                if let Some(o) = &series {
-                    // Harmonic balance gives no monodromy matrix: the base one for ∂M/∂x_u.
-                    sh.monodromy = harmonic::monodromy(&blade_at(base, variant, &x), o)?;
+            self.iterations += 1;
+            let reused = self.carried.is_some();
+            let jac = match self.carried.take() {
+                Some(s) => {
+                    let j = s.jac.clone();
+                    self.sensitivity = Some(s);
+                    j
                 }
-                for (col, &u) in unknowns.iter().enumerate() {
-                    let mut xp = x;
-                    xp[u] += step;
-                    let (shp, ldp, _) = evaluate(base, variant, &xp, (guess, series.as_ref()), true, acc, deadline)?;
-                    let rp = residuals(mode, base, &xp, &ldp);
-                    for (row, &v) in unknowns.iter().enumerate() {
-                        jac[(row, col)] = (rp[v] - r[v]) / step;
-                    }
-                    dmono.push(std::array::from_fn(|i| (shp.monodromy[i] - sh.monodromy[i]) / step));
+                None => self.jacobian()?,
+            };
+            let rhs = nalgebra::DVector::from_iterator(k, self.unknowns.iter().map(|&u| -self.r[u]));
+            let Some(delta) = jac.clone().lu().solve(&rhs) else {
+                if reused {
+                    continue;
                 }
-                sensitivity = Some(Sensitivity { jac: jac.clone(), dmono });
-                jac
+                return Err(self.not_converged());
+            };
+            let r_before = self.r;
+            let lambda = match self.line_search(&delta, reused) {
+                Ok(lambda) => lambda,
+                // Difference the Jacobian afresh in the next iteration.
+                Err(_) if reused => continue,
+                Err(Some(v)) => return Err(TrimError::OutOfRange(v)),
+                Err(None) => return Err(self.not_converged()),
+            };
+            if !self.orbits.acc.is_tight() {
+                self.broyden(&jac, &delta, lambda, &r_before);
             }
-        };
-        let rhs = nalgebra::DVector::from_iterator(k, unknowns.iter().map(|&u| -r[u]));
-        let Some(delta) = jac.clone().lu().solve(&rhs) else {
-            if reused {
-                continue;
+        }
+        Ok(())
+    }
+
+    /// Finite-difference Jacobian of the residuals in the unknowns, kept with ∂M/∂x_u as
+    /// the sensitivity.
+    fn jacobian(&mut self) -> Result<nalgebra::DMatrix<f64>, TrimError> {
+        let (unknowns, step, k) = (self.unknowns, self.step, self.unknowns.len());
+        let (base, variant) = (self.orbits.base, self.orbits.variant);
+        let mut jac = nalgebra::DMatrix::<f64>::zeros(k, k);
+        let mut dmono = Vec::with_capacity(k);
+        if let Some(o) = &self.series {
+            // Harmonic balance gives no monodromy matrix: the base one for ∂M/∂x_u.
+            self.sh.monodromy = harmonic::monodromy(&blade_at(base, variant, &self.x), o)?;
+        }
+        for (col, &u) in unknowns.iter().enumerate() {
+            let mut xp = self.x;
+            xp[u] += step;
+            let (shp, ldp, _) = self.orbits.solve(&xp, (self.guess, self.series.as_ref()), true)?;
+            let rp = residuals(self.mode, base, &xp, &ldp);
+            for (row, &v) in unknowns.iter().enumerate() {
+                jac[(row, col)] = (rp[v] - self.r[v]) / step;
             }
-            return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: max_iter });
-        };
-        let r_before = r;
-        // Damped Newton: halve the step until the residual falls. A step that leaves the
-        // controls' allowed range is not tried (an orbit far outside it can be expensive
-        // or meaningless); if every damped step leaves it, the trim needs controls the
-        // model does not allow, and the error says which.
+            dmono.push(std::array::from_fn(|i| (shp.monodromy[i] - self.sh.monodromy[i]) / step));
+        }
+        self.sensitivity = Some(Sensitivity { jac: jac.clone(), dmono });
+        Ok(jac)
+    }
+
+    /// Damped Newton: halve the step until the residual falls. A step that leaves the
+    /// controls' allowed range is not tried (an orbit far outside it can be expensive
+    /// or meaningless); if every damped step leaves it, the trim needs controls the
+    /// model does not allow, and the error says which. Ok(λ) of the step taken, else the
+    /// first range violation met (None: none).
+    fn line_search(&mut self, delta: &nalgebra::DVector<f64>, reused: bool) -> Result<f64, Option<String>> {
         let mut lambda = 1.0;
-        let mut accepted = false;
         let mut violation = None;
         // With a carried Jacobian only the full step is tried.
         for _ in 0..if reused { 1 } else { 8 } {
-            let mut xn = x;
-            for (i, &u) in unknowns.iter().enumerate() {
+            let mut xn = self.x;
+            for (i, &u) in self.unknowns.iter().enumerate() {
                 xn[u] += lambda * delta[i];
             }
             if let Some(v) = out_of_range(&xn) {
@@ -441,69 +518,67 @@ pub fn trim_to(
                 lambda *= 0.5;
                 continue;
             }
-            if let Ok((shn, ldn, fon)) = evaluate(base, variant, &xn, (guess, series.as_ref()), false, acc, deadline) {
-                let rn = residuals(mode, base, &xn, &ldn);
-                if norm(&rn) < norm(&r) || lambda < 0.01 {
-                    x = xn;
-                    sh = shn;
-                    ld = ldn;
-                    r = rn;
-                    guess = sh.y0;
-                    series = fon;
-                    accepted = true;
-                    break;
+            if let Ok((shn, ldn, fon)) = self.orbits.solve(&xn, (self.guess, self.series.as_ref()), false) {
+                let rn = residuals(self.mode, self.orbits.base, &xn, &ldn);
+                if norm(&rn) < norm(&self.r) || lambda < 0.01 {
+                    self.x = xn;
+                    self.sh = shn;
+                    self.ld = ldn;
+                    self.r = rn;
+                    self.guess = self.sh.y0;
+                    self.series = fon;
+                    return Ok(lambda);
                 }
             }
             lambda *= 0.5;
         }
-        if !accepted && reused {
-            // Difference the Jacobian afresh in the next iteration.
-            continue;
-        }
-        if !accepted {
-            if let Some(v) = violation {
-                return Err(TrimError::OutOfRange(v));
-            }
-            return Err(TrimError::NotConverged { residual: norm(&r), iterations, limit: max_iter });
-        }
-        if !acc.is_tight() {
-            // Broyden's update J += (Δr − J Δx) Δxᵀ / ΔxᵀΔx for the next iteration.
-            let dx = nalgebra::DVector::from_iterator(k, delta.iter().map(|d| lambda * d));
-            let dr = nalgebra::DVector::from_iterator(k, unknowns.iter().map(|&u| r[u] - r_before[u]));
-            let dd = dx.dot(&dx);
-            if dd > 0.0 {
-                let j = &jac + (&dr - &jac * &dx) * dx.transpose() / dd;
-                carried = sensitivity.as_ref().map(|s| Sensitivity { jac: j, dmono: s.dmono.clone() });
-            }
+        Err(violation)
+    }
+
+    /// Broyden's update J += (Δr − J Δx) Δxᵀ / ΔxᵀΔx for the next iteration.
+    fn broyden(&mut self, jac: &nalgebra::DMatrix<f64>, delta: &nalgebra::DVector<f64>, lambda: f64, r_before: &[f64; 4]) {
+        let k = self.unknowns.len();
+        let dx = nalgebra::DVector::from_iterator(k, delta.iter().map(|d| lambda * d));
+        let dr = nalgebra::DVector::from_iterator(k, self.unknowns.iter().map(|&u| self.r[u] - r_before[u]));
+        let dd = dx.dot(&dx);
+        if dd > 0.0 {
+            let j = jac + (&dr - jac * &dx) * dx.transpose() / dd;
+            self.carried = self.sensitivity.as_ref().map(|s| Sensitivity { jac: j, dmono: s.dmono.clone() });
         }
     }
-    // The derivatives the trim ends with: Broyden's last update, or with no iteration at all
-    // the neighbour's, which the bound's control term then uses.
-    if let Some(c) = carried {
-        sensitivity = Some(c);
+
+    /// The trim at the converged controls.
+    fn finish(mut self) -> Result<Trim, TrimError> {
+        let (base, variant, acc) = (self.orbits.base, self.orbits.variant, self.orbits.acc);
+        // The derivatives the trim ends with: Broyden's last update, or with no iteration at all
+        // the neighbour's, which the bound's control term then uses.
+        if let Some(c) = self.carried {
+            self.sensitivity = Some(c);
+        }
+        let x = self.x;
+        if let Some(v) = out_of_range(&x) {
+            return Err(TrimError::OutOfRange(v));
+        }
+        let fo = match self.series {
+            Some(fo) => fo,
+            None => FourierOrbit::fit_to(&blade_at(base, variant, &x), &self.sh.y0, acc, self.orbits.deadline)?,
+        };
+        Ok(Trim {
+            mode: self.mode,
+            th0: x[0],
+            thc: x[1],
+            ths: x[2],
+            lam: x[3],
+            iterations: self.iterations,
+            residual: norm(&self.r),
+            loads: self.ld,
+            shooting: self.sh,
+            orbit: fo,
+            accuracy: *acc,
+            next_tolerance: None,
+            orbit_solves: self.orbits.solves,
+            orbit_steps: self.orbits.steps,
+            sensitivity: self.sensitivity,
+        })
     }
-    if let Some(v) = out_of_range(&x) {
-        return Err(TrimError::OutOfRange(v));
-    }
-    let fo = match series {
-        Some(fo) => fo,
-        None => FourierOrbit::fit_to(&blade_at(base, variant, &x), &sh.y0, acc, deadline)?,
-    };
-    Ok(Trim {
-        mode,
-        th0: x[0],
-        thc: x[1],
-        ths: x[2],
-        lam: x[3],
-        iterations,
-        residual: norm(&r),
-        loads: ld,
-        shooting: sh,
-        orbit: fo,
-        accuracy: *acc,
-        next_tolerance: None,
-        orbit_solves: solves.get(),
-        orbit_steps: steps_total.get(),
-        sensitivity,
-    })
 }
