@@ -171,128 +171,147 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     }
     let o = parse(parser, if sub == "coupled" { study::coupled::PRESET } else { "paper-fitted" })?;
     match sub.as_str() {
-        "reference" => {
-            let c = cfg(&o)?;
-            let mut rotor = tables::rotor_of(&c)?;
-            let r = study::reference(&mut rotor)?;
-            if o.json {
-                return emit(&r);
-            }
-            println!("reference: {} at tol {:e}; check: {} ({})", r.method, r.tol, r.check_method, r.check_setting);
-            for e in &r.exponents {
-                println!("  {:>14.9} {:>+14.9}i", e.re, e.im);
-            }
-            println!("agreement: {:.2e} (largest |Δη|), {:.2e} (largest relative damping difference)", r.agreement, r.damping_agreement);
+        "reference" => reference_cmd(&o),
+        "calibrate" => calibrate_cmd(&o),
+        "table2" => table2_cmd(&o),
+        "table3" | "table4" | "table5" | "figures" => blades_cmd(&sub, &o),
+        "work-precision" => work_precision_cmd(&o),
+        "report" => report_cmd(&o),
+        "coupled" => coupled_cmd(&o),
+        "sweep" => sweep_cmd(&o),
+        "merge" => merge_cmd(&o),
+        other => Err(bad(format!(
+            "unknown study command '{other}'; commands: reference, calibrate, table2, table3, table4, table5, figures, work-precision, sweep, merge, report, coupled, help"
+        ))),
+    }
+}
+
+fn reference_cmd(o: &Opts) -> Result<(), Failure> {
+    let c = cfg(o)?;
+    let mut rotor = tables::rotor_of(&c)?;
+    let r = study::reference(&mut rotor)?;
+    if o.json {
+        return emit(&r);
+    }
+    println!("reference: {} at tol {:e}; check: {} ({})", r.method, r.tol, r.check_method, r.check_setting);
+    for e in &r.exponents {
+        println!("  {:>14.9} {:>+14.9}i", e.re, e.im);
+    }
+    println!("agreement: {:.2e} (largest |Δη|), {:.2e} (largest relative damping difference)", r.agreement, r.damping_agreement);
+    Ok(())
+}
+
+fn calibrate_cmd(o: &Opts) -> Result<(), Failure> {
+    let full = FtmConfig::from_request(&o.req)?;
+    let mut rotor = tables::rotor_of(&full)?;
+    let r = study::reference(&mut rotor)?;
+    let c = study::calibrate(&mut rotor, full.method, full.scheme, &r, o.figures)?;
+    if o.json {
+        return emit(&c);
+    }
+    println!(
+        "{} ({}, {}): {} gives {} figures (target {}) with {} steps, {} rejected, {} A(ψ) evaluations; {:.1} µs per FTM (median of {} runs)",
+        c.method,
+        c.scheme,
+        full.eval.name(),
+        c.setting.describe(),
+        c.figures,
+        c.target_figures,
+        c.run.stats.steps,
+        c.run.stats.rejected,
+        c.run.stats.a_evaluations,
+        c.timing.median_seconds * 1e6,
+        c.timing.runs
+    );
+    if c.at_bound {
+        println!("at the bound of the search: the loosest setting tried already gives the target robustly, so the cheapest setting lies beyond it (at_bound = true)");
+    }
+    println!("{} settings tried", c.tries.len());
+    Ok(())
+}
+
+fn table2_cmd(o: &Opts) -> Result<(), Failure> {
+    let c = cfg(o)?;
+    let methods = o.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
+    let t = tables::table2(&c, &methods, o.figures)?;
+    if o.json {
+        return emit(&t);
+    }
+    print_table2(&t);
+    Ok(())
+}
+
+/// Tables 3-5 and the figures: `sub` says which.
+fn blades_cmd(sub: &str, o: &Opts) -> Result<(), Failure> {
+    let c = cfg(o)?;
+    let default: &[usize] = if sub == "figures" { &[1, 2, 3, 4, 5, 6, 8] } else { &[1, 3, 4, 5] };
+    let blades = o.blades_list.clone().unwrap_or_else(|| default.to_vec());
+    let s = tables::blade_study(&c, hamming(o)?, &blades, o.figures)?;
+    if o.json {
+        return emit(&s);
+    }
+    print_blades(sub, &s);
+    Ok(())
+}
+
+fn work_precision_cmd(o: &Opts) -> Result<(), Failure> {
+    let c = cfg(o)?;
+    let methods = o.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
+    let (r, wp) = tables::work_precision(&c, &methods, c.scheme)?;
+    if o.json {
+        #[derive(Serialize)]
+        struct Out<'a> {
+            reference: &'a study::Reference,
+            series: &'a [tables::WorkPrecision],
         }
-        "calibrate" => {
-            let full = FtmConfig::from_request(&o.req)?;
-            let mut rotor = tables::rotor_of(&full)?;
-            let r = study::reference(&mut rotor)?;
-            let c = study::calibrate(&mut rotor, full.method, full.scheme, &r, o.figures)?;
-            if o.json {
-                return emit(&c);
+        return emit(&Out { reference: &r, series: &wp });
+    }
+    for s in &wp {
+        println!("{} ({}):", s.method, s.scheme);
+        println!("  {:>16} {:>12} {:>6} {:>12} {:>12}", "setting", "damp. error", "figs", "A evals", "µs");
+        for p in &s.points {
+            match &p.error {
+                Some(e) => println!("  {:>16} failed: {e}", p.setting.describe()),
+                None => println!(
+                    "  {:>16} {:>12.3e} {:>6} {:>12} {:>12.1}",
+                    p.setting.describe(),
+                    p.max_damping_rel_error,
+                    p.figures,
+                    p.stats.as_ref().map_or(0, |s| s.a_evaluations),
+                    p.seconds * 1e6
+                ),
             }
-            println!(
-                "{} ({}, {}): {} gives {} figures (target {}) with {} steps, {} rejected, {} A(ψ) evaluations; {:.1} µs per FTM (median of {} runs)",
-                c.method,
-                c.scheme,
-                full.eval.name(),
-                c.setting.describe(),
-                c.figures,
-                c.target_figures,
-                c.run.stats.steps,
-                c.run.stats.rejected,
-                c.run.stats.a_evaluations,
-                c.timing.median_seconds * 1e6,
-                c.timing.runs
-            );
-            if c.at_bound {
-                println!("at the bound of the search: the loosest setting tried already gives the target robustly, so the cheapest setting lies beyond it (at_bound = true)");
-            }
-            println!("{} settings tried", c.tries.len());
-        }
-        "table2" => {
-            let c = cfg(&o)?;
-            let methods = o.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
-            let t = tables::table2(&c, &methods, o.figures)?;
-            if o.json {
-                return emit(&t);
-            }
-            print_table2(&t);
-        }
-        "table3" | "table4" | "table5" | "figures" => {
-            let c = cfg(&o)?;
-            let default: &[usize] = if sub == "figures" { &[1, 2, 3, 4, 5, 6, 8] } else { &[1, 3, 4, 5] };
-            let blades = o.blades_list.clone().unwrap_or_else(|| default.to_vec());
-            let s = tables::blade_study(&c, hamming(&o)?, &blades, o.figures)?;
-            if o.json {
-                return emit(&s);
-            }
-            print_blades(&sub, &s);
-        }
-        "work-precision" => {
-            let c = cfg(&o)?;
-            let methods = o.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
-            let (r, wp) = tables::work_precision(&c, &methods, c.scheme)?;
-            if o.json {
-                #[derive(Serialize)]
-                struct Out<'a> {
-                    reference: &'a study::Reference,
-                    series: &'a [tables::WorkPrecision],
-                }
-                return emit(&Out { reference: &r, series: &wp });
-            }
-            for s in &wp {
-                println!("{} ({}):", s.method, s.scheme);
-                println!("  {:>16} {:>12} {:>6} {:>12} {:>12}", "setting", "damp. error", "figs", "A evals", "µs");
-                for p in &s.points {
-                    match &p.error {
-                        Some(e) => println!("  {:>16} failed: {e}", p.setting.describe()),
-                        None => println!(
-                            "  {:>16} {:>12.3e} {:>6} {:>12} {:>12.1}",
-                            p.setting.describe(),
-                            p.max_damping_rel_error,
-                            p.figures,
-                            p.stats.as_ref().map_or(0, |s| s.a_evaluations),
-                            p.seconds * 1e6
-                        ),
-                    }
-                }
-            }
-        }
-        "report" => {
-            let c = cfg(&o)?;
-            let methods = o.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
-            let t2 = tables::table2(&c, &methods, o.figures)?;
-            let blades = o.blades_list.clone().unwrap_or_else(|| vec![1, 2, 3, 4, 5, 6, 8]);
-            let bs = tables::blade_study(&c, hamming(&o)?, &blades, o.figures)?;
-            if o.json {
-                #[derive(Serialize)]
-                struct Out<'a> {
-                    table2: &'a tables::Table2,
-                    blades: &'a tables::BladeStudy,
-                }
-                return emit(&Out { table2: &t2, blades: &bs });
-            }
-            print_report(&t2, &bs);
-        }
-        "coupled" => {
-            let c = cfg(&o)?;
-            let methods = o.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
-            let s = study::coupled::coupled_study(&c, &methods, o.figures)?;
-            if o.json {
-                return emit(&s);
-            }
-            print_coupled(&s);
-        }
-        "sweep" => sweep_cmd(&o)?,
-        "merge" => merge_cmd(&o)?,
-        other => {
-            return Err(bad(format!(
-                "unknown study command '{other}'; commands: reference, calibrate, table2, table3, table4, table5, figures, work-precision, sweep, merge, report, coupled, help"
-            )))
         }
     }
+    Ok(())
+}
+
+fn report_cmd(o: &Opts) -> Result<(), Failure> {
+    let c = cfg(o)?;
+    let methods = o.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
+    let t2 = tables::table2(&c, &methods, o.figures)?;
+    let blades = o.blades_list.clone().unwrap_or_else(|| vec![1, 2, 3, 4, 5, 6, 8]);
+    let bs = tables::blade_study(&c, hamming(o)?, &blades, o.figures)?;
+    if o.json {
+        #[derive(Serialize)]
+        struct Out<'a> {
+            table2: &'a tables::Table2,
+            blades: &'a tables::BladeStudy,
+        }
+        return emit(&Out { table2: &t2, blades: &bs });
+    }
+    print_report(&t2, &bs);
+    Ok(())
+}
+
+fn coupled_cmd(o: &Opts) -> Result<(), Failure> {
+    let c = cfg(o)?;
+    let methods = o.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
+    let s = study::coupled::coupled_study(&c, &methods, o.figures)?;
+    if o.json {
+        return emit(&s);
+    }
+    print_coupled(&s);
     Ok(())
 }
 
