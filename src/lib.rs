@@ -4,10 +4,12 @@
 //! lead-lag, after Gaonkar, Simha Prasad & Sastry, "On computing Floquet transition
 //! matrices of rotorcraft", 5th European Rotorcraft Forum, 1979.
 //!
-//! Data flows one way:
-//! parameters ([`model::params`]) → periodic orbit and A(ψ) ([`model`]) → integrator
-//! ([`integrators`]) → FTM ([`floquet`]) → multipliers and exponents ([`stability`]) →
-//! reports ([`api`]) → CLI or wasm facade.
+//! The rooms, each importing only those before it (docs/architecture.md, checked by
+//! tests/architecture.rs): [`base`] (clock, named values) → [`integrators`] → [`model`]
+//! (parameters, blade, orbit, trim, A(ψ)) → [`floquet`] (FTM schemes, spectrum, multiblade
+//! names, verdict) → [`bound`] (the trim's bound on the exponent error, a map row's carried
+//! checks) → [`api`] (requests, reports) → [`analysis`] (time response, study) → the bench
+//! (feature `bench`) → the wasm facade and the CLI.
 //!
 //! ```
 //! use floquet_lab::api::{FtmConfig, run_ftm};

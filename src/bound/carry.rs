@@ -262,9 +262,10 @@ mod tests {
         row.carried(1, 0.2, 10);
         row.carried(2, 0.4, 20);
         row.carried(3, 0.1, 30);
-        // The last point is computed with its own bound: its drift 2.2 settles the others.
+        // The last point is computed with its own bound: its drift 2.6 settles the others
+        // (0.4 · 2.6 > 1 is computed again, 0.2 · 2.6 is not).
         assert_eq!(row.end(), Some(Pending { index: 3, estimate: 0.1, start: 30 }));
-        assert_eq!(row.own(Some(2.2)).iter().map(|p| p.index).collect::<Vec<_>>(), vec![2]);
+        assert_eq!(row.own(Some(2.6)).iter().map(|p| p.index).collect::<Vec<_>>(), vec![2]);
         // Failure path: the last point's own computation failed (no drift): all the rest again.
         row.carried(7, 0.05, 70);
         row.carried(8, 0.05, 80);
