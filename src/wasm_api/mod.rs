@@ -280,7 +280,7 @@ pub fn map_margins(request: JsValue, names: Vec<String>, values: Vec<f64>, trim_
     let points = crate::analysis::study::map::margins_to(&req, &names, &values, trim_figures).map_err(js_err)?;
     let damping: Vec<f64> = points.iter().map(|p| p.as_ref().map_or(f64::NAN, |m| m.damping)).collect();
     let tolerance: Vec<f64> = points.iter().map(|p| p.as_ref().map_or(f64::NAN, |m| m.tolerance)).collect();
-    let carried: Vec<u8> = points.iter().map(|p| p.as_ref().is_ok_and(|m| matches!(m.check, crate::api::TrimCheck::Carried { .. })) as u8).collect();
+    let carried: Vec<u8> = points.iter().map(|p| p.as_ref().is_ok_and(|m| matches!(m.check, crate::bound::carry::TrimCheck::Carried { .. })) as u8).collect();
     let dof = js_sys::Array::new();
     let error = js_sys::Array::new();
     for p in &points {
