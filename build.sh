@@ -12,7 +12,9 @@
 #   ./build.sh vendor        npm ci in tools/vendor and copy the page's libraries (uPlot) with
 #                            their licences into www/vendor/ (committed: the page needs no npm)
 #   ./build.sh bench         benchmarks: `floquet-lab bench` natively, then the same code as
-#                            wasm in headless Chromium (tests/e2e/bench.mjs); writes BENCHMARKS.md
+#                            wasm in headless Chromium (tests/e2e/bench.mjs, www/bench.html on
+#                            its own module www/bench-pkg); writes BENCHMARKS.md from a tree
+#                            without changes only (FLOQUET_BENCH_DIRTY=1: target/bench/ instead)
 #
 # Toolchain routes for wasm (FLOQUET_WASM_ROUTE=auto|rustup|offline, default auto):
 #   rustup   rustup's cargo, when `rustup target list --installed` has wasm32-unknown-unknown
@@ -142,11 +144,12 @@ ensure_offline_route() {
     [ -d /usr/lib/rustlib/src/rust/library ] || die "rust-web-src did not provide /usr/lib/rustlib/src/rust/library"
 }
 
-# Sets WASM_OUT to the built .wasm file. $1: cargo features ("" for the page's module;
-# "bench" for the bench page's, in a target directory of its own).
+# Sets WASM_OUT to the built .wasm file. $1: "bench" for the bench page's module (the default
+# features, with the benchmarks, in a target directory of its own); empty for the page's
+# (--no-default-features: no benchmark code).
 build_wasm_module() {
     local features=${1:-}
-    local feature_args=() feature_dir=
+    local feature_args=(--no-default-features) feature_dir=
     if [ -n "$features" ]; then
         feature_args=(--features "$features")
         feature_dir=-$features
@@ -277,6 +280,9 @@ cmd_test() {
     say "the cluster recipes (Slurm array, GNU parallel): 4 shards against the whole map"
     FLOQUET_CLI=$ROOT/target/release/floquet-lab bash tools/cluster/test.sh
     cmd_wasm
+    if grep -q 'export function bench_' "$PKG_DIR/${CRATE_LIB}.js"; then
+        die "the page's module $PKG_DIR exports benchmark functions (it must be built without the bench feature)"
+    fi
     say "browser tests (tests/e2e)"
     if [ ! -d tests/e2e/node_modules/playwright-core ] || [ ! -d tests/e2e/node_modules/axe-core ]; then
         say "npm ci in tests/e2e"
@@ -312,15 +318,20 @@ cmd_bench() {
     local cargo out=BENCHMARKS.md
     # Every figure of BENCHMARKS.md names the commit that reproduces it: a tree with changes
     # is refused, or (FLOQUET_BENCH_DIRTY=1) measured into target/bench/ only.
-    if [ -n "$(git -C "$ROOT" status --porcelain 2>/dev/null)" ]; then
+    local status
+    git -C "$ROOT" rev-parse --is-inside-work-tree >/dev/null 2>&1 && status=$(git -C "$ROOT" status --porcelain) \
+        || status="not a git work tree (no commit to name)"
+    if [ -n "$status" ]; then
+        local first
+        first=$(printf '%s\n' "$status" | head -1)
         [ "${FLOQUET_BENCH_DIRTY:-0}" = 1 ] \
-            || die "the tree has uncommitted changes (git status): commit them so BENCHMARKS.md names a commit that reproduces it, or set FLOQUET_BENCH_DIRTY=1 to write target/bench/BENCHMARKS.md instead"
+            || die "BENCHMARKS.md must name a commit that reproduces it, and this tree has changes ($first …): commit them, or set FLOQUET_BENCH_DIRTY=1 to write target/bench/BENCHMARKS.md instead"
         out=target/bench/BENCHMARKS.md
         say "uncommitted changes: the report goes to $out, not BENCHMARKS.md"
     fi
     cargo=$(host_cargo)
-    say "native CLI with the benchmarks: cargo build --release --features bench --bin floquet-lab"
-    "$cargo" build --release --features bench --bin floquet-lab
+    say "native CLI: cargo build --release --bin floquet-lab"
+    "$cargo" build --release --bin floquet-lab
     cmd_wasm
     say "the bench page's module (with the benchmarks): $BENCH_PKG_DIR"
     build_pkg "$BENCH_PKG_DIR" bench

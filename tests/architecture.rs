@@ -142,9 +142,9 @@ fn ident_char(c: Option<char>) -> bool {
     c.is_some_and(|c| c.is_alphanumeric() || c == '_')
 }
 
-/// Expands a use tree (`a::{b, c::{d, e as f}}`) into its paths, each ending in the name it
-/// binds (`self` dropped).
-fn expand(tree: &str) -> Vec<Vec<String>> {
+/// Expands a use tree (`a::{b, c::{d, e as f}, self}`) into its paths, each with the name
+/// it binds (`f` for `e as f`; `a` for `a::{self}`).
+fn expand(tree: &str) -> Vec<(Vec<String>, String)> {
     let mut out = Vec::new();
     expand_into(tree.trim(), &mut Vec::new(), &mut out);
     out
@@ -154,7 +154,7 @@ fn segments(path: &str) -> impl Iterator<Item = String> + '_ {
     path.split("::").map(str::trim).filter(|s| !s.is_empty() && *s != "self").map(String::from)
 }
 
-fn expand_into(tree: &str, prefix: &mut Vec<String>, out: &mut Vec<Vec<String>>) {
+fn expand_into(tree: &str, prefix: &mut Vec<String>, out: &mut Vec<(Vec<String>, String)>) {
     if let Some(open) = tree.find('{') {
         let close = tree.rfind('}').unwrap_or(tree.len());
         let n = prefix.len();
@@ -164,10 +164,12 @@ fn expand_into(tree: &str, prefix: &mut Vec<String>, out: &mut Vec<Vec<String>>)
         }
         prefix.truncate(n);
     } else if !tree.is_empty() {
-        let path = tree.split(" as ").next().unwrap();
+        let mut parts = tree.splitn(2, " as ");
+        let path = parts.next().unwrap();
         let mut p = prefix.clone();
         p.extend(segments(path));
-        out.push(p);
+        let name = parts.next().map(|a| a.trim().to_string()).or_else(|| p.last().cloned()).unwrap_or_default();
+        out.push((p, name));
     }
 }
 
@@ -228,9 +230,20 @@ fn matching(b: &[u8], open: usize) -> usize {
     b.len()
 }
 
-/// Each path a file names, relative (`crate`/`super`/`self` first) with the byte offset it
-/// starts at, and whether it is a public re-export (`pub use`).
-fn paths_of(text: &str) -> Vec<(Vec<String>, usize, bool)> {
+/// A path a file names: relative (`crate`/`super`/`self` or a name first), the name a `use`
+/// binds (None for an inline path), the byte offset it starts at, and whether it is a public
+/// re-export (`pub use`, `pub(crate) use`).
+struct Named {
+    path: Vec<String>,
+    binds: Option<String>,
+    at: usize,
+    public: bool,
+}
+
+/// The `use` statements of a blanked file (anywhere: in functions and inline modules too),
+/// then its inline `crate::…`/`super::…` paths, then the inline paths that start with one of
+/// `aliases` (names a `use` bound to a module, as `spectrum` in `spectrum::order(…)`).
+fn paths_of(text: &str, aliases: &BTreeSet<String>) -> Vec<Named> {
     let mut out = Vec::new();
     let b = text.as_bytes();
     let mut in_use = Vec::new();
@@ -241,20 +254,21 @@ fn paths_of(text: &str) -> Vec<(Vec<String>, usize, bool)> {
         let end = at + text[at..].find(';').unwrap_or(text.len() - at);
         let before = text[..at].trim_end();
         let public = before.ends_with("pub") || (before.ends_with(')') && before[..before.rfind('(').unwrap_or(0)].trim_end().ends_with("pub"));
-        for p in expand(&text[at + 4..end]) {
-            out.push((p, at, public));
+        for (path, name) in expand(&text[at + 4..end]) {
+            out.push(Named { path, binds: Some(name), at, public });
         }
         in_use.push((at, end));
     }
-    // Inline paths outside use statements.
-    for kw in ["crate::", "super::"] {
-        for (at, _) in text.match_indices(kw) {
+    let starts: Vec<String> = ["crate", "super"].iter().map(|s| s.to_string()).chain(aliases.iter().cloned()).collect();
+    for kw in starts {
+        let pat = format!("{kw}::");
+        for (at, _) in text.match_indices(&pat) {
             if (at > 0 && (ident_char(Some(b[at - 1] as char)) || b[at - 1] == b':' || b[at - 1] == b'$')) || in_use.iter().any(|&(s, e)| at >= s && at < e) {
                 continue;
             }
             let len = text[at..].find(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':')).unwrap_or(text.len() - at);
-            let p: Vec<String> = text[at..at + len].split("::").filter(|s| !s.is_empty()).map(String::from).collect();
-            out.push((p, at, false));
+            let path: Vec<String> = text[at..at + len].split("::").filter(|s| !s.is_empty()).map(String::from).collect();
+            out.push(Named { path, binds: None, at, public: false });
         }
     }
     out
@@ -301,8 +315,9 @@ struct Crate {
 }
 
 impl Crate {
-    /// The module that defines what an absolute path names.
-    fn resolve(&self, path: &[String], hops: usize) -> ModPath {
+    /// The module that defines what an absolute path names, and whether the path names that
+    /// module itself (every segment a module, or a re-export of one).
+    fn resolve(&self, path: &[String], hops: usize) -> (ModPath, bool) {
         let mut cur: ModPath = Vec::new();
         for (k, seg) in path.iter().enumerate() {
             let mut next = cur.clone();
@@ -314,10 +329,10 @@ impl Crate {
                 t.extend(path[k + 1..].iter().cloned());
                 return self.resolve(&t, hops + 1);
             } else {
-                break;
+                return (cur, false);
             }
         }
-        cur
+        (cur, true)
     }
 }
 
@@ -335,40 +350,69 @@ fn sources() -> Vec<Source> {
         .collect()
 }
 
-/// The library's modules (the CLI under `src/bin/` is a crate of its own) and their imports:
-/// module → modules it imports, each with one line that does.
+/// The library's modules (the CLI under `src/bin/` is a crate of its own) and their imports.
 fn import_graph() -> BTreeMap<ModPath, BTreeMap<ModPath, String>> {
-    let lib: Vec<Source> = sources().into_iter().filter(|s| !s.file.starts_with("bin")).collect();
+    graph_of(&sources().into_iter().filter(|s| !s.file.starts_with("bin")).collect::<Vec<_>>())
+}
+
+/// Module → modules it imports, each with one line that does, for the modules `lib`.
+fn graph_of(lib: &[Source]) -> BTreeMap<ModPath, BTreeMap<ModPath, String>> {
+    type Found = (Vec<String>, Option<String>, bool, String);
     let mut krate = Crate { modules: lib.iter().map(|s| s.module.clone()).collect(), reexports: BTreeMap::new() };
-    let mut found = Vec::new();
-    for s in &lib {
+    // A file's paths in absolute form; `aliases`: the names its `use`s bind to modules.
+    let read = |s: &Source, aliases: &BTreeMap<String, ModPath>, krate: &Crate| -> Vec<Found> {
         let mods = inline_mods(&s.text);
-        for (p, at, public) in paths_of(&s.text) {
+        let names: BTreeSet<String> = aliases.keys().cloned().collect();
+        let mut out = Vec::new();
+        for n in paths_of(&s.text, &names) {
             // A unit-test module's imports are not the module's: they build only for tests.
-            if mods.iter().any(|&(a, b, test)| test && at > a && at < b) {
+            if mods.iter().any(|&(a, b, test)| test && n.at > a && n.at < b) {
                 continue;
             }
-            let depth = mods.iter().filter(|&&(a, b, _)| at > a && at < b).count();
-            // `use child::…` (2018 paths) names a child module of this one.
-            let mut p = p;
-            if p.first().is_some_and(|f| f != "crate" && f != "super" && f != "self" && krate.modules.contains(&[s.module.clone(), vec![f.clone()]].concat())) {
+            let depth = mods.iter().filter(|&&(a, b, _)| n.at > a && n.at < b).count();
+            let line = s.text[..n.at].matches('\n').count() + 1;
+            let mut p = n.path;
+            let first = p.first().cloned().unwrap_or_default();
+            let abs = if first == "crate" || first == "super" || first == "self" {
+                absolute(&p, &s.module, depth)
+            } else if krate.modules.contains(&[s.module.clone(), vec![first.clone()]].concat()) {
+                // `use child::…` (2018 paths) names a child module of this one.
                 p.insert(0, "self".into());
+                absolute(&p, &s.module, depth)
+            } else if let Some(m) = aliases.get(&first).filter(|_| n.binds.is_none()) {
+                Some([m.clone(), p[1..].to_vec()].concat())
+            } else {
+                None
+            };
+            if let Some(abs) = abs {
+                out.push((abs, n.binds.filter(|_| depth == 0), n.public, format!("src/{}:{line}", s.file.display())));
             }
-            let Some(abs) = absolute(&p, &s.module, depth) else { continue };
-            let line = s.text[..at].matches('\n').count() + 1;
-            if public && depth == 0 {
-                if let Some(name) = p.last() {
-                    krate.reexports.insert((s.module.clone(), name.clone()), abs.clone());
-                }
+        }
+        out
+    };
+    // Pass 1: the uses and the re-exports; pass 2: with the names bound to modules, the
+    // inline paths through them.
+    let first: Vec<Vec<Found>> = lib.iter().map(|s| read(s, &BTreeMap::new(), &krate)).collect();
+    for (s, paths) in lib.iter().zip(&first) {
+        for (abs, binds, public, _) in paths {
+            if let (true, Some(name)) = (*public, binds) {
+                krate.reexports.insert((s.module.clone(), name.clone()), abs.clone());
             }
-            found.push((s.module.clone(), abs, format!("src/{}:{line}", s.file.display())));
         }
     }
     let mut graph: BTreeMap<ModPath, BTreeMap<ModPath, String>> = krate.modules.iter().map(|m| (m.clone(), BTreeMap::new())).collect();
-    for (from, abs, at) in found {
-        let to = krate.resolve(&abs, 0);
-        if to != from && !to.is_empty() {
-            graph.get_mut(&from).unwrap().entry(to).or_insert(at);
+    for s in lib {
+        let mut aliases = BTreeMap::new();
+        for (abs, binds, _, _) in read(s, &BTreeMap::new(), &krate) {
+            if let (Some(name), (to, true)) = (binds, krate.resolve(&abs, 0)) {
+                aliases.insert(name, to);
+            }
+        }
+        for (abs, _, _, at) in read(s, &aliases, &krate) {
+            let (to, _) = krate.resolve(&abs, 0);
+            if to != s.module && !to.is_empty() {
+                graph.get_mut(&s.module).unwrap().entry(to).or_insert(at);
+            }
         }
     }
     graph
@@ -536,7 +580,8 @@ fn the_function_counter_counts_what_it_should() {
     let src = "fn a() {\n    let s = \"}\";\n}\ntrait T { fn b(&self) -> [f64; 2]; }\nfn c<F: Fn(f64) -> f64>(f: F) -> f64 where F: Copy {\n    // }\n    let x = '}';\n    f(1.0)\n}\n";
     let f = functions(&blank(src));
     assert_eq!(f, vec![("a".to_string(), 1, 3), ("c".to_string(), 5, 5)]);
-    assert_eq!(expand("crate::a::{b, c::{d, e as f}, self}"), vec![vec!["crate", "a", "b"], vec!["crate", "a", "c", "d"], vec!["crate", "a", "c", "e"], vec!["crate", "a"]]);
+    let v = |p: &[&str], n: &str| (p.iter().map(|s| s.to_string()).collect::<Vec<_>>(), n.to_string());
+    assert_eq!(expand("crate::a::{b, c::{d, e as f}, self}"), vec![v(&["crate", "a", "b"], "b"), v(&["crate", "a", "c", "d"], "d"), v(&["crate", "a", "c", "e"], "f"), v(&["crate", "a"], "a")]);
 }
 
 #[test]
@@ -550,4 +595,32 @@ fn no_function_is_longer_than_120_lines() {
         }
     }
     assert!(long.is_empty(), "functions over {MAX_FN_LINES} lines:\n{}", long.join("\n"));
+}
+
+#[test]
+fn the_import_reader_follows_every_kind_of_path_and_finds_a_cycle() {
+    let src = |file: &str, text: &str| Source { module: module_of(Path::new(file)), file: PathBuf::from(file), text: blank(text) };
+    let lib = vec![
+        src("lib.rs", "pub mod a;\npub mod b;\npub mod c;\n"),
+        src("a/mod.rs", "pub mod x;\npub mod y;\npub use x::Thing as Renamed;\n"),
+        // An inline path up two levels into b's own item.
+        src("a/x.rs", "pub struct Thing;\npub fn f() -> u8 { super::super::b::g() }\n"),
+        // A re-export under another name, followed to the module that defines it.
+        src("a/y.rs", "use crate::a::Renamed;\npub fn q() {}\n"),
+        // A facade re-exporting its child: b → b::z.
+        src("b/mod.rs", "pub mod w;\npub mod z;\npub use z::h;\npub fn g() -> u8 { 1 }\n"),
+        // A module bound by `use`, then used through its name, inside a function.
+        src("b/z.rs", "use crate::a::y;\npub fn h() { y::q(); }\n"),
+        // A unit-test module's imports do not count; a `use` inside a function does.
+        src("b/w.rs", "pub fn k() { use crate::c::Other; }\n#[cfg(test)]\nmod tests {\n    use crate::a::x::Thing;\n}\n"),
+        // pub(crate) re-exports; an inline module's super::super reaches the crate.
+        src("c.rs", "pub struct Other;\npub(crate) use crate::b::z as zed;\nmod inner {\n    fn m() { let _ = super::super::a::x::f(); }\n}\n"),
+    ];
+    let g = graph_of(&lib);
+    let edges: BTreeSet<(String, String)> = g.iter().flat_map(|(a, t)| t.keys().map(move |b| (name(a), name(b)))).collect();
+    let want: BTreeSet<(String, String)> = [("a", "a::x"), ("a::x", "b"), ("a::y", "a::x"), ("b", "b::z"), ("b::z", "a::y"), ("b::w", "c"), ("c", "b::z"), ("c", "a::x")].iter().map(|(a, b)| (a.to_string(), b.to_string())).collect();
+    assert_eq!(edges, want);
+    let found = cycles(&g);
+    let names: Vec<Vec<String>> = found.iter().map(|c| c.iter().map(name).collect()).collect();
+    assert_eq!(names, vec![vec!["a::x".to_string(), "a::y".into(), "b".into(), "b::z".into()]]);
 }

@@ -8,9 +8,9 @@ use crate::model::orbit::{Accuracy, FourierOrbit};
 use crate::model::trim;
 use crate::model::{AEval, Blade, Rotor, Variant};
 
-use super::error::*;
-use super::config::*;
-use crate::bound::need::*;
+use super::error::ApiError;
+use super::config::FtmConfig;
+use crate::bound::need::{aimed, excess, first_target};
 
 /// Trim the blade of a configuration and build its rotor.
 pub fn build_rotor(cfg: &FtmConfig) -> Result<(Rotor, trim::Trim, f64), ApiError> {
@@ -34,7 +34,7 @@ pub fn build_rotor_from(
 /// The rotor of a configuration with its trim solved to `acc` (and, with inflow, its
 /// blades coupled about the trim's uniform λ and thrust), and the trim's bound on the
 /// exponent error.
-pub(crate) fn trimmed_rotor(
+pub(super) fn trimmed_rotor(
     cfg: &FtmConfig,
     deadline: Option<f64>,
     start: Option<trim::TrimStart>,
@@ -76,7 +76,7 @@ pub fn trim_errors(rotor: &Rotor, tr: &trim::Trim) -> Option<TrimErrors> {
 
 /// The A(ψ) series' entry errors of the blade rows and of the inflow border (0 where A
 /// comes from dual numbers).
-pub(crate) fn series_errors(rotor: &Rotor) -> (f64, f64) {
+fn series_errors(rotor: &Rotor) -> (f64, f64) {
     if rotor.a_eval() != AEval::Fourier {
         return (0.0, 0.0);
     }
@@ -87,7 +87,7 @@ pub(crate) fn series_errors(rotor: &Rotor) -> (f64, f64) {
 /// Whether `trim_figures` can loosen the trim of `cfg`: the bound covers uncoupled blades
 /// with an orbit, and blades coupled by dynamic inflow under a trim with a thrust condition
 /// (docs/trim.md §5).
-pub(crate) fn bounded(cfg: &FtmConfig) -> bool {
+pub(super) fn bounded(cfg: &FtmConfig) -> bool {
     match cfg.inflow.inflow {
         InflowKind::None => cfg.variant != Variant::ClassicFlap,
         InflowKind::Dynamic => cfg.variant != Variant::ClassicFlap && cfg.trim != trim::TrimMode::Fixed,

@@ -10,7 +10,10 @@ use crate::model::{EvalMode, Variant};
 use crate::base::named::Named;
 use serde::Serialize;
 
-use super::config::*;
+use super::config::{
+    BLADES_MAX, BUDGET_SECONDS_MAX, BUDGET_SECONDS_MIN, DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_EVALUATIONS, DEFAULT_MAX_STEPS, DEFAULT_METHOD, DEFAULT_PRESET, DEFAULT_STEPS,
+    DEFAULT_TOL, FIGURES_MAX, FIGURES_MIN, MAX_EVALUATIONS_LIMIT, MAX_STEPS_LIMIT, STEPS_MAX, TOL_MAX, TOL_MIN,
+};
 
 /// Parameter definitions, presets and methods, for forms and listings.
 #[derive(Clone, Debug, Serialize)]

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 use crate::integrators::IntegrationError;
-use super::error::*;
+use super::error::ApiError;
 
 /// Tightest tolerance accepted: below it double precision cannot deliver and an adaptive
 /// method would only grind.
@@ -120,7 +120,7 @@ pub struct FtmConfig {
     pub params: RotorParams,
 }
 
-pub(crate) fn choice<T: Named>(field: &'static str, s: &str) -> Result<T, ApiError> {
+fn choice<T: Named>(field: &'static str, s: &str) -> Result<T, ApiError> {
     T::from_name(s).ok_or_else(|| ApiError::Choice { field, value: s.to_string(), allowed: T::names() })
 }
 

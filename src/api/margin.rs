@@ -2,8 +2,8 @@
 //! its trim checked with its own bound or, along a map's row, with a neighbour's carried
 //! coefficients (the rules are [`crate::bound::carry`]'s, docs/trim.md §7).
 
-use crate::bound::carry::{carried_check, carried_from, closeness, own_check, MapStart, Retry, TrimCheck, CARRY_POINTS};
-use crate::bound::need::{aimed, excess, need};
+use crate::bound::carry::{self, carried_check, carried_from, closeness, own_check, MapStart, Retry, TrimCheck};
+use crate::bound::need::{aimed, excess};
 use crate::bound::{least_damping, Sensitivities};
 use crate::floquet;
 use crate::floquet::spectrum::{self, C64};
@@ -26,7 +26,7 @@ use super::report::{ftm_spectrum, lean_ftm};
 /// checked with those coefficients, its own error terms and its FTM's least damping and
 /// closeness of eigenvalues (κ), within [`CARRY_MARGIN`](crate::bound::carry::CARRY_MARGIN) of the need, and its bound
 /// is computed afresh only where that check fails or the coefficients have been carried
-/// [`CARRY_POINTS`] points ([`study::map::margins_to`](crate::analysis::study::map::margins_to)
+/// [`CARRY_POINTS`](carry::CARRY_POINTS) points ([`study::map::margins_to`](crate::analysis::study::map::margins_to)
 /// checks the points so carried against the next bound it computes). The next start
 /// carries the coefficients (where the FTM gives the passage eigenvalues) and then a first
 /// target aimed at a quarter of the need, otherwise at half, as a sweep's.
@@ -36,7 +36,7 @@ pub fn run_margin_from(cfg: &FtmConfig, warm: Option<MapStart>, carry: bool) -> 
     let mut drift = None;
     if let (Some(f), Some(w)) = (figures, warm) {
         if let (Some(s), Some(tau)) = (w.carried, w.trim.tolerance) {
-            match carried_margin(cfg, w.trim, s, tau, f, carry && s.age < CARRY_POINTS)? {
+            match carried_margin(cfg, w.trim, s, tau, f, carry)? {
                 Ok(point) => return Ok(point),
                 // The first try's own bound asks for a tighter trim: the usual tries from there.
                 Err(retry) => {
@@ -60,7 +60,7 @@ pub fn run_margin_from(cfg: &FtmConfig, warm: Option<MapStart>, carry: bool) -> 
 }
 
 /// The damping and degree of freedom of the FTM's least damped mode.
-pub(crate) fn least_damped_of(ftm: &floquet::Ftm, rotor: &Rotor, multipliers: &[C64]) -> Result<(f64, &'static str), ApiError> {
+fn least_damped_of(ftm: &floquet::Ftm, rotor: &Rotor, multipliers: &[C64]) -> Result<(f64, &'static str), ApiError> {
     spectrum::least_damped(&ftm.phi, ftm.n, multipliers, rotor.bs, rotor.blade_states()).ok_or_else(|| ApiError::Conflict("the FTM has no mode".into()))
 }
 
@@ -88,13 +88,9 @@ fn carried_margin(cfg: &FtmConfig, warm: trim::TrimStart, s: Sensitivities, tau:
     };
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
     let (exponents, multipliers, mu) = ftm_spectrum(&ftm)?;
-    let least = least_damping(&exponents);
-    // Where the eigenvalues have come closer than where the coefficients were computed, the
-    // coefficients grow by the ratio (docs/trim.md §7); none that is a number: no estimate.
-    let closer = closeness(&exponents, &mu).map(|c| c / s.closeness).filter(|r| r.is_finite()).map(|r| r.max(1.0));
-    let estimate = trim_errors(&rotor, &tr).zip(closer).map(|(e, c)| (c * s.relative(&e, least) / need(f), c)).filter(|(x, _)| !x.is_nan());
-    let (x, carried, check) = match carried_check(estimate, carry) {
-        Some(check @ TrimCheck::Carried { estimate: x, .. }) => (x, Some(Sensitivities { age: s.age + 1, ..s }), check),
+    let estimate = carry::estimate(&s, trim_errors(&rotor, &tr), closeness(&exponents, &mu), least_damping(&exponents), f);
+    let (x, carried, check) = match carried_check(estimate, &s, carry) {
+        Some((check @ TrimCheck::Carried { estimate: x, .. }, aged)) => (x, Some(aged), check),
         _ => {
             // No bound (or no trim, above): what the usual tries would come to, the tightest.
             let Some(b) = trim_bound(&rotor, &tr) else { return Ok(Err(tightest)) };

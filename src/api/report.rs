@@ -13,9 +13,9 @@ use crate::floquet::spectrum::{self, Mode, C64};
 use serde::Serialize;
 
 use crate::bound::ExponentBound;
-use super::error::*;
-use super::config::*;
-use super::build::*;
+use super::error::ApiError;
+use super::config::{budget_hint, ConfigSummary, FtmConfig, FtmRequest};
+use super::build::build_rotor_bounded;
 
 /// Counts and time of one FTM: the integrator's [`Stats`] (flattened into the same JSON
 /// object) and the integration's wall time.
@@ -189,7 +189,7 @@ pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, star
 }
 
 /// Exponents, multipliers and (cyclic schemes) passage eigenvalues of an FTM, as reported.
-pub(crate) fn ftm_spectrum(ftm: &floquet::Ftm) -> Result<(Vec<C64>, Vec<C64>, Vec<C64>), ApiError> {
+pub(super) fn ftm_spectrum(ftm: &floquet::Ftm) -> Result<(Vec<C64>, Vec<C64>, Vec<C64>), ApiError> {
     match &ftm.passage {
         Some(p) => passage_spectrum(&p.r, ftm.n, p.blades),
         None => {
@@ -201,7 +201,7 @@ pub(crate) fn ftm_spectrum(ftm: &floquet::Ftm) -> Result<(Vec<C64>, Vec<C64>, Ve
 
 /// The rotor, its trim (without the bound unless `trim_figures` needs it) and its FTM.
 #[allow(clippy::type_complexity)]
-pub(crate) fn lean_ftm(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Rotor, trim::Trim, floquet::Ftm, Option<ExponentBound>), ApiError> {
+pub(super) fn lean_ftm(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<(Rotor, trim::Trim, floquet::Ftm, Option<ExponentBound>), ApiError> {
     cfg.validate()?;
     let opts = cfg.options_until(crate::base::clock::now_seconds());
     let (mut rotor, tr, _, bound) = build_rotor_bounded(cfg, opts.deadline, warm, false)?;
@@ -219,7 +219,7 @@ pub fn run_exponents_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Res
 
 /// The preset's note, prefixed by what this run changed from the preset, so that a note
 /// never describes a configuration other than the one computed.
-pub(crate) fn run_note(cfg: &FtmConfig) -> Option<String> {
+fn run_note(cfg: &FtmConfig) -> Option<String> {
     let p = presets::find(cfg.preset.as_deref()?)?;
     let mut changed = Vec::new();
     if cfg.blades != p.blades {

@@ -3,18 +3,21 @@
 //! error terms instead of a bound of their own. This module holds every rule of it:
 //!
 //! * where a point starts ([`MapStart`]: the neighbour's trim start and its coefficients);
-//! * how a point's trim was checked ([`TrimCheck`]) and the two decisions that make it
-//!   ([`carried_check`]: the carried estimate within [`CARRY_MARGIN`] of the need;
-//!   [`own_check`]: the point's own bound within the need, or the target to try next);
+//! * how a point's trim was checked ([`TrimCheck`]) and the decisions that make it
+//!   ([`estimate`]: the neighbour's coefficients times the point's own error terms;
+//!   [`carried_check`]: that estimate within [`CARRY_MARGIN`] of the need, for coefficients
+//!   carried fewer than [`CARRY_POINTS`] points; [`own_check`]: the point's own bound within
+//!   the need, or the target to try next);
 //! * the coefficients a point hands on ([`carried_from`], grown by [`closeness`]);
 //! * the row's state ([`Row`]): the points passed by carried checks since the last own bound,
-//!   settled by the drift of the own bound that ends their run.
+//!   and what the map computes again when a point ends their run or the run breaks off
+//!   ([`Settle`]).
 //!
 //! The map's driver (`analysis::study::map`) and the point's computation (`api::margin`)
 //! only call these.
 
 use super::need::{excess, need};
-use super::terms::{least_damping, ExponentBound, Sensitivities};
+use super::terms::{least_damping, ExponentBound, Sensitivities, TrimErrors};
 use crate::floquet::spectrum::C64;
 use crate::model::trim::TrimStart;
 
@@ -63,12 +66,24 @@ pub enum TrimCheck {
     Own { drift: Option<f64> },
 }
 
-/// The carried check of a point: passed (its [`TrimCheck::Carried`]) when carrying is asked
-/// for and the estimate (over the need, with the closeness factor) is within
-/// [`CARRY_MARGIN`]; None: the point needs its own bound.
-pub fn carried_check(estimate: Option<(f64, f64)>, carry: bool) -> Option<TrimCheck> {
+/// The carried estimate of a point's bound over the need: the neighbour's coefficients `s`
+/// times the point's own error terms over its FTM's least |Re η|, grown by how much closer
+/// its passage eigenvalues have come ([`closeness`] now over `s.closeness`, at least 1), and
+/// that factor. None without error terms, without a finite closeness ratio or for a NaN.
+pub fn estimate(s: &Sensitivities, errors: Option<TrimErrors>, closeness_now: Option<f64>, least: f64, figures: u32) -> Option<(f64, f64)> {
+    // Where the eigenvalues have come closer than where the coefficients were computed, the
+    // coefficients grow by the ratio (docs/trim.md §7); none that is a number: no estimate.
+    let closer = closeness_now.map(|c| c / s.closeness).filter(|r| r.is_finite()).map(|r| r.max(1.0));
+    errors.zip(closer).map(|(e, c)| (c * s.relative(&e, least) / need(figures), c)).filter(|(x, _)| !x.is_nan())
+}
+
+/// The carried check of a point: passed when carrying is asked for, the coefficients have
+/// been carried fewer than [`CARRY_POINTS`] points and the estimate (over the need, with its
+/// closeness factor, [`estimate`]) is within [`CARRY_MARGIN`]: its [`TrimCheck::Carried`]
+/// and the coefficients one point older. None: the point needs its own bound.
+pub fn carried_check(estimate: Option<(f64, f64)>, s: &Sensitivities, asked: bool) -> Option<(TrimCheck, Sensitivities)> {
     match estimate {
-        Some((x, closer)) if carry && x <= CARRY_MARGIN => Some(TrimCheck::Carried { estimate: x, closer }),
+        Some((x, closer)) if asked && s.age < CARRY_POINTS && x <= CARRY_MARGIN => Some((TrimCheck::Carried { estimate: x, closer }, Sensitivities { age: s.age + 1, ..*s })),
         _ => None,
     }
 }
@@ -144,11 +159,25 @@ pub struct Pending<S> {
 }
 
 /// A map row's run of carried checks: empty after an own bound, growing by one with each
-/// point a carried check passes, settled when a point with its own bound ends the run
-/// ([`Row::own`]) or when the run breaks off without one ([`Row::end`], then [`Row::own`]).
+/// point a carried check passes. A point with its own bound and a drift ends the run and
+/// names the points to compute again; one without a drift, or a run that breaks off (the next
+/// point jumps to another line, a point failed, the chunk ended), has its last carried point
+/// computed again with its own bound first, whose drift settles the rest ([`Settle`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row<S> {
     pending: Vec<Pending<S>>,
+}
+
+/// What a map computes after a transition of its row.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Settle<S> {
+    /// Nothing.
+    Done,
+    /// These points again, each with its own bound; the run is empty.
+    Again(Vec<Pending<S>>),
+    /// This last point of the run again, with its own bound; its drift (None where that
+    /// fails or gives none) then goes to [`Row::settled`].
+    Last(Pending<S>),
 }
 
 impl<S> Default for Row<S> {
@@ -163,25 +192,34 @@ impl<S> Row<S> {
         &self.pending
     }
 
-    /// A point passed by a carried check joins the run.
-    pub fn carried(&mut self, index: usize, estimate: f64, start: S) {
-        self.pending.push(Pending { index, estimate, start });
+    /// A point computed from `start`, checked as `check`: a carried check joins the run; an
+    /// own bound with a drift ends it, and the points whose estimate grown by the drift (never
+    /// shrunk by it) exceeds the need are computed again; an own bound without a drift ends it
+    /// as a break-off does ([`Row::break_off`]).
+    pub fn point(&mut self, index: usize, check: TrimCheck, start: S) -> Settle<S> {
+        match check {
+            TrimCheck::Carried { estimate, .. } => {
+                self.pending.push(Pending { index, estimate, start });
+                Settle::Done
+            }
+            TrimCheck::Own { drift: Some(d) } => Settle::Again(self.settled(Some(d))),
+            TrimCheck::Own { drift: None } => self.break_off(),
+        }
     }
 
-    /// A point with its own bound (drift as in [`TrimCheck::Own`]) ends the run: the points
-    /// of the run to compute again with their own bound, those whose estimate grown by the
-    /// drift (never shrunk by it) exceeds the need; all of them without a drift. The run is
-    /// empty after.
-    pub fn own(&mut self, drift: Option<f64>) -> Vec<Pending<S>> {
+    /// The run breaks off without an own bound: its last point, to compute again with its
+    /// own bound ([`Settle::Last`]); nothing for an empty run.
+    pub fn break_off(&mut self) -> Settle<S> {
+        match self.pending.pop() {
+            Some(p) => Settle::Last(p),
+            None => Settle::Done,
+        }
+    }
+
+    /// The rest of the run settled by the drift of the point that ended it (None: all of them
+    /// again): the points to compute again. The run is empty after.
+    pub fn settled(&mut self, drift: Option<f64>) -> Vec<Pending<S>> {
         self.pending.drain(..).filter(|p| needs_own_bound(p.estimate, drift)).collect()
-    }
-
-    /// The run breaks off without an own bound (the next point jumps to another line, a
-    /// point failed, the chunk ended): its last point, to compute again with its own bound
-    /// (its drift, or None where that fails, then settles the rest through [`Row::own`]);
-    /// None for an empty run.
-    pub fn end(&mut self) -> Option<Pending<S>> {
-        self.pending.pop()
     }
 }
 
@@ -215,15 +253,39 @@ mod tests {
         assert!(needs_own_bound(0.0, Some(f64::INFINITY)));
     }
 
+    fn coefficients(age: u32) -> Sensitivities {
+        Sensitivities { orbit: 1.0, control: 2.0, series: 3.0, border: 4.0, thrust: 5.0, closeness: 2.0, age }
+    }
+
     #[test]
-    fn a_carried_check_passes_within_the_margin_and_only_when_asked() {
-        assert_eq!(carried_check(Some((0.3, 1.1)), true), Some(TrimCheck::Carried { estimate: 0.3, closer: 1.1 }));
-        assert_eq!(carried_check(Some((CARRY_MARGIN, 1.0)), true), Some(TrimCheck::Carried { estimate: CARRY_MARGIN, closer: 1.0 }));
-        // Over the margin, not asked for (the run's last point, or carried too long), no estimate.
-        assert_eq!(carried_check(Some((0.51, 1.0)), true), None);
-        assert_eq!(carried_check(Some((0.1, 1.0)), false), None);
-        assert_eq!(carried_check(None, true), None);
-        assert_eq!(carried_check(Some((f64::NAN, 1.0)), true), None);
+    fn a_carried_check_passes_within_the_margin_when_asked_and_not_carried_too_long() {
+        let s = coefficients(3);
+        assert_eq!(carried_check(Some((0.3, 1.1)), &s, true), Some((TrimCheck::Carried { estimate: 0.3, closer: 1.1 }, coefficients(4))));
+        assert_eq!(carried_check(Some((CARRY_MARGIN, 1.0)), &s, true).map(|c| c.0), Some(TrimCheck::Carried { estimate: CARRY_MARGIN, closer: 1.0 }));
+        // Over the margin, not asked for (the run's last point), no estimate, not a number.
+        assert_eq!(carried_check(Some((0.51, 1.0)), &s, true), None);
+        assert_eq!(carried_check(Some((0.1, 1.0)), &s, false), None);
+        assert_eq!(carried_check(None, &s, true), None);
+        assert_eq!(carried_check(Some((f64::NAN, 1.0)), &s, true), None);
+        // Carried CARRY_POINTS points already: its own bound.
+        assert_eq!(carried_check(Some((0.1, 1.0)), &coefficients(CARRY_POINTS - 1), true).map(|c| c.1.age), Some(CARRY_POINTS));
+        assert_eq!(carried_check(Some((0.1, 1.0)), &coefficients(CARRY_POINTS), true), None);
+    }
+
+    #[test]
+    fn the_carried_estimate_grows_where_eigenvalues_come_closer_and_never_shrinks() {
+        let s = coefficients(0);
+        let e = TrimErrors { orbit: 1e-8, control: 1e-8, series: 0.0, border: 0.0, thrust: 0.0 };
+        // (1 + 2)·1e-8 / 0.01 over the need ½·10⁻³ = 6e-3; closeness 3 against 2: × 1.5.
+        let (x, c) = estimate(&s, Some(e), Some(3.0), 0.01, 3).unwrap();
+        assert!((c - 1.5).abs() < 1e-15 && (x - 9e-3).abs() < 1e-15, "{x} {c}");
+        // Farther apart than at the neighbour: the factor stays 1.
+        assert_eq!(estimate(&s, Some(e), Some(1.0), 0.01, 3).map(|v| v.1), Some(1.0));
+        // No error terms, no closeness, an infinite one, a NaN estimate: none.
+        assert_eq!(estimate(&s, None, Some(3.0), 0.01, 3), None);
+        assert_eq!(estimate(&s, Some(e), None, 0.01, 3), None);
+        assert_eq!(estimate(&s, Some(e), Some(f64::INFINITY), 0.01, 3), None);
+        assert_eq!(estimate(&s, Some(TrimErrors { orbit: f64::NAN, ..e }), Some(3.0), 0.01, 3), None);
     }
 
     #[test]
@@ -237,47 +299,52 @@ mod tests {
         assert_eq!(own_check(f64::INFINITY, 1e-6, None), Err(Retry { target: 0.0, drift: None }));
     }
 
-    #[test]
-    fn a_row_settles_its_carried_points_with_the_drift_of_the_own_bound_that_ends_the_run() {
-        let mut row = Row::default();
-        assert!(row.own(None).is_empty(), "an empty run has nothing to settle");
-        row.carried(1, 0.2, 'a');
-        row.carried(2, 0.45, 'b');
-        row.carried(3, 0.3, 'c');
-        assert_eq!(row.pending().len(), 3);
-        // A drift of 2.5: 0.45 · 2.5 > 1 is computed again, 0.2 · 2.5 and 0.3 · 2.5 are not.
-        let again = row.own(Some(2.5));
-        assert_eq!(again, vec![Pending { index: 2, estimate: 0.45, start: 'b' }]);
-        assert!(row.pending().is_empty(), "the run is empty after its own bound");
-        // No drift (the own bound had no carried estimate to compare): all computed again.
-        row.carried(5, 0.01, 'd');
-        row.carried(6, 0.02, 'e');
-        assert_eq!(row.own(None).iter().map(|p| p.index).collect::<Vec<_>>(), vec![5, 6]);
+    fn carried(estimate: f64) -> TrimCheck {
+        TrimCheck::Carried { estimate, closer: 1.0 }
     }
 
     #[test]
-    fn a_run_that_breaks_off_computes_its_last_point_and_settles_the_rest_by_it() {
+    fn an_own_bound_with_a_drift_settles_the_run() {
+        let mut row = Row::default();
+        assert_eq!(row.point(0, TrimCheck::Own { drift: Some(3.0) }, 'z'), Settle::Again(vec![]), "an empty run has nothing to settle");
+        for (i, (x, s)) in [(0.2, 'a'), (0.45, 'b'), (0.3, 'c')].into_iter().enumerate() {
+            assert_eq!(row.point(i + 1, carried(x), s), Settle::Done);
+        }
+        assert_eq!(row.pending().len(), 3);
+        // A drift of 2.5: 0.45 · 2.5 > 1 is computed again, 0.2 · 2.5 and 0.3 · 2.5 are not.
+        assert_eq!(row.point(4, TrimCheck::Own { drift: Some(2.5) }, 'd'), Settle::Again(vec![Pending { index: 2, estimate: 0.45, start: 'b' }]));
+        assert!(row.pending().is_empty(), "the run is empty after its own bound");
+        // A drift that is not a number: all of them again.
+        row.point(5, carried(0.01), 'e');
+        assert_eq!(row.point(6, TrimCheck::Own { drift: Some(f64::NAN) }, 'f'), Settle::Again(vec![Pending { index: 5, estimate: 0.01, start: 'e' }]));
+    }
+
+    #[test]
+    fn an_own_bound_without_a_drift_or_a_break_off_computes_the_last_point_first() {
         let mut row: Row<u8> = Row::default();
-        assert_eq!(row.end(), None, "nothing to compute after an empty run");
-        row.carried(1, 0.2, 10);
-        row.carried(2, 0.4, 20);
-        row.carried(3, 0.1, 30);
-        // The last point is computed with its own bound: its drift 2.6 settles the others
-        // (0.4 · 2.6 > 1 is computed again, 0.2 · 2.6 is not).
-        assert_eq!(row.end(), Some(Pending { index: 3, estimate: 0.1, start: 30 }));
-        assert_eq!(row.own(Some(2.6)).iter().map(|p| p.index).collect::<Vec<_>>(), vec![2]);
-        // Failure path: the last point's own computation failed (no drift): all the rest again.
-        row.carried(7, 0.05, 70);
-        row.carried(8, 0.05, 80);
-        assert_eq!(row.end().map(|p| p.index), Some(8));
-        assert_eq!(row.own(None).iter().map(|p| p.index).collect::<Vec<_>>(), vec![7]);
+        assert_eq!(row.break_off(), Settle::Done, "nothing to compute after an empty run");
+        assert_eq!(row.point(0, TrimCheck::Own { drift: None }, 0), Settle::Done);
+        row.point(1, carried(0.2), 10);
+        row.point(2, carried(0.4), 20);
+        row.point(3, carried(0.1), 30);
+        // An own bound without a drift: the last carried point is computed with its own bound,
+        // and its drift 2.6 settles the others (0.4 · 2.6 > 1 again, 0.2 · 2.6 not).
+        assert_eq!(row.point(4, TrimCheck::Own { drift: None }, 40), Settle::Last(Pending { index: 3, estimate: 0.1, start: 30 }));
+        assert_eq!(row.settled(Some(2.6)).iter().map(|p| p.index).collect::<Vec<_>>(), vec![2]);
+        assert!(row.pending().is_empty());
+        // Failure path: a break-off whose last point's own computation failed (no drift): all
+        // the rest again.
+        row.point(7, carried(0.05), 70);
+        row.point(8, carried(0.05), 80);
+        assert_eq!(row.break_off(), Settle::Last(Pending { index: 8, estimate: 0.05, start: 80 }));
+        assert_eq!(row.settled(None).iter().map(|p| p.index).collect::<Vec<_>>(), vec![7]);
         assert!(row.pending().is_empty());
     }
 
     #[test]
     fn a_start_off_the_line_drops_what_belongs_to_the_line() {
         let trim = TrimStart { y0: [0.1; 4], controls: [0.2; 4], derivatives: Some((1, [1.0; 16], [[0.5; 16]; 4])), tolerance: Some(1e-6), orbit: None };
-        let s = Sensitivities { orbit: 1.0, control: 2.0, series: 3.0, border: 4.0, thrust: 5.0, closeness: 1.5, age: 2 };
+        let s = coefficients(2);
         let mut start = MapStart { trim, carried: Some(s) };
         let older = MapStart { trim: TrimStart { y0: [0.0; 4], controls: [0.1; 4], ..trim }, carried: None };
         let ex = start.extrapolate(&older);

@@ -11,19 +11,19 @@ use crate::floquet::spectrum::{self, C64};
 use nalgebra::{Complex, DMatrix, Matrix4, Vector4};
 use std::f64::consts::TAU;
 
-use super::terms::*;
-use super::uncoupled::*;
+use super::terms::{controls, thrust_error, ExponentBound};
+use super::uncoupled::{orbit_error, Revolution, DY, STEPS};
 
 /// One blade's raw pieces of the coupled A(ψ) at its azimuth: the dual-number Jacobian of
 /// its two dense rows in (y, ν) (2×7: the blade rows and B) and of the inflow forcing (3×7:
 /// C and D), as `Blade::coupled_jacobian` gives them.
-pub(crate) type Pieces = ([[f64; 7]; 2], [[f64; 7]; 3]);
+type Pieces = ([[f64; 7]; 2], [[f64; 7]; 3]);
 
 /// A change of one blade's pieces, row by row: its two dense rows, then the three inflow
 /// rows, each over the blade's 4 columns and the inflow's 3.
-pub(crate) type Flat = [f64; 35];
+type Flat = [f64; 35];
 
-pub(crate) fn flat_diff(a: &Pieces, b: &Pieces, h: f64) -> Flat {
+fn flat_diff(a: &Pieces, b: &Pieces, h: f64) -> Flat {
     let mut d = [0.0; 35];
     let rows = a.0.iter().chain(&a.1).zip(b.0.iter().chain(&b.1));
     for (out, (ra, rb)) in d.chunks_exact_mut(7).zip(rows) {
@@ -39,7 +39,7 @@ pub(crate) fn flat_diff(a: &Pieces, b: &Pieces, h: f64) -> Flat {
 /// sparsity does not change with ψ): every blade's two kinematic entries and its two
 /// dense rows over its own states and the inflow's, the inflow rows over the blade states,
 /// then the inflow's own 3×3 block.
-pub(crate) fn coupled_entries(per_blade: &[&Pieces], k_mat: &[[f64; 3]; 3], m: &[f64; 3], sn: f64, mut put: impl FnMut(usize, usize, f64)) {
+fn coupled_entries(per_blade: &[&Pieces], k_mat: &[[f64; 3]; 3], m: &[f64; 3], sn: f64, mut put: impl FnMut(usize, usize, f64)) {
     let nb = 4 * per_blade.len();
     let mut dbar = [[0.0; 3]; 3];
     for (k, (jb, jt)) in per_blade.iter().enumerate() {
@@ -68,7 +68,7 @@ pub(crate) fn coupled_entries(per_blade: &[&Pieces], k_mat: &[[f64; 3]; 3], m: &
 
 /// A sparse A(ψ) at the half steps of the first blade passage: its (row, column) pattern and the
 /// values, `pattern.len()` a half step.
-pub(crate) struct HalfSteps {
+struct HalfSteps {
     pattern: Vec<(usize, usize)>,
     values: Vec<f64>,
 }
@@ -114,13 +114,13 @@ impl HalfSteps {
 
 /// |z| without `hypot`'s care for overflow (these are O(1) products of eigenvectors).
 #[inline]
-pub(crate) fn abs(z: Complex<f64>) -> f64 {
+fn abs(z: Complex<f64>) -> f64 {
     (z.re * z.re + z.im * z.im).sqrt()
 }
 
 /// RK4 over one revolution of S = `steps` steps for x′ = A x + g, A and g given at the
 /// half steps (index i at ψ = i·h/2, read modulo 2S): x at the step points from `x0`.
-pub(crate) fn rk4_points<T>(steps: usize, h: f64, x0: T, f: impl Fn(usize, &T) -> T, axpy: impl Fn(&T, &T, f64) -> T) -> Vec<T>
+fn rk4_points<T>(steps: usize, h: f64, x0: T, f: impl Fn(usize, &T) -> T, axpy: impl Fn(&T, &T, f64) -> T) -> Vec<T>
 where
     T: Clone,
 {

@@ -49,7 +49,7 @@ pub struct ExponentBound {
 impl ExponentBound {
     /// The bound from its parts (uncoupled: no border or thrust terms), `bound` the largest.
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn new(
+    pub(super) fn new(
         orbit_error: f64,
         control_error: f64,
         series_error: f64,
@@ -165,7 +165,7 @@ pub fn least_damping(exponents: &[C64]) -> f64 {
 /// The error terms of a trim solved by harmonic balance (the orbit's own estimate: no
 /// shooting residual to carry over the revolution) for a rotor with the given series
 /// errors and, for blades coupled by dynamic inflow, the `model` (its thrust error):
-/// those a fresh [`bound`] or [`coupled_bound`] would compute. None for a shooting
+/// those a fresh [`bound`](super::bound) or [`coupled_bound`](super::coupled_bound) would compute. None for a shooting
 /// orbit with a residual (its term needs the blade's Φ) or without a control bound.
 pub fn trim_errors(blade: &Blade, tr: &Trim, model: Option<&InflowModel>, series_error: f64, border_error: f64) -> Option<TrimErrors> {
     if tr.shooting.residual != 0.0 {
@@ -178,14 +178,14 @@ pub fn trim_errors(blade: &Blade, tr: &Trim, model: Option<&InflowModel>, series
 
 /// The model's thrust error: the exact trim's C_T is σ·target, the model's σ·C_T/σ of the
 /// orbit.
-pub(crate) fn thrust_error(tr: &Trim, model: &InflowModel, target: f64) -> f64 {
+pub(super) fn thrust_error(tr: &Trim, model: &InflowModel, target: f64) -> f64 {
     (model.sigma * (tr.loads.ct_sigma - target)).abs()
 }
 
 /// The controls' error bound ‖J⁻¹‖∞ · residual and the derivatives it came from (None
 /// without derivatives and with a zero residual: error 0); Err when the trim has a
 /// residual but no derivatives to carry it, or J is singular: no bound.
-pub(crate) fn controls(tr: &Trim) -> Result<(f64, Option<&Sensitivity>), ()> {
+pub(super) fn controls(tr: &Trim) -> Result<(f64, Option<&Sensitivity>), ()> {
     match &tr.sensitivity {
         Some(s) if tr.residual > 0.0 => {
             let inv = s.jac.clone().try_inverse().ok_or(())?;
@@ -196,9 +196,9 @@ pub(crate) fn controls(tr: &Trim) -> Result<(f64, Option<&Sensitivity>), ()> {
     }
 }
 
-/// [`orbit_error`] without the shooting residual's term: the integration tolerances and
+/// [`orbit_error`](super::uncoupled::orbit_error) without the shooting residual's term: the integration tolerances and
 /// the Fourier truncation.
-pub(crate) fn orbit_error_terms(tr: &Trim, sh: &Shooting) -> f64 {
+pub(super) fn orbit_error_terms(tr: &Trim, sh: &Shooting) -> f64 {
     let ymax = sh.y0.iter().fold(1.0f64, |a, v| a.max(v.abs()));
     let acc = &tr.accuracy;
     10.0 * (acc.rtol * ymax + acc.atol) + tr.orbit.truncation_error

@@ -9,22 +9,22 @@ use crate::floquet::spectrum::{self};
 use nalgebra::{Complex, DMatrix, Matrix4, Vector4};
 use std::f64::consts::TAU;
 
-use super::terms::*;
+use super::terms::{controls, orbit_error_terms, ExponentBound};
 
 /// RK4 steps (and quadrature points) over one revolution.
-pub(crate) const STEPS: usize = 32;
+pub(super) const STEPS: usize = 32;
 
 /// Difference step of ∂A/∂y.
-pub(crate) const DY: f64 = 1e-6;
+pub(super) const DY: f64 = 1e-6;
 
 /// Φ at the step points and the blade's dense rows there.
-pub(crate) struct Revolution {
-    pub(crate) phi: Vec<Matrix4<f64>>,
-    pub(crate) rows: Vec<[[f64; 4]; 2]>,
-    pub(crate) psi: Vec<f64>,
+pub(super) struct Revolution {
+    pub(super) phi: Vec<Matrix4<f64>>,
+    pub(super) rows: Vec<[[f64; 4]; 2]>,
+    pub(super) psi: Vec<f64>,
 }
 
-pub(crate) fn a_of(rows: &[[f64; 4]; 2]) -> Matrix4<f64> {
+pub(super) fn a_of(rows: &[[f64; 4]; 2]) -> Matrix4<f64> {
     let mut a = Matrix4::zeros();
     a[(0, 2)] = 1.0;
     a[(1, 3)] = 1.0;
@@ -35,7 +35,7 @@ pub(crate) fn a_of(rows: &[[f64; 4]; 2]) -> Matrix4<f64> {
     a
 }
 
-pub(crate) fn revolution(blade: &Blade, orbit: &FourierOrbit) -> Revolution {
+pub(super) fn revolution(blade: &Blade, orbit: &FourierOrbit) -> Revolution {
     let h = TAU / STEPS as f64;
     let rows_at = |psi: f64| blade.rhs_and_jacobian(psi, &orbit.eval(psi)).1;
     let mut phi = Vec::with_capacity(STEPS + 1);
@@ -61,20 +61,20 @@ pub(crate) fn revolution(blade: &Blade, orbit: &FourierOrbit) -> Revolution {
     Revolution { phi, rows, psi }
 }
 
-pub(crate) fn cvec(v: &nalgebra::DVector<Complex<f64>>) -> Vector4<Complex<f64>> {
+pub(super) fn cvec(v: &nalgebra::DVector<Complex<f64>>) -> Vector4<Complex<f64>> {
     Vector4::new(v[0], v[1], v[2], v[3])
 }
 
 /// Bound on max |ỹ − y*| from the shooting residual, the integration tolerances and the
 /// Fourier truncation.
-pub(crate) fn orbit_error(tr: &Trim, sh: &Shooting, rev: &Revolution) -> f64 {
+pub(super) fn orbit_error(tr: &Trim, sh: &Shooting, rev: &Revolution) -> f64 {
     let m = Matrix4::from_row_slice(&sh.monodromy) - Matrix4::identity();
     let inv_norm = m.try_inverse().map_or(f64::INFINITY, |i| row_sum_norm(&i));
     let phi_max = rev.phi.iter().map(row_sum_norm).fold(1.0, f64::max);
     phi_max * inv_norm * sh.residual + orbit_error_terms(tr, sh)
 }
 
-pub(crate) fn row_sum_norm(m: &Matrix4<f64>) -> f64 {
+pub(super) fn row_sum_norm(m: &Matrix4<f64>) -> f64 {
     (0..4).map(|i| (0..4).map(|j| m[(i, j)].abs()).sum::<f64>()).fold(0.0, f64::max)
 }
 
@@ -151,5 +151,3 @@ pub fn bound(blade: &Blade, tr: &Trim, series_error: f64) -> Option<ExponentBoun
     }
     Some(ExponentBound::new(e_orbit, control_error, series_error, exponents, bounds, so, ss, sc))
 }
-
-// ---- blades coupled by dynamic inflow ------------------------------------------------------

@@ -4,7 +4,7 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::{js_err, to_js};
+use super::convert::{js_err, to_js};
 use crate::api::ApiError;
 
 

@@ -24,12 +24,9 @@ use crate::analysis::study::{self, sweep, tables};
 
 #[cfg(feature = "bench")]
 mod bench;
+mod convert;
 
-pub(super) fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsError> {
-    value
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| JsError::new(&format!("cannot convert the result to JavaScript: {e}")))
-}
+use convert::{js_err, to_js};
 
 /// The message of the last panic. The wasm build aborts on panic, so JavaScript sees only a
 /// `RuntimeError: unreachable`; the hook keeps the Rust message for [`last_panic`].
@@ -109,10 +106,6 @@ pub fn methods() -> Result<JsValue, JsError> {
 // work-precision data and mode tracking. Each call is one unit of work that a worker of the
 // page's pool runs; the page splits a table into such calls (a method, a blade count) so
 // that it can show progress and cancel.
-
-pub(super) fn js_err(e: ApiError) -> JsError {
-    JsError::new(&e.to_string())
-}
 
 fn request_of(value: JsValue) -> Result<FtmRequest, JsError> {
     serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&format!("invalid request: {e}")))

@@ -399,7 +399,7 @@ function render(native, wasm, { load0, load1 }) {
   const get = (m, method, scheme, blades, ev = 'sparse', ae = 'fourier') => m.get(key({ method, scheme, blades, eval: ev, a_eval: ae }));
   const cpu = os.cpus();
   const commit = sh('git', ['rev-parse', '--short', 'HEAD']);
-  const dirty = sh('git', ['status', '--porcelain', '--untracked-files=no']) ? ' (with uncommitted changes)' : '';
+  const dirty = sh('git', ['status', '--porcelain']) ? ' (with uncommitted changes)' : '';
   const rustc = sh('rustc', ['--version']);
   const chromiumVersion = (wasm.info?.userAgent.match(/Chrome\/([\d.]+)/) || [])[1] || '?';
   const L = [];

@@ -8,7 +8,7 @@
 
 use super::sweep::warm_or_cold;
 use crate::api::{self, ApiError, FtmRequest, MarginPoint};
-use crate::bound::carry::{MapStart, Pending, Row, TrimCheck};
+use crate::bound::carry::{MapStart, Pending, Row, Settle, TrimCheck};
 use crate::model::params;
 use serde::Serialize;
 
@@ -67,7 +67,13 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
         warm_or_cold(start, |w| api::FtmConfig::from_request(&req).and_then(|c| api::run_margin_from(&api::FtmConfig { trim_figures, ..c }, w, carry)))
     };
     let points: Vec<&[f64]> = values.chunks(names.len()).collect();
-    let mut chunk = Chunk { points: &points, run: &run, out: Vec::with_capacity(count), row: Row::default() };
+    Ok(drive(&points, &run))
+}
+
+/// The margins of `points` in order, each computed by `run(point, start, carry)` from the
+/// previous point's start, the row's carried checks settled as [`Row`] says.
+fn drive<F: Fn(&[f64], Option<MapStart>, bool) -> Result<MarginPoint, ApiError>>(points: &[&[f64]], run: &F) -> Vec<Result<Margin, String>> {
+    let mut chunk = Chunk { points, run, out: Vec::with_capacity(points.len()), row: Row::default() };
     let mut warm: Option<MapStart> = None;
     // The start before `warm` (its point's), while the two lie on the current line.
     let mut older: Option<MapStart> = None;
@@ -79,7 +85,8 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
         // rows, and a Broyden start (and the bound's control part) from a distant point's
         // derivatives is no start, nor its coefficients a check (docs/trim.md §7).
         if previous.is_some_and(|p| jumps(p, point)) {
-            chunk.break_off();
+            let settle = chunk.row.break_off();
+            chunk.settle(settle);
             if let Some(w) = warm.as_mut() {
                 w.off_the_line();
             }
@@ -97,22 +104,22 @@ pub fn margins_to(base: &FtmRequest, names: &[String], values: &[f64], trim_figu
         let carry = points.get(idx + 1).is_some_and(|next| !jumps(point, next));
         match run(point, start, carry) {
             Ok(p) => {
-                match p.check {
-                    TrimCheck::Carried { estimate, .. } => chunk.row.carried(idx, estimate, start),
-                    TrimCheck::Own { drift } => chunk.settle(drift),
-                }
+                let settle = chunk.row.point(idx, p.check, start);
+                chunk.settle(settle);
                 chunk.out.push(Ok(margin(&p)));
                 older = warm.replace(p.next);
             }
             Err(e) => {
-                chunk.break_off();
+                let settle = chunk.row.break_off();
+                chunk.settle(settle);
                 (warm, older) = (None, None);
                 chunk.out.push(Err(e.to_string()));
             }
         }
     }
-    chunk.break_off();
-    Ok(chunk.out)
+    let settle = chunk.row.break_off();
+    chunk.settle(settle);
+    chunk.out
 }
 
 fn margin(p: &MarginPoint) -> Margin {
@@ -129,33 +136,33 @@ struct Chunk<'a, F> {
 }
 
 impl<F: Fn(&[f64], Option<MapStart>, bool) -> Result<MarginPoint, ApiError>> Chunk<'_, F> {
-    /// A point with its own bound ended the row's run: its carried points whose check the
-    /// drift leaves short are computed again with their own bound.
-    fn settle(&mut self, drift: Option<f64>) {
-        for Pending { index, start, .. } in self.row.own(drift) {
-            self.out[index] = (self.run)(self.points[index], start, false).map(|p| margin(&p)).map_err(|e| e.to_string());
-        }
-    }
-
-    /// The row's run breaks off without an own bound (a jump, a failure, the chunk's end):
-    /// its last carried point is computed with its own bound, whose drift settles the rest
-    /// (none where it fails: all of them again).
-    fn break_off(&mut self) {
-        let Some(Pending { index, start, .. }) = self.row.end() else { return };
-        let drift = match (self.run)(self.points[index], start, false) {
-            Ok(p) => {
-                self.out[index] = Ok(margin(&p));
-                match p.check {
-                    TrimCheck::Own { drift } => drift,
-                    TrimCheck::Carried { .. } => None,
-                }
-            }
-            Err(e) => {
-                self.out[index] = Err(e.to_string());
-                None
+    /// Computes what the row's transition asks for ([`Settle`]): its points again, each with
+    /// its own bound; for its last point, that point first, whose drift (none where it fails)
+    /// then settles the rest.
+    fn settle(&mut self, settle: Settle<Option<MapStart>>) {
+        let again = match settle {
+            Settle::Done => return,
+            Settle::Again(points) => points,
+            Settle::Last(Pending { index, start, .. }) => {
+                let drift = match (self.run)(self.points[index], start, false) {
+                    Ok(p) => {
+                        self.out[index] = Ok(margin(&p));
+                        match p.check {
+                            TrimCheck::Own { drift } => drift,
+                            TrimCheck::Carried { .. } => None,
+                        }
+                    }
+                    Err(e) => {
+                        self.out[index] = Err(e.to_string());
+                        None
+                    }
+                };
+                self.row.settled(drift)
             }
         };
-        self.settle(drift);
+        for Pending { index, start, .. } in again {
+            self.out[index] = (self.run)(self.points[index], start, false).map(|p| margin(&p)).map_err(|e| e.to_string());
+        }
     }
 }
 
@@ -178,7 +185,77 @@ fn evenly_spaced(a: &[f64], b: &[f64], c: &[f64]) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::evenly_spaced;
+    use super::{drive, evenly_spaced};
+    use crate::api::{ApiError, MarginPoint};
+    use crate::bound::carry::{MapStart, TrimCheck};
+    use crate::model::trim::TrimStart;
+    use std::cell::RefCell;
+
+    /// A chunk driven by a scripted computation: each call (point index, carry) answers the
+    /// script's check for that call, the damping −(100 · index + calls of that point so far).
+    fn scripted(points: usize, script: &dyn Fn(usize, bool, usize) -> Result<TrimCheck, ()>) -> (Vec<Result<f64, String>>, Vec<(usize, bool)>) {
+        let calls = RefCell::new(Vec::new());
+        let values: Vec<[f64; 2]> = (0..points).map(|i| [i as f64, 1.0]).collect();
+        let refs: Vec<&[f64]> = values.iter().map(|v| &v[..]).collect();
+        let run = |point: &[f64], _start: Option<MapStart>, carry: bool| {
+            let i = point[0] as usize;
+            let n = calls.borrow().iter().filter(|c: &&(usize, bool)| c.0 == i).count();
+            calls.borrow_mut().push((i, carry));
+            let check = script(i, carry, n).map_err(|_| ApiError::Conflict(format!("point {i} fails")))?;
+            let trim = TrimStart { y0: [0.0; 4], controls: [0.0; 4], derivatives: None, tolerance: None, orbit: None };
+            Ok(MarginPoint { margin: (-((100 * i + n) as f64), "lag"), tolerance: 1e-6, next: MapStart::of(trim), check })
+        };
+        let out = drive(&refs, &run).into_iter().map(|m| m.map(|m| m.damping)).collect();
+        (out, calls.into_inner())
+    }
+
+    fn carried(estimate: f64) -> Result<TrimCheck, ()> {
+        Ok(TrimCheck::Carried { estimate, closer: 1.0 })
+    }
+
+    #[test]
+    fn an_own_bound_without_a_drift_recomputes_the_last_carried_point_and_settles_the_rest_by_it() {
+        // 0 own, 1 and 2 carried, 3 (the row's last) own without a drift: 2 is computed again
+        // with its own bound, whose drift 2.5 keeps 1 (0.3 · 2.5 ≤ 1).
+        let (out, calls) = scripted(4, &|i, _, n| match (i, n) {
+            (1, 0) => carried(0.3),
+            (2, 0) => carried(0.45),
+            (2, _) => Ok(TrimCheck::Own { drift: Some(2.5) }),
+            _ => Ok(TrimCheck::Own { drift: None }),
+        });
+        assert_eq!(calls, vec![(0, true), (1, true), (2, true), (3, false), (2, false)]);
+        assert_eq!(out, vec![Ok(-0.0), Ok(-100.0), Ok(-201.0), Ok(-300.0)]);
+    }
+
+    #[test]
+    fn a_drift_that_leaves_less_than_the_need_recomputes_and_a_failure_breaks_the_run() {
+        // 1 and 2 carried, 3 own with drift 2.5: 2 (0.45 · 2.5 > 1) again. Then 4 carried and 5
+        // fails: the run breaks off, 4 is computed again; its own computation fails too.
+        let (out, calls) = scripted(7, &|i, _, n| match (i, n) {
+            (1, 0) => carried(0.3),
+            (2, 0) => carried(0.45),
+            (3, _) => Ok(TrimCheck::Own { drift: Some(2.5) }),
+            (4, 0) => carried(0.2),
+            (4, _) | (5, _) => Err(()),
+            _ => Ok(TrimCheck::Own { drift: None }),
+        });
+        assert_eq!(calls, vec![(0, true), (1, true), (2, true), (3, true), (2, false), (4, true), (5, true), (4, false), (6, false)]);
+        assert_eq!(out[..4], [Ok(-0.0), Ok(-100.0), Ok(-201.0), Ok(-300.0)]);
+        assert!(out[4].as_ref().is_err_and(|e| e.contains("point 4")) && out[5].is_err(), "{out:?}");
+        assert_eq!(out[6], Ok(-600.0));
+    }
+
+    #[test]
+    fn the_chunk_end_breaks_off_the_run() {
+        // 1 and 2 carried to the chunk's end: 2 again with its own bound, no drift: 1 again too.
+        let (out, calls) = scripted(3, &|i, _, n| match (i, n) {
+            (1, 0) => carried(0.1),
+            (2, 0) => carried(0.1),
+            _ => Ok(TrimCheck::Own { drift: None }),
+        });
+        assert_eq!(calls, vec![(0, true), (1, true), (2, false), (2, false), (1, false)]);
+        assert_eq!(out, vec![Ok(-0.0), Ok(-101.0), Ok(-201.0)]);
+    }
 
     #[test]
     fn extrapolation_only_along_evenly_spaced_rows_and_columns() {

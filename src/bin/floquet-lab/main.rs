@@ -27,9 +27,8 @@ USAGE:
   floquet-lab catalogue            every parameter, preset, method and limit as one JSON object
   floquet-lab study CMD [OPTIONS]  the paper's study: tables 2-5, figures, calibration,
                                    work-precision, sweeps (`floquet-lab study help`)
-  floquet-lab bench [OPTIONS]      benchmarks as JSON (`floquet-lab bench --help`; built with
-                                   --features bench: ./build.sh bench builds it, runs it natively
-                                   and in Chromium and writes BENCHMARKS.md)
+  floquet-lab bench [OPTIONS]      benchmarks as JSON (`floquet-lab bench --help`; ./build.sh bench
+                                   runs them natively and in Chromium and writes BENCHMARKS.md)
   floquet-lab help                 this text
 
 FTM OPTIONS:
@@ -130,7 +129,7 @@ fn run() -> Result<(), Failure> {
         #[cfg(feature = "bench")]
         "bench" => bench::main(&mut parser),
         #[cfg(not(feature = "bench"))]
-        "bench" => Err(Failure { code: 2, msg: "this floquet-lab was built without the benchmarks: ./build.sh bench builds them (cargo build --release --features bench)".into() }),
+        "bench" => Err(Failure { code: 2, msg: "this floquet-lab was built without the benchmarks (--no-default-features): build it with the default features, as ./build.sh bench does".into() }),
         "help" => {
             print!("{USAGE}");
             Ok(())

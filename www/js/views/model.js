@@ -158,7 +158,7 @@ function renderMethod(section, inputs, s, canCalibrate) {
   section.querySelector('#f-acc-digits').disabled = !canCalibrate;
   section.querySelector('#calibrate-note').textContent = canCalibrate
     ? ''
-    : '“Calibrate to r digits” waits for the library’s study module (floquet_lab::study::calibrate), not yet in this build.';
+    : '“Calibrate to r digits” waits for the library’s study module (floquet_lab::analysis::study::calibrate), not yet in this build.';
 }
 
 /** Each parameter: the state's value or the preset's, marked when changed or found by the trim. */

@@ -1,5 +1,5 @@
 // Paper: Tables 2 to 5 and Figures 1 to 4 of the paper computed live by the library's study
-// module (floquet_lab::study), the paper's printed numbers beside ours, and what is known of
+// module (floquet_lab::analysis::study), the paper's printed numbers beside ours, and what is known of
 // the paper's case (docs/model.md §6). Table 2 is one study call per method, Tables 3 to 5
 // one per blade count, so that the pool runs them in parallel with progress and cancel.
 import { duration, el, fill, fmt } from '../dom.js';
