@@ -273,3 +273,16 @@ fn the_cyclic_header_gives_the_steps_taken_a_passage_and_a_revolution() {
     // The cost line counts the passage's steps.
     assert!(out.contains("cost: 33 steps"), "{out}");
 }
+
+#[test]
+fn trim_figures_is_refused_where_it_would_change_nothing() {
+    // study calibrate solves every trim to the tightest: --trim-figures is refused by name.
+    let (code, _, err) = cli(&["study", "calibrate", "--method", "rk4", "--trim-figures", "3"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--trim-figures") && err.contains("calibrate") && err.contains("study sweep"), "{err}");
+    // ftm reads it: the report says what the trim was solved to.
+    let (code, out, err) = cli(&["ftm", "--preset", "propulsive-trim", "--trim-figures", "3", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["trim"]["tolerance"].as_f64().is_some_and(|t| t > 1e-11), "{}", v["trim"]);
+}

@@ -271,3 +271,26 @@ fn block_scheme_gives_the_single_pass_ftm() {
         }
     }
 }
+
+#[test]
+fn liouville_is_met_by_an_ftm_whose_damping_is_wrong() {
+    // RK4 with 16 steps a revolution: det Φ within 1e-2 of e^{∫tr A} (Σ Re η nearly right),
+    // while the least damped mode's damping is more than 10 % off DOP853 at 1e-12. The check is
+    // necessary, not a certificate of accuracy (README, the Learn view).
+    let coarse = run("paper-nearest", |c| {
+        c.method = Method::Rk4;
+        c.steps = Some(16);
+        c.tol = None;
+    });
+    let tight = run("paper-nearest", |c| {
+        c.method = Method::Dop853;
+        c.tol = Some(1e-12);
+    });
+    let least = |r: &FtmReport| r.exponents.iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max);
+    let (d, d_ref) = (least(&coarse), least(&tight));
+    assert!(coarse.liouville_error < 1e-2, "Liouville error {}", coarse.liouville_error);
+    assert!(tight.liouville_error < 1e-10, "{}", tight.liouville_error);
+    assert!(((d - d_ref) / d_ref).abs() > 0.10, "damping {d} against {d_ref}");
+    let sum = |r: &FtmReport| r.exponents.iter().map(|e| e.re).sum::<f64>();
+    assert!(((sum(&coarse) - sum(&tight)) / sum(&tight)).abs() < 2e-3, "Σ Re η {} against {}", sum(&coarse), sum(&tight));
+}

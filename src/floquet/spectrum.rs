@@ -529,7 +529,8 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
     out
 }
 
-/// |det Φ − e^{∫tr A}| / e^{∫tr A}: Liouville's identity as an accuracy certificate.
+/// |det Φ − e^{∫tr A}| / e^{∫tr A}: Liouville's identity, a consistency check that a wrong
+/// FTM can pass (it sees only Σ Re η, not how the damping is shared among the modes).
 pub fn liouville_error(phi: &[f64], n: usize, trace_integral: f64) -> (f64, f64) {
     let det = DMatrix::from_row_slice(n, n, phi).lu().determinant();
     let e = trace_integral.exp();

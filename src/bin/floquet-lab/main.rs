@@ -57,9 +57,9 @@ FTM OPTIONS:
   --max-steps K       most steps per integration (default 1000000)
   --max-evaluations E most right-hand side evaluations per integration (default 50000000)
   --budget-seconds S  wall-clock budget of the job (default 120)
-  --trim-figures r    (ftm only) significant figures the exponents need, 1 to 12: below 8 the
-                      orbit and the trim are solved only as tightly as that needs (docs/trim.md);
-                      default: as tightly as double precision allows
+  --trim-figures r    (ftm and study sweep) significant figures the exponents need, 1 to 12:
+                      below 8 the orbit and the trim are solved only as tightly as that needs
+                      (docs/trim.md); default: as tightly as double precision allows
   --<param> v         any model parameter by short or long name, e.g. --mu 0.3, --lock-number 6
   --json              one JSON object on stdout instead of the table
 ";

@@ -170,6 +170,11 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
         return Ok(());
     }
     let o = parse(parser, if sub == "coupled" { study::coupled::PRESET } else { "paper-fitted" })?;
+    if o.trim_figures.is_some() && sub != "sweep" {
+        // Only a sweep solves its trims to what r figures need; the others compare methods on
+        // the tightest trim, so the option would change nothing.
+        return Err(bad(format!("study {sub} does not read --trim-figures (it solves every trim to the tightest); `study sweep` and `ftm` read it")));
+    }
     match sub.as_str() {
         "reference" => reference_cmd(&o),
         "calibrate" => calibrate_cmd(&o),

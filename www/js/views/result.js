@@ -121,7 +121,7 @@ function multiplierPlane(report) {
 
 function checksTable(report) {
   return kv([
-    { quantity: 'Liouville error |det Φ − e^∫tr A| / e^∫tr A', value: report.liouville_error },
+    { quantity: 'Liouville error |det Φ − e^∫tr A| / e^∫tr A (a consistency check: it sees only Σ Re η)', value: report.liouville_error },
     { quantity: 'det Φ', value: report.det_ftm },
     { quantity: '∫₀^2π tr A dψ', value: report.trace_integral },
     { quantity: 'quadrature error bound of ∫ tr A', value: report.trace_integral_error },
