@@ -1253,6 +1253,29 @@ const tests = {
     await context.close();
   },
 
+  async 'a lesson starts from its own state: lesson 5 after lesson 2 has the link and numbers of lesson 5 opened first'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '' });
+    // Lesson 2 sets a sweep range of its own (μ to 0.4, 21 points) and runs it.
+    await page.click('#lesson-forward-flight');
+    await page.waitForFunction(() => /^21 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 240_000 });
+    check(/s1b=0\.4/.test(page.url()) && /s1n=21/.test(page.url()), `lesson 2 did not set its range: ${page.url()}`);
+    await page.click('#lesson-all');
+    await page.click('#lesson-wake');
+    check((await resultDone(page)).startsWith('Done'), 'lesson 5 after lesson 2 did not compute');
+    const after = { hash: new URL(page.url()).hash, report: await pageReport(page) };
+    const fresh = await openPage(browser, url, { hash: '' });
+    await fresh.page.click('#lesson-wake');
+    check((await resultDone(fresh.page)).startsWith('Done'), 'lesson 5 opened first did not compute');
+    const first = { hash: new URL(fresh.page.url()).hash, report: await pageReport(fresh.page) };
+    check(after.hash === first.hash, `lesson 5's link depends on what was open before: after lesson 2 "${after.hash}", opened first "${first.hash}"`);
+    check(/lesson=5/.test(first.hash) && /preset=inflow-4-blade-hover/.test(first.hash), `lesson 5's link: ${first.hash}`);
+    check(JSON.stringify(after.report.config) === JSON.stringify(first.report.config) && JSON.stringify(after.report.exponents) === JSON.stringify(first.report.exponents),
+      'lesson 5 after lesson 2 computes other numbers than lesson 5 opened first');
+    check(problems.length === 0 && fresh.problems.length === 0, [...problems, ...fresh.problems].join('\n'));
+    await fresh.context.close();
+    await context.close();
+  },
+
   async 'the lag kink is frequency locking: both branches drawn, the interval shaded and said, Learn explains it'({ browser, url }) {
     const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=learn' });
     check(/Frequency locking/.test(await page.locator('#l-lock').textContent()), 'Learn has no section on frequency locking');
