@@ -409,7 +409,7 @@ const tests = {
     await page.waitForFunction((n) => document.querySelectorAll('#notices .notice').length > n, before, { timeout: 60_000 });
     const text = await page.locator('#notices .notice').last().textContent();
     check(/^Sweep not run: 2 fields/.test(text) && text.includes('points: ') && text.includes('to: "abc" is not a number'), `the sweep's refusal does not name both fields: "${text}"`);
-    check((await page.locator('#sweep-out').textContent()) === '' && (await page.locator('#sweep-status').textContent()) === '', 'the sweep ran with refused entries');
+    check((await page.locator('#sweep-out').textContent()) === '' && /^Not run yet/.test(await page.locator('#sweep-status').textContent()), 'the sweep ran with refused entries');
     // The map likewise.
     await setField(page, '#map-mxn', '300');
     const before2 = await notices();
@@ -1273,6 +1273,48 @@ const tests = {
       'lesson 5 after lesson 2 computes other numbers than lesson 5 opened first');
     check(problems.length === 0 && fresh.problems.length === 0, [...problems, ...fresh.problems].join('\n'));
     await fresh.context.close();
+    await context.close();
+  },
+
+  async 'Sweep: the uncoupled box sits with its label; the view opens empty and says what to do; no code names in the text shown'({ browser, url }) {
+    // A trimmed rotor's report (its trim and orbit tables), then every view.
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=propulsive-trim' });
+    check((await resultDone(page)).startsWith('Done'), 'the trimmed rotor did not compute');
+    await page.click('#tab-sweep');
+    // The checkbox and its words on one line, next to each other.
+    const g = await page.evaluate(() => {
+      const box = document.getElementById('sweep-uncoupled').getBoundingClientRect();
+      const label = document.querySelector('label[for="sweep-uncoupled"]');
+      const text = [...label.childNodes].find((n) => n.nodeType === Node.TEXT_NODE && n.textContent.trim() !== '');
+      const range = document.createRange();
+      range.selectNodeContents(text);
+      const t = range.getClientRects()[0];
+      return { box: [box.left, box.right, box.top, box.bottom], text: [t.left, t.right, t.top, t.bottom] };
+    });
+    const gap = g.text[0] - g.box[1];
+    const overlap = Math.min(g.box[3], g.text[3]) - Math.max(g.box[2], g.text[2]);
+    check(gap >= 0 && gap <= 12 && overlap > 0.5 * (g.box[3] - g.box[2]), `the uncoupled checkbox is away from its label: box ${g.box}, words ${g.text}`);
+    // Opened by its tab, the Sweep view has computed nothing and says what to do.
+    check(await page.locator('#sweep-out').textContent() === '' && await page.locator('#map-out').textContent() === '', 'the Sweep view computed on opening');
+    for (const [id, button] of [['sweep-status', 'Run sweep'], ['map-status', 'Run map']]) {
+      const says = await page.locator(`#${id}`).textContent();
+      check(says.includes(button) && /^[^.]+\.$/.test(says), `the empty ${id} does not say in one sentence what to do: "${says}"`);
+    }
+    // No source paths or code names in any view's text, nor in any preset's note.
+    const codeName = /::|\btests\/|\bdocs\/|\bsrc\/|\.rs\b|wasm module/;
+    for (const v of ['start', 'model', 'result', 'paper', 'compare', 'sweep', 'learn']) {
+      await page.click(`#tab-${v}`);
+      const text = await page.locator(`#view-${v}`).evaluate((s) => { const c = s.cloneNode(true); c.querySelector('#raw-json')?.remove(); return c.textContent; });
+      const m = codeName.exec(text);
+      check(!m, `the ${v} view shows "${m && text.slice(Math.max(0, m.index - 60), m.index + 40)}"`);
+    }
+    await page.click('#tab-model');
+    for (const p of await page.locator('#f-preset option').evaluateAll((os) => os.map((o) => o.value))) {
+      await page.selectOption('#f-preset', p);
+      const note = await page.locator('#preset-note').textContent();
+      check(!codeName.test(note) && note.length > 40, `${p}'s note: "${note}"`);
+    }
+    check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
 

@@ -137,7 +137,7 @@ function template(section, ctx, can, onRun) {
     el('div', { class: 'compare-controls' }, boxes,
       el('div', { class: 'field' }, el('label', { for: 'c-digits', text: 'calibrate to r figures' }), ui.digits), ferr,
       el('div', { class: 'actions' }, ui.run)),
-    ...(can ? [] : [el('p', { class: 'waiting', text: 'This build of the wasm module has no study functions (work_precision, calibrate): the comparison cannot be computed.' })]),
+    ...(can ? [] : [el('p', { class: 'waiting', text: 'This version of the page cannot compute the comparison.' })]),
     // The answer (calibrated, fastest first) above the long table of runs.
     ui.status, ui.calibrated, ui.out);
   return ui;

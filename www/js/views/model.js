@@ -133,6 +133,14 @@ function viewHead(section, ctx) {
   return el('div', { class: 'view-head' }, el('h2', { text: 'Model and method' }), el('div', { class: 'actions' }, compute, copy));
 }
 
+/**
+ * A preset's note (the library's) without the paths of the project's documents and data
+ * files it cites, which mean nothing to a user of the page.
+ */
+export function plainNote(text) {
+  return text.replace(/ \((?:see )?docs\/[^)]*\)/g, '').replace(/ in tests\/data\/[\w.-]+\.json/g, ' computed to check the library');
+}
+
 function renderRotor(section, inputs, s, preset, cat) {
   inputs.get('preset').value = preset.name;
   // The preset's note describes the preset: once its rotor is changed, say what differs.
@@ -140,7 +148,7 @@ function renderRotor(section, inputs, s, preset, cat) {
     .map((k) => `${k} = ${s[`p.${k}`]} (preset ${preset.params[k]})`);
   const rotor = rotorKeys(cat).filter((k) => s[k] !== null && s[k] !== undefined).map((k) => `${k} ${s[k]}`);
   const differs = [...rotor, ...changed];
-  section.querySelector('#preset-note').textContent = `${preset.title}: ${preset.blades} blade${preset.blades === 1 ? '' : 's'}, ${preset.variant}, trim ${preset.trim}${preset.inflow && preset.inflow !== 'none' ? `, ${preset.inflow} inflow` : ''}. ${preset.note}`
+  section.querySelector('#preset-note').textContent = `${preset.title}: ${preset.blades} blade${preset.blades === 1 ? '' : 's'}, ${preset.variant}, trim ${preset.trim}${preset.inflow && preset.inflow !== 'none' ? `, ${preset.inflow} inflow` : ''}. ${plainNote(preset.note)}`
     + (differs.length ? ` Changed here from the preset: ${differs.join(', ')}; the note above describes the preset, not this rotor.` : '');
   for (const k of ['variant', 'trim', ...choiceNames(cat)]) inputs.get(k).value = s[k] ?? '';
   syncInput(inputs.get('blades'), s.blades);
@@ -158,7 +166,7 @@ function renderMethod(section, inputs, s, canCalibrate) {
   section.querySelector('#f-acc-digits').disabled = !canCalibrate;
   section.querySelector('#calibrate-note').textContent = canCalibrate
     ? ''
-    : '“Calibrate to r digits” waits for the library’s study module (floquet_lab::analysis::study::calibrate), not yet in this build.';
+    : '“Calibrate to r digits” is not available in this version of the page.';
 }
 
 /** Each parameter: the state's value or the preset's, marked when changed or found by the trim. */

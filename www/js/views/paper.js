@@ -296,7 +296,7 @@ function template(section, ctx, can, onRun, onCoupled) {
       el('div', { class: 'field' }, el('label', { for: 'p-method', text: 'Method of Tables 3–5 (the paper: Hamming)' }), ui.methodSel), perr,
       el('div', { class: 'actions' }, ui.run)),
     el('p', { class: 'note', text: `Every method of the library is calibrated, as the paper did by trial and error, to the largest tolerance (or fewest steps) that gives r significant figures (eq. 14) on every damping value of ${FIT_PRESET}, against the library's reference; times are medians of runs repeated for at least 50 ms.` }),
-    ...(can ? [] : [el('p', { class: 'waiting', text: 'This build of the wasm module has no study functions (table2, blade_study): the tables cannot be computed.' })]),
+    ...(can ? [] : [el('p', { class: 'waiting', text: 'This version of the page cannot compute the paper’s tables.' })]),
     ui.status, ui.t2, ui.t345, ui.figs,
     el('section', { class: 'beyond', 'aria-labelledby': 'beyond-h' }, el('h3', { id: 'beyond-h', text: 'Beyond the paper: the coupled rotor' }),
       el('p', { class: 'note', text: `The same comparison on four blades coupled by dynamic inflow (${COUPLED_PRESET}), with the cyclic schemes (one blade passage), at the figures above. The CLI gives it as floquet-lab study coupled.` }),

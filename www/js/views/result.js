@@ -149,7 +149,7 @@ function statsTable(report, wall) {
  * harmonic balance has no orbit_solver: shooting). */
 function orbitRows(t) {
   if (t.orbit_solver === 'harmonic-balance') {
-    return [{ quantity: 'periodic orbit by', value: 'harmonic balance (docs/trim.md §6)' }, { quantity: 'harmonic-balance Newton iterations', value: t.shooting_iterations },
+    return [{ quantity: 'periodic orbit by', value: 'harmonic balance' }, { quantity: 'harmonic-balance Newton iterations', value: t.shooting_iterations },
       { quantity: 'orbit error estimate (series and defect)', value: t.truncation_error }];
   }
   return [{ quantity: 'periodic orbit by', value: t.orbit_solver === null ? 'none (no orbit)' : 'Newton shooting (DOP853)' }, { quantity: 'shooting residual', value: t.shooting_residual },
@@ -165,7 +165,7 @@ function trimTable(t) {
     { quantity: 'trim residual', value: t.residual }, ...orbitRows(t),
     { quantity: 'Fourier harmonics of y*(ψ)', value: t.harmonics },
     { quantity: 'orbit and trim solved to', value: t.tolerance },
-    { quantity: 'exponent error from the trim ≤ (first order, docs/trim.md)', value: t.bound ? t.bound.bound : 'not bounded (quasi-steady inflow, coupled blades at fixed controls, no orbit, or a multiplier that is not simple)' },
+    { quantity: 'exponent error from the trim ≤ (first order)', value: t.bound ? t.bound.bound : 'not bounded (quasi-steady inflow, coupled blades at fixed controls, no orbit, or a multiplier that is not simple)' },
   ], 'trim', 'Trim and periodic orbit');
 }
 
@@ -351,7 +351,7 @@ async function compute(ctx, ui, run, force) {
   let req = request(store.state, cat);
   const digits = store.state.acc === 'digits' ? store.state.digits : null;
   if (digits !== null && !ctx.capabilities.includes('calibrate')) {
-    renderError(ui, 'Accuracy “calibrate to r digits” needs the study module (calibrate), which this build of the wasm module does not have. Choose a tolerance or fixed steps in Model and method.', 'Not computed.');
+    renderError(ui, 'Accuracy “calibrate to r digits” is not available in this version of the page. Choose a tolerance or fixed steps in Model and method.', 'Not computed.');
     return;
   }
   const key = JSON.stringify([req, digits]);

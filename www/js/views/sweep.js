@@ -335,10 +335,10 @@ function trimWords(s, results) {
   const loosened = results.filter((r) => r.ok && r.value.tolerance > 1e-12).length;
   const need = `what ${s.mf} figure${s.mf === '1' ? '' : 's'} of the damping need${s.mf === '1' ? 's' : ''}`;
   if (solved === 0) return '';
-  if (loosened === 0) return `; every trim at the tightest: this rotor's trim has no bound to solve it to ${need} by (docs/trim.md)`;
+  if (loosened === 0) return `; every trim at the tightest: this rotor's trim has no error bound that would let it be solved only to ${need}`;
   const carried = results.filter((r) => r.ok && r.value.carried).length;
   const own = results.filter((r) => r.ok && !r.value.carried && r.value.tolerance > 1e-12).length;
-  return `, each trim solved to ${need} (docs/trim.md)${loosened < solved ? `, ${solved - loosened} of them at the tightest` : ''}` +
+  return `, each trim solved to ${need}${loosened < solved ? `, ${solved - loosened} of them at the tightest` : ''}` +
     `${carried ? `; ${carried} checked with the bound coefficients of a neighbour on their row, ${own} with their own bound` : ''}`;
 }
 
@@ -465,6 +465,11 @@ async function runMap(ctx, view) {
   return true;
 }
 
+const NOT_RUN = {
+  line: 'Not run yet: choose the parameter and its range, then press Run sweep.',
+  map: 'Not run yet: choose the two parameters and their ranges, then press Run map.',
+};
+
 /** The view's skeleton: both panels with their controls, Run buttons, status lines and outputs. */
 function template(section, ctx, c1, c2, { line, map }) {
   const ui = {
@@ -472,8 +477,9 @@ function template(section, ctx, c1, c2, { line, map }) {
     run2: el('button', { type: 'button', id: 'map-run', text: 'Run map', onclick: map }),
     out1: el('div', { id: 'sweep-out' }),
     out2: el('div', { id: 'map-out' }),
-    st1: el('p', { class: 'status', id: 'sweep-status', role: 'status' }),
-    st2: el('p', { class: 'status', id: 'map-status', role: 'status' }),
+    // The view computes only when asked (or opened by a link to a sweep): say so until then.
+    st1: el('p', { class: 'status', id: 'sweep-status', role: 'status', text: NOT_RUN.line }),
+    st2: el('p', { class: 'status', id: 'map-status', role: 'status', text: NOT_RUN.map }),
     beside: el('input', { type: 'checkbox', id: 'sweep-uncoupled', onchange: (e) => ctx.store.set({ su: e.target.checked ? 'on' : 'off' }) }),
     besideHint: el('small', { id: 'sweep-uncoupled-hint' }),
     figures: el('select', { id: 'map-figures', onchange: (e) => ctx.store.set({ mf: e.target.value }) },
@@ -482,8 +488,9 @@ function template(section, ctx, c1, c2, { line, map }) {
   section.append(
     el('div', { class: 'view-head' }, el('h2', { text: 'Sweep' }),
       el('div', { class: 'actions' }, el('button', { type: 'button', class: 'secondary', text: 'Copy link', onclick: () => ctx.copyLink() }))),
-    el('p', { class: 'note', text: 'Every point is one FTM of the configuration in Model and method with the swept parameter(s) changed, computed on all cores. The library follows each mode continuously along a one-parameter sweep (study::sweep::track); a mode is named by the degree of freedom it starts as, and n blades’ repeated copies are shown once. The map colours each point by its least damped mode.' }),
-    el('div', { class: 'field sweep-beside' }, ui.beside, el('label', { for: 'sweep-uncoupled', text: ' Draw the uncoupled rotor beside (the same sweep with inflow = none)' }), ' ', ui.besideHint),
+    el('p', { class: 'note', text: 'Every point is one FTM of the configuration in Model and method with the swept parameter(s) changed, computed on all cores. Along a one-parameter sweep each mode is followed continuously from point to point; a mode is named by the degree of freedom it starts as, and n blades’ repeated copies are shown once. The map colours each point by its least damped mode.' }),
+    // The box inside its label, on one line with it (a .field stacks its parts).
+    el('div', { class: 'sweep-beside' }, el('label', { class: 'check', for: 'sweep-uncoupled' }, ui.beside, 'Draw the uncoupled rotor beside (the same sweep with inflow = none)'), ' ', ui.besideHint),
     el('div', { class: 'sweep-panels' },
       el('section', { class: 'panel', 'aria-labelledby': 'sweep1-h' }, el('h3', { id: 'sweep1-h', text: 'One parameter' }), c1.wrap, el('div', { class: 'actions' }, ui.run1), ui.st1, ui.out1),
       el('section', { class: 'panel', 'aria-labelledby': 'sweep2-h' }, el('h3', { id: 'sweep2-h', text: 'Two parameters: stability map' }), c2.wrap,
