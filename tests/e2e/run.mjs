@@ -665,7 +665,9 @@ const tests = {
     says(/^# link: http.*#v=1&.*preset=hover/, 'the share link');
     says(/^# preset: hover; blades: as the preset/, 'the preset');
     says(/^# parameters changed from the preset: none$/, 'the parameters');
-    says(/^# method: library default; scheme: library default; evaluation: library default; accuracy: library default$/, 'the method');
+    // The method, scheme, evaluation and tolerance the CLI uses by default for this case.
+    const cfg = cliReport(['--preset', 'hover']).config;
+    says(new RegExp(`^# method: ${cfg.method} \\(default\\); scheme: ${cfg.scheme} \\(default\\); evaluation: ${cfg.eval} \\(default\\); accuracy: tol = ${cfg.tol} \\(default\\)$`), 'the method');
     says(/^# column lag_damping: lag Re η \[per rad of ψ\]$/, 'the lag damping column and its unit');
     check(rows[0][0] === 'th0' && rows[0].includes('lag_damping'), `CSV header: ${rows[0]}`);
     const col = rows[0].indexOf('lag_damping');
@@ -678,7 +680,7 @@ const tests = {
     const data = JSON.parse(json.bytes.toString('utf8'));
     check(Array.isArray(data.rows) && data.rows.length === 13 && data.rows[6].lag_damping === csvLag && data.rows[6].th0 === th0s[6], 'the JSON export does not match the CSV');
     check(data.boundaries.length === 1 && Math.abs(data.boundaries[0] - b) < 1e-4, `the JSON export's boundaries ${data.boundaries} differ from the page's ${b}`);
-    check(data.meta.preset === 'hover' && /preset=hover/.test(data.meta.link) && data.meta.method === 'library default'
+    check(data.meta.preset === 'hover' && /preset=hover/.test(data.meta.link) && data.meta.method === `${cfg.method} (default)`
       && data.meta.columns.find((c) => c.key === 'lag_damping')?.unit === 'per rad of ψ', `the JSON export's meta: ${JSON.stringify(data.meta)}`);
     const png = await download(page, page.locator('#view-sweep figure.chart[data-name="sweep-th0-lag-damping"] button:has-text("PNG")'));
     const info = pngInfo(png.bytes);
@@ -692,7 +694,9 @@ const tests = {
     const mlabel = /<text x="([\d.]+)" y="[\d.]+" fill="#a4262c" font-size="13">([^<]+)<\/text>/.exec(svgText);
     check(marker && mlabel && (Number(mlabel[1]) >= Number(marker[1]) + 3 || Number(mlabel[1]) + 7.5 * mlabel[2].length <= Number(marker[1]) - 3),
       `the boundary label is not beside its line: ${marker?.[0]} ${mlabel?.[0]}`);
-    check(/class="parameter-line"[^>]*>preset hover · method library default · scheme library default · library default · floquet-lab \d/.test(svgText) && svgText.includes('lag mode: damping Re η against th0'), 'the chart SVG lacks its title or its parameter line');
+    // The parameter line, wrapped to the figure's width, read as one line.
+    const paramLine = [...svgText.matchAll(/class="parameter-line"[^>]*>([^<]*)</g)].map((x) => x[1]).join(' ');
+    check(paramLine.startsWith(`preset hover · method ${cfg.method} · scheme ${cfg.scheme} · tol = ${cfg.tol} · floquet-lab `) && svgText.includes('lag mode: damping Re η against th0'), `the chart SVG lacks its title or its parameter line: "${paramLine}"`);
     // The map and the complex plane are our own SVG: PNG from the SVG at twice its size.
     await setField(page, '#map-mxn', '5');
     await setField(page, '#map-myn', '4');
@@ -734,7 +738,7 @@ const tests = {
     await page.click('#compute');
     check((await resultDone(page)).startsWith('Done'), 'the changed rotor did not compute');
     const changed = csvParts((await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("CSV")'))).bytes.toString('utf8')).comments;
-    check(changed.includes('# parameters changed from the preset: mu = 0.2 (preset 0)') && changed.includes('# method: rk4; scheme: library default; evaluation: library default; accuracy: steps = 300'),
+    check(changed.includes('# parameters changed from the preset: mu = 0.2 (preset 0)') && changed.includes(`# method: rk4; scheme: ${cfg.scheme} (default); evaluation: ${cfg.eval} (default); accuracy: steps = 300`),
       `the modes CSV does not state the change and the method:\n${changed.join('\n')}`);
     const changedJson = JSON.parse((await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("JSON")'))).bytes.toString('utf8'));
     check(changedJson.meta.parameters_changed.mu?.value === 0.2 && changedJson.meta.accuracy === 'steps = 300' && /p\.mu=0\.2/.test(changedJson.meta.link),

@@ -28,13 +28,30 @@ export function withProvenance(prov, draw) {
   try { return draw(); } finally { fixed = null; }
 }
 
+/**
+ * `prov` with the method, scheme, evaluation and accuracy a report's `config` says its
+ * computation used (a calibrated tolerance is known only there). A value the config confirms
+ * keeps its text, and with it its "(default)" mark.
+ */
+export function usedBy(prov, config) {
+  if (!prov || !config) return prov;
+  const keep = (was, v) => (v === null || v === undefined || String(was).split(' (')[0] === String(v) ? was : String(v));
+  const has = (v) => v !== null && v !== undefined;
+  const setting = has(config.tol) ? `tol = ${config.tol}` : has(config.steps) ? `steps = ${config.steps}` : null;
+  let accuracy = prov.accuracy;
+  if (setting && String(accuracy).split(' (')[0] !== setting) accuracy = /^calibrated/.test(accuracy) ? `${setting}, ${accuracy}` : setting;
+  return { ...prov, method: keep(prov.method, config.method), scheme: keep(prov.scheme, config.scheme), eval: keep(prov.eval, config.eval), accuracy };
+}
+
 /** The state's provenance as one line for a figure: preset, changes, method, app. */
 export function parameterLine() {
   const p = provenanceNow();
   if (!p) return '';
   const changed = Object.entries(p.parameters_changed).map(([k, v]) => `${k} = ${v.value}`);
   const rotor = ['blades', 'variant', 'trim'].filter((k) => p[k] !== 'as the preset').map((k) => `${k} ${p[k]}`);
-  return [`preset ${p.preset}`, ...rotor, ...changed, `method ${p.method}`, `scheme ${p.scheme}`, p.accuracy, p.app].join(' · ');
+  // Short under a figure: the values without their "(default)" marks (the tables have them).
+  const bare = (v) => String(v).replace(/ \(default\)$/, '');
+  return [`preset ${p.preset}`, ...rotor, ...changed, `method ${bare(p.method)}`, `scheme ${bare(p.scheme)}`, bare(p.accuracy), p.app].join(' · ');
 }
 
 /** An SVG figure with a parameter line added below it (exports say what they show). */

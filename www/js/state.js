@@ -339,10 +339,25 @@ export function request(state, cat) {
 }
 
 /**
+ * The method, scheme, evaluation and accuracy a computation of state `s` uses: the state's,
+ * or the library's defaults (the catalogue's; a fixed-step method's default is a step count)
+ * marked "(default)". "library default" only for a catalogue that does not list them.
+ */
+function methodSettings(s, cat) {
+  const d = cat.defaults ?? {};
+  const pick = (v, dv) => (v !== null && v !== undefined ? v : dv !== undefined ? `${dv} (default)` : 'library default');
+  const adaptive = cat.methods.find((m) => m.name === (s.method ?? d.method))?.adaptive;
+  const fallback = adaptive === undefined || d.tol === undefined ? 'library default'
+    : adaptive ? `tol = ${d.tol} (default)` : `steps = ${d.steps} (default)`;
+  const accuracy = { tol: `tol = ${s.tol}`, steps: `steps = ${s.steps}`, digits: `calibrated to ${s.digits} digits` }[s.acc] ?? fallback;
+  return { method: pick(s.method, d.method), scheme: pick(s.scheme, d.scheme), eval: pick(s.eval, d.eval), accuracy };
+}
+
+/**
  * Where a state's numbers come from, for exports: the app, the share link, the preset and
- * every parameter set away from it (with the preset's value and the unit), the rotor's and
- * the method's settings as the request has them ("as the preset" or "library default" when
- * not set).
+ * every parameter set away from it (with the preset's value and the unit), the rotor's
+ * settings as the request has them ("as the preset" when not set) and the method's as the
+ * computation uses them (methodSettings).
  */
 export function provenance(store, version) {
   const s = store.state;
@@ -354,13 +369,12 @@ export function provenance(store, version) {
     if (v !== null && v !== undefined) changed[p.name] = { value: v, preset: preset.params[p.name], unit: p.unit === '-' ? '' : p.unit };
   }
   const or = (v, d) => (v === null || v === undefined ? d : v);
-  const accuracy = { tol: `tol = ${s.tol}`, steps: `steps = ${s.steps}`, digits: `calibrated to ${s.digits} digits` }[s.acc] ?? 'library default';
   return {
     app: `floquet-lab ${version}`, drawn: new Date().toISOString(), link: store.link(), preset: s.preset,
     blades: or(s.blades, 'as the preset'), variant: or(s.variant, 'as the preset'), trim: or(s.trim, 'as the preset'),
     ...Object.fromEntries(choiceNames(cat).map((k) => [k, or(s[k], 'as the preset')])),
     parameters_changed: changed,
-    method: or(s.method, 'library default'), scheme: or(s.scheme, 'library default'), eval: or(s.eval, 'library default'), accuracy,
+    ...methodSettings(s, cat),
   };
 }
 

@@ -1,7 +1,7 @@
 // Result: exponents, modes, multipliers on the complex plane, the FTM, statistics, the
 // Liouville and repeat checks and the time, for the configuration of the Model view.
 import { duration, el, fill, fmt } from '../dom.js';
-import { currentProvenance, dataTable, describeFigure, figureExports, withProvenance } from '../export.js';
+import { currentProvenance, dataTable, describeFigure, figureExports, usedBy, withProvenance } from '../export.js';
 import { complexPlane, PLANE_MIN_SIZE } from '../plane.js';
 import { phasorDiagram, phasorSheet, shapeRows, shapeSummary } from '../phasors.js';
 import { fittedSvg } from '../fit.js';
@@ -396,9 +396,11 @@ async function compute(ctx, ui, run, force) {
   }
   const report = task ? r.value.report : r.value;
   ui.n = report.n;
-  withProvenance(prov, () => renderInPlace(ui, report, wall, note, prov));
+  // The exports name the settings the report was computed with (a calibrated tolerance too).
+  const used = usedBy(prov, report.config);
+  withProvenance(used, () => renderInPlace(ui, report, wall, note, used));
   ui.status.textContent = `Done in ${duration(wall)} (page round trip).`;
-  if (task) ui.response.view.show({ ...shown, n: report.n }, task, r.value.response, r.value.response_error);
+  if (task) ui.response.view.show({ ...shown, prov: used, n: report.n }, task, r.value.response, r.value.response_error);
   await response;
 }
 

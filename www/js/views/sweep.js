@@ -2,7 +2,7 @@
 // boundary marked) and two parameters (a stability map). Each grid point is one FTM
 // request with the parameter overridden, run on the worker pool.
 import { el, fmt } from '../dom.js';
-import { currentProvenance, dataTable, describeFigure, figureExports, withProvenance } from '../export.js';
+import { currentProvenance, dataTable, describeFigure, figureExports, usedBy, withProvenance } from '../export.js';
 import { lineChart } from '../charts.js';
 import { MAP_FIGURES, presetOf, request } from '../state.js';
 import { refuseRun, stateInput, syncInput } from '../fields.js';
@@ -260,7 +260,8 @@ async function runLine(ctx, view) {
   if (status) { st1.textContent = status; return false; }
   const sweep = { key: s.s1, xl: view.label(s.s1), xs, ...main, uncoupled: beside };
   for (const c of view.charts) c.destroy();
-  view.charts = withProvenance(prov, () => renderLine(view.out1, sweep));
+  const first = main.results.find((r) => r.ok);
+  view.charts = withProvenance(usedBy(prov, first?.value.config), () => renderLine(view.out1, sweep));
   const failed = (r, what) => (r.failures.length ? `; ${r.failures.length} failed${what} (first: ${r.failures[0]})` : '');
   st1.textContent = `${xs.length} points in ${fmt(main.elapsed + (beside?.elapsed ?? 0), 3)} s on ${pool.size} workers${beside ? ', the coupled and the uncoupled rotor' : ''}${failed(main, '')}${beside ? failed(beside, ' uncoupled') : ''}.`;
   return true;
