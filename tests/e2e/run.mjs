@@ -656,7 +656,7 @@ const tests = {
       check(/lag at th0 ≈ 0\.3/.test(await fig.locator('.chart-summary').textContent()), `${name}: the summary does not say the crossing`);
     }
     const csv = await download(page, page.locator('#view-sweep .table-block[data-name="sweep-th0"] button:has-text("CSV")'));
-    check(csv.name === 'sweep-th0.csv', `CSV file name ${csv.name}`);
+    check(/^hover_sweep-th0_\d{4}-\d\d-\d\dT\d{4}\.csv$/.test(csv.name), `CSV file name ${csv.name}`);
     const { comments, rows } = csvParts(csv.bytes.toString('utf8'));
     check(rows.length === 14, `the CSV has ${rows.length} lines, 1 header + 13 expected`);
     // The CSV says where its numbers come from: version, link, preset, method, columns.
@@ -1318,6 +1318,51 @@ const tests = {
       const note = await page.locator('#preset-note').textContent();
       check(!codeName.test(note) && note.length > 40, `${p}'s note: "${note}"`);
     }
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'exports state the method, scheme and tolerance used (a calibrated one too), and two cases export under two file names'({ browser, url }) {
+    const modesCsv = async (hash) => {
+      const { page, context, problems } = await openPage(browser, url, { hash });
+      check((await resultDone(page)).startsWith('Done'), `${hash} did not compute`);
+      const file = await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("CSV")'));
+      const json = JSON.parse((await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("JSON")'))).bytes.toString('utf8'));
+      const out = { name: file.name, comments: csvParts(file.bytes.toString('utf8')).comments, json, report: await pageReport(page) };
+      check(problems.length === 0, problems.join('\n'));
+      await context.close();
+      return out;
+    };
+    const methodLine = (c) => c.find((l) => l.startsWith('# method: ')) ?? '(none)';
+    // The library's defaults for this rotor, as the CLI applies them.
+    const d = cliReport(['--preset', 'hover']).config;
+    // A method and a tolerance set, the rest at the library's defaults: the CLI's values.
+    const set = await modesCsv('#v=1&view=result&preset=hover&method=rkf45&acc=tol&tol=1e-6');
+    const cfg = cliReport(['--preset', 'hover', '--method', 'rkf45', '--tol', '1e-6']).config;
+    const want = `# method: ${cfg.method}; scheme: ${cfg.scheme} (default); evaluation: ${cfg.eval} (default); accuracy: tol = ${cfg.tol}`;
+    check(methodLine(set.comments) === want, `the CSV says "${methodLine(set.comments)}", the CLI computes with "${want}"`);
+    check(set.json.meta.method === 'rkf45' && set.json.meta.scheme === `${cfg.scheme} (default)` && set.json.meta.accuracy === `tol = ${cfg.tol}`, `the JSON's meta: ${JSON.stringify(set.json.meta)}`);
+    // Calibrated: the tolerance the calibration found, which the link does not hold.
+    const cal = await modesCsv('#v=1&view=result&preset=hover&acc=digits&digits=3');
+    const tol = cal.report.config.tol;
+    check(typeof tol === 'number' && tol !== 1e-8, `the calibrated report's tolerance: ${tol}`);
+    check(cal.report.config.method === d.method && methodLine(cal.comments) === `# method: ${d.method} (default); scheme: ${d.scheme} (default); evaluation: ${d.eval} (default); accuracy: tol = ${tol}, calibrated to 3 digits`,
+      `the calibrated CSV says "${methodLine(cal.comments)}" (the report: ${cal.report.config.method} at tol ${tol})`);
+    // Two cases, two names: the preset, the parameters changed from it, the time computed.
+    const stamp = '_\\d{4}-\\d\\d-\\d\\dT\\d{4}\\.csv$';
+    const changed = await modesCsv('#v=1&view=result&preset=hover&p.mu=0.2');
+    const other = await modesCsv('#v=1&view=result&preset=paper-nearest');
+    check(new RegExp(`^hover-mu=0\\.2_modes${stamp}`).test(changed.name) && new RegExp(`^paper-nearest_modes${stamp}`).test(other.name) && changed.name !== other.name,
+      `two cases export as "${changed.name}" and "${other.name}"`);
+    check(new RegExp(`^hover_modes${stamp}`).test(set.name), `the file name "${set.name}"`);
+    // A map has no report per point: it states the library's defaults as the CLI applies them.
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=sweep&preset=hover&sv=map&mxn=2&myn=2' });
+    await page.waitForFunction(() => /^4 points in/.test(document.getElementById('map-status').textContent), null, { timeout: 120_000 });
+    await page.locator('#view-sweep details.map-points summary').click();
+    const map = await download(page, page.locator('#view-sweep .table-block[data-name="map-mu-th0"] button:has-text("CSV")'));
+    const mapLine = methodLine(csvParts(map.bytes.toString('utf8')).comments);
+    check(mapLine === `# method: ${d.method} (default); scheme: ${d.scheme} (default); evaluation: ${d.eval} (default); accuracy: tol = ${d.tol} (default)`, `the map's CSV says "${mapLine}"`);
+    check(new RegExp(`^hover_map-mu-th0${stamp}`).test(map.name), `the map's file name "${map.name}"`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

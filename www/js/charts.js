@@ -4,7 +4,7 @@
 // from the same data and scales.
 import uPlot from '../vendor/uplot/uPlot.esm.js';
 import { el, fmt, svg } from './dom.js';
-import { describeFigure, download, exportButtons, parameterLine, svgBlob, withParameterLine, wrapText } from './export.js';
+import { describeFigure, download, exportButtons, fileNames, parameterLine, svgBlob, withParameterLine, wrapText } from './export.js';
 import { SCALE } from './display.js';
 
 /** Okabe-Ito colours (distinct for colour-blind readers), with dashes for print. */
@@ -311,9 +311,10 @@ export function lineChart(container, spec) {
   const ro = fitToFigure(figure, u, avail);
   const drawer = drawWhenNear(figure, u);
   let line = parameterLine();
+  let file = fileNames(spec.name);
   const exports = exportButtons(spec.title, [
-    ['PNG', async () => { drawer.pay(); download(`${spec.name}.png`, await chartPng(u, spec, line)); }],
-    ['SVG', () => { drawer.pay(); download(`${spec.name}.svg`, svgBlob(withParameterLine(chartSvg(u, spec), line))); }],
+    ['PNG', async () => { drawer.pay(); download(file('png'), await chartPng(u, spec, line)); }],
+    ['SVG', () => { drawer.pay(); download(file('svg'), svgBlob(withParameterLine(chartSvg(u, spec), line))); }],
   ]);
   figure.append(exports);
   const describe = describeFigure(figure, chartSummary(spec), { name: spec.name, caption: `The numbers of “${spec.title}”`, ...chartRows(spec) });
@@ -329,6 +330,7 @@ export function lineChart(container, spec) {
       if (chartShape(next) !== shape || next.height !== spec.height) return false;
       spec = next;
       line = parameterLine();
+      file = fileNames(next.name);
       title.textContent = next.title;
       exports.setAttribute('aria-label', `Export ${next.title}`);
       for (const b of exports.querySelectorAll('button')) b.title = `Download ${next.title} as ${b.textContent}`;

@@ -43,6 +43,32 @@ export function usedBy(prov, config) {
   return { ...prov, method: keep(prov.method, config.method), scheme: keep(prov.scheme, config.scheme), eval: keep(prov.eval, config.eval), accuracy };
 }
 
+/** The case for a file name: the preset (or "custom"), with up to three parameters changed from it. */
+function caseName(p) {
+  if (!p?.preset) return 'custom';
+  const changed = Object.entries(p.parameters_changed ?? {});
+  if (changed.length > 3) return `${p.preset}-custom`;
+  return [p.preset, ...changed.map(([k, v]) => `${k}=${v.value}`)].join('-');
+}
+
+/** An ISO time as YYYY-MM-DDTHHMM in local time (no colons: not every file system takes them). */
+function fileStamp(iso) {
+  const t = new Date(iso);
+  const two = (n) => String(n).padStart(2, '0');
+  return `${t.getFullYear()}-${two(t.getMonth() + 1)}-${two(t.getDate())}T${two(t.getHours())}${two(t.getMinutes())}`;
+}
+
+/**
+ * The names of the files exported of `name` drawn with the provenance now:
+ * `<case>_<name>_<when computed>.<ext>` (e.g. `hover-mu=0.2_modes_2026-12-25T0140.csv`), so
+ * that exports of two cases do not overwrite each other. Letters, digits and `._=-` only.
+ */
+export function fileNames(name, p = provenanceNow()) {
+  const stem = [caseName(p), name, p?.drawn ? fileStamp(p.drawn) : null].filter(Boolean).join('_');
+  const safe = stem.replace(/[^A-Za-z0-9._=-]+/g, '-').slice(0, 160);
+  return (ext) => `${safe}.${ext}`;
+}
+
 /** The state's provenance as one line for a figure: preset, changes, method, app. */
 export function parameterLine() {
   const p = provenanceNow();
@@ -148,9 +174,10 @@ export function dataTable({ name, caption, columns, rows, meta, id, shown = Infi
     })))),
   );
   const provenance = provenanceNow();
+  const file = fileNames(name, provenance);
   const buttons = exportButtons(caption ?? name, [
-    ['CSV', () => download(`${name}.csv`, new Blob([toCsv(columns, rows, provenance)], { type: 'text/csv' }))],
-    ['JSON', () => download(`${name}.json`, new Blob([toJson(columns, rows, meta, provenance)], { type: 'application/json' }))],
+    ['CSV', () => download(file('csv'), new Blob([toCsv(columns, rows, provenance)], { type: 'text/csv' }))],
+    ['JSON', () => download(file('json'), new Blob([toJson(columns, rows, meta, provenance)], { type: 'application/json' }))],
   ]);
   // A wide table scrolls inside its block: the block is a named region in the tab order, so
   // that keyboard users can scroll it too.
@@ -233,9 +260,10 @@ export async function svgToPng(svgNode, scale = 2) {
 /** PNG and SVG buttons for a figure that can make its SVG; both carry the parameter line. */
 export function figureExports(name, what, makeSvg) {
   const line = parameterLine();
+  const file = fileNames(name);
   const make = () => withParameterLine(makeSvg(), line);
   return exportButtons(what, [
-    ['PNG', async () => download(`${name}.png`, await svgToPng(make()))],
-    ['SVG', () => download(`${name}.svg`, svgBlob(make()))],
+    ['PNG', async () => download(file('png'), await svgToPng(make()))],
+    ['SVG', () => download(file('svg'), svgBlob(make()))],
   ]);
 }
