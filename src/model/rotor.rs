@@ -21,8 +21,7 @@
 use super::blade::{Blade, Variant};
 use super::inflow::Coupling;
 use super::orbit::FourierOrbit;
-use super::series::{harmonics_table, sum_series, Coefficients, Series};
-pub use super::series::A_SERIES_TARGET;
+use super::series::{harmonics_table, sum_series, Coefficients, Series, A_SERIES_TARGET};
 use crate::integrators::LinearOde;
 use serde::Serialize;
 use std::f64::consts::TAU;

@@ -93,7 +93,7 @@ impl<const E: usize> Series<E> {
     }
 
     /// The coefficients of r(ψ + φ): c′_j = c_j cos jφ + s_j sin jφ, s′_j = s_j cos jφ − c_j sin jφ.
-    pub(crate) fn shifted(&self, phi: f64) -> Coefficients<E> {
+    pub(super) fn shifted(&self, phi: f64) -> Coefficients<E> {
         let mut tab = vec![(0.0, 0.0); self.harmonics + 1];
         harmonics_table(phi, &mut tab);
         let mut c = self.cos.clone();
@@ -110,7 +110,7 @@ impl<const E: usize> Series<E> {
 
 /// (cos jψ, sin jψ) for j = 0..tab.len() by the angle-addition recurrence.
 #[inline]
-pub(crate) fn harmonics_table(psi: f64, tab: &mut [(f64, f64)]) {
+pub(super) fn harmonics_table(psi: f64, tab: &mut [(f64, f64)]) {
     let (s1, c1) = psi.sin_cos();
     let (mut c, mut s) = (1.0, 0.0);
     for t in tab.iter_mut() {
@@ -123,7 +123,7 @@ pub(crate) fn harmonics_table(psi: f64, tab: &mut [(f64, f64)]) {
 
 /// v = Σ_j cos[j]·tab[j].0 + sin[j]·tab[j].1.
 #[inline]
-pub(crate) fn sum_series<const E: usize>(cos: &[[f64; E]], sin: &[[f64; E]], tab: &[(f64, f64)], v: &mut [f64; E]) {
+pub(super) fn sum_series<const E: usize>(cos: &[[f64; E]], sin: &[[f64; E]], tab: &[(f64, f64)], v: &mut [f64; E]) {
     let mut acc = [0.0; E];
     for ((cj, sj), &(c, s)) in cos.iter().zip(sin).zip(tab) {
         for e in 0..E {
@@ -136,7 +136,7 @@ pub(crate) fn sum_series<const E: usize>(cos: &[[f64; E]], sin: &[[f64; E]], tab
 /// A blade's series (its coefficients) at ψ, with cos jψ, sin jψ by the angle-addition
 /// recurrence as it goes (no table).
 #[inline]
-pub(crate) fn series_at<const E: usize>(coefficients: &Coefficients<E>, psi: f64) -> [f64; E] {
+pub(super) fn series_at<const E: usize>(coefficients: &Coefficients<E>, psi: f64) -> [f64; E] {
     let (s1, c1) = psi.sin_cos();
     let (mut c, mut s) = (1.0, 0.0);
     let mut acc = [0.0; E];
@@ -152,5 +152,5 @@ pub(crate) fn series_at<const E: usize>(coefficients: &Coefficients<E>, psi: f64
 }
 
 /// The cos and sin coefficients of one blade's series, E entries per harmonic.
-pub(crate) type Coefficients<const E: usize> = (Vec<[f64; E]>, Vec<[f64; E]>);
+pub(super) type Coefficients<const E: usize> = (Vec<[f64; E]>, Vec<[f64; E]>);
 
