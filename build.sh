@@ -24,6 +24,8 @@
 # Each route has its own target directory under target-wasm/, apart from the native target/.
 # The module is built with wasm SIMD (-C target-feature=+simd128; every current browser has
 # it); FLOQUET_WASM_SIMD=0 builds without (target directory suffix -nosimd).
+# A module is rebuilt only when its sources, manifests, this script or its settings changed
+# (the digest in www/pkg/.stamp); FLOQUET_WASM_FORCE=1 rebuilds it anyway.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -213,6 +215,14 @@ find_wasm_opt() {
 build_pkg() {
     local pkg=$1 features=${2:-}
     ensure_wasm_bindgen
+    # wasm-bindgen and wasm-opt -O3 take about a minute: a module built from the same sources
+    # and settings is kept (FLOQUET_WASM_FORCE=1 rebuilds it anyway).
+    local stamp
+    stamp=$(source_stamp "$features")
+    if [ "${FLOQUET_WASM_FORCE:-0}" != 1 ] && [ -f "$pkg/${CRATE_LIB}_bg.wasm" ] && [ "$(cat "$pkg/.stamp" 2>/dev/null)" = "$stamp" ]; then
+        say "$pkg/ is up to date with src/, Cargo.toml, Cargo.lock and build.sh (stamp $stamp): kept"
+        return
+    fi
     build_wasm_module "$features"
     say "wasm-bindgen --target web --out-dir $pkg"
     rm -rf "$pkg"
@@ -233,7 +243,17 @@ build_pkg() {
             "$bg" -o "$bg.opt" || die "wasm-opt failed on $bg"
         mv "$bg.opt" "$bg"
     fi
+    printf '%s\n' "$stamp" >"$pkg/.stamp"
     say "wrote $pkg/ ($(du -k "$bg" | cut -f1) KiB of wasm, $(( $(gzip -9 -c "$bg" | wc -c) / 1024 )) KiB gzipped)"
+}
+
+# A digest of what a module is built from: the crate's sources and manifests, this script
+# (its flags), the features, the SIMD setting and the route asked for.
+source_stamp() {
+    {
+        find src Cargo.toml Cargo.lock build.sh -type f -print0 | sort -z | xargs -0 sha256sum
+        printf 'features=%s simd=%s route=%s wasm-bindgen=%s\n' "${1:-}" "$SIMD" "$ROUTE" "$(wasm-bindgen --version 2>/dev/null)"
+    } | sha256sum | cut -c1-16
 }
 
 # The page's module: no benchmark code.
