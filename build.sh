@@ -252,7 +252,7 @@ build_pkg() {
 source_stamp() {
     {
         find src Cargo.toml Cargo.lock build.sh -type f -print0 | sort -z | xargs -0 sha256sum
-        printf 'features=%s simd=%s route=%s wasm-bindgen=%s\n' "${1:-}" "$SIMD" "$ROUTE" "$(wasm-bindgen --version 2>/dev/null)"
+        printf 'features=%s simd=%s route=%s wasm-bindgen=%s rustc=%s\n' "${1:-}" "$SIMD" "$ROUTE" "$(wasm-bindgen --version 2>/dev/null)" "$(rustc --version 2>/dev/null)"
     } | sha256sum | cut -c1-16
 }
 
