@@ -867,6 +867,28 @@ const tests = {
     await context.close();
   },
 
+  async 'a Learn example starts from its own state: the lag-boundary sweep after a map run has the link of the example opened first'({ browser, url }) {
+    // A map run (sv=map) with a method of its own: the example sets neither.
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=sweep&preset=hover&method=rk4&sv=map&mxn=2&myn=2' });
+    await page.waitForFunction(() => /^4 points in/.test(document.getElementById('map-status').textContent), null, { timeout: 120_000 });
+    await page.click('#tab-learn');
+    await page.click('#example-lag-boundary');
+    const lineRun = (p) => p.waitForFunction(() => /^25 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 120_000 })
+      .then(() => true, () => false);
+    check(await lineRun(page), `the example after a map run did not run its sweep: "${await page.locator('#sweep-status').textContent()}", link ${page.url()}`);
+    const after = { hash: new URL(page.url()).hash, boundary: await page.locator('#sweep-boundary').textContent() };
+    const fresh = await openPage(browser, url, { hash: '#v=1&view=learn' });
+    await fresh.page.click('#example-lag-boundary');
+    check(await lineRun(fresh.page), 'the example opened first did not run its sweep');
+    const first = { hash: new URL(fresh.page.url()).hash, boundary: await fresh.page.locator('#sweep-boundary').textContent() };
+    check(after.hash === first.hash, `the example's link depends on what was open before: after a map run "${after.hash}", opened first "${first.hash}"`);
+    check(!/sv=map|method=/.test(first.hash) && /s1n=25/.test(first.hash), `the example's link: ${first.hash}`);
+    check(after.boundary === first.boundary && /th0 ≈ 0\.3/.test(first.boundary), `the boundary after a map run "${after.boundary}", opened first "${first.boundary}"`);
+    check(problems.length === 0 && fresh.problems.length === 0, [...problems, ...fresh.problems].join('\n'));
+    await fresh.context.close();
+    await context.close();
+  },
+
   async 'URL codec: random valid states round-trip, random garbage decodes to valid values'({ browser, url }) {
     const { page, context } = await openPage(browser, url);
     // The catalogue as the page has it, then the codec itself (www/js/state.js) in Node.

@@ -3,7 +3,7 @@
 import { el } from '../dom.js';
 import { openCase } from './start.js';
 
-/** Each example: the state it sets (the rest at defaults of the preset) and the view. */
+/** Each example: the state it sets (every other field at its default) and the view. */
 const EXAMPLES = [
   { id: 'hover', title: 'A stable rotor in hover', text: 'The hover preset: lag and flap modes, both damped; the multipliers inside the unit circle.',
     state: { preset: 'hover' }, view: 'result' },

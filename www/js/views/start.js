@@ -5,36 +5,21 @@ import { el } from '../dom.js';
 import { LESSONS } from '../lessons.js';
 import { defaults } from '../state.js';
 
-/** The fields a case resets before setting its own: the rest at the preset's defaults. */
-export function caseReset(cat) {
-  const reset = { blades: null, variant: null, trim: null, method: null, scheme: null, eval: null, acc: 'default', lesson: 0 };
-  for (const p of cat.params) reset[`p.${p.name}`] = null;
-  return reset;
-}
-
-/** Set a case and show its view, computed. */
-export function openCase(ctx, { state, view, run }) {
-  showCase(ctx, { ...caseReset(ctx.cat), ...state }, view, run);
-}
-
-function showCase(ctx, changes, view, run) {
-  ctx.store.set(changes);
-  ctx.show(view, { force: true, run: run === true, focus: true });
-}
-
 /**
- * Open lesson `n` (from 1): every field at its default but the view, then the lesson's case,
- * so that its link and numbers are the same whatever was open before (a sweep's range or
- * Compare's figures left by an earlier lesson would otherwise stay in it).
+ * Open a case (a lesson's or a Learn example's): every field at its default but the view,
+ * then the case's own, so that its link and numbers are the same whatever was open before
+ * (a sweep's range, a map run or Compare's figures left earlier would otherwise stay in it).
+ * `lesson` is the lesson's number (from 1), 0 for an example.
  */
-export function openLesson(ctx, l, n) {
+export function openCase(ctx, { state, view, run }, lesson = 0) {
   const s = ctx.store.state;
-  const target = { ...defaults(ctx.store.fields), ...l.state, lesson: n };
+  const target = { ...defaults(ctx.store.fields), ...state, lesson };
   delete target.view;
   // Only the fields that change: a view listening for some (the time response's) is not
   // told of fields that stay as they were.
   const changes = Object.fromEntries(Object.entries(target).filter(([k, v]) => String(v) !== String(s[k])));
-  showCase(ctx, changes, l.view, l.run);
+  ctx.store.set(changes);
+  ctx.show(view, { force: true, run: run === true, focus: true });
 }
 
 const available = (ctx, l) => ctx.cat.presets.some((p) => p.name === l.state.preset);
@@ -48,7 +33,7 @@ export function lessonCallout(ctx, n) {
     el('h3', { id: 'lesson-callout-h', text: `Lesson ${n} of ${LESSONS.length}: ${l.title}` }),
     el('p', { text: `What to notice: ${l.notice}` }),
     el('div', { class: 'actions' },
-      next ? el('button', { type: 'button', id: 'lesson-next', text: `Next: ${next.title}`, onclick: () => openLesson(ctx, next, k) }) : null,
+      next ? el('button', { type: 'button', id: 'lesson-next', text: `Next: ${next.title}`, onclick: () => openCase(ctx, next, k) }) : null,
       el('button', { type: 'button', class: 'secondary', id: 'lesson-all', text: 'All lessons', onclick: () => ctx.show('start', { focus: true }) }),
       el('button', { type: 'button', class: 'secondary', id: 'lesson-end', text: 'End the lesson', onclick: () => ctx.store.set({ lesson: 0 }) })));
 }
@@ -57,7 +42,7 @@ export function mountStart(section, ctx) {
   const list = el('ol', { class: 'lessons' });
   LESSONS.forEach((l, i) => {
     if (!available(ctx, l)) return;
-    list.append(el('li', {}, el('button', { type: 'button', class: 'lesson', id: `lesson-${l.id}`, onclick: () => openLesson(ctx, l, i + 1) },
+    list.append(el('li', {}, el('button', { type: 'button', class: 'lesson', id: `lesson-${l.id}`, onclick: () => openCase(ctx, l, i + 1) },
       el('strong', { text: `${i + 1}. ${l.title}` }), el('span', { text: l.blurb }))));
   });
   section.append(
