@@ -656,7 +656,7 @@ const tests = {
       check(/lag at th0 ≈ 0\.3/.test(await fig.locator('.chart-summary').textContent()), `${name}: the summary does not say the crossing`);
     }
     const csv = await download(page, page.locator('#view-sweep .table-block[data-name="sweep-th0"] button:has-text("CSV")'));
-    check(/^hover_sweep-th0_\d{4}-\d\d-\d\dT\d{4}\.csv$/.test(csv.name), `CSV file name ${csv.name}`);
+    check(/^hover_sweep-th0_\d{4}-\d\d-\d\dT\d{6}\.csv$/.test(csv.name), `CSV file name ${csv.name}`);
     const { comments, rows } = csvParts(csv.bytes.toString('utf8'));
     check(rows.length === 14, `the CSV has ${rows.length} lines, 1 header + 13 expected`);
     // The CSV says where its numbers come from: version, link, preset, method, columns.
@@ -1344,7 +1344,7 @@ const tests = {
     await context.close();
   },
 
-  async 'exports state the method, scheme and tolerance used (a calibrated one too), and two cases export under two file names'({ browser, url }) {
+  async 'exports state the method, scheme and tolerance used (a calibrated one too), and two cases or two methods export under two file names'({ browser, url }) {
     const modesCsv = async (hash) => {
       const { page, context, problems } = await openPage(browser, url, { hash });
       check((await resultDone(page)).startsWith('Done'), `${hash} did not compute`);
@@ -1371,12 +1371,22 @@ const tests = {
     check(cal.report.config.method === d.method && methodLine(cal.comments) === `# method: ${d.method} (default); scheme: ${d.scheme} (default); evaluation: ${d.eval} (default); accuracy: tol = ${tol}, calibrated to 3 digits`,
       `the calibrated CSV says "${methodLine(cal.comments)}" (the report: ${cal.report.config.method} at tol ${tol})`);
     // Two cases, two names: the preset, the parameters changed from it, the time computed.
-    const stamp = '_\\d{4}-\\d\\d-\\d\\dT\\d{4}\\.csv$';
+    const stamp = '_\\d{4}-\\d\\d-\\d\\dT\\d{6}\\.csv$';
     const changed = await modesCsv('#v=1&view=result&preset=hover&p.mu=0.2');
     const other = await modesCsv('#v=1&view=result&preset=paper-nearest');
     check(new RegExp(`^hover-mu=0\\.2_modes${stamp}`).test(changed.name) && new RegExp(`^paper-nearest_modes${stamp}`).test(other.name) && changed.name !== other.name,
       `two cases export as "${changed.name}" and "${other.name}"`);
-    check(new RegExp(`^hover_modes${stamp}`).test(set.name), `the file name "${set.name}"`);
+    check(new RegExp(`^hover_rkf45_modes${stamp}`).test(set.name), `the file name "${set.name}"`);
+    // The stamp is the local time the computation started, to the second.
+    const t = new Date(changed.json.meta.drawn);
+    const two = (n) => String(n).padStart(2, '0');
+    const when = `${t.getFullYear()}-${two(t.getMonth() + 1)}-${two(t.getDate())}T${two(t.getHours())}${two(t.getMinutes())}${two(t.getSeconds())}`;
+    check(changed.name.endsWith(`_${when}.csv`), `"${changed.name}" is not stamped with its computation's time ${changed.json.meta.drawn}`);
+    // One case, two methods set: two names, each with its method after the case.
+    const rk4 = await modesCsv('#v=1&view=result&preset=hover&p.mu=0.2&method=rk4');
+    const rkf = await modesCsv('#v=1&view=result&preset=hover&p.mu=0.2&method=rkf45');
+    check(new RegExp(`^hover-mu=0\\.2_rk4_modes${stamp}`).test(rk4.name) && new RegExp(`^hover-mu=0\\.2_rkf45_modes${stamp}`).test(rkf.name) && rk4.name !== rkf.name,
+      `one case with two methods exports as "${rk4.name}" and "${rkf.name}"`);
     // A map has no report per point: it states the library's defaults as the CLI applies them.
     const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=sweep&preset=hover&sv=map&mxn=2&myn=2' });
     await page.waitForFunction(() => /^4 points in/.test(document.getElementById('map-status').textContent), null, { timeout: 120_000 });

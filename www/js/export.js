@@ -51,20 +51,30 @@ function caseName(p) {
   return [p.preset, ...changed.map(([k, v]) => `${k}=${v.value}`)].join('-');
 }
 
-/** An ISO time as YYYY-MM-DDTHHMM in local time (no colons: not every file system takes them). */
+/** The method for a file name when the state sets one (not a default), else null. */
+function methodName(p) {
+  const m = p?.method;
+  return m && !/\(default\)$/.test(m) && m !== 'library default' ? String(m) : null;
+}
+
+/**
+ * An ISO time as YYYY-MM-DDTHHMMSS in local time (no colons: not every file system takes
+ * them); to the second, so that two exports within a minute do not overwrite each other.
+ */
 function fileStamp(iso) {
   const t = new Date(iso);
   const two = (n) => String(n).padStart(2, '0');
-  return `${t.getFullYear()}-${two(t.getMonth() + 1)}-${two(t.getDate())}T${two(t.getHours())}${two(t.getMinutes())}`;
+  return `${t.getFullYear()}-${two(t.getMonth() + 1)}-${two(t.getDate())}T${two(t.getHours())}${two(t.getMinutes())}${two(t.getSeconds())}`;
 }
 
 /**
  * The names of the files exported of `name` drawn with the provenance now:
- * `<case>_<name>_<when computed>.<ext>` (e.g. `hover-mu=0.2_modes_2026-12-25T0140.csv`), so
- * that exports of two cases do not overwrite each other. Letters, digits and `._=-` only.
+ * `<case>_<method>_<name>_<when computed>.<ext>`, the method only when the state sets one
+ * (e.g. `hover-mu=0.2_rk4_modes_2026-12-25T014005.csv`), so that exports of two cases or
+ * two methods do not overwrite each other. Letters, digits and `._=-` only.
  */
 export function fileNames(name, p = provenanceNow()) {
-  const stem = [caseName(p), name, p?.drawn ? fileStamp(p.drawn) : null].filter(Boolean).join('_');
+  const stem = [caseName(p), methodName(p), name, p?.drawn ? fileStamp(p.drawn) : null].filter(Boolean).join('_');
   const safe = stem.replace(/[^A-Za-z0-9._=-]+/g, '-').slice(0, 160);
   return (ext) => `${safe}.${ext}`;
 }
