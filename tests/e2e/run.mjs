@@ -889,6 +889,28 @@ const tests = {
     await context.close();
   },
 
+  async 'layout: the frequency-locking equation fits its column and the box of a shows its whole value, wide and on a phone'({ browser, url }) {
+    for (const viewport of [{ width: 1280, height: 800 }, { width: 390, height: 844 }]) {
+      const size = `${viewport.width}×${viewport.height}`;
+      const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=learn', viewport });
+      // Each part of the equation inside the column, and the column itself not scrolling.
+      const eq = await page.locator('#lock-equation').evaluate((e) => {
+        const box = e.getBoundingClientRect();
+        const col = e.parentElement;
+        return { sw: col.scrollWidth, cw: col.clientWidth, parts: e.children.length,
+          out: [...e.querySelectorAll('math')].map((m) => m.firstElementChild.getBoundingClientRect()).filter((r) => r.right > box.right + 0.5 || r.left < box.left - 0.5).length };
+      });
+      check(eq.parts > 1 && eq.out === 0 && eq.sw <= eq.cw, `${size}: the locking equation overflows its column: ${JSON.stringify(eq)}`);
+      await page.click('#tab-model');
+      const a = await page.locator('#f-p\\.a').evaluate((i) => ({ v: i.value, sw: i.scrollWidth, cw: i.clientWidth }));
+      check(a.v === String(2 * Math.PI) && a.sw <= a.cw, `${size}: the box of a shows ${a.cw} of the ${a.sw} px of "${a.v}"`);
+      const note = await page.locator('#view-model .note', { hasText: 'non-dimensional' }).textContent();
+      check(!/radius R\b/.test(note) && /R is the elastic coupling/.test(note), `the units note: "${note}"`);
+      check(problems.length === 0, problems.join('\n'));
+      await context.close();
+    }
+  },
+
   async 'URL codec: random valid states round-trip, random garbage decodes to valid values'({ browser, url }) {
     const { page, context } = await openPage(browser, url);
     // The catalogue as the page has it, then the codec itself (www/js/state.js) in Node.

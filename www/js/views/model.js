@@ -100,7 +100,7 @@ function paramsFieldset(form) {
     form.store.set(noOverrides(form.cat));
   } });
   return el('fieldset', { class: 'params' }, el('legend', { text: 'Parameters' }),
-    el('p', { class: 'note', text: 'Every value is non-dimensional unless a unit is shown: lengths per rotor radius R, time per 1/Ω (ψ = Ωt), frequencies per rev. Changed values are marked and kept in the link.' }),
+    el('p', { class: 'note', text: 'Every value is non-dimensional unless a unit is shown: lengths per rotor radius, time per 1/Ω (ψ = Ωt), frequencies per rev. The parameter R is the elastic coupling, a number from 0 to 1, not the radius. Changed values are marked and kept in the link.' }),
     grid, reset);
 }
 
