@@ -673,8 +673,8 @@ pub fn coupled_trimmed_spec(case: &CoupledCase) -> SweepSpec {
 pub struct TrimmedPoint {
     /// The warm-started point as the sweep computes it (trim, FTM, exponents).
     pub point_seconds: f64,
-    /// Its parts: the trim (orbit, loads, Fourier fit, A(ψ) series, bound), the FTM, the
-    /// exponents.
+    /// Its parts: the trim (orbit, loads, Fourier fit, A(ψ) series, bound, the spectrum its
+    /// figures are checked on: the build's time less the FTM's), the FTM, the exponents.
     pub trim_seconds: f64,
     pub ftm_seconds: f64,
     pub spectrum_seconds: f64,
@@ -718,11 +718,13 @@ pub fn trimmed_point(spec: &SweepSpec) -> Result<TrimmedPoint, ApiError> {
     let warm = Some(a.extrapolate(&b));
     let cfg = trimmed_request(spec, mid, Some(3))?;
     let point = time_repeated(|| api::run_exponents_from(&cfg, warm).map(|_| ()))?.median_seconds;
-    let trim_s = time_repeated(|| api::build_rotor_bounded(&cfg, None, warm, false).map(|_| ()))?.median_seconds;
-    let (mut rotor, tr, _, bound) = api::build_rotor_bounded(&cfg, None, warm, true)?;
     let opts = cfg.options();
+    // At 3 figures the build checks the trim on the FTM it hands on: the trim is the rest.
+    let build_s = time_repeated(|| api::build_rotor_bounded(&cfg, &opts, warm, false).map(|_| ()))?.median_seconds;
+    let api::Bounded { mut rotor, tr, bound, .. } = api::build_rotor_bounded(&cfg, &opts, warm, true)?;
     let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts)?;
     let ftm_s = time_repeated(|| floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map(|_| ()).map_err(ApiError::from))?.median_seconds;
+    let trim_s = build_s - ftm_s;
     let spectrum_s = time_repeated(|| api::spectrum(&ftm.phi, ftm.n).map(|_| ()))?.median_seconds;
     let bound_s = time_repeated(|| api::trim_bound(&rotor, &tr).map(|_| ()).ok_or(ApiError::Conflict("the trimmed point has no bound".into())))?.median_seconds;
     let tight_cfg = trimmed_request(spec, mid, None)?;
@@ -793,7 +795,7 @@ pub fn orbit_solvers(spec: &SweepSpec) -> Result<OrbitSolvers, ApiError> {
     }
     let trim_at = |i: usize, warm| -> Result<trim::Trim, ApiError> {
         let cfg = trimmed_request(spec, i, Some(3))?;
-        Ok(api::build_rotor_bounded(&cfg, None, warm, false)?.1)
+        Ok(api::build_rotor_bounded(&cfg, &cfg.options(), warm, false)?.tr)
     };
     let (a, b) = (trim_at(mid - 1, None)?, trim_at(mid - 2, None)?);
     let warm = trim::TrimStart::of(&a).extrapolate(&trim::TrimStart::of(&b));

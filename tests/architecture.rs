@@ -502,7 +502,7 @@ fn no_module_imports_in_a_cycle() {
     // The reading finds the imports it must: direct, through a facade's `pub use`, and
     // inline paths.
     let has = |a: &str, b: &str| graph.get(&a.split("::").map(String::from).collect::<Vec<_>>()).is_some_and(|t| t.contains_key(&b.split("::").map(String::from).collect::<Vec<_>>()));
-    for (a, b) in [("model::rotor", "model::series"), ("api::margin", "bound::carry"), ("analysis::study::map", "api::config"), ("floquet::schemes", "integrators::catalogue"), ("integrators::multistep::abm4", "integrators::driver")] {
+    for (a, b) in [("model::rotor", "model::series"), ("api::build", "bound::need"), ("analysis::study::map", "api::config"), ("floquet::schemes", "integrators::catalogue"), ("integrators::multistep::abm4", "integrators::driver")] {
         assert!(has(a, b), "{a} → {b} not found");
     }
     let found = cycles(graph);

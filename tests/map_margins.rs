@@ -4,7 +4,6 @@
 //! refused with the field named.
 
 use floquet_lab::api::{self, FtmConfig, FtmRequest};
-use floquet_lab::bound::carry::{TrimCheck, CARRY_MARGIN};
 use floquet_lab::analysis::study::map::{margins, margins_to, MAX_CHUNK};
 
 fn request() -> FtmRequest {
@@ -144,94 +143,24 @@ fn a_real_least_damped_mode_is_named_by_the_plane_it_shares() {
     assert!((full[0].damping - damping).abs() < 1e-15);
 }
 
-/// A row of the page's coupled map (docs/trim.md §7) and of the 5-blade one: μ from 0.2 to
-/// 0.4 at the grid's spacing (100 points), at one ωζ.
-fn row_request(rotor: &str) -> FtmRequest {
-    let five = |trim: Option<&str>| FtmRequest { preset: Some("paper-5-blade".into()), method: Some("hamming".into()), tol: Some(1.07e-4), trim: trim.map(Into::into), ..Default::default() };
-    match rotor {
-        "coupled" => FtmRequest { preset: Some("inflow-4-blade-mu0.3".into()), method: Some("dverk".into()), scheme: Some("cyclic".into()), tol: Some(0.0195), ..Default::default() },
-        "5-blade moment-propulsive" => FtmRequest { scheme: Some("cyclic".into()), ..five(Some("moment-propulsive")) },
-        _ => FtmRequest { scheme: Some("cyclic".into()), ..five(None) },
-    }
-}
-
-fn row_point(req: &FtmRequest, mu: f64, wz: f64) -> FtmConfig {
-    let mut req = req.clone();
-    req.params.insert("mu".into(), mu);
-    req.params.insert("wz".into(), wz);
-    FtmConfig { trim_figures: Some(3), ..FtmConfig::from_request(&req).unwrap() }
-}
-
 #[test]
-fn a_trim_passed_with_carried_coefficients_passes_its_own_bound() {
-    let row = |wz: f64, points: usize, step: usize| (0..points).map(|i| (0.2 + 0.2 * (step * i) as f64 / 99.0, wz)).collect::<Vec<_>>();
-    // Across the ½-rev lag resonance (ωζ = 0.5): where two eigenvalues come close, the
-    // coefficients grow (docs/trim.md §7).
-    let column: Vec<(f64, f64)> = (0..48).map(|i| (0.35, 0.49 + 0.02 * i as f64 / 47.0)).collect();
-    // (rotor, points, the drift must stay inside the margin's factor, eigenvalues come closer).
-    let cases = [
-        ("coupled", row(1.0, 60, 1), true, false),
-        ("coupled", row(1.6, 40, 1), true, false),
-        // The first pictures' spacing: every 16th point of the page's 100-point row.
-        ("coupled", row(1.0, 7, 16), false, false),
-        ("coupled", column, false, true),
-        // Uncoupled rotors keep their own bound at every point, also in a cyclic scheme (which
-        // gives the passage eigenvalues): across the ½-rev lag resonance, where a check
-        // without κ passed trims whose own bound exceeded the need, and at fixed controls on
-        // the row at ωζ = 1.2, which crosses the stability boundary at μ ≈ 0.215.
-        ("5-blade moment-propulsive", (0..24).map(|i| (0.35, 0.495 + 0.01 * i as f64 / 23.0)).collect(), true, false),
-        ("5-blade cyclic", row(1.2, 20, 1), true, false),
-    ];
-    for (rotor, points, steady, closing) in cases {
-        let req = row_request(rotor);
-        let (mut start, mut carried, mut worst_drift, mut worst_own, mut closest) = (None, 0, 0.0f64, 0.0f64, 1.0f64);
-        for (i, &(mu, wz)) in points.iter().enumerate() {
-            let cfg = row_point(&req, mu, wz);
-            let p = api::run_margin_from(&cfg, start, true).unwrap();
-            if let TrimCheck::Carried { estimate: x, closer } = p.check {
-                assert!(x <= CARRY_MARGIN && closer >= 1.0, "{x} {closer}");
-                // The same start without carrying: its own bound at the same trim first (over
-                // the estimate: the drift), then the same damping.
-                let own = api::run_margin_from(&cfg, start, false).unwrap();
-                let TrimCheck::Own { drift: Some(d) } = own.check else { panic!("point {i}: {:?}", own.check) };
-                let x_own = x * d;
-                assert!(x_own <= 1.0, "{rotor}, μ {mu}, ωζ {wz}: the own bound is {x_own:.3} of the need, the carried estimate {x:.3}");
-                assert_eq!(own.margin, p.margin, "{rotor}, point {i}: another trim");
-                (carried, worst_drift, worst_own, closest) = (carried + 1, worst_drift.max(d), worst_own.max(x_own), closest.max(closer));
-            }
-            start = Some(p.next);
-        }
-        if rotor.starts_with("5-blade") {
-            assert_eq!(carried, 0, "{rotor}");
-            continue;
-        }
-        // Most points carry (else nothing was tested); on the rows the drift over up to
-        // CARRY_POINTS points stays inside the margin's factor; across the resonance the
-        // estimate grew where the eigenvalues came closer.
-        assert!(carried >= points.len() / 2, "{rotor}: {carried} of {} carried", points.len());
-        assert!(!steady || worst_drift < 1.0 / CARRY_MARGIN, "{rotor}: drift {worst_drift:.3}");
-        assert!(!closing || closest > 1.05, "{rotor}: the eigenvalues came closer by {closest:.3} at most");
-        assert!(worst_own > 0.05, "{rotor}: own bounds {worst_own:.3} of the need at most");
-    }
-}
-
-#[test]
-fn a_coupled_map_row_with_carried_coefficients_keeps_three_figures() {
-    let req = row_request("coupled");
-    let names = ["mu".to_string(), "wz".to_string()];
-    let values: Vec<f64> = (0..50).flat_map(|i| [0.2 + 0.2 * i as f64 / 99.0, 1.2]).collect();
+fn a_map_point_at_the_stability_boundary_decides_as_the_tightest_trim() {
+    // The coupled rotor at the kb where DVERK's two steps a passage put its lag mode at zero
+    // damping (cyclic, tol 0.0195): its own RK4 exponents are far from zero, so a need
+    // measured on them let a 3-figure trim through whose damping had the other sign
+    // (docs/trim.md §7). Measured on the FTM's exponents, no loosened trim leaves 3 figures
+    // and the point is trimmed to the tightest, as the tight map computes it.
+    let req = FtmRequest { preset: Some("inflow-4-blade-mu0.3".into()), method: Some("dverk".into()), scheme: Some("cyclic".into()), tol: Some(0.0195), ..Default::default() };
+    let names = ["kb".to_string()];
+    let values = [-1.3396387333, -1.3];
     let loose = margins_to(&req, &names, &values, Some(3)).unwrap();
     let tight = margins_to(&req, &names, &values, None).unwrap();
-    let mut carried = 0;
-    for (i, (l, t)) in loose.iter().zip(&tight).enumerate() {
-        let (l, t) = (l.as_ref().unwrap(), t.as_ref().unwrap());
-        assert_eq!(l.dof, t.dof, "point {i}");
-        let change = (l.damping - t.damping).abs() / t.damping.abs();
-        assert!(change <= 0.5e-3, "point {i}: {} against {}", l.damping, t.damping);
-        carried += matches!(l.check, TrimCheck::Carried { .. }) as usize;
-        assert!(matches!(t.check, TrimCheck::Own { drift: None }), "point {i}: {:?}", t.check);
-    }
-    // The last point of the row checks with its own bound.
-    assert!(matches!(loose[49].as_ref().unwrap().check, TrimCheck::Own { .. }));
-    assert!(carried >= 30, "{carried} of 50 carried");
+    let (l, t) = (loose[0].as_ref().unwrap(), tight[0].as_ref().unwrap());
+    assert!(t.damping.abs() < 1e-12, "the tight damping {} is not at the boundary", t.damping);
+    assert_eq!(l.tolerance, t.tolerance, "trimmed to {:e}", l.tolerance);
+    assert!((l.damping - t.damping).abs() <= 1e-12, "{} against {}", l.damping, t.damping);
+    // Away from the boundary the trim is still loosened, and keeps three figures.
+    let (l, t) = (loose[1].as_ref().unwrap(), tight[1].as_ref().unwrap());
+    assert!(l.tolerance > 1e-10, "kb −1.3: trimmed to {:e}", l.tolerance);
+    assert!((l.damping - t.damping).abs() <= 0.5e-3 * t.damping.abs(), "kb −1.3: {} against {}", l.damping, t.damping);
 }

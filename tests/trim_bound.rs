@@ -617,39 +617,3 @@ fn chord_shooting_converges_from_a_neighbour_and_refuses_a_bad_chord() {
         assert!(shoot_chord(&blade, neighbour.shooting.y0, &bad, &Accuracy::at(1e-9), None).is_err(), "μ {mu}: a chord 3·I gave an orbit");
     }
 }
-
-#[test]
-fn a_bounds_carried_coefficients_cover_it_and_its_error_terms_are_the_trims() {
-    // Three-figure trims (harmonic balance) of the 5-blade rotor and of the coupled one.
-    let mut five = FtmConfig::preset("paper-5-blade").unwrap();
-    five.trim = TrimMode::MomentPropulsive;
-    for mut cfg in [five, coupled_config()] {
-        cfg.trim_figures = Some(3);
-        let (rotor, tr, _, b) = api::build_rotor_bounded(&cfg, None, None, true).unwrap();
-        let b = b.unwrap();
-        assert_eq!(tr.shooting.residual, 0.0, "{:?}: not a harmonic-balance orbit", cfg.preset);
-        // The error terms computed without the coefficients are the bound's own.
-        assert_eq!(api::trim_errors(&rotor, &tr), Some(b.errors()), "{:?}", cfg.preset);
-        // With the bound's own error terms, the carried form covers every exponent's
-        // B_i/|Re η_i|, and not by much (its coefficients are of the least damped modes).
-        let s = b.sensitivities().unwrap();
-        let least = b.exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min);
-        let carried = s.relative(&b.errors(), least);
-        let own = b.bounds.iter().zip(&b.exponents).map(|(bi, e)| bi / e.re.abs()).fold(0.0, f64::max);
-        assert!(carried >= own * (1.0 - 1e-12) && carried <= 1.25 * own, "{:?}: carried {carried:.4e}, own {own:.4e}", cfg.preset);
-        // Each term counts: doubling one error grows the estimate.
-        let e = b.errors();
-        for (name, more) in [
-            ("orbit", bound::TrimErrors { orbit: 2.0 * e.orbit, ..e }),
-            ("control", bound::TrimErrors { control: 2.0 * e.control, ..e }),
-            ("series", bound::TrimErrors { series: 2.0 * e.series + 1e-9, ..e }),
-            ("border", bound::TrimErrors { border: 2.0 * e.border + 1e-9, ..e }),
-            ("thrust", bound::TrimErrors { thrust: 2.0 * e.thrust + 1e-9, ..e }),
-        ] {
-            let coupled = cfg.inflow.inflow != floquet_lab::model::inflow::InflowKind::None;
-            if coupled || !matches!(name, "border" | "thrust") {
-                assert!(s.relative(&more, least) > carried, "{:?}: {name}", cfg.preset);
-            }
-        }
-    }
-}

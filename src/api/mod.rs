@@ -20,7 +20,7 @@ pub mod report;
 
 pub use error::ApiError;
 pub use config::{ConfigSummary, BLADES_MAX, BLADES_MIN, BUDGET_SECONDS_MAX, BUDGET_SECONDS_MIN, DEFAULT_BUDGET_SECONDS, DEFAULT_MAX_EVALUATIONS, DEFAULT_MAX_STEPS, DEFAULT_METHOD, DEFAULT_PRESET, DEFAULT_STEPS, DEFAULT_TOL, FIGURES_MAX, FIGURES_MIN, FtmConfig, FtmRequest, MAX_EVALUATIONS_LIMIT, MAX_STEPS_LIMIT, STEPS_MAX, STEPS_MIN, TOL_MAX, TOL_MIN, check_tol};
-pub use build::{build_rotor, build_rotor_bounded, build_rotor_from, build_rotor_until, trim_bound, trim_errors};
+pub use build::{build_rotor, build_rotor_bounded, build_rotor_from, build_rotor_until, trim_bound, Bounded};
 pub use exponents::{ftm_spectrum, passage_spectrum, spectrum};
 pub use report::{FtmReport, RunStats, TrimReport, run_exponents_from, run_ftm, run_ftm_from, run_request};
 pub use estimate::ErrorEstimate;

@@ -14,8 +14,8 @@ use serde::Serialize;
 
 use crate::bound::ExponentBound;
 use super::error::ApiError;
-use super::config::{budget_hint, ConfigSummary, FtmConfig, FtmRequest};
-use super::build::build_rotor_bounded;
+use super::config::{ConfigSummary, FtmConfig, FtmRequest};
+use super::build::{build_rotor_bounded, Bounded};
 use super::estimate::{self, ErrorEstimate};
 use super::exponents::ftm_spectrum;
 
@@ -120,8 +120,9 @@ pub fn run_ftm_from(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<Ft
 /// the rotor as well, for a computation that goes on with it (the time response).
 pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, start: f64) -> Result<(FtmReport, Rotor), ApiError> {
     let opts = cfg.options_until(start);
-    let (mut rotor, tr, trim_seconds, bound) = build_rotor_bounded(cfg, opts.deadline, warm, true)?;
-    let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
+    let mut built = build_rotor_bounded(cfg, &opts, warm, true)?;
+    let ftm = built.ftm(cfg, &opts)?;
+    let Bounded { mut rotor, tr, seconds: trim_seconds, bound, .. } = built;
     let n = ftm.n;
     let (exponents, multipliers, mu) = ftm_spectrum(&ftm)?;
     let passage = ftm.passage.as_ref().map(|p| spectrum::PassageSpectrum { r: &p.r, mu: &mu, blades: p.blades });
@@ -238,8 +239,9 @@ impl Lean {
 pub(super) fn lean_ftm(cfg: &FtmConfig, warm: Option<trim::TrimStart>) -> Result<Lean, ApiError> {
     cfg.validate()?;
     let opts = cfg.options_until(crate::base::clock::now_seconds());
-    let (mut rotor, tr, _, bound) = build_rotor_bounded(cfg, opts.deadline, warm, false)?;
-    let ftm = floquet::ftm(&mut rotor, cfg.method, cfg.scheme, &opts).map_err(|e| budget_hint(e, cfg))?;
+    let mut built = build_rotor_bounded(cfg, &opts, warm, false)?;
+    let ftm = built.ftm(cfg, &opts)?;
+    let Bounded { rotor, tr, bound, .. } = built;
     Ok(Lean { rotor, tr, ftm, bound, opts })
 }
 

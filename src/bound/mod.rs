@@ -16,16 +16,15 @@
 //!
 //! the last from the trim's own derivatives of M in the controls.
 //!
-//! The rooms: [`terms`] (the bound, a trim's error terms, the carried coefficients),
-//! [`uncoupled`] and [`coupled`] (the two bounds), [`need`] (what f figures ask of a bound),
-//! [`carry`] (a map row's carried checks, docs/trim.md §7).
+//! The rooms: [`terms`] (the bound and a trim's error terms), [`uncoupled`] and
+//! [`coupled`] (the two bounds), [`need`] (what f figures ask of a bound, on the FTM's
+//! exponents).
 
-pub mod carry;
 pub mod coupled;
 pub mod need;
 pub mod terms;
 pub mod uncoupled;
 
 pub use coupled::coupled_bound;
-pub use terms::{least_damping, trim_errors, ExponentBound, Sensitivities, TrimErrors};
+pub use terms::ExponentBound;
 pub use uncoupled::bound;

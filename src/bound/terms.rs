@@ -1,11 +1,9 @@
-//! The bound and its parts ([`ExponentBound`]), a trim's own error terms ([`TrimErrors`],
-//! [`trim_errors`]) and the bound's coefficients reduced to one number per term
-//! ([`Sensitivities`], what a map's row carries).
+//! The bound and its parts ([`ExponentBound`]) and the trim's error terms its
+//! coefficients multiply.
 
 use crate::model::inflow::InflowModel;
 use crate::model::orbit::Shooting;
 use crate::model::trim::{Sensitivity, Trim};
-use crate::model::Blade;
 use crate::floquet::spectrum::C64;
 use serde::Serialize;
 
@@ -76,104 +74,6 @@ impl ExponentBound {
             bound,
         }
     }
-}
-
-impl ExponentBound {
-    /// The error terms this bound was computed with.
-    pub fn errors(&self) -> TrimErrors {
-        TrimErrors {
-            orbit: self.orbit_error,
-            control: self.control_error,
-            series: self.series_error,
-            border: self.border_error.unwrap_or(0.0),
-            thrust: self.thrust_error.unwrap_or(0.0),
-        }
-    }
-
-    /// Its coefficients as [`Sensitivities`] (age 0, closeness unset); None when an exponent has Re η = 0
-    /// or a coefficient is not a finite number.
-    pub fn sensitivities(&self) -> Option<Sensitivities> {
-        let m = least_damping(&self.exponents);
-        if !(m > 0.0 && m.is_finite()) {
-            return None;
-        }
-        let (mut c, n) = (Sensitivities { orbit: 0.0, control: 0.0, series: 0.0, border: 0.0, thrust: 0.0, closeness: f64::NAN, age: 0 }, self.exponents.len());
-        let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
-        // A coefficient that is not a number counts as ∞ (f64::max would drop it).
-        let big = |v: f64| if v.is_nan() { f64::INFINITY } else { v };
-        for i in 0..n {
-            let w = m / self.exponents[i].re.abs();
-            c.orbit = c.orbit.max(big(w * self.orbit_coefficients[i]));
-            c.series = c.series.max(big(w * self.series_coefficients[i]));
-            c.control = c.control.max(big(w * self.control_coefficients[i].iter().sum::<f64>()));
-            c.border = c.border.max(big(w * at(&self.border_coefficients, i)));
-            c.thrust = c.thrust.max(big(w * at(&self.thrust_coefficients, i)));
-        }
-        [c.orbit, c.control, c.series, c.border, c.thrust].iter().all(|v| v.is_finite()).then_some(c)
-    }
-}
-
-/// A trim's own error terms, which a bound's coefficients multiply.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TrimErrors {
-    pub orbit: f64,
-    pub control: f64,
-    pub series: f64,
-    pub border: f64,
-    pub thrust: f64,
-}
-
-/// A bound's coefficients reduced to one number per error term, for the next points of a
-/// map's row (docs/trim.md §7): C_t = max_i S_{t,i}·m/|Re η_i| over the exponents i, with
-/// m = min_i |Re η_i| (the control term's S the sum over the controls). For any errors e,
-/// Σ_t C_t e_t / m is then at least max_i B_i/|Re η_i| with the bound's own coefficients,
-/// the quantity a trim's figures are checked on; `age` counts the points it has been
-/// carried to. The coefficients grow like 1/(distance between two eigenvalues) where two
-/// meet, which the least |Re η| does not see: `closeness` is how close they are where the
-/// coefficients were computed, as `api::run_margin_from` measures it (κ₀, docs/trim.md §7;
-/// NaN until set, which leaves no estimate).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sensitivities {
-    pub orbit: f64,
-    pub control: f64,
-    pub series: f64,
-    pub border: f64,
-    pub thrust: f64,
-    pub closeness: f64,
-    pub age: u32,
-}
-
-impl Sensitivities {
-    /// The estimate of max_i B_i/|Re η_i| at a point with errors `e` whose exponents'
-    /// least |Re η| is `m` (NaN-free inputs give a number; m = 0 gives ∞).
-    pub fn relative(&self, e: &TrimErrors, m: f64) -> f64 {
-        (self.orbit * e.orbit + self.control * e.control + self.series * e.series + self.border * e.border + self.thrust * e.thrust) / m
-    }
-
-    /// The coefficients times `factor`.
-    pub fn scaled(&self, factor: f64) -> Sensitivities {
-        let k = |v: f64| v * factor;
-        Sensitivities { orbit: k(self.orbit), control: k(self.control), series: k(self.series), border: k(self.border), thrust: k(self.thrust), ..*self }
-    }
-}
-
-/// min_i |Re η_i| (∞ for none): the m of [`Sensitivities`].
-pub fn least_damping(exponents: &[C64]) -> f64 {
-    exponents.iter().map(|e| e.re.abs()).fold(f64::INFINITY, f64::min)
-}
-
-/// The error terms of a trim solved by harmonic balance (the orbit's own estimate: no
-/// shooting residual to carry over the revolution) for a rotor with the given series
-/// errors and, for blades coupled by dynamic inflow, the `model` (its thrust error):
-/// those a fresh [`bound`](super::bound) or [`coupled_bound`](super::coupled_bound) would compute. None for a shooting
-/// orbit with a residual (its term needs the blade's Φ) or without a control bound.
-pub fn trim_errors(blade: &Blade, tr: &Trim, model: Option<&InflowModel>, series_error: f64, border_error: f64) -> Option<TrimErrors> {
-    if tr.shooting.residual != 0.0 {
-        return None;
-    }
-    let (control, _) = controls(tr).ok()?;
-    let thrust = model.map_or(0.0, |m| thrust_error(tr, m, blade.p.ct_sigma));
-    Some(TrimErrors { orbit: orbit_error_terms(tr, &tr.shooting), control, series: series_error, border: if model.is_some() { border_error } else { 0.0 }, thrust })
 }
 
 /// The model's thrust error: the exact trim's C_T is σ·target, the model's σ·C_T/σ of the

@@ -266,9 +266,8 @@ fn response_js(mut r: crate::analysis::response::ResponseReport) -> Result<JsVal
 /// need (None: the tightest). Returns `{damping: Float64Array, damping_error: Float64Array
 /// (its error estimate, NaN without one: the sign is decided where |damping| exceeds it),
 /// tolerance: Float64Array (the
-/// target each trim was solved to), carried: Uint8Array (1 where the trim was checked with a
-/// row neighbour's bound coefficients, docs/trim.md §7), dof, error}`, a point that failed
-/// with NaN damping and tolerance, an empty dof and its message.
+/// target each trim was solved to), dof, error}`, a point that failed with NaN damping and
+/// tolerance, an empty dof and its message.
 #[wasm_bindgen]
 pub fn map_margins(request: JsValue, names: Vec<String>, values: Vec<f64>, trim_figures: Option<u32>) -> Result<JsValue, JsError> {
     let req = request_of(request)?;
@@ -276,7 +275,6 @@ pub fn map_margins(request: JsValue, names: Vec<String>, values: Vec<f64>, trim_
     let damping: Vec<f64> = points.iter().map(|p| p.as_ref().map_or(f64::NAN, |m| m.damping)).collect();
     let tolerance: Vec<f64> = points.iter().map(|p| p.as_ref().map_or(f64::NAN, |m| m.tolerance)).collect();
     let damping_error: Vec<f64> = points.iter().map(|p| p.as_ref().ok().and_then(|m| m.error).unwrap_or(f64::NAN)).collect();
-    let carried: Vec<u8> = points.iter().map(|p| p.as_ref().is_ok_and(|m| matches!(m.check, crate::bound::carry::TrimCheck::Carried { .. })) as u8).collect();
     let dof = js_sys::Array::new();
     let error = js_sys::Array::new();
     for p in &points {
@@ -288,7 +286,6 @@ pub fn map_margins(request: JsValue, names: Vec<String>, values: Vec<f64>, trim_
         ("damping", js_sys::Float64Array::from(&damping[..]).into()),
         ("damping_error", js_sys::Float64Array::from(&damping_error[..]).into()),
         ("tolerance", js_sys::Float64Array::from(&tolerance[..]).into()),
-        ("carried", js_sys::Uint8Array::from(&carried[..]).into()),
         ("dof", dof.into()),
         ("error", error.into()),
     ] {

@@ -676,6 +676,11 @@ const tests = {
     const cliLag = lagAt(0.3);
     const csvLag = Number(rows[7][col]);
     check(Math.abs(csvLag - cliLag) < 1e-7, `CSV lag damping at th0 = 0.3 is ${csvLag}, the CLI's ${cliLag}`);
+    // Each point's margin carries the error estimate of its least damped mode, as the CLI's.
+    const ecol = rows[0].indexOf('max_damping_error');
+    const cliErr = cliReport(['--preset', 'hover', '--th0', '0.3']).modes.find((x) => x.dof === 'lag').error;
+    const csvErr = Number(rows[7][ecol]);
+    check(ecol > 0 && cliErr > 0 && Math.abs(csvErr - cliErr) <= 1e-6 * cliErr, `CSV max_damping_error at th0 = 0.3 is ${rows[7][ecol]}, the CLI's ${cliErr}`);
     const json = await download(page, page.locator('#view-sweep .table-block[data-name="sweep-th0"] button:has-text("JSON")'));
     const data = JSON.parse(json.bytes.toString('utf8'));
     check(Array.isArray(data.rows) && data.rows.length === 13 && data.rows[6].lag_damping === csvLag && data.rows[6].th0 === th0s[6], 'the JSON export does not match the CSV');
@@ -2198,12 +2203,8 @@ const tests = {
     check(rows.length === 7 && vsTight <= 0.5e-3 && vsTight > 1e-12, `coupled, 3 figures: ${rows.length - 1} rows, ${vsTight} from the tightest`);
     check(vsLoose <= 0.5e-3, `coupled, 3 figures: ${vsLoose} from the CLI's --trim-figures 3`);
     console.log(`      coupled, 3 figures: ${vsTight.toExponential(2)} from the tightest, ${vsLoose.toExponential(2)} from the CLI's`);
-    // With a cyclic scheme a row's inner points may be checked with a neighbour's bound
-    // coefficients (docs/trim.md §7), still within half a unit of the third figure of the
-    // tightest trim. The chunks (www/js/mapgrid.js) are (0, 0), (4, 0); then (2, 0), (1, 0),
-    // (3, 0); then the second row in order. A chunk's first point has no neighbour's and its
-    // last checks with its own bound: four points at most, (1, 0) and (1..3, 1); that the
-    // check passes for at least one is what these numbers do, not the order.
+    // A cyclic coupled map: every point's trim checked with its own bound on its own FTM's
+    // exponents, within half a unit of the third figure of the tightest trim.
     {
       const g = ['--param', 'mu', '--from', '0.25', '--to', '0.35', '--points', '5', '--param2', 'wz', '--from2', '1.2', '--to2', '1.3', '--points2', '2'];
       const ref = JSON.parse(execFileSync(CLI, ['study', 'sweep', '--preset', 'inflow-4-blade-mu0.3', '--method', 'dverk', '--scheme', 'cyclic', '--tol', '0.0195', ...g, '--json'], { encoding: 'utf8', timeout: 240_000 }));
@@ -2217,11 +2218,11 @@ const tests = {
         const pt = ref.points.find((q) => Math.abs(q.values[0] - Number(r[cx])) < 1e-12 && Math.abs(q.values[1] - Number(r[cy])) < 1e-12);
         return pt ? Math.abs(Number(r[cd]) - pt.margin) / Math.abs(pt.margin) : Infinity;
       }));
-      const carried = cr.slice(1).filter((r) => r[cc] === "neighbour's coefficients").length;
+      const words = cr.slice(1).map((r) => r[cc]);
       check(cr.length === 11 && far <= 0.5e-3 && far > 1e-12, `cyclic coupled map, 3 figures: ${cr.length - 1} rows, ${far} from the tightest`);
-      check(carried >= 1 && carried <= 4 && cr.slice(1).every((r) => r[cc] === 'own bound' || r[cc] === "neighbour's coefficients"), `cyclic coupled map: ${cr.slice(1).map((r) => r[cc])}`);
-      check(st.includes(`; ${carried} checked with the bound coefficients of a neighbour on their row, ${10 - carried} with their own bound`), `the status counts the carried checks: "${st}"`);
-      console.log(`      cyclic coupled, 3 figures: ${carried} of 10 points carried, ${far.toExponential(2)} from the tightest`);
+      check(words.includes('own bound') && words.every((w) => w === 'own bound' || w === 'none (tightest trim)'), `cyclic coupled map: ${words}`);
+      check(!st.includes('neighbour'), `the status names no neighbour's check: "${st}"`);
+      console.log(`      cyclic coupled, 3 figures: ${far.toExponential(2)} from the tightest`);
     }
     // Quasi-steady inflow has no trim bound: the map says its trims stayed the tightest.
     await page.goto(`${url}${hash.replace('&mf=3', '&inflow=quasi-steady&mf=3')}`);

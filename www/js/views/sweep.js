@@ -124,10 +124,12 @@ function boundaries(xs, tracked, margin) {
   });
 }
 
-function boundaryText(key, xs, margin, bounds) {
-  return bounds.length === 0
-    ? `No stability boundary between ${fmt(xs[0])} and ${fmt(xs[xs.length - 1])}: every point is ${margin.every((d) => !(d > 0)) ? 'stable' : margin.every((d) => d > 0) ? 'unstable' : 'as computed'}.`
-    : `Stability boundary (max Re η = 0, linear between grid points): ${bounds.map((b) => `${key} ≈ ${fmt(b.x, 5)} (${b.dir})`).join('; ')}.`;
+function boundaryText(key, xs, margin, bounds, errs = []) {
+  const open = margin.filter((d, i) => Number.isFinite(errs[i]) ? Math.abs(d) <= errs[i] : errs[i] === Infinity).length;
+  const undecided = open ? ` ${open} of ${margin.length} points cannot tell at this accuracy (|max Re η| within its error estimate).` : '';
+  return (bounds.length === 0
+    ? `No stability boundary between ${fmt(xs[0])} and ${fmt(xs[xs.length - 1])}: every point is ${open ? 'as computed' : margin.every((d) => !(d > 0)) ? 'stable' : margin.every((d) => d > 0) ? 'unstable' : 'as computed'}.`
+    : `Stability boundary (max Re η = 0, linear between grid points): ${bounds.map((b) => `${key} ≈ ${fmt(b.x, 5)} (${b.dir})`).join('; ')}.`) + undecided;
 }
 
 // One damping chart per mode, each on its own scale (the lag damping is a hundredth of
@@ -160,7 +162,7 @@ function lineCharts(out, { key, xl, xs, modes, bounds, uncoupled = null }) {
 // Six figures on screen, so that the table fits its half of the page; exports keep every digit.
 const num = (c) => ({ ...c, format: (v) => fmt(v, 6) });
 
-function lineTable({ key, xl, xs, modes, margin, results, tracked, uncoupled = null }) {
+function lineTable({ key, xl, xs, modes, margin, errs, results, tracked, uncoupled = null }) {
   const rows = xs.map((x, i) => {
     const row = { [key]: x };
     for (const m of modes) {
@@ -169,6 +171,7 @@ function lineTable({ key, xl, xs, modes, margin, results, tracked, uncoupled = n
       row[`${m.name}_per_rev`] = m.perRev[i];
     }
     row.max_damping = Number.isFinite(margin[i]) ? margin[i] : null;
+    row.max_damping_error = errs[i] ?? null;
     if (uncoupled) {
       for (const u of uncoupled.modes) { row[`uncoupled_${u.name}_damping`] = u.damping[i]; row[`uncoupled_${u.name}_per_rev`] = u.perRev[i]; }
       row.uncoupled_max_damping = Number.isFinite(uncoupled.margin[i]) ? uncoupled.margin[i] : null;
@@ -185,7 +188,8 @@ function lineTable({ key, xl, xs, modes, margin, results, tracked, uncoupled = n
     columns: [{ key, label: xl }, ...modes.flatMap((m) => [num({ key: `${m.name}_damping`, label: `${m.name} Re η`, unit: 'per rad of ψ', cls: unstable }),
       ...m.locks.map((_, j) => num({ key: `${m.name}_branch${j + 2}_damping`, label: `${m.name} Re η, second branch (locked)`, unit: 'per rad of ψ', cls: unstable })),
       num({ key: `${m.name}_per_rev`, label: `${m.name} /rev`, unit: '/rev' })]),
-      num({ key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ' }), ...beside, { key: 'error', label: 'error' }],
+      num({ key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ' }), { key: 'max_damping_error', label: '± error', unit: 'per rad of ψ', format: (v) => (v === null ? '—' : fmt(v, 2)) },
+      ...beside, { key: 'error', label: 'error' }],
     rows,
   });
 }
@@ -215,7 +219,7 @@ function renderLine(out, sweep) {
   const charts = lineCharts(out, sweep);
   const u = sweep.uncoupled;
   const beside = u ? ` The uncoupled rotor (inflow none, drawn beside in its own colour and dash): ${boundaryText(sweep.key, sweep.xs, u.margin, u.bounds)}` : '';
-  out.prepend(el('p', { class: 'boundary', id: 'sweep-boundary', text: `${boundaryText(sweep.key, sweep.xs, sweep.margin, sweep.bounds)} ${lockText(sweep.key, sweep.xs, sweep.modes)}${beside}`.trim() }));
+  out.prepend(el('p', { class: 'boundary', id: 'sweep-boundary', text: `${boundaryText(sweep.key, sweep.xs, sweep.margin, sweep.bounds, sweep.errs)} ${lockText(sweep.key, sweep.xs, sweep.modes)}${beside}`.trim() }));
   out.append(lociFigures(sweep), lineTable(sweep));
   return charts;
 }
@@ -238,7 +242,9 @@ async function sweepOf(pool, key, xs, req, what) {
   const tracked = tr.results[0].value;
   const margin = tracked.margin.map((m) => (m === null ? NaN : m));
   const failures = results.map((r, i) => (r.ok ? null : `${key} = ${fmt(xs[i])}: ${r.error}`)).filter(Boolean);
-  return { results, elapsed, failures, tracked, margin, modes: distinctModes(tracked, reports), bounds: boundaries(xs, tracked, margin) };
+  // The least damped mode's error estimate (null: none made; ∞: none could be made).
+  const errs = reports.map((r) => (r ? leastDamped(r).error ?? null : null));
+  return { results, elapsed, failures, tracked, margin, errs, modes: distinctModes(tracked, reports), bounds: boundaries(xs, tracked, margin) };
 }
 
 /** Sweep one parameter (and, on request, the uncoupled rotor beside a coupled one). */
@@ -317,7 +323,7 @@ function mapRows({ s, xs, ys, z, dof, results, uncoupled }) {
       if (uncoupled) row.uncoupled_max_damping = finite(uncoupled.z[j][i]);
       if (figures) {
         row.trim_tolerance = r.ok ? r.value.tolerance : null;
-        row.trim_checked = !r.ok ? '' : r.value.carried ? CHECK_CARRIED : r.value.tolerance > 1e-12 ? 'own bound' : 'none (tightest trim)';
+        row.trim_checked = !r.ok ? '' : r.value.tolerance > 1e-12 ? 'own bound' : 'none (tightest trim)';
       }
       const own = r.ok ? '' : r.error;
       const other = ru && !ru.ok ? `uncoupled: ${ru.error}` : '';
@@ -340,9 +346,6 @@ function mapCounts(z) {
   return { unstableCount, undecided };
 }
 
-/** The points table's word for a trim checked with a row neighbour's bound coefficients. */
-const CHECK_CARRIED = "neighbour's coefficients";
-
 /** The figures a map's trims are solved for (`mf`), null for the tightest trim. */
 const mapFigures = (s) => (s.mf === 'tight' ? null : Number(s.mf));
 
@@ -356,10 +359,7 @@ function trimWords(s, results) {
   const need = `what ${s.mf} figure${s.mf === '1' ? '' : 's'} of the damping need${s.mf === '1' ? 's' : ''}`;
   if (solved === 0) return '';
   if (loosened === 0) return `; every trim at the tightest: this rotor's trim has no error bound that would let it be solved only to ${need}`;
-  const carried = results.filter((r) => r.ok && r.value.carried).length;
-  const own = results.filter((r) => r.ok && !r.value.carried && r.value.tolerance > 1e-12).length;
-  return `, each trim solved to ${need}${loosened < solved ? `, ${solved - loosened} of them at the tightest` : ''}` +
-    `${carried ? `; ${carried} checked with the bound coefficients of a neighbour on their row, ${own} with their own bound` : ''}`;
+  return `, each trim solved to ${need}${loosened < solved ? `, ${solved - loosened} of them at the tightest` : ''}`;
 }
 
 /**
@@ -384,7 +384,7 @@ function pointOf(task, i) {
   if (!task.ok) return task;
   const v = task.value;
   const err = v.damping_error?.[i];
-  return v.error[i] === null ? { ok: true, value: { damping: v.damping[i], err: err === undefined || Number.isNaN(err) ? null : err, dof: v.dof[i], tolerance: v.tolerance?.[i] ?? 1e-12, carried: v.carried?.[i] === 1 } } : { ok: false, error: v.error[i] };
+  return v.error[i] === null ? { ok: true, value: { damping: v.damping[i], err: err === undefined || Number.isNaN(err) ? null : err, dof: v.dof[i], tolerance: v.tolerance?.[i] ?? 1e-12 } } : { ok: false, error: v.error[i] };
 }
 
 /** Max Re η on the grid from the points computed so far (`have[k]`, `damp[k]`, NaN where a
