@@ -72,6 +72,28 @@ fn a_loose_run_cannot_tell_and_says_what_would() {
     assert!((v.damping - tv.damping).abs() <= v.damping_error.unwrap(), "{v:?}");
 }
 
+/// DRKGS and DHPCG never step above h0: at tol 1 and 1e-2 they take the same steps, so the
+/// advice is steps or a smaller h0, not a tolerance, and each of the two it names tells.
+#[test]
+fn a_capped_method_asks_for_steps_or_a_smaller_initial_step() {
+    for (method, tol) in [(Method::RungeKuttaGill, 1.0), (Method::Hamming, 1.0)] {
+        let r = api::run_ftm(&config("paper-nearest", method, Some(tol), None)).unwrap();
+        let v = r.verdict.as_ref().unwrap();
+        assert_eq!(v.status, "cannot-tell", "{method:?}: {}", v.sentence);
+        let advice = v.would_tell.as_deref().unwrap();
+        let steps: u64 = advice.split(' ').next().and_then(|k| k.parse().ok()).unwrap_or_else(|| panic!("{advice}"));
+        let h: f64 = advice.split("(h_init) of ").nth(1).and_then(|s| s.split(' ').next()).and_then(|t| t.parse().ok()).unwrap_or_else(|| panic!("{advice}"));
+        assert!(steps > r.stats.counts.steps && h < std::f64::consts::TAU / r.stats.counts.steps as f64, "{method:?}: {advice} after {} steps", r.stats.counts.steps);
+        let by_steps = api::run_ftm(&config("paper-nearest", method, None, Some(steps))).unwrap();
+        let by_h = api::run_ftm(&FtmConfig { h_init: Some(h), ..config("paper-nearest", method, Some(tol), None) }).unwrap();
+        for told in [by_steps, by_h] {
+            let v = told.verdict.as_ref().unwrap();
+            assert_eq!(v.status, "stable", "{method:?}: {}", v.sentence);
+            assert!((v.damping + 0.0037786).abs() <= v.damping_error.unwrap(), "{v:?}");
+        }
+    }
+}
+
 /// A fixed-step run that cannot tell asks for more steps; RK4 at 16 steps is 12.6 % off in
 /// the lag damping (the run Liouville's identity passes).
 #[test]

@@ -51,11 +51,26 @@ impl ErrorEstimate {
     }
 }
 
-/// The setting of `cfg` as the verdict's advice reads it.
-pub fn setting(cfg: &FtmConfig) -> Setting {
-    match cfg.options().fixed_steps {
-        Some(steps) => Setting::Steps { steps, order: cfg.method.info().convergence_order, max: STEPS_MAX },
-        None => Setting::Tol { tol: cfg.tol.unwrap_or(DEFAULT_TOL), min: TOL_MIN },
+/// The setting of `cfg` as the verdict's advice reads it; `run`: the FTM's counts (DHPCG's
+/// and DRKGS's advice is more steps than they took, [`Setting::Capped`]).
+pub fn setting(cfg: &FtmConfig, run: &floquet::Ftm) -> Setting {
+    let order = cfg.method.info().convergence_order;
+    match (cfg.options().fixed_steps, cfg.method) {
+        (Some(steps), _) => Setting::Steps { steps, order, max: STEPS_MAX },
+        (None, Method::Hamming | Method::RungeKuttaGill) => {
+            let per_rev = (run.stats.steps / integrations(cfg, run)).max(1) * passages(cfg);
+            Setting::Capped { steps: per_rev, order, max: STEPS_MAX }
+        }
+        (None, _) => Setting::Tol { tol: cfg.tol.unwrap_or(DEFAULT_TOL), min: TOL_MIN },
+    }
+}
+
+/// The integrations an FTM's counts add up: N for the N-pass schemes, else one.
+fn integrations(cfg: &FtmConfig, run: &floquet::Ftm) -> u64 {
+    if matches!(cfg.scheme, floquet::Scheme::NPass | floquet::Scheme::CyclicNPass) {
+        run.n as u64
+    } else {
+        1
     }
 }
 
@@ -139,7 +154,7 @@ fn companion_of(cfg: &FtmConfig, rotor: &mut Rotor, group: [Companion; 2], opts:
 /// The estimate for the report's `exponents` of `rotor`, computed with `opts` (the run's
 /// work bounds and deadline). Err: why there is none (a group's companions all failed).
 pub fn estimate(cfg: &FtmConfig, rotor: &mut Rotor, run: &floquet::Ftm, exponents: &[C64], bound: Option<&ExponentBound>, opts: &Options) -> Result<ErrorEstimate, String> {
-    let integrations = if matches!(cfg.scheme, floquet::Scheme::NPass | floquet::Scheme::CyclicNPass) { run.n as u64 } else { 1 };
+    let integrations = integrations(cfg, run);
     let mut used = Vec::new();
     let mut stats = Stats::default();
     let mut seconds = 0.0;

@@ -128,7 +128,7 @@ pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, star
     let passage = ftm.passage.as_ref().map(|p| spectrum::PassageSpectrum { r: &p.r, mu: &mu, blades: p.blades });
     let mut modes = spectrum::modes(&ftm.phi, n, &multipliers, rotor.bs, rotor.blade_states(), cfg.params.p, cfg.params.wz, passage.as_ref());
     let (error_estimate, error_estimate_note) = estimated(cfg, &mut rotor, &ftm, &exponents, bound.as_ref(), &opts);
-    let verdict = judged(cfg, &mut modes, &multipliers, error_estimate.as_ref());
+    let verdict = judged(cfg, &ftm, &mut modes, &multipliers, error_estimate.as_ref());
     let (ti, ti_err) = floquet::trace_integral(|psi| rotor.trace(psi));
     let (liouville_error, det_ftm) = spectrum::liouville_error(&ftm.phi, n, ti);
     let repeat_error = if cfg.blades > 1 && rotor.coupling().is_none() { Some(spectrum::repeat_error(&ftm.phi, n, cfg.blades, &exponents)?) } else { None };
@@ -195,11 +195,11 @@ fn estimated(cfg: &FtmConfig, rotor: &mut Rotor, ftm: &floquet::Ftm, exponents: 
 
 /// The modes' errors from the estimate (each mode's multiplier is one of `multipliers`,
 /// whose order the estimate's follows) and the verdict that weighs them.
-fn judged(cfg: &FtmConfig, modes: &mut [Mode], multipliers: &[C64], e: Option<&ErrorEstimate>) -> Option<crate::floquet::verdict::Verdict> {
+fn judged(cfg: &FtmConfig, ftm: &floquet::Ftm, modes: &mut [Mode], multipliers: &[C64], e: Option<&ErrorEstimate>) -> Option<crate::floquet::verdict::Verdict> {
     use crate::floquet::verdict::{verdict, ModeError};
     let Some(e) = e else {
         // Asked for and failed: nothing decides the sign; not asked for: the sign does.
-        return if cfg.error_estimate { verdict(modes, Some((&vec![ModeError { integration: f64::INFINITY, fixed: 0.0 }; modes.len()], estimate::setting(cfg)))) } else { verdict(modes, None) };
+        return if cfg.error_estimate { verdict(modes, Some((&vec![ModeError { integration: f64::INFINITY, fixed: 0.0 }; modes.len()], estimate::setting(cfg, ftm)))) } else { verdict(modes, None) };
     };
     let parts: Vec<ModeError> = modes
         .iter_mut()
@@ -210,7 +210,7 @@ fn judged(cfg: &FtmConfig, modes: &mut [Mode], multipliers: &[C64], e: Option<&E
             part
         })
         .collect();
-    verdict(modes, Some((&parts, estimate::setting(cfg))))
+    verdict(modes, Some((&parts, estimate::setting(cfg, ftm))))
 }
 
 /// A sweep's or a map's FTM: the rotor, its trim (without the bound unless `trim_figures`

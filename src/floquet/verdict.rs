@@ -68,6 +68,11 @@ pub enum Setting {
     Tol { tol: f64, min: f64 },
     /// Steps per revolution, the method's convergence order, and the most steps allowed.
     Steps { steps: u64, order: u32, max: u64 },
+    /// A method that never steps above its initial step h0 and only halves and doubles it
+    /// (DHPCG, DRKGS): at a loose tolerance a tighter one often takes the very same steps,
+    /// and the setting that tells is more steps or a smaller h0. `steps`: the run's accepted
+    /// steps per revolution; `order` and `max` as [`Setting::Steps`].
+    Capped { steps: u64, order: u32, max: u64 },
 }
 
 /// Revolutions for a disturbance in a mode of damping Re η = `damping` to halve or double.
@@ -200,17 +205,27 @@ fn advice(modes: &[Mode], errors: &[ModeError], setting: Setting) -> String {
                 none.into()
             }
         }
-        Setting::Steps { steps, order, max } => {
-            let k = (steps as f64 * ratio.max(2f64.powi(order as i32)).powf(1.0 / order.max(1) as f64)).ceil();
-            if k.is_finite() && k <= max as f64 {
-                format!("{} steps per revolution or more would likely tell.", nice_above(k))
-            } else {
-                none.into()
-            }
-        }
+        Setting::Capped { steps, order, max } => match more_steps(steps, order, ratio, max) {
+            Some(k) => format!(
+                "{} fixed steps per revolution or more, or an initial step (h_init) of {} or smaller, would likely tell (this method never steps above h_init: a tighter tolerance alone may take the same steps).",
+                nice_above(k),
+                tolerance_text(nice_below(TAU / k))
+            ),
+            None => none.into(),
+        },
+        Setting::Steps { steps, order, max } => match more_steps(steps, order, ratio, max) {
+            Some(k) => format!("{} steps per revolution or more would likely tell.", nice_above(k)),
+            None => none.into(),
+        },
     }
 }
 
+/// The steps per revolution that shrink an error `ratio` times too large by at least the
+/// factor of halving the step, `steps` now, at a method's `order`; None above `max`.
+fn more_steps(steps: u64, order: u32, ratio: f64, max: u64) -> Option<f64> {
+    let k = (steps as f64 * ratio.max(2f64.powi(order as i32)).powf(1.0 / order.max(1) as f64)).ceil();
+    (k.is_finite() && k <= max as f64).then_some(k)
+}
 /// The largest of 1, 2, 5 × 10^k at or below `x`.
 fn nice_below(x: f64) -> f64 {
     if !(x.is_finite() && x > 0.0) {
@@ -303,6 +318,10 @@ mod tests {
         // The trim's bound alone exceeds half the damping: no setting of the method helps.
         let v = verdict(&[mode(0.001)], Some((&[ModeError { integration: 1e-3, fixed: 6e-4 }], TOL))).unwrap();
         assert!(v.would_tell.unwrap().starts_with("No setting of this method"));
+        // A capped method at 32 steps: 20 → 32 · 20^(1/4) = 67.7 → 68 steps; 2π/68 = 0.092 → 5e-2.
+        let capped = Setting::Capped { steps: 32, order: 4, max: 10_000_000 };
+        let v = verdict(&[mode(0.001)], Some((&[err(0.01)], capped))).unwrap();
+        assert!(v.would_tell.as_deref().unwrap().starts_with("68 fixed steps per revolution or more, or an initial step (h_init) of 5e-2 or smaller"), "{:?}", v.would_tell);
         // The advice never passes the smallest tolerance.
         let v = verdict(&[mode(1e-15)], Some((&[err(1e-6)], Setting::Tol { tol: 1e-8, min: 1e-14 }))).unwrap();
         assert!(v.would_tell.unwrap().starts_with("No setting"));
