@@ -5,6 +5,7 @@ pub mod blade;
 pub mod choices;
 pub mod dual;
 pub mod harmonic;
+pub mod hub;
 pub mod inflow;
 pub mod orbit;
 pub mod params;
@@ -14,6 +15,7 @@ pub mod series;
 pub mod trim;
 
 pub use blade::{Blade, Variant};
+pub use hub::{HubParams, HubRotor};
 pub use params::{ParamDef, ParamError, RotorParams, PARAMS};
 pub use rotor::{AEval, ASeries, EvalMode, Rotor};
 pub use trim::{Trim, TrimMode};

@@ -98,6 +98,9 @@ params! {
 pub enum ParamError {
     #[error("{name} = {value} is out of range: allowed {min} ≤ {name} ≤ {max}")]
     OutOfRange { name: String, value: f64, min: f64, max: f64 },
+    /// A value below the bound of a parameter that has no upper one.
+    #[error("{name} = {value} is out of range: allowed {name} ≥ {min}")]
+    Below { name: String, value: f64, min: f64 },
     #[error("{name} must be a finite number, got {value}")]
     NotFinite { name: String, value: f64 },
     #[error("unknown parameter '{name}'; known: {known}")]

@@ -1,0 +1,11 @@
+//! The rotor on a moving hub (ground resonance, docs/ground_resonance.md): its parameters and
+//! their conversion from SI units, the blades' linearised equations in their own axes, the
+//! periodic A(ψ) of the whole rotor.
+
+pub mod linear;
+pub mod params;
+pub mod system;
+
+pub use linear::Local;
+pub use params::{BladeMismatch, Dimensional, HubParams};
+pub use system::HubRotor;
