@@ -2,17 +2,24 @@
 //! tests/data/ground_resonance_cases.json (an independent implementation, DOP853 at 1e-12,
 //! each case confirmed by a second method there),.
 
-use floquet_lab::floquet::estimate::differences;
+use floquet_lab::floquet::estimate::{differences, distance};
 use floquet_lab::floquet::spectrum::{exponent, multipliers, C64};
 use floquet_lab::floquet::{self, Scheme};
 use floquet_lab::integrators::{LinearOde, Method, Options, Passage};
-use floquet_lab::model::hub::{Dimensional, HubParams, HubRotor};
+use floquet_lab::model::hub::{
+    coleman_quartic, constant_route, constant_system, deutsch, ConstantRoute, Dimensional, HubParams, HubRotor,
+};
 use serde_json::Value;
 use std::f64::consts::TAU;
 
 fn cases() -> Vec<Value> {
     let v: Value = serde_json::from_str(include_str!("data/ground_resonance_cases.json")).unwrap();
     v["cases"].as_array().unwrap().clone()
+}
+
+fn boundaries() -> Value {
+    let v: Value = serde_json::from_str(include_str!("data/ground_resonance_cases.json")).unwrap();
+    v["boundaries"].clone()
 }
 
 fn params(case: &Value) -> HubParams {
@@ -55,8 +62,16 @@ fn every_case_single_pass_matches_the_reference() {
         assert_eq!(rotor.dim(), case["N"].as_u64().unwrap() as usize);
         let ours = exponents(&mut rotor, Scheme::SinglePass);
         let d = max_distance(&ours, &complex_list(&case["exponents"]));
-        println!("{:34} max |Δη| = {d:.2e}", case["name"].as_str().unwrap());
+        // Liouville: Σ Re η = the mean of tr A over a revolution.
+        let cell = std::cell::RefCell::new(rotor.clone());
+        let (integral, _) = floquet::trace_integral(|psi| {
+            let a = dense_at(&mut cell.borrow_mut(), psi);
+            (0..a.len().isqrt()).map(|i| a[i * a.len().isqrt() + i]).sum()
+        });
+        let liouville = ours.iter().map(|e| e.re).sum::<f64>() - integral / TAU;
+        println!("{:34} max |Δη| = {d:.2e}, Liouville {liouville:.1e}", case["name"].as_str().unwrap());
         assert!(d <= 1e-10, "{}: {d:e}", case["name"]);
+        assert!(liouville.abs() <= 1e-10, "{}: {liouville:e}", case["name"]);
     }
 }
 
@@ -241,4 +256,142 @@ fn hammond_in_si_units_converts_to_the_reference_parameters() {
     assert!((a.kx / b.kx - 4.0).abs() < 1e-13 && (a.c_lag[0] / b.c_lag[0] - 2.0).abs() < 1e-13 && a.mx == b.mx);
     let e = HubParams::from_dimensional(&Dimensional::hammond(), 0.0).unwrap_err().to_string();
     assert!(e.contains("omega"), "{e}");
+}
+
+fn c64(c: nalgebra::Complex<f64>) -> C64 {
+    C64 { re: c.re, im: c.im }
+}
+
+/// The route each reference case's own `checks` confirmed it by, or None (periodic).
+fn expected_route(case: &Value) -> Option<ConstantRoute> {
+    let checks = &case["checks"];
+    if checks.get("mbc_constant").is_some() {
+        Some(ConstantRoute::Multiblade)
+    } else if checks.get("rotating_hub_constant").is_some() {
+        Some(ConstantRoute::RotatingHub)
+    } else {
+        None
+    }
+}
+
+#[test]
+fn the_constant_route_gives_the_exponents_where_it_applies() {
+    for case in cases() {
+        let name = case["name"].as_str().unwrap();
+        let p = params(&case);
+        let route = constant_route(&p);
+        assert_eq!(route, expected_route(&case), "{name}");
+        let mut rotor = HubRotor::new(&p).unwrap();
+        let ftm = exponents(&mut rotor, Scheme::SinglePass);
+        let mut routes = vec![];
+        routes.extend(route);
+        if p.isotropic() && route != Some(ConstantRoute::RotatingHub) {
+            routes.push(ConstantRoute::RotatingHub);
+        }
+        for r in routes {
+            let sys = constant_system(&rotor, r).unwrap();
+            let eig: Vec<C64> = sys.eigenvalues.iter().map(|&c| c64(c)).collect();
+            let d = max_distance(&eig, &ftm);
+            let scale = sys.matrix.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            println!("{name:34} {r:?}: variation {:.1e} (of {scale:.3}), eigenvalues vs FTM {d:.2e}", sys.variation);
+            assert!(sys.variation <= 1e-13 * scale, "{name} {r:?}: {:e}", sys.variation);
+            assert!(d <= 1e-10, "{name} {r:?}: {d:e}");
+            let d_ref = max_distance(&eig, &complex_list(&case["exponents"]));
+            println!("{:34} eigenvalues vs the reference's exponents {d_ref:.2e}", "");
+            assert!(d_ref <= 1e-11, "{name} {r:?}: {d_ref:e}");
+            // The multiblade eigenvalues themselves (fixed-frame frequencies, not modulo i).
+            if r == ConstantRoute::Multiblade {
+                let want = complex_list(&case["mbc_eigenvalues"]);
+                let exact = |a: &C64, b: &C64| (a.re - b.re).hypot(a.im - b.im);
+                let worst = want.iter().map(|w| eig.iter().map(|e| exact(e, w)).fold(f64::INFINITY, f64::min)).fold(0.0, f64::max);
+                println!("{:34} multiblade eigenvalues vs the reference's {worst:.2e}", "");
+                assert!(worst <= 1e-11, "{name}: multiblade eigenvalues off by {worst:e}");
+            }
+        }
+        if route.is_none() {
+            assert!(constant_system(&rotor, ConstantRoute::Multiblade).is_err() && constant_system(&rotor, ConstantRoute::RotatingHub).is_err());
+        }
+    }
+}
+
+/// Two blades on an anisotropic support stay periodic in every frame here (§8.3): no route
+/// applies and both are refused, while the same rotor on an isotropic support is constant in
+/// rotating hub axes.
+#[test]
+fn two_blades_on_an_anisotropic_support_are_periodic() {
+    let mut p = params(&case("two_blade_iso"));
+    p.ky *= 1.4;
+    assert_eq!(constant_route(&p), None);
+    let mut iso = p.clone();
+    iso.ky = p.kx;
+    let rotor = HubRotor::new(&iso).unwrap();
+    assert!(constant_system(&rotor, ConstantRoute::RotatingHub).unwrap().variation < 1e-12);
+    let aniso = HubRotor::new(&p).unwrap();
+    let e = constant_system(&aniso, ConstantRoute::Multiblade).unwrap_err().to_string();
+    assert!(e.contains("n ≥ 3"), "{e}");
+    let e = constant_system(&aniso, ConstantRoute::RotatingHub).unwrap_err().to_string();
+    assert!(e.contains("isotropic support"), "{e}");
+}
+
+#[test]
+fn coleman_quartic_roots_are_exponents_and_the_deutsch_estimate_is_the_reference() {
+    let mut seen = 0;
+    for case in cases() {
+        let name = case["name"].as_str().unwrap();
+        let p = params(&case);
+        let Some(roots) = coleman_quartic(&p) else {
+            assert!(case.get("coleman_approx").is_none(), "{name}");
+            continue;
+        };
+        seen += 1;
+        let ftm = exponents(&mut HubRotor::new(&p).unwrap(), Scheme::SinglePass);
+        for s in roots.iter().flat_map(|&s| [s, s.conj()]) {
+            let d = ftm.iter().map(|&e| distance(c64(s), e)).fold(f64::INFINITY, f64::min);
+            assert!(d <= 1e-10, "{name}: root {s} is {d:e} from the FTM's exponents");
+        }
+        let ours = serde_json::to_value(deutsch(&p).unwrap()).unwrap();
+        let want = &case["coleman_approx"];
+        let pairs = [("nu", "nu"), ("omega_body", "omega_body"), ("omega_regressing_lag", "omega_reg_lag"), ("detuning", "detuning"),
+            ("a", "a"), ("b", "b"), ("kappa2", "kappa2"), ("deutsch_margin", "deutsch_margin")];
+        for (o, w) in pairs {
+            let (x, y) = (ours[o].as_f64().unwrap(), want[w].as_f64().unwrap());
+            assert!((x - y).abs() <= 1e-13 * y.abs().max(1e-3), "{name} {o}: {x} vs {y}");
+        }
+        assert_eq!(ours["approx_stable"], want["approx_stable"], "{name}");
+    }
+    assert_eq!(seen, 3);
+    // Neither a flap dof, nor dissimilar blades, nor an anisotropic support.
+    for name in ["flap_lag_hover_aero3_aniso", "iso3_one_damper_out", "aniso4_identical", "two_blade_iso"] {
+        assert!(coleman_quartic(&params(&case(name))).is_none() && deutsch(&params(&case(name))).is_none(), "{name}");
+    }
+}
+
+/// At exact tuning a b = κ² is the exact threshold (docs/ground_resonance.md §5): the body
+/// damping it asks for puts the FTM's least-damped exponent on the axis. Undamped, the edges
+/// of Coleman's region are where the quartic's roots leave the axis.
+#[test]
+fn the_stability_boundaries_are_where_the_reference_puts_them() {
+    let b = boundaries();
+    let t = &b["tuned_required_body_damping"];
+    let mut p = params(&case("coleman4_iso_tuned_deutsch_ok"));
+    p.c_lag = vec![t["c_lag"].as_f64().unwrap()];
+    let cx = deutsch(&p).unwrap().required_cx;
+    assert!((cx - t["cx_two_mode_deutsch"].as_f64().unwrap()).abs() <= 1e-10, "{cx}");
+    assert!((cx - t["cx_exact"].as_f64().unwrap()).abs() <= 1e-8, "{cx}");
+    p.cx = cx;
+    p.cy = cx;
+    let top = exponents(&mut HubRotor::new(&p).unwrap(), Scheme::SinglePass).iter().map(|e| e.re).fold(f64::MIN, f64::max);
+    assert!(top.abs() <= 1e-10, "max Re η = {top:e} at the threshold");
+    let max_re = |wb: f64| {
+        let mut q = params(&case("coleman4_iso_tuned_light_damping"));
+        (q.c_lag, q.cx, q.cy) = (vec![0.0], 0.0, 0.0);
+        q.kx = wb * wb * (q.mx + q.n as f64 * q.m_star);
+        q.ky = q.kx;
+        coleman_quartic(&q).unwrap().iter().map(|s| s.re).fold(f64::MIN, f64::max)
+    };
+    let u = &b["undamped_region_body_frequency"];
+    for (edge, inside) in [(u["exact_lower"].as_f64().unwrap(), 1.0), (u["exact_upper"].as_f64().unwrap(), -1.0)] {
+        assert!(max_re(edge * (1.0 - inside * 1e-6)) < 1e-9, "just outside {edge}");
+        assert!(max_re(edge * (1.0 + inside * 1e-6)) > 1e-5, "just inside {edge}");
+    }
 }

@@ -1,11 +1,13 @@
 //! The rotor on a moving hub (ground resonance, docs/ground_resonance.md): its parameters and
 //! their conversion from SI units, the blades' linearised equations in their own axes, the
-//! periodic A(ψ) of the whole rotor.
+//! periodic A(ψ) of the whole rotor, and the frames in which it is constant.
 
+pub mod constant;
 pub mod linear;
 pub mod params;
 pub mod system;
 
+pub use constant::{coleman_quartic, constant_route, constant_system, deutsch, ColemanEstimate, ConstantRoute, ConstantSystem};
 pub use linear::Local;
 pub use params::{BladeMismatch, Dimensional, HubParams};
 pub use system::HubRotor;
