@@ -173,3 +173,26 @@ fn check_rotor(cfg: &FtmConfig, methods: &[Method]) {
         }
     }
 }
+
+/// The rotor on a moving hub (model::hub): evaluating A(ψ) and applying it allocate nothing.
+#[test]
+fn hub_rotor_evaluations_allocate_nothing() {
+    use floquet_lab::model::hub::{HubParams, HubRotor};
+    let p = HubParams {
+        n: 3, flap: true, aero: true, wz: 0.7, p: 1.15, c_lag: vec![0.1, 0.0, 0.1], mx: 30.0, my: 20.0, kx: 3.5, ky: 2.6,
+        ..HubParams::default()
+    };
+    let mut rotor = HubRotor::new(&p).unwrap();
+    let n = rotor.dim();
+    let x = vec![0.5; n * n];
+    let mut y = vec![0.0; n * n];
+    let allocs = count(|| {
+        for k in 0..100 {
+            rotor.eval_a(k as f64 * 0.1);
+            rotor.apply(&x, &mut y, n);
+            rotor.apply(&x[..n], &mut y[..n], 1);
+        }
+    });
+    assert_eq!(allocs, 0);
+    assert!(y.iter().all(|v| v.is_finite()));
+}
