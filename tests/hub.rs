@@ -376,6 +376,7 @@ fn the_stability_boundaries_are_where_the_reference_puts_them() {
     let mut p = params(&case("coleman4_iso_tuned_deutsch_ok"));
     p.c_lag = vec![t["c_lag"].as_f64().unwrap()];
     let cx = deutsch(&p).unwrap().required_cx;
+    println!("required cx {cx:.14}");
     assert!((cx - t["cx_two_mode_deutsch"].as_f64().unwrap()).abs() <= 1e-10, "{cx}");
     assert!((cx - t["cx_exact"].as_f64().unwrap()).abs() <= 1e-8, "{cx}");
     p.cx = cx;
