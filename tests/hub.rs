@@ -396,3 +396,21 @@ fn the_stability_boundaries_are_where_the_reference_puts_them() {
         assert!(max_re(edge * (1.0 + inside * 1e-6)) > 1e-5, "just inside {edge}");
     }
 }
+
+/// Without aerodynamics the rotor hovers at β0 = 0, where flap neither moves the hub nor the
+/// lag: the flap-lag rotor's exponents are the lag-only rotor's and n undamped flap pairs at
+/// ±i√(p² + e S*) (modulo i).
+#[test]
+fn flap_without_aerodynamics_is_its_own_frequency_beside_the_lag_only_rotor() {
+    let lag_only = params(&case("hammond4_one_damper_out_Omega20"));
+    let with_flap = HubParams { flap: true, p: 1.1, ..lag_only.clone() };
+    let mut want = exponents(&mut HubRotor::new(&lag_only).unwrap(), Scheme::SinglePass);
+    let nu_beta = (with_flap.p * with_flap.p + with_flap.e * with_flap.s_star).sqrt();
+    for _ in 0..with_flap.n {
+        want.push(C64 { re: 0.0, im: nu_beta });
+        want.push(C64 { re: 0.0, im: -nu_beta });
+    }
+    let ours = exponents(&mut HubRotor::new(&with_flap).unwrap(), Scheme::SinglePass);
+    let d = max_distance(&ours, &want);
+    assert!(d <= 1e-10, "{d:e}");
+}
