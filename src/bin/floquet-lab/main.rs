@@ -11,6 +11,7 @@ use std::process::ExitCode;
 
 #[cfg(feature = "bench")]
 mod bench;
+mod hub;
 mod response;
 mod study;
 
@@ -65,6 +66,16 @@ FTM OPTIONS:
                       verdict then goes by the sign of the damping alone
   --<param> v         any model parameter by short or long name, e.g. --mu 0.3, --lock-number 6
   --json              one JSON object on stdout instead of the table
+
+ROTOR ON A MOVING HUB (ground resonance, docs/ground_resonance.md):
+  --params FILE       the hub rotor's parameters as a JSON object (n, flap, aero, e, s_star,
+                      m_star, wz, p, c_lag (a number or one per blade), Mx, My, kx, ky, cx,
+                      cy, gamma, th0, lam, cd0, a, kd); with --method, --scheme, --tol,
+                      --steps and the work bounds above
+  --dimensional FILE  instead, the rotor in SI units (radius, blade_mass, first_moment,
+                      inertia, hinge_offset, lag_stiffness, flap_stiffness, lag_damping,
+                      body_mass, support_stiffness, support_damping, n, flap), with
+  --omega W           the rotor speed in rad/s it is converted at
 ";
 
 pub(crate) struct Failure {
@@ -214,12 +225,16 @@ fn ftm(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     let mut req = FtmRequest::default();
     let mut json = false;
     let mut trim_figures = None;
+    let mut moving = hub::HubInput { params: None, dimensional: None, omega: None };
     while let Some(arg) = next_tok(parser)? {
         if ftm_option(&arg, parser, &mut req)? {
             continue;
         }
         match arg {
             Tok::Long(n) if n == "json" => json = true,
+            Tok::Long(n) if n == "params" => moving.params = Some(text(parser, "params")?),
+            Tok::Long(n) if n == "dimensional" => moving.dimensional = Some(text(parser, "dimensional")?),
+            Tok::Long(n) if n == "omega" => moving.omega = Some(number(parser, "omega")?),
             Tok::Long(n) if n == "trim-figures" => trim_figures = Some(number(parser, "trim-figures")?),
             Tok::Long(n) if n == "help" => {
                 print!("{USAGE}");
@@ -231,6 +246,9 @@ fn ftm(parser: &mut lexopt::Parser) -> Result<(), Failure> {
             }
             other => return Err(unknown(other)),
         }
+    }
+    if moving.asked() {
+        return hub::main(&moving, &req, trim_figures, json);
     }
     let cfg = FtmConfig { trim_figures, ..FtmConfig::from_request(&req)? };
     let report = api::run_ftm(&cfg)?;

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 /// Every parameter of the rotor on a moving hub.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct HubParams {
     /// Blades, 2–8 (one blade would leave the hub a net rotating force).
     pub n: usize,

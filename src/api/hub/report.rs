@@ -1,0 +1,164 @@
+//! One configuration of the rotor on a moving hub end to end: its FTM in the method and
+//! scheme asked for, the exponents and their error estimates, Liouville's trace check and,
+//! where the coefficients are constant in some frame, the second route beside the FTM: the
+//! eigenvalues of the constant matrix (and for isotropic identical blades Coleman's quartic
+//! and the Deutsch margin), with how far they are from the FTM's exponents modulo i.
+
+use crate::base::named::Named;
+use crate::floquet;
+use crate::floquet::estimate::distance;
+use crate::floquet::spectrum::{self, C64};
+use crate::integrators::{LinearOde, Stats};
+use crate::model::hub::{coleman_quartic, constant_route, constant_system, deutsch, ColemanEstimate, ConstantRoute, HubParams, HubRotor};
+use serde::Serialize;
+
+use super::request::HubConfig;
+use crate::api::config::budget_hint;
+use crate::api::error::ApiError;
+use crate::api::estimate::{self, ErrorEstimate};
+use crate::api::exponents::ftm_spectrum;
+
+/// What a hub configuration gives.
+#[derive(Clone, Debug, Serialize)]
+pub struct HubReport {
+    pub params: HubParams,
+    /// The rotor speed (rad/s) a dimensional rotor was converted at.
+    pub omega: Option<f64>,
+    pub method: &'static str,
+    pub scheme: &'static str,
+    pub tol: Option<f64>,
+    pub steps: Option<u64>,
+    /// States: the blades' (2 or 4 each) then the hub's x, y, x′, y′.
+    pub n: usize,
+    /// η = ln Λ / 2π, Im η in (−½, ½], least damped first, and their multipliers.
+    pub exponents: Vec<C64>,
+    pub multipliers: Vec<C64>,
+    /// Each exponent's error estimate (docs/numerics.md §11), null without one.
+    pub error_estimate: Option<ErrorEstimate>,
+    pub error_estimate_note: Option<String>,
+    /// Whether the coefficients are periodic in every frame the model has (dissimilar blades
+    /// on an anisotropic support, two blades on one): then Floquet theory is the only exact
+    /// route, and no constant matrix is shown beside it.
+    pub periodic: bool,
+    pub constant: Option<ConstantCheck>,
+    /// Isotropic identical blades, lag only: the roots of Coleman's quartic (fixed frame,
+    /// per rev) and how far the nearest FTM exponent (or its conjugate) is from each, modulo i.
+    pub coleman: Option<ColemanCheck>,
+    /// Coleman's two-mode estimate and the Deutsch margin a b / κ² (the same rotors).
+    pub deutsch: Option<ColemanEstimate>,
+    /// |det Φ − e^∫trA| / e^∫trA: a necessary check of the FTM, which a wrong answer can pass.
+    pub liouville_error: f64,
+    pub stats: Stats,
+    pub seconds: f64,
+    /// What the route and scheme mean for this rotor, in words.
+    pub note: String,
+}
+
+/// The constant matrix's eigenvalues beside the FTM's exponents.
+#[derive(Clone, Debug, Serialize)]
+pub struct ConstantCheck {
+    pub route: ConstantRoute,
+    pub eigenvalues: Vec<C64>,
+    /// The largest distance, modulo i, from an FTM exponent to the nearest eigenvalue and
+    /// from an eigenvalue to the nearest exponent.
+    pub max_difference: f64,
+    /// max |W(ψ) − W(0)| over the azimuths sampled: how constant the frame's matrix is.
+    pub variation: f64,
+}
+
+/// Coleman's quartic beside the FTM.
+#[derive(Clone, Debug, Serialize)]
+pub struct ColemanCheck {
+    pub roots: Vec<C64>,
+    pub max_difference: f64,
+}
+
+/// Run one hub configuration.
+pub fn run_hub(cfg: &HubConfig) -> Result<HubReport, ApiError> {
+    let start = crate::base::clock::now_seconds();
+    let s = &cfg.solver;
+    let opts = s.options_until(start);
+    let mut rotor = HubRotor::new(&cfg.hub)?;
+    let ftm = floquet::ftm(&mut rotor, s.method, s.scheme, &opts).map_err(|e| budget_hint(e, s))?;
+    let (exponents, multipliers, _) = ftm_spectrum(&ftm)?;
+    let (error_estimate, error_estimate_note) = if s.error_estimate {
+        match estimate::estimate(s, &mut rotor, &ftm, &exponents, None, &opts) {
+            Ok(e) => (Some(e), None),
+            Err(why) => (None, Some(format!("No error estimate: {why}"))),
+        }
+    } else {
+        (None, Some("No error estimate was made (error_estimate = false).".into()))
+    };
+    let traced = std::cell::RefCell::new(HubRotor::new(&cfg.hub)?);
+    let (ti, _) = floquet::trace_integral(|psi| trace(&mut traced.borrow_mut(), psi));
+    let (liouville_error, _) = spectrum::liouville_error(&ftm.phi, ftm.n, ti);
+    let constant = constant_check(&rotor, &exponents)?;
+    let coleman = coleman_quartic(&cfg.hub).map(|roots| {
+        let roots: Vec<C64> = roots.iter().map(|&r| C64::from(r)).collect();
+        let max_difference = roots.iter().map(|&r| nearest(&exponents, r).min(nearest(&exponents, C64 { re: r.re, im: -r.im }))).fold(0.0, f64::max);
+        ColemanCheck { roots, max_difference }
+    });
+    let periodic = constant.is_none();
+    Ok(HubReport {
+        note: note(&cfg.hub, s.scheme, periodic),
+        params: cfg.hub.clone(),
+        omega: cfg.omega,
+        method: s.method.name(),
+        scheme: s.scheme.name(),
+        tol: s.tol,
+        steps: s.steps,
+        n: ftm.n,
+        exponents,
+        multipliers,
+        error_estimate,
+        error_estimate_note,
+        periodic,
+        constant,
+        coleman,
+        deutsch: deutsch(&cfg.hub),
+        liouville_error,
+        stats: ftm.stats,
+        seconds: crate::base::clock::now_seconds() - start,
+    })
+}
+
+/// tr A(ψ) of the rotor.
+fn trace(rotor: &mut HubRotor, psi: f64) -> f64 {
+    let n = rotor.dim();
+    let mut a = vec![0.0; n * n];
+    rotor.eval_a(psi);
+    rotor.dense_a(&mut a);
+    (0..n).map(|i| a[i * n + i]).sum()
+}
+
+/// The distance modulo i from `z` to the nearest of `exponents` (∞ for none).
+fn nearest(exponents: &[C64], z: C64) -> f64 {
+    exponents.iter().map(|&e| distance(e, z)).fold(f64::INFINITY, f64::min)
+}
+
+/// The constant route's eigenvalues against the FTM's exponents, where a route applies.
+fn constant_check(rotor: &HubRotor, exponents: &[C64]) -> Result<Option<ConstantCheck>, ApiError> {
+    let Some(route) = constant_route(rotor.params()) else { return Ok(None) };
+    let w = constant_system(rotor, route)?;
+    let eigenvalues: Vec<C64> = w.eigenvalues.iter().map(|&l| C64::from(l)).collect();
+    let one = exponents.iter().map(|&e| nearest(&eigenvalues, e)).fold(0.0, f64::max);
+    let other = eigenvalues.iter().map(|&l| nearest(exponents, l)).fold(0.0, f64::max);
+    Ok(Some(ConstantCheck { route, eigenvalues, max_difference: one.max(other), variation: w.variation }))
+}
+
+/// The report's words on the frame and the scheme.
+fn note(p: &HubParams, scheme: floquet::Scheme, periodic: bool) -> String {
+    let frame = match constant_route(p) {
+        Some(ConstantRoute::Multiblade) => "identical blades in hover: constant in multiblade coordinates, so the constant matrix's eigenvalues are shown beside the FTM's exponents as a check",
+        Some(ConstantRoute::RotatingHub) => "an isotropic support: constant with the hub in axes turning with the rotor, so the constant matrix's eigenvalues are shown beside the FTM's exponents as a check",
+        None => "periodic in every frame (dissimilar blades or two blades on an anisotropic support): Floquet theory is the only exact route",
+    };
+    let passage = if scheme.is_cyclic() {
+        "; the FTM over one blade passage (identical blades)"
+    } else if periodic && !p.identical_blades() {
+        "; the FTM over the full revolution (the blade-passage scheme does not apply to dissimilar blades)"
+    } else {
+        ""
+    };
+    format!("Rotor on a moving hub, {} blades: {frame}{passage}.", p.n)
+}

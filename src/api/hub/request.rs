@@ -1,0 +1,110 @@
+//! A request for the rotor on a moving hub (docs/ground_resonance.md) and its validation:
+//! the model's parameters as a JSON object with the names of docs/ground_resonance.md §2
+//! (a case's `params` in tests/data/ground_resonance_cases.json runs as it is), or a rotor
+//! in SI units with the rotor speed to convert it at, and the solver settings an FTM takes.
+
+use crate::base::named::Named;
+use crate::floquet::Scheme;
+use crate::model::hub::{Dimensional, HubParams};
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+
+use crate::api::config::{FtmConfig, FtmRequest};
+use crate::api::error::ApiError;
+
+/// A request as a user writes it (the CLI's `--params FILE.json`, the page's hub model).
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HubRequest {
+    /// The nondimensional parameters by their names (`n`, `e`, `s_star`, `c_lag`, `Mx`, …);
+    /// `c_lag` one number (every blade) or one per blade. Unset ones take their defaults.
+    pub params: Map<String, Value>,
+    /// A rotor in SI units instead of `params`, converted at `omega`.
+    pub dimensional: Option<Dimensional>,
+    /// The rotor speed Ω, rad/s, at which `dimensional` is converted (only with it).
+    pub omega: Option<f64>,
+    pub method: Option<String>,
+    pub scheme: Option<String>,
+    pub tol: Option<f64>,
+    pub steps: Option<u64>,
+    pub h_init: Option<f64>,
+    pub max_steps: Option<u64>,
+    pub max_evaluations: Option<u64>,
+    pub budget_seconds: Option<f64>,
+    pub error_estimate: Option<bool>,
+}
+
+/// A validated request: the model's parameters and the solver's settings (as an FTM
+/// configuration of a rotor of the same blade count, whose rotor fields are not read).
+#[derive(Clone, Debug)]
+pub struct HubConfig {
+    pub hub: HubParams,
+    /// The rotor speed the parameters were converted at (dimensional input only).
+    pub omega: Option<f64>,
+    pub solver: FtmConfig,
+}
+
+impl HubConfig {
+    /// Validate a request: every field named in its error, the schemes the model allows.
+    pub fn from_request(r: &HubRequest) -> Result<HubConfig, ApiError> {
+        let hub = match (&r.dimensional, r.omega, r.params.is_empty()) {
+            (Some(d), Some(w), true) => HubParams::from_dimensional(d, w)?,
+            (Some(_), None, _) => return Err(ApiError::Conflict("dimensional needs omega, the rotor speed in rad/s it is converted at".into())),
+            (Some(_), Some(_), false) => return Err(ApiError::Conflict("give params (nondimensional) or dimensional with omega, not both".into())),
+            (None, Some(_), _) => return Err(ApiError::Conflict("omega is read only with dimensional (SI) input; params are nondimensional already".into())),
+            (None, None, _) => params_of(&r.params)?,
+        };
+        let solver = solver_of(r, &hub)?;
+        Ok(HubConfig { hub, omega: r.omega, solver })
+    }
+}
+
+/// The model's parameters from their JSON object: `c_lag` a number or an array, forward
+/// flight refused (the model is hover only), every other key one of §2's.
+pub fn params_of(params: &Map<String, Value>) -> Result<HubParams, ApiError> {
+    let mut m = params.clone();
+    if let Some(mu) = m.remove("mu") {
+        if mu.as_f64() != Some(0.0) {
+            return Err(ApiError::Conflict(format!(
+                "mu = {mu} is out of range: allowed mu = 0 (the rotor on a moving hub is modelled in hover only; forward flight with a moving hub is neither specified nor verified)"
+            )));
+        }
+    }
+    if let Some(c) = m.get_mut("c_lag") {
+        if c.is_number() {
+            *c = Value::Array(vec![c.clone()]);
+        }
+    }
+    let p: HubParams = serde_json::from_value(Value::Object(m)).map_err(|e| ApiError::Conflict(format!("params: {e}")))?;
+    p.validate()?;
+    Ok(p)
+}
+
+/// The solver settings of `r`, validated as an FTM request's, with the schemes the model
+/// allows: no block scheme (the blade rows are coupled through the hub), the blade-passage
+/// schemes only for identical blades.
+fn solver_of(r: &HubRequest, hub: &HubParams) -> Result<FtmConfig, ApiError> {
+    let req = FtmRequest {
+        method: r.method.clone(),
+        scheme: r.scheme.clone(),
+        tol: r.tol,
+        steps: r.steps,
+        h_init: r.h_init,
+        max_steps: r.max_steps,
+        max_evaluations: r.max_evaluations,
+        budget_seconds: r.budget_seconds,
+        error_estimate: r.error_estimate,
+        ..FtmRequest::default()
+    };
+    let solver = FtmConfig { blades: hub.n, ..FtmConfig::from_request(&req)? };
+    match solver.scheme {
+        Scheme::Block => Err(ApiError::Conflict(
+            "scheme = block is not allowed with a moving hub: every blade row of A(ψ) is coupled to every other through the hub, so Φ is not block-diagonal; use single-pass, n-pass, cyclic or cyclic-n-pass".into(),
+        )),
+        s if s.is_cyclic() => match hub.blade_mismatch() {
+            Some(m) => Err(ApiError::Conflict(format!("scheme = {}: {m}; use single-pass or n-pass (the equations are periodic over the full revolution only)", s.name()))),
+            None => Ok(solver),
+        },
+        _ => Ok(solver),
+    }
+}

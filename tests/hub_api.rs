@@ -1,0 +1,119 @@
+//! The rotor on a moving hub through the API and the CLI's `--params` route: every reference
+//! case of tests/data/ground_resonance_cases.json to 8 significant figures of each exponent,
+//! the blade-passage scheme against the full revolution, the constant route beside the FTM
+//! on every constant case, and each bad input refused with the field named.
+
+use floquet_lab::api::hub::{run_hub, HubConfig, HubRequest};
+use floquet_lab::floquet::estimate::distance;
+use floquet_lab::floquet::spectrum::C64;
+use serde_json::{json, Map, Value};
+use std::process::Command;
+
+fn cases() -> Vec<Value> {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/ground_resonance_cases.json")).unwrap();
+    let data: Value = serde_json::from_str(&text).unwrap();
+    data["cases"].as_array().unwrap().clone()
+}
+
+fn c64(v: &Value) -> C64 {
+    C64 { re: v[0].as_f64().unwrap(), im: v[1].as_f64().unwrap() }
+}
+
+/// The largest relative distance (modulo i) from a reference exponent to the nearest of `got`.
+fn worst(reference: &[C64], got: &[C64]) -> f64 {
+    reference.iter().map(|&r| got.iter().map(|&g| distance(g, r)).fold(f64::INFINITY, f64::min) / (r.re.hypot(r.im)).max(1e-3)).fold(0.0, f64::max)
+}
+
+fn request(params: &Value, scheme: &str) -> HubRequest {
+    HubRequest { params: params.as_object().unwrap().clone(), method: Some("dop853".into()), scheme: Some(scheme.into()), tol: Some(1e-12), ..HubRequest::default() }
+}
+
+#[test]
+fn every_case_reproduces_through_the_cli_params_route() {
+    let dir = std::env::temp_dir().join(format!("hub-cases-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for case in cases() {
+        let name = case["name"].as_str().unwrap();
+        let file = dir.join(format!("{name}.json"));
+        std::fs::write(&file, case["params"].to_string()).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_floquet-lab")).args(["ftm", "--params", file.to_str().unwrap(), "--method", "dop853", "--tol", "1e-12", "--json"]).output().unwrap();
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let got: Vec<C64> = report["exponents"].as_array().unwrap().iter().map(|e| C64 { re: e["re"].as_f64().unwrap(), im: e["im"].as_f64().unwrap() }).collect();
+        let reference: Vec<C64> = case["exponents"].as_array().unwrap().iter().map(c64).collect();
+        assert_eq!(got.len(), case["N"].as_u64().unwrap() as usize, "{name}");
+        let w = worst(&reference, &got);
+        assert!(w <= 0.5e-8, "{name}: an exponent {w:.1e} relative from the reference");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_passage_scheme_equals_the_full_revolution_and_the_constant_route_agrees() {
+    let (mut cyclic, mut constant) = (0, 0);
+    for case in cases() {
+        let name = case["name"].as_str().unwrap();
+        let full = run_hub(&HubConfig::from_request(&request(&case["params"], "single-pass")).unwrap()).unwrap();
+        let cfg = HubConfig::from_request(&request(&case["params"], "cyclic"));
+        if full.params.identical_blades() {
+            let passage = run_hub(&cfg.unwrap()).unwrap();
+            let w = worst(&full.exponents, &passage.exponents);
+            assert!(w <= 1e-9, "{name}: cyclic {w:.1e} from the full revolution");
+            cyclic += 1;
+        } else {
+            let e = cfg.unwrap_err().to_string();
+            assert!(e.contains("needs identical blades") && e.contains("differs from blade 0's"), "{name}: {e}");
+        }
+        if let Some(c) = &full.constant {
+            assert!(c.max_difference <= 1e-9 && c.eigenvalues.len() == full.n, "{name}: {c:?}");
+            constant += 1;
+        }
+        assert_eq!(full.periodic, full.constant.is_none());
+        // Dissimilar blades on an anisotropic support: the one case periodic in every frame.
+        assert_eq!(full.periodic, name == "hammond4_one_damper_out_Omega20", "{name}");
+        if let Some(q) = &full.coleman {
+            assert!(q.max_difference <= 1e-9, "{name}: Coleman's quartic {:.1e} from the FTM", q.max_difference);
+        }
+    }
+    // Nine cases have identical blades; ten are constant in some frame.
+    assert!(cyclic == 9 && constant == 10, "{cyclic} cyclic, {constant} constant");
+}
+
+#[test]
+fn bad_input_is_refused_naming_the_field() {
+    let base = cases()[0]["params"].clone();
+    let with = |k: &str, v: Value| {
+        let mut m: Map<String, Value> = base.as_object().unwrap().clone();
+        m.insert(k.into(), v);
+        HubConfig::from_request(&HubRequest { params: m, ..HubRequest::default() }).map(|_| ()).unwrap_err().to_string()
+    };
+    for (k, v, says) in [
+        ("n", json!(1), "n = 1 is out of range"),
+        ("Mx", json!(0.0), "Mx = 0 is out of range"),
+        ("My", json!(-5.0), "My = -5 is out of range"),
+        ("kx", json!(-1.0), "kx = -1 is out of range: allowed kx ≥ 0"),
+        ("cy", json!(-0.1), "cy = -0.1 is out of range"),
+        ("c_lag", json!([0.01, 0.01]), "c_lag has 2 values: give one (every blade) or n = 4"),
+        ("c_lag", json!(-0.01), "c_lag = -0.01 is out of range"),
+        ("mu", json!(0.2), "mu = 0.2 is out of range: allowed mu = 0"),
+        ("wobble", json!(1.0), "unknown field `wobble`"),
+        ("e", json!(0.2), "e = 0.2 is out of range: allowed 0 ≤ e ≤ 0.15"),
+    ] {
+        let e = with(k, v);
+        assert!(e.contains(says), "{k}: {e}");
+    }
+    let mut aero = base.as_object().unwrap().clone();
+    for (k, v) in [("aero", json!(true)), ("flap", json!(true)), ("wz", json!(0.7)), ("e", json!(0.05))] {
+        aero.insert(k.into(), v);
+    }
+    let e = HubConfig::from_request(&HubRequest { params: aero, ..HubRequest::default() }).unwrap_err().to_string();
+    assert!(e.contains("aero = true needs e = 0"), "{e}");
+    let e = HubConfig::from_request(&HubRequest { scheme: Some("block".into()), ..request(&base, "block") }).unwrap_err().to_string();
+    assert!(e.contains("scheme = block is not allowed with a moving hub"), "{e}");
+    let e = HubConfig::from_request(&HubRequest { omega: Some(20.0), ..request(&base, "single-pass") }).unwrap_err().to_string();
+    assert!(e.contains("omega is read only with dimensional"), "{e}");
+    // A rigid-rotor option with --params is refused by the CLI.
+    let out = Command::new(env!("CARGO_BIN_EXE_floquet-lab")).args(["ftm", "--params", "/nonexistent.json", "--preset", "hover"]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("--preset is an option of the rotor on a fixed shaft"), "{err}");
+}
