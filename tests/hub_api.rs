@@ -117,3 +117,38 @@ fn bad_input_is_refused_naming_the_field() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("--preset is an option of the rotor on a fixed shaft"), "{err}");
 }
+
+#[test]
+fn the_presets_are_the_reference_cases_and_two_blades_stay_periodic() {
+    let by_name = |n: &str| cases().into_iter().find(|c| c["name"] == n).unwrap();
+    let run = |preset: &str, omega: Option<f64>, scheme: &str| {
+        let req = HubRequest { preset: Some(preset.into()), omega, method: Some("dop853".into()), scheme: Some(scheme.into()), tol: Some(1e-12), ..HubRequest::default() };
+        run_hub(&HubConfig::from_request(&req).unwrap()).unwrap()
+    };
+    for (preset, omega, case) in [
+        ("coleman-4-light", None, "coleman4_iso_tuned_light_damping"),
+        ("coleman-4-deutsch", None, "coleman4_iso_tuned_deutsch_ok"),
+        ("hammond-4", None, "hammond4_all_dampers_Omega20"),
+        ("hammond-4", Some(26.0), "hammond4_all_dampers_Omega26"),
+        ("hammond-4-one-out", None, "hammond4_one_damper_out_Omega20"),
+        ("flap-lag-aero-3", None, "flap_lag_hover_aero3_aniso"),
+    ] {
+        let r = run(preset, omega, "single-pass");
+        let reference: Vec<C64> = by_name(case)["exponents"].as_array().unwrap().iter().map(c64).collect();
+        let w = worst(&reference, &r.exponents);
+        assert!(w <= 0.5e-8, "{preset} at {omega:?}: {w:.1e} from {case}");
+    }
+    // One damper out: stable at 20 rad/s, unstable at 26 beyond its error estimate.
+    let r = run("hammond-4-one-out", Some(26.0), "single-pass");
+    let e = r.error_estimate.as_ref().unwrap().exponents[0];
+    assert!(r.exponents[0].re > 10.0 * e && r.exponents[0].re > 0.01, "{:?} ± {e}", r.exponents[0]);
+    // Two blades on an anisotropic mount: periodic in every frame, and the blade-passage
+    // scheme (half a revolution, squared) agrees with the full revolution.
+    let full = run("two-blade-aniso", None, "single-pass");
+    let half = run("two-blade-aniso", None, "cyclic");
+    assert!(full.periodic && full.constant.is_none(), "{}", full.note);
+    let w = worst(&full.exponents, &half.exponents);
+    assert!(w <= 1e-9 && full.exponents[0].re > 0.0, "{w:.1e}: {:?}", full.exponents[0]);
+    let e = HubConfig::from_request(&HubRequest { preset: Some("coleman-9".into()), ..HubRequest::default() }).unwrap_err().to_string();
+    assert!(e.contains("preset = 'coleman-9' is not allowed") && e.contains("hammond-4-one-out"), "{e}");
+}

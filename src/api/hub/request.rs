@@ -5,6 +5,7 @@
 
 use crate::base::named::Named;
 use crate::floquet::Scheme;
+use crate::model::hub::presets::{find_hub_preset, hub_presets, PresetRotor};
 use crate::model::hub::{Dimensional, HubParams};
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
@@ -16,12 +17,15 @@ use crate::api::error::ApiError;
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct HubRequest {
+    /// A named rotor (`model::hub::presets`) the other fields change.
+    pub preset: Option<String>,
     /// The nondimensional parameters by their names (`n`, `e`, `s_star`, `c_lag`, `Mx`, …);
     /// `c_lag` one number (every blade) or one per blade. Unset ones take their defaults.
     pub params: Map<String, Value>,
-    /// A rotor in SI units instead of `params`, converted at `omega`.
+    /// A rotor in SI units, converted at `omega` (then `params` change the converted values).
     pub dimensional: Option<Dimensional>,
-    /// The rotor speed Ω, rad/s, at which `dimensional` is converted (only with it).
+    /// The rotor speed Ω, rad/s, at which `dimensional` (or a dimensional preset) is
+    /// converted; only with one of them.
     pub omega: Option<f64>,
     pub method: Option<String>,
     pub scheme: Option<String>,
@@ -47,15 +51,41 @@ pub struct HubConfig {
 impl HubConfig {
     /// Validate a request: every field named in its error, the schemes the model allows.
     pub fn from_request(r: &HubRequest) -> Result<HubConfig, ApiError> {
-        let hub = match (&r.dimensional, r.omega, r.params.is_empty()) {
-            (Some(d), Some(w), true) => HubParams::from_dimensional(d, w)?,
-            (Some(_), None, _) => return Err(ApiError::Conflict("dimensional needs omega, the rotor speed in rad/s it is converted at".into())),
-            (Some(_), Some(_), false) => return Err(ApiError::Conflict("give params (nondimensional) or dimensional with omega, not both".into())),
-            (None, Some(_), _) => return Err(ApiError::Conflict("omega is read only with dimensional (SI) input; params are nondimensional already".into())),
-            (None, None, _) => params_of(&r.params)?,
+        let preset = match &r.preset {
+            Some(name) => Some(find_hub_preset(name).ok_or_else(|| ApiError::Choice { field: "preset", value: name.clone(), allowed: hub_presets().iter().map(|p| p.name).collect::<Vec<_>>().join(", ") })?.rotor),
+            None => None,
         };
+        // The rotor in SI units and its speed, where there is one.
+        let si = match (preset, &r.dimensional) {
+            (Some(_), Some(_)) => return Err(ApiError::Conflict("give a preset or a dimensional rotor, not both".into())),
+            (Some(PresetRotor::Dimensional(d, w)), None) => Some((d, r.omega.unwrap_or(w))),
+            (None, Some(d)) => Some((d.clone(), r.omega.ok_or_else(|| ApiError::Conflict("dimensional needs omega, the rotor speed in rad/s it is converted at".into()))?)),
+            (Some(PresetRotor::Params(p)), None) => return Self::with_params(r, serialized(&p)?, None),
+            (None, None) => None,
+        };
+        match si {
+            Some((d, w)) => Self::with_params(r, serialized(&HubParams::from_dimensional(&d, w)?)?, Some(w)),
+            None => Self::with_params(r, Map::new(), None),
+        }
+    }
+
+    /// The configuration of `base` changed by the request's `params`.
+    fn with_params(r: &HubRequest, mut base: Map<String, Value>, omega: Option<f64>) -> Result<HubConfig, ApiError> {
+        if r.omega.is_some() && omega.is_none() {
+            return Err(ApiError::Conflict("omega is read only with dimensional (SI) input or a dimensional preset; params are nondimensional already".into()));
+        }
+        base.extend(r.params.clone());
+        let hub = params_of(&base)?;
         let solver = solver_of(r, &hub)?;
-        Ok(HubConfig { hub, omega: r.omega, solver })
+        Ok(HubConfig { hub, omega, solver })
+    }
+}
+
+/// `p` as the JSON object of its parameters.
+fn serialized(p: &HubParams) -> Result<Map<String, Value>, ApiError> {
+    match serde_json::to_value(p) {
+        Ok(Value::Object(m)) => Ok(m),
+        _ => Err(ApiError::Conflict("the hub's parameters do not serialize to an object".into())),
     }
 }
 

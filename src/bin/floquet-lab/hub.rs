@@ -1,6 +1,7 @@
 //! `floquet-lab ftm --params FILE.json`: the rotor on a moving hub (docs/ground_resonance.md),
 //! its parameters from a JSON file (a case's `params` in tests/data/ground_resonance_cases.json
-//! runs as it is), or `--dimensional FILE.json --omega W` for a rotor in SI units.
+//! runs as it is), `--dimensional FILE.json --omega W` for a rotor in SI units, or
+//! `--preset` with the name of one of its presets (`floquet-lab presets` lists them).
 
 use floquet_lab::api::hub::{run_hub, HubConfig, HubReport, HubRequest};
 use floquet_lab::api::FtmRequest;
@@ -9,6 +10,8 @@ use crate::{bad, Failure};
 
 /// Where the hub's parameters come from.
 pub struct HubInput {
+    /// A preset of the rotor on a moving hub (`--preset` with one of their names).
+    pub preset: Option<String>,
     pub params: Option<String>,
     pub dimensional: Option<String>,
     pub omega: Option<f64>,
@@ -16,7 +19,7 @@ pub struct HubInput {
 
 impl HubInput {
     pub fn asked(&self) -> bool {
-        self.params.is_some() || self.dimensional.is_some() || self.omega.is_some()
+        self.preset.is_some() || self.params.is_some() || self.dimensional.is_some() || self.omega.is_some()
     }
 }
 
@@ -50,6 +53,7 @@ fn request(input: &HubInput, req: &FtmRequest, trim_figures: Option<u32>) -> Res
     };
     let dimensional = input.dimensional.as_deref().map(|p| read_json("dimensional", p)).transpose()?;
     Ok(HubRequest {
+        preset: input.preset.clone(),
         params,
         dimensional,
         omega: input.omega,

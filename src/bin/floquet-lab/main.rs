@@ -5,6 +5,7 @@
 use floquet_lab::api::{self, ApiError, FtmConfig, FtmReport, FtmRequest};
 use floquet_lab::integrators::Method;
 use floquet_lab::base::named::Named;
+use floquet_lab::model::hub::presets::{find_hub_preset, hub_presets};
 use floquet_lab::model::{choices, params, presets};
 use lexopt::prelude::*;
 use std::process::ExitCode;
@@ -68,6 +69,9 @@ FTM OPTIONS:
   --json              one JSON object on stdout instead of the table
 
 ROTOR ON A MOVING HUB (ground resonance, docs/ground_resonance.md):
+  --preset P          coleman-4-light, coleman-4-deutsch, hammond-4, hammond-4-one-out (SI:
+                      --omega sets the rotor speed, default 20 rad/s), two-blade-aniso,
+                      flap-lag-aero-3; --params FILE then changes some of its parameters
   --params FILE       the hub rotor's parameters as a JSON object (n, flap, aero, e, s_star,
                       m_star, wz, p, c_lag (a number or one per blade), Mx, My, kx, ky, cx,
                       cy, gamma, th0, lam, cd0, a, kd); with --method, --scheme, --tol,
@@ -225,7 +229,7 @@ fn ftm(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     let mut req = FtmRequest::default();
     let mut json = false;
     let mut trim_figures = None;
-    let mut moving = hub::HubInput { params: None, dimensional: None, omega: None };
+    let mut moving = hub::HubInput { preset: None, params: None, dimensional: None, omega: None };
     while let Some(arg) = next_tok(parser)? {
         if ftm_option(&arg, parser, &mut req)? {
             continue;
@@ -246,6 +250,9 @@ fn ftm(parser: &mut lexopt::Parser) -> Result<(), Failure> {
             }
             other => return Err(unknown(other)),
         }
+    }
+    if req.preset.as_deref().is_some_and(|p| find_hub_preset(p).is_some()) {
+        moving.preset = req.preset.take();
     }
     if moving.asked() {
         return hub::main(&moving, &req, trim_figures, json);
@@ -298,6 +305,10 @@ fn listing(parser: &mut lexopt::Parser, what: List) -> Result<(), Failure> {
             } else {
                 for p in all {
                     println!("{:<16} {} (blades {}, {}, trim {})", p.name, p.title, p.blades, p.variant.name(), p.trim.name());
+                }
+                println!("\nrotor on a moving hub (ground resonance, docs/ground_resonance.md):");
+                for p in hub_presets() {
+                    println!("{:<18} {}", p.name, p.title);
                 }
             }
         }

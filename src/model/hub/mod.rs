@@ -5,6 +5,7 @@
 pub mod constant;
 pub mod linear;
 pub mod params;
+pub mod presets;
 pub mod system;
 
 pub use constant::{coleman_quartic, constant_route, constant_system, deutsch, ColemanEstimate, ConstantRoute, ConstantSystem};
