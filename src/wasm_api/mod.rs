@@ -25,6 +25,7 @@ use crate::analysis::study::{self, sweep, tables};
 #[cfg(feature = "bench")]
 mod bench;
 mod convert;
+mod hub;
 
 use convert::{js_err, to_js};
 
