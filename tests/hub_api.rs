@@ -152,3 +152,25 @@ fn the_presets_are_the_reference_cases_and_two_blades_stay_periodic() {
     let e = HubConfig::from_request(&HubRequest { preset: Some("coleman-9".into()), ..HubRequest::default() }).unwrap_err().to_string();
     assert!(e.contains("preset = 'coleman-9' is not allowed") && e.contains("hammond-4-one-out"), "{e}");
 }
+
+#[test]
+fn a_damper_map_finds_the_deutsch_threshold_at_tuning() {
+    use floquet_lab::api::hub::margins;
+    // Coleman's tuned rotor at c_lag 0.2: stable exactly above cx = 2 m κ² / a = 31.4565
+    // (the quartic's root s = iω_b, ground_resonance_cases.json's boundaries); cx = cy.
+    let base = HubRequest { preset: Some("coleman-4-deutsch".into()), method: Some("dop853".into()), tol: Some(1e-11), ..HubRequest::default() };
+    let names = ["c_lag".to_string(), "cx".to_string(), "cy".to_string()];
+    let values = [0.2, 31.0, 31.0, 0.2, 32.0, 32.0, 0.0, 100.0, 100.0, 0.2, -1.0, -1.0];
+    let out = margins(&base, &names, &values).unwrap();
+    let (below, above) = (out[0].as_ref().unwrap(), out[1].as_ref().unwrap());
+    assert!(below.margin > below.error.unwrap() && above.margin < -above.error.unwrap(), "{below:?} {above:?}");
+    // A body damper alone never removes the band; a bad point fails on its own.
+    let alone = out[2].as_ref().unwrap();
+    assert!(alone.margin > alone.error.unwrap(), "{alone:?}");
+    assert!(out[3].as_ref().unwrap_err().contains("cx = -1 is out of range"), "{:?}", out[3]);
+    // One blade's damper; Ω of an SI rotor.
+    let one = margins(&HubRequest { preset: Some("hammond-4".into()), ..base.clone() }, &["c_lag[3]".into(), "omega".into()], &[0.0, 26.0, 0.0, 20.0]).unwrap();
+    assert!(one[0].as_ref().unwrap().margin > 0.01 && one[1].as_ref().unwrap().margin < -0.006, "{one:?}");
+    let e = margins(&base, &["c_lag[7]".into()], &[0.1]).unwrap()[0].clone().unwrap_err();
+    assert!(e.contains("c_lag[k]") && e.contains("3"), "{e}");
+}

@@ -40,3 +40,24 @@ pub fn hub_preset_list() -> Result<JsValue, JsError> {
         .collect();
     to_js(&list)
 }
+
+/// The margins of points of the rotor on a moving hub (`api::hub::margins`: `values` holds
+/// `names.len()` numbers a point; names as docs/ground_resonance.md's table, `c_lag[k]` one
+/// blade's damper, `omega` an SI rotor's speed). Returns `{margin, error, frequency:
+/// Float64Array, failed: Array}`: max Re η, its error estimate (NaN without one), the least
+/// damped exponent's Im η, and per point null or the message of its failure (then NaN).
+#[wasm_bindgen]
+pub fn hub_margins(request: JsValue, names: Vec<String>, values: Vec<f64>) -> Result<JsValue, JsError> {
+    let req: HubRequest = serde_wasm_bindgen::from_value(request).map_err(|e| JsError::new(&format!("invalid request: {e}")))?;
+    let points = crate::api::hub::margins(&req, &names, &values).map_err(js_err)?;
+    let column = |f: &dyn Fn(&crate::api::hub::HubMargin) -> f64| -> JsValue { js_sys::Float64Array::from(&points.iter().map(|p| p.as_ref().map_or(f64::NAN, f)).collect::<Vec<_>>()[..]).into() };
+    let failed = js_sys::Array::new();
+    for p in &points {
+        failed.push(&p.as_ref().err().map_or(JsValue::NULL, |e| JsValue::from_str(e)));
+    }
+    let out = js_sys::Object::new();
+    for (k, v) in [("margin", column(&|m| m.margin)), ("error", column(&|m| m.error.unwrap_or(f64::NAN))), ("frequency", column(&|m| m.frequency)), ("failed", failed.into())] {
+        js_sys::Reflect::set(&out, &JsValue::from_str(k), &v).map_err(|_| JsError::new("cannot set the hub's margins"))?;
+    }
+    Ok(out.into())
+}

@@ -1,0 +1,84 @@
+//! Points of a sweep or a map of the rotor on a moving hub: its request changed in one or
+//! more parameters (any name of docs/ground_resonance.md's table; `c_lag` sets every blade's
+//! damper, `c_lag[k]` blade k's; `omega` the rotor speed of an SI rotor), each reduced to
+//! its margin max Re η and the margin's error estimate, so that a point's sign is decided
+//! only where |margin| exceeds it.
+
+use serde::Serialize;
+use serde_json::Value;
+
+use super::report::run_hub;
+use super::request::{HubConfig, HubRequest};
+use crate::api::error::ApiError;
+use crate::floquet::estimate::margin_error;
+
+/// Most points a call takes (one worker task of the page).
+pub const MAX_POINTS: usize = 4096;
+
+/// One point: max Re η over the modes (per radian of ψ), its error estimate (None without
+/// one; infinite where none could be made) and the least damped exponent's Im η.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct HubMargin {
+    pub margin: f64,
+    pub error: Option<f64>,
+    pub frequency: f64,
+}
+
+/// `req` with the parameter `name` set to `v` (`c_lag[k]`: one of `req`'s dampers, as they
+/// are at its rotor speed).
+fn with_value(req: &HubRequest, name: &str, v: f64) -> Result<HubRequest, ApiError> {
+    let mut r = req.clone();
+    if name == "omega" {
+        r.omega = Some(v);
+        return Ok(r);
+    }
+    if let Some(k) = name.strip_prefix("c_lag[").and_then(|s| s.strip_suffix(']')) {
+        let hub = HubConfig::from_request(req)?.hub;
+        let c_lag: Vec<f64> = (0..hub.n).map(|k| hub.lag_damper(k)).collect();
+        let k: usize = k.parse().map_err(|_| ApiError::Conflict(format!("{name}: a blade's damper is c_lag[k], k = 0 … {}", c_lag.len() - 1)))?;
+        if k >= c_lag.len() {
+            return Err(ApiError::Range { field: "c_lag[k]", value: k.to_string(), min: "0".into(), max: (c_lag.len() - 1).to_string() });
+        }
+        let mut all = c_lag.to_vec();
+        all[k] = v;
+        r.params.insert("c_lag".into(), Value::from(all));
+        return Ok(r);
+    }
+    r.params.insert(name.into(), Value::from(v));
+    Ok(r)
+}
+
+/// The margins of the points `values` (`names.len()` values a point, in the order of
+/// `names`) of the rotor `base`: one result a point, in order; a point's error is its own.
+/// A ragged `values`, too many points or a base that is not valid is the call's error.
+pub fn margins(base: &HubRequest, names: &[String], values: &[f64]) -> Result<Vec<Result<HubMargin, String>>, ApiError> {
+    if names.is_empty() || values.len() % names.len() != 0 {
+        return Err(ApiError::Conflict(format!("hub points: {} numbers are not whole points of {} values", values.len(), names.len())));
+    }
+    let count = values.len() / names.len();
+    if count > MAX_POINTS {
+        return Err(ApiError::Range { field: "hub points", value: count.to_string(), min: "1".into(), max: MAX_POINTS.to_string() });
+    }
+    HubConfig::from_request(base)?;
+    let point = |p: &[f64]| -> Result<HubMargin, ApiError> {
+        // The rotor speed first: an SI rotor's dampers are those at the point's Ω.
+        let mut r = base.clone();
+        for (name, &v) in names.iter().zip(p).filter(|(n, _)| *n == "omega") {
+            r = with_value(&r, name, v)?;
+        }
+        for (name, &v) in names.iter().zip(p).filter(|(n, _)| *n != "omega") {
+            r = with_value(&r, name, v)?;
+        }
+        let report = run_hub(&HubConfig::from_request(&r)?)?;
+        let least = report.exponents.iter().copied().fold(None, |a: Option<crate::floquet::spectrum::C64>, e| if a.is_none_or(|a| e.re > a.re) { Some(e) } else { a });
+        let least = least.ok_or_else(|| ApiError::Conflict("the FTM has no exponent".into()))?;
+        let error = match &report.error_estimate {
+            Some(e) => Some(margin_error(&report.exponents, &e.exponents)),
+            // Asked for and failed: an unknown error, not none.
+            None if r.error_estimate != Some(false) => Some(f64::INFINITY),
+            None => None,
+        };
+        Ok(HubMargin { margin: least.re, error, frequency: least.im })
+    };
+    Ok(values.chunks(names.len()).map(|p| point(p).map_err(|e| e.to_string())).collect())
+}
