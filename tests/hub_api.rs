@@ -174,3 +174,21 @@ fn a_damper_map_finds_the_deutsch_threshold_at_tuning() {
     let e = margins(&base, &["c_lag[7]".into()], &[0.1]).unwrap()[0].clone().unwrap_err();
     assert!(e.contains("c_lag[k]") && e.contains("3"), "{e}");
 }
+
+#[test]
+fn a_cli_sweep_in_rotor_speed_finds_where_one_damper_out_goes_unstable() {
+    let out = Command::new(env!("CARGO_BIN_EXE_floquet-lab"))
+        .args(["study", "sweep", "--preset", "hammond-4-one-out", "--param", "omega", "--from", "20", "--to", "26", "--points", "4", "--method", "dop853", "--tol", "1e-10", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let margins: Vec<f64> = s["points"].as_array().unwrap().iter().map(|p| p["margin"].as_f64().unwrap()).collect();
+    let errors: Vec<f64> = s["points"].as_array().unwrap().iter().map(|p| p["error"].as_f64().unwrap()).collect();
+    // Ω = 20, 22, 24, 26 rad/s: stable, stable, unstable, unstable, each beyond its estimate;
+    // at 26 the preset's own value.
+    let signs: Vec<bool> = margins.iter().map(|&m| m > 0.0).collect();
+    assert_eq!(signs, [false, false, true, true], "{margins:?}");
+    assert!(margins.iter().zip(&errors).all(|(m, e)| m.abs() > 10.0 * e), "{margins:?} ± {errors:?}");
+    assert!((margins[3] - 0.0122547).abs() < 1e-6 && (margins[0] + 0.0065074).abs() < 1e-6, "{margins:?}");
+}

@@ -31,7 +31,7 @@ fn read_json<T: serde::de::DeserializeOwned>(flag: &str, path: &str) -> Result<T
 
 /// The hub request of the command line: the solver options of `req` (its rotor's are
 /// refused: they belong to the rigid rotor on a fixed shaft).
-fn request(input: &HubInput, req: &FtmRequest, trim_figures: Option<u32>) -> Result<HubRequest, Failure> {
+pub fn request(input: &HubInput, req: &FtmRequest, trim_figures: Option<u32>) -> Result<HubRequest, Failure> {
     let rotor_fields = [
         ("preset", req.preset.is_some()),
         ("blades", req.blades.is_some()),

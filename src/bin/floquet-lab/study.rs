@@ -36,6 +36,9 @@ the preset defaults to paper-fitted, whose exponents are the paper's)
                         --shard i/n, only every n-th point, as JSON lines, for a job array;
                         --trim-figures r (1 to 12): each trim solved only as tightly as r
                         figures of the exponents need (docs/trim.md; default the tightest)
+                        The rotor on a moving hub (--params FILE, --dimensional FILE --omega W
+                        or a hub preset): its parameters, c_lag[k] or omega as axes, each
+                        point's margin ± its error estimate
   study coverage        each exponent's error estimate against its actual error (a DOP853
                         reference at tol 1e-13): every method (or --methods a,b,…) at tol 1e-2,
                         1e-4, 1e-6, 1e-8 (16, 64, 256, 1024 steps for the fixed-step methods)
@@ -58,6 +61,7 @@ struct Opts {
     shard: Option<(usize, usize)>,
     files: Vec<String>,
     trim_figures: Option<u32>,
+    hub: crate::hub::HubInput,
 }
 
 fn method(name: &str) -> Result<Method, Failure> {
@@ -77,6 +81,7 @@ fn parse(parser: &mut lexopt::Parser, default_preset: &str) -> Result<Opts, Fail
         shard: None,
         files: Vec::new(),
         trim_figures: None,
+        hub: crate::hub::HubInput { preset: None, params: None, dimensional: None, omega: None },
     };
     while let Some(arg) = next_tok(parser)? {
         if ftm_option(&arg, parser, &mut o.req)? {
@@ -92,6 +97,9 @@ fn parse(parser: &mut lexopt::Parser, default_preset: &str) -> Result<Opts, Fail
         };
         match name.as_str() {
             "json" => o.json = true,
+            "params" => o.hub.params = Some(text(parser, "params")?),
+            "dimensional" => o.hub.dimensional = Some(text(parser, "dimensional")?),
+            "omega" => o.hub.omega = Some(number(parser, "omega")?),
             "figures" => {
                 let r: u32 = number(parser, "figures")?;
                 if !(1..=12).contains(&r) {
@@ -133,7 +141,10 @@ fn parse(parser: &mut lexopt::Parser, default_preset: &str) -> Result<Opts, Fail
             _ => return Err(unknown(Tok::Long(name))),
         }
     }
-    if o.req.preset.is_none() {
+    if o.req.preset.as_deref().is_some_and(|p| floquet_lab::model::hub::presets::find_hub_preset(p).is_some()) {
+        o.hub.preset = o.req.preset.take();
+    }
+    if o.req.preset.is_none() && !o.hub.asked() {
         o.req.preset = Some(default_preset.into());
     }
     Ok(o)
@@ -351,21 +362,30 @@ fn coupled_cmd(o: &Opts) -> Result<(), Failure> {
     Ok(())
 }
 
-fn axes(o: &Opts) -> Result<Vec<Axis>, Failure> {
+/// The axes given on the command line: (suffix, param, from, to, points), the second
+/// optional.
+fn given_axes(o: &Opts) -> Result<Vec<(&'static str, String, f64, f64, Option<usize>)>, Failure> {
     let mut v = Vec::new();
     for (k, (p, f, t, n)) in o.axes.iter().enumerate() {
         let sfx = if k == 0 { "" } else { "2" };
         match (p, f, t, n) {
             (None, None, None, None) if k == 1 => continue,
-            (Some(p), Some(f), Some(t), n) => {
-                let a = Axis { param: p.clone(), from: *f, to: *t, points: n.unwrap_or(51) };
-                a.validate()?;
-                v.push(a);
-            }
+            (Some(p), Some(f), Some(t), n) => v.push((sfx, p.clone(), *f, *t, *n)),
             _ => return Err(bad(format!("a sweep needs --param{sfx}, --from{sfx} and --to{sfx} (and optionally --points{sfx})"))),
         }
     }
     Ok(v)
+}
+
+fn axes(o: &Opts) -> Result<Vec<Axis>, Failure> {
+    given_axes(o)?
+        .into_iter()
+        .map(|(_, param, from, to, n)| {
+            let a = Axis { param, from, to, points: n.unwrap_or(51) };
+            a.validate()?;
+            Ok(a)
+        })
+        .collect()
 }
 
 /// The first JSON line of a shard: what sweep the points belong to.
@@ -378,6 +398,9 @@ struct ShardHeader {
 }
 
 fn sweep_cmd(o: &Opts) -> Result<(), Failure> {
+    if o.hub.asked() {
+        return hub_sweep_cmd(o);
+    }
     let ax = axes(o)?;
     if let Some((i, n)) = o.shard {
         FtmConfig { trim_figures: o.trim_figures, ..FtmConfig::from_request(&o.req)? }.validate()?;
@@ -398,6 +421,22 @@ fn sweep_cmd(o: &Opts) -> Result<(), Failure> {
     }
     let s = sweep::sweep_to(&o.req, ax, o.trim_figures)?;
     print_sweep(&s, o.json)
+}
+
+/// A sweep of the rotor on a moving hub: its own parameter names, no shards.
+fn hub_sweep_cmd(o: &Opts) -> Result<(), Failure> {
+    if o.shard.is_some() {
+        return Err(bad("--shard is not read for the rotor on a moving hub (its points are cheap)"));
+    }
+    let mut v = Vec::new();
+    for (sfx, p, f, t, n) in given_axes(o)? {
+        let n = n.unwrap_or(51);
+        if !(1..=4096).contains(&n) || !f.is_finite() || !t.is_finite() {
+            return Err(bad(format!("--points{sfx} = {n} is out of range: allowed 1 ≤ points ≤ 4096 (and finite --from{sfx}, --to{sfx})")));
+        }
+        v.push((p, f, t, n));
+    }
+    crate::hub_sweep::main(&o.hub, &o.req, v, o.json)
 }
 
 fn merge_cmd(o: &Opts) -> Result<(), Failure> {
