@@ -192,3 +192,25 @@ fn a_cli_sweep_in_rotor_speed_finds_where_one_damper_out_goes_unstable() {
     assert!(margins.iter().zip(&errors).all(|(m, e)| m.abs() > 10.0 * e), "{margins:?} ± {errors:?}");
     assert!((margins[3] - 0.0122547).abs() < 1e-6 && (margins[0] + 0.0065074).abs() < 1e-6, "{margins:?}");
 }
+
+#[test]
+fn the_hub_study_calibrates_each_method_in_the_schemes_each_rotor_allows() {
+    use floquet_lab::analysis::study::hub::hub_study;
+    use floquet_lab::integrators::Method;
+    let s = hub_study(&[Method::Rk4, Method::Dop853], 3).unwrap();
+    assert_eq!(s.cases.len(), 3);
+    for c in &s.cases {
+        // The reference's two methods agree far beyond what 3 figures need.
+        assert!(c.reference.agreement < 1e-10, "{}: {:e}", c.preset, c.reference.agreement);
+        for r in &c.rows {
+            let schemes: Vec<&str> = r.cells.iter().map(|x| x.scheme).collect();
+            let expect: &[&str] = if c.identical_blades { &["n-pass", "single-pass", "cyclic", "cyclic-n-pass"] } else { &["n-pass", "single-pass"] };
+            assert_eq!(schemes, expect, "{} {}: {:?}", c.preset, r.method, r.errors);
+            for x in &r.cells {
+                assert!(x.figures >= 3 && x.max_damping_rel_error <= 0.5e-2, "{} {} {}: {x:?}", c.preset, r.method, x.scheme);
+            }
+        }
+    }
+    // The one-damper-out rotor is periodic over the revolution only: no passage scheme.
+    assert!(!s.cases[1].identical_blades && s.findings.iter().any(|f| f.starts_with("hammond-4-one-out") && f.contains("single-pass")));
+}

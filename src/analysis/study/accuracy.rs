@@ -5,8 +5,7 @@
 
 use crate::api::{self, ApiError};
 use crate::floquet::{self, Scheme};
-use crate::integrators::{Method, Options};
-use crate::model::Rotor;
+use crate::integrators::{LinearOde, Method, Options};
 use crate::floquet::spectrum::C64;
 use serde::Serialize;
 
@@ -121,7 +120,7 @@ fn reference_methods() -> (Method, f64, Method, Options) {
 }
 
 /// Compute the reference for a built rotor (single pass, its evaluation mode).
-pub fn reference(rotor: &mut Rotor) -> Result<Reference, ApiError> {
+pub fn reference<L: LinearOde + ?Sized>(rotor: &mut L) -> Result<Reference, ApiError> {
     let (m1, tol, m2, o2) = reference_methods();
     let o1 = Options::with_tol(m1, tol);
     let f1 = floquet::ftm(rotor, m1, Scheme::SinglePass, &o1)?;

@@ -24,8 +24,7 @@ use super::accuracy::{accuracy, Accuracy, Reference};
 use super::run::{run, time_ftm, RunResult, Setting, Timing};
 use crate::api::ApiError;
 use crate::floquet::Scheme;
-use crate::integrators::Method;
-use crate::model::Rotor;
+use crate::integrators::{LinearOde, Method};
 use serde::Serialize;
 
 /// Loosest and tightest tolerances searched (the loosest is the API's largest).
@@ -65,8 +64,8 @@ pub struct Calibration {
     pub tries: Vec<Try>,
 }
 
-struct Search<'a> {
-    rotor: &'a mut Rotor,
+struct Search<'a, L: LinearOde + ?Sized> {
+    rotor: &'a mut L,
     method: Method,
     scheme: Scheme,
     reference: &'a Reference,
@@ -74,7 +73,7 @@ struct Search<'a> {
     tries: Vec<Try>,
 }
 
-impl Search<'_> {
+impl<L: LinearOde + ?Sized> Search<'_, L> {
     fn figures(&mut self, s: Setting) -> Option<(u32, RunResult, Accuracy)> {
         match run(self.rotor, self.method, self.scheme, s) {
             Ok(r) => {
@@ -120,8 +119,8 @@ impl Search<'_> {
 ///
 /// # Errors
 /// [`ApiError::Conflict`] when no setting in the searched range reaches the target.
-pub fn calibrate(
-    rotor: &mut Rotor,
+pub fn calibrate<L: LinearOde + ?Sized>(
+    rotor: &mut L,
     method: Method,
     scheme: Scheme,
     reference: &Reference,

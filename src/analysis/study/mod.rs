@@ -6,6 +6,7 @@ pub mod accuracy;
 pub mod calibrate;
 pub mod coupled;
 pub mod coverage;
+pub mod hub;
 pub mod paper;
 pub mod map;
 pub mod run;

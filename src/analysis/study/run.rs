@@ -4,8 +4,7 @@
 use crate::api::{self, ApiError};
 use crate::base::clock::now_seconds;
 use crate::floquet::{self, Scheme};
-use crate::integrators::{Method, Options, Stats};
-use crate::model::Rotor;
+use crate::integrators::{LinearOde, Method, Options, Stats};
 use crate::floquet::spectrum::C64;
 use serde::{Deserialize, Serialize};
 
@@ -54,7 +53,7 @@ pub struct RunResult {
 }
 
 /// Integrate once and take the spectrum.
-pub fn run(rotor: &mut Rotor, method: Method, scheme: Scheme, setting: Setting) -> Result<RunResult, ApiError> {
+pub fn run<L: LinearOde + ?Sized>(rotor: &mut L, method: Method, scheme: Scheme, setting: Setting) -> Result<RunResult, ApiError> {
     let opts = setting.options(method);
     let f = floquet::ftm(rotor, method, scheme, &opts)?;
     let (exponents, multipliers) = api::spectrum(&f.phi, f.n)?;
@@ -128,7 +127,7 @@ pub fn time_repeated<E>(mut f: impl FnMut() -> Result<(), E>) -> Result<Timing, 
 }
 
 /// Median time of one FTM with this setting.
-pub fn time_ftm(rotor: &mut Rotor, method: Method, scheme: Scheme, setting: Setting) -> Result<Timing, ApiError> {
+pub fn time_ftm<L: LinearOde + ?Sized>(rotor: &mut L, method: Method, scheme: Scheme, setting: Setting) -> Result<Timing, ApiError> {
     let opts = setting.options(method);
     time_repeated(|| floquet::ftm(rotor, method, scheme, &opts).map(|_| ()).map_err(ApiError::from))
 }

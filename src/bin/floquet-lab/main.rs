@@ -13,6 +13,7 @@ use std::process::ExitCode;
 #[cfg(feature = "bench")]
 mod bench;
 mod hub;
+mod hub_study;
 mod hub_sweep;
 mod response;
 mod study;

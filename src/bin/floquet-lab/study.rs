@@ -39,6 +39,10 @@ the preset defaults to paper-fitted, whose exponents are the paper's)
                         The rotor on a moving hub (--params FILE, --dimensional FILE --omega W
                         or a hub preset): its parameters, c_lag[k] or omega as axes, each
                         point's margin ± its error estimate
+  study hub             beyond the paper: every method (or --methods a,b,…) calibrated to
+                        --figures on rotors on a moving hub (Hammond's with every damper and
+                        with one out at 26 rad/s, flap-lag blades with hover aero), in the
+                        schemes each allows; Markdown, or --json
   study coverage        each exponent's error estimate against its actual error (a DOP853
                         reference at tol 1e-13): every method (or --methods a,b,…) at tol 1e-2,
                         1e-4, 1e-6, 1e-8 (16, 64, 256, 1024 steps for the fixed-step methods)
@@ -201,8 +205,9 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
         "sweep" => sweep_cmd(&o),
         "merge" => merge_cmd(&o),
         "coverage" => coverage_cmd(&o),
+        "hub" => crate::hub_study::main(o.methods.clone(), o.figures, o.json),
         other => Err(bad(format!(
-            "unknown study command '{other}'; commands: reference, calibrate, table2, table3, table4, table5, figures, work-precision, sweep, merge, report, coupled, coverage, help"
+            "unknown study command '{other}'; commands: reference, calibrate, table2, table3, table4, table5, figures, work-precision, sweep, merge, report, coupled, coverage, hub, help"
         ))),
     }
 }
