@@ -15,6 +15,7 @@ pub mod config;
 pub mod error;
 pub mod estimate;
 pub mod exponents;
+pub mod hub;
 pub mod margin;
 pub mod report;
 
