@@ -78,9 +78,10 @@ fn worst_match(modes: &[HubMode], eig: &[nalgebra::Complex<f64>], freq: impl Fn(
 /// reach the blades through the cyclic coordinates only).
 #[test]
 fn fixed_frame_frequencies_are_the_multiblade_eigenvalues() {
+    let mut list: Vec<(String, HubParams)> = names().into_iter().map(|n| (n.clone(), params(&n))).collect();
+    list.extend(more_blades());
     let mut seen = 0;
-    for name in names() {
-        let p = params(&name);
+    for (name, p) in list {
         if constant_route(&p) != Some(ConstantRoute::Multiblade) {
             continue;
         }
@@ -93,12 +94,61 @@ fn fixed_frame_frequencies_are_the_multiblade_eigenvalues() {
         assert!(d <= 1e-8, "{name}: {d:e}");
         for m in &modes {
             let (f, r) = (m.fixed_frame_frequency, m.rotating_frequency);
-            let reactionless = leading(m).ends_with("collective") || leading(m).ends_with("differential");
-            let off = if reactionless { (r - f).abs() } else { ((r - f).abs() - 1.0).abs().min((r + f - 1.0).abs()) };
+            let lead = leading(m);
+            // The cyclic order j the blades see the mode through (0: collective, differential).
+            let j = match lead.split_once(" cyclic ") {
+                Some((_, j)) => j.parse::<f64>().unwrap(),
+                None if lead.ends_with("collective") || lead.ends_with("differential") => 0.0,
+                None => 1.0,
+            };
+            let off = ((r - f).abs() - j).abs().min((r + f - j).abs());
             assert!(off <= 1e-8, "{name} {}: fixed {f}, rotating {r}", m.name);
         }
+        if p.n >= 5 {
+            assert!(modes.iter().any(|m| leading(m) == "lag cyclic 2"), "{name}");
+        }
     }
-    assert_eq!(seen, 8);
+    assert_eq!(seen, 11);
+}
+
+/// Rotors beyond the reference cases: five, six and eight blades (cyclic orders 2 and 3,
+/// which do not reach the hub), with flap and aerodynamics, isotropic and not.
+fn more_blades() -> Vec<(String, HubParams)> {
+    let base = HubParams::default();
+    vec![
+        ("5 flap-lag blades, aerodynamics".into(), HubParams { n: 5, flap: true, aero: true, wz: 0.7, p: 1.1, ..base.clone() }),
+        ("6 lag blades".into(), HubParams { n: 6, e: 0.05, c_lag: vec![0.1], ..base.clone() }),
+        ("8 flap-lag blades, anisotropic".into(), HubParams { n: 8, flap: true, aero: true, wz: 0.7, p: 1.1, ky: 1.5, my: 20.0, ..base }),
+    ]
+}
+
+/// Rotors at the edges: the blades' lag free (e = 0, wz = 0, no damper: η = 0, nothing
+/// moving in the lag collective, a real multiplier 1), the hub free (kx = ky = 0),
+/// everything overdamped (real multipliers), two blades on an anisotropic support and dissimilar blades on one (periodic in
+/// every frame). Every mode has finite shares summing to one, a name and a small defect.
+#[test]
+fn edge_rotors_get_finite_shares_and_names() {
+    let base = HubParams::default();
+    let list = [
+        ("rigid lag", HubParams { n: 3, ..base.clone() }, Some(true)),
+        ("free hub", HubParams { e: 0.05, kx: 0.0, ky: 0.0, c_lag: vec![0.1], ..base.clone() }, None),
+        ("overdamped", HubParams { e: 0.05, c_lag: vec![1.0], cx: 30.0, cy: 30.0, ..base.clone() }, Some(true)),
+        ("two blades, anisotropic", HubParams { n: 2, e: 0.05, ky: 1.4, cy: 0.5, c_lag: vec![0.05], ..base.clone() }, Some(false)),
+        ("dissimilar, anisotropic", HubParams { n: 3, e: 0.05, ky: 1.4, c_lag: vec![0.1, 0.1, 0.0], ..base }, Some(false)),
+    ];
+    for (name, p, real) in list {
+        let modes = modes_of(&p);
+        print(name, &modes);
+        for m in &modes {
+            let sum: f64 = m.shares.iter().map(|s| s.1).sum();
+            assert!(m.shares.iter().all(|s| s.1.is_finite() && s.1 >= 0.0) && (sum - 1.0).abs() <= 1e-12, "{name}: {:?}", m.shares);
+            assert!(!m.name.is_empty() && m.defect <= 1e-9 && m.fixed_frame_frequency.is_finite(), "{name}: {m:?}");
+        }
+        // A free hub's double multiplier 1 (a Jordan block) splits by rounding either way.
+        if let Some(real) = real {
+            assert_eq!(modes.iter().any(|m| !m.pair), real, "{name}: real multipliers");
+        }
+    }
 }
 
 /// On an isotropic support, axes turning with the rotor make A constant with the blades in

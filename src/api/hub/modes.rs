@@ -51,9 +51,11 @@
 //!   orders j ≥ 2) has an eigenspace, not an eigenvector: within it the vectors are chosen
 //!   one at a time, each the one most in one group among those left.
 //!
-//! **Cost.** One integration of Φ (N columns) over the revolution in M pieces, about two or
-//! three single-pass FTMs at this tolerance; one SVD of Φ(2π) − Λ per multiplier; O(N M²) per
-//! mode for the transforms. Not an inner loop: it allocates.
+//! **Cost.** One integration of Φ (N columns) over the revolution in M pieces: measured 416 to
+//! 1152 evaluations of A against 374 to 638 for a single-pass FTM at the same tolerance
+//! (N = 8 … 36), so one to about two and a half FTMs; then one SVD of Φ(2π) − Λ per
+//! multiplier and O(N M²) per mode for the transforms (1 to 30 ms in release for N = 8 … 36).
+//! Not an inner loop: it allocates.
 
 use crate::floquet::spectrum::C64;
 use crate::integrators::{self, LinearOde, Method, Options};
@@ -235,7 +237,9 @@ impl Layout {
 /// Φ(ψ_j) at ψ_j = 2πj/M, j = 0 … M (Φ(0) = I), each row-major N×N.
 fn transition_samples(rotor: &mut HubRotor) -> Vec<Vec<f64>> {
     let n = rotor.dim();
-    let opts = Options { rtol: 1e-12, atol: 1e-12, ..Options::default() };
+    // Each piece starts with its whole length as the first step: the revolution's own steps
+    // are about that long at this tolerance, and the start heuristic would begin far shorter.
+    let opts = Options { rtol: 1e-12, atol: 1e-12, h_init: Some(TAU / SAMPLES as f64), ..Options::default() };
     let mut phi = vec![0.0; n * n];
     for i in 0..n {
         phi[i * n + i] = 1.0;
