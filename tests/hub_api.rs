@@ -214,3 +214,28 @@ fn the_hub_study_calibrates_each_method_in_the_schemes_each_rotor_allows() {
     // The one-damper-out rotor is periodic over the revolution only: no passage scheme.
     assert!(!s.cases[1].identical_blades && s.findings.iter().any(|f| f.starts_with("hammond-4-one-out") && f.contains("single-pass")));
 }
+
+#[test]
+fn the_report_names_its_modes_and_its_verdict_weighs_their_errors() {
+    // Hammond's rotor with one damper out at 26 rad/s: the regressing lag coupled with the
+    // body's y mode grows; at 20 rad/s every mode decays.
+    let run = |omega: f64| {
+        let req = HubRequest { preset: Some("hammond-4-one-out".into()), omega: Some(omega), method: Some("dop853".into()), tol: Some(1e-10), ..HubRequest::default() };
+        run_hub(&HubConfig::from_request(&req).unwrap()).unwrap()
+    };
+    let r = run(26.0);
+    let v = r.verdict.as_ref().unwrap();
+    assert_eq!(v.status, "unstable", "{}", v.sentence);
+    let m = &r.modes[0];
+    assert!(m.mode.name.starts_with("lag regressing") && m.mode.name.contains("body y"), "{}", m.mode.name);
+    assert!((m.mode.damping - 0.0122547).abs() < 1e-6 && m.error.unwrap() < 1e-9, "{m:?}");
+    // The regressing lag is seen below 1/rev in the fixed frame, at 1 − (its blade frequency).
+    assert!((m.mode.fixed_frame_frequency + m.mode.rotating_frequency - 1.0).abs() < 1e-9, "{m:?}");
+    assert_eq!(r.modes.len(), 6);
+    let r = run(20.0);
+    assert_eq!(r.verdict.as_ref().unwrap().status, "stable");
+    // A loose fixed-step run cannot tell the tuned Coleman rotor's sign at 2 steps.
+    let req = HubRequest { preset: Some("coleman-4-deutsch".into()), method: Some("rk4".into()), steps: Some(2), ..HubRequest::default() };
+    let r = run_hub(&HubConfig::from_request(&req).unwrap()).unwrap();
+    assert_ne!(r.verdict.as_ref().unwrap().status, "stable", "{}", r.verdict.as_ref().unwrap().sentence);
+}

@@ -57,6 +57,7 @@
 //! multiplier and O(N M²) per mode for the transforms (1 to 30 ms in release for N = 8 … 36).
 //! Not an inner loop: it allocates.
 
+use crate::api::error::ApiError;
 use crate::floquet::spectrum::C64;
 use crate::integrators::{self, LinearOde, Method, Options};
 use crate::model::hub::HubRotor;
@@ -235,7 +236,7 @@ impl Layout {
 }
 
 /// Φ(ψ_j) at ψ_j = 2πj/M, j = 0 … M (Φ(0) = I), each row-major N×N.
-fn transition_samples(rotor: &mut HubRotor) -> Vec<Vec<f64>> {
+fn transition_samples(rotor: &mut HubRotor) -> Result<Vec<Vec<f64>>, ApiError> {
     let n = rotor.dim();
     // Each piece starts with its whole length as the first step: the revolution's own steps
     // are about that long at this tolerance, and the start heuristic would begin far shorter.
@@ -247,21 +248,21 @@ fn transition_samples(rotor: &mut HubRotor) -> Vec<Vec<f64>> {
     let mut out = vec![phi.clone()];
     for j in 0..SAMPLES {
         let (t0, t1) = (TAU * j as f64 / SAMPLES as f64, TAU * (j + 1) as f64 / SAMPLES as f64);
-        integrators::integrate_linear(Method::Dop853, rotor, t0, t1, &mut phi, n, &opts)
-            .expect("DOP853 integrates a rotor's linear equations over a revolution");
+        integrators::integrate_linear(Method::Dop853, rotor, t0, t1, &mut phi, n, &opts)?;
         out.push(phi.clone());
     }
-    out
+    Ok(out)
 }
 
 /// Orthonormal basis (N×r) of the r-dimensional eigenspace of `phi` nearest the eigenvalue
 /// `l`: the right singular vectors of Φ − ΛI for its r smallest singular values.
-fn eigenspace(phi: &DMatrix<f64>, l: C, r: usize) -> DMatrix<C> {
+fn eigenspace(phi: &DMatrix<f64>, l: C, r: usize) -> Result<DMatrix<C>, ApiError> {
     let n = phi.nrows();
     let m = DMatrix::from_fn(n, n, |i, j| C::new(phi[(i, j)], 0.0) - if i == j { l } else { C::new(0.0, 0.0) });
-    let svd = nalgebra::linalg::SVD::try_new(m, false, true, f64::EPSILON, 10_000).expect("the SVD of Φ − ΛI converges");
-    let vt = svd.v_t.expect("right singular vectors were asked for");
-    DMatrix::from_fn(n, r, |i, c| vt[(n - 1 - c, i)].conj())
+    let vt = nalgebra::linalg::SVD::try_new(m, false, true, f64::EPSILON, 10_000)
+        .and_then(|svd| svd.v_t)
+        .ok_or_else(|| ApiError::Conflict(format!("the modes: the SVD of Φ − ΛI did not converge (Λ = {l})")))?;
+    Ok(DMatrix::from_fn(n, r, |i, c| vt[(n - 1 - c, i)].conj()))
 }
 
 /// Multipliers with Im ≥ 0 (one per pair) grouped into repeated ones (indices into the lists).
@@ -476,16 +477,18 @@ fn mode_of(lay: &Layout, feat: &Features, coef: &DVector<C>, eta: C64, multiplie
 /// # Panics
 /// If DOP853 fails over the revolution (it integrated the same rotor for the FTM), or if the
 /// lists' lengths differ.
-pub fn hub_modes(rotor: &mut HubRotor, phi: &[f64], exponents: &[C64], multipliers: &[C64]) -> Vec<HubMode> {
-    assert_eq!(exponents.len(), multipliers.len(), "one exponent per multiplier");
+pub fn hub_modes(rotor: &mut HubRotor, phi: &[f64], exponents: &[C64], multipliers: &[C64]) -> Result<Vec<HubMode>, ApiError> {
     let n = rotor.dim();
+    if exponents.len() != multipliers.len() || phi.len() != n * n {
+        return Err(ApiError::Conflict(format!("the modes: {} exponents, {} multipliers and {} entries of Φ for N = {n}", exponents.len(), multipliers.len(), phi.len())));
+    }
     let lay = Layout::new(rotor);
-    let phis = transition_samples(rotor);
+    let phis = transition_samples(rotor)?;
     let m = DMatrix::from_row_slice(n, n, phi);
     let mut out = Vec::new();
     for cluster in clusters(multipliers) {
         let l = cluster.iter().map(|&k| multipliers[k].c()).sum::<C>() / cluster.len() as f64;
-        let v = eigenspace(&m, l, cluster.len());
+        let v = eigenspace(&m, l, cluster.len())?;
         let eta = exponents[cluster[0]];
         let feat = Features::new(&lay, &phis, eta.c(), &v);
         for (&k, coef) in cluster.iter().zip(choose(&feat, lay.groups.len())) {
@@ -493,7 +496,7 @@ pub fn hub_modes(rotor: &mut HubRotor, phi: &[f64], exponents: &[C64], multiplie
         }
     }
     sort(&mut out);
-    out
+    Ok(out)
 }
 
 /// Least damped first; damping within 1e-9 (relative, at least 1e-12) counts as equal and

@@ -12,7 +12,11 @@ use crate::integrators::{LinearOde, Stats};
 use crate::model::hub::{coleman_quartic, constant_route, constant_system, deutsch, ColemanEstimate, ConstantRoute, HubParams, HubRotor};
 use serde::Serialize;
 
+use super::modes::{hub_modes, HubMode};
 use super::request::HubConfig;
+use crate::api::config::FtmConfig;
+use crate::floquet::spectrum::Mode;
+use crate::floquet::verdict::{verdict, ModeError, Verdict};
 use crate::api::config::budget_hint;
 use crate::api::error::ApiError;
 use crate::api::estimate::{self, ErrorEstimate};
@@ -33,6 +37,11 @@ pub struct HubReport {
     /// η = ln Λ / 2π, Im η in (−½, ½], least damped first, and their multipliers.
     pub exponents: Vec<C64>,
     pub multipliers: Vec<C64>,
+    /// The modes named from their eigenvectors (`super::modes`), least damped first, each
+    /// with its error estimate where one was made.
+    pub modes: Vec<HubModeReport>,
+    /// Stable, unstable or cannot tell, weighing each mode's damping against its estimate.
+    pub verdict: Option<Verdict>,
     /// Each exponent's error estimate (docs/numerics.md §11), null without one.
     pub error_estimate: Option<ErrorEstimate>,
     pub error_estimate_note: Option<String>,
@@ -52,6 +61,15 @@ pub struct HubReport {
     pub seconds: f64,
     /// What the route and scheme mean for this rotor, in words.
     pub note: String,
+}
+
+/// A named mode and its error estimate.
+#[derive(Clone, Debug, Serialize)]
+pub struct HubModeReport {
+    #[serde(flatten)]
+    pub mode: HubMode,
+    /// The estimate of its exponent's error (modulo i), null where none was made.
+    pub error: Option<f64>,
 }
 
 /// The constant matrix's eigenvalues beside the FTM's exponents.
@@ -90,6 +108,8 @@ pub fn run_hub(cfg: &HubConfig) -> Result<HubReport, ApiError> {
         (None, Some("No error estimate was made (error_estimate = false).".into()))
     };
     let traced = std::cell::RefCell::new(HubRotor::new(&cfg.hub)?);
+    let named = hub_modes(&mut rotor, &ftm.phi, &exponents, &multipliers)?;
+    let (modes, verdict) = judged(s, &ftm, named, &exponents, error_estimate.as_ref());
     let (ti, _) = floquet::trace_integral(|psi| trace(&mut traced.borrow_mut(), psi));
     let (liouville_error, _) = spectrum::liouville_error(&ftm.phi, ftm.n, ti);
     let constant = constant_check(&rotor, &exponents)?;
@@ -110,6 +130,8 @@ pub fn run_hub(cfg: &HubConfig) -> Result<HubReport, ApiError> {
         n: ftm.n,
         exponents,
         multipliers,
+        modes,
+        verdict,
         error_estimate,
         error_estimate_note,
         periodic,
@@ -120,6 +142,46 @@ pub fn run_hub(cfg: &HubConfig) -> Result<HubReport, ApiError> {
         stats: ftm.stats,
         seconds: crate::base::clock::now_seconds() - start,
     })
+}
+
+/// Each mode with its error estimate, and the verdict they give (by the sign alone without
+/// estimates; every error unknown where the estimate was asked for and failed).
+fn judged(s: &FtmConfig, ftm: &floquet::Ftm, named: Vec<HubMode>, exponents: &[C64], e: Option<&ErrorEstimate>) -> (Vec<HubModeReport>, Option<Verdict>) {
+    let unknown = ModeError { integration: f64::INFINITY, fixed: 0.0 };
+    let parts: Vec<ModeError> = named.iter().map(|m| match e {
+        Some(e) => exponents.iter().position(|x| *x == m.exponent).map_or(unknown, |i| e.part(i)),
+        None => unknown,
+    }).collect();
+    let as_modes: Vec<Mode> = named.iter().zip(&parts).map(|(m, p)| verdict_mode(m, s.error_estimate.then(|| p.total()))).collect();
+    let verdict = if s.error_estimate { verdict(&as_modes, Some((&parts, estimate::setting(s, ftm)))) } else { verdict(&as_modes, None) };
+    let modes = named.into_iter().zip(&parts).map(|(mode, p)| HubModeReport { mode, error: s.error_estimate.then(|| p.total()) }).collect();
+    (modes, verdict)
+}
+
+/// A hub mode as the verdict reads one: its degree of freedom (the leading share's: lag,
+/// flap or body) and its fixed-frame frequency.
+fn verdict_mode(m: &HubMode, error: Option<f64>) -> Mode {
+    let lead = m.shares.first().map_or("", |(g, _)| g.as_str());
+    let dof = ["lag", "flap", "body"].into_iter().find(|d| lead.starts_with(d)).unwrap_or("body");
+    Mode {
+        damping: m.damping,
+        error,
+        frequency: m.exponent.im,
+        per_rev: m.fixed_frame_frequency,
+        damping_ratio: m.damping_ratio,
+        dof,
+        flap_share: 0.0,
+        inflow_share: 0.0,
+        pair: m.pair,
+        multiplier: m.multiplier,
+        shape: Vec::new(),
+        vector: None,
+        name: m.name.clone(),
+        multiblade: Default::default(),
+        fixed_frame_frequency: Some(m.fixed_frame_frequency),
+        passage_multiplier: None,
+        passage_frequency: None,
+    }
 }
 
 /// tr A(ψ) of the rotor.

@@ -101,6 +101,17 @@ fn print_report(r: &HubReport) {
         println!("error: {note}");
     }
     println!();
+    println!("{:>4} {:>14} {:>10} {:>11} {:>11} {:>9}  name (shares of the mode's energy)", "mode", "damping", "± error", "fixed /rev", "blade /rev", "ζ");
+    for (i, m) in r.modes.iter().enumerate() {
+        let err = m.error.map_or_else(|| "—".to_string(), |e| format!("{e:.1e}"));
+        let x = &m.mode;
+        println!("{:>4} {:>14.9} {:>10} {:>11.6} {:>11.6} {:>9.5}  {}", i + 1, x.damping, err, x.fixed_frame_frequency, x.rotating_frequency, x.damping_ratio, x.name);
+    }
+    if let Some(v) = &r.verdict {
+        println!();
+        println!("verdict: {}", v.sentence);
+    }
+    println!();
     if let Some(c) = &r.constant {
         println!("second route: the constant matrix ({:?}) has the FTM's exponents modulo i to {:.1e} (its variation over ψ {:.1e})", c.route, c.max_difference, c.variation);
     }
