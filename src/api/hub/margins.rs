@@ -7,7 +7,7 @@
 use serde::Serialize;
 use serde_json::Value;
 
-use super::report::run_hub;
+use super::report::hub_exponents;
 use super::request::{HubConfig, HubRequest};
 use crate::api::error::ApiError;
 use crate::floquet::estimate::margin_error;
@@ -69,13 +69,13 @@ pub fn margins(base: &HubRequest, names: &[String], values: &[f64]) -> Result<Ve
         for (name, &v) in names.iter().zip(p).filter(|(n, _)| *n != "omega") {
             r = with_value(&r, name, v)?;
         }
-        let report = run_hub(&HubConfig::from_request(&r)?)?;
-        let least = report.exponents.iter().copied().fold(None, |a: Option<crate::floquet::spectrum::C64>, e| if a.is_none_or(|a| e.re > a.re) { Some(e) } else { a });
+        let x = hub_exponents(&HubConfig::from_request(&r)?)?;
+        let least = x.exponents.iter().copied().fold(None, |a: Option<crate::floquet::spectrum::C64>, e| if a.is_none_or(|a| e.re > a.re) { Some(e) } else { a });
         let least = least.ok_or_else(|| ApiError::Conflict("the FTM has no exponent".into()))?;
-        let error = match &report.error_estimate {
-            Some(e) => Some(margin_error(&report.exponents, &e.exponents)),
+        let error = match &x.estimate {
+            Some(Ok(e)) => Some(margin_error(&x.exponents, &e.exponents)),
             // Asked for and failed: an unknown error, not none.
-            None if r.error_estimate != Some(false) => Some(f64::INFINITY),
+            Some(Err(_)) => Some(f64::INFINITY),
             None => None,
         };
         Ok(HubMargin { margin: least.re, error, frequency: least.im })

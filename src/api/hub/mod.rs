@@ -9,5 +9,5 @@ pub mod request;
 
 pub use margins::{margins, HubMargin};
 pub use modes::{hub_modes, HubMode};
-pub use report::{run_hub, ColemanCheck, ConstantCheck, HubReport};
+pub use report::{hub_exponents, run_hub, ColemanCheck, ConstantCheck, Exponents, HubModeReport, HubReport};
 pub use request::{params_of, HubConfig, HubRequest};

@@ -91,25 +91,41 @@ pub struct ColemanCheck {
     pub max_difference: f64,
 }
 
+/// A hub configuration's FTM, exponents and their error estimate (None where none was
+/// asked for; Err(why) where it failed), without the modes or the checks: what a sweep or
+/// map point needs.
+pub fn hub_exponents(cfg: &HubConfig) -> Result<Exponents, ApiError> {
+    let s = &cfg.solver;
+    let opts = s.options_until(crate::base::clock::now_seconds());
+    let mut rotor = HubRotor::new(&cfg.hub)?;
+    let ftm = floquet::ftm(&mut rotor, s.method, s.scheme, &opts).map_err(|e| budget_hint(e, s))?;
+    let (exponents, multipliers, _) = ftm_spectrum(&ftm)?;
+    let estimate = s.error_estimate.then(|| estimate::estimate(s, &mut rotor, &ftm, &exponents, None, &opts));
+    Ok(Exponents { rotor, ftm, exponents, multipliers, estimate })
+}
+
+/// What [`hub_exponents`] gives.
+pub struct Exponents {
+    pub rotor: HubRotor,
+    pub ftm: floquet::Ftm,
+    pub exponents: Vec<C64>,
+    pub multipliers: Vec<C64>,
+    pub estimate: Option<Result<ErrorEstimate, String>>,
+}
+
 /// Run one hub configuration.
 pub fn run_hub(cfg: &HubConfig) -> Result<HubReport, ApiError> {
     let start = crate::base::clock::now_seconds();
     let s = &cfg.solver;
-    let opts = s.options_until(start);
-    let mut rotor = HubRotor::new(&cfg.hub)?;
-    let ftm = floquet::ftm(&mut rotor, s.method, s.scheme, &opts).map_err(|e| budget_hint(e, s))?;
-    let (exponents, multipliers, _) = ftm_spectrum(&ftm)?;
-    let (error_estimate, error_estimate_note) = if s.error_estimate {
-        match estimate::estimate(s, &mut rotor, &ftm, &exponents, None, &opts) {
-            Ok(e) => (Some(e), None),
-            Err(why) => (None, Some(format!("No error estimate: {why}"))),
-        }
-    } else {
-        (None, Some("No error estimate was made (error_estimate = false).".into()))
+    let Exponents { mut rotor, ftm, exponents, multipliers, estimate } = hub_exponents(cfg)?;
+    let (error_estimate, error_estimate_note) = match estimate {
+        Some(Ok(e)) => (Some(e), None),
+        Some(Err(why)) => (None, Some(format!("No error estimate: {why}"))),
+        None => (None, Some("No error estimate was made (error_estimate = false).".into())),
     };
-    let traced = std::cell::RefCell::new(HubRotor::new(&cfg.hub)?);
     let named = hub_modes(&mut rotor, &ftm.phi, &exponents, &multipliers)?;
     let (modes, verdict) = judged(s, &ftm, named, &exponents, error_estimate.as_ref());
+    let traced = std::cell::RefCell::new(HubRotor::new(&cfg.hub)?);
     let (ti, _) = floquet::trace_integral(|psi| trace(&mut traced.borrow_mut(), psi));
     let (liouville_error, _) = spectrum::liouville_error(&ftm.phi, ftm.n, ti);
     let constant = constant_check(&rotor, &exponents)?;
