@@ -310,6 +310,8 @@ cmd_test() {
     fi
     say "function lengths in www/js (at most 60 lines each)"
     node tests/e2e/view-lengths.mjs >/dev/null || { node tests/e2e/view-lengths.mjs | grep -i over; die "a function in www/js is longer than 60 lines"; }
+    say "the benchmark driver parses (./build.sh bench runs it; a syntax error would surface only there)"
+    node --check tests/e2e/bench.mjs || die "tests/e2e/bench.mjs does not parse"
     say "URL codec fuzz test (10^5 links)"
     node tests/e2e/fuzz-url.mjs 100000
     say "links made before the inflow parameters: the same state, link and request"

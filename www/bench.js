@@ -1,7 +1,7 @@
 // Benchmarks in the browser: the same library code as `floquet-lab bench` (src/bench.rs),
 // compiled to WebAssembly. tests/e2e/bench.mjs drives this page headless through
 // window.floquetBench; nothing here runs on its own except loading the module.
-import init, { bench_a_eval, bench_case, bench_coupled_a_eval, bench_coupled_case, bench_point, bench_sin_cos, bench_solver_comparison, bench_trimmed_point, map_margins, version } from './bench-pkg/floquet_lab.js';
+import init, { bench_a_eval, bench_case, bench_coupled_a_eval, bench_coupled_case, bench_hub_case, bench_coleman, bench_point, bench_sin_cos, bench_solver_comparison, bench_trimmed_point, map_margins, version } from './bench-pkg/floquet_lab.js';
 import { coarseToFine, linspace, mapChunks } from './js/mapgrid.js';
 
 const status = document.getElementById('status');
@@ -59,6 +59,8 @@ init().then(() => {
     sinCos: () => bench_sin_cos(),
     point: (spec) => bench_point(spec),
     coupledCase: (c, evalMode) => bench_coupled_case(c, evalMode),
+    hubCase: (c) => bench_hub_case(c),
+    coleman: (c, points) => bench_coleman(c, points),
     coupledAEval: (rotor) => bench_coupled_a_eval(rotor),
     trimmedPoint: (spec) => bench_trimmed_point(spec),
     orbitSolvers: (spec) => bench_solver_comparison(spec),

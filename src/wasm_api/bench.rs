@@ -105,3 +105,17 @@ pub fn bench_solver_comparison(spec: JsValue) -> Result<JsValue, JsError> {
     to_js(&crate::bench::solver_comparison(&spec).map_err(|e| JsError::new(&e.to_string()))?)
 }
 
+
+/// Time one calibrated case of the rotor on a moving hub (`bench::hub::HubCase`).
+#[wasm_bindgen]
+pub fn bench_hub_case(case: JsValue) -> Result<JsValue, JsError> {
+    let case: crate::bench::hub::HubCase = from_js(case, "hub case")?;
+    to_js(&crate::bench::hub::time_hub_case(&case).map_err(js_err)?)
+}
+
+/// Time the Coleman diagram's `points` rotor speeds at `case`'s method and setting.
+#[wasm_bindgen]
+pub fn bench_coleman(case: JsValue, points: usize) -> Result<JsValue, JsError> {
+    let case: crate::bench::hub::HubCase = from_js(case, "hub case")?;
+    to_js(&crate::bench::hub::time_coleman(&case, points).map_err(js_err)?)
+}

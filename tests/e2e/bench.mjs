@@ -130,6 +130,7 @@ async function main() {
       wasm.sweep = await page.evaluate((s) => floquetBench.sweep(s), native.sweep.spec);
     }
     if (native.coupled) wasm.coupled = await coupledRows(page, native.coupled, wasm.errors);
+    if (native.hub) wasm.hub = await hubRows(page, native.hub, wasm.errors);
     wasm.live = [];
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.live.push(await liveLatency(browser, server.url, preset));
     wasm.compute = [];
@@ -487,7 +488,7 @@ function render(native, wasm, { load0, load1 }) {
     L.push('`api::run_ftm` of the 5-blade rotor at the middle of the sweep, and its parts (each the median of its own repetitions).', '');
     L.push('| part | native | wasm |');
     L.push('|---|---|---|');
-    for (const [k, name] of [['total_seconds', 'whole point'], ['trim_seconds', 'trim: Newton shooting, loads, orbit Fourier fit, A(ψ) series'], ['ftm_seconds', 'FTM'], ['other_seconds', 'the rest (spectrum, modes, the error estimate's companion FTM, Liouville, repetition, report)']]) {
+    for (const [k, name] of [['total_seconds', 'whole point'], ['trim_seconds', 'trim: Newton shooting, loads, orbit Fourier fit, A(ψ) series'], ['ftm_seconds', 'FTM'], ['other_seconds', 'the rest (spectrum, modes, the error estimate’s companion FTM, Liouville, repetition, report)']]) {
       L.push(`| ${name} | ${us(native.point[k])} | ${us(wasm.point[k])} |`);
     }
     L.push(`| shooting iterations / orbit harmonics / samples | ${native.point.shooting_iterations} / ${native.point.orbit_harmonics} / ${native.point.orbit_samples} | |`);
@@ -557,6 +558,7 @@ function render(native, wasm, { load0, load1 }) {
   // ---- what bounds them ----
   const a5 = (list) => ae(list, 5, 'fourier')?.seconds;
   if (native.estimate?.length) L.push(...renderEstimate(native.estimate));
+  if (native.hub && wasm.hub) L.push(...renderHub(native.hub, wasm.hub));
   L.push('## What bounds the figures', '');
   if (h5n && h5w) {
     const share = (t, list) => (h5n.a_evaluations * a5(list)) / t.seconds;
@@ -681,6 +683,52 @@ function orbitSolversSection(native, wasm) {
 }
 
 /** The error estimate's cost: the companion FTM(s) beside the FTM, natively. */
+/** The rotor on a moving hub in Chromium: every case natively calibrated, timed (a warm-up
+ *  run first), and the Coleman diagram's 200 points at the native fastest setting. */
+async function hubRows(page, hub, errors) {
+  const out = { cases: [], coleman: null };
+  for (const t of hub.cases) {
+    try {
+      await page.evaluate((c) => floquetBench.hubCase(c), t.case);
+      out.cases.push(await page.evaluate((c) => floquetBench.hubCase(c), t.case));
+    } catch (e) {
+      errors.push(`hub ${t.case.rotor} ${t.case.method} ${t.case.scheme}: ${e.message}`);
+    }
+  }
+  const best = (rotor, list) => list.filter((t) => t.case.rotor === rotor).sort((a, b) => a.seconds - b.seconds)[0];
+  const fastest = best('hammond-4-one-out at 26 rad/s', out.cases);
+  try {
+    if (fastest) out.coleman = await page.evaluate(([c, n]) => floquetBench.coleman(c, n), [fastest.case, 200]);
+  } catch (e) {
+    errors.push(`hub Coleman diagram: ${e.message}`);
+  }
+  return out;
+}
+
+/** The hub's rows: the fastest method of each rotor in Chromium against its target, the
+ *  Coleman diagram's points; what bounds each. */
+function renderHub(nat, wa) {
+  const fastest = (rotor, list) => list.filter((t) => t.case.rotor === rotor).sort((a, b) => a.seconds - b.seconds)[0];
+  const L = ['## The rotor on a moving hub', '',
+    'Every method calibrated natively to 3 figures of every damping value against DOP853 at 1e-13 (docs/ground_resonance.md; `floquet-lab study hub` compares them all), each timed natively and in Chromium; the fastest in Chromium per rotor (the native time of the same case beside it).', '',
+    '| figure | native | Chromium | target | met | what bounds it |', '|---|---|---|---|---|---|'];
+  for (const [rotor, target, what] of [['hammond-4-one-out at 26 rad/s', 15e-6, 'hammond-4 with one damper out (N = 12, full revolution), 3 figures'], ['flap-lag-aero-3 with 4 blades', 60e-6, '4-blade flap-lag rotor with hub (N = 20), 3 figures']]) {
+    const w = fastest(rotor, wa.cases);
+    if (!w) continue;
+    const n = nat.cases.find((t) => t.case.rotor === rotor && t.case.method === w.case.method && t.case.scheme === w.case.scheme);
+    const perEval = w.seconds / w.a_evaluations;
+    L.push(`| ${what}: ${w.case.method} ${w.case.scheme}, ${setting(w.case.setting)} | ${us(n?.seconds)} | ${us(w.seconds)} | ≤ ${us(target)} | ${w.seconds <= target ? 'yes' : 'no'} | ${w.a_evaluations} A(ψ) evaluations and as many A·X products (${w.steps} steps), ${us(perEval)} each: the hub's 2×2 solve and the dense blade rows, N = ${w.n} |`);
+  }
+  const c = wa.coleman;
+  if (c) {
+    const nc = nat.coleman;
+    L.push(`| the Coleman diagram's 200 rotor speeds (hammond-4-one-out, 10 to 40 rad/s, ${c.method} ${setting(c.setting)}, each with its error estimate), one worker | ${us(nc?.seconds)} | ${us(c.seconds)} | ≤ 150 ms | ${c.seconds <= 0.15 ? 'yes' : 'no'} | 200 FTMs and their companions; ${c.unstable} of the 200 speeds unstable beyond their estimate |`);
+  }
+  L.push('| slider to redraw in the page | – | – | ≤ 50 ms median | – | not measured yet: the page\'s ground-resonance view is not in this run |', '');
+  if (nat.failures?.length) L.push(`Not calibrated (left out): ${nat.failures.join('; ')}.`, '');
+  return L;
+}
+
 function renderEstimate(rows) {
   const L = ['## The error estimate', '',
     'Each exponent\'s error estimate is the same FTM once more at a looser setting (docs/numerics.md §11). Native, median of 15 reports each; the companion\'s time over the FTM\'s (the target: the two together at most 2× the FTM alone, so at most 1).', '',

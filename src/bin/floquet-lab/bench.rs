@@ -40,6 +40,26 @@ struct Output {
     orbit_solvers: Option<bench::SolverComparison>,
     /// What each exponent's error estimate (its companion FTM) costs beside the FTM.
     estimate: Vec<bench::EstimateCost>,
+    /// The rotor on a moving hub: its calibrated cases timed, and the Coleman diagram's points.
+    hub: HubOut,
+}
+
+#[derive(Serialize)]
+struct HubOut {
+    cases: Vec<bench::hub::HubTime>,
+    failures: Vec<String>,
+    coleman: Option<bench::hub::ColemanTime>,
+}
+
+/// The hub's rows: every method calibrated, timed natively; the Coleman diagram's 200 points
+/// at the fastest single-pass setting of the one-damper-out rotor.
+fn hub_bench(methods: &[Method], figures: u32) -> Result<HubOut, Failure> {
+    let fail = |e: floquet_lab::api::ApiError| Failure { code: 1, msg: format!("hub bench: {e}") };
+    let (plan, failures) = bench::hub::hub_plan(methods, figures).map_err(fail)?;
+    let cases: Vec<bench::hub::HubTime> = plan.iter().map(bench::hub::time_hub_case).collect::<Result<_, _>>().map_err(fail)?;
+    let fastest = cases.iter().filter(|t| t.case.preset == "hammond-4-one-out").min_by(|a, b| a.seconds.total_cmp(&b.seconds));
+    let coleman = fastest.map(|t| bench::hub::time_coleman(&t.case, 200)).transpose().map_err(fail)?;
+    Ok(HubOut { cases, failures, coleman })
 }
 
 /// The coupled rows: their plan, the FTM times (sparse and full), A(ψ) times and the
@@ -213,7 +233,9 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     };
     let coupled = if with_coupled { Some(coupled_bench(&methods, figures)?) } else { None };
     let estimate = bench::estimate_costs().map_err(fail)?;
-    let out = Output { plan, cases, a_eval, sin_cos_seconds, op_counts, tally_matches_dual: bench::tally_matches_dual(), sweep, point, coupled, trimmed_point: trimmed, orbit_solvers, estimate };
+    eprintln!("bench: the rotor on a moving hub");
+    let hub = hub_bench(&methods, figures)?;
+    let out = Output { plan, cases, a_eval, sin_cos_seconds, op_counts, tally_matches_dual: bench::tally_matches_dual(), sweep, point, coupled, trimmed_point: trimmed, orbit_solvers, estimate, hub };
     println!("{}", serde_json::to_string(&out).map_err(|e| Failure { code: 1, msg: e.to_string() })?);
     Ok(())
 }

@@ -23,6 +23,8 @@ use crate::analysis::study::run::{time_repeated, Setting};
 use crate::analysis::study::sweep::{self, Axis};
 use crate::analysis::study::{calibrate, reference};
 use serde::{Deserialize, Serialize};
+
+pub mod hub;
 use std::hint::black_box;
 
 /// The rotor of every benchmark: the paper's rotor (`paper-fitted`, whose exponents are
