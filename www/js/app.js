@@ -12,6 +12,7 @@ import { mountPaper } from './views/paper.js';
 import { mountCompare } from './views/compare.js';
 import { mountSweep } from './views/sweep.js';
 import { mountLearn } from './views/learn.js';
+import { mountHub } from './views/hub.js';
 import { lessonCallout, mountStart } from './views/start.js';
 import { LESSONS } from './lessons.js';
 import { PROJECTOR, setProjector } from './display.js';
@@ -22,8 +23,8 @@ const projector = document.getElementById('projector');
 projector.setAttribute('aria-pressed', String(PROJECTOR));
 projector.addEventListener('click', () => setProjector(!PROJECTOR));
 
-const TITLES = { start: 'Start', model: 'Model and method', result: 'Result', paper: 'Paper', compare: 'Compare', sweep: 'Sweep', learn: 'Learn' };
-const MOUNT = { start: mountStart, model: mountModel, result: mountResult, paper: mountPaper, compare: mountCompare, sweep: mountSweep, learn: mountLearn };
+const TITLES = { start: 'Start', model: 'Model and method', result: 'Result', paper: 'Paper', compare: 'Compare', sweep: 'Sweep', hub: 'Ground resonance', learn: 'Learn' };
+const MOUNT = { start: mountStart, model: mountModel, result: mountResult, paper: mountPaper, compare: mountCompare, sweep: mountSweep, hub: mountHub, learn: mountLearn };
 
 const statusLine = document.getElementById('app-status');
 const notices = document.getElementById('notices');

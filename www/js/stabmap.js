@@ -232,8 +232,9 @@ function undecidedLegend(root, g) {
  * when given, the same grid's damping of a second rotor (the uncoupled one), whose boundary
  * is drawn dashed over the map with a legend under it.
  * W: the width to draw at (640 is the natural size; the plot keeps its aspect).
+ * overlay(root, {X, Y, m, pw, ph}), when given, draws over the cells in the map's coordinates.
  */
-export function stabilityMap({ xs, ys, z, zu = null, xLabel, yLabel, title }, W = 640) {
+export function stabilityMap({ xs, ys, z, zu = null, xLabel, yLabel, title, overlay = null }, W = 640) {
   const grid = { xs, ys, z, zu, xLabel, yLabel };
   // About 9.5 px a character of the bold 15 px title.
   const titleLines = wrap(title, Math.floor((W - 16) / 9.5));
@@ -247,6 +248,7 @@ export function stabilityMap({ xs, ys, z, zu = null, xLabel, yLabel, title }, W 
   titleLines.forEach((t, k) => root.append(svg('text', { x: 8, y: 22 + 18 * k, 'font-weight': 'bold', 'font-size': 15, fill: '#14212b', text: t })));
   root.append(mapCells(g, grid, neg, pos));
   mapBoundaries(root, g, grid);
+  if (overlay) overlay(root, g);
   mapAxes(root, g, xLabel, yLabel);
   colourBar(root, g, neg, pos, finite.some((d) => d > 0));
   if (z.some((row, j) => row.some((_, i) => undecidedAt(z, j, i)))) undecidedLegend(root, g);

@@ -9,9 +9,10 @@
 // entirely.
 
 import { LESSONS } from './lessons.js';
+import { hubFields } from './hubmodel.js';
 
 export const VERSION = 1;
-export const VIEWS = ['start', 'model', 'result', 'paper', 'compare', 'sweep', 'learn'];
+export const VIEWS = ['start', 'model', 'result', 'paper', 'compare', 'sweep', 'hub', 'learn'];
 /** How the accuracy of a run is set: library default, tolerance, fixed steps, r digits. */
 export const ACCURACY = ['default', 'tol', 'steps', 'digits'];
 export const MAX_FRAGMENT = 4000;
@@ -41,7 +42,8 @@ export class FieldError extends Error {}
 export function schema(cat) {
   // The rotor's parameters, each the preset's unless set.
   const paramFields = cat.params.map((p) => ({ key: `p.${p.name}`, kind: 'num', min: p.min, max: p.max, fallback: () => null }));
-  return [...rotorFields(cat), ...accuracyFields(cat), ...paramFields, ...sweepFields(cat), ...viewFields(cat)];
+  // The Ground resonance view's fields last: added after v=1 links existed, each defaults.
+  return [...rotorFields(cat), ...accuracyFields(cat), ...paramFields, ...sweepFields(cat), ...viewFields(cat), ...hubFields(cat)];
 }
 
 /** The view, and the rotor and method as the preset has them unless set. */

@@ -8,6 +8,8 @@
 //   kind 'response' payload: {request, revs, init}               → a ResponseReport
 //   kind 'ftm-response' payload: {request, revs, init} → {report, response | response_error}
 //   kind 'study'  payload: {fn, args}: one call of the study module (calibrate, table2, …)
+//   kind 'hub'    payload: a HubRequest (src/api/hub/)           → a HubReport
+//   kind 'hub-margins' payload: {request, names, values} → {margin, error, frequency, failed}
 // Out: {type: 'ready', version, catalogue, capabilities, paper}
 //      {type: 'init-error', error}
 //      {type: 'result', id, ok: true, value} | {type: 'result', id, ok: false, error, fatal}
@@ -23,7 +25,9 @@ const ready = wasm.default().then(
   () => {
     const capabilities = OPTIONAL.filter((name) => typeof wasm[name] === 'function');
     const paper = typeof wasm.paper_data === 'function' ? wasm.paper_data() : null;
-    self.postMessage({ type: 'ready', version: wasm.version(), catalogue: wasm.catalogue(), capabilities, paper });
+    // The rotor on a moving hub's presets go with the catalogue: the link's fields need them.
+    const catalogue = { ...wasm.catalogue(), hub_presets: typeof wasm.hub_preset_list === 'function' ? wasm.hub_preset_list() : [] };
+    self.postMessage({ type: 'ready', version: wasm.version(), catalogue, capabilities, paper });
     return true;
   },
   (e) => {
@@ -52,6 +56,8 @@ const TASKS = {
     if (typeof wasm.compute_ftm_response !== 'function') throw new Error('this build of the WebAssembly module has no compute_ftm_response (the report with its time response)');
     return wasm.compute_ftm_response(request, revs, init);
   },
+  hub: (payload) => wasm.compute_hub(payload),
+  'hub-margins': ({ request, names, values }) => wasm.hub_margins(request, names, Float64Array.from(values)),
   study: ({ fn, args }) => {
     if (!OPTIONAL.includes(fn) || typeof wasm[fn] !== 'function') throw new Error(`the library has no ${fn} in this build`);
     return wasm[fn](...args);

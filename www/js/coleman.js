@@ -1,0 +1,103 @@
+// The Coleman diagram panel of the Ground resonance view: after each computation of the
+// rotor its sweep (colemanplan.js) runs in the workers, latest rotor first (a drag never
+// queues stale sweeps), and the diagram is redrawn with the band the margins give.
+import { el, fmt } from './dom.js';
+import { dataTable, describeFigure, figureExports, withProvenance } from './export.js';
+import { stateInput, syncInput } from './fields.js';
+import { fittedSvg } from './fit.js';
+import { liveScheduler } from './views/live.js';
+import { bands, colemanPlan, fixedFrame, pointKinds } from './colemanplan.js';
+import { COLEMAN_MIN_WIDTH, colemanSvg } from './colemansvg.js';
+import { hubPresetOf } from './hubmodel.js';
+
+/** The plan's points in one task a worker (each chunk whole points). */
+function tasksOf(plan, workers) {
+  const n = plan.xs.length;
+  const w = plan.names.length;
+  const parts = Math.max(1, Math.min(workers, Math.ceil(n / 8)));
+  return Array.from({ length: parts }, (_, p) => {
+    const [a, b] = [Math.floor((n * p) / parts), Math.floor((n * (p + 1)) / parts)];
+    return { kind: 'hub-margins', payload: { request: plan.req, names: plan.names, values: plan.values.slice(a * w, b * w) } };
+  });
+}
+
+/** The tasks' answers joined in point order: {margin, error, frequency, failed}. */
+function joined(results) {
+  const out = { margin: [], error: [], frequency: [], failed: [] };
+  for (const r of results) {
+    if (!r.ok) throw new Error(r.error);
+    out.margin.push(...r.value.margin);
+    out.error.push(...r.value.error);
+    out.frequency.push(...r.value.frequency);
+    out.failed.push(...r.value.failed);
+  }
+  return out;
+}
+
+/** The diagram's sentence: where it is unstable or cannot tell, by the computed margins. */
+function summary(plan, kinds) {
+  const say = (kind) => bands(plan.xs, kinds, kind).map((b) => `${fmt(b.from, 4)} to ${fmt(b.to, 4)}`).join(', ');
+  const [u, q] = [say('unstable'), say('undecided')];
+  const what = plan.axis === 'omega' ? 'Ω' : 'ω_x';
+  return `Coleman diagram over ${plan.xs.length} points: ${u ? `unstable (margin above its error) for ${what} from ${u}` : 'no point unstable'}${q ? `; cannot tell for ${what} from ${q}` : ''}. The band comes from each point's computed max Re η and its error estimate.`;
+}
+
+function rows(plan, m, freq, kinds) {
+  return plan.xs.map((x, i) => ({ x, margin: Number.isFinite(m.margin[i]) ? m.margin[i] : null, error: Number.isFinite(m.error[i]) ? m.error[i] : null,
+    im: m.frequency[i], fixed_frame: freq[i], regressing: plan.refs[i].regressing, progressing: plan.refs[i].progressing, wx: plan.refs[i].wx, wy: plan.refs[i].wy, kind: kinds[i], failed: m.failed[i] ?? '' }));
+}
+
+/** Draw the computed sweep into `out`. */
+function draw(out, plan, m, report, prov) {
+  const freq = m.frequency.map((f, i) => (Number.isFinite(f) ? fixedFrame(f, plan.refs[i]) : NaN));
+  const kinds = pointKinds(m.margin, m.error, m.failed);
+  const d = { ...plan, freq, kinds, modes: report.modes, title: `Coleman diagram: frequencies against ${plan.axis === 'omega' ? 'rotor speed' : 'body frequency'}, unstable band from the margins` };
+  withProvenance(prov, () => {
+    const fig = el('figure', { class: 'svg-figure', id: 'coleman-figure', 'data-name': 'coleman' },
+      fittedSvg((w) => colemanSvg(d, w), { min: COLEMAN_MIN_WIDTH, max: 760, label: 'Figure: the Coleman diagram' }), figureExports('coleman', 'the Coleman diagram', () => colemanSvg(d, 760)));
+    describeFigure(fig, summary(plan, kinds), { tableId: 'coleman-table' });
+    const cols = [{ key: 'x', label: plan.xLabel }, { key: 'margin', label: 'max Re η', unit: 'per rad of ψ' }, { key: 'error', label: '± error' }, { key: 'im', label: 'Im η of the least damped', unit: '/rev modulo 1' },
+      { key: 'fixed_frame', label: 'its fixed-frame frequency', unit: '/rev' }, ...['regressing', 'progressing', 'wx', 'wy'].map((key) => ({ key, unit: '/rev' })), { key: 'kind', label: 'verdict' }, { key: 'failed', label: 'error' }];
+    const table = dataTable({ name: 'coleman', id: 'coleman-table', caption: 'The Coleman diagram’s points', columns: cols, rows: rows(plan, m, freq, kinds) });
+    out.replaceChildren(fig, el('details', { class: 'chart-data' }, el('summary', { text: 'The diagram’s points as a table' }), table));
+  });
+  out.dataset.kinds = kinds.join(',');
+  return kinds;
+}
+
+/** The panel: its range entries, status and figure; update(state, report, prov) after each computation. */
+export function colemanPanel(ctx) {
+  const { store, cat, pool } = ctx;
+  const status = el('p', { class: 'status', id: 'coleman-status', role: 'status', text: 'Drawn after the rotor is computed.' });
+  const out = el('div', { id: 'coleman-out' });
+  const inputs = [['hcf', 'from'], ['hct', 'to'], ['hcn', 'points']].map(([key, label]) => {
+    const error = el('small', { class: 'field-error', role: 'alert', hidden: true });
+    const input = stateInput(store, key, label, { id: `coleman-${key}`, error, empty: key === 'hcn' ? undefined : null, attrs: { inputmode: 'decimal', size: 7 } });
+    return { key, input, box: el('div', { class: 'field' }, el('label', { for: input.id, text: label }), input, error) };
+  });
+  let latest = null;
+  const run = async () => {
+    const { s, report, prov } = latest;
+    const plan = colemanPlan(s, report, hubPresetOf(s, cat)?.omega != null);
+    status.textContent = `Computing ${plan.xs.length} points…`;
+    const job = pool.submit(tasksOf(plan, pool.size), 'Coleman diagram');
+    const { cancelled, results } = await job.promise;
+    if (cancelled) return;
+    try {
+      const kinds = draw(out, plan, joined(results), report, prov);
+      status.textContent = `${plan.xs.length} points in ${fmt(job.elapsed, 3)} s: ${kinds.filter((k) => k === 'unstable').length} unstable, ${kinds.filter((k) => k === 'undecided').length} cannot tell.`;
+    } catch (e) {
+      status.textContent = `The diagram could not be computed: ${e.message}`;
+    }
+  };
+  const scheduler = liveScheduler(run, () => {});
+  const node = el('section', { class: 'panel hub-coleman', 'aria-labelledby': 'coleman-h' },
+    el('h3', { id: 'coleman-h', text: 'Coleman diagram' }),
+    el('p', { class: 'note', text: 'SI rotors against the rotor speed Ω (every stiffness and damper moves with Ω); nondimensional ones against the body frequency ω_x (kx, and ky in proportion). The shading is where the computed margin max Re η is above its error (unstable) or within it (cannot tell), not a formula.' }),
+    el('div', { class: 'sweep-controls' }, ...inputs.map((i) => i.box)), status, out);
+  return {
+    node,
+    render(s) { for (const i of inputs) syncInput(i.input, s[i.key]); },
+    update(s, report, prov) { latest = { s, report, prov }; scheduler.request(performance.now()); },
+  };
+}

@@ -1,0 +1,95 @@
+// What the Coleman diagram sweeps: an SI rotor's speed Ω (every parameter that depends on Ω
+// moves with it, as HubParams::from_dimensional has them), or for a nondimensional rotor its
+// body frequency ω_x (kx, and ky in proportion). Each point is one hub_margins point; the
+// reference curves come from the parameters at that point.
+import { linspace } from './mapgrid.js';
+import { atSpeed, hubFrequencies, hubOverrides, hubRequest } from './hubmodel.js';
+
+/** How each override of an SI rotor scales from Ω0 to Ω (r = Ω0/Ω). */
+const SCALES = { wz: (v, r) => v * r, p: (v, r) => Math.sqrt(1 + (v * v - 1) * r * r), kx: (v, r) => v * r * r, ky: (v, r) => v * r * r, cx: (v, r) => v * r, cy: (v, r) => v * r, c_lag: (v, r) => v * r };
+
+/** The usual range of the sweep when the state leaves it open. */
+function usualRange(si, p) {
+  if (si) return [10, 40];
+  const reg = hubFrequencies(p).regressing;
+  return reg > 0.1 ? [Math.max(0.05, 0.5 * reg), 1.5 * reg] : [0.1, 1.2];
+}
+
+/** An SI rotor's sweep in Ω: the overrides that depend on Ω go as names, scaled to each Ω. */
+function speedPlan(s, report, xs) {
+  const omega0 = report.omega;
+  const own = hubOverrides(s);
+  const req = hubRequest(s);
+  delete req.omega;
+  const scaled = Object.keys(own).filter((k) => k in SCALES);
+  const params = { ...(req.params ?? {}) };
+  for (const k of scaled) delete params[k];
+  req.params = params;
+  // An overridden damper list goes blade by blade, so each scales as the blade's own.
+  const names = ['omega'];
+  const getters = [];
+  for (const k of scaled) {
+    const v = own[k];
+    if (Array.isArray(v)) v.forEach((c, j) => { names.push(`c_lag[${j}]`); getters.push((r) => SCALES.c_lag(c, r)); });
+    else { names.push(k); getters.push((r) => SCALES[k](v, r)); }
+  }
+  const values = xs.flatMap((w) => [w, ...getters.map((g) => g(omega0 / w))]);
+  const at = (w) => atSpeed(report.params, omega0, w);
+  return { axis: 'omega', req, names, values, at, xLabel: 'rotor speed Ω (rad/s)', current: omega0 };
+}
+
+/** A nondimensional rotor's sweep in the body frequency ω_x: kx = ω_x² (Mx + n m*), ky in proportion. */
+function bodyPlan(s, report, xs) {
+  const p = report.params;
+  const mx = p.Mx + p.n * p.m_star;
+  const my = p.My + p.n * p.m_star;
+  const ky = (x) => (p.kx > 0 ? (p.ky * x * x * mx) / p.kx : x * x * my);
+  const values = xs.flatMap((x) => [x * x * mx, ky(x)]);
+  const at = (x) => ({ ...p, kx: x * x * mx, ky: ky(x) });
+  return { axis: 'kx', req: hubRequest(s), names: ['kx', 'ky'], values, at, xLabel: 'body frequency ω_x = √(kx/(Mx + n m*)) (/rev; ky in proportion)', current: hubFrequencies(p).wx };
+}
+
+/** The sweep of the state `s` whose last report is `report`; `si`: an SI preset. */
+export function colemanPlan(s, report, si) {
+  const [a, b] = usualRange(si, report.params);
+  const xs = linspace(s.hcf ?? a, s.hct ?? b, s.hcn);
+  const plan = si ? speedPlan(s, report, xs) : bodyPlan(s, report, xs);
+  const refs = xs.map((x) => hubFrequencies(plan.at(x)));
+  return { ...plan, xs, refs };
+}
+
+/**
+ * The least damped mode's fixed-frame frequency from its Im η (known modulo 1, shown in
+ * [0, ½]): of |Im η|, 1 − |Im η| and 1 + |Im η|, the one nearest a reference curve there
+ * (the regressing lag is seen at 1 − |Im η|).
+ */
+export function fixedFrame(im, ref) {
+  const f = Math.abs(im);
+  const curves = [ref.regressing, ref.progressing, ref.wx, ref.wy];
+  const gap = (c) => Math.min(...curves.map((r) => Math.abs(r - c)));
+  return [f, 1 - f, 1 + f].reduce((best, c) => (gap(c) < gap(best) ? c : best));
+}
+
+/** The points' kind from their margins: unstable, stable, undecided (|margin| ≤ error) or failed. */
+export function pointKinds(margin, error, failed) {
+  return Array.from(margin, (m, i) => {
+    if (failed[i] !== null || !Number.isFinite(m)) return 'failed';
+    const e = error[i];
+    if (Number.isFinite(e) || e === Infinity) { if (Math.abs(m) <= e) return 'undecided'; }
+    return m > 0 ? 'unstable' : 'stable';
+  });
+}
+
+/** Runs of one kind as intervals of x (each point's cell reaches half way to its neighbours). */
+export function bands(xs, kinds, kind) {
+  const out = [];
+  const edge = (i, side) => (side < 0 ? (i === 0 ? xs[0] : (xs[i - 1] + xs[i]) / 2) : (i === xs.length - 1 ? xs[i] : (xs[i] + xs[i + 1]) / 2));
+  for (let i = 0; i < xs.length; i++) {
+    if (kinds[i] !== kind) continue;
+    let j = i;
+    while (j + 1 < xs.length && kinds[j + 1] === kind) j++;
+    out.push({ from: edge(i, -1), to: edge(j, 1), first: i, last: j });
+    i = j;
+  }
+  return out;
+}

@@ -1,0 +1,52 @@
+// Live damper sliders of the Ground resonance view: the lag damper (every working blade; a
+// blade switched out stays out) and the body dampers cx, cy. A drag sets the state (one
+// history entry per drag) and the view recomputes in a worker, latest value first.
+import { el, fmt } from './dom.js';
+import { bladeDampers } from './hubmodel.js';
+
+/** A slider's top: a round number above 2.5 times the value it opened at (never below 1). */
+function top(v) {
+  const x = Math.max(1, 2.5 * v);
+  const p = 10 ** Math.floor(Math.log10(x));
+  return [1, 2, 5, 10].map((k) => k * p).find((t) => t >= x);
+}
+
+/** The sliders; `moved()` on every move. Returns {node, render(report)}. */
+export function hubSliders(store, moved) {
+  let dragging = false;
+  let report = null;
+  let tops = null;
+  const set = (changes) => { store.set(changes, { replace: dragging, lazy: dragging }); dragging = true; moved(); };
+  const end = () => { dragging = false; store.flush(); };
+  const slider = (id, label, onInput) => {
+    const input = el('input', { type: 'range', id, min: 0, max: 1, step: 0.001 });
+    const out = el('output', { for: id, class: 'live-value' });
+    input.addEventListener('input', () => onInput(Number(input.value)));
+    input.addEventListener('change', end);
+    return { input, out, row: el('div', { class: 'live-row' }, el('label', { for: id, text: label }), input, out) };
+  };
+  const lag = slider('hub-live-c_lag', 'c_lag (working blades)', (v) => {
+    const { c, out } = bladeDampers(report.params);
+    const next = c.map((x, k) => (out[k] ? 0 : v));
+    set({ 'h.c_lag': next.every((x) => x === next[0]) ? [v] : next });
+  });
+  const cx = slider('hub-live-cx', 'cx', (v) => set({ 'h.cx': v }));
+  const cy = slider('hub-live-cy', 'cy', (v) => set({ 'h.cy': v }));
+  const node = el('div', { class: 'live hub-live', id: 'hub-live' },
+    el('h3', { text: 'Dampers, live: drag and the result, the Coleman diagram and its band follow' }),
+    el('div', { class: 'live-grid' }, lag.row, cx.row, cy.row));
+  const render = (r, presetChanged) => {
+    report = r;
+    const { c, out } = bladeDampers(r.params);
+    const working = c.find((v, k) => !out[k]) ?? 0;
+    // The body sliders' range is fixed per preset, so that a drag never moves its own scale.
+    if (presetChanged || !tops) tops = { cx: top(r.params.cx), cy: top(r.params.cy) };
+    for (const [s, v, max] of [[lag, working, 1], [cx, r.params.cx, tops.cx], [cy, r.params.cy, tops.cy]]) {
+      s.input.max = Math.max(max, v);
+      s.input.step = s.input.max / 1000;
+      if (document.activeElement !== s.input) s.input.value = v;
+      s.out.textContent = fmt(v, 4);
+    }
+  };
+  return { node, render };
+}
