@@ -1246,7 +1246,7 @@ const tests = {
     check(!(await page.locator('#view-start').isHidden()), 'the bare address does not open Start');
     check(/stable/.test(await page.locator('#view-start .start-line').textContent()), 'Start has no line saying what the tool does');
     const lessons = await page.locator('#view-start button.lesson').count();
-    check(lessons >= 3 && lessons <= 5, `${lessons} lessons`);
+    check(lessons >= 3 && lessons <= 6, `${lessons} lessons`);
     // Lesson 1: hover in Result; the callout's |Λ| are the CLI's e^(2π Re η).
     await page.click('#lesson-multiplier');
     check((await resultDone(page)).startsWith('Done'), 'lesson 1 did not compute');

@@ -154,7 +154,7 @@ function boot(info, pool) {
     views.get(view).activate(opts);
   }
 
-  store.subscribe((s, changes) => { if ('lesson' in changes) showLesson(ctx); });
+  store.subscribe((s, changes) => { if ('lesson' in changes || 'lst' in changes) showLesson(ctx); });
   for (const m of store.messages) notice(m);
   showReady(info, pool, ctx);
   // A shared link shows its view with its numbers computed; the bare address opens Start.

@@ -60,14 +60,15 @@ export function colemanPlan(s, report, si) {
 
 /**
  * The least damped mode's fixed-frame frequency from its Im η (known modulo 1, shown in
- * [0, ½]): of |Im η|, 1 − |Im η| and 1 + |Im η|, the one nearest a reference curve there
- * (the regressing lag is seen at 1 − |Im η|).
+ * [0, ½]): of |Im η| and 1 − |Im η|, the one nearest a reference curve there (the
+ * regressing lag is seen at 1 − |Im η|; 1 + |Im η|, the progressing lag's alias of the same
+ * number, is left out: ground resonance is the regressing lag's and the body's).
  */
 export function fixedFrame(im, ref) {
   const f = Math.abs(im);
   const curves = [ref.regressing, ref.progressing, ref.wx, ref.wy];
   const gap = (c) => Math.min(...curves.map((r) => Math.abs(r - c)));
-  return [f, 1 - f, 1 + f].reduce((best, c) => (gap(c) < gap(best) ? c : best));
+  return [f, 1 - f].reduce((best, c) => (gap(c) < gap(best) ? c : best));
 }
 
 /** The points' kind from their margins: unstable, stable, undecided (|margin| ≤ error) or failed. */

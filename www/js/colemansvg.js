@@ -73,8 +73,8 @@ function legend(root, g) {
   });
   const y = y0 + 36;
   root.append(svg('circle', { cx: g.m.l + 6, cy: y - 4, r: 3, fill: INK }), svg('text', { x: g.m.l + 16, y, fill: INK, 'font-size': 12, text: 'least damped mode (computed)' }));
-  root.append(svg('rect', { x: g.m.l + 200, y: y - 11, width: 14, height: 10, fill: SHADE.unstable }), svg('text', { x: g.m.l + 218, y, fill: INK, 'font-size': 12, text: 'unstable' }));
-  root.append(svg('rect', { x: g.m.l + 280, y: y - 11, width: 14, height: 10, fill: SHADE.undecided }), svg('text', { x: g.m.l + 298, y, fill: INK, 'font-size': 12, text: 'cannot tell' }));
+  root.append(svg('rect', { x: g.m.l + 220, y: y - 11, width: 14, height: 10, fill: SHADE.unstable }), svg('text', { x: g.m.l + 238, y, fill: INK, 'font-size': 12, text: 'unstable' }));
+  root.append(svg('rect', { x: g.m.l + 300, y: y - 11, width: 14, height: 10, fill: SHADE.undecided }), svg('text', { x: g.m.l + 318, y, fill: INK, 'font-size': 12, text: 'cannot tell' }));
 }
 
 /** d: {xs, refs, freq, kinds, xLabel, current, modes, title}; W the width to draw at. */

@@ -84,10 +84,12 @@ function draw(out, plan, m, prov) {
   return said;
 }
 
+const NOT_DRAWN = 'Not drawn yet: press Draw map (about 400 FTMs on every core).';
+
 /** The panel: grid entries, Draw map, status and figure; update(state, report, prov) after each computation. */
 export function hubMapPanel(ctx) {
   const { store, pool } = ctx;
-  const status = el('p', { class: 'status', id: 'hubmap-status', role: 'status', text: 'Not drawn yet: press Draw map (about 400 FTMs on every core).' });
+  const status = el('p', { class: 'status', id: 'hubmap-status', role: 'status', text: NOT_DRAWN });
   const out = el('div', { id: 'hubmap-out' });
   const inputs = [['hlf', 'c_lag from'], ['hlt', 'c_lag to'], ['hbf', 'cx = cy from'], ['hbt', 'cx = cy to'], ['hgn', 'points a side']].map(([key, label]) => {
     const error = el('small', { class: 'field-error', role: 'alert', hidden: true });
@@ -127,6 +129,8 @@ export function hubMapPanel(ctx) {
     update(s, report, prov) {
       latest = { s, report, prov };
       if (s.hmap === 'on' && mapKey(s, report) !== shown) run();
+      // A state without the map (another lesson step, a link) does not keep another rotor's.
+      if (s.hmap !== 'on' && shown !== null && mapKey(s, report) !== shown) { shown = null; out.replaceChildren(); status.textContent = NOT_DRAWN; }
     },
   };
 }

@@ -2,7 +2,22 @@
 // view that shows it, computes it and says what to notice there. The numbers quoted are the
 // page's own for that case (a browser test checks them against the CLI).
 
-/** [{id, title, blurb, state, view, run, notice}]; `state.lesson` is its number, from 1. */
+/** The steps of the ground-resonance lesson: each sets a rotor of the Ground resonance view. */
+const GROUND_RESONANCE = [
+  { title: 'the Coleman band', state: { hp: 'coleman-4-light' },
+    notice: 'Coleman’s four blades on a support tuned to the regressing lag (ω_x = ω_y = 1 − ν = 0.7261 per rev), with light dampers (c_lag 0.01, cx 0.5): '
+      + 'unstable, max Re η = +0.05583 (|Λ| ≈ 1.42 a revolution). In the Coleman diagram the body line ω_x crosses 1 − ν, and the band shaded red (from the computed margins) '
+      + 'brackets the crossing: there the regressing lag and the body whirl exchange energy. Drag the sliders: more damping narrows the band.' },
+  { title: 'Deutsch’s product', state: { hp: 'coleman-4-deutsch', hmap: 'on' },
+    notice: 'The same tuned rotor with c_lag 0.2 and cx 40: stable, max Re η = −0.00702. Deutsch’s criterion needs a b ≥ κ² (a = c_lag/2, b = cx/(2m)): the margin is 1.27. '
+      + 'On the map the dashed hyperbola c_lag · cx = 4 m κ² separates blue from red, exactly at tuning: at c_lag 0.2 the threshold is cx = 31.4565 (the cross). Drag cx below it and the rotor turns unstable.' },
+  { title: 'one damper out', state: { hp: 'hammond-4-one-out', ho: 26 },
+    notice: 'Hammond’s rotor in SI units with blade 3’s damper out, at Ω = 26 rad/s: unstable, max Re η = +0.01225. Its blades differ and its support is anisotropic, so the equations are periodic in every frame: '
+      + 'no constant matrix exists, and only Floquet theory answers. The Coleman diagram against Ω shades the unstable band around 22 to 32 rad/s; set Ω to 20 and it is stable (−0.00651).' },
+];
+
+/** [{id, title, blurb, state, view, run, notice, steps?}]; `state.lesson` is its number, from 1,
+ * `state.lst` the step of a lesson with steps (its state and notice are the first step's). */
 export const LESSONS = [
   {
     id: 'multiplier', title: 'What a Floquet multiplier is',
@@ -42,5 +57,10 @@ export const LESSONS = [
       + 'With it the copies split: the lag dampings spread from −0.00164 to −0.00264 and one flap mode keeps only −0.190 of its −0.3155 (60 %), because the wake '
       + 'answers the blades’ collective and cyclic motions. One lag and one flap mode keep the lone blade’s values exactly: the reactionless ones, whose '
       + 'loads cancel at the hub, which the wake does not feel.',
+  },
+  {
+    id: 'ground-resonance', title: 'Ground resonance',
+    blurb: 'A rotor on a moving hub: the Coleman band, Deutsch’s damping product, and a rotor with one lag damper out that only Floquet theory can answer.',
+    view: 'hub', steps: GROUND_RESONANCE, state: GROUND_RESONANCE[0].state, notice: GROUND_RESONANCE[0].notice,
   },
 ];

@@ -142,6 +142,8 @@ function viewFields(cat) {
     { key: 'rv', kind: 'nums', max: 4 * cat.blades_max + 3, maxLength: 3000, fallback: () => [] },
     // The guided lesson being followed (1 to the number of lessons), 0 for none.
     { key: 'lesson', kind: 'int', min: 0, max: LESSONS.length, fallback: () => 0 },
+    // The step of a lesson with steps, from 0. Added after v=1 links existed: 0 by default.
+    { key: 'lst', kind: 'int', min: 0, max: 9, fallback: () => 0 },
   ];
 }
 

@@ -9,11 +9,11 @@ import { defaults } from '../state.js';
  * Open a case (a lesson's or a Learn example's): every field at its default but the view,
  * then the case's own, so that its link and numbers are the same whatever was open before
  * (a sweep's range, a map run or Compare's figures left earlier would otherwise stay in it).
- * `lesson` is the lesson's number (from 1), 0 for an example.
+ * `lesson` is the lesson's number (from 1), 0 for an example; `step` the step of a lesson with steps.
  */
-export function openCase(ctx, { state, view, run }, lesson = 0) {
+export function openCase(ctx, { state, view, run }, lesson = 0, step = 0) {
   const s = ctx.store.state;
-  const target = { ...defaults(ctx.store.fields), ...state, lesson };
+  const target = { ...defaults(ctx.store.fields), ...state, lesson, lst: step };
   delete target.view;
   // Only the fields that change: a view listening for some (the time response's) is not
   // told of fields that stay as they were.
@@ -22,18 +22,30 @@ export function openCase(ctx, { state, view, run }, lesson = 0) {
   ctx.show(view, { force: true, run: run === true, focus: true });
 }
 
-const available = (ctx, l) => ctx.cat.presets.some((p) => p.name === l.state.preset);
+// A lesson of the Ground resonance view names a hub preset instead.
+const available = (ctx, l) => (l.state.hp ? (ctx.cat.hub_presets ?? []).some((p) => p.name === l.state.hp) : ctx.cat.presets.some((p) => p.name === l.state.preset));
+
+/** Step `k` of a lesson with steps: its heading, what to notice and the button to the next step (null after the last). */
+function lessonStep(ctx, l, n, k) {
+  const step = l.steps[Math.min(k, l.steps.length - 1)];
+  const next = l.steps[k + 1];
+  return {
+    heading: `, step ${k + 1} of ${l.steps.length}: ${step.title}`, notice: step.notice,
+    button: next ? el('button', { type: 'button', id: 'lesson-step-next', text: `Next step: ${next.title}`, onclick: () => openCase(ctx, { state: next.state, view: l.view, run: l.run }, n, k + 1) }) : null,
+  };
+}
 
 /** The callout of lesson `n` (from 1) at the top of its view: what to notice, and what next. */
 export function lessonCallout(ctx, n) {
   const l = LESSONS[n - 1];
   const next = LESSONS.slice(n).find((x) => available(ctx, x));
   const k = LESSONS.indexOf(next) + 1;
+  const step = l.steps ? lessonStep(ctx, l, n, ctx.store.state.lst) : { heading: '', notice: l.notice, button: null };
   return el('aside', { class: 'lesson-callout', id: 'lesson-callout', 'aria-labelledby': 'lesson-callout-h' },
-    el('h3', { id: 'lesson-callout-h', text: `Lesson ${n} of ${LESSONS.length}: ${l.title}` }),
-    el('p', { text: `What to notice: ${l.notice}` }),
-    el('div', { class: 'actions' },
-      next ? el('button', { type: 'button', id: 'lesson-next', text: `Next: ${next.title}`, onclick: () => openCase(ctx, next, k) }) : null,
+    el('h3', { id: 'lesson-callout-h', text: `Lesson ${n} of ${LESSONS.length}: ${l.title}${step.heading}` }),
+    el('p', { text: `What to notice: ${step.notice}` }),
+    el('div', { class: 'actions' }, step.button,
+      next && !step.button ? el('button', { type: 'button', id: 'lesson-next', text: `Next: ${next.title}`, onclick: () => openCase(ctx, next, k) }) : null,
       el('button', { type: 'button', class: 'secondary', id: 'lesson-all', text: 'All lessons', onclick: () => ctx.show('start', { focus: true }) }),
       el('button', { type: 'button', class: 'secondary', id: 'lesson-end', text: 'End the lesson', onclick: () => ctx.store.set({ lesson: 0 }) })));
 }
