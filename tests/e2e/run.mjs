@@ -7,7 +7,8 @@
 // Needs: www/pkg built (./build.sh wasm), the native CLI (target/release/floquet-lab, or
 // FLOQUET_CLI), Chromium at /usr/bin/chromium (or CHROMIUM).
 import { execFileSync, spawn } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
@@ -111,6 +112,25 @@ async function resultDone(page) {
     return /^Done/.test(status) ? document.getElementById('result-body').dataset.complete === 'true' : /^(Failed|Cancelled|Not computed)/.test(status);
   }, null, { timeout: 180_000 });
   return page.locator('#result-status').textContent();
+}
+
+/** Wait until the Ground resonance view has computed (Done) or failed; its status text. */
+async function hubDone(page) {
+  await page.waitForFunction(() => /^(Done|Failed|Cancelled)/.test(document.getElementById('hub-status').textContent), null, { timeout: 120_000 });
+  return page.locator('#hub-status').textContent();
+}
+
+async function hubReport(page) {
+  return JSON.parse(await page.locator('#hub-json').textContent());
+}
+
+/** A number as the stability map's cell titles write it (dom.js fmt, 6 figures). */
+function fmt6(text) {
+  const x = Number(text);
+  if (x === 0) return '0';
+  const a = Math.abs(x);
+  if (a < 1e-4 || a >= 1e9) return x.toExponential(5).replace(/\.?0+e/, 'e');
+  return String(Number(x.toPrecision(6)));
 }
 
 async function pageReport(page) {
@@ -2236,6 +2256,149 @@ const tests = {
     const [rs, summary] = [await page.locator('#map-status').textContent(), await page.locator('#map-summary').textContent()];
     check(/; 2 failed \(grey\)/.test(summary) && rs.includes('each trim solved to what 3 figures') && !rs.includes('at the tightest'), `a map with 2 failed points: "${summary}" / "${rs}"`);
     check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'ground resonance: hammond-4-one-out at 26 rad/s equals the CLI to 1e-9, its verdict, route and exports'({ browser, url }) {
+    const expected = cliReport(['--preset', 'hammond-4-one-out', '--omega', '26', '--method', 'dop853', '--tol', '1e-10']);
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=hammond-4-one-out&ho=26&hme=dop853&ha=tol&ht=1e-10' });
+    check((await hubDone(page)).startsWith('Done'), `the view did not compute: ${await page.locator('#hub-error').textContent()}`);
+    const got = await hubReport(page);
+    const largest = compareExponents(got.exponents, expected.exponents, EXPONENT_TOL, 'hub, page against CLI');
+    console.log(`      ${got.exponents.length} exponents, largest |page - CLI| = ${largest.toExponential(2)}`);
+    check((await page.getAttribute('#hub-verdict', 'data-kind')) === 'unstable' && expected.exponents[0].re > expected.error_estimate.exponents[0], 'the verdict is not unstable');
+    check(/^Periodic in every frame: Floquet is the only exact route/.test(await page.locator('#hub-route').textContent()), 'the route line does not say periodic');
+    check(await page.locator('#hf-out-3').isChecked() && !(await page.locator('#hf-out-0').isChecked()), 'blade 3 is not shown with its damper out');
+    // The exponents' CSV: every exponent with its error estimate, the link in its provenance.
+    const csv = csvParts((await download(page, page.locator('.table-block[data-name="hub-exponents"] button:has-text("CSV")'))).bytes.toString('utf8'));
+    const [ire, ierr] = ['re', 'error'].map((k) => csv.rows[0].indexOf(k));
+    check(csv.rows.length === 13 && csv.rows.slice(1).every((r, i) => Number(r[ire]) === got.exponents[i].re && Number(r[ierr]) === got.error_estimate.exponents[i]), 'the CSV does not carry the exponents and their errors');
+    check(csv.comments.some((l) => l.includes('hp=hammond-4-one-out')) && csv.comments.some((l) => /method: dop853/.test(l)), `the CSV's provenance: ${csv.comments.join(' | ')}`);
+    // The cyclic scheme is refused for dissimilar blades, the library's words at the scheme.
+    await page.selectOption('#hf-hsc', 'cyclic');
+    await page.waitForFunction(() => /^Failed/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    check(/^scheme = cyclic: the cyclic scheme needs identical blades: blade 3/.test(await page.locator('#hf-hsc ~ .field-error').textContent()), 'the cyclic refusal is not at the scheme');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'ground resonance: bad input shows the library\'s error at the field it names, and correcting it computes'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=coleman-4-light' });
+    check((await hubDone(page)).startsWith('Done'), 'the view did not compute');
+    const failed = () => page.waitForFunction(() => /^Failed/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    for (const [sel, value, words] of [['#hf-h-e', '0.2', 'e = 0.2 is out of range: allowed 0 ≤ e ≤ 0.15'], ['#hf-c_lag-2', '2', 'c_lag[2] = 2 is out of range: allowed 0 ≤ c_lag[2] ≤ 1'], ['#hf-h-Mx', '0.5', 'Mx = 0.5 is out of range']]) {
+      await setField(page, sel, value);
+      await failed();
+      const text = await page.locator(`${sel} ~ .field-error`).textContent();
+      check(text.startsWith(words) && (await page.getAttribute(sel, 'aria-invalid')) === 'true', `${sel} = ${value}: the field says "${text}"`);
+      await setField(page, sel, sel === '#hf-c_lag-2' ? '0.01' : '');
+      await page.waitForFunction(() => document.getElementById('hub-out').dataset.stale === 'false' && /^Done/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+      check(await page.locator(`${sel} ~ .field-error`).isHidden(), `${sel}: correcting it did not clear its message`);
+    }
+    await setField(page, '#hf-h-kx', 'abc');
+    check(/"abc" is not a number/.test(await page.locator('#hf-h-kx ~ .field-error').textContent()), 'a word in kx is not refused at the field');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'ground resonance: the Coleman diagram draws, its unstable band for hammond-4-one-out where the CLI\'s margins are positive'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=hammond-4-one-out&hcn=31' });
+    check((await hubDone(page)).startsWith('Done'), 'the view did not compute');
+    await page.waitForFunction(() => /^31 points in/.test(document.getElementById('coleman-status').textContent), null, { timeout: 120_000 });
+    const fig = page.locator('#coleman-figure svg.coleman');
+    check(await fig.locator('polyline.coleman-ref').count() === 4 && await fig.locator('circle.coleman-point').count() >= 25, 'the diagram lacks its reference curves or its points');
+    const kinds = (await page.getAttribute('#coleman-out', 'data-kinds')).split(',');
+    const bands = await fig.locator('rect.band-unstable').evaluateAll((rs) => rs.map((r) => [Number(r.dataset.from), Number(r.dataset.to)]));
+    check(bands.length >= 1, 'no unstable band');
+    // Every 3rd point of the 31 (Ω = 10 … 40 rad/s) against the CLI at that speed.
+    let agree = 0;
+    for (let i = 0; i < 31; i += 3) {
+      const omega = 10 + i;
+      const r = cliReport(['--preset', 'hammond-4-one-out', '--omega', String(omega)]);
+      const k = r.exponents.reduce((a, e, j) => (e.re > r.exponents[a].re ? j : a), 0);
+      const cli = r.exponents[k].re > r.error_estimate.exponents[k] ? 'unstable' : Math.abs(r.exponents[k].re) <= r.error_estimate.exponents[k] ? 'undecided' : 'stable';
+      const inBand = bands.some(([a, b]) => omega >= a && omega <= b);
+      check(kinds[i] === cli && inBand === (cli === 'unstable'), `Ω = ${omega}: the page says ${kinds[i]} (in a band: ${inBand}), the CLI's margin ${r.exponents[k].re}`);
+      agree++;
+    }
+    console.log(`      ${agree} speeds agree with the CLI; unstable band(s) ${bands.map(([a, b]) => `${a}–${b}`).join(', ')} rad/s`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'ground resonance: the damper map draws with the Deutsch hyperbola, its colours those of the CLI\'s margins at two points'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=coleman-4-deutsch&hmap=on&hgn=8' });
+    await page.waitForFunction(() => /^8 × 8 points/.test(document.getElementById('hubmap-status').textContent), null, { timeout: 120_000 });
+    const map = page.locator('#hubmap-figure svg.stabmap');
+    check(await map.locator('polyline.deutsch-hyperbola').count() === 1 && await map.locator('path.deutsch-required').count() === 1, 'the hyperbola or the threshold mark is missing');
+    check(/cx = 31\.4565/.test(await page.locator('#hubmap-status').textContent()), 'the status does not give the threshold at c_lag 0.2');
+    const rows = await page.locator('#hubmap-table tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+    check(rows.length === 64, `${rows.length} rows in the map's table`);
+    // The stable point and the unstable point nearest the hyperbola (c · cx = 6.2913).
+    const near = (kind) => rows.filter((r) => r[4] === kind && Number(r[0]) > 0).sort((a, b) => Math.abs(Math.log(a[0] * a[1] / 6.2913)) - Math.abs(Math.log(b[0] * b[1] / 6.2913)))[0];
+    const dir = mkdtempSync(path.join(tmpdir(), 'hubmap-'));
+    for (const r of [near('stable'), near('unstable')]) {
+      const file = path.join(dir, 'p.json');
+      writeFileSync(file, JSON.stringify({ c_lag: Number(r[0]), cx: Number(r[1]), cy: Number(r[1]) }));
+      const cli = cliReport(['--preset', 'coleman-4-deutsch', '--params', file]);
+      const margin = Math.max(...cli.exponents.map((e) => e.re));
+      check(Math.abs(margin - Number(r[2])) <= 1e-8 && (margin > 0) === (r[4] === 'unstable'), `c_lag ${r[0]}, cx ${r[1]}: the page ${r[2]} (${r[4]}), the CLI ${margin}`);
+      const fill = await map.locator('rect').evaluateAll((rs, [x, y]) => rs.find((e) => e.querySelector('title')?.textContent.startsWith(`c_lag (working blades) = ${x}, cx = cy = ${y}:`))?.getAttribute('fill'), [fmt6(r[0]), fmt6(r[1])]);
+      const [red, , blue] = (fill ?? '').match(/\d+/g)?.map(Number) ?? [];
+      check(fill && (r[4] === 'unstable' ? red > blue : blue > red), `c_lag ${r[0]}, cx ${r[1]}: the cell's colour ${fill} is not ${r[4]}`);
+      console.log(`      c_lag ${r[0]}, cx = cy ${r[1]}: ${r[4]}, page ${r[2]}, CLI ${margin.toExponential(6)}`);
+    }
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'ground resonance: the lesson runs its three steps, each with its rotor and what to notice'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '' });
+    await page.click('#lesson-ground-resonance');
+    const steps = [['unstable', 'coleman-4-light', /\+0\.05583/], ['stable', 'coleman-4-deutsch', /cx = 31\.4565/], ['unstable', 'hammond-4-one-out', /\+0\.01225/]];
+    for (const [k, [kind, hp, said]] of steps.entries()) {
+      if (k > 0) await page.click('#lesson-step-next');
+      await page.waitForFunction((p) => document.getElementById('hub-out').dataset.hp === p && /^Done/.test(document.getElementById('hub-status').textContent), hp, { timeout: 60_000 });
+      const callout = await page.locator('#view-hub #lesson-callout').textContent();
+      check(callout.includes(`step ${k + 1} of 3`) && said.test(callout), `step ${k + 1}'s callout: ${callout}`);
+      check((await page.getAttribute('#hub-verdict', 'data-kind')) === kind, `step ${k + 1} is not ${kind}`);
+      if (k === 1) await page.waitForFunction(() => document.querySelector('#hubmap-figure polyline.deutsch-hyperbola'), null, { timeout: 120_000 });
+    }
+    check(/^Periodic in every frame/.test(await page.locator('#hub-route').textContent()) && await page.locator('#lesson-step-next').count() === 0, 'the last step is not the periodic rotor');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'ground resonance: a share link round-trips; links made before its fields existed decode as before'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=two-blade-aniso' });
+    check((await hubDone(page)).startsWith('Done'), 'the view did not compute');
+    await setField(page, '#hf-h-e', '0.06');
+    await page.locator('#hub-live-cx').fill('3.5');
+    await page.locator('#hub-live-cx').dispatchEvent('change');
+    await page.waitForFunction(() => location.hash.includes('h.e=0.06') && location.hash.includes('h.cx=3.5'), null, { timeout: 60_000 });
+    await page.waitForFunction(() => JSON.parse(document.getElementById('hub-json').textContent).params.cx === 3.5 && /^Done/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    const [link, report] = [new URL(page.url()).hash, await hubReport(page)];
+    const fresh = await openPage(browser, url, { hash: link });
+    check((await hubDone(fresh.page)).startsWith('Done'), 'the shared link did not compute');
+    const again = await hubReport(fresh.page);
+    check(JSON.stringify(again.exponents) === JSON.stringify(report.exponents) && again.params.e === 0.06 && await fresh.page.inputValue('#hf-h-e') === '0.06', 'the shared link computes other numbers');
+    check(new URL(fresh.page.url()).hash === link && await fresh.page.locator('#notices .notice').count() === 0, `the link came back as ${fresh.page.url()}`);
+    // Older links: the new fields at their defaults, the same link and the same request.
+    const cat = await page.evaluate(async () => {
+      const w = new Worker('js/worker.js', { type: 'module' });
+      return new Promise((resolve) => { w.onmessage = (e) => { if (e.data.type === 'ready') { w.terminate(); resolve(e.data.catalogue); } }; });
+    });
+    const codec = await import(pathToFileURL(path.join(WWW, 'js', 'state.js')).href);
+    const fields = codec.schema(cat);
+    const hubKeys = fields.filter((f) => /^(h\.|h[a-z]{1,3}$|lst$)/.test(f.key) && f.key !== 'hp');
+    for (const old of ['#v=1', '#v=1&view=result&preset=hover&acc=tol&tol=1e-10', '#v=1&view=sweep&preset=hover&s1=th0&s1a=0.45&s1b=0.7&s1n=12&sv=map&lesson=2']) {
+      const d = codec.decode(fields, old);
+      check(d.messages.length === 0 && codec.encode(fields, d.state) === old, `${old}: ${d.messages} → ${codec.encode(fields, d.state)}`);
+      for (const f of hubKeys) check(JSON.stringify(d.state[f.key]) === JSON.stringify(f.fallback(d.state)), `${old}: ${f.key} = ${JSON.stringify(d.state[f.key])}`);
+      check(!('hp' in codec.request(d.state, cat)), `${old}: the rotor request carries a hub field`);
+    }
+    check(problems.length === 0 && fresh.problems.length === 0, [...problems, ...fresh.problems].join('\n'));
+    await fresh.context.close();
     await context.close();
   },
 

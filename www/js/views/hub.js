@@ -52,6 +52,8 @@ async function computeOnce(ctx, view) {
   view.report = { ...r.value, preset: s.hp };
   view.shown = JSON.stringify(req);
   view.out.dataset.stale = 'false';
+  // Which rotor the result is for (a test waits for its own).
+  view.out.dataset.hp = s.hp;
   withProvenance(prov, () => fill(view.out, ...hubResult(r.value)));
   view.form.render(s, r.value);
   view.sliders.render(r.value, presetChanged);
