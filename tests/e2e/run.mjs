@@ -1038,6 +1038,7 @@ const tests = {
       ['paper', '#v=1&view=paper', waitStatus('paper-status', '^Computed in', 300_000)],
       ['compare', '#v=1&view=compare&cm=dopri5,hamming,rk4&digits=3', waitStatus('compare-status', 'calibrations in', 240_000)],
       ['sweep', '#v=1&view=sweep&preset=hover&s1=th0&s1a=0&s1b=0.6&s1n=5', sweepAndMap],
+      ['hub', '#v=1&view=hub&hp=coleman-4-deutsch&hmap=on&hgn=4', waitStatus('hubmap-status', '^4 × 4 points', 120_000)],
       ['learn', '#v=1&view=learn', async () => {}],
     ];
     const found = [];
@@ -1125,6 +1126,7 @@ const tests = {
         await page.click('#map-run');
         await statusIs('map-status', /^20 points in/)(page);
       }],
+      hub: ['#v=1&view=hub&hp=coleman-4-deutsch&hmap=on&hgn=4', statusIs('hubmap-status', /^4 × 4 points/)],
       learn: ['#v=1&view=learn'],
     };
     const report = [];
