@@ -66,7 +66,12 @@ export function exponentsTable(report) {
 /** The modes named from their eigenvectors, when the library gives them (report.modes). */
 export function modesTable(report) {
   if (!Array.isArray(report.modes) || report.modes.length === 0) return null;
-  const share = (s) => (s && typeof s === 'object' ? Object.entries(s).map(([k, v]) => `${k} ${fmt(100 * v, 3)} %`).join(', ') : s ?? '—');
+  // Shares as {part: fraction} or [{name, share}]: the format is the library's to settle.
+  const pct = (v) => (typeof v === 'number' ? `${fmt(100 * v, 3)} %` : String(v));
+  const share = (s) => {
+    if (Array.isArray(s)) return s.map((x, i) => (x && typeof x === 'object' ? `${x.name ?? x.part ?? i} ${pct(x.share ?? x.value)}` : pct(x))).join(', ');
+    return s && typeof s === 'object' ? Object.entries(s).map(([k, v]) => `${k} ${pct(v)}`).join(', ') : s ?? '—';
+  };
   const rows = report.modes.map((m, k) => ({ k: k + 1, name: m.name, damping: m.damping, fixed_frame_frequency: m.fixed_frame_frequency, shares: share(m.shares) }));
   return dataTable({
     name: 'hub-modes', id: 'hub-modes', caption: 'Modes, named from their eigenvectors', rows,
