@@ -62,6 +62,8 @@ function paramsPart(form) {
     const control = name === 'n'
       ? selectInput(form, key, name, [['', 'as the preset'], ...[2, 3, 4, 5, 6, 7, 8].map((k) => [String(k), String(k)])], Number)
       : numberInput(form, key, name, name);
+    // A damper list for the old blade count would be refused: the new count starts from the preset's.
+    if (name === 'n') control.addEventListener('change', () => { const c = form.store.state['h.c_lag']; if (c.length > 1 && c.length !== form.store.state['h.n']) form.store.set({ 'h.c_lag': [] }); });
     return field(control.id, `${name}: ${label}`, control, `unit ${unit}; allowed ${allowed}`);
   });
   const sw = (name, text) => field(`hf-h-${name}`, `${name}: ${text}`, selectInput(form, `h.${name}`, name, [['', 'as the preset'], ['true', 'on'], ['false', 'off']]));

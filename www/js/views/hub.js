@@ -18,10 +18,10 @@ import { liveScheduler } from './live.js';
 /** Where a hub table's numbers come from: the state's link and the hub's own settings. */
 export function hubProvenance(s) {
   const base = currentProvenance() ?? {};
-  const changed = Object.fromEntries(Object.entries(hubOverrides(s)).map(([k, v]) => [k, { value: Array.isArray(v) ? v.join(' ') : v, preset: 'the preset’s', unit: '' }]));
+  const changed = Object.fromEntries(Object.entries(hubOverrides(s)).map(([k, v]) => [k, { value: Array.isArray(v) ? v.join(' ') : v, preset: '—', unit: '' }]));
   const pick = (v) => v ?? 'library default';
   const accuracy = s.ha === 'tol' ? `tol = ${s.ht}` : s.ha === 'steps' ? `steps = ${s.hk}` : 'library default';
-  return { ...base, preset: s.hp, blades: 'as the preset', variant: '—', trim: '—', omega: s.ho ?? 'as the preset', parameters_changed: changed, method: pick(s.hme), scheme: pick(s.hsc), eval: 'full', accuracy };
+  return { ...base, preset: s.hp, blades: 'as the preset', variant: 'as the preset', trim: 'as the preset', omega: s.ho ?? 'as the preset', parameters_changed: changed, method: pick(s.hme), scheme: pick(s.hsc), eval: 'full', accuracy };
 }
 
 /** The state fields a hub computation depends on. */
