@@ -112,6 +112,8 @@ fn bad_input_is_refused_naming_the_field() {
     assert!(e.contains("scheme = block is not allowed with a moving hub"), "{e}");
     let e = HubConfig::from_request(&HubRequest { omega: Some(20.0), ..request(&base, "single-pass") }).unwrap_err().to_string();
     assert!(e.contains("omega is read only with dimensional"), "{e}");
+    let e = HubConfig::from_request(&HubRequest { preset: Some("hammond-4".into()), omega: Some(-1.0), ..HubRequest::default() }).unwrap_err().to_string();
+    assert_eq!(e, "omega = -1 is out of range: allowed omega > 0");
     // A rigid-rotor option with --params is refused by the CLI.
     let out = Command::new(env!("CARGO_BIN_EXE_floquet-lab")).args(["ftm", "--params", "/nonexistent.json", "--preset", "hover"]).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);

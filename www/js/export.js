@@ -174,10 +174,12 @@ export function exportButtons(what, items) {
 export function dataTable({ name, caption, columns, rows, meta, id, shown = Infinity }) {
   // A very long table shows its first `shown` rows on screen; the exports carry every row.
   const cut = rows.length > shown;
+  // A column marked `screen: false` (one with nothing to show, say) is in the exports only.
+  const onScreen = columns.filter((c) => c.screen !== false);
   const table = el('table', { id, class: 'data', 'data-rows': rows.length },
     caption ? el('caption', { text: cut ? `${caption} (the first ${shown} of ${rows.length} rows; the CSV and JSON have all)` : caption }) : null,
-    el('thead', {}, el('tr', {}, columns.map((c) => el('th', { scope: 'col', text: c.label ?? c.key, title: c.title })))),
-    el('tbody', {}, (cut ? rows.slice(0, shown) : rows).map((r) => el('tr', {}, columns.map((c) => {
+    el('thead', {}, el('tr', {}, onScreen.map((c) => el('th', { scope: 'col', text: c.label ?? c.key, title: c.title })))),
+    el('tbody', {}, (cut ? rows.slice(0, shown) : rows).map((r) => el('tr', {}, onScreen.map((c) => {
       const v = r[c.key];
       const text = c.format ? c.format(v, r) : typeof v === 'number' ? fmt(v) : v ?? '—';
       return el('td', { class: [typeof v === 'number' ? '' : 'text', c.cls ? c.cls(v, r) : ''].join(' ').trim() || null, text });

@@ -261,9 +261,17 @@ impl HubParams {
     /// parameters keep their defaults and `aero` is off.
     pub fn from_dimensional(d: &Dimensional, omega: f64) -> Result<HubParams, ParamError> {
         let inf = f64::INFINITY;
-        check("omega", omega, f64::MIN_POSITIVE, inf)?;
+        // Positive, said as such (the smallest positive double is no range to read).
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(ParamError::Inconsistent(format!("{name} = {v} is out of range: allowed {name} > 0")))
+            }
+        };
+        positive("omega", omega)?;
         for (name, v) in [("radius", d.radius), ("blade_mass", d.blade_mass), ("first_moment", d.first_moment), ("inertia", d.inertia)] {
-            check(name, v, f64::MIN_POSITIVE, inf)?;
+            positive(name, v)?;
         }
         for (name, v) in [("hinge_offset", d.hinge_offset), ("lag_stiffness", d.lag_stiffness), ("flap_stiffness", d.flap_stiffness)] {
             check(name, v, 0.0, inf)?;

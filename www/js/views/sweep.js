@@ -2,6 +2,7 @@
 // boundary marked) and two parameters (a stability map). Each grid point is one FTM
 // request with the parameter overridden, run on the worker pool.
 import { el, fmt } from '../dom.js';
+import { supported } from './result.js';
 import { currentProvenance, dataTable, describeFigure, figureExports, usedBy, withProvenance } from '../export.js';
 import { lineChart } from '../charts.js';
 import { MAP_FIGURES, presetOf, request } from '../state.js';
@@ -188,8 +189,9 @@ function lineTable({ key, xl, xs, modes, margin, errs, results, tracked, uncoupl
     columns: [{ key, label: xl }, ...modes.flatMap((m) => [num({ key: `${m.name}_damping`, label: `${m.name} Re η`, unit: 'per rad of ψ', cls: unstable }),
       ...m.locks.map((_, j) => num({ key: `${m.name}_branch${j + 2}_damping`, label: `${m.name} Re η, second branch (locked)`, unit: 'per rad of ψ', cls: unstable })),
       num({ key: `${m.name}_per_rev`, label: `${m.name} /rev`, unit: '/rev' })]),
-      num({ key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ' }), { key: 'max_damping_error', label: '± error', unit: 'per rad of ψ', format: (v) => (v === null ? '—' : fmt(v, 2)) },
-      ...beside, { key: 'error', label: 'error' }],
+      { key: 'max_damping', label: 'max Re η', unit: 'per rad of ψ', format: (v, r) => supported(v, r.max_damping_error) },
+      { key: 'max_damping_error', label: '± error', unit: 'per rad of ψ', format: (v) => (v === null ? '—' : fmt(v, 2)) },
+      ...beside, { key: 'error', label: 'error', screen: results.some((r) => !r.ok) || Boolean(uncoupled?.results.some((r) => !r.ok)) }],
     rows,
   });
 }
