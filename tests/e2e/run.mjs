@@ -2261,6 +2261,32 @@ const tests = {
     await context.close();
   },
 
+  async 'ground resonance: every reference case through the page\'s worker API to 8 significant figures'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url);
+    const cases = JSON.parse(readFileSync(path.join(ROOT, 'tests', 'data', 'ground_resonance_cases.json'), 'utf8')).cases;
+    const got = await page.evaluate(async (list) => {
+      const w = new Worker('js/worker.js', { type: 'module' });
+      await new Promise((resolve) => { w.onmessage = (e) => { if (e.data.type === 'ready') resolve(); }; });
+      const out = [];
+      for (const [id, c] of list.entries()) {
+        const request = { params: c.params, method: 'dop853', tol: 1e-12 };
+        out.push(await new Promise((resolve) => { w.onmessage = (e) => resolve(e.data); w.postMessage({ id, kind: 'hub', payload: request }); }));
+      }
+      w.terminate();
+      return out;
+    }, cases);
+    for (const [k, c] of cases.entries()) {
+      const r = got[k];
+      check(r.ok, `${c.name}: ${r.error}`);
+      // Each reference exponent's nearest computed one, modulo i, within 0.5e-8 of its size.
+      const dist = (a, b) => { const di = a.im - b.im; return Math.hypot(a.re - b.re, di - Math.round(di)); };
+      const worst = Math.max(...c.exponents.map(([re, im]) => Math.min(...r.value.exponents.map((e) => dist(e, { re, im }))) / Math.max(Math.hypot(re, im), 1e-3)));
+      check(r.value.exponents.length === c.N && worst <= 0.5e-8, `${c.name}: ${r.value.exponents.length} exponents, the worst ${worst.toExponential(1)} relative from the reference`);
+    }
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
   async 'ground resonance: hammond-4-one-out at 26 rad/s equals the CLI to 1e-9, its verdict, route and exports'({ browser, url }) {
     const expected = cliReport(['--preset', 'hammond-4-one-out', '--omega', '26', '--method', 'dop853', '--tol', '1e-10']);
     const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=hammond-4-one-out&ho=26&hme=dop853&ha=tol&ht=1e-10' });
