@@ -6,9 +6,9 @@
 //!
 //! The rooms, each importing only those before it (docs/architecture.md, checked by
 //! tests/architecture.rs): [`base`] (clock, named values) → [`integrators`] → [`model`]
-//! (parameters, blade, orbit, trim, A(ψ)) → [`floquet`] (FTM schemes, spectrum, multiblade
-//! names, verdict) → [`bound`] (the trim's bound on the exponent error, a map row's carried
-//! checks) → [`api`] (requests, reports) → [`analysis`] (time response, study) → the bench
+//! (parameters, blade, orbit, trim, A(ψ); the rotor on a moving hub) → [`floquet`] (FTM
+//! schemes, spectrum, multiblade names, verdict) → [`bound`] (the trim's bound on the
+//! exponent error, and what figures need of it) → [`api`] (requests, reports) → [`analysis`] (time response, study) → the bench
 //! (feature `bench`) → the wasm facade and the CLI.
 //!
 //! ```

@@ -113,7 +113,20 @@ fn bad_input_is_refused_naming_the_field() {
     let e = HubConfig::from_request(&HubRequest { omega: Some(20.0), ..request(&base, "single-pass") }).unwrap_err().to_string();
     assert!(e.contains("omega is read only with dimensional"), "{e}");
     let e = HubConfig::from_request(&HubRequest { preset: Some("hammond-4".into()), omega: Some(-1.0), ..HubRequest::default() }).unwrap_err().to_string();
-    assert_eq!(e, "omega = -1 is out of range: allowed omega > 0");
+    assert_eq!(e, "omega = -1 is out of range: allowed 0.1 ≤ omega ≤ 10000");
+    // A type error names its key; a NaN (null in JSON) says so.
+    for (k, v, says) in [("kx", json!("a"), "params: kx = \"a\" is not allowed"), ("n", json!(4.5), "params: n = 4.5 is not allowed"), ("cy", Value::Null, "params: cy has no value")] {
+        let e = with(k, v);
+        assert!(e.contains(says), "{k}: {e}");
+    }
+    // The request's params change an SI rotor before it is checked: Hammond at 3 rad/s has
+    // c_lag 1.25, out of range, unless the request sets it.
+    let slow = |params: Value| HubConfig::from_request(&HubRequest { preset: Some("hammond-4".into()), omega: Some(3.0), params: params.as_object().unwrap().clone(), ..HubRequest::default() });
+    assert!(slow(json!({})).unwrap_err().to_string().contains("c_lag = 1.249"));
+    assert!(slow(json!({"c_lag": 0.1})).is_ok());
+    // No Deutsch estimate without a support spring (no body frequency) or with a stiff lag.
+    let no_spring = HubConfig::from_request(&HubRequest { params: json!({"kx": 0.0, "ky": 0.0, "c_lag": 0.1, "e": 0.05}).as_object().unwrap().clone(), ..HubRequest::default() }).unwrap();
+    assert!(floquet_lab::model::hub::deutsch(&no_spring.hub).is_none());
     // A rigid-rotor option with --params is refused by the CLI.
     let out = Command::new(env!("CARGO_BIN_EXE_floquet-lab")).args(["ftm", "--params", "/nonexistent.json", "--preset", "hover"]).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
@@ -174,7 +187,12 @@ fn a_damper_map_finds_the_deutsch_threshold_at_tuning() {
     let one = margins(&HubRequest { preset: Some("hammond-4".into()), ..base.clone() }, &["c_lag[3]".into(), "omega".into()], &[0.0, 26.0, 0.0, 20.0]).unwrap();
     assert!(one[0].as_ref().unwrap().margin > 0.01 && one[1].as_ref().unwrap().margin < -0.006, "{one:?}");
     let e = margins(&base, &["c_lag[7]".into()], &[0.1]).unwrap()[0].clone().unwrap_err();
-    assert!(e.contains("c_lag[k]") && e.contains("3"), "{e}");
+    assert!(e.contains("c_lag[7]: the blade index k = 7 is out of range: allowed 0 ≤ k ≤ 3"), "{e}");
+    // n is an axis of whole numbers; the switches are none.
+    let by_n = margins(&base, &["n".into()], &[3.0, 2.5]).unwrap();
+    assert!(by_n[0].is_ok() && by_n[1].as_ref().unwrap_err().contains("n = 2.5 is not a whole number"), "{by_n:?}");
+    let e = margins(&base, &["flap".into()], &[1.0]).unwrap()[0].clone().unwrap_err();
+    assert!(e.contains("flap is a switch"), "{e}");
 }
 
 #[test]
@@ -193,6 +211,12 @@ fn a_cli_sweep_in_rotor_speed_finds_where_one_damper_out_goes_unstable() {
     assert_eq!(signs, [false, false, true, true], "{margins:?}");
     assert!(margins.iter().zip(&errors).all(|(m, e)| m.abs() > 10.0 * e), "{margins:?} ± {errors:?}");
     assert!((margins[3] - 0.0122547).abs() < 1e-6 && (margins[0] + 0.0065074).abs() < 1e-6, "{margins:?}");
+    // The hub's inputs belong to `study sweep` (and `ftm`); a grid too large is refused before
+    // it is built, naming both flags.
+    let err = |args: &[&str]| String::from_utf8_lossy(&Command::new(env!("CARGO_BIN_EXE_floquet-lab")).args(args).output().unwrap().stderr).to_string();
+    assert!(err(&["study", "reference", "--omega", "20"]).contains("study reference does not read --params, --dimensional, --omega"));
+    let e = err(&["study", "sweep", "--preset", "hammond-4", "--param", "omega", "--from", "10", "--to", "20", "--points", "4096", "--param2", "cx", "--from2", "1", "--to2", "2", "--points2", "4096"]);
+    assert!(e.contains("--points × --points2 = 16777216 is out of range: allowed 1 to 4096"), "{e}");
 }
 
 #[test]

@@ -29,7 +29,7 @@ fn modes_of(p: &HubParams) -> Vec<HubMode> {
     let opts = Options { rtol: 1e-12, atol: 1e-12, ..Options::default() };
     let f = floquet::ftm(&mut rotor, Method::Dop853, Scheme::SinglePass, &opts).unwrap();
     let (e, m) = floquet_lab::api::spectrum(&f.phi, f.n).unwrap();
-    hub_modes(&mut rotor, &f.phi, &e, &m).unwrap()
+    hub_modes(&mut rotor, &f.phi, &e, &m, None).unwrap()
 }
 
 fn share(m: &HubMode, group: &str) -> f64 {

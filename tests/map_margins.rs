@@ -164,3 +164,24 @@ fn a_map_point_at_the_stability_boundary_decides_as_the_tightest_trim() {
     assert!(l.tolerance > 1e-10, "kb −1.3: trimmed to {:e}", l.tolerance);
     assert!((l.damping - t.damping).abs() <= 0.5e-3 * t.damping.abs(), "kb −1.3: {} against {}", l.damping, t.damping);
 }
+
+#[test]
+fn a_coupled_map_row_at_three_figures_keeps_them_at_every_point() {
+    // 50 points of the page's coupled map row (μ 0.2 to 0.3 at the grid's spacing, ωζ 1.2,
+    // DVERK cyclic tol 0.0195): each trimmed to what 3 figures of its own FTM's damping need.
+    let req = FtmRequest { preset: Some("inflow-4-blade-mu0.3".into()), method: Some("dverk".into()), scheme: Some("cyclic".into()), tol: Some(0.0195), ..Default::default() };
+    let names = ["mu".to_string(), "wz".to_string()];
+    let values: Vec<f64> = (0..50).flat_map(|i| [0.2 + 0.2 * i as f64 / 99.0, 1.2]).collect();
+    let loose = margins_to(&req, &names, &values, Some(3)).unwrap();
+    let tight = margins_to(&req, &names, &values, None).unwrap();
+    let mut loosened = 0;
+    for (i, (l, t)) in loose.iter().zip(&tight).enumerate() {
+        let (l, t) = (l.as_ref().unwrap(), t.as_ref().unwrap());
+        assert_eq!(l.dof, t.dof, "point {i}");
+        let change = (l.damping - t.damping).abs() / t.damping.abs();
+        assert!(change <= 0.5e-3, "point {i}: {} against {}", l.damping, t.damping);
+        loosened += (l.tolerance > 1e-12) as usize;
+    }
+    // Most trims are loosened (else the row tests nothing of the need).
+    assert!(loosened >= 40, "{loosened} of 50 loosened");
+}

@@ -1,4 +1,4 @@
-// Benchmarks in the browser: the same library code as `floquet-lab bench` (src/bench.rs),
+// Benchmarks in the browser: the same library code as `floquet-lab bench` (src/bench/),
 // compiled to WebAssembly. tests/e2e/bench.mjs drives this page headless through
 // window.floquetBench; nothing here runs on its own except loading the module.
 import init, { bench_a_eval, bench_case, bench_coupled_a_eval, bench_coupled_case, bench_hub_case, bench_coleman, bench_point, bench_sin_cos, bench_solver_comparison, bench_trimmed_point, map_margins, version } from './bench-pkg/floquet_lab.js';

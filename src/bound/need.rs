@@ -25,9 +25,15 @@ pub fn need(figures: u32) -> f64 {
 /// FTM exponents, the bound's own.
 pub fn excess(b: &ExponentBound, figures: u32, ftm: &[C64]) -> f64 {
     let need = need(figures);
-    let damping = |e: &C64| ftm.iter().min_by(|x, y| distance(**x, *e).total_cmp(&distance(**y, *e))).unwrap_or(e).re.abs();
+    let nearest = |list: &[C64], e: &C64| list.iter().enumerate().min_by(|x, y| distance(*x.1, *e).total_cmp(&distance(*y.1, *e))).map(|(i, _)| i);
     // A bound that is not a number leaves no figure known.
-    b.bounds.iter().zip(&b.exponents).map(|(&bi, e)| bi / (need * damping(e))).map(|v| if v.is_nan() { f64::INFINITY } else { v }).fold(0.0, f64::max)
+    let ratio = |bi: f64, re: f64| if (bi / (need * re.abs())).is_nan() { f64::INFINITY } else { bi / (need * re.abs()) };
+    // Each bound exponent on its nearest FTM exponent, and each FTM exponent with the bound of
+    // its nearest bound exponent: where two of one side crowd onto one of the other (near a
+    // coalescence), the other's least damped is not left out.
+    let one = b.bounds.iter().zip(&b.exponents).map(|(&bi, e)| ratio(bi, nearest(ftm, e).map_or(e.re, |j| ftm[j].re))).fold(0.0, f64::max);
+    let other = ftm.iter().filter_map(|e| nearest(&b.exponents, e).map(|i| ratio(b.bounds[i], e.re))).fold(0.0, f64::max);
+    one.max(other)
 }
 
 /// The next point's first target: the one that leaves its excess x at `share` of the need
@@ -55,6 +61,12 @@ mod tests {
         // The FTM's least damped mode at −1e-5 (its Im 1.4: the same mode modulo i): 20.
         let ftm = [c(-0.31, -0.75), c(-1e-5, 1.4)];
         assert!((excess(&b, 3, &ftm) - 20.0).abs() < 1e-9, "{}", excess(&b, 3, &ftm));
+        // Two bound exponents crowd onto one FTM exponent; the FTM's other, less damped one
+        // still counts, with the bound of its nearest (1e-7 / (5e-4 · 1e-4) = 2; one way
+        // only it would be 0.1).
+        let crowd = ExponentBound::new(0.0, 0.0, 0.0, vec![c(-0.020, 0.5), c(-0.021, 0.5)], vec![1e-7, 1e-6], vec![0.0; 2], vec![0.0; 2], vec![]);
+        let x = excess(&crowd, 3, &[c(-1e-4, 0.5), c(-0.020, 0.5)]);
+        assert!((x - 2.0).abs() < 1e-9, "{x}");
         // At zero damping no figure is known.
         assert_eq!(excess(&b, 3, &[c(0.0, 0.4), c(-0.3, 0.25)]), f64::INFINITY);
     }

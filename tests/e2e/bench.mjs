@@ -682,7 +682,6 @@ function orbitSolversSection(native, wasm) {
   return L;
 }
 
-/** The error estimate's cost: the companion FTM(s) beside the FTM, natively. */
 /** The rotor on a moving hub in Chromium: every case natively calibrated, timed (a warm-up
  *  run first), and the Coleman diagram's 200 points at the native fastest setting. */
 async function hubRows(page, hub, errors) {
@@ -724,11 +723,12 @@ function renderHub(nat, wa) {
     const nc = nat.coleman;
     L.push(`| the Coleman diagram's 200 rotor speeds (hammond-4-one-out, 10 to 40 rad/s, ${c.method} ${setting(c.setting)}, each with its error estimate), one worker | ${us(nc?.seconds)} | ${us(c.seconds)} | ≤ 150 ms | ${c.seconds <= 0.15 ? 'yes' : 'no'} | 200 FTMs and their companions; ${c.unstable} of the 200 speeds unstable beyond their estimate |`);
   }
-  L.push('| slider to redraw in the page | – | – | ≤ 50 ms median | – | not measured yet: the page\'s ground-resonance view is not in this run |', '');
+  L.push('| slider to redraw in the page | – | – | ≤ 50 ms median | – | not measured: the ground-resonance view\'s sliders have no latency mark for the bench to read yet |', '');
   if (nat.failures?.length) L.push(`Not calibrated (left out): ${nat.failures.join('; ')}.`, '');
   return L;
 }
 
+/** The error estimate's cost: the companion FTM(s) beside the FTM, natively. */
 function renderEstimate(rows) {
   const L = ['## The error estimate', '',
     'Each exponent\'s error estimate is the same FTM once more at a looser setting (docs/numerics.md §11). Native, median of 15 reports each; the companion\'s time over the FTM\'s (the target: the two together at most 2× the FTM alone, so at most 1).', '',

@@ -37,14 +37,21 @@ fn with_value(req: &HubRequest, name: &str, v: f64) -> Result<HubRequest, ApiErr
         let c_lag: Vec<f64> = (0..hub.n).map(|k| hub.lag_damper(k)).collect();
         let k: usize = k.parse().map_err(|_| ApiError::Conflict(format!("{name}: a blade's damper is c_lag[k], k = 0 … {}", c_lag.len() - 1)))?;
         if k >= c_lag.len() {
-            return Err(ApiError::Range { field: "c_lag[k]", value: k.to_string(), min: "0".into(), max: (c_lag.len() - 1).to_string() });
+            return Err(ApiError::Conflict(format!("{name}: the blade index k = {k} is out of range: allowed 0 ≤ k ≤ {} (blades k = 0 … n − 1)", c_lag.len() - 1)));
         }
         let mut all = c_lag.to_vec();
         all[k] = v;
         r.params.insert("c_lag".into(), Value::from(all));
         return Ok(r);
     }
-    r.params.insert(name.into(), Value::from(v));
+    let value = match name {
+        // A blade count is a whole number; the switches are no axis.
+        "n" if v.fract() == 0.0 && v >= 0.0 => Value::from(v as u64),
+        "n" => return Err(ApiError::Conflict(format!("n = {v} is not a whole number of blades"))),
+        "flap" | "aero" => return Err(ApiError::Conflict(format!("{name} is a switch (true or false), not an axis: set it in the request"))),
+        _ => Value::from(v),
+    };
+    r.params.insert(name.into(), value);
     Ok(r)
 }
 

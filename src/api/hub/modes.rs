@@ -236,11 +236,11 @@ impl Layout {
 }
 
 /// Φ(ψ_j) at ψ_j = 2πj/M, j = 0 … M (Φ(0) = I), each row-major N×N.
-fn transition_samples(rotor: &mut HubRotor) -> Result<Vec<Vec<f64>>, ApiError> {
+fn transition_samples(rotor: &mut HubRotor, deadline: Option<f64>) -> Result<Vec<Vec<f64>>, ApiError> {
     let n = rotor.dim();
     // Each piece starts with its whole length as the first step: the revolution's own steps
     // are about that long at this tolerance, and the start heuristic would begin far shorter.
-    let opts = Options { rtol: 1e-12, atol: 1e-12, h_init: Some(TAU / SAMPLES as f64), ..Options::default() };
+    let opts = Options { rtol: 1e-12, atol: 1e-12, h_init: Some(TAU / SAMPLES as f64), deadline, ..Options::default() };
     let mut phi = vec![0.0; n * n];
     for i in 0..n {
         phi[i * n + i] = 1.0;
@@ -474,16 +474,16 @@ fn mode_of(lay: &Layout, feat: &Features, coef: &DVector<C>, eta: C64, multiplie
 /// exponents and multipliers in the order `crate::api::spectrum` gives them: one per
 /// complex pair (Im Λ > 0) and per real multiplier, least damped first (module docs).
 ///
-/// # Panics
-/// If DOP853 fails over the revolution (it integrated the same rotor for the FTM), or if the
-/// lists' lengths differ.
-pub fn hub_modes(rotor: &mut HubRotor, phi: &[f64], exponents: &[C64], multipliers: &[C64]) -> Result<Vec<HubMode>, ApiError> {
+/// # Errors
+/// Lists whose lengths do not fit together, DOP853 failing over the revolution (its budget
+/// or the `deadline` reached), or an SVD that does not converge.
+pub fn hub_modes(rotor: &mut HubRotor, phi: &[f64], exponents: &[C64], multipliers: &[C64], deadline: Option<f64>) -> Result<Vec<HubMode>, ApiError> {
     let n = rotor.dim();
     if exponents.len() != multipliers.len() || phi.len() != n * n {
         return Err(ApiError::Conflict(format!("the modes: {} exponents, {} multipliers and {} entries of Φ for N = {n}", exponents.len(), multipliers.len(), phi.len())));
     }
     let lay = Layout::new(rotor);
-    let phis = transition_samples(rotor)?;
+    let phis = transition_samples(rotor, deadline)?;
     let m = DMatrix::from_row_slice(n, n, phi);
     let mut out = Vec::new();
     for cluster in clusters(multipliers) {

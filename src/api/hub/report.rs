@@ -123,7 +123,7 @@ pub fn run_hub(cfg: &HubConfig) -> Result<HubReport, ApiError> {
         Some(Err(why)) => (None, Some(format!("No error estimate: {why}"))),
         None => (None, Some("No error estimate was made (error_estimate = false).".into())),
     };
-    let named = hub_modes(&mut rotor, &ftm.phi, &exponents, &multipliers)?;
+    let named = hub_modes(&mut rotor, &ftm.phi, &exponents, &multipliers, s.options_until(start).deadline)?;
     let (modes, verdict) = judged(s, &ftm, named, &exponents, error_estimate.as_ref());
     let traced = std::cell::RefCell::new(HubRotor::new(&cfg.hub)?);
     let (ti, _) = floquet::trace_integral(|psi| trace(&mut traced.borrow_mut(), psi));
@@ -141,8 +141,9 @@ pub fn run_hub(cfg: &HubConfig) -> Result<HubReport, ApiError> {
         omega: cfg.omega,
         method: s.method.name(),
         scheme: s.scheme.name(),
-        tol: s.tol,
-        steps: s.steps,
+        // The setting that ran: the default tolerance or step count where none was given.
+        tol: s.options().fixed_steps.is_none().then(|| s.tol.unwrap_or(crate::api::DEFAULT_TOL)),
+        steps: s.options().fixed_steps.or((!s.method.is_adaptive()).then_some(crate::api::DEFAULT_STEPS)),
         n: ftm.n,
         exponents,
         multipliers,

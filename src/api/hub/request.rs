@@ -64,7 +64,9 @@ impl HubConfig {
             (None, None) => None,
         };
         match si {
-            Some((d, w)) => Self::with_params(r, serialized(&HubParams::from_dimensional(&d, w)?)?, Some(w)),
+            // Converted unchecked: the request's params may change what the conversion gives
+            // before the whole is checked once.
+            Some((d, w)) => Self::with_params(r, serialized(&HubParams::convert(&d, w)?)?, Some(w)),
             None => Self::with_params(r, Map::new(), None),
         }
     }
@@ -105,9 +107,20 @@ pub fn params_of(params: &Map<String, Value>) -> Result<HubParams, ApiError> {
             *c = Value::Array(vec![c.clone()]);
         }
     }
-    let p: HubParams = serde_json::from_value(Value::Object(m)).map_err(|e| ApiError::Conflict(format!("params: {e}")))?;
+    let p: HubParams = serde_json::from_value(Value::Object(m.clone())).map_err(|e| named_type_error(&m, e))?;
     p.validate()?;
     Ok(p)
+}
+
+/// A type error of the parameters' object with the key that has it: each key alone is read
+/// into the defaults, and the first that fails is named with its value.
+fn named_type_error(m: &Map<String, Value>, e: serde_json::Error) -> ApiError {
+    let bad = m.iter().find(|(k, v)| serde_json::from_value::<HubParams>(Value::Object(Map::from_iter([((*k).clone(), (*v).clone())]))).is_err());
+    match bad {
+        Some((k, v)) if v.is_null() => ApiError::Conflict(format!("params: {k} has no value (null; a NaN becomes null in JSON): give a number")),
+        Some((k, v)) => ApiError::Conflict(format!("params: {k} = {v} is not allowed: {e}")),
+        None => ApiError::Conflict(format!("params: {e}")),
+    }
 }
 
 /// The solver settings of `r`, validated as an FTM request's, with the schemes the model

@@ -189,6 +189,10 @@ pub fn main(parser: &mut lexopt::Parser) -> Result<(), Failure> {
         return Ok(());
     }
     let o = parse(parser, match sub.as_str() { "coupled" => study::coupled::PRESET, "coverage" => "all", _ => "paper-fitted" })?;
+    if o.hub.asked() && sub != "sweep" {
+        // Only the sweep runs the rotor on a moving hub (and `study hub` its own rotors).
+        return Err(bad(format!("study {sub} does not read --params, --dimensional, --omega or a moving-hub preset; `study sweep` and `ftm` read them (`study hub` compares the methods on its own rotors)")));
+    }
     if o.trim_figures.is_some() && sub != "sweep" {
         // Only a sweep solves its trims to what r figures need; the others compare methods on
         // the tightest trim, so the option would change nothing.
@@ -433,13 +437,20 @@ fn hub_sweep_cmd(o: &Opts) -> Result<(), Failure> {
     if o.shard.is_some() {
         return Err(bad("--shard is not read for the rotor on a moving hub (its points are cheap)"));
     }
+    if o.trim_figures.is_some() {
+        return Err(bad("--trim-figures is not read for the rotor on a moving hub (it has no trim)"));
+    }
     let mut v = Vec::new();
     for (sfx, p, f, t, n) in given_axes(o)? {
-        let n = n.unwrap_or(51);
-        if !(1..=4096).contains(&n) || !f.is_finite() || !t.is_finite() {
-            return Err(bad(format!("--points{sfx} = {n} is out of range: allowed 1 ≤ points ≤ 4096 (and finite --from{sfx}, --to{sfx})")));
+        if !f.is_finite() || !t.is_finite() {
+            return Err(bad(format!("--from{sfx} and --to{sfx} must be finite numbers (got {f} and {t})")));
         }
-        v.push((p, f, t, n));
+        v.push((p, f, t, n.unwrap_or(51)));
+    }
+    let total: usize = v.iter().map(|a| a.3).product();
+    let most = floquet_lab::api::hub::margins::MAX_POINTS;
+    if v.iter().any(|a| a.3 == 0) || total > most {
+        return Err(bad(format!("--points × --points2 = {total} is out of range: allowed 1 to {most} points in all")));
     }
     crate::hub_sweep::main(&o.hub, &o.req, v, o.json)
 }

@@ -218,14 +218,17 @@ pub struct ColemanEstimate {
     pub required_cx: f64,
 }
 
-/// [`ColemanEstimate`] where Coleman's analysis holds and the lag has a frequency (ν > 0).
+/// [`ColemanEstimate`] where Coleman's analysis holds, the lag is soft in plane (0 < ν < 1)
+/// and the body has a frequency (kx > 0).
 pub fn deutsch(p: &HubParams) -> Option<ColemanEstimate> {
     let nu = (p.wz * p.wz + p.e * p.s_star).sqrt();
-    if !coleman_case(p) || nu <= 0.0 {
-        return None;
-    }
     let m = p.mx + p.n as f64 * p.m_star;
     let omega_body = (p.kx / m).sqrt();
+    // Only a soft-in-plane lag (0 < ν < 1) regresses into the body's forward whirl, and only
+    // a body on a spring has one.
+    if !coleman_case(p) || !(nu > 0.0 && nu < 1.0) || omega_body <= 0.0 {
+        return None;
+    }
     let kappa2 = p.n as f64 * p.s_star * p.s_star * omega_body.powi(3) / (8.0 * nu * m);
     let (a, b) = (0.5 * p.lag_damper(0), p.cx / (2.0 * m));
     let detuning = omega_body - (1.0 - nu);

@@ -203,9 +203,13 @@ impl HubParams {
     }
 }
 
+/// Rotor speeds an SI rotor is converted at, rad/s.
+pub const OMEGA: (f64, f64) = (0.1, 1e4);
+
 /// A rotor on a moving hub in SI units (the Hammond table of docs/ground_resonance.md §9),
 /// converted at a rotor speed by [`HubParams::from_dimensional`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Dimensional {
     pub n: usize,
     /// R, m: the length unit; it cancels from every exponent (it scales the hub coordinate).
@@ -260,6 +264,15 @@ impl HubParams {
     /// as 1/Ω², dampers as 1/Ω, masses, lengths and moments not at all; the aerodynamic
     /// parameters keep their defaults and `aero` is off.
     pub fn from_dimensional(d: &Dimensional, omega: f64) -> Result<HubParams, ParamError> {
+        let p = Self::convert(d, omega)?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// [`HubParams::from_dimensional`] without checking the converted parameters' ranges
+    /// (the SI values themselves are checked): for a request that changes some of them
+    /// before they are checked. The ranges assume R is the rotor's radius.
+    pub fn convert(d: &Dimensional, omega: f64) -> Result<HubParams, ParamError> {
         let inf = f64::INFINITY;
         // Positive, said as such (the smallest positive double is no range to read).
         let positive = |name: &str, v: f64| {
@@ -269,7 +282,9 @@ impl HubParams {
                 Err(ParamError::Inconsistent(format!("{name} = {v} is out of range: allowed {name} > 0")))
             }
         };
-        positive("omega", omega)?;
+        if !(omega.is_finite() && (OMEGA.0..=OMEGA.1).contains(&omega)) {
+            return Err(ParamError::OutOfRange { name: "omega".into(), value: omega, min: OMEGA.0, max: OMEGA.1 });
+        }
         for (name, v) in [("radius", d.radius), ("blade_mass", d.blade_mass), ("first_moment", d.first_moment), ("inertia", d.inertia)] {
             positive(name, v)?;
         }
@@ -279,7 +294,7 @@ impl HubParams {
         let (r, ib) = (d.radius, d.inertia);
         let stiff = |k: f64| k * r * r / (ib * omega * omega);
         let damp = |c: f64| c * r * r / (ib * omega);
-        let p = HubParams {
+        Ok(HubParams {
             n: d.n,
             flap: d.flap,
             e: d.hinge_offset / r,
@@ -295,9 +310,7 @@ impl HubParams {
             cx: damp(d.support_damping[0]),
             cy: damp(d.support_damping[1]),
             ..HubParams::default()
-        };
-        p.validate()?;
-        Ok(p)
+        })
     }
 }
 
