@@ -2,14 +2,17 @@
 //! tests/data/ground_resonance_cases.json (an independent implementation, DOP853 at 1e-12,
 //! each case confirmed by a second method there),.
 
-use floquet_lab::floquet::estimate::{differences, distance};
-use floquet_lab::floquet::spectrum::{exponent, multipliers, C64};
+use floquet_lab::floquet::estimate::distance;
+use floquet_lab::floquet::spectrum::C64;
 use floquet_lab::floquet::{self, Scheme};
-use floquet_lab::integrators::{LinearOde, Method, Options, Passage};
+use floquet_lab::integrators::{LinearOde, Method, Passage};
 use floquet_lab::model::hub::{
     coleman_quartic, constant_route, constant_system, deutsch, ConstantRoute, Dimensional, HubParams, HubRotor,
 };
 use serde_json::Value;
+
+mod common;
+use common::{complex_list, dense_at, exponents, max_distance, opts};
 use std::f64::consts::TAU;
 
 fn cases() -> Vec<Value> {
@@ -24,34 +27,6 @@ fn boundaries() -> Value {
 
 fn params(case: &Value) -> HubParams {
     serde_json::from_value(case["params"].clone()).unwrap()
-}
-
-fn complex_list(v: &Value) -> Vec<C64> {
-    v.as_array().unwrap().iter().map(|p| C64 { re: p[0].as_f64().unwrap(), im: p[1].as_f64().unwrap() }).collect()
-}
-
-fn opts() -> Options {
-    Options { rtol: 1e-11, atol: 1e-11, ..Options::default() }
-}
-
-/// The exponents of the FTM by DOP853 in `scheme`.
-fn exponents(rotor: &mut HubRotor, scheme: Scheme) -> Vec<C64> {
-    let f = floquet::ftm(rotor, Method::Dop853, scheme, &opts()).unwrap();
-    multipliers(&f.phi, f.n).unwrap().into_iter().map(|l| exponent(l).unwrap()).collect()
-}
-
-/// The largest distance (Im modulo 1) between two lists matched one to one.
-fn max_distance(a: &[C64], b: &[C64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    differences(a, b).into_iter().fold(0.0, f64::max)
-}
-
-fn dense_at(rotor: &mut HubRotor, psi: f64) -> Vec<f64> {
-    let n = rotor.dim();
-    let mut a = vec![0.0; n * n];
-    rotor.eval_a(psi);
-    rotor.dense_a(&mut a);
-    a
 }
 
 #[test]

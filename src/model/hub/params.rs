@@ -1,7 +1,6 @@
 //! The parameters of the rotor on a moving hub (docs/ground_resonance.md §2): nondimensional
 //! as the rigid blade's (moments over I_bΩ², forces over I_bΩ²/R), their ranges and the
-//! checks that name the field, and the conversion of a dimensional (SI) rotor at a rotor
-//! speed Ω, so that a sweep in Ω changes every parameter that depends on it.
+//! checks that name the field, and whether the blades are identical.
 
 use crate::model::params::{self as rotor_params, ParamError};
 use serde::{Deserialize, Serialize};
@@ -48,6 +47,29 @@ pub struct HubParams {
     pub cd0: f64,
     pub a: f64,
     pub kd: f64,
+    /// The body's degrees of freedom (docs/air_resonance.md §2): translation x, y (the
+    /// ground-resonance hub, on by default), roll φ and pitch θ about the centre of gravity
+    /// (off by default, so that a ground-resonance input means what it always did).
+    pub trans: bool,
+    pub roll: bool,
+    pub pitch: bool,
+    /// Hub height above the body's centre of gravity (or gimbal pivot), over R.
+    pub h: f64,
+    /// Body roll and pitch inertia about the centre of gravity over I_b, the blades excluded.
+    #[serde(rename = "Ix")]
+    pub ix: f64,
+    #[serde(rename = "Iy")]
+    pub iy: f64,
+    /// Roll and pitch springs K/(I_bΩ²) and dampers C/(I_bΩ) on the body's angles.
+    pub kphi: f64,
+    pub kth: f64,
+    pub cphi: f64,
+    pub cth: f64,
+    /// Three-state dynamic inflow in hover (needs `aero`, n ≥ 3), solidity and the apparent
+    /// mass of the uniform component.
+    pub inflow: bool,
+    pub sigma: f64,
+    pub m0: f64,
 }
 
 impl Default for HubParams {
@@ -74,6 +96,19 @@ impl Default for HubParams {
             cd0: 0.01,
             a: std::f64::consts::TAU,
             kd: 1.0,
+            trans: true,
+            roll: false,
+            pitch: false,
+            h: 0.0,
+            ix: 20.0,
+            iy: 20.0,
+            kphi: 0.0,
+            kth: 0.0,
+            cphi: 0.0,
+            cth: 0.0,
+            inflow: false,
+            sigma: 0.05,
+            m0: 8.0 / (3.0 * std::f64::consts::PI),
         }
     }
 }
@@ -83,7 +118,7 @@ pub const BLADES: (usize, usize) = (2, 8);
 
 /// Check `value` against [min, max] (max infinite: only the lower bound); the error names
 /// the field as the rigid blade's parameters do.
-fn check(name: &str, value: f64, min: f64, max: f64) -> Result<(), ParamError> {
+pub(crate) fn check(name: &str, value: f64, min: f64, max: f64) -> Result<(), ParamError> {
     let name = name.to_string();
     if !value.is_finite() {
         return Err(ParamError::NotFinite { name, value });
@@ -100,7 +135,7 @@ fn check(name: &str, value: f64, min: f64, max: f64) -> Result<(), ParamError> {
 
 impl HubParams {
     /// The structural parameters with their ranges (docs/ground_resonance.md §2).
-    fn ranges(&self) -> [(&'static str, f64, f64, f64); 12] {
+    fn ranges(&self) -> [(&'static str, f64, f64, f64); 19] {
         let inf = f64::INFINITY;
         [
             ("e", self.e, 0.0, 0.15),
@@ -115,6 +150,13 @@ impl HubParams {
             ("cx", self.cx, 0.0, inf),
             ("cy", self.cy, 0.0, inf),
             ("n", self.n as f64, BLADES.0 as f64, BLADES.1 as f64),
+            ("h", self.h, -0.5, 0.5),
+            ("Ix", self.ix, 1.0, 1e7),
+            ("Iy", self.iy, 1.0, 1e7),
+            ("kphi", self.kphi, 0.0, inf),
+            ("kth", self.kth, 0.0, inf),
+            ("cphi", self.cphi, 0.0, inf),
+            ("cth", self.cth, 0.0, inf),
         ]
     }
 
@@ -141,15 +183,31 @@ impl HubParams {
         }
     }
 
-    /// Order of the first-order system: the blades' states and the hub's [x, y, x′, y′].
+    /// The body's degrees of freedom in state order: x, y (with `trans`), φ, θ.
+    pub fn body_dofs(&self) -> usize {
+        2 * self.trans as usize + self.roll as usize + self.pitch as usize
+    }
+
+    /// The states after the blades': the body's coordinates, their rates, the inflow's three.
+    pub fn fixed_states(&self) -> usize {
+        2 * self.body_dofs() + 3 * self.inflow as usize
+    }
+
+    /// Order of the first-order system: the blades' states, then the body's and the inflow's.
     pub fn dim(&self) -> usize {
-        self.n * self.block() + 4
+        self.n * self.block() + self.fixed_states()
+    }
+
+    /// The ground-resonance rotor (docs/ground_resonance.md): the hub translates and nothing
+    /// else moves; the other configurations are the air-resonance model's.
+    pub fn plane(&self) -> bool {
+        self.trans && !self.roll && !self.pitch && !self.inflow
     }
 
     /// Equal mass, stiffness and damping in x and y: the support looks the same from every
     /// direction, which makes the rotating-hub axes a constant-coefficient frame.
     pub fn isotropic(&self) -> bool {
-        self.mx == self.my && self.kx == self.ky && self.cx == self.cy
+        self.plane() && self.mx == self.my && self.kx == self.ky && self.cx == self.cy
     }
 
     /// Check every parameter and the combinations the model needs; the error names the
@@ -172,7 +230,26 @@ impl HubParams {
         if self.aero {
             self.validate_aero()?;
         }
+        if self.inflow {
+            self.validate_inflow()?;
+        }
         Ok(())
+    }
+
+    /// Dynamic inflow's needs: loads to drive it and three blades or more for its cyclic
+    /// components (docs/air_resonance.md §3).
+    fn validate_inflow(&self) -> Result<(), ParamError> {
+        if !self.aero {
+            return Err(ParamError::Inconsistent("inflow = true needs aero = true: the inflow is driven by the blades' loads".into()));
+        }
+        if self.n < 3 {
+            return Err(ParamError::Inconsistent(format!(
+                "inflow = true needs n ≥ 3 (got n = {}): two blades cannot carry the inflow's cyclic components",
+                self.n
+            )));
+        }
+        check("sigma", self.sigma, 0.005, 0.3)?;
+        check("m0", self.m0, 0.01, 10.0)
     }
 
     /// The aerodynamic option's own needs (docs/ground_resonance.md §8.7).
@@ -200,117 +277,6 @@ impl HubParams {
             check(name, value, def.min, def.max)?;
         }
         Ok(())
-    }
-}
-
-/// Rotor speeds an SI rotor is converted at, rad/s.
-pub const OMEGA: (f64, f64) = (0.1, 1e4);
-
-/// A rotor on a moving hub in SI units (the Hammond table of docs/ground_resonance.md §9),
-/// converted at a rotor speed by [`HubParams::from_dimensional`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Dimensional {
-    pub n: usize,
-    /// R, m: the length unit; it cancels from every exponent (it scales the hub coordinate).
-    pub radius: f64,
-    /// m_b, kg.
-    pub blade_mass: f64,
-    /// S_b about the lag hinge, kg·m.
-    pub first_moment: f64,
-    /// I_b about the lag hinge, kg·m².
-    pub inertia: f64,
-    /// Hinge offset, m.
-    pub hinge_offset: f64,
-    /// K_ζ, N·m/rad.
-    pub lag_stiffness: f64,
-    /// K_β, N·m/rad (used with `flap`).
-    pub flap_stiffness: f64,
-    /// C_ζ, N·m·s/rad: one value or one per blade (0: damper inoperative).
-    pub lag_damping: Vec<f64>,
-    /// M_x, M_y, kg, the blades excluded.
-    pub body_mass: [f64; 2],
-    /// K_x, K_y, N/m.
-    pub support_stiffness: [f64; 2],
-    /// C_x, C_y, N·s/m.
-    pub support_damping: [f64; 2],
-    pub flap: bool,
-}
-
-impl Dimensional {
-    /// Hammond's rotor (JAHS 19(4), 1974) as a public multibody model transcribes it, all
-    /// four dampers working, R = 5.5 m (docs/ground_resonance.md §9).
-    pub fn hammond() -> Dimensional {
-        Dimensional {
-            n: 4,
-            radius: 5.5,
-            blade_mass: 94.9,
-            first_moment: 289.1,
-            inertia: 1084.7,
-            hinge_offset: 0.3048,
-            lag_stiffness: 0.0,
-            flap_stiffness: 0.0,
-            lag_damping: vec![4067.5],
-            body_mass: [8026.6, 3283.6],
-            support_stiffness: [1_240_481.8, 1_240_481.8],
-            support_damping: [51_078.7, 25_539.3],
-            flap: false,
-        }
-    }
-}
-
-impl HubParams {
-    /// The nondimensional parameters of `d` at rotor speed `omega` (rad/s): stiffnesses scale
-    /// as 1/Ω², dampers as 1/Ω, masses, lengths and moments not at all; the aerodynamic
-    /// parameters keep their defaults and `aero` is off.
-    pub fn from_dimensional(d: &Dimensional, omega: f64) -> Result<HubParams, ParamError> {
-        let p = Self::convert(d, omega)?;
-        p.validate()?;
-        Ok(p)
-    }
-
-    /// [`HubParams::from_dimensional`] without checking the converted parameters' ranges
-    /// (the SI values themselves are checked): for a request that changes some of them
-    /// before they are checked. The ranges assume R is the rotor's radius.
-    pub fn convert(d: &Dimensional, omega: f64) -> Result<HubParams, ParamError> {
-        let inf = f64::INFINITY;
-        // Positive, said as such (the smallest positive double is no range to read).
-        let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(ParamError::Inconsistent(format!("{name} = {v} is out of range: allowed {name} > 0")))
-            }
-        };
-        if !(omega.is_finite() && (OMEGA.0..=OMEGA.1).contains(&omega)) {
-            return Err(ParamError::OutOfRange { name: "omega".into(), value: omega, min: OMEGA.0, max: OMEGA.1 });
-        }
-        for (name, v) in [("radius", d.radius), ("blade_mass", d.blade_mass), ("first_moment", d.first_moment), ("inertia", d.inertia)] {
-            positive(name, v)?;
-        }
-        for (name, v) in [("hinge_offset", d.hinge_offset), ("lag_stiffness", d.lag_stiffness), ("flap_stiffness", d.flap_stiffness)] {
-            check(name, v, 0.0, inf)?;
-        }
-        let (r, ib) = (d.radius, d.inertia);
-        let stiff = |k: f64| k * r * r / (ib * omega * omega);
-        let damp = |c: f64| c * r * r / (ib * omega);
-        Ok(HubParams {
-            n: d.n,
-            flap: d.flap,
-            e: d.hinge_offset / r,
-            s_star: d.first_moment * r / ib,
-            m_star: d.blade_mass * r * r / ib,
-            wz: (d.lag_stiffness / (ib * omega * omega)).sqrt(),
-            p: (1.0 + d.flap_stiffness / (ib * omega * omega)).sqrt(),
-            c_lag: d.lag_damping.iter().map(|c| c / (ib * omega)).collect(),
-            mx: d.body_mass[0] * r * r / ib,
-            my: d.body_mass[1] * r * r / ib,
-            kx: stiff(d.support_stiffness[0]),
-            ky: stiff(d.support_stiffness[1]),
-            cx: damp(d.support_damping[0]),
-            cy: damp(d.support_damping[1]),
-            ..HubParams::default()
-        })
     }
 }
 

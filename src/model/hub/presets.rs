@@ -3,7 +3,8 @@
 //! out, a two-bladed rotor on an anisotropic mount, and flap-lag blades with hover
 //! aerodynamics (docs/ground_resonance.md, "Presets").
 
-use super::params::{Dimensional, HubParams};
+use super::dimensional::Dimensional;
+use super::params::HubParams;
 
 /// Where a preset's parameters come from.
 #[derive(Clone, Debug, PartialEq)]

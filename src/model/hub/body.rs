@@ -1,0 +1,604 @@
+//! x′ = A(ψ) x for the rotor on a body that may translate (x, y), roll (φ) and pitch (θ)
+//! (docs/air_resonance.md §3–4): blade k's states [β_k, ζ_k, β_k′, ζ_k′] (or [ζ_k, ζ_k′]),
+//! then the body's coordinates (x, y, φ, θ, those switched on), their rates, and the three
+//! inflow states.
+//!
+//! The second-order equations M q″ + C q′ + K q = 0 are assembled at each ψ from two parts:
+//! each blade's own linearised equations in its rotating axes ([`Local`], turned into body
+//! axes), and the terms the body's rotation adds to the kinetic energy, written as
+//! L₂ = ½ q′ᵀ M q′ + q′ᵀ G q, whose Lagrange equations give M q″ + (M′ + G − Gᵀ) q′ + G′ q.
+//! M′ and G′ are their analytic ψ-derivatives (the blades' inertia about the centre of
+//! gravity turns with them even where its sum does not). A's lower rows are −M⁻¹[K C],
+//! by Gaussian elimination in buffers kept between evaluations.
+
+use super::linear::{blade_thrust, Local};
+use super::params::HubParams;
+use crate::integrators::{LinearOde, Passage};
+use crate::model::params::ParamError;
+use std::f64::consts::TAU;
+
+type V3 = [f64; 3];
+
+fn cross(a: V3, b: V3) -> V3 {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+fn dot(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn lin(terms: &[(f64, V3)]) -> V3 {
+    let mut out = [0.0; 3];
+    for (c, v) in terms {
+        for i in 0..3 {
+            out[i] += c * v[i];
+        }
+    }
+    out
+}
+
+/// Where each second-order coordinate sits: blade k's dof j is k·dof + j, then the body's.
+#[derive(Clone, Debug)]
+struct Dofs {
+    n: usize,
+    dof: usize,
+    /// x (y follows), φ, θ among the coordinates.
+    xy: Option<usize>,
+    angle: [Option<usize>; 2],
+    count: usize,
+}
+
+impl Dofs {
+    fn new(p: &HubParams, dof: usize) -> Dofs {
+        let mut at = p.n * dof;
+        let mut next = |on: bool, width: usize| {
+            let here = on.then_some(at);
+            at += if on { width } else { 0 };
+            here
+        };
+        let xy = next(p.trans, 2);
+        let angle = [next(p.roll, 1), next(p.pitch, 1)];
+        Dofs { n: p.n, dof, xy, angle, count: at }
+    }
+
+    /// The states of coordinate i and of its rate.
+    fn states(&self, i: usize) -> (usize, usize) {
+        let blades = self.n * self.dof;
+        if i < blades {
+            let (k, j) = (i / self.dof, i % self.dof);
+            (k * 2 * self.dof + j, k * 2 * self.dof + self.dof + j)
+        } else {
+            let body = self.count - blades;
+            (2 * blades + (i - blades), 2 * blades + body + (i - blades))
+        }
+    }
+}
+
+/// M, C, K of the second-order coordinates and E, their rows on the inflow states (nd × 3),
+/// row-major, zeroed and refilled at each ψ; F, the inflow's forcing rows on every state
+/// (3 × N, before the inflow's own mass and stiffness).
+#[derive(Clone, Debug)]
+struct Matrices {
+    nd: usize,
+    m: Vec<f64>,
+    c: Vec<f64>,
+    k: Vec<f64>,
+    e: Vec<f64>,
+    f: Vec<f64>,
+}
+
+impl Matrices {
+    fn new(nd: usize, dim: usize) -> Matrices {
+        let z = |len| vec![0.0; len];
+        Matrices { nd, m: z(nd * nd), c: z(nd * nd), k: z(nd * nd), e: z(nd * 3), f: z(3 * dim) }
+    }
+
+    fn clear(&mut self) {
+        for v in [&mut self.m, &mut self.c, &mut self.k, &mut self.e, &mut self.f] {
+            v.fill(0.0);
+        }
+    }
+}
+
+/// The 3-state hover inflow's mass and stiffness (docs/air_resonance.md §3): M = diag(m0,
+/// 16/(45π), 16/(45π)), K = V diag(2, ½, ½) with V = λ + C_T/(2λ), C_T from the loads.
+#[derive(Clone, Debug)]
+struct InflowModel {
+    mass: [f64; 3],
+    stiff: [f64; 3],
+    /// σ/n, the weight of each blade's forcing.
+    weight: f64,
+}
+
+impl InflowModel {
+    fn new(p: &HubParams, local: &Local) -> InflowModel {
+        let ct = p.sigma * local.t0[0];
+        let v = p.lam + ct / (2.0 * p.lam);
+        let cyc = 16.0 / (45.0 * std::f64::consts::PI);
+        InflowModel { mass: [p.m0, cyc, cyc], stiff: [2.0 * v, 0.5 * v, 0.5 * v], weight: p.sigma / p.n as f64 }
+    }
+}
+
+/// One blade's vectors at ψ (docs/air_resonance.md §3), body axes.
+struct BladeGeometry {
+    r: V3,
+    t: V3,
+    /// e_k, f_k = e_k′, f_k′, n.
+    ek: V3,
+    fk: V3,
+    fkp: V3,
+    nrm: V3,
+    /// The blade's inertia about the centre of gravity and its ψ-derivative (xy block).
+    j: [[f64; 2]; 2],
+    jp: [[f64; 2]; 2],
+}
+
+impl BladeGeometry {
+    fn new(p: &HubParams, beta0: f64, psi_k: f64, phi: f64) -> BladeGeometry {
+        let (sb, cb) = beta0.sin_cos();
+        let (sp, cp) = phi.sin_cos();
+        let (sk, ck) = psi_k.sin_cos();
+        let z = [0.0, 0.0, 1.0];
+        let (r, t) = ([cp, sp, 0.0], [-sp, cp, 0.0]);
+        let (rk, tk) = ([ck, sk, 0.0], [-sk, ck, 0.0]);
+        let (ms, ss, e) = (p.m_star, p.s_star, p.e);
+        let u0 = lin(&[(cb, r), (sb, z)]);
+        let nrm = lin(&[(-sb, r), (cb, z)]);
+        let d = lin(&[(p.h, z), (e, rk)]);
+        let (dp, u0p) = (lin(&[(e, tk)]), lin(&[(cb, t)]));
+        let ek = lin(&[(ss, d), (1.0, u0)]);
+        let fk = lin(&[(ss * e, tk), (cb, t)]);
+        let fkp = lin(&[(-ss * e, rk), (-cb, r)]);
+        let scalar = ms * dot(d, d) + 2.0 * ss * dot(d, u0) + 1.0;
+        let scalar_p = 2.0 * ms * dot(d, dp) + 2.0 * ss * (dot(dp, u0) + dot(d, u0p));
+        let j = std::array::from_fn(|a| {
+            std::array::from_fn(|b| {
+                let delta = if a == b { 1.0 } else { 0.0 };
+                scalar * delta - (ms * d[a] * d[b] + ss * (d[a] * u0[b] + u0[a] * d[b]) + u0[a] * u0[b])
+            })
+        });
+        let jp = std::array::from_fn(|a| {
+            std::array::from_fn(|b| {
+                let delta = if a == b { 1.0 } else { 0.0 };
+                let outer = ms * (dp[a] * d[b] + d[a] * dp[b])
+                    + ss * (dp[a] * u0[b] + d[a] * u0p[b] + u0p[a] * d[b] + u0[a] * dp[b])
+                    + u0p[a] * u0[b]
+                    + u0[a] * u0p[b];
+                scalar_p * delta - outer
+            })
+        });
+        BladeGeometry { r, t, ek, fk, fkp, nrm, j, jp }
+    }
+
+    /// M, M′, G and G′ of the (angle, β) entries, and of the (angle, ζ) entries, xy parts.
+    fn couplings(&self, beta0: f64) -> [[V3; 4]; 2] {
+        let (sb, cb) = beta0.sin_cos();
+        let (ek, fk, fkp, n, r, t) = (self.ek, self.fk, self.fkp, self.nrm, self.r, self.t);
+        let beta = [
+            cross(ek, n),
+            lin(&[(1.0, cross(fk, n)), (-sb, cross(ek, t))]),
+            lin(&[(-sb, cross(ek, t)), (1.0, cross(n, fk))]),
+            lin(&[(sb, cross(ek, r)), (1.0, cross(n, fkp))]),
+        ];
+        let zeta = [
+            lin(&[(-cb, cross(ek, t))]),
+            lin(&[(-cb, cross(fk, t)), (cb, cross(ek, r))]),
+            lin(&[(cb, cross(ek, r)), (-cb, cross(t, fk))]),
+            lin(&[(cb, cross(ek, t)), (-cb, cross(t, fkp))]),
+        ];
+        [beta, zeta]
+    }
+}
+
+/// The rotor on a moving body as a linear periodic system (dense A).
+#[derive(Clone, Debug)]
+pub struct BodyRotor {
+    params: HubParams,
+    local: Local,
+    dofs: Dofs,
+    dim: usize,
+    /// H0, the blade's angular momentum about the shaft, and the rotor's steady thrust.
+    h0: f64,
+    thrust: f64,
+    inflow: Option<InflowModel>,
+    mats: Matrices,
+    /// [K C] and then −M⁻¹[K C], nd × 2nd.
+    rhs: Vec<f64>,
+    a: Vec<f64>,
+    count: u64,
+}
+
+impl BodyRotor {
+    /// Validate `p`, find the hover equilibrium and linearise about it.
+    pub fn new(p: &HubParams) -> Result<BodyRotor, ParamError> {
+        p.validate()?;
+        let local = Local::new(p)?;
+        let dofs = Dofs::new(p, local.dof);
+        let nd = dofs.count;
+        let dim = p.dim();
+        let (b0, z0) = (local.beta0, local.zeta0);
+        let h0 = p.m_star * p.e * p.e + 2.0 * p.s_star * p.e * b0.cos() * z0.cos() + b0.cos() * b0.cos();
+        Ok(BodyRotor {
+            thrust: p.n as f64 * blade_thrust(p, b0),
+            h0,
+            inflow: p.inflow.then(|| InflowModel::new(p, &local)),
+            mats: Matrices::new(nd, dim),
+            rhs: vec![0.0; nd * (2 * nd + 3)],
+            a: vec![0.0; dim * dim],
+            count: 0,
+            params: p.clone(),
+            local,
+            dofs,
+            dim,
+        })
+    }
+
+    pub fn params(&self) -> &HubParams {
+        &self.params
+    }
+
+    pub fn local(&self) -> &Local {
+        &self.local
+    }
+
+    /// Index of the first state after the blades'.
+    pub fn hub_index(&self) -> usize {
+        self.params.n * self.params.block()
+    }
+
+    /// Blade k's own rows and the body's translation, as the ground-resonance rotor's.
+    fn blade_terms(&mut self, k: usize, rot: [[f64; 2]; 2]) {
+        let (l, nd, dof) = (&self.local, self.mats.nd, self.dofs.dof);
+        let mt = &mut self.mats;
+        let b = k * dof;
+        let turn = |row: &[f64; 2], c: usize| row[0] * rot[c][0] + row[1] * rot[c][1];
+        for i in 0..dof {
+            for j in 0..dof {
+                mt.m[(b + i) * nd + b + j] += l.mass[i][j];
+                mt.k[(b + i) * nd + b + j] += l.stiff[i][j];
+                mt.c[(b + i) * nd + b + j] += l.damp[i][j];
+            }
+        }
+        mt.c[(b + dof - 1) * nd + b + dof - 1] += self.params.lag_damper(k);
+        if let Some(x) = self.dofs.xy {
+            for c in 0..2 {
+                for i in 0..dof {
+                    mt.m[(b + i) * nd + x + c] += turn(&l.hub_acc[i], c);
+                    mt.c[(b + i) * nd + x + c] += turn(&l.hub_vel[i], c);
+                }
+                for j in 0..dof {
+                    let col = |m: &[[f64; 2]; 2]| rot[c][0] * m[0][j] + rot[c][1] * m[1][j];
+                    mt.m[(x + c) * nd + b + j] += col(&l.h_acc);
+                    mt.k[(x + c) * nd + b + j] += col(&l.h_stiff);
+                    mt.c[(x + c) * nd + b + j] += col(&l.h_damp);
+                }
+                for d in 0..2 {
+                    let v = (0..2).map(|s| rot[c][s] * turn(&l.h_vel[s], d)).sum::<f64>();
+                    mt.c[(x + c) * nd + x + d] += v;
+                }
+            }
+        }
+    }
+
+    /// Blade k's aerodynamic terms in the body's angles: the body rates in its loads, its
+    /// moment about the centre of gravity (the steady one turned by δφ = −δζ).
+    fn blade_angle_aero(&mut self, k: usize, rot: [[f64; 2]; 2]) {
+        let (l, nd, dof) = (&self.local, self.mats.nd, self.dofs.dof);
+        let mt = &mut self.mats;
+        let b = k * dof;
+        let turn = |row: &[f64; 2], c: usize| row[0] * rot[c][0] + row[1] * rot[c][1];
+        for (a, ia) in self.dofs.angle.iter().enumerate() {
+            let Some(ia) = *ia else { continue };
+            for i in 0..dof {
+                mt.c[(b + i) * nd + ia] += turn(&l.omega[i], a);
+            }
+            if let Some(x) = self.dofs.xy {
+                for c in 0..2 {
+                    let v = (0..2).map(|s| rot[c][s] * turn(&l.h_omega[s], a)).sum::<f64>();
+                    mt.c[(x + c) * nd + ia] += v;
+                }
+            }
+            // The moment's row: −R m.
+            let row = |m: &[[f64; 2]; 2], j: usize| rot[a][0] * m[0][j] + rot[a][1] * m[1][j];
+            for j in 0..dof {
+                mt.k[ia * nd + b + j] -= row(&l.m_stiff, j);
+                mt.c[ia * nd + b + j] -= row(&l.m_damp, j);
+            }
+            let m0 = l.m0;
+            // d(m_r e_r + m_t e_t)/dφ = m_r e_t − m_t e_r, δφ = −δζ.
+            let (r, t) = ([rot[0][0], rot[1][0]], [rot[0][1], rot[1][1]]);
+            mt.k[ia * nd + b + dof - 1] += m0[0] * t[a] - m0[1] * r[a];
+            for (c, ic) in self.dofs.angle.iter().enumerate() {
+                let Some(ic) = *ic else { continue };
+                let v = (0..2).map(|s| rot[a][s] * turn(&l.m_omega[s], c)).sum::<f64>();
+                mt.c[ia * nd + ic] -= v;
+            }
+            if let Some(x) = self.dofs.xy {
+                for c in 0..2 {
+                    let v = (0..2).map(|s| rot[a][s] * turn(&l.m_vel[s], c)).sum::<f64>();
+                    mt.c[ia * nd + x + c] -= v;
+                }
+            }
+        }
+    }
+
+    /// Blade k's inertial coupling to the body's angles (docs/air_resonance.md §3, the table).
+    fn blade_angle_inertia(&mut self, k: usize, psi_k: f64, phi: f64) {
+        let p = &self.params;
+        let (nd, dof, b0) = (self.mats.nd, self.dofs.dof, self.local.beta0);
+        let g = BladeGeometry::new(p, b0, psi_k, phi);
+        let cpl = g.couplings(b0);
+        let cz = p.m_star * p.h + p.s_star * b0.sin();
+        let mt = &mut self.mats;
+        let b = k * dof;
+        for (a, ia) in self.dofs.angle.iter().enumerate() {
+            let Some(ia) = *ia else { continue };
+            // β then ζ; without flap the blade's only dof is ζ.
+            for (which, [m, mp, gg, gp]) in cpl.iter().enumerate() {
+                if dof == 1 && which == 0 {
+                    continue;
+                }
+                let col = b + if dof == 1 { 0 } else { which };
+                mt.m[ia * nd + col] += m[a];
+                mt.m[col * nd + ia] += m[a];
+                mt.c[ia * nd + col] += mp[a] + gg[a];
+                mt.c[col * nd + ia] += mp[a] - gg[a];
+                mt.k[ia * nd + col] += gp[a];
+            }
+            for (c, ic) in self.dofs.angle.iter().enumerate() {
+                let Some(ic) = *ic else { continue };
+                mt.m[ia * nd + ic] += g.j[a][c];
+                mt.c[ia * nd + ic] += g.jp[a][c];
+            }
+            if let Some(x) = self.dofs.xy {
+                // Rows (φ, θ), columns (x, y): [[0, −c_z], [c_z, 0]], symmetric.
+                let v = [[0.0, -cz], [cz, 0.0]][a];
+                for c in 0..2 {
+                    mt.m[ia * nd + x + c] += v[c];
+                    mt.m[(x + c) * nd + ia] += v[c];
+                }
+            }
+        }
+    }
+
+    /// The body's own mass, springs and dampers, the gyroscopic coupling of roll and pitch,
+    /// and the steady thrust tilting with the body.
+    fn body_terms(&mut self) {
+        let (p, nd) = (&self.params, self.mats.nd);
+        let mt = &mut self.mats;
+        let n = p.n as f64;
+        if let Some(x) = self.dofs.xy {
+            for (c, (m, k, d)) in [(p.mx, p.kx, p.cx), (p.my, p.ky, p.cy)].into_iter().enumerate() {
+                mt.m[(x + c) * nd + x + c] += m + n * p.m_star;
+                mt.k[(x + c) * nd + x + c] += k;
+                mt.c[(x + c) * nd + x + c] += d;
+            }
+            // Q_x += θ T, Q_y −= φ T.
+            if let Some(th) = self.dofs.angle[1] {
+                mt.k[x * nd + th] -= self.thrust;
+            }
+            if let Some(ph) = self.dofs.angle[0] {
+                mt.k[(x + 1) * nd + ph] += self.thrust;
+            }
+        }
+        let own = [(p.ix, p.kphi, p.cphi), (p.iy, p.kth, p.cth)];
+        for (a, ia) in self.dofs.angle.iter().enumerate() {
+            let Some(ia) = *ia else { continue };
+            mt.m[ia * nd + ia] += own[a].0;
+            mt.k[ia * nd + ia] += own[a].1;
+            mt.c[ia * nd + ia] += own[a].2;
+        }
+        if let [Some(ph), Some(th)] = self.dofs.angle {
+            mt.c[ph * nd + th] += n * self.h0;
+            mt.c[th * nd + ph] -= n * self.h0;
+        }
+    }
+
+    /// −M⁻¹[K C E] into `rhs` by Gaussian elimination with partial pivoting (M is symmetric
+    /// positive definite, but pivoting costs nothing at this size and guards rounding).
+    fn solve(&mut self) -> Result<(), ()> {
+        let nd = self.mats.nd;
+        let w = 2 * nd + 3;
+        let (m, rhs) = (&mut self.mats.m, &mut self.rhs);
+        for i in 0..nd {
+            for j in 0..nd {
+                rhs[i * w + j] = -self.mats.k[i * nd + j];
+                rhs[i * w + nd + j] = -self.mats.c[i * nd + j];
+            }
+            for j in 0..3 {
+                rhs[i * w + 2 * nd + j] = -self.mats.e[i * 3 + j];
+            }
+        }
+        for col in 0..nd {
+            let piv = (col..nd).max_by(|&a, &b| m[a * nd + col].abs().total_cmp(&m[b * nd + col].abs())).unwrap_or(col);
+            if m[piv * nd + col] == 0.0 || !m[piv * nd + col].is_finite() {
+                return Err(());
+            }
+            if piv != col {
+                for j in 0..nd {
+                    m.swap(piv * nd + j, col * nd + j);
+                }
+                for j in 0..w {
+                    rhs.swap(piv * w + j, col * w + j);
+                }
+            }
+            let d = m[col * nd + col];
+            for r in col + 1..nd {
+                let f = m[r * nd + col] / d;
+                if f == 0.0 {
+                    continue;
+                }
+                for j in col..nd {
+                    m[r * nd + j] -= f * m[col * nd + j];
+                }
+                for j in 0..w {
+                    rhs[r * w + j] -= f * rhs[col * w + j];
+                }
+            }
+        }
+        for col in (0..nd).rev() {
+            let d = m[col * nd + col];
+            for j in 0..w {
+                let mut v = rhs[col * w + j];
+                for r in col + 1..nd {
+                    v -= m[col * nd + r] * rhs[r * w + j];
+                }
+                rhs[col * w + j] = v / d;
+            }
+        }
+        Ok(())
+    }
+
+    /// A from −M⁻¹[K C E] and the inflow's rows M_ν⁻¹(F − K_ν).
+    fn fill_a(&mut self) {
+        let (nd, dim) = (self.mats.nd, self.dim);
+        let w = 2 * nd + 3;
+        self.a.fill(0.0);
+        for i in 0..nd {
+            let (qi, ri) = self.dofs.states(i);
+            self.a[qi * dim + ri] = 1.0;
+            for j in 0..nd {
+                let (qj, rj) = self.dofs.states(j);
+                self.a[ri * dim + qj] = self.rhs[i * w + j];
+                self.a[ri * dim + rj] = self.rhs[i * w + nd + j];
+            }
+            if self.inflow.is_some() {
+                for j in 0..3 {
+                    self.a[ri * dim + dim - 3 + j] = self.rhs[i * w + 2 * nd + j];
+                }
+            }
+        }
+        if let Some(inf) = &self.inflow {
+            for r in 0..3 {
+                let row = (dim - 3 + r) * dim;
+                for col in 0..dim {
+                    self.a[row + col] = inf.weight * self.mats.f[r * dim + col] / inf.mass[r];
+                }
+                self.a[row + dim - 3 + r] -= inf.stiff[r] / inf.mass[r];
+            }
+        }
+    }
+
+    /// Blade k's coupling to the dynamic inflow: its loads on (ν0, νs, νc), ν1 = νs sin φ +
+    /// νc cos φ, and its forcing (τ_T, τ_M sin φ, τ_M cos φ) of the inflow's equations, the
+    /// steady τ_M turned by δφ = −δζ.
+    fn blade_inflow(&mut self, k: usize, rot: [[f64; 2]; 2]) {
+        let (l, dof, dim) = (&self.local, self.dofs.dof, self.dim);
+        let mt = &mut self.mats;
+        let b = k * dof;
+        let (c, s) = (rot[0][0], rot[1][0]);
+        let spread = |v: &[f64; 2]| [v[0], v[1] * s, v[1] * c];
+        for i in 0..dof {
+            for (j, v) in spread(&l.nu[i]).into_iter().enumerate() {
+                mt.e[(b + i) * 3 + j] += v;
+            }
+        }
+        let fixed = |m: &[[f64; 2]; 2], a: usize| [0, 1].map(|col| rot[a][0] * m[0][col] + rot[a][1] * m[1][col]);
+        if let Some(x) = self.dofs.xy {
+            for a in 0..2 {
+                for (j, v) in spread(&fixed(&l.h_nu, a)).into_iter().enumerate() {
+                    mt.e[(x + a) * 3 + j] += v;
+                }
+            }
+        }
+        for (a, ia) in self.dofs.angle.iter().enumerate() {
+            let Some(ia) = *ia else { continue };
+            for (j, v) in spread(&fixed(&l.m_nu, a)).into_iter().enumerate() {
+                mt.e[ia * 3 + j] -= v;
+            }
+        }
+        let turn = |row: &[f64; 2], c: usize| row[0] * rot[c][0] + row[1] * rot[c][1];
+        // τ_T, τ_M sin φ, τ_M cos φ on every state.
+        for (r, (which, scale)) in [(0, 1.0), (1, s), (1, c)].into_iter().enumerate() {
+            let f = &mut mt.f[r * dim..(r + 1) * dim];
+            for j in 0..dof {
+                let (q, rate) = self.dofs.states(b + j);
+                f[q] += scale * l.t_stiff[which][j];
+                f[rate] += scale * l.t_damp[which][j];
+            }
+            if let Some(x) = self.dofs.xy {
+                for a in 0..2 {
+                    f[self.dofs.states(x + a).1] += scale * turn(&l.t_vel[which], a);
+                }
+            }
+            for (a, ia) in self.dofs.angle.iter().enumerate() {
+                let Some(ia) = *ia else { continue };
+                f[self.dofs.states(ia).1] += scale * turn(&l.t_omega[which], a);
+            }
+            for (j, v) in spread(&l.t_nu[which]).into_iter().enumerate() {
+                f[dim - 3 + j] += scale * v;
+            }
+        }
+        let zeta = self.dofs.states(b + dof - 1).0;
+        mt.f[dim + zeta] -= l.t0[1] * c;
+        mt.f[2 * dim + zeta] += l.t0[1] * s;
+    }
+}
+
+impl LinearOde for BodyRotor {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn eval_a(&mut self, psi: f64) {
+        self.count += 1;
+        self.mats.clear();
+        let n = self.params.n;
+        for k in 0..n {
+            let psi_k = psi + TAU * k as f64 / n as f64;
+            let phi = psi_k - self.local.zeta0;
+            let (s, c) = phi.sin_cos();
+            let rot = [[c, -s], [s, c]];
+            self.blade_terms(k, rot);
+            if self.dofs.angle.iter().any(Option::is_some) {
+                self.blade_angle_inertia(k, psi_k, phi);
+                self.blade_angle_aero(k, rot);
+            }
+            if self.inflow.is_some() {
+                self.blade_inflow(k, rot);
+            }
+        }
+        self.body_terms();
+        if self.solve().is_err() {
+            // A singular mass matrix cannot come from validated parameters; NaN makes the
+            // integrators fail loudly rather than return a wrong FTM.
+            self.rhs.fill(f64::NAN);
+        }
+        self.fill_a();
+    }
+
+    fn apply(&self, x: &[f64], y: &mut [f64], m: usize) {
+        let dim = self.dim;
+        for (row, out) in y.chunks_exact_mut(m).enumerate().take(dim) {
+            out.fill(0.0);
+            let a = &self.a[row * dim..(row + 1) * dim];
+            for (l, &v) in a.iter().enumerate() {
+                if v != 0.0 {
+                    let xr = &x[l * m..(l + 1) * m];
+                    for c in 0..m {
+                        out[c] += v * xr[c];
+                    }
+                }
+            }
+        }
+    }
+
+    fn dense_a(&self, out: &mut [f64]) {
+        out[..self.dim * self.dim].copy_from_slice(&self.a);
+    }
+
+    fn a_evaluations(&self) -> u64 {
+        self.count
+    }
+
+    fn block_size(&self) -> Option<usize> {
+        None
+    }
+
+    /// Identical blades: a blade passage renumbers them; the body's states (body axes) and
+    /// the inflow's (shaft axes) stay as they are.
+    fn passage(&self) -> Option<Passage> {
+        let p = &self.params;
+        p.identical_blades().then_some(Passage { blades: p.n, block: p.block(), fixed: p.fixed_states() })
+    }
+}

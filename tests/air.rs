@@ -1,0 +1,142 @@
+//! The rotor on a rolling and pitching body (docs/air_resonance.md) against the reference
+//! cases of tests/data/air_resonance_cases.json (an independent implementation, DOP853 at
+//! 1e-12; each case confirmed there by the constant multiblade matrix or Hill's method and
+//! by a second, separately written A(ψ)).
+
+use floquet_lab::floquet::spectrum::C64;
+use floquet_lab::floquet::{self, Scheme};
+use floquet_lab::integrators::{LinearOde, Method};
+use floquet_lab::model::hub::{constant_route, constant_system, ConstantRoute, HubParams, HubRotor};
+use serde_json::Value;
+use std::f64::consts::TAU;
+
+mod common;
+use common::{complex_list, dense_at, exponents, max_distance, opts};
+
+fn cases() -> Vec<Value> {
+    let v: Value = serde_json::from_str(include_str!("data/air_resonance_cases.json")).unwrap();
+    v["cases"].as_array().unwrap().clone()
+}
+
+fn case(name: &str) -> Value {
+    cases().into_iter().find(|c| c["name"] == name).unwrap()
+}
+
+fn params(case: &Value) -> HubParams {
+    serde_json::from_value(case["params"].clone()).unwrap()
+}
+
+#[test]
+fn every_case_matches_the_reference_and_liouville() {
+    for case in cases() {
+        let name = case["name"].as_str().unwrap();
+        let p = params(&case);
+        let mut rotor = HubRotor::new(&p).unwrap();
+        assert_eq!(rotor.dim(), case["N"].as_u64().unwrap() as usize, "{name}");
+        let eq = case["equilibrium_beta0_zeta0"].as_array().unwrap();
+        let (b0, z0) = (rotor.local().beta0, rotor.local().zeta0);
+        assert!((b0 - eq[0].as_f64().unwrap()).abs() < 1e-14 && (z0 - eq[1].as_f64().unwrap()).abs() < 1e-14, "{name}");
+        let ours = exponents(&mut rotor, Scheme::SinglePass);
+        let d = max_distance(&ours, &complex_list(&case["exponents"]));
+        let cell = std::cell::RefCell::new(rotor.clone());
+        let (integral, _) = floquet::trace_integral(|psi| {
+            let a = dense_at(&mut cell.borrow_mut(), psi);
+            let n = a.len().isqrt();
+            (0..n).map(|i| a[i * n + i]).sum()
+        });
+        let liouville = ours.iter().map(|e| e.re).sum::<f64>() - integral / TAU;
+        println!("{name:34} max |Δη| = {d:.2e}, Liouville {liouville:.1e}");
+        assert!(d <= 1e-9, "{name}: {d:e}");
+        assert!(liouville.abs() <= 1e-10, "{name}: {liouville:e}");
+    }
+}
+
+/// The general assembly with the body's angles off is the ground-resonance rotor: its A(ψ)
+/// against the Schur-complement evaluation, on every ground-resonance reference case.
+#[test]
+fn without_roll_and_pitch_the_assembly_is_the_ground_resonance_rotor() {
+    let v: Value = serde_json::from_str(include_str!("data/ground_resonance_cases.json")).unwrap();
+    for case in v["cases"].as_array().unwrap() {
+        let p: HubParams = serde_json::from_value(case["params"].clone()).unwrap();
+        let (mut fast, mut general) = (HubRotor::new(&p).unwrap(), HubRotor::assembled(&p).unwrap());
+        assert!(matches!(fast, HubRotor::Plane(_)) && matches!(general, HubRotor::Body(_)));
+        for psi in [0.0, 0.7, 2.3, 4.1] {
+            let (a, b) = (dense_at(&mut fast, psi), dense_at(&mut general, psi));
+            let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let d = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+            assert!(d <= 1e-13 * scale, "{}: ψ = {psi}: {d:e} of {scale}", case["name"]);
+        }
+    }
+}
+
+/// Identical blades: the one-passage scheme gives the full revolution's exponents, for three
+/// blades with roll and pitch and for two (period π with the blades exchanged).
+#[test]
+fn the_blade_passage_scheme_agrees_with_the_full_revolution() {
+    for name in ["roll_pitch", "two_blade_roll_pitch", "body_fixed_dynamic_inflow_n3"] {
+        let mut rotor = HubRotor::new(&params(&case(name))).unwrap();
+        let full = exponents(&mut rotor, Scheme::SinglePass);
+        let cyclic = exponents(&mut rotor, Scheme::Cyclic);
+        let d = max_distance(&full, &cyclic);
+        assert!(d <= 1e-9, "{name}: {d:e}");
+    }
+}
+
+/// Where the notes say the coefficients are constant (identical blades, n ≥ 3, hover), the
+/// multiblade matrix is constant and its eigenvalues are the FTM's exponents modulo i; two
+/// blades are periodic in every frame here.
+#[test]
+fn the_constant_multiblade_matrix_agrees_with_the_ftm() {
+    for case in cases() {
+        let name = case["name"].as_str().unwrap();
+        let p = params(&case);
+        let rotor = HubRotor::new(&p).unwrap();
+        if p.n == 2 {
+            assert_eq!(constant_route(&p), None, "{name}");
+            continue;
+        }
+        assert_eq!(constant_route(&p), Some(ConstantRoute::Multiblade), "{name}");
+        let w = constant_system(&rotor, ConstantRoute::Multiblade).unwrap();
+        assert!(w.variation <= 1e-12, "{name}: W varies by {:e}", w.variation);
+        let eig: Vec<C64> = w.eigenvalues.iter().map(|z| C64 { re: z.re, im: z.im }).collect();
+        let d = max_distance(&eig, &complex_list(&case["exponents"]));
+        assert!(d <= 1e-9, "{name}: {d:e}");
+    }
+}
+
+/// The one-damper-out rotor with roll and pitch is periodic: no constant frame, no passage.
+#[test]
+fn dissimilar_blades_refuse_the_passage_scheme_and_the_constant_route() {
+    let mut p = params(&case("roll_pitch_lag_damping_0.02"));
+    p.c_lag = vec![0.02, 0.0, 0.02];
+    assert_eq!(constant_route(&p), None);
+    let mut rotor = HubRotor::new(&p).unwrap();
+    let e = floquet::ftm(&mut rotor, Method::Dop853, Scheme::Cyclic, &opts()).unwrap_err().to_string();
+    assert!(e.contains("passage") || e.contains("cyclic"), "{e}");
+    // One damper out lowers the lag damping: the least damped mode is less damped than with
+    // all three working, and the rotor is still the air-resonance one (max Re η finite).
+    let top = |r: &mut HubRotor| exponents(r, Scheme::SinglePass).iter().map(|e| e.re).fold(f64::MIN, f64::max);
+    let all = top(&mut HubRotor::new(&params(&case("roll_pitch_lag_damping_0.02"))).unwrap());
+    let one_out = top(&mut rotor);
+    assert!(one_out > all, "one damper out {one_out} vs all {all}");
+}
+
+#[test]
+fn bad_body_inputs_are_refused_by_name() {
+    let base = params(&case("roll_pitch"));
+    let refused = |f: &dyn Fn(&mut HubParams), want: &str| {
+        let mut p = base.clone();
+        f(&mut p);
+        let e = HubRotor::new(&p).unwrap_err().to_string();
+        assert!(e.contains(want), "{want}: {e}");
+    };
+    refused(&|p| p.ix = 0.5, "Ix");
+    refused(&|p| p.iy = f64::NAN, "Iy");
+    refused(&|p| p.h = 0.9, "h");
+    refused(&|p| p.kphi = -1.0, "kphi");
+    refused(&|p| p.cth = -0.1, "cth");
+    refused(&|p| p.e = 0.05, "e = 0");
+    refused(&|p| { p.inflow = true; p.n = 2; p.c_lag = vec![0.0]; }, "n ≥ 3");
+    refused(&|p| { p.inflow = true; p.aero = false; }, "aero");
+    refused(&|p| { p.inflow = true; p.sigma = 0.0; }, "sigma");
+}
