@@ -140,3 +140,33 @@ fn bad_body_inputs_are_refused_by_name() {
     refused(&|p| { p.inflow = true; p.aero = false; }, "aero");
     refused(&|p| { p.inflow = true; p.sigma = 0.0; }, "sigma");
 }
+
+/// Each mode's fixed-frame frequency, found from its Floquet solution's dominant harmonic,
+/// is the constant multiblade matrix's frequency (the reference's eigenvalues with Im > 0 in
+/// fixed axes); the names follow the reference's leading shares.
+#[test]
+fn modes_carry_fixed_frame_frequencies_and_names_from_their_eigenvectors() {
+    use floquet_lab::api::hub::{run_hub, HubConfig, HubRequest};
+    for case in cases().into_iter().filter(|c| c.get("mbc_eigenvalues_upper").is_some()) {
+        let name = case["name"].as_str().unwrap();
+        let req = HubRequest { params: case["params"].as_object().unwrap().clone(), method: Some("dop853".into()), tol: Some(1e-11), ..HubRequest::default() };
+        let report = run_hub(&HubConfig::from_request(&req).unwrap()).unwrap();
+        // Each reference eigenvalue is used once: modes of equal damping (the body-fixed
+        // rotor's collective and advancing lag) must still take different frequencies.
+        let mut mbc = complex_list(&case["mbc_eigenvalues_upper"]);
+        for m in report.modes.iter().filter(|m| m.mode.pair) {
+            let mode = &m.mode;
+            let at = mbc.iter().position(|r| (r.re - mode.damping).abs() < 1e-9 && (r.im.abs() - mode.fixed_frame_frequency).abs() < 1e-8);
+            assert!(at.is_some(), "{name}: {} at {} /rev, damping {}: no such eigenvalue left in {mbc:?}", mode.name, mode.fixed_frame_frequency, mode.damping);
+            mbc.remove(at.unwrap());
+        }
+        if name == "roll_pitch" {
+            let top = &report.modes[0].mode;
+            assert_eq!(top.name, "lag regressing", "{name}");
+            assert!((top.fixed_frame_frequency - 0.297443506402188).abs() < 1e-9);
+            let pitch = report.modes.iter().find(|m| m.mode.name == "body pitch").expect("a body pitch mode");
+            assert!((pitch.mode.fixed_frame_frequency - 0.41701022587013).abs() < 1e-8);
+            assert!(report.modes.iter().any(|m| m.mode.name.starts_with("body roll")), "{name}");
+        }
+    }
+}

@@ -1,5 +1,6 @@
 //! The rotor on a moving hub through the API and the CLI's `--params` route: every reference
-//! case of tests/data/ground_resonance_cases.json to 8 significant figures of each exponent,
+//! case of tests/data/ground_resonance_cases.json and air_resonance_cases.json to 8
+//! significant figures of each exponent,
 //! the blade-passage scheme against the full revolution, the constant route beside the FTM
 //! on every constant case, and each bad input refused with the field named.
 
@@ -9,10 +10,16 @@ use floquet_lab::floquet::spectrum::C64;
 use serde_json::{json, Map, Value};
 use std::process::Command;
 
+/// The ground-resonance cases and the air-resonance ones (the body also rolls and pitches).
 fn cases() -> Vec<Value> {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/ground_resonance_cases.json")).unwrap();
-    let data: Value = serde_json::from_str(&text).unwrap();
-    data["cases"].as_array().unwrap().clone()
+    ["ground_resonance_cases.json", "air_resonance_cases.json"]
+        .iter()
+        .flat_map(|f| {
+            let text = std::fs::read_to_string(format!("{}/tests/data/{f}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+            let data: Value = serde_json::from_str(&text).unwrap();
+            data["cases"].as_array().unwrap().clone()
+        })
+        .collect()
 }
 
 fn c64(v: &Value) -> C64 {
@@ -57,7 +64,9 @@ fn the_passage_scheme_equals_the_full_revolution_and_the_constant_route_agrees()
         let cfg = HubConfig::from_request(&request(&case["params"], "cyclic"));
         if full.params.identical_blades() {
             let passage = run_hub(&cfg.unwrap()).unwrap();
-            let w = worst(&full.exponents, &passage.exponents);
+            // Absolute, modulo i: the heavy body's near-zero pair (−1.7e-6 ± 2e-7i) is known to
+            // about 1e-11, far below 1e-9 of any exponent but not relative to itself.
+            let w = full.exponents.iter().map(|&r| passage.exponents.iter().map(|&g| distance(g, r)).fold(f64::INFINITY, f64::min)).fold(0.0, f64::max);
             assert!(w <= 1e-9, "{name}: cyclic {w:.1e} from the full revolution");
             cyclic += 1;
         } else {
@@ -69,14 +78,16 @@ fn the_passage_scheme_equals_the_full_revolution_and_the_constant_route_agrees()
             constant += 1;
         }
         assert_eq!(full.periodic, full.constant.is_none());
-        // Dissimilar blades on an anisotropic support: the one case periodic in every frame.
-        assert_eq!(full.periodic, name == "hammond4_one_damper_out_Omega20", "{name}");
+        // Periodic in every frame: dissimilar blades on an anisotropic support, and two blades
+        // on a rolling and pitching body.
+        assert_eq!(full.periodic, ["hammond4_one_damper_out_Omega20", "two_blade_roll_pitch"].contains(&name), "{name}");
         if let Some(q) = &full.coleman {
             assert!(q.max_difference <= 1e-9, "{name}: Coleman's quartic {:.1e} from the FTM", q.max_difference);
         }
     }
-    // Nine cases have identical blades; ten are constant in some frame.
-    assert!(cyclic == 9 && constant == 10, "{cyclic} cyclic, {constant} constant");
+    // Of the ground-resonance cases nine have identical blades and ten are constant in some
+    // frame; all ten air-resonance cases have identical blades, nine are constant (n ≥ 3).
+    assert!(cyclic == 9 + 10 && constant == 10 + 9, "{cyclic} cyclic, {constant} constant");
 }
 
 #[test]

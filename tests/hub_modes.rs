@@ -308,7 +308,7 @@ fn flap_modes_are_named_too() {
     let p = params("flap_lag_hover_aero3_aniso");
     let modes = modes_of(&p);
     print("flap_lag_hover_aero3_aniso", &modes);
-    let rules: [(&str, fn(f64) -> f64); 3] = [("flap collective", |r| r), ("flap regressing", |r| (r - 1.0).abs()), ("flap advancing", |r| r + 1.0)];
+    let rules: [(&str, fn(f64) -> f64); 3] = [("flap collective", |r| r), ("flap regressing", |r| (r - 1.0).abs()), ("flap progressing", |r| r + 1.0)];
     for (group, fixed) in rules {
         let m: Vec<&HubMode> = modes.iter().filter(|m| m.name == group).collect();
         assert_eq!(m.len(), 1, "{group}");

@@ -8,8 +8,8 @@
 //! rtol = atol = 1e-12), and p(ψ_j) = e^{−ηψ_j} Φ(ψ_j) v is turned into fixed-frame
 //! coordinates at each sample: per blade degree of freedom the multiblade coordinates
 //! (collective, cyclic (jc, js) for j = 1 … ⌊(n − 1)/2⌋, differential for even n, with the
-//! blades at ψ_j + 2πk/n; displacements and rates alike) and the hub's x, y, x′, y′ as they
-//! are. Their discrete Fourier transform in ψ gives harmonics h: harmonic h of a fixed-frame
+//! blades at ψ_j + 2πk/n; displacements and rates alike) and the body's and the inflow's
+//! states as they are (the body's x, y, φ, θ and their rates, the inflow's ν0, νs, νc). Their discrete Fourier transform in ψ gives harmonics h: harmonic h of a fixed-frame
 //! coordinate oscillates at Im η + h in the fixed frame, so the fixed-frame frequency is
 //! |Im η + h| of the dominant harmonic, and no ±1 has to be guessed. Where multiblade
 //! coordinates make A constant (identical blades, n ≥ 3) the solution is one harmonic and this
@@ -21,7 +21,8 @@
 //! Σ m_c |q_c′|² + k_c |q_c|² with each coordinate's own mass and stiffness, the coupling
 //! terms left out: a blade's flap and lag have unit inertia and the stiffness ν² of their
 //! rotating natural frequency (ν_ζ² = wz² + e S*, ν_β² = p² + e S*), the hub the mass
-//! M + n m* and the support stiffness. An energy, because it weighs a lag angle and a hub
+//! M + n m* and the support stiffness, the body's roll and pitch their inertia with the
+//! blades' about the centre of gravity and their springs, the inflow's states weight 1. An energy, because it weighs a lag angle and a hub
 //! displacement (in R) by what moving them costs: the state's plain norm calls the coalesced
 //! regressing lag and body whirl of the tuned undamped 3-blade rotor 99.9 % lag (the
 //! reference cases' labels), this one 0.28 lag regressing / 0.72 body whirl.
@@ -36,8 +37,9 @@
 //! regresses relative to the blades: "regressing" (the lag at 1 − ν, or for ν > 1 backward
 //! at ν − 1); Ω ≥ 1 is "advancing" (1 + ν). Cyclic orders j ≥ 2 (n ≥ 5) do not reach the hub
 //! and are named "cyclic j". The groups: "lag collective", "lag regressing", "lag
-//! advancing", "lag cyclic j", "lag differential" and the same for flap; the hub "body x" and
-//! "body y", or "body whirl" (x and y together) on an isotropic support. A mode is named by
+//! advancing", "lag cyclic j", "lag differential" and the same for flap (whose faster whirl
+//! is "flap progressing"); the hub "body x" and "body y", or "body whirl" (x and y together)
+//! on an isotropic support; "body roll", "body pitch" and "inflow". A mode is named by
 //! its largest share, or where that is below [`COUPLED_BELOW`] by its two largest with their
 //! shares, "lag regressing 0.55 / body whirl 0.40".
 //!
@@ -60,7 +62,7 @@
 use crate::api::error::ApiError;
 use crate::floquet::spectrum::C64;
 use crate::integrators::{self, LinearOde, Method, Options};
-use crate::model::hub::HubRotor;
+use crate::model::hub::{rotor_inertia, HubRotor};
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -105,6 +107,16 @@ pub struct HubMode {
     pub defect: f64,
 }
 
+/// The word for a cyclic whirl faster than the rotor: the lag's "advancing", the flap's
+/// "progressing" (the usual names of the two).
+fn forward(dof: &str) -> &'static str {
+    if dof == "flap" {
+        "progressing"
+    } else {
+        "advancing"
+    }
+}
+
 /// Where each coordinate is and how it is weighed.
 struct Layout {
     n: usize,
@@ -142,7 +154,7 @@ impl Layout {
             lay.group(format!("{name} collective"));
             if p.n >= 3 {
                 lay.group(format!("{name} regressing"));
-                lay.group(format!("{name} advancing"));
+                lay.group(format!("{name} {}", forward(name)));
             }
             for j in 2..=(p.n - 1) / 2 {
                 lay.group(format!("{name} cyclic {j}"));
@@ -162,18 +174,46 @@ impl Layout {
                 }
             }
         }
-        let blades = n * p.m_star;
-        let (mx, my) = (p.mx + blades, p.my + blades);
-        let (gx, gy) = if p.isotropic() {
-            let g = lay.group("body whirl".into());
-            (g, g)
-        } else {
-            (lay.group("body x".into()), lay.group("body y".into()))
-        };
-        for (g, w) in [(gx, floor(p.kx, mx)), (gy, floor(p.ky, my)), (gx, mx), (gy, my)] {
-            lay.atoms.push(Atom::Scalar { group: g, scale: w.sqrt() });
-        }
+        lay.body(rotor);
         lay
+    }
+
+    /// The body's coordinates and then their rates, as the state holds them, and the
+    /// inflow's states: each with its own mass (blades included) and stiffness.
+    fn body(&mut self, rotor: &HubRotor) {
+        let p = rotor.params();
+        let floor = |k: f64, m: f64| k.max(STIFFNESS_FLOOR * m);
+        let blades = p.n as f64 * p.m_star;
+        let inertia = rotor_inertia(p, (rotor.local().beta0, rotor.local().zeta0));
+        let mut dofs: Vec<(usize, f64, f64)> = Vec::new();
+        if p.trans {
+            let (mx, my) = (p.mx + blades, p.my + blades);
+            let (gx, gy) = if p.isotropic() {
+                let g = self.group("body whirl".into());
+                (g, g)
+            } else {
+                (self.group("body x".into()), self.group("body y".into()))
+            };
+            dofs.extend([(gx, floor(p.kx, mx), mx), (gy, floor(p.ky, my), my)]);
+        }
+        for (on, name, i, k) in [(p.roll, "body roll", p.ix + inertia[0], p.kphi), (p.pitch, "body pitch", p.iy + inertia[1], p.kth)] {
+            if on {
+                let g = self.group(name.into());
+                dofs.push((g, floor(k, i), i));
+            }
+        }
+        for &(g, k, _) in &dofs {
+            self.atoms.push(Atom::Scalar { group: g, scale: k.sqrt() });
+        }
+        for &(g, _, m) in &dofs {
+            self.atoms.push(Atom::Scalar { group: g, scale: m.sqrt() });
+        }
+        if p.inflow {
+            let g = self.group("inflow".into());
+            for _ in 0..3 {
+                self.atoms.push(Atom::Scalar { group: g, scale: 1.0 });
+            }
+        }
     }
 
     /// The index of group `name`, added if new (only while the layout is made).
@@ -190,7 +230,7 @@ impl Layout {
         let d = self.names[dof];
         let name = match j {
             1 if omega < 1.0 => format!("{d} regressing"),
-            1 => format!("{d} advancing"),
+            1 => format!("{d} {}", forward(d)),
             _ => format!("{d} cyclic {j}"),
         };
         self.groups.iter().position(|g| *g == name).expect("Layout::new made every group")
@@ -220,7 +260,7 @@ impl Layout {
                 }
             }
         }
-        out.extend_from_slice(&x[self.hub..self.hub + 4]);
+        out.extend_from_slice(&x[self.hub..]);
     }
 
     /// The blades' own states of `x`, weighed as in the norm.

@@ -84,7 +84,21 @@ pub fn main(input: &HubInput, req: &FtmRequest, trim_figures: Option<u32>, json:
 fn print_report(r: &HubReport) {
     let p = &r.params;
     println!("rotor on a moving hub: {} blades, N = {}, e {}, S* {}, m* {}, wz {}, flap {}, aero {}", p.n, r.n, p.e, p.s_star, p.m_star, p.wz, p.flap, p.aero);
-    println!("hub: Mx {} My {} kx {} ky {} cx {} cy {}; lag dampers c_lag {:?}", p.mx, p.my, p.kx, p.ky, p.cx, p.cy, p.c_lag);
+    if p.trans {
+        println!("hub: Mx {} My {} kx {} ky {} cx {} cy {}; lag dampers c_lag {:?}", p.mx, p.my, p.kx, p.ky, p.cx, p.cy, p.c_lag);
+    } else {
+        println!("hub: no translation; lag dampers c_lag {:?}", p.c_lag);
+    }
+    if p.roll || p.pitch {
+        let on = |b: bool| if b { "on" } else { "off" };
+        println!(
+            "body: roll {} (Ix {} kphi {} cphi {}), pitch {} (Iy {} kth {} cth {}), hub height h {}",
+            on(p.roll), p.ix, p.kphi, p.cphi, on(p.pitch), p.iy, p.kth, p.cth, p.h
+        );
+    }
+    if p.inflow {
+        println!("dynamic inflow: 3 states, sigma {} m0 {}", p.sigma, p.m0);
+    }
     if let Some(w) = r.omega {
         println!("converted from SI at Ω = {w} rad/s");
     }

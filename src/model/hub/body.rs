@@ -190,6 +190,19 @@ impl BladeGeometry {
     }
 }
 
+/// The blades' roll and pitch inertia about the centre of gravity at the equilibrium, the
+/// diagonal of Σ_k J_k at ψ = 0 (constant for n ≥ 3; for n = 2 its value at ψ = 0).
+pub fn rotor_inertia(p: &HubParams, (beta0, zeta0): (f64, f64)) -> [f64; 2] {
+    let mut out = [0.0; 2];
+    for k in 0..p.n {
+        let psi_k = TAU * k as f64 / p.n as f64;
+        let g = BladeGeometry::new(p, beta0, psi_k, psi_k - zeta0);
+        out[0] += g.j[0][0];
+        out[1] += g.j[1][1];
+    }
+    out
+}
+
 /// The rotor on a moving body as a linear periodic system (dense A).
 #[derive(Clone, Debug)]
 pub struct BodyRotor {
