@@ -276,3 +276,29 @@ fn the_report_names_its_modes_and_its_verdict_weighs_their_errors() {
     let r = run_hub(&HubConfig::from_request(&req).unwrap()).unwrap();
     assert_ne!(r.verdict.as_ref().unwrap().status, "stable", "{}", r.verdict.as_ref().unwrap().sentence);
 }
+
+/// A nondimensional rotor swept in `speed` is the same rotor as its SI form converted at
+/// that multiple of Ω (the conversion is the independent route): springs, dampers, flap and
+/// lag stiffness all follow. An SI rotor refuses `speed`, and its range is named.
+#[test]
+fn a_speed_sweep_is_the_si_rotor_at_that_speed() {
+    use floquet_lab::api::hub::margins;
+    use floquet_lab::model::hub::{Dimensional, HubParams};
+    let si = Dimensional { flap: true, lag_stiffness: 2.0e5, flap_stiffness: 1.5e5, lag_damping: vec![4067.5, 4067.5, 4067.5, 1000.0], ..Dimensional::hammond() };
+    let at20 = serde_json::to_value(HubParams::from_dimensional(&si, 20.0).unwrap()).unwrap();
+    let base = HubRequest { params: at20.as_object().unwrap().clone(), method: Some("dop853".into()), tol: Some(1e-11), ..HubRequest::default() };
+    let by_speed = margins(&base, &["speed".into()], &[1.3, 0.8]).unwrap();
+    let si_req = HubRequest { dimensional: Some(si), omega: Some(20.0), method: Some("dop853".into()), tol: Some(1e-11), ..HubRequest::default() };
+    let by_omega = margins(&si_req, &["omega".into()], &[26.0, 16.0]).unwrap();
+    for (a, b) in by_speed.iter().zip(&by_omega) {
+        let (a, b) = (a.as_ref().unwrap(), b.as_ref().unwrap());
+        assert!((a.margin - b.margin).abs() <= 1e-9 && (a.frequency - b.frequency).abs() <= 1e-9, "{a:?} vs {b:?}");
+    }
+    // The two speeds differ (the sweep moves the rotor: the least damped, undamped flap mode's
+    // frequency follows p).
+    assert!((by_speed[0].as_ref().unwrap().frequency - by_speed[1].as_ref().unwrap().frequency).abs() > 1e-3);
+    let e = margins(&si_req, &["speed".into()], &[1.1]).unwrap()[0].clone().unwrap_err();
+    assert!(e.contains("omega"), "{e}");
+    let e = margins(&base, &["speed".into()], &[9.0]).unwrap()[0].clone().unwrap_err();
+    assert!(e.contains("speed") && e.contains("0.2") && e.contains('5'), "{e}");
+}

@@ -1,6 +1,7 @@
 //! Points of a sweep or a map of the rotor on a moving hub: its request changed in one or
 //! more parameters (any name of docs/ground_resonance.md's table; `c_lag` sets every blade's
-//! damper, `c_lag[k]` blade k's; `omega` the rotor speed of an SI rotor), each reduced to
+//! damper, `c_lag[k]` blade k's; `omega` the rotor speed of an SI rotor; `speed` the rotor
+//! speed of a nondimensional rotor as a multiple of its own), each reduced to
 //! its margin max Re η and the margin's error estimate, so that a point's sign is decided
 //! only where |margin| exceeds it.
 
@@ -8,7 +9,7 @@ use serde::Serialize;
 use serde_json::Value;
 
 use super::report::hub_exponents;
-use super::request::{HubConfig, HubRequest};
+use super::request::{serialized, HubConfig, HubRequest};
 use crate::api::error::ApiError;
 use crate::floquet::estimate::margin_error;
 
@@ -31,6 +32,9 @@ fn with_value(req: &HubRequest, name: &str, v: f64) -> Result<HubRequest, ApiErr
     if name == "omega" {
         r.omega = Some(v);
         return Ok(r);
+    }
+    if name == "speed" {
+        return at_speed(req, v);
     }
     if let Some(k) = name.strip_prefix("c_lag[").and_then(|s| s.strip_suffix(']')) {
         let hub = HubConfig::from_request(req)?.hub;
@@ -55,6 +59,38 @@ fn with_value(req: &HubRequest, name: &str, v: f64) -> Result<HubRequest, ApiErr
     Ok(r)
 }
 
+/// Rotor speeds a nondimensional rotor is swept over, as multiples of its own.
+pub const SPEED: (f64, f64) = (0.2, 5.0);
+
+/// `req` at `s` times its rotor speed, the rotor's dimensional springs, dampers and inertias
+/// held: stiffnesses over I_bΩ² scale as 1/s² (the flap's p² − 1, the lag's wz², kx, ky,
+/// kphi, kth), dampers over I_bΩ as 1/s (c_lag, cx, cy, cphi, cth); inertias, lengths and
+/// the hover aerodynamics (θ0, λ, γ) stay. An SI rotor is swept by `omega` instead.
+fn at_speed(req: &HubRequest, s: f64) -> Result<HubRequest, ApiError> {
+    if !(s.is_finite() && (SPEED.0..=SPEED.1).contains(&s)) {
+        return Err(ApiError::Range { field: "speed", value: s.to_string(), min: SPEED.0.to_string(), max: SPEED.1.to_string() });
+    }
+    let cfg = HubConfig::from_request(req)?;
+    if cfg.omega.is_some() {
+        return Err(ApiError::Conflict("speed: an SI rotor is swept by omega (rad/s), not by speed".into()));
+    }
+    let mut p = cfg.hub;
+    let (s1, s2) = (1.0 / s, 1.0 / (s * s));
+    p.wz *= s1;
+    p.p = (1.0 + (p.p * p.p - 1.0) * s2).sqrt();
+    for k in [&mut p.kx, &mut p.ky, &mut p.kphi, &mut p.kth] {
+        *k *= s2;
+    }
+    for c in [&mut p.cx, &mut p.cy, &mut p.cphi, &mut p.cth] {
+        *c *= s1;
+    }
+    p.c_lag.iter_mut().for_each(|c| *c *= s1);
+    let mut r = req.clone();
+    r.preset = None;
+    r.params = serialized(&p)?;
+    Ok(r)
+}
+
 /// The margins of the points `values` (`names.len()` values a point, in the order of
 /// `names`) of the rotor `base`: one result a point, in order; a point's error is its own.
 /// A ragged `values`, too many points or a base that is not valid is the call's error.
@@ -68,12 +104,16 @@ pub fn margins(base: &HubRequest, names: &[String], values: &[f64]) -> Result<Ve
     }
     HubConfig::from_request(base)?;
     let point = |p: &[f64]| -> Result<HubMargin, ApiError> {
-        // The rotor speed first: an SI rotor's dampers are those at the point's Ω.
+        // An SI rotor's speed first: its dampers are those at the point's Ω. A nondimensional
+        // rotor's speed last: the other values are those at its own speed, then scaled.
         let mut r = base.clone();
         for (name, &v) in names.iter().zip(p).filter(|(n, _)| *n == "omega") {
             r = with_value(&r, name, v)?;
         }
-        for (name, &v) in names.iter().zip(p).filter(|(n, _)| *n != "omega") {
+        for (name, &v) in names.iter().zip(p).filter(|(n, _)| *n != "omega" && *n != "speed") {
+            r = with_value(&r, name, v)?;
+        }
+        for (name, &v) in names.iter().zip(p).filter(|(n, _)| *n == "speed") {
             r = with_value(&r, name, v)?;
         }
         let x = hub_exponents(&HubConfig::from_request(&r)?)?;

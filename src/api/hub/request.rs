@@ -84,7 +84,7 @@ impl HubConfig {
 }
 
 /// `p` as the JSON object of its parameters.
-fn serialized(p: &HubParams) -> Result<Map<String, Value>, ApiError> {
+pub fn serialized(p: &HubParams) -> Result<Map<String, Value>, ApiError> {
     match serde_json::to_value(p) {
         Ok(Value::Object(m)) => Ok(m),
         _ => Err(ApiError::Conflict("the hub's parameters do not serialize to an object".into())),

@@ -37,8 +37,9 @@ the preset defaults to paper-fitted, whose exponents are the paper's)
                         --trim-figures r (1 to 12): each trim solved only as tightly as r
                         figures of the exponents need (docs/trim.md; default the tightest)
                         The rotor on a moving hub (--params FILE, --dimensional FILE --omega W
-                        or a hub preset): its parameters, c_lag[k] or omega as axes, each
-                        point's margin ± its error estimate
+                        or a hub preset): its parameters, c_lag[k], omega (an SI rotor's
+                        rad/s) or speed (a multiple of a nondimensional rotor's own, 0.2 to 5)
+                        as axes, each point's margin ± its error estimate
   study hub             beyond the paper: every method (or --methods a,b,…) calibrated to
                         --figures on rotors on a moving hub (Hammond's with every damper and
                         with one out at 26 rad/s, flap-lag blades with hover aero), in the

@@ -1,7 +1,8 @@
 //! Named rotors on a moving hub: Coleman's tuned rotor with light damping and with damping
 //! that meets the Deutsch product, Hammond's rotor in SI units with every damper and with one
-//! out, a two-bladed rotor on an anisotropic mount, and flap-lag blades with hover
-//! aerodynamics (docs/ground_resonance.md, "Presets").
+//! out, a two-bladed rotor on an anisotropic mount, flap-lag blades with hover aerodynamics
+//! (docs/ground_resonance.md, "Presets"), and a soft-in-plane hingeless model rotor on a
+//! gimballed body that rolls and pitches (docs/air_resonance.md).
 
 use super::dimensional::Dimensional;
 use super::params::HubParams;
@@ -30,6 +31,35 @@ fn coleman4(c_lag: f64, c_body: f64) -> HubParams {
     let nu = (0.05f64 * 1.5).sqrt();
     let k = m * (1.0 - nu) * (1.0 - nu);
     HubParams { n: 4, e: 0.05, c_lag: vec![c_lag], mx: 400.0, my: 400.0, kx: k, ky: k, cx: c_body, cy: c_body, ..HubParams::default() }
+}
+
+/// A soft-in-plane hingeless model rotor on a gimbal at collective `th0` (rad): three blades,
+/// p = 1.12, ν_ζ = 0.65, γ = 6, no lag damper; the body's roll near the regressing lag
+/// (1 − ν_ζ = 0.35/rev) and its pitch above it, lightly damped by the gimbal. Representative
+/// values of the class the model-rotor experiments used, not any test article's.
+fn gimbal(th0: f64, lam: f64) -> HubParams {
+    HubParams {
+        n: 3,
+        flap: true,
+        aero: true,
+        wz: 0.65,
+        p: 1.12,
+        gamma: 6.0,
+        th0,
+        lam,
+        c_lag: vec![0.0],
+        trans: false,
+        roll: true,
+        pitch: true,
+        h: 0.25,
+        ix: 18.0,
+        iy: 38.0,
+        kphi: 2.18,
+        kth: 8.11,
+        cphi: 0.2,
+        cth: 0.2,
+        ..HubParams::default()
+    }
 }
 
 /// Every preset, in the order the page lists them.
@@ -72,6 +102,18 @@ pub fn hub_presets() -> Vec<HubPreset> {
             title: "Flap-lag blades with hover aerodynamics, three blades",
             note: "The lab's flap-lag blade (exact variant, hover, θ0 = 0.2, λ = 0.05, γ = 5), soft in-plane (wz 0.7, p 1.15), without dampers, on an anisotropic support (Mx 30, My 20, kx 3.51, ky 2.61).",
             rotor: PresetRotor::Params(HubParams { n: 3, flap: true, aero: true, e: 0.0, wz: 0.7, p: 1.15, c_lag: vec![0.0], mx: 30.0, my: 20.0, kx: 3.51, ky: 2.61, ..HubParams::default() }),
+        },
+        HubPreset {
+            name: "gimbal-hingeless-0",
+            title: "Hingeless model rotor on a gimbal, θ0 = 0 (representative values)",
+            note: "Air resonance in hover: three soft-in-plane hingeless blades (p 1.12, ν_ζ 0.65, γ 6, no lag damper) on a body that rolls and pitches about a gimbal 0.25 R below the hub (Ix 18, Iy 38, gimbal springs for about 0.33/rev in roll and 0.45/rev in pitch, dampers 0.2), at zero collective and no inflow. The values are representative of the model-rotor experiments' class, not the test article's.",
+            rotor: PresetRotor::Params(gimbal(0.0, 0.0)),
+        },
+        HubPreset {
+            name: "gimbal-hingeless-9",
+            title: "Hingeless model rotor on a gimbal, θ0 = 9° (representative values)",
+            note: "The same gimballed rotor at θ0 = 9° (0.1571 rad) with inflow λ = 0.04: the thrust brings coning and flap-lag coupling into the regressing lag's damping. Representative values, not the test article's.",
+            rotor: PresetRotor::Params(gimbal(9f64.to_radians(), 0.04)),
         },
     ]
 }
