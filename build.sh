@@ -11,6 +11,8 @@
 #   ./build.sh tools         only install/check the wasm-bindgen CLI of the pinned version
 #   ./build.sh vendor        npm ci in tools/vendor and copy the page's libraries (uPlot) with
 #                            their licences into www/vendor/ (committed: the page needs no npm)
+#   ./build.sh offline [DIR] only list what the service worker keeps for offline use, with its
+#                            version, in DIR/pkg/offline.js (DIR www; wasm, serve, test do it)
 #   ./build.sh bench         benchmarks: `floquet-lab bench` natively, then the same code as
 #                            wasm in headless Chromium (tests/e2e/bench.mjs, www/bench.html on
 #                            its own module www/bench-pkg); writes BENCHMARKS.md from a tree
@@ -24,8 +26,8 @@
 # Each route has its own target directory under target-wasm/, apart from the native target/.
 # The module is built with wasm SIMD (-C target-feature=+simd128; every current browser has
 # it); FLOQUET_WASM_SIMD=0 builds without (target directory suffix -nosimd).
-# A module is rebuilt only when its sources, manifests, this script or its settings changed
-# (the digest in www/pkg/.stamp); FLOQUET_WASM_FORCE=1 rebuilds it anyway.
+# A module is rebuilt only when its sources, manifests, the functions here that build it or
+# its settings changed (the digest in www/pkg/.stamp); FLOQUET_WASM_FORCE=1 rebuilds it anyway.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -56,7 +58,7 @@ say() { printf '==> %s\n' "$*" >&2; }
 die() { printf 'build.sh: error: %s\n' "$*" >&2; exit 1; }
 
 usage() {
-    sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit "${1:-2}"
 }
 
@@ -220,13 +222,12 @@ build_pkg() {
     local stamp
     stamp=$(source_stamp "$features")
     if [ "${FLOQUET_WASM_FORCE:-0}" != 1 ] && [ -f "$pkg/${CRATE_LIB}_bg.wasm" ] && [ "$(cat "$pkg/.stamp" 2>/dev/null)" = "$stamp" ]; then
-        say "$pkg/ is up to date with src/, Cargo.toml, Cargo.lock and build.sh (stamp $stamp): kept"
+        say "$pkg/ is up to date with src/, Cargo.toml, Cargo.lock and the build settings (stamp $stamp): kept, no cargo, wasm-bindgen or wasm-opt"
         return
     fi
     build_wasm_module "$features"
-    say "wasm-bindgen --target web --out-dir $pkg"
     rm -rf "$pkg"
-    wasm-bindgen --target web --no-typescript --out-dir "$pkg" "$WASM_OUT"
+    with_ticker "wasm-bindgen --target web --out-dir $pkg" wasm-bindgen --target web --no-typescript --out-dir "$pkg" "$WASM_OUT"
     local bg=$pkg/${CRATE_LIB}_bg.wasm
     # Binaryen <= 108 (Debian 12 ships 108) mislabels wasm-bindgen's externref table when it
     # rewrites the module, and the page then fails at load in WebAssembly.Table.set/grow;
@@ -237,8 +238,8 @@ build_pkg() {
     if [ -z "$opt" ]; then
         say "no wasm-opt >= 110 (installed or from npm): keeping the module as rustc and wasm-bindgen made it"
     else
-        say "wasm-opt -O3 ($opt, $("$opt" --version 2>/dev/null))"
-        "$opt" -O3 --enable-reference-types --enable-bulk-memory --enable-nontrapping-float-to-int \
+        say "wasm-opt -O3 ($opt, $("$opt" --version 2>/dev/null)): about a minute"
+        with_ticker "wasm-opt -O3" "$opt" -O3 --enable-reference-types --enable-bulk-memory --enable-nontrapping-float-to-int \
             --enable-sign-ext --enable-mutable-globals --enable-multivalue $WASM_OPT_SIMD \
             "$bg" -o "$bg.opt" || die "wasm-opt failed on $bg"
         mv "$bg.opt" "$bg"
@@ -247,18 +248,67 @@ build_pkg() {
     say "wrote $pkg/ ($(du -k "$bg" | cut -f1) KiB of wasm, $(( $(gzip -9 -c "$bg" | wc -c) / 1024 )) KiB gzipped)"
 }
 
-# A digest of what a module is built from: the crate's sources and manifests, this script
-# (its flags), the features, the SIMD setting and the route asked for.
+# A digest of what a module is built from: the crate's sources and manifests, the functions
+# of this script that build it and their flags (not the rest of the script: editing `serve`
+# or the tests' steps keeps the module), the features, the SIMD setting and the route asked for.
 source_stamp() {
     {
-        find src Cargo.toml Cargo.lock build.sh -type f -print0 | sort -z | xargs -0 sha256sum
+        find src Cargo.toml Cargo.lock -type f -print0 | sort -z | xargs -0 sha256sum
+        declare -f build_pkg build_wasm_module find_wasm_opt ensure_offline_route source_stamp
+        printf 'rustflags=%s opt=%s target=%s\n' "$WASM_RUSTFLAGS" "$WASM_OPT_SIMD" "$WASM_TARGET"
         printf 'features=%s simd=%s route=%s wasm-bindgen=%s rustc=%s\n' "${1:-}" "$SIMD" "$ROUTE" "$(wasm-bindgen --version 2>/dev/null)" "$(rustc --version 2>/dev/null)"
     } | sha256sum | cut -c1-16
+}
+
+# Runs a command that prints nothing for a long while (wasm-bindgen, wasm-opt), saying every
+# 10 s that it still runs and for how long.
+with_ticker() {
+    local what=$1 start=$SECONDS pid rc=0
+    shift
+    "$@" &
+    pid=$!
+    while ! wait_for "$pid" 10; do
+        say "$what: still running, $((SECONDS - start)) s"
+    done
+    wait "$pid" || rc=$?
+    [ "$rc" = 0 ] && say "$what: done in $((SECONDS - start)) s"
+    return "$rc"
+}
+
+# True once process $1 has ended, false when it still runs after $2 seconds.
+wait_for() {
+    local k
+    for ((k = 0; k < $2 * 10; k++)); do
+        kill -0 "$1" 2>/dev/null || return 0
+        sleep 0.1
+    done
+    return 1
+}
+
+# What the service worker (www/sw.js) keeps for offline use: every file the page loads from
+# www/ (not the bench page's), listed in $1/pkg/offline.js with a version that is the digest
+# of their names and contents. Any change to any of them is a new version, whose cache
+# replaces the old one in browsers that open the page again.
+write_offline_list() {
+    local dir=${1:-www} files version
+    [ -f "$dir/index.html" ] || die "$dir has no index.html"
+    mkdir -p "$dir/pkg"
+    files=$(cd "$dir" && find . -type f ! -name '.*' ! -name 'bench*' ! -path './bench-pkg/*' ! -path './pkg/offline.js' \
+        | sed 's|^\./||' | LC_ALL=C sort)
+    version=$(cd "$dir" && printf '%s\n' "$files" | tr '\n' '\0' | xargs -0 sha256sum | sha256sum | cut -c1-16)
+    {
+        printf '// Written by build.sh (write_offline_list): the files www/sw.js keeps for offline use, and their digest.\n'
+        printf 'self.OFFLINE = {\n  version: %s,\n  files: [\n' "'$version'"
+        printf '%s\n' "$files" | sed "s/.*/    '&',/"
+        printf '  ],\n};\n'
+    } >"$dir/pkg/offline.js"
+    say "offline copy: $(printf '%s\n' "$files" | wc -l) files, version $version ($dir/pkg/offline.js)"
 }
 
 # The page's module: no benchmark code.
 cmd_wasm() {
     build_pkg "$PKG_DIR"
+    write_offline_list www
 }
 
 cmd_serve() {
@@ -374,6 +424,7 @@ case ${1:-} in
     vendor) cmd_vendor ;;
     bench) shift; cmd_bench "$@" ;;
     serve) shift; cmd_serve "$@" ;;
+    offline) shift; write_offline_list "${1:-www}" ;;
     test) cmd_test ;;
     tools) ensure_wasm_bindgen ;;
     -h | --help | help) usage 0 ;;

@@ -7,7 +7,7 @@
 // Needs: www/pkg built (./build.sh wasm), the native CLI (target/release/floquet-lab, or
 // FLOQUET_CLI), Chromium at /usr/bin/chromium (or CHROMIUM).
 import { execFileSync, spawn } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { appendFileSync, cpSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { createRequire } from 'node:module';
 import path from 'node:path';
@@ -34,10 +34,10 @@ function check(cond, what) {
   if (!cond) throw new Failure(what);
 }
 
-/** python3 -m http.server on port 0; resolves to {url, stop} once it says which port it took. */
-function startServer() {
+/** python3 -m http.server over `dir` on `port` (0: a free one); resolves to {url, stop} once it says which port it took. */
+function startServer(dir = WWW, port = 0) {
   return new Promise((resolve, reject) => {
-    const proc = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1', '--directory', WWW], {
+    const proc = spawn('python3', ['-u', '-m', 'http.server', String(port), '--bind', '127.0.0.1', '--directory', dir], {
       stdio: ['ignore', 'pipe', 'pipe'],
     });
     // Never leave the server behind, whatever ends this process (an exception, a closed
@@ -280,6 +280,118 @@ const tests = {
     await page.click('#tab-result');
     check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute');
     await page.waitForTimeout(300); // late console errors (favicon and the like)
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'offline: installable; after one load a reload and a shared link compute with the network cut; a new release replaces the old copy'({ browser }) {
+    // A server of its own over a copy of www/: the network is really cut (the server
+    // stopped, the context offline), and a release is made by changing a file of the copy.
+    const dir = mkdtempSync(path.join(tmpdir(), 'floquet-offline-'));
+    cpSync(WWW, dir, { recursive: true, filter: (f) => !f.includes(`${path.sep}bench-pkg`) });
+    const release = () => {
+      execFileSync('bash', [path.join(ROOT, 'build.sh'), 'offline', dir], { stdio: 'ignore' });
+      return /version: '([0-9a-f]+)'/.exec(readFileSync(path.join(dir, 'pkg', 'offline.js'), 'utf8'))[1];
+    };
+    const v1 = release();
+    let server = await startServer(dir);
+    const port = new URL(server.url).port;
+    try {
+      const { page, context, problems } = await openPage(browser, server.url, { hash: '#v=1&view=result&preset=hover' });
+      check((await resultDone(page)).startsWith('Done'), 'the first load did not compute');
+      const online = await pageReport(page);
+      // Installable: Chromium's own criteria (manifest, icons, service worker) find nothing missing.
+      const cdp = await context.newCDPSession(page);
+      const app = await cdp.send('Page.getAppManifest');
+      check(app.errors?.length === 0 && JSON.parse(app.data ?? '{}').name === 'Floquet Lab' && app.manifest?.icons?.some((i) => i.sizes === '512x512'), `the web manifest: ${JSON.stringify(app)}`);
+      const { installabilityErrors } = await cdp.send('Page.getInstallabilityErrors');
+      check(installabilityErrors.every((e) => e.errorId === 'in-incognito'), `not installable: ${JSON.stringify(installabilityErrors)}`);
+      // The service worker active, its copy made: every listed file in one cache named by the version.
+      const copy = () => page.evaluate(async () => {
+        for (let i = 0; i < 600; i++) {
+          const reg = await navigator.serviceWorker.getRegistration();
+          if (reg?.active?.state === 'activated' && !reg.installing && !reg.waiting) break;
+          await new Promise((r) => setTimeout(r, 100));
+        }
+        const names = await caches.keys();
+        const keys = names.length === 1 ? (await (await caches.open(names[0])).keys()).map((r) => new URL(r.url).pathname) : [];
+        return { names, keys };
+      });
+      const files = [...readFileSync(path.join(dir, 'pkg', 'offline.js'), 'utf8').matchAll(/^ {4}'([^']+)',$/gm)].map((m) => `/${m[1]}`);
+      for (const f of ['/index.html', '/js/worker.js', '/pkg/floquet_lab_bg.wasm', '/vendor/uplot/uPlot.esm.js', '/manifest.webmanifest']) check(files.includes(f), `the offline list lacks ${f}`);
+      const first = await copy();
+      check(first.names.length === 1 && first.names[0] === `floquet-lab-${v1}`, `the caches are [${first.names}], not floquet-lab-${v1}`);
+      const missing = ['/', ...files].filter((f) => !first.keys.includes(f));
+      check(missing.length === 0, `the offline copy lacks ${missing.join(', ')}`);
+      // Network cut: the reload opens, computes and gives the same numbers.
+      await server.stop();
+      await context.setOffline(true);
+      const before = problems.length;
+      await page.reload();
+      await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 60_000 });
+      check((await resultDone(page)).startsWith('Done'), 'the reload offline did not compute');
+      check(JSON.stringify((await pageReport(page)).exponents) === JSON.stringify(online.exponents), 'offline the reload computes other numbers');
+      // A shared link in a new tab, offline: the CLI's numbers.
+      const tab = await context.newPage();
+      tab.on('pageerror', (e) => problems.push(`uncaught exception: ${e.message}`));
+      await tab.goto(`${server.url}#v=1&view=result&preset=paper-nearest&p.mu=0.2`);
+      await tab.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 60_000 });
+      check((await resultDone(tab)).startsWith('Done'), 'a shared link opened offline did not compute');
+      compareExponents((await pageReport(tab)).exponents, cliReport(['--preset', 'paper-nearest', '--mu', '0.2']).exponents, EXPONENT_TOL, 'a shared link offline');
+      const after = problems.slice(before).filter((p) => !/^request failed: .*(ERR_INTERNET_DISCONNECTED|ERR_CONNECTION_REFUSED|ERR_FAILED)/.test(p));
+      check(problems.slice(0, before).length === 0 && after.length === 0, problems.join('\n'));
+      await tab.close();
+      // A new release (one file changed): back online, the browser's check finds it, and its
+      // copy replaces the old one.
+      appendFileSync(path.join(dir, 'style.css'), '\n/* release 2 */\n');
+      const v2 = release();
+      check(v2 !== v1, `changing style.css left the version at ${v1}`);
+      server = await startServer(dir, Number(port));
+      await context.setOffline(false);
+      // The browser's own check (registration.update(), as on opening the page), asked again
+      // while the old copy is the one kept: one check can stall on a connection to the stopped server.
+      let second = { names: [] };
+      for (let i = 0; i < 20 && second.names.join() !== `floquet-lab-${v2}`; i++) {
+        await page.evaluate(async () => {
+          const reg = await navigator.serviceWorker.getRegistration();
+          await Promise.race([reg.update().catch(() => {}), new Promise((r) => setTimeout(r, 10_000))]);
+        });
+        second = await copy();
+      }
+      check(second.names.length === 1 && second.names[0] === `floquet-lab-${v2}`, `after a release the caches are [${second.names}], not only floquet-lab-${v2}`);
+      const css = await page.evaluate(async (name) => (await (await caches.open(name)).match('style.css')).text(), second.names[0]);
+      check(css.includes('release 2'), 'the new copy has the old style.css');
+      await context.close();
+    } finally {
+      await server.stop();
+      rmSync(dir, { recursive: true, force: true });
+    }
+  },
+
+  async 'on a phone a map started at the bottom of Sweep shows its percentage, time left and Cancel in the viewport'({ browser, url }) {
+    // Slow points (five blades, N-pass, full, 4000 RK4 steps), a 6 × 6 map.
+    const slow = 'preset=paper-5-blade&method=rk4&scheme=n-pass&eval=full&acc=steps&steps=4000';
+    // A three-point sweep first: its charts and table stand above the map's controls.
+    const { page, context, problems } = await openPage(browser, url, { hash: `#v=1&view=sweep&${slow}&s1n=3&mxn=6&myn=6`, viewport: { width: 390, height: 844 } });
+    await page.waitForFunction(() => /^3 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 240_000 });
+    const run = page.locator('#map-run');
+    await run.scrollIntoViewIfNeeded();
+    const scrolled = await page.evaluate(() => window.scrollY);
+    check(scrolled > 844, `the map's Run button is not below the first screen (scrolled ${scrolled} px)`);
+    await run.click();
+    const job = page.locator('#jobs .job');
+    await page.waitForFunction(() => /\d+ % · \d+ of 36 .* about .* left/.test(document.querySelector('#jobs .job')?.textContent ?? ''), null, { timeout: 120_000 });
+    const inView = async (loc) => {
+      const b = await loc.boundingBox();
+      return b !== null && b.y < 844 && b.y + b.height > 0 && b.x < 390 && b.x + b.width > 0;
+    };
+    const y = await page.evaluate(() => window.scrollY);
+    check(y > 844, `the page is back near its top (scrolled ${y} px): the progress would be in view without staying on screen`);
+    const cancel = job.locator('button:has-text("Cancel")');
+    check(await inView(job.locator('progress')) && await inView(job.locator('.progress-text')) && await inView(cancel), `the progress is off screen: ${JSON.stringify(await job.boundingBox())}`);
+    await shot(page, 'phone-map-progress');
+    await cancel.click();
+    await page.waitForFunction(() => document.getElementById('map-status').textContent === 'Cancelled.', null, { timeout: 120_000 });
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
@@ -1328,12 +1440,16 @@ const tests = {
     await context.close();
   },
 
-  async 'a lesson starts from its own state: lesson 5 after lesson 2 has the link and numbers of lesson 5 opened first'({ browser, url }) {
+  async 'a lesson starts from its own state: lesson 5 after lesson 2 (its sweep changed) has the link and numbers of lesson 5 opened first'({ browser, url }) {
     const { page, context, problems } = await openPage(browser, url, { hash: '' });
     // Lesson 2 sets a sweep range of its own (μ to 0.4, 21 points) and runs it.
     await page.click('#lesson-forward-flight');
     await page.waitForFunction(() => /^21 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 240_000 });
     check(/s1b=0\.4/.test(page.url()) && /s1n=21/.test(page.url()), `lesson 2 did not set its range: ${page.url()}`);
+    // The student changes the sweep (its end and its points) before moving on.
+    await setField(page, '#sw-s1b', '0.3');
+    await setField(page, '#sw-s1n', '7');
+    await page.waitForFunction(() => /s1b=0\.3/.test(location.hash) && /s1n=7/.test(location.hash), null, { timeout: 60_000 });
     await page.click('#lesson-all');
     await page.click('#lesson-wake');
     check((await resultDone(page)).startsWith('Done'), 'lesson 5 after lesson 2 did not compute');

@@ -16,6 +16,8 @@ import { mountHub } from './views/hub.js';
 import { lessonCallout, mountStart } from './views/start.js';
 import { LESSONS } from './lessons.js';
 import { PROJECTOR, setProjector } from './display.js';
+import { markReady } from './perf.js';
+import { keepOffline } from './offline.js';
 
 // The projector setting applies before anything is drawn.
 document.documentElement.classList.toggle('projector', PROJECTOR);
@@ -161,6 +163,8 @@ function boot(info, pool) {
   select(store.fromLink ? store.state.view : 'start', { fromLink: store.fromLink, replace: true });
   followAddress(store, select);
   document.body.dataset.ready = 'true';
+  markReady();
+  keepOffline();
 }
 
 mountProgress(document.getElementById('jobs'));

@@ -1,7 +1,9 @@
-// Progress of running jobs: a bar with the count and an estimate of the time left, and a
-// Cancel button, for every job still running after SHOW_AFTER seconds. Jobs shorter than
-// that never flash a bar.
+// Progress of running jobs: a bar with the percentage, the count and an estimate of the time
+// left, and a Cancel button, for every job still running after SHOW_AFTER seconds. Jobs
+// shorter than that never flash a bar. The area stays on screen (sticky, style.css) wherever
+// the page is scrolled to, so that a job started far down a long view shows there.
 import { duration, el } from './dom.js';
+import { markFirstResult } from './perf.js';
 
 const SHOW_AFTER_MS = 200;
 let area;
@@ -24,7 +26,8 @@ export function track(job) {
     const left = job.remaining();
     const elapsed = (performance.now() - job.started) / 1e3;
     const failed = job.unitsFailed ? ` · ${job.unitsFailed} failed` : '';
-    const now = `${job.unitsDone} of ${job.unitsTotal}${failed} · ${duration(elapsed)} so far · ` +
+    const pct = job.unitsTotal ? Math.floor((100 * job.unitsDone) / job.unitsTotal) : 0;
+    const now = `${pct} % · ${job.unitsDone} of ${job.unitsTotal}${failed} · ${duration(elapsed)} so far · ` +
       (left === null ? 'estimating the time left…' : `about ${duration(left)} left`);
     if (text.textContent !== now) text.textContent = now;
   };
@@ -39,6 +42,7 @@ export function track(job) {
   };
   const timer = setTimeout(show, SHOW_AFTER_MS);
   const ticker = setInterval(update, 250);
+  job.promise.then(markFirstResult);
   return job.promise.finally(() => {
     clearTimeout(timer);
     clearInterval(ticker);
