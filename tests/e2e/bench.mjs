@@ -133,6 +133,7 @@ async function main() {
     if (native.hub) wasm.hub = await hubRows(page, native.hub, wasm.errors);
     wasm.live = [];
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.live.push(await liveLatency(browser, server.url, preset));
+    wasm.load = await pageLoad(browser, server.url);
     wasm.compute = [];
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.compute.push(await computeLatency(browser, server.url, preset));
     const h5 = native.cases.find((c) => c.method === 'hamming' && c.scheme === 'single-pass' && c.blades === 5 && c.eval === 'sparse' && c.a_eval === 'fourier');
@@ -195,6 +196,26 @@ async function liveLatency(browser, base, preset) {
   await page.close();
   ms.sort((a, b) => a - b);
   return { preset, moves: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)], max_ms: ms[ms.length - 1] };
+}
+
+/**
+ * Opening a link to the Result view (`#v=1&view=result`, the default rotor and method) with a
+ * cold cache (a fresh browser context each time: no HTTP cache, no service worker), no
+ * network or CPU throttling: the page's own marks (perf.js), `floquet-ready` (views mounted,
+ * the workers have the module) and `floquet-first-result` (the first frame with a computed
+ * result), from the navigation's start. 7 loads, the median of each.
+ */
+async function pageLoad(browser, base) {
+  const loads = [];
+  for (let i = 0; i < 7; i++) {
+    const context = await browser.newContext({ viewport: { width: 1366, height: 900 } });
+    const page = await context.newPage();
+    await page.goto(`${base}/index.html#v=1&view=result`);
+    await page.waitForFunction(() => performance.getEntriesByName('floquet-first-result').length === 1, null, { timeout: 120_000 });
+    loads.push(await page.evaluate(() => ({ ready: performance.getEntriesByName('floquet-ready')[0].startTime, first: performance.getEntriesByName('floquet-first-result')[0].startTime })));
+    await context.close();
+  }
+  return { loads: loads.length, ready_ms: median(loads.map((l) => l.ready)), first_result_ms: median(loads.map((l) => l.first)), slowest_ms: Math.max(...loads.map((l) => l.first)) };
 }
 
 /**
@@ -506,6 +527,15 @@ function render(native, wasm, { load0, load1 }) {
     L.push('|---|---|---|---|---|');
     for (const l of wasm.live) L.push(`| ${l.preset} | ${l.median_ms.toFixed(1)} ms | ${l.p90_ms.toFixed(1)} ms | ${l.max_ms.toFixed(1)} ms | ${l.median_ms <= 50 ? 'yes' : 'no'} |`);
     L.push('');
+  }
+  if (wasm.load) {
+    const ld = wasm.load;
+    L.push('## Loading the page', '');
+    L.push(`A link to the Result view opened ${ld.loads} times, each in a fresh browser context (cold cache, no service worker), no throttling, served from localhost: the page's own performance marks from the navigation's start, the median of each. Target: 1 s.`, '');
+    L.push('| figure | median | slowest | target | met |');
+    L.push('|---|---|---|---|---|');
+    L.push(`| page load to ready (views mounted, the workers' module compiled: \`floquet-ready\`) | ${ld.ready_ms.toFixed(0)} ms | – | – | – |`);
+    L.push(`| page load to first result (cold cache, no throttling: \`floquet-first-result\`) | ${ld.first_result_ms.toFixed(0)} ms | ${ld.slowest_ms.toFixed(0)} ms | ≤ 1 s | ${ld.first_result_ms <= 1000 ? 'yes' : 'no'} |`, '');
   }
   if (wasm.compute?.length) {
     L.push('## One Compute in the page', '');

@@ -396,6 +396,26 @@ const tests = {
     await context.close();
   },
 
+  async 'the page marks when it is ready and when its first result is drawn, in that order'({ browser, url }) {
+    const marks = (page) => page.evaluate(() => ['floquet-ready', 'floquet-first-result'].map((n) => performance.getEntriesByName(n).map((e) => e.startTime)));
+    // Start computes nothing: ready, no result yet.
+    const start = await openPage(browser, url, { hash: '' });
+    const [r0, f0] = await marks(start.page);
+    check(r0.length === 1 && r0[0] > 0 && f0.length === 0, `on Start the marks are ready ${r0}, first result ${f0}`);
+    await start.context.close();
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result' });
+    check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute');
+    await page.waitForFunction(() => performance.getEntriesByName('floquet-first-result').length > 0, null, { timeout: 60_000 });
+    await page.click('#view-result .view-head button');
+    check((await resultDone(page)).startsWith('Done'), 'Recompute did not compute');
+    const [ready, first] = await marks(page);
+    check(ready.length === 1 && first.length === 1, `the marks are set ${ready.length} and ${first.length} times, not once each`);
+    check(ready[0] > 0 && first[0] > ready[0], `ready at ${ready[0]} ms, first result at ${first[0]} ms`);
+    console.log(`      ready ${ready[0].toFixed(0)} ms, first result ${first[0].toFixed(0)} ms after the navigation started (not a test of speed: BENCHMARKS.md)`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
   async 'a crashed worker is reported and replaced, and the page keeps computing'({ browser, url }) {
     const { page, context } = await openPage(browser, url);
     const workers = page.workers();
