@@ -416,6 +416,47 @@ const tests = {
     await context.close();
   },
 
+  async 'projector mode: larger text and multiplier figure, every column of the modes table in view, no label across the unit circle'({ browser, url }) {
+    const measure = async (projector) => {
+      const init = projector ? () => localStorage.setItem('floquet-lab-projector', '1') : null;
+      const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=hover', viewport: { width: 1280, height: 800 }, init });
+      check((await resultDone(page)).startsWith('Done'), 'the Result view did not compute');
+      await figuresFitted(page);
+      const m = await page.evaluate(() => {
+        const table = document.querySelector('#view-result .table-block[data-name="modes"] table');
+        const box = table.closest('.table-scroll').getBoundingClientRect();
+        const heads = [...table.querySelectorAll('thead th')];
+        const inView = heads.filter((th) => { const b = th.getBoundingClientRect(); return b.left >= box.left - 1 && b.right <= box.right + 1; });
+        const plane = document.querySelector('#view-result figure[data-name="multipliers"] svg.plane');
+        const circle = plane.querySelector('circle');
+        const [cx, cy, r] = ['cx', 'cy', 'r'].map((a) => Number(circle.getAttribute(a)));
+        // A label's box lies wholly inside the circle or wholly outside it (in the SVG's units).
+        const across = [...plane.querySelectorAll('text')].filter((t) => {
+          const b = t.getBBox();
+          const corners = [[b.x, b.y], [b.x + b.width, b.y], [b.x, b.y + b.height], [b.x + b.width, b.y + b.height]].map(([x, y]) => Math.hypot(x - cx, y - cy));
+          const nearest = Math.hypot(Math.max(b.x - cx, 0, cx - b.x - b.width), Math.max(b.y - cy, 0, cy - b.y - b.height));
+          return !(Math.max(...corners) < r - 1 || nearest > r + 1);
+        }).map((t) => t.textContent);
+        return {
+          projector: document.documentElement.classList.contains('projector'), columns: heads.length, inView: inView.length,
+          tablePx: Number.parseFloat(getComputedStyle(table).fontSize), rootPx: Number.parseFloat(getComputedStyle(document.documentElement).fontSize),
+          planeWidth: plane.getBoundingClientRect().width, across,
+        };
+      });
+      check(problems.length === 0, problems.join('\n'));
+      if (projector) await shot(page, 'projector-result');
+      await context.close();
+      return m;
+    };
+    const normal = await measure(false);
+    const big = await measure(true);
+    check(!normal.projector && big.projector, 'the projector setting was not applied');
+    check(big.rootPx > normal.rootPx && big.tablePx > normal.tablePx, `text: ${normal.rootPx} px and ${normal.tablePx} px in the table, with the projector ${big.rootPx} px and ${big.tablePx} px`);
+    check(big.columns === normal.columns && big.inView === big.columns, `the modes table with the projector shows ${big.inView} of ${big.columns} columns (normal: ${normal.columns})`);
+    check(big.planeWidth >= normal.planeWidth, `the multiplier figure: ${normal.planeWidth} px, with the projector ${big.planeWidth} px`);
+    for (const m of [normal, big]) check(m.across.length === 0, `${m.projector ? 'with' : 'without'} the projector, labels across the unit circle: ${m.across.join(', ')}`);
+  },
+
   async 'a crashed worker is reported and replaced, and the page keeps computing'({ browser, url }) {
     const { page, context } = await openPage(browser, url);
     const workers = page.workers();

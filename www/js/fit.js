@@ -1,6 +1,7 @@
 // Figures drawn for the width of their box. An SVG scaled to fit would shrink its text with
 // it, so it is redrawn at the box's width instead (debounced on resize), between the widths
-// its labels need and its natural size; below that minimum the box scrolls sideways.
+// its labels need and its natural size (both times SCALE with the projector setting); below
+// that minimum the box scrolls sideways.
 import { el } from './dom.js';
 import { SCALE } from './display.js';
 
@@ -22,17 +23,19 @@ const SETTLE_MS = 120;
  * box width expected (a figure replacing one of the same place: the width it was fitted to),
  * drawn at first so that the first fit has nothing to redraw.
  */
-export function fittedSvg(make, { min, max, label = 'Figure', width = max }) {
+export function fittedSvg(make, { min, max, label = 'Figure', width = null }) {
   // It scrolls on a narrow screen: reachable from the keyboard and named.
   const box = el('div', { class: 'figure-scroll', tabindex: '0', role: 'region', 'aria-label': label });
-  let drawn = Math.round(Math.max(min, Math.min(max, Number.isFinite(width) && width > 0 ? width : max)));
+  // With the projector setting the widths grow by SCALE: drawn at its own size over SCALE, a
+  // figure is never drawn narrower than its labels need.
+  let drawn = Math.round(Math.max(min * SCALE, Math.min(max * SCALE, Number.isFinite(width) && width > 0 ? width : max * SCALE)));
   box.append(drawAt(make, drawn));
   let timer = null;
   const redraw = () => {
     timer = null;
     // A hidden view has no width: it keeps its drawing until shown.
     if (!box.isConnected || box.clientWidth === 0) return;
-    const w = Math.round(Math.max(min, Math.min(max, box.clientWidth)));
+    const w = Math.round(Math.max(min * SCALE, Math.min(max * SCALE, box.clientWidth)));
     // The box width the drawing is for: a test waits until it is the box's own.
     box.dataset.fitFor = box.clientWidth;
     if (Math.abs(w - drawn) < 4) return;

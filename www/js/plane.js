@@ -33,11 +33,13 @@ export function complexPlane(multipliers, dofs, { title = 'Floquet multipliers �
   root.append(svg('line', { x1: X(-extent), x2: X(extent), y1: cy, y2: cy, stroke: '#8a98a3' }));
   root.append(svg('line', { x1: cx, x2: cx, y1: Y(extent), y2: Y(-extent), stroke: '#8a98a3' }));
   root.append(svg('circle', { cx, cy, r: scale, fill: '#eef5fb', stroke: '#14212b', 'stroke-width': 1.5 }));
+  // The labels of ±1 and of the real axis sit just outside the circle, never across its line.
   for (const t of [-1, -0.5, 0.5, 1]) {
-    root.append(svg('text', { x: X(t), y: cy + 16, 'text-anchor': 'middle', fill: '#5a6b78', text: fmt(t) }));
-    root.append(svg('text', { x: cx - 6, y: Y(t) + 4, 'text-anchor': 'end', fill: '#5a6b78', text: `${fmt(t)}i` }));
+    const edge = Math.abs(t) === 1;
+    root.append(svg('text', { x: X(t) + (edge ? 5 * t : 0), y: cy + 16, 'text-anchor': edge ? (t > 0 ? 'start' : 'end') : 'middle', fill: '#5a6b78', text: fmt(t) }));
+    root.append(svg('text', { x: cx - 6, y: edge ? Y(t) + (t > 0 ? -6 : 16) : Y(t) + 4, 'text-anchor': 'end', fill: '#5a6b78', text: `${fmt(t)}i` }));
   }
-  root.append(svg('text', { x: X(extent) - 2, y: cy - 6, 'text-anchor': 'end', fill: '#14212b', text: 'Re Λ' }));
+  root.append(svg('text', { x: X(extent) + 2, y: cy - 6, 'text-anchor': 'start', fill: '#14212b', text: 'Re Λ', class: 'axis-name' }));
   root.append(svg('text', { x: cx + 6, y: Y(extent) + 12, fill: '#14212b', text: 'Im Λ' }));
   root.append(svg('text', { x: X(0.70710678) + 4, y: Y(0.70710678) - 4, fill: '#5a6b78', text: '|Λ| = 1' }));
   multipliers.forEach((z, i) => {
