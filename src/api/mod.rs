@@ -7,7 +7,8 @@
 //!
 //! The rooms: [`config`] (request, configuration and limits), [`error`], [`build`] (the
 //! trimmed rotor and its bound), [`report`] (one configuration end to end), [`margin`] (a
-//! map point), [`exponents`] (an FTM's sorted spectrum), [`estimate`] (the exponents' error estimate), [`catalogue`].
+//! map point), [`exponents`] (an FTM's sorted spectrum), [`estimate`] (the exponents' error estimate), [`plausibility`] (where a case leaves the
+//! model's range of validity), [`catalogue`].
 
 pub mod build;
 pub mod catalogue;
@@ -17,6 +18,7 @@ pub mod estimate;
 pub mod exponents;
 pub mod hub;
 pub mod margin;
+pub mod plausibility;
 pub mod report;
 
 pub use error::ApiError;

@@ -18,6 +18,7 @@ use super::config::{ConfigSummary, FtmConfig, FtmRequest};
 use super::build::{build_rotor_bounded, Bounded};
 use super::estimate::{self, ErrorEstimate};
 use super::exponents::ftm_spectrum;
+use super::plausibility::{self as plausible, Plausibility, TrimmedCase};
 
 /// Counts and time of one FTM: the integrator's [`Stats`] (flattened into the same JSON
 /// object) and the integration's wall time.
@@ -101,6 +102,9 @@ pub struct FtmReport {
     pub error_estimate_note: Option<String>,
     /// The inflow operator (M, K and the mass flow they came from) with coupled blades.
     pub inflow: Option<InflowModel>,
+    /// The limits of the model's range of validity the case passes (attached flow, small
+    /// angles); empty within them. The case is computed either way.
+    pub plausibility: Vec<Plausibility>,
 }
 
 /// Run one configuration end to end.
@@ -134,6 +138,7 @@ pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, star
     let repeat_error = if cfg.blades > 1 && rotor.coupling().is_none() { Some(spectrum::repeat_error(&ftm.phi, n, cfg.blades, &exponents)?) } else { None };
     let note = run_note(cfg);
     let ld = tr.loads;
+    let plausibility = plausible::check(&TrimmedCase { ct_sigma: ld.ct_sigma, th0: tr.th0, thc: tr.thc, ths: tr.ths, thtw: cfg.params.thtw, orbit: &tr.orbit });
     let report = FtmReport {
         config: cfg.summary(),
         n,
@@ -178,6 +183,7 @@ pub(crate) fn run_ftm_rotor(cfg: &FtmConfig, warm: Option<trim::TrimStart>, star
         error_estimate,
         error_estimate_note,
         inflow: rotor.coupling().map(|c| c.model.clone()),
+        plausibility,
     };
     Ok((report, rotor))
 }

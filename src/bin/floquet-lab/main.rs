@@ -432,6 +432,9 @@ fn print_table(r: &FtmReport) {
         println!();
         println!("verdict: {}", v.sentence);
     }
+    for w in &r.plausibility {
+        println!("warning: {}", w.message);
+    }
     println!();
     let s = &r.stats.counts;
     println!(
