@@ -2430,6 +2430,98 @@ const tests = {
     await context.close();
   },
 
+  async 'the zoom near the unit circle: |Λ| = 0.990 (hover) below the line and 1.024 (θ0 = 0.5) above, values on focus; lesson 5\'s four lag multipliers four points'({ browser, url }) {
+    const viewport = { width: 1280, height: 800 };
+    // Each drawn point's centre against the line |Λ| = 1, in screen px (down is positive).
+    const zoom = (page) => page.locator('#ring-zoom').evaluate((f) => {
+      const line = f.querySelector('.unit-line').getBoundingClientRect();
+      return [...f.querySelectorAll('.zoom-point')].map((g) => {
+        const b = g.firstElementChild.getBoundingClientRect();
+        return { modulus: Number(g.dataset.modulus), count: Number(g.dataset.count), x: b.left + b.width / 2, below: b.top + b.height / 2 - line.top, diamond: g.firstElementChild.tagName === 'polygon' };
+      });
+    });
+    const cases = [['#v=1&view=result&preset=hover', 0.990, 'below'], ['#v=1&view=result&preset=hover&p.th0=0.5', 1.024, 'above']];
+    for (const [hash, modulus, side] of cases) {
+      const { page, context, problems } = await openPage(browser, url, { hash, viewport });
+      check((await resultDone(page)).startsWith('Done'), `${hash} did not compute`);
+      const lag = (await pageReport(page)).modes.find((m) => m.dof === 'lag');
+      const r = Math.hypot(lag.multiplier.re, lag.multiplier.im);
+      check(Math.abs(r - modulus) < 5e-4, `${hash}: the lag |Λ| is ${r}, not ${modulus}`);
+      const points = await zoom(page);
+      const p = points.find((q) => Math.abs(q.modulus - r) < 1e-12);
+      check(p, `${hash}: the lag multiplier is not in the zoom: ${JSON.stringify(points)}`);
+      // A visible distance from the line, on the side of the circle it is on.
+      check(side === 'below' ? p.below > 20 && !p.diamond : p.below < -20 && p.diamond, `${hash}: |Λ| = ${r} drawn ${p.below} px below the unit line`);
+      await page.locator('#ring-zoom .zoom-point').first().focus();
+      const said = await page.locator('#zoom-readout').textContent();
+      check(said.includes(`|Λ| = ${Number(r.toPrecision(6))}`), `${hash}: focus shows "${said}", not |Λ| = ${r}`);
+      check(problems.length === 0, problems.join('\n'));
+      await context.close();
+    }
+    // Lesson 5: four blades coupled by the wake split the lag multipliers (|Λ| 0.98974,
+    // 0.98961, 0.98950, 0.98355): four points, no two within 6 px.
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=inflow-4-blade-hover&lesson=5', viewport });
+    check((await resultDone(page)).startsWith('Done'), 'lesson 5 did not compute');
+    const points = (await zoom(page)).filter((q) => q.modulus > 0.98 && q.modulus < 1);
+    check(points.length === 4 && points.every((q) => q.count === 1), `lesson 5's lag multipliers drawn as ${points.length} points: ${JSON.stringify(points)}`);
+    for (let i = 0; i < 4; i++) for (let j = i + 1; j < 4; j++) {
+      const d = Math.hypot(points[i].x - points[j].x, points[i].below - points[j].below);
+      check(d >= 6, `lesson 5: lag multipliers ${points[i].modulus} and ${points[j].modulus} drawn ${d.toFixed(1)} px apart`);
+    }
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'the modes table at 1280 px: every column without sideways scrolling, the damping to the digits its ± supports, units in the headings, every digit in the exports'({ browser, url }) {
+    for (const preset of ['hover', 'inflow-4-blade-hover']) {
+      const { page, context, problems } = await openPage(browser, url, { hash: `#v=1&view=result&preset=${preset}`, viewport: { width: 1280, height: 800 } });
+      check((await resultDone(page)).startsWith('Done'), `${preset} did not compute`);
+      const box = await page.locator('#view-result .table-block[data-name="modes"] .table-scroll').evaluate((e) => ({ sw: e.scrollWidth, cw: e.clientWidth }));
+      check(box.sw <= box.cw, `${preset}: the modes table is ${box.sw} px wide in a box of ${box.cw}`);
+      const heads = await page.locator('#modes thead th').allTextContents();
+      const col = (label) => heads.findIndex((h) => h.startsWith(label)) + 1;
+      check(heads[col('damping Re η') - 1] === 'damping Re η (per rad of ψ)' && heads[col('± error') - 1] === '± error (per rad of ψ)' && heads[col('Im η') - 1] === 'Im η (/rev)',
+        `${preset}: the headings without their units: ${heads.join(' | ')}`);
+      const report = await pageReport(page);
+      const cells = await page.locator(`#modes tbody tr td:nth-child(${col('damping Re η')})`).allTextContents();
+      report.modes.forEach((m, i) => {
+        // The last digit shown is in the place of the error's leading digit.
+        const text = cells[i].replace('−', '-');
+        const [mant, exp] = text.split('e');
+        const decimals = (mant.split('.')[1] ?? '').length - Number(exp ?? 0);
+        const want = -Math.floor(Math.log10(m.error));
+        check(Math.abs(Number(text) - m.damping) <= 0.5 * 10 ** -decimals * 1.0001 && (decimals === want || mant.replace(/[-.]/g, '').replace(/^0+/, '').length === 2),
+          `${preset} mode ${i + 1}: damping ${m.damping} ± ${m.error} shown "${cells[i]}" (${decimals} decimals, its ± wants ${want})`);
+      });
+      const csv = csvParts((await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("CSV")'))).bytes.toString('utf8'));
+      const c = csv.rows[0].indexOf('damping');
+      check(csv.rows.slice(1).every((row, i) => row[c] === String(report.modes[i].damping)), `${preset}: the CSV's dampings are not every digit of the report's`);
+      check(csv.comments.some((l) => /column damping: damping Re η \[per rad of ψ\]/.test(l)), `${preset}: the CSV's damping unit: ${csv.comments.join(' / ')}`);
+      check(problems.length === 0, problems.join('\n'));
+      await context.close();
+    }
+  },
+
+  async 'a case beyond the model\'s range says so without refusing it: hover at θ0 = 0.5 (C_T/σ = 0.419, as the CLI), none at θ0 = 0.2'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=hover&p.th0=0.5' });
+    check((await resultDone(page)).startsWith('Done'), 'θ0 = 0.5 did not compute');
+    const report = await pageReport(page);
+    const cli = cliReport(['--preset', 'hover', '--th0', '0.5']);
+    // The same warnings, their values to the last few bits (the browser's libm is not the CLI's).
+    const same = report.plausibility.length === cli.plausibility.length && report.plausibility.every((w, i) => w.quantity === cli.plausibility[i].quantity &&
+      w.message === cli.plausibility[i].message && w.limit === cli.plausibility[i].limit && Math.abs(w.value - cli.plausibility[i].value) <= 1e-12 * Math.abs(w.value));
+    check(same, `the page's warnings ${JSON.stringify(report.plausibility)} against the CLI's ${JSON.stringify(cli.plausibility)}`);
+    const items = await page.locator('#plausibility li').allTextContents();
+    check(items.length === 2 && items[0].includes('C_T/σ = 0.419') && items[1].includes('pitch is 0.500 rad'), `the warning shown: ${JSON.stringify(items)}`);
+    check(await page.locator('#plausibility').isVisible() && /^Unstable/.test(await page.locator('#verdict').textContent()), 'the warning or the verdict is not shown');
+    const plain = await openPage(browser, url, { hash: '#v=1&view=result&preset=hover' });
+    check((await resultDone(plain.page)).startsWith('Done'), 'θ0 = 0.2 did not compute');
+    check((await pageReport(plain.page)).plausibility.length === 0 && await plain.page.locator('#plausibility li').count() === 0 && !(await plain.page.locator('#plausibility').isVisible()), 'a warning at the default θ0 = 0.2');
+    check(plain.problems.length === 0, plain.problems.join('\n'));
+    await plain.context.close();
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {

@@ -178,7 +178,8 @@ export function dataTable({ name, caption, columns, rows, meta, id, shown = Infi
   const onScreen = columns.filter((c) => c.screen !== false);
   const table = el('table', { id, class: 'data', 'data-rows': rows.length },
     caption ? el('caption', { text: cut ? `${caption} (the first ${shown} of ${rows.length} rows; the CSV and JSON have all)` : caption }) : null,
-    el('thead', {}, el('tr', {}, onScreen.map((c) => el('th', { scope: 'col', text: c.label ?? c.key, title: c.title })))),
+    // `headUnit`: the column's unit shown in its heading too.
+    el('thead', {}, el('tr', {}, onScreen.map((c) => el('th', { scope: 'col', title: c.title }, c.label ?? c.key, c.headUnit && c.unit ? el('span', { class: 'unit', text: ` (${c.unit})` }) : null)))),
     el('tbody', {}, (cut ? rows.slice(0, shown) : rows).map((r) => el('tr', {}, onScreen.map((c) => {
       const v = r[c.key];
       const text = c.format ? c.format(v, r) : typeof v === 'number' ? fmt(v) : v ?? '—';

@@ -3,6 +3,7 @@
 import { duration, el, fill, fmt } from '../dom.js';
 import { currentProvenance, dataTable, describeFigure, figureExports, usedBy, withProvenance } from '../export.js';
 import { complexPlane, PLANE_MIN_SIZE } from '../plane.js';
+import { ringPoints, ringZoom, RING } from '../ringzoom.js';
 import { phasorDiagram, phasorSheet, shapeRows, shapeSummary } from '../phasors.js';
 import { fittedSvg } from '../fit.js';
 import { request } from '../state.js';
@@ -64,11 +65,12 @@ function modesTable(report) {
     name: 'modes', caption: 'Modes (least damped first)', id: 'modes',
     columns: [
       { key: 'mode', label: '#' }, { key: 'dof', label: 'dof', format: (v, r) => (r.locked ? `${v}, locked at ${fmt(r.per_rev, 4)}/rev` : v) },
-      { key: 'damping', label: 'damping Re η', unit: 'per rad of ψ', title: 'per radian of azimuth; negative is stable', cls: unstable, format: (v, r) => supported(v, r.error) },
-      errorColumn,
-      { key: 'frequency', label: 'Im η', unit: '/rev', title: 'frequency modulo 1/rev, in [0, ½]', format: (v, r) => supported(v, r.error) },
-      { key: 'per_rev', label: 'frequency /rev', unit: '/rev' }, { key: 'damping_ratio', label: 'damping ratio', unit: '1' },
-      { key: 'flap_share', label: 'flap share', unit: '1' }, { key: 'stable', label: 'stable' },
+      { key: 'damping', label: 'damping Re η', unit: 'per rad of ψ', headUnit: true, title: 'per radian of azimuth; negative is stable; shown to the figures its ± supports', cls: unstable, format: (v, r) => supported(v, r.error) },
+      { ...errorColumn, headUnit: true },
+      { key: 'frequency', label: 'Im η', unit: '/rev', headUnit: true, title: 'frequency modulo 1/rev, in [0, ½]', format: (v, r) => supported(v, r.error) },
+      { key: 'per_rev', label: 'frequency', unit: '/rev', headUnit: true, format: (v, r) => supported(v, r.error) },
+      { key: 'damping_ratio', label: 'damping ratio', unit: '1', title: '−Re η / |η|, its ± that of Re η over |η|', format: (v, r) => supported(v, r.error === null ? null : r.error / Math.hypot(r.damping, r.per_rev)) },
+      { key: 'flap_share', label: 'flap share', unit: '1', title: 'share of flap in the eigenvector (not estimated: 3 figures)', format: (v) => fmt(v, 3) }, { key: 'stable', label: 'stable' },
       { key: 'name', label: 'name', title: 'degree of freedom and multiblade component; a cyclic pair progressive or regressive with its fixed-frame frequency' },
       { key: 'shares', label: 'multiblade shares', title: 'the largest shares of the eigenvector at ψ = 0 in multiblade coordinates' },
     ],
@@ -120,8 +122,8 @@ function exponentsTable(report) {
   });
 }
 
-function multiplierPlane(report) {
-  // Each multiplier's dof: the mode with the same multiplier (or its conjugate).
+/** Each multiplier's dof: the mode with the same multiplier (or its conjugate). */
+function multiplierDofs(report) {
   const dofOf = (z) => {
     let best = null;
     let bd = Infinity;
@@ -131,7 +133,11 @@ function multiplierPlane(report) {
     }
     return best;
   };
-  const dofs = report.multipliers.map(dofOf);
+  return report.multipliers.map(dofOf);
+}
+
+function multiplierPlane(report) {
+  const dofs = multiplierDofs(report);
   // On screen at the box's width; the downloads at the natural size.
   const makePlane = (size) => complexPlane(report.multipliers, dofs, { size });
   const figure = el('figure', { class: 'svg-figure', 'data-name': 'multipliers' },
@@ -142,6 +148,31 @@ function multiplierPlane(report) {
     `${outside ? `${outside} outside the circle (unstable)` : 'all inside the circle (stable)'}.`, {
     name: 'multipliers', caption: 'The multipliers plotted',
     columns: [{ key: 'k', label: '#' }, { key: 're', label: 'Re Λ' }, { key: 'im', label: 'Im Λ' }, { key: 'modulus', label: '|Λ|', cls: (v) => (v > 1 ? 'unstable' : '') }, { key: 'dof', label: 'dof' }],
+    rows,
+  });
+  return figure;
+}
+
+/**
+ * The multipliers near the unit circle on |Λ| and arg Λ axes of their own (ringzoom.js), each
+ * point's values in a line below it when hovered or focused.
+ */
+function ringFigure(report) {
+  const dofs = multiplierDofs(report);
+  const readout = el('p', { class: 'zoom-readout', id: 'zoom-readout', 'aria-live': 'polite', text: 'Hover over or focus (Tab) a point for its values.' });
+  const show = (text) => { readout.textContent = text; };
+  const make = (size) => ringZoom(report.multipliers, dofs, { size, show });
+  const figure = el('figure', { class: 'svg-figure', 'data-name': 'ring-zoom', id: 'ring-zoom' },
+    fittedSvg(make, { min: PLANE_MIN_SIZE, max: 380, label: 'Figure: the multipliers near the unit circle' }), readout,
+    figureExports('ring-zoom', 'the multipliers near the unit circle', () => make(380)));
+  const shown = ringPoints(report.multipliers);
+  const rows = shown.map((p) => ({ k: p.i + 1, modulus: p.r, distance: p.r - 1, arg: p.arg, dof: dofs[p.i] ?? '—' }));
+  const rest = report.multipliers.filter((z) => z.im >= 0).length - shown.length;
+  describeFigure(figure, `${shown.length} multiplier${shown.length === 1 ? '' : 's'} of the upper half plane near the unit circle (|Λ| within ${RING} of 1, or the largest), ` +
+    `|Λ| against arg Λ with the line |Λ| = 1: ${rows.map((r) => `Λ${r.k} |Λ| = ${fmt(r.modulus, 6)}`).join(', ')}` +
+    `${rest > 0 ? `; ${rest} farther inside, on the full plane only` : ''}.`, {
+    name: 'ring-zoom', caption: 'The multipliers near the unit circle',
+    columns: [{ key: 'k', label: '#' }, { key: 'modulus', label: '|Λ|', unit: '1' }, { key: 'distance', label: '|Λ| − 1', unit: '1', cls: unstable }, { key: 'arg', label: 'arg Λ', unit: 'deg' }, { key: 'dof', label: 'dof' }],
     rows,
   });
   return figure;
@@ -233,6 +264,15 @@ function estimateText(report) {
   return `± error: each exponent's difference to the same FTM at ${at}${trim} (an estimate of the actual error, not a guarantee: it covered every exponent in 98.7 % of 1020 runs measured, every method at four settings on every preset in single pass).`;
 }
 
+/** Where the case leaves the model's range of validity (the report's `plausibility`): computed all the same. */
+function plausibilityNote(report) {
+  const w = report.plausibility ?? [];
+  if (!w.length) return el('div', { hidden: true, id: 'plausibility' });
+  return el('div', { class: 'plausibility', id: 'plausibility', role: 'note' },
+    el('p', { class: 'plausibility-head', text: 'Outside the model’s range of validity: computed all the same, but read it with care.' }),
+    el('ul', {}, w.map((x) => el('li', { 'data-quantity': x.quantity, text: x.message }))));
+}
+
 /**
  * The report's blocks. `live` are those every Compute and slider drag draws at once: the
  * verdict, the modes, the multipliers and the statistics, on the first screen; the others
@@ -244,12 +284,14 @@ function reportParts(report, wall, calibration) {
   return {
     live: {
       verdict: () => (v ? el('p', { id: 'verdict', class: `verdict ${verdictClass(v)}`, text: v.sentence }) : el('p', { hidden: true })),
+      plausibility: () => plausibilityNote(report),
       estimate: () => el('p', { class: 'note', id: 'result-estimate', text: estimateText(report) }),
       config: () => el('p', { class: 'note', id: 'result-config', text: configSummary(report) }),
       calibration: () => (calibration ? el('p', { class: 'boundary', id: 'result-calibration', text: calibration }) : el('p', { hidden: true })),
       note: () => (report.note ? el('p', { class: 'note', text: report.note }) : el('p', { hidden: true })),
       modes: () => modesTable(report),
       plane: () => multiplierPlane(report),
+      zoom: () => ringFigure(report),
       stats: () => statsTable(report, wall),
     },
     // In page order: the idle builds go down the page.
@@ -277,10 +319,10 @@ function renderReport(ui, report, wall, calibration, prov) {
   const parts = reportParts(report, wall, calibration);
   const waiting = Object.fromEntries(Object.keys(parts.idle).map((k) => [k, el('div', { class: 'pending-block', 'data-part': k })]));
   const n = { ...build(parts.live), ...waiting };
-  fill(ui.body, n.verdict, n.estimate, n.config, n.calibration, n.note,
+  fill(ui.body, n.verdict, n.plausibility, n.estimate, n.config, n.calibration, n.note, n.modes,
     el('div', { class: 'result-grid' },
-      el('div', { class: 'col' }, n.modes, n.shapes, n.exponents, n.checks),
-      el('div', { class: 'col' }, n.plane, n.stats)),
+      el('div', { class: 'col' }, n.shapes, n.exponents, n.checks),
+      el('div', { class: 'col' }, n.plane, n.zoom, n.stats)),
     ui.response.section,
     el('div', { class: 'result-grid' }, el('div', { class: 'col' }, n.trim), el('div', { class: 'col wide' }, n.ftm)),
     n.raw);
