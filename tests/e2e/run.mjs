@@ -1383,6 +1383,18 @@ const tests = {
       const m = codeName.exec(text);
       check(!m, `the ${v} view shows "${m && text.slice(Math.max(0, m.index - 60), m.index + 40)}"`);
     }
+    // A coupled preset's report (its note names the library's reference cases) and a sweep run.
+    for (const [hash, done] of [['#v=1&view=result&preset=inflow-4-blade-hover', resultDone],
+      ['#v=1&view=sweep&preset=inflow-3-blade-hover&s1=mu&s1a=0&s1b=0.2&s1n=3', (p) => p.waitForFunction(() => /^3 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 180_000 })]]) {
+      const run = await openPage(browser, url, { hash });
+      await done(run.page);
+      const v = new URLSearchParams(hash.slice(1)).get('view');
+      const text = await run.page.locator(`#view-${v}`).evaluate((s) => { const c = s.cloneNode(true); c.querySelector('#raw-json')?.remove(); return c.textContent; });
+      const m = codeName.exec(text);
+      check(!m, `${hash} shows "${m && text.slice(Math.max(0, m.index - 60), m.index + 40)}"`);
+      check(run.problems.length === 0, run.problems.join('\n'));
+      await run.context.close();
+    }
     await page.click('#tab-model');
     for (const p of await page.locator('#f-preset option').evaluateAll((os) => os.map((o) => o.value))) {
       await page.selectOption('#f-preset', p);

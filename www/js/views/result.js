@@ -10,6 +10,7 @@ import { request } from '../state.js';
 import { ftmTasks, settingText, studyTasks } from '../compute.js';
 import { track } from '../progress.js';
 import { mountResponse } from './response.js';
+import { plainNote } from './model.js';
 import { liveScheduler, mountLive } from './live.js';
 
 /** The report as the CLI prints it with --json (typed arrays as plain lists). */
@@ -288,7 +289,7 @@ function reportParts(report, wall, calibration) {
       estimate: () => el('p', { class: 'note', id: 'result-estimate', text: estimateText(report) }),
       config: () => el('p', { class: 'note', id: 'result-config', text: configSummary(report) }),
       calibration: () => (calibration ? el('p', { class: 'boundary', id: 'result-calibration', text: calibration }) : el('p', { hidden: true })),
-      note: () => (report.note ? el('p', { class: 'note', text: report.note }) : el('p', { hidden: true })),
+      note: () => (report.note ? el('p', { class: 'note', id: 'result-note', text: plainNote(report.note) }) : el('p', { hidden: true })),
       modes: () => modesTable(report),
       plane: () => multiplierPlane(report),
       zoom: () => ringFigure(report),
