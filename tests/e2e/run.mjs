@@ -2534,6 +2534,55 @@ const tests = {
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
+  async 'time response of four blades: a picker draws one blade or the multiblade coordinates instead of eight curves, in the link, nothing computed again'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=paper-4-blade' });
+    check((await resultDone(page)).startsWith('Done'), 'paper-4-blade did not compute');
+    const r = await pageResponse(page);
+    // The figure's own table: its headings and its rows as numbers.
+    const table = async () => {
+      const t = await chartData(page.locator('#response-out figure').first());
+      const heads = await t.locator('thead th').allTextContents();
+      const rows = await t.locator('tbody tr').evaluateAll((trs) => trs.slice(0, 40).map((tr) => [...tr.children].map((td) => Number(td.textContent.replace('−', '-')))));
+      return { heads, rows };
+    };
+    const every = await table();
+    check(every.heads.length === 11 && every.heads.includes('β4') && every.heads.includes('ζ4'), `every blade: ${every.heads}`);
+    // Every status the response shows from now on: a computation would say "Computing".
+    await page.evaluate(() => {
+      window.responseStatuses = [];
+      new MutationObserver(() => window.responseStatuses.push(document.getElementById('response-status').textContent)).observe(document.getElementById('response-status'), { childList: true, characterData: true, subtree: true });
+    });
+    await page.selectOption('#f-rs', '2');
+    await page.waitForFunction(() => document.querySelector('#response-out figure .chart-data table thead')?.children[0].children.length === 5 || !document.querySelector('#response-out figure .chart-data table'), null, { timeout: 30_000 });
+    const one = await table();
+    check(JSON.stringify(one.heads.slice(1, 3)) === JSON.stringify(['β2', 'ζ2']) && one.heads.length === 5, `blade 2: ${one.heads}`);
+    const st = (k, i) => r.states[k * r.n + i];
+    one.rows.forEach((row, k) => check(Math.abs(row[1] - st(k, 4)) <= 1e-6 * Math.max(1, Math.abs(st(k, 4))), `blade 2's β at sample ${k}: ${row[1]} against ${st(k, 4)}`));
+    check(/rb=2/.test(page.url()), `the link lacks the blade: ${page.url()}`);
+    await page.selectOption('#f-rs', 'mb');
+    await page.waitForFunction(() => /multiblade/.test(document.querySelector('#response-out figure')?.textContent ?? ''), null, { timeout: 30_000 });
+    const mb = await table();
+    check(JSON.stringify(mb.heads.slice(1, 9)) === JSON.stringify(['β0', 'β1c', 'β1s', 'βd', 'ζ0', 'ζ1c', 'ζ1s', 'ζd']), `multiblade: ${mb.heads}`);
+    // Blade k at ψ + 2πk/4 (k = 0 to 3): β1c = (1/2) Σ β_k cos ψ_k, βd = (1/4) Σ (−1)^k β_k.
+    mb.rows.forEach((row, s) => {
+      const psi = (k) => 2 * Math.PI * r.revolutions[s] + (Math.PI * k) / 2;
+      const b = [0, 1, 2, 3].map((k) => st(s, 4 * k));
+      const c1 = 0.5 * b.reduce((a, v, k) => a + v * Math.cos(psi(k)), 0);
+      const d = (b[0] - b[1] + b[2] - b[3]) / 4;
+      check(Math.abs(row[2] - c1) <= 1e-6 && Math.abs(row[4] - d) <= 1e-6, `sample ${s}: β1c ${row[2]} against ${c1}, βd ${row[4]} against ${d}`);
+    });
+    check(/rc=multiblade/.test(page.url()), `the link lacks the multiblade choice: ${page.url()}`);
+    const statuses = await page.evaluate(() => window.responseStatuses);
+    check(statuses.every((t) => !/Computing/.test(t)) && /^Done/.test(await page.locator('#response-status').textContent()), `the picker computed again: ${statuses}`);
+    // The link opens with the same curves.
+    const again = await openPage(browser, url, { hash: new URL(page.url()).hash });
+    await resultDone(again.page);
+    await pageResponse(again.page);
+    check(await again.page.locator('#f-rs').inputValue() === 'mb', 'the link did not open with the multiblade coordinates');
+    check(problems.length === 0 && again.problems.length === 0, [...problems, ...again.problems].join('\n'));
+    await again.context.close();
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {

@@ -30,6 +30,7 @@ export const MAP_FIGURES = ['tight', '1', '2', '3', '4', '5', '6', '7'];
 /** The time response: revolutions, and the kinds of disturbance (src/analysis/response.rs). */
 export const RESPONSE_REVS = { min: 1, max: 50 };
 export const RESPONSE_INITS = ['mode', 'flap', 'lag', 'vec'];
+export const RESPONSE_CURVES = ['blades', 'multiblade'];
 
 export class FieldError extends Error {}
 
@@ -140,6 +141,10 @@ function viewFields(cat) {
     // N is 4n + 3 with dynamic inflow.
     { key: 'rn', kind: 'int', min: 1, max: 4 * cat.blades_max + 3, fallback: () => 1 },
     { key: 'rv', kind: 'nums', max: 4 * cat.blades_max + 3, maxLength: 3000, fallback: () => [] },
+    // The response's curves: each blade's (rb = 0) or one blade's, or the multiblade
+    // coordinates. Added after v=1 links existed: every blade by default, as before.
+    { key: 'rc', kind: 'enum', values: RESPONSE_CURVES, fallback: () => 'blades' },
+    { key: 'rb', kind: 'int', min: 0, max: cat.blades_max, fallback: () => 0 },
     // The guided lesson being followed (1 to the number of lessons), 0 for none.
     { key: 'lesson', kind: 'int', min: 0, max: LESSONS.length, fallback: () => 0 },
     // The step of a lesson with steps, from 0. Added after v=1 links existed: 0 by default.

@@ -9,6 +9,7 @@ import { stateInput, syncInput } from '../fields.js';
 import { FieldError, RESPONSE_INITS } from '../state.js';
 import { track } from '../progress.js';
 import { mountRotor } from '../rotor.js';
+import { responseCurves } from '../curves.js';
 
 const INIT_LABELS = { mode: 'a mode (its eigenvector’s real part)', flap: 'unit flap β = 1 of a blade', lag: 'unit lag ζ = 1 of a blade', vec: 'a state vector of my own' };
 const KEYS = ['rk', 'ri', 'rn', 'rv'];
@@ -43,8 +44,9 @@ function controls(store, shownX0) {
   const revs = field(store, 'rk', 'Revolutions k (1 to 50)', { inputmode: 'numeric', size: 4 });
   const number = field(store, 'rn', 'Mode number (1 = least damped)', { inputmode: 'numeric', size: 4 }, 'Mode or blade number');
   const vector = field(store, 'rv', 'State vector x(0): β1, ζ1, β1′, ζ1′, β2, … (then ν0, νs, νc with dynamic inflow), separated by commas', { inputmode: 'decimal', size: 40 });
+  const picker = curvePicker(store);
   const wrap = el('div', { class: 'sweep-controls response-controls' }, revs.box,
-    el('div', { class: 'field' }, el('label', { for: 'f-ri', text: 'Disturbance at ψ = 0' }), select), number.box, vector.box);
+    el('div', { class: 'field' }, el('label', { for: 'f-ri', text: 'Disturbance at ψ = 0' }), select), number.box, vector.box, picker.box);
   const render = (s) => {
     select.value = s.ri;
     syncInput(revs.input, s.rk);
@@ -53,8 +55,9 @@ function controls(store, shownX0) {
     number.text.textContent = s.ri === 'mode' ? 'Mode number (1 = least damped)' : 'Blade (1 to the number of blades)';
     number.box.hidden = s.ri === 'vec';
     vector.box.hidden = s.ri !== 'vec';
+    picker.render(s);
   };
-  return { wrap, render };
+  return { wrap, render, picker };
 }
 
 /** The disturbance of a response in words. */
@@ -66,24 +69,42 @@ function initWords(r) {
   return `the state x(0) = (${r.x0.map((v) => fmt(v, 4)).join(', ')})`;
 }
 
-/** A curve per blade's β and ζ, and the envelope ±A₀ e^(Re η ψ) dashed over them. */
-function responseSpec(r) {
-  const { n, blades, envelope: env } = r;
-  const bs = r.blade_states / blades;
+/** The curves the state picks (responseCurves), and the envelope ±A₀ e^(Re η ψ) dashed over them. */
+function responseSpec(r, choice) {
+  const env = r.envelope;
   const revs = Array.from(r.revolutions);
-  // β and ζ of each blade, and with dynamic inflow its states ν0, νs, νc.
-  const shown = r.labels.map((label, i) => ({ label, i })).filter(({ i }) => i >= r.blade_states || i % bs < bs / 2);
-  const series = shown.map(({ i }) => Array.from({ length: revs.length }, (_, k) => r.states[k * n + i]));
+  const curves = responseCurves(r, choice);
   const upper = revs.map((x) => env.amplitude * Math.exp(2 * Math.PI * env.damping * x));
   // Styles 0-5 and 7 for the states, 6 (black, long dashes) for the envelope.
   const style = (k) => { const s = k % 7; return s >= 6 ? s + 1 : s; };
+  const which = choice.rc === 'multiblade' && r.blades > 1 ? ', in multiblade coordinates' : choice.rb >= 1 && choice.rb <= r.blades && r.blades > 1 ? `, blade ${choice.rb}` : '';
   return {
-    name: 'response', title: `Response to ${initWords(r)} over ${r.revs} revolutions, with the envelope of mode ${env.mode}`,
+    name: 'response', title: `Response to ${initWords(r)} over ${r.revs} revolutions${which}, with the envelope of mode ${env.mode}`,
     x: { label: 'revolutions ψ/2π' }, y: { label: 'β, ζ (rad)' },
-    series: [...shown.map(({ label }, k) => ({ label, points: false, style: style(k) })),
+    series: [...curves.map(({ label }, k) => ({ label, points: false, style: style(k) })),
       { label: '+ envelope A₀e^(Re η ψ)', points: false, style: 6 }, { label: '− envelope', points: false, style: 6 }],
-    data: [revs, ...series, upper, upper.map((v) => -v)], hlines: [{ y: 0 }], height: 340,
+    data: [revs, ...curves.map((c) => c.values), upper, upper.map((v) => -v)], hlines: [{ y: 0 }], height: 340,
   };
+}
+
+/** The curves' picker: every blade, one blade, or the multiblade coordinates (rc, rb). */
+function curvePicker(store) {
+  const select = el('select', { id: 'f-rs' });
+  const box = el('div', { class: 'field', hidden: true }, el('label', { for: 'f-rs', text: 'Curves' }), select);
+  select.addEventListener('change', () => store.set(select.value === 'mb' ? { rc: 'multiblade', rb: 0 } : { rc: 'blades', rb: Number(select.value) }));
+  let blades = 0;
+  const render = (s) => { select.value = s.rc === 'multiblade' ? 'mb' : String(Math.min(s.rb, blades)); };
+  const setBlades = (n, s) => {
+    box.hidden = n < 2;
+    if (n !== blades) {
+      blades = n;
+      select.replaceChildren(el('option', { value: '0', text: 'every blade’s β and ζ' }),
+        ...Array.from({ length: n }, (_, b) => el('option', { value: String(b + 1), text: `blade ${b + 1}’s β and ζ` })),
+        el('option', { value: 'mb', text: 'multiblade coordinates (β0, β1c, β1s, …)' }));
+    }
+    render(s);
+  };
+  return { box, render, setBlades };
 }
 
 /** The response in words: what starts, how large it is at the end, and the envelope's rate. */
@@ -110,7 +131,8 @@ function summary(r) {
  * after a failure, which leaves nothing to write).
  */
 function render(ui, r) {
-  const spec = responseSpec(r);
+  const spec = responseSpec(r, ui.store.state);
+  ui.picker.setBlades(r.blades, ui.store.state);
   if (ui.idle) cancelIdleCallback(ui.idle);
   ui.idle = 0;
   // Another response of the same rotor and start (a Compute again, a live redraw): the
@@ -201,6 +223,8 @@ export function mountResponse(section, ctx) {
     out: el('div', { id: 'response-out' }),
     chart: null,
     shown: null,
+    store,
+    picker: form.picker,
   };
   section.append(el('h3', { id: 'response-head', text: 'Time response to a disturbance' }),
     el('p', { class: 'note', text: 'x(2πj + ψ) = Φ(ψ) Φ(2π)ʲ x(0): the FTM’s powers, then one pass over one revolution with the same method. ' +
@@ -213,6 +237,8 @@ export function mountResponse(section, ctx) {
     form.render(state);
     const visible = !section.closest('.view')?.hidden;
     if (shown && visible && KEYS.some((k) => k in changes)) compute(ctx, ui, run, shown, false);
+    // Other curves of the response shown: drawn again, nothing computed.
+    else if (ui.shown && ('rc' in changes || 'rb' in changes)) withProvenance(shown.prov, () => render(ui, ui.shown));
   });
   return {
     /**
