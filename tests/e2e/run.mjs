@@ -2583,6 +2583,33 @@ const tests = {
     await again.context.close();
     await context.close();
   },
+  async 'the rotor at ×1 keeps moving visibly: its amplitude held over the envelope, the flap mode still swinging at revolution 3'({ browser, url }) {
+    // Hover's flap mode loses 86 % of its amplitude a revolution (|Λ| = 0.137).
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=hover&ri=mode&rn=2' });
+    check((await resultDone(page)).startsWith('Done'), 'hover did not compute');
+    await pageResponse(page);
+    await page.locator('#rotor').scrollIntoViewIfNeeded();
+    // The largest angle drawn over the fourth revolution, frame by frame.
+    const swing = () => page.evaluate(() => {
+      const scrub = document.getElementById('rotor-scrub');
+      const canvas = document.querySelector('#rotor canvas');
+      let big = 0;
+      for (let t = 3; t <= 4.0001; t += 0.05) {
+        scrub.value = t;
+        scrub.dispatchEvent(new Event('input'));
+        big = Math.max(big, Number(canvas.dataset.deflection));
+      }
+      return big;
+    });
+    const held = await swing();
+    const ex = await page.locator('#rotor-ex').inputValue();
+    check(await page.locator('#rotor-hold').isChecked() && ex === '1' && held >= 20, `at ×${ex} the flap mode swings ${held}° in revolution 3 to 4`);
+    await page.locator('#rotor-hold').uncheck();
+    const free = await swing();
+    check(free < 1, `without the hold the flap mode still swings ${free}° after three revolutions (e^(6π Re η) = 0.0026 of its start)`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {

@@ -22,18 +22,30 @@ export function stateAt(r, t) {
   return Array.from({ length: r.blades }, (_, b) => ({ beta: value(b * bs), zeta: bs === 4 ? value(b * bs + 1) : 0 }));
 }
 
-/** The exaggeration that makes the largest displacement of the response about 20°. */
-export function autoExaggeration(r) {
+/** The largest factor the amplitude is held by (beyond it a decayed response is rounding). */
+const HOLD_MAX = 1e6;
+
+/** With the amplitude held, the displacements at revolution t are divided by the envelope
+ * e^(2π Re η t) of the response's mode (relative to t = 0), so that they keep their size. */
+export function heldFactor(r, t, hold) {
+  return hold ? Math.min(HOLD_MAX, Math.exp(-2 * Math.PI * r.envelope.damping * t)) : 1;
+}
+
+/** The exaggeration that makes the largest displacement of the response (as drawn) about 20°. */
+export function autoExaggeration(r, hold = true) {
   const bs = r.blade_states / r.blades;
   let big = 0;
-  for (let i = 0; i < r.states.length; i++) if (i % r.n < r.blade_states && (i % r.n) % bs < bs / 2) big = Math.max(big, Math.abs(r.states[i]));
+  for (let i = 0; i < r.states.length; i++) {
+    if (i % r.n < r.blade_states && (i % r.n) % bs < bs / 2) big = Math.max(big, Math.abs(r.states[i]) * heldFactor(r, r.revolutions[Math.floor(i / r.n)], hold));
+  }
   const ex = big > 0 ? (20 * Math.PI) / 180 / big : 1;
   return Math.max(1, Math.min(1000, Number(ex.toPrecision(1))));
 }
 
 /** One frame: top view (left or above) and side view, at revolution t. */
-function draw(ctx, w, h, r, t, { ex, fixed }) {
+function draw(ctx, w, h, r, t, { ex: shown, fixed, hold }) {
   const blades = stateAt(r, t);
+  const ex = shown * heldFactor(r, t, hold);
   const side = w >= 2 * MIN_WIDTH;
   const top = { cx: side ? w / 4 : w / 2, cy: side ? h / 2 : h * 0.36, R: Math.min(side ? w / 4 : w / 2, side ? h / 2 : h * 0.36) * 0.82 };
   const view2 = side ? { x0: w / 2 + 16, x1: w - 16, y: h / 2 } : { x0: 16, x1: w - 16, y: h * 0.84 };
@@ -82,7 +94,9 @@ function draw(ctx, w, h, r, t, { ex, fixed }) {
   ctx.arc(top.cx, top.cy, 6 * SCALE, 0, 2 * Math.PI);
   ctx.fill();
   ctx.fillStyle = '#14212b';
-  ctx.fillText(`revolution ${fmt(t, 3)} of ${r.revs}; displacements ×${fmt(ex, 3)}`, 8, h - 8);
+  ctx.fillText(`revolution ${fmt(t, 3)} of ${r.revs}; displacements ×${fmt(shown, 3)}${hold ? `, held: ×${fmt(ex / shown, 3)} (over the envelope)` : ''}`, 8, h - 8);
+  // The largest angle drawn, in degrees, for the tests.
+  return (Math.max(...blades.map(({ beta, zeta }) => Math.max(Math.abs(beta), Math.abs(zeta)))) * ex * 180) / Math.PI;
 }
 
 function control(label, input) {
@@ -99,10 +113,12 @@ function rotorSkeleton(container, r, state) {
   const speed = el('select', { id: 'rotor-speed' }, SPEEDS.map((v) => el('option', { value: v, text: `${v} rev/s`, selected: v === state.speed })));
   const ex = el('input', { type: 'number', id: 'rotor-ex', min: 1, max: 1000, step: 'any', value: state.ex, size: 5, inputmode: 'decimal' });
   const fixed = el('input', { type: 'checkbox', id: 'rotor-fixed' });
+  const hold = el('input', { type: 'checkbox', id: 'rotor-hold', checked: state.hold, title: 'displacements divided by the envelope e^(2π Re η t), so that a decaying or growing mode keeps its size' });
   const box = el('div', { class: 'rotor-box' }, canvas);
   container.append(el('div', { class: 'rotor-controls' }, play, control('revolution', scrub), control('speed', speed),
-    control('exaggeration ×', ex), control('fixed frame (the rotor turns)', fixed)), box);
-  return { canvas, play, scrub, speed, ex, fixed, box };
+    control('exaggeration ×', ex), control('fixed frame (the rotor turns)', fixed),
+    control('hold the amplitude (÷ envelope)', hold)), box);
+  return { canvas, play, scrub, speed, ex, fixed, hold, box };
 }
 
 /**
@@ -123,7 +139,7 @@ function rotorPainter(canvas, box, state) {
     if (canvas.width !== Math.round(w * dpr)) { canvas.width = Math.round(w * dpr); canvas.height = Math.round(h * dpr); canvas.style.width = `${w}px`; canvas.style.height = `${h}px`; }
     const ctx = canvas.getContext('2d');
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    draw(ctx, w, h, state.r, state.t, state);
+    canvas.dataset.deflection = draw(ctx, w, h, state.r, state.t, state).toFixed(2);
     stale = false;
     state.frames += 1;
     canvas.dataset.frames = state.frames;
@@ -164,7 +180,7 @@ function wirePlay({ play, scrub }, state, frame) {
 }
 
 /** The revolution, speed, exaggeration and frame controls, each applied at once. */
-function wireControls({ scrub, speed, ex, fixed }, state, frame) {
+function wireControls({ scrub, speed, ex, fixed, hold }, state, frame) {
   scrub.addEventListener('input', () => { state.t = Number(scrub.value); frame(); });
   speed.addEventListener('change', () => { state.speed = Number(speed.value); });
   ex.addEventListener('change', () => {
@@ -176,6 +192,12 @@ function wireControls({ scrub, speed, ex, fixed }, state, frame) {
     frame();
   });
   fixed.addEventListener('change', () => { state.fixed = fixed.checked; frame(); });
+  // The exaggeration follows when it was the automatic one.
+  hold.addEventListener('change', () => {
+    if (state.ex === autoExaggeration(state.r, state.hold)) { state.ex = autoExaggeration(state.r, hold.checked); ex.value = state.ex; }
+    state.hold = hold.checked;
+    frame();
+  });
 }
 
 /**
@@ -185,7 +207,7 @@ function wireControls({ scrub, speed, ex, fixed }, state, frame) {
  */
 export function mountRotor(container, r) {
   // state.r is the response shown: update replaces it.
-  const state = { r, t: 0, playing: false, speed: 0.5, ex: autoExaggeration(r), fixed: false, raf: 0, last: null, frames: 0 };
+  const state = { r, t: 0, playing: false, speed: 0.5, ex: autoExaggeration(r, true), fixed: false, hold: true, raf: 0, last: null, frames: 0 };
   const ui = rotorSkeleton(container, r, state);
   const painter = rotorPainter(ui.canvas, ui.box, state);
   wirePlay(ui, state, painter.frame);
@@ -194,9 +216,9 @@ export function mountRotor(container, r) {
     destroy: () => { state.playing = false; cancelAnimationFrame(state.raf); painter.stop(); },
     /** Another response of the same rotor (a live redraw): played from the same revolution. */
     update(next) {
-      const auto = state.ex === autoExaggeration(state.r);
+      const auto = state.ex === autoExaggeration(state.r, state.hold);
       state.r = next;
-      if (auto) { state.ex = autoExaggeration(next); ui.ex.value = state.ex; }
+      if (auto) { state.ex = autoExaggeration(next, state.hold); ui.ex.value = state.ex; }
       ui.scrub.max = next.revs;
       ui.scrub.step = 1 / next.samples_per_rev;
       state.t = Math.min(state.t, next.revs);
