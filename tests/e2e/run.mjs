@@ -2171,11 +2171,12 @@ const tests = {
     let s = await state();
     check(s.complete === 'false' && s.held >= 1 && !s.ftm && !s.raw && s.waiting.includes('ftm') && s.waiting.includes('raw') && s.busy === s.waiting.length,
       `a whole report before the page was idle: ${JSON.stringify(s)}, not the first screen with the FTM and the JSON waiting, busy`);
-    // Scrolled to (no idle callback run): the FTM is built, the mode shapes far above it wait.
+    // Scrolled to (no idle callback run): the FTM is built, the checks far above it wait (the
+    // mode shapes, next to the first screen below the modes table, may be built already).
     await page.evaluate(() => document.querySelector('.pending-block[data-part="ftm"]').scrollIntoView());
     await page.locator('#ftm').waitFor({ state: 'attached', timeout: 30_000 });
     s = await state();
-    check(s.complete === 'false' && s.waiting.includes('shapes') && !s.waiting.includes('ftm'), `after scrolling to the FTM: ${JSON.stringify(s)}`);
+    check(s.complete === 'false' && s.waiting.includes('checks') && !s.waiting.includes('ftm'), `after scrolling to the FTM: ${JSON.stringify(s)}`);
     // Printed: everything is built first.
     const printed = await page.evaluate(() => { dispatchEvent(new Event('beforeprint')); return document.getElementById('result-body').dataset.complete; });
     s = await state();
@@ -2189,7 +2190,9 @@ const tests = {
     await page.evaluate((h) => { location.hash = h; }, `${base}&p.mu=0.3`);
     await drawn(second);
     s = await state();
-    check(s.complete === 'false' && s.ftm && s.raw && s.busy === 6 && s.held >= 1, `μ = 0.3 drawn: ${JSON.stringify(s)}, not the previous blocks marked busy`);
+    // Of the six blocks below the first screen, the mode shapes (within a quarter screen of it,
+    // below the modes table) may be built at once; the others are the previous report's, busy.
+    check(s.complete === 'false' && s.ftm && s.raw && s.busy >= 5 && s.held >= 1, `μ = 0.3 drawn: ${JSON.stringify(s)}, not the previous blocks marked busy`);
     check(Number(await page.locator('#rotor canvas').getAttribute('data-frames')) === frames, 'the animation was drawn off screen');
     const ran = await page.evaluate(() => {
       let k = 0;
@@ -2197,7 +2200,7 @@ const tests = {
       return k;
     });
     s = await state();
-    check(s.complete === 'true' && s.busy === 0 && ran >= 6, `after ${ran} idle callbacks: ${JSON.stringify(s)}`);
+    check(s.complete === 'true' && s.busy === 0 && ran >= 5, `after ${ran} idle callbacks: ${JSON.stringify(s)}`);
     await sameNumbers(second, 'μ = 0.3');
     await page.locator('#rotor canvas').scrollIntoViewIfNeeded();
     await page.waitForFunction((f) => Number(document.querySelector('#rotor canvas').dataset.frames) > f, frames, { timeout: 30_000 });
