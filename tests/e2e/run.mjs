@@ -1560,6 +1560,18 @@ const tests = {
       const m = codeName.exec(text);
       check(!m, `the ${v} view shows "${m && text.slice(Math.max(0, m.index - 60), m.index + 40)}"`);
     }
+    // A coupled preset's report (its note names the library's reference cases) and a sweep run.
+    for (const [hash, done] of [['#v=1&view=result&preset=inflow-4-blade-hover', resultDone],
+      ['#v=1&view=sweep&preset=inflow-3-blade-hover&s1=mu&s1a=0&s1b=0.2&s1n=3', (p) => p.waitForFunction(() => /^3 points in/.test(document.getElementById('sweep-status').textContent), null, { timeout: 180_000 })]]) {
+      const run = await openPage(browser, url, { hash });
+      await done(run.page);
+      const v = new URLSearchParams(hash.slice(1)).get('view');
+      const text = await run.page.locator(`#view-${v}`).evaluate((s) => { const c = s.cloneNode(true); c.querySelector('#raw-json')?.remove(); return c.textContent; });
+      const m = codeName.exec(text);
+      check(!m, `${hash} shows "${m && text.slice(Math.max(0, m.index - 60), m.index + 40)}"`);
+      check(run.problems.length === 0, run.problems.join('\n'));
+      await run.context.close();
+    }
     await page.click('#tab-model');
     for (const p of await page.locator('#f-preset option').evaluateAll((os) => os.map((o) => o.value))) {
       await page.selectOption('#f-preset', p);
@@ -2336,11 +2348,12 @@ const tests = {
     let s = await state();
     check(s.complete === 'false' && s.held >= 1 && !s.ftm && !s.raw && s.waiting.includes('ftm') && s.waiting.includes('raw') && s.busy === s.waiting.length,
       `a whole report before the page was idle: ${JSON.stringify(s)}, not the first screen with the FTM and the JSON waiting, busy`);
-    // Scrolled to (no idle callback run): the FTM is built, the mode shapes far above it wait.
+    // Scrolled to (no idle callback run): the FTM is built, the checks far above it wait (the
+    // mode shapes, next to the first screen below the modes table, may be built already).
     await page.evaluate(() => document.querySelector('.pending-block[data-part="ftm"]').scrollIntoView());
     await page.locator('#ftm').waitFor({ state: 'attached', timeout: 30_000 });
     s = await state();
-    check(s.complete === 'false' && s.waiting.includes('shapes') && !s.waiting.includes('ftm'), `after scrolling to the FTM: ${JSON.stringify(s)}`);
+    check(s.complete === 'false' && s.waiting.includes('checks') && !s.waiting.includes('ftm'), `after scrolling to the FTM: ${JSON.stringify(s)}`);
     // Printed: everything is built first.
     const printed = await page.evaluate(() => { dispatchEvent(new Event('beforeprint')); return document.getElementById('result-body').dataset.complete; });
     s = await state();
@@ -2354,7 +2367,9 @@ const tests = {
     await page.evaluate((h) => { location.hash = h; }, `${base}&p.mu=0.3`);
     await drawn(second);
     s = await state();
-    check(s.complete === 'false' && s.ftm && s.raw && s.busy === 6 && s.held >= 1, `μ = 0.3 drawn: ${JSON.stringify(s)}, not the previous blocks marked busy`);
+    // Of the six blocks below the first screen, the mode shapes (within a quarter screen of it,
+    // below the modes table) may be built at once; the others are the previous report's, busy.
+    check(s.complete === 'false' && s.ftm && s.raw && s.busy >= 5 && s.held >= 1, `μ = 0.3 drawn: ${JSON.stringify(s)}, not the previous blocks marked busy`);
     check(Number(await page.locator('#rotor canvas').getAttribute('data-frames')) === frames, 'the animation was drawn off screen');
     const ran = await page.evaluate(() => {
       let k = 0;
@@ -2362,7 +2377,7 @@ const tests = {
       return k;
     });
     s = await state();
-    check(s.complete === 'true' && s.busy === 0 && ran >= 6, `after ${ran} idle callbacks: ${JSON.stringify(s)}`);
+    check(s.complete === 'true' && s.busy === 0 && ran >= 5, `after ${ran} idle callbacks: ${JSON.stringify(s)}`);
     await sameNumbers(second, 'μ = 0.3');
     await page.locator('#rotor canvas').scrollIntoViewIfNeeded();
     await page.waitForFunction((f) => Number(document.querySelector('#rotor canvas').dataset.frames) > f, frames, { timeout: 30_000 });
@@ -2607,6 +2622,174 @@ const tests = {
     await context.close();
   },
 
+  async 'the zoom near the unit circle: |Λ| = 0.990 (hover) below the line and 1.024 (θ0 = 0.5) above, values on focus; lesson 5\'s four lag multipliers four points'({ browser, url }) {
+    const viewport = { width: 1280, height: 800 };
+    // Each drawn point's centre against the line |Λ| = 1, in screen px (down is positive).
+    const zoom = (page) => page.locator('#ring-zoom').evaluate((f) => {
+      const line = f.querySelector('.unit-line').getBoundingClientRect();
+      return [...f.querySelectorAll('.zoom-point')].map((g) => {
+        const b = g.firstElementChild.getBoundingClientRect();
+        return { modulus: Number(g.dataset.modulus), count: Number(g.dataset.count), x: b.left + b.width / 2, below: b.top + b.height / 2 - line.top, diamond: g.firstElementChild.tagName === 'polygon' };
+      });
+    });
+    const cases = [['#v=1&view=result&preset=hover', 0.990, 'below'], ['#v=1&view=result&preset=hover&p.th0=0.5', 1.024, 'above']];
+    for (const [hash, modulus, side] of cases) {
+      const { page, context, problems } = await openPage(browser, url, { hash, viewport });
+      check((await resultDone(page)).startsWith('Done'), `${hash} did not compute`);
+      const lag = (await pageReport(page)).modes.find((m) => m.dof === 'lag');
+      const r = Math.hypot(lag.multiplier.re, lag.multiplier.im);
+      check(Math.abs(r - modulus) < 5e-4, `${hash}: the lag |Λ| is ${r}, not ${modulus}`);
+      const points = await zoom(page);
+      const p = points.find((q) => Math.abs(q.modulus - r) < 1e-12);
+      check(p, `${hash}: the lag multiplier is not in the zoom: ${JSON.stringify(points)}`);
+      // A visible distance from the line, on the side of the circle it is on.
+      check(side === 'below' ? p.below > 20 && !p.diamond : p.below < -20 && p.diamond, `${hash}: |Λ| = ${r} drawn ${p.below} px below the unit line`);
+      await page.locator('#ring-zoom .zoom-point').first().focus();
+      const said = await page.locator('#zoom-readout').textContent();
+      check(said.includes(`|Λ| = ${Number(r.toPrecision(6))}`), `${hash}: focus shows "${said}", not |Λ| = ${r}`);
+      check(problems.length === 0, problems.join('\n'));
+      await context.close();
+    }
+    // Lesson 5: four blades coupled by the wake split the lag multipliers (|Λ| 0.98974,
+    // 0.98961, 0.98950, 0.98355): four points, no two within 6 px.
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=inflow-4-blade-hover&lesson=5', viewport });
+    check((await resultDone(page)).startsWith('Done'), 'lesson 5 did not compute');
+    const points = (await zoom(page)).filter((q) => q.modulus > 0.98 && q.modulus < 1);
+    check(points.length === 4 && points.every((q) => q.count === 1), `lesson 5's lag multipliers drawn as ${points.length} points: ${JSON.stringify(points)}`);
+    for (let i = 0; i < 4; i++) for (let j = i + 1; j < 4; j++) {
+      const d = Math.hypot(points[i].x - points[j].x, points[i].below - points[j].below);
+      check(d >= 6, `lesson 5: lag multipliers ${points[i].modulus} and ${points[j].modulus} drawn ${d.toFixed(1)} px apart`);
+    }
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'the modes table at 1280 px: every column without sideways scrolling, the damping to the digits its ± supports, units in the headings, every digit in the exports'({ browser, url }) {
+    for (const preset of ['hover', 'inflow-4-blade-hover']) {
+      const { page, context, problems } = await openPage(browser, url, { hash: `#v=1&view=result&preset=${preset}`, viewport: { width: 1280, height: 800 } });
+      check((await resultDone(page)).startsWith('Done'), `${preset} did not compute`);
+      const box = await page.locator('#view-result .table-block[data-name="modes"] .table-scroll').evaluate((e) => ({ sw: e.scrollWidth, cw: e.clientWidth }));
+      check(box.sw <= box.cw, `${preset}: the modes table is ${box.sw} px wide in a box of ${box.cw}`);
+      const heads = await page.locator('#modes thead th').allTextContents();
+      const col = (label) => heads.findIndex((h) => h.startsWith(label)) + 1;
+      check(heads[col('damping Re η') - 1] === 'damping Re η (per rad of ψ)' && heads[col('± error') - 1] === '± error (per rad of ψ)' && heads[col('Im η') - 1] === 'Im η (/rev)',
+        `${preset}: the headings without their units: ${heads.join(' | ')}`);
+      const report = await pageReport(page);
+      const cells = await page.locator(`#modes tbody tr td:nth-child(${col('damping Re η')})`).allTextContents();
+      report.modes.forEach((m, i) => {
+        // The last digit shown is in the place of the error's leading digit.
+        const text = cells[i].replace('−', '-');
+        const [mant, exp] = text.split('e');
+        const decimals = (mant.split('.')[1] ?? '').length - Number(exp ?? 0);
+        const want = -Math.floor(Math.log10(m.error));
+        check(Math.abs(Number(text) - m.damping) <= 0.5 * 10 ** -decimals * 1.0001 && (decimals === want || mant.replace(/[-.]/g, '').replace(/^0+/, '').length === 2),
+          `${preset} mode ${i + 1}: damping ${m.damping} ± ${m.error} shown "${cells[i]}" (${decimals} decimals, its ± wants ${want})`);
+      });
+      const csv = csvParts((await download(page, page.locator('#view-result .table-block[data-name="modes"] button:has-text("CSV")'))).bytes.toString('utf8'));
+      const c = csv.rows[0].indexOf('damping');
+      check(csv.rows.slice(1).every((row, i) => row[c] === String(report.modes[i].damping)), `${preset}: the CSV's dampings are not every digit of the report's`);
+      check(csv.comments.some((l) => /column damping: damping Re η \[per rad of ψ\]/.test(l)), `${preset}: the CSV's damping unit: ${csv.comments.join(' / ')}`);
+      check(problems.length === 0, problems.join('\n'));
+      await context.close();
+    }
+  },
+
+  async 'a case beyond the model\'s range says so without refusing it: hover at θ0 = 0.5 (C_T/σ = 0.419, as the CLI), none at θ0 = 0.2'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=hover&p.th0=0.5' });
+    check((await resultDone(page)).startsWith('Done'), 'θ0 = 0.5 did not compute');
+    const report = await pageReport(page);
+    const cli = cliReport(['--preset', 'hover', '--th0', '0.5']);
+    // The same warnings, their values to the last few bits (the browser's libm is not the CLI's).
+    const same = report.plausibility.length === cli.plausibility.length && report.plausibility.every((w, i) => w.quantity === cli.plausibility[i].quantity &&
+      w.message === cli.plausibility[i].message && w.limit === cli.plausibility[i].limit && Math.abs(w.value - cli.plausibility[i].value) <= 1e-12 * Math.abs(w.value));
+    check(same, `the page's warnings ${JSON.stringify(report.plausibility)} against the CLI's ${JSON.stringify(cli.plausibility)}`);
+    const items = await page.locator('#plausibility li').allTextContents();
+    check(items.length === 2 && items[0].includes('C_T/σ = 0.419') && items[1].includes('pitch is 0.500 rad'), `the warning shown: ${JSON.stringify(items)}`);
+    check(await page.locator('#plausibility').isVisible() && /^Unstable/.test(await page.locator('#verdict').textContent()), 'the warning or the verdict is not shown');
+    const plain = await openPage(browser, url, { hash: '#v=1&view=result&preset=hover' });
+    check((await resultDone(plain.page)).startsWith('Done'), 'θ0 = 0.2 did not compute');
+    check((await pageReport(plain.page)).plausibility.length === 0 && await plain.page.locator('#plausibility li').count() === 0 && !(await plain.page.locator('#plausibility').isVisible()), 'a warning at the default θ0 = 0.2');
+    check(plain.problems.length === 0, plain.problems.join('\n'));
+    await plain.context.close();
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+  async 'time response of four blades: a picker draws one blade or the multiblade coordinates instead of eight curves, in the link, nothing computed again'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=paper-4-blade' });
+    check((await resultDone(page)).startsWith('Done'), 'paper-4-blade did not compute');
+    const r = await pageResponse(page);
+    // The figure's own table: its headings and its rows as numbers.
+    const table = async () => {
+      const t = await chartData(page.locator('#response-out figure').first());
+      const heads = await t.locator('thead th').allTextContents();
+      const rows = await t.locator('tbody tr').evaluateAll((trs) => trs.slice(0, 40).map((tr) => [...tr.children].map((td) => Number(td.textContent.replace('−', '-')))));
+      return { heads, rows };
+    };
+    const every = await table();
+    check(every.heads.length === 11 && every.heads.includes('β4') && every.heads.includes('ζ4'), `every blade: ${every.heads}`);
+    // Every status the response shows from now on: a computation would say "Computing".
+    await page.evaluate(() => {
+      window.responseStatuses = [];
+      new MutationObserver(() => window.responseStatuses.push(document.getElementById('response-status').textContent)).observe(document.getElementById('response-status'), { childList: true, characterData: true, subtree: true });
+    });
+    await page.selectOption('#f-rs', '2');
+    await page.waitForFunction(() => document.querySelector('#response-out figure .chart-data table thead')?.children[0].children.length === 5 || !document.querySelector('#response-out figure .chart-data table'), null, { timeout: 30_000 });
+    const one = await table();
+    check(JSON.stringify(one.heads.slice(1, 3)) === JSON.stringify(['β2', 'ζ2']) && one.heads.length === 5, `blade 2: ${one.heads}`);
+    const st = (k, i) => r.states[k * r.n + i];
+    one.rows.forEach((row, k) => check(Math.abs(row[1] - st(k, 4)) <= 1e-6 * Math.max(1, Math.abs(st(k, 4))), `blade 2's β at sample ${k}: ${row[1]} against ${st(k, 4)}`));
+    check(/rb=2/.test(page.url()), `the link lacks the blade: ${page.url()}`);
+    await page.selectOption('#f-rs', 'mb');
+    await page.waitForFunction(() => /multiblade/.test(document.querySelector('#response-out figure')?.textContent ?? ''), null, { timeout: 30_000 });
+    const mb = await table();
+    check(JSON.stringify(mb.heads.slice(1, 9)) === JSON.stringify(['β0', 'β1c', 'β1s', 'βd', 'ζ0', 'ζ1c', 'ζ1s', 'ζd']), `multiblade: ${mb.heads}`);
+    // Blade k at ψ + 2πk/4 (k = 0 to 3): β1c = (1/2) Σ β_k cos ψ_k, βd = (1/4) Σ (−1)^k β_k.
+    mb.rows.forEach((row, s) => {
+      const psi = (k) => 2 * Math.PI * r.revolutions[s] + (Math.PI * k) / 2;
+      const b = [0, 1, 2, 3].map((k) => st(s, 4 * k));
+      const c1 = 0.5 * b.reduce((a, v, k) => a + v * Math.cos(psi(k)), 0);
+      const d = (b[0] - b[1] + b[2] - b[3]) / 4;
+      check(Math.abs(row[2] - c1) <= 1e-6 && Math.abs(row[4] - d) <= 1e-6, `sample ${s}: β1c ${row[2]} against ${c1}, βd ${row[4]} against ${d}`);
+    });
+    check(/rc=multiblade/.test(page.url()), `the link lacks the multiblade choice: ${page.url()}`);
+    const statuses = await page.evaluate(() => window.responseStatuses);
+    check(statuses.every((t) => !/Computing/.test(t)) && /^Done/.test(await page.locator('#response-status').textContent()), `the picker computed again: ${statuses}`);
+    // The link opens with the same curves.
+    const again = await openPage(browser, url, { hash: new URL(page.url()).hash });
+    await resultDone(again.page);
+    await pageResponse(again.page);
+    check(await again.page.locator('#f-rs').inputValue() === 'mb', 'the link did not open with the multiblade coordinates');
+    check(problems.length === 0 && again.problems.length === 0, [...problems, ...again.problems].join('\n'));
+    await again.context.close();
+    await context.close();
+  },
+  async 'the rotor at ×1 keeps moving visibly: its amplitude held over the envelope, the flap mode still swinging at revolution 3'({ browser, url }) {
+    // Hover's flap mode loses 86 % of its amplitude a revolution (|Λ| = 0.137).
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=result&preset=hover&ri=mode&rn=2' });
+    check((await resultDone(page)).startsWith('Done'), 'hover did not compute');
+    await pageResponse(page);
+    await page.locator('#rotor').scrollIntoViewIfNeeded();
+    // The largest angle drawn over the fourth revolution, frame by frame.
+    const swing = () => page.evaluate(() => {
+      const scrub = document.getElementById('rotor-scrub');
+      const canvas = document.querySelector('#rotor canvas');
+      let big = 0;
+      for (let t = 3; t <= 4.0001; t += 0.05) {
+        scrub.value = t;
+        scrub.dispatchEvent(new Event('input'));
+        big = Math.max(big, Number(canvas.dataset.deflection));
+      }
+      return big;
+    });
+    const held = await swing();
+    const ex = await page.locator('#rotor-ex').inputValue();
+    check(await page.locator('#rotor-hold').isChecked() && ex === '1' && held >= 20, `at ×${ex} the flap mode swings ${held}° in revolution 3 to 4`);
+    await page.locator('#rotor-hold').uncheck();
+    const free = await swing();
+    check(free < 1, `without the hold the flap mode still swings ${free}° after three revolutions (e^(6π Re η) = 0.0026 of its start)`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
 };
 
 function withTimeout(promise, ms, what) {
