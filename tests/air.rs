@@ -139,6 +139,9 @@ fn bad_body_inputs_are_refused_by_name() {
     refused(&|p| { p.inflow = true; p.n = 2; p.c_lag = vec![0.0]; }, "n ≥ 3");
     refused(&|p| { p.inflow = true; p.aero = false; }, "aero");
     refused(&|p| { p.inflow = true; p.sigma = 0.0; }, "sigma");
+    refused(&|p| { p.inflow = true; p.lam = 0.0; }, "lam > 0");
+    refused(&|p| { p.inflow = true; p.lam = 0.01; p.th0 = -0.3; }, "not positive");
+    refused(&|p| { p.s_star = 2.0; p.m_star = 3.5; }, "s_star² ≤ m_star");
 }
 
 /// Each mode's fixed-frame frequency, found from its Floquet solution's dominant harmonic,

@@ -179,7 +179,7 @@ fn judged(s: &FtmConfig, ftm: &floquet::Ftm, named: Vec<HubMode>, exponents: &[C
 /// flap or body) and its fixed-frame frequency.
 fn verdict_mode(m: &HubMode, error: Option<f64>) -> Mode {
     let lead = m.shares.first().map_or("", |(g, _)| g.as_str());
-    let dof = ["lag", "flap", "body"].into_iter().find(|d| lead.starts_with(d)).unwrap_or("body");
+    let dof = ["lag", "flap", "body", "inflow"].into_iter().find(|d| lead.starts_with(d)).unwrap_or("body");
     Mode {
         damping: m.damping,
         error,
@@ -230,7 +230,7 @@ fn note(p: &HubParams, scheme: floquet::Scheme, periodic: bool) -> String {
     let frame = match constant_route(p) {
         Some(ConstantRoute::Multiblade) => "identical blades in hover: constant in multiblade coordinates, so the constant matrix's eigenvalues are shown beside the FTM's exponents as a check",
         Some(ConstantRoute::RotatingHub) => "an isotropic support: constant with the hub in axes turning with the rotor, so the constant matrix's eigenvalues are shown beside the FTM's exponents as a check",
-        None => "periodic in every frame (dissimilar blades or two blades on an anisotropic support): Floquet theory is the only exact route",
+        None => "periodic in every frame (dissimilar blades, two blades on an anisotropic support, or two blades on a body that rolls or pitches): Floquet theory is the only exact route",
     };
     let passage = if scheme.is_cyclic() {
         "; the FTM over one blade passage (identical blades)"

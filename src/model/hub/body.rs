@@ -111,11 +111,16 @@ struct InflowModel {
 }
 
 impl InflowModel {
-    fn new(p: &HubParams, local: &Local) -> InflowModel {
+    fn new(p: &HubParams, local: &Local) -> Result<InflowModel, ParamError> {
         let ct = p.sigma * local.t0[0];
         let v = p.lam + ct / (2.0 * p.lam);
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(ParamError::Inconsistent(format!(
+                "inflow = true: the mass flow λ + C_T/(2λ) = {v} (C_T = {ct}) is not positive; raise th0 or lam"
+            )));
+        }
         let cyc = 16.0 / (45.0 * std::f64::consts::PI);
-        InflowModel { mass: [p.m0, cyc, cyc], stiff: [2.0 * v, 0.5 * v, 0.5 * v], weight: p.sigma / p.n as f64 }
+        Ok(InflowModel { mass: [p.m0, cyc, cyc], stiff: [2.0 * v, 0.5 * v, 0.5 * v], weight: p.sigma / p.n as f64 })
     }
 }
 
@@ -234,7 +239,7 @@ impl BodyRotor {
         Ok(BodyRotor {
             thrust: p.n as f64 * blade_thrust(p, b0),
             h0,
-            inflow: p.inflow.then(|| InflowModel::new(p, &local)),
+            inflow: if p.inflow { Some(InflowModel::new(p, &local)?) } else { None },
             mats: Matrices::new(nd, dim),
             rhs: vec![0.0; nd * (2 * nd + 3)],
             a: vec![0.0; dim * dim],
@@ -573,8 +578,9 @@ impl LinearOde for BodyRotor {
         }
         self.body_terms();
         if self.solve().is_err() {
-            // A singular mass matrix cannot come from validated parameters; NaN makes the
-            // integrators fail loudly rather than return a wrong FTM.
+            // M is the kinetic energy's matrix, positive definite for validated parameters
+            // (s_star² ≤ m_star, positive inertias); should rounding still break the
+            // elimination, NaN makes the integrators fail rather than return a wrong FTM.
             self.rhs.fill(f64::NAN);
         }
         self.fill_a();

@@ -216,6 +216,14 @@ impl HubParams {
         for (name, value, min, max) in self.ranges() {
             check(name, value, min, max)?;
         }
+        // S_b² ≤ m_b I_b for any mass distribution (Cauchy–Schwarz): beyond it the kinetic
+        // energy is not positive and the mass matrix can be singular.
+        if self.s_star * self.s_star > self.m_star {
+            return Err(ParamError::Inconsistent(format!(
+                "s_star = {} and m_star = {} do not fit one blade: s_star² ≤ m_star for any mass distribution (S_b² ≤ m_b I_b)",
+                self.s_star, self.m_star
+            )));
+        }
         if self.c_lag.len() != 1 && self.c_lag.len() != self.n {
             return Err(ParamError::Inconsistent(format!(
                 "c_lag has {} values: give one (every blade) or n = {} (one per blade)",
@@ -246,6 +254,12 @@ impl HubParams {
             return Err(ParamError::Inconsistent(format!(
                 "inflow = true needs n ≥ 3 (got n = {}): two blades cannot carry the inflow's cyclic components",
                 self.n
+            )));
+        }
+        if !(self.lam > 0.0) {
+            return Err(ParamError::Inconsistent(format!(
+                "inflow = true needs lam > 0 (got lam = {}): the inflow's stiffness is the mass flow λ + C_T/(2λ)",
+                self.lam
             )));
         }
         check("sigma", self.sigma, 0.005, 0.3)?;
