@@ -8,7 +8,7 @@ use serde_json::{json, Map, Value};
 
 use crate::analysis::study::run::{time_ftm, time_repeated, Setting};
 use crate::analysis::study::{calibrate, reference};
-use crate::api::hub::{margins, HubConfig, HubRequest};
+use crate::api::hub::{margins_with_modes, HubConfig, HubRequest};
 use crate::api::ApiError;
 use crate::base::named::Named;
 use crate::floquet::Scheme;
@@ -91,7 +91,8 @@ fn scheme_of(name: &str) -> Result<Scheme, ApiError> {
 }
 
 /// The Coleman diagram's points: `points` rotor speeds of Hammond's one-damper-out rotor
-/// from 10 to 40 rad/s at `case`'s method and setting, each with its error estimate.
+/// from 10 to 40 rad/s at `case`'s method and setting, each with its error estimate and its
+/// named modes (as the page's diagram has them).
 #[derive(Clone, Debug, Serialize)]
 pub struct ColemanTime {
     pub points: usize,
@@ -110,8 +111,8 @@ pub fn time_coleman(case: &HubCase, points: usize) -> Result<ColemanTime, ApiErr
     let req = HubRequest { preset: Some("hammond-4-one-out".into()), method: Some(case.method.clone()), tol, steps, ..HubRequest::default() };
     let omegas: Vec<f64> = (0..points).map(|i| 10.0 + 30.0 * i as f64 / (points.max(2) - 1) as f64).collect();
     let names = ["omega".to_string()];
-    let out = margins(&req, &names, &omegas)?;
+    let out = margins_with_modes(&req, &names, &omegas)?;
     let unstable = out.iter().filter(|p| p.as_ref().is_ok_and(|m| m.margin > m.error.unwrap_or(0.0))).count();
-    let t = time_repeated(|| margins(&req, &names, &omegas).map(|_| ()))?;
+    let t = time_repeated(|| margins_with_modes(&req, &names, &omegas).map(|_| ()))?;
     Ok(ColemanTime { points, method: case.method.clone(), setting: case.setting, unstable, seconds: t.median_seconds })
 }

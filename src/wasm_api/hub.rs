@@ -49,10 +49,27 @@ pub fn hub_preset_list() -> Result<JsValue, JsError> {
 #[wasm_bindgen]
 pub fn hub_margins(request: JsValue, names: Vec<String>, values: Vec<f64>) -> Result<JsValue, JsError> {
     let req: HubRequest = serde_wasm_bindgen::from_value(request).map_err(|e| JsError::new(&format!("invalid request: {e}")))?;
-    let points = crate::api::hub::margins(&req, &names, &values).map_err(js_err)?;
+    columns(&crate::api::hub::margins(&req, &names, &values).map_err(js_err)?)
+}
+
+/// The Coleman diagram's points: [`hub_margins`] and `modes`, per point an array of
+/// `{name, fixed_frame_frequency, damping}` (`api::hub::PointMode`, least damped first;
+/// null for a point that failed).
+#[wasm_bindgen]
+pub fn hub_coleman(request: JsValue, names: Vec<String>, values: Vec<f64>) -> Result<JsValue, JsError> {
+    let req: HubRequest = serde_wasm_bindgen::from_value(request).map_err(|e| JsError::new(&format!("invalid request: {e}")))?;
+    let points = crate::api::hub::margins_with_modes(&req, &names, &values).map_err(js_err)?;
+    let out = columns(&points)?;
+    let modes: Vec<Option<&Vec<crate::api::hub::PointMode>>> = points.iter().map(|p| p.as_ref().ok().and_then(|m| m.modes.as_ref())).collect();
+    js_sys::Reflect::set(&out, &JsValue::from_str("modes"), &to_js(&modes)?).map_err(|_| JsError::new("cannot set the hub's modes"))?;
+    Ok(out)
+}
+
+/// The points as columns: `{margin, error, frequency: Float64Array, failed: Array}`.
+fn columns(points: &[Result<crate::api::hub::HubMargin, String>]) -> Result<JsValue, JsError> {
     let column = |f: &dyn Fn(&crate::api::hub::HubMargin) -> f64| -> JsValue { js_sys::Float64Array::from(&points.iter().map(|p| p.as_ref().map_or(f64::NAN, f)).collect::<Vec<_>>()[..]).into() };
     let failed = js_sys::Array::new();
-    for p in &points {
+    for p in points {
         failed.push(&p.as_ref().err().map_or(JsValue::NULL, |e| JsValue::from_str(e)));
     }
     let out = js_sys::Object::new();

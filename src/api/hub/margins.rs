@@ -2,11 +2,14 @@
 //! more parameters (any name of docs/ground_resonance.md's table; `c_lag` sets every blade's
 //! damper, `c_lag[k]` blade k's; `omega` the rotor speed of an SI rotor), each reduced to
 //! its margin max Re η and the margin's error estimate, so that a point's sign is decided
-//! only where |margin| exceeds it.
+//! only where |margin| exceeds it; for the Coleman diagram, with every mode's name,
+//! fixed-frame frequency and damping ([`super::modes::point_modes`]: from the FTM already
+//! computed, no second integration).
 
 use serde::Serialize;
 use serde_json::Value;
 
+use super::modes::point_modes;
 use super::report::hub_exponents;
 use super::request::{HubConfig, HubRequest};
 use crate::api::error::ApiError;
@@ -22,6 +25,18 @@ pub struct HubMargin {
     pub margin: f64,
     pub error: Option<f64>,
     pub frequency: f64,
+    /// Every mode, least damped first, where they were asked for ([`margins_with_modes`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modes: Option<Vec<PointMode>>,
+}
+
+/// One mode of a point: its name from its eigenvector (`super::modes`), its fixed-frame
+/// frequency (per rev) and its damping Re η (per radian of ψ).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PointMode {
+    pub name: String,
+    pub fixed_frame_frequency: f64,
+    pub damping: f64,
 }
 
 /// `req` with the parameter `name` set to `v` (`c_lag[k]`: one of `req`'s dampers, as they
@@ -59,6 +74,15 @@ fn with_value(req: &HubRequest, name: &str, v: f64) -> Result<HubRequest, ApiErr
 /// `names`) of the rotor `base`: one result a point, in order; a point's error is its own.
 /// A ragged `values`, too many points or a base that is not valid is the call's error.
 pub fn margins(base: &HubRequest, names: &[String], values: &[f64]) -> Result<Vec<Result<HubMargin, String>>, ApiError> {
+    points(base, names, values, false)
+}
+
+/// [`margins`] with every point's modes (the Coleman diagram's points).
+pub fn margins_with_modes(base: &HubRequest, names: &[String], values: &[f64]) -> Result<Vec<Result<HubMargin, String>>, ApiError> {
+    points(base, names, values, true)
+}
+
+fn points(base: &HubRequest, names: &[String], values: &[f64], with_modes: bool) -> Result<Vec<Result<HubMargin, String>>, ApiError> {
     if names.is_empty() || values.len() % names.len() != 0 {
         return Err(ApiError::Conflict(format!("hub points: {} numbers are not whole points of {} values", values.len(), names.len())));
     }
@@ -76,7 +100,7 @@ pub fn margins(base: &HubRequest, names: &[String], values: &[f64]) -> Result<Ve
         for (name, &v) in names.iter().zip(p).filter(|(n, _)| *n != "omega") {
             r = with_value(&r, name, v)?;
         }
-        let x = hub_exponents(&HubConfig::from_request(&r)?)?;
+        let mut x = hub_exponents(&HubConfig::from_request(&r)?)?;
         let least = x.exponents.iter().copied().fold(None, |a: Option<crate::floquet::spectrum::C64>, e| if a.is_none_or(|a| e.re > a.re) { Some(e) } else { a });
         let least = least.ok_or_else(|| ApiError::Conflict("the FTM has no exponent".into()))?;
         let error = match &x.estimate {
@@ -85,7 +109,11 @@ pub fn margins(base: &HubRequest, names: &[String], values: &[f64]) -> Result<Ve
             Some(Err(_)) => Some(f64::INFINITY),
             None => None,
         };
-        Ok(HubMargin { margin: least.re, error, frequency: least.im })
+        let modes = match with_modes {
+            true => Some(point_modes(&mut x.rotor, &x.ftm.phi, &x.exponents, &x.multipliers)?.into_iter().map(|m| PointMode { name: m.name, fixed_frame_frequency: m.fixed_frame_frequency, damping: m.damping }).collect()),
+            false => None,
+        };
+        Ok(HubMargin { margin: least.re, error, frequency: least.im, modes })
     };
     Ok(values.chunks(names.len()).map(|p| point(p).map_err(|e| e.to_string())).collect())
 }

@@ -7,7 +7,7 @@ pub mod modes;
 pub mod report;
 pub mod request;
 
-pub use margins::{margins, HubMargin};
-pub use modes::{hub_modes, HubMode};
+pub use margins::{margins, margins_with_modes, HubMargin, PointMode};
+pub use modes::{hub_modes, point_modes, HubMode, ModeMotion};
 pub use report::{hub_exponents, run_hub, ColemanCheck, ConstantCheck, Exponents, HubModeReport, HubReport};
 pub use request::{params_of, HubConfig, HubRequest};

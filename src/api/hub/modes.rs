@@ -54,8 +54,20 @@
 //! **Cost.** One integration of Φ (N columns) over the revolution in M pieces: measured 416 to
 //! 1152 evaluations of A against 374 to 638 for a single-pass FTM at the same tolerance
 //! (N = 8 … 36), so one to about two and a half FTMs; then one SVD of Φ(2π) − Λ per
-//! multiplier and O(N M²) per mode for the transforms (1 to 30 ms in release for N = 8 … 36).
+//! multiplier and O(N M²) per mode for the transforms (about 1 ms in release for N = 12).
 //! Not an inner loop: it allocates.
+//!
+//! **A sweep's points** ([`point_modes`], the Coleman diagram's) cannot afford that second
+//! integration. Where multiblade coordinates make A constant, each fixed-frame coordinate of
+//! a mode is one harmonic, q(ψ) = q(0) e^{(η + ih)ψ}, so the state at ψ = 0 and its
+//! derivative A(0) v give h (q′/q = η + ih, a whirl qc ± i qs at a time) and the energies at
+//! ψ = 0 are the revolution's averages: the same names, shares and fixed-frame frequencies
+//! as the sampled route (tests/hub_point_modes.rs). For dissimilar blades, or two blades on
+//! an anisotropic support, a coordinate carries several harmonics and the same reading is an
+//! approximation: on the reference cases the names agree and the shares to 0.02 or better,
+//! the frequencies to rounding except where q(0) is dominated by another harmonic than the
+//! revolution's average (Hammond's rotor with one damper out at 20 rad/s: its least damped
+//! mode at 0.286 for the sampled 0.714). The eigenvectors come by inverse iteration.
 
 use crate::api::error::ApiError;
 use crate::floquet::spectrum::C64;
@@ -92,7 +104,8 @@ pub struct HubMode {
     pub pair: bool,
     /// Per rev, ≥ 0: |Im η + h| for the dominant harmonic h of the fixed-frame coordinates.
     pub fixed_frame_frequency: f64,
-    /// Per rev, ≥ 0: the same on the blades' own (rotating) states.
+    /// Per rev, ≥ 0: the same on the blades' own (rotating) states; NaN for a sweep point's
+    /// modes ([`point_modes`]).
     pub rotating_frequency: f64,
     /// −Re η / |(Re η, fixed-frame frequency)|: the damping ratio a fixed-frame observer sees.
     pub damping_ratio: f64,
@@ -103,6 +116,21 @@ pub struct HubMode {
     /// |e^{−2πη} Φ(2π) v − v| / |v| with this module's own Φ(2π): near the integration
     /// tolerance when `phi`, the multipliers and the rotor belong together.
     pub defect: f64,
+    /// The periodic part's displacements over one revolution, for an animation (None for
+    /// the modes of a sweep point, which are found without the samples).
+    pub motion: Option<ModeMotion>,
+}
+
+/// A mode's periodic part p(ψ) at ψ_j = 2πj/`samples`, j = 0 … samples − 1: per sample each
+/// blade's flap (when `flap`) and lag (rad), then the hub's x and y (over R), complex as
+/// (re, im) pairs in `values`, scaled so that the largest modulus is 1. The motion itself is
+/// Re(e^{ηψ} p(ψ) a) for any complex amplitude a; without the growth, Re(e^{i Im η ψ} p(ψ) a).
+#[derive(Clone, Debug, Serialize)]
+pub struct ModeMotion {
+    pub samples: usize,
+    pub blades: usize,
+    pub flap: bool,
+    pub values: Vec<f64>,
 }
 
 /// Where each coordinate is and how it is weighed.
@@ -118,6 +146,8 @@ struct Layout {
     /// The fixed-frame coordinates in the order `fixed_coordinates` writes them.
     atoms: Vec<Atom>,
     groups: Vec<String>,
+    /// [dof][j]: the groups of cyclic order j (`cyclic_group`).
+    cyclic: Vec<Vec<[usize; 2]>>,
 }
 
 /// A fixed-frame coordinate (Scalar) or a cyclic pair (jc, js: two coordinates), with the
@@ -135,7 +165,7 @@ impl Layout {
         let floor = |k: f64, m: f64| k.max(STIFFNESS_FLOOR * m);
         let (nu_b, nu_z) = (p.p * p.p + p.e * p.s_star, p.wz * p.wz + p.e * p.s_star);
         let (stiff, names) = if dofs == 2 { (vec![floor(nu_b, 1.0), floor(nu_z, 1.0)], vec!["flap", "lag"]) } else { (vec![floor(nu_z, 1.0)], vec!["lag"]) };
-        let mut lay = Layout { n: p.n, dofs, bs: p.block(), hub: rotor.hub_index(), stiff, names, atoms: Vec::new(), groups: Vec::new() };
+        let mut lay = Layout { n: p.n, dofs, bs: p.block(), hub: rotor.hub_index(), stiff, names, atoms: Vec::new(), groups: Vec::new(), cyclic: Vec::new() };
         let n = p.n as f64;
         for d in 0..dofs {
             let name = lay.names[d];
@@ -173,6 +203,7 @@ impl Layout {
         for (g, w) in [(gx, floor(p.kx, mx)), (gy, floor(p.ky, my)), (gx, mx), (gy, my)] {
             lay.atoms.push(Atom::Scalar { group: g, scale: w.sqrt() });
         }
+        lay.index_cyclic();
         lay
     }
 
@@ -187,30 +218,52 @@ impl Layout {
     /// The group of cyclic order j of degree of freedom `dof` whirling at signed fixed-frame
     /// frequency `omega` (module docs: regressing below 1/rev).
     fn cyclic_group(&self, dof: usize, j: usize, omega: f64) -> usize {
-        let d = self.names[dof];
-        let name = match j {
-            1 if omega < 1.0 => format!("{d} regressing"),
-            1 => format!("{d} advancing"),
-            _ => format!("{d} cyclic {j}"),
-        };
-        self.groups.iter().position(|g| *g == name).expect("Layout::new made every group")
+        self.cyclic[dof][j][usize::from(j == 1 && omega >= 1.0)]
+    }
+
+    /// Each cyclic order's groups (regressing and advancing for j = 1), looked up once.
+    fn index_cyclic(&mut self) {
+        let find = |groups: &[String], name: String| groups.iter().position(|g| *g == name).expect("Layout::new made every group");
+        self.cyclic = (0..self.dofs)
+            .map(|dof| {
+                let d = self.names[dof];
+                (0..=(self.n - 1) / 2)
+                    .map(|j| match j {
+                        0 => [0, 0],
+                        1 => [find(&self.groups, format!("{d} regressing")), find(&self.groups, format!("{d} advancing"))],
+                        _ => [find(&self.groups, format!("{d} cyclic {j}")); 2],
+                    })
+                    .collect()
+            })
+            .collect();
     }
 
     /// The fixed-frame coordinates of state `x` at azimuth ψ, in the order of `atoms`.
     fn fixed_coordinates(&self, psi: f64, x: &[C], out: &mut Vec<C>) {
+        self.fixed_into(psi, x, None, out);
+    }
+
+    /// The fixed-frame coordinates of `x` at ψ, or with `dx` = x′ their derivative in ψ
+    /// (the multiblade weights turn with ψ: the cyclic ones add j times the other of the pair).
+    fn fixed_into(&self, psi: f64, x: &[C], dx: Option<&[C]>, out: &mut Vec<C>) {
         out.clear();
         let n = self.n as f64;
         let az = |k: usize| psi + TAU * k as f64 / n;
+        let zero = C::new(0.0, 0.0);
+        let lead = dx.unwrap_or(x);
         for d in 0..self.dofs {
             for slot in [d, self.dofs + d] {
-                let q = |k: usize| x[k * self.bs + slot];
+                let q = |k: usize| lead[k * self.bs + slot];
+                // The turning weights' part, only in a derivative.
+                let turned = |k: usize| if dx.is_some() { x[k * self.bs + slot] } else { zero };
                 out.push((0..self.n).map(q).sum::<C>() / n);
                 for j in 1..=(self.n - 1) / 2 {
-                    let (mut c, mut s) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+                    let (mut c, mut s) = (zero, zero);
+                    let jf = j as f64;
                     for k in 0..self.n {
-                        let (sn, cs) = (j as f64 * az(k)).sin_cos();
-                        c += q(k) * cs;
-                        s += q(k) * sn;
+                        let (sn, cs) = (jf * az(k)).sin_cos();
+                        c += q(k) * cs - turned(k) * (jf * sn);
+                        s += q(k) * sn + turned(k) * (jf * cs);
                     }
                     out.push(c * (2.0 / n));
                     out.push(s * (2.0 / n));
@@ -220,7 +273,16 @@ impl Layout {
                 }
             }
         }
-        out.extend_from_slice(&x[self.hub..self.hub + 4]);
+        out.extend_from_slice(&lead[self.hub..self.hub + 4]);
+    }
+
+    /// Each blade's displacements (flap, lag) and the hub's x, y of state `x`, as they are:
+    /// what an animation of the mode moves.
+    fn motion_of(&self, x: &[C], out: &mut Vec<C>) {
+        for k in 0..self.n {
+            out.extend((0..self.dofs).map(|d| x[k * self.bs + d]));
+        }
+        out.extend_from_slice(&x[self.hub..self.hub + 2]);
     }
 
     /// The blades' own states of `x`, weighed as in the norm.
@@ -265,6 +327,27 @@ fn eigenspace(phi: &DMatrix<f64>, l: C, r: usize) -> Result<DMatrix<C>, ApiError
     Ok(DMatrix::from_fn(n, r, |i, c| vt[(n - 1 - c, i)].conj()))
 }
 
+/// The same eigenspace by inverse iteration: r fixed start vectors, two solves with the LU
+/// of Φ − ΛI (Λ moved by 1e-10 of its size so that the factors stay finite), then made
+/// orthonormal. A tenth of the SVD's cost, for the sweep's points; the eigenvalue is simple
+/// or semisimple (the rotor's repeated multipliers are), so the iterates span its eigenspace.
+fn eigenspace_by_iteration(phi: &DMatrix<f64>, l: C, r: usize) -> Result<DMatrix<C>, ApiError> {
+    let n = phi.nrows();
+    let shift = l + C::new(1e-10, 0.7e-10) * l.norm().max(1.0);
+    let m = DMatrix::from_fn(n, n, |i, j| C::new(phi[(i, j)], 0.0) - if i == j { shift } else { C::new(0.0, 0.0) });
+    let lu = m.lu();
+    let mut x = DMatrix::from_fn(n, r, |i, c| C::from_polar(1.0, 1.7 * i as f64 + 2.3 * c as f64 + 0.4 * (i * c) as f64));
+    for _ in 0..2 {
+        x = lu.solve(&x).ok_or_else(|| ApiError::Conflict(format!("the modes: Φ − ΛI could not be solved (Λ = {l})")))?;
+        let big = x.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        if !(big.is_finite() && big > 0.0) {
+            return Err(ApiError::Conflict(format!("the modes: inverse iteration failed (Λ = {l})")));
+        }
+        x /= C::new(big, 0.0);
+    }
+    Ok(x.qr().q())
+}
+
 /// Multipliers with Im ≥ 0 (one per pair) grouped into repeated ones (indices into the lists).
 fn clusters(mults: &[C64]) -> Vec<Vec<usize>> {
     let mut out: Vec<Vec<usize>> = Vec::new();
@@ -287,6 +370,18 @@ struct Features {
     rotating_h: Vec<i64>,
     /// e^{−2πη} Φ(2π) v − v for each basis vector v (N×r).
     defect: DMatrix<C>,
+    /// Per basis vector, the periodic part's blade and hub displacements at the samples
+    /// (`Layout::motion_of`, sample after sample); empty without samples.
+    motion: Vec<Vec<C>>,
+}
+
+/// One basis vector's spectra: the fixed-frame coordinates' and the blades' own, each
+/// coordinate's values at the harmonics in DFT order, with its defect and motion.
+struct Spectra {
+    fixed: Vec<Vec<C>>,
+    rotating: Vec<Vec<C>>,
+    defect: Vec<C>,
+    motion: Vec<C>,
 }
 
 /// The harmonics resolved by the samples: −M/2 + 1 … M/2.
@@ -299,11 +394,13 @@ fn harmonic(idx: usize) -> i64 {
 fn dft(samples: &[Vec<C>]) -> Vec<Vec<C>> {
     let m = samples.len();
     let count = samples[0].len();
+    // The m roots of unity once, not a sine and cosine per term.
+    let roots: Vec<C> = (0..m).map(|k| C::from_polar(1.0, -TAU * k as f64 / m as f64)).collect();
     (0..count)
         .map(|c| {
             (0..m)
                 .map(|h| {
-                    let s: C = (0..m).map(|j| samples[j][c] * C::from_polar(1.0, -TAU * ((h * j) % m) as f64 / m as f64)).sum();
+                    let s: C = (0..m).map(|j| samples[j][c] * roots[(h * j) % m]).sum();
                     s / m as f64
                 })
                 .collect()
@@ -311,54 +408,117 @@ fn dft(samples: &[Vec<C>]) -> Vec<Vec<C>> {
         .collect()
 }
 
-impl Features {
-    /// The features of the basis `v` (N×r) of exponent η from the samples of Φ.
-    fn new(lay: &Layout, phis: &[Vec<f64>], eta: C, v: &DMatrix<C>) -> Features {
-        let (n, r) = (v.nrows(), v.ncols());
-        let mut cols_fixed = Vec::new();
-        let mut cols_rot = Vec::new();
-        let (mut fixed_rows, mut rotating_h) = (Vec::new(), Vec::new());
-        let mut defect = DMatrix::<C>::zeros(n, r);
-        for c in 0..r {
-            let (mut fx, mut rot, mut buf) = (Vec::new(), Vec::new(), Vec::new());
-            let mut p_end = vec![C::new(0.0, 0.0); n];
-            for (j, phi) in phis.iter().enumerate() {
-                let psi = TAU * j as f64 / SAMPLES as f64;
-                let e = (-eta * psi).exp();
-                let p: Vec<C> = (0..n).map(|i| (0..n).map(|l| v[(l, c)] * phi[i * n + l]).sum::<C>() * e).collect();
-                if j == SAMPLES {
-                    p_end = p;
-                    continue;
+/// The harmonic of a coordinate q of the solution e^{ηψ} p(ψ) that is one harmonic, from q
+/// and q′ at one azimuth: q′/q = η + ih. 0 for a coordinate at rest.
+fn harmonic_at(q: C, dq: C, im: f64) -> usize {
+    if q.norm() == 0.0 {
+        return 0;
+    }
+    let h = ((dq / q).im - im).round().clamp(-(SAMPLES as f64), SAMPLES as f64) as i64;
+    h.rem_euclid(SAMPLES as i64) as usize
+}
+
+impl Spectra {
+    /// From the samples of Φ (module docs).
+    fn sampled(lay: &Layout, phis: &[Vec<f64>], eta: C, v: &[C]) -> Spectra {
+        let n = v.len();
+        let (mut fx, mut rot, mut buf, mut motion) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut defect = vec![C::new(0.0, 0.0); n];
+        for (j, phi) in phis.iter().enumerate() {
+            let psi = TAU * j as f64 / SAMPLES as f64;
+            let e = (-eta * psi).exp();
+            let p: Vec<C> = (0..n).map(|i| (0..n).map(|l| v[l] * phi[i * n + l]).sum::<C>() * e).collect();
+            if j == SAMPLES {
+                defect = p.iter().zip(v).map(|(a, b)| a - b).collect();
+                continue;
+            }
+            lay.fixed_coordinates(psi, &p, &mut buf);
+            fx.push(buf.clone());
+            lay.rotating_coordinates(&p, &mut buf);
+            rot.push(buf.clone());
+            lay.motion_of(&p, &mut motion);
+        }
+        Spectra { fixed: dft(&fx), rotating: dft(&rot), defect, motion }
+    }
+
+    /// From the state at ψ = 0 alone, each fixed-frame coordinate (each whirl of a cyclic
+    /// pair) taken as one harmonic, found from its derivative x′(0) = A(0) v (`a0`,
+    /// row-major). Exact where multiblade coordinates make A constant; elsewhere an
+    /// approximation (module docs).
+    fn at_start(lay: &Layout, a0: &[f64], phi: &[f64], eta: C, v: &[C]) -> Spectra {
+        let n = v.len();
+        let times = |m: &[f64], x: &[C]| -> Vec<C> { (0..n).map(|i| (0..n).map(|l| x[l] * m[i * n + l]).sum()).collect() };
+        let dv = times(a0, v);
+        let (mut q, mut dq) = (Vec::new(), Vec::new());
+        lay.fixed_into(0.0, v, None, &mut q);
+        lay.fixed_into(0.0, v, Some(&dv), &mut dq);
+        let mut fixed = vec![vec![C::new(0.0, 0.0); SAMPLES]; q.len()];
+        let (i, mut c) = (C::new(0.0, 1.0), 0);
+        for atom in &lay.atoms {
+            if let Atom::Pair { .. } = atom {
+                // The two whirls qc ± i qs, each at its own harmonic (as `fixed_rows_of` reads them).
+                for sign in [1.0, -1.0] {
+                    let (w, dw) = (q[c] + i * q[c + 1] * sign, dq[c] + i * dq[c + 1] * sign);
+                    let h = harmonic_at(w, dw, eta.im);
+                    fixed[c][h] += w / 2.0;
+                    fixed[c + 1][h] += w / (i * 2.0 * sign);
                 }
-                lay.fixed_coordinates(psi, &p, &mut buf);
-                fx.push(buf.clone());
-                lay.rotating_coordinates(&p, &mut buf);
-                rot.push(buf.clone());
+                c += 2;
+            } else {
+                fixed[c][harmonic_at(q[c], dq[c], eta.im)] = q[c];
+                c += 1;
             }
-            for i in 0..n {
-                defect[(i, c)] = p_end[i] - v[(i, c)];
+        }
+        let e = (-eta * TAU).exp();
+        let defect = times(phi, v).iter().zip(v).map(|(a, b)| a * e - b).collect();
+        // No blade-frame spectrum: a blade sees a cyclic mode at ω ± j, two harmonics.
+        Spectra { fixed, rotating: Vec::new(), defect, motion: Vec::new() }
+    }
+}
+
+impl Features {
+    /// The features of a basis (one `Spectra` per vector) of exponent η.
+    fn new(lay: &Layout, eta: C, basis: Vec<Spectra>) -> Features {
+        let r = basis.len();
+        let (mut cols_fixed, mut cols_rot) = (Vec::new(), Vec::new());
+        let (mut fixed_rows, mut rotating_h) = (Vec::new(), Vec::new());
+        let n = basis.first().map_or(0, |s| s.defect.len());
+        let mut defect = DMatrix::<C>::zeros(n, r);
+        let mut motion = Vec::new();
+        // The harmonics some vector has (all, from samples; one a coordinate, from ψ = 0).
+        let mut keep = vec![vec![false; SAMPLES]; basis.first().map_or(0, |s| s.fixed.len())];
+        for s in &basis {
+            for (k, y) in keep.iter_mut().zip(&s.fixed) {
+                k.iter_mut().zip(y).for_each(|(k, v)| *k |= v.norm() > 0.0);
             }
-            let (rows, values) = fixed_rows_of(lay, &dft(&fx), eta.im);
+        }
+        for (c, s) in basis.into_iter().enumerate() {
+            for (i, d) in s.defect.iter().enumerate() {
+                defect[(i, c)] = *d;
+            }
+            let (rows, values) = fixed_rows_of(lay, &s.fixed, &keep, eta.im);
             fixed_rows = rows;
             cols_fixed.push(values);
-            let ry = dft(&rot);
-            rotating_h = ry.iter().flat_map(|y| (0..y.len()).map(harmonic)).collect();
-            cols_rot.push(ry.into_iter().flatten().collect::<Vec<C>>());
+            rotating_h = s.rotating.iter().flat_map(|y| (0..y.len()).map(harmonic)).collect();
+            cols_rot.push(s.rotating.into_iter().flatten().collect::<Vec<C>>());
+            motion.push(s.motion);
         }
         let fixed = DMatrix::from_fn(fixed_rows.len(), r, |i, c| cols_fixed[c][i]);
         let rotating = DMatrix::from_fn(rotating_h.len(), r, |i, c| cols_rot[c][i]);
-        Features { fixed, fixed_rows, rotating, rotating_h, defect }
+        Features { fixed, fixed_rows, rotating, rotating_h, defect, motion }
     }
 }
 
 /// The rows (group, harmonic) and values of the transformed fixed-frame coordinates `y[c][h]`
 /// of a solution with Im η = `im`: a cyclic pair's harmonic as its two circular whirls.
-fn fixed_rows_of(lay: &Layout, y: &[Vec<C>], im: f64) -> (Vec<(usize, i64)>, Vec<C>) {
+/// Only the harmonics `keep[c][idx]` of coordinate c (of either of a pair) are rows.
+fn fixed_rows_of(lay: &Layout, y: &[Vec<C>], keep: &[Vec<bool>], im: f64) -> (Vec<(usize, i64)>, Vec<C>) {
     let (mut rows, mut values) = (Vec::new(), Vec::new());
     let i = C::new(0.0, 1.0);
     let mut c = 0;
     for &atom in &lay.atoms {
-        for idx in 0..SAMPLES {
+        let pair = matches!(atom, Atom::Pair { .. });
+        for idx in (0..SAMPLES).filter(|&idx| keep[c][idx] || (pair && keep[c + 1][idx])) {
             let h = harmonic(idx);
             match atom {
                 Atom::Scalar { group, scale } => {
@@ -451,8 +611,10 @@ fn mode_of(lay: &Layout, feat: &Features, coef: &DVector<C>, eta: C64, multiplie
     let mut shares: Vec<(String, f64)> = lay.groups.iter().cloned().zip(energies.iter().map(|e| e / total)).collect();
     shares.sort_by(|a, b| b.1.total_cmp(&a.1));
     let fixed = (eta.im + dominant(&f, feat.fixed_rows.iter().map(|r| r.1)) as f64).abs();
-    let rot = &feat.rotating * coef;
-    let rotating = (eta.im + dominant(&rot, feat.rotating_h.iter().copied()) as f64).abs();
+    let rotating = match feat.rotating_h.is_empty() {
+        true => f64::NAN,
+        false => (eta.im + dominant(&(&feat.rotating * coef), feat.rotating_h.iter().copied()) as f64).abs(),
+    };
     // The basis is orthonormal, so |V c| = |c|.
     let defect = (&feat.defect * coef).norm() / coef.norm().max(f64::MIN_POSITIVE);
     let mag = eta.re.hypot(fixed);
@@ -467,7 +629,23 @@ fn mode_of(lay: &Layout, feat: &Features, coef: &DVector<C>, eta: C64, multiplie
         name: name_of(&shares),
         shares,
         defect,
+        motion: motion_of(lay, feat, coef),
     }
+}
+
+/// The mode's combination of its basis's motions, its largest displacement 1 (None without
+/// samples).
+fn motion_of(lay: &Layout, feat: &Features, coef: &DVector<C>) -> Option<ModeMotion> {
+    let len = feat.motion.first().map_or(0, Vec::len);
+    if len == 0 {
+        return None;
+    }
+    let mut m: Vec<C> = (0..len).map(|i| feat.motion.iter().zip(coef.iter()).map(|(v, c)| v[i] * c).sum()).collect();
+    let big = m.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    if big > 0.0 {
+        m.iter_mut().for_each(|z| *z /= big);
+    }
+    Some(ModeMotion { samples: SAMPLES, blades: lay.n, flap: lay.dofs == 2, values: m.iter().flat_map(|z| [z.re, z.im]).collect() })
 }
 
 /// The modes of `rotor` from its FTM `phi` (N×N row-major over ψ ∈ [0, 2π]) and the
@@ -478,19 +656,50 @@ fn mode_of(lay: &Layout, feat: &Features, coef: &DVector<C>, eta: C64, multiplie
 /// Lists whose lengths do not fit together, DOP853 failing over the revolution (its budget
 /// or the `deadline` reached), or an SVD that does not converge.
 pub fn hub_modes(rotor: &mut HubRotor, phi: &[f64], exponents: &[C64], multipliers: &[C64], deadline: Option<f64>) -> Result<Vec<HubMode>, ApiError> {
+    checked(rotor, phi, exponents, multipliers)?;
+    let phis = transition_samples(rotor, deadline)?;
+    named(rotor, phi, exponents, multipliers, false, |lay, eta, v| Spectra::sampled(lay, &phis, eta, v))
+}
+
+/// The modes of a sweep point, found without integrating again: as [`hub_modes`], but each
+/// coordinate's harmonic from the eigenvector at ψ = 0 and its derivative A(0) v, and the
+/// shares from the energies at ψ = 0. Exact (the same names, shares and frequencies as
+/// [`hub_modes`] to rounding) where multiblade coordinates make A constant (identical
+/// blades, n ≥ 3, in hover); for dissimilar blades or two blades on an anisotropic support,
+/// whose coordinates carry several harmonics, an approximation. No `motion` and no
+/// rotating frequency (NaN). The eigenvectors by inverse iteration instead of an SVD.
+///
+/// # Errors
+/// As [`hub_modes`], without the integration's.
+pub fn point_modes(rotor: &mut HubRotor, phi: &[f64], exponents: &[C64], multipliers: &[C64]) -> Result<Vec<HubMode>, ApiError> {
+    let n = checked(rotor, phi, exponents, multipliers)?;
+    let mut a0 = vec![0.0; n * n];
+    rotor.eval_a(0.0);
+    rotor.dense_a(&mut a0);
+    named(rotor, phi, exponents, multipliers, true, |lay, eta, v| Spectra::at_start(lay, &a0, phi, eta, v))
+}
+
+/// N, where the lists fit together.
+fn checked(rotor: &HubRotor, phi: &[f64], exponents: &[C64], multipliers: &[C64]) -> Result<usize, ApiError> {
     let n = rotor.dim();
     if exponents.len() != multipliers.len() || phi.len() != n * n {
         return Err(ApiError::Conflict(format!("the modes: {} exponents, {} multipliers and {} entries of Φ for N = {n}", exponents.len(), multipliers.len(), phi.len())));
     }
+    Ok(n)
+}
+
+/// Each multiplier's (or repeated multiplier's) modes, their spectra from `spectra`.
+fn named(rotor: &HubRotor, phi: &[f64], exponents: &[C64], multipliers: &[C64], lean: bool, spectra: impl Fn(&Layout, C, &[C]) -> Spectra) -> Result<Vec<HubMode>, ApiError> {
+    let n = rotor.dim();
     let lay = Layout::new(rotor);
-    let phis = transition_samples(rotor, deadline)?;
     let m = DMatrix::from_row_slice(n, n, phi);
     let mut out = Vec::new();
     for cluster in clusters(multipliers) {
         let l = cluster.iter().map(|&k| multipliers[k].c()).sum::<C>() / cluster.len() as f64;
-        let v = eigenspace(&m, l, cluster.len())?;
+        let v = if lean { eigenspace_by_iteration(&m, l, cluster.len())? } else { eigenspace(&m, l, cluster.len())? };
         let eta = exponents[cluster[0]];
-        let feat = Features::new(&lay, &phis, eta.c(), &v);
+        let basis = (0..v.ncols()).map(|c| spectra(&lay, eta.c(), &v.column(c).iter().copied().collect::<Vec<C>>())).collect();
+        let feat = Features::new(&lay, eta.c(), basis);
         for (&k, coef) in cluster.iter().zip(choose(&feat, lay.groups.len())) {
             out.push(mode_of(&lay, &feat, &coef, exponents[k], multipliers[k]));
         }

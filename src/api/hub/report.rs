@@ -28,6 +28,9 @@ pub struct HubReport {
     pub params: HubParams,
     /// The rotor speed (rad/s) a dimensional rotor was converted at.
     pub omega: Option<f64>,
+    /// That SI rotor (before the request's `params` changed any of the converted values):
+    /// its I_b and R, with Ω, turn every parameter and frequency back into SI units.
+    pub dimensional: Option<crate::model::hub::Dimensional>,
     pub method: &'static str,
     pub scheme: &'static str,
     pub tol: Option<f64>,
@@ -139,6 +142,7 @@ pub fn run_hub(cfg: &HubConfig) -> Result<HubReport, ApiError> {
         note: note(&cfg.hub, s.scheme, periodic),
         params: cfg.hub.clone(),
         omega: cfg.omega,
+        dimensional: cfg.dimensional.clone(),
         method: s.method.name(),
         scheme: s.scheme.name(),
         // The setting that ran: the default tolerance or step count where none was given.

@@ -45,6 +45,8 @@ pub struct HubConfig {
     pub hub: HubParams,
     /// The rotor speed the parameters were converted at (dimensional input only).
     pub omega: Option<f64>,
+    /// The SI rotor they were converted from (before the request's `params` changed any).
+    pub dimensional: Option<Dimensional>,
     pub solver: FtmConfig,
 }
 
@@ -60,26 +62,26 @@ impl HubConfig {
             (Some(_), Some(_)) => return Err(ApiError::Conflict("give a preset or a dimensional rotor, not both".into())),
             (Some(PresetRotor::Dimensional(d, w)), None) => Some((d, r.omega.unwrap_or(w))),
             (None, Some(d)) => Some((d.clone(), r.omega.ok_or_else(|| ApiError::Conflict("dimensional needs omega, the rotor speed in rad/s it is converted at".into()))?)),
-            (Some(PresetRotor::Params(p)), None) => return Self::with_params(r, serialized(&p)?, None),
+            (Some(PresetRotor::Params(p)), None) => return Self::with_params(r, serialized(&p)?, None, None),
             (None, None) => None,
         };
         match si {
             // Converted unchecked: the request's params may change what the conversion gives
             // before the whole is checked once.
-            Some((d, w)) => Self::with_params(r, serialized(&HubParams::convert(&d, w)?)?, Some(w)),
-            None => Self::with_params(r, Map::new(), None),
+            Some((d, w)) => Self::with_params(r, serialized(&HubParams::convert(&d, w)?)?, Some(w), Some(d)),
+            None => Self::with_params(r, Map::new(), None, None),
         }
     }
 
     /// The configuration of `base` changed by the request's `params`.
-    fn with_params(r: &HubRequest, mut base: Map<String, Value>, omega: Option<f64>) -> Result<HubConfig, ApiError> {
+    fn with_params(r: &HubRequest, mut base: Map<String, Value>, omega: Option<f64>, dimensional: Option<Dimensional>) -> Result<HubConfig, ApiError> {
         if r.omega.is_some() && omega.is_none() {
             return Err(ApiError::Conflict("omega is read only with dimensional (SI) input or a dimensional preset; params are nondimensional already".into()));
         }
         base.extend(r.params.clone());
         let hub = params_of(&base)?;
         let solver = solver_of(r, &hub)?;
-        Ok(HubConfig { hub, omega, solver })
+        Ok(HubConfig { hub, omega, dimensional, solver })
     }
 }
 
