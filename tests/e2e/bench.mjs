@@ -67,6 +67,7 @@ const setting = (s) => (s.tol !== undefined ? `tol ${s.tol.toExponential(2)}` : 
 const median = (v) => { const w = v.filter(Number.isFinite).sort((a, b) => a - b); return w.length ? w[Math.floor(w.length / 2)] : NaN; };
 
 async function main() {
+  if (arg('only', null) === 'hub-slider') return onlyHubSlider();
   const nativeFile = arg('native', path.join(ROOT, 'target/bench/native.json'));
   const outFile = arg('out', path.join(ROOT, 'BENCHMARKS.md'));
   const native = JSON.parse(readFileSync(nativeFile, 'utf8'));
@@ -133,6 +134,7 @@ async function main() {
     if (native.hub) wasm.hub = await hubRows(page, native.hub, wasm.errors);
     wasm.live = [];
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.live.push(await liveLatency(browser, server.url, preset));
+    if (wasm.hub) wasm.hub.slider = await hubSliderLatency(browser, server.url);
     wasm.compute = [];
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.compute.push(await computeLatency(browser, server.url, preset));
     const h5 = native.cases.find((c) => c.method === 'hamming' && c.scheme === 'single-pass' && c.blades === 5 && c.eval === 'sparse' && c.a_eval === 'fourier');
@@ -195,6 +197,46 @@ async function liveLatency(browser, base, preset) {
   await page.close();
   ms.sort((a, b) => a - b);
   return { preset, moves: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)], max_ms: ms[ms.length - 1] };
+}
+
+/**
+ * The Ground resonance view's damper slider in the page itself (index.html, its worker pool):
+ * from a cx slider's input event to the result drawn for it and painted, as the page measures
+ * it (the performance measure `hub-slider-redraw`); 20 moves after 5 of warm-up, each waited
+ * for. The Coleman diagram (61 points) and its band follow in the workers and are not in it.
+ */
+async function hubSliderLatency(browser, base) {
+  const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
+  await page.goto(`${base}/index.html#v=1&view=hub&hp=coleman-4-light`);
+  await page.waitForFunction(() => /^Done/.test(document.getElementById('hub-status')?.textContent ?? ''), null, { timeout: 120_000 });
+  const ms = [];
+  for (let i = 0; i < 25; i++) {
+    const n = await page.evaluate((v) => {
+      const s = document.getElementById('hub-live-cx');
+      const before = performance.getEntriesByName('hub-slider-redraw').length;
+      s.value = v;
+      s.dispatchEvent(new Event('input', { bubbles: true }));
+      return before;
+    }, 0.2 + 0.05 * ((i * 7) % 20));
+    await page.waitForFunction((k) => performance.getEntriesByName('hub-slider-redraw').length > k, n, { timeout: 60_000 });
+    if (i >= 5) ms.push(await page.evaluate(() => performance.getEntriesByName('hub-slider-redraw').at(-1).duration));
+  }
+  await page.evaluate(() => document.getElementById('hub-live-cx').dispatchEvent(new Event('change', { bubbles: true })));
+  await page.close();
+  ms.sort((a, b) => a - b);
+  return { moves: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)], max_ms: ms[ms.length - 1] };
+}
+
+/** `--only hub-slider`: that measurement alone, printed as JSON (no report written). */
+async function onlyHubSlider() {
+  const server = await startServer();
+  const browser = await chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS, headless: true });
+  try {
+    console.log(JSON.stringify(await hubSliderLatency(browser, server.url)));
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
 }
 
 /**
@@ -723,7 +765,9 @@ function renderHub(nat, wa) {
     const nc = nat.coleman;
     L.push(`| the Coleman diagram's 200 rotor speeds (hammond-4-one-out, 10 to 40 rad/s, ${c.method} ${setting(c.setting)}, each with its error estimate), one worker | ${us(nc?.seconds)} | ${us(c.seconds)} | ≤ 150 ms | ${c.seconds <= 0.15 ? 'yes' : 'no'} | 200 FTMs and their companions; ${c.unstable} of the 200 speeds unstable beyond their estimate |`);
   }
-  L.push('| slider to redraw in the page | – | – | ≤ 50 ms median | – | not measured: the ground-resonance view\'s sliders have no latency mark for the bench to read yet |', '');
+  const sl = wa.slider;
+  if (sl) L.push(`| slider to redraw in the page (coleman-4-light, cx slider, median of ${sl.moves} moves; 90th percentile ${sl.p90_ms.toFixed(1)} ms, largest ${sl.max_ms.toFixed(1)} ms) | – | ${sl.median_ms.toFixed(1)} ms | ≤ 50 ms median | ${sl.median_ms <= 50 ? 'yes' : 'no'} | one FTM, its error estimate and the named modes in a worker, then the result redrawn and painted (the page's measure hub-slider-redraw); the Coleman diagram follows |`, '');
+  else L.push('| slider to redraw in the page | – | – | ≤ 50 ms median | – | not measured |', '');
   if (nat.failures?.length) L.push(`Not calibrated (left out): ${nat.failures.join('; ')}.`, '');
   return L;
 }

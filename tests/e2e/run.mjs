@@ -75,8 +75,8 @@ function startServer() {
 /** A fresh page that records every console error, page error, failed request and HTTP error. */
 // Opened on the Model view by default (`#v=1`: every field at its default); the bare
 // address opens Start, and a test of that passes hash ''.
-async function openPage(browser, url, { hash = '#v=1', viewport = { width: 1366, height: 768 }, init = null } = {}) {
-  const context = await browser.newContext({ viewport, acceptDownloads: true });
+async function openPage(browser, url, { hash = '#v=1', viewport = { width: 1366, height: 768 }, init = null, reducedMotion = 'no-preference' } = {}) {
+  const context = await browser.newContext({ viewport, acceptDownloads: true, reducedMotion });
   if (init) await context.addInitScript(init);
   const page = await context.newPage();
   const problems = [];
@@ -2350,6 +2350,89 @@ const tests = {
       agree++;
     }
     console.log(`      ${agree} speeds agree with the CLI; unstable band(s) ${bands.map(([a, b]) => `${a}–${b}`).join(', ')} rad/s`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'ground resonance: the Coleman diagram\'s points carry named modes, the coupled pair inside the band and the regressing lag alone outside'({ browser, url }) {
+    // Coleman's tuned light rotor at ω_b = 0.45, 0.775 (inside the band 0.620–0.872) and 1.1.
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=coleman-4-light&hcf=0.45&hct=1.1&hcn=3' });
+    check((await hubDone(page)).startsWith('Done'), 'the view did not compute');
+    await page.waitForFunction(() => /^3 points in/.test(document.getElementById('coleman-status').textContent), null, { timeout: 120_000 });
+    const p = (await hubReport(page)).params;
+    const nu = Math.sqrt(p.wz * p.wz + p.e * p.s_star);
+    const marks = await page.locator('#coleman-figure svg.coleman circle[data-i]').evaluateAll((cs) => cs.map((c) => ({ i: Number(c.dataset.i), name: c.dataset.name, f: Number(c.dataset.f), least: c.classList.contains('coleman-point') })));
+    const least = marks.filter((m) => m.least);
+    check(least.length === 3 && marks.filter((m) => m.i === 1).length >= 5, `${marks.length} marks, ${least.length} least damped`);
+    const inside = least.find((m) => m.i === 1);
+    check(inside.name.includes('lag regressing') && inside.name.includes('body whirl'), `inside the band the least damped mode is "${inside.name}"`);
+    const bands = await page.locator('#coleman-figure rect.band-unstable').evaluateAll((rs) => rs.map((r) => [Number(r.dataset.from), Number(r.dataset.to)]));
+    check(bands.some(([a, b]) => a <= 0.775 && b >= 0.775) && !bands.some(([a, b]) => a <= 0.45 && b >= 0.45), `the unstable bands ${JSON.stringify(bands)}`);
+    // Outside: "lag regressing" alone, at the CLI's (sampled) modes' frequency there, near 1 − ν.
+    const dir = mkdtempSync(path.join(tmpdir(), 'coleman-'));
+    const m = p.Mx + p.n * p.m_star;
+    for (const [i, w] of [[0, 0.45], [2, 1.1]]) {
+      const reg = marks.filter((k) => k.i === i && k.name === 'lag regressing');
+      const file = path.join(dir, 'p.json');
+      writeFileSync(file, JSON.stringify({ kx: w * w * m, ky: w * w * m }));
+      const cli = cliReport(['--preset', 'coleman-4-light', '--params', file]).modes.find((k) => k.name === 'lag regressing');
+      check(reg.length === 1 && cli && Math.abs(reg[0].f - cli.fixed_frame_frequency) <= 1e-6 && Math.abs(reg[0].f - (1 - nu)) < 0.02,
+        `ω_b = ${w}: the page's lag regressing ${reg.map((r) => r.f)}, the CLI's ${cli?.fixed_frame_frequency}, 1 − ν = ${1 - nu}`);
+      console.log(`      ω_b = ${w}: lag regressing at ${reg[0]?.f} (CLI ${cli?.fixed_frame_frequency}, 1 − ν = ${(1 - nu).toFixed(6)})`);
+    }
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'ground resonance: the animation moves the hub with the blades in the coupled mode, not in the lag collective; reduced motion waits for Play'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=coleman-4-light' });
+    check((await hubDone(page)).startsWith('Done'), 'the view did not compute');
+    const canvas = page.locator('#hub-anim-canvas');
+    await page.waitForFunction(() => Number(document.getElementById('hub-anim-canvas')?.dataset.frames) > 3, null, { timeout: 30_000 });
+    check((await page.locator('#hub-anim-play').textContent()) === 'Pause', 'the animation does not play by itself');
+    await page.click('#hub-anim-play');
+    const at = async (t) => {
+      await page.locator('#hub-anim-t').evaluate((s, v) => { s.value = v; s.dispatchEvent(new Event('input', { bubbles: true })); }, t);
+      return [Number(await canvas.getAttribute('data-hub-x')), Number(await canvas.getAttribute('data-hub-y'))];
+    };
+    const [a, b] = [await at(0), await at(0.3)];
+    const moved = Math.hypot(a[0] - b[0], a[1] - b[1]);
+    check(/lag regressing/.test(await canvas.getAttribute('data-mode')) && moved > 3 && Math.hypot(...a) > 3, `the coupled mode's hub at ${a} and ${b} px`);
+    const collective = await page.locator('#hub-anim-mode option').evaluateAll((os) => os.find((o) => / lag collective /.test(o.textContent))?.value);
+    await page.selectOption('#hub-anim-mode', collective);
+    const [c, d] = [await at(0), await at(0.3)];
+    check(Math.max(Math.hypot(...c), Math.hypot(...d)) < 0.01, `the lag collective mode moves the hub: ${c}, ${d} px`);
+    console.log(`      coupled mode: the hub ${moved.toFixed(1)} px apart at revolutions 0 and 0.3; lag collective: ${Math.hypot(...c).toExponential(1)} px`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+    const still = await openPage(browser, url, { hash: '#v=1&view=hub&hp=coleman-4-light', reducedMotion: 'reduce' });
+    check((await hubDone(still.page)).startsWith('Done'), 'the view did not compute');
+    await still.page.waitForFunction(() => Number(document.getElementById('hub-anim-canvas')?.dataset.frames) >= 1, null, { timeout: 30_000 });
+    await still.page.waitForTimeout(600);
+    const frames = Number(await still.page.locator('#hub-anim-canvas').getAttribute('data-frames'));
+    check(frames === 1 && (await still.page.locator('#hub-anim-play').textContent()) === 'Play', `with reduced motion ${frames} frames were drawn by themselves`);
+    await still.context.close();
+  },
+
+  async 'ground resonance: an SI rotor shows its springs, dampers, masses and frequencies in SI units, its link unchanged'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=hammond-4' });
+    check((await hubDone(page)).startsWith('Done'), 'the view did not compute');
+    const num = (text, unit) => Number((new RegExp(`= (-?[0-9.e+-]+) ${unit}`).exec(text) ?? [])[1]);
+    // Hammond's rotor at 20 rad/s, back in SI: the numbers of docs/ground_resonance.md.
+    for (const [sel, unit, want] of [['#hf-h-kx-si', 'N/m', 1240481.8], ['#hf-h-cy-si', 'N·s/m', 25539.3], ['#hf-h-Mx-si', 'kg', 8026.6], ['#hf-c_lag-0-si', 'N·m·s/rad', 4067.5], ['#hf-h-e-si', 'm', 0.3048]]) {
+      const text = await page.locator(sel).textContent();
+      check(Math.abs(num(text, unit) - want) <= 1e-5 * want, `${sel}: "${text}" against ${want} ${unit}`);
+    }
+    check(/N·s\/m/.test(await page.locator('#hub-live-cx ~ output').textContent()), 'the cx slider does not say its SI value');
+    const r = await hubReport(page);
+    const row = await page.locator('#hub-modes tbody tr').first().evaluate((tr) => [...tr.children].map((td) => td.textContent));
+    const perRev = r.modes[0].fixed_frame_frequency;
+    check(Math.abs(Number(row[4]) - perRev * 20) <= 1e-6 * perRev * 20 && Math.abs(Number(row[5]) - (perRev * 20) / (2 * Math.PI)) <= 1e-6 * perRev * 20, `the modes table's SI columns: ${row}`);
+    check(!new URL(page.url()).hash.includes('N') && r.params.kx > 0 && r.omega === 20, `the link: ${page.url()}`);
+    // A nondimensional rotor shows none.
+    await page.selectOption('#hf-preset', 'coleman-4-light');
+    await page.waitForFunction(() => document.getElementById('hub-out').dataset.hp === 'coleman-4-light' && /^Done/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    check(await page.locator('#hf-h-kx-si').isHidden(), 'a nondimensional rotor shows SI values');
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

@@ -1,64 +1,76 @@
 // The Coleman diagram panel of the Ground resonance view: after each computation of the
 // rotor its sweep (colemanplan.js) runs in the workers, latest rotor first (a drag never
-// queues stale sweeps), and the diagram is redrawn with the band the margins give.
+// queues stale sweeps), and the diagram is redrawn with the band the margins give and every
+// point's modes, each named by the library from its eigenvector (api::hub::point_modes).
 import { el, fmt } from './dom.js';
 import { dataTable, describeFigure, figureExports, withProvenance } from './export.js';
 import { stateInput, syncInput } from './fields.js';
 import { fittedSvg } from './fit.js';
 import { liveScheduler } from './views/live.js';
-import { bands, colemanPlan, fixedFrame, pointKinds } from './colemanplan.js';
+import { bands, colemanPlan, pointKinds } from './colemanplan.js';
 import { COLEMAN_MIN_WIDTH, colemanSvg } from './colemansvg.js';
 import { hubPresetOf } from './hubmodel.js';
 
-/** The plan's points in one task a worker (each chunk whole points). */
-function tasksOf(plan, workers) {
+/** While a slider is dragged the sweep starts once the drag pauses this long (ms): its tasks
+ *  would otherwise take the cores from the drag's own computations. */
+const DRAG_PAUSE_MS = 200;
+
+/** Points a task at most: a slider's computation (a priority job) waits for a worker's
+ *  current task only, so the tasks are kept short. */
+const TASK_POINTS = 6;
+
+/** The plan's points in tasks of at most TASK_POINTS (each chunk whole points). */
+function tasksOf(plan) {
   const n = plan.xs.length;
   const w = plan.names.length;
-  const parts = Math.max(1, Math.min(workers, Math.ceil(n / 8)));
+  const parts = Math.max(1, Math.ceil(n / TASK_POINTS));
   return Array.from({ length: parts }, (_, p) => {
     const [a, b] = [Math.floor((n * p) / parts), Math.floor((n * (p + 1)) / parts)];
-    return { kind: 'hub-margins', payload: { request: plan.req, names: plan.names, values: plan.values.slice(a * w, b * w) } };
+    return { kind: 'hub-coleman', payload: { request: plan.req, names: plan.names, values: plan.values.slice(a * w, b * w) } };
   });
 }
 
-/** The tasks' answers joined in point order: {margin, error, frequency, failed}. */
+/** The tasks' answers joined in point order: {margin, error, frequency, failed, modes}. */
 function joined(results) {
-  const out = { margin: [], error: [], frequency: [], failed: [] };
+  const out = { margin: [], error: [], frequency: [], failed: [], modes: [] };
   for (const r of results) {
     if (!r.ok) throw new Error(r.error);
-    out.margin.push(...r.value.margin);
-    out.error.push(...r.value.error);
-    out.frequency.push(...r.value.frequency);
-    out.failed.push(...r.value.failed);
+    for (const k of Object.keys(out)) out[k].push(...r.value[k]);
   }
   return out;
 }
+
+/** A point's modes in words, for the table and its exports. */
+const modeWords = (modes) => (modes ?? []).map((m) => `${m.name} at ${fmt(m.fixed_frame_frequency, 6)}/rev, Re η ${fmt(m.damping, 6)}`).join('; ');
 
 /** The diagram's sentence: where it is unstable or cannot tell, by the computed margins. */
 function summary(plan, kinds) {
   const say = (kind) => bands(plan.xs, kinds, kind).map((b) => `${fmt(b.from, 4)} to ${fmt(b.to, 4)}`).join(', ');
   const [u, q] = [say('unstable'), say('undecided')];
   const what = plan.axis === 'omega' ? 'Ω' : 'ω_x';
-  return `Coleman diagram over ${plan.xs.length} points: ${u ? `unstable (margin above its error) for ${what} from ${u}` : 'no point unstable'}${q ? `; cannot tell for ${what} from ${q}` : ''}. The band comes from each point's computed max Re η and its error estimate.`;
+  return `Coleman diagram over ${plan.xs.length} points: ${u ? `unstable (margin above its error) for ${what} from ${u}` : 'no point unstable'}${q ? `; cannot tell for ${what} from ${q}` : ''}. The band comes from each point's computed max Re η and its error estimate; the marks are every computed mode's fixed-frame frequency, coloured by the name the library gives it from its eigenvector.`;
 }
 
-function rows(plan, m, freq, kinds) {
-  return plan.xs.map((x, i) => ({ x, margin: Number.isFinite(m.margin[i]) ? m.margin[i] : null, error: Number.isFinite(m.error[i]) ? m.error[i] : null,
-    im: m.frequency[i], fixed_frame: freq[i], regressing: plan.refs[i].regressing, progressing: plan.refs[i].progressing, wx: plan.refs[i].wx, wy: plan.refs[i].wy, kind: kinds[i], failed: m.failed[i] ?? '' }));
+function rows(plan, m, kinds) {
+  return plan.xs.map((x, i) => {
+    const least = m.modes[i]?.[0] ?? null;
+    return { x, margin: Number.isFinite(m.margin[i]) ? m.margin[i] : null, error: Number.isFinite(m.error[i]) ? m.error[i] : null, least: least?.name ?? '', fixed_frame: least?.fixed_frame_frequency ?? null,
+      regressing: plan.refs[i].regressing, progressing: plan.refs[i].progressing, wx: plan.refs[i].wx, wy: plan.refs[i].wy, kind: kinds[i], modes: modeWords(m.modes[i]), failed: m.failed[i] ?? '' };
+  });
 }
 
 /** Draw the computed sweep into `out`. */
 function draw(out, plan, m, report, prov) {
-  const freq = m.frequency.map((f, i) => (Number.isFinite(f) ? fixedFrame(f, plan.refs[i]) : NaN));
   const kinds = pointKinds(m.margin, m.error, m.failed);
-  const d = { ...plan, freq, kinds, modes: report.modes, title: `Coleman diagram: frequencies against ${plan.axis === 'omega' ? 'rotor speed' : 'body frequency'}, unstable band from the margins` };
+  const d = { ...plan, points: m.modes, kinds, modes: report.modes, title: `Coleman diagram: frequencies against ${plan.axis === 'omega' ? 'rotor speed' : 'body frequency'}, unstable band from the margins` };
   withProvenance(prov, () => {
     const fig = el('figure', { class: 'svg-figure', id: 'coleman-figure', 'data-name': 'coleman' },
       fittedSvg((w) => colemanSvg(d, w), { min: COLEMAN_MIN_WIDTH, max: 760, label: 'Figure: the Coleman diagram' }), figureExports('coleman', 'the Coleman diagram', () => colemanSvg(d, 760)));
     describeFigure(fig, summary(plan, kinds), { tableId: 'coleman-table' });
-    const cols = [{ key: 'x', label: plan.xLabel }, { key: 'margin', label: 'max Re η', unit: 'per rad of ψ' }, { key: 'error', label: '± error' }, { key: 'im', label: 'Im η of the least damped', unit: '/rev modulo 1' },
-      { key: 'fixed_frame', label: 'its fixed-frame frequency', unit: '/rev' }, ...['regressing', 'progressing', 'wx', 'wy'].map((key) => ({ key, unit: '/rev' })), { key: 'kind', label: 'verdict' }, { key: 'failed', label: 'error' }];
-    const table = dataTable({ name: 'coleman', id: 'coleman-table', caption: 'The Coleman diagram’s points', columns: cols, rows: rows(plan, m, freq, kinds) });
+    const cols = [{ key: 'x', label: plan.xLabel }, { key: 'margin', label: 'max Re η', unit: 'per rad of ψ' }, { key: 'error', label: '± error' }, { key: 'least', label: 'least damped mode' },
+      { key: 'fixed_frame', label: 'its fixed-frame frequency', unit: '/rev' }, ...['regressing', 'progressing', 'wx', 'wy'].map((key) => ({ key, unit: '/rev' })), { key: 'kind', label: 'verdict' },
+      { key: 'modes', label: 'every mode (name, fixed-frame frequency, Re η)' }, { key: 'failed', label: 'error' }];
+    const table = dataTable({ name: 'coleman', id: 'coleman-table', caption: 'The Coleman diagram’s points', columns: cols, rows: rows(plan, m, kinds) });
     out.replaceChildren(fig, el('details', { class: 'chart-data' }, el('summary', { text: 'The diagram’s points as a table' }), table));
   });
   out.dataset.kinds = kinds.join(',');
@@ -76,11 +88,12 @@ export function colemanPanel(ctx) {
     return { key, input, box: el('div', { class: 'field' }, el('label', { for: input.id, text: label }), input, error) };
   });
   let latest = null;
+  let pause = null;
   const run = async () => {
     const { s, report, prov } = latest;
     const plan = colemanPlan(s, report, hubPresetOf(s, cat)?.omega != null);
     status.textContent = `Computing ${plan.xs.length} points…`;
-    const job = pool.submit(tasksOf(plan, pool.size), 'Coleman diagram');
+    const job = pool.submit(tasksOf(plan), 'Coleman diagram');
     const { cancelled, results } = await job.promise;
     if (cancelled) return;
     try {
@@ -98,6 +111,12 @@ export function colemanPanel(ctx) {
   return {
     node,
     render(s) { for (const i of inputs) syncInput(i.input, s[i.key]); },
-    update(s, report, prov) { latest = { s, report, prov }; scheduler.request(performance.now()); },
+    /** After each computation; `drag`: a slider's, then the sweep waits for the drag to pause. */
+    update(s, report, prov, { drag = false } = {}) {
+      latest = { s, report, prov };
+      clearTimeout(pause);
+      if (drag) pause = setTimeout(() => scheduler.request(performance.now()), DRAG_PAUSE_MS);
+      else scheduler.request(performance.now());
+    },
   };
 }

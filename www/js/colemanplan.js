@@ -43,7 +43,8 @@ function bodyPlan(s, report, xs) {
   const p = report.params;
   const mx = p.Mx + p.n * p.m_star;
   const my = p.My + p.n * p.m_star;
-  const ky = (x) => (p.kx > 0 ? (p.ky * x * x * mx) / p.kx : x * x * my);
+  // ky in proportion, as a ratio: an isotropic support (ky = kx) stays exactly isotropic.
+  const ky = (x) => (p.kx > 0 ? x * x * mx * (p.ky / p.kx) : x * x * my);
   const values = xs.flatMap((x) => [x * x * mx, ky(x)]);
   const at = (x) => ({ ...p, kx: x * x * mx, ky: ky(x) });
   return { axis: 'kx', req: hubRequest(s), names: ['kx', 'ky'], values, at, xLabel: 'body frequency ω_x = √(kx/(Mx + n m*)) (/rev; ky in proportion)', current: hubFrequencies(p).wx };
@@ -56,19 +57,6 @@ export function colemanPlan(s, report, si) {
   const plan = si ? speedPlan(s, report, xs) : bodyPlan(s, report, xs);
   const refs = xs.map((x) => hubFrequencies(plan.at(x)));
   return { ...plan, xs, refs };
-}
-
-/**
- * The least damped mode's fixed-frame frequency from its Im η (known modulo 1, shown in
- * [0, ½]): of |Im η| and 1 − |Im η|, the one nearest a reference curve there (the
- * regressing lag is seen at 1 − |Im η|; 1 + |Im η|, the progressing lag's alias of the same
- * number, is left out: ground resonance is the regressing lag's and the body's).
- */
-export function fixedFrame(im, ref) {
-  const f = Math.abs(im);
-  const curves = [ref.regressing, ref.progressing, ref.wx, ref.wy];
-  const gap = (c) => Math.min(...curves.map((r) => Math.abs(r - c)));
-  return [f, 1 - f].reduce((best, c) => (gap(c) < gap(best) ? c : best));
 }
 
 /** The points' kind from their margins: unstable, stable, undecided (|margin| ≤ error) or failed. */

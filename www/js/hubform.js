@@ -7,11 +7,19 @@ import { el, fmt } from './dom.js';
 import { FieldError, parseField } from './state.js';
 import { decimalPoint, fieldError } from './fields.js';
 import { HUB_PARAMS, HUB_SCHEMES, bladeDampers, errorField, hubCleared, hubPresetOf } from './hubmodel.js';
+import { siScales, siText } from './hubsi.js';
 
-/** One labelled entry with its help line and its own message. */
+/** One labelled entry with its help line, its SI value (an SI rotor's) and its own message. */
 function field(id, label, control, help) {
   return el('div', { class: 'field' }, el('label', { for: id, text: label }), control,
-    help ? el('small', { class: 'help', text: help }) : null, el('small', { class: 'field-error', role: 'alert', hidden: true }));
+    help ? el('small', { class: 'help', text: help }) : null, el('small', { class: 'si', id: `${id}-si`, hidden: true }), el('small', { class: 'field-error', role: 'alert', hidden: true }));
+}
+
+/** The SI line of an entry: its value in effect in SI units, or hidden. */
+function showSi(node, text) {
+  if (!node) return;
+  node.textContent = text ? `in effect: ${text}` : '';
+  node.hidden = !text;
 }
 
 /** A text entry for state key `key` (empty: null, the preset's). */
@@ -84,13 +92,14 @@ function renderBlades(form, params) {
       input.addEventListener('change', () => setBlade(form, k, input));
       off.addEventListener('change', () => switchBlade(form, k, off.checked));
       return el('div', { class: 'field blade' }, el('label', { for: input.id, text: `blade ${k}: c_lag[${k}]` }), input,
-        el('label', { class: 'check', for: off.id }, off, ' damper out'), el('small', { class: 'field-error', role: 'alert', hidden: true }));
+        el('label', { class: 'check', for: off.id }, off, ' damper out'), el('small', { class: 'si', id: `${input.id}-si`, hidden: true }), el('small', { class: 'field-error', role: 'alert', hidden: true }));
     }));
   }
   c.forEach((v, k) => {
     const input = form.blades.querySelector(`#hf-c_lag-${k}`);
     if (input.getAttribute('aria-invalid') !== 'true' && document.activeElement !== input) input.value = fmt(v, 12);
     form.blades.querySelector(`#hf-out-${k}`).checked = out[k];
+    showSi(form.blades.querySelector(`#hf-c_lag-${k}-si`), siText('c_lag', v, siScales(form.report)));
   });
 }
 
@@ -148,6 +157,7 @@ function renderForm(form, s, report) {
     const name = key.startsWith('h.') ? key.slice(2) : null;
     const shown = name && form.report ? form.report.params[name] : key === 'ho' ? form.report?.omega ?? preset?.omega : null;
     if (input.tagName === 'INPUT') input.placeholder = typeof shown === 'number' ? fmt(shown, 8) : '';
+    if (name) showSi(input.parentElement.querySelector('.si'), siText(name, form.report?.params[name], siScales(form.report)));
   }
   form.inputs.get('ht').disabled = s.ha !== 'tol';
   form.inputs.get('hk').disabled = s.ha !== 'steps';

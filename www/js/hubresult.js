@@ -1,9 +1,11 @@
 // A report of the rotor on a moving hub (api::hub::HubReport) as the page shows it: the
 // verdict in one sentence from each exponent's error estimate, the exponents with their
 // errors, the second route's check, the Deutsch margin for isotropic rotors, the modes when
-// the library names them, and the report itself.
+// the library names them, the chosen mode animated, and the report itself.
 import { el, fmt } from './dom.js';
 import { dataTable } from './export.js';
+import { hubAnimation } from './hubanim.js';
+import { siFrequency, siNote, siScales, siText } from './hubsi.js';
 
 /**
  * stable only when every Re η < −(its error), unstable when some Re η > its error, else
@@ -39,7 +41,13 @@ export function deutschLine(report) {
   const tuned = Math.abs(d.detuning) < 1e-9 ? 'tuned (exact at tuning)' : `detuned by Δ = ${fmt(d.detuning, 4)} (an estimate away from tuning)`;
   return `Deutsch margin a b / κ² = ${fmt(d.deutsch_margin, 6)} (a = c/2 = ${fmt(d.a, 5)}, b = cx/(2m) = ${fmt(d.b, 5)}, κ² = ${fmt(d.kappa2, 6)}; ≥ 1 is stable at any detuning): `
     + `${d.approx_stable ? 'stable' : 'unstable'} by the two-mode estimate, ${tuned}. ν = ${fmt(d.nu, 6)}, body ${fmt(d.omega_body, 6)}/rev against the regressing lag ${fmt(d.omega_regressing_lag, 6)}/rev; `
-    + `the body damping that makes a b = κ² at this c_lag: cx = ${fmt(d.required_cx, 6)}.`;
+    + `the body damping that makes a b = κ² at this c_lag: cx = ${fmt(d.required_cx, 6)}.${deutschSi(d, siScales(report))}`;
+}
+
+/** The Deutsch line's frequencies and body damping in SI, for an SI rotor. */
+function deutschSi(d, si) {
+  if (!si) return '';
+  return ` In SI: body ${siFrequency(d.omega_body, si)}, regressing lag ${siFrequency(d.omega_regressing_lag, si)}; ${siText('cx', d.required_cx, si)} needed.`;
 }
 
 const num = (digits) => (v) => (v === null || v === undefined ? '—' : fmt(v, digits));
@@ -72,18 +80,22 @@ export function modesTable(report) {
     if (Array.isArray(s)) return s.map((x, i) => (x && typeof x === 'object' ? `${x.name ?? x.part ?? i} ${pct(x.share ?? x.value)}` : pct(x))).join(', ');
     return s && typeof s === 'object' ? Object.entries(s).map(([k, v]) => `${k} ${pct(v)}`).join(', ') : s ?? '—';
   };
-  const rows = report.modes.map((m, k) => ({ k: k + 1, name: m.name, damping: m.damping, fixed_frame_frequency: m.fixed_frame_frequency, shares: share(m.shares) }));
+  const si = siScales(report);
+  const rows = report.modes.map((m, k) => ({ k: k + 1, name: m.name, damping: m.damping, fixed_frame_frequency: m.fixed_frame_frequency, shares: share(m.shares),
+    ...(si ? { rad_s: m.fixed_frame_frequency * si.W, hz: (m.fixed_frame_frequency * si.W) / (2 * Math.PI), per_second: m.damping * si.W } : {}) }));
+  const siCols = si ? [{ key: 'rad_s', label: 'fixed-frame frequency', unit: 'rad/s', format: num(8) }, { key: 'hz', label: 'fixed-frame frequency', unit: 'Hz', format: num(8) },
+    { key: 'per_second', label: 'Re η Ω', unit: '1/s', format: num(8) }] : [];
   return dataTable({
-    name: 'hub-modes', id: 'hub-modes', caption: 'Modes, named from their eigenvectors', rows,
+    name: 'hub-modes', id: 'hub-modes', caption: `Modes, named from their eigenvectors${si ? `; in SI at Ω = ${fmt(si.W, 6)} rad/s` : ''}`, rows,
     columns: [{ key: 'k', label: '#' }, { key: 'name', label: 'mode' }, { key: 'damping', label: 'Re η', unit: 'per rad of ψ', format: num(10) },
-      { key: 'fixed_frame_frequency', label: 'fixed-frame frequency', unit: '/rev', format: num(8) }, { key: 'shares', label: 'shares' }],
+      { key: 'fixed_frame_frequency', label: 'fixed-frame frequency', unit: '/rev', format: num(8) }, ...siCols, { key: 'shares', label: 'shares' }],
   });
 }
 
 /** The whole result block of a report. */
 export function hubResult(report) {
   const v = hubVerdict(report);
-  const rad = report.omega ? ` Converted at Ω = ${fmt(report.omega, 6)} rad/s.` : '';
+  const rad = report.omega ? ` Converted at Ω = ${fmt(report.omega, 6)} rad/s.${siNote(siScales(report))}` : '';
   return [
     el('p', { id: 'hub-verdict', class: `verdict ${v.kind}`, 'data-kind': v.kind, text: v.text }),
     el('p', { id: 'hub-route', class: 'note', text: routeLine(report) }),
@@ -91,6 +103,7 @@ export function hubResult(report) {
     el('p', { class: 'note', id: 'hub-note', text: `${report.note}${rad} ${report.method}, ${report.scheme}${report.tol ? `, tol ${report.tol}` : ''}${report.steps ? `, ${report.steps} steps` : ''}; N = ${report.n}; Liouville's check ${fmt(report.liouville_error, 2)}.` }),
     exponentsTable(report),
     modesTable(report),
+    hubAnimation(report),
     el('details', { class: 'raw' }, el('summary', { text: 'The report as JSON' }), el('pre', { id: 'hub-json', text: JSON.stringify(report, null, 1) })),
   ];
 }

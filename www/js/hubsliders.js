@@ -3,6 +3,7 @@
 // history entry per drag) and the view recomputes in a worker, latest value first.
 import { el, fmt } from './dom.js';
 import { bladeDampers } from './hubmodel.js';
+import { siScales, siText } from './hubsi.js';
 
 /** A slider's top: a round number above 2.5 times the value it opened at (never below 1). */
 function top(v) {
@@ -11,17 +12,22 @@ function top(v) {
   return [1, 2, 5, 10].map((k) => k * p).find((t) => t >= x);
 }
 
-/** The sliders; `moved()` on every move. Returns {node, render(report)}. */
+/** The sliders; `moved(t0)` on every move, t0 when it happened. Returns {node, render(report)}. */
 export function hubSliders(store, moved) {
   let dragging = false;
   let report = null;
   let tops = null;
-  const set = (changes) => { store.set(changes, { replace: dragging, lazy: dragging }); dragging = true; moved(); };
+  const set = (changes) => { store.set(changes, { replace: dragging, lazy: dragging }); dragging = true; };
   const end = () => { dragging = false; store.flush(); };
   const slider = (id, label, onInput) => {
     const input = el('input', { type: 'range', id, min: 0, max: 1, step: 0.001 });
     const out = el('output', { for: id, class: 'live-value' });
-    input.addEventListener('input', () => onInput(Number(input.value)));
+    input.addEventListener('input', () => {
+      const t0 = performance.now();
+      performance.mark('hub-slider-input');
+      onInput(Number(input.value));
+      moved(t0);
+    });
     input.addEventListener('change', end);
     return { input, out, row: el('div', { class: 'live-row' }, el('label', { for: id, text: label }), input, out) };
   };
@@ -41,11 +47,13 @@ export function hubSliders(store, moved) {
     const working = c.find((v, k) => !out[k]) ?? 0;
     // The body sliders' range is fixed per preset, so that a drag never moves its own scale.
     if (presetChanged || !tops) tops = { cx: top(r.params.cx), cy: top(r.params.cy) };
-    for (const [s, v, max] of [[lag, working, 1], [cx, r.params.cx, tops.cx], [cy, r.params.cy, tops.cy]]) {
+    const si = siScales(r);
+    for (const [s, v, max, name] of [[lag, working, 1, 'c_lag'], [cx, r.params.cx, tops.cx, 'cx'], [cy, r.params.cy, tops.cy, 'cy']]) {
       s.input.max = Math.max(max, v);
       s.input.step = s.input.max / 1000;
       if (document.activeElement !== s.input) s.input.value = v;
-      s.out.textContent = fmt(v, 4);
+      const text = siText(name, v, si);
+      s.out.textContent = text ? `${fmt(v, 4)} (${text})` : fmt(v, 4);
     }
   };
   return { node, render };

@@ -10,6 +10,8 @@
 //   kind 'study'  payload: {fn, args}: one call of the study module (calibrate, table2, …)
 //   kind 'hub'    payload: a HubRequest (src/api/hub/)           → a HubReport
 //   kind 'hub-margins' payload: {request, names, values} → {margin, error, frequency, failed}
+//   kind 'hub-coleman' payload: as hub-margins → the same and modes (per point, each mode's
+//                 name, fixed_frame_frequency and damping)
 // Out: {type: 'ready', version, catalogue, capabilities, paper}
 //      {type: 'init-error', error}
 //      {type: 'result', id, ok: true, value} | {type: 'result', id, ok: false, error, fatal}
@@ -58,6 +60,7 @@ const TASKS = {
   },
   hub: (payload) => wasm.compute_hub(payload),
   'hub-margins': ({ request, names, values }) => wasm.hub_margins(request, names, Float64Array.from(values)),
+  'hub-coleman': ({ request, names, values }) => wasm.hub_coleman(request, names, Float64Array.from(values)),
   study: ({ fn, args }) => {
     if (!OPTIONAL.includes(fn) || typeof wasm[fn] !== 'function') throw new Error(`the library has no ${fn} in this build`);
     return wasm[fn](...args);

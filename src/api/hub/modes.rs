@@ -64,7 +64,7 @@
 //! ψ = 0 are the revolution's averages: the same names, shares and fixed-frame frequencies
 //! as the sampled route (tests/hub_point_modes.rs). For dissimilar blades, or two blades on
 //! an anisotropic support, a coordinate carries several harmonics and the same reading is an
-//! approximation: on the reference cases the names agree and the shares to 0.02 or better,
+//! approximation: on the reference cases each name's groups agree and the shares to 0.02,
 //! the frequencies to rounding except where q(0) is dominated by another harmonic than the
 //! revolution's average (Hammond's rotor with one damper out at 20 rad/s: its least damped
 //! mode at 0.286 for the sampled 0.714). The eigenvectors come by inverse iteration.

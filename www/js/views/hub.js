@@ -27,9 +27,22 @@ export function hubProvenance(s) {
 /** The state fields a hub computation depends on. */
 const isHubKey = (k) => k.startsWith('h.') || ['hp', 'ho', 'hme', 'hsc', 'ha', 'ht', 'hk'].includes(k);
 
+/**
+ * A slider's move to the result drawn for it: the performance measure `hub-slider-redraw`,
+ * from the earliest move this computation includes to the first task after the next
+ * animation frame (its style, layout and paint done). The Coleman diagram and the map follow
+ * in the workers after it.
+ */
+function measureRedraw(from) {
+  if (from === null) return;
+  requestAnimationFrame(() => setTimeout(() => performance.measure('hub-slider-redraw', { start: from, end: performance.now() }), 0));
+}
+
 /** One computation of the state's rotor; true when it drew a result. */
 async function computeOnce(ctx, view) {
   const s = ctx.store.state;
+  const moved = view.moved;
+  view.moved = null;
   const req = hubRequest(s);
   const prov = hubProvenance(s);
   markComputed('hub');
@@ -58,7 +71,8 @@ async function computeOnce(ctx, view) {
   view.form.render(s, r.value);
   view.sliders.render(r.value, presetChanged);
   view.status.textContent = `Done in ${duration(job.elapsed)} (${r.value.stats.steps ?? '—'} steps).`;
-  view.coleman.update(s, view.report, prov);
+  measureRedraw(moved);
+  view.coleman.update(s, view.report, prov, { drag: moved !== null });
   view.map.update(s, view.report, prov);
   return true;
 }
@@ -77,19 +91,20 @@ function template(section, ctx, view) {
 export function mountHub(section, ctx) {
   const { store, cat } = ctx;
   const view = {
-    report: null, shown: null,
+    report: null, shown: null, moved: null,
     status: el('p', { class: 'status', id: 'hub-status', role: 'status', text: 'Not computed yet.' }),
     error: el('p', { class: 'field-error', id: 'hub-error', role: 'alert', hidden: true }),
     out: el('div', { id: 'hub-out' }),
   };
   const scheduler = liveScheduler(() => computeOnce(ctx, view), () => {});
   view.form = hubForm(store, cat, () => scheduler.request(performance.now()));
-  view.sliders = hubSliders(store, () => {});
+  let timer = null;
+  // A slider's move computes at once (the scheduler keeps only the latest value).
+  view.sliders = hubSliders(store, (t0) => { view.moved = view.moved ?? t0; clearTimeout(timer); scheduler.request(t0); });
   view.coleman = colemanPanel(ctx);
   view.map = hubMapPanel(ctx);
   template(section, ctx, view);
   const visible = () => !section.hidden;
-  let timer = null;
   // Any change of the rotor recomputes (a drag's moves coalesce: the latest value wins).
   store.subscribe((s, changes) => {
     view.form.render(s, null);
