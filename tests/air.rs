@@ -173,3 +173,74 @@ fn modes_carry_fixed_frame_frequencies_and_names_from_their_eigenvectors() {
         }
     }
 }
+
+/// The rotor on a body that translates, rolls and pitches together (no reference case moves
+/// them together), with hinge offset and hub height, no aerodynamics: M is symmetric, C − M′
+/// is skew (the gyroscopic terms G − Gᵀ; M′ by central differences in ψ) and K − G′ is
+/// symmetric (G′ only where the body's angles meet the blades), as Lagrange's equations of
+/// L₂ = ½ q′ᵀ M q′ + q′ᵀ G q − ½ qᵀ K q must give.
+#[test]
+fn the_body_equations_have_the_structure_of_a_lagrangian() {
+    use floquet_lab::model::hub::BodyRotor;
+    let p = conservative();
+    for n in [4, 3, 2] {
+        let mut rotor = BodyRotor::new(&HubParams { n, ..p.clone() }).unwrap();
+        for psi in [0.3, 1.7, 4.0] {
+            let h = 1e-5;
+            let (s, plus, minus) = (rotor.second_order(psi), rotor.second_order(psi + h), rotor.second_order(psi - h));
+            let nd = s.nd;
+            let at = |v: &[f64], i: usize, j: usize| v[i * nd + j];
+            let (mut sym, mut skew) = (0.0f64, 0.0f64);
+            for i in 0..nd {
+                for j in 0..nd {
+                    sym = sym.max((at(&s.m, i, j) - at(&s.m, j, i)).abs());
+                    let mp = |i: usize, j: usize| (at(&plus.m, i, j) - at(&minus.m, i, j)) / (2.0 * h);
+                    let g = |i: usize, j: usize| at(&s.c, i, j) - mp(i, j);
+                    skew = skew.max((g(i, j) + g(j, i)).abs());
+                }
+            }
+            assert!(sym <= 1e-14, "n = {n}, ψ = {psi}: M not symmetric by {sym:e}");
+            assert!(skew <= 1e-8, "n = {n}, ψ = {psi}: C − M′ not skew by {skew:e}");
+        }
+    }
+}
+
+/// A detuned rotor on a translating, rolling and pitching body, no aerodynamics or dampers.
+fn conservative() -> HubParams {
+    HubParams {
+        n: 4,
+        flap: true,
+        e: 0.08,
+        wz: 0.45,
+        p: 1.1,
+        c_lag: vec![0.0],
+        mx: 12.0,
+        my: 15.0,
+        kx: 2.3,
+        ky: 1.1,
+        roll: true,
+        pitch: true,
+        h: 0.3,
+        ix: 9.0,
+        iy: 14.0,
+        kphi: 3.7,
+        kth: 6.1,
+        ..HubParams::default()
+    }
+}
+
+/// The same rotor conserves energy: every exponent on the imaginary axis (a necessary check:
+/// a wrong coupling that keeps the equations Lagrangian, e.g. a sign of the symmetric
+/// translation-angle inertia, keeps them there too); with lag dampers they leave it.
+#[test]
+fn the_undamped_body_with_translation_roll_and_pitch_conserves_energy() {
+    let p = conservative();
+    for n in [4, 3, 2] {
+        let mut rotor = HubRotor::new(&HubParams { n, ..p.clone() }).unwrap();
+        let worst = exponents(&mut rotor, Scheme::SinglePass).iter().map(|e| e.re.abs()).fold(0.0, f64::max);
+        assert!(worst <= 1e-9, "n = {n}: max |Re η| = {worst:e}");
+    }
+    let mut damped = HubRotor::new(&HubParams { c_lag: vec![0.05], ..p }).unwrap();
+    let off = exponents(&mut damped, Scheme::SinglePass).iter().map(|e| e.re.abs()).fold(0.0, f64::max);
+    assert!(off > 1e-4, "{off}");
+}

@@ -553,13 +553,19 @@ impl BodyRotor {
     }
 }
 
-impl LinearOde for BodyRotor {
-    fn dim(&self) -> usize {
-        self.dim
-    }
+/// The second-order equations M q″ + C q′ + K q (+ E ν) = 0 at one azimuth, row-major,
+/// nd × nd: what A(ψ) is made of, for checks of their structure.
+#[derive(Clone, Debug)]
+pub struct SecondOrder {
+    pub nd: usize,
+    pub m: Vec<f64>,
+    pub c: Vec<f64>,
+    pub k: Vec<f64>,
+}
 
-    fn eval_a(&mut self, psi: f64) {
-        self.count += 1;
+impl BodyRotor {
+    /// M, C, K (and E, F) at ψ into the buffers.
+    fn assemble(&mut self, psi: f64) {
         self.mats.clear();
         let n = self.params.n;
         for k in 0..n {
@@ -577,6 +583,24 @@ impl LinearOde for BodyRotor {
             }
         }
         self.body_terms();
+    }
+
+    /// The second-order equations at ψ (a copy; not an evaluation of A).
+    pub fn second_order(&mut self, psi: f64) -> SecondOrder {
+        self.assemble(psi);
+        let mt = &self.mats;
+        SecondOrder { nd: mt.nd, m: mt.m.clone(), c: mt.c.clone(), k: mt.k.clone() }
+    }
+}
+
+impl LinearOde for BodyRotor {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn eval_a(&mut self, psi: f64) {
+        self.count += 1;
+        self.assemble(psi);
         if self.solve().is_err() {
             // M is the kinetic energy's matrix, positive definite for validated parameters
             // (s_star² ≤ m_star, positive inertias); should rounding still break the

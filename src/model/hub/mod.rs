@@ -15,6 +15,6 @@ pub use constant::{coleman_quartic, constant_route, constant_system, deutsch, Co
 pub use linear::Local;
 pub use dimensional::{Dimensional, OMEGA};
 pub use params::{BladeMismatch, HubParams};
-pub use body::{rotor_inertia, BodyRotor};
+pub use body::{rotor_inertia, BodyRotor, SecondOrder};
 pub use plane::PlaneRotor;
 pub use system::HubRotor;
