@@ -2427,6 +2427,7 @@ const tests = {
     const r = await hubReport(page);
     const row = await page.locator('#hub-modes tbody tr').first().evaluate((tr) => [...tr.children].map((td) => td.textContent));
     const perRev = r.modes[0].fixed_frame_frequency;
+    check(row.at(-1).startsWith(`${r.modes[0].shares[0][0]} ${Number((100 * r.modes[0].shares[0][1]).toPrecision(3))} %`), `the modes table's shares: "${row.at(-1)}"`);
     check(Math.abs(Number(row[4]) - perRev * 20) <= 1e-6 * perRev * 20 && Math.abs(Number(row[5]) - (perRev * 20) / (2 * Math.PI)) <= 1e-6 * perRev * 20, `the modes table's SI columns: ${row}`);
     check(!new URL(page.url()).hash.includes('N') && r.params.kx > 0 && r.omega === 20, `the link: ${page.url()}`);
     // A nondimensional rotor shows none.

@@ -74,12 +74,9 @@ export function exponentsTable(report) {
 /** The modes named from their eigenvectors, when the library gives them (report.modes). */
 export function modesTable(report) {
   if (!Array.isArray(report.modes) || report.modes.length === 0) return null;
-  // Shares as {part: fraction} or [{name, share}]: the format is the library's to settle.
-  const pct = (v) => (typeof v === 'number' ? `${fmt(100 * v, 3)} %` : String(v));
-  const share = (s) => {
-    if (Array.isArray(s)) return s.map((x, i) => (x && typeof x === 'object' ? `${x.name ?? x.part ?? i} ${pct(x.share ?? x.value)}` : pct(x))).join(', ');
-    return s && typeof s === 'object' ? Object.entries(s).map(([k, v]) => `${k} ${pct(v)}`).join(', ') : s ?? '—';
-  };
+  // The library's shares: [group, fraction] pairs, largest first; the negligible left out.
+  const pct = (v) => `${fmt(100 * v, 3)} %`;
+  const share = (s) => (Array.isArray(s) ? s.filter(([, v]) => v >= 0.005).map(([g, v]) => `${g} ${pct(v)}`).join(', ') : '—');
   const si = siScales(report);
   const rows = report.modes.map((m, k) => ({ k: k + 1, name: m.name, damping: m.damping, fixed_frame_frequency: m.fixed_frame_frequency, shares: share(m.shares),
     ...(si ? { rad_s: m.fixed_frame_frequency * si.W, hz: (m.fixed_frame_frequency * si.W) / (2 * Math.PI), per_second: m.damping * si.W } : {}) }));
