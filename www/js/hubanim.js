@@ -57,12 +57,36 @@ export function motionScales(mode) {
   return { blade: b, hub: hub > 0 ? Math.min(HUB_SHIFT / hub, 100 * b) : b };
 }
 
+/** The side view: each blade from the hub (moved by its x) to its tip, raised by its flap. */
+function drawSide(ctx, { cx, y, R, dx }, blades, psi, ex) {
+  ctx.strokeStyle = '#cfd8df';
+  ctx.lineWidth = 1;
+  ctx.beginPath();
+  ctx.moveTo(cx - R * 1.1, y); ctx.lineTo(cx + R * 1.1, y);
+  ctx.stroke();
+  blades.forEach(({ beta, zeta }, k) => {
+    const az = psi + (2 * Math.PI * k) / blades.length - ex.blade * zeta;
+    const fl = ex.blade * beta;
+    ctx.strokeStyle = COLORS[k % COLORS.length];
+    ctx.lineWidth = 4 * SCALE;
+    ctx.beginPath();
+    ctx.moveTo(cx + dx, y);
+    ctx.lineTo(cx + dx + R * Math.cos(fl) * Math.cos(az), y - R * Math.sin(fl));
+    ctx.stroke();
+  });
+  ctx.fillStyle = '#5a6b78';
+  ctx.font = `${11 * SCALE}px system-ui, sans-serif`;
+  ctx.fillText('side view (flap)', cx - R * 1.1, y - 8 * SCALE);
+}
+
 /** One frame at revolution t: returns the hub's drawn displacement (px). */
 function draw(ctx, w, h, mode, t, ex) {
   const psi = 2 * Math.PI * t;
   const { blades, hub } = motionAt(mode, psi);
-  const R = Math.min(w, h) * 0.36;
-  const [cx, cy] = [w / 2, h / 2 + 8 * SCALE];
+  // With flap, a side view below the top view shows each blade's flap (up is up).
+  const side = mode.motion.flap ? Math.round(h * 0.22) : 0;
+  const R = Math.min(w, h - side) * 0.36;
+  const [cx, cy] = [w / 2, (h - side) / 2 + 8 * SCALE];
   const [dx, dy] = [R * ex.hub * hub.x, -R * ex.hub * hub.y];
   ctx.fillStyle = '#fff';
   ctx.fillRect(0, 0, w, h);
@@ -96,11 +120,15 @@ function draw(ctx, w, h, mode, t, ex) {
     ctx.lineTo(cx + dx + len * Math.cos(az), cy + dy - len * Math.sin(az));
     ctx.stroke();
   });
+  if (side) drawSide(ctx, { cx, y: h - side / 2 - 8, R, dx }, blades, psi, ex);
   ctx.fillStyle = '#14212b';
   ctx.fillRect(cx + dx - 7 * SCALE, cy + dy - 7 * SCALE, 14 * SCALE, 14 * SCALE);
   ctx.font = `${12 * SCALE}px system-ui, sans-serif`;
   ctx.fillText(`${mode.name}: revolution ${fmt(t, 3)}`, 8, 16 * SCALE);
-  ctx.fillText(`blade angles ×${fmt(ex.blade, 3)}, hub ×${fmt(ex.hub, 3)} (over R); growth left out`, 8, h - 8);
+  // The mode's amplitude is arbitrary: what the caption can say is the largest angle drawn and
+  // how much more the hub is magnified than the blades (a hub displacement over R against a
+  // blade angle in radians).
+  ctx.fillText(`largest blade angle 15°; the hub magnified ×${fmt(ex.hub / ex.blade, 3)} more than the blades; growth left out`, 8, h - 8);
   return [dx, dy];
 }
 
@@ -148,7 +176,7 @@ export function hubAnimation(report) {
   const state = { mode: modes[first], ex: motionScales(modes[first]), t: 0, speed: 0.25, playing: false, last: null, frames: 0 };
   const frame = () => {
     const w = Math.max(300, Math.min(560, ui.canvas.parentElement?.clientWidth || 480));
-    const h = Math.round(w * 0.8);
+    const h = Math.round(w * (state.mode.motion.flap ? 1.05 : 0.8));
     const dpr = devicePixelRatio || 1;
     if (ui.canvas.width !== Math.round(w * dpr)) { ui.canvas.width = Math.round(w * dpr); ui.canvas.height = Math.round(h * dpr); ui.canvas.style.width = `${w}px`; ui.canvas.style.height = `${h}px`; }
     const ctx = ui.canvas.getContext('2d');
