@@ -1,6 +1,7 @@
 //! Benchmarks of the rotor on a moving hub (docs/ground_resonance.md): each method calibrated
 //! to r figures on Hammond's rotor with one damper out at 26 rad/s (N = 12, the full
-//! revolution) and on four flap-lag blades with hover aerodynamics (N = 20), timed; and the
+//! revolution), on four flap-lag blades with hover aerodynamics (N = 20) and on four such
+//! blades on a body that rolls and pitches (N = 20, docs/air_resonance.md), timed; and the
 //! points of the Coleman diagram (one Ω sweep of Hammond's one-damper-out rotor).
 
 use serde::{Deserialize, Serialize};
@@ -16,11 +17,12 @@ use crate::integrators::{LinearOde, Method};
 use crate::model::hub::HubRotor;
 
 /// The rotors: (label, preset, rotor speed, parameters changed, schemes).
-fn rotors() -> [(&'static str, &'static str, Option<f64>, Map<String, Value>, &'static [Scheme]); 2] {
+fn rotors() -> [(&'static str, &'static str, Option<f64>, Map<String, Value>, &'static [Scheme]); 3] {
     let four = json!({ "n": 4 }).as_object().cloned().unwrap_or_default();
     [
         ("hammond-4-one-out at 26 rad/s", "hammond-4-one-out", Some(26.0), Map::new(), &[Scheme::SinglePass]),
-        ("flap-lag-aero-3 with 4 blades", "flap-lag-aero-3", None, four, &[Scheme::SinglePass, Scheme::Cyclic]),
+        ("flap-lag-aero-3 with 4 blades", "flap-lag-aero-3", None, four.clone(), &[Scheme::SinglePass, Scheme::Cyclic]),
+        ("gimbal-hingeless-9 with 4 blades", "gimbal-hingeless-9", None, four, &[Scheme::SinglePass, Scheme::Cyclic]),
     ]
 }
 

@@ -783,12 +783,14 @@ function renderHub(nat, wa) {
   const L = ['## The rotor on a moving hub', '',
     'Every method calibrated natively to 3 figures of every damping value against DOP853 at 1e-13 (docs/ground_resonance.md; `floquet-lab study hub` compares them all), each timed natively and in Chromium; the fastest in Chromium per rotor (the native time of the same case beside it).', '',
     '| figure | native | Chromium | target | met | what bounds it |', '|---|---|---|---|---|---|'];
-  for (const [rotor, target, what] of [['hammond-4-one-out at 26 rad/s', 15e-6, 'hammond-4 with one damper out (N = 12, full revolution), 3 figures'], ['flap-lag-aero-3 with 4 blades', 60e-6, '4-blade flap-lag rotor with hub (N = 20), 3 figures']]) {
+  const plane = "the hub's 2×2 solve and the dense blade rows";
+  const body = "M, C, K assembled and a 10×10 elimination per A(ψ), then a dense A·X";
+  for (const [rotor, target, what, bound] of [['hammond-4-one-out at 26 rad/s', 15e-6, 'hammond-4 with one damper out (N = 12, full revolution), 3 figures', plane], ['flap-lag-aero-3 with 4 blades', 60e-6, '4-blade flap-lag rotor with hub (N = 20), 3 figures', plane], ['gimbal-hingeless-9 with 4 blades', 60e-6, '4-blade flap-lag rotor with roll and pitch (N = 20; gimbal-hingeless-9 with 4 blades), 3 figures', body]]) {
     const w = fastest(rotor, wa.cases);
     if (!w) continue;
     const n = nat.cases.find((t) => t.case.rotor === rotor && t.case.method === w.case.method && t.case.scheme === w.case.scheme);
     const perEval = w.seconds / w.a_evaluations;
-    L.push(`| ${what}: ${w.case.method} ${w.case.scheme}, ${setting(w.case.setting)} | ${us(n?.seconds)} | ${us(w.seconds)} | ≤ ${us(target)} | ${w.seconds <= target ? 'yes' : 'no'} | ${w.a_evaluations} A(ψ) evaluations and as many A·X products (${w.steps} steps), ${us(perEval)} each: the hub's 2×2 solve and the dense blade rows, N = ${w.n} |`);
+    L.push(`| ${what}: ${w.case.method} ${w.case.scheme}, ${setting(w.case.setting)} | ${us(n?.seconds)} | ${us(w.seconds)} | ≤ ${us(target)} | ${w.seconds <= target ? 'yes' : 'no'} | ${w.a_evaluations} A(ψ) evaluations and as many A·X products (${w.steps} steps), ${us(perEval)} each: ${bound}, N = ${w.n} |`);
   }
   const c = wa.coleman;
   if (c) {
