@@ -17,7 +17,9 @@ fn cases() -> Vec<Value> {
         .flat_map(|f| {
             let text = std::fs::read_to_string(format!("{}/tests/data/{f}", env!("CARGO_MANIFEST_DIR"))).unwrap();
             let data: Value = serde_json::from_str(&text).unwrap();
-            data["cases"].as_array().unwrap().clone()
+            let mut cases = data["cases"].as_array().unwrap().clone();
+            cases.iter_mut().for_each(|c| c["file"] = Value::from(*f));
+            cases
         })
         .collect()
 }
@@ -49,8 +51,16 @@ fn every_case_reproduces_through_the_cli_params_route() {
         let got: Vec<C64> = report["exponents"].as_array().unwrap().iter().map(|e| C64 { re: e["re"].as_f64().unwrap(), im: e["im"].as_f64().unwrap() }).collect();
         let reference: Vec<C64> = case["exponents"].as_array().unwrap().iter().map(c64).collect();
         assert_eq!(got.len(), case["N"].as_u64().unwrap() as usize, "{name}");
-        let w = worst(&reference, &got);
-        assert!(w <= 0.5e-8, "{name}: an exponent {w:.1e} relative from the reference");
+        // Ground resonance: 8 significant figures of each exponent. Air resonance: 1e-8 in
+        // each exponent, here 1e-9 (its heavy body's −1.7e-6 ± 2e-7i pair is known to about
+        // 3e-11, not to 8 figures of itself).
+        if case["file"] == "ground_resonance_cases.json" {
+            let w = worst(&reference, &got);
+            assert!(w <= 0.5e-8, "{name}: an exponent {w:.1e} relative from the reference");
+        } else {
+            let w = reference.iter().map(|&r| got.iter().map(|&g| distance(g, r)).fold(f64::INFINITY, f64::min)).fold(0.0, f64::max);
+            assert!(w <= 1e-9, "{name}: an exponent {w:.1e} from the reference");
+        }
     }
     std::fs::remove_dir_all(&dir).ok();
 }

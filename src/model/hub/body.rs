@@ -208,6 +208,50 @@ pub fn rotor_inertia(p: &HubParams, (beta0, zeta0): (f64, f64)) -> [f64; 2] {
     out
 }
 
+/// Solve the trailing block rows `from..nd` of `m` (row-major nd × nd, columns `from..nd`)
+/// against the same rows of `rhs` (nd × w) in place, by Gaussian elimination with partial
+/// pivoting; an error on a zero or non-finite pivot.
+fn gauss(m: &mut [f64], rhs: &mut [f64], nd: usize, w: usize, from: usize) -> Result<(), ()> {
+    for col in from..nd {
+        let piv = (col..nd).max_by(|&a, &b| m[a * nd + col].abs().total_cmp(&m[b * nd + col].abs())).unwrap_or(col);
+        if m[piv * nd + col] == 0.0 || !m[piv * nd + col].is_finite() {
+            return Err(());
+        }
+        if piv != col {
+            for j in from..nd {
+                m.swap(piv * nd + j, col * nd + j);
+            }
+            for j in 0..w {
+                rhs.swap(piv * w + j, col * w + j);
+            }
+        }
+        let d = m[col * nd + col];
+        for r in col + 1..nd {
+            let f = m[r * nd + col] / d;
+            if f == 0.0 {
+                continue;
+            }
+            for j in col..nd {
+                m[r * nd + j] -= f * m[col * nd + j];
+            }
+            for j in 0..w {
+                rhs[r * w + j] -= f * rhs[col * w + j];
+            }
+        }
+    }
+    for col in (from..nd).rev() {
+        let d = m[col * nd + col];
+        for j in 0..w {
+            let mut v = rhs[col * w + j];
+            for r in col + 1..nd {
+                v -= m[col * nd + r] * rhs[r * w + j];
+            }
+            rhs[col * w + j] = v / d;
+        }
+    }
+    Ok(())
+}
+
 /// The rotor on a moving body as a linear periodic system (dense A).
 #[derive(Clone, Debug)]
 pub struct BodyRotor {
@@ -223,6 +267,11 @@ pub struct BodyRotor {
     /// [K C] and then −M⁻¹[K C], nd × 2nd.
     rhs: Vec<f64>,
     a: Vec<f64>,
+    /// The inverse of a blade's mass block D (padded to 2×2).
+    dinv: [[f64; 2]; 2],
+    /// (coordinate, rate) state pairs, and which states are coordinates.
+    shift: Vec<(usize, usize)>,
+    coordinate: Vec<bool>,
     count: u64,
 }
 
@@ -236,13 +285,30 @@ impl BodyRotor {
         let dim = p.dim();
         let (b0, z0) = (local.beta0, local.zeta0);
         let h0 = p.m_star * p.e * p.e + 2.0 * p.s_star * p.e * b0.cos() * z0.cos() + b0.cos() * b0.cos();
+        let shift: Vec<(usize, usize)> = (0..nd).map(|i| dofs.states(i)).collect();
+        let mut a = vec![0.0; dim * dim];
+        let mut coordinate = vec![false; dim];
+        for &(q, r) in &shift {
+            a[q * dim + r] = 1.0;
+            coordinate[q] = true;
+        }
+        let dm = &local.mass;
+        let dinv = if local.dof == 1 {
+            [[1.0 / dm[0][0], 0.0], [0.0, 0.0]]
+        } else {
+            let det = dm[0][0] * dm[1][1] - dm[0][1] * dm[1][0];
+            [[dm[1][1] / det, -dm[0][1] / det], [-dm[1][0] / det, dm[0][0] / det]]
+        };
         Ok(BodyRotor {
+            dinv,
+            shift,
+            coordinate,
+            a,
             thrust: p.n as f64 * blade_thrust(p, b0),
             h0,
             inflow: if p.inflow { Some(InflowModel::new(p, &local)?) } else { None },
             mats: Matrices::new(nd, dim),
             rhs: vec![0.0; nd * (2 * nd + 3)],
-            a: vec![0.0; dim * dim],
             count: 0,
             params: p.clone(),
             local,
@@ -412,11 +478,14 @@ impl BodyRotor {
         }
     }
 
-    /// −M⁻¹[K C E] into `rhs` by Gaussian elimination with partial pivoting (M is symmetric
-    /// positive definite, but pivoting costs nothing at this size and guards rounding).
+    /// −M⁻¹[K C E] into `rhs`. M couples each blade only to itself and to the body: its
+    /// blade blocks are the blade's constant 2×2 (or 1×1) mass D, so the body's rows solve
+    /// the Schur complement S = H − Σ Bᵀ D⁻¹ B (nb × nb, by Gaussian elimination with
+    /// partial pivoting) and each blade's rows follow, D⁻¹(R − B Y_body).
     fn solve(&mut self) -> Result<(), ()> {
-        let nd = self.mats.nd;
+        let (nd, dof, n) = (self.mats.nd, self.dofs.dof, self.params.n);
         let w = 2 * nd + 3;
+        let blades = n * dof;
         let (m, rhs) = (&mut self.mats.m, &mut self.rhs);
         for i in 0..nd {
             for j in 0..nd {
@@ -427,54 +496,61 @@ impl BodyRotor {
                 rhs[i * w + 2 * nd + j] = -self.mats.e[i * 3 + j];
             }
         }
-        for col in 0..nd {
-            let piv = (col..nd).max_by(|&a, &b| m[a * nd + col].abs().total_cmp(&m[b * nd + col].abs())).unwrap_or(col);
-            if m[piv * nd + col] == 0.0 || !m[piv * nd + col].is_finite() {
-                return Err(());
-            }
-            if piv != col {
-                for j in 0..nd {
-                    m.swap(piv * nd + j, col * nd + j);
-                }
-                for j in 0..w {
-                    rhs.swap(piv * w + j, col * w + j);
+        let di = &self.dinv;
+        // Each blade's rows times D⁻¹, in place, with its body columns of M (D⁻¹B).
+        for k in 0..n {
+            let b = k * dof;
+            for j in 0..w {
+                let v: [f64; 2] = std::array::from_fn(|i| if i < dof { rhs[(b + i) * w + j] } else { 0.0 });
+                for i in 0..dof {
+                    rhs[(b + i) * w + j] = di[i][0] * v[0] + di[i][1] * v[1];
                 }
             }
-            let d = m[col * nd + col];
-            for r in col + 1..nd {
-                let f = m[r * nd + col] / d;
-                if f == 0.0 {
-                    continue;
-                }
-                for j in col..nd {
-                    m[r * nd + j] -= f * m[col * nd + j];
-                }
-                for j in 0..w {
-                    rhs[r * w + j] -= f * rhs[col * w + j];
+            for j in blades..nd {
+                let v: [f64; 2] = std::array::from_fn(|i| if i < dof { m[(b + i) * nd + j] } else { 0.0 });
+                for i in 0..dof {
+                    m[(b + i) * nd + j] = di[i][0] * v[0] + di[i][1] * v[1];
                 }
             }
         }
-        for col in (0..nd).rev() {
-            let d = m[col * nd + col];
-            for j in 0..w {
-                let mut v = rhs[col * w + j];
-                for r in col + 1..nd {
-                    v -= m[col * nd + r] * rhs[r * w + j];
+        // The body's rows: H − Bᵀ(D⁻¹B) and R_h − Bᵀ(D⁻¹R_b).
+        for r in blades..nd {
+            for l in 0..blades {
+                let bt = m[r * nd + l];
+                if bt == 0.0 {
+                    continue;
                 }
-                rhs[col * w + j] = v / d;
+                for j in blades..nd {
+                    m[r * nd + j] -= bt * m[l * nd + j];
+                }
+                for j in 0..w {
+                    rhs[r * w + j] -= bt * rhs[l * w + j];
+                }
+            }
+        }
+        gauss(m, rhs, nd, w, blades)?;
+        // Each blade's rows: D⁻¹R_b − (D⁻¹B) Y_body.
+        for l in 0..blades {
+            for r in blades..nd {
+                let z = m[l * nd + r];
+                if z == 0.0 {
+                    continue;
+                }
+                for j in 0..w {
+                    rhs[l * w + j] -= z * rhs[r * w + j];
+                }
             }
         }
         Ok(())
     }
 
-    /// A from −M⁻¹[K C E] and the inflow's rows M_ν⁻¹(F − K_ν).
+    /// Every entry of the rates' and the inflow's rows is written; the coordinates' rows
+    /// (q′ = the rate) were set once in `new`.
     fn fill_a(&mut self) {
         let (nd, dim) = (self.mats.nd, self.dim);
         let w = 2 * nd + 3;
-        self.a.fill(0.0);
         for i in 0..nd {
-            let (qi, ri) = self.dofs.states(i);
-            self.a[qi * dim + ri] = 1.0;
+            let (_, ri) = self.dofs.states(i);
             for j in 0..nd {
                 let (qj, rj) = self.dofs.states(j);
                 self.a[ri * dim + qj] = self.rhs[i * w + j];
@@ -612,7 +688,14 @@ impl LinearOde for BodyRotor {
 
     fn apply(&self, x: &[f64], y: &mut [f64], m: usize) {
         let dim = self.dim;
+        // A coordinate's row is its rate.
+        for &(q, r) in &self.shift {
+            y[q * m..(q + 1) * m].copy_from_slice(&x[r * m..(r + 1) * m]);
+        }
         for (row, out) in y.chunks_exact_mut(m).enumerate().take(dim) {
+            if self.coordinate[row] {
+                continue;
+            }
             out.fill(0.0);
             let a = &self.a[row * dim..(row + 1) * dim];
             for (l, &v) in a.iter().enumerate() {
