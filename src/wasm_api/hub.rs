@@ -34,14 +34,10 @@ struct PresetEntry {
 /// The presets of the rotor on a moving hub.
 #[wasm_bindgen]
 pub fn hub_preset_list() -> Result<JsValue, JsError> {
-    // The Ground resonance view varies the translation's springs and dampers: it lists the
-    // presets whose body translates (the gimballed rotors are the CLI's and the API's).
+    // Every preset: the view shows a gimballed body's own parameters and its rotor-speed
+    // sweep where the body does not translate.
     let list: Vec<PresetEntry> = hub_presets()
         .into_iter()
-        .filter(|p| match &p.rotor {
-            PresetRotor::Params(h) => h.trans,
-            PresetRotor::Dimensional(..) => true,
-        })
         .map(|p| PresetEntry { name: p.name, title: p.title, note: p.note, omega: match p.rotor { PresetRotor::Dimensional(_, w) => Some(w), PresetRotor::Params(_) => None } })
         .collect();
     to_js(&list)

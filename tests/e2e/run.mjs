@@ -2673,6 +2673,57 @@ const tests = {
     await context.close();
   },
 
+  async 'air resonance: the gimballed presets are listed; their body\'s own entries and dampers shown, no Coleman diagram, map or cx/cy; the note says the values are representative'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=gimbal-hingeless-0' });
+    const names = await page.locator('#hf-preset option').evaluateAll((os) => os.map((o) => o.value));
+    check(names.includes('gimbal-hingeless-0') && names.includes('gimbal-hingeless-9') && names.includes('coleman-4-light'), `the preset list: ${names}`);
+    check((await hubDone(page)).startsWith('Done'), 'the view did not compute');
+    check((await hubReport(page)).params.trans === false, 'the gimballed preset translates');
+    check(/representative/.test(await page.locator('#hub-preset-note').textContent()) && /not the test article/.test(await page.locator('#hub-preset-note').textContent()), 'the preset note does not say its values are representative');
+    const shown = (sel) => page.locator(sel).evaluate((n) => n.offsetParent !== null && !n.closest('[hidden]'));
+    for (const sel of ['#hf-h-h', '#hf-h-Ix', '#hf-h-Iy', '#hf-h-kphi', '#hf-h-kth', '#hf-h-cphi', '#hf-h-cth', '#hf-h-roll', '#hf-h-pitch', '#hub-live-cphi', '#hub-live-cth', '#hub-live-c_lag', '#air-panel']) check(await shown(sel), `${sel} is not shown for a gimballed body`);
+    for (const sel of ['#hf-h-kx', '#hf-h-cx', '#hf-h-Mx', '#hub-live-cx', '#hub-live-cy', '#coleman-status', '#hubmap-status']) {
+      if (await page.locator(sel).count() === 0) continue;
+      check(!(await shown(sel)), `${sel} is shown for a body that does not translate`);
+    }
+    // The roll damper's slider computes the rotor with that damper.
+    await page.locator('#hub-live-cphi').fill('0.5');
+    await page.locator('#hub-live-cphi').dispatchEvent('change');
+    await page.waitForFunction(() => JSON.parse(document.getElementById('hub-json').textContent).params.cphi === 0.5 && /^Done/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    check(new URL(page.url()).hash.includes('h.cphi=0.5'), `the link lacks the roll damper: ${page.url()}`);
+    // Back to a translating body: the Coleman diagram and cx return, the body's entries go.
+    await page.selectOption('#hf-preset', 'coleman-4-light');
+    await page.waitForFunction(() => document.getElementById('hub-out').dataset.hp === 'coleman-4-light' && /^Done/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    check(await shown('#coleman-status') && await shown('#hub-live-cx') && await shown('#hf-h-kx') && !(await shown('#hf-h-Ix')) && !(await shown('#air-panel')), 'a translating body does not get its own view back');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'air resonance: the rotor-speed sweep of gimbal-hingeless-9, its lag-regressing damping at speed 1 the CLI\'s and its band where the CLI is unstable'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=gimbal-hingeless-9' });
+    check((await hubDone(page)).startsWith('Done'), 'the view did not compute');
+    await page.waitForFunction(() => /^100 speeds in/.test(document.getElementById('air-status').textContent), null, { timeout: 180_000 });
+    const fig = page.locator('#air-figure svg.air-sweep');
+    const drawn = await Promise.all(['circle.air-point-lagDamping', 'circle.air-point-rollFrequency', 'circle.air-point-pitchFrequency'].map((c) => fig.locator(c).count()));
+    // Where the lag and a body mode are coupled, the mode's largest share may be the body's:
+    // such a speed has no point led by the regressing lag (a gap, not a wrong value).
+    check(drawn.every((k) => k >= 80), `the sweep lacks its damping or body frequencies (points drawn: lag damping, roll, pitch ${drawn})`);
+    const lag = JSON.parse(await page.getAttribute('#air-out', 'data-lag-damping'));
+    const at1 = Number(await fig.locator('circle.air-point-lagDamping[data-x="1"]').getAttribute('data-v'));
+    const cli = cliReport(['--preset', 'gimbal-hingeless-9']).modes.filter((m) => m.name === 'lag regressing').reduce((a, m) => Math.max(a, m.damping), -Infinity);
+    check(Math.abs(lag[50] - cli) <= 1e-8 && Math.abs(at1 - cli) <= 1e-8, `the lag-regressing damping at speed 1: page ${lag[50]} (plotted ${at1}), CLI ${cli}`);
+    const bands = await fig.locator('rect.band-unstable').evaluateAll((rs) => rs.map((r) => [Number(r.dataset.from), Number(r.dataset.to)]));
+    const inBand = (x) => bands.some(([a, b]) => x >= a && x <= b);
+    for (const x of [1.0, 1.1]) check(inBand(x), `speed ${x} is not in an unstable band (${JSON.stringify(bands)})`);
+    for (const x of [0.7, 1.3]) check(!inBand(x), `speed ${x} is in an unstable band (${JSON.stringify(bands)})`);
+    const kinds = (await page.getAttribute('#air-out', 'data-kinds')).split(',');
+    for (const [x, kind] of [[0.7, 'stable'], [0.8, 'stable'], [0.9, 'stable'], [1.0, 'unstable'], [1.1, 'unstable'], [1.2, 'stable'], [1.3, 'stable']]) check(kinds[Math.round(x * 100) - 50] === kind, `speed ${x}: ${kinds[Math.round(x * 100) - 50]}, the CLI ${kind}`);
+    check(await page.evaluate(() => performance.getEntriesByName('air-speed-sweep').length) >= 1, 'no air-speed-sweep measure');
+    console.log(`      points drawn (lag damping, roll, pitch): ${drawn}; lag regressing at speed 1: ${lag[50]} (CLI ${cli}); unstable band(s) ${bands.filter((_, i) => i % 2 === 0).map(([a, b]) => `${a}–${b}`).join(', ')}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
   async 'ground resonance: a share link round-trips; links made before its fields existed decode as before'({ browser, url }) {
     const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=two-blade-aniso' });
     check((await hubDone(page)).startsWith('Done'), 'the view did not compute');

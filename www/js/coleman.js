@@ -7,7 +7,7 @@ import { dataTable, describeFigure, figureExports, withProvenance } from './expo
 import { stateInput, syncInput } from './fields.js';
 import { fittedSvg } from './fit.js';
 import { liveScheduler } from './views/live.js';
-import { bands, colemanPlan, pointKinds } from './colemanplan.js';
+import { bands, colemanPlan, joined, pointKinds } from './colemanplan.js';
 import { COLEMAN_MIN_WIDTH, colemanSvg } from './colemansvg.js';
 import { hubPresetOf } from './hubmodel.js';
 
@@ -28,16 +28,6 @@ function tasksOf(plan) {
     const [a, b] = [Math.floor((n * p) / parts), Math.floor((n * (p + 1)) / parts)];
     return { kind: 'hub-coleman', payload: { request: plan.req, names: plan.names, values: plan.values.slice(a * w, b * w) } };
   });
-}
-
-/** The tasks' answers joined in point order: {margin, error, frequency, failed, modes}. */
-function joined(results) {
-  const out = { margin: [], error: [], frequency: [], failed: [], modes: [] };
-  for (const r of results) {
-    if (!r.ok) throw new Error(r.error);
-    for (const k of Object.keys(out)) out[k].push(...r.value[k]);
-  }
-  return out;
 }
 
 /** A point's modes in words, for the table and its exports. */

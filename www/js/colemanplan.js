@@ -82,3 +82,13 @@ export function bands(xs, kinds, kind) {
   }
   return out;
 }
+
+/** The tasks' answers joined in point order: {margin, error, frequency, failed, modes}. */
+export function joined(results) {
+  const out = { margin: [], error: [], frequency: [], failed: [], modes: [] };
+  for (const r of results) {
+    if (!r.ok) throw new Error(r.error);
+    for (const k of Object.keys(out)) out[k].push(...r.value[k]);
+  }
+  return out;
+}

@@ -6,7 +6,7 @@
 import { el, fmt } from './dom.js';
 import { FieldError, parseField } from './state.js';
 import { decimalPoint, fieldError } from './fields.js';
-import { HUB_PARAMS, HUB_SCHEMES, bladeDampers, errorField, hubCleared, hubPresetOf } from './hubmodel.js';
+import { BODY_PARAMS, HUB_PARAMS, HUB_SCHEMES, TRANS_PARAMS, bladeDampers, errorField, hubCleared, hubPresetOf } from './hubmodel.js';
 import { siScales, siText } from './hubsi.js';
 
 /** One labelled entry with its help line, its SI value (an SI rotor's) and its own message. */
@@ -72,11 +72,39 @@ function paramsPart(form) {
       : numberInput(form, key, name, name);
     // A damper list for the old blade count would be refused: the new count starts from the preset's.
     if (name === 'n') control.addEventListener('change', () => { const c = form.store.state['h.c_lag']; if (c.length > 1 && c.length !== form.store.state['h.n']) form.store.set({ 'h.c_lag': [] }); });
-    return field(control.id, `${name}: ${label}`, control, `unit ${unit}; allowed ${allowed}`);
+    return grouped(field(control.id, `${name}: ${label}`, control, `unit ${unit}; allowed ${allowed}`), TRANS_PARAMS.includes(name) ? 'trans' : null);
   });
-  const sw = (name, text) => field(`hf-h-${name}`, `${name}: ${text}`, selectInput(form, `h.${name}`, name, [['', 'as the preset'], ['true', 'on'], ['false', 'off']]));
   return el('fieldset', { class: 'hub-params' }, el('legend', { text: 'Parameters (empty: the preset’s value, shown grey)' }),
-    sw('flap', 'flap degree of freedom'), sw('aero', 'hover aerodynamics (needs flap, e = 0, wz > 0)'), ...boxes);
+    switchField(form, 'flap', 'flap degree of freedom'), switchField(form, 'aero', 'hover aerodynamics (needs flap, e = 0, wz > 0)'), ...boxes);
+}
+
+/** An on/off entry for the switch `name` (empty: the preset's). */
+const switchField = (form, name, text) => field(`hf-h-${name}`, `${name}: ${text}`, selectInput(form, `h.${name}`, name, [['', 'as the preset'], ['true', 'on'], ['false', 'off']]));
+
+/** An entry shown only where its part of the body moves (renderForm). */
+function grouped(box, group) {
+  if (group) box.dataset.group = group;
+  return box;
+}
+
+/** The body: which way it moves, and its roll and pitch (docs/air_resonance.md). */
+function bodyPart(form) {
+  const boxes = BODY_PARAMS.map(([name, label, unit, allowed]) => {
+    const control = numberInput(form, `h.${name}`, name, name);
+    return grouped(field(control.id, `${name}: ${label}`, control, `unit ${unit}; allowed ${allowed}`), ['sigma', 'm0'].includes(name) ? 'inflow' : 'body');
+  });
+  return el('fieldset', { class: 'hub-params hub-body', id: 'hub-body' }, el('legend', { text: 'Body: translation, roll and pitch (empty: the preset’s value)' }),
+    switchField(form, 'trans', 'the body translates in x, y (ground resonance)'), switchField(form, 'roll', 'the body rolls'), switchField(form, 'pitch', 'the body pitches'),
+    switchField(form, 'inflow', 'three-state dynamic inflow (needs aero, n ≥ 3)'), ...boxes);
+}
+
+/** Show each entry where its part of the body moves, as the last report has it. */
+function showGroups(form) {
+  const p = form.report?.params;
+  if (!p) return;
+  const on = { trans: p.trans !== false, body: Boolean(p.roll || p.pitch), inflow: Boolean(p.inflow) };
+  // A .field is a flex box: `hidden` alone would not hide it.
+  for (const box of form.node.querySelectorAll('[data-group]')) box.style.display = on[box.dataset.group] ? '' : 'none';
 }
 
 /** The dampers of `c` as the state keeps them: one value when all are equal. */
@@ -138,8 +166,9 @@ export function hubForm(store, cat, compute) {
   const form = { store, cat, inputs: new Map(), report: null, blades: el('div', { class: 'hub-blades', id: 'hub-blades' }) };
   const node = el('div', { class: 'hub-form', id: 'hub-form' }, presetPart(form),
     el('fieldset', {}, el('legend', { text: 'Lag dampers c_lag = C_ζ/(I_bΩ), each 0–1 (0: inoperative)' }), form.blades),
-    paramsPart(form), methodPart(form),
+    bodyPart(form), paramsPart(form), methodPart(form),
     el('div', { class: 'actions' }, el('button', { type: 'button', id: 'hub-compute', text: 'Compute', onclick: compute })));
+  form.node = node;
   return { node, render: (s, report) => renderForm(form, s, report), showApiError: (text) => showApiError(form, text) };
 }
 
@@ -162,6 +191,7 @@ function renderForm(form, s, report) {
   form.inputs.get('ht').disabled = s.ha !== 'tol';
   form.inputs.get('hk').disabled = s.ha !== 'steps';
   if (form.report) renderBlades(form, form.report.params);
+  showGroups(form);
 }
 
 /** The library's message next to the field it names (else null: the caller shows it). */

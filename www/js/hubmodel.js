@@ -25,8 +25,24 @@ export const HUB_PARAMS = [
   ['a', 'lift slope a (with aero)', '/rad', 'the rigid blade’s range'],
   ['kd', 'profile-drag normal force switch (with aero)', '–', 'the rigid blade’s range'],
 ];
-/** The real-valued ones (n is a whole number, flap and aero switches, c_lag a list). */
-export const HUB_NUMBERS = HUB_PARAMS.map(([name]) => name).filter((n) => n !== 'n');
+/** The body's roll and pitch (docs/air_resonance.md), shown where the body rolls or pitches. */
+export const BODY_PARAMS = [
+  ['h', 'hub height above the centre of gravity or gimbal, over R', '–', '−0.5–0.5'],
+  ['Ix', 'body roll inertia over I_b (blades excluded)', '–', '1–10⁷'],
+  ['Iy', 'body pitch inertia over I_b (blades excluded)', '–', '1–10⁷'],
+  ['kphi', 'roll spring K_φ/(I_bΩ²)', '–', '≥ 0'],
+  ['kth', 'pitch spring K_θ/(I_bΩ²)', '–', '≥ 0'],
+  ['cphi', 'roll damper C_φ/(I_bΩ)', '–', '≥ 0'],
+  ['cth', 'pitch damper C_θ/(I_bΩ)', '–', '≥ 0'],
+  ['sigma', 'solidity σ (with inflow)', '–', '0.005–0.3'],
+  ['m0', 'apparent mass of the uniform inflow (with inflow)', '–', '0.01–10'],
+];
+/** The translation's parameters, shown where the body translates. */
+export const TRANS_PARAMS = ['Mx', 'My', 'kx', 'ky', 'cx', 'cy'];
+/** The on/off switches: the blade's and the body's. */
+export const HUB_SWITCHES = ['flap', 'aero', 'trans', 'roll', 'pitch', 'inflow'];
+/** The real-valued ones (n is a whole number, the switches on/off, c_lag a list). */
+export const HUB_NUMBERS = [...HUB_PARAMS, ...BODY_PARAMS].map(([name]) => name).filter((n) => n !== 'n');
 export const HUB_SCHEMES = ['single-pass', 'n-pass', 'cyclic', 'cyclic-n-pass'];
 /** What the link keeps of a number: finite and of a sane size; the library checks the rest. */
 const WIDE = { min: -1e12, max: 1e12 };
@@ -45,8 +61,7 @@ export function hubFields(cat) {
   return [
     { key: 'hp', kind: 'enum', values: presets, fallback: () => presets[0] ?? null },
     { key: 'h.n', kind: 'int', min: 2, max: 8, fallback: () => null },
-    { key: 'h.flap', kind: 'enum', values: ['true', 'false'], fallback: () => null },
-    { key: 'h.aero', kind: 'enum', values: ['true', 'false'], fallback: () => null },
+    ...HUB_SWITCHES.map((name) => ({ key: `h.${name}`, kind: 'enum', values: ['true', 'false'], fallback: () => null })),
     // One value (every blade) or one per blade; empty: the preset's.
     { key: 'h.c_lag', kind: 'nums', max: 8, fallback: () => [] },
     ...HUB_NUMBERS.map((name) => num(`h.${name}`)),
@@ -75,7 +90,7 @@ export function hubPresetOf(s, cat) {
 export function hubOverrides(s) {
   const params = {};
   if (s['h.n'] !== null) params.n = s['h.n'];
-  for (const k of ['flap', 'aero']) if (s[`h.${k}`] !== null) params[k] = s[`h.${k}`] === 'true';
+  for (const k of HUB_SWITCHES) if (s[`h.${k}`] !== null) params[k] = s[`h.${k}`] === 'true';
   const c = s['h.c_lag'];
   if (c.length > 0) params.c_lag = c.length === 1 ? c[0] : c.slice();
   for (const name of HUB_NUMBERS) if (s[`h.${name}`] !== null) params[name] = s[`h.${name}`];
@@ -97,8 +112,8 @@ export function hubRequest(s) {
 
 /** The state fields of the view, cleared: a new preset starts from its own values. */
 export function hubCleared() {
-  const clear = { 'h.n': null, 'h.flap': null, 'h.aero': null, 'h.c_lag': [], ho: null, hcf: null, hct: null, hlf: null, hlt: null, hbf: null, hbt: null };
-  for (const name of HUB_NUMBERS) clear[`h.${name}`] = null;
+  const clear = { 'h.n': null, 'h.c_lag': [], ho: null, hcf: null, hct: null, hlf: null, hlt: null, hbf: null, hbt: null };
+  for (const name of [...HUB_NUMBERS, ...HUB_SWITCHES]) clear[`h.${name}`] = null;
   return clear;
 }
 
@@ -132,6 +147,7 @@ export function atSpeed(p, omega0, omega) {
   return {
     ...p, wz: p.wz * r, p: Math.sqrt(1 + (p.p * p.p - 1) * r * r),
     c_lag: p.c_lag.map((c) => c * r), kx: p.kx * r * r, ky: p.ky * r * r, cx: p.cx * r, cy: p.cy * r,
+    kphi: p.kphi * r * r, kth: p.kth * r * r, cphi: p.cphi * r, cth: p.cth * r,
   };
 }
 

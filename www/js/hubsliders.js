@@ -1,5 +1,6 @@
 // Live damper sliders of the Ground resonance view: the lag damper (every working blade; a
-// blade switched out stays out) and the body dampers cx, cy. A drag sets the state (one
+// blade switched out stays out) and the body's dampers: cx, cy where it translates, cphi,
+// cth where it rolls or pitches. A drag sets the state (one
 // history entry per drag) and the view recomputes in a worker, latest value first.
 import { el, fmt } from './dom.js';
 import { bladeDampers } from './hubmodel.js';
@@ -38,17 +39,23 @@ export function hubSliders(store, moved) {
   });
   const cx = slider('hub-live-cx', 'cx', (v) => set({ 'h.cx': v }));
   const cy = slider('hub-live-cy', 'cy', (v) => set({ 'h.cy': v }));
+  const cphi = slider('hub-live-cphi', 'cphi (roll)', (v) => set({ 'h.cphi': v }));
+  const cth = slider('hub-live-cth', 'cth (pitch)', (v) => set({ 'h.cth': v }));
   const node = el('div', { class: 'live hub-live', id: 'hub-live' },
-    el('h3', { text: 'Dampers, live: drag and the result, the Coleman diagram and its band follow' }),
-    el('div', { class: 'live-grid' }, lag.row, cx.row, cy.row));
+    el('h3', { text: 'Dampers, live: drag and the result and its sweep follow' }),
+    el('div', { class: 'live-grid' }, lag.row, cx.row, cy.row, cphi.row, cth.row));
+  const body = [[cx, 'cx'], [cy, 'cy'], [cphi, 'cphi'], [cth, 'cth']];
   const render = (r, presetChanged) => {
     report = r;
     const { c, out } = bladeDampers(r.params);
     const working = c.find((v, k) => !out[k]) ?? 0;
     // The body sliders' range is fixed per preset, so that a drag never moves its own scale.
-    if (presetChanged || !tops) tops = { cx: top(r.params.cx), cy: top(r.params.cy) };
+    if (presetChanged || !tops) tops = Object.fromEntries(body.map(([, name]) => [name, top(r.params[name])]));
     const si = siScales(r);
-    for (const [s, v, max, name] of [[lag, working, 1, 'c_lag'], [cx, r.params.cx, tops.cx, 'cx'], [cy, r.params.cy, tops.cy, 'cy']]) {
+    const shown = { cx: r.params.trans !== false, cy: r.params.trans !== false, cphi: Boolean(r.params.roll), cth: Boolean(r.params.pitch) };
+    // A slider of a motion the body does not have would change nothing.
+    for (const [s, name] of body) s.row.style.display = shown[name] ? '' : 'none';
+    for (const [s, v, max, name] of [[lag, working, 1, 'c_lag'], ...body.filter(([, name]) => shown[name]).map(([s, name]) => [s, r.params[name], tops[name], name])]) {
       s.input.max = Math.max(max, v);
       s.input.step = s.input.max / 1000;
       if (document.activeElement !== s.input) s.input.value = v;

@@ -2,7 +2,8 @@
 // parameters, computed in a worker as one FTM with its error estimate; the verdict, the
 // exponents, the second route's check and the Deutsch margin; live damper sliders; the
 // Coleman diagram with the unstable band from computed margins; the lag-damper × body-damper
-// stability map with the Deutsch hyperbola.
+// stability map with the Deutsch hyperbola; for a body that rolls or pitches and does not
+// translate (air resonance), the rotor-speed sweep in their place.
 import { duration, el, fill } from '../dom.js';
 import { currentProvenance, withProvenance } from '../export.js';
 import { track } from '../progress.js';
@@ -13,15 +14,19 @@ import { hubResult } from '../hubresult.js';
 import { hubSliders } from '../hubsliders.js';
 import { colemanPanel } from '../coleman.js';
 import { hubMapPanel } from '../hubmap.js';
+import { airSweepPanel } from '../airsweep.js';
 import { liveScheduler } from './live.js';
 
-/** Where a hub table's numbers come from: the state's link and the hub's own settings. */
-export function hubProvenance(s) {
+/** Where a hub table's numbers come from: the state's link and the hub's own settings; the
+ *  method, scheme and accuracy those the report says were used (before one: as asked). */
+export function hubProvenance(s, report = null) {
   const base = currentProvenance() ?? {};
   const changed = Object.fromEntries(Object.entries(hubOverrides(s)).map(([k, v]) => [k, { value: Array.isArray(v) ? v.join(' ') : v, preset: '—', unit: '' }]));
   const pick = (v) => v ?? 'library default';
-  const accuracy = s.ha === 'tol' ? `tol = ${s.ht}` : s.ha === 'steps' ? `steps = ${s.hk}` : 'library default';
-  return { ...base, preset: s.hp, blades: 'as the preset', variant: 'as the preset', trim: 'as the preset', omega: s.ho ?? 'as the preset', parameters_changed: changed, method: pick(s.hme), scheme: pick(s.hsc), eval: 'full', accuracy };
+  const asked = s.ha === 'tol' ? `tol = ${s.ht}` : s.ha === 'steps' ? `steps = ${s.hk}` : 'library default';
+  const used = report ? (report.steps != null ? `steps = ${report.steps}` : `tol = ${report.tol}`) : asked;
+  return { ...base, preset: s.hp, blades: 'as the preset', variant: 'as the preset', trim: 'as the preset', omega: s.ho ?? 'as the preset', parameters_changed: changed,
+    method: report?.method ?? pick(s.hme), scheme: report?.scheme ?? pick(s.hsc), eval: 'full', accuracy: used };
 }
 
 /** The state fields a hub computation depends on. */
@@ -44,7 +49,6 @@ async function computeOnce(ctx, view) {
   const moved = view.moved;
   view.moved = null;
   const req = hubRequest(s);
-  const prov = hubProvenance(s);
   markComputed('hub');
   view.status.textContent = 'Computing…';
   const job = ctx.pool.submit([{ kind: 'hub', payload: req }], 'Ground resonance: FTM', { priority: true });
@@ -63,6 +67,7 @@ async function computeOnce(ctx, view) {
   view.error.hidden = true;
   const presetChanged = view.report?.preset !== s.hp;
   view.report = { ...r.value, preset: s.hp };
+  const prov = hubProvenance(s, r.value);
   view.shown = JSON.stringify(req);
   view.out.dataset.stale = 'false';
   // Which rotor the result is for (a test waits for its own).
@@ -72,9 +77,22 @@ async function computeOnce(ctx, view) {
   view.sliders.render(r.value, presetChanged);
   view.status.textContent = `Done in ${duration(job.elapsed)} (${r.value.stats.steps ?? '—'} steps).`;
   measureRedraw(moved);
-  view.coleman.update(s, view.report, prov, { drag: moved !== null });
-  view.map.update(s, view.report, prov);
+  plots(view, s, prov, moved !== null);
   return true;
+}
+
+/** A body that translates: the Coleman diagram and the damper map; one that only rolls or
+ *  pitches: the rotor-speed sweep (kx, cx would change nothing). */
+function plots(view, s, prov, drag) {
+  const p = view.report.params;
+  const air = p.trans === false;
+  view.coleman.node.hidden = air;
+  view.map.node.hidden = air;
+  view.air.node.hidden = !(p.roll || p.pitch);
+  if (!view.air.node.hidden) view.air.update(s, view.report, prov, { drag });
+  if (air) return;
+  view.coleman.update(s, view.report, prov, { drag });
+  view.map.update(s, view.report, prov);
 }
 
 function template(section, ctx, view) {
@@ -85,7 +103,7 @@ function template(section, ctx, view) {
     el('div', { class: 'hub-layout' },
       view.form.node,
       el('div', { class: 'hub-main' }, view.sliders.node, view.status, view.error, view.out)),
-    view.coleman.node, view.map.node);
+    view.coleman.node, view.map.node, view.air.node);
 }
 
 export function mountHub(section, ctx) {
@@ -103,6 +121,8 @@ export function mountHub(section, ctx) {
   view.sliders = hubSliders(store, (t0) => { view.moved = view.moved ?? t0; clearTimeout(timer); scheduler.request(t0); });
   view.coleman = colemanPanel(ctx);
   view.map = hubMapPanel(ctx);
+  view.air = airSweepPanel(ctx);
+  view.air.node.hidden = true;
   template(section, ctx, view);
   const visible = () => !section.hidden;
   // Any change of the rotor recomputes (a drag's moves coalesce: the latest value wins).
@@ -110,10 +130,10 @@ export function mountHub(section, ctx) {
     view.form.render(s, null);
     view.coleman.render(s);
     view.map.render(s);
-    const changed = (keys) => view.report && visible() && Object.keys(changes).some((k) => keys.includes(k));
+    const changed = (keys) => view.report && visible() && view.report.params.trans !== false && Object.keys(changes).some((k) => keys.includes(k));
     // A new range redraws its own plot for the rotor shown.
-    if (changed(['hcf', 'hct', 'hcn'])) view.coleman.update(s, view.report, hubProvenance(s));
-    if (changed(['hlf', 'hlt', 'hbf', 'hbt', 'hgn'])) view.map.update(s, view.report, hubProvenance(s));
+    if (changed(['hcf', 'hct', 'hcn'])) view.coleman.update(s, view.report, hubProvenance(s, view.report));
+    if (changed(['hlf', 'hlt', 'hbf', 'hbt', 'hgn'])) view.map.update(s, view.report, hubProvenance(s, view.report));
     if (!visible() || !Object.keys(changes).some(isHubKey)) return;
     clearTimeout(timer);
     timer = setTimeout(() => scheduler.request(performance.now()), 40);

@@ -1,0 +1,105 @@
+// The rotor-speed sweep panel of a body that rolls or pitches (air resonance,
+// docs/air_resonance.md): after each computation of the rotor, 100 rotor speeds (0.50 to
+// 1.49 times its own, the dimensional springs and dampers held) run in the workers as
+// hub-coleman tasks on the axis `speed`; drawn are the damping of the least damped mode led
+// by the regressing lag, the body's roll and pitch frequencies beside it, and the band the
+// computed margins give. The performance measure `air-speed-sweep` spans the whole sweep,
+// from its tasks' submission to the figure drawn.
+import { el, fmt } from './dom.js';
+import { dataTable, describeFigure, figureExports, withProvenance } from './export.js';
+import { fittedSvg } from './fit.js';
+import { liveScheduler } from './views/live.js';
+import { bands, joined, pointKinds } from './colemanplan.js';
+import { modeGroups } from './colemansvg.js';
+import { AIR_MIN_WIDTH, AIR_SERIES, airSweepSvg } from './airsweepsvg.js';
+import { hubRequest } from './hubmodel.js';
+
+/** The speeds, as exact hundredths (1.0, 1.1 … are grid points). */
+export const AIR_SPEEDS = Array.from({ length: 100 }, (_, i) => (50 + i) / 100);
+const TASK_POINTS = 6;
+const DRAG_PAUSE_MS = 200;
+
+function tasksOf(req, xs) {
+  const parts = Math.ceil(xs.length / TASK_POINTS);
+  return Array.from({ length: parts }, (_, p) => {
+    const [a, b] = [Math.floor((xs.length * p) / parts), Math.floor((xs.length * (p + 1)) / parts)];
+    return { kind: 'hub-coleman', payload: { request: req, names: ['speed'], values: xs.slice(a, b) } };
+  });
+}
+
+/** The least damped mode whose largest share is `group` (null: none at this point). */
+function leading(modes, group) {
+  let best = null;
+  for (const m of modes ?? []) if (modeGroups(m.name)[0] === group && (best === null || m.damping > best.damping)) best = m;
+  return best;
+}
+
+/** A point's plotted values from its modes (null where it has no such mode). */
+function rowOf(x, modes, margin, error, kind, failed) {
+  const [lag, roll, pitch] = ['lag regressing', 'body roll', 'body pitch'].map((g) => leading(modes, g));
+  const num = (v) => (Number.isFinite(v) ? v : null);
+  return { speed: x, lagDamping: lag?.damping ?? null, lagFrequency: lag?.fixed_frame_frequency ?? null, rollFrequency: roll?.fixed_frame_frequency ?? null,
+    pitchFrequency: pitch?.fixed_frame_frequency ?? null, margin: num(margin), error: num(error), kind, failed: failed ?? '' };
+}
+
+function summary(xs, kinds) {
+  const say = (kind) => bands(xs, kinds, kind).map((b) => `${fmt(b.from, 3)} to ${fmt(b.to, 3)}`).join(', ');
+  const [u, q] = [say('unstable'), say('undecided')];
+  return `Rotor-speed sweep over ${xs.length} speeds: ${u ? `unstable (margin above its error) for Ω/Ω₀ from ${u}` : 'no speed unstable'}${q ? `; cannot tell from ${q}` : ''}. Above, the damping Re η of the least damped mode led by the regressing lag; below, its fixed-frame frequency and the body's roll and pitch modes'. Each point is one Floquet transition matrix; the band comes from its max Re η and error estimate.`;
+}
+
+function draw(out, xs, m, prov) {
+  const kinds = pointKinds(m.margin, m.error, m.failed);
+  const rows = xs.map((x, i) => rowOf(x, m.modes[i], m.margin[i], m.error[i], kinds[i], m.failed[i]));
+  const d = { xs, rows, kinds, title: 'Air resonance: lag-regressing damping and body frequencies against rotor speed' };
+  withProvenance(prov, () => {
+    const fig = el('figure', { class: 'svg-figure', id: 'air-figure', 'data-name': 'air-speed-sweep' },
+      fittedSvg((w) => airSweepSvg(d, w), { min: AIR_MIN_WIDTH, max: 760, label: 'Figure: the rotor-speed sweep' }), figureExports('air-speed-sweep', 'the rotor-speed sweep', () => airSweepSvg(d, 760)));
+    describeFigure(fig, summary(xs, kinds), { tableId: 'air-table' });
+    const cols = [{ key: 'speed', label: 'Ω/Ω₀' }, ...AIR_SERIES.map(([key, label, , , panel]) => ({ key, label: panel === 'damping' ? label : `${label} frequency`, unit: panel === 'damping' ? 'per rad of ψ' : '/rev' })),
+      { key: 'margin', label: 'max Re η', unit: 'per rad of ψ' }, { key: 'error', label: '± error' }, { key: 'kind', label: 'verdict' }, { key: 'failed', label: 'error' }];
+    const table = dataTable({ name: 'air-speed-sweep', id: 'air-table', caption: 'The rotor-speed sweep’s points', columns: cols, rows });
+    out.replaceChildren(fig, el('details', { class: 'chart-data' }, el('summary', { text: 'The sweep’s points as a table' }), table));
+  });
+  out.dataset.kinds = kinds.join(',');
+  out.dataset.lagDamping = JSON.stringify(rows.map((r) => r.lagDamping));
+  return kinds;
+}
+
+/** The panel: update(state, report, prov) after each computation of a rolling or pitching body. */
+export function airSweepPanel(ctx) {
+  const { pool } = ctx;
+  const status = el('p', { class: 'status', id: 'air-status', role: 'status', text: 'Drawn after the rotor is computed.' });
+  const out = el('div', { id: 'air-out' });
+  let latest = null;
+  let pause = null;
+  const run = async () => {
+    const { s, prov } = latest;
+    status.textContent = `Computing ${AIR_SPEEDS.length} rotor speeds…`;
+    const t0 = performance.now();
+    const job = pool.submit(tasksOf(hubRequest(s), AIR_SPEEDS), 'Rotor-speed sweep');
+    const { cancelled, results } = await job.promise;
+    if (cancelled) return;
+    try {
+      const kinds = draw(out, AIR_SPEEDS, joined(results), prov);
+      performance.measure('air-speed-sweep', { start: t0, end: performance.now() });
+      status.textContent = `${AIR_SPEEDS.length} speeds in ${fmt(job.elapsed, 3)} s: ${kinds.filter((k) => k === 'unstable').length} unstable, ${kinds.filter((k) => k === 'undecided').length} cannot tell.`;
+    } catch (e) {
+      status.textContent = `The sweep could not be computed: ${e.message}`;
+    }
+  };
+  const scheduler = liveScheduler(run, () => {});
+  const node = el('section', { class: 'panel hub-air', id: 'air-panel', 'aria-labelledby': 'air-h' },
+    el('h3', { id: 'air-h', text: 'Rotor-speed sweep (air resonance)' }),
+    el('p', { class: 'note', text: 'The rotor speed as a multiple of its own, Ω/Ω₀ = 0.50 to 1.49: every stiffness over I_bΩ² falls as 1/Ω², every damper over I_bΩ as 1/Ω, the inertias and the hover aerodynamics stay. The shading is where the computed margin max Re η (over every mode) is above its error (unstable) or within it (cannot tell).' }),
+    status, out);
+  return {
+    node,
+    update(s, report, prov, { drag = false } = {}) {
+      latest = { s, report, prov };
+      clearTimeout(pause);
+      if (drag) pause = setTimeout(() => scheduler.request(performance.now()), DRAG_PAUSE_MS);
+      else scheduler.request(performance.now());
+    },
+  };
+}
