@@ -67,7 +67,8 @@ const setting = (s) => (s.tol !== undefined ? `tol ${s.tol.toExponential(2)}` : 
 const median = (v) => { const w = v.filter(Number.isFinite).sort((a, b) => a - b); return w.length ? w[Math.floor(w.length / 2)] : NaN; };
 
 async function main() {
-  if (arg('only', null) === 'hub-slider') return onlyHubSlider();
+  if (arg('only', null) === 'hub-slider') return onlyOne(hubSliderLatency);
+  if (arg('only', null) === 'air-sweep') return onlyOne(airSweepTime);
   const nativeFile = arg('native', path.join(ROOT, 'target/bench/native.json'));
   const outFile = arg('out', path.join(ROOT, 'BENCHMARKS.md'));
   const native = JSON.parse(readFileSync(nativeFile, 'utf8'));
@@ -136,6 +137,7 @@ async function main() {
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.live.push(await liveLatency(browser, server.url, preset));
     wasm.load = await pageLoad(browser, server.url);
     if (wasm.hub) wasm.hub.slider = await hubSliderLatency(browser, server.url);
+    if (wasm.hub) wasm.hub.air = await airSweepTime(browser, server.url);
     wasm.compute = [];
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.compute.push(await computeLatency(browser, server.url, preset));
     const h5 = native.cases.find((c) => c.method === 'hamming' && c.scheme === 'single-pass' && c.blades === 5 && c.eval === 'sparse' && c.a_eval === 'fourier');
@@ -248,12 +250,31 @@ async function hubSliderLatency(browser, base) {
   return { moves: ms.length, median_ms: ms[Math.floor(ms.length / 2)], p90_ms: ms[Math.floor(ms.length * 0.9)], max_ms: ms[ms.length - 1] };
 }
 
-/** `--only hub-slider`: that measurement alone, printed as JSON (no report written). */
-async function onlyHubSlider() {
+/**
+ * The air-resonance rotor-speed sweep in the page itself (index.html, its worker pool): 100
+ * rotor speeds of gimbal-hingeless-9, each an FTM with its error estimate and named modes,
+ * from the tasks' submission to the figure drawn (the performance measure
+ * `air-speed-sweep`); the median of 3 page loads after one of warm-up.
+ */
+async function airSweepTime(browser, base) {
+  const ms = [];
+  for (let i = 0; i < 4; i++) {
+    const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
+    await page.goto(`${base}/index.html#v=1&view=hub&hp=gimbal-hingeless-9`);
+    await page.waitForFunction(() => performance.getEntriesByName('air-speed-sweep').length > 0, null, { timeout: 180_000 });
+    if (i > 0) ms.push(await page.evaluate(() => performance.getEntriesByName('air-speed-sweep')[0].duration));
+    await page.close();
+  }
+  ms.sort((a, b) => a - b);
+  return { loads: ms.length, median_ms: ms[Math.floor(ms.length / 2)], max_ms: ms[ms.length - 1] };
+}
+
+/** `--only hub-slider` or `--only air-sweep`: that measurement alone, printed as JSON (no report written). */
+async function onlyOne(measure) {
   const server = await startServer();
   const browser = await chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS, headless: true });
   try {
-    console.log(JSON.stringify(await hubSliderLatency(browser, server.url)));
+    console.log(JSON.stringify(await measure(browser, server.url)));
   } finally {
     await browser.close();
     await server.stop();
@@ -798,6 +819,9 @@ function renderHub(nat, wa) {
   const sl = wa.slider;
   if (sl) L.push(`| slider to redraw in the page (coleman-4-light, cx slider, median of ${sl.moves} moves; 90th percentile ${sl.p90_ms.toFixed(1)} ms, largest ${sl.max_ms.toFixed(1)} ms) | – | ${sl.median_ms.toFixed(1)} ms | ≤ 50 ms median | ${sl.median_ms <= 50 ? 'yes' : 'no'} | one FTM, its error estimate and the named modes in a worker, then the result redrawn and painted (the page's measure hub-slider-redraw); the Coleman diagram follows |`, '');
   else L.push('| slider to redraw in the page | – | – | ≤ 50 ms median | – | not measured |', '');
+  const air = wa.air;
+  if (air) L.push(`| rotor-speed sweep at 100 speeds in the page (gimbal-hingeless-9, 0.50 to 1.49 of its speed, median of ${air.loads} page loads; largest ${air.max_ms.toFixed(1)} ms) | – | ${air.median_ms.toFixed(1)} ms | ≤ 100 ms | ${air.median_ms <= 100 ? 'yes' : 'no'} | 100 FTMs (N = 16) with error estimates and named modes in the page's workers, then the figure drawn (the page's measure air-speed-sweep) |`, '');
+  else L.push('| rotor-speed sweep at 100 speeds in the page | – | – | ≤ 100 ms | – | not measured |', '');
   if (nat.failures?.length) L.push(`Not calibrated (left out): ${nat.failures.join('; ')}.`, '');
   return L;
 }

@@ -2656,7 +2656,7 @@ const tests = {
     await context.close();
   },
 
-  async 'ground resonance: the lesson runs its three steps, each with its rotor and what to notice'({ browser, url }) {
+  async 'ground resonance: the lesson runs its first three steps, each with its rotor and what to notice'({ browser, url }) {
     const { page, context, problems } = await openPage(browser, url, { hash: '' });
     await page.click('#lesson-ground-resonance');
     const steps = [['unstable', 'coleman-4-light', /\+0\.05583/], ['stable', 'coleman-4-deutsch', /cx = 31\.4565/], ['unstable', 'hammond-4-one-out', /\+0\.01225/]];
@@ -2664,11 +2664,11 @@ const tests = {
       if (k > 0) await page.click('#lesson-step-next');
       await page.waitForFunction((p) => document.getElementById('hub-out').dataset.hp === p && /^Done/.test(document.getElementById('hub-status').textContent), hp, { timeout: 60_000 });
       const callout = await page.locator('#view-hub #lesson-callout').textContent();
-      check(callout.includes(`step ${k + 1} of 3`) && said.test(callout), `step ${k + 1}'s callout: ${callout}`);
+      check(callout.includes(`step ${k + 1} of 5`) && said.test(callout), `step ${k + 1}'s callout: ${callout}`);
       check((await page.getAttribute('#hub-verdict', 'data-kind')) === kind, `step ${k + 1} is not ${kind}`);
       if (k === 1) await page.waitForFunction(() => document.querySelector('#hubmap-figure polyline.deutsch-hyperbola'), null, { timeout: 120_000 });
     }
-    check(/^Periodic in every frame/.test(await page.locator('#hub-route').textContent()) && await page.locator('#lesson-step-next').count() === 0, 'the last step is not the periodic rotor');
+    check(/^Periodic in every frame/.test(await page.locator('#hub-route').textContent()) && /air resonance/.test(await page.locator('#lesson-step-next').textContent()), 'the third step is not the periodic rotor, or no air-resonance step follows');
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
@@ -2720,6 +2720,31 @@ const tests = {
     for (const [x, kind] of [[0.7, 'stable'], [0.8, 'stable'], [0.9, 'stable'], [1.0, 'unstable'], [1.1, 'unstable'], [1.2, 'stable'], [1.3, 'stable']]) check(kinds[Math.round(x * 100) - 50] === kind, `speed ${x}: ${kinds[Math.round(x * 100) - 50]}, the CLI ${kind}`);
     check(await page.evaluate(() => performance.getEntriesByName('air-speed-sweep').length) >= 1, 'no air-speed-sweep measure');
     console.log(`      points drawn (lag damping, roll, pitch): ${drawn}; lag regressing at speed 1: ${lag[50]} (CLI ${cli}); unstable band(s) ${bands.filter((_, i) => i % 2 === 0).map(([a, b]) => `${a}–${b}`).join(', ')}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'air resonance: the lesson\'s air-resonance steps open the gimballed rotor with its speed sweep, then the roll damper that stabilises it; their numbers the CLI\'s'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '' });
+    await page.click('#lesson-ground-resonance');
+    for (let k = 0; k < 3; k++) await page.click('#lesson-step-next');
+    await page.waitForFunction(() => document.getElementById('hub-out').dataset.hp === 'gimbal-hingeless-9' && /^Done/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    await page.waitForFunction(() => /^100 speeds in/.test(document.getElementById('air-status').textContent), null, { timeout: 180_000 });
+    let callout = await page.locator('#view-hub #lesson-callout').textContent();
+    const margin = (r) => Math.max(...r.exponents.map((e) => e.re));
+    const cli9 = cliReport(['--preset', 'gimbal-hingeless-9']);
+    check(callout.includes('step 4 of 5') && callout.includes(`+${margin(cli9).toFixed(6)}`) && /H0 θ φ′/.test(callout), `step 4's callout against the CLI's ${margin(cli9)}: ${callout}`);
+    check(await page.locator('#air-figure svg.air-sweep rect.band-unstable').count() >= 1 && (await page.getAttribute('#hub-verdict', 'data-kind')) === 'unstable', 'step 4 shows no unstable sweep band or verdict');
+    await page.click('#lesson-step-next');
+    await page.waitForFunction(() => JSON.parse(document.getElementById('hub-json').textContent).params.cphi === 2 && /^Done/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    callout = await page.locator('#view-hub #lesson-callout').textContent();
+    const dir = mkdtempSync(path.join(tmpdir(), 'air-lesson-'));
+    const cli = (params) => { const f = path.join(dir, 'p.json'); writeFileSync(f, JSON.stringify(params)); return margin(cliReport(['--preset', 'gimbal-hingeless-9', '--params', f])); };
+    const said = (v, d) => callout.includes(`${v < 0 ? '−' : '+'}${Math.abs(v).toFixed(d)}`);
+    const [damped, noRoll, noPitch, heavy] = [cli({ cphi: 2 }), cli({ roll: false }), cli({ pitch: false }), cli({ Ix: 60 })];
+    rmSync(dir, { recursive: true, force: true });
+    check(callout.includes('step 5 of 5') && said(damped, 5) && said(noRoll, 5) && said(noPitch, 5) && said(heavy, 5), `step 5's callout against the CLI's ${damped}, ${noRoll}, ${noPitch}, ${heavy}: ${callout}`);
+    check((await page.getAttribute('#hub-verdict', 'data-kind')) === 'stable' && Math.abs(margin(await hubReport(page)) - damped) < 1e-9, 'step 5 is not the CLI\'s stable rotor');
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

@@ -14,6 +14,15 @@ const GROUND_RESONANCE = [
   { title: 'one damper out', state: { hp: 'hammond-4-one-out', ho: 26 },
     notice: 'Hammond’s rotor in SI units with blade 3’s damper out, at Ω = 26 rad/s: unstable, max Re η = +0.01225. Its blades differ and its support is anisotropic, so the equations are periodic in every frame: '
       + 'no constant matrix exists, and only Floquet theory answers. The Coleman diagram against Ω shades the unstable band around 22 to 32 rad/s; set Ω to 20 and it is stable (−0.00651).' },
+  { title: 'air resonance', state: { hp: 'gimbal-hingeless-9' },
+    notice: 'A hingeless model rotor on a gimbal at θ0 = 9° (representative values, not a test article’s): the body no longer translates, it rolls and pitches. Unstable, max Re η = +0.002548, '
+      + 'the regressing lag at 0.353/rev beside a mode shared by the body’s roll and the lag at 0.352/rev. Roll and pitch are coupled gyroscopically: each blade’s angular momentum about the shaft, H0, '
+      + 'gives the term H0 θ φ′, so a roll rate drives the pitch and a pitch rate the roll. The rotor-speed sweep below is the plot the experiments report: the lag-regressing damping crosses zero where '
+      + 'the regressing lag (1 − ν_ζ per rev, rising with speed) meets the body roll near Ω/Ω₀ = 1.0, and again where it meets the body pitch near 1.1 to 1.18; the bands come from the computed margins.' },
+  { title: 'roll damping and body inertia', state: { hp: 'gimbal-hingeless-9', 'h.cphi': 2 },
+    notice: 'The same rotor with the gimbal’s roll damper at cphi 2 instead of 0.2: stable, max Re η = −0.00127. The roll is what drives it: with roll off (roll: off) it is stable (−0.00301), '
+      + 'with pitch off still unstable (+0.00245). A heavier body does it too: Ix = 60 instead of 18 (cphi back at 0.2) lowers the body roll to 0.194/rev, away from the regressing lag at 0.347/rev, '
+      + 'and the rotor is stable (−0.00287). Drag the cphi slider and the sweep follows.' },
 ];
 
 /** [{id, title, blurb, state, view, run, notice, steps?}]; `state.lesson` is its number, from 1,
@@ -60,7 +69,7 @@ export const LESSONS = [
   },
   {
     id: 'ground-resonance', title: 'Ground resonance',
-    blurb: 'A rotor on a moving hub: the Coleman band, Deutsch’s damping product, and a rotor with one lag damper out that only Floquet theory can answer.',
+    blurb: 'A rotor on a moving hub: the Coleman band, Deutsch’s damping product, a rotor with one lag damper out that only Floquet theory can answer, and air resonance of a body that rolls and pitches.',
     view: 'hub', steps: GROUND_RESONANCE, state: GROUND_RESONANCE[0].state, notice: GROUND_RESONANCE[0].notice,
   },
 ];
