@@ -2749,6 +2749,42 @@ const tests = {
     await context.close();
   },
 
+  async 'air resonance: a link carries the body\'s keys and round-trips; the exports say the method, scheme and tolerance used; older hub links decode as before'({ browser, url }) {
+    const hash = '#v=1&view=hub&hp=gimbal-hingeless-9&h.pitch=false&h.Ix=30&h.cphi=0.5';
+    const { page, context, problems } = await openPage(browser, url, { hash });
+    check((await hubDone(page)).startsWith('Done'), `the view did not compute: ${await page.locator('#hub-error').textContent()}`);
+    const report = await hubReport(page);
+    check(report.params.pitch === false && report.params.roll === true && report.params.Ix === 30 && report.params.cphi === 0.5 && await page.inputValue('#hf-h-Ix') === '30' && await page.inputValue('#hf-h-pitch') === 'false', `the link's body keys are not the report's: ${JSON.stringify(report.params)}`);
+    check(new URL(page.url()).hash === hash, `the link came back as ${page.url()}`);
+    const cli = mkdtempSync(path.join(tmpdir(), 'air-link-'));
+    writeFileSync(path.join(cli, 'p.json'), JSON.stringify({ pitch: false, Ix: 30, cphi: 0.5 }));
+    const expected = cliReport(['--preset', 'gimbal-hingeless-9', '--params', path.join(cli, 'p.json')]);
+    rmSync(cli, { recursive: true, force: true });
+    compareExponents(report.exponents, expected.exponents, EXPONENT_TOL, 'the linked gimballed rotor against the CLI');
+    // The sweep's CSV: its provenance names the method, scheme and tolerance the report used.
+    await page.waitForFunction(() => /^100 speeds in/.test(document.getElementById('air-status').textContent), null, { timeout: 180_000 });
+    await page.click('#air-out details.chart-data summary');
+    for (const name of ['air-speed-sweep', 'hub-exponents']) {
+      const csv = csvParts((await download(page, page.locator(`.table-block[data-name="${name}"] button:has-text("CSV")`))).bytes.toString('utf8'));
+      const line = csv.comments.find((l) => /method:/.test(l)) ?? '';
+      check(line.includes(`method: ${report.method}`) && line.includes(`scheme: ${report.scheme}`) && line.includes(`tol = ${report.tol}`) && !/library default/.test(line), `${name}'s provenance: ${line}`);
+    }
+    // Links made before the body's keys existed: those keys null, the same link back.
+    const cat = await page.evaluate(async () => {
+      const w = new Worker('js/worker.js', { type: 'module' });
+      return new Promise((resolve) => { w.onmessage = (e) => { if (e.data.type === 'ready') { w.terminate(); resolve(e.data.catalogue); } }; });
+    });
+    const codec = await import(pathToFileURL(path.join(WWW, 'js', 'state.js')).href);
+    const fields = codec.schema(cat);
+    const bodyKeys = ['trans', 'roll', 'pitch', 'inflow', 'h', 'Ix', 'Iy', 'kphi', 'kth', 'cphi', 'cth', 'sigma', 'm0'].map((k) => `h.${k}`);
+    for (const old of ['#v=1&view=hub&hp=two-blade-aniso&h.e=0.06&h.cx=3.5', '#v=1&view=hub&hp=hammond-4-one-out&ho=26&hme=dop853&ha=tol&ht=1e-9', '#v=1&view=hub&hp=flap-lag-aero-3&h.flap=true&h.c_lag=0.1']) {
+      const d = codec.decode(fields, old);
+      check(d.messages.length === 0 && codec.encode(fields, d.state) === old && bodyKeys.every((k) => d.state[k] === null), `${old}: ${d.messages} → ${codec.encode(fields, d.state)}`);
+    }
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
   async 'ground resonance: a share link round-trips; links made before its fields existed decode as before'({ browser, url }) {
     const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=two-blade-aniso' });
     check((await hubDone(page)).startsWith('Done'), 'the view did not compute');
