@@ -820,7 +820,7 @@ function renderHub(nat, wa) {
   if (sl) L.push(`| slider to redraw in the page (coleman-4-light, cx slider, median of ${sl.moves} moves; 90th percentile ${sl.p90_ms.toFixed(1)} ms, largest ${sl.max_ms.toFixed(1)} ms) | – | ${sl.median_ms.toFixed(1)} ms | ≤ 50 ms median | ${sl.median_ms <= 50 ? 'yes' : 'no'} | one FTM, its error estimate and the named modes in a worker, then the result redrawn and painted (the page's measure hub-slider-redraw); the Coleman diagram follows |`, '');
   else L.push('| slider to redraw in the page | – | – | ≤ 50 ms median | – | not measured |', '');
   const air = wa.air;
-  if (air) L.push(`| rotor-speed sweep at 100 speeds in the page (gimbal-hingeless-9, 0.50 to 1.49 of its speed, median of ${air.loads} page loads; largest ${air.max_ms.toFixed(1)} ms) | – | ${air.median_ms.toFixed(1)} ms | ≤ 100 ms | ${air.median_ms <= 100 ? 'yes' : 'no'} | 100 FTMs (N = 16) with error estimates and named modes in the page's workers, then the figure drawn (the page's measure air-speed-sweep) |`, '');
+  if (air) L.push(`| rotor-speed sweep at 100 speeds in the page (gimbal-hingeless-9, 0.65 to 1.64 of its speed, median of ${air.loads} page loads; largest ${air.max_ms.toFixed(1)} ms) | – | ${air.median_ms.toFixed(1)} ms | ≤ 100 ms | ${air.median_ms <= 100 ? 'yes' : 'no'} | 100 FTMs (N = 16) with error estimates and named modes in the page's workers, then the figure drawn (the page's measure air-speed-sweep) |`, '');
   else L.push('| rotor-speed sweep at 100 speeds in the page | – | – | ≤ 100 ms | – | not measured |', '');
   if (nat.failures?.length) L.push(`Not calibrated (left out): ${nat.failures.join('; ')}.`, '');
   return L;

@@ -2707,19 +2707,19 @@ const tests = {
     const drawn = await Promise.all(['circle.air-point-lagDamping', 'circle.air-point-rollFrequency', 'circle.air-point-pitchFrequency'].map((c) => fig.locator(c).count()));
     // Where the lag and a body mode are coupled, the mode's largest share may be the body's:
     // such a speed has no point led by the regressing lag (a gap, not a wrong value).
-    check(drawn.every((k) => k >= 80), `the sweep lacks its damping or body frequencies (points drawn: lag damping, roll, pitch ${drawn})`);
+    check(drawn.every((k) => k >= 95), `the sweep lacks its damping or body frequencies (points drawn: lag damping, roll, pitch ${drawn})`);
     const lag = JSON.parse(await page.getAttribute('#air-out', 'data-lag-damping'));
     const at1 = Number(await fig.locator('circle.air-point-lagDamping[data-x="1"]').getAttribute('data-v'));
     const cli = cliReport(['--preset', 'gimbal-hingeless-9']).modes.filter((m) => m.name === 'lag regressing').reduce((a, m) => Math.max(a, m.damping), -Infinity);
-    check(Math.abs(lag[50] - cli) <= 1e-8 && Math.abs(at1 - cli) <= 1e-8, `the lag-regressing damping at speed 1: page ${lag[50]} (plotted ${at1}), CLI ${cli}`);
+    check(Math.abs(lag[35] - cli) <= 1e-8 && Math.abs(at1 - cli) <= 1e-8, `the lag-regressing damping at speed 1: page ${lag[35]} (plotted ${at1}), CLI ${cli}`);
     const bands = await fig.locator('rect.band-unstable').evaluateAll((rs) => rs.map((r) => [Number(r.dataset.from), Number(r.dataset.to)]));
     const inBand = (x) => bands.some(([a, b]) => x >= a && x <= b);
     for (const x of [1.0, 1.1]) check(inBand(x), `speed ${x} is not in an unstable band (${JSON.stringify(bands)})`);
     for (const x of [0.7, 1.3]) check(!inBand(x), `speed ${x} is in an unstable band (${JSON.stringify(bands)})`);
     const kinds = (await page.getAttribute('#air-out', 'data-kinds')).split(',');
-    for (const [x, kind] of [[0.7, 'stable'], [0.8, 'stable'], [0.9, 'stable'], [1.0, 'unstable'], [1.1, 'unstable'], [1.2, 'stable'], [1.3, 'stable']]) check(kinds[Math.round(x * 100) - 50] === kind, `speed ${x}: ${kinds[Math.round(x * 100) - 50]}, the CLI ${kind}`);
-    check(await page.evaluate(() => performance.getEntriesByName('air-speed-sweep').length) >= 1, 'no air-speed-sweep measure');
-    console.log(`      points drawn (lag damping, roll, pitch): ${drawn}; lag regressing at speed 1: ${lag[50]} (CLI ${cli}); unstable band(s) ${bands.filter((_, i) => i % 2 === 0).map(([a, b]) => `${a}–${b}`).join(', ')}`);
+    for (const [x, kind] of [[0.7, 'stable'], [0.8, 'stable'], [0.9, 'stable'], [1.0, 'unstable'], [1.1, 'unstable'], [1.2, 'stable'], [1.3, 'stable']]) check(kinds[Math.round(x * 100) - 65] === kind, `speed ${x}: ${kinds[Math.round(x * 100) - 65]}, the CLI ${kind}`);
+    check(await page.evaluate(() => performance.getEntriesByName('air-speed-sweep').length) >= 1 && !kinds.includes('failed'), 'no air-speed-sweep measure, or a speed refused');
+    console.log(`      points drawn (lag damping, roll, pitch): ${drawn}; lag regressing at speed 1: ${lag[35]} (CLI ${cli}); unstable band(s) ${bands.filter((_, i) => i % 2 === 0).map(([a, b]) => `${a}–${b}`).join(', ')}`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },

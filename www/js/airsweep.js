@@ -1,6 +1,6 @@
 // The rotor-speed sweep panel of a body that rolls or pitches (air resonance,
-// docs/air_resonance.md): after each computation of the rotor, 100 rotor speeds (0.50 to
-// 1.49 times its own, the dimensional springs and dampers held) run in the workers as
+// docs/air_resonance.md): after each computation of the rotor, 100 rotor speeds (0.65 to
+// 1.64 times its own, the dimensional springs and dampers held) run in the workers as
 // hub-coleman tasks on the axis `speed`; drawn are the damping of the least damped mode led
 // by the regressing lag, the body's roll and pitch frequencies beside it, and the band the
 // computed margins give. The performance measure `air-speed-sweep` spans the whole sweep,
@@ -15,7 +15,7 @@ import { AIR_MIN_WIDTH, AIR_SERIES, airSweepSvg } from './airsweepsvg.js';
 import { hubRequest } from './hubmodel.js';
 
 /** The speeds, as exact hundredths (1.0, 1.1 … are grid points). */
-export const AIR_SPEEDS = Array.from({ length: 100 }, (_, i) => (50 + i) / 100);
+export const AIR_SPEEDS = Array.from({ length: 100 }, (_, i) => (65 + i) / 100);
 const TASK_POINTS = 6;
 const DRAG_PAUSE_MS = 200;
 
@@ -83,7 +83,7 @@ export function airSweepPanel(ctx) {
     try {
       const kinds = draw(out, AIR_SPEEDS, joined(results), prov);
       performance.measure('air-speed-sweep', { start: t0, end: performance.now() });
-      status.textContent = `${AIR_SPEEDS.length} speeds in ${fmt(job.elapsed, 3)} s: ${kinds.filter((k) => k === 'unstable').length} unstable, ${kinds.filter((k) => k === 'undecided').length} cannot tell.`;
+      status.textContent = `${AIR_SPEEDS.length} speeds in ${fmt(job.elapsed, 3)} s: ${kinds.filter((k) => k === 'unstable').length} unstable, ${kinds.filter((k) => k === 'undecided').length} cannot tell, ${kinds.filter((k) => k === 'failed').length} refused.`;
     } catch (e) {
       status.textContent = `The sweep could not be computed: ${e.message}`;
     }
@@ -91,7 +91,7 @@ export function airSweepPanel(ctx) {
   const scheduler = liveScheduler(run, () => {});
   const node = el('section', { class: 'panel hub-air', id: 'air-panel', 'aria-labelledby': 'air-h' },
     el('h3', { id: 'air-h', text: 'Rotor-speed sweep (air resonance)' }),
-    el('p', { class: 'note', text: 'The rotor speed as a multiple of its own, Ω/Ω₀ = 0.50 to 1.49: every stiffness over I_bΩ² falls as 1/Ω², every damper over I_bΩ as 1/Ω, the inertias and the hover aerodynamics stay. The shading is where the computed margin max Re η (over every mode) is above its error (unstable) or within it (cannot tell).' }),
+    el('p', { class: 'note', text: 'The rotor speed as a multiple of its own, Ω/Ω₀ = 0.65 to 1.64: every stiffness over I_bΩ² falls as 1/Ω², every damper over I_bΩ as 1/Ω, the inertias and the hover aerodynamics stay. The shading is where the computed margin max Re η (over every mode) is above its error (unstable) or within it (cannot tell); grey where the library refused a speed (a parameter scaled out of its range: the table says which).' }),
     status, out);
   return {
     node,

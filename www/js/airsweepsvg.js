@@ -19,7 +19,7 @@ export const AIR_SERIES = [
 ];
 
 function geometry(W, xs, d) {
-  const m = { l: 70, r: 16, t: 34, gap: 46, b: 96 };
+  const m = { l: 70, r: 16, t: 50, gap: 46, b: 96 };
   const pw = W - m.l - m.r;
   const ph = Math.max(150, Math.round(pw * 0.32));
   const finite = (key) => d.rows.map((r) => r[key]).filter(Number.isFinite);
@@ -83,6 +83,7 @@ function legend(root, g) {
   const y = y0 + 22;
   root.append(svg('rect', { x: g.m.l, y: y - 11, width: 14, height: 10, fill: SHADE.unstable }), svg('text', { x: g.m.l + 18, y, fill: INK, 'font-size': 12, text: 'unstable (margin above its error)' }));
   root.append(svg('rect', { x: g.m.l + 230, y: y - 11, width: 14, height: 10, fill: SHADE.undecided }), svg('text', { x: g.m.l + 248, y, fill: INK, 'font-size': 12, text: 'cannot tell' }));
+  root.append(svg('rect', { x: g.m.l + 330, y: y - 11, width: 14, height: 10, fill: SHADE.failed }), svg('text', { x: g.m.l + 348, y, fill: INK, 'font-size': 12, text: 'refused (see the table)' }));
 }
 
 /** d: {xs, rows (per point lagDamping, lagFrequency, rollFrequency, pitchFrequency), kinds, title}. */
