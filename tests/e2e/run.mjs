@@ -2656,7 +2656,7 @@ const tests = {
     await context.close();
   },
 
-  async 'ground resonance: the lesson runs its three steps, each with its rotor and what to notice'({ browser, url }) {
+  async 'ground resonance: the lesson runs its first three steps, each with its rotor and what to notice'({ browser, url }) {
     const { page, context, problems } = await openPage(browser, url, { hash: '' });
     await page.click('#lesson-ground-resonance');
     const steps = [['unstable', 'coleman-4-light', /\+0\.05583/], ['stable', 'coleman-4-deutsch', /cx = 31\.4565/], ['unstable', 'hammond-4-one-out', /\+0\.01225/]];
@@ -2664,11 +2664,123 @@ const tests = {
       if (k > 0) await page.click('#lesson-step-next');
       await page.waitForFunction((p) => document.getElementById('hub-out').dataset.hp === p && /^Done/.test(document.getElementById('hub-status').textContent), hp, { timeout: 60_000 });
       const callout = await page.locator('#view-hub #lesson-callout').textContent();
-      check(callout.includes(`step ${k + 1} of 3`) && said.test(callout), `step ${k + 1}'s callout: ${callout}`);
+      check(callout.includes(`step ${k + 1} of 5`) && said.test(callout), `step ${k + 1}'s callout: ${callout}`);
       check((await page.getAttribute('#hub-verdict', 'data-kind')) === kind, `step ${k + 1} is not ${kind}`);
       if (k === 1) await page.waitForFunction(() => document.querySelector('#hubmap-figure polyline.deutsch-hyperbola'), null, { timeout: 120_000 });
     }
-    check(/^Periodic in every frame/.test(await page.locator('#hub-route').textContent()) && await page.locator('#lesson-step-next').count() === 0, 'the last step is not the periodic rotor');
+    check(/^Periodic in every frame/.test(await page.locator('#hub-route').textContent()) && /air resonance/.test(await page.locator('#lesson-step-next').textContent()), 'the third step is not the periodic rotor, or no air-resonance step follows');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'air resonance: the gimballed presets are listed; their body\'s own entries and dampers shown, no Coleman diagram, map or cx/cy; the note says the values are representative'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=gimbal-hingeless-0' });
+    const names = await page.locator('#hf-preset option').evaluateAll((os) => os.map((o) => o.value));
+    check(names.includes('gimbal-hingeless-0') && names.includes('gimbal-hingeless-9') && names.includes('coleman-4-light'), `the preset list: ${names}`);
+    check((await hubDone(page)).startsWith('Done'), 'the view did not compute');
+    check((await hubReport(page)).params.trans === false, 'the gimballed preset translates');
+    check(/representative/.test(await page.locator('#hub-preset-note').textContent()) && /not the test article/.test(await page.locator('#hub-preset-note').textContent()), 'the preset note does not say its values are representative');
+    const shown = (sel) => page.locator(sel).evaluate((n) => n.offsetParent !== null && !n.closest('[hidden]'));
+    for (const sel of ['#hf-h-h', '#hf-h-Ix', '#hf-h-Iy', '#hf-h-kphi', '#hf-h-kth', '#hf-h-cphi', '#hf-h-cth', '#hf-h-roll', '#hf-h-pitch', '#hub-live-cphi', '#hub-live-cth', '#hub-live-c_lag', '#air-panel']) check(await shown(sel), `${sel} is not shown for a gimballed body`);
+    for (const sel of ['#hf-h-kx', '#hf-h-cx', '#hf-h-Mx', '#hub-live-cx', '#hub-live-cy', '#coleman-status', '#hubmap-status']) {
+      if (await page.locator(sel).count() === 0) continue;
+      check(!(await shown(sel)), `${sel} is shown for a body that does not translate`);
+    }
+    // The roll damper's slider computes the rotor with that damper.
+    await page.locator('#hub-live-cphi').fill('0.5');
+    await page.locator('#hub-live-cphi').dispatchEvent('change');
+    await page.waitForFunction(() => JSON.parse(document.getElementById('hub-json').textContent).params.cphi === 0.5 && /^Done/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    check(new URL(page.url()).hash.includes('h.cphi=0.5'), `the link lacks the roll damper: ${page.url()}`);
+    // Back to a translating body: the Coleman diagram and cx return, the body's entries go.
+    await page.selectOption('#hf-preset', 'coleman-4-light');
+    await page.waitForFunction(() => document.getElementById('hub-out').dataset.hp === 'coleman-4-light' && /^Done/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    check(await shown('#coleman-status') && await shown('#hub-live-cx') && await shown('#hf-h-kx') && !(await shown('#hf-h-Ix')) && !(await shown('#air-panel')), 'a translating body does not get its own view back');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'air resonance: the rotor-speed sweep of gimbal-hingeless-9, its lag-regressing damping at speed 1 the CLI\'s and its band where the CLI is unstable'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '#v=1&view=hub&hp=gimbal-hingeless-9' });
+    check((await hubDone(page)).startsWith('Done'), 'the view did not compute');
+    await page.waitForFunction(() => /^100 speeds in/.test(document.getElementById('air-status').textContent), null, { timeout: 180_000 });
+    const fig = page.locator('#air-figure svg.air-sweep');
+    const drawn = await Promise.all(['circle.air-point-lagDamping', 'circle.air-point-rollFrequency', 'circle.air-point-pitchFrequency'].map((c) => fig.locator(c).count()));
+    // Where the lag and a body mode are coupled, the mode's largest share may be the body's:
+    // such a speed has no point led by the regressing lag (a gap, not a wrong value).
+    check(drawn.every((k) => k >= 95), `the sweep lacks its damping or body frequencies (points drawn: lag damping, roll, pitch ${drawn})`);
+    const lag = JSON.parse(await page.getAttribute('#air-out', 'data-lag-damping'));
+    const at1 = Number(await fig.locator('circle.air-point-lagDamping[data-x="1"]').getAttribute('data-v'));
+    const cli = cliReport(['--preset', 'gimbal-hingeless-9']).modes.filter((m) => m.name === 'lag regressing').reduce((a, m) => Math.max(a, m.damping), -Infinity);
+    check(Math.abs(lag[35] - cli) <= 1e-8 && Math.abs(at1 - cli) <= 1e-8, `the lag-regressing damping at speed 1: page ${lag[35]} (plotted ${at1}), CLI ${cli}`);
+    const bands = await fig.locator('rect.band-unstable').evaluateAll((rs) => rs.map((r) => [Number(r.dataset.from), Number(r.dataset.to)]));
+    const inBand = (x) => bands.some(([a, b]) => x >= a && x <= b);
+    for (const x of [1.0, 1.1]) check(inBand(x), `speed ${x} is not in an unstable band (${JSON.stringify(bands)})`);
+    for (const x of [0.7, 1.3]) check(!inBand(x), `speed ${x} is in an unstable band (${JSON.stringify(bands)})`);
+    const kinds = (await page.getAttribute('#air-out', 'data-kinds')).split(',');
+    for (const [x, kind] of [[0.7, 'stable'], [0.8, 'stable'], [0.9, 'stable'], [1.0, 'unstable'], [1.1, 'unstable'], [1.2, 'stable'], [1.3, 'stable']]) check(kinds[Math.round(x * 100) - 65] === kind, `speed ${x}: ${kinds[Math.round(x * 100) - 65]}, the CLI ${kind}`);
+    check(await page.evaluate(() => performance.getEntriesByName('air-speed-sweep').length) >= 1 && !kinds.includes('failed'), 'no air-speed-sweep measure, or a speed refused');
+    console.log(`      points drawn (lag damping, roll, pitch): ${drawn}; lag regressing at speed 1: ${lag[35]} (CLI ${cli}); unstable band(s) ${bands.filter((_, i) => i % 2 === 0).map(([a, b]) => `${a}–${b}`).join(', ')}`);
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'air resonance: the lesson\'s air-resonance steps open the gimballed rotor with its speed sweep, then the roll damper that stabilises it; their numbers the CLI\'s'({ browser, url }) {
+    const { page, context, problems } = await openPage(browser, url, { hash: '' });
+    await page.click('#lesson-ground-resonance');
+    for (let k = 0; k < 3; k++) await page.click('#lesson-step-next');
+    await page.waitForFunction(() => document.getElementById('hub-out').dataset.hp === 'gimbal-hingeless-9' && /^Done/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    await page.waitForFunction(() => /^100 speeds in/.test(document.getElementById('air-status').textContent), null, { timeout: 180_000 });
+    let callout = await page.locator('#view-hub #lesson-callout').textContent();
+    const margin = (r) => Math.max(...r.exponents.map((e) => e.re));
+    const cli9 = cliReport(['--preset', 'gimbal-hingeless-9']);
+    check(callout.includes('step 4 of 5') && callout.includes(`+${margin(cli9).toFixed(6)}`) && /H0 θ φ′/.test(callout), `step 4's callout against the CLI's ${margin(cli9)}: ${callout}`);
+    check(await page.locator('#air-figure svg.air-sweep rect.band-unstable').count() >= 1 && (await page.getAttribute('#hub-verdict', 'data-kind')) === 'unstable', 'step 4 shows no unstable sweep band or verdict');
+    await page.click('#lesson-step-next');
+    await page.waitForFunction(() => JSON.parse(document.getElementById('hub-json').textContent).params.cphi === 2 && /^Done/.test(document.getElementById('hub-status').textContent), null, { timeout: 60_000 });
+    callout = await page.locator('#view-hub #lesson-callout').textContent();
+    const dir = mkdtempSync(path.join(tmpdir(), 'air-lesson-'));
+    const cli = (params) => { const f = path.join(dir, 'p.json'); writeFileSync(f, JSON.stringify(params)); return margin(cliReport(['--preset', 'gimbal-hingeless-9', '--params', f])); };
+    const said = (v, d) => callout.includes(`${v < 0 ? '−' : '+'}${Math.abs(v).toFixed(d)}`);
+    const [damped, noRoll, noPitch, heavy] = [cli({ cphi: 2 }), cli({ roll: false }), cli({ pitch: false }), cli({ Ix: 60 })];
+    rmSync(dir, { recursive: true, force: true });
+    check(callout.includes('step 5 of 5') && said(damped, 5) && said(noRoll, 5) && said(noPitch, 5) && said(heavy, 5), `step 5's callout against the CLI's ${damped}, ${noRoll}, ${noPitch}, ${heavy}: ${callout}`);
+    check((await page.getAttribute('#hub-verdict', 'data-kind')) === 'stable' && Math.abs(margin(await hubReport(page)) - damped) < 1e-9, 'step 5 is not the CLI\'s stable rotor');
+    check(problems.length === 0, problems.join('\n'));
+    await context.close();
+  },
+
+  async 'air resonance: a link carries the body\'s keys and round-trips; the exports say the method, scheme and tolerance used; older hub links decode as before'({ browser, url }) {
+    const hash = '#v=1&view=hub&hp=gimbal-hingeless-9&h.pitch=false&h.Ix=30&h.cphi=0.5';
+    const { page, context, problems } = await openPage(browser, url, { hash });
+    check((await hubDone(page)).startsWith('Done'), `the view did not compute: ${await page.locator('#hub-error').textContent()}`);
+    const report = await hubReport(page);
+    check(report.params.pitch === false && report.params.roll === true && report.params.Ix === 30 && report.params.cphi === 0.5 && await page.inputValue('#hf-h-Ix') === '30' && await page.inputValue('#hf-h-pitch') === 'false', `the link's body keys are not the report's: ${JSON.stringify(report.params)}`);
+    check(new URL(page.url()).hash === hash, `the link came back as ${page.url()}`);
+    const cli = mkdtempSync(path.join(tmpdir(), 'air-link-'));
+    writeFileSync(path.join(cli, 'p.json'), JSON.stringify({ pitch: false, Ix: 30, cphi: 0.5 }));
+    const expected = cliReport(['--preset', 'gimbal-hingeless-9', '--params', path.join(cli, 'p.json')]);
+    rmSync(cli, { recursive: true, force: true });
+    compareExponents(report.exponents, expected.exponents, EXPONENT_TOL, 'the linked gimballed rotor against the CLI');
+    // The sweep's CSV: its provenance names the method, scheme and tolerance the report used.
+    await page.waitForFunction(() => /^100 speeds in/.test(document.getElementById('air-status').textContent), null, { timeout: 180_000 });
+    await page.click('#air-out details.chart-data summary');
+    for (const name of ['air-speed-sweep', 'hub-exponents']) {
+      const csv = csvParts((await download(page, page.locator(`.table-block[data-name="${name}"] button:has-text("CSV")`))).bytes.toString('utf8'));
+      const line = csv.comments.find((l) => /method:/.test(l)) ?? '';
+      check(line.includes(`method: ${report.method}`) && line.includes(`scheme: ${report.scheme}`) && line.includes(`tol = ${report.tol}`) && !/library default/.test(line), `${name}'s provenance: ${line}`);
+    }
+    // Links made before the body's keys existed: those keys null, the same link back.
+    const cat = await page.evaluate(async () => {
+      const w = new Worker('js/worker.js', { type: 'module' });
+      return new Promise((resolve) => { w.onmessage = (e) => { if (e.data.type === 'ready') { w.terminate(); resolve(e.data.catalogue); } }; });
+    });
+    const codec = await import(pathToFileURL(path.join(WWW, 'js', 'state.js')).href);
+    const fields = codec.schema(cat);
+    const bodyKeys = ['trans', 'roll', 'pitch', 'inflow', 'h', 'Ix', 'Iy', 'kphi', 'kth', 'cphi', 'cth', 'sigma', 'm0'].map((k) => `h.${k}`);
+    for (const old of ['#v=1&view=hub&hp=two-blade-aniso&h.e=0.06&h.cx=3.5', '#v=1&view=hub&hp=hammond-4-one-out&ho=26&hme=dop853&ha=tol&ht=1e-9', '#v=1&view=hub&hp=flap-lag-aero-3&h.flap=true&h.c_lag=0.1']) {
+      const d = codec.decode(fields, old);
+      check(d.messages.length === 0 && codec.encode(fields, d.state) === old && bodyKeys.every((k) => d.state[k] === null), `${old}: ${d.messages} → ${codec.encode(fields, d.state)}`);
+    }
     check(problems.length === 0, problems.join('\n'));
     await context.close();
   },
