@@ -135,7 +135,7 @@ async function main() {
     if (native.hub) wasm.hub = await hubRows(page, native.hub, wasm.errors);
     wasm.live = [];
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.live.push(await liveLatency(browser, server.url, preset));
-    wasm.load = await pageLoad(browser, server.url);
+    wasm.load = await onItsOwn(pageLoad);
     if (wasm.hub) wasm.hub.slider = await hubSliderLatency(browser, server.url);
     if (wasm.hub) wasm.hub.air = await airSweepTime(browser, server.url);
     wasm.compute = [];
@@ -209,12 +209,25 @@ async function liveLatency(browser, base, preset) {
  * the workers have the module) and `floquet-first-result` (the first frame with a computed
  * result), from the navigation's start. 7 loads, the median of each.
  */
+/** Run `measure(browser, url)` with a server and a browser of its own: a cold start that the
+ *  benchmarks before it (their open pages, workers and connections) cannot slow. */
+async function onItsOwn(measure) {
+  const server = await startServer();
+  const browser = await chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS, headless: true });
+  try {
+    return await measure(browser, server.url);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+}
+
 async function pageLoad(browser, base) {
   const loads = [];
   for (let i = 0; i < 7; i++) {
     const context = await browser.newContext({ viewport: { width: 1366, height: 900 } });
     const page = await context.newPage();
-    await page.goto(`${base}/index.html#v=1&view=result`);
+    await page.goto(`${base}/index.html#v=1&view=result`, { timeout: 120_000 });
     await page.waitForFunction(() => performance.getEntriesByName('floquet-first-result').length === 1, null, { timeout: 120_000 });
     loads.push(await page.evaluate(() => ({ ready: performance.getEntriesByName('floquet-ready')[0].startTime, first: performance.getEntriesByName('floquet-first-result')[0].startTime })));
     await context.close();
@@ -271,14 +284,7 @@ async function airSweepTime(browser, base) {
 
 /** `--only hub-slider` or `--only air-sweep`: that measurement alone, printed as JSON (no report written). */
 async function onlyOne(measure) {
-  const server = await startServer();
-  const browser = await chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS, headless: true });
-  try {
-    console.log(JSON.stringify(await measure(browser, server.url)));
-  } finally {
-    await browser.close();
-    await server.stop();
-  }
+  console.log(JSON.stringify(await onItsOwn(measure)));
 }
 
 /**
