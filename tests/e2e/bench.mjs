@@ -30,8 +30,10 @@ function arg(name, fallback) {
 
 function startServer() {
   return new Promise((resolve, reject) => {
+    // The request log (stderr) is dropped: an undrained pipe fills after some hundred requests
+    // and the server blocks writing to it.
     const proc = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1', '--directory', WWW], {
-      stdio: ['ignore', 'pipe', 'pipe'],
+      stdio: ['ignore', 'pipe', 'ignore'],
     });
     process.on('exit', () => proc.kill());
     for (const sig of ['SIGINT', 'SIGTERM', 'SIGHUP']) process.on(sig, () => process.exit(130));
