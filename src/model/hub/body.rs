@@ -11,7 +11,7 @@
 //! gravity turns with them even where its sum does not). A's lower rows are −M⁻¹[K C],
 //! by Gaussian elimination in buffers kept between evaluations.
 
-use super::linear::{blade_thrust, Local};
+use super::linear::{blade_thrust, inverse, Local};
 use super::params::HubParams;
 use crate::integrators::{LinearOde, Passage};
 use crate::model::params::ParamError;
@@ -292,13 +292,7 @@ impl BodyRotor {
             a[q * dim + r] = 1.0;
             coordinate[q] = true;
         }
-        let dm = &local.mass;
-        let dinv = if local.dof == 1 {
-            [[1.0 / dm[0][0], 0.0], [0.0, 0.0]]
-        } else {
-            let det = dm[0][0] * dm[1][1] - dm[0][1] * dm[1][0];
-            [[dm[1][1] / det, -dm[0][1] / det], [-dm[1][0] / det, dm[0][0] / det]]
-        };
+        let dinv = inverse(&local.mass, local.dof);
         Ok(BodyRotor {
             dinv,
             shift,
@@ -550,9 +544,9 @@ impl BodyRotor {
         let (nd, dim) = (self.mats.nd, self.dim);
         let w = 2 * nd + 3;
         for i in 0..nd {
-            let (_, ri) = self.dofs.states(i);
+            let (_, ri) = self.shift[i];
             for j in 0..nd {
-                let (qj, rj) = self.dofs.states(j);
+                let (qj, rj) = self.shift[j];
                 self.a[ri * dim + qj] = self.rhs[i * w + j];
                 self.a[ri * dim + rj] = self.rhs[i * w + nd + j];
             }

@@ -245,3 +245,13 @@ impl Local {
         Ok(l)
     }
 }
+
+/// The inverse of the leading `dof`×`dof` block of a 2×2 matrix, padded with zeros (dof = 1:
+/// lag only; 2: flap and lag).
+pub fn inverse(a: &[[f64; 2]; 2], dof: usize) -> [[f64; 2]; 2] {
+    if dof == 1 {
+        return [[1.0 / a[0][0], 0.0], [0.0, 0.0]];
+    }
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    [[a[1][1] / det, -a[0][1] / det], [-a[1][0] / det, a[0][0] / det]]
+}

@@ -9,7 +9,7 @@
 //! blades' constant local coefficients ([`Local`]) into fixed axes, and [`PlaneRotor::apply`]
 //! costs about 3N + 8 multiply-adds per blade row and column instead of N.
 
-use super::linear::Local;
+use super::linear::{inverse, Local};
 use super::params::HubParams;
 use crate::model::params::ParamError;
 use crate::integrators::{LinearOde, Passage};
@@ -24,15 +24,6 @@ fn mul(a: &M2, b: &M2) -> M2 {
 
 fn sub(a: &M2, b: &M2) -> M2 {
     std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] - b[i][j]))
-}
-
-/// The inverse of the leading `dof`×`dof` block, padded with zeros.
-fn inverse(a: &M2, dof: usize) -> M2 {
-    if dof == 1 {
-        return [[1.0 / a[0][0], 0.0], [0.0, 0.0]];
-    }
-    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    [[a[1][1] / det, -a[0][1] / det], [-a[1][0] / det, a[0][0] / det]]
 }
 
 /// R = [e_r(φ) e_t(φ)] for (cos φ, sin φ): local (r, t) components to fixed (x, y).
