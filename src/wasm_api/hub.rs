@@ -45,7 +45,8 @@ pub fn hub_preset_list() -> Result<JsValue, JsError> {
 
 /// The margins of points of the rotor on a moving hub (`api::hub::margins`: `values` holds
 /// `names.len()` numbers a point; names as docs/ground_resonance.md's table, `c_lag[k]` one
-/// blade's damper, `omega` an SI rotor's speed). Returns `{margin, error, frequency:
+/// blade's damper, `omega` an SI rotor's speed; the request's `route`, `ftm` or `constant`,
+/// how each point is computed, `api::hub::route`). Returns `{margin, error, frequency:
 /// Float64Array, failed: Array}`: max Re η, its error estimate (NaN without one), the least
 /// damped exponent's Im η, and per point null or the message of its failure (then NaN).
 #[wasm_bindgen]

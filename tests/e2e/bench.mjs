@@ -70,7 +70,7 @@ const median = (v) => { const w = v.filter(Number.isFinite).sort((a, b) => a - b
 
 async function main() {
   if (arg('only', null) === 'hub-slider') return onlyOne(hubSliderLatency);
-  if (arg('only', null) === 'air-sweep') return onlyOne(airSweepTime);
+  if (arg('only', null) === 'air-sweep') return onlyOne(airSweeps);
   const nativeFile = arg('native', path.join(ROOT, 'target/bench/native.json'));
   const outFile = arg('out', path.join(ROOT, 'BENCHMARKS.md'));
   const native = JSON.parse(readFileSync(nativeFile, 'utf8'));
@@ -139,7 +139,7 @@ async function main() {
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.live.push(await liveLatency(browser, server.url, preset));
     wasm.load = await onItsOwn(pageLoad);
     if (wasm.hub) wasm.hub.slider = await hubSliderLatency(browser, server.url);
-    if (wasm.hub) wasm.hub.air = await airSweepTime(browser, server.url);
+    if (wasm.hub) wasm.hub.air = await airSweeps(browser, server.url);
     wasm.compute = [];
     for (const preset of ['paper-1-blade', 'paper-5-blade']) wasm.compute.push(await computeLatency(browser, server.url, preset));
     const h5 = native.cases.find((c) => c.method === 'hamming' && c.scheme === 'single-pass' && c.blades === 5 && c.eval === 'sparse' && c.a_eval === 'fourier');
@@ -267,19 +267,20 @@ async function hubSliderLatency(browser, base) {
 
 /**
  * The air-resonance rotor-speed sweep in the page itself (index.html, its worker pool): 100
- * rotor speeds of gimbal-hingeless-9, each an FTM with its error estimate and named modes,
- * from the tasks' submission to the figure drawn (the performance measure
- * `air-speed-sweep`), after one page load of warm-up. Cold: each of 3 page loads' first
- * sweep, while V8 still runs its baseline code and compiles the optimised one. Warm: the
- * sweeps after 3 edits of the roll damper cphi in each of those pages (the rotor's FTM is
- * computed first, each time). The scheme is the one the page says it ran.
+ * rotor speeds of gimbal-hingeless-9, each with its error estimate and named modes, from the
+ * tasks' submission to the figure drawn (the performance measure `air-speed-sweep`), after
+ * one page load of warm-up. Cold: each of 3 page loads' first sweep, while V8 still runs its
+ * baseline code and compiles the optimised one. Warm: the sweeps after 3 edits of the roll
+ * damper cphi in each of those pages (the rotor's FTM is computed first, each time). `extra`
+ * is added to the link (`&hsc=cyclic`: the scheme chosen, an FTM at each speed); the route
+ * and scheme are the ones the page says it ran.
  */
-async function airSweepTime(browser, base) {
-  const [cold, warm, schemes] = [[], [], new Set()];
+async function airSweepTime(browser, base, extra = '') {
+  const [cold, warm, ran] = [[], [], new Set()];
   const last = (page) => page.evaluate(() => performance.getEntriesByName('air-speed-sweep').at(-1)?.duration ?? null);
   for (let i = 0; i < 4; i++) {
     const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
-    await page.goto(`${base}/index.html#v=1&view=hub&hp=gimbal-hingeless-9`);
+    await page.goto(`${base}/index.html#v=1&view=hub&hp=gimbal-hingeless-9${extra}`);
     await page.waitForFunction(() => performance.getEntriesByName('air-speed-sweep').length > 0, null, { timeout: 180_000 });
     if (i > 0) cold.push(await last(page));
     for (let k = 0; i > 0 && k < 3; k++) {
@@ -289,11 +290,34 @@ async function airSweepTime(browser, base) {
       await page.waitForFunction((n) => performance.getEntriesByName('air-speed-sweep').length > n, n, { timeout: 180_000 });
       warm.push(await last(page));
     }
-    schemes.add(await page.getAttribute('#air-out', 'data-scheme'));
+    ran.add(`${await page.getAttribute('#air-out', 'data-route')}/${await page.getAttribute('#air-out', 'data-scheme')}`);
     await page.close();
   }
   const mid = (v) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)];
-  return { loads: cold.length, cold_ms: mid(cold), cold_max_ms: Math.max(...cold), edits: warm.length, median_ms: mid(warm), max_ms: Math.max(...warm), scheme: [...schemes].join(', ') };
+  return { loads: cold.length, cold_ms: mid(cold), cold_max_ms: Math.max(...cold), edits: warm.length, median_ms: mid(warm), max_ms: Math.max(...warm), ran: [...ran].join(', ') };
+}
+
+/** Both sweeps: the page's default (the constant route where it applies) and the cyclic FTM chosen. */
+async function airSweeps(browser, base) {
+  return { route: await airSweepTime(browser, base), ftm: await airSweepTime(browser, base, '&hsc=cyclic') };
+}
+
+/** What one sweep's points were, from the route and scheme the page said it ran. */
+function airWhat(air) {
+  const [route, scheme] = air.ran.split(', ')[0].split('/');
+  const each = route === 'constant' ? 'the constant multiblade matrix\'s eigenvalues, Φ(2π) = L e^{2πW} L⁻¹ for the modes and a second spectrum for the estimate (route constant: nothing integrated)' : `an FTM (N = 16, the ${scheme} scheme) and its companion`;
+  return `100 points, each ${each}, with named modes, in the page's workers (${route === 'constant' ? 'tasks of 25 points' : 'tasks of 6 points'}), then the figure drawn (the page's measure air-speed-sweep)${air.ran.includes(', ') ? `; ran ${air.ran}` : ''}`;
+}
+
+/** The rotor-speed sweep's rows: the page's default, then the cyclic FTM chosen. */
+function airRows(air) {
+  if (!air?.route) return ['| rotor-speed sweep at 100 speeds in the page | – | – | ≤ 100 ms | – | not measured |', ''];
+  const rows = [];
+  for (const [a, how] of [[air.route, 'no scheme chosen'], [air.ftm, 'the cyclic scheme chosen']]) {
+    rows.push(`| rotor-speed sweep at 100 speeds in the page, ${how}, after an edit (gimbal-hingeless-9, 0.65 to 1.64 of its speed; median of ${a.edits} sweeps, 3 edits of cphi in each of ${a.loads} pages; largest ${a.max_ms.toFixed(1)} ms) | – | ${a.median_ms.toFixed(1)} ms | ≤ 100 ms | ${a.median_ms <= 100 ? 'yes' : 'no'} | ${airWhat(a)} |`,
+      `| the same, a page load's first sweep (V8 still running its baseline code and compiling the optimised one; median of ${a.loads} loads, largest ${a.cold_max_ms.toFixed(1)} ms) | – | ${a.cold_ms.toFixed(1)} ms | ≤ 100 ms | ${a.cold_ms <= 100 ? 'yes' : 'no'} | ${airWhat(a)} |`);
+  }
+  return [...rows, ''];
 }
 
 /** `--only hub-slider` or `--only air-sweep`: that measurement alone, printed as JSON (no report written). */
@@ -851,11 +875,7 @@ function renderHub(nat, wa) {
   const sl = wa.slider;
   if (sl) L.push(`| slider to redraw in the page (coleman-4-light, cx slider, median of ${sl.moves} moves; 90th percentile ${sl.p90_ms.toFixed(1)} ms, largest ${sl.max_ms.toFixed(1)} ms) | – | ${sl.median_ms.toFixed(1)} ms | ≤ 50 ms median | ${sl.median_ms <= 50 ? 'yes' : 'no'} | one FTM, its error estimate and the named modes in a worker, then the result redrawn and painted (the page's measure hub-slider-redraw); the Coleman diagram follows |`);
   else L.push('| slider to redraw in the page | – | – | ≤ 50 ms median | – | not measured |');
-  const air = wa.air;
-  const airWhat = (air) => `100 FTMs (N = 16; the page ran the ${air.scheme} scheme) with error estimates and named modes in the page's workers, then the figure drawn (the page's measure air-speed-sweep)`;
-  if (air) L.push(`| rotor-speed sweep at 100 speeds in the page, after an edit (gimbal-hingeless-9, 0.65 to 1.64 of its speed; median of ${air.edits} sweeps, 3 edits of cphi in each of ${air.loads} pages; largest ${air.max_ms.toFixed(1)} ms) | – | ${air.median_ms.toFixed(1)} ms | ≤ 100 ms | ${air.median_ms <= 100 ? 'yes' : 'no'} | ${airWhat(air)} |`,
-    `| the same, a page load's first sweep (V8 still running its baseline code and compiling the optimised one; median of ${air.loads} loads, largest ${air.cold_max_ms.toFixed(1)} ms) | – | ${air.cold_ms.toFixed(1)} ms | ≤ 100 ms | ${air.cold_ms <= 100 ? 'yes' : 'no'} | ${airWhat(air)} |`, '');
-  else L.push('| rotor-speed sweep at 100 speeds in the page | – | – | ≤ 100 ms | – | not measured |', '');
+  L.push(...airRows(wa.air));
   if (nat.failures?.length) L.push(`Not calibrated (left out): ${nat.failures.join('; ')}.`, '');
   return L;
 }

@@ -2812,12 +2812,16 @@ const tests = {
     check(drawn.every((k) => k >= 95), `the sweep lacks its damping or body frequencies (points drawn: lag damping, roll, pitch ${drawn})`);
     const lag = JSON.parse(await page.getAttribute('#air-out', 'data-lag-damping'));
     const at1 = Number(await fig.locator('circle.air-point-lagDamping[data-x="1"]').getAttribute('data-v'));
-    // No scheme chosen and identical blades: the sweep runs one blade passage (the cyclic
-    // scheme), the CLI's numbers in that scheme, and the single pass's within its estimate.
+    // No scheme chosen, identical blades in hover: each speed by the constant multiblade
+    // matrix (nothing integrated), the CLI's constant-route sweep to rounding and a tight
+    // FTM's within 1e-9; with the cyclic scheme chosen, the CLI's cyclic FTM.
     const lagOf = (args) => cliReport(['--preset', 'gimbal-hingeless-9', ...args]).modes.filter((m) => m.name === 'lag regressing').reduce((a, m) => Math.max(a, m.damping), -Infinity);
-    const [cli, single] = [lagOf(['--scheme', 'cyclic']), lagOf([])];
-    check((await page.getAttribute('#air-out', 'data-scheme')) === 'cyclic', 'the sweep of identical blades does not run the cyclic scheme');
-    check(Math.abs(lag[35] - cli) <= 1e-11 && Math.abs(at1 - cli) <= 1e-11 && Math.abs(lag[35] - single) <= 1e-8, `the lag-regressing damping at speed 1: page ${lag[35]} (plotted ${at1}), CLI ${cli} (cyclic), ${single} (single pass)`);
+    const [tight, single] = [lagOf(['--method', 'dop853', '--tol', '1e-12', '--scheme', 'cyclic']), lagOf([])];
+    const cliSweep = JSON.parse(execFileSync(CLI, ['study', 'sweep', '--preset', 'gimbal-hingeless-9', '--param', 'speed', '--from', '1', '--to', '1', '--points', '1', '--route', 'constant', '--json'], { encoding: 'utf8' })).points[0];
+    const margins = JSON.parse(await page.getAttribute('#air-out', 'data-margin'));
+    check((await page.getAttribute('#air-out', 'data-route')) === 'constant', 'the sweep of identical blades in hover does not take the constant route');
+    check(Math.abs(margins[35] - cliSweep.margin) <= 1e-13 && cliSweep.error < 1e-10, `max Re η at speed 1: page ${margins[35]}, the CLI's constant route ${cliSweep.margin} ± ${cliSweep.error}`);
+    check(Math.abs(lag[35] - tight) <= 1e-9 && Math.abs(at1 - tight) <= 1e-9 && Math.abs(lag[35] - single) <= 1e-8, `the lag-regressing damping at speed 1: page ${lag[35]} (plotted ${at1}), CLI ${tight} (DOP853 1e-12), ${single} (single pass)`);
     const bands = await fig.locator('rect.band-unstable').evaluateAll((rs) => rs.map((r) => [Number(r.dataset.from), Number(r.dataset.to)]));
     const inBand = (x) => bands.some(([a, b]) => x >= a && x <= b);
     for (const x of [1.0, 1.1]) check(inBand(x), `speed ${x} is not in an unstable band (${JSON.stringify(bands)})`);
@@ -2825,9 +2829,17 @@ const tests = {
     const kinds = (await page.getAttribute('#air-out', 'data-kinds')).split(',');
     for (const [x, kind] of [[0.7, 'stable'], [0.8, 'stable'], [0.9, 'stable'], [1.0, 'unstable'], [1.1, 'unstable'], [1.2, 'stable'], [1.3, 'stable']]) check(kinds[Math.round(x * 100) - 65] === kind, `speed ${x}: ${kinds[Math.round(x * 100) - 65]}, the CLI ${kind}`);
     check(await page.evaluate(() => performance.getEntriesByName('air-speed-sweep').length) >= 1 && !kinds.includes('failed'), 'no air-speed-sweep measure, or a speed refused');
-    console.log(`      points drawn (lag damping, roll, pitch): ${drawn}; lag regressing at speed 1: ${lag[35]} (CLI ${cli}); unstable band(s) ${bands.filter((_, i) => i % 2 === 0).map(([a, b]) => `${a}–${b}`).join(', ')}`);
+    console.log(`      points drawn (lag damping, roll, pitch): ${drawn}; lag regressing at speed 1: ${lag[35]} (CLI ${tight}); unstable band(s) ${bands.filter((_, i) => i % 2 === 0).map(([a, b]) => `${a}–${b}`).join(', ')}`);
     check(problems.length === 0, problems.join('\n'));
     await context.close();
+    const chosen = await openPage(browser, url, { hash: '#v=1&view=hub&hp=gimbal-hingeless-9&hsc=cyclic' });
+    check((await hubDone(chosen.page)).startsWith('Done'), 'the view with the cyclic scheme did not compute');
+    await chosen.page.waitForFunction(() => /^100 speeds in/.test(document.getElementById('air-status').textContent), null, { timeout: 180_000 });
+    const cyclic = JSON.parse(await chosen.page.getAttribute('#air-out', 'data-lag-damping'))[35];
+    const cli = lagOf(['--scheme', 'cyclic']);
+    check((await chosen.page.getAttribute('#air-out', 'data-route')) === 'ftm' && (await chosen.page.getAttribute('#air-out', 'data-scheme')) === 'cyclic' && Math.abs(cyclic - cli) <= 1e-11, `the chosen cyclic scheme: page ${cyclic}, CLI ${cli}`);
+    check(chosen.problems.length === 0, chosen.problems.join('\n'));
+    await chosen.context.close();
   },
 
   async 'air resonance: an SI rotor with roll switched on sweeps omega over 0.65 to 1.64 of its own speed, its overrides scaled; the point at 26 rad/s the CLI\'s'({ browser, url }) {
@@ -2848,9 +2860,9 @@ const tests = {
     const margin = JSON.parse(await page.getAttribute('#air-out', 'data-margin'))[65];
     const dir = mkdtempSync(path.join(tmpdir(), 'floquet-air-si-'));
     writeFileSync(path.join(dir, 'p.json'), JSON.stringify({ roll: true, h: 0.3, kphi: 4 * (20 / 26) ** 2 }));
-    // Hammond's blades are identical: the sweep runs the cyclic scheme.
-    check((await page.getAttribute('#air-out', 'data-scheme')) === 'cyclic', 'the sweep of identical blades does not run the cyclic scheme');
-    const cli = Math.max(...cliReport(['--preset', 'hammond-4', '--omega', '26', '--scheme', 'cyclic', '--params', path.join(dir, 'p.json')]).exponents.map((e) => e.re));
+    // Hammond's blades are identical, in hover: the sweep takes the constant route.
+    check((await page.getAttribute('#air-out', 'data-route')) === 'constant', 'the sweep of identical blades in hover does not take the constant route');
+    const cli = Math.max(...cliReport(['--preset', 'hammond-4', '--omega', '26', '--method', 'dop853', '--tol', '1e-12', '--scheme', 'cyclic', '--params', path.join(dir, 'p.json')]).exponents.map((e) => e.re));
     rmSync(dir, { recursive: true, force: true });
     check(Math.abs(margin - cli) <= 1e-8 * Math.max(Math.abs(cli), 1e-3), `max Re η at 26 rad/s: page ${margin}, CLI ${cli}`);
     console.log(`      ${status}; max Re η at 26 rad/s ${margin} (CLI ${cli})`);
@@ -2896,14 +2908,17 @@ const tests = {
     rmSync(cli, { recursive: true, force: true });
     compareExponents(report.exponents, expected.exponents, EXPONENT_TOL, 'the linked gimballed rotor against the CLI');
     // The CSVs' provenance: the method, scheme and tolerance each used (the sweep, over
-    // identical blades with no scheme chosen, the cyclic scheme; the report the single pass).
+    // identical blades in hover with no scheme chosen, the constant matrix; the report the
+    // single pass).
     await page.waitForFunction(() => /^100 speeds in/.test(document.getElementById('air-status').textContent), null, { timeout: 180_000 });
     await page.click('#air-out details.chart-data summary');
     for (const name of ['air-speed-sweep', 'hub-exponents']) {
       const csv = csvParts((await download(page, page.locator(`.table-block[data-name="${name}"] button:has-text("CSV")`))).bytes.toString('utf8'));
       const line = csv.comments.find((l) => /method:/.test(l)) ?? '';
-      const scheme = name === 'air-speed-sweep' ? 'cyclic (one blade passage' : report.scheme;
-      check(line.includes(`method: ${report.method}`) && line.includes(`scheme: ${scheme}`) && line.includes(`tol = ${report.tol}`) && !/library default/.test(line), `${name}'s provenance: ${line}`);
+      const said = name === 'air-speed-sweep'
+        ? line.includes('method: none (the constant matrix') && line.includes('scheme: constant coefficients (multiblade coordinates)') && line.includes('exact to rounding')
+        : line.includes(`method: ${report.method}`) && line.includes(`scheme: ${report.scheme}`) && line.includes(`tol = ${report.tol}`);
+      check(said && !/library default/.test(line), `${name}'s provenance: ${line}`);
     }
     // Links made before the body's keys existed: those keys null, the same link back.
     const cat = await page.evaluate(async () => {

@@ -4,8 +4,11 @@
 // hub-coleman tasks on the axis `speed` (an SI rotor: `omega` at the same multiples of its
 // own Ω₀, its overrides scaled as the Coleman diagram's, colemanplan.js); drawn are the
 // damping of the least damped mode led by the regressing lag, the body's roll and pitch
-// frequencies beside it, and the band the computed margins give. The performance measure `air-speed-sweep` spans the whole sweep,
-// from its tasks' submission to the figure drawn.
+// frequencies beside it, and the band the computed margins give. With no scheme chosen, a
+// rotor whose report has a constant check (identical blades in hover) is swept by the
+// constant route (route = constant: each speed the constant matrix's eigenvalues, nothing
+// integrated); otherwise each speed is an FTM. The performance measure `air-speed-sweep`
+// spans the whole sweep, from its tasks' submission to the figure drawn.
 import { el, fmt } from './dom.js';
 import { dataTable, describeFigure, figureExports, withProvenance } from './export.js';
 import { fittedSvg } from './fit.js';
@@ -32,12 +35,37 @@ function airPlan(s, report) {
   return { ...speedPlan(s, report, xs), xs, what: 'Ω', column: { label: 'Ω', unit: 'rad/s' }, axis: `rotor speed Ω (rad/s; 0.65 to 1.64 × Ω₀ = ${fmt(w0, 4)} rad/s, ${held})` };
 }
 
-/** Where the library would run the single pass (no scheme chosen) over identical blades (as
- *  the report says), the sweep runs the cyclic scheme: the same Φ(2π) from one blade
- *  passage, (S⁻¹Φ(2π/n))ⁿ, for about 1/n of the integration. */
-function overPassage(plan, s, report) {
-  if (s.hsc !== null || report.scheme !== 'single-pass' || report.identical_blades !== true) return plan;
+/** The solver fields a request may carry, which the constant route does not read. */
+const SOLVER_KEYS = ['method', 'scheme', 'tol', 'steps', 'h_init', 'max_steps', 'max_evaluations', 'budget_seconds'];
+
+/** With no scheme chosen, where a frame makes the coefficients constant (the report has its
+ *  constant check) each speed is the constant matrix's eigenvalues, exact to rounding and
+ *  nothing integrated; else, over identical blades, the cyclic scheme: the same Φ(2π) from
+ *  one blade passage. A chosen scheme runs as chosen. */
+function routed(plan, s, report) {
+  if (s.hsc !== null) return plan;
+  if (report.constant) {
+    const req = { ...plan.req, route: 'constant' };
+    for (const k of SOLVER_KEYS) delete req[k];
+    const frame = report.constant.route === 'multiblade' ? 'multiblade coordinates' : 'hub axes turning with the rotor';
+    return { ...plan, req, route: 'constant', frame };
+  }
+  if (report.scheme !== 'single-pass' || report.identical_blades !== true) return plan;
   return { ...plan, req: { ...plan.req, scheme: 'cyclic' }, scheme: 'cyclic (one blade passage: the blades are identical)' };
+}
+
+/** The exports' provenance of the plan's points. */
+function provenance(plan, prov) {
+  if (plan.route === 'constant') {
+    return { ...prov, method: 'none (the constant matrix, nothing integrated)', scheme: `constant coefficients (${plan.frame})`, accuracy: 'exact to rounding; each point\'s estimate from a second spectrum, of e^{2πW}' };
+  }
+  return plan.scheme ? { ...prov, scheme: plan.scheme } : prov;
+}
+
+/** How the summary says each point was computed. */
+function pointWords(plan) {
+  if (plan.route === 'constant') return `the eigenvalues of the constant matrix W in ${plan.frame} (the coefficients are constant there: exact to rounding, nothing integrated; choose a scheme to run the FTM instead)`;
+  return `one Floquet transition matrix${plan.scheme ? ', over one blade passage (the cyclic scheme: the blades are identical)' : ''}`;
 }
 
 /** The least damped mode whose largest share is `group` (null: none at this point). */
@@ -58,7 +86,7 @@ function rowOf(x, modes, margin, error, kind, failed) {
 function summary(plan, kinds) {
   const say = (kind) => bands(plan.xs, kinds, kind).map((b) => `${fmt(b.from, 3)} to ${fmt(b.to, 3)}`).join(', ');
   const [u, q] = [say('unstable'), say('undecided')];
-  return `Rotor-speed sweep over ${plan.xs.length} speeds: ${u ? `unstable (margin above its error) for ${plan.what} from ${u}` : 'no speed unstable'}${q ? `; cannot tell from ${q}` : ''}. Above, the damping Re η of the least damped mode led by the regressing lag; below, its fixed-frame frequency and the body's roll and pitch modes'. Each point is one Floquet transition matrix${plan.scheme ? ', over one blade passage (the cyclic scheme: the blades are identical)' : ''}; the band comes from its max Re η and error estimate.`;
+  return `Rotor-speed sweep over ${plan.xs.length} speeds: ${u ? `unstable (margin above its error) for ${plan.what} from ${u}` : 'no speed unstable'}${q ? `; cannot tell from ${q}` : ''}. Above, the damping Re η of the least damped mode led by the regressing lag; below, its fixed-frame frequency and the body's roll and pitch modes'. Each point is ${pointWords(plan)}; the band comes from its max Re η and error estimate.`;
 }
 
 function draw(out, plan, m, prov) {
@@ -66,7 +94,7 @@ function draw(out, plan, m, prov) {
   const kinds = pointKinds(m.margin, m.error, m.failed);
   const rows = xs.map((x, i) => rowOf(x, m.modes[i], m.margin[i], m.error[i], kinds[i], m.failed[i]));
   const d = { xs, rows, kinds, axis: plan.axis, title: 'Air resonance: lag-regressing damping and body frequencies against rotor speed' };
-  withProvenance(plan.scheme ? { ...prov, scheme: plan.scheme } : prov, () => {
+  withProvenance(provenance(plan, prov), () => {
     const fig = el('figure', { class: 'svg-figure', id: 'air-figure', 'data-name': 'air-speed-sweep' },
       fittedSvg((w) => airSweepSvg(d, w), { min: AIR_MIN_WIDTH, max: 760, label: 'Figure: the rotor-speed sweep' }), figureExports('air-speed-sweep', 'the rotor-speed sweep', () => airSweepSvg(d, 760)));
     describeFigure(fig, summary(plan, kinds), { tableId: 'air-table' });
@@ -78,7 +106,8 @@ function draw(out, plan, m, prov) {
   out.dataset.kinds = kinds.join(',');
   out.dataset.lagDamping = JSON.stringify(rows.map((r) => r.lagDamping));
   out.dataset.margin = JSON.stringify(rows.map((r) => r.margin));
-  out.dataset.scheme = plan.req.scheme ?? 'single-pass';
+  out.dataset.route = plan.route ?? 'ftm';
+  out.dataset.scheme = plan.route === 'constant' ? 'none' : plan.req.scheme ?? 'single-pass';
   return kinds;
 }
 
@@ -92,7 +121,7 @@ export function airSweepPanel(ctx) {
     const { s, report, prov } = latest;
     status.textContent = `Computing ${AIR_SPEEDS.length} rotor speeds…`;
     const t0 = performance.now();
-    const plan = overPassage(airPlan(s, report), s, report);
+    const plan = routed(airPlan(s, report), s, report);
     const job = own(pool.submit(planTasks(plan), 'Rotor-speed sweep'));
     const { cancelled, results } = await job.promise;
     if (cancelled) { status.textContent = STOPPED_FOR_SLIDER; return; }

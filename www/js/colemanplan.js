@@ -12,15 +12,20 @@ const damper = (v, r) => v * r;
 const SCALES = { wz: damper, p: (v, r) => Math.sqrt(1 + (v * v - 1) * r * r), kx: stiffness, ky: stiffness, kphi: stiffness, kth: stiffness, cx: damper, cy: damper, cphi: damper, cth: damper, c_lag: damper };
 
 /** Points a task at most: a slider's computation (a priority job) waits for a worker's
- *  current task and the one sent after it (pool.js), so the tasks are kept short. */
+ *  current task and the one sent after it (pool.js), so the tasks are kept short. A point
+ *  of the constant route (nothing integrated) costs about a quarter of an FTM's, so its
+ *  tasks take four times the points: each of two workers then holds its whole share (the
+ *  task it runs and the one sent ahead) and never waits for the page between tasks. */
 const TASK_POINTS = 6;
+const CONSTANT_TASK_POINTS = 25;
 
 /** A plan's points (`names.length` values each in `values`) as hub-coleman tasks of at most
- *  TASK_POINTS whole points. */
+ *  TASK_POINTS whole points (CONSTANT_TASK_POINTS for `route: 'constant'`). */
 export function planTasks(plan) {
   const w = plan.names.length;
   const n = plan.values.length / w;
-  const parts = Math.max(1, Math.ceil(n / TASK_POINTS));
+  const most = plan.req.route === 'constant' ? CONSTANT_TASK_POINTS : TASK_POINTS;
+  const parts = Math.max(1, Math.ceil(n / most));
   return Array.from({ length: parts }, (_, p) => {
     const [a, b] = [Math.floor((n * p) / parts), Math.floor((n * (p + 1)) / parts)];
     return { kind: 'hub-coleman', payload: { request: plan.req, names: plan.names, values: plan.values.slice(a * w, b * w) } };

@@ -5,13 +5,15 @@
 //! its margin max Re η and the margin's error estimate, so that a point's sign is decided
 //! only where |margin| exceeds it; for the Coleman diagram, with every mode's name,
 //! fixed-frame frequency and damping ([`super::modes::point_modes`]: from the FTM already
-//! computed, no second integration).
+//! computed, no second integration). Each point by its request's `route`
+//! ([`super::route`]): the FTM, or the constant matrix where a frame makes the coefficients
+//! constant.
 
 use serde::Serialize;
 use serde_json::Value;
 
 use super::modes::point_modes;
-use super::report::hub_exponents;
+use super::route::point_spectrum;
 use super::request::{serialized, HubConfig, HubRequest};
 use crate::api::error::ApiError;
 use crate::floquet::estimate::margin_error;
@@ -140,17 +142,17 @@ fn points(base: &HubRequest, names: &[String], values: &[f64], with_modes: bool)
         for (name, &v) in names.iter().zip(p).filter(|(n, _)| *n == "speed") {
             r = with_value(&r, name, v)?;
         }
-        let mut x = hub_exponents(&HubConfig::from_request(&r)?)?;
+        let mut x = point_spectrum(&HubConfig::from_request(&r)?)?;
         let least = x.exponents.iter().copied().fold(None, |a: Option<crate::floquet::spectrum::C64>, e| if a.is_none_or(|a| e.re > a.re) { Some(e) } else { a });
-        let least = least.ok_or_else(|| ApiError::Conflict("the FTM has no exponent".into()))?;
-        let error = match &x.estimate {
-            Some(Ok(e)) => Some(margin_error(&x.exponents, &e.exponents)),
+        let least = least.ok_or_else(|| ApiError::Conflict("the point has no exponent".into()))?;
+        let error = match &x.errors {
+            Some(Some(e)) => Some(margin_error(&x.exponents, e)),
             // Asked for and failed: an unknown error, not none.
-            Some(Err(_)) => Some(f64::INFINITY),
+            Some(None) => Some(f64::INFINITY),
             None => None,
         };
         let modes = match with_modes {
-            true => Some(point_modes(&mut x.rotor, &x.ftm.phi, &x.exponents, &x.multipliers)?.into_iter().map(|m| PointMode { name: m.name, fixed_frame_frequency: m.fixed_frame_frequency, damping: m.damping }).collect()),
+            true => Some(point_modes(&mut x.rotor, &x.phi, &x.exponents, &x.multipliers)?.into_iter().map(|m| PointMode { name: m.name, fixed_frame_frequency: m.fixed_frame_frequency, damping: m.damping }).collect()),
             false => None,
         };
         Ok(HubMargin { margin: least.re, error, frequency: least.im, modes })

@@ -13,7 +13,7 @@ use crate::model::hub::{coleman_quartic, constant_route, constant_system, deutsc
 use serde::Serialize;
 
 use super::modes::{hub_modes, HubMode};
-use super::request::HubConfig;
+use super::request::{HubConfig, PointRoute};
 use crate::api::config::FtmConfig;
 use crate::floquet::spectrum::Mode;
 use crate::floquet::verdict::{verdict, ModeError, Verdict};
@@ -121,6 +121,9 @@ pub struct Exponents {
 
 /// Run one hub configuration.
 pub fn run_hub(cfg: &HubConfig) -> Result<HubReport, ApiError> {
+    if cfg.route == PointRoute::Constant {
+        return Err(ApiError::Conflict("route = constant is a sweep's or a map's (their points); a report computes the FTM and shows the constant matrix's eigenvalues beside it (its constant check): leave route out".into()));
+    }
     let start = crate::base::clock::now_seconds();
     let s = &cfg.solver;
     let Exponents { mut rotor, ftm, exponents, multipliers, estimate } = hub_exponents(cfg)?;

@@ -36,6 +36,10 @@ pub struct HubRequest {
     pub max_evaluations: Option<u64>,
     pub budget_seconds: Option<f64>,
     pub error_estimate: Option<bool>,
+    /// How a sweep or map point is computed: `ftm` (the default) or `constant` (the
+    /// constant matrix's eigenvalues, only where a frame makes the coefficients constant);
+    /// [`PointRoute`].
+    pub route: Option<String>,
 }
 
 /// A validated request: the model's parameters and the solver's settings (as an FTM
@@ -48,6 +52,56 @@ pub struct HubConfig {
     /// The SI rotor they were converted from (before the request's `params` changed any).
     pub dimensional: Option<Dimensional>,
     pub solver: FtmConfig,
+    pub route: PointRoute,
+}
+
+/// How a point of a sweep or a map is computed (`crate::api::hub::route`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PointRoute {
+    /// The FTM in the solver's method and scheme, its error estimate from a companion FTM.
+    Ftm,
+    /// Where a frame makes the coefficients constant (`model::hub::constant_route`): the
+    /// eigenvalues of the constant matrix W, Φ(2π) = L e^{2πW} L⁻¹ for the modes, and each
+    /// exponent's error estimate from the spectrum of that Φ. Nothing is integrated.
+    Constant,
+}
+
+/// The names `route` takes.
+pub const ROUTES: &str = "ftm, constant";
+
+/// The solver fields a request gives (set, not defaulted), by name.
+fn solver_fields(r: &HubRequest) -> Vec<&'static str> {
+    let set = [
+        ("method", r.method.is_some()),
+        ("scheme", r.scheme.is_some()),
+        ("tol", r.tol.is_some()),
+        ("steps", r.steps.is_some()),
+        ("h_init", r.h_init.is_some()),
+        ("max_steps", r.max_steps.is_some()),
+        ("max_evaluations", r.max_evaluations.is_some()),
+        ("budget_seconds", r.budget_seconds.is_some()),
+    ];
+    set.into_iter().filter(|(_, s)| *s).map(|(name, _)| name).collect()
+}
+
+/// The request's route, checked against its rotor: the constant route only where the
+/// coefficients are constant in some frame, and with no solver setting (it reads none).
+fn route_of(r: &HubRequest, hub: &HubParams) -> Result<PointRoute, ApiError> {
+    match r.route.as_deref() {
+        None | Some("ftm") => Ok(PointRoute::Ftm),
+        Some("constant") => {
+            if crate::model::hub::constant_route(hub).is_none() {
+                return Err(ApiError::Conflict(
+                    "route = constant: the coefficients are periodic in every frame for this rotor (dissimilar blades on an anisotropic support, two blades on one, or two blades on a body that rolls or pitches): use route = ftm".into(),
+                ));
+            }
+            match solver_fields(r)[..] {
+                [] => Ok(PointRoute::Constant),
+                ref given => Err(ApiError::Conflict(format!("route = constant integrates nothing, so it reads no {}: leave them out, or use route = ftm", given.join(", ")))),
+            }
+        }
+        Some(other) => Err(ApiError::Choice { field: "route", value: other.into(), allowed: ROUTES.into() }),
+    }
 }
 
 impl HubConfig {
@@ -81,7 +135,8 @@ impl HubConfig {
         base.extend(r.params.clone());
         let hub = params_of(&base)?;
         let solver = solver_of(r, &hub)?;
-        Ok(HubConfig { hub, omega, dimensional, solver })
+        let route = route_of(r, &hub)?;
+        Ok(HubConfig { hub, omega, dimensional, solver, route })
     }
 }
 

@@ -15,11 +15,16 @@ pub struct HubInput {
     pub params: Option<String>,
     pub dimensional: Option<String>,
     pub omega: Option<f64>,
+    /// `--route`: how a sweep's points are computed (ftm or constant).
+    pub route: Option<String>,
 }
 
 impl HubInput {
+    /// No hub input at all.
+    pub const NONE: HubInput = HubInput { preset: None, params: None, dimensional: None, omega: None, route: None };
+
     pub fn asked(&self) -> bool {
-        self.preset.is_some() || self.params.is_some() || self.dimensional.is_some() || self.omega.is_some()
+        self.preset.is_some() || self.params.is_some() || self.dimensional.is_some() || self.omega.is_some() || self.route.is_some()
     }
 }
 
@@ -66,6 +71,7 @@ pub fn request(input: &HubInput, req: &FtmRequest, trim_figures: Option<u32>) ->
         max_evaluations: req.max_evaluations,
         budget_seconds: req.budget_seconds,
         error_estimate: req.error_estimate,
+        route: input.route.clone(),
     })
 }
 

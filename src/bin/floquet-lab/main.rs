@@ -82,6 +82,10 @@ ROTOR ON A MOVING HUB (ground resonance, docs/ground_resonance.md):
                       inertia, hinge_offset, lag_stiffness, flap_stiffness, lag_damping,
                       body_mass, support_stiffness, support_damping, n, flap), with
   --omega W           the rotor speed in rad/s it is converted at
+  --route R           (study sweep) how each point is computed: ftm (the default: the FTM in
+                      --method and --scheme) or constant (where a frame makes the coefficients
+                      constant: the constant matrix's eigenvalues, nothing integrated, no
+                      --method, --scheme or --tol read)
 ";
 
 pub(crate) struct Failure {
@@ -231,7 +235,7 @@ fn ftm(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     let mut req = FtmRequest::default();
     let mut json = false;
     let mut trim_figures = None;
-    let mut moving = hub::HubInput { preset: None, params: None, dimensional: None, omega: None };
+    let mut moving = hub::HubInput::NONE;
     while let Some(arg) = next_tok(parser)? {
         if ftm_option(&arg, parser, &mut req)? {
             continue;
@@ -241,6 +245,7 @@ fn ftm(parser: &mut lexopt::Parser) -> Result<(), Failure> {
             Tok::Long(n) if n == "params" => moving.params = Some(text(parser, "params")?),
             Tok::Long(n) if n == "dimensional" => moving.dimensional = Some(text(parser, "dimensional")?),
             Tok::Long(n) if n == "omega" => moving.omega = Some(number(parser, "omega")?),
+            Tok::Long(n) if n == "route" => moving.route = Some(text(parser, "route")?),
             Tok::Long(n) if n == "trim-figures" => trim_figures = Some(number(parser, "trim-figures")?),
             Tok::Long(n) if n == "help" => {
                 print!("{USAGE}");

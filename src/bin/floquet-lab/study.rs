@@ -39,7 +39,8 @@ the preset defaults to paper-fitted, whose exponents are the paper's)
                         The rotor on a moving hub (--params FILE, --dimensional FILE --omega W
                         or a hub preset): its parameters, c_lag[k], omega (an SI rotor's
                         rad/s) or speed (a multiple of a nondimensional rotor's own, 0.2 to 5)
-                        as axes, each point's margin ± its error estimate
+                        as axes, each point's margin ± its error estimate; --route constant:
+                        each point from the constant matrix, where a frame makes it constant
   study hub             beyond the paper: every method (or --methods a,b,…) calibrated to
                         --figures on rotors on a moving hub (Hammond's with every damper and
                         with one out at 26 rad/s, flap-lag blades with hover aero), in the
@@ -86,7 +87,7 @@ fn parse(parser: &mut lexopt::Parser, default_preset: &str) -> Result<Opts, Fail
         shard: None,
         files: Vec::new(),
         trim_figures: None,
-        hub: crate::hub::HubInput { preset: None, params: None, dimensional: None, omega: None },
+        hub: crate::hub::HubInput::NONE,
     };
     while let Some(arg) = next_tok(parser)? {
         if ftm_option(&arg, parser, &mut o.req)? {
@@ -105,6 +106,7 @@ fn parse(parser: &mut lexopt::Parser, default_preset: &str) -> Result<Opts, Fail
             "params" => o.hub.params = Some(text(parser, "params")?),
             "dimensional" => o.hub.dimensional = Some(text(parser, "dimensional")?),
             "omega" => o.hub.omega = Some(number(parser, "omega")?),
+            "route" => o.hub.route = Some(text(parser, "route")?),
             "figures" => {
                 let r: u32 = number(parser, "figures")?;
                 if !(1..=12).contains(&r) {

@@ -153,6 +153,21 @@ pub fn constant_system(rotor: &HubRotor, route: ConstantRoute) -> Result<Constan
     })
 }
 
+/// Φ(2π) by the constant route: L(0) e^{2πW} L(0)⁻¹ (L(2π) = L(0)), row-major N×N, from the
+/// matrix of [`constant_system`] for the same rotor; exact where W is constant, which
+/// `sys.variation` measures. Padé scaling and squaring (nalgebra's `exp`).
+pub fn constant_transition(rotor: &HubRotor, sys: &ConstantSystem) -> Result<Vec<f64>, ParamError> {
+    let n = sys.dim;
+    if rotor.dim() != n || sys.matrix.len() != n * n {
+        return Err(ParamError::Inconsistent(format!("the constant matrix is {n}×{n} for a rotor of {} states", rotor.dim())));
+    }
+    let w = DMatrix::from_row_slice(n, n, &sys.matrix) * std::f64::consts::TAU;
+    let (l, _) = transform(rotor, sys.route, 0.0);
+    let l_inv = l.clone().try_inverse().ok_or_else(|| ParamError::Inconsistent("the transform at ψ = 0 is singular".into()))?;
+    let phi = l * w.exp() * l_inv;
+    Ok(phi.transpose().as_slice().to_vec())
+}
+
 /// Whether Coleman's lag-and-body analysis holds: identical lag-only blades (n ≥ 3) without
 /// aerodynamics on an isotropic support.
 fn coleman_case(p: &HubParams) -> bool {

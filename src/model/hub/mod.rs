@@ -11,7 +11,7 @@ pub mod plane;
 pub mod presets;
 pub mod system;
 
-pub use constant::{coleman_quartic, constant_route, constant_system, deutsch, ColemanEstimate, ConstantRoute, ConstantSystem};
+pub use constant::{coleman_quartic, constant_route, constant_system, constant_transition, deutsch, ColemanEstimate, ConstantRoute, ConstantSystem};
 pub use linear::Local;
 pub use dimensional::{Dimensional, OMEGA};
 pub use params::{BladeMismatch, HubParams};
