@@ -35,7 +35,7 @@ fn hsu_shows_second_order_on_the_damping() {
     let mut rotor = tables::rotor_of(&FtmConfig::preset("paper-nearest").unwrap()).unwrap();
     let reference = study::reference(&mut rotor).unwrap();
     let hsu = Method::from_name("hsu").unwrap();
-    let err = |rotor: &mut _, k: u64| {
+    let err = |rotor: &mut floquet_lab::model::rotor::Rotor, k: u64| {
         let r = run(rotor, hsu, Scheme::SinglePass, Setting::Steps(k)).unwrap();
         study::accuracy(&r.exponents, &r.multipliers, &r.phi, &reference).max_damping_rel_error
     };

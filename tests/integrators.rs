@@ -35,7 +35,8 @@ fn run_linear(method: Method, lp: &mut LinearProblem, opts: &Options) -> (f64, S
     let n = lp.n;
     let mut x = identity(n);
     lp.reset_count();
-    let st = integrate_linear(method, lp, 0.0, lp.t1, &mut x, n, opts)
+    let t1 = lp.t1;
+    let st = integrate_linear(method, lp, 0.0, t1, &mut x, n, opts)
         .unwrap_or_else(|e| panic!("{method} on {}: {e}", lp.name));
     (mixed_error(&x, &lp.phi(lp.t1)), st, x)
 }

@@ -135,7 +135,7 @@ fn companion_options(cfg: &FtmConfig, c: Companion, opts: &Options) -> Options {
 }
 
 /// The companion FTM of one group: its setting, exponents and counts, or why none.
-fn companion_of<L: LinearOde + ?Sized>(cfg: &FtmConfig, rotor: &mut L, group: [Companion; 2], opts: &Options) -> Result<(Companion, Vec<C64>, floquet::Ftm), String> {
+fn companion_of(cfg: &FtmConfig, rotor: &mut dyn LinearOde, group: [Companion; 2], opts: &Options) -> Result<(Companion, Vec<C64>, floquet::Ftm), String> {
     let mut why = Vec::new();
     for c in group {
         let o = companion_options(cfg, c, opts);
@@ -152,7 +152,7 @@ fn companion_of<L: LinearOde + ?Sized>(cfg: &FtmConfig, rotor: &mut L, group: [C
 
 /// The estimate for the report's `exponents` of `rotor`, computed with `opts` (the run's
 /// work bounds and deadline). Err: why there is none (a group's companions all failed).
-pub fn estimate<L: LinearOde + ?Sized>(cfg: &FtmConfig, rotor: &mut L, run: &floquet::Ftm, exponents: &[C64], bound: Option<&ExponentBound>, opts: &Options) -> Result<ErrorEstimate, String> {
+pub fn estimate(cfg: &FtmConfig, rotor: &mut dyn LinearOde, run: &floquet::Ftm, exponents: &[C64], bound: Option<&ExponentBound>, opts: &Options) -> Result<ErrorEstimate, String> {
     let integrations = integrations(cfg, run);
     let mut used = Vec::new();
     let mut stats = Stats::default();

@@ -77,8 +77,8 @@ impl Scheme {
 }
 
 /// Φ(t1) from Φ(0) = I over [0, t1] by single pass (`columns` false) or N-pass.
-fn transition<L: LinearOde + ?Sized>(
-    sys: &mut L,
+fn transition(
+    sys: &mut dyn LinearOde,
     method: Method,
     t1: f64,
     single: bool,
@@ -148,7 +148,7 @@ pub fn matrix_power(r: &[f64], n: usize, m: usize) -> Vec<f64> {
 }
 
 /// Φ(2π) over one blade passage (module docs).
-fn cyclic<L: LinearOde + ?Sized>(sys: &mut L, method: Method, single: bool, opts: &Options) -> Result<(Vec<f64>, Stats, PassageMatrix), IntegrationError> {
+fn cyclic(sys: &mut dyn LinearOde, method: Method, single: bool, opts: &Options) -> Result<(Vec<f64>, Stats, PassageMatrix), IntegrationError> {
     let n = sys.dim();
     let p = sys.passage().filter(|p| p.blades >= 1 && p.blades * p.block + p.fixed == n).ok_or_else(|| {
         IntegrationError::InvalidOption("the cyclic schemes need an isotropic rotor (equal, equally spaced blades)".into())
@@ -166,8 +166,12 @@ fn cyclic<L: LinearOde + ?Sized>(sys: &mut L, method: Method, single: bool, opts
 /// # Errors
 /// The integrator's error (step or evaluation budget, deadline, non-finite values), with
 /// the column for N-pass runs left to the message of the caller.
-pub fn ftm<L: LinearOde + ?Sized>(
-    sys: &mut L,
+///
+/// The system is taken as a trait object: the integrators are then compiled once, not once
+/// per rotor type (the page's module carries every method), at the cost of one indirect
+/// call per A(ψ) evaluation and product, each of which is hundreds of multiply-adds.
+pub fn ftm(
+    sys: &mut dyn LinearOde,
     method: Method,
     scheme: Scheme,
     opts: &Options,

@@ -130,13 +130,14 @@ macro_rules! method_table {
             }
         }
 
-        /// Integrate X' = A(t) X (N×m, row-major) with the named method.
+        /// Integrate X' = A(t) X (N×m, row-major) with the named method. The system is a
+        /// trait object so that each method is compiled once, not once per system type.
         ///
         /// # Errors
         /// As [`integrate`].
-        pub fn integrate_linear<L: LinearOde + ?Sized>(
+        pub fn integrate_linear(
             method: Method,
-            sys: &mut L,
+            sys: &mut dyn LinearOde,
             t0: f64,
             t1: f64,
             x: &mut [f64],

@@ -120,7 +120,7 @@ fn reference_methods() -> (Method, f64, Method, Options) {
 }
 
 /// Compute the reference for a built rotor (single pass, its evaluation mode).
-pub fn reference<L: LinearOde + ?Sized>(rotor: &mut L) -> Result<Reference, ApiError> {
+pub fn reference(rotor: &mut dyn LinearOde) -> Result<Reference, ApiError> {
     let (m1, tol, m2, o2) = reference_methods();
     let o1 = Options::with_tol(m1, tol);
     let f1 = floquet::ftm(rotor, m1, Scheme::SinglePass, &o1)?;

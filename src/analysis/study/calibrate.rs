@@ -64,8 +64,8 @@ pub struct Calibration {
     pub tries: Vec<Try>,
 }
 
-struct Search<'a, L: LinearOde + ?Sized> {
-    rotor: &'a mut L,
+struct Search<'a> {
+    rotor: &'a mut dyn LinearOde,
     method: Method,
     scheme: Scheme,
     reference: &'a Reference,
@@ -73,7 +73,7 @@ struct Search<'a, L: LinearOde + ?Sized> {
     tries: Vec<Try>,
 }
 
-impl<L: LinearOde + ?Sized> Search<'_, L> {
+impl Search<'_> {
     fn figures(&mut self, s: Setting) -> Option<(u32, RunResult, Accuracy)> {
         match run(self.rotor, self.method, self.scheme, s) {
             Ok(r) => {
@@ -119,8 +119,8 @@ impl<L: LinearOde + ?Sized> Search<'_, L> {
 ///
 /// # Errors
 /// [`ApiError::Conflict`] when no setting in the searched range reaches the target.
-pub fn calibrate<L: LinearOde + ?Sized>(
-    rotor: &mut L,
+pub fn calibrate(
+    rotor: &mut dyn LinearOde,
     method: Method,
     scheme: Scheme,
     reference: &Reference,

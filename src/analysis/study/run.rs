@@ -53,7 +53,7 @@ pub struct RunResult {
 }
 
 /// Integrate once and take the spectrum.
-pub fn run<L: LinearOde + ?Sized>(rotor: &mut L, method: Method, scheme: Scheme, setting: Setting) -> Result<RunResult, ApiError> {
+pub fn run(rotor: &mut dyn LinearOde, method: Method, scheme: Scheme, setting: Setting) -> Result<RunResult, ApiError> {
     let opts = setting.options(method);
     let f = floquet::ftm(rotor, method, scheme, &opts)?;
     let (exponents, multipliers) = api::spectrum(&f.phi, f.n)?;
@@ -127,7 +127,7 @@ pub fn time_repeated<E>(mut f: impl FnMut() -> Result<(), E>) -> Result<Timing, 
 }
 
 /// Median time of one FTM with this setting.
-pub fn time_ftm<L: LinearOde + ?Sized>(rotor: &mut L, method: Method, scheme: Scheme, setting: Setting) -> Result<Timing, ApiError> {
+pub fn time_ftm(rotor: &mut dyn LinearOde, method: Method, scheme: Scheme, setting: Setting) -> Result<Timing, ApiError> {
     let opts = setting.options(method);
     time_repeated(|| floquet::ftm(rotor, method, scheme, &opts).map(|_| ()).map_err(ApiError::from))
 }
