@@ -12,6 +12,7 @@
 //!
 //! Nothing here asserts a time: the figures are reported, the targets are read off them.
 
+use crate::base::sort::sort_by;
 use crate::api::{self, ApiError, FtmConfig, FtmRequest};
 use crate::base::clock::now_seconds;
 use crate::floquet::{self, Scheme};
@@ -988,7 +989,7 @@ pub fn estimate_costs() -> Result<Vec<EstimateCost>, ApiError> {
             counts = (r.stats.counts.rhs_evaluations, e.stats.rhs_evaluations);
         }
         let median = |v: &mut Vec<f64>| {
-            v.sort_by(f64::total_cmp);
+            sort_by(v, f64::total_cmp);
             v[v.len() / 2]
         };
         out.push(EstimateCost {

@@ -12,6 +12,7 @@
 //!
 //! Exponents are compared modulo i (Im η is known modulo 1 per rev, as ln Λ is modulo 2πi).
 
+use crate::base::sort::sort_by;
 use crate::floquet::spectrum::C64;
 
 /// The setting of the companion FTM.
@@ -115,7 +116,7 @@ fn matched(run: &[C64], companion: &[C64]) -> Vec<f64> {
             pairs.push((distance(a, b), i, j));
         }
     }
-    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    sort_by(&mut pairs, |x, y| x.0.total_cmp(&y.0));
     let mut out = vec![f64::INFINITY; run.len()];
     let mut done = vec![false; run.len()];
     let mut used = vec![false; companion.len()];

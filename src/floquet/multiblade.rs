@@ -8,6 +8,7 @@
 //! share is its part of the eigenvector's squared norm (Parseval: n|q0|², (n/2)|q_jc|²,
 //! (n/2)|q_js|², n|q_d|², and |ν|² for each inflow state), so the shares sum to one.
 
+use crate::base::sort::sort_by;
 use nalgebra::{Complex, DMatrix, DVector};
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
@@ -263,6 +264,6 @@ fn by_pattern(q: &DMatrix<Complex<f64>>, blades: usize, bs: usize) -> Vec<CVec> 
             (weight, m, v.unscale(nv))
         })
         .collect();
-    cand.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    sort_by(&mut cand, |a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
     cand.into_iter().take(c).map(|x| x.2).collect::<Vec<_>>().into_iter().chain(std::iter::repeat_with(|| q.column(0).clone_owned())).take(c).collect()
 }

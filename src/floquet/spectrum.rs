@@ -5,6 +5,7 @@
 //! Eigenvalues come from nalgebra's real Schur decomposition with an iteration bound
 //! (`Schur::try_new`), never from an unbounded iteration.
 
+use crate::base::sort::sort_by;
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -74,7 +75,7 @@ pub fn order(pairs: &mut [(C64, C64)]) {
 /// blades): so the real parts are sorted exactly first, then each run of real parts within
 /// the tolerance of its first is one cluster, ordered by |Im η| and Im η.
 pub fn order_by<T>(v: &mut [T], key: impl Fn(&T) -> C64) {
-    v.sort_by(|a, b| key(b).re.total_cmp(&key(a).re));
+    sort_by(v, |a, b| key(b).re.total_cmp(&key(a).re));
     let mut i = 0;
     while i < v.len() {
         let r0 = key(&v[i]).re;
@@ -82,7 +83,7 @@ pub fn order_by<T>(v: &mut [T], key: impl Fn(&T) -> C64) {
         while j < v.len() && (key(&v[j]).re - r0).abs() <= 1e-9 * r0.abs().max(key(&v[j]).re.abs()).max(1e-3) {
             j += 1;
         }
-        v[i..j].sort_by(|a, b| key(b).im.abs().total_cmp(&key(a).im.abs()).then(key(b).im.total_cmp(&key(a).im)));
+        sort_by(&mut v[i..j], |a, b| key(b).im.abs().total_cmp(&key(a).im.abs()).then(key(b).im.total_cmp(&key(a).im)));
         i = j;
     }
 }
@@ -391,7 +392,7 @@ fn dof_labels(modes: &[Found], bs: usize, coupled: bool) -> Vec<&'static str> {
         // (a pair counting two). The inflow states, of the order of λ, are small beside the
         // blade angles they move with, so a share above ½ would miss them.
         let mut by_inflow: Vec<usize> = (0..modes.len()).collect();
-        by_inflow.sort_by(|&a, &b| modes[b].2.total_cmp(&modes[a].2));
+        sort_by(&mut by_inflow, |&a, &b| modes[b].2.total_cmp(&modes[a].2));
         let mut left = 3;
         for k in by_inflow {
             let c = if modes[k].0 { 2 } else { 1 };
@@ -529,7 +530,7 @@ pub fn modes(phi: &[f64], n: usize, mults: &[C64], bs: usize, blade_states: usiz
             passage_frequency: passage.map(|s| passage_frequency(s.mu[idx], s.blades)),
         });
     }
-    out.sort_by(|a, b| b.damping.partial_cmp(&a.damping).unwrap_or(std::cmp::Ordering::Equal));
+    sort_by(&mut out, |a, b| b.damping.partial_cmp(&a.damping).unwrap_or(std::cmp::Ordering::Equal));
     out
 }
 
@@ -556,7 +557,7 @@ pub fn repeat_error(phi: &[f64], n: usize, blades: usize, exps: &[C64]) -> Resul
             cand.push(((e.c() - r.c()).norm(), i, j));
         }
     }
-    cand.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+    sort_by(&mut cand, |a, b| a.0.partial_cmp(&b.0).unwrap());
     let mut used = vec![false; exps.len()];
     let mut cap = vec![blades; bs];
     let mut worst = 0.0f64;

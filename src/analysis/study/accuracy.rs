@@ -3,6 +3,7 @@
 //! Significant figures follow the paper's eq. (14) (Conte & de Boor): x* agrees with x to
 //! r figures when |x − x*|/|x| ≤ ½·10^(1−r).
 
+use crate::base::sort::sort_by;
 use crate::api::{self, ApiError};
 use crate::floquet::{self, Scheme};
 use crate::integrators::{LinearOde, Method, Options};
@@ -30,7 +31,7 @@ pub fn match_exponents(got: &[C64], reference: &[C64]) -> Vec<usize> {
             cand.push(((g.re - r.re).hypot(g.im - r.im), i, j));
         }
     }
-    cand.sort_by(|a, b| a.0.total_cmp(&b.0));
+    sort_by(&mut cand, |a, b| a.0.total_cmp(&b.0));
     let mut partner = vec![usize::MAX; reference.len()];
     let mut used = vec![false; got.len()];
     for (_, i, j) in cand {

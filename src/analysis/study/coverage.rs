@@ -3,6 +3,7 @@
 //! method (DOP853 at tol 1e-13, which Magnus 6 and Gauss 6 at thousands of steps confirm to
 //! 2.1e-13). `floquet-lab study coverage` prints the table of docs/numerics.md §11.
 
+use crate::base::sort::sort_by;
 use crate::api::{self, ApiError, FtmConfig, FtmReport};
 use crate::floquet::estimate::differences;
 use crate::integrators::Method;
@@ -107,9 +108,9 @@ pub fn lines(runs: &[Run]) -> Vec<Line> {
 fn line<'a>(method: &'static str, runs: impl Iterator<Item = &'a Run>) -> Line {
     let rs: Vec<&Run> = runs.collect();
     let mut w: Vec<f64> = rs.iter().map(|r| r.worst).collect();
-    w.sort_by(f64::total_cmp);
+    sort_by(&mut w, f64::total_cmp);
     let mut c: Vec<f64> = rs.iter().map(|r| r.cost).collect();
-    c.sort_by(f64::total_cmp);
+    sort_by(&mut c, f64::total_cmp);
     let n = rs.len().max(1);
     Line {
         method,

@@ -1,6 +1,7 @@
 //! One FTM run on a built rotor with a given method setting, timed as the study times
 //! everything: by repetition until at least 50 ms have passed, reporting the median.
 
+use crate::base::sort::sort_by;
 use crate::api::{self, ApiError};
 use crate::base::clock::now_seconds;
 use crate::floquet::{self, Scheme};
@@ -121,7 +122,7 @@ pub fn time_repeated<E>(mut f: impl FnMut() -> Result<(), E>) -> Result<Timing, 
             break;
         }
     }
-    samples.sort_by(|a, b| a.total_cmp(b));
+    sort_by(&mut samples, |a, b| a.total_cmp(b));
     let median = samples[samples.len() / 2];
     Ok(Timing { median_seconds: median, runs, total_seconds: now_seconds() - start })
 }

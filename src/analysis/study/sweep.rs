@@ -2,6 +2,7 @@
 //! continuously, and stability maps over two parameters. Points are independent, so a
 //! sweep can be split into shards (`--shard i/n`: every n-th point) and merged.
 
+use crate::base::sort::sort_by;
 use crate::api::{self, ApiError, FtmRequest};
 use crate::model::trim::TrimStart;
 use crate::model::params;
@@ -329,7 +330,7 @@ pub fn track(points: &[Point]) -> Tracked {
                 cand.push(((e.re - pr.re).hypot(dim), m, k));
             }
         }
-        cand.sort_by(|a, b| a.0.total_cmp(&b.0));
+        sort_by(&mut cand, |a, b| a.0.total_cmp(&b.0));
         let mut taken_m = vec![false; nmodes];
         let mut taken_k = vec![false; nmodes];
         let mut assign = vec![0usize; nmodes];
@@ -381,7 +382,7 @@ pub struct Sweep {
 
 /// Assemble points (from one run or merged shards) into a sweep.
 pub fn assemble(axes: Vec<Axis>, mut points: Vec<Point>) -> Result<Sweep, ApiError> {
-    points.sort_by_key(|p| p.index);
+    sort_by(&mut points, |a, b| a.index.cmp(&b.index));
     points.dedup_by_key(|p| p.index);
     let total = grid_size(&axes);
     if points.len() != total {

@@ -1,6 +1,7 @@
 //! The paper's Tables 2 to 5 and Figures 1 to 4 recomputed, with the published numbers
 //! beside ours, and the work-precision data of every method.
 
+use crate::base::sort::sort_by;
 use super::accuracy::{reference, Reference};
 use super::calibrate::{calibrate, Calibration};
 use super::paper;
@@ -171,7 +172,7 @@ pub fn table2_findings(t: &Table2) -> Vec<String> {
     let paper_rows: Vec<&Table2Row> = t.rows.iter().filter(|r| PAPER_METHODS.contains(&r.method)).collect();
     let mut by_time: Vec<(&str, f64, u64)> =
         paper_rows.iter().filter_map(|r| ranked(&r.single).map(|c| (r.method, c.seconds, c.stats.a_evaluations))).collect();
-    by_time.sort_by(|a, b| a.1.total_cmp(&b.1));
+    sort_by(&mut by_time, |a, b| a.1.total_cmp(&b.1));
     if !by_time.is_empty() {
         let list: Vec<String> = by_time.iter().map(|(m, s, e)| format!("{m} {:.1} µs ({e} A evaluations)", s * 1e6)).collect();
         let verdict = if by_time[0].0 == "hamming" {

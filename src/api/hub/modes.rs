@@ -71,6 +71,7 @@
 //! revolution's average (Hammond's rotor with one damper out at 20 rad/s: its least damped
 //! mode at 0.286 for the sampled 0.714). The eigenvectors come by inverse iteration.
 
+use crate::base::sort::sort_by;
 use crate::api::error::ApiError;
 use crate::floquet::spectrum::C64;
 use crate::integrators::{self, LinearOde, Method, Options};
@@ -656,7 +657,7 @@ fn mode_of(lay: &Layout, feat: &Features, coef: &DVector<C>, eta: C64, multiplie
     let energies = group_energies(&f, &feat.fixed_rows, lay.groups.len());
     let total: f64 = energies.iter().sum();
     let mut shares: Vec<(String, f64)> = lay.groups.iter().cloned().zip(energies.iter().map(|e| e / total)).collect();
-    shares.sort_by(|a, b| b.1.total_cmp(&a.1));
+    sort_by(&mut shares, |a, b| b.1.total_cmp(&a.1));
     let fixed = (eta.im + dominant(&f, feat.fixed_rows.iter().map(|r| r.1)) as f64).abs();
     let rotating = match feat.rotating_h.is_empty() {
         true => f64::NAN,
@@ -760,12 +761,12 @@ fn named(rotor: &HubRotor, phi: &[f64], exponents: &[C64], multipliers: &[C64], 
 /// differential) does not hang on rounding. Sorted exactly first, then by runs, as
 /// `crate::floquet::spectrum::order_by` does (a comparison with a tolerance is no order).
 fn sort(modes: &mut [HubMode]) {
-    modes.sort_by(|a, b| b.damping.total_cmp(&a.damping));
+    sort_by(modes, |a, b| b.damping.total_cmp(&a.damping));
     let mut i = 0;
     while i < modes.len() {
         let r0 = modes[i].damping;
         let j = (i + 1..modes.len()).find(|&j| (modes[j].damping - r0).abs() > 1e-9 * r0.abs().max(1e-3)).unwrap_or(modes.len());
-        modes[i..j].sort_by(|a, b| a.name.cmp(&b.name));
+        sort_by(&mut modes[i..j], |a, b| a.name.cmp(&b.name));
         i = j;
     }
 }
