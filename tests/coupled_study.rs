@@ -73,7 +73,9 @@ fn calibrated_settings_reach_three_figures_and_cyclic_equals_the_full_revolution
     let steps = |scheme: &str| rk4.cells.iter().find(|c| c.scheme == scheme).unwrap().stats.clone();
     let (full, cyc) = (steps("single-pass"), steps("cyclic"));
     assert_eq!(cyc.steps, full.steps.div_ceil(4), "rk4: {} steps over the revolution, {} over a passage", full.steps, cyc.steps);
-    assert_eq!((full.a_evaluations, cyc.a_evaluations), (4 * full.steps, 4 * cyc.steps), "RK4 evaluates A four times a step");
+    // RK4's stages 2 and 3 share the midpoint and a step's first stage the last one's end:
+    // A at two new times a step, and once at the start.
+    assert_eq!((full.a_evaluations, cyc.a_evaluations), (2 * full.steps + 1, 2 * cyc.steps + 1), "RK4 evaluates A twice a step");
 }
 
 #[test]

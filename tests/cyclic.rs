@@ -213,7 +213,12 @@ fn one_passage_takes_n_times_fewer_a_evaluations() {
         let n = full.config.blades as u64;
         for (scheme, base) in [(Scheme::Cyclic, &full), (Scheme::CyclicNPass, &run(preset, |c| (c.method, c.steps, c.scheme) = (rk4, Some(600), Scheme::NPass)))] {
             let cyc = run(preset, |c| (c.method, c.steps, c.scheme) = (rk4, Some(600), scheme));
-            assert_eq!(cyc.stats.counts.a_evaluations * n, base.stats.counts.a_evaluations, "{preset} {}", scheme.name());
+            // RK4 evaluates A at two new times a step and once at each integration's start
+            // (one, or one per column in N-pass).
+            let passes = if scheme == Scheme::Cyclic { 1 } else { (full.ftm.len() as f64).sqrt().round() as u64 };
+            for r in [&cyc, base] {
+                assert_eq!(r.stats.counts.a_evaluations, 2 * r.stats.counts.steps + passes, "{preset} {}", scheme.name());
+            }
             assert_eq!(cyc.stats.counts.steps * n, base.stats.counts.steps, "{preset} {}", scheme.name());
         }
         let full = run(preset, |c| c.tol = Some(1e-10));

@@ -140,10 +140,11 @@ fn single_pass_equals_n_pass_and_full_equals_sparse() {
         // column); at rtol 1e-12 they agree to the integration error.
         let d = max_diff(sp, &results[2].2.ftm);
         assert!(d < 1e-10, "{blades} blades: single pass vs N-pass differ by {d:.2e}");
-        // N-pass evaluates A at every right-hand side of every column.
+        // A is evaluated at most once a right-hand side (stages at one time share it), in
+        // every column of N-pass.
         let (s1, sn) = (&results[0].2.stats.counts, &results[2].2.stats.counts);
-        assert_eq!(s1.a_evaluations, s1.rhs_evaluations);
-        assert_eq!(sn.a_evaluations, sn.rhs_evaluations);
+        assert!(s1.a_evaluations <= s1.rhs_evaluations && 2 * s1.a_evaluations > s1.rhs_evaluations, "{s1:?}");
+        assert!(sn.a_evaluations <= sn.rhs_evaluations && 2 * sn.a_evaluations > sn.rhs_evaluations, "{sn:?}");
         assert!(sn.a_evaluations > (4 * blades as u64 - 1) * s1.a_evaluations / 2, "N-pass should cost ~N times the A evaluations");
     }
 }
@@ -239,7 +240,9 @@ fn counts_are_consistent() {
     });
     assert_eq!(k.stats.counts.steps, 400);
     assert_eq!(k.stats.counts.rhs_evaluations, 1600);
-    assert_eq!(k.stats.counts.a_evaluations, 1600);
+    // Two new times a step (RK4's midpoint serves stages 2 and 3, a step's end the next
+    // step's first stage) and each column's start.
+    assert_eq!(k.stats.counts.a_evaluations, 2 * 400 + 4);
 }
 
 #[test]

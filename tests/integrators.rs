@@ -355,7 +355,10 @@ fn single_pass_equals_n_pass() {
                 m.name(),
                 label
             );
-            assert_eq!(a_single, st_single.rhs_evaluations, "{m}: one A(t) per right-hand side in single pass");
+            assert!(a_single <= st_single.rhs_evaluations && a_single > 0, "{m}: at most one A(t) per right-hand side in single pass");
+            if m == Method::Rk4 && opts.fixed_steps == Some(40) {
+                assert_eq!(a_single, 2 * 40 + 1, "rk4: A at the start and at two new times a step");
+            }
             match bound {
                 None => {
                     if diff > 1e-14 {

@@ -589,15 +589,18 @@ fn multistep_methods_cost_two_evaluations_per_step() {
     // Hamming, ABM4 and Shampine-Gordon are PECE: two f per step after the start; Gear's
     // functional iteration at least two.
     let exact = Periodic2::new().exact(2.0 * PI);
+    // The predictor's and the corrector's f are at the same time: one A(t) serves both.
     for (m, k, start) in [(Method::Hamming, 100u64, 16u64), (Method::Abm4, 100, 13)] {
         let (x, evals, st) = ftm_fixed(m, k, 2.0 * PI, None);
-        assert_eq!(evals, start + 2 * (k - 3), "{}", m.name());
+        assert_eq!(st.rhs_evaluations, start + 2 * (k - 3), "{}", m.name());
+        let (_, more, _) = ftm_fixed(m, k + 10, 2.0 * PI, None);
+        assert_eq!(more - evals, 10, "{}: one A(t) a PECE step", m.name());
         assert_eq!(st.steps, k);
         assert!(err_max(&x, &exact) < 1e-5);
     }
     // SG at fixed order 4: f0 + 4 RK4 steps (4 f each) + 2 per PECE step
-    let (_, evals, st) = ftm_fixed(Method::ShampineGordon, 100, 2.0 * PI, None);
-    assert_eq!((evals, st.steps), (1 + 4 * 4 + 2 * 96, 100));
+    let (_, _, st) = ftm_fixed(Method::ShampineGordon, 100, 2.0 * PI, None);
+    assert_eq!((st.rhs_evaluations, st.steps), (1 + 4 * 4 + 2 * 96, 100));
     let (_, _, s1, _) = adaptive_errors(Method::ShampineGordon, 1e-6);
     assert!(s1.rhs_evaluations <= 2 * (s1.steps + s1.rejected) + 1);
 }

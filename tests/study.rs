@@ -121,8 +121,10 @@ fn time_model_follows_equations_12_and_13() {
     let mut rotor = tables::rotor_of(&fitted()).unwrap();
     let single = run(&mut rotor, Method::Rk4, Scheme::SinglePass, Setting::Steps(64)).unwrap();
     let npass = run(&mut rotor, Method::Rk4, Scheme::NPass, Setting::Steps(64)).unwrap();
-    assert_eq!(single.stats.a_evaluations, 4 * 64);
-    assert_eq!(npass.stats.a_evaluations, 4 * 4 * 64, "N-pass counts are summed over the N = 4 columns");
+    // Four right-hand sides a step, A at two new times of them (the midpoint twice, the end
+    // shared with the next step) and at each integration's start.
+    assert_eq!((single.stats.rhs_evaluations, single.stats.a_evaluations), (4 * 64, 2 * 64 + 1));
+    assert_eq!((npass.stats.rhs_evaluations, npass.stats.a_evaluations), (4 * 4 * 64, 4 * (2 * 64 + 1)), "N-pass counts are summed over the N = 4 columns");
     assert_eq!(npass.stats.steps, 4 * single.stats.steps);
 }
 

@@ -3,8 +3,8 @@
 //! # Shape
 //! * [`OdeSystem`]: the one trait a user implements for a general system.
 //! * [`LinearOde`]: a linear system given by A(t). The adapters [`MatrixSystem`]
-//!   (single pass: the N×m state X, one A(t) evaluation per stage for all m columns) and
-//!   [`ColumnSystem`] (one column, one A(t) evaluation per stage) turn it into an
+//!   (single pass: the N×m state X, one A(t) evaluation per stage time for all m columns)
+//!   and [`ColumnSystem`] (one column, the same) turn it into an
 //!   [`OdeSystem`]. Methods that need A itself (Magnus, Hsu) override
 //!   [`Integrator::integrate_linear`].
 //! * [`Integrator`]: one method. Each method lives in its own file; [`Method`] names them

@@ -52,10 +52,28 @@ pub struct Passage {
 }
 
 /// Single-pass adapter: the state is the whole N×m matrix X (row-major), so one A(t)
-/// evaluation serves every column. Never forms I⊗A.
+/// evaluation serves every column. Never forms I⊗A. A(t) is evaluated only when t differs
+/// from the last right-hand side's: stages at the same time (RK4's two midpoints, DOPRI5's
+/// last stage and its first-same-as-last) share one evaluation, the arithmetic unchanged.
 pub struct MatrixSystem<'a, L: LinearOde + ?Sized> {
     pub sys: &'a mut L,
     pub m: usize,
+    /// The time A was last evaluated at, by this adapter (None: not yet).
+    pub at: Option<f64>,
+}
+
+impl<'a, L: LinearOde + ?Sized> MatrixSystem<'a, L> {
+    pub fn new(sys: &'a mut L, m: usize) -> Self {
+        MatrixSystem { sys, m, at: None }
+    }
+}
+
+/// A(t) at `t` unless `at` says it is there already.
+fn eval_at<L: LinearOde + ?Sized>(sys: &mut L, at: &mut Option<f64>, t: f64) {
+    if *at != Some(t) {
+        sys.eval_a(t);
+        *at = Some(t);
+    }
 }
 
 impl<L: LinearOde + ?Sized> OdeSystem for MatrixSystem<'_, L> {
@@ -63,14 +81,22 @@ impl<L: LinearOde + ?Sized> OdeSystem for MatrixSystem<'_, L> {
         self.sys.dim() * self.m
     }
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
-        self.sys.eval_a(t);
+        eval_at(self.sys, &mut self.at, t);
         self.sys.apply(y, dy, self.m);
     }
 }
 
-/// N-pass adapter: one column x' = A(t) x; A(t) is evaluated at every right-hand side.
+/// N-pass adapter: one column x' = A(t) x; A(t) is evaluated at every right-hand side at a
+/// new time (as [`MatrixSystem`]).
 pub struct ColumnSystem<'a, L: LinearOde + ?Sized> {
     pub sys: &'a mut L,
+    pub at: Option<f64>,
+}
+
+impl<'a, L: LinearOde + ?Sized> ColumnSystem<'a, L> {
+    pub fn new(sys: &'a mut L) -> Self {
+        ColumnSystem { sys, at: None }
+    }
 }
 
 impl<L: LinearOde + ?Sized> OdeSystem for ColumnSystem<'_, L> {
@@ -78,7 +104,7 @@ impl<L: LinearOde + ?Sized> OdeSystem for ColumnSystem<'_, L> {
         self.sys.dim()
     }
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
-        self.sys.eval_a(t);
+        eval_at(self.sys, &mut self.at, t);
         self.sys.apply(y, dy, 1);
     }
 }
@@ -176,7 +202,7 @@ pub trait Integrator {
         m: usize,
         opts: &Options,
     ) -> Result<Stats, IntegrationError> {
-        let mut ms = MatrixSystem { sys, m };
+        let mut ms = MatrixSystem::new(sys, m);
         self.integrate(&mut ms, t0, t1, x, opts)
     }
 }

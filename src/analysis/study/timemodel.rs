@@ -63,7 +63,7 @@ pub fn function_times(rotor: &mut Rotor) -> (f64, f64) {
     let mut y = vec![0.0; n * n];
     let mut psi = 0.0;
     let tau_n = {
-        let mut sys = ColumnSystem { sys: &mut *rotor };
+        let mut sys = ColumnSystem::new(&mut *rotor);
         time_repeated::<()>(|| {
             psi += 0.001;
             sys.rhs(psi, &x[..n], &mut y[..n]);
@@ -74,7 +74,7 @@ pub fn function_times(rotor: &mut Rotor) -> (f64, f64) {
         .median_seconds
     };
     let tau_s = {
-        let mut sys = MatrixSystem { sys: &mut *rotor, m: n };
+        let mut sys = MatrixSystem::new(&mut *rotor, n);
         time_repeated::<()>(|| {
             psi += 0.001;
             sys.rhs(psi, &x, &mut y);
