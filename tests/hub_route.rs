@@ -128,8 +128,24 @@ fn the_cli_sweeps_by_the_constant_route_and_refuses_it_where_it_does_not_apply()
         (&["study", "sweep", "--preset", "hammond-4-one-out", "--param", "omega", "--from", "20", "--to", "26", "--points", "2", "--route", "constant"][..], "route = constant"),
         (&["study", "sweep", "--preset", "coleman-4-light", "--param", "cx", "--from", "0", "--to", "1", "--points", "2", "--route", "constant", "--tol", "1e-6"][..], "reads no tol"),
         (&["study", "sweep", "--preset", "coleman-4-light", "--param", "cx", "--from", "0", "--to", "1", "--points", "2", "--route", "exact"][..], "ftm, constant"),
+        (&["study", "sweep", "--param", "mu", "--from", "0", "--to", "0.1", "--points", "2", "--route", "constant"][..], "--route constant is read only for the rotor on a moving hub"),
     ] {
         let (code, _, err) = cli(args);
         assert!(code == 2 && err.contains(words), "{args:?}: {code} {err}");
     }
+}
+
+/// A body mode damped far beyond the others (cx = 2e4 on a body of 400: Re λ ≈ −49,
+/// |Λ| ≈ 1e-134) leaves the point decided, its estimate finite whether or not Φ's spectrum
+/// resolves that multiplier (route.rs counts it by W alone below rounding of Φ's entries);
+/// the least damped mode's margin is a tight FTM's.
+#[test]
+fn a_heavily_damped_mode_leaves_the_point_decided() {
+    let req = |route: Option<&str>, tol: Option<f64>| HubRequest { preset: Some("coleman-4-light".into()), route: route.map(Into::into), tol, method: tol.map(|_| "dop853".into()), ..HubRequest::default() };
+    let c = floquet_lab::api::hub::margins(&req(Some("constant"), None), &["cx".into()], &[2e4]).unwrap().remove(0).unwrap();
+    let f = floquet_lab::api::hub::margins(&req(None, Some(1e-12)), &["cx".into()], &[2e4]).unwrap().remove(0).unwrap();
+    let x = point_spectrum(&HubConfig::from_request(&HubRequest { params: serde_json::from_str(r#"{"cx": 2e4}"#).unwrap(), ..req(Some("constant"), None) }).unwrap()).unwrap();
+    assert!(x.exponents.iter().any(|e| e.re < -5.0), "no heavily damped mode: {:?}", x.exponents);
+    let (e, ef) = (c.error.unwrap(), f.error.unwrap());
+    assert!(e.is_finite() && e < 1e-10 && (c.margin - f.margin).abs() <= e + ef, "{} ± {e:e} against {} ± {ef:e}", c.margin, f.margin);
 }

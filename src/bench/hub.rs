@@ -70,7 +70,9 @@ pub fn hub_plan(methods: &[Method], figures: u32) -> Result<(Vec<HubCase>, Vec<S
 pub struct HubTime {
     pub case: HubCase,
     pub n: usize,
+    /// A(ψ) formed (once per stage time) and the method's right-hand sides, each one A·X.
     pub a_evaluations: u64,
+    pub rhs_evaluations: u64,
     pub steps: u64,
     pub seconds: f64,
 }
@@ -81,7 +83,7 @@ pub fn time_hub_case(case: &HubCase) -> Result<HubTime, ApiError> {
     let (m, s) = (method_of(&case.method)?, scheme_of(&case.scheme)?);
     let run = crate::analysis::study::run::run(&mut rotor, m, s, case.setting)?;
     let t = time_ftm(&mut rotor, m, s, case.setting)?;
-    Ok(HubTime { case: case.clone(), n: rotor.dim(), a_evaluations: run.stats.a_evaluations, steps: run.stats.steps, seconds: t.median_seconds })
+    Ok(HubTime { case: case.clone(), n: rotor.dim(), a_evaluations: run.stats.a_evaluations, rhs_evaluations: run.stats.rhs_evaluations, steps: run.stats.steps, seconds: t.median_seconds })
 }
 
 fn method_of(name: &str) -> Result<Method, ApiError> {

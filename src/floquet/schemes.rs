@@ -1,10 +1,11 @@
 //! The Floquet transition matrix Φ(2π) of x′ = A(ψ) x, by the paper's two schemes:
 //!
 //! * **N-pass**: N integrations of the N-vector from the unit vectors e_j; column j of Φ
-//!   is x_j(2π). Each column has its own step control and every right-hand side evaluates
-//!   A(ψ) afresh, as a code written for x′ = f(t, x) must.
+//!   is x_j(2π). Each column has its own step control and its own right-hand sides, as a
+//!   code written for x′ = f(t, x) has; A(ψ) is formed once per stage time of each column
+//!   (stages at one ψ share it, `integrators::MatrixSystem`).
 //! * **Single pass**: one integration of the N² "modified state", here the N×N matrix Φ
-//!   with Φ′ = AΦ (row-major), so each stage evaluates A(ψ) once for all columns. The
+//!   with Φ′ = AΦ (row-major), so each stage time forms A(ψ) once for all columns. The
 //!   N²×N² matrix I⊗A is never formed.
 //! * **Block** (an addition, not in the paper): when A(ψ) is block-diagonal with b×b
 //!   blocks ([`LinearOde::block_size`], e.g. uncoupled blades), Φ stays block-diagonal, and

@@ -58,8 +58,9 @@ pub struct Passage {
 pub struct MatrixSystem<'a, L: LinearOde + ?Sized> {
     pub sys: &'a mut L,
     pub m: usize,
-    /// The time A was last evaluated at, by this adapter (None: not yet).
-    pub at: Option<f64>,
+    /// The time A was last evaluated at, by this adapter (None: not yet). Private: the
+    /// adapter alone may evaluate A while it holds the system.
+    at: Option<f64>,
 }
 
 impl<'a, L: LinearOde + ?Sized> MatrixSystem<'a, L> {
@@ -90,7 +91,7 @@ impl<L: LinearOde + ?Sized> OdeSystem for MatrixSystem<'_, L> {
 /// new time (as [`MatrixSystem`]).
 pub struct ColumnSystem<'a, L: LinearOde + ?Sized> {
     pub sys: &'a mut L,
-    pub at: Option<f64>,
+    at: Option<f64>,
 }
 
 impl<'a, L: LinearOde + ?Sized> ColumnSystem<'a, L> {
@@ -192,7 +193,7 @@ pub trait Integrator {
     ) -> Result<Stats, IntegrationError>;
 
     /// Integrate X' = A(t) X for an N×m row-major state X, in place. The default wraps
-    /// the system in [`MatrixSystem`], so A(t) is evaluated once per stage for all columns.
+    /// the system in [`MatrixSystem`], so A(t) is evaluated once per stage time for all columns.
     fn integrate_linear<L: LinearOde + ?Sized>(
         &mut self,
         sys: &mut L,

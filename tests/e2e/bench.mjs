@@ -843,11 +843,12 @@ async function hubRows(page, hub, errors) {
 
 /** A hub case's counts. A cyclic scheme integrates one blade passage, ⌈K/n⌉ steps of a
  *  setting's K per revolution (floquet/schemes.rs), so its counts are the passage's: 25 steps
- *  on 4 blades are 7 steps and 28 RK4 evaluations, not another case's. */
+ *  on 4 blades are 7 steps, 28 RK4 products and 15 A(ψ) (one per stage time), not another
+ *  case's. */
 function hubCounts(w, blades) {
   const k = w.case.setting.steps;
   const passage = w.case.scheme.startsWith('cyclic') ? ` over one blade passage, 2π/${blades}${k === undefined ? '' : `: ⌈${k}/${blades}⌉ of the ${k} per revolution`}` : '';
-  return `${w.a_evaluations} A(ψ) evaluations and as many A·X products (${w.steps} steps${passage})`;
+  return `${w.a_evaluations} A(ψ) evaluations (one per stage time) and ${w.rhs_evaluations} A·X products (${w.steps} steps${passage})`;
 }
 
 /** The hub's rows: the fastest method of each rotor in Chromium against its target, the
@@ -864,8 +865,8 @@ function renderHub(nat, wa) {
     const w = fastest(rotor, wa.cases);
     if (!w) continue;
     const n = nat.cases.find((t) => t.case.rotor === rotor && t.case.method === w.case.method && t.case.scheme === w.case.scheme);
-    const perEval = w.seconds / w.a_evaluations;
-    L.push(`| ${what}: ${w.case.method} ${w.case.scheme}, ${setting(w.case.setting)} | ${us(n?.seconds)} | ${us(w.seconds)} | ≤ ${us(target)} | ${w.seconds <= target ? 'yes' : 'no'} | ${hubCounts(w, 4)}, ${us(perEval)} each: ${bound}, N = ${w.n} |`);
+    const perProduct = w.seconds / w.rhs_evaluations;
+    L.push(`| ${what}: ${w.case.method} ${w.case.scheme}, ${setting(w.case.setting)} | ${us(n?.seconds)} | ${us(w.seconds)} | ≤ ${us(target)} | ${w.seconds <= target ? 'yes' : 'no'} | ${hubCounts(w, 4)}, ${us(perProduct)} a product, its share of A(ψ) and of the method's work included: ${bound}, N = ${w.n} |`);
   }
   const c = wa.coleman;
   if (c) {

@@ -38,13 +38,14 @@ function airPlan(s, report) {
 /** The solver fields a request may carry, which the constant route does not read. */
 const SOLVER_KEYS = ['method', 'scheme', 'tol', 'steps', 'h_init', 'max_steps', 'max_evaluations', 'budget_seconds'];
 
-/** With no scheme chosen, where a frame makes the coefficients constant (the report has its
- *  constant check) each speed is the constant matrix's eigenvalues, exact to rounding and
- *  nothing integrated; else, over identical blades, the cyclic scheme: the same Φ(2π) from
- *  one blade passage. A chosen scheme runs as chosen. */
+/** With no scheme, method or accuracy chosen, where a frame makes the coefficients constant
+ *  (the report has its constant check) each speed is the constant matrix's eigenvalues,
+ *  exact to rounding and nothing integrated; else, with no scheme chosen, over identical
+ *  blades the cyclic scheme: the same Φ(2π) from one blade passage. A chosen scheme runs as
+ *  chosen. */
 function routed(plan, s, report) {
   if (s.hsc !== null) return plan;
-  if (report.constant) {
+  if (report.constant && s.hme === null && s.ha === 'default') {
     const req = { ...plan.req, route: 'constant' };
     for (const k of SOLVER_KEYS) delete req[k];
     const frame = report.constant.route === 'multiblade' ? 'multiblade coordinates' : 'hub axes turning with the rotor';
@@ -64,7 +65,7 @@ function provenance(plan, prov) {
 
 /** How the summary says each point was computed. */
 function pointWords(plan) {
-  if (plan.route === 'constant') return `the eigenvalues of the constant matrix W in ${plan.frame} (the coefficients are constant there: exact to rounding, nothing integrated; choose a scheme to run the FTM instead)`;
+  if (plan.route === 'constant') return `the eigenvalues of the constant matrix W in ${plan.frame} (the coefficients are constant there: exact to rounding, nothing integrated; choose a scheme, a method or an accuracy to run the FTM instead)`;
   return `one Floquet transition matrix${plan.scheme ? ', over one blade passage (the cyclic scheme: the blades are identical)' : ''}`;
 }
 

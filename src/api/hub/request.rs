@@ -92,7 +92,7 @@ fn route_of(r: &HubRequest, hub: &HubParams) -> Result<PointRoute, ApiError> {
         Some("constant") => {
             if crate::model::hub::constant_route(hub).is_none() {
                 return Err(ApiError::Conflict(
-                    "route = constant: the coefficients are periodic in every frame for this rotor (dissimilar blades on an anisotropic support, two blades on one, or two blades on a body that rolls or pitches): use route = ftm".into(),
+                    "route = constant: the coefficients are periodic in every frame for this rotor (dissimilar blades, or two blades, on an anisotropic support or on a body that rolls or pitches): use route = ftm".into(),
                 ));
             }
             match solver_fields(r)[..] {

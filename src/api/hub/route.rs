@@ -9,9 +9,10 @@
 //! matched exponent of that Φ's own spectrum (a second computation: the Schur form of
 //! e^{2πW} rather than of W), plus W's largest change over the azimuths sampled (zero to
 //! rounding where the frame is right) and the rounding allowance of the FTM route's
-//! estimate. A mode damped so strongly that e^{2πλ} underflows has no multiplier there,
-//! and its estimate is infinite. Nothing is integrated: a point costs two 2N-size Schur
-//! forms and one matrix exponential instead of two FTMs.
+//! estimate. A mode damped so strongly that |e^{2πλ}| is within rounding of Φ's largest
+//! entry (below 10³ ε N max|Φ|) has no meaningful exponent in Φ's spectrum: its estimate is
+//! W's variation and the rounding allowance alone (W's Schur form is backward stable). Nothing is integrated: a point costs two N×N Schur forms
+//! and one matrix exponential instead of two FTMs.
 
 use super::report::hub_exponents;
 use super::request::{HubConfig, PointRoute};
@@ -76,7 +77,9 @@ fn constant_spectrum(cfg: &HubConfig) -> Result<PointSpectrum, ApiError> {
     let errors = cfg.solver.error_estimate.then(|| {
         let (second, _) = spectrum(&phi, sys.dim).ok()?;
         let d = differences(&exponents, &second);
-        Some(exponents.iter().zip(d).map(|(e, d)| d + sys.variation + ROUNDING * (1.0 + e.re.hypot(e.im))).collect())
+        let floor = 1e3 * f64::EPSILON * sys.dim as f64 * phi.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        let seen = |i: usize| multipliers[i].re.hypot(multipliers[i].im) > floor;
+        Some(exponents.iter().zip(d).enumerate().map(|(i, (e, d))| if seen(i) { d } else { 0.0 } + sys.variation + ROUNDING * (1.0 + e.re.hypot(e.im))).collect())
     });
     Ok(PointSpectrum { rotor, phi, exponents, multipliers, errors })
 }

@@ -23,8 +23,17 @@ impl HubInput {
     /// No hub input at all.
     pub const NONE: HubInput = HubInput { preset: None, params: None, dimensional: None, omega: None, route: None };
 
+    /// Whether a rotor on a moving hub was given (`--route` alone gives none).
     pub fn asked(&self) -> bool {
-        self.preset.is_some() || self.params.is_some() || self.dimensional.is_some() || self.omega.is_some() || self.route.is_some()
+        self.preset.is_some() || self.params.is_some() || self.dimensional.is_some() || self.omega.is_some()
+    }
+
+    /// `--route` without a rotor on a moving hub: refused by name.
+    pub fn route_without_hub(&self) -> Result<(), Failure> {
+        match (&self.route, self.asked()) {
+            (Some(r), false) => Err(bad(format!("--route {r} is read only for the rotor on a moving hub: give --params FILE, --dimensional FILE --omega W or a hub preset"))),
+            _ => Ok(()),
+        }
     }
 }
 

@@ -261,6 +261,7 @@ fn ftm(parser: &mut lexopt::Parser) -> Result<(), Failure> {
     if req.preset.as_deref().is_some_and(|p| find_hub_preset(p).is_some()) {
         moving.preset = req.preset.take();
     }
+    moving.route_without_hub()?;
     if moving.asked() {
         return hub::main(&moving, &req, trim_figures, json);
     }

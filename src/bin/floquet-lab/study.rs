@@ -151,6 +151,7 @@ fn parse(parser: &mut lexopt::Parser, default_preset: &str) -> Result<Opts, Fail
     if o.req.preset.as_deref().is_some_and(|p| floquet_lab::model::hub::presets::find_hub_preset(p).is_some()) {
         o.hub.preset = o.req.preset.take();
     }
+    o.hub.route_without_hub()?;
     if o.req.preset.is_none() && !o.hub.asked() {
         o.req.preset = Some(default_preset.into());
     }

@@ -42,8 +42,8 @@ impl ConstantRoute {
 }
 
 /// The constant-coefficient route for `p`, multiblade first; `None` where the coefficients
-/// are periodic in every frame here (dissimilar blades on an anisotropic support, or two
-/// blades on an anisotropic support).
+/// are periodic in every frame here (dissimilar blades, or two blades, on an anisotropic
+/// support or on a body that rolls or pitches).
 pub fn constant_route(p: &HubParams) -> Option<ConstantRoute> {
     [ConstantRoute::Multiblade, ConstantRoute::RotatingHub].into_iter().find(|r| r.applies(p))
 }
