@@ -115,8 +115,11 @@ fn time_model_follows_equations_12_and_13() {
         let ours = hamming_npass(big_n as f64 * sigma, big_n, tau, &ops);
         assert!((ours - eq12).abs() <= 1e-15 * eq12, "n = {n}: {ours} vs eq. 12 {eq12}");
     }
-    // T = E·τ + S·D·κ: 120 evaluations of 2 µs and 20 steps over 16 components at 5 ns.
-    assert!((general(120, 20, 16, 2e-6, 5e-9) - 2.416e-4).abs() < 1e-18);
+    // T = F·(τ − τ_P) + E·τ_P + S·D·κ: 120 right-hand sides of 2 µs (0.5 µs of it the
+    // product) and 20 steps over 16 components at 5 ns; A formed at each (the paper's
+    // E·τ + S·D·κ) or at half of them.
+    assert!((general(120, 120, 20, 16, 2e-6, 0.5e-6, 5e-9) - 2.416e-4).abs() < 1e-18);
+    assert!((general(60, 120, 20, 16, 2e-6, 0.5e-6, 5e-9) - 1.516e-4).abs() < 1e-18);
     // The counts behind single/N-pass < 1: RK4 at 64 steps, N = 4.
     let mut rotor = tables::rotor_of(&fitted()).unwrap();
     let single = run(&mut rotor, Method::Rk4, Scheme::SinglePass, Setting::Steps(64)).unwrap();

@@ -69,7 +69,7 @@ pub fn rotor_of(cfg: &FtmConfig) -> Result<Rotor, ApiError> {
     Ok(crate::api::build_rotor(cfg)?.0)
 }
 
-fn cell(c: &Calibration, tau: f64, kappa: Option<f64>, dim: usize) -> Table2Cell {
+fn cell(c: &Calibration, (tau, product): (f64, f64), kappa: Option<f64>, dim: usize) -> Table2Cell {
     let s = &c.run.stats;
     Table2Cell {
         setting: c.setting,
@@ -82,7 +82,7 @@ fn cell(c: &Calibration, tau: f64, kappa: Option<f64>, dim: usize) -> Table2Cell
         ftm_rel_error: c.accuracy.ftm_rel_error,
         stats: s.clone(),
         seconds: c.timing.median_seconds,
-        predicted_seconds: kappa.map(|k| timemodel::general(s.rhs_evaluations, s.steps + s.rejected, dim, tau, k)),
+        predicted_seconds: kappa.map(|k| timemodel::general(s.a_evaluations, s.rhs_evaluations, s.steps + s.rejected, dim, tau, product, k)),
     }
 }
 
@@ -91,7 +91,7 @@ pub fn table2(cfg: &FtmConfig, methods: &[Method], target: u32) -> Result<Table2
     let mut rotor = rotor_of(cfg)?;
     let reference = reference(&mut rotor)?;
     let ops = timemodel::op_times();
-    let (tau_n, tau_s) = timemodel::function_times(&mut rotor);
+    let times = timemodel::function_times(&mut rotor);
     let n = rotor.dim();
     let mut rows = Vec::new();
     for &m in methods {
@@ -107,7 +107,7 @@ pub fn table2(cfg: &FtmConfig, methods: &[Method], target: u32) -> Result<Table2
             single_over_npass_predicted: None,
         };
         for scheme in [Scheme::NPass, Scheme::SinglePass] {
-            let (tau, dim, m_cols) = if scheme == Scheme::NPass { (tau_n, n, 1) } else { (tau_s, n * n, n) };
+            let (tau, dim, m_cols) = if scheme == Scheme::NPass { ((times.tau_npass, times.product_npass), n, 1) } else { ((times.tau_single, times.product_single), n * n, n) };
             match calibrate(&mut rotor, m, scheme, &reference, target) {
                 Ok(c) => {
                     let kappa = match timemodel::vector_work(m, n, m_cols, &ops) {
@@ -139,8 +139,8 @@ pub fn table2(cfg: &FtmConfig, methods: &[Method], target: u32) -> Result<Table2
         rows,
         paper: paper::TABLE2,
         ops,
-        tau_npass: tau_n,
-        tau_single: tau_s,
+        tau_npass: times.tau_npass,
+        tau_single: times.tau_single,
         findings: Vec::new(),
     };
     t.findings = table2_findings(&t);
@@ -284,9 +284,11 @@ pub fn blade_study(cfg: &FtmConfig, method: Method, blades: &[usize], target: u3
             rotor.set_mode(mode);
             measured[k] = time_ftm(&mut rotor, method, Scheme::NPass, cn.setting)?.median_seconds;
             measured[2 + k] = time_ftm(&mut rotor, method, Scheme::SinglePass, cs.setting)?.median_seconds;
-            let (tn, ts) = timemodel::function_times(&mut rotor);
-            tau[k] = tn;
-            tau[2 + k] = ts;
+            // The paper's equations charge τ (A formed and applied) to each of Hamming's
+            // two right-hand sides a step, as its code did.
+            let t = timemodel::function_times(&mut rotor);
+            tau[k] = t.tau_npass;
+            tau[2 + k] = t.tau_single;
         }
         let sn = cn.run.stats.steps as f64;
         let ss = cs.run.stats.steps as f64;

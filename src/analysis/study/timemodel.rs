@@ -5,7 +5,8 @@
 //! * N-pass (eq. 12): σ[8nτ_N + 96n²(3a + μ)], σ steps per column;
 //! * single pass (eq. 13): σ[2τ_s + 96n²(3a + μ)].
 //!
-//! Generalised to any method: T ≈ E·τ + S·D·κ, with E the right-hand side evaluations, S
+//! Generalised to any method: T ≈ F·(τ − τ_P) + E·τ_P + S·D·κ, with F the A(ψ) formations
+//! (once per stage time), E the right-hand side evaluations (τ_P the product alone), S
 //! the attempted steps, D the dimension integrated (N, or N² in single pass) and κ the
 //! method's own vector work per step and component, measured by running the method on a
 //! system whose right-hand side costs almost nothing.
@@ -55,36 +56,48 @@ pub fn op_times() -> OpTimes {
     OpTimes { add, mul }
 }
 
-/// τ for the rotor: one right-hand side of N-pass (A(ψ) and A·x) and of single pass
-/// (A(ψ) and A·Φ), seconds.
-pub fn function_times(rotor: &mut Rotor) -> (f64, f64) {
+/// The median time of `sys`'s right-hand side, at a new ψ each call (`moving`: A(ψ) formed
+/// and applied) or at one ψ (A formed once, then only applied: the product alone).
+fn rhs_time(sys: &mut dyn OdeSystem, x: &[f64], y: &mut [f64], moving: bool) -> f64 {
+    let mut psi = 0.0;
+    time_repeated::<()>(|| {
+        if moving {
+            psi += 0.001;
+        }
+        sys.rhs(psi, x, y);
+        black_box(&y);
+        Ok(())
+    })
+    .unwrap()
+    .median_seconds
+}
+
+/// One right-hand side's times for the rotor, N-pass (A(ψ) and A·x) and single pass (A(ψ)
+/// and A·Φ), seconds.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct FunctionTimes {
+    /// τ: A(ψ) formed at a new ψ and applied.
+    pub tau_npass: f64,
+    pub tau_single: f64,
+    /// The product alone, A already formed (a right-hand side at the ψ of the last).
+    pub product_npass: f64,
+    pub product_single: f64,
+}
+
+/// [`FunctionTimes`] of `rotor`.
+pub fn function_times(rotor: &mut Rotor) -> FunctionTimes {
     let n = rotor.dim();
     let x = vec![0.5; n * n];
     let mut y = vec![0.0; n * n];
-    let mut psi = 0.0;
-    let tau_n = {
+    let (tau_npass, product_npass) = {
         let mut sys = ColumnSystem::new(&mut *rotor);
-        time_repeated::<()>(|| {
-            psi += 0.001;
-            sys.rhs(psi, &x[..n], &mut y[..n]);
-            black_box(&y);
-            Ok(())
-        })
-        .unwrap()
-        .median_seconds
+        (rhs_time(&mut sys, &x[..n], &mut y[..n], true), rhs_time(&mut sys, &x[..n], &mut y[..n], false))
     };
-    let tau_s = {
+    let (tau_single, product_single) = {
         let mut sys = MatrixSystem::new(&mut *rotor, n);
-        time_repeated::<()>(|| {
-            psi += 0.001;
-            sys.rhs(psi, &x, &mut y);
-            black_box(&y);
-            Ok(())
-        })
-        .unwrap()
-        .median_seconds
+        (rhs_time(&mut sys, &x, &mut y, true), rhs_time(&mut sys, &x, &mut y, false))
     };
-    (tau_n, tau_s)
+    FunctionTimes { tau_npass, tau_single, product_npass, product_single }
 }
 
 /// A linear system with a constant A = −I (one multiply per entry per product), for the
@@ -156,7 +169,9 @@ pub fn hamming_single(steps: f64, n_states: usize, tau_s: f64, ops: &OpTimes) ->
     steps * (2.0 * tau_s + (n_states * n_states) as f64 * (18.0 * ops.add + 6.0 * ops.mul))
 }
 
-/// The generalised model T ≈ E·τ + S·D·κ.
-pub fn general(evaluations: u64, attempted_steps: u64, dim: usize, tau: f64, kappa: f64) -> f64 {
-    evaluations as f64 * tau + attempted_steps as f64 * dim as f64 * kappa
+/// The generalised model T ≈ F·(τ − τ_P) + E·τ_P + S·D·κ: F formations of A(ψ) (once per
+/// stage time), E right-hand sides (each one product, τ_P), S attempted steps of the
+/// method's own work on D components. With F = E it is the paper's E·τ + S·D·κ.
+pub fn general(formed: u64, evaluations: u64, attempted_steps: u64, dim: usize, tau: f64, product: f64, kappa: f64) -> f64 {
+    formed as f64 * (tau - product).max(0.0) + evaluations as f64 * product + attempted_steps as f64 * dim as f64 * kappa
 }

@@ -748,7 +748,7 @@ fn print_report(t: &tables::Table2, b: &tables::BladeStudy) {
         println!("* {f}");
     }
     println!("\n## Table 2: every method calibrated to {} figures, one blade\n", t.target_figures);
-    println!("The setting is the largest tolerance (or fewest steps) that gives the target on every damping value, robust over the two decades tighter (see `study calibrate`). Errors are relative errors of the damping (lag, flap). \"model\" is the generalised time model E·τ + S·D·κ.\n");
+    println!("The setting is the largest tolerance (or fewest steps) that gives the target on every damping value, robust over the two decades tighter (see `study calibrate`). Errors are relative errors of the damping (lag, flap). \"model\" is the generalised time model F·(τ − τ_P) + E·τ_P + S·D·κ (F formations of A(ψ), once per stage time; E right-hand sides, τ_P the product alone).\n");
     println!("| method | scheme | setting | figures | error lag | error flap | modulus error lag, flap | FTM error | A(ψ) evaluations | µs per FTM | model µs | single/N-pass measured, model |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in &t.rows {
