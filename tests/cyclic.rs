@@ -206,7 +206,7 @@ fn cyclic_multipliers_equal_the_full_revolution_for_every_method() {
 /// The cyclic run evaluates A(ψ) n times less often: exactly at fixed steps (steps count per
 /// revolution), within 30 % adaptively; single and N-pass alike.
 #[test]
-fn one_passage_takes_n_times_fewer_a_evaluations() {
+fn one_passage_takes_n_times_fewer_steps() {
     let rk4 = Method::from_name("rk4").unwrap();
     for preset in UNCOUPLED.iter().chain(&COUPLED) {
         let full = run(preset, |c| (c.method, c.steps) = (rk4, Some(600)));
