@@ -306,7 +306,7 @@ async function airSweeps(browser, base) {
 function airWhat(air) {
   const [route, scheme] = air.ran.split(', ')[0].split('/');
   const each = route === 'constant' ? 'the constant multiblade matrix\'s eigenvalues, Φ(2π) = L e^{2πW} L⁻¹ for the modes and a second spectrum for the estimate (route constant: nothing integrated)' : `an FTM (N = 16, the ${scheme} scheme) and its companion`;
-  return `100 points, each ${each}, with named modes, in the page's workers (${route === 'constant' ? 'tasks of 25 points' : 'tasks of 6 points'}), then the figure drawn (the page's measure air-speed-sweep)${air.ran.includes(', ') ? `; ran ${air.ran}` : ''}`;
+  return `100 points, each ${each}, with named modes, in the page's workers (${route === 'constant' ? 'two tasks a worker, at least 6 points each' : 'tasks of 6 points'}), then the figure drawn (the page's measure air-speed-sweep)${air.ran.includes(', ') ? `; ran ${air.ran}` : ''}`;
 }
 
 /** The rotor-speed sweep's rows: the page's default, then the cyclic FTM chosen. */

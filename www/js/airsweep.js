@@ -123,7 +123,7 @@ export function airSweepPanel(ctx) {
     status.textContent = `Computing ${AIR_SPEEDS.length} rotor speeds…`;
     const t0 = performance.now();
     const plan = routed(airPlan(s, report), s, report);
-    const job = own(pool.submit(planTasks(plan), 'Rotor-speed sweep'));
+    const job = own(pool.submit(planTasks(plan, pool.size), 'Rotor-speed sweep'));
     const { cancelled, results } = await job.promise;
     if (cancelled) { status.textContent = STOPPED_FOR_SLIDER; return; }
     try {

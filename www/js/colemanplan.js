@@ -14,17 +14,17 @@ const SCALES = { wz: damper, p: (v, r) => Math.sqrt(1 + (v * v - 1) * r * r), kx
 /** Points a task at most: a slider's computation (a priority job) waits for a worker's
  *  current task and the one sent after it (pool.js), so the tasks are kept short. A point
  *  of the constant route (nothing integrated) costs about a quarter of an FTM's, so its
- *  tasks take four times the points: each of two workers then holds its whole share (the
- *  task it runs and the one sent ahead) and never waits for the page between tasks. */
+ *  tasks are two per worker: each worker then holds its whole share (the task it runs and
+ *  the one sent ahead) and never waits for the page between tasks. */
 const TASK_POINTS = 6;
-const CONSTANT_TASK_POINTS = 25;
 
 /** A plan's points (`names.length` values each in `values`) as hub-coleman tasks of at most
- *  TASK_POINTS whole points (CONSTANT_TASK_POINTS for `route: 'constant'`). */
-export function planTasks(plan) {
+ *  TASK_POINTS whole points (for `route: 'constant'`, two tasks for each of `workers`, at
+ *  least TASK_POINTS points each). */
+export function planTasks(plan, workers = 2) {
   const w = plan.names.length;
   const n = plan.values.length / w;
-  const most = plan.req.route === 'constant' ? CONSTANT_TASK_POINTS : TASK_POINTS;
+  const most = plan.req.route === 'constant' ? Math.max(TASK_POINTS, Math.ceil(n / (2 * workers))) : TASK_POINTS;
   const parts = Math.max(1, Math.ceil(n / most));
   return Array.from({ length: parts }, (_, p) => {
     const [a, b] = [Math.floor((n * p) / parts), Math.floor((n * (p + 1)) / parts)];
