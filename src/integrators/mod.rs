@@ -2,9 +2,9 @@
 //!
 //! # Shape
 //! * [`OdeSystem`]: the one trait a user implements for a general system.
-//! * [`LinearOde`]: a linear system given by A(t). The adapters [`MatrixSystem`]
-//!   (single pass: the N×m state X, one A(t) evaluation per stage time for all m columns)
-//!   and [`ColumnSystem`] (one column, the same) turn it into an
+//! * [`LinearOde`]: a linear system given by A(t). The adapter [`MatrixSystem`]
+//!   (the N×m state X, one A(t) evaluation per stage time for all m columns; N-pass runs
+//!   each column with m = 1) turns it into an
 //!   [`OdeSystem`]. Methods that need A itself (Magnus, Hsu) override
 //!   [`Integrator::integrate_linear`].
 //! * [`Integrator`]: one method. Each method lives in its own file; [`Method`] names them
@@ -34,6 +34,6 @@ pub use catalogue::{check_options, integrate, integrate_linear, Method};
 pub(crate) use driver::{check_budget, initial_step, optional_steps, required_steps, run_fixed_steps, Run, StartNorm};
 pub use options::{MethodInfo, Opt, Options};
 pub(crate) use system::all_finite;
-pub use system::{ColumnSystem, IntegrationError, Integrator, LinearOde, MatrixSystem, OdeSystem, Passage, Stats};
+pub use system::{IntegrationError, Integrator, LinearOde, MatrixSystem, OdeSystem, Passage, Stats};
 #[cfg(test)]
 pub(crate) use driver::test_systems;

@@ -51,8 +51,8 @@ pub struct Passage {
     pub fixed: usize,
 }
 
-/// Single-pass adapter: the state is the whole N×m matrix X (row-major), so one A(t)
-/// evaluation serves every column. Never forms I⊗A. A(t) is evaluated only when t differs
+/// Single-pass adapter (and N-pass's, one column at a time with m = 1): the state is the
+/// whole N×m matrix X (row-major), so one A(t) evaluation serves every column. Never forms I⊗A. A(t) is evaluated only when t differs
 /// from the last right-hand side's: stages at the same time (RK4's two midpoints, DOPRI5's
 /// last stage and its first-same-as-last) share one evaluation, the arithmetic unchanged.
 pub struct MatrixSystem<'a, L: LinearOde + ?Sized> {
@@ -69,44 +69,16 @@ impl<'a, L: LinearOde + ?Sized> MatrixSystem<'a, L> {
     }
 }
 
-/// A(t) at `t` unless `at` says it is there already.
-fn eval_at<L: LinearOde + ?Sized>(sys: &mut L, at: &mut Option<f64>, t: f64) {
-    if *at != Some(t) {
-        sys.eval_a(t);
-        *at = Some(t);
-    }
-}
-
 impl<L: LinearOde + ?Sized> OdeSystem for MatrixSystem<'_, L> {
     fn dim(&self) -> usize {
         self.sys.dim() * self.m
     }
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
-        eval_at(self.sys, &mut self.at, t);
+        if self.at != Some(t) {
+            self.sys.eval_a(t);
+            self.at = Some(t);
+        }
         self.sys.apply(y, dy, self.m);
-    }
-}
-
-/// N-pass adapter: one column x' = A(t) x; A(t) is evaluated at every right-hand side at a
-/// new time (as [`MatrixSystem`]).
-pub struct ColumnSystem<'a, L: LinearOde + ?Sized> {
-    pub sys: &'a mut L,
-    at: Option<f64>,
-}
-
-impl<'a, L: LinearOde + ?Sized> ColumnSystem<'a, L> {
-    pub fn new(sys: &'a mut L) -> Self {
-        ColumnSystem { sys, at: None }
-    }
-}
-
-impl<L: LinearOde + ?Sized> OdeSystem for ColumnSystem<'_, L> {
-    fn dim(&self) -> usize {
-        self.sys.dim()
-    }
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
-        eval_at(self.sys, &mut self.at, t);
-        self.sys.apply(y, dy, 1);
     }
 }
 

@@ -12,7 +12,7 @@
 //! system whose right-hand side costs almost nothing.
 
 use super::run::time_repeated;
-use crate::integrators::{self, ColumnSystem, LinearOde, MatrixSystem, Method, OdeSystem, Options, Stats};
+use crate::integrators::{self, LinearOde, MatrixSystem, Method, OdeSystem, Options, Stats};
 use crate::model::Rotor;
 use serde::Serialize;
 use std::hint::black_box;
@@ -90,7 +90,7 @@ pub fn function_times(rotor: &mut Rotor) -> FunctionTimes {
     let x = vec![0.5; n * n];
     let mut y = vec![0.0; n * n];
     let (tau_npass, product_npass) = {
-        let mut sys = ColumnSystem::new(&mut *rotor);
+        let mut sys = MatrixSystem::new(&mut *rotor, 1);
         (rhs_time(&mut sys, &x[..n], &mut y[..n], true), rhs_time(&mut sys, &x[..n], &mut y[..n], false))
     };
     let (tau_single, product_single) = {
